@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(NeedleLab VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+option(NEEDLELAB_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(NEEDLELAB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+set(NEEDLELAB_SANITIZE "" CACHE STRING "Sanitizers for our targets, e.g. address;undefined")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings as errors on our own targets only (not on Eigen, Qt or GoogleTest headers).
+function(needlelab_target_options target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Werror)
+  if(NEEDLELAB_SANITIZE)
+    list(JOIN NEEDLELAB_SANITIZE "," _san)
+    target_compile_options(${target} PRIVATE -fsanitize=${_san} -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=${_san})
+  endif()
+endfunction()
+
+# Where the bundled phantoms live, for the executable's default and for tests.
+set(NEEDLELAB_PHANTOM_DIR "${CMAKE_CURRENT_SOURCE_DIR}/phantoms")
+
+add_subdirectory(core)
+add_subdirectory(app)
+
+if(NEEDLELAB_BUILD_TESTS OR NEEDLELAB_BUILD_BENCHMARKS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,243 @@
+#include "cli.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/atomic_file.h"
+#include "io/phantom.h"
+#include "sim/insertion.h"
+
+#ifndef NEEDLELAB_DEFAULT_PHANTOM
+#define NEEDLELAB_DEFAULT_PHANTOM "phantoms/prostate.json"
+#endif
+
+namespace needlelab::cli {
+
+namespace {
+
+/// A usage error: wrong or missing option.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Options of one subcommand: "--key value" pairs and "--flag" switches.
+class Options {
+ public:
+  Options(const std::vector<std::string>& args, const std::vector<std::string>& valued,
+          const std::vector<std::string>& flags) {
+    for (std::size_t i = 1; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      if (std::find(flags.begin(), flags.end(), a) != flags.end()) {
+        flags_.insert({a, true});
+      } else if (std::find(valued.begin(), valued.end(), a) != valued.end()) {
+        if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+        values_[a] = args[++i];
+      } else {
+        throw UsageError("unknown option '" + a + "' for '" + args[0] + "' (see --help)");
+      }
+    }
+  }
+  bool flag(const std::string& k) const { return flags_.count(k) > 0; }
+  std::optional<std::string> value(const std::string& k) const {
+    const auto it = values_.find(k);
+    return it == values_.end() ? std::nullopt : std::optional(it->second);
+  }
+  std::string text(const std::string& k, const std::string& fallback) const {
+    return value(k).value_or(fallback);
+  }
+  double number(const std::string& k) const {
+    const auto v = value(k);
+    if (!v) throw UsageError(k + " is required");
+    return parseNumber(k, *v);
+  }
+  double number(const std::string& k, double fallback) const {
+    const auto v = value(k);
+    return v ? parseNumber(k, *v) : fallback;
+  }
+
+ private:
+  static double parseNumber(const std::string& k, const std::string& s) {
+    std::size_t used = 0;
+    double d = 0.0;
+    try {
+      d = std::stod(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != s.size() || !std::isfinite(d)) {
+      throw UsageError(k + ": '" + s + "' is not a finite number");
+    }
+    return d;
+  }
+  std::map<std::string, std::string> values_;
+  std::map<std::string, bool> flags_;
+};
+
+std::string formatCsvNumber(double v) {
+  if (!std::isfinite(v)) return "";
+  std::ostringstream s;
+  s << std::setprecision(10) << v;
+  return s.str();
+}
+
+void writeShapeCsv(const NeedleModel& model, const SimState& state, const std::string& file) {
+  const NeedleShape sh = model.shape(state);
+  std::ostringstream csv;
+  csv << "x_mm,y_mm,slope,rest_y_mm,force_n_per_mm,stretch\n";
+  for (std::size_t i = 0; i < sh.x_mm.size(); ++i) {
+    csv << formatCsvNumber(sh.x_mm[i]) << ',' << formatCsvNumber(sh.y_mm[i]) << ','
+        << formatCsvNumber(sh.slope[i]) << ',' << formatCsvNumber(sh.rest_y_mm[i]) << ','
+        << formatCsvNumber(sh.force_n_per_mm[i]) << ',' << formatCsvNumber(sh.stretch[i]) << '\n';
+  }
+  writeFileAtomically(file, csv.str());
+}
+
+/// Prints the outcome of an insert or solve, as text or one JSON object.
+int report(const Phantom& phantom, const std::string& phantom_file, const NeedleModel& model,
+           const SimState& state, const SolveReport& rep, bool as_json, std::ostream& out,
+           std::ostream& err) {
+  Workspace ws = model.makeWorkspace();
+  const TipState tip = model.tip(state);
+  const StretchSummary st = model.stretchSummary(state);
+  const Reactions re = model.reactions(state, ws);
+  if (as_json) {
+    nlohmann::json j;
+    j["phantom"] = phantom_file;
+    j["converged"] = rep.converged;
+    if (!rep.converged) j["error"] = rep.message;
+    j["tip"] = {{"x_mm", tip[0]}, {"y_mm", tip[1]}, {"slope", tip[2]}};
+    j["inputs"] = {{"x_base_mm", state.inputs[0]},
+                   {"y_base_mm", state.inputs[1]},
+                   {"y_template_mm", state.inputs[2]}};
+    j["min_stretch"] = st.min_stretch;
+    j["min_stretch_x_mm"] = st.x_mm;
+    j["over_compressed"] = st.over_compressed;
+    j["reactions"] = {{"base_force_n", re.base_force_n},
+                      {"base_moment_nmm", re.base_moment_nmm},
+                      {"template_force_n", re.template_force_n},
+                      {"tissue_force_n", re.tissue_force_n}};
+    j["contact_points"] = state.rest_path.size();
+    j["solves"] = rep.solves;
+    j["newton_iterations"] = rep.newton_iterations;
+    j["halvings"] = rep.halvings;
+    out << j.dump(2) << '\n';
+  } else {
+    out << std::fixed << std::setprecision(4);
+    out << "phantom       " << phantom.name << " (" << phantom_file << ")\n";
+    out << "inputs        x_base " << state.inputs[0] << " mm, y_base " << state.inputs[1]
+        << " mm, y_template " << state.inputs[2] << " mm\n";
+    out << "tip           x " << tip[0] << " mm, y " << tip[1] << " mm, slope " << tip[2]
+        << " (" << 100.0 * tip[2] << " %)\n";
+    out << "min stretch   " << st.min_stretch << " at x " << st.x_mm << " mm"
+        << (st.over_compressed ? "  ** OVER-COMPRESSED **" : "") << '\n';
+    out << "reactions     base " << re.base_force_n << " N, " << re.base_moment_nmm
+        << " N·mm; template " << re.template_force_n << " N; tissue " << re.tissue_force_n
+        << " N\n";
+    out << "solver        " << (rep.converged ? "converged" : "NOT CONVERGED") << ", "
+        << rep.solves << " solves, " << rep.newton_iterations << " Newton iterations, "
+        << rep.halvings << " halvings, " << state.rest_path.size() << " contact points\n";
+  }
+  if (!rep.converged) {
+    err << "needlelab: the solver did not converge: " << rep.message << '\n';
+    return kExitNotConverged;
+  }
+  return kExitOk;
+}
+
+/// insert and solve: straight insertion to a depth, then (solve) a lateral move.
+int runInsertOrSolve(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  const bool solve = args[0] == "solve";
+  std::vector<std::string> valued = {"--phantom", "--depth", "--y-entry", "--shape-csv"};
+  if (solve) {
+    valued.push_back("--base-y");
+    valued.push_back("--template-y");
+  }
+  const Options opt(args, valued, {"--json"});
+  const std::string file = opt.text("--phantom", NEEDLELAB_DEFAULT_PHANTOM);
+  const double depth = opt.number("--depth");
+  const double y_entry = opt.number("--y-entry", 0.0);
+  const Phantom phantom = loadPhantom(file);
+  const std::vector<Layer>& layers = phantom.scene.tissue.layers;
+  if (depth <= 0.0 || depth > phantom.scene.needle.length_mm) {
+    throw UsageError("--depth: " + std::to_string(depth) + " mm must lie in (0, needle length]");
+  }
+  if (depth > layers.back().x_end_mm) {
+    err << "needlelab: note: depth " << depth << " mm is beyond the last tissue layer ("
+        << layers.back().x_end_mm << " mm)\n";
+  }
+  const NeedleModel model(phantom.scene);
+  Workspace ws = model.makeWorkspace();
+  Insertion ins = insertStraight(model, depth, y_entry, ws);
+  if (solve && ins.report.converged) {
+    const SolveReport lateral =
+        moveLaterally(model, opt.number("--base-y"), opt.number("--template-y"), ins.state, ws);
+    ins.report.solves += lateral.solves;
+    ins.report.newton_iterations += lateral.newton_iterations;
+    ins.report.halvings += lateral.halvings;
+    ins.report.converged = lateral.converged;
+    ins.report.message = lateral.message;
+  }
+  if (const auto csv = opt.value("--shape-csv")) writeShapeCsv(model, ins.state, *csv);
+  return report(phantom, file, model, ins.state, ins.report, opt.flag("--json"), out, err);
+}
+
+}  // namespace
+
+std::string usage() {
+  return R"(NeedleLab: simulate and steer bevel-tip needles through layered tissue.
+
+Usage:
+  needlelab insert --depth MM [options]
+      Straight insertion from the skin to the depth, base and template held at y-entry.
+  needlelab solve --depth MM --base-y MM --template-y MM [options]
+      Insert straight as above, then move base and template laterally and solve.
+  needlelab --help
+      This text.
+
+Options of insert and solve:
+  --phantom FILE     phantom JSON file (default: the bundled phantoms/prostate.json)
+  --depth MM         tip depth below the skin, mm (required)
+  --y-entry MM       lateral entry offset of base and template, mm (default 0)
+  --base-y MM        (solve) lateral base position at the depth, mm
+  --template-y MM    (solve) lateral template position at the depth, mm
+  --json             print one JSON object: tip.x_mm, tip.y_mm, tip.slope, min_stretch,
+                     converged, inputs, reactions, solver counts
+  --shape-csv FILE   write the needle shape at the nodes, columns
+                     x_mm,y_mm,slope,rest_y_mm,force_n_per_mm,stretch (rest_y_mm empty where
+                     no tissue has been cut)
+
+Exit status: 0 success, 2 bad arguments or input file, 3 solver did not converge.
+)";
+}
+
+bool isSubcommand(const std::string& name) { return name == "insert" || name == "solve"; }
+
+int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  try {
+    if (args.empty()) throw UsageError("no subcommand given");
+    for (const std::string& a : args) {
+      if (a == "--help" || a == "-h") {
+        out << usage();
+        return kExitOk;
+      }
+    }
+    if (args[0] == "insert" || args[0] == "solve") return runInsertOrSolve(args, out, err);
+    throw UsageError("unknown subcommand '" + args[0] + "'");
+  } catch (const UsageError& e) {
+    err << "needlelab: " << e.what() << "\nTry 'needlelab --help'.\n";
+  } catch (const PhantomError& e) {
+    err << "needlelab: invalid phantom: " << e.what() << '\n';
+  } catch (const std::exception& e) {
+    err << "needlelab: " << e.what() << '\n';
+  }
+  return kExitUsage;
+}
+
+}  // namespace needlelab::cli

@@ -1,0 +1,24 @@
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace needlelab::cli {
+
+/// Exit statuses of the command line.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitUsage = 2;           ///< Bad arguments or bad input file.
+inline constexpr int kExitNotConverged = 3;    ///< The solver or a run did not converge.
+
+/// Runs a subcommand (`insert`, `solve`, ...) with its arguments (args[0] is the subcommand).
+/// Returns the exit status; all output goes to out and err.
+int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+/// True if `name` is a subcommand handled by run().
+bool isSubcommand(const std::string& name);
+
+/// The usage text of the whole program.
+std::string usage();
+
+}  // namespace needlelab::cli

@@ -1,0 +1,118 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <cmath>
+#include <initializer_list>
+#include <stdexcept>
+#include <string>
+
+namespace needlelab {
+
+/// Typed, path-aware access to a JSON document, so that every error names the source file
+/// and the field: "prostate.json: layers[2].mu_pa: expected a number, got string".
+/// Errors are thrown as E (constructed from the message).
+template <class E>
+class JsonFields {
+ public:
+  explicit JsonFields(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw E(source_ + ": " + path + ": " + what);
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+  static std::string index(const std::string& path, std::size_t i) {
+    return path + "[" + std::to_string(i) + "]";
+  }
+
+  const nlohmann::json& object(const nlohmann::json& j, const std::string& path) const {
+    if (!j.is_object()) fail(path.empty() ? "(top level)" : path, "expected an object, got " + typeName(j));
+    return j;
+  }
+
+  /// Rejects keys not in `allowed` (catches typos such as "mu" for "mu_pa").
+  void onlyKeys(const nlohmann::json& j, const std::string& path,
+                std::initializer_list<const char*> allowed) const {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || it.key() == a;
+      if (!ok) fail(join(path, it.key()), "unknown field");
+    }
+  }
+
+  const nlohmann::json& member(const nlohmann::json& j, const std::string& path,
+                               const char* key) const {
+    const auto it = j.find(key);
+    if (it == j.end()) fail(join(path, key), "missing field");
+    return *it;
+  }
+
+  double number(const nlohmann::json& j, const std::string& path, const char* key) const {
+    return numberValue(member(j, path, key), join(path, key));
+  }
+  double number(const nlohmann::json& j, const std::string& path, const char* key,
+                double fallback) const {
+    return j.contains(key) ? number(j, path, key) : fallback;
+  }
+  double numberValue(const nlohmann::json& v, const std::string& path) const {
+    if (!v.is_number()) fail(path, "expected a number, got " + typeName(v));
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) fail(path, "must be a finite number");
+    return d;
+  }
+  int integer(const nlohmann::json& j, const std::string& path, const char* key) const {
+    const nlohmann::json& v = member(j, path, key);
+    if (!v.is_number_integer()) fail(join(path, key), "expected an integer, got " + typeName(v));
+    return v.get<int>();
+  }
+  bool boolean(const nlohmann::json& j, const std::string& path, const char* key,
+               bool fallback) const {
+    if (!j.contains(key)) return fallback;
+    const nlohmann::json& v = j.at(key);
+    if (!v.is_boolean()) fail(join(path, key), "expected true or false, got " + typeName(v));
+    return v.get<bool>();
+  }
+  std::string string(const nlohmann::json& j, const std::string& path, const char* key) const {
+    const nlohmann::json& v = member(j, path, key);
+    if (!v.is_string()) fail(join(path, key), "expected a string, got " + typeName(v));
+    return v.get<std::string>();
+  }
+  std::string string(const nlohmann::json& j, const std::string& path, const char* key,
+                     const std::string& fallback) const {
+    return j.contains(key) ? string(j, path, key) : fallback;
+  }
+  const nlohmann::json& array(const nlohmann::json& j, const std::string& path,
+                              const char* key) const {
+    const nlohmann::json& v = member(j, path, key);
+    if (!v.is_array()) fail(join(path, key), "expected an array, got " + typeName(v));
+    return v;
+  }
+
+  /// Parses text, turning a syntax error into "source: line L, column C: what".
+  nlohmann::json parse(const std::string& text) const {
+    try {
+      return nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+      std::size_t line = 1, col = 1;
+      for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+        if (text[i] == '\n') {
+          ++line;
+          col = 1;
+        } else {
+          ++col;
+        }
+      }
+      throw E(source_ + ": JSON syntax error at line " + std::to_string(line) + ", column " +
+              std::to_string(col) + " (not valid JSON; NaN and Infinity are not allowed)");
+    }
+  }
+
+  static std::string typeName(const nlohmann::json& v) { return v.type_name(); }
+
+ private:
+  std::string source_;
+};
+
+}  // namespace needlelab

@@ -1,0 +1,232 @@
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "io/atomic_file.h"
+#include "io/json_fields.h"
+#include "io/phantom.h"
+
+namespace needlelab {
+
+using nlohmann::json;
+
+const Target* Phantom::findTarget(int id) const {
+  for (const Target& t : targets) {
+    if (t.id == id) return &t;
+  }
+  return nullptr;
+}
+
+std::string validateTargets(const Scene& scene, const std::vector<Target>& targets) {
+  const std::vector<Layer>& layers = scene.tissue.layers;
+  const double tissue_end = layers.empty() ? 0.0 : layers.back().x_end_mm;
+  std::set<int> ids;
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const Target& t = targets[i];
+    const std::string at = "targets[" + std::to_string(i) + "]";
+    if (!ids.insert(t.id).second) return at + ".id: duplicate target id " + std::to_string(t.id);
+    if (!std::isfinite(t.depth_mm) || !std::isfinite(t.y_mm)) {
+      return at + ": depth_mm and y_mm must be finite numbers";
+    }
+    if (t.depth_mm <= 0.0 || t.depth_mm >= tissue_end || scene.tissue.layerAt(t.depth_mm) < 0) {
+      return at + ".depth_mm: target " + std::to_string(t.id) + " at " +
+             std::to_string(t.depth_mm) + " mm lies outside the tissue (tissue spans 0 to " +
+             std::to_string(tissue_end) + " mm)";
+    }
+  }
+  return {};
+}
+
+Phantom parsePhantom(const std::string& text, const std::string& source) {
+  const JsonFields<PhantomError> f(source);
+  const json doc = f.parse(text);
+  f.object(doc, "");
+  f.onlyKeys(doc, "", {"name", "needle", "template", "bevel", "layers", "targets", "organs",
+                       "tissue_model", "solver", "description"});
+  Phantom p;
+  p.name = f.string(doc, "", "name", "unnamed phantom");
+  p.description = f.string(doc, "", "description", "");
+
+  // Needle.
+  const json& nj = f.object(f.member(doc, "", "needle"), "needle");
+  f.onlyKeys(nj, "needle", {"length_mm", "outer_diameter_mm", "inner_diameter_mm",
+                            "youngs_modulus_mpa", "element_length_mm"});
+  NeedleParams& n = p.scene.needle;
+  n.length_mm = f.number(nj, "needle", "length_mm");
+  n.outer_diameter_mm = f.number(nj, "needle", "outer_diameter_mm");
+  n.inner_diameter_mm = f.number(nj, "needle", "inner_diameter_mm", 0.0);
+  n.youngs_modulus_mpa = f.number(nj, "needle", "youngs_modulus_mpa");
+  n.element_length_mm = f.number(nj, "needle", "element_length_mm", n.element_length_mm);
+
+  // Template (optional: absent means no template).
+  TemplateParams& tp = p.scene.needle_template;
+  if (doc.contains("template")) {
+    const json& tj = f.object(doc["template"], "template");
+    f.onlyKeys(tj, "template", {"x_mm", "enabled", "min_arclength_from_base_mm"});
+    tp.x_mm = f.number(tj, "template", "x_mm");
+    tp.enabled = f.boolean(tj, "template", "enabled", true);
+    tp.min_arclength_from_base_mm =
+        f.number(tj, "template", "min_arclength_from_base_mm", tp.min_arclength_from_base_mm);
+  } else {
+    tp.enabled = false;
+  }
+
+  // Bevel (optional: defaults of MODEL.md §5).
+  BevelParams& b = p.scene.bevel;
+  if (doc.contains("bevel")) {
+    const json& bj = f.object(doc["bevel"], "bevel");
+    f.onlyKeys(bj, "bevel", {"offset_mm", "contact_interval_mm", "smoothing"});
+    b.offset_mm = f.number(bj, "bevel", "offset_mm", b.offset_mm);
+    b.contact_interval_mm = f.number(bj, "bevel", "contact_interval_mm", b.contact_interval_mm);
+    b.smoothing = f.number(bj, "bevel", "smoothing", b.smoothing);
+  }
+
+  // Tissue-model constants and solver settings (optional).
+  TissueParams& tissue = p.scene.tissue;
+  if (doc.contains("tissue_model")) {
+    const json& mj = f.object(doc["tissue_model"], "tissue_model");
+    f.onlyKeys(mj, "tissue_model", {"lambda_min", "lambda_warn"});
+    tissue.lambda_min = f.number(mj, "tissue_model", "lambda_min", tissue.lambda_min);
+    tissue.lambda_warn = f.number(mj, "tissue_model", "lambda_warn", tissue.lambda_warn);
+  }
+  SolverParams& sp = p.scene.solver;
+  if (doc.contains("solver")) {
+    const json& sj = f.object(doc["solver"], "solver");
+    f.onlyKeys(sj, "solver", {"residual_tol", "max_newton_iterations", "max_halvings",
+                              "gauss_points"});
+    sp.residual_tol = f.number(sj, "solver", "residual_tol", sp.residual_tol);
+    if (sj.contains("max_newton_iterations"))
+      sp.max_newton_iterations = f.integer(sj, "solver", "max_newton_iterations");
+    if (sj.contains("max_halvings")) sp.max_halvings = f.integer(sj, "solver", "max_halvings");
+    if (sj.contains("gauss_points")) sp.gauss_points = f.integer(sj, "solver", "gauss_points");
+  }
+
+  // Layers.
+  const json& lj = f.array(doc, "", "layers");
+  if (lj.empty()) f.fail("layers", "at least one tissue layer is required");
+  for (std::size_t i = 0; i < lj.size(); ++i) {
+    const std::string at = JsonFields<PhantomError>::index("layers", i);
+    const json& l = f.object(lj[i], at);
+    f.onlyKeys(l, at, {"name", "x_start_mm", "x_end_mm", "mu_pa", "alpha", "t_ref_mm"});
+    Layer layer;
+    layer.name = f.string(l, at, "name", "layer " + std::to_string(i));
+    layer.x_start_mm = f.number(l, at, "x_start_mm");
+    layer.x_end_mm = f.number(l, at, "x_end_mm");
+    layer.mu_pa = f.number(l, at, "mu_pa");
+    layer.alpha = f.number(l, at, "alpha");
+    layer.t_ref_mm = f.number(l, at, "t_ref_mm", layer.t_ref_mm);
+    tissue.layers.push_back(layer);
+  }
+  if (const std::string err = validateScene(p.scene); !err.empty()) {
+    throw PhantomError(source + ": " + err);
+  }
+
+  // Targets.
+  if (doc.contains("targets")) {
+    const json& tj = f.array(doc, "", "targets");
+    for (std::size_t i = 0; i < tj.size(); ++i) {
+      const std::string at = JsonFields<PhantomError>::index("targets", i);
+      const json& t = f.object(tj[i], at);
+      f.onlyKeys(t, at, {"id", "name", "depth_mm", "y_mm", "slope"});
+      Target target;
+      target.id = f.integer(t, at, "id");
+      target.name = f.string(t, at, "name", "");
+      target.depth_mm = f.number(t, at, "depth_mm");
+      target.y_mm = f.number(t, at, "y_mm");
+      target.has_slope = t.contains("slope");
+      target.slope = f.number(t, at, "slope", 0.0);
+      p.targets.push_back(target);
+    }
+    if (const std::string err = validateTargets(p.scene, p.targets); !err.empty()) {
+      throw PhantomError(source + ": " + err);
+    }
+  }
+
+  // Organ outlines (display only).
+  if (doc.contains("organs")) {
+    const json& oj = f.array(doc, "", "organs");
+    for (std::size_t i = 0; i < oj.size(); ++i) {
+      const std::string at = JsonFields<PhantomError>::index("organs", i);
+      const json& o = f.object(oj[i], at);
+      f.onlyKeys(o, at, {"name", "outline_mm"});
+      Organ organ;
+      organ.name = f.string(o, at, "name");
+      const json& pts = f.array(o, at, "outline_mm");
+      if (pts.size() < 3) f.fail(at + ".outline_mm", "an outline needs at least 3 points");
+      for (std::size_t k = 0; k < pts.size(); ++k) {
+        const std::string pk = JsonFields<PhantomError>::index(at + ".outline_mm", k);
+        if (!pts[k].is_array() || pts[k].size() != 2) f.fail(pk, "expected a pair [x_mm, y_mm]");
+        organ.outline_mm.push_back(
+            {f.numberValue(pts[k][0], pk + "[0]"), f.numberValue(pts[k][1], pk + "[1]")});
+      }
+      p.organs.push_back(std::move(organ));
+    }
+  }
+  return p;
+}
+
+Phantom loadPhantom(const std::filesystem::path& file) {
+  std::string text;
+  try {
+    text = readFile(file);
+  } catch (const std::runtime_error& e) {
+    throw PhantomError(e.what());
+  }
+  return parsePhantom(text, file.string());
+}
+
+std::string phantomToJson(const Phantom& p) {
+  const Scene& s = p.scene;
+  json doc;
+  doc["name"] = p.name;
+  if (!p.description.empty()) doc["description"] = p.description;
+  doc["needle"] = {{"length_mm", s.needle.length_mm},
+                   {"outer_diameter_mm", s.needle.outer_diameter_mm},
+                   {"inner_diameter_mm", s.needle.inner_diameter_mm},
+                   {"youngs_modulus_mpa", s.needle.youngs_modulus_mpa},
+                   {"element_length_mm", s.needle.element_length_mm}};
+  doc["template"] = {{"x_mm", s.needle_template.x_mm},
+                     {"enabled", s.needle_template.enabled},
+                     {"min_arclength_from_base_mm", s.needle_template.min_arclength_from_base_mm}};
+  doc["bevel"] = {{"offset_mm", s.bevel.offset_mm},
+                  {"contact_interval_mm", s.bevel.contact_interval_mm},
+                  {"smoothing", s.bevel.smoothing}};
+  doc["tissue_model"] = {{"lambda_min", s.tissue.lambda_min},
+                         {"lambda_warn", s.tissue.lambda_warn}};
+  doc["solver"] = {{"residual_tol", s.solver.residual_tol},
+                   {"max_newton_iterations", s.solver.max_newton_iterations},
+                   {"max_halvings", s.solver.max_halvings},
+                   {"gauss_points", s.solver.gauss_points}};
+  json layers = json::array();
+  for (const Layer& l : s.tissue.layers) {
+    layers.push_back({{"name", l.name},
+                      {"x_start_mm", l.x_start_mm},
+                      {"x_end_mm", l.x_end_mm},
+                      {"mu_pa", l.mu_pa},
+                      {"alpha", l.alpha},
+                      {"t_ref_mm", l.t_ref_mm}});
+  }
+  doc["layers"] = layers;
+  json targets = json::array();
+  for (const Target& t : p.targets) {
+    json tj = {{"id", t.id}, {"depth_mm", t.depth_mm}, {"y_mm", t.y_mm}};
+    if (!t.name.empty()) tj["name"] = t.name;
+    if (t.has_slope) tj["slope"] = t.slope;
+    targets.push_back(tj);
+  }
+  doc["targets"] = targets;
+  json organs = json::array();
+  for (const Organ& o : p.organs) {
+    json pts = json::array();
+    for (const auto& pt : o.outline_mm) pts.push_back({pt[0], pt[1]});
+    organs.push_back({{"name", o.name}, {"outline_mm", pts}});
+  }
+  doc["organs"] = organs;
+  return doc.dump(2) + "\n";
+}
+
+void savePhantom(const Phantom& phantom, const std::filesystem::path& file) {
+  writeFileAtomically(file, phantomToJson(phantom));
+}
+
+}  // namespace needlelab

@@ -1,0 +1,46 @@
+#include "sim/insertion.h"
+
+#include <stdexcept>
+
+namespace needlelab {
+
+InsertionTrace traceStraightInsertion(const NeedleModel& model, const std::vector<double>& depths_mm,
+                                      double y_entry_mm, Workspace& ws) {
+  InsertionTrace out;
+  out.final_state = model.initialState(y_entry_mm);
+  out.report.converged = true;
+  for (double depth : depths_mm) {
+    if (!(depth >= model.tip(out.final_state)[0])) {
+      throw std::invalid_argument("straight insertion: depths must be finite and ascending from "
+                                  "the skin");
+    }
+    Inputs u = out.final_state.inputs;
+    u[0] = depth - model.lengthMm();
+    const SolveReport r = model.moveTo(u, out.final_state, ws);
+    out.report.newton_iterations += r.newton_iterations;
+    out.report.solves += r.solves;
+    out.report.halvings += r.halvings;
+    out.report.residual = r.residual;
+    if (!r.converged) {
+      out.report.converged = false;
+      out.report.message = r.message;
+      return out;
+    }
+    out.tips.push_back(model.tip(out.final_state));
+  }
+  return out;
+}
+
+Insertion insertStraight(const NeedleModel& model, double depth_mm, double y_entry_mm,
+                         Workspace& ws) {
+  InsertionTrace t = traceStraightInsertion(model, {depth_mm}, y_entry_mm, ws);
+  return {std::move(t.final_state), t.report};
+}
+
+SolveReport moveLaterally(const NeedleModel& model, double base_y_mm, double template_y_mm,
+                          SimState& state, Workspace& ws) {
+  const Inputs u(state.inputs[0], base_y_mm, template_y_mm);
+  return model.moveTo(u, state, ws);
+}
+
+}  // namespace needlelab

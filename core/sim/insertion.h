@@ -1,0 +1,33 @@
+#pragma once
+
+#include <vector>
+
+#include "sim/needle_model.h"
+
+namespace needlelab {
+
+/// Straight insertion (MODEL.md §8, step 1): base and template held at y_entry while the
+/// base advances until the tip is at `depth_mm`. Starts from the initial state (tip at skin).
+struct Insertion {
+  SimState state;
+  SolveReport report;
+};
+[[nodiscard]] Insertion insertStraight(const NeedleModel& model, double depth_mm,
+                                       double y_entry_mm, Workspace& ws);
+
+/// The same insertion, sampling the tip state each time the tip reaches one of the
+/// (ascending) depths. Stops early, with report.converged false, if a solve fails.
+struct InsertionTrace {
+  std::vector<TipState> tips;  ///< One per reached depth.
+  SimState final_state;
+  SolveReport report;
+};
+[[nodiscard]] InsertionTrace traceStraightInsertion(const NeedleModel& model,
+                                                    const std::vector<double>& depths_mm,
+                                                    double y_entry_mm, Workspace& ws);
+
+/// Moves base and template laterally to (base_y, template_y) at the current depth.
+SolveReport moveLaterally(const NeedleModel& model, double base_y_mm, double template_y_mm,
+                          SimState& state, Workspace& ws);
+
+}  // namespace needlelab

@@ -1,0 +1,448 @@
+#include "sim/needle_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace needlelab {
+
+namespace {
+
+constexpr int kBandwidth = 3;  // Hermite beam: a node's 2 dofs couple to its neighbours' 2.
+
+/// Gauss–Legendre nodes and weights on [0, 1].
+void gaussLegendre01(int n, std::vector<double>& xi, std::vector<double>& w) {
+  static const double kNodes[5][5] = {{0.0},
+                                      {-0.5773502691896257, 0.5773502691896257},
+                                      {-0.7745966692414834, 0.0, 0.7745966692414834},
+                                      {-0.8611363115940526, -0.3399810435848563,
+                                       0.3399810435848563, 0.8611363115940526},
+                                      {-0.9061798459386640, -0.5384693101056831, 0.0,
+                                       0.5384693101056831, 0.9061798459386640}};
+  static const double kWeights[5][5] = {{2.0},
+                                        {1.0, 1.0},
+                                        {0.5555555555555556, 0.8888888888888888,
+                                         0.5555555555555556},
+                                        {0.3478548451374538, 0.6521451548625461,
+                                         0.6521451548625461, 0.3478548451374538},
+                                        {0.2369268850561891, 0.4786286704993665,
+                                         0.5688888888888889, 0.4786286704993665,
+                                         0.2369268850561891}};
+  xi.resize(n);
+  w.resize(n);
+  for (int k = 0; k < n; ++k) {
+    xi[k] = 0.5 * (kNodes[n - 1][k] + 1.0);
+    w[k] = 0.5 * kWeights[n - 1][k];
+  }
+}
+
+}  // namespace
+
+Eigen::Vector4d hermiteShape(double xi, double h) {
+  const double x2 = xi * xi;
+  const double x3 = x2 * xi;
+  return {1.0 - 3.0 * x2 + 2.0 * x3, h * (xi - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3,
+          h * (x3 - x2)};
+}
+
+Eigen::Vector4d hermiteShapeSlope(double xi, double h) {
+  const double x2 = xi * xi;
+  return {(-6.0 * xi + 6.0 * x2) / h, 1.0 - 4.0 * xi + 3.0 * x2, (6.0 * xi - 6.0 * x2) / h,
+          3.0 * x2 - 2.0 * xi};
+}
+
+NeedleModel::NeedleModel(Scene scene) : scene_(std::move(scene)) {
+  if (const std::string err = validateScene(scene_); !err.empty()) {
+    throw std::invalid_argument(err);
+  }
+  // Mesh: the nearest whole number of elements to the requested element length.
+  elements_ = std::max(1, static_cast<int>(std::lround(scene_.needle.length_mm /
+                                                       scene_.needle.element_length_mm)));
+  h_ = scene_.needle.length_mm / elements_;
+  ei_ = scene_.needle.bendingStiffnessNmm2();
+
+  // Beam stiffness, EI/h³·[12 6h −12 6h; 6h 4h² −6h 2h²; −12 −6h 12 −6h; 6h 2h² −6h 4h²].
+  const double c = ei_ / (h_ * h_ * h_);
+  Eigen::Matrix4d ke;
+  ke << 12, 6 * h_, -12, 6 * h_,  //
+      6 * h_, 4 * h_ * h_, -6 * h_, 2 * h_ * h_,  //
+      -12, -6 * h_, 12, -6 * h_,  //
+      6 * h_, 2 * h_ * h_, -6 * h_, 4 * h_ * h_;
+  ke *= c;
+  beam_stiffness_.resize(dofCount(), kBandwidth);
+  for (int e = 0; e < elements_; ++e) {
+    for (int a = 0; a < 4; ++a) {
+      for (int b = 0; b <= a; ++b) beam_stiffness_.addLower(2 * e + a, 2 * e + b, ke(a, b));
+    }
+  }
+
+  layer_mu_.clear();
+  for (const Layer& l : scene_.tissue.layers) layer_mu_.push_back(l.mu_pa * kPascalToNPerMm2);
+  gaussLegendre01(scene_.solver.gauss_points, gauss_xi_, gauss_w_);
+}
+
+Workspace NeedleModel::makeWorkspace() const {
+  Workspace ws;
+  ws.tangent.resize(dofCount(), kBandwidth);
+  ws.residual.setZero(dofCount());
+  ws.rhs.setZero(dofCount());
+  ws.constraint_solve.setZero(dofCount());
+  ws.backup.setZero(dofCount());
+  return ws;
+}
+
+SimState NeedleModel::initialState(double y_entry_mm, double x_tip_mm) const {
+  if (!std::isfinite(y_entry_mm) || !std::isfinite(x_tip_mm)) {
+    throw std::invalid_argument("initial state: y_entry and x_tip must be finite numbers");
+  }
+  if (x_tip_mm > 0.0) {
+    throw std::invalid_argument("initial state: the tip must start at or before the skin (x <= 0)");
+  }
+  SimState s;
+  s.inputs = Inputs(x_tip_mm - lengthMm(), y_entry_mm, y_entry_mm);
+  s.dofs.setZero(dofCount());
+  for (int i = 0; i < nodeCount(); ++i) s.dofs[2 * i] = y_entry_mm;
+  s.rest_path.reserve(static_cast<std::size_t>(
+      lengthMm() / scene_.bevel.contact_interval_mm + 16));
+  updateContacts(s);
+  s.converged = true;  // straight and unloaded: no tissue has been cut yet
+  return s;
+}
+
+bool NeedleModel::templateActive(const Inputs& inputs, double* s_mm) const {
+  const TemplateParams& t = scene_.needle_template;
+  const double s = t.x_mm - inputs[0];
+  if (s_mm) *s_mm = s;
+  return t.enabled && s >= t.min_arclength_from_base_mm && s <= lengthMm();
+}
+
+template <class F>
+void NeedleModel::forEachTissuePoint(const SimState& state, F&& f) const {
+  const RestPath& path = state.rest_path;
+  if (path.empty()) return;
+  const double x_cut = path.cutEndMm();
+  const double x_base = state.inputs[0];
+  const std::vector<Layer>& layers = scene_.tissue.layers;
+  const std::vector<ContactPoint>& pts = path.points();
+  if (x_cut <= 0.0 || layers.empty()) return;
+
+  // Elements overlapping the cut tissue [0, x_cut].
+  const int e0 = std::max(0, static_cast<int>(std::floor((0.0 - x_base) / h_)));
+  const int e1 = std::min(elements_ - 1, static_cast<int>(std::floor((x_cut - x_base) / h_)));
+  std::size_t ci = path.segmentIndex(std::max(0.0, x_base + e0 * h_));
+  std::size_t li = 0;
+  for (int e = e0; e <= e1; ++e) {
+    const double xa = x_base + e * h_;
+    const double lo = std::max(xa, 0.0);
+    const double hi = std::min(xa + h_, x_cut);
+    double cursor = lo;
+    // Walk the element in segments split at layer boundaries and contact points.
+    while (cursor < hi) {
+      while (li < layers.size() && layers[li].x_end_mm <= cursor) ++li;
+      if (li == layers.size()) return;  // beyond the last layer: air
+      while (ci < pts.size() && pts[ci].x_mm <= cursor) ++ci;
+      double next = hi;
+      const Layer& layer = layers[li];
+      const bool inside = cursor >= layer.x_start_mm;
+      next = std::min(next, inside ? layer.x_end_mm : layer.x_start_mm);
+      if (ci < pts.size()) next = std::min(next, pts[ci].x_mm);
+      if (inside) {
+        const double len = next - cursor;
+        for (std::size_t k = 0; k < gauss_xi_.size(); ++k) {
+          const double x = cursor + gauss_xi_[k] * len;
+          f(e, (x - xa) / h_, gauss_w_[k] * len, x, static_cast<int>(li));
+        }
+      }
+      cursor = next;
+    }
+  }
+}
+
+void NeedleModel::residualAndTangent(const SimState& state, Eigen::Ref<Eigen::VectorXd> residual,
+                                     BandedSpdMatrix* tangent) const {
+  // Beam part: K_beam·d and K_beam.
+  beam_stiffness_.multiply(state.dofs, residual);
+  if (tangent) tangent->assign(beam_stiffness_);
+  // Tissue part: ∫ N·k(λ)c dx and ∫ N·Nᵀ·(−dq/dc) dx.
+  const double lambda_min = scene_.tissue.lambda_min;
+  const std::vector<Layer>& layers = scene_.tissue.layers;
+  forEachTissuePoint(state, [&](int e, double xi, double w, double x, int li) {
+    const Eigen::Vector4d n = hermiteShape(xi, h_);
+    const double v = n.dot(state.dofs.segment<4>(2 * e));
+    const double c = v - state.rest_path.restAt(x);
+    const TissueResponse t =
+        tissueResponse(layer_mu_[li], layers[li].alpha, layers[li].t_ref_mm, lambda_min, c);
+    residual.segment<4>(2 * e) -= (w * t.force_n_per_mm) * n;
+    if (tangent) {
+      const double wt = w * t.tangent;
+      for (int a = 0; a < 4; ++a) {
+        for (int b = 0; b <= a; ++b) tangent->addLower(2 * e + a, 2 * e + b, wt * n[a] * n[b]);
+      }
+    }
+  });
+  // Template support: subtract g·F_T.
+  double s_t = 0.0;
+  if (templateActive(state.inputs, &s_t)) {
+    const int e = std::min(elements_ - 1, static_cast<int>(std::floor(s_t / h_)));
+    residual.segment<4>(2 * e) -= state.template_force_n * hermiteShape(s_t / h_ - e, h_);
+  }
+}
+
+bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) const {
+  const SolverParams& sp = scene_.solver;
+  const Inputs& u = state.inputs;
+  // Essential conditions of the clamped base.
+  state.dofs[0] = u[1];
+  state.dofs[1] = 0.0;
+  // Template constraint gᵀd = y_template on the element that holds x_T.
+  double s_t = 0.0;
+  const bool constrained = templateActive(u, &s_t);
+  int et = 0;
+  Eigen::Vector4d g = Eigen::Vector4d::Zero();
+  if (constrained) {
+    et = std::min(elements_ - 1, static_cast<int>(std::floor(s_t / h_)));
+    g = hermiteShape(s_t / h_ - et, h_);
+  } else {
+    state.template_force_n = 0.0;
+  }
+  Eigen::Vector4d g_free = g;
+  if (et == 0) g_free.head<2>().setZero();  // the base dofs are prescribed
+
+  for (int iter = 0;; ++iter) {
+    // Residual of equilibrium on the free dofs, R(d) − g·F_T.
+    residualAndTangent(state, ws.residual, &ws.tangent);
+    ws.residual[0] = 0.0;
+    ws.residual[1] = 0.0;
+    const double norm = ws.residual.lpNorm<Eigen::Infinity>();
+    const double constraint_err =
+        constrained ? u[2] - g.dot(state.dofs.segment<4>(2 * et)) : 0.0;
+    report.residual = norm;
+    if (!std::isfinite(norm)) {
+      report.message = "equilibrium residual is not finite";
+      return false;
+    }
+    if (norm <= sp.residual_tol && std::abs(constraint_err) <= sp.constraint_tol_mm) return true;
+    if (iter >= sp.max_newton_iterations) {
+      report.message = "Newton did not converge in " + std::to_string(sp.max_newton_iterations) +
+                       " iterations (residual " + std::to_string(norm) + ")";
+      return false;
+    }
+    // Newton step: K·Δd − g·F_T' = −(R + g·F_T)… written with the total force F_T':
+    //   Δd = a + F_T'·b,  a = K⁻¹(−R_d),  b = K⁻¹g,  F_T' = (e_c − gᵀa)/(gᵀb),
+    // where R_d excludes the template force.
+    ws.tangent.setIdentityRowCol(0);
+    ws.tangent.setIdentityRowCol(1);
+    if (!ws.tangent.factorize()) {
+      report.message = "tangent stiffness is not positive definite";
+      return false;
+    }
+    ws.rhs = -ws.residual;
+    if (constrained) ws.rhs.segment<4>(2 * et) -= state.template_force_n * g_free;
+    ws.tangent.solveInPlace(ws.rhs);
+    if (constrained) {
+      ws.constraint_solve.setZero();
+      ws.constraint_solve.segment<4>(2 * et) = g_free;
+      ws.tangent.solveInPlace(ws.constraint_solve);
+      const double gb = g_free.dot(ws.constraint_solve.segment<4>(2 * et));
+      const double force = (constraint_err - g_free.dot(ws.rhs.segment<4>(2 * et))) / gb;
+      ws.rhs += force * ws.constraint_solve;
+      state.template_force_n = force;
+    }
+    state.dofs += ws.rhs;
+    ++report.newton_iterations;
+  }
+}
+
+SolveReport NeedleModel::solveAt(const Inputs& target, SimState& state, Workspace& ws) const {
+  SolveReport report;
+  if (!target.allFinite()) {
+    report.message = "inputs are not finite numbers";
+    return report;
+  }
+  const Inputs from = state.inputs;
+  double done = 0.0;  // fraction of the increment already solved
+  double step = 1.0;
+  while (done < 1.0) {
+    const double trial = std::min(step, 1.0 - done);
+    ws.backup = state.dofs;
+    const double backup_force = state.template_force_n;
+    state.inputs = done + trial >= 1.0 ? target : Inputs(from + (done + trial) * (target - from));
+    ++report.solves;
+    if (newton(state, ws, report)) {
+      done += trial;
+      continue;
+    }
+    // Failed: restore the last equilibrium and halve the increment.
+    state.dofs = ws.backup;
+    state.template_force_n = backup_force;
+    state.inputs = from + done * (target - from);
+    if (report.halvings >= scene_.solver.max_halvings) {
+      report.converged = false;
+      report.message = "no equilibrium after " + std::to_string(report.halvings) +
+                       " halvings of the input increment: " + report.message;
+      return report;
+    }
+    ++report.halvings;
+    step = trial * 0.5;
+  }
+  state.converged = true;
+  report.converged = true;
+  report.message.clear();
+  return report;
+}
+
+bool NeedleModel::updateContacts(SimState& state) const {
+  const BevelParams& bevel = scene_.bevel;
+  const double tol = scene_.solver.contact_tolerance_mm;
+  const TipState y = tip(state);
+  RestPath& path = state.rest_path;
+  bool changed = false;
+  // Retraction: forget the tissue cut beyond the tip.
+  if (!path.empty() && y[0] < path.cutEndMm() - tol) {
+    path.truncateBeyond(y[0] + tol);
+    changed = true;
+  }
+  if (path.empty()) {
+    // First contact point as the tip reaches the skin.
+    if (y[0] >= -tol) {
+      path.append({std::max(0.0, y[0]), y[1] + bevel.offset_mm});
+      changed = true;
+    }
+  } else if (y[0] >= path.last().x_mm + bevel.contact_interval_mm - tol) {
+    const double r = bevel.smoothing * y[1] + (1.0 - bevel.smoothing) * path.last().r_mm;
+    path.append({y[0], r + bevel.offset_mm});
+    changed = true;
+  }
+  return changed;
+}
+
+SolveReport NeedleModel::moveTo(const Inputs& target, SimState& state, Workspace& ws,
+                                ContactUpdate contacts) const {
+  SolveReport total;
+  if (!target.allFinite()) {
+    total.message = "inputs are not finite numbers";
+    return total;
+  }
+  auto accumulate = [&total](const SolveReport& r) {
+    total.newton_iterations += r.newton_iterations;
+    total.solves += r.solves;
+    total.halvings += r.halvings;
+    total.residual = r.residual;
+    total.message = r.message;
+    total.converged = r.converged;
+  };
+  const bool track = contacts == ContactUpdate::kTrack;
+  const Inputs from = state.inputs;
+  const double dc = scene_.bevel.contact_interval_mm;
+  const double tol = scene_.solver.contact_tolerance_mm;
+  const double advance = target[0] - from[0];
+  const double x_tip_from = from[0] + lengthMm();
+  const double x_tip_goal = target[0] + lengthMm();
+  double done = 0.0;  // fraction of the move solved so far
+  do {
+    // Next stop of the tip: at most Δc on, and forward exactly where a contact point is due,
+    // so that points land every Δc whatever the move's length.
+    const double x_tip = x_tip_from + done * advance;
+    double next = x_tip_goal;
+    if (advance > 0.0) {
+      next = std::min(next, x_tip + dc);
+      if (track) {
+        const double due = state.rest_path.empty() ? 0.0 : state.rest_path.last().x_mm + dc;
+        if (due > x_tip + tol) next = std::min(next, due);
+      }
+    } else if (advance < 0.0) {
+      next = std::max(next, x_tip - dc);
+    }
+    const double frac =
+        advance == 0.0 || std::abs(x_tip_goal - next) <= tol ? 1.0 : (next - x_tip_from) / advance;
+    const Inputs u = frac >= 1.0 ? target : Inputs(from + frac * (target - from));
+    accumulate(solveAt(u, state, ws));
+    if (!total.converged) return total;
+    // A due contact point (or a retraction) changes the tissue: solve again with it.
+    if (track && updateContacts(state)) {
+      accumulate(solveAt(u, state, ws));
+      if (!total.converged) return total;
+    }
+    done = frac;
+  } while (done < 1.0);
+  return total;
+}
+
+TipState NeedleModel::tip(const SimState& state) const {
+  const int n = elements_;
+  return {state.inputs[0] + lengthMm(), state.dofs[2 * n], state.dofs[2 * n + 1]};
+}
+
+Eigen::Vector2d NeedleModel::deflectionAt(const SimState& state, double s_mm) const {
+  const int e = std::clamp(static_cast<int>(std::floor(s_mm / h_)), 0, elements_ - 1);
+  const double xi = s_mm / h_ - e;
+  const Eigen::Vector4d de = state.dofs.segment<4>(2 * e);
+  return {hermiteShape(xi, h_).dot(de), hermiteShapeSlope(xi, h_).dot(de)};
+}
+
+NeedleShape NeedleModel::shape(const SimState& state) const {
+  NeedleShape out;
+  const int nn = nodeCount();
+  for (auto* v : {&out.x_mm, &out.y_mm, &out.slope, &out.rest_y_mm, &out.force_n_per_mm,
+                  &out.stretch}) {
+    v->resize(nn);
+  }
+  const RestPath& path = state.rest_path;
+  const double x_cut = path.empty() ? -std::numeric_limits<double>::infinity() : path.cutEndMm();
+  const TissueParams& tissue = scene_.tissue;
+  for (int i = 0; i < nn; ++i) {
+    const double x = state.inputs[0] + i * h_;
+    out.x_mm[i] = x;
+    out.y_mm[i] = state.dofs[2 * i];
+    out.slope[i] = state.dofs[2 * i + 1];
+    out.rest_y_mm[i] = std::numeric_limits<double>::quiet_NaN();
+    out.force_n_per_mm[i] = 0.0;
+    out.stretch[i] = 1.0;
+    if (x < 0.0 || x > x_cut) continue;
+    out.rest_y_mm[i] = path.restAt(x);
+    const int li = tissue.layerAt(x);
+    if (li < 0) continue;
+    const Layer& l = tissue.layers[li];
+    const TissueResponse t = tissueResponse(layer_mu_[li], l.alpha, l.t_ref_mm, tissue.lambda_min,
+                                            out.y_mm[i] - out.rest_y_mm[i]);
+    out.force_n_per_mm[i] = t.force_n_per_mm;
+    out.stretch[i] = t.stretch;
+  }
+  return out;
+}
+
+StretchSummary NeedleModel::stretchSummary(const SimState& state) const {
+  StretchSummary out;
+  const TissueParams& tissue = scene_.tissue;
+  forEachTissuePoint(state, [&](int e, double xi, double, double x, int li) {
+    const double v = hermiteShape(xi, h_).dot(state.dofs.segment<4>(2 * e));
+    const double c = v - state.rest_path.restAt(x);
+    const double lambda = std::max(tissue.lambda_min, 1.0 - std::abs(c) / tissue.layers[li].t_ref_mm);
+    if (lambda < out.min_stretch) {
+      out.min_stretch = lambda;
+      out.x_mm = x;
+    }
+  });
+  out.over_compressed = out.min_stretch < tissue.lambda_warn;
+  return out;
+}
+
+Reactions NeedleModel::reactions(const SimState& state, Workspace& ws) const {
+  Reactions out;
+  residualAndTangent(state, ws.residual, nullptr);
+  out.base_force_n = ws.residual[0];
+  out.base_moment_nmm = ws.residual[1];
+  out.template_force_n = templateActive(state.inputs) ? state.template_force_n : 0.0;
+  const TissueParams& tissue = scene_.tissue;
+  forEachTissuePoint(state, [&](int e, double xi, double w, double x, int li) {
+    const double v = hermiteShape(xi, h_).dot(state.dofs.segment<4>(2 * e));
+    const Layer& l = tissue.layers[li];
+    out.tissue_force_n += w * tissueResponse(layer_mu_[li], l.alpha, l.t_ref_mm,
+                                             tissue.lambda_min, v - state.rest_path.restAt(x))
+                                  .force_n_per_mm;
+  });
+  return out;
+}
+
+}  // namespace needlelab

@@ -1,0 +1,55 @@
+#pragma once
+
+#include <Eigen/Core>
+
+namespace needlelab {
+
+/// Symmetric positive-definite band matrix with in-place Cholesky factorisation A = L·Lᵀ.
+///
+/// Lower band storage: entry A(i, j) with 0 <= i − j <= kd is held at band_(i − j, j).
+/// Factorisation costs O(n·kd²) and allocates nothing once sized; for the beam system
+/// (kd = 3) that is a few thousand flops for 170 elements, against O(n³) for a dense solve.
+class BandedSpdMatrix {
+ public:
+  BandedSpdMatrix() = default;
+  BandedSpdMatrix(int n, int kd) { resize(n, kd); }
+
+  /// Sizes the matrix and sets it to zero.
+  void resize(int n, int kd);
+  void setZero() { band_.setZero(); factored_ = false; }
+
+  [[nodiscard]] int size() const { return n_; }
+  [[nodiscard]] int bandwidth() const { return kd_; }
+
+  /// Adds v to A(i, j) (and so to A(j, i)); requires 0 <= i − j <= kd.
+  void addLower(int i, int j, double v) { band_(i - j, j) += v; }
+  /// A(i, j) for |i − j| <= kd (0 outside the band).
+  [[nodiscard]] double coeff(int i, int j) const;
+
+  /// Replaces row and column i by those of the identity (an eliminated degree of freedom).
+  void setIdentityRowCol(int i);
+
+  /// Copies the values (not the factorisation flag) of another matrix of the same shape.
+  void assign(const BandedSpdMatrix& other) { band_ = other.band_; factored_ = false; }
+
+  /// y = A·x for the (unfactored) matrix.
+  void multiply(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y) const;
+
+  /// Factorises in place. Returns false, leaving the matrix unusable, if A is not
+  /// numerically positive definite.
+  [[nodiscard]] bool factorize();
+
+  /// Solves A·x = b in place (b becomes x). Requires a successful factorize().
+  void solveInPlace(Eigen::Ref<Eigen::VectorXd> b) const;
+
+  /// Dense copy, for tests and debugging only.
+  [[nodiscard]] Eigen::MatrixXd toDense() const;
+
+ private:
+  int n_ = 0;
+  int kd_ = 0;
+  Eigen::MatrixXd band_;  // (kd + 1) × n
+  bool factored_ = false;
+};
+
+}  // namespace needlelab

@@ -1,0 +1,52 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace needlelab {
+
+/// Conversion of shear moduli given in pascal to the core's N/mm² (MODEL.md §1).
+inline constexpr double kPascalToNPerMm2 = 1e-6;
+
+/// One tissue layer, an interval [x_start, x_end) along the insertion axis (MODEL.md §4).
+struct Layer {
+  std::string name;
+  double x_start_mm = 0.0;
+  double x_end_mm = 0.0;
+  double mu_pa = 0.0;      ///< Ogden shear modulus, pascal (as in files and the UI).
+  double alpha = 1.0;      ///< Ogden exponent.
+  double t_ref_mm = 50.0;  ///< Undeformed extent in the compression direction (not along x).
+};
+
+/// The layered tissue and the constants of its force law.
+struct TissueParams {
+  std::vector<Layer> layers;    ///< Ordered by x, non-overlapping (gaps are air).
+  double lambda_min = 0.05;     ///< Lower clamp of the stretch λ.
+  double lambda_warn = 0.5;     ///< Stretch below which the shaft is flagged over-compressed.
+
+  /// Index of the layer containing x, or -1 for air.
+  [[nodiscard]] int layerAt(double x_mm) const;
+};
+
+/// Ogden tangent stiffness k(λ) = 2μ(λ^(α−1) + ½·λ^(−α/2−1)), in the unit of `mu`.
+/// k(1) = 3μ, the small-strain Young's modulus of an incompressible solid.
+[[nodiscard]] double ogdenStiffness(double mu, double alpha, double lambda);
+
+/// Derivative dk/dλ of ogdenStiffness.
+[[nodiscard]] double ogdenStiffnessSlope(double mu, double alpha, double lambda);
+
+/// Force law of one layer evaluated at compression c = v − r (mm).
+struct TissueResponse {
+  double force_n_per_mm = 0.0;  ///< q = −k(λ)·c, force on the needle per unit length.
+  double tangent = 0.0;         ///< −dq/dc = k + c·dk/dλ·dλ/dc (N/mm²), Newton's tangent.
+  double stretch = 1.0;         ///< λ after the clamp.
+};
+
+/// Evaluates q(c) and its consistent tangent (MODEL.md §4):
+///   λ = max(1 − |c|/t, λ_min),  q = −k(λ)·c,
+///   −dq/dc = k + c·k'(λ)·dλ/dc,  dλ/dc = −sign(c)/t  (0 where the clamp is active).
+/// `mu_n_per_mm2` is the shear modulus already converted to N/mm².
+[[nodiscard]] TissueResponse tissueResponse(double mu_n_per_mm2, double alpha, double t_ref_mm,
+                                            double lambda_min, double c_mm);
+
+}  // namespace needlelab
