@@ -1,0 +1,32 @@
+if(NEEDLELAB_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+
+  # One GoogleTest executable per module, discovered into ctest.
+  function(needlelab_add_test name)
+    add_executable(${name} ${ARGN})
+    target_link_libraries(${name} PRIVATE needlelab_core GTest::gtest_main)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${name} PRIVATE
+      NEEDLELAB_PHANTOM_DIR="${NEEDLELAB_PHANTOM_DIR}")
+    needlelab_target_options(${name})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endfunction()
+
+  needlelab_add_test(tissue_test core/tissue/tissue_test.cpp core/tissue/rest_path_test.cpp)
+  needlelab_add_test(solver_test core/solver/banded_spd_test.cpp)
+  needlelab_add_test(sim_test core/sim/needle_model_test.cpp core/sim/insertion_test.cpp)
+  needlelab_add_test(io_test core/io/phantom_io_test.cpp core/io/atomic_file_test.cpp)
+
+  needlelab_add_test(cli_test app/cli_test.cpp ${PROJECT_SOURCE_DIR}/app/cli.cpp)
+  target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR}/app)
+  add_dependencies(cli_test needlelab)
+  target_compile_definitions(cli_test PRIVATE
+    NEEDLELAB_EXE="$<TARGET_FILE:needlelab>"
+    NEEDLELAB_DEFAULT_PHANTOM="${NEEDLELAB_PHANTOM_DIR}/prostate.json")
+endif()
+
+if(NEEDLELAB_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -9,7 +9,8 @@ namespace needlelab {
 
 namespace {
 
-constexpr int kBandwidth = 3;  // Hermite beam: a node's 2 dofs couple to its neighbours' 2.
+constexpr int kBandwidth = 3;
+constexpr double kEpsilon = std::numeric_limits<double>::epsilon();  // Hermite beam: a node's 2 dofs couple to its neighbours' 2.
 
 /// Gauss–Legendre nodes and weights on [0, 1].
 void gaussLegendre01(int n, std::vector<double>& xi, std::vector<double>& w) {
@@ -77,6 +78,7 @@ NeedleModel::NeedleModel(Scene scene) : scene_(std::move(scene)) {
     }
   }
 
+  beam_max_entry_ = 24.0 * c;  // diagonal v entry shared by two elements
   layer_mu_.clear();
   for (const Layer& l : scene_.tissue.layers) layer_mu_.push_back(l.mu_pa * kPascalToNPerMm2);
   gaussLegendre01(scene_.solver.gauss_points, gauss_xi_, gauss_w_);
@@ -164,7 +166,18 @@ void NeedleModel::residualAndTangent(const SimState& state, Eigen::Ref<Eigen::Ve
   // Beam part: K_beam·d and K_beam.
   beam_stiffness_.multiply(state.dofs, residual);
   if (tangent) tangent->assign(beam_stiffness_);
-  // Tissue part: ∫ N·k(λ)c dx and ∫ N·Nᵀ·(−dq/dc) dx.
+  addTissue(state, residual, tangent);
+  // Template support: subtract g·F_T.
+  double s_t = 0.0;
+  if (templateActive(state.inputs, &s_t)) {
+    const int e = std::min(elements_ - 1, static_cast<int>(std::floor(s_t / h_)));
+    residual.segment<4>(2 * e) -= state.template_force_n * hermiteShape(s_t / h_ - e, h_);
+  }
+}
+
+void NeedleModel::addTissue(const SimState& state, Eigen::Ref<Eigen::VectorXd> residual,
+                            BandedSpdMatrix* tangent) const {
+  // ∫ N·k(λ)c dx and ∫ N·Nᵀ·(−dq/dc) dx over the cut tissue.
   const double lambda_min = scene_.tissue.lambda_min;
   const std::vector<Layer>& layers = scene_.tissue.layers;
   forEachTissuePoint(state, [&](int e, double xi, double w, double x, int li) {
@@ -181,12 +194,6 @@ void NeedleModel::residualAndTangent(const SimState& state, Eigen::Ref<Eigen::Ve
       }
     }
   });
-  // Template support: subtract g·F_T.
-  double s_t = 0.0;
-  if (templateActive(state.inputs, &s_t)) {
-    const int e = std::min(elements_ - 1, static_cast<int>(std::floor(s_t / h_)));
-    residual.segment<4>(2 * e) -= state.template_force_n * hermiteShape(s_t / h_ - e, h_);
-  }
 }
 
 bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) const {
@@ -218,11 +225,15 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
     const double constraint_err =
         constrained ? u[2] - g.dot(state.dofs.segment<4>(2 * et)) : 0.0;
     report.residual = norm;
+    // Residual tolerance, raised to the rounding floor of K·d on fine meshes.
+    const double tol = std::max(sp.residual_tol, sp.rounding_floor_factor * kEpsilon *
+                                                     beam_max_entry_ *
+                                                     std::max(1.0, state.dofs.lpNorm<Eigen::Infinity>()));
     if (!std::isfinite(norm)) {
       report.message = "equilibrium residual is not finite";
       return false;
     }
-    if (norm <= sp.residual_tol && std::abs(constraint_err) <= sp.constraint_tol_mm) return true;
+    if (norm <= tol && std::abs(constraint_err) <= sp.constraint_tol_mm) return true;
     if (iter >= sp.max_newton_iterations) {
       report.message = "Newton did not converge in " + std::to_string(sp.max_newton_iterations) +
                        " iterations (residual " + std::to_string(norm) + ")";
@@ -251,6 +262,10 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
     }
     state.dofs += ws.rhs;
     ++report.newton_iterations;
+    if (!state.dofs.allFinite()) {
+      report.message = "Newton produced a non-finite configuration";
+      return false;
+    }
   }
 }
 

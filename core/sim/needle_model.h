@@ -119,6 +119,11 @@ class NeedleModel {
   void residualAndTangent(const SimState& state, Eigen::Ref<Eigen::VectorXd> residual,
                           BandedSpdMatrix* tangent) const;
 
+  /// Adds the tissue's nodal forces ∫ Nᵀ·k(λ)c dx to `residual` and, if given, its tangent
+  /// ∫ N·Nᵀ·(−dq/dc) dx to `tangent` (the beam part is not included).
+  void addTissue(const SimState& state, Eigen::Ref<Eigen::VectorXd> residual,
+                 BandedSpdMatrix* tangent) const;
+
   /// Is the template constraint active in this configuration, and where on the needle.
   [[nodiscard]] bool templateActive(const Inputs& inputs, double* s_mm = nullptr) const;
 
@@ -136,6 +141,7 @@ class NeedleModel {
   int elements_ = 0;
   double h_ = 0.0;
   double ei_ = 0.0;
+  double beam_max_entry_ = 0.0;        // largest entry of K_beam, N/mm
   BandedSpdMatrix beam_stiffness_;     // K_beam, full dof set, unconstrained
   std::vector<double> layer_mu_;       // per layer, N/mm²
   std::vector<double> gauss_xi_, gauss_w_;  // on [0, 1]

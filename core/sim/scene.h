@@ -25,6 +25,9 @@ struct BevelParams {
 struct SolverParams {
   double residual_tol = 1e-8;        ///< Converged when ‖R‖∞ (N, N·mm) is at most this.
   double constraint_tol_mm = 1e-9;   ///< ... and the template constraint holds to this.
+  /// On fine meshes rounding in K·d (entries up to 24·EI/h³) keeps ‖R‖ above residual_tol;
+  /// the tolerance is raised to factor·ε·max|K|·max(1, ‖d‖∞) there.
+  double rounding_floor_factor = 16.0;
   int max_newton_iterations = 25;    ///< Per attempt.
   int max_halvings = 10;             ///< Input-increment halvings before giving up.
   int gauss_points = 3;              ///< Gauss–Legendre points per integration segment (1–5).

@@ -1,0 +1,126 @@
+#include "cli.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace needlelab {
+namespace {
+
+struct CliRun {
+  int status;
+  std::string out, err;
+};
+
+CliRun cli(std::vector<std::string> args) {
+  std::ostringstream out, err;
+  const int status = cli::run(args, out, err);
+  return {status, out.str(), err.str()};
+}
+
+/// Runs the real executable end to end; returns its exit status and standard output.
+CliRun exe(const std::string& args) {
+  const std::string cmd = std::string(NEEDLELAB_EXE) + " " + args + " 2>/dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe && fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int raw = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out, ""};
+}
+
+TEST(Cli, InsertPrintsJsonWithTheTipState) {
+  const CliRun r = exe("insert --depth 40.22 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_NEAR(j["tip"]["x_mm"].get<double>(), 40.22, 1e-9);
+  EXPECT_LT(j["tip"]["y_mm"].get<double>(), -0.5);   // bends toward the bevel
+  EXPECT_LT(j["tip"]["slope"].get<double>(), 0.0);
+  EXPECT_GT(j["min_stretch"].get<double>(), 0.5);
+  EXPECT_LE(j["min_stretch"].get<double>(), 1.0);
+}
+
+TEST(Cli, EntryOffsetTranslatesTheTip) {
+  const auto a = nlohmann::json::parse(cli({"insert", "--depth", "30", "--json"}).out);
+  const auto b =
+      nlohmann::json::parse(cli({"insert", "--depth", "30", "--y-entry", "2", "--json"}).out);
+  EXPECT_NEAR(b["tip"]["y_mm"].get<double>() - a["tip"]["y_mm"].get<double>(), 2.0, 1e-9);
+}
+
+TEST(Cli, SolveMovesBaseAndTemplate) {
+  const CliRun r = cli({"solve", "--depth", "50", "--base-y", "1", "--template-y", "3", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["inputs"]["y_base_mm"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["inputs"]["y_template_mm"].get<double>(), 3.0);
+  const auto straight = nlohmann::json::parse(cli({"insert", "--depth", "50", "--json"}).out);
+  // Pushing the template up lifts the tip.
+  EXPECT_GT(j["tip"]["y_mm"].get<double>(), straight["tip"]["y_mm"].get<double>() + 0.5);
+}
+
+TEST(Cli, WritesTheShapeCsv) {
+  const auto file = std::filesystem::temp_directory_path() / "needlelab_cli_shape.csv";
+  const CliRun r = exe("insert --depth 30 --shape-csv " + file.string());
+  ASSERT_EQ(r.status, 0);
+  std::ifstream in(file);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "x_mm,y_mm,slope,rest_y_mm,force_n_per_mm,stretch");
+  int rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  EXPECT_EQ(rows, 171);  // 170 elements
+  std::filesystem::remove(file);
+}
+
+TEST(Cli, BadInputGivesAMessageAndNonZeroStatus) {
+  CliRun r = cli({"insert"});
+  EXPECT_EQ(r.status, cli::kExitUsage);
+  EXPECT_NE(r.err.find("--depth is required"), std::string::npos) << r.err;
+  r = cli({"insert", "--depth", "abc"});
+  EXPECT_EQ(r.status, cli::kExitUsage);
+  EXPECT_NE(r.err.find("not a finite number"), std::string::npos) << r.err;
+  r = cli({"insert", "--depth", "30", "--bogus"});
+  EXPECT_NE(r.err.find("unknown option '--bogus'"), std::string::npos) << r.err;
+  r = cli({"frobnicate"});
+  EXPECT_EQ(r.status, cli::kExitUsage);
+
+  const auto bad = std::filesystem::temp_directory_path() / "needlelab_cli_bad.json";
+  std::ofstream(bad) << "{\"needle\": {}}";
+  r = cli({"insert", "--depth", "30", "--phantom", bad.string()});
+  EXPECT_EQ(r.status, cli::kExitUsage);
+  EXPECT_NE(r.err.find(bad.string() + ": needle.length_mm: missing field"), std::string::npos)
+      << r.err;
+  std::filesystem::remove(bad);
+}
+
+TEST(Cli, NonConvergenceExitsWithItsOwnStatus) {
+  // A phantom whose solver may not iterate at all cannot converge once tissue is cut.
+  std::ifstream in(NEEDLELAB_DEFAULT_PHANTOM);
+  auto j = nlohmann::json::parse(in);
+  j["solver"] = {{"max_newton_iterations", 0}, {"max_halvings", 0}};
+  const auto file = std::filesystem::temp_directory_path() / "needlelab_cli_noconv.json";
+  std::ofstream(file) << j.dump();
+  const CliRun r = cli({"insert", "--depth", "30", "--phantom", file.string(), "--json"});
+  EXPECT_EQ(r.status, cli::kExitNotConverged);
+  EXPECT_FALSE(nlohmann::json::parse(r.out)["converged"].get<bool>());
+  EXPECT_NE(r.err.find("did not converge"), std::string::npos);
+  std::filesystem::remove(file);
+}
+
+TEST(Cli, HelpDocumentsEveryOption) {
+  const CliRun r = exe("--help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* opt : {"--phantom", "--depth", "--y-entry", "--base-y", "--template-y",
+                          "--json", "--shape-csv"}) {
+    EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
+  }
+}
+
+}  // namespace
+}  // namespace needlelab

@@ -1,0 +1,138 @@
+#include "io/phantom.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+
+namespace needlelab {
+namespace {
+
+const char* kPhantom = NEEDLELAB_PHANTOM_DIR "/prostate.json";
+
+nlohmann::json bundled() {
+  std::ifstream in(kPhantom);
+  return nlohmann::json::parse(in);
+}
+
+/// The error message of parsing `text` as "bad.json", or "" if it parsed.
+std::string errorOf(const std::string& text) {
+  try {
+    (void)parsePhantom(text, "bad.json");
+  } catch (const PhantomError& e) {
+    return e.what();
+  }
+  return "";
+}
+std::string errorOfJson(const nlohmann::json& j) { return errorOf(j.dump()); }
+
+TEST(PhantomIo, LoadsTheBundledProstatePhantom) {
+  const Phantom p = loadPhantom(kPhantom);
+  ASSERT_EQ(p.scene.tissue.layers.size(), 5u);
+  EXPECT_EQ(p.scene.tissue.layers[4].name, "prostate");
+  EXPECT_DOUBLE_EQ(p.scene.tissue.layers[4].mu_pa, 3200.0);
+  EXPECT_DOUBLE_EQ(p.scene.tissue.layers[1].alpha, -1.0);
+  EXPECT_DOUBLE_EQ(p.scene.needle_template.x_mm, -22.0);
+  EXPECT_DOUBLE_EQ(p.scene.bevel.offset_mm, -0.3);
+  EXPECT_NEAR(p.scene.needle.bendingStiffnessNmm2(), 25540.0, 5.0);
+  ASSERT_EQ(p.targets.size(), 12u);
+  ASSERT_NE(p.findTarget(9), nullptr);
+  EXPECT_DOUBLE_EQ(p.findTarget(9)->depth_mm, 69.02);
+  EXPECT_DOUBLE_EQ(p.findTarget(9)->y_mm, -4.55);
+  EXPECT_GE(p.organs.size(), 3u);
+}
+
+TEST(PhantomIo, RoundTripsThroughJson) {
+  const Phantom a = loadPhantom(kPhantom);
+  const Phantom b = parsePhantom(phantomToJson(a), "roundtrip");
+  EXPECT_EQ(phantomToJson(a), phantomToJson(b));
+  EXPECT_EQ(b.targets.size(), a.targets.size());
+  EXPECT_DOUBLE_EQ(b.scene.tissue.layers[3].x_end_mm, 20.5);
+}
+
+TEST(PhantomIo, SaveAndLoadRoundTripOnDisk) {
+  const Phantom a = loadPhantom(kPhantom);
+  const auto file = std::filesystem::temp_directory_path() / "needlelab_roundtrip.json";
+  savePhantom(a, file);
+  EXPECT_EQ(phantomToJson(loadPhantom(file)), phantomToJson(a));
+  std::filesystem::remove(file);
+}
+
+TEST(PhantomIo, SyntaxErrorNamesFileAndLine) {
+  const std::string e = errorOf("{\n  \"name\": \"x\",\n  \"needle\": {,\n}");
+  EXPECT_NE(e.find("bad.json"), std::string::npos) << e;
+  EXPECT_NE(e.find("line 3"), std::string::npos) << e;
+}
+
+TEST(PhantomIo, NaNLiteralIsRejected) {
+  std::string text = bundled().dump();
+  const std::string key = "\"mu_pa\":3200";
+  const auto at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, key.size(), "\"mu_pa\":NaN");
+  EXPECT_NE(errorOf(text).find("syntax error"), std::string::npos);
+}
+
+TEST(PhantomIo, MissingFieldIsNamed) {
+  nlohmann::json j = bundled();
+  j["needle"].erase("length_mm");
+  EXPECT_NE(errorOfJson(j).find("bad.json: needle.length_mm: missing field"), std::string::npos)
+      << errorOfJson(j);
+}
+
+TEST(PhantomIo, WrongTypeIsNamed) {
+  nlohmann::json j = bundled();
+  j["layers"][1]["mu_pa"] = "fifteen";
+  EXPECT_NE(errorOfJson(j).find("layers[1].mu_pa: expected a number, got string"), std::string::npos)
+      << errorOfJson(j);
+}
+
+TEST(PhantomIo, PhysicallyInvalidValuesAreNamed) {
+  struct Case {
+    const char* what;
+    std::function<void(nlohmann::json&)> edit;
+    const char* expect;
+  };
+  const std::vector<Case> cases = {
+      {"negative thickness", [](auto& j) { j["layers"][2]["x_end_mm"] = 4.0; },
+       "layers[2].x_end_mm: must be greater than x_start_mm"},
+      {"negative mu", [](auto& j) { j["layers"][0]["mu_pa"] = -1.0; }, "layers[0].mu_pa: must be >= 0"},
+      {"overlap", [](auto& j) { j["layers"][3]["x_start_mm"] = 9.0; },
+       "layers[3].x_start_mm: overlaps or precedes"},
+      {"zero length", [](auto& j) { j["needle"]["length_mm"] = 0; }, "needle.length_mm: must be > 0"},
+      {"negative diameter", [](auto& j) { j["needle"]["outer_diameter_mm"] = -1.27; },
+       "needle.outer_diameter_mm: must be > 0"},
+      {"bad interval", [](auto& j) { j["bevel"]["contact_interval_mm"] = 0; },
+       "bevel.contact_interval_mm: must be > 0"},
+      {"zero t_ref", [](auto& j) { j["layers"][4]["t_ref_mm"] = 0; }, "layers[4].t_ref_mm: must be > 0"},
+      {"target beyond tissue", [](auto& j) { j["targets"][0]["depth_mm"] = 90.0; },
+       "targets[0].depth_mm: target 1 at 90"},
+      {"duplicate target", [](auto& j) { j["targets"][1]["id"] = 1; }, "targets[1].id: duplicate"},
+      {"unknown field", [](auto& j) { j["layers"][0]["mu"] = 1.0; }, "layers[0].mu: unknown field"},
+      {"no layers", [](auto& j) { j["layers"] = nlohmann::json::array(); },
+       "layers: at least one tissue layer"},
+      {"template in tissue", [](auto& j) { j["template"]["x_mm"] = 5.0; }, "template.x_mm"},
+      {"top level not object", [](auto& j) { j = nlohmann::json::array(); }, "expected an object"},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json j = bundled();
+    c.edit(j);
+    const std::string e = errorOfJson(j);
+    EXPECT_NE(e.find("bad.json: "), std::string::npos) << c.what << ": " << e;
+    EXPECT_NE(e.find(c.expect), std::string::npos) << c.what << ": " << e;
+  }
+}
+
+TEST(PhantomIo, MissingFileIsNamed) {
+  try {
+    (void)loadPhantom("/nonexistent/phantom.json");
+    FAIL() << "no error";
+  } catch (const PhantomError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/phantom.json"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace needlelab

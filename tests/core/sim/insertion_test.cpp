@@ -1,0 +1,32 @@
+#include "sim/insertion.h"
+
+#include <gtest/gtest.h>
+
+#include "test_scenes.h"
+
+namespace needlelab {
+namespace {
+
+TEST(Insertion, TraceSamplesEachDepthAndMatchesSingleInsertions) {
+  const NeedleModel model(testing::prostateScene());
+  Workspace ws = model.makeWorkspace();
+  const InsertionTrace trace = traceStraightInsertion(model, {20.0, 40.0, 69.02}, 0.0, ws);
+  ASSERT_TRUE(trace.report.converged);
+  ASSERT_EQ(trace.tips.size(), 3u);
+  const Insertion single = insertStraight(model, 40.0, 0.0, ws);
+  EXPECT_NEAR(trace.tips[1][1], model.tip(single.state)[1], 1e-9);
+  // Deflection grows with depth toward the bevel (−y).
+  EXPECT_LT(trace.tips[0][1], 0.0);
+  EXPECT_LT(trace.tips[1][1], trace.tips[0][1]);
+  EXPECT_LT(trace.tips[2][1], trace.tips[1][1]);
+  EXPECT_NEAR(trace.tips[2][0], 69.02, 1e-9);
+}
+
+TEST(Insertion, RejectsDescendingDepths) {
+  const NeedleModel model(testing::prostateScene());
+  Workspace ws = model.makeWorkspace();
+  EXPECT_THROW((void)traceStraightInsertion(model, {30.0, 20.0}, 0.0, ws), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace needlelab

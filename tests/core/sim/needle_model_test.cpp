@@ -1,0 +1,250 @@
+#include "sim/needle_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/insertion.h"
+#include "support/compare.h"
+#include "test_scenes.h"
+
+namespace needlelab {
+namespace {
+
+using testing::emptyScene;
+using testing::prostateScene;
+
+// Clamped base with v(0) = a, slope 0, roller at arclength p with v(p) = b, free overhang to
+// the tip, no load: the beam is the cubic v = a + c2 s² + c3 s³ with v''(p) = 0, straight
+// beyond p. Hermite elements reproduce cubics exactly, so nodal values match to rounding.
+TEST(NeedleModel, ClampedRollerBeamMatchesClosedForm) {
+  Scene scene = emptyScene();
+  scene.needle_template.enabled = true;
+  const NeedleModel model(scene);
+  Workspace ws = model.makeWorkspace();
+  // Tip 10.3 mm before the skin: the template (x = −22) sits inside an element.
+  SimState s = model.initialState(0.0, -10.3);
+  const double a = 1.5, b = -0.5;
+  const SolveReport r = model.solveAt(Inputs(s.inputs[0], a, b), s, ws);
+  ASSERT_TRUE(r.converged) << r.message;
+
+  double p = 0.0;
+  ASSERT_TRUE(model.templateActive(s.inputs, &p));
+  EXPECT_NEAR(p, 158.3, 1e-9);
+  const double c3 = (a - b) / (2 * p * p * p);
+  const double c2 = -3 * c3 * p;
+  for (double sarc : {0.0, 17.25, 80.0, 158.3}) {
+    const double v = a + c2 * sarc * sarc + c3 * sarc * sarc * sarc;
+    // Exact up to rounding; K has condition number ~1e8 (12EI/h³ against 3EI/L³).
+    EXPECT_NEAR(model.deflectionAt(s, sarc)[0], v, 1e-8) << "s " << sarc;
+  }
+  const double vp = b;
+  const double slope_p = 2 * c2 * p + 3 * c3 * p * p;
+  const TipState tip = model.tip(s);
+  const double L = model.lengthMm();
+  EXPECT_NEAR(tip[1], vp + slope_p * (L - p), 1e-8);
+  EXPECT_NEAR(tip[2], slope_p, 1e-10);
+
+  // Reactions: the template carries the shear EI·v''' = 6·EI·c3 and balances the base.
+  const Reactions re = model.reactions(s, ws);
+  const double ei = scene.needle.bendingStiffnessNmm2();
+  EXPECT_NEAR(std::abs(re.template_force_n), 6 * ei * std::abs(c3), 1e-9);
+  EXPECT_NEAR(re.base_force_n + re.template_force_n, 0.0, 1e-9);
+}
+
+// Semi-infinite beam on a Winkler foundation of modulus k with the end displaced by δ and
+// its slope held at zero: v(x) = δ·e^(−βx)(cos βx + sin βx), β = (k/4EI)^(1/4). Nearly linear
+// tissue (t_ref huge) and a needle lying entirely in it, 9.4/β long, approximate it.
+TEST(NeedleModel, BeamOnElasticFoundationMatchesClosedForm) {
+  Scene scene = emptyScene();
+  scene.needle.element_length_mm = 0.5;
+  scene.tissue.layers = {{"foundation", 0.0, 500.0, 3.2e5, 1.0, 1e9}};
+  const NeedleModel model(scene);
+  Workspace ws = model.makeWorkspace();
+  SimState s = model.initialState(0.0, -model.lengthMm());  // base at x = −170
+  s.inputs[0] = 0.0;                                        // base at the skin
+  s.rest_path.clear();
+  for (double x = 0.0; x <= 170.0 + 1e-9; x += 0.5) s.rest_path.append({x, 0.0});
+  const double delta = 0.8;
+  const SolveReport r = model.solveAt(Inputs(0.0, delta, 0.0), s, ws);
+  ASSERT_TRUE(r.converged) << r.message;
+
+  const double k = 3.0 * 3.2e5 * kPascalToNPerMm2;
+  const double beta = std::pow(k / (4.0 * scene.needle.bendingStiffnessNmm2()), 0.25);
+  for (double x : {0.0, 5.0, 12.5, 25.0, 40.0, 60.0}) {
+    const double v = delta * std::exp(-beta * x) * (std::cos(beta * x) + std::sin(beta * x));
+    EXPECT_NEAR(model.deflectionAt(s, x)[0], v, 2e-4 * delta) << "x " << x;
+  }
+}
+
+TEST(NeedleModel, MeshRefinementConverges) {
+  // Tip deflection after a 40 mm insertion for h = 10, 5, 2.5, 1.25 mm: successive
+  // differences shrink, and 1.25 mm is within 1e-6 of the finer meshes' answer (the
+  // deflection varies over ~1/β ≈ 60 mm, so even coarse Hermite meshes are close).
+  std::vector<double> tips;
+  for (double h : {10.0, 5.0, 2.5, 1.25}) {
+    Scene scene = prostateScene();
+    scene.needle.element_length_mm = h;
+    const NeedleModel model(scene);
+    Workspace ws = model.makeWorkspace();
+    const Insertion ins = insertStraight(model, 40.0, 0.0, ws);
+    ASSERT_TRUE(ins.report.converged);
+    tips.push_back(model.tip(ins.state)[1]);
+  }
+  const double d1 = std::abs(tips[0] - tips[1]);
+  const double d2 = std::abs(tips[1] - tips[2]);
+  const double d3 = std::abs(tips[2] - tips[3]);
+  EXPECT_GT(d1, d2);
+  EXPECT_GT(d2, d3);
+  EXPECT_LT(d3, 1e-6);
+  EXPECT_GT(d1, 1e-6);  // the coarsest mesh is measurably off
+}
+
+TEST(NeedleModel, FlippingTheBevelMirrorsThePath) {
+  const Scene scene = prostateScene();
+  const NeedleModel model(scene);
+  const NeedleModel flipped(withFlippedBevel(scene));
+  Workspace ws = model.makeWorkspace();
+  const Insertion a = insertStraight(model, 55.0, 1.2, ws);
+  const Insertion b = insertStraight(flipped, 55.0, -1.2, ws);
+  ASSERT_TRUE(a.report.converged && b.report.converged);
+  EXPECT_LT(model.tip(a.state)[1], 1.2 - 1.0);  // the default bevel bends toward −y
+  EXPECT_NEAR(model.tip(a.state)[1], -model.tip(b.state)[1], 1e-9);
+  EXPECT_NEAR(model.tip(a.state)[2], -model.tip(b.state)[2], 1e-10);
+  ASSERT_EQ(a.state.rest_path.size(), b.state.rest_path.size());
+  for (std::size_t i = 0; i < a.state.rest_path.size(); ++i) {
+    EXPECT_NEAR(a.state.rest_path.points()[i].r_mm, -b.state.rest_path.points()[i].r_mm, 1e-9);
+  }
+}
+
+TEST(NeedleModel, LateralTranslationShiftsTheWholeSolution) {
+  const NeedleModel model(prostateScene());
+  Workspace ws = model.makeWorkspace();
+  const Insertion a = insertStraight(model, 45.0, 0.0, ws);
+  const Insertion b = insertStraight(model, 45.0, 3.0, ws);
+  EXPECT_NEAR(model.tip(b.state)[1] - model.tip(a.state)[1], 3.0, 1e-9);
+  EXPECT_NEAR(model.tip(b.state)[2], model.tip(a.state)[2], 1e-10);
+  EXPECT_NEAR(model.stretchSummary(b.state).min_stretch,
+              model.stretchSummary(a.state).min_stretch, 1e-10);
+}
+
+TEST(NeedleModel, TangentMatchesFiniteDifferenceOfResidual) {
+  const NeedleModel model(prostateScene());
+  Workspace ws = model.makeWorkspace();
+  Insertion ins = insertStraight(model, 50.0, 0.0, ws);
+  // Compress the tissue well into the nonlinear range.
+  ASSERT_TRUE(moveLaterally(model, 0.0, 6.0, ins.state, ws).converged);
+  // The tissue part alone: beam entries (~1e5 N/mm) would swamp it in rounding.
+  const int n = model.dofCount();
+  BandedSpdMatrix k(n, 3);
+  Eigen::VectorXd r0 = Eigen::VectorXd::Zero(n), rp(n), rm(n);
+  model.addTissue(ins.state, r0, &k);
+  Eigen::MatrixXd fd(n, n);
+  SimState probe = ins.state;
+  const double e = 1e-6;
+  for (int j = 0; j < n; ++j) {
+    probe.dofs[j] += e;
+    rp.setZero();
+    model.addTissue(probe, rp, nullptr);
+    probe.dofs[j] -= 2 * e;
+    rm.setZero();
+    model.addTissue(probe, rm, nullptr);
+    probe.dofs[j] += e;
+    fd.col(j) = (rp - rm) / (2 * e);
+  }
+  const Eigen::MatrixXd dense = k.toDense();
+  EXPECT_GT(dense.cwiseAbs().maxCoeff(), 1e-3);  // the tissue is really loaded
+  EXPECT_TRUE(testing::compareMatrices(dense, fd, 1e-9));
+}
+
+TEST(NeedleModel, SupportsAndTissueAreInEquilibrium) {
+  const NeedleModel model(prostateScene());
+  Workspace ws = model.makeWorkspace();
+  Insertion ins = insertStraight(model, 60.0, 0.0, ws);
+  ASSERT_TRUE(moveLaterally(model, 2.0, -1.0, ins.state, ws).converged);
+  const Reactions re = model.reactions(ins.state, ws);
+  EXPECT_GT(std::abs(re.tissue_force_n), 1e-3);
+  // Exact up to the solver tolerance summed over the translational dofs.
+  EXPECT_NEAR(re.base_force_n + re.template_force_n + re.tissue_force_n, 0.0,
+              model.nodeCount() * model.scene().solver.residual_tol);
+}
+
+TEST(NeedleModel, RetractionForgetsTheTissueBeyondTheTip) {
+  const NeedleModel model(prostateScene());
+  Workspace ws = model.makeWorkspace();
+  const Insertion at30 = insertStraight(model, 30.0, 0.0, ws);
+  Insertion ins = insertStraight(model, 40.0, 0.0, ws);
+  Inputs back = ins.state.inputs;
+  back[0] = 30.0 - model.lengthMm();
+  ASSERT_TRUE(model.moveTo(back, ins.state, ws).converged);
+  // Same contact points as the forward insertion to 30 mm, hence the same equilibrium.
+  ASSERT_EQ(ins.state.rest_path.size(), at30.state.rest_path.size());
+  EXPECT_LE(ins.state.rest_path.cutEndMm(), 30.0 + 1e-9);
+  EXPECT_TRUE(testing::compareMatrices(model.tip(ins.state), model.tip(at30.state), 1e-8));
+}
+
+TEST(NeedleModel, ContactPointsFollowTheBevelRule) {
+  const Scene scene = prostateScene();
+  const NeedleModel model(scene);
+  Workspace ws = model.makeWorkspace();
+  const Insertion ins = insertStraight(model, 10.0, 0.0, ws);
+  const auto& pts = ins.state.rest_path.points();
+  ASSERT_EQ(pts.size(), 21u);  // x = 0, 0.5, ..., 10
+  EXPECT_DOUBLE_EQ(pts.front().x_mm, 0.0);
+  EXPECT_DOUBLE_EQ(pts.front().r_mm, scene.bevel.offset_mm);  // y_tip + b at the skin
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    EXPECT_NEAR(pts[i].x_mm - pts[i - 1].x_mm, scene.bevel.contact_interval_mm, 1e-9);
+  }
+}
+
+TEST(NeedleModel, ReportsNonConvergenceAndKeepsTheLastEquilibrium) {
+  Scene scene = prostateScene();
+  scene.solver.max_newton_iterations = 1;
+  scene.solver.max_halvings = 0;
+  const NeedleModel model(scene);
+  Workspace ws = model.makeWorkspace();
+  // Insert with the real solver, then ask the crippled one for a huge lateral move.
+  const NeedleModel good(prostateScene());
+  Insertion ins = insertStraight(good, 50.0, 0.0, ws);
+  const SimState before = ins.state;
+  const SolveReport r = model.solveAt(Inputs(ins.state.inputs[0], 0.0, 25.0), ins.state, ws);
+  EXPECT_FALSE(r.converged);
+  EXPECT_FALSE(r.message.empty());
+  EXPECT_TRUE(testing::compareMatrices(ins.state.inputs, before.inputs, 0.0));
+  EXPECT_TRUE(testing::compareMatrices(ins.state.dofs, before.dofs, 0.0));
+}
+
+TEST(NeedleModel, HalvingRescuesALargeIncrement) {
+  Scene scene = prostateScene();
+  scene.solver.max_newton_iterations = 3;
+  const NeedleModel model(scene);
+  Workspace ws = model.makeWorkspace();
+  Insertion ins = insertStraight(NeedleModel(prostateScene()), 50.0, 0.0, ws);
+  const SolveReport r = model.solveAt(Inputs(ins.state.inputs[0], 0.0, 25.0), ins.state, ws);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_GT(r.halvings, 0);
+  EXPECT_DOUBLE_EQ(ins.state.inputs[2], 25.0);
+}
+
+TEST(NeedleModel, TemplateIsInactiveOffTheNeedle) {
+  const NeedleModel model(prostateScene());
+  EXPECT_FALSE(model.templateActive(Inputs(-22.0 - 171.0, 0, 0)));  // tip before the template
+  EXPECT_TRUE(model.templateActive(Inputs(-170.0, 0, 0)));
+  EXPECT_FALSE(model.templateActive(Inputs(-22.0, 0, 0)));  // template at the base clamp
+}
+
+TEST(NeedleModel, OverCompressionIsFlagged) {
+  const NeedleModel model(prostateScene());
+  Workspace ws = model.makeWorkspace();
+  Insertion ins = insertStraight(model, 60.0, 0.0, ws);
+  EXPECT_FALSE(model.stretchSummary(ins.state).over_compressed);
+  ASSERT_TRUE(moveLaterally(model, 0.0, 40.0, ins.state, ws).converged);
+  const StretchSummary st = model.stretchSummary(ins.state);
+  EXPECT_TRUE(st.over_compressed);
+  EXPECT_LT(st.min_stretch, 0.5);
+  EXPECT_GE(st.x_mm, 0.0);
+  EXPECT_LT(st.x_mm, 20.0);  // near the skin, where the template pushes
+}
+
+}  // namespace
+}  // namespace needlelab
