@@ -128,32 +128,43 @@ void NeedleModel::forEachTissuePoint(const SimState& state, F&& f) const {
   const std::vector<Layer>& layers = scene_.tissue.layers;
   const std::vector<ContactPoint>& pts = path.points();
   if (x_cut <= 0.0 || layers.empty()) return;
+  const bool split_at_contacts = scene_.solver.split_at_contact_points;
 
   // Elements overlapping the cut tissue [0, x_cut].
   const int e0 = std::max(0, static_cast<int>(std::floor((0.0 - x_base) / h_)));
   const int e1 = std::min(elements_ - 1, static_cast<int>(std::floor((x_cut - x_base) / h_)));
-  std::size_t ci = path.segmentIndex(std::max(0.0, x_base + e0 * h_));
+  std::size_t ci = path.segmentIndex(std::max(0.0, x_base + e0 * h_));  // first point > x
   std::size_t li = 0;
+  // Rest path at x by linear interpolation; x only increases, so ci walks forward.
+  auto restAt = [&](double x) {
+    while (ci < pts.size() && pts[ci].x_mm <= x) ++ci;
+    if (ci == 0) return pts.front().r_mm;
+    if (ci == pts.size()) return pts.back().r_mm;
+    const ContactPoint& pa = pts[ci - 1];
+    const ContactPoint& pb = pts[ci];
+    return pa.r_mm + (pb.r_mm - pa.r_mm) * (x - pa.x_mm) / (pb.x_mm - pa.x_mm);
+  };
   for (int e = e0; e <= e1; ++e) {
     const double xa = x_base + e * h_;
-    const double lo = std::max(xa, 0.0);
     const double hi = std::min(xa + h_, x_cut);
-    double cursor = lo;
-    // Walk the element in segments split at layer boundaries and contact points.
+    double cursor = std::max(xa, 0.0);
+    // Walk the element in segments split at layer boundaries (and contact points if asked).
     while (cursor < hi) {
       while (li < layers.size() && layers[li].x_end_mm <= cursor) ++li;
       if (li == layers.size()) return;  // beyond the last layer: air
-      while (ci < pts.size() && pts[ci].x_mm <= cursor) ++ci;
-      double next = hi;
       const Layer& layer = layers[li];
       const bool inside = cursor >= layer.x_start_mm;
-      next = std::min(next, inside ? layer.x_end_mm : layer.x_start_mm);
-      if (ci < pts.size()) next = std::min(next, pts[ci].x_mm);
+      double next = std::min(hi, inside ? layer.x_end_mm : layer.x_start_mm);
+      if (split_at_contacts) {
+        std::size_t k = ci;
+        while (k < pts.size() && pts[k].x_mm <= cursor) ++k;
+        if (k < pts.size()) next = std::min(next, pts[k].x_mm);
+      }
       if (inside) {
         const double len = next - cursor;
         for (std::size_t k = 0; k < gauss_xi_.size(); ++k) {
           const double x = cursor + gauss_xi_[k] * len;
-          f(e, (x - xa) / h_, gauss_w_[k] * len, x, static_cast<int>(li));
+          f(e, (x - xa) / h_, gauss_w_[k] * len, x, restAt(x), static_cast<int>(li));
         }
       }
       cursor = next;
@@ -180,10 +191,9 @@ void NeedleModel::addTissue(const SimState& state, Eigen::Ref<Eigen::VectorXd> r
   // ∫ N·k(λ)c dx and ∫ N·Nᵀ·(−dq/dc) dx over the cut tissue.
   const double lambda_min = scene_.tissue.lambda_min;
   const std::vector<Layer>& layers = scene_.tissue.layers;
-  forEachTissuePoint(state, [&](int e, double xi, double w, double x, int li) {
+  forEachTissuePoint(state, [&](int e, double xi, double w, double, double r, int li) {
     const Eigen::Vector4d n = hermiteShape(xi, h_);
-    const double v = n.dot(state.dofs.segment<4>(2 * e));
-    const double c = v - state.rest_path.restAt(x);
+    const double c = n.dot(state.dofs.segment<4>(2 * e)) - r;
     const TissueResponse t =
         tissueResponse(layer_mu_[li], layers[li].alpha, layers[li].t_ref_mm, lambda_min, c);
     residual.segment<4>(2 * e) -= (w * t.force_n_per_mm) * n;
@@ -430,9 +440,8 @@ NeedleShape NeedleModel::shape(const SimState& state) const {
 StretchSummary NeedleModel::stretchSummary(const SimState& state) const {
   StretchSummary out;
   const TissueParams& tissue = scene_.tissue;
-  forEachTissuePoint(state, [&](int e, double xi, double, double x, int li) {
-    const double v = hermiteShape(xi, h_).dot(state.dofs.segment<4>(2 * e));
-    const double c = v - state.rest_path.restAt(x);
+  forEachTissuePoint(state, [&](int e, double xi, double, double x, double r, int li) {
+    const double c = hermiteShape(xi, h_).dot(state.dofs.segment<4>(2 * e)) - r;
     const double lambda = std::max(tissue.lambda_min, 1.0 - std::abs(c) / tissue.layers[li].t_ref_mm);
     if (lambda < out.min_stretch) {
       out.min_stretch = lambda;
@@ -450,12 +459,12 @@ Reactions NeedleModel::reactions(const SimState& state, Workspace& ws) const {
   out.base_moment_nmm = ws.residual[1];
   out.template_force_n = templateActive(state.inputs) ? state.template_force_n : 0.0;
   const TissueParams& tissue = scene_.tissue;
-  forEachTissuePoint(state, [&](int e, double xi, double w, double x, int li) {
+  forEachTissuePoint(state, [&](int e, double xi, double w, double, double r, int li) {
     const double v = hermiteShape(xi, h_).dot(state.dofs.segment<4>(2 * e));
     const Layer& l = tissue.layers[li];
-    out.tissue_force_n += w * tissueResponse(layer_mu_[li], l.alpha, l.t_ref_mm,
-                                             tissue.lambda_min, v - state.rest_path.restAt(x))
-                                  .force_n_per_mm;
+    out.tissue_force_n +=
+        w * tissueResponse(layer_mu_[li], l.alpha, l.t_ref_mm, tissue.lambda_min, v - r)
+                .force_n_per_mm;
   });
   return out;
 }

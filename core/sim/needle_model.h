@@ -133,7 +133,8 @@ class NeedleModel {
   /// Adds or removes contact points as the tip position requires; true if the path changed.
   bool updateContacts(SimState& state) const;
 
-  /// Calls f(element, ξ, weight_mm, x_mm, layer) for every tissue quadrature point.
+  /// Calls f(element, ξ, weight_mm, x_mm, r_mm, layer) for every tissue quadrature point,
+  /// r being the rest path there.
   template <class F>
   void forEachTissuePoint(const SimState& state, F&& f) const;
 

@@ -31,6 +31,10 @@ struct SolverParams {
   int max_newton_iterations = 25;    ///< Per attempt.
   int max_halvings = 10;             ///< Input-increment halvings before giving up.
   int gauss_points = 3;              ///< Gauss–Legendre points per integration segment (1–5).
+  /// Also split integration segments at contact points (kinks of the rest path). MODEL.md §6
+  /// splits only at the skin, layer boundaries and x_c,max; splitting here too is ~3× the
+  /// work for a tip deflection that differs by about 1e-4 mm (see the mesh test).
+  bool split_at_contact_points = false;
   double contact_tolerance_mm = 1e-9;  ///< Slack when comparing x_tip with x_last + Δc.
 };
 

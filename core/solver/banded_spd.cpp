@@ -26,55 +26,98 @@ void BandedSpdMatrix::setIdentityRowCol(int i) {
   band_(0, i) = 1.0;
 }
 
+namespace {
+
+// Kernels on the raw lower-band storage: column j starts at a + j·(kd + 1), entry k of it is
+// A(j + k, j). KD > 0 fixes the bandwidth at compile time (the beam's 3); KD = 0 reads kd.
+
+template <int KD>
+void multiplyKernel(const double* a, int n, int kd_runtime, const double* x, double* y) {
+  const int kd = KD > 0 ? KD : kd_runtime;
+  const int ld = kd + 1;
+  for (int i = 0; i < n; ++i) y[i] = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double* col = a + j * ld;
+    y[j] += col[0] * x[j];
+    const int kmax = std::min(kd, n - 1 - j);
+    for (int k = 1; k <= kmax; ++k) {
+      y[j + k] += col[k] * x[j];
+      y[j] += col[k] * x[j + k];
+    }
+  }
+}
+
+// Right-looking LDLᵀ, A = L·D·Lᵀ with L unit lower: for each column j, d_j = A(j,j),
+// L(j+p, j) = A(j+p, j)/d_j, then A(j+p, j+q) −= L(j+p, j)·A(j+q, j) on the trailing block.
+// The column's diagonal slot then holds 1/d_j and the rest holds L, so solves need no
+// division and the factorisation no square root (both sit on the critical latency path).
+template <int KD>
+bool factorizeKernel(double* a, int n, int kd_runtime) {
+  const int kd = KD > 0 ? KD : kd_runtime;
+  const int ld = kd + 1;
+  for (int j = 0; j < n; ++j) {
+    double* c = a + j * ld;
+    const double d = c[0];
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    const double inv = 1.0 / d;
+    c[0] = inv;
+    const int m = std::min(kd, n - 1 - j);
+    for (int q = 1; q <= m; ++q) {
+      double* cq = a + (j + q) * ld;  // column j + q: A(j + p, j + q) sits at cq[p − q]
+      const double aq = c[q];
+      for (int p = q; p <= m; ++p) cq[p - q] -= c[p] * inv * aq;
+    }
+    for (int p = 1; p <= m; ++p) c[p] *= inv;
+  }
+  return true;
+}
+
+template <int KD>
+void solveKernel(const double* a, int n, int kd_runtime, double* b) {
+  const int kd = KD > 0 ? KD : kd_runtime;
+  const int ld = kd + 1;
+  // Forward substitution L·z = b, then z ← D⁻¹z.
+  for (int j = 0; j < n; ++j) {
+    const double* col = a + j * ld;
+    const double bj = b[j];
+    const int kmax = std::min(kd, n - 1 - j);
+    for (int k = 1; k <= kmax; ++k) b[j + k] -= col[k] * bj;
+    b[j] = bj * col[0];
+  }
+  // Back substitution Lᵀ·x = z.
+  for (int j = n - 1; j >= 0; --j) {
+    const double* col = a + j * ld;
+    const int kmax = std::min(kd, n - 1 - j);
+    double s = b[j];
+    for (int k = 1; k <= kmax; ++k) s -= col[k] * b[j + k];
+    b[j] = s;
+  }
+}
+
+}  // namespace
+
 void BandedSpdMatrix::multiply(const Eigen::Ref<const Eigen::VectorXd>& x,
                                Eigen::Ref<Eigen::VectorXd> y) const {
   assert(!factored_);
-  y.setZero();
-  for (int j = 0; j < n_; ++j) {
-    y[j] += band_(0, j) * x[j];
-    const int kmax = std::min(kd_, n_ - 1 - j);
-    for (int k = 1; k <= kmax; ++k) {
-      const double a = band_(k, j);
-      y[j + k] += a * x[j];
-      y[j] += a * x[j + k];
-    }
+  if (kd_ == 3) {
+    multiplyKernel<3>(band_.data(), n_, kd_, x.data(), y.data());
+  } else {
+    multiplyKernel<0>(band_.data(), n_, kd_, x.data(), y.data());
   }
 }
 
 bool BandedSpdMatrix::factorize() {
-  // Column-by-column Cholesky restricted to the band: L(i,j) = (A(i,j) − Σ L(i,k)L(j,k)) / L(j,j).
-  for (int j = 0; j < n_; ++j) {
-    const int k0 = std::max(0, j - kd_);
-    double d = band_(0, j);
-    for (int k = k0; k < j; ++k) d -= band_(j - k, k) * band_(j - k, k);
-    if (!(d > 0.0) || !std::isfinite(d)) return false;
-    const double ljj = std::sqrt(d);
-    band_(0, j) = ljj;
-    const int imax = std::min(n_ - 1, j + kd_);
-    for (int i = j + 1; i <= imax; ++i) {
-      double s = band_(i - j, j);
-      for (int k = std::max(0, i - kd_); k < j; ++k) s -= band_(i - k, k) * band_(j - k, k);
-      band_(i - j, j) = s / ljj;
-    }
-  }
-  factored_ = true;
-  return true;
+  factored_ = kd_ == 3 ? factorizeKernel<3>(band_.data(), n_, kd_)
+                       : factorizeKernel<0>(band_.data(), n_, kd_);
+  return factored_;
 }
 
 void BandedSpdMatrix::solveInPlace(Eigen::Ref<Eigen::VectorXd> b) const {
   assert(factored_);
-  // Forward substitution L·z = b.
-  for (int j = 0; j < n_; ++j) {
-    b[j] /= band_(0, j);
-    const int kmax = std::min(kd_, n_ - 1 - j);
-    for (int k = 1; k <= kmax; ++k) b[j + k] -= band_(k, j) * b[j];
-  }
-  // Back substitution Lᵀ·x = z.
-  for (int j = n_ - 1; j >= 0; --j) {
-    const int kmax = std::min(kd_, n_ - 1 - j);
-    double s = b[j];
-    for (int k = 1; k <= kmax; ++k) s -= band_(k, j) * b[j + k];
-    b[j] = s / band_(0, j);
+  if (kd_ == 3) {
+    solveKernel<3>(band_.data(), n_, kd_, b.data());
+  } else {
+    solveKernel<0>(band_.data(), n_, kd_, b.data());
   }
 }
 

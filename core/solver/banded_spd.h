@@ -4,7 +4,7 @@
 
 namespace needlelab {
 
-/// Symmetric positive-definite band matrix with in-place Cholesky factorisation A = L·Lᵀ.
+/// Symmetric positive-definite band matrix with in-place factorisation A = L·D·Lᵀ.
 ///
 /// Lower band storage: entry A(i, j) with 0 <= i − j <= kd is held at band_(i − j, j).
 /// Factorisation costs O(n·kd²) and allocates nothing once sized; for the beam system
@@ -35,8 +35,8 @@ class BandedSpdMatrix {
   /// y = A·x for the (unfactored) matrix.
   void multiply(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y) const;
 
-  /// Factorises in place. Returns false, leaving the matrix unusable, if A is not
-  /// numerically positive definite.
+  /// Factorises in place (LDLᵀ, no pivoting). Returns false, leaving the matrix unusable, if
+  /// A is not numerically positive definite (a pivot d_j <= 0).
   [[nodiscard]] bool factorize();
 
   /// Solves A·x = b in place (b becomes x). Requires a successful factorize().

@@ -44,6 +44,34 @@ void BM_StraightInsertionTo69mm(benchmark::State& st) {
 }
 BENCHMARK(BM_StraightInsertionTo69mm)->Unit(benchmark::kMillisecond);
 
+// The banded factorisation and one solve of the 342-dof beam system.
+void BM_BandedFactorizeAndSolve(benchmark::State& st) {
+  const NeedleModel model(prostate());
+  Workspace ws = model.makeWorkspace();
+  const Insertion ins = insertStraight(model, 69.02, 0.0, ws);
+  Eigen::VectorXd r(model.dofCount());
+  for (auto _ : st) {
+    model.residualAndTangent(ins.state, ws.residual, &ws.tangent);
+    ws.tangent.setIdentityRowCol(0);
+    ws.tangent.setIdentityRowCol(1);
+    if (!ws.tangent.factorize()) st.SkipWithError("not SPD");
+    ws.tangent.solveInPlace(ws.residual);
+    benchmark::DoNotOptimize(ws.residual.data());
+  }
+}
+BENCHMARK(BM_BandedFactorizeAndSolve)->Unit(benchmark::kMicrosecond);
+
+void BM_AssembleOnly(benchmark::State& st) {
+  const NeedleModel model(prostate());
+  Workspace ws = model.makeWorkspace();
+  const Insertion ins = insertStraight(model, 69.02, 0.0, ws);
+  for (auto _ : st) {
+    model.residualAndTangent(ins.state, ws.residual, &ws.tangent);
+    benchmark::DoNotOptimize(ws.residual.data());
+  }
+}
+BENCHMARK(BM_AssembleOnly)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace needlelab
 
