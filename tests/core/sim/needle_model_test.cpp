@@ -81,10 +81,12 @@ TEST(NeedleModel, MeshRefinementConverges) {
   // Tip deflection after a 40 mm insertion for h = 10, 5, 2.5, 1.25 mm: successive
   // differences shrink, and 1.25 mm is within 1e-6 of the finer meshes' answer (the
   // deflection varies over ~1/β ≈ 60 mm, so even coarse Hermite meshes are close).
+  // Segments are split at the rest path's kinks so that only the mesh error remains.
   std::vector<double> tips;
   for (double h : {10.0, 5.0, 2.5, 1.25}) {
     Scene scene = prostateScene();
     scene.needle.element_length_mm = h;
+    scene.solver.split_at_contact_points = true;
     const NeedleModel model(scene);
     Workspace ws = model.makeWorkspace();
     const Insertion ins = insertStraight(model, 40.0, 0.0, ws);
@@ -98,6 +100,20 @@ TEST(NeedleModel, MeshRefinementConverges) {
   EXPECT_GT(d2, d3);
   EXPECT_LT(d3, 1e-6);
   EXPECT_GT(d1, 1e-6);  // the coarsest mesh is measurably off
+}
+
+TEST(NeedleModel, DefaultQuadratureIsCloseToKinkResolvingQuadrature) {
+  // MODEL.md's quadrature ignores the rest path's kinks at contact points; the cost of that
+  // shortcut is small against the deflection (~3.5 mm at 69 mm).
+  Scene fine = prostateScene();
+  fine.solver.split_at_contact_points = true;
+  const NeedleModel a(prostateScene());
+  const NeedleModel b(fine);
+  Workspace ws = a.makeWorkspace();
+  const double ya = a.tip(insertStraight(a, 69.02, 0.0, ws).state)[1];
+  const double yb = b.tip(insertStraight(b, 69.02, 0.0, ws).state)[1];
+  EXPECT_LT(std::abs(ya - yb), 2e-4);
+  EXPECT_LT(ya, -3.0);
 }
 
 TEST(NeedleModel, FlippingTheBevelMirrorsThePath) {
