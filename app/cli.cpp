@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
@@ -13,6 +14,11 @@
 #include "io/atomic_file.h"
 #include "io/phantom.h"
 #include "sim/insertion.h"
+#include "study/study.h"
+
+#include <unistd.h>
+#include <chrono>
+#include <cstdio>
 
 #ifndef NEEDLELAB_DEFAULT_PHANTOM
 #define NEEDLELAB_DEFAULT_PHANTOM "phantoms/prostate.json"
@@ -188,6 +194,95 @@ int runInsertOrSolve(const std::vector<std::string>& args, std::ostream& out, st
   return report(phantom, file, model, ins.state, ins.report, opt.flag("--json"), out, err);
 }
 
+/// Splits "a,b,c" into its non-empty items.
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+int parseInt(const std::string& option, const std::string& s) {
+  std::size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != s.size() || s.empty()) throw UsageError(option + ": '" + s + "' is not an integer");
+  return v;
+}
+
+/// study: every target × task × controller, written to a directory.
+int runStudyCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  const Options opt(args, {"--phantom", "--out", "--targets", "--tasks", "--controllers", "--jobs"},
+                    {"--quiet"});
+  const std::string file = opt.text("--phantom", NEEDLELAB_DEFAULT_PHANTOM);
+  const auto out_dir = opt.value("--out");
+  if (!out_dir) throw UsageError("--out is required");
+  StudySpec spec;
+  if (const auto t = opt.value("--targets")) {
+    for (const std::string& id : splitList(*t)) spec.target_ids.push_back(parseInt("--targets", id));
+  }
+  if (const auto t = opt.value("--tasks")) {
+    spec.tasks.clear();
+    for (const std::string& name : splitList(*t)) {
+      if (name == "path") {
+        spec.tasks.push_back(Task::kPathFollowing);
+      } else if (name == "point") {
+        spec.tasks.push_back(Task::kPointStabilization);
+      } else {
+        throw UsageError("--tasks: unknown task '" + name + "' (accepted: path, point)");
+      }
+    }
+  }
+  if (const auto c = opt.value("--controllers")) spec.controllers = splitList(*c);
+  if (const auto j = opt.value("--jobs")) {
+    spec.jobs = parseInt("--jobs", *j);
+    if (spec.jobs < 1) throw UsageError("--jobs must be at least 1");
+  }
+  const Phantom phantom = loadPhantom(file);
+  try {
+    validateStudySpec(phantom, spec);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  // Progress: a live line on a terminal, otherwise a line every 10 %.
+  const bool tty = isatty(STDERR_FILENO) == 1;
+  const bool quiet = opt.flag("--quiet");
+  std::mutex progress_mutex;
+  int last_decile = -1;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto progress = [&](int done, int total) {
+    if (quiet) return;
+    std::lock_guard lock(progress_mutex);
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (tty) {
+      err << "\rstudy: " << done << "/" << total << " (" << std::fixed << std::setprecision(1)
+          << secs << " s)" << std::flush;
+    } else if (done * 10 / total != last_decile) {
+      last_decile = done * 10 / total;
+      err << "study: " << done << "/" << total << " (" << std::fixed << std::setprecision(1)
+          << secs << " s)\n";
+    }
+  };
+  const std::vector<RunResult> results = runStudy(phantom, spec, progress);
+  if (tty && !quiet) err << '\n';
+  writeStudy(results, *out_dir);
+  int ok = 0;
+  for (const RunResult& r : results) ok += r.success();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out << studySummaryMarkdown(results) << '\n';
+  out << "study: " << ok << " of " << results.size() << " runs reached the goal in " << std::fixed
+      << std::setprecision(2) << secs << " s; written to " << *out_dir
+      << " (summary.csv, summary.md, runs/)\n";
+  return kExitOk;
+}
+
 }  // namespace
 
 std::string usage() {
@@ -198,6 +293,8 @@ Usage:
       Straight insertion from the skin to the depth, base and template held at y-entry.
   needlelab solve --depth MM --base-y MM --template-y MM [options]
       Insert straight as above, then move base and template laterally and solve.
+  needlelab study --out DIR [options]
+      The 12-core biopsy study: every target x task x controller, run headless on all cores.
   needlelab --help
       This text.
 
@@ -213,11 +310,26 @@ Options of insert and solve:
                      x_mm,y_mm,slope,rest_y_mm,force_n_per_mm,stretch (rest_y_mm empty where
                      no tissue has been cut)
 
+Options of study:
+  --phantom FILE     phantom JSON file (default: the bundled prostate phantom)
+  --out DIR          output directory: summary.csv, summary.md, runs/<target>_<task>_<ctrl>.csv
+  --targets LIST     comma-separated target ids (default: all targets of the phantom)
+  --tasks LIST       path,point (default: both; path = path following, point = point
+                     stabilisation)
+  --controllers LIST data,data-raw,mech+50,mech-50 (default: these four). data: Broyden with
+                     regulated lateral steps; data-raw: unregulated; mech+50 / mech-50:
+                     mechanics-based with every modulus x1.5 / x0.5; also mech, mech*S (any
+                     scale S) and an -exact suffix for the linearised model Jacobian
+  --jobs N           worker threads (default: the number of cores); results do not depend on it
+  --quiet            no progress lines
+
 Exit status: 0 success, 2 bad arguments or input file, 3 solver did not converge.
 )";
 }
 
-bool isSubcommand(const std::string& name) { return name == "insert" || name == "solve"; }
+bool isSubcommand(const std::string& name) {
+  return name == "insert" || name == "solve" || name == "study";
+}
 
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   try {
@@ -229,6 +341,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       }
     }
     if (args[0] == "insert" || args[0] == "solve") return runInsertOrSolve(args, out, err);
+    if (args[0] == "study") return runStudyCommand(args, out, err);
     throw UsageError("unknown subcommand '" + args[0] + "'");
   } catch (const UsageError& e) {
     err << "needlelab: " << e.what() << "\nTry 'needlelab --help'.\n";

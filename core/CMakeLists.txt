@@ -6,6 +6,9 @@ add_library(needlelab_core
   sim/scene.cpp
   sim/needle_model.cpp
   sim/insertion.cpp
+  control/plan.cpp
+  control/controller.cpp
+  study/study.cpp
   io/atomic_file.cpp
   io/phantom_io.cpp
 )

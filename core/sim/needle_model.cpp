@@ -394,6 +394,118 @@ SolveReport NeedleModel::moveTo(const Inputs& target, SimState& state, Workspace
   return total;
 }
 
+bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws,
+                              Eigen::Matrix3d& jacobian) const {
+  const int n = dofCount();
+  const TissueParams& tissue = scene_.tissue;
+  // Tangent at the current equilibrium, base dofs eliminated.
+  residualAndTangent(state, ws.residual, &ws.tangent);
+  const Eigen::VectorXd k_base_col = [&] {  // column 0 of K (coupling of v_0 to the rest)
+    Eigen::VectorXd c = Eigen::VectorXd::Zero(n);
+    for (int i = 1; i <= 3 && i < n; ++i) c[i] = ws.tangent.coeff(i, 0);
+    return c;
+  }();
+  ws.tangent.setIdentityRowCol(0);
+  ws.tangent.setIdentityRowCol(1);
+  if (!ws.tangent.factorize()) return false;
+
+  double s_t = 0.0;
+  const bool constrained = templateActive(state.inputs, &s_t);
+  int et = 0;
+  Eigen::Vector4d g = Eigen::Vector4d::Zero(), g_slope = Eigen::Vector4d::Zero();
+  if (constrained) {
+    et = std::min(elements_ - 1, static_cast<int>(std::floor(s_t / h_)));
+    g = hermiteShape(s_t / h_ - et, h_);
+    g_slope = hermiteShapeSlope(s_t / h_ - et, h_);
+  }
+  Eigen::Vector4d g_free = g;
+  if (et == 0) g_free.head<2>().setZero();
+  Eigen::VectorXd& b = ws.constraint_solve;  // K⁻¹g
+  if (constrained) {
+    b.setZero();
+    b.segment<4>(2 * et) = g_free;
+    ws.tangent.solveInPlace(b);
+  }
+  const double gb = constrained ? g_free.dot(b.segment<4>(2 * et)) : 1.0;
+
+  // Solves K·δd − g·δF = rhs, gᵀδd = e_c (rhs in ws.rhs, with its base rows zero) and
+  // writes the tip rows of δd into column `col`, after adding the prescribed base motion.
+  const int tip_v = 2 * elements_;
+  auto column = [&](double e_c, double base_dv, int col) {
+    ws.rhs[0] = 0.0;
+    ws.rhs[1] = 0.0;
+    ws.tangent.solveInPlace(ws.rhs);
+    if (constrained) {
+      const double df = (e_c - g_free.dot(ws.rhs.segment<4>(2 * et))) / gb;
+      ws.rhs += df * b;
+    }
+    ws.rhs[0] = base_dv;
+    jacobian(1, col) = ws.rhs[tip_v];
+    jacobian(2, col) = ws.rhs[tip_v + 1];
+  };
+
+  // y_base: the base dof v_0 moves by 1; its coupling goes to the right-hand side.
+  ws.rhs = -k_base_col;
+  column(constrained ? -g[0] * (et == 0) : 0.0, 1.0, 1);
+  // y_template: only the constraint's right-hand side changes.
+  ws.rhs.setZero();
+  column(constrained ? 1.0 : 0.0, 0.0, 2);
+
+  // x_base: ∂R/∂x_base from the rest path sliding along the needle, ∫ N·(−dq/dc)·(−r') ds,
+  // plus the jumps of the integrand N·k·c at boundaries fixed in space (skin, layer
+  // interfaces, x_c,max), which move by −δx in arclength.
+  ws.rhs.setZero();
+  forEachTissuePoint(state, [&](int e, double xi, double w, double x, double r, int li) {
+    const Eigen::Vector4d nv = hermiteShape(xi, h_);
+    const double c = nv.dot(state.dofs.segment<4>(2 * e)) - r;
+    const Layer& l = tissue.layers[li];
+    const double t = tissueResponse(layer_mu_[li], l.alpha, l.t_ref_mm, tissue.lambda_min, c).tangent;
+    ws.rhs.segment<4>(2 * e) -= (w * t * -state.rest_path.slopeAt(x)) * nv;  // rhs = −∂R/∂x
+  });
+  if (!state.rest_path.empty()) {
+    const double x_cut = state.rest_path.cutEndMm();
+    // Integrand k·c (per unit N) just right (sign +1) or left (−1) of a spatial point.
+    auto loadAt = [&](double x, double side, double c) {
+      const double probe = x + side * 1e-9;
+      if (probe < 0.0 || probe > x_cut) return 0.0;
+      const int li = tissue.layerAt(probe);
+      if (li < 0) return 0.0;
+      const Layer& l = tissue.layers[li];
+      return -tissueResponse(layer_mu_[li], l.alpha, l.t_ref_mm, tissue.lambda_min, c)
+                  .force_n_per_mm;
+    };
+    std::vector<double> boundaries = {0.0, x_cut};
+    for (const Layer& l : tissue.layers) {
+      boundaries.push_back(l.x_start_mm);
+      boundaries.push_back(l.x_end_mm);
+    }
+    std::sort(boundaries.begin(), boundaries.end());
+    boundaries.erase(std::unique(boundaries.begin(), boundaries.end()), boundaries.end());
+    for (double xb : boundaries) {
+      const double sb = xb - state.inputs[0];
+      if (xb < 0.0 || xb > x_cut || sb <= 0.0 || sb >= lengthMm()) continue;
+      const int e = std::min(elements_ - 1, static_cast<int>(std::floor(sb / h_)));
+      const Eigen::Vector4d nv = hermiteShape(sb / h_ - e, h_);
+      const double c = nv.dot(state.dofs.segment<4>(2 * e)) - state.rest_path.restAt(xb);
+      const double jump = loadAt(xb, +1.0, c) - loadAt(xb, -1.0, c);
+      ws.rhs.segment<4>(2 * e) -= jump * nv;
+    }
+  }
+  double e_c = 0.0;
+  if (constrained) {
+    // ∂g/∂x_base = −g' (s_T = x_T − x_base): the force term and the constraint both move.
+    const Eigen::Vector4d g_slope_free = et == 0 ? Eigen::Vector4d(0, 0, g_slope[2], g_slope[3])
+                                                 : g_slope;
+    ws.rhs.segment<4>(2 * et) -= state.template_force_n * g_slope_free;
+    e_c = g_slope.dot(state.dofs.segment<4>(2 * et));
+  }
+  column(e_c, 0.0, 0);
+
+  // x_tip = x_base + L exactly.
+  jacobian.row(0) << 1.0, 0.0, 0.0;
+  return true;
+}
+
 TipState NeedleModel::tip(const SimState& state) const {
   const int n = elements_;
   return {state.inputs[0] + lengthMm(), state.dofs[2 * n], state.dofs[2 * n + 1]};

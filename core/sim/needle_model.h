@@ -124,6 +124,15 @@ class NeedleModel {
   void addTissue(const SimState& state, Eigen::Ref<Eigen::VectorXd> residual,
                  BandedSpdMatrix* tangent) const;
 
+  /// Exact input–output Jacobian J = ∂y/∂u of the tip output y = [x_tip, y_tip, k_tip] with
+  /// respect to u = [x_base, y_base, y_template], by linearising the equilibrium (with the
+  /// rest path frozen) and reusing one factorisation of the tangent for all three columns:
+  ///   K·δd − g·δF = −(∂R/∂u − ∂g/∂u·F),   gᵀ·δd = δy_T − (∂g/∂u)ᵀd.
+  /// The x_base column includes the boundary terms of the layer interfaces, the skin and
+  /// x_c,max moving along the needle. `state` must be an equilibrium of this model.
+  /// Returns false (J untouched) if the tangent is not positive definite.
+  bool tipJacobian(const SimState& state, Workspace& ws, Eigen::Matrix3d& jacobian) const;
+
   /// Is the template constraint active in this configuration, and where on the needle.
   [[nodiscard]] bool templateActive(const Inputs& inputs, double* s_mm = nullptr) const;
 

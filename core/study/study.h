@@ -1,0 +1,63 @@
+#pragma once
+
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "control/controller.h"
+#include "io/phantom.h"
+
+namespace needlelab {
+
+/// What to run: every combination of targets × tasks × controllers (MODEL.md §8).
+struct StudySpec {
+  std::vector<int> target_ids;            ///< Empty: every target of the phantom.
+  std::vector<Task> tasks = {Task::kPathFollowing, Task::kPointStabilization};
+  std::vector<std::string> controllers = {"data", "data-raw", "mech+50", "mech-50"};
+  int jobs = 0;                           ///< Worker threads; 0: the number of cores.
+};
+
+/// The outcome of one run.
+struct RunResult {
+  TargetPlan plan;
+  Task task = Task::kPathFollowing;
+  std::string controller;
+  StopReason stop = StopReason::kRunning;
+  std::string message;
+  int steps = 0;
+  double final_err_mm = 0.0;
+  double min_stretch = 1.0;  ///< Smallest stretch seen over the run.
+  Effort effort;
+  Inputs initial_inputs = Inputs::Zero();
+  std::vector<StepRecord> history;
+  [[nodiscard]] bool success() const { return stop == StopReason::kGoalReached; }
+};
+
+/// Checks a spec against the phantom (target ids exist, controller names parse); throws
+/// std::invalid_argument with a message naming the bad item.
+void validateStudySpec(const Phantom& phantom, const StudySpec& spec);
+
+/// Runs the study on `jobs` threads. Results are in a fixed order (targets ascending in
+/// depth, then task, then controller) and identical whatever the number of jobs.
+/// `progress(done, total)` is called from worker threads; `cancel` stops it early
+/// (the unfinished runs are then missing from the result).
+[[nodiscard]] std::vector<RunResult> runStudy(
+    const Phantom& phantom, const StudySpec& spec,
+    const std::function<void(int, int)>& progress = {}, const std::atomic<bool>* cancel = nullptr);
+
+/// summary.csv text: one row per run.
+[[nodiscard]] std::string studySummaryCsv(const std::vector<RunResult>& results);
+/// summary.md text: a table laid out like the paper's results table.
+[[nodiscard]] std::string studySummaryMarkdown(const std::vector<RunResult>& results);
+/// Every step of one run as CSV.
+[[nodiscard]] std::string runStepsCsv(const RunResult& run);
+/// "<target>_<task>_<controller>", the run's file stem.
+[[nodiscard]] std::string runFileStem(const RunResult& run);
+
+/// Writes summary.csv, summary.md and runs/<stem>.csv into dir (created if needed),
+/// each file atomically.
+void writeStudy(const std::vector<RunResult>& results, const std::filesystem::path& dir);
+
+}  // namespace needlelab

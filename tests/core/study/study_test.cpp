@@ -1,0 +1,81 @@
+#include "study/study.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "io/phantom.h"
+
+namespace needlelab {
+namespace {
+
+Phantom prostate() { return loadPhantom(NEEDLELAB_PHANTOM_DIR "/prostate.json"); }
+
+TEST(Study, ResultsDoNotDependOnTheNumberOfJobs) {
+  const Phantom p = prostate();
+  StudySpec spec;
+  spec.target_ids = {9, 1, 5};
+  spec.jobs = 1;
+  const auto one = runStudy(p, spec);
+  spec.jobs = 3;
+  const auto three = runStudy(p, spec);
+  ASSERT_EQ(one.size(), 3u * 2u * 4u);
+  EXPECT_EQ(studySummaryCsv(one), studySummaryCsv(three));
+  for (std::size_t i = 0; i < one.size(); ++i) EXPECT_EQ(runStepsCsv(one[i]), runStepsCsv(three[i]));
+  // Ascending depth: target 1 first, 9 last.
+  EXPECT_EQ(one.front().plan.target.id, 1);
+  EXPECT_EQ(one.back().plan.target.id, 9);
+}
+
+TEST(Study, WritesSummaryAndRunFiles) {
+  const Phantom p = prostate();
+  StudySpec spec;
+  spec.target_ids = {2};
+  spec.controllers = {"data", "mech-50"};
+  const auto results = runStudy(p, spec);
+  const auto dir = std::filesystem::temp_directory_path() / "needlelab_study_test";
+  std::filesystem::remove_all(dir);
+  writeStudy(results, dir);
+  std::ifstream csv(dir / "summary.csv");
+  std::string header;
+  std::getline(csv, header);
+  for (const char* col : {"target", "depth_mm", "deflection_mm", "slope", "task", "controller",
+                          "success", "steps", "final_err_mm", "p_base", "p_template",
+                          "min_stretch", "stop_reason"}) {
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  }
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 4);
+  EXPECT_TRUE(std::filesystem::exists(dir / "summary.md"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "runs" / "2_path_data.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "runs" / "2_point_mech-50.csv"));
+  for (const RunResult& r : results) EXPECT_TRUE(r.success()) << runFileStem(r) << r.message;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Study, RejectsUnknownTargetsAndControllers) {
+  const Phantom p = prostate();
+  StudySpec spec;
+  spec.target_ids = {42};
+  try {
+    validateStudySpec(p, spec);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("target 42 is not in phantom"), std::string::npos);
+  }
+  spec.target_ids = {};
+  spec.controllers = {"data", "magic"};
+  EXPECT_THROW(validateStudySpec(p, spec), std::invalid_argument);
+}
+
+TEST(Study, CancelStopsEarly) {
+  const Phantom p = prostate();
+  std::atomic<bool> cancel{true};
+  const auto results = runStudy(p, StudySpec{}, {}, &cancel);
+  EXPECT_TRUE(results.empty());
+}
+
+}  // namespace
+}  // namespace needlelab
