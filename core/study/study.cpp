@@ -219,6 +219,25 @@ std::string studySummaryMarkdown(const std::vector<RunResult>& results) {
       s << "- " << taskName(task) << ", " << c << ": " << ok << "/" << n << '\n';
     }
   }
+  // The plans: simulated forward deflection against the phantom file's (the paper's) values.
+  s << "\nNominal forward insertion (default parameters) against the targets' tabulated "
+       "deflection and slope:\n\n"
+       "| Target | Depth [mm] | Tabulated deflection [mm] | Simulated deflection [mm] | "
+       "Tabulated slope [%] | Simulated slope [%] | Entry offset y_entry [mm] |\n"
+       "|---|---|---|---|---|---|---|\n";
+  for (int id : target_order) {
+    const Target& t = *targets[id];
+    const RunResult* any = nullptr;
+    for (const RunResult& r : results) {
+      if (r.plan.target.id == id) {
+        any = &r;
+        break;
+      }
+    }
+    s << "| " << id << " | " << num(t.depth_mm, 2) << " | " << num(t.y_mm, 2) << " | "
+      << num(any->plan.deflection_mm, 2) << " | " << num(100.0 * t.slope, 2) << " | "
+      << num(100.0 * any->plan.goal[2], 2) << " | " << num(any->plan.y_entry_mm, 2) << " |\n";
+  }
   if (!failures.empty()) {
     s << "\nFailures:\n\n";
     for (const std::string& f : failures) s << "- " << f << '\n';
