@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 namespace needlelab {
@@ -132,6 +133,25 @@ TEST(PhantomIo, MissingFileIsNamed) {
   } catch (const PhantomError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/phantom.json"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace needlelab
+
+namespace needlelab {
+namespace {
+
+TEST(PhantomIo, TheDocumentedExampleParses) {
+  std::ifstream in(NEEDLELAB_PHANTOM_DIR "/README.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  const auto start = doc.find("```json\n");
+  ASSERT_NE(start, std::string::npos);
+  const auto end = doc.find("```", start + 8);
+  const Phantom p = parsePhantom(doc.substr(start + 8, end - start - 8), "phantoms/README.md");
+  EXPECT_EQ(p.scene.tissue.layers.size(), 2u);
+  EXPECT_EQ(p.targets.size(), 1u);
 }
 
 }  // namespace
