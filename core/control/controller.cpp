@@ -181,16 +181,15 @@ const StepRecord& ControlRun::step() {
   auto goalError = [this](const TipState& y) {
     return std::hypot(y[0] - plan_.goal[0], y[1] - plan_.goal[1]);
   };
+  r.y_desired = desired(r.step);
   // Already there (e.g. a target at the skin): stop without moving.
   if (goalError(r.y) <= settings_.goal_tolerance_mm) {
     r.y_after = r.y;
     r.err_mm = goalError(r.y);
-    finish(idle_, StopReason::kGoalReached);
-    idle_ = r;
-    idle_.stop = stop_;
-    return idle_;
+    finish(r, StopReason::kGoalReached);
+    history_.push_back(r);
+    return history_.back();
   }
-  r.y_desired = desired(r.step);
   r.error = r.y - r.y_desired;
 
   // Jacobian: the data-driven estimate or the model's.
