@@ -20,6 +20,24 @@ if(NEEDLELAB_BUILD_TESTS)
   needlelab_add_test(study_test core/study/study_test.cpp)
   needlelab_add_test(io_test core/io/phantom_io_test.cpp core/io/atomic_file_test.cpp)
 
+  # The core compiled again with Eigen's allocation guard, for the no-allocation test.
+  get_target_property(_core_sources needlelab_core SOURCES)
+  list(TRANSFORM _core_sources PREPEND ${PROJECT_SOURCE_DIR}/core/)
+  add_library(needlelab_core_nomalloc STATIC ${_core_sources})
+  target_include_directories(needlelab_core_nomalloc PUBLIC ${PROJECT_SOURCE_DIR}/core)
+  target_link_libraries(needlelab_core_nomalloc PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                        Threads::Threads)
+  # Eigen's guard is an eigen_assert: keep assertions on whatever the build type.
+  target_compile_definitions(needlelab_core_nomalloc PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+  target_compile_options(needlelab_core_nomalloc PUBLIC -UNDEBUG)
+  needlelab_target_options(needlelab_core_nomalloc)
+  add_executable(no_malloc_test core/sim/no_malloc_test.cpp)
+  target_link_libraries(no_malloc_test PRIVATE needlelab_core_nomalloc GTest::gtest_main)
+  target_include_directories(no_malloc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(no_malloc_test PRIVATE NEEDLELAB_PHANTOM_DIR="${NEEDLELAB_PHANTOM_DIR}")
+  needlelab_target_options(no_malloc_test)
+  gtest_discover_tests(no_malloc_test DISCOVERY_TIMEOUT 60)
+
   needlelab_add_test(cli_test app/cli_test.cpp ${PROJECT_SOURCE_DIR}/app/cli.cpp)
   target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR}/app)
   add_dependencies(cli_test needlelab)
