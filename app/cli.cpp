@@ -33,6 +33,36 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Parses the whole of `s` with `convert` (std::stod, std::stoi, ...); throws a UsageError
+/// "option: 's' is not <what>" if it is empty, has trailing characters or does not convert.
+template <class Convert>
+auto parseWhole(const std::string& option, const std::string& s, Convert convert,
+                const char* what) {
+  std::size_t used = 0;
+  decltype(convert(s, &used)) v{};
+  try {
+    v = convert(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (s.empty() || used != s.size()) throw UsageError(option + ": '" + s + "' is not " + what);
+  return v;
+}
+
+double parseFinite(const std::string& option, const std::string& s) {
+  const double d = parseWhole(
+      option, s, [](const std::string& t, std::size_t* u) { return std::stod(t, u); },
+      "a finite number");
+  if (!std::isfinite(d)) throw UsageError(option + ": '" + s + "' is not a finite number");
+  return d;
+}
+
+int parseInt(const std::string& option, const std::string& s) {
+  return parseWhole(
+      option, s, [](const std::string& t, std::size_t* u) { return std::stoi(t, u); },
+      "an integer");
+}
+
 /// Options of one subcommand: "--key value" pairs and "--flag" switches.
 class Options {
  public:
@@ -61,27 +91,14 @@ class Options {
   double number(const std::string& k) const {
     const auto v = value(k);
     if (!v) throw UsageError(k + " is required");
-    return parseNumber(k, *v);
+    return parseFinite(k, *v);
   }
   double number(const std::string& k, double fallback) const {
     const auto v = value(k);
-    return v ? parseNumber(k, *v) : fallback;
+    return v ? parseFinite(k, *v) : fallback;
   }
 
  private:
-  static double parseNumber(const std::string& k, const std::string& s) {
-    std::size_t used = 0;
-    double d = 0.0;
-    try {
-      d = std::stod(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != s.size() || !std::isfinite(d)) {
-      throw UsageError(k + ": '" + s + "' is not a finite number");
-    }
-    return d;
-  }
   std::map<std::string, std::string> values_;
   std::map<std::string, bool> flags_;
 };
@@ -202,18 +219,6 @@ std::vector<std::string> splitList(const std::string& text) {
     if (!item.empty()) out.push_back(item);
   }
   return out;
-}
-
-int parseInt(const std::string& option, const std::string& s) {
-  std::size_t used = 0;
-  int v = 0;
-  try {
-    v = std::stoi(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != s.size() || s.empty()) throw UsageError(option + ": '" + s + "' is not an integer");
-  return v;
 }
 
 /// study: every target × task × controller, written to a directory.

@@ -107,8 +107,7 @@ SimState NeedleModel::initialState(double y_entry_mm, double x_tip_mm) const {
   for (int i = 0; i < nodeCount(); ++i) s.dofs[2 * i] = y_entry_mm;
   s.rest_path.reserve(static_cast<std::size_t>(
       lengthMm() / scene_.bevel.contact_interval_mm + 16));
-  updateContacts(s);
-  s.converged = true;  // straight and unloaded: no tissue has been cut yet
+  updateContacts(s);  // straight and unloaded: an equilibrium, no tissue has been cut yet
   return s;
 }
 
@@ -311,7 +310,6 @@ SolveReport NeedleModel::solveAt(const Inputs& target, SimState& state, Workspac
     ++report.halvings;
     step = trial * 0.5;
   }
-  state.converged = true;
   report.converged = true;
   report.message.clear();
   return report;

@@ -22,7 +22,6 @@ struct SimState {
   Eigen::VectorXd dofs;        ///< [v_0, θ_0, v_1, θ_1, ...], node 0 at the base (mm, 1).
   RestPath rest_path;          ///< Contact points cut so far.
   double template_force_n = 0.0;  ///< Lateral force of the template on the needle (N).
-  bool converged = false;      ///< The dofs are an equilibrium of the current inputs.
 };
 
 /// Scratch buffers of the solver, sized once per model; not part of the state.
