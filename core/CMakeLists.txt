@@ -11,6 +11,7 @@ add_library(needlelab_core
   study/study.cpp
   io/atomic_file.cpp
   io/phantom_io.cpp
+  io/session_io.cpp
 )
 target_include_directories(needlelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(needlelab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)

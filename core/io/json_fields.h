@@ -14,10 +14,12 @@ namespace needlelab {
 template <class E>
 class JsonFields {
  public:
-  explicit JsonFields(std::string source) : source_(std::move(source)) {}
+  /// `prefix` is prepended to every field path ("phantom." for a phantom inside a session).
+  explicit JsonFields(std::string source, std::string prefix = {})
+      : source_(std::move(source)), prefix_(std::move(prefix)) {}
 
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    throw E(source_ + ": " + path + ": " + what);
+    throw E(source_ + ": " + prefix_ + path + ": " + what);
   }
 
   static std::string join(const std::string& path, const std::string& key) {
@@ -28,7 +30,11 @@ class JsonFields {
   }
 
   const nlohmann::json& object(const nlohmann::json& j, const std::string& path) const {
-    if (!j.is_object()) fail(path.empty() ? "(top level)" : path, "expected an object, got " + typeName(j));
+    if (!j.is_object()) {
+      fail(path.empty() ? (prefix_.empty() ? "(top level)" : prefix_.substr(0, prefix_.size() - 1))
+                        : path,
+           "expected an object, got " + typeName(j));
+    }
     return j;
   }
 
@@ -113,6 +119,7 @@ class JsonFields {
 
  private:
   std::string source_;
+  std::string prefix_;
 };
 
 }  // namespace needlelab

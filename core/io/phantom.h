@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <nlohmann/json_fwd.hpp>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -49,6 +50,12 @@ class PhantomError : public std::runtime_error {
 
 /// Parses phantom JSON text; `source` names it in error messages. Throws PhantomError.
 [[nodiscard]] Phantom parsePhantom(const std::string& text, const std::string& source);
+
+/// Reads a phantom from a parsed JSON object; error paths get `prefix` (e.g. "phantom.").
+[[nodiscard]] Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
+                                      const std::string& prefix);
+/// The phantom as a JSON object (what phantomToJson prints).
+[[nodiscard]] nlohmann::json phantomJson(const Phantom& phantom);
 
 /// Serialises a phantom to JSON text that parsePhantom reads back unchanged.
 [[nodiscard]] std::string phantomToJson(const Phantom& phantom);

@@ -38,8 +38,12 @@ std::string validateTargets(const Scene& scene, const std::vector<Target>& targe
 }
 
 Phantom parsePhantom(const std::string& text, const std::string& source) {
-  const JsonFields<PhantomError> f(source);
-  const json doc = f.parse(text);
+  return phantomFromJson(JsonFields<PhantomError>(source).parse(text), source, "");
+}
+
+Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
+                        const std::string& prefix) {
+  const JsonFields<PhantomError> f(source, prefix);
   f.object(doc, "");
   f.onlyKeys(doc, "", {"name", "needle", "template", "bevel", "layers", "targets", "organs",
                        "tissue_model", "solver", "description"});
@@ -118,7 +122,7 @@ Phantom parsePhantom(const std::string& text, const std::string& source) {
     tissue.layers.push_back(layer);
   }
   if (const std::string err = validateScene(p.scene); !err.empty()) {
-    throw PhantomError(source + ": " + err);
+    throw PhantomError(source + ": " + prefix + err);
   }
 
   // Targets.
@@ -138,7 +142,7 @@ Phantom parsePhantom(const std::string& text, const std::string& source) {
       p.targets.push_back(target);
     }
     if (const std::string err = validateTargets(p.scene, p.targets); !err.empty()) {
-      throw PhantomError(source + ": " + err);
+      throw PhantomError(source + ": " + prefix + err);
     }
   }
 
@@ -175,7 +179,9 @@ Phantom loadPhantom(const std::filesystem::path& file) {
   return parsePhantom(text, file.string());
 }
 
-std::string phantomToJson(const Phantom& p) {
+std::string phantomToJson(const Phantom& p) { return phantomJson(p).dump(2) + "\n"; }
+
+nlohmann::json phantomJson(const Phantom& p) {
   const Scene& s = p.scene;
   json doc;
   doc["name"] = p.name;
@@ -222,7 +228,7 @@ std::string phantomToJson(const Phantom& p) {
     organs.push_back({{"name", o.name}, {"outline_mm", pts}});
   }
   doc["organs"] = organs;
-  return doc.dump(2) + "\n";
+  return doc;
 }
 
 void savePhantom(const Phantom& phantom, const std::filesystem::path& file) {
