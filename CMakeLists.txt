@@ -12,6 +12,7 @@ set(NEEDLELAB_SANITIZE "" CACHE STRING "Sanitizers for our targets, e.g. address
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Charts Svg Test)
 
 # Warnings as errors on our own targets only (not on Eigen, Qt or GoogleTest headers).
 function(needlelab_target_options target)
@@ -27,6 +28,7 @@ endfunction()
 set(NEEDLELAB_PHANTOM_DIR "${CMAKE_CURRENT_SOURCE_DIR}/phantoms")
 
 add_subdirectory(core)
+add_subdirectory(ui)
 add_subdirectory(app)
 
 if(NEEDLELAB_BUILD_TESTS OR NEEDLELAB_BUILD_BENCHMARKS)

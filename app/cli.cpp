@@ -221,10 +221,16 @@ std::vector<std::string> splitList(const std::string& text) {
   return out;
 }
 
+StudyPlotter& studyPlotter() {
+  static StudyPlotter plotter;
+  return plotter;
+}
+
 /// study: every target × task × controller, written to a directory.
 int runStudyCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   const Options opt(args, {"--phantom", "--out", "--targets", "--tasks", "--controllers", "--jobs"},
-                    {"--quiet"});
+                    {"--quiet", "--plots"});
+  if (opt.flag("--plots") && !studyPlotter()) throw UsageError("--plots: this build has no chart renderer");
   const std::string file = opt.text("--phantom", NEEDLELAB_DEFAULT_PHANTOM);
   const auto out_dir = opt.value("--out");
   if (!out_dir) throw UsageError("--out is required");
@@ -278,6 +284,14 @@ int runStudyCommand(const std::vector<std::string>& args, std::ostream& out, std
   const std::vector<RunResult> results = runStudy(phantom, spec, progress);
   if (tty && !quiet) err << '\n';
   writeStudy(results, *out_dir);
+  if (opt.flag("--plots")) {
+    std::string plot_error;
+    if (!studyPlotter()(results, *out_dir, &plot_error)) {
+      err << "needlelab: plots: " << plot_error << '\n';
+      return kExitUsage;
+    }
+    out << "plots written to " << *out_dir << "/plots\n";
+  }
   int ok = 0;
   for (const RunResult& r : results) ok += r.success();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -290,10 +304,18 @@ int runStudyCommand(const std::vector<std::string>& args, std::ostream& out, std
 
 }  // namespace
 
+void setStudyPlotter(StudyPlotter plotter) { studyPlotter() = std::move(plotter); }
+
 std::string usage() {
   return R"(NeedleLab: simulate and steer bevel-tip needles through layered tissue.
 
 Usage:
+  needlelab [--phantom FILE | --session FILE]
+      The desktop application (default: the bundled prostate phantom). Runs offscreen
+      when there is no display.
+  needlelab screenshot (--phantom FILE | --session FILE) --out FILE.png [--steps N] [--size WxH]
+      Renders the main window offscreen to a PNG, after N controller steps on the selected
+      target.
   needlelab insert --depth MM [options]
       Straight insertion from the skin to the depth, base and template held at y-entry.
   needlelab solve --depth MM --base-y MM --template-y MM [options]
@@ -327,6 +349,8 @@ Options of study:
                      scale S) and an -exact suffix for the linearised model Jacobian
   --jobs N           worker threads (default: the number of cores); results do not depend on it
   --quiet            no progress lines
+  --plots            also render each run's tip, input and error charts (offscreen) to
+                     DIR/plots/<target>_<task>_<controller>_{tip,inputs,error}.{png,svg}
 
 Exit status: 0 success, 2 bad arguments or input file, 3 solver did not converge.
 )";

@@ -1,8 +1,13 @@
 #pragma once
 
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
+
+namespace needlelab {
+struct RunResult;
+}
 
 namespace needlelab::cli {
 
@@ -10,6 +15,12 @@ namespace needlelab::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitUsage = 2;           ///< Bad arguments or bad input file.
 inline constexpr int kExitNotConverged = 3;    ///< The solver or a run did not converge.
+
+/// Renders a study's run charts (`study --plots`); installed by main() from the Qt layer so
+/// that this command-line code stays Qt-free. Returns false with a message on failure.
+using StudyPlotter = std::function<bool(const std::vector<needlelab::RunResult>&,
+                                        const std::string& dir, std::string* error)>;
+void setStudyPlotter(StudyPlotter plotter);
 
 /// Runs a subcommand (`insert`, `solve`, ...) with its arguments (args[0] is the subcommand).
 /// Returns the exit status; all output goes to out and err.

@@ -39,6 +39,15 @@ if(NEEDLELAB_BUILD_TESTS)
   needlelab_target_options(no_malloc_test)
   gtest_discover_tests(no_malloc_test DISCOVERY_TIMEOUT 60)
 
+  # GUI tests: real widgets, offscreen, settings kept out of the user's home.
+  add_executable(ui_test ui/main_window_test.cpp)
+  target_link_libraries(ui_test PRIVATE needlelab_ui GTest::gtest Qt6::Test Qt6::Svg)
+  target_compile_definitions(ui_test PRIVATE NEEDLELAB_PHANTOM_DIR="${NEEDLELAB_PHANTOM_DIR}")
+  needlelab_target_options(ui_test)
+  gtest_discover_tests(ui_test DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT
+      "QT_QPA_PLATFORM=offscreen;NEEDLELAB_NO_PROMPT=1;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-config")
+
   needlelab_add_test(cli_test app/cli_test.cpp ${PROJECT_SOURCE_DIR}/app/cli.cpp)
   target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR}/app)
   add_dependencies(cli_test needlelab)

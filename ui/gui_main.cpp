@@ -1,0 +1,150 @@
+#include "gui_main.h"
+
+#include <QApplication>
+#include <QDir>
+#include <QElapsedTimer>
+#include <QImage>
+#include <QThread>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+
+#include "main_window.h"
+#include "slice_view.h"
+#include "run_charts.h"
+
+namespace needlelab::ui {
+
+namespace {
+
+int g_argc = 1;
+char g_name[] = "needlelab";
+char* g_argv[] = {g_name, nullptr};
+
+/// The running QApplication, or a new one (offscreen when headless).
+std::unique_ptr<QApplication> ensureApp(int& argc, char** argv) {
+  if (QApplication::instance()) return nullptr;
+  selectPlatformForHeadless();
+  auto app = std::make_unique<QApplication>(argc, argv);
+  QApplication::setApplicationName("NeedleLab");
+  QApplication::setOrganizationName("NeedleLab");
+  return app;
+}
+
+/// Processes events until `done()` or the timeout; true if done.
+template <class F>
+bool waitFor(F done, int timeout_ms) {
+  QElapsedTimer t;
+  t.start();
+  while (!done()) {
+    if (t.elapsed() > timeout_ms) return false;
+    QApplication::processEvents(QEventLoop::AllEvents, 20);
+    QThread::msleep(2);
+  }
+  return true;
+}
+
+}  // namespace
+
+void selectPlatformForHeadless() {
+  if (!qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) return;
+  if (qEnvironmentVariableIsEmpty("DISPLAY") && qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY")) {
+    qputenv("QT_QPA_PLATFORM", "offscreen");
+  }
+}
+
+int runGui(int argc, char** argv, const std::string& phantom_file, const std::string& session_file) {
+  auto app = ensureApp(argc, argv);
+  MainWindow w;
+  QString err;
+  const bool ok = session_file.empty() ? w.loadPhantomFile(QString::fromStdString(phantom_file), &err)
+                                       : w.openSession(QString::fromStdString(session_file), &err);
+  if (!ok) {
+    std::cerr << "needlelab: " << err.toStdString() << '\n';
+    return 2;
+  }
+  w.show();
+  w.sliceView()->fitAll();
+  return QApplication::exec();
+}
+
+int runScreenshot(int argc, char** argv, const std::vector<std::string>& args) {
+  std::string phantom, session, out;
+  int steps = 0, width = 1500, height = 950;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    const bool has_value = i + 1 < args.size();
+    if (a == "--phantom" && has_value) {
+      phantom = args[++i];
+    } else if (a == "--session" && has_value) {
+      session = args[++i];
+    } else if (a == "--out" && has_value) {
+      out = args[++i];
+    } else if (a == "--steps" && has_value) {
+      steps = std::atoi(args[++i].c_str());
+    } else if (a == "--size" && has_value && std::sscanf(args[i + 1].c_str(), "%dx%d", &width, &height) == 2) {
+      ++i;
+    } else {
+      std::cerr << "needlelab screenshot: unknown or incomplete option '" << a
+                << "'\nUsage: needlelab screenshot (--phantom FILE | --session FILE) --out FILE.png "
+                   "[--steps N] [--size WxH]\n";
+      return 2;
+    }
+  }
+  if (out.empty() || (phantom.empty() == session.empty())) {
+    std::cerr << "needlelab screenshot: give --out and exactly one of --phantom, --session\n";
+    return 2;
+  }
+  auto app = ensureApp(argc, argv);
+  MainWindow w;
+  QString err;
+  const bool ok = session.empty() ? w.loadPhantomFile(QString::fromStdString(phantom), &err)
+                                  : w.openSession(QString::fromStdString(session), &err);
+  if (!ok) {
+    std::cerr << "needlelab screenshot: " << err.toStdString() << '\n';
+    return 2;
+  }
+  w.resize(width, height);
+  w.show();
+  waitFor([&] { return w.lastSnapshot().has_plan || w.selectedTarget() < 0; }, 10000);
+  for (int i = 0; i < steps; ++i) emit w.stepRequested();
+  waitFor([&] {
+    return static_cast<int>(w.liveSteps().size()) >= steps || w.lastSnapshot().stop != StopReason::kRunning;
+  }, 60000);
+  w.renderFrame();
+  w.sliceView()->fitAll();
+  QApplication::processEvents();
+  const QImage image = w.grab().toImage();
+  if (!image.save(QString::fromStdString(out), "PNG")) {
+    std::cerr << "needlelab screenshot: " << out << ": could not be written\n";
+    return 2;
+  }
+  std::cout << "screenshot written to " << out << " (" << image.width() << "x" << image.height() << ")\n";
+  return 0;
+}
+
+bool renderStudyPlots(const std::vector<RunResult>& results, const std::string& dir, std::string* error) {
+  auto app = ensureApp(g_argc, g_argv);
+  const QString plots = QDir(QString::fromStdString(dir)).filePath("plots");
+  if (!QDir().mkpath(plots)) {
+    if (error) *error = plots.toStdString() + ": cannot create directory";
+    return false;
+  }
+  for (const RunResult& r : results) {
+    ChartRun c;
+    c.label = QString::fromStdString(r.controller);
+    c.initial_inputs = r.initial_inputs;
+    c.steps = r.history;
+    c.start = r.history.empty() ? TipState::Zero() : r.history.front().y;
+    c.desired_path = r.plan.waypoints;
+    c.desired_path.push_back(r.plan.goal);
+    QString err;
+    if (!renderRunPlots(c, plots, QString::fromStdString(runFileStem(r)), &err)) {
+      if (error) *error = err.toStdString();
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace needlelab::ui

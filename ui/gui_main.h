@@ -1,0 +1,25 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "study/study.h"
+
+namespace needlelab::ui {
+
+/// Sets QT_QPA_PLATFORM=offscreen when there is no display (and no platform was asked for).
+void selectPlatformForHeadless();
+
+/// Opens the window on a phantom or a session file; returns the application's exit status.
+int runGui(int argc, char** argv, const std::string& phantom_file, const std::string& session_file);
+
+/// `needlelab screenshot (--phantom FILE | --session FILE) --out FILE.png [--steps N]
+/// [--size WxH]`: renders the main window offscreen, after N controller steps.
+int runScreenshot(int argc, char** argv, const std::vector<std::string>& args);
+
+/// Renders every run's tip and input charts to DIR/plots/<stem>_{tip,inputs,error}.{png,svg}
+/// with the window's chart code (offscreen). False with a message on failure.
+bool renderStudyPlots(const std::vector<RunResult>& results, const std::string& dir,
+                      std::string* error);
+
+}  // namespace needlelab::ui

@@ -1,0 +1,42 @@
+#pragma once
+
+#include <QColor>
+#include <QPointF>
+#include <QSize>
+#include <QString>
+#include <QVector>
+#include <memory>
+
+class QWidget;
+
+namespace needlelab::ui {
+
+/// Our plotting interface: the rest of the UI talks to this, never to Qt Charts, so that
+/// Qt Graphs or another backend can replace it. Series are replaced whole (one call per
+/// series per frame), never appended point by point.
+class Plot {
+ public:
+  virtual ~Plot() = default;
+  [[nodiscard]] virtual QWidget* widget() = 0;
+  virtual void setTitle(const QString& title) = 0;
+  /// Axis titles, with units, e.g. "depth x [mm]".
+  virtual void setAxisTitles(const QString& x, const QString& y) = 0;
+  /// Creates or replaces the series `id`.
+  virtual void setSeries(const QString& id, const QString& label, const QVector<QPointF>& points,
+                         const QColor& color, bool dashed = false) = 0;
+  virtual void clear() = 0;
+  [[nodiscard]] virtual int seriesCount() const = 0;
+  /// Points of series `id`, or -1 if there is none.
+  [[nodiscard]] virtual int pointCount(const QString& id) const = 0;
+  /// Writes PNG, SVG or PDF (by the file's suffix) at `size` pixels; false and a message
+  /// naming the file on failure.
+  virtual bool exportTo(const QString& file, QSize size, QString* error) = 0;
+};
+
+/// The Qt Charts backend.
+std::unique_ptr<Plot> makePlot(QWidget* parent = nullptr);
+
+/// Writes a widget's rendering as PNG, SVG or PDF by suffix (the slice view uses it too).
+bool exportWidget(QWidget* widget, const QString& file, QSize size, QString* error);
+
+}  // namespace needlelab::ui

@@ -1,0 +1,166 @@
+#include <QChart>
+#include <QChartView>
+#include <QFileInfo>
+#include <QLegend>
+#include <QLineSeries>
+#include <QMap>
+#include <QPainter>
+#include <QPdfWriter>
+#include <QPen>
+#include <QSvgGenerator>
+#include <QValueAxis>
+#include <algorithm>
+#include <filesystem>
+#include <limits>
+
+#include "plot/plot.h"
+
+namespace needlelab::ui {
+
+namespace {
+
+class QtChartsPlot final : public Plot {
+ public:
+  explicit QtChartsPlot(QWidget* parent) : chart_(new QChart), view_(new QChartView(chart_, parent)) {
+    view_->setRenderHint(QPainter::Antialiasing);
+    chart_->addAxis(x_, Qt::AlignBottom);
+    chart_->addAxis(y_, Qt::AlignLeft);
+    chart_->legend()->setAlignment(Qt::AlignBottom);
+    chart_->setMargins(QMargins(4, 4, 4, 4));
+    x_->setLabelFormat("%.3g");
+    y_->setLabelFormat("%.3g");
+  }
+
+  QWidget* widget() override { return view_; }
+  void setTitle(const QString& title) override { chart_->setTitle(title); }
+  void setAxisTitles(const QString& x, const QString& y) override {
+    x_->setTitleText(x);
+    y_->setTitleText(y);
+  }
+
+  void setSeries(const QString& id, const QString& label, const QVector<QPointF>& points,
+                 const QColor& color, bool dashed) override {
+    QLineSeries* s = series_.value(id, nullptr);
+    if (!s) {
+      s = new QLineSeries;
+      chart_->addSeries(s);
+      s->attachAxis(x_);
+      s->attachAxis(y_);
+      series_.insert(id, s);
+    }
+    s->setName(label);
+    QPen pen(color);
+    pen.setWidthF(2.0);
+    if (dashed) pen.setStyle(Qt::DashLine);
+    s->setPen(pen);
+    s->replace(points);
+    rescale();
+  }
+
+  void clear() override {
+    chart_->removeAllSeries();
+    series_.clear();
+    rescale();
+  }
+  int seriesCount() const override { return static_cast<int>(series_.size()); }
+  int pointCount(const QString& id) const override {
+    const QLineSeries* s = series_.value(id, nullptr);
+    return s ? static_cast<int>(s->count()) : -1;
+  }
+  bool exportTo(const QString& file, QSize size, QString* error) override {
+    return exportWidget(view_, file, size, error);
+  }
+
+ private:
+  // Axes span every series with a 5 % margin (and never collapse to a point).
+  void rescale() {
+    double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+    for (const QLineSeries* s : series_) {
+      for (const QPointF& p : s->points()) {
+        x0 = std::min(x0, p.x());
+        x1 = std::max(x1, p.x());
+        y0 = std::min(y0, p.y());
+        y1 = std::max(y1, p.y());
+      }
+    }
+    if (!(x1 >= x0)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+    auto pad = [](double& a, double& b) {
+      const double m = std::max(0.05 * (b - a), 1e-3 * std::max(1.0, std::abs(a)));
+      a -= m;
+      b += m;
+    };
+    pad(x0, x1);
+    pad(y0, y1);
+    x_->setRange(x0, x1);
+    y_->setRange(y0, y1);
+    x_->applyNiceNumbers();
+    y_->applyNiceNumbers();
+  }
+
+  QChart* chart_;
+  QChartView* view_;
+  QValueAxis* x_ = new QValueAxis;
+  QValueAxis* y_ = new QValueAxis;
+  QMap<QString, QLineSeries*> series_;
+};
+
+}  // namespace
+
+std::unique_ptr<Plot> makePlot(QWidget* parent) { return std::make_unique<QtChartsPlot>(parent); }
+
+bool exportWidget(QWidget* widget, const QString& file, QSize size, QString* error) {
+  const QString suffix = QFileInfo(file).suffix().toLower();
+  const QSize old = widget->size();
+  widget->resize(size);
+  bool ok = true;
+  QString tmp = file + ".tmp." + suffix;
+  if (suffix == "png") {
+    QImage image(size, QImage::Format_ARGB32);
+    image.fill(Qt::white);
+    QPainter p(&image);
+    widget->render(&p);
+    p.end();
+    ok = image.save(tmp, "PNG");
+  } else if (suffix == "svg") {
+    QSvgGenerator gen;
+    gen.setFileName(tmp);
+    gen.setSize(size);
+    gen.setViewBox(QRect(QPoint(0, 0), size));
+    gen.setTitle(QFileInfo(file).completeBaseName());
+    QPainter p;
+    ok = p.begin(&gen);
+    if (ok) {
+      widget->render(&p);
+      p.end();
+    }
+  } else if (suffix == "pdf") {
+    QPdfWriter pdf(tmp);
+    pdf.setPageSize(QPageSize(QSizeF(size), QPageSize::Point));
+    pdf.setResolution(72);
+    pdf.setPageMargins(QMarginsF(0, 0, 0, 0));
+    QPainter p;
+    ok = p.begin(&pdf);
+    if (ok) {
+      widget->render(&p);
+      p.end();
+    }
+  } else {
+    widget->resize(old);
+    if (error) *error = file + ": unknown format '" + suffix + "' (use .png, .svg or .pdf)";
+    return false;
+  }
+  widget->resize(old);
+  // Atomic: the file appears complete or not at all.
+  if (ok) {
+    std::error_code ec;
+    std::filesystem::rename(tmp.toStdString(), file.toStdString(), ec);
+    ok = !ec;
+  }
+  if (!ok) {
+    QFile::remove(tmp);
+    if (error) *error = file + ": could not be written";
+  }
+  return ok;
+}
+
+}  // namespace needlelab::ui

@@ -1,0 +1,115 @@
+#include "sim_worker.h"
+
+#include <QTimer>
+
+#include "sim/insertion.h"
+
+namespace needlelab::ui {
+
+SimWorker::SimWorker() {
+  qRegisterMetaType<SimSnapshot>();
+  qRegisterMetaType<Phantom>();
+  qRegisterMetaType<Task>();
+  qRegisterMetaType<ControllerSettings>();
+}
+
+SimWorker::~SimWorker() = default;
+
+void SimWorker::configure(const Phantom& phantom, int target_id, Task task,
+                          const ControllerSettings& settings) {
+  if (!timer_) {
+    timer_ = new QTimer(this);
+    timer_->setSingleShot(true);
+    connect(timer_, &QTimer::timeout, this, &SimWorker::tick);
+  }
+  running_ = false;
+  timer_->stop();
+  ++generation_;
+  run_.reset();
+  try {
+    plant_ = std::make_unique<NeedleModel>(phantom.scene);
+    const Target* target = phantom.findTarget(target_id);
+    if (!target) {
+      // No target: show the straight needle at the skin.
+      SimSnapshot s;
+      s.generation = generation_;
+      const SimState st = plant_->initialState(0.0);
+      s.needle = plant_->shape(st);
+      s.start = plant_->tip(st);
+      s.initial_inputs = st.inputs;
+      emit snapshot(s);
+      return;
+    }
+    run_ = std::make_unique<ControlRun>(*plant_, planTarget(*plant_, *target), task, settings);
+  } catch (const std::exception& e) {
+    emit failed(QString::fromStdString(e.what()));
+    return;
+  }
+  publish({});
+}
+
+void SimWorker::publish(std::vector<StepRecord> new_steps) {
+  SimSnapshot s;
+  s.generation = generation_;
+  s.running = running_;
+  if (run_) {
+    s.has_plan = true;
+    s.plan = run_->plan();
+    s.needle = plant_->shape(run_->plantState());
+    s.rest_path = run_->plantState().rest_path.points();
+    s.initial_inputs = run_->initialInputs();
+    s.start = run_->history().empty() ? plant_->tip(run_->plantState()) : run_->history().front().y;
+    s.new_steps = std::move(new_steps);
+    s.total_steps = static_cast<int>(run_->history().size());
+    s.stop = run_->stopReason();
+    if (run_->finished() && !run_->history().empty()) {
+      s.message = QString(stopReasonName(s.stop)) +
+                  (run_->history().back().message.empty()
+                       ? QString()
+                       : ": " + QString::fromStdString(run_->history().back().message));
+    }
+    s.broyden = run_->broydenJacobian();
+    // The nominal model's Jacobian at the plant's state, beside the controller's own.
+    Workspace ws = plant_->makeWorkspace();
+    SimState st = run_->plantState();
+    if (!plant_->tipJacobian(st, ws, s.model_j)) s.model_j.setZero();
+  }
+  emit snapshot(s);
+}
+
+void SimWorker::step() {
+  if (!run_ || run_->finished()) return;
+  const StepRecord r = run_->step();
+  if (run_->finished()) running_ = false;
+  publish({r});
+}
+
+void SimWorker::run(int interval_ms) {
+  if (!run_ || run_->finished()) return;
+  running_ = true;
+  timer_->setInterval(std::max(0, interval_ms));
+  timer_->start();
+}
+
+void SimWorker::tick() {
+  if (!running_ || !run_) return;
+  step();
+  if (running_) timer_->start();
+}
+
+void SimWorker::pause() {
+  running_ = false;
+  if (timer_) timer_->stop();
+  if (run_) publish({});
+}
+
+void SimWorker::reset() {
+  running_ = false;
+  if (timer_) timer_->stop();
+  if (!run_) return;
+  ++generation_;
+  run_->reset();
+  publish({});
+}
+
+}  // namespace needlelab::ui

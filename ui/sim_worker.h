@@ -1,0 +1,71 @@
+#pragma once
+
+#include <QObject>
+#include <QString>
+#include <memory>
+
+#include "control/controller.h"
+#include "io/phantom.h"
+
+class QTimer;
+
+namespace needlelab::ui {
+
+/// What the simulation thread hands the window after each change: a copy, so that the
+/// window renders without holding any lock.
+struct SimSnapshot {
+  int generation = 0;                 ///< Bumped on every new scene or reset.
+  bool has_plan = false;
+  TargetPlan plan;
+  NeedleShape needle;
+  std::vector<ContactPoint> rest_path;
+  TipState start = TipState::Zero();
+  Inputs initial_inputs = Inputs::Zero();
+  std::vector<StepRecord> new_steps;  ///< Steps since the previous snapshot.
+  int total_steps = 0;
+  StopReason stop = StopReason::kRunning;
+  QString message;                    ///< Stop reason or error, human-readable.
+  Eigen::Matrix3d broyden = Eigen::Matrix3d::Zero();  ///< Data-driven estimate (if any).
+  Eigen::Matrix3d model_j = Eigen::Matrix3d::Zero();  ///< The nominal model's J here.
+  bool running = false;
+};
+
+/// Owns the plant and the controller of the current plan and advances them on its own
+/// thread. Requests arrive as queued slot calls and are applied between steps.
+class SimWorker : public QObject {
+  Q_OBJECT
+
+ public:
+  SimWorker();
+  ~SimWorker() override;
+
+ public slots:
+  /// New phantom, target, task or controller: plans the target and resets the run.
+  void configure(const needlelab::Phantom& phantom, int target_id, needlelab::Task task,
+                 const needlelab::ControllerSettings& settings);
+  void step();
+  void run(int interval_ms);
+  void pause();
+  void reset();
+
+ signals:
+  void snapshot(const needlelab::ui::SimSnapshot& s);
+  void failed(const QString& message);
+
+ private:
+  void tick();
+  void publish(std::vector<StepRecord> new_steps);
+
+  std::unique_ptr<NeedleModel> plant_;
+  std::unique_ptr<ControlRun> run_;
+  QTimer* timer_ = nullptr;
+  int generation_ = 0;
+  bool running_ = false;
+};
+
+}  // namespace needlelab::ui
+
+Q_DECLARE_METATYPE(needlelab::ui::SimSnapshot)
+Q_DECLARE_METATYPE(needlelab::Phantom)
+Q_DECLARE_METATYPE(needlelab::Task)
+Q_DECLARE_METATYPE(needlelab::ControllerSettings)
