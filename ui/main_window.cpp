@@ -102,12 +102,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   // Frame timer: render what arrived since the last frame.
   frame_timer_ = new QTimer(this);
   frame_timer_->setInterval(kFrameMs);
-  connect(frame_timer_, &QTimer::timeout, this, [this] {
-    const qint64 now = QDateTime::currentMSecsSinceEpoch();
-    if (last_frame_ms_ > 0) max_frame_gap_ms_ = std::max<double>(max_frame_gap_ms_, now - last_frame_ms_);
-    last_frame_ms_ = now;
-    renderFrame();
-  });
+  connect(frame_timer_, &QTimer::timeout, this, &MainWindow::renderFrame);
   frame_timer_->start();
 
   connect(undo_, &QUndoStack::cleanChanged, this, [this] { updateTitle(); });
@@ -778,9 +773,31 @@ void MainWindow::onSnapshot(const SimSnapshot& s) {
   frame_dirty_ = true;
 }
 
+void MainWindow::startLatencyProbe() {
+  // A 5 ms timer: the longest gap between its ticks is the longest event-loop stall.
+  if (!probe_timer_) {
+    probe_timer_ = new QTimer(this);
+    probe_timer_->setInterval(5);
+    probe_timer_->setTimerType(Qt::PreciseTimer);
+    connect(probe_timer_, &QTimer::timeout, this, [this] {
+      const qint64 now = QDateTime::currentMSecsSinceEpoch();
+      if (last_probe_ms_ > 0) max_stall_ms_ = std::max<double>(max_stall_ms_, now - last_probe_ms_);
+      last_probe_ms_ = now;
+    });
+  }
+  max_stall_ms_ = 0.0;
+  last_probe_ms_ = 0;
+  probe_timer_->start();
+}
+
+void MainWindow::stopLatencyProbe() {
+  if (probe_timer_) probe_timer_->stop();
+}
+
 void MainWindow::renderFrame() {
   if (!frame_dirty_) return;
   frame_dirty_ = false;
+
   // Slice overlay.
   SliceOverlay o;
   o.needle = snapshot_.needle;

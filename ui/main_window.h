@@ -85,9 +85,11 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] const std::vector<RunResult>& studyResults() const { return study_results_; }
   /// Renders pending snapshots now (the frame timer does it every 30 ms).
   void renderFrame();
-  /// Largest gap between frame-timer ticks seen so far, ms (event-loop responsiveness).
-  [[nodiscard]] double maxFrameGapMs() const { return max_frame_gap_ms_; }
-  void resetFrameGap() { max_frame_gap_ms_ = 0.0; }
+  /// Event-loop responsiveness: between start and stop, the longest gap between the ticks
+  /// of a 5 ms timer (ms), i.e. the longest time the window could not react.
+  void startLatencyProbe();
+  void stopLatencyProbe();
+  [[nodiscard]] double maxStallMs() const { return max_stall_ms_; }
 
  signals:
   void configureRequested(const needlelab::Phantom& phantom, int target_id, needlelab::Task task,
@@ -157,8 +159,9 @@ class MainWindow : public QMainWindow {
   std::vector<RunTrace> kept_runs_;
   bool frame_dirty_ = false;
   QTimer* frame_timer_ = nullptr;
-  qint64 last_frame_ms_ = 0;
-  double max_frame_gap_ms_ = 0.0;
+  QTimer* probe_timer_ = nullptr;
+  qint64 last_probe_ms_ = 0;
+  double max_stall_ms_ = 0.0;
 
   std::thread study_thread_;
   std::atomic<bool> study_cancel_{false};

@@ -26,9 +26,7 @@ QColor RunCharts::color(int i) {
 }
 
 void RunCharts::show(const std::vector<ChartRun>& runs) {
-  tip_->clear();
-  inputs_->clear();
-  error_->clear();
+  QStringList tip_ids, input_ids, error_ids;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const ChartRun& r = runs[i];
     const QColor c = color(static_cast<int>(i));
@@ -43,11 +41,20 @@ void RunCharts::show(const std::vector<ChartRun>& runs) {
     }
     for (const TipState& d : r.desired_path) desired.append({d[0], d[1]});
     tip_->setSeries("tip" + id, r.label + ": tip", tip, c);
-    if (!desired.isEmpty()) tip_->setSeries("desired" + id, r.label + ": desired", desired, c.lighter(150), true);
+    tip_ids << "tip" + id;
+    if (!desired.isEmpty()) {
+      tip_->setSeries("desired" + id, r.label + ": desired", desired, c.lighter(150), true);
+      tip_ids << "desired" + id;
+    }
     inputs_->setSeries("base" + id, r.label + ": base", base, c);
     inputs_->setSeries("template" + id, r.label + ": template", templ, c, true);
+    input_ids << "base" + id << "template" + id;
     error_->setSeries("error" + id, r.label, err, c);
+    error_ids << "error" + id;
   }
+  tip_->finishFrame(tip_ids);
+  inputs_->finishFrame(input_ids);
+  error_->finishFrame(error_ids);
 }
 
 bool RunCharts::exportAll(const QString& dir, const QString& stem, const QStringList& formats,

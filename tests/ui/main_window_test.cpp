@@ -135,16 +135,17 @@ TEST_F(MainWindowTest, StepUpdatesChartsAndLiveValues) {
 TEST_F(MainWindowTest, MechanicsBasedRunReachesTarget9AndTheGuiStaysResponsive) {
   w_->controllerCombo()->setCurrentIndex(2);  // mechanics-based
   ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().has_plan && w_->liveSteps().empty(); }));
-  w_->resetFrameGap();
+  w_->startLatencyProbe();
   QTest::mouseClick(w_->runButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().stop != StopReason::kRunning; }, 60000));
+  w_->stopLatencyProbe();
   EXPECT_EQ(w_->lastSnapshot().stop, StopReason::kGoalReached);
   EXPECT_LE(w_->liveSteps().back().err_mm, 0.25);
-  // Reported, not asserted: the longest gap between 30 ms frame ticks during the run.
+  // Reported, not asserted (speed is measured, not a unit-test verdict).
   std::cout << "[ measure ] point stabilisation of target 9 (mechanics-based, "
-            << w_->liveSteps().size() << " steps): longest event-loop gap "
-            << w_->maxFrameGapMs() << " ms\n";
-  ::testing::Test::RecordProperty("max_frame_gap_ms", std::to_string(w_->maxFrameGapMs()));
+            << w_->liveSteps().size() << " steps, live plotting): longest event-loop stall "
+            << w_->maxStallMs() << " ms\n";
+  ::testing::Test::RecordProperty("max_stall_ms", std::to_string(w_->maxStallMs()));
 }
 
 TEST_F(MainWindowTest, SaveAndReopenGiveTheSameSession) {

@@ -4,6 +4,7 @@
 #include <QPointF>
 #include <QSize>
 #include <QString>
+#include <QStringList>
 #include <QVector>
 #include <memory>
 
@@ -21,9 +22,12 @@ class Plot {
   virtual void setTitle(const QString& title) = 0;
   /// Axis titles, with units, e.g. "depth x [mm]".
   virtual void setAxisTitles(const QString& x, const QString& y) = 0;
-  /// Creates or replaces the series `id`.
+  /// Creates or replaces the series `id` (axes follow at finishFrame()).
   virtual void setSeries(const QString& id, const QString& label, const QVector<QPointF>& points,
                          const QColor& color, bool dashed = false) = 0;
+  /// Ends a frame of setSeries calls: removes every series not in `keep` and rescales the
+  /// axes to the data. Re-using series between frames keeps a frame to a few milliseconds.
+  virtual void finishFrame(const QStringList& keep) = 0;
   virtual void clear() = 0;
   [[nodiscard]] virtual int seriesCount() const = 0;
   /// Points of series `id`, or -1 if there is none.

@@ -48,12 +48,22 @@ class QtChartsPlot final : public Plot {
       s->attachAxis(y_);
       series_.insert(id, s);
     }
-    s->setName(label);
+    if (s->name() != label) s->setName(label);
     QPen pen(color);
     pen.setWidthF(2.0);
     if (dashed) pen.setStyle(Qt::DashLine);
-    s->setPen(pen);
+    if (s->pen() != pen) s->setPen(pen);
     s->replace(points);
+  }
+
+  void finishFrame(const QStringList& keep) override {
+    for (const QString& id : series_.keys()) {
+      if (!keep.contains(id)) {
+        QLineSeries* s = series_.take(id);
+        chart_->removeSeries(s);
+        delete s;
+      }
+    }
     rescale();
   }
 
@@ -72,7 +82,9 @@ class QtChartsPlot final : public Plot {
   }
 
  private:
-  // Axes span every series with a 5 % margin (and never collapse to a point).
+  // Axes span every series with a 5 % margin (never collapsing to a point). They change only
+  // when the data leave the current range or fill less than half of it: a relayout of the
+  // chart is the expensive part of a frame.
   void rescale() {
     double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
     for (const QLineSeries* s : series_) {
@@ -84,17 +96,19 @@ class QtChartsPlot final : public Plot {
       }
     }
     if (!(x1 >= x0)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
-    auto pad = [](double& a, double& b) {
-      const double m = std::max(0.05 * (b - a), 1e-3 * std::max(1.0, std::abs(a)));
-      a -= m;
-      b += m;
-    };
-    pad(x0, x1);
-    pad(y0, y1);
-    x_->setRange(x0, x1);
-    y_->setRange(y0, y1);
-    x_->applyNiceNumbers();
-    y_->applyNiceNumbers();
+    fit(x_, x0, x1);
+    fit(y_, y0, y1);
+  }
+
+  static void fit(QValueAxis* axis, double lo, double hi) {
+    const double m = std::max(0.05 * (hi - lo), 1e-3 * std::max(1.0, std::abs(lo)));
+    lo -= m;
+    hi += m;
+    const bool outside = lo < axis->min() || hi > axis->max();
+    const bool loose = (hi - lo) < 0.5 * (axis->max() - axis->min());
+    if (!outside && !loose) return;
+    axis->setRange(lo, hi);
+    axis->applyNiceNumbers();
   }
 
   QChart* chart_;
