@@ -611,10 +611,11 @@ void MainWindow::refreshTargets() {
                        .arg(t.name.empty() ? QString() : " " + QString::fromStdString(t.name))
                        .arg(t.depth_mm, 0, 'f', 2)
                        .arg(t.y_mm, 0, 'f', 2);
-    if (snapshot_.has_plan && snapshot_.plan.target.id == t.id) {
-      const double hole = std::round(snapshot_.plan.y_entry_mm / kHolePitchMm) * kHolePitchMm;
-      line += QString(", entry %1 mm (hole %2 mm)").arg(snapshot_.plan.y_entry_mm, 0, 'f', 2).arg(hole, 0, 'f', 0);
-      info[t.id] = {snapshot_.plan.y_entry_mm, hole};
+    const auto entry = snapshot_.entry_offsets_mm.find(t.id);
+    if (entry != snapshot_.entry_offsets_mm.end()) {
+      const double hole = std::round(entry->second / kHolePitchMm) * kHolePitchMm;
+      line += QString(", entry %1 mm (hole %2 mm)").arg(entry->second, 0, 'f', 2).arg(hole, 0, 'f', 0);
+      info[t.id] = {entry->second, hole};
     }
     auto* item = new QListWidgetItem(line, target_list_);
     item->setData(Qt::UserRole, t.id);

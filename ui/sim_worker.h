@@ -2,6 +2,7 @@
 
 #include <QObject>
 #include <QString>
+#include <map>
 #include <memory>
 
 #include "control/controller.h"
@@ -28,6 +29,7 @@ struct SimSnapshot {
   Eigen::Matrix3d broyden = Eigen::Matrix3d::Zero();  ///< Data-driven estimate (if any).
   Eigen::Matrix3d model_j = Eigen::Matrix3d::Zero();  ///< The nominal model's J here.
   bool running = false;
+  std::map<int, double> entry_offsets_mm;  ///< Planned y_entry of every target.
 };
 
 /// Owns the plant and the controller of the current plan and advances them on its own
@@ -58,6 +60,7 @@ class SimWorker : public QObject {
 
   std::unique_ptr<NeedleModel> plant_;
   std::unique_ptr<ControlRun> run_;
+  std::map<int, double> entry_offsets_;
   QTimer* timer_ = nullptr;
   int generation_ = 0;
   bool running_ = false;

@@ -4,13 +4,19 @@
 
 namespace needlelab {
 
+namespace {
+constexpr double kDepthToleranceMm = 1e-9;
+}  // namespace
+
 InsertionTrace traceStraightInsertion(const NeedleModel& model, const std::vector<double>& depths_mm,
                                       double y_entry_mm, Workspace& ws) {
   InsertionTrace out;
   out.final_state = model.initialState(y_entry_mm);
   out.report.converged = true;
   for (double depth : depths_mm) {
-    if (!(depth >= model.tip(out.final_state)[0])) {
+    // Equal depths are allowed (two targets at one depth): x_tip = x_base + L may exceed the
+    // previous depth by rounding.
+    if (!(depth >= model.tip(out.final_state)[0] - kDepthToleranceMm)) {
       throw std::invalid_argument("straight insertion: depths must be finite and ascending from "
                                   "the skin");
     }

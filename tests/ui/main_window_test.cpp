@@ -74,6 +74,14 @@ TEST_F(MainWindowTest, ClickOnTheSliceAddsATargetAndUndoRemovesIt) {
   EXPECT_TRUE(w_->isWindowModified());
 }
 
+TEST_F(MainWindowTest, EveryTargetShowsItsEntryOffsetAndHole) {
+  const auto& offsets = w_->lastSnapshot().entry_offsets_mm;
+  ASSERT_EQ(offsets.size(), 12u);
+  // Same insertion, stopped at other depths on the way: equal to the solver tolerance.
+  EXPECT_NEAR(offsets.at(9), w_->lastSnapshot().plan.y_entry_mm, 1e-6);  // target 9 is selected
+  EXPECT_GT(offsets.at(1), offsets.at(9));  // deeper targets deflect more: enter further up
+}
+
 TEST_F(MainWindowTest, ATargetOutsideTheTissueIsRefused) {
   const std::size_t before = w_->phantom().targets.size();
   clickAtMm(-10.0, 0.0);

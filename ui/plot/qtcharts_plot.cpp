@@ -102,8 +102,10 @@ class QtChartsPlot final : public Plot {
 
   static void fit(QValueAxis* axis, double lo, double hi) {
     const double m = std::max(0.05 * (hi - lo), 1e-3 * std::max(1.0, std::abs(lo)));
+    const bool non_negative = lo >= 0.0;
     lo -= m;
     hi += m;
+    if (non_negative) lo = std::max(lo, 0.0);  // steps and depths start at 0, not below
     const bool outside = lo < axis->min() || hi > axis->max();
     const bool loose = (hi - lo) < 0.5 * (axis->max() - axis->min());
     if (!outside && !loose) return;

@@ -22,6 +22,15 @@ TEST(Insertion, TraceSamplesEachDepthAndMatchesSingleInsertions) {
   EXPECT_NEAR(trace.tips[2][0], 69.02, 1e-9);
 }
 
+TEST(Insertion, AcceptsRepeatedDepths) {
+  // Targets 4 and 12 of the prostate phantom share a depth.
+  const NeedleModel model(testing::prostateScene());
+  Workspace ws = model.makeWorkspace();
+  const InsertionTrace trace = traceStraightInsertion(model, {30.62, 40.22, 40.22, 54.62}, 0.0, ws);
+  ASSERT_EQ(trace.tips.size(), 4u);
+  EXPECT_DOUBLE_EQ(trace.tips[1][1], trace.tips[2][1]);
+}
+
 TEST(Insertion, RejectsDescendingDepths) {
   const NeedleModel model(testing::prostateScene());
   Workspace ws = model.makeWorkspace();
