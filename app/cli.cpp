@@ -15,8 +15,10 @@
 #include "io/phantom.h"
 #include "sim/insertion.h"
 #include "study/study.h"
+#include "calibrate/calibrate.h"
 
 #include <unistd.h>
+#include <filesystem>
 #include <chrono>
 #include <cstdio>
 
@@ -221,6 +223,61 @@ std::vector<std::string> splitList(const std::string& text) {
   return out;
 }
 
+CalibrationPlotter& calibrationPlotter() {
+  static CalibrationPlotter plotter;
+  return plotter;
+}
+
+/// calibrate: fit phantom parameters to measured straight insertions.
+int runCalibrateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  const Options opt(args, {"--phantom", "--data", "--fit", "--out", "--report", "--max-iterations"},
+                    {"--quiet"});
+  const std::string file = opt.text("--phantom", NEEDLELAB_DEFAULT_PHANTOM);
+  const auto data_file = opt.value("--data");
+  const auto out_file = opt.value("--out");
+  if (!data_file) throw UsageError("--data is required");
+  if (!out_file) throw UsageError("--out is required");
+  const Phantom phantom = loadPhantom(file);
+  const MeasurementSet data = loadMeasurements(*data_file, phantom.scene);
+  std::vector<FitParameter> fit;
+  try {
+    fit = parseFitList(opt.text("--fit", "bevel,mu-scale"), phantom.scene);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  CalibrationOptions options;
+  if (const auto it = opt.value("--max-iterations")) options.max_iterations = parseInt("--max-iterations", *it);
+  const bool quiet = opt.flag("--quiet");
+  options.progress = [&](int iteration, double rms) {
+    if (!quiet) err << "calibrate: iteration " << iteration << ", residual RMS " << rms << " mm\n";
+    return true;
+  };
+  const CalibrationReport report = calibrate(phantom, data, fit, options);
+  Phantom calibrated = report.calibrated;
+  calibrated.name = phantom.name + " (calibrated to " + std::filesystem::path(*data_file).filename().string() + ")";
+  savePhantom(calibrated, *out_file);
+  out << calibrationReportText(report);
+  if (const auto dir = opt.value("--report")) {
+    std::filesystem::create_directories(*dir);
+    writeFileAtomically(std::filesystem::path(*dir) / "calibration.txt", calibrationReportText(report));
+    writeFileAtomically(std::filesystem::path(*dir) / "calibration.json",
+                        calibrationReportJson(report).dump(2) + "\n");
+    std::string plot_error;
+    if (calibrationPlotter() && !calibrationPlotter()(report, *dir, &plot_error)) {
+      err << "needlelab: plot: " << plot_error << '\n';
+      return kExitUsage;
+    }
+    out << "report written to " << *dir << " (calibration.txt, calibration.json"
+        << (calibrationPlotter() ? ", calibration.png, calibration.svg" : "") << ")\n";
+  }
+  out << "calibrated phantom written to " << *out_file << '\n';
+  if (!report.converged) {
+    err << "needlelab: calibration stopped without converging: " << report.stop_reason << '\n';
+    return kExitNotConverged;
+  }
+  return kExitOk;
+}
+
 StudyPlotter& studyPlotter() {
   static StudyPlotter plotter;
   return plotter;
@@ -305,6 +362,7 @@ int runStudyCommand(const std::vector<std::string>& args, std::ostream& out, std
 }  // namespace
 
 void setStudyPlotter(StudyPlotter plotter) { studyPlotter() = std::move(plotter); }
+void setCalibrationPlotter(CalibrationPlotter plotter) { calibrationPlotter() = std::move(plotter); }
 
 std::string usage() {
   return R"(NeedleLab: simulate and steer bevel-tip needles through layered tissue.
@@ -322,6 +380,8 @@ Usage:
       Insert straight as above, then move base and template laterally and solve.
   needlelab study --out DIR [options]
       The 12-core biopsy study: every target x task x controller, run headless on all cores.
+  needlelab calibrate --data FILE.csv --out FILE.json [options]
+      Fit phantom parameters to measured straight insertions (Levenberg-Marquardt).
   needlelab --help
       This text.
 
@@ -352,12 +412,24 @@ Options of study:
   --plots            also render each run's tip, input and error charts (offscreen) to
                      DIR/plots/<target>_<task>_<controller>_{tip,inputs,error}.{png,svg}
 
+Options of calibrate:
+  --phantom FILE     phantom to start from (default: the bundled prostate phantom)
+  --data FILE.csv    measurements: columns depth_mm,y_mm (tip) or depth_mm,x_mm,y_mm (shape
+                     points), optionally slope, insertion, y_entry_mm
+  --fit LIST         bevel, mu-scale, mu:LAYER, alpha:LAYER (default bevel,mu-scale);
+                     moduli are fitted as log-scales, so they stay positive
+  --out FILE.json    the calibrated phantom (written atomically)
+  --report DIR       also write calibration.txt, calibration.json and the plot of measured
+                     against simulated deflection (calibration.png, calibration.svg)
+  --max-iterations N Levenberg-Marquardt iterations (default 50)
+  --quiet            no progress lines
+
 Exit status: 0 success, 2 bad arguments or input file, 3 solver did not converge.
 )";
 }
 
 bool isSubcommand(const std::string& name) {
-  return name == "insert" || name == "solve" || name == "study";
+  return name == "insert" || name == "solve" || name == "study" || name == "calibrate";
 }
 
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -371,9 +443,12 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     }
     if (args[0] == "insert" || args[0] == "solve") return runInsertOrSolve(args, out, err);
     if (args[0] == "study") return runStudyCommand(args, out, err);
+    if (args[0] == "calibrate") return runCalibrateCommand(args, out, err);
     throw UsageError("unknown subcommand '" + args[0] + "'");
   } catch (const UsageError& e) {
     err << "needlelab: " << e.what() << "\nTry 'needlelab --help'.\n";
+  } catch (const MeasurementError& e) {
+    err << "needlelab: invalid measurements: " << e.what() << '\n';
   } catch (const PhantomError& e) {
     err << "needlelab: invalid phantom: " << e.what() << '\n';
   } catch (const std::exception& e) {

@@ -7,6 +7,7 @@
 
 namespace needlelab {
 struct RunResult;
+struct CalibrationReport;
 }
 
 namespace needlelab::cli {
@@ -21,6 +22,11 @@ inline constexpr int kExitNotConverged = 3;    ///< The solver or a run did not 
 using StudyPlotter = std::function<bool(const std::vector<needlelab::RunResult>&,
                                         const std::string& dir, std::string* error)>;
 void setStudyPlotter(StudyPlotter plotter);
+
+/// Renders a calibration's measured-against-simulated plot into a directory.
+using CalibrationPlotter = std::function<bool(const needlelab::CalibrationReport&,
+                                              const std::string& dir, std::string* error)>;
+void setCalibrationPlotter(CalibrationPlotter plotter);
 
 /// Runs a subcommand (`insert`, `solve`, ...) with its arguments (args[0] is the subcommand).
 /// Returns the exit status; all output goes to out and err.

@@ -18,5 +18,6 @@ int main(int argc, char** argv) {
   if (args.size() == 2 && args[0] == "--session") return ui::runGui(argc, argv, {}, args[1]);
   if (args[0] == "screenshot") return ui::runScreenshot(argc, argv, args);
   needlelab::cli::setStudyPlotter(&ui::renderStudyPlots);
+  needlelab::cli::setCalibrationPlotter(&ui::renderCalibrationPlot);
   return needlelab::cli::run(args, std::cout, std::cerr);
 }

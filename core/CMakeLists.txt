@@ -9,6 +9,8 @@ add_library(needlelab_core
   control/plan.cpp
   control/controller.cpp
   study/study.cpp
+  calibrate/measurements.cpp
+  calibrate/calibrate.cpp
   io/atomic_file.cpp
   io/phantom_io.cpp
   io/session_io.cpp

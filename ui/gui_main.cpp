@@ -148,3 +148,41 @@ bool renderStudyPlots(const std::vector<RunResult>& results, const std::string& 
 }
 
 }  // namespace needlelab::ui
+
+#include "calibrate/calibrate.h"
+#include "plot/plot.h"
+
+namespace needlelab::ui {
+
+void showCalibration(Plot& plot, const CalibrationReport& report) {
+  plot.setTitle("Measured against simulated deflection");
+  plot.setAxisTitles("position along x [mm] (tip depth or shape point)", "deflection y [mm]");
+  QVector<QPointF> measured, before, after;
+  std::vector<ResidualRow> rows = report.rows;
+  std::stable_sort(rows.begin(), rows.end(), [](const ResidualRow& a, const ResidualRow& b) { return a.x_mm < b.x_mm; });
+  for (const ResidualRow& r : rows) {
+    measured.append({r.x_mm, r.measured_mm});
+    before.append({r.x_mm, r.simulated_before_mm});
+    after.append({r.x_mm, r.simulated_after_mm});
+  }
+  plot.setSeries("measured", "measured", measured, QColor(0, 0, 0), SeriesStyle::kMarkers);
+  plot.setSeries("before", "simulated, before", before, QColor(214, 39, 40), SeriesStyle::kDashed);
+  plot.setSeries("after", "simulated, calibrated", after, QColor(31, 119, 180));
+  plot.finishFrame({"measured", "before", "after"});
+}
+
+bool renderCalibrationPlot(const CalibrationReport& report, const std::string& dir, std::string* error) {
+  auto app = ensureApp(g_argc, g_argv);
+  auto plot = makePlot();
+  showCalibration(*plot, report);
+  for (const char* ext : {"png", "svg"}) {
+    QString err;
+    if (!plot->exportTo(QDir(QString::fromStdString(dir)).filePath(QString("calibration.") + ext), QSize(900, 600), &err)) {
+      if (error) *error = err.toStdString();
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace needlelab::ui

@@ -23,3 +23,19 @@ bool renderStudyPlots(const std::vector<RunResult>& results, const std::string& 
                       std::string* error);
 
 }  // namespace needlelab::ui
+
+namespace needlelab {
+struct CalibrationReport;
+}
+
+namespace needlelab::ui {
+
+/// Plots measured against simulated deflection (before and after) of a calibration to
+/// DIR/calibration.png and DIR/calibration.svg.
+bool renderCalibrationPlot(const CalibrationReport& report, const std::string& dir, std::string* error);
+
+class Plot;
+/// Fills a plot with a calibration's measured, initial and calibrated deflections.
+void showCalibration(Plot& plot, const CalibrationReport& report);
+
+}  // namespace needlelab::ui

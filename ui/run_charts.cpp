@@ -43,11 +43,11 @@ void RunCharts::show(const std::vector<ChartRun>& runs) {
     tip_->setSeries("tip" + id, r.label + ": tip", tip, c);
     tip_ids << "tip" + id;
     if (!desired.isEmpty()) {
-      tip_->setSeries("desired" + id, r.label + ": planned path", desired, c.lighter(150), true);
+      tip_->setSeries("desired" + id, r.label + ": planned path", desired, c.lighter(150), SeriesStyle::kDashed);
       tip_ids << "desired" + id;
     }
     inputs_->setSeries("base" + id, r.label + ": base", base, c);
-    inputs_->setSeries("template" + id, r.label + ": template", templ, c.darker(160), true);
+    inputs_->setSeries("template" + id, r.label + ": template", templ, c.darker(160), SeriesStyle::kDashed);
     input_ids << "base" + id << "template" + id;
     error_->setSeries("error" + id, r.label, err, c);
     error_ids << "error" + id;

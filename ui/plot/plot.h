@@ -12,6 +12,9 @@ class QWidget;
 
 namespace needlelab::ui {
 
+/// How a series is drawn.
+enum class SeriesStyle { kSolid, kDashed, kMarkers };
+
 /// Our plotting interface: the rest of the UI talks to this, never to Qt Charts, so that
 /// Qt Graphs or another backend can replace it. Series are replaced whole (one call per
 /// series per frame), never appended point by point.
@@ -24,7 +27,7 @@ class Plot {
   virtual void setAxisTitles(const QString& x, const QString& y) = 0;
   /// Creates or replaces the series `id` (axes follow at finishFrame()).
   virtual void setSeries(const QString& id, const QString& label, const QVector<QPointF>& points,
-                         const QColor& color, bool dashed = false) = 0;
+                         const QColor& color, SeriesStyle style = SeriesStyle::kSolid) = 0;
   /// Ends a frame of setSeries calls: removes every series not in `keep` and rescales the
   /// axes to the data. Re-using series between frames keeps a frame to a few milliseconds.
   virtual void finishFrame(const QStringList& keep) = 0;

@@ -39,7 +39,7 @@ class QtChartsPlot final : public Plot {
   }
 
   void setSeries(const QString& id, const QString& label, const QVector<QPointF>& points,
-                 const QColor& color, bool dashed) override {
+                 const QColor& color, SeriesStyle style) override {
     QLineSeries* s = series_.value(id, nullptr);
     if (!s) {
       s = new QLineSeries;
@@ -51,7 +51,13 @@ class QtChartsPlot final : public Plot {
     if (s->name() != label) s->setName(label);
     QPen pen(color);
     pen.setWidthF(2.0);
-    if (dashed) pen.setStyle(Qt::DashLine);
+    if (style == SeriesStyle::kDashed) pen.setStyle(Qt::DashLine);
+    if (style == SeriesStyle::kMarkers) {
+      pen.setStyle(Qt::NoPen);
+      s->setPointsVisible(true);
+      s->setMarkerSize(9.0);
+      s->setBrush(color);
+    }
     if (s->pen() != pen) s->setPen(pen);
     s->replace(points);
   }

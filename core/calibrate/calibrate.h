@@ -1,0 +1,84 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "calibrate/measurements.h"
+#include "io/phantom.h"
+
+namespace needlelab {
+
+/// A parameter to identify. Moduli are fitted as θ = ln(scale) (positivity); the bevel
+/// offset and α directly, within bounds.
+struct FitParameter {
+  enum class Kind { kBevelOffset, kModulusScale, kLayerModulusScale, kLayerAlpha };
+  Kind kind = Kind::kBevelOffset;
+  int layer = -1;           ///< For the per-layer kinds.
+  std::string name;         ///< As given: "bevel", "mu-scale", "mu:prostate", "alpha:fat".
+  double lower = 0.0, upper = 0.0;  ///< Bounds of the internal coordinate θ.
+};
+
+/// Parses "bevel,mu-scale,mu:LAYER,alpha:LAYER"; throws std::invalid_argument naming the
+/// bad item (unknown kind, unknown layer, duplicate).
+[[nodiscard]] std::vector<FitParameter> parseFitList(const std::string& list, const Scene& scene);
+
+struct CalibrationOptions {
+  int max_iterations = 50;
+  double slope_weight_mm = 10.0;  ///< A slope residual counts as weight × Δslope mm.
+  double fd_step = 1e-4;          ///< Finite-difference step in θ (relative to 1 + |θ|).
+  double tolerance = 1e-10;       ///< Stop when the cost falls by less than this fraction.
+  /// Called after every iteration with (iteration, RMS residual mm); return false to cancel.
+  std::function<bool(int, double)> progress;
+};
+
+struct ParameterEstimate {
+  std::string name;
+  std::string unit;          ///< "mm", "× nominal", "1".
+  double initial = 0.0;      ///< In natural units (offset mm, scale factor, α).
+  double value = 0.0;
+  double std_error = 0.0;    ///< Approximate, from the Jacobian at the solution.
+  bool identifiable = true;
+};
+
+/// Per-measurement outcome.
+struct ResidualRow {
+  int line = 0;
+  double depth_mm = 0.0, x_mm = 0.0, measured_mm = 0.0;
+  double simulated_before_mm = 0.0, simulated_after_mm = 0.0;
+  bool has_slope = false;
+  double measured_slope = 0.0, simulated_slope_after = 0.0;
+};
+
+struct CalibrationReport {
+  bool converged = false;
+  bool cancelled = false;
+  std::string stop_reason;
+  int iterations = 0;
+  int evaluations = 0;            ///< Simulated data sets (each: every insertion once).
+  double rms_before_mm = 0.0, max_before_mm = 0.0;
+  double rms_after_mm = 0.0, max_after_mm = 0.0;
+  std::vector<ParameterEstimate> parameters;
+  std::vector<std::string> warnings;
+  std::vector<ResidualRow> rows;
+  Phantom calibrated;
+};
+
+/// Fits the parameters by Levenberg–Marquardt on residuals of whole simulated straight
+/// insertions (Jacobian by forward differences), within bounds. The phantom's other
+/// parameters stay as they are. Throws std::runtime_error if the initial simulation fails.
+[[nodiscard]] CalibrationReport calibrate(const Phantom& phantom, const MeasurementSet& data,
+                                          const std::vector<FitParameter>& fit,
+                                          const CalibrationOptions& options = {});
+
+/// Deflection residuals (simulated − measured, mm; slope rows weighted) of a phantom
+/// against the data. Throws std::runtime_error if a simulation fails.
+[[nodiscard]] Eigen::VectorXd calibrationResiduals(const Phantom& phantom, const MeasurementSet& data,
+                                                   double slope_weight_mm);
+
+[[nodiscard]] std::string calibrationReportText(const CalibrationReport& report);
+[[nodiscard]] nlohmann::json calibrationReportJson(const CalibrationReport& report);
+
+}  // namespace needlelab

@@ -1,0 +1,130 @@
+#include "calibrate/measurements.h"
+
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "io/atomic_file.h"
+
+namespace needlelab {
+
+namespace {
+
+std::vector<std::string> splitCsvLine(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::stringstream ss(line);
+  while (std::getline(ss, cell, ',')) {
+    // Trim blanks and a trailing carriage return.
+    const auto b = cell.find_first_not_of(" \t\r");
+    const auto e = cell.find_last_not_of(" \t\r");
+    out.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
+  }
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+}  // namespace
+
+MeasurementSet parseMeasurements(const std::string& text, const std::string& source,
+                                 const Scene& scene) {
+  MeasurementSet set;
+  set.source = source;
+  std::stringstream in(text);
+  std::string line;
+  int line_no = 0;
+  auto fail = [&](const std::string& what) -> void {
+    throw MeasurementError(source + ":" + std::to_string(line_no) + ": " + what);
+  };
+  // Header: the column names.
+  std::map<std::string, int> col;
+  std::size_t n_cols = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    const std::vector<std::string> names = splitCsvLine(line);
+    n_cols = names.size();
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      static const char* kKnown[] = {"depth_mm", "x_mm", "y_mm", "slope", "insertion", "y_entry_mm"};
+      bool known = false;
+      for (const char* k : kKnown) known = known || names[i] == k;
+      if (!known) {
+        fail("unknown column '" + names[i] +
+             "' (columns: depth_mm, y_mm, and optionally x_mm, slope, insertion, y_entry_mm)");
+      }
+      if (col.count(names[i])) fail("column '" + names[i] + "' appears twice");
+      col[names[i]] = static_cast<int>(i);
+    }
+    break;
+  }
+  if (col.empty()) fail("no header line (expected e.g. depth_mm,y_mm)");
+  for (const char* required : {"depth_mm", "y_mm"}) {
+    if (!col.count(required)) fail(std::string("missing column '") + required + "'");
+  }
+  const double tissue_end = scene.tissue.layers.empty() ? 0.0 : scene.tissue.layers.back().x_end_mm;
+  const double length = scene.needle.length_mm;
+
+  // Rows.
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    const std::vector<std::string> cells = splitCsvLine(line);
+    if (cells.size() != n_cols) {
+      fail("expected " + std::to_string(n_cols) + " fields, found " + std::to_string(cells.size()));
+    }
+    auto number = [&](const char* name) {
+      const std::string& s = cells[col.at(name)];
+      std::size_t used = 0;
+      double v = 0.0;
+      try {
+        v = std::stod(s, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (s.empty() || used != s.size()) fail(std::string("column '") + name + "': '" + s + "' is not a number");
+      if (!std::isfinite(v)) fail(std::string("column '") + name + "': " + s + " is not a finite number");
+      return v;
+    };
+    Measurement m;
+    m.line = line_no;
+    m.depth_mm = number("depth_mm");
+    m.y_mm = number("y_mm");
+    if (col.count("x_mm")) {
+      m.has_x = true;
+      m.x_mm = number("x_mm");
+    }
+    if (col.count("slope") && !cells[col.at("slope")].empty()) {
+      m.has_slope = true;
+      m.slope = number("slope");
+    }
+    if (col.count("insertion")) {
+      const double id = number("insertion");
+      if (id != std::floor(id)) fail("column 'insertion': must be an integer");
+      m.insertion = static_cast<int>(id);
+    }
+    if (col.count("y_entry_mm")) m.y_entry_mm = number("y_entry_mm");
+    if (m.depth_mm <= 0.0 || m.depth_mm > tissue_end) {
+      fail("depth " + std::to_string(m.depth_mm) + " mm is outside the phantom's tissue (0 to " +
+           std::to_string(tissue_end) + " mm)");
+    }
+    if (m.has_x && (m.x_mm > m.depth_mm || m.x_mm < m.depth_mm - length)) {
+      fail("x " + std::to_string(m.x_mm) + " mm is not on the needle inserted to " +
+           std::to_string(m.depth_mm) + " mm");
+    }
+    set.points.push_back(m);
+  }
+  if (set.points.empty()) fail("no measurements");
+  return set;
+}
+
+MeasurementSet loadMeasurements(const std::filesystem::path& file, const Scene& scene) {
+  std::string text;
+  try {
+    text = readFile(file);
+  } catch (const std::runtime_error& e) {
+    throw MeasurementError(e.what());
+  }
+  return parseMeasurements(text, file.string(), scene);
+}
+
+}  // namespace needlelab
