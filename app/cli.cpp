@@ -255,6 +255,9 @@ int runCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   const CalibrationReport report = calibrate(phantom, data, fit, options);
   Phantom calibrated = report.calibrated;
   calibrated.name = phantom.name + " (calibrated to " + std::filesystem::path(*data_file).filename().string() + ")";
+  if (const auto parent = std::filesystem::path(*out_file).parent_path(); !parent.empty()) {
+    std::filesystem::create_directories(parent);
+  }
   savePhantom(calibrated, *out_file);
   out << calibrationReportText(report);
   if (const auto dir = opt.value("--report")) {

@@ -18,6 +18,7 @@ if(NEEDLELAB_BUILD_TESTS)
   needlelab_add_test(sim_test core/sim/needle_model_test.cpp core/sim/insertion_test.cpp)
   needlelab_add_test(control_test core/control/controller_test.cpp)
   needlelab_add_test(study_test core/study/study_test.cpp)
+  needlelab_add_test(calibrate_test core/calibrate/calibrate_test.cpp)
   needlelab_add_test(io_test core/io/phantom_io_test.cpp core/io/atomic_file_test.cpp
     core/io/session_io_test.cpp)
 

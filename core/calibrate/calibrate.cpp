@@ -290,10 +290,23 @@ CalibrationReport calibrate(const Phantom& phantom, const MeasurementSet& data,
       }
     }
   }
+  // Covariance of the identifiable parameters (the others have none).
   Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
-  const Eigen::MatrixXd A = J.transpose() * J;
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
-  if (lu.isInvertible()) cov = sigma2 * lu.inverse();
+  std::vector<int> ids;
+  for (int j = 0; j < n; ++j) {
+    if (identifiable[j]) ids.push_back(j);
+  }
+  if (!ids.empty()) {
+    Eigen::MatrixXd Ji(J.rows(), static_cast<Eigen::Index>(ids.size()));
+    for (std::size_t k = 0; k < ids.size(); ++k) Ji.col(k) = J.col(ids[k]);
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(Ji.transpose() * Ji);
+    if (lu.isInvertible()) {
+      const Eigen::MatrixXd ci = sigma2 * lu.inverse();
+      for (std::size_t a = 0; a < ids.size(); ++a) {
+        for (std::size_t b = 0; b < ids.size(); ++b) cov(ids[a], ids[b]) = ci(a, b);
+      }
+    }
+  }
   for (int j = 0; j < n; ++j) {
     ParameterEstimate e;
     e.name = fit[j].name;

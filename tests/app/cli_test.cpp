@@ -113,11 +113,48 @@ TEST(Cli, NonConvergenceExitsWithItsOwnStatus) {
   std::filesystem::remove(file);
 }
 
+TEST(Cli, CalibrateWritesPhantomReportAndPlot) {
+  const auto dir = std::filesystem::temp_directory_path() / "needlelab_cli_calibrate";
+  std::filesystem::remove_all(dir);
+  const std::string data = std::string(NEEDLELAB_PHANTOM_DIR) + "/measurements/paper_deflection.csv";
+  const CliRun r = exe("calibrate --quiet --data " + data + " --fit bevel,mu-scale --out " +
+                       (dir / "cal.json").string() + " --report " + (dir / "report").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out.find("NOT IDENTIFIABLE"), std::string::npos) << r.out;
+  std::ifstream report(dir / "report" / "calibration.json");
+  const auto j = nlohmann::json::parse(report);
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_LT(j["residual_rms_after_mm"].get<double>(), j["residual_rms_before_mm"].get<double>());
+  EXPECT_EQ(j["parameters"].size(), 2u);
+  EXPECT_EQ(j["residuals"].size(), 10u);
+  EXPECT_TRUE(std::filesystem::exists(dir / "report" / "calibration.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "report" / "calibration.svg"));
+  // The calibrated phantom loads and carries the fitted bevel offset.
+  std::ifstream cal(dir / "cal.json");
+  const auto p = nlohmann::json::parse(cal);
+  EXPECT_NEAR(p["bevel"]["offset_mm"].get<double>(), j["parameters"][0]["value"].get<double>(), 1e-12);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, CalibrateRejectsBadMeasurements) {
+  const auto file = std::filesystem::temp_directory_path() / "needlelab_cli_bad.csv";
+  std::ofstream(file) << "depth_mm,y_mm\n30,-1\n40,oops\n";
+  const CliRun r = cli({"calibrate", "--data", file.string(), "--out", "/tmp/never.json"});
+  EXPECT_EQ(r.status, cli::kExitUsage);
+  EXPECT_NE(r.err.find(file.string() + ":3: column 'y_mm': 'oops' is not a number"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists("/tmp/never.json"));
+  const CliRun bad_fit = cli({"calibrate", "--data", file.string(), "--out", "/tmp/never.json", "--fit", "mu:liver"});
+  EXPECT_EQ(bad_fit.status, cli::kExitUsage);
+  std::filesystem::remove(file);
+}
+
 TEST(Cli, HelpDocumentsEveryOption) {
   const CliRun r = exe("--help");
   EXPECT_EQ(r.status, 0);
   for (const char* opt : {"--phantom", "--depth", "--y-entry", "--base-y", "--template-y",
-                          "--json", "--shape-csv"}) {
+                          "--json", "--shape-csv", "--out", "--targets", "--tasks", "--controllers",
+                          "--jobs", "--plots", "--data", "--fit", "--report", "--session"}) {
     EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
   }
 }

@@ -1,0 +1,154 @@
+#include "calibrate/calibrate.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <sstream>
+
+#include "io/phantom.h"
+#include "sim/insertion.h"
+
+namespace needlelab {
+namespace {
+
+Phantom prostate() { return loadPhantom(NEEDLELAB_PHANTOM_DIR "/prostate.json"); }
+
+/// Tip deflections of a straight insertion of `truth` at the given depths, plus noise.
+MeasurementSet synthetic(const Phantom& truth, const std::vector<double>& depths, double noise_mm,
+                         unsigned seed) {
+  const NeedleModel model(truth.scene);
+  Workspace ws = model.makeWorkspace();
+  const InsertionTrace trace = traceStraightInsertion(model, depths, 0.0, ws);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, noise_mm);
+  std::ostringstream csv;
+  csv << "depth_mm,y_mm\n";
+  csv.precision(12);
+  for (std::size_t i = 0; i < depths.size(); ++i) {
+    csv << depths[i] << ',' << trace.tips[i][1] + (noise_mm > 0 ? n(rng) : 0.0) << '\n';
+  }
+  return parseMeasurements(csv.str(), "synthetic.csv", truth.scene);
+}
+
+Phantom withTruth(double bevel, double mu_scale) {
+  Phantom p = prostate();
+  p.scene.bevel.offset_mm = bevel;
+  for (Layer& l : p.scene.tissue.layers) l.mu_pa *= mu_scale;
+  return p;
+}
+
+const std::vector<double> kDepths = {20, 25, 30, 35, 40, 45, 50, 55, 60, 65, 69};
+
+TEST(Calibrate, RecoversKnownParametersFromExactData) {
+  const MeasurementSet data = synthetic(withTruth(-0.45, 1.6), kDepths, 0.0, 1);
+  const CalibrationReport r = calibrate(prostate(), data, parseFitList("bevel,mu-scale", prostate().scene));
+  ASSERT_TRUE(r.converged) << r.stop_reason;
+  ASSERT_EQ(r.parameters.size(), 2u);
+  EXPECT_NEAR(r.parameters[0].value, -0.45, 0.01 * 0.45);
+  EXPECT_NEAR(r.parameters[1].value, 1.6, 0.01 * 1.6);
+  EXPECT_LT(r.rms_after_mm, 1e-4);
+  EXPECT_GT(r.rms_before_mm, 0.1);
+  EXPECT_TRUE(r.warnings.empty());
+  // The calibrated phantom carries the fitted values.
+  EXPECT_NEAR(r.calibrated.scene.bevel.offset_mm, r.parameters[0].value, 1e-12);
+  EXPECT_NEAR(r.calibrated.scene.tissue.layers[4].mu_pa, 3200.0 * r.parameters[1].value, 1e-6);
+}
+
+TEST(Calibrate, NoisyDataRecoverWithinTheReportedUncertainty) {
+  const MeasurementSet data = synthetic(withTruth(-0.25, 0.7), kDepths, 0.02, 2024);
+  const CalibrationReport r = calibrate(prostate(), data, parseFitList("bevel,mu-scale", prostate().scene));
+  ASSERT_TRUE(r.converged) << r.stop_reason;
+  EXPECT_NEAR(r.parameters[0].value, -0.25, 3.0 * r.parameters[0].std_error);
+  EXPECT_NEAR(r.parameters[1].value, 0.7, 3.0 * r.parameters[1].std_error);
+  EXPECT_GT(r.parameters[0].std_error, 0.0);
+  EXPECT_NEAR(r.rms_after_mm, 0.02, 0.015);  // about the noise level
+}
+
+TEST(Calibrate, ReportsAParameterTheDataCannotSee) {
+  // Insertions that stop before the prostate say nothing about its modulus.
+  const MeasurementSet data = synthetic(prostate(), {5, 8, 11, 14, 17}, 0.0, 1);
+  const CalibrationReport r = calibrate(prostate(), data, parseFitList("bevel,mu:prostate", prostate().scene));
+  ASSERT_EQ(r.parameters.size(), 2u);
+  EXPECT_TRUE(r.parameters[0].identifiable);
+  EXPECT_FALSE(r.parameters[1].identifiable);
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.front().find("mu:prostate is not identifiable"), std::string::npos);
+}
+
+TEST(Calibrate, TheShippedCalibratedPhantomFitsThePaperData) {
+  const Phantom defaults = prostate();
+  const Phantom calibrated = loadPhantom(NEEDLELAB_PHANTOM_DIR "/prostate_calibrated.json");
+  const MeasurementSet data =
+      loadMeasurements(NEEDLELAB_PHANTOM_DIR "/measurements/paper_deflection.csv", defaults.scene);
+  ASSERT_EQ(data.points.size(), 10u);
+  const Eigen::VectorXd before = calibrationResiduals(defaults, data, 10.0);
+  const Eigen::VectorXd after = calibrationResiduals(calibrated, data, 10.0);
+  EXPECT_GT(std::sqrt(before.squaredNorm() / 10), 0.5);
+  EXPECT_LT(std::sqrt(after.squaredNorm() / 10), 0.02);
+}
+
+TEST(Calibrate, FitListErrorsNameTheItem) {
+  const Scene s = prostate().scene;
+  EXPECT_EQ(parseFitList("bevel,mu:fat,alpha:skin", s).size(), 3u);
+  auto message = [&](const std::string& list) {
+    try {
+      (void)parseFitList(list, s);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("bevel,stiffness").find("unknown parameter 'stiffness'"), std::string::npos);
+  EXPECT_NE(message("mu:liver").find("no layer named 'liver'"), std::string::npos);
+  EXPECT_NE(message("bevel,bevel").find("listed twice"), std::string::npos);
+}
+
+TEST(Measurements, MalformedFilesNameFileLineAndReason) {
+  const Scene s = prostate().scene;
+  auto message = [&](const std::string& text) {
+    try {
+      (void)parseMeasurements(text, "m.csv", s);
+    } catch (const MeasurementError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("depth_mm\n30\n").find("m.csv:1: missing column 'y_mm'"), std::string::npos);
+  EXPECT_NE(message("depth_mm,y_mm\n30,-1\n40,abc\n").find("m.csv:3: column 'y_mm': 'abc' is not a number"),
+            std::string::npos)
+      << message("depth_mm,y_mm\n30,-1\n40,abc\n");
+  EXPECT_NE(message("depth_mm,y_mm\n30,nan\n").find("m.csv:2: column 'y_mm': nan is not a finite number"),
+            std::string::npos)
+      << message("depth_mm,y_mm\n30,nan\n");
+  EXPECT_NE(message("depth_mm,y_mm\n90,-1\n").find("m.csv:2: depth 90"), std::string::npos);
+  EXPECT_NE(message("depth_mm,y_mm\n30\n").find("m.csv:2: expected 2 fields"), std::string::npos);
+  EXPECT_NE(message("depth_mm,y_mm,colour\n").find("unknown column 'colour'"), std::string::npos);
+  EXPECT_NE(message("depth_mm,y_mm\n").find("no measurements"), std::string::npos);
+  // Shape points and optional columns parse.
+  const MeasurementSet ok =
+      parseMeasurements("# comment\ndepth_mm,x_mm,y_mm,insertion,y_entry_mm\n40,20,-0.5,1,0.5\n", "m.csv", s);
+  ASSERT_EQ(ok.points.size(), 1u);
+  EXPECT_TRUE(ok.points[0].has_x);
+  EXPECT_EQ(ok.points[0].insertion, 1);
+  EXPECT_DOUBLE_EQ(ok.points[0].y_entry_mm, 0.5);
+  EXPECT_NE(message("depth_mm,x_mm,y_mm\n40,50,-0.5\n").find("is not on the needle"), std::string::npos);
+}
+
+TEST(Calibrate, ShapeDataAndEntryOffsetsAreSimulated) {
+  // Shape points of one insertion at an entry offset: the residuals vanish for the truth.
+  const Phantom p = prostate();
+  const NeedleModel model(p.scene);
+  Workspace ws = model.makeWorkspace();
+  const Insertion ins = insertStraight(model, 50.0, 1.5, ws);
+  std::ostringstream csv;
+  csv.precision(12);
+  csv << "depth_mm,x_mm,y_mm,y_entry_mm\n";
+  for (double x : {10.0, 25.0, 40.0, 50.0}) {
+    csv << 50.0 << ',' << x << ',' << model.deflectionAt(ins.state, x - ins.state.inputs[0])[0] << ",1.5\n";
+  }
+  const MeasurementSet data = parseMeasurements(csv.str(), "shape.csv", p.scene);
+  EXPECT_LT(calibrationResiduals(p, data, 10.0).lpNorm<Eigen::Infinity>(), 1e-9);
+}
+
+}  // namespace
+}  // namespace needlelab
