@@ -1,6 +1,7 @@
 # needlelab_ui: the Qt 6 Widgets application (slice view, charts, controller panel, study).
 set(CMAKE_AUTOMOC ON)
 add_library(needlelab_ui
+  metatypes.h
   plot/plot.h
   plot/qtcharts_plot.cpp
   run_charts.cpp
@@ -10,6 +11,8 @@ add_library(needlelab_ui
   sim_worker.cpp
   main_window.h
   main_window.cpp
+  calibrate_dialog.h
+  calibrate_dialog.cpp
   gui_main.cpp
 )
 target_include_directories(needlelab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -34,6 +34,7 @@
 #include <sstream>
 
 #include "io/atomic_file.h"
+#include "calibrate_dialog.h"
 #include "slice_view.h"
 
 namespace needlelab::ui {
@@ -375,6 +376,8 @@ void MainWindow::buildMenus() {
   view->addAction("&Fit to view", this, [this] { view_->fitAll(); });
   view->addAction("Zoom &in", QKeySequence::ZoomIn, this, [this] { view_->scale(1.25, 1.25); });
   view->addAction("Zoom &out", QKeySequence::ZoomOut, this, [this] { view_->scale(0.8, 0.8); });
+  QMenu* tools = menuBar()->addMenu("&Tools");
+  tools->addAction("&Calibrate phantom to measurements…", this, [this] { calibrateDialog()->show(); });
   QSettings settings("NeedleLab", "NeedleLab");
   for (const QString& f : settings.value("recentFiles").toStringList()) {
     recent_menu_->addAction(f, this, [this, f] {
@@ -877,6 +880,21 @@ bool MainWindow::exportRunCsv(const QString& file, QString* error) {
     return false;
   }
   return true;
+}
+
+CalibrateDialog* MainWindow::calibrateDialog() {
+  if (!calibrate_dialog_) {
+    calibrate_dialog_ = new CalibrateDialog(this);
+    connect(calibrate_dialog_, &CalibrateDialog::applyRequested, this,
+            [this](const Phantom& calibrated, const QString& what) {
+              // The fitted mechanics; the user's targets and outlines stay.
+              Phantom p = phantom_;
+              p.scene = calibrated.scene;
+              editPhantom(p, what);
+            });
+  }
+  calibrate_dialog_->setPhantom(phantom_);
+  return calibrate_dialog_;
 }
 
 // ---------------------------------------------------------------------------------------

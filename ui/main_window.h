@@ -26,6 +26,7 @@ class QUndoStack;
 namespace needlelab::ui {
 
 class SliceView;
+class CalibrateDialog;
 
 /// The NeedleLab window: slice view, targets, layer editor, controller panel, live charts,
 /// study. All simulation runs on a worker thread; the window only renders snapshots.
@@ -58,6 +59,9 @@ class MainWindow : public QMainWindow {
                     QString* error);
   bool exportSlice(const QString& file, QString* error);
   bool exportRunCsv(const QString& file, QString* error);
+
+  /// The Calibrate dialog (created on first use), set to the current phantom.
+  CalibrateDialog* calibrateDialog();
 
   // Study.
   void startStudy();
@@ -150,6 +154,7 @@ class MainWindow : public QMainWindow {
   QTableWidget* study_table_ = nullptr;
   QComboBox* study_task_combo_ = nullptr;
   QMenu* recent_menu_ = nullptr;
+  CalibrateDialog* calibrate_dialog_ = nullptr;
 
   QThread* sim_thread_ = nullptr;
   SimWorker* worker_ = nullptr;

@@ -7,6 +7,7 @@
 
 #include "control/controller.h"
 #include "io/phantom.h"
+#include "metatypes.h"
 
 class QTimer;
 
@@ -69,6 +70,3 @@ class SimWorker : public QObject {
 }  // namespace needlelab::ui
 
 Q_DECLARE_METATYPE(needlelab::ui::SimSnapshot)
-Q_DECLARE_METATYPE(needlelab::Phantom)
-Q_DECLARE_METATYPE(needlelab::Task)
-Q_DECLARE_METATYPE(needlelab::ControllerSettings)

@@ -17,6 +17,7 @@
 #include <iostream>
 
 #include "io/session.h"
+#include "calibrate_dialog.h"
 #include "main_window.h"
 #include "slice_view.h"
 
@@ -218,6 +219,27 @@ TEST_F(MainWindowTest, ExportsChartsAndSliceThatReadBack) {
   EXPECT_EQ(csv.readAll().count('\n'), 3);  // header, start, one step
   EXPECT_FALSE(w_->exportCharts(dir.path(), "c", {"bmp"}, &err));
   EXPECT_TRUE(err.contains("unknown format"));
+}
+
+TEST_F(MainWindowTest, CalibrateDialogFitsAndAppliesWithUndo) {
+  CalibrateDialog* d = w_->calibrateDialog();
+  d->setDataFile(NEEDLELAB_PHANTOM_DIR "/measurements/paper_deflection.csv");
+  d->setFitList("bevel,mu-scale");
+  ASSERT_TRUE(d->start()) << d->message().toStdString();
+  ASSERT_TRUE(waitFor([&] { return !d->running(); }, 60000));
+  ASSERT_TRUE(d->report().has_value()) << d->message().toStdString();
+  EXPECT_LT(d->report()->rms_after_mm, d->report()->rms_before_mm);
+  EXPECT_EQ(d->plot().seriesCount(), 3);  // measured, before, after
+  EXPECT_EQ(d->plot().pointCount("measured"), 10);
+  QTest::mouseClick(d->applyButton(), Qt::LeftButton);
+  EXPECT_NEAR(w_->phantom().scene.bevel.offset_mm, d->report()->parameters[0].value, 1e-12);
+  EXPECT_EQ(w_->phantom().targets.size(), 12u);
+  w_->undoStack()->undo();
+  EXPECT_DOUBLE_EQ(w_->phantom().scene.bevel.offset_mm, -0.3);
+  // A bad data file is refused with its message.
+  d->setDataFile("/nonexistent.csv");
+  EXPECT_FALSE(d->start());
+  EXPECT_TRUE(d->message().contains("/nonexistent.csv")) << d->message().toStdString();
 }
 
 TEST_F(MainWindowTest, TheStudyRunsInTheBackgroundAndFillsTheTable) {

@@ -1,0 +1,139 @@
+#include "calibrate_dialog.h"
+
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPlainTextEdit>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+#include "gui_main.h"
+
+namespace needlelab::ui {
+
+CalibrateDialog::CalibrateDialog(QWidget* parent) : QDialog(parent), plot_(makePlot(this)) {
+  setWindowTitle("Calibrate phantom to measurements");
+  auto* layout = new QVBoxLayout(this);
+  auto* form = new QFormLayout;
+  auto* data_row = new QHBoxLayout;
+  data_edit_ = new QLineEdit;
+  auto* browse = new QPushButton("Browse…");
+  data_row->addWidget(data_edit_);
+  data_row->addWidget(browse);
+  form->addRow("Measurements (CSV)", data_row);
+  fit_edit_ = new QLineEdit("bevel,mu-scale");
+  fit_edit_->setToolTip("bevel, mu-scale, mu:LAYER, alpha:LAYER");
+  form->addRow("Fit", fit_edit_);
+  layout->addLayout(form);
+  auto* buttons = new QHBoxLayout;
+  run_button_ = new QPushButton("Fit");
+  cancel_button_ = new QPushButton("Cancel");
+  apply_button_ = new QPushButton("Apply to phantom");
+  cancel_button_->setEnabled(false);
+  apply_button_->setEnabled(false);
+  progress_ = new QProgressBar;
+  progress_->setRange(0, CalibrationOptions{}.max_iterations);
+  progress_->setValue(0);
+  for (QWidget* w : std::initializer_list<QWidget*>{run_button_, cancel_button_, apply_button_, progress_}) buttons->addWidget(w);
+  layout->addLayout(buttons);
+  status_ = new QLabel;
+  layout->addWidget(status_);
+  plot_->widget()->setMinimumHeight(320);
+  layout->addWidget(plot_->widget());
+  text_ = new QPlainTextEdit;
+  text_->setReadOnly(true);
+  QFont mono("monospace");
+  mono.setStyleHint(QFont::Monospace);
+  text_->setFont(mono);
+  layout->addWidget(text_);
+  resize(900, 800);
+
+  connect(browse, &QPushButton::clicked, this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, "Measurements", {}, "CSV (*.csv)");
+    if (!f.isEmpty()) data_edit_->setText(f);
+  });
+  connect(run_button_, &QPushButton::clicked, this, [this] { start(); });
+  connect(cancel_button_, &QPushButton::clicked, this, [this] { cancel(); });
+  connect(apply_button_, &QPushButton::clicked, this, [this] {
+    if (!report_) return;
+    QString summary;
+    for (const ParameterEstimate& p : report_->parameters) {
+      summary += QString("%1 = %2 ").arg(QString::fromStdString(p.name)).arg(p.value, 0, 'g', 4);
+    }
+    emit applyRequested(report_->calibrated, "calibrate: " + summary.trimmed());
+  });
+}
+
+CalibrateDialog::~CalibrateDialog() {
+  cancel_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+void CalibrateDialog::setDataFile(const QString& file) { data_edit_->setText(file); }
+void CalibrateDialog::setFitList(const QString& list) { fit_edit_->setText(list); }
+QString CalibrateDialog::message() const { return status_->text(); }
+
+bool CalibrateDialog::start() {
+  if (running()) return false;
+  if (thread_.joinable()) thread_.join();
+  MeasurementSet measurements;
+  std::vector<FitParameter> fit;
+  try {
+    measurements = loadMeasurements(data_edit_->text().toStdString(), phantom_.scene);
+    fit = parseFitList(fit_edit_->text().toStdString(), phantom_.scene);
+  } catch (const std::exception& e) {
+    status_->setText(QString("cannot fit: ") + e.what());
+    return false;
+  }
+  cancel_ = false;
+  done_ = false;
+  report_.reset();
+  apply_button_->setEnabled(false);
+  run_button_->setEnabled(false);
+  cancel_button_->setEnabled(true);
+  progress_->setValue(0);
+  status_->setText("fitting…");
+  const Phantom phantom = phantom_;
+  thread_ = std::thread([this, phantom, measurements, fit] {
+    CalibrationOptions options;
+    options.progress = [this](int iteration, double rms) {
+      QMetaObject::invokeMethod(this, [this, iteration, rms] {
+        progress_->setValue(iteration);
+        status_->setText(QString("iteration %1, residual RMS %2 mm").arg(iteration).arg(rms, 0, 'f', 4));
+      }, Qt::QueuedConnection);
+      return !cancel_.load();
+    };
+    std::optional<CalibrationReport> report;
+    QString error;
+    try {
+      report = calibrate(phantom, measurements, fit, options);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    QMetaObject::invokeMethod(this, [this, report = std::move(report), error]() mutable {
+      finished(std::move(report), error);
+    }, Qt::QueuedConnection);
+  });
+  return true;
+}
+
+void CalibrateDialog::finished(std::optional<CalibrationReport> report, const QString& error) {
+  done_ = true;
+  run_button_->setEnabled(true);
+  cancel_button_->setEnabled(false);
+  if (!report) {
+    status_->setText("fit failed: " + error);
+    return;
+  }
+  report_ = std::move(report);
+  showCalibration(*plot_, *report_);
+  text_->setPlainText(QString::fromStdString(calibrationReportText(*report_)));
+  status_->setText(QString::fromStdString(report_->stop_reason) +
+                   QString(": residual RMS %1 → %2 mm").arg(report_->rms_before_mm, 0, 'f', 4).arg(report_->rms_after_mm, 0, 'f', 4));
+  apply_button_->setEnabled(!report_->cancelled);
+}
+
+}  // namespace needlelab::ui

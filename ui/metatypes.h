@@ -1,0 +1,11 @@
+#pragma once
+
+// Core types carried by queued signals between the simulation threads and the window.
+#include <QMetaType>
+
+#include "control/controller.h"
+#include "io/phantom.h"
+
+Q_DECLARE_METATYPE(needlelab::Phantom)
+Q_DECLARE_METATYPE(needlelab::Task)
+Q_DECLARE_METATYPE(needlelab::ControllerSettings)
