@@ -343,6 +343,8 @@ int runStudyCommand(const std::vector<std::string>& args, std::ostream& out, std
   };
   const std::vector<RunResult> results = runStudy(phantom, spec, progress);
   if (tty && !quiet) err << '\n';
+  const double study_secs =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   writeStudy(results, *out_dir);
   if (opt.flag("--plots")) {
     std::string plot_error;
@@ -354,10 +356,9 @@ int runStudyCommand(const std::vector<std::string>& args, std::ostream& out, std
   }
   int ok = 0;
   for (const RunResult& r : results) ok += r.success();
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out << studySummaryMarkdown(results) << '\n';
   out << "study: " << ok << " of " << results.size() << " runs reached the goal in " << std::fixed
-      << std::setprecision(2) << secs << " s; written to " << *out_dir
+      << std::setprecision(2) << study_secs << " s; written to " << *out_dir
       << " (summary.csv, summary.md, runs/)\n";
   return kExitOk;
 }
