@@ -31,7 +31,6 @@ class Plot {
   /// Ends a frame of setSeries calls: removes every series not in `keep` and rescales the
   /// axes to the data. Re-using series between frames keeps a frame to a few milliseconds.
   virtual void finishFrame(const QStringList& keep) = 0;
-  virtual void clear() = 0;
   [[nodiscard]] virtual int seriesCount() const = 0;
   /// Points of series `id`, or -1 if there is none.
   [[nodiscard]] virtual int pointCount(const QString& id) const = 0;

@@ -73,11 +73,6 @@ class QtChartsPlot final : public Plot {
     rescale();
   }
 
-  void clear() override {
-    chart_->removeAllSeries();
-    series_.clear();
-    rescale();
-  }
   int seriesCount() const override { return static_cast<int>(series_.size()); }
   int pointCount(const QString& id) const override {
     const QLineSeries* s = series_.value(id, nullptr);
