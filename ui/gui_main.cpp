@@ -44,6 +44,12 @@ bool waitFor(F done, int timeout_ms) {
   return true;
 }
 
+/// Opens a phantom or, if given, a session file in the window.
+bool openInto(MainWindow& w, const std::string& phantom, const std::string& session, QString* err) {
+  return session.empty() ? w.loadPhantomFile(QString::fromStdString(phantom), err)
+                         : w.openSession(QString::fromStdString(session), err);
+}
+
 }  // namespace
 
 void selectPlatformForHeadless() {
@@ -57,9 +63,7 @@ int runGui(int argc, char** argv, const std::string& phantom_file, const std::st
   auto app = ensureApp(argc, argv);
   MainWindow w;
   QString err;
-  const bool ok = session_file.empty() ? w.loadPhantomFile(QString::fromStdString(phantom_file), &err)
-                                       : w.openSession(QString::fromStdString(session_file), &err);
-  if (!ok) {
+  if (!openInto(w, phantom_file, session_file, &err)) {
     std::cerr << "needlelab: " << err.toStdString() << '\n';
     return 2;
   }
@@ -98,9 +102,7 @@ int runScreenshot(int argc, char** argv, const std::vector<std::string>& args) {
   auto app = ensureApp(argc, argv);
   MainWindow w;
   QString err;
-  const bool ok = session.empty() ? w.loadPhantomFile(QString::fromStdString(phantom), &err)
-                                  : w.openSession(QString::fromStdString(session), &err);
-  if (!ok) {
+  if (!openInto(w, phantom, session, &err)) {
     std::cerr << "needlelab screenshot: " << err.toStdString() << '\n';
     return 2;
   }
