@@ -129,6 +129,7 @@ void CalibrateDialog::finished(std::optional<CalibrationReport> report, const QS
     return;
   }
   report_ = std::move(report);
+  if (report_->converged) progress_->setValue(progress_->maximum());  // done, whatever the count
   showCalibration(*plot_, *report_);
   text_->setPlainText(QString::fromStdString(calibrationReportText(*report_)));
   status_->setText(QString::fromStdString(report_->stop_reason) +
