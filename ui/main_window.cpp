@@ -437,6 +437,7 @@ Session MainWindow::session() const {
   s.task = task_combo_->currentData().toString() == "path" ? Task::kPathFollowing : Task::kPointStabilization;
   s.controller = settingsFromPanel();
   s.runs = kept_runs_;
+  if (std::optional<RunTrace> live = liveTrace()) s.runs.push_back(std::move(*live));  // in progress
   return s;
 }
 
@@ -740,9 +741,8 @@ void MainWindow::reconfigure() {
   emit configureRequested(phantom_, selected_, task, settingsFromPanel());
 }
 
-void MainWindow::keepLiveRun() {
-  // A run with steps is kept for overlaying (the newest kMaxKeptRuns).
-  if (live_.steps.empty() || !snapshot_.has_plan) return;
+std::optional<RunTrace> MainWindow::liveTrace() const {
+  if (live_.steps.empty() || !snapshot_.has_plan) return std::nullopt;
   RunTrace t;
   t.label = live_.label.toStdString();
   t.target_id = snapshot_.plan.target.id;
@@ -751,7 +751,14 @@ void MainWindow::keepLiveRun() {
   t.stop = snapshot_.stop;
   t.initial_inputs = live_.initial_inputs;
   t.steps = live_.steps;
-  kept_runs_.push_back(std::move(t));
+  return t;
+}
+
+void MainWindow::keepLiveRun() {
+  // A run with steps is kept for overlaying (the newest kMaxKeptRuns).
+  std::optional<RunTrace> t = liveTrace();
+  if (!t) return;
+  kept_runs_.push_back(std::move(*t));
   if (kept_runs_.size() > kMaxKeptRuns) kept_runs_.erase(kept_runs_.begin());
 }
 

@@ -4,6 +4,7 @@
 #include <QMap>
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "io/session.h"
@@ -123,6 +124,7 @@ class MainWindow : public QMainWindow {
   void showStudyRow(int row);
   void fillStudyTable();
   void keepLiveRun();
+  [[nodiscard]] std::optional<RunTrace> liveTrace() const;
   void addRecentFile(const QString& file);
 
   Phantom phantom_;

@@ -172,6 +172,10 @@ TEST_F(MainWindowTest, SaveAndReopenGiveTheSameSession) {
   ASSERT_TRUE(other.openSession(file, &err)) << err.toStdString();
   EXPECT_EQ(sessionToJson(other.session()), sessionToJson(w_->session()));
   EXPECT_EQ(other.session().runs.size(), 1u);
+  // A run in progress is saved too.
+  QTest::mouseClick(w_->stepButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().size() == 1; }));
+  EXPECT_EQ(w_->session().runs.size(), 2u);
   EXPECT_EQ(other.selectedTarget(), w_->selectedTarget());
 }
 
