@@ -15,7 +15,8 @@ if(NEEDLELAB_BUILD_TESTS)
 
   needlelab_add_test(tissue_test core/tissue/tissue_test.cpp core/tissue/rest_path_test.cpp)
   needlelab_add_test(solver_test core/solver/banded_spd_test.cpp)
-  needlelab_add_test(sim_test core/sim/needle_model_test.cpp core/sim/insertion_test.cpp)
+  needlelab_add_test(sim_test core/sim/needle_model_test.cpp core/sim/insertion_test.cpp
+    core/sim/jacobian_test.cpp)
   needlelab_add_test(control_test core/control/controller_test.cpp)
   needlelab_add_test(study_test core/study/study_test.cpp)
   needlelab_add_test(calibrate_test core/calibrate/calibrate_test.cpp)

@@ -135,7 +135,7 @@ bool ControlRun::computeModelJacobian(Eigen::Matrix3d& j, std::string& why) cons
       why = "model equilibrium failed: " + r.message;
       return false;
     }
-    if (!model.tipJacobian(s, ws, j)) {
+    if (!model.tipJacobian(s, ws, j, settings_.fd_epsilon_mm)) {
       why = "model tangent not positive definite";
       return false;
     }

@@ -119,21 +119,80 @@ bool NeedleModel::templateActive(const Inputs& inputs, double* s_mm) const {
 }
 
 template <class F>
-void NeedleModel::forEachTissuePoint(const SimState& state, F&& f) const {
+void NeedleModel::forEachTissueSegment(const SimState& state, double x_base, F&& f) const {
   const RestPath& path = state.rest_path;
   if (path.empty()) return;
   const double x_cut = path.cutEndMm();
-  const double x_base = state.inputs[0];
   const std::vector<Layer>& layers = scene_.tissue.layers;
   const std::vector<ContactPoint>& pts = path.points();
   if (x_cut <= 0.0 || layers.empty()) return;
   const bool split_at_contacts = scene_.solver.split_at_contact_points;
+  const double tie = scene_.solver.contact_tolerance_mm;
+  auto near = [tie](double p, double q) { return std::abs(p - q) <= tie; };
 
   // Elements overlapping the cut tissue [0, x_cut].
   const int e0 = std::max(0, static_cast<int>(std::floor((0.0 - x_base) / h_)));
   const int e1 = std::min(elements_ - 1, static_cast<int>(std::floor((x_cut - x_base) / h_)));
-  std::size_t ci = path.segmentIndex(std::max(0.0, x_base + e0 * h_));  // first point > x
+  std::size_t ci = path.segmentIndex(std::max(0.0, x_base + e0 * h_));  // hint: first point > x
   std::size_t li = 0;
+  for (int e = e0; e <= e1; ++e) {
+    TissueSegment seg;
+    seg.element = e;
+    seg.xa = x_base + e * h_;
+    const double xb = seg.xa + h_;
+    const double hi = std::min(xb, x_cut);
+    double cursor = std::max(seg.xa, 0.0);
+    // Speeds of a segment end along x (see TissueSegment): {advancing, retracting}. At a tie
+    // the start is max(element start, boundary), the end min(element end, boundary).
+    struct Speed {
+      double fwd, back;
+    };
+    auto speed = [&](double p, const Layer& layer, std::size_t k, bool is_start) {
+      const bool on_element = near(p, seg.xa) || near(p, xb);
+      const bool fixed = near(p, x_cut) || near(p, layer.x_start_mm) || near(p, layer.x_end_mm) ||
+                         (split_at_contacts && ((k < pts.size() && near(p, pts[k].x_mm)) ||
+                                                (k > 0 && near(p, pts[k - 1].x_mm))));
+      if (!on_element) return Speed{0.0, 0.0};
+      if (!fixed) return Speed{1.0, 1.0};
+      return is_start ? Speed{1.0, 0.0} : Speed{0.0, 1.0};
+    };
+    // Walk the element in segments split at layer boundaries (and contact points if asked).
+    while (cursor < hi) {
+      while (li < layers.size() && layers[li].x_end_mm <= cursor) ++li;
+      if (li == layers.size()) return;  // beyond the last layer: air
+      const Layer& layer = layers[li];
+      const bool inside = cursor >= layer.x_start_mm;
+      double next = std::min(hi, inside ? layer.x_end_mm : layer.x_start_mm);
+      std::size_t k = ci;
+      if (split_at_contacts) {
+        while (k < pts.size() && pts[k].x_mm <= cursor) ++k;
+        if (k < pts.size()) next = std::min(next, pts[k].x_mm);
+        ci = k;
+      }
+      const Speed start_speed = speed(cursor, layer, k, true);
+      const Speed end_speed = speed(next, layer, k, false);
+      if (inside) {
+        seg.a = cursor;
+        seg.b = next;
+        seg.va_fwd = start_speed.fwd;
+        seg.va_back = start_speed.back;
+        seg.vb_fwd = end_speed.fwd;
+        seg.vb_back = end_speed.back;
+        seg.layer = static_cast<int>(li);
+        f(seg);
+      }
+      cursor = next;
+    }
+  }
+}
+
+template <class F>
+void NeedleModel::forEachTissuePoint(const SimState& state, double x_base, F&& f) const {
+  const RestPath& path = state.rest_path;
+  if (path.empty()) return;
+  const std::vector<ContactPoint>& pts = path.points();
+  const int e0 = std::max(0, static_cast<int>(std::floor((0.0 - x_base) / h_)));
+  std::size_t ci = path.segmentIndex(std::max(0.0, x_base + e0 * h_));  // first point > x
   // Rest path at x by linear interpolation; x only increases, so ci walks forward.
   auto restAt = [&](double x) {
     while (ci < pts.size() && pts[ci].x_mm <= x) ++ci;
@@ -143,32 +202,13 @@ void NeedleModel::forEachTissuePoint(const SimState& state, F&& f) const {
     const ContactPoint& pb = pts[ci];
     return pa.r_mm + (pb.r_mm - pa.r_mm) * (x - pa.x_mm) / (pb.x_mm - pa.x_mm);
   };
-  for (int e = e0; e <= e1; ++e) {
-    const double xa = x_base + e * h_;
-    const double hi = std::min(xa + h_, x_cut);
-    double cursor = std::max(xa, 0.0);
-    // Walk the element in segments split at layer boundaries (and contact points if asked).
-    while (cursor < hi) {
-      while (li < layers.size() && layers[li].x_end_mm <= cursor) ++li;
-      if (li == layers.size()) return;  // beyond the last layer: air
-      const Layer& layer = layers[li];
-      const bool inside = cursor >= layer.x_start_mm;
-      double next = std::min(hi, inside ? layer.x_end_mm : layer.x_start_mm);
-      if (split_at_contacts) {
-        std::size_t k = ci;
-        while (k < pts.size() && pts[k].x_mm <= cursor) ++k;
-        if (k < pts.size()) next = std::min(next, pts[k].x_mm);
-      }
-      if (inside) {
-        const double len = next - cursor;
-        for (std::size_t k = 0; k < gauss_xi_.size(); ++k) {
-          const double x = cursor + gauss_xi_[k] * len;
-          f(e, (x - xa) / h_, gauss_w_[k] * len, x, restAt(x), static_cast<int>(li));
-        }
-      }
-      cursor = next;
+  forEachTissueSegment(state, x_base, [&](const TissueSegment& s) {
+    const double len = s.b - s.a;
+    for (std::size_t k = 0; k < gauss_xi_.size(); ++k) {
+      const double x = s.a + gauss_xi_[k] * len;
+      f(s.element, (x - s.xa) / h_, gauss_w_[k] * len, x, restAt(x), s.layer);
     }
-  }
+  });
 }
 
 void NeedleModel::residualAndTangent(const SimState& state, Eigen::Ref<Eigen::VectorXd> residual,
@@ -187,10 +227,15 @@ void NeedleModel::residualAndTangent(const SimState& state, Eigen::Ref<Eigen::Ve
 
 void NeedleModel::addTissue(const SimState& state, Eigen::Ref<Eigen::VectorXd> residual,
                             BandedSpdMatrix* tangent) const {
+  addTissueAt(state, state.inputs[0], residual, tangent);
+}
+
+void NeedleModel::addTissueAt(const SimState& state, double x_base,
+                              Eigen::Ref<Eigen::VectorXd> residual, BandedSpdMatrix* tangent) const {
   // ∫ N·k(λ)c dx and ∫ N·Nᵀ·(−dq/dc) dx over the cut tissue.
   const double lambda_min = scene_.tissue.lambda_min;
   const std::vector<Layer>& layers = scene_.tissue.layers;
-  forEachTissuePoint(state, [&](int e, double xi, double w, double, double r, int li) {
+  forEachTissuePoint(state, x_base, [&](int e, double xi, double w, double, double r, int li) {
     const Eigen::Vector4d n = hermiteShape(xi, h_);
     const double c = n.dot(state.dofs.segment<4>(2 * e)) - r;
     const TissueResponse t =
@@ -392,17 +437,105 @@ SolveReport NeedleModel::moveTo(const Inputs& target, SimState& state, Workspace
   return total;
 }
 
-bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws,
-                              Eigen::Matrix3d& jacobian) const {
+void NeedleModel::addTissueInsertionDerivative(const SimState& state,
+                                               Eigen::Ref<Eigen::VectorXd> out) const {
+  // x_base: ∂R/∂x_base of the discretised residual, rest path frozen. As the needle advances
+  // by δ, every quadrature point of a segment [a, b] moves along x by (v_a + ξ(v_b − v_a))·δ
+  // and along the needle by that minus δ (TissueSegment's end speeds). Differentiating
+  //   R_e = Σ_k w_k·(b − a)·N(s_k)ᵀ·g(v(s_k) − r(x_k)),   g = k(λ)·c = −q,
+  // gives, with ẋ = dx_k/dx_base, ṡ = ẋ − 1 and g' the tangent −dq/dc:
+  //   Ṙ_e = Σ_k w_k·[(v_b − v_a)·N·g + (b − a)·(N'·ṡ·g + N·g'·(v'·ṡ − r'·ẋ))].
+  // Boundaries fixed in space (skin, layer interfaces, x_c,max) thus enter through the
+  // lengths of the segments they end. The residual has kinks where such a boundary meets a
+  // node or the tip, and where a quadrature point meets a contact point (a kink of r): there
+  // the derivatives on advancing and on retracting differ, and this returns their mean, the
+  // symmetric derivative that central differences converge to.
+  const TissueParams& tissue_params = scene_.tissue;
+  const RestPath& path = state.rest_path;
+  const double tie = scene_.solver.contact_tolerance_mm;
+  forEachTissueSegment(state, state.inputs[0], [&](const TissueSegment& sg) {
+    const Layer& l = tissue_params.layers[sg.layer];
+    const double len = sg.b - sg.a;
+    if (len <= tie) return;  // a sliver at a tie: the node terms below
+    const Eigen::Vector4d de = state.dofs.segment<4>(2 * sg.element);
+    // The derivative as the needle advances (fwd) or retracts: they differ only at kinks.
+    auto derivative = [&](double va, double vb, bool fwd, bool* kink) {
+      const double dlen = vb - va;
+      Eigen::Vector4d dr = Eigen::Vector4d::Zero();
+      for (std::size_t k = 0; k < gauss_xi_.size(); ++k) {
+        const double x = sg.a + gauss_xi_[k] * len;
+        const double xdot = va + gauss_xi_[k] * dlen;
+        const double sdot = xdot - 1.0;
+        const double xi = (x - sg.xa) / h_;
+        const Eigen::Vector4d nv = hermiteShape(xi, h_);
+        const Eigen::Vector4d ns = hermiteShapeSlope(xi, h_);
+        const double c = nv.dot(de) - path.restAt(x);
+        const TissueResponse t =
+            tissueResponse(layer_mu_[sg.layer], l.alpha, l.t_ref_mm, tissue_params.lambda_min, c);
+        const double load = -t.force_n_per_mm;  // g = k·c
+        // r' on the side of x the point moves to.
+        const RestPath::SideSlopes rs = path.sideSlopesAt(x, tie);
+        if (rs.left != rs.right) *kink = true;
+        const double r_slope = (xdot > 0.0) == fwd ? rs.right : rs.left;
+        const double cdot = ns.dot(de) * sdot - r_slope * xdot;
+        dr += gauss_w_[k] * ((dlen * load + len * t.tangent * cdot) * nv + (len * load * sdot) * ns);
+      }
+      return dr;
+    };
+    bool kink = sg.va_fwd != sg.va_back || sg.vb_fwd != sg.vb_back;
+    Eigen::Vector4d dr = derivative(sg.va_fwd, sg.vb_fwd, true, &kink);
+    if (kink) dr = 0.5 * (dr + derivative(sg.va_back, sg.vb_back, false, &kink));
+    out.segment<4>(2 * sg.element) += dr;
+  });
+  if (!path.empty()) {
+    // Kinks: a layer interface or the cut end at a node.
+    const double x_cut = path.cutEndMm();
+    // g = k·c of the tissue just left (side −1) or right (+1) of x, 0 in air or uncut tissue.
+    auto loadBeside = [&](double x, int side, double v) {
+      if (side > 0 ? (x < -tie || x >= x_cut - tie) : (x <= tie || x > x_cut + tie)) return 0.0;
+      for (std::size_t i = 0; i < tissue_params.layers.size(); ++i) {
+        const Layer& l = tissue_params.layers[i];
+        const bool in = side > 0 ? (x >= l.x_start_mm - tie && x < l.x_end_mm - tie)
+                                 : (x > l.x_start_mm + tie && x <= l.x_end_mm + tie);
+        if (in) {
+          return -tissueResponse(layer_mu_[i], l.alpha, l.t_ref_mm, tissue_params.lambda_min,
+                                 v - path.restAt(x))
+                      .force_n_per_mm;
+        }
+      }
+      return 0.0;
+    };
+    auto atBoundary = [&](double x) {
+      if (std::abs(x - x_cut) <= tie) return true;
+      for (const Layer& l : tissue_params.layers) {
+        if (std::abs(x - l.x_start_mm) <= tie || std::abs(x - l.x_end_mm) <= tie) return true;
+      }
+      return false;
+    };
+    // Advancing, the element left of the node gains a sliver of the tissue right of the
+    // boundary; retracting, the element right of it a sliver of the tissue left of it. The
+    // base and the tip have an element on one side only.
+    const int j0 = std::max(0, static_cast<int>(std::ceil((-tie - state.inputs[0]) / h_)));
+    const int j1 = std::min(elements_, static_cast<int>(std::floor((x_cut + tie - state.inputs[0]) / h_)));
+    for (int j = j0; j <= j1; ++j) {
+      const double xj = state.inputs[0] + j * h_;
+      if (!atBoundary(xj)) continue;
+      const double v = state.dofs[2 * j];
+      const double gained = j > 0 ? loadBeside(xj, +1, v) : 0.0;
+      const double lost = j < elements_ ? loadBeside(xj, -1, v) : 0.0;
+      out[2 * j] += 0.5 * (gained - lost);
+    }
+  }
+}
+
+bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matrix3d& jacobian,
+                              double insertion_scale_mm) const {
   const int n = dofCount();
-  const TissueParams& tissue = scene_.tissue;
-  // Tangent at the current equilibrium, base dofs eliminated.
+  // Tangent at the current equilibrium, base dofs eliminated; column 0 of K (the coupling
+  // of v_0 to the free dofs) is kept for the y_base column.
   residualAndTangent(state, ws.residual, &ws.tangent);
-  const Eigen::VectorXd k_base_col = [&] {  // column 0 of K (coupling of v_0 to the rest)
-    Eigen::VectorXd c = Eigen::VectorXd::Zero(n);
-    for (int i = 1; i <= 3 && i < n; ++i) c[i] = ws.tangent.coeff(i, 0);
-    return c;
-  }();
+  double k_base_col[4] = {0.0, 0.0, 0.0, 0.0};
+  for (int i = 1; i <= 3 && i < n; ++i) k_base_col[i] = ws.tangent.coeff(i, 0);
   ws.tangent.setIdentityRowCol(0);
   ws.tangent.setIdentityRowCol(1);
   if (!ws.tangent.factorize()) return false;
@@ -443,51 +576,26 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws,
   };
 
   // y_base: the base dof v_0 moves by 1; its coupling goes to the right-hand side.
-  ws.rhs = -k_base_col;
+  ws.rhs.setZero();
+  for (int i = 1; i <= 3 && i < n; ++i) ws.rhs[i] = -k_base_col[i];
   column(constrained ? -g[0] * (et == 0) : 0.0, 1.0, 1);
   // y_template: only the constraint's right-hand side changes.
   ws.rhs.setZero();
   column(constrained ? 1.0 : 0.0, 0.0, 2);
 
-  // x_base: ∂R/∂x_base from the rest path sliding along the needle, ∫ N·(−dq/dc)·(−r') ds,
-  // plus the jumps of the integrand N·k·c at boundaries fixed in space (skin, layer
-  // interfaces, x_c,max), which move by −δx in arclength.
+  // x_base: the tissue's ∂R/∂x_base (rest path frozen), then the template's terms.
   ws.rhs.setZero();
-  forEachTissuePoint(state, [&](int e, double xi, double w, double x, double r, int li) {
-    const Eigen::Vector4d nv = hermiteShape(xi, h_);
-    const double c = nv.dot(state.dofs.segment<4>(2 * e)) - r;
-    const Layer& l = tissue.layers[li];
-    const double t = tissueResponse(layer_mu_[li], l.alpha, l.t_ref_mm, tissue.lambda_min, c).tangent;
-    ws.rhs.segment<4>(2 * e) -= (w * t * -state.rest_path.slopeAt(x)) * nv;  // rhs = −∂R/∂x
-  });
-  if (!state.rest_path.empty()) {
-    const double x_cut = state.rest_path.cutEndMm();
-    // Integrand k·c (per unit N) just right (sign +1) or left (−1) of a spatial point.
-    auto loadAt = [&](double x, double side, double c) {
-      const double probe = x + side * 1e-9;
-      if (probe < 0.0 || probe > x_cut) return 0.0;
-      const int li = tissue.layerAt(probe);
-      if (li < 0) return 0.0;
-      const Layer& l = tissue.layers[li];
-      return -tissueResponse(layer_mu_[li], l.alpha, l.t_ref_mm, tissue.lambda_min, c)
-                  .force_n_per_mm;
-    };
-    std::vector<double> boundaries = {0.0, x_cut};
-    for (const Layer& l : tissue.layers) {
-      boundaries.push_back(l.x_start_mm);
-      boundaries.push_back(l.x_end_mm);
-    }
-    std::sort(boundaries.begin(), boundaries.end());
-    boundaries.erase(std::unique(boundaries.begin(), boundaries.end()), boundaries.end());
-    for (double xb : boundaries) {
-      const double sb = xb - state.inputs[0];
-      if (xb < 0.0 || xb > x_cut || sb <= 0.0 || sb >= lengthMm()) continue;
-      const int e = std::min(elements_ - 1, static_cast<int>(std::floor(sb / h_)));
-      const Eigen::Vector4d nv = hermiteShape(sb / h_ - e, h_);
-      const double c = nv.dot(state.dofs.segment<4>(2 * e)) - state.rest_path.restAt(xb);
-      const double jump = loadAt(xb, +1.0, c) - loadAt(xb, -1.0, c);
-      ws.rhs.segment<4>(2 * e) -= jump * nv;
-    }
+  if (insertion_scale_mm > 0.0) {
+    // The secant [R(x_base + ε) − R(x_base − ε)] / 2ε of the tissue's nodal forces.
+    const double x_base = state.inputs[0];
+    ws.residual.setZero();
+    addTissueAt(state, x_base + insertion_scale_mm, ws.rhs, nullptr);
+    addTissueAt(state, x_base - insertion_scale_mm, ws.residual, nullptr);
+    ws.rhs -= ws.residual;
+    ws.rhs *= -0.5 / insertion_scale_mm;
+  } else {
+    addTissueInsertionDerivative(state, ws.rhs);
+    ws.rhs = -ws.rhs;
   }
   double e_c = 0.0;
   if (constrained) {
@@ -550,7 +658,7 @@ NeedleShape NeedleModel::shape(const SimState& state) const {
 StretchSummary NeedleModel::stretchSummary(const SimState& state) const {
   StretchSummary out;
   const TissueParams& tissue = scene_.tissue;
-  forEachTissuePoint(state, [&](int e, double xi, double, double x, double r, int li) {
+  forEachTissuePoint(state, state.inputs[0], [&](int e, double xi, double, double x, double r, int li) {
     const double c = hermiteShape(xi, h_).dot(state.dofs.segment<4>(2 * e)) - r;
     const double lambda = std::max(tissue.lambda_min, 1.0 - std::abs(c) / tissue.layers[li].t_ref_mm);
     if (lambda < out.min_stretch) {
@@ -569,7 +677,7 @@ Reactions NeedleModel::reactions(const SimState& state, Workspace& ws) const {
   out.base_moment_nmm = ws.residual[1];
   out.template_force_n = templateActive(state.inputs) ? state.template_force_n : 0.0;
   const TissueParams& tissue = scene_.tissue;
-  forEachTissuePoint(state, [&](int e, double xi, double w, double, double r, int li) {
+  forEachTissuePoint(state, state.inputs[0], [&](int e, double xi, double w, double, double r, int li) {
     const double v = hermiteShape(xi, h_).dot(state.dofs.segment<4>(2 * e));
     const Layer& l = tissue.layers[li];
     out.tissue_force_n +=

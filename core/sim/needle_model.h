@@ -123,14 +123,27 @@ class NeedleModel {
   void addTissue(const SimState& state, Eigen::Ref<Eigen::VectorXd> residual,
                  BandedSpdMatrix* tangent) const;
 
+  /// Adds ∂R/∂x_base to `out`: how the tissue's nodal forces change as the needle advances
+  /// with its dofs and the rest path held fixed. Exact for the discretised residual
+  /// (quadrature points and segment ends move, see TissueSegment); at a kink (a boundary
+  /// fixed in space at a node or at the tip) the symmetric derivative.
+  void addTissueInsertionDerivative(const SimState& state, Eigen::Ref<Eigen::VectorXd> out) const;
+
   /// Exact input–output Jacobian J = ∂y/∂u of the tip output y = [x_tip, y_tip, k_tip] with
   /// respect to u = [x_base, y_base, y_template], by linearising the equilibrium (with the
   /// rest path frozen) and reusing one factorisation of the tangent for all three columns:
   ///   K·δd − g·δF = −(∂R/∂u − ∂g/∂u·F),   gᵀ·δd = δy_T − (∂g/∂u)ᵀd.
-  /// The x_base column includes the boundary terms of the layer interfaces, the skin and
-  /// x_c,max moving along the needle. `state` must be an equilibrium of this model.
-  /// Returns false (J untouched) if the tangent is not positive definite.
-  bool tipJacobian(const SimState& state, Workspace& ws, Eigen::Matrix3d& jacobian) const;
+  /// With insertion_scale_mm = 0 the x_base column uses addTissueInsertionDerivative: the
+  /// point derivative, symmetric at a kink. y(x_base) has kinks wherever a boundary fixed in
+  /// space (skin, layer interface, the cut end x_c,max) meets a node or the tip, and the
+  /// plant's tip often stops a hair past its newest contact point. With a scale ε > 0 the
+  /// x_base column instead takes ∂R/∂x_base as the secant [R(x_base + ε) − R(x_base − ε)]/2ε,
+  /// which is what central differences of step ε see; the mechanics-based controllers pass
+  /// their fd_epsilon_mm, so that "-exact" and central differences steer alike.
+  /// `state` must be an equilibrium of this model. Returns false (J untouched) if the
+  /// tangent is not positive definite.
+  bool tipJacobian(const SimState& state, Workspace& ws, Eigen::Matrix3d& jacobian,
+                   double insertion_scale_mm = 0.0) const;
 
   /// Is the template constraint active in this configuration, and where on the needle.
   [[nodiscard]] bool templateActive(const Inputs& inputs, double* s_mm = nullptr) const;
@@ -141,10 +154,30 @@ class NeedleModel {
   /// Adds or removes contact points as the tip position requires; true if the path changed.
   bool updateContacts(SimState& state) const;
 
+  /// A piece [a, b] (mm along x) of one element lying in one layer of cut tissue, over which
+  /// the tissue force is integrated by Gauss quadrature, with how fast each end moves along
+  /// x per mm of x_base: 1 at an element boundary, which moves with the needle; 0 at a
+  /// boundary fixed in space (skin, layer interface, cut end x_c,max, contact point). Where
+  /// the two coincide (within solver.contact_tolerance_mm) the speed depends on the
+  /// direction: `fwd` as the needle advances, `back` as it retracts.
+  struct TissueSegment {
+    int element = 0;
+    double xa = 0.0;  ///< x of the element's first node.
+    double a = 0.0, b = 0.0;
+    double va_fwd = 0.0, va_back = 0.0, vb_fwd = 0.0, vb_back = 0.0;
+    int layer = 0;
+  };
+  /// Calls f(segment) for every integration segment of the cut tissue, in increasing x, with
+  /// the needle's base at x_base (state.inputs[0] but for probes of ∂R/∂x_base).
+  template <class F>
+  void forEachTissueSegment(const SimState& state, double x_base, F&& f) const;
   /// Calls f(element, ξ, weight_mm, x_mm, r_mm, layer) for every tissue quadrature point,
   /// r being the rest path there.
   template <class F>
-  void forEachTissuePoint(const SimState& state, F&& f) const;
+  void forEachTissuePoint(const SimState& state, double x_base, F&& f) const;
+  /// addTissue with the base at x_base instead of state.inputs[0].
+  void addTissueAt(const SimState& state, double x_base, Eigen::Ref<Eigen::VectorXd> residual,
+                   BandedSpdMatrix* tangent) const;
 
   Scene scene_;
   int elements_ = 0;

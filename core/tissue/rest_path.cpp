@@ -31,6 +31,28 @@ double RestPath::slopeAt(double x_mm) const {
   return dx > 0.0 ? (points_[i + 1].r_mm - points_[i].r_mm) / dx : 0.0;
 }
 
+RestPath::SideSlopes RestPath::sideSlopesAt(double x_mm, double tol) const {
+  // Slope of segment [i, i + 1], 0 outside the path (constant beyond its ends).
+  auto segmentSlope = [this](std::ptrdiff_t i) {
+    if (i < 0 || i + 1 >= static_cast<std::ptrdiff_t>(points_.size())) return 0.0;
+    const double dx = points_[i + 1].x_mm - points_[i].x_mm;
+    return dx > 0.0 ? (points_[i + 1].r_mm - points_[i].r_mm) / dx : 0.0;
+  };
+  if (points_.empty()) return {};
+  // The contact point at or below x, and the one above.
+  const auto it = std::upper_bound(points_.begin(), points_.end(), x_mm,
+                                   [](double x, const ContactPoint& p) { return x < p.x_mm; });
+  const std::ptrdiff_t above = it - points_.begin();
+  const std::ptrdiff_t below = above - 1;
+  if (below >= 0 && x_mm - points_[below].x_mm <= tol) {
+    return {segmentSlope(below - 1), segmentSlope(below)};
+  }
+  if (above < static_cast<std::ptrdiff_t>(points_.size()) && points_[above].x_mm - x_mm <= tol) {
+    return {segmentSlope(above - 1), segmentSlope(above)};
+  }
+  return {segmentSlope(below), segmentSlope(below)};
+}
+
 void RestPath::truncateBeyond(double x_mm) {
   while (!points_.empty() && points_.back().x_mm > x_mm) points_.pop_back();
 }

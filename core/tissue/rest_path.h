@@ -29,6 +29,14 @@ class RestPath {
   /// Slope dr/dx at x (of the segment containing x; 0 before the first and after the last).
   [[nodiscard]] double slopeAt(double x_mm) const;
 
+  /// Slopes of the path just left and just right of x: equal except within `tol` of a
+  /// contact point, where the path has a kink (0 beyond the ends, where r is constant).
+  struct SideSlopes {
+    double left = 0.0;
+    double right = 0.0;
+  };
+  [[nodiscard]] SideSlopes sideSlopesAt(double x_mm, double tol) const;
+
   /// Appends a point; x must not decrease.
   void append(ContactPoint p) { points_.push_back(p); }
 

@@ -65,28 +65,6 @@ TEST(Effort, MatchesAHandMadeTrajectory) {
   EXPECT_DOUBLE_EQ(e.p_template, 1.5 / 50.0 * 100.0);
 }
 
-TEST(ExactJacobian, AgreesWithCentralDifferences) {
-  const NeedleModel model(prostateScene());
-  Workspace ws = model.makeWorkspace();
-  Insertion ins = insertStraight(model, 45.3, 0.0, ws);
-  ASSERT_TRUE(moveLaterally(model, 0.7, 2.0, ins.state, ws).converged);
-  Eigen::Matrix3d exact;
-  ASSERT_TRUE(model.tipJacobian(ins.state, ws, exact));
-  Eigen::Matrix3d fd;
-  const double eps = 1e-4;
-  for (int c = 0; c < 3; ++c) {
-    SimState p = ins.state, m = ins.state;
-    Inputs up = ins.state.inputs, um = ins.state.inputs;
-    up[c] += eps;
-    um[c] -= eps;
-    ASSERT_TRUE(model.moveTo(up, p, ws, ContactUpdate::kFreeze).converged);
-    ASSERT_TRUE(model.moveTo(um, m, ws, ContactUpdate::kFreeze).converged);
-    fd.col(c) = (model.tip(p) - model.tip(m)) / (2 * eps);
-  }
-  EXPECT_TRUE(testing::compareMatrices(exact, fd, 2e-4 * fd.cwiseAbs().maxCoeff()));
-  EXPECT_GT(std::abs(exact(1, 0)), 1e-3);  // insertion really bends the tip
-}
-
 TEST(Broyden, SecantConditionHoldsAfterEveryUpdate) {
   const NeedleModel model(prostateScene());
   ControlRun run(model, planTarget(model, target(1, 30.0, -0.5)), Task::kPointStabilization,

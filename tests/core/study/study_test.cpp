@@ -55,6 +55,35 @@ TEST(Study, WritesSummaryAndRunFiles) {
   std::filesystem::remove_all(dir);
 }
 
+// The linearised ("-exact") mechanics-based controllers steer like the central-difference
+// ones: every effort figure of the 12 targets × 2 tasks × ±50 % agrees to |ln P_e/P_cd| ≤ 0.02
+// (the first version, whose insertion column was up to 1.8× too large, was off by up to 1.4).
+TEST(Study, ExactJacobianControllersGiveTheCentralDifferenceEfforts) {
+  const Phantom p = prostate();
+  StudySpec spec;
+  spec.controllers = {"mech+50", "mech-50", "mech+50-exact", "mech-50-exact"};
+  const auto results = runStudy(p, spec);
+  ASSERT_EQ(results.size(), 12u * 2u * 4u);
+  int figures = 0;
+  for (std::size_t i = 0; i < results.size(); i += 4) {
+    for (int c = 0; c < 2; ++c) {
+      const RunResult& cd = results[i + c];
+      const RunResult& exact = results[i + 2 + c];
+      ASSERT_EQ(exact.controller, cd.controller + "-exact");
+      ASSERT_EQ(exact.plan.target.id, cd.plan.target.id);
+      EXPECT_EQ(exact.success(), cd.success());
+      for (const auto& [pe, pc] : {std::pair{exact.effort.p_base, cd.effort.p_base},
+                                   std::pair{exact.effort.p_template, cd.effort.p_template}}) {
+        ASSERT_GT(pc, 0.0);
+        EXPECT_LE(std::abs(std::log(pe / pc)), 0.02) << runFileStem(exact) << ": " << pe
+                                                     << " against " << pc;
+        ++figures;
+      }
+    }
+  }
+  EXPECT_EQ(figures, 96);
+}
+
 TEST(Study, RejectsUnknownTargetsAndControllers) {
   const Phantom p = prostate();
   StudySpec spec;
