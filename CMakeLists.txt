@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(NeedleLab VERSION 0.1.0 LANGUAGES CXX)
+project(NeedleLab VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -12,7 +12,8 @@ set(NEEDLELAB_SANITIZE "" CACHE STRING "Sanitizers for our targets, e.g. address
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
-find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Charts Svg Test)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Charts Svg Concurrent Test)
+find_package(CLI11 REQUIRED)
 
 # Warnings as errors on our own targets only (not on Eigen, Qt or GoogleTest headers).
 function(needlelab_target_options target)

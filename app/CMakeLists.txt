@@ -1,5 +1,22 @@
-add_executable(needlelab main.cpp cli.cpp)
-target_link_libraries(needlelab PRIVATE needlelab_core needlelab_ui)
-target_compile_definitions(needlelab PRIVATE
-  NEEDLELAB_DEFAULT_PHANTOM="${NEEDLELAB_PHANTOM_DIR}/prostate.json")
+# The command line (CLI11, Qt-free, also linked by the CLI tests) and the executable.
+
+add_library(needlelab_cli STATIC
+  cli.cpp
+  commands.cpp
+  commands/tip_report.cpp
+  commands/insert.cpp
+  commands/solve.cpp
+  commands/study.cpp
+  commands/calibrate.cpp
+  commands/screenshot.cpp
+)
+target_include_directories(needlelab_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(needlelab_cli PUBLIC needlelab_core CLI11::CLI11)
+target_compile_definitions(needlelab_cli PRIVATE
+  NEEDLELAB_DEFAULT_PHANTOM="${NEEDLELAB_PHANTOM_DIR}/prostate.json"
+  NEEDLELAB_VERSION="${PROJECT_VERSION}")
+needlelab_target_options(needlelab_cli)
+
+add_executable(needlelab main.cpp)
+target_link_libraries(needlelab PRIVATE needlelab_cli needlelab_ui)
 needlelab_target_options(needlelab)

@@ -8,34 +8,40 @@
 namespace needlelab {
 struct RunResult;
 struct CalibrationReport;
-}
+}  // namespace needlelab
 
 namespace needlelab::cli {
 
 /// Exit statuses of the command line.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitUsage = 2;           ///< Bad arguments or bad input file.
-inline constexpr int kExitNotConverged = 3;    ///< The solver or a run did not converge.
+inline constexpr int kExitUsage = 2;         ///< Bad arguments or bad input file.
+inline constexpr int kExitNotConverged = 3;  ///< The solver or a run did not converge.
 
-/// Renders a study's run charts (`study --plots`); installed by main() from the Qt layer so
-/// that this command-line code stays Qt-free. Returns false with a message on failure.
-using StudyPlotter = std::function<bool(const std::vector<needlelab::RunResult>&,
-                                        const std::string& dir, std::string* error)>;
-void setStudyPlotter(StudyPlotter plotter);
+/// What `needlelab screenshot` asks the window to do.
+struct ScreenshotRequest {
+  std::string phantom, session, out;
+  int steps = 0;
+  int width = 1500, height = 950;
+};
 
-/// Renders a calibration's measured-against-simulated plot into a directory.
-using CalibrationPlotter = std::function<bool(const needlelab::CalibrationReport&,
-                                              const std::string& dir, std::string* error)>;
-void setCalibrationPlotter(CalibrationPlotter plotter);
+/// The parts of the program that need Qt, installed by main() so that the command line
+/// stays Qt-free (and testable without a display). Each returns an exit status or false with
+/// a message.
+struct GuiHooks {
+  /// The window on a phantom or a session file (one of them empty).
+  std::function<int(const std::string& phantom, const std::string& session)> window;
+  std::function<int(const ScreenshotRequest&)> screenshot;
+  /// `study --plots`: each run's charts into DIR/plots.
+  std::function<bool(const std::vector<RunResult>&, const std::string& dir, std::string* error)>
+      study_plots;
+  /// `calibrate --report`: the measured-against-simulated plot into DIR.
+  std::function<bool(const CalibrationReport&, const std::string& dir, std::string* error)>
+      calibration_plot;
+};
 
-/// Runs a subcommand (`insert`, `solve`, ...) with its arguments (args[0] is the subcommand).
-/// Returns the exit status; all output goes to out and err.
-int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
-
-/// True if `name` is a subcommand handled by run().
-bool isSubcommand(const std::string& name);
-
-/// The usage text of the whole program.
-std::string usage();
+/// Runs the command line (args without the program name): a subcommand, --help, --version,
+/// or the window. Output goes to out and err; returns the exit status.
+int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+        const GuiHooks& hooks = {});
 
 }  // namespace needlelab::cli

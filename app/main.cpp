@@ -5,19 +5,15 @@
 #include "cli.h"
 #include "gui_main.h"
 
-#ifndef NEEDLELAB_DEFAULT_PHANTOM
-#define NEEDLELAB_DEFAULT_PHANTOM "phantoms/prostate.json"
-#endif
-
 int main(int argc, char** argv) {
-  const std::vector<std::string> args(argv + 1, argv + argc);
   namespace ui = needlelab::ui;
-  // The window: no arguments, or only a phantom or session to open.
-  if (args.empty()) return ui::runGui(argc, argv, NEEDLELAB_DEFAULT_PHANTOM, {});
-  if (args.size() == 2 && args[0] == "--phantom") return ui::runGui(argc, argv, args[1], {});
-  if (args.size() == 2 && args[0] == "--session") return ui::runGui(argc, argv, {}, args[1]);
-  if (args[0] == "screenshot") return ui::runScreenshot(argc, argv, args);
-  needlelab::cli::setStudyPlotter(&ui::renderStudyPlots);
-  needlelab::cli::setCalibrationPlotter(&ui::renderCalibrationPlot);
-  return needlelab::cli::run(args, std::cout, std::cerr);
+  namespace cli = needlelab::cli;
+  cli::GuiHooks hooks;
+  hooks.window = [&](const std::string& phantom, const std::string& session) {
+    return ui::runGui(argc, argv, phantom, session);
+  };
+  hooks.screenshot = [&](const cli::ScreenshotRequest& r) { return ui::runScreenshot(argc, argv, r); };
+  hooks.study_plots = &ui::renderStudyPlots;
+  hooks.calibration_plot = &ui::renderCalibrationPlot;
+  return cli::run(std::vector<std::string>(argv + 1, argv + argc), std::cout, std::cerr, hooks);
 }

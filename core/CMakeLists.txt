@@ -6,14 +6,26 @@ add_library(needlelab_core
   sim/scene.cpp
   sim/needle_model.cpp
   sim/insertion.cpp
+  phantom/phantom.cpp
+  control/task.cpp
+  control/settings.cpp
   control/plan.cpp
-  control/controller.cpp
+  control/sensor.cpp
+  control/law.cpp
+  control/estimators/broyden.cpp
+  control/estimators/model_based.cpp
+  control/registry.cpp
+  control/control_run.cpp
   study/study.cpp
-  calibrate/measurements.cpp
   calibrate/calibrate.cpp
   io/atomic_file.cpp
-  io/phantom_io.cpp
-  io/session_io.cpp
+  io/numbers.cpp
+  io/phantom_file.cpp
+  io/session_file.cpp
+  io/measurements_csv.cpp
+  io/study_files.cpp
+  io/shape_csv.cpp
+  io/calibration_report.cpp
 )
 target_include_directories(needlelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(needlelab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)

@@ -17,11 +17,13 @@ if(NEEDLELAB_BUILD_TESTS)
   needlelab_add_test(solver_test core/solver/banded_spd_test.cpp)
   needlelab_add_test(sim_test core/sim/needle_model_test.cpp core/sim/insertion_test.cpp
     core/sim/jacobian_test.cpp)
-  needlelab_add_test(control_test core/control/controller_test.cpp)
+  needlelab_add_test(control_test core/control/plan_test.cpp core/control/registry_test.cpp
+    core/control/law_test.cpp core/control/control_run_test.cpp
+    core/control/estimators/broyden_test.cpp)
   needlelab_add_test(study_test core/study/study_test.cpp)
   needlelab_add_test(calibrate_test core/calibrate/calibrate_test.cpp)
-  needlelab_add_test(io_test core/io/phantom_io_test.cpp core/io/atomic_file_test.cpp
-    core/io/session_io_test.cpp)
+  needlelab_add_test(io_test core/io/phantom_file_test.cpp core/io/atomic_file_test.cpp
+    core/io/session_file_test.cpp core/io/measurements_csv_test.cpp core/io/numbers_test.cpp)
 
   # The core compiled again with Eigen's allocation guard, for the no-allocation test.
   get_target_property(_core_sources needlelab_core SOURCES)
@@ -48,13 +50,14 @@ if(NEEDLELAB_BUILD_TESTS)
   needlelab_target_options(ui_test)
   gtest_discover_tests(ui_test DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT
-      "QT_QPA_PLATFORM=offscreen;NEEDLELAB_NO_PROMPT=1;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-config")
+      "QT_QPA_PLATFORM=offscreen;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-config")
 
-  needlelab_add_test(cli_test app/cli_test.cpp ${PROJECT_SOURCE_DIR}/app/cli.cpp)
-  target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR}/app)
+  needlelab_add_test(cli_test app/cli_test.cpp)
+  target_link_libraries(cli_test PRIVATE needlelab_cli)
   add_dependencies(cli_test needlelab)
   target_compile_definitions(cli_test PRIVATE
     NEEDLELAB_EXE="$<TARGET_FILE:needlelab>"
+    NEEDLELAB_VERSION="${PROJECT_VERSION}"
     NEEDLELAB_DEFAULT_PHANTOM="${NEEDLELAB_PHANTOM_DIR}/prostate.json")
 endif()
 

@@ -1,5 +1,6 @@
-# needlelab_ui: the Qt 6 Widgets application (slice view, charts, controller panel, study).
+# needlelab_ui: the Qt 6 Widgets application (slice view, charts, panels, study).
 set(CMAKE_AUTOMOC ON)
+find_package(Qt6 REQUIRED COMPONENTS Concurrent)
 add_library(needlelab_ui
   metatypes.h
   plot/plot.h
@@ -9,6 +10,20 @@ add_library(needlelab_ui
   slice_view.cpp
   sim_worker.h
   sim_worker.cpp
+  document.h
+  document.cpp
+  background_job.h
+  background_job.cpp
+  dialogs.h
+  dialogs.cpp
+  panels/targets_panel.h
+  panels/targets_panel.cpp
+  panels/phantom_editor.h
+  panels/phantom_editor.cpp
+  panels/controller_panel.h
+  panels/controller_panel.cpp
+  panels/study_panel.h
+  panels/study_panel.cpp
   main_window.h
   main_window.cpp
   calibrate_dialog.h
@@ -16,5 +31,9 @@ add_library(needlelab_ui
   gui_main.cpp
 )
 target_include_directories(needlelab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(needlelab_ui PUBLIC needlelab_core Qt6::Widgets Qt6::Charts Qt6::Svg)
+# gui_main.h reads the command line's screenshot request (app/cli.h, a plain header).
+target_include_directories(needlelab_ui PUBLIC ${PROJECT_SOURCE_DIR}/app)
+target_link_libraries(needlelab_ui PUBLIC needlelab_core Qt6::Widgets Qt6::Charts Qt6::Svg
+                      Qt6::Concurrent)
+target_compile_definitions(needlelab_ui PRIVATE NEEDLELAB_VERSION="${PROJECT_VERSION}")
 needlelab_target_options(needlelab_ui)

@@ -10,11 +10,15 @@
 #include <QPushButton>
 #include <QVBoxLayout>
 
+#include "background_job.h"
 #include "gui_main.h"
+#include "io/calibration_report.h"
+#include "io/measurements_csv.h"
 
 namespace needlelab::ui {
 
-CalibrateDialog::CalibrateDialog(QWidget* parent) : QDialog(parent), plot_(makePlot(this)) {
+CalibrateDialog::CalibrateDialog(QWidget* parent)
+    : QDialog(parent), plot_(makePlot(this)), job_(new BackgroundJob(this)) {
   setWindowTitle("Calibrate phantom to measurements");
   auto* layout = new QVBoxLayout(this);
   auto* form = new QFormLayout;
@@ -56,6 +60,10 @@ CalibrateDialog::CalibrateDialog(QWidget* parent) : QDialog(parent), plot_(makeP
     if (!f.isEmpty()) data_edit_->setText(f);
   });
   connect(run_button_, &QPushButton::clicked, this, [this] { start(); });
+  connect(job_, &BackgroundJob::progressed, this, [this](int iteration, int, const QString& text) {
+    progress_->setValue(iteration);
+    status_->setText(text);
+  });
   connect(cancel_button_, &QPushButton::clicked, this, [this] { cancel(); });
   connect(apply_button_, &QPushButton::clicked, this, [this] {
     if (!report_) return;
@@ -67,10 +75,10 @@ CalibrateDialog::CalibrateDialog(QWidget* parent) : QDialog(parent), plot_(makeP
   });
 }
 
-CalibrateDialog::~CalibrateDialog() {
-  cancel_ = true;
-  if (thread_.joinable()) thread_.join();
-}
+CalibrateDialog::~CalibrateDialog() = default;
+
+void CalibrateDialog::cancel() { job_->cancel(); }
+bool CalibrateDialog::running() const { return job_->running(); }
 
 void CalibrateDialog::setDataFile(const QString& file) { data_edit_->setText(file); }
 void CalibrateDialog::setFitList(const QString& list) { fit_edit_->setText(list); }
@@ -78,7 +86,6 @@ QString CalibrateDialog::message() const { return status_->text(); }
 
 bool CalibrateDialog::start() {
   if (running()) return false;
-  if (thread_.joinable()) thread_.join();
   MeasurementSet measurements;
   std::vector<FitParameter> fit;
   try {
@@ -88,40 +95,28 @@ bool CalibrateDialog::start() {
     status_->setText(QString("cannot fit: ") + e.what());
     return false;
   }
-  cancel_ = false;
-  done_ = false;
   report_.reset();
   apply_button_->setEnabled(false);
   run_button_->setEnabled(false);
   cancel_button_->setEnabled(true);
   progress_->setValue(0);
   status_->setText("fitting…");
+  auto result = std::make_shared<std::optional<CalibrationReport>>();
   const Phantom phantom = phantom_;
-  thread_ = std::thread([this, phantom, measurements, fit] {
-    CalibrationOptions options;
-    options.progress = [this](int iteration, double rms) {
-      QMetaObject::invokeMethod(this, [this, iteration, rms] {
-        progress_->setValue(iteration);
-        status_->setText(QString("iteration %1, residual RMS %2 mm").arg(iteration).arg(rms, 0, 'f', 4));
-      }, Qt::QueuedConnection);
-      return !cancel_.load();
-    };
-    std::optional<CalibrationReport> report;
-    QString error;
-    try {
-      report = calibrate(phantom, measurements, fit, options);
-    } catch (const std::exception& e) {
-      error = e.what();
-    }
-    QMetaObject::invokeMethod(this, [this, report = std::move(report), error]() mutable {
-      finished(std::move(report), error);
-    }, Qt::QueuedConnection);
-  });
-  return true;
+  return job_->start(
+      [phantom, measurements, fit, result](const JobControl& control) {
+        CalibrationOptions options;
+        options.progress = [&control](int iteration, double rms) {
+          control.progress(iteration, 0,
+                           QString("iteration %1, residual RMS %2 mm").arg(iteration).arg(rms, 0, 'f', 4));
+          return !control.cancelled();
+        };
+        *result = calibrate(phantom, measurements, fit, options);
+      },
+      [this, result](const QString& error) { finished(std::move(*result), error); });
 }
 
 void CalibrateDialog::finished(std::optional<CalibrationReport> report, const QString& error) {
-  done_ = true;
   run_button_->setEnabled(true);
   cancel_button_->setEnabled(false);
   if (!report) {

@@ -1,16 +1,17 @@
 #pragma once
 
 #include <QDialog>
-#include <atomic>
 #include <memory>
 #include <optional>
-#include <thread>
 
 #include "calibrate/calibrate.h"
 #include "metatypes.h"
 #include "plot/plot.h"
 
 class QLabel;
+namespace needlelab::ui {
+class BackgroundJob;
+}
 class QLineEdit;
 class QPlainTextEdit;
 class QProgressBar;
@@ -33,8 +34,8 @@ class CalibrateDialog : public QDialog {
   void setFitList(const QString& list);
   /// Starts the fit; false (with message()) if the inputs are invalid.
   bool start();
-  void cancel() { cancel_ = true; }
-  [[nodiscard]] bool running() const { return thread_.joinable() && !done_; }
+  void cancel();
+  [[nodiscard]] bool running() const;
   [[nodiscard]] const std::optional<CalibrationReport>& report() const { return report_; }
   [[nodiscard]] QString message() const;
   [[nodiscard]] Plot& plot() { return *plot_; }
@@ -55,8 +56,7 @@ class CalibrateDialog : public QDialog {
   QLabel* status_ = nullptr;
   QPlainTextEdit* text_ = nullptr;
   std::unique_ptr<Plot> plot_;
-  std::thread thread_;
-  std::atomic<bool> cancel_{false}, done_{true};
+  BackgroundJob* job_ = nullptr;
   std::optional<CalibrationReport> report_;
 };
 

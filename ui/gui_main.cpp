@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 
+#include "io/study_files.h"
 #include "main_window.h"
 #include "slice_view.h"
 #include "run_charts.h"
@@ -28,6 +29,7 @@ std::unique_ptr<QApplication> ensureApp(int& argc, char** argv) {
   auto app = std::make_unique<QApplication>(argc, argv);
   QApplication::setApplicationName("NeedleLab");
   QApplication::setOrganizationName("NeedleLab");
+  QApplication::setApplicationVersion(NEEDLELAB_VERSION);
   return app;
 }
 
@@ -72,33 +74,12 @@ int runGui(int argc, char** argv, const std::string& phantom_file, const std::st
   return QApplication::exec();
 }
 
-int runScreenshot(int argc, char** argv, const std::vector<std::string>& args) {
-  std::string phantom, session, out;
-  int steps = 0, width = 1500, height = 950;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const bool has_value = i + 1 < args.size();
-    if (a == "--phantom" && has_value) {
-      phantom = args[++i];
-    } else if (a == "--session" && has_value) {
-      session = args[++i];
-    } else if (a == "--out" && has_value) {
-      out = args[++i];
-    } else if (a == "--steps" && has_value) {
-      steps = std::atoi(args[++i].c_str());
-    } else if (a == "--size" && has_value && std::sscanf(args[i + 1].c_str(), "%dx%d", &width, &height) == 2) {
-      ++i;
-    } else {
-      std::cerr << "needlelab screenshot: unknown or incomplete option '" << a
-                << "'\nUsage: needlelab screenshot (--phantom FILE | --session FILE) --out FILE.png "
-                   "[--steps N] [--size WxH]\n";
-      return 2;
-    }
-  }
-  if (out.empty() || (phantom.empty() == session.empty())) {
-    std::cerr << "needlelab screenshot: give --out and exactly one of --phantom, --session\n";
-    return 2;
-  }
+int runScreenshot(int argc, char** argv, const cli::ScreenshotRequest& r) {
+  const std::string& phantom = r.phantom;
+  const std::string& session = r.session;
+  const std::string& out = r.out;
+  const int steps = r.steps;
+  const int width = r.width, height = r.height;
   auto app = ensureApp(argc, argv);
   MainWindow w;
   QString err;

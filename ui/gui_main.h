@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "cli.h"
 #include "study/study.h"
 
 namespace needlelab::ui {
@@ -13,9 +14,9 @@ void selectPlatformForHeadless();
 /// Opens the window on a phantom or a session file; returns the application's exit status.
 int runGui(int argc, char** argv, const std::string& phantom_file, const std::string& session_file);
 
-/// `needlelab screenshot (--phantom FILE | --session FILE) --out FILE.png [--steps N]
-/// [--size WxH]`: renders the main window offscreen, after N controller steps.
-int runScreenshot(int argc, char** argv, const std::vector<std::string>& args);
+/// `needlelab screenshot`: renders the main window offscreen to a PNG, after N controller
+/// steps on the selected target; returns the exit status.
+int runScreenshot(int argc, char** argv, const cli::ScreenshotRequest& request);
 
 /// Renders every run's tip and input charts to DIR/plots/<stem>_{tip,inputs,error}.{png,svg}
 /// with the window's chart code (offscreen). False with a message on failure.

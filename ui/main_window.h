@@ -1,24 +1,18 @@
 #pragma once
 
 #include <QMainWindow>
-#include <QMap>
-#include <atomic>
 #include <memory>
 #include <optional>
-#include <thread>
 
-#include "io/session.h"
 #include "run_charts.h"
+#include "session/session.h"
 #include "sim_worker.h"
 #include "study/study.h"
 
+class QAction;
 class QComboBox;
-class QDoubleSpinBox;
 class QLabel;
-class QListWidget;
-class QProgressBar;
 class QPushButton;
-class QSpinBox;
 class QTableWidget;
 class QThread;
 class QTimer;
@@ -26,11 +20,18 @@ class QUndoStack;
 
 namespace needlelab::ui {
 
-class SliceView;
 class CalibrateDialog;
+class ControllerPanel;
+class Dialogs;
+class Document;
+class PhantomEditor;
+class SliceView;
+class StudyPanel;
+class TargetsPanel;
 
-/// The NeedleLab window: slice view, targets, layer editor, controller panel, live charts,
-/// study. All simulation runs on a worker thread; the window only renders snapshots.
+/// The NeedleLab window: docks, menus and their wiring around one Document. The panels
+/// (targets, phantom editor, controller, study) edit and observe the document; the
+/// simulation runs on a worker thread and the window renders its snapshots.
 class MainWindow : public QMainWindow {
   Q_OBJECT
 
@@ -39,10 +40,17 @@ class MainWindow : public QMainWindow {
   ~MainWindow() override;
 
   // Files. Each returns false with a message naming the file; the current work is kept.
+  // (The menu actions ask to save unsaved changes first; these do not.)
   bool loadPhantomFile(const QString& file, QString* error);
   bool openSession(const QString& file, QString* error);
   bool saveSessionTo(const QString& file, QString* error);
+  /// The document as saved, with the run in progress.
   [[nodiscard]] Session session() const;
+  /// Unsaved changes: edits, kept runs or steps of the live run since the last save.
+  [[nodiscard]] bool hasUnsavedChanges() const;
+
+  /// Replaces the dialogs (tests answer them).
+  void setDialogs(std::unique_ptr<Dialogs> dialogs);
 
   // Plan edits (each one undoable). They return false, with lastMessage() saying why.
   bool addTarget(double x_mm, double y_mm);
@@ -50,14 +58,11 @@ class MainWindow : public QMainWindow {
   bool deleteTarget(int id);
   bool renameTarget(int id, const QString& name);
   void selectTarget(int id);
-  /// Replaces the phantom through the undo stack (validated first), then selects
-  /// `select_after` (a target id) or keeps the selection.
-  static constexpr int kKeepSelection = -2;
-  bool editPhantom(const Phantom& edited, const QString& what, int select_after = kKeepSelection);
 
-  // Exports.
+  // Exports. Chart files are <stem>_{tip,inputs,error}.<format>; existing ones are replaced
+  // only with `replace`.
   bool exportCharts(const QString& directory, const QString& stem, const QStringList& formats,
-                    QString* error);
+                    QString* error, bool replace = false);
   bool exportSlice(const QString& file, QString* error);
   bool exportRunCsv(const QString& file, QString* error);
 
@@ -67,27 +72,34 @@ class MainWindow : public QMainWindow {
   // Study.
   void startStudy();
   void cancelStudy();
-  [[nodiscard]] bool studyRunning() const { return study_thread_.joinable() && !study_done_; }
+  [[nodiscard]] bool studyRunning() const;
+  [[nodiscard]] const std::vector<RunResult>& studyResults() const;
 
-  // State for tests and the screenshot command.
-  [[nodiscard]] const Phantom& phantom() const { return phantom_; }
-  [[nodiscard]] int selectedTarget() const { return selected_; }
-  [[nodiscard]] QUndoStack* undoStack() const { return undo_; }
+  // The parts, for tests and the screenshot command.
+  [[nodiscard]] Document& document() const { return *doc_; }
+  [[nodiscard]] const Phantom& phantom() const;
+  [[nodiscard]] int selectedTarget() const;
+  [[nodiscard]] QUndoStack* undoStack() const;
   [[nodiscard]] SliceView* sliceView() const { return view_; }
   [[nodiscard]] RunCharts& charts() { return *charts_; }
-  [[nodiscard]] QTableWidget* layerTable() const { return layer_table_; }
-  [[nodiscard]] QTableWidget* studyTable() const { return study_table_; }
-  [[nodiscard]] QPushButton* stepButton() const { return step_button_; }
-  [[nodiscard]] QPushButton* runButton() const { return run_button_; }
-  [[nodiscard]] QPushButton* pauseButton() const { return pause_button_; }
-  [[nodiscard]] QPushButton* resetButton() const { return reset_button_; }
-  [[nodiscard]] QComboBox* controllerCombo() const { return controller_combo_; }
-  [[nodiscard]] QComboBox* taskCombo() const { return task_combo_; }
+  [[nodiscard]] TargetsPanel* targetsPanel() const { return targets_; }
+  [[nodiscard]] ControllerPanel* controllerPanel() const { return controller_; }
+  [[nodiscard]] StudyPanel* studyPanel() const { return study_; }
+  [[nodiscard]] QTableWidget* layerTable() const;
+  [[nodiscard]] QTableWidget* studyTable() const;
+  [[nodiscard]] QPushButton* stepButton() const;
+  [[nodiscard]] QPushButton* runButton() const;
+  [[nodiscard]] QPushButton* pauseButton() const;
+  [[nodiscard]] QPushButton* resetButton() const;
+  [[nodiscard]] QComboBox* controllerCombo() const;
+  [[nodiscard]] QComboBox* taskCombo() const;
+  /// Menu actions by their object name ("open_session", "save_session_as", "export_charts",
+  /// "export_slice", "export_run", "open_phantom", "quit").
+  [[nodiscard]] QAction* action(const QString& name) const;
   [[nodiscard]] const SimSnapshot& lastSnapshot() const { return snapshot_; }
   [[nodiscard]] const std::vector<StepRecord>& liveSteps() const { return live_.steps; }
   [[nodiscard]] QString liveValuesText() const;
   [[nodiscard]] QString lastMessage() const { return last_message_; }
-  [[nodiscard]] const std::vector<RunResult>& studyResults() const { return study_results_; }
   /// Renders pending snapshots now (the frame timer does it every 30 ms).
   void renderFrame();
   /// Event-loop responsiveness: between start and stop, the longest gap between the ticks
@@ -108,72 +120,49 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent* e) override;
 
  private:
-  friend class PhantomCommand;
-  void buildUi();
+  void buildDocks();
   void buildMenus();
-  void applyPhantom(const Phantom& p, int selected);
-  void refreshTables();
-  void refreshTargets();
+  QAction* addAction(QMenu* menu, const QString& name, const QString& text,
+                     const std::function<void()>& handler);
+  /// Asks to save unsaved changes before they would be replaced; false if the user cancels.
+  bool maybeSave(const QString& why);
+  /// "Save as" through the dialogs; false if cancelled or failed.
+  bool saveAs();
+  void exportChartsInteractive();
   void reconfigure();
   void onSnapshot(const SimSnapshot& s);
-  void onLayerCellChanged(int row, int col);
-  void onParamCellChanged(int row, int col);
-  ControllerSettings settingsFromPanel() const;
   void setMessage(const QString& m);
   void updateTitle();
-  void showStudyRow(int row);
-  void fillStudyTable();
   void keepLiveRun();
   [[nodiscard]] std::optional<RunTrace> liveTrace() const;
   void addRecentFile(const QString& file);
+  void rebuildRecentMenu();
 
-  Phantom phantom_;
-  int selected_ = -1;
-  QString session_file_;
+  Document* doc_ = nullptr;
+  std::unique_ptr<Dialogs> dialogs_;
   QString last_message_;
-  QUndoStack* undo_ = nullptr;
   SliceView* view_ = nullptr;
   std::unique_ptr<RunCharts> charts_;
-  QTableWidget* layer_table_ = nullptr;
-  QTableWidget* param_table_ = nullptr;
-  QListWidget* target_list_ = nullptr;
-  QComboBox* task_combo_ = nullptr;
-  QComboBox* controller_combo_ = nullptr;
-  QDoubleSpinBox* scale_spin_ = nullptr;
-  QComboBox* jacobian_combo_ = nullptr;
-  QDoubleSpinBox* kp_spin_[3] = {};
-  QDoubleSpinBox* regulation_spin_ = nullptr;
-  QDoubleSpinBox* insertion_spin_ = nullptr;
-  QDoubleSpinBox* lateral_spin_ = nullptr;
-  QSpinBox* speed_spin_ = nullptr;
-  QDoubleSpinBox* exaggeration_spin_ = nullptr;
-  QPushButton *step_button_ = nullptr, *run_button_ = nullptr, *pause_button_ = nullptr,
-              *reset_button_ = nullptr;
-  QLabel* live_label_ = nullptr;
-  QLabel* mouse_label_ = nullptr;
-  QProgressBar* study_progress_ = nullptr;
-  QPushButton *study_button_ = nullptr, *cancel_button_ = nullptr;
-  QTableWidget* study_table_ = nullptr;
-  QComboBox* study_task_combo_ = nullptr;
+  TargetsPanel* targets_ = nullptr;
+  PhantomEditor* editor_ = nullptr;
+  ControllerPanel* controller_ = nullptr;
+  StudyPanel* study_ = nullptr;
   QMenu* recent_menu_ = nullptr;
+  QLabel* mouse_label_ = nullptr;
   CalibrateDialog* calibrate_dialog_ = nullptr;
+  QString last_export_dir_;
 
   QThread* sim_thread_ = nullptr;
   SimWorker* worker_ = nullptr;
   SimSnapshot snapshot_;
   int accepted_generation_ = 0;
   ChartRun live_;
-  std::vector<RunTrace> kept_runs_;
+  std::size_t live_saved_steps_ = 0;  // steps of the live run when last saved
   bool frame_dirty_ = false;
   QTimer* frame_timer_ = nullptr;
   QTimer* probe_timer_ = nullptr;
   qint64 last_probe_ms_ = 0;
   double max_stall_ms_ = 0.0;
-
-  std::thread study_thread_;
-  std::atomic<bool> study_cancel_{false};
-  std::atomic<bool> study_done_{true};
-  std::vector<RunResult> study_results_;
 };
 
 }  // namespace needlelab::ui

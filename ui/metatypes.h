@@ -3,8 +3,9 @@
 // Core types carried by queued signals between the simulation threads and the window.
 #include <QMetaType>
 
-#include "control/controller.h"
-#include "io/phantom.h"
+#include "control/settings.h"
+#include "control/task.h"
+#include "phantom/phantom.h"
 
 Q_DECLARE_METATYPE(needlelab::Phantom)
 Q_DECLARE_METATYPE(needlelab::Task)

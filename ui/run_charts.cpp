@@ -57,6 +57,14 @@ void RunCharts::show(const std::vector<ChartRun>& runs) {
   error_->finishFrame(error_ids);
 }
 
+QStringList RunCharts::exportNames(const QString& stem, const QStringList& formats) {
+  QStringList names;
+  for (const char* chart : {"tip", "inputs", "error"}) {
+    for (const QString& f : formats) names << stem + "_" + chart + "." + f;
+  }
+  return names;
+}
+
 bool RunCharts::exportAll(const QString& dir, const QString& stem, const QStringList& formats,
                           QString* error) {
   const std::pair<const char*, Plot*> plots[] = {

@@ -5,7 +5,7 @@
 #include <memory>
 #include <vector>
 
-#include "control/controller.h"
+#include "control/step_record.h"
 #include "plot/plot.h"
 
 class QWidget;
@@ -39,6 +39,8 @@ class RunCharts {
   /// Writes <stem>_tip, <stem>_inputs, <stem>_error in each format ("png", "svg", "pdf").
   bool exportAll(const QString& dir, const QString& stem, const QStringList& formats,
                  QString* error);
+  /// The file names exportAll writes.
+  [[nodiscard]] static QStringList exportNames(const QString& stem, const QStringList& formats);
 
   /// The colour of run i.
   [[nodiscard]] static QColor color(int i);

@@ -70,6 +70,8 @@ void SimWorker::publish(std::vector<StepRecord> new_steps) {
   if (run_) {
     s.has_plan = true;
     s.plan = run_->plan();
+    s.task = run_->task();
+    s.settings = run_->settings();
     s.needle = plant_->shape(run_->plantState());
     s.rest_path = run_->plantState().rest_path.points();
     s.initial_inputs = run_->initialInputs();
@@ -77,13 +79,11 @@ void SimWorker::publish(std::vector<StepRecord> new_steps) {
     s.new_steps = std::move(new_steps);
     s.total_steps = static_cast<int>(run_->history().size());
     s.stop = run_->stopReason();
-    if (run_->finished() && !run_->history().empty()) {
+    if (run_->finished()) {
       s.message = QString(stopReasonName(s.stop)) +
-                  (run_->history().back().message.empty()
-                       ? QString()
-                       : ": " + QString::fromStdString(run_->history().back().message));
+                  (run_->message().empty() ? QString() : ": " + QString::fromStdString(run_->message()));
     }
-    s.broyden = run_->broydenJacobian();
+    if (const Eigen::Matrix3d* b = run_->estimatedJacobian()) s.broyden = *b;
     // The nominal model's Jacobian at the plant's state, beside the controller's own.
     Workspace ws = plant_->makeWorkspace();
     SimState st = run_->plantState();

@@ -5,9 +5,9 @@
 #include <map>
 #include <memory>
 
-#include "control/controller.h"
-#include "io/phantom.h"
+#include "control/control_run.h"
 #include "metatypes.h"
+#include "phantom/phantom.h"
 
 class QTimer;
 
@@ -18,6 +18,8 @@ namespace needlelab::ui {
 struct SimSnapshot {
   int generation = 0;                 ///< Bumped on every new scene or reset.
   bool has_plan = false;
+  Task task = Task::kPointStabilization;  ///< The run's own task and controller (a kept run
+  ControllerSettings settings;            ///< is saved under these, whatever the panel says now).
   TargetPlan plan;
   NeedleShape needle;
   std::vector<ContactPoint> rest_path;

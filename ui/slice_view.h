@@ -5,7 +5,7 @@
 #include <QPointF>
 #include <QVector>
 
-#include "io/phantom.h"
+#include "phantom/phantom.h"
 #include "sim/needle_model.h"
 
 namespace needlelab::ui {

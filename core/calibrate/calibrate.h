@@ -2,12 +2,11 @@
 
 #include <Eigen/Core>
 #include <functional>
-#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
 #include "calibrate/measurements.h"
-#include "io/phantom.h"
+#include "phantom/phantom.h"
 
 namespace needlelab {
 
@@ -78,7 +77,5 @@ struct CalibrationReport {
 [[nodiscard]] Eigen::VectorXd calibrationResiduals(const Phantom& phantom, const MeasurementSet& data,
                                                    double slope_weight_mm);
 
-[[nodiscard]] std::string calibrationReportText(const CalibrationReport& report);
-[[nodiscard]] nlohmann::json calibrationReportJson(const CalibrationReport& report);
 
 }  // namespace needlelab

@@ -1,11 +1,8 @@
 #pragma once
 
-#include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "sim/scene.h"
 
 namespace needlelab {
 
@@ -20,26 +17,17 @@ struct Measurement {
   double y_mm = 0.0;
   bool has_slope = false;     ///< Tip slope dy/dx measured too.
   double slope = 0.0;
+
+  bool operator==(const Measurement&) const = default;
 };
 
-/// A CSV file of measurements: columns depth_mm and y_mm, optionally x_mm (shape points
-/// along the needle at that depth, otherwise tip positions), slope (tip, dy/dx),
-/// insertion (an integer grouping points into insertions) and y_entry_mm.
+/// Measured straight insertions (read from CSV by io/measurements_csv.h): tip positions, or
+/// shape points along the needle, grouped into insertions.
 struct MeasurementSet {
   std::string source;
   std::vector<Measurement> points;
-};
 
-/// A malformed measurement file; what() names the file, line and reason.
-class MeasurementError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
+  bool operator==(const MeasurementSet&) const = default;
 };
-
-/// Parses and validates against the scene (depths inside the tissue, x on the needle and
-/// not beyond the tip). Throws MeasurementError.
-[[nodiscard]] MeasurementSet parseMeasurements(const std::string& text, const std::string& source,
-                                               const Scene& scene);
-[[nodiscard]] MeasurementSet loadMeasurements(const std::filesystem::path& file, const Scene& scene);
 
 }  // namespace needlelab

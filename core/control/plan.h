@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include "io/phantom.h"
+#include "phantom/phantom.h"
 #include "sim/needle_model.h"
 
 namespace needlelab {
@@ -16,6 +16,8 @@ struct TargetPlan {
   double deflection_mm = 0.0;     ///< δ(x_goal), the nominal forward deflection.
   TipState goal = TipState::Zero();  ///< (x_goal, y_goal, k_goal), k_goal the nominal slope.
   std::vector<TipState> waypoints;   ///< Nominal tip every `spacing` mm (first at spacing).
+
+  bool operator==(const TargetPlan&) const = default;
 };
 
 /// Plans a target by straight insertions of the nominal model (translation invariance makes

@@ -1,6 +1,11 @@
 #include "io/atomic_file.h"
 
-#include <cstdio>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -9,34 +14,89 @@
 
 namespace needlelab {
 
+namespace {
+
+std::function<bool(AtomicWriteStep)>& injector() {
+  static std::function<bool(AtomicWriteStep)> f;
+  return f;
+}
+
+/// False (errno EIO) if a test made this step fail.
+bool allowed(AtomicWriteStep step) {
+  if (injector() && !injector()(step)) {
+    errno = EIO;
+    return false;
+  }
+  return true;
+}
+
+[[noreturn]] void fail(const std::filesystem::path& file, const std::string& what, int err) {
+  throw std::runtime_error(file.string() + ": " + what + ": " + std::strerror(err) +
+                           "; the file was left as it was");
+}
+
+}  // namespace
+
+void setAtomicWriteFaultInjector(std::function<bool(AtomicWriteStep)> f) { injector() = std::move(f); }
+
 void writeFileAtomically(const std::filesystem::path& file, std::string_view content) {
-  namespace fs = std::filesystem;
   // A unique temporary name in the same directory, so that rename() stays on one filesystem.
   std::random_device rd;
-  const fs::path tmp = file.string() + ".tmp-" + std::to_string(rd());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(file.string() + ": cannot create temporary file " + tmp.string());
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error(file.string() + ": write failed (disk full?); file left unchanged");
-    }
+  const std::string tmp = file.string() + ".tmp-" + std::to_string(rd());
+  const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : ".";
+  // Keep the permissions of the file being replaced.
+  mode_t mode = 0644;
+  struct stat old {};
+  if (::stat(file.c_str(), &old) == 0) mode = old.st_mode & 07777;
+
+  const int fd = allowed(AtomicWriteStep::kCreate)
+                     ? ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode)
+                     : -1;
+  if (fd < 0) fail(file, "cannot create a temporary file beside it", errno);
+  auto abandon = [&](const std::string& what) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    fail(file, what, err);
+  };
+  // Write everything, then flush it to the disk.
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = allowed(AtomicWriteStep::kWrite)
+                          ? ::write(fd, content.data() + done, content.size() - done)
+                          : -1;
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) abandon("write failed (disk full?)");
+    done += static_cast<std::size_t>(n);
   }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(file.string() + ": cannot replace file: " + ec.message());
+  if (content.empty() && !allowed(AtomicWriteStep::kWrite)) abandon("write failed (disk full?)");
+  if (::fchmod(fd, mode) != 0) abandon("cannot set the file's permissions");
+  if (!allowed(AtomicWriteStep::kSync) || ::fsync(fd) != 0) abandon("cannot flush to the disk");
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    fail(file, "cannot close the temporary file", err);
+  }
+  // Replace, then flush the directory so that the rename itself survives a power cut.
+  if (!allowed(AtomicWriteStep::kRename) || ::rename(tmp.c_str(), file.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    fail(file, "cannot replace the file", err);
+  }
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
   }
 }
 
 std::string readFile(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error(file.string() + ": cannot open file");
+  if (!in) {
+    const int err = errno;
+    throw std::runtime_error(file.string() + ": cannot open file: " +
+                             (err ? std::strerror(err) : "unknown reason"));
+  }
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

@@ -1,16 +1,26 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string_view>
 
 namespace needlelab {
 
 /// Writes `content` to `file` so that the file is either the old one or the complete new
-/// one, never a truncated mix: write a temporary file beside it, flush, then rename over.
-/// Throws std::runtime_error naming the file on failure (the old file is then untouched).
+/// one, never a truncated mix: a temporary file beside it is written, flushed to the disk
+/// (fsync), given the old file's permissions and renamed over it; then the directory is
+/// flushed. Throws std::runtime_error naming the file and the system's reason on failure;
+/// the old file is then byte for byte as it was and no temporary is left.
 void writeFileAtomically(const std::filesystem::path& file, std::string_view content);
 
-/// Reads a whole file; throws std::runtime_error naming the file if it cannot be read.
+/// Reads a whole file; throws std::runtime_error naming the file and the reason if it cannot
+/// be read.
 [[nodiscard]] std::string readFile(const std::filesystem::path& file);
+
+/// The steps of writeFileAtomically, for tests that make one of them fail.
+enum class AtomicWriteStep { kCreate, kWrite, kSync, kRename };
+/// Test seam: while set, called before each step; returning false makes the step fail as
+/// if the system had refused it (EIO). Pass an empty function to remove it.
+void setAtomicWriteFaultInjector(std::function<bool(AtomicWriteStep)> injector);
 
 }  // namespace needlelab

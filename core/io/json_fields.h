@@ -1,7 +1,9 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
@@ -71,7 +73,28 @@ class JsonFields {
   int integer(const nlohmann::json& j, const std::string& path, const char* key) const {
     const nlohmann::json& v = member(j, path, key);
     if (!v.is_number_integer()) fail(join(path, key), "expected an integer, got " + typeName(v));
+    const bool fits = v.is_number_unsigned()
+                          ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(INT_MAX)
+                          : v.get<std::int64_t>() >= INT_MIN && v.get<std::int64_t>() <= INT_MAX;
+    if (!fits) fail(join(path, key), "integer out of range (" + v.dump() + ")");
     return v.get<int>();
+  }
+  int integer(const nlohmann::json& j, const std::string& path, const char* key,
+              int fallback) const {
+    return j.contains(key) ? integer(j, path, key) : fallback;
+  }
+  /// Checks the document's format version at `key`: a newer one than `current` is refused
+  /// (it may hold fields this NeedleLab would drop); an absent one counts as `absent_means`.
+  /// Returns the version.
+  int formatVersion(const nlohmann::json& j, const char* key, int current, int absent_means) const {
+    const int v = j.contains(key) ? integer(j, "", key) : absent_means;
+    if (v > current) {
+      fail(key, "format version " + std::to_string(v) +
+                    " was written by a newer NeedleLab; this one reads versions up to " +
+                    std::to_string(current));
+    }
+    if (v < 1) fail(key, "format version must be >= 1 (got " + std::to_string(v) + ")");
+    return v;
   }
   bool boolean(const nlohmann::json& j, const std::string& path, const char* key,
                bool fallback) const {

@@ -23,6 +23,8 @@ struct NeedleParams {
   [[nodiscard]] double bendingStiffnessNmm2() const {
     return youngs_modulus_mpa * secondMomentMm4();
   }
+
+  bool operator==(const NeedleParams&) const = default;
 };
 
 }  // namespace needlelab

@@ -12,6 +12,8 @@ struct TemplateParams {
   /// The constraint is active only while the template lies on the needle at least this far
   /// from the base clamp (the base hub cannot pass through the template).
   double min_arclength_from_base_mm = 1.0;
+
+  bool operator==(const TemplateParams&) const = default;
 };
 
 /// The bevel model of offset contact points (MODEL.md §5).
@@ -19,6 +21,8 @@ struct BevelParams {
   double offset_mm = -0.3;            ///< b; the sign gives the bevel direction (−y by default).
   double contact_interval_mm = 0.5;   ///< Δc; also the largest tip advance per equilibrium solve.
   double smoothing = 0.2;             ///< w, weight of the tip deflection in a new point.
+
+  bool operator==(const BevelParams&) const = default;
 };
 
 /// Settings of the Newton equilibrium solver (MODEL.md §6).
@@ -36,6 +40,8 @@ struct SolverParams {
   /// work for a tip deflection that differs by about 1e-4 mm (see the mesh test).
   bool split_at_contact_points = false;
   double contact_tolerance_mm = 1e-9;  ///< Slack when comparing x_tip with x_last + Δc.
+
+  bool operator==(const SolverParams&) const = default;
 };
 
 /// Everything that defines the mechanics of one scene; immutable during a simulation.
@@ -45,6 +51,8 @@ struct Scene {
   BevelParams bevel;
   TissueParams tissue;
   SolverParams solver;
+
+  bool operator==(const Scene&) const = default;
 };
 
 /// Returns an empty string when the scene is physically valid, otherwise what is wrong,

@@ -1,13 +1,12 @@
 #pragma once
 
 #include <atomic>
-#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
 
-#include "control/controller.h"
-#include "io/phantom.h"
+#include "control/control_run.h"
+#include "phantom/phantom.h"
 
 namespace needlelab {
 
@@ -46,18 +45,5 @@ void validateStudySpec(const Phantom& phantom, const StudySpec& spec);
 [[nodiscard]] std::vector<RunResult> runStudy(
     const Phantom& phantom, const StudySpec& spec,
     const std::function<void(int, int)>& progress = {}, const std::atomic<bool>* cancel = nullptr);
-
-/// summary.csv text: one row per run.
-[[nodiscard]] std::string studySummaryCsv(const std::vector<RunResult>& results);
-/// summary.md text: a table laid out like the paper's results table.
-[[nodiscard]] std::string studySummaryMarkdown(const std::vector<RunResult>& results);
-/// Every step of one run as CSV.
-[[nodiscard]] std::string runStepsCsv(const RunResult& run);
-/// "<target>_<task>_<controller>", the run's file stem.
-[[nodiscard]] std::string runFileStem(const RunResult& run);
-
-/// Writes summary.csv, summary.md and runs/<stem>.csv into dir (created if needed),
-/// each file atomically.
-void writeStudy(const std::vector<RunResult>& results, const std::filesystem::path& dir);
 
 }  // namespace needlelab

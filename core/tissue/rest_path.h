@@ -9,6 +9,8 @@ namespace needlelab {
 struct ContactPoint {
   double x_mm;
   double r_mm;
+
+  bool operator==(const ContactPoint&) const = default;
 };
 
 /// The path the tip has cut (tissue memory, MODEL.md §5): contact points ordered by x,
@@ -45,6 +47,7 @@ class RestPath {
 
   void clear() { points_.clear(); }
   void reserve(std::size_t n) { points_.reserve(n); }
+  [[nodiscard]] std::size_t capacity() const { return points_.capacity(); }
 
   /// Index of the segment [i, i+1] that contains x (clamped to the valid range).
   [[nodiscard]] std::size_t segmentIndex(double x_mm) const;

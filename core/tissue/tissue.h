@@ -16,6 +16,8 @@ struct Layer {
   double mu_pa = 0.0;      ///< Ogden shear modulus, pascal (as in files and the UI).
   double alpha = 1.0;      ///< Ogden exponent.
   double t_ref_mm = 50.0;  ///< Undeformed extent in the compression direction (not along x).
+
+  bool operator==(const Layer&) const = default;
 };
 
 /// The layered tissue and the constants of its force law.
@@ -26,6 +28,8 @@ struct TissueParams {
 
   /// Index of the layer containing x, or -1 for air.
   [[nodiscard]] int layerAt(double x_mm) const;
+
+  bool operator==(const TissueParams&) const = default;
 };
 
 /// Ogden tangent stiffness k(λ) = 2μ(λ^(α−1) + ½·λ^(−α/2−1)), in the unit of `mu`.

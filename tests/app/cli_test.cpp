@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <tuple>
 
 namespace needlelab {
 namespace {
@@ -84,11 +85,22 @@ TEST(Cli, BadInputGivesAMessageAndNonZeroStatus) {
   EXPECT_NE(r.err.find("--depth is required"), std::string::npos) << r.err;
   r = cli({"insert", "--depth", "abc"});
   EXPECT_EQ(r.status, cli::kExitUsage);
-  EXPECT_NE(r.err.find("not a finite number"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--depth: 'abc' is not a finite decimal number"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Try 'needlelab insert --help'"), std::string::npos) << r.err;
+  // Numbers are decimal and whole; the option is named.
+  for (const char* bad : {"0x10", "1e400", "nan", "30mm", "+30"}) {
+    r = cli({"insert", "--depth", bad});
+    EXPECT_EQ(r.status, cli::kExitUsage) << bad;
+    EXPECT_NE(r.err.find("--depth: '" + std::string(bad) + "'"), std::string::npos) << r.err;
+  }
+  r = cli({"study", "--out", "/tmp/never", "--jobs", "2x"});
+  EXPECT_NE(r.err.find("--jobs: '2x' is not a decimal integer"), std::string::npos) << r.err;
   r = cli({"insert", "--depth", "30", "--bogus"});
-  EXPECT_NE(r.err.find("unknown option '--bogus'"), std::string::npos) << r.err;
+  EXPECT_EQ(r.status, cli::kExitUsage);
+  EXPECT_NE(r.err.find("--bogus"), std::string::npos) << r.err;
   r = cli({"frobnicate"});
   EXPECT_EQ(r.status, cli::kExitUsage);
+  EXPECT_NE(r.err.find("frobnicate"), std::string::npos) << r.err;
 
   const auto bad = std::filesystem::temp_directory_path() / "needlelab_cli_bad.json";
   std::ofstream(bad) << "{\"needle\": {}}";
@@ -141,22 +153,58 @@ TEST(Cli, CalibrateRejectsBadMeasurements) {
   std::ofstream(file) << "depth_mm,y_mm\n30,-1\n40,oops\n";
   const CliRun r = cli({"calibrate", "--data", file.string(), "--out", "/tmp/never.json"});
   EXPECT_EQ(r.status, cli::kExitUsage);
-  EXPECT_NE(r.err.find(file.string() + ":3: column 'y_mm': 'oops' is not a number"), std::string::npos)
+  EXPECT_NE(r.err.find(file.string() + ":3: column 'y_mm': 'oops' is not a finite decimal number"),
+            std::string::npos)
       << r.err;
   EXPECT_FALSE(std::filesystem::exists("/tmp/never.json"));
-  const CliRun bad_fit = cli({"calibrate", "--data", file.string(), "--out", "/tmp/never.json", "--fit", "mu:liver"});
+  // A bad fit list with good data: the fit list's own error (the first version's test gave
+  // bad data too, so it never reached the fit list).
+  const std::string good = std::string(NEEDLELAB_PHANTOM_DIR) + "/measurements/paper_deflection.csv";
+  const CliRun bad_fit = cli({"calibrate", "--data", good, "--out", "/tmp/never.json", "--fit", "mu:liver"});
   EXPECT_EQ(bad_fit.status, cli::kExitUsage);
+  EXPECT_NE(bad_fit.err.find("--fit: "), std::string::npos) << bad_fit.err;
+  EXPECT_NE(bad_fit.err.find("no layer named 'liver'"), std::string::npos) << bad_fit.err;
+  EXPECT_FALSE(std::filesystem::exists("/tmp/never.json"));
   std::filesystem::remove(file);
 }
 
-TEST(Cli, HelpDocumentsEveryOption) {
-  const CliRun r = exe("--help");
-  EXPECT_EQ(r.status, 0);
+TEST(Cli, HelpDocumentsEveryCommandAndOption) {
+  const CliRun top = exe("--help");
+  EXPECT_EQ(top.status, 0);
+  for (const char* cmd : {"insert", "solve", "study", "calibrate", "screenshot", "--session", "--version"}) {
+    EXPECT_NE(top.out.find(cmd), std::string::npos) << cmd;
+  }
+  const CliRun all = exe("--help-all");
+  EXPECT_EQ(all.status, 0);
   for (const char* opt : {"--phantom", "--depth", "--y-entry", "--base-y", "--template-y",
                           "--json", "--shape-csv", "--out", "--targets", "--tasks", "--controllers",
-                          "--jobs", "--plots", "--data", "--fit", "--report", "--session"}) {
-    EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
+                          "--jobs", "--plots", "--data", "--fit", "--report", "--max-iterations",
+                          "--steps", "--size"}) {
+    EXPECT_NE(all.out.find(opt), std::string::npos) << opt;
   }
+  const CliRun study = cli({"study", "--help"});
+  EXPECT_EQ(study.status, 0);
+  EXPECT_NE(study.out.find("--controllers"), std::string::npos);
+  EXPECT_EQ(study.out.find("--depth"), std::string::npos);  // per-command help is that command's
+}
+
+TEST(Cli, VersionIsTheProjects) {
+  const CliRun r = cli({"--version"});
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.out, "needlelab " NEEDLELAB_VERSION "\n");
+}
+
+TEST(Cli, ListsAreCheckedForEmptyAndRepeatedItems) {
+  for (const auto& [option, value, what] :
+       {std::tuple{"--targets", "1,1", "'1' is listed twice"}, std::tuple{"--targets", "", "empty list"},
+        std::tuple{"--controllers", "data,data", "'data' is listed twice"},
+        std::tuple{"--tasks", "path,,point", "empty item"}}) {
+    const CliRun r = cli({"study", "--out", "/tmp/needlelab_never", option, value});
+    EXPECT_EQ(r.status, cli::kExitUsage) << option << " " << value;
+    EXPECT_NE(r.err.find(std::string(option) + ": "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists("/tmp/needlelab_never"));
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 #include <benchmark/benchmark.h>
 
 #include "calibrate/calibrate.h"
+#include "io/measurements_csv.h"
+#include "io/phantom_file.h"
 
 namespace needlelab {
 namespace {

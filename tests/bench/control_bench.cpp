@@ -1,8 +1,9 @@
 // Speed targets of issue 3: one mechanics-based control step, and the whole study.
 #include <benchmark/benchmark.h>
 
-#include "control/controller.h"
-#include "io/phantom.h"
+#include "control/control_run.h"
+#include "control/registry.h"
+#include "io/phantom_file.h"
 #include "study/study.h"
 
 namespace needlelab {
@@ -40,7 +41,7 @@ void BM_ModelJacobianAt69mm(benchmark::State& st, const char* controller) {
   ControlRun run(plant, plan, Task::kPointStabilization, controllerByName(controller));
   while (!run.finished() && run.plantState().inputs[0] + plant.lengthMm() < 65.0) run.step();
   Eigen::Matrix3d j;
-  for (auto _ : st) benchmark::DoNotOptimize(run.modelJacobian(j));
+  for (auto _ : st) benchmark::DoNotOptimize(run.currentJacobian(j));
 }
 BENCHMARK_CAPTURE(BM_ModelJacobianAt69mm, central_difference, "mech+50")
     ->Unit(benchmark::kMicrosecond);

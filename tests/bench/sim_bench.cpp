@@ -1,7 +1,7 @@
 // Speed targets of issue 2, measured on the bundled prostate phantom (170 elements).
 #include <benchmark/benchmark.h>
 
-#include "io/phantom.h"
+#include "io/phantom_file.h"
 #include "sim/insertion.h"
 
 namespace needlelab {

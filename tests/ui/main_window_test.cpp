@@ -16,9 +16,19 @@
 #include <QUndoStack>
 #include <iostream>
 
-#include "io/session.h"
+#include <QAction>
+#include <QSettings>
+#include <QSpinBox>
+#include <QDoubleSpinBox>
+#include <deque>
+
 #include "calibrate_dialog.h"
+#include "dialogs.h"
+#include "document.h"
+#include "io/session_file.h"
 #include "main_window.h"
+#include "panels/controller_panel.h"
+#include "panels/targets_panel.h"
 #include "slice_view.h"
 
 namespace needlelab::ui {
@@ -39,10 +49,58 @@ bool waitFor(F done, int timeout_ms = 20000) {
   return true;
 }
 
+/// Answers the window's questions from a script and counts them.
+class ScriptedDialogs : public Dialogs {
+ public:
+  std::deque<QString> open_files;                     // openFile answers, in order
+  std::deque<std::pair<QString, QString>> save_files;  // pickSaveFile: file and filter
+  std::deque<Answer> save_answers;                     // askToSave
+  std::deque<bool> confirmations;                      // confirm
+  int asked_to_save = 0, opened = 0, confirmed = 0, warnings = 0;
+  QString last_warning;
+
+  QString openFile(QWidget*, const QString&, const QString&) override {
+    ++opened;
+    if (open_files.empty()) return {};
+    const QString f = open_files.front();
+    open_files.pop_front();
+    return f;
+  }
+  QString pickSaveFile(QWidget*, const QString&, const QString&, const QString&,
+                       QString* selected_filter) override {
+    if (save_files.empty()) return {};
+    const auto [file, filter] = save_files.front();
+    save_files.pop_front();
+    *selected_filter = filter;
+    return file;
+  }
+  Answer askToSave(QWidget*, const QString&) override {
+    ++asked_to_save;
+    if (save_answers.empty()) return Answer::kCancel;
+    const Answer a = save_answers.front();
+    save_answers.pop_front();
+    return a;
+  }
+  bool confirm(QWidget*, const QString&, const QString&) override {
+    ++confirmed;
+    if (confirmations.empty()) return false;
+    const bool c = confirmations.front();
+    confirmations.pop_front();
+    return c;
+  }
+  void warn(QWidget*, const QString&, const QString& text) override {
+    ++warnings;
+    last_warning = text;
+  }
+};
+
 class MainWindowTest : public ::testing::Test {
  protected:
   void SetUp() override {
     w_ = std::make_unique<MainWindow>();
+    auto dialogs = std::make_unique<ScriptedDialogs>();
+    dialogs_ = dialogs.get();
+    w_->setDialogs(std::move(dialogs));
     QString err;
     ASSERT_TRUE(w_->loadPhantomFile(kPhantom, &err)) << err.toStdString();
     w_->resize(1400, 900);
@@ -57,7 +115,20 @@ class MainWindowTest : public ::testing::Test {
     const QPoint p = v->mapFromScene(v->toScene(x, y));
     QTest::mouseClick(v->viewport(), Qt::LeftButton, {}, p);
   }
+  /// Waits until the simulation has taken the document's current plan.
+  void waitForPlan() {
+    ASSERT_TRUE(waitFor([&] {
+      return w_->lastSnapshot().has_plan && w_->lastSnapshot().settings == w_->document().controller() &&
+             w_->lastSnapshot().task == w_->document().task();
+    }));
+  }
+  /// Presses Step once and waits until the live run has `n_total` steps.
+  void step(std::size_t n_total) {
+    QTest::mouseClick(w_->stepButton(), Qt::LeftButton);
+    ASSERT_TRUE(waitFor([&] { return w_->liveSteps().size() == n_total; }));
+  }
   std::unique_ptr<MainWindow> w_;
+  ScriptedDialogs* dialogs_ = nullptr;
 };
 
 TEST_F(MainWindowTest, ClickOnTheSliceAddsATargetAndUndoRemovesIt) {
@@ -141,20 +212,14 @@ TEST_F(MainWindowTest, StepUpdatesChartsAndLiveValues) {
   EXPECT_EQ(w_->charts().tip().pointCount("tip1"), 2);  // the live one
 }
 
-TEST_F(MainWindowTest, MechanicsBasedRunReachesTarget9AndTheGuiStaysResponsive) {
-  w_->controllerCombo()->setCurrentIndex(2);  // mechanics-based
-  ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().has_plan && w_->liveSteps().empty(); }));
-  w_->startLatencyProbe();
+TEST_F(MainWindowTest, MechanicsBasedRunReachesTarget9) {
+  w_->controllerCombo()->setCurrentIndex(w_->controllerCombo()->findData("mech"));
+  waitForPlan();
+  EXPECT_EQ(w_->lastSnapshot().settings.kind, "mech");
   QTest::mouseClick(w_->runButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().stop != StopReason::kRunning; }, 60000));
-  w_->stopLatencyProbe();
   EXPECT_EQ(w_->lastSnapshot().stop, StopReason::kGoalReached);
   EXPECT_LE(w_->liveSteps().back().err_mm, 0.25);
-  // Reported, not asserted (speed is measured, not a unit-test verdict).
-  std::cout << "[ measure ] point stabilisation of target 9 (mechanics-based, "
-            << w_->liveSteps().size() << " steps, live plotting): longest event-loop stall "
-            << w_->maxStallMs() << " ms\n";
-  ::testing::Test::RecordProperty("max_stall_ms", std::to_string(w_->maxStallMs()));
 }
 
 TEST_F(MainWindowTest, SaveAndReopenGiveTheSameSession) {
@@ -170,7 +235,7 @@ TEST_F(MainWindowTest, SaveAndReopenGiveTheSameSession) {
   EXPECT_FALSE(w_->isWindowModified());
   MainWindow other;
   ASSERT_TRUE(other.openSession(file, &err)) << err.toStdString();
-  EXPECT_EQ(sessionToJson(other.session()), sessionToJson(w_->session()));
+  EXPECT_EQ(other.session(), w_->session());
   EXPECT_EQ(other.session().runs.size(), 1u);
   // A run in progress is saved too.
   QTest::mouseClick(w_->stepButton(), Qt::LeftButton);
@@ -181,7 +246,7 @@ TEST_F(MainWindowTest, SaveAndReopenGiveTheSameSession) {
 
 TEST_F(MainWindowTest, ACorruptSessionIsRefusedAndTheWorkIsKept) {
   clickAtMm(45.0, 1.0);
-  const std::string before = sessionToJson(w_->session());
+  const Session before = w_->session();
   QTemporaryDir dir;
   const QString file = dir.filePath("bad.nlsession");
   QFile f(file);
@@ -192,7 +257,7 @@ TEST_F(MainWindowTest, ACorruptSessionIsRefusedAndTheWorkIsKept) {
   EXPECT_FALSE(w_->openSession(file, &err));
   EXPECT_TRUE(err.contains(file)) << err.toStdString();
   EXPECT_TRUE(err.contains("syntax error")) << err.toStdString();
-  EXPECT_EQ(sessionToJson(w_->session()), before);
+  EXPECT_EQ(w_->session(), before);
   EXPECT_TRUE(w_->isWindowModified());
 }
 
@@ -221,8 +286,8 @@ TEST_F(MainWindowTest, ExportsChartsAndSliceThatReadBack) {
   QFile csv(dir.filePath("run.csv"));
   ASSERT_TRUE(csv.open(QIODevice::ReadOnly));
   EXPECT_EQ(csv.readAll().count('\n'), 3);  // header, start, one step
-  EXPECT_FALSE(w_->exportCharts(dir.path(), "c", {"bmp"}, &err));
-  EXPECT_TRUE(err.contains("unknown format"));
+  EXPECT_FALSE(w_->exportCharts(dir.path(), "d", {"bmp"}, &err));
+  EXPECT_TRUE(err.contains("unknown format")) << err.toStdString();
 }
 
 TEST_F(MainWindowTest, CalibrateDialogFitsAndAppliesWithUndo) {
@@ -257,14 +322,183 @@ TEST_F(MainWindowTest, TheStudyRunsInTheBackgroundAndFillsTheTable) {
   EXPECT_TRUE(w_->lastMessage().contains("target 9")) << w_->lastMessage().toStdString();
 }
 
+// Bug: a run kept when the controller or task changed was saved under the new ones.
+TEST_F(MainWindowTest, AKeptRunIsSavedUnderItsOwnControllerAndTask) {
+  ASSERT_EQ(w_->document().controller().kind, "data");
+  ASSERT_EQ(w_->document().task(), Task::kPointStabilization);
+  step(1);
+  step(2);
+  w_->controllerCombo()->setCurrentIndex(w_->controllerCombo()->findData("mech"));
+  w_->taskCombo()->setCurrentIndex(w_->taskCombo()->findData("path"));
+  waitForPlan();
+  ASSERT_EQ(w_->document().keptRuns().size(), 1u);
+  const RunTrace& kept = w_->document().keptRuns().front();
+  EXPECT_EQ(kept.controller.kind, "data");
+  EXPECT_EQ(kept.task, Task::kPointStabilization);
+  EXPECT_EQ(kept.steps.size(), 2u);
+  EXPECT_EQ(w_->session().runs.front().controller.kind, "data");
+}
+
+// Bug: changing the task, controller or a setting did not mark the session modified; the
+// model modulus scale was lost on save and reopen.
+TEST_F(MainWindowTest, ControllerChangesMarkTheSessionModifiedAndSurviveSaving) {
+  QTemporaryDir dir;
+  QString err;
+  ASSERT_TRUE(w_->saveSessionTo(dir.filePath("a.nlsession"), &err)) << err.toStdString();
+  EXPECT_FALSE(w_->isWindowModified());
+  w_->taskCombo()->setCurrentIndex(w_->taskCombo()->findData("path"));
+  EXPECT_TRUE(w_->isWindowModified());
+  w_->undoStack()->undo();
+  EXPECT_FALSE(w_->isWindowModified());
+  EXPECT_EQ(w_->document().task(), Task::kPointStabilization);
+  // A mechanics-based controller with a +25 % model and a tighter goal.
+  w_->controllerCombo()->setCurrentIndex(w_->controllerCombo()->findData("mech"));
+  auto* scale = qobject_cast<QDoubleSpinBox*>(w_->controllerPanel()->fieldEditor("model_modulus_scale"));
+  ASSERT_NE(scale, nullptr);
+  scale->setValue(1.25);
+  auto* goal = qobject_cast<QDoubleSpinBox*>(w_->controllerPanel()->fieldEditor("goal_tolerance_mm"));
+  ASSERT_NE(goal, nullptr);
+  goal->setValue(0.2);
+  EXPECT_TRUE(w_->isWindowModified());
+  EXPECT_DOUBLE_EQ(w_->document().controller().model_modulus_scale, 1.25);
+  EXPECT_EQ(w_->document().controller().name, "mech*1.25");
+  ASSERT_TRUE(w_->saveSessionTo(dir.filePath("b.nlsession"), &err)) << err.toStdString();
+  MainWindow other;
+  ASSERT_TRUE(other.openSession(dir.filePath("b.nlsession"), &err)) << err.toStdString();
+  EXPECT_EQ(other.document().controller(), w_->document().controller());
+  EXPECT_DOUBLE_EQ(other.document().controller().model_modulus_scale, 1.25);
+  EXPECT_DOUBLE_EQ(qobject_cast<QDoubleSpinBox*>(other.controllerPanel()->fieldEditor("model_modulus_scale"))->value(), 1.25);
+}
+
+// Bug: opening a session or phantom over unsaved changes did not ask first; quitting asks.
+TEST_F(MainWindowTest, OpeningOrQuittingOverUnsavedChangesAsksFirst) {
+  clickAtMm(45.0, 1.0);
+  ASSERT_TRUE(w_->isWindowModified());
+  const Session before = w_->session();
+  // Cancel: nothing is opened, the work stays.
+  dialogs_->save_answers = {Dialogs::Answer::kCancel};
+  w_->action("open_session")->trigger();
+  EXPECT_EQ(dialogs_->asked_to_save, 1);
+  EXPECT_EQ(dialogs_->opened, 0);
+  EXPECT_EQ(w_->session(), before);
+  dialogs_->save_answers = {Dialogs::Answer::kCancel};
+  w_->action("open_phantom")->trigger();
+  EXPECT_EQ(dialogs_->asked_to_save, 2);
+  EXPECT_EQ(dialogs_->opened, 0);
+  // Quit: cancelled, the window stays open.
+  dialogs_->save_answers = {Dialogs::Answer::kCancel};
+  EXPECT_FALSE(w_->close());
+  EXPECT_TRUE(w_->isVisible());
+  EXPECT_EQ(dialogs_->asked_to_save, 3);
+  // Save first: the save dialog, then the open dialog.
+  QTemporaryDir dir;
+  dialogs_->save_answers = {Dialogs::Answer::kSave};
+  dialogs_->save_files = {{dir.filePath("kept.nlsession"), "NeedleLab session (*.nlsession)"}};
+  dialogs_->open_files = {kPhantom};
+  w_->action("open_phantom")->trigger();
+  EXPECT_TRUE(QFileInfo::exists(dir.filePath("kept.nlsession")));
+  EXPECT_EQ(loadSession(dir.filePath("kept.nlsession").toStdString()).phantom, before.phantom);
+  EXPECT_EQ(w_->phantom().targets.size(), 12u);  // the bundled phantom, opened
+  EXPECT_FALSE(w_->isWindowModified());
+  // Nothing unsaved: no question.
+  dialogs_->open_files = {kPhantom};
+  w_->action("open_phantom")->trigger();
+  EXPECT_EQ(dialogs_->asked_to_save, 4);
+}
+
+// Bug: save and export dialogs did not add the chosen filter's extension.
+TEST_F(MainWindowTest, SaveAndExportAddTheChosenFiltersExtension) {
+  QTemporaryDir dir;
+  dialogs_->save_files = {{dir.filePath("plan1"), "NeedleLab session (*.nlsession)"},
+                          {dir.filePath("slice"), "PNG (*.png)"},
+                          {dir.filePath("picture"), "SVG (*.svg)"},
+                          {dir.filePath("run"), "CSV (*.csv)"}};
+  w_->action("save_session_as")->trigger();
+  EXPECT_TRUE(QFileInfo::exists(dir.filePath("plan1.nlsession")));
+  EXPECT_FALSE(QFileInfo::exists(dir.filePath("plan1")));
+  w_->action("export_slice")->trigger();
+  EXPECT_FALSE(QImage(dir.filePath("slice.png")).isNull()) << w_->lastMessage().toStdString();
+  w_->action("export_slice")->trigger();
+  EXPECT_TRUE(QSvgRenderer(dir.filePath("picture.svg")).isValid());
+  step(1);
+  w_->action("export_run")->trigger();
+  EXPECT_TRUE(QFileInfo::exists(dir.filePath("run.csv")));
+  EXPECT_EQ(dialogs_->warnings, 0) << dialogs_->last_warning.toStdString();
+  EXPECT_EQ(withFilterSuffix("a.NLSESSION", "NeedleLab session (*.nlsession)"), "a.NLSESSION");
+  EXPECT_EQ(withFilterSuffix("a.tar", "PNG (*.png)"), "a.tar.png");
+}
+
+// Bug: chart export wrote fixed names into the folder and silently replaced earlier files.
+TEST_F(MainWindowTest, ChartExportAsksBeforeReplacingFiles) {
+  step(1);
+  QTemporaryDir dir;
+  auto readAll = [&](const QString& name) {
+    QFile f(dir.filePath(name));
+    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+  };
+  dialogs_->save_files = {{dir.filePath("first"), "SVG (*.svg)"}};
+  w_->action("export_charts")->trigger();
+  for (const char* name : {"first_tip.svg", "first_inputs.svg", "first_error.svg"}) {
+    EXPECT_TRUE(QFileInfo::exists(dir.filePath(name))) << name;
+  }
+  EXPECT_EQ(dialogs_->confirmed, 0);
+  const QByteArray old = readAll("first_tip.svg");
+  step(2);  // the charts change
+  // The same name again: asked, refused, nothing replaced.
+  dialogs_->save_files = {{dir.filePath("first_tip.svg"), "SVG (*.svg)"}};
+  dialogs_->confirmations = {false};
+  w_->action("export_charts")->trigger();
+  EXPECT_EQ(dialogs_->confirmed, 1);
+  EXPECT_EQ(readAll("first_tip.svg"), old);
+  EXPECT_TRUE(w_->lastMessage().contains("not exported")) << w_->lastMessage().toStdString();
+  // Asked again and accepted: replaced.
+  dialogs_->save_files = {{dir.filePath("first.svg"), "SVG (*.svg)"}};
+  dialogs_->confirmations = {true};
+  w_->action("export_charts")->trigger();
+  EXPECT_EQ(dialogs_->confirmed, 2);
+  EXPECT_NE(readAll("first_tip.svg"), old);
+}
+
+// Bug: renaming a target kept only the words between "Target N" and the colon.
+TEST_F(MainWindowTest, RenamingATargetKeepsTheWholeName) {
+  QTableWidget* table = w_->targetsPanel()->table();
+  int row = -1;
+  for (int r = 0; r < table->rowCount(); ++r) {
+    if (table->item(r, 0)->data(Qt::UserRole).toInt() == 9) row = r;
+  }
+  ASSERT_GE(row, 0);
+  table->item(row, 1)->setText("Target 3 left apex: lateral, 2nd core");
+  EXPECT_EQ(w_->phantom().findTarget(9)->name, "Target 3 left apex: lateral, 2nd core");
+  w_->undoStack()->undo();
+  EXPECT_EQ(w_->phantom().findTarget(9)->name, "");
+}
+
+// Bug: the tests wrote into the user's real settings.
+TEST_F(MainWindowTest, TheTestsKeepToTheirOwnSettings) {
+  const QString own = qEnvironmentVariable("NEEDLELAB_TEST_SETTINGS_DIR");
+  ASSERT_FALSE(own.isEmpty());
+  EXPECT_TRUE(QSettings().fileName().startsWith(own)) << QSettings().fileName().toStdString();
+  QTemporaryDir dir;
+  QString err;
+  ASSERT_TRUE(w_->saveSessionTo(dir.filePath("recent.nlsession"), &err));
+  QSettings in_own(own + "/NeedleLab/NeedleLab.ini", QSettings::IniFormat);
+  EXPECT_TRUE(in_own.value("recentFiles").toStringList().contains(QFileInfo(dir.filePath("recent.nlsession")).absoluteFilePath()));
+}
+
 }  // namespace
 }  // namespace needlelab::ui
 
 int main(int argc, char** argv) {
   // Offscreen whatever the environment (test discovery runs without ctest's ENVIRONMENT).
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  qputenv("NEEDLELAB_NO_PROMPT", "1");
   QApplication app(argc, argv);
+  QApplication::setOrganizationName("NeedleLab");
+  QApplication::setApplicationName("NeedleLab");
+  // The tests' own settings, never the user's (recent files, window geometry).
+  QTemporaryDir settings_dir;
+  QSettings::setDefaultFormat(QSettings::IniFormat);
+  QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, settings_dir.path());
+  qputenv("NEEDLELAB_TEST_SETTINGS_DIR", settings_dir.path().toUtf8());
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }

@@ -1,12 +1,53 @@
 // The hot path does not allocate after set-up (STYLE.md): this executable compiles the core
-// with EIGEN_RUNTIME_NO_MALLOC, so any Eigen heap allocation while it is forbidden aborts.
+// with EIGEN_RUNTIME_NO_MALLOC, so any Eigen heap allocation while it is forbidden aborts,
+// and it replaces the global operator new with a counting one, so that std::vector growth
+// and std::string copies are caught too.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "../control/test_targets.h"
+#include "control/control_run.h"
+#include "control/registry.h"
 #include "sim/insertion.h"
 #include "test_scenes.h"
 
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// The replacements pair malloc with free; GCC cannot see that they replace the global ones.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
 namespace needlelab {
 namespace {
+
+/// Allocations (operator new) made by f, which must also make no Eigen allocation.
+template <class F>
+long allocationsOf(F&& f) {
+  const long before = g_allocations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  f();
+  Eigen::internal::set_is_malloc_allowed(true);
+  return g_allocations.load() - before;
+}
 
 TEST(NoMallocDeathTest, TheGuardIsActive) {
   EXPECT_DEATH(
@@ -18,24 +59,56 @@ TEST(NoMallocDeathTest, TheGuardIsActive) {
       "");
 }
 
+TEST(NoMalloc, TheCounterCountsStandardContainers) {
+  EXPECT_GE(allocationsOf([] {
+              std::vector<double> v;
+              v.reserve(10);
+            }),
+            1);
+}
+
 TEST(NoMalloc, WarmSolvesAndInsertionStepsDoNotAllocate) {
   const NeedleModel model(testing::prostateScene());
   Workspace ws = model.makeWorkspace();
   Insertion ins = insertStraight(model, 50.0, 0.0, ws);
   ASSERT_TRUE(ins.report.converged);
   Inputs u = ins.state.inputs;
-  Eigen::internal::set_is_malloc_allowed(false);
-  // Lateral solves and a 1 mm insertion with its contact points (storage is reserved).
-  u[2] += 0.3;
-  const bool lateral = model.solveAt(u, ins.state, ws).converged;
-  u[0] += 1.0;
-  const bool advance = model.moveTo(u, ins.state, ws).converged;
-  const TipState tip = model.tip(ins.state);
-  Eigen::internal::set_is_malloc_allowed(true);
+  bool lateral = false, advance = false;
+  Eigen::Matrix3d j;
+  bool jacobian = false;
+  // Lateral solves, a 1 mm insertion with its contact points (storage is reserved) and the
+  // exact Jacobian.
+  EXPECT_EQ(allocationsOf([&] {
+              u[2] += 0.3;
+              lateral = model.solveAt(u, ins.state, ws).converged;
+              u[0] += 1.0;
+              advance = model.moveTo(u, ins.state, ws).converged;
+              jacobian = model.tipJacobian(ins.state, ws, j) && model.tipJacobian(ins.state, ws, j, 1e-3);
+            }),
+            0);
   EXPECT_TRUE(lateral);
   EXPECT_TRUE(advance);
-  EXPECT_NEAR(tip[0], 51.0, 1e-9);
+  EXPECT_TRUE(jacobian);
+  EXPECT_NEAR(model.tip(ins.state)[0], 51.0, 1e-9);
 }
+
+class ControlStepsDoNotAllocate : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ControlStepsDoNotAllocate, AfterTheFirstStep) {
+  const NeedleModel model(testing::prostateScene());
+  ControlRun run(model, planTarget(model, testing::target(9, 69.02, -4.55)), Task::kPathFollowing,
+                 controllerByName(GetParam()));
+  run.step();  // the first step may size scratch storage
+  int steps = 0;
+  const long n = allocationsOf([&] {
+    for (; steps < 20 && !run.finished(); ++steps) run.step();
+  });
+  EXPECT_EQ(n, 0) << GetParam();
+  EXPECT_EQ(steps, 20);  // no stop (whose message may allocate) among them
+}
+
+INSTANTIATE_TEST_SUITE_P(Controllers, ControlStepsDoNotAllocate,
+                         ::testing::Values("data", "data-raw", "mech+50", "mech-50-exact"));
 
 }  // namespace
 }  // namespace needlelab

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "io/phantom.h"
+#include "io/phantom_file.h"
 #include "sim/scene.h"
 
 namespace needlelab::testing {

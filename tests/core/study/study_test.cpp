@@ -1,11 +1,13 @@
 #include "study/study.h"
 
+#include "io/study_files.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "io/phantom.h"
+#include "io/phantom_file.h"
 
 namespace needlelab {
 namespace {
@@ -99,11 +101,25 @@ TEST(Study, RejectsUnknownTargetsAndControllers) {
   EXPECT_THROW(validateStudySpec(p, spec), std::invalid_argument);
 }
 
-TEST(Study, CancelStopsEarly) {
+TEST(Study, CancelStopsARunningStudy) {
+  // Cancel from the progress callback once a few runs are done: the study stops with the
+  // finished runs only (the first version's test cancelled before it started).
   const Phantom p = prostate();
-  std::atomic<bool> cancel{true};
-  const auto results = runStudy(p, StudySpec{}, {}, &cancel);
-  EXPECT_TRUE(results.empty());
+  std::atomic<bool> cancel{false};
+  std::atomic<int> seen{0};
+  StudySpec spec;
+  spec.jobs = 2;
+  const auto results = runStudy(
+      p, spec,
+      [&](int done, int) {
+        seen = done;
+        if (done >= 12 + 5) cancel = true;  // 12 plans, then 5 runs
+      },
+      &cancel);
+  EXPECT_TRUE(cancel.load());
+  EXPECT_GE(results.size(), 5u);
+  EXPECT_LT(results.size(), 96u / 2);
+  for (const RunResult& r : results) EXPECT_NE(r.stop, StopReason::kRunning);
 }
 
 }  // namespace

@@ -1,10 +1,12 @@
-#include "calibrate/measurements.h"
+#include "io/measurements_csv.h"
 
 #include <cmath>
 #include <map>
+#include <iomanip>
 #include <sstream>
 
 #include "io/atomic_file.h"
+#include "io/numbers.h"
 
 namespace needlelab {
 
@@ -74,22 +76,15 @@ MeasurementSet parseMeasurements(const std::string& text, const std::string& sou
     }
     auto number = [&](const char* name) {
       const std::string& s = cells[col.at(name)];
-      std::size_t used = 0;
-      double v = 0.0;
-      try {
-        v = std::stod(s, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (s.empty() || used != s.size()) fail(std::string("column '") + name + "': '" + s + "' is not a number");
-      if (!std::isfinite(v)) fail(std::string("column '") + name + "': " + s + " is not a finite number");
-      return v;
+      const std::optional<double> v = parseDecimal(s);
+      if (!v) fail(std::string("column '") + name + "': '" + s + "' is not a finite decimal number");
+      return *v;
     };
     Measurement m;
     m.line = line_no;
     m.depth_mm = number("depth_mm");
     m.y_mm = number("y_mm");
-    if (col.count("x_mm")) {
+    if (col.count("x_mm") && !cells[col.at("x_mm")].empty()) {
       m.has_x = true;
       m.x_mm = number("x_mm");
     }
@@ -125,6 +120,20 @@ MeasurementSet loadMeasurements(const std::filesystem::path& file, const Scene& 
     throw MeasurementError(e.what());
   }
   return parseMeasurements(text, file.string(), scene);
+}
+
+std::string measurementsToCsv(const MeasurementSet& set) {
+  std::ostringstream s;
+  s << std::setprecision(17);
+  s << "insertion,y_entry_mm,depth_mm,x_mm,y_mm,slope\n";
+  for (const Measurement& m : set.points) {
+    s << m.insertion << ',' << m.y_entry_mm << ',' << m.depth_mm << ',';
+    if (m.has_x) s << m.x_mm;
+    s << ',' << m.y_mm << ',';
+    if (m.has_slope) s << m.slope;
+    s << '\n';
+  }
+  return s.str();
 }
 
 }  // namespace needlelab

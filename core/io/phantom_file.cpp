@@ -1,41 +1,11 @@
-#include <algorithm>
-#include <cmath>
-#include <set>
+#include "io/phantom_file.h"
 
 #include "io/atomic_file.h"
 #include "io/json_fields.h"
-#include "io/phantom.h"
 
 namespace needlelab {
 
 using nlohmann::json;
-
-const Target* Phantom::findTarget(int id) const {
-  for (const Target& t : targets) {
-    if (t.id == id) return &t;
-  }
-  return nullptr;
-}
-
-std::string validateTargets(const Scene& scene, const std::vector<Target>& targets) {
-  const std::vector<Layer>& layers = scene.tissue.layers;
-  const double tissue_end = layers.empty() ? 0.0 : layers.back().x_end_mm;
-  std::set<int> ids;
-  for (std::size_t i = 0; i < targets.size(); ++i) {
-    const Target& t = targets[i];
-    const std::string at = "targets[" + std::to_string(i) + "]";
-    if (!ids.insert(t.id).second) return at + ".id: duplicate target id " + std::to_string(t.id);
-    if (!std::isfinite(t.depth_mm) || !std::isfinite(t.y_mm)) {
-      return at + ": depth_mm and y_mm must be finite numbers";
-    }
-    if (t.depth_mm <= 0.0 || t.depth_mm >= tissue_end || scene.tissue.layerAt(t.depth_mm) < 0) {
-      return at + ".depth_mm: target " + std::to_string(t.id) + " at " +
-             std::to_string(t.depth_mm) + " mm lies outside the tissue (tissue spans 0 to " +
-             std::to_string(tissue_end) + " mm)";
-    }
-  }
-  return {};
-}
 
 Phantom parsePhantom(const std::string& text, const std::string& source) {
   return phantomFromJson(JsonFields<PhantomError>(source).parse(text), source, "");
@@ -45,8 +15,9 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
                         const std::string& prefix) {
   const JsonFields<PhantomError> f(source, prefix);
   f.object(doc, "");
-  f.onlyKeys(doc, "", {"name", "needle", "template", "bevel", "layers", "targets", "organs",
-                       "tissue_model", "solver", "description"});
+  f.onlyKeys(doc, "", {"version", "name", "needle", "template", "bevel", "layers", "targets",
+                       "organs", "tissue_model", "solver", "description"});
+  f.formatVersion(doc, "version", kPhantomFormatVersion, /*absent_means=*/1);
   Phantom p;
   p.name = f.string(doc, "", "name", "unnamed phantom");
   p.description = f.string(doc, "", "description", "");
@@ -96,13 +67,20 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
   SolverParams& sp = p.scene.solver;
   if (doc.contains("solver")) {
     const json& sj = f.object(doc["solver"], "solver");
-    f.onlyKeys(sj, "solver", {"residual_tol", "max_newton_iterations", "max_halvings",
-                              "gauss_points"});
+    f.onlyKeys(sj, "solver", {"residual_tol", "constraint_tol_mm", "rounding_floor_factor",
+                              "max_newton_iterations", "max_halvings", "gauss_points",
+                              "split_at_contact_points", "contact_tolerance_mm"});
     sp.residual_tol = f.number(sj, "solver", "residual_tol", sp.residual_tol);
-    if (sj.contains("max_newton_iterations"))
-      sp.max_newton_iterations = f.integer(sj, "solver", "max_newton_iterations");
-    if (sj.contains("max_halvings")) sp.max_halvings = f.integer(sj, "solver", "max_halvings");
-    if (sj.contains("gauss_points")) sp.gauss_points = f.integer(sj, "solver", "gauss_points");
+    sp.constraint_tol_mm = f.number(sj, "solver", "constraint_tol_mm", sp.constraint_tol_mm);
+    sp.rounding_floor_factor =
+        f.number(sj, "solver", "rounding_floor_factor", sp.rounding_floor_factor);
+    sp.max_newton_iterations =
+        f.integer(sj, "solver", "max_newton_iterations", sp.max_newton_iterations);
+    sp.max_halvings = f.integer(sj, "solver", "max_halvings", sp.max_halvings);
+    sp.gauss_points = f.integer(sj, "solver", "gauss_points", sp.gauss_points);
+    sp.split_at_contact_points =
+        f.boolean(sj, "solver", "split_at_contact_points", sp.split_at_contact_points);
+    sp.contact_tolerance_mm = f.number(sj, "solver", "contact_tolerance_mm", sp.contact_tolerance_mm);
   }
 
   // Layers.
@@ -184,6 +162,7 @@ std::string phantomToJson(const Phantom& p) { return phantomJson(p).dump(2) + "\
 nlohmann::json phantomJson(const Phantom& p) {
   const Scene& s = p.scene;
   json doc;
+  doc["version"] = kPhantomFormatVersion;
   doc["name"] = p.name;
   if (!p.description.empty()) doc["description"] = p.description;
   doc["needle"] = {{"length_mm", s.needle.length_mm},
@@ -199,10 +178,15 @@ nlohmann::json phantomJson(const Phantom& p) {
                   {"smoothing", s.bevel.smoothing}};
   doc["tissue_model"] = {{"lambda_min", s.tissue.lambda_min},
                          {"lambda_warn", s.tissue.lambda_warn}};
-  doc["solver"] = {{"residual_tol", s.solver.residual_tol},
-                   {"max_newton_iterations", s.solver.max_newton_iterations},
-                   {"max_halvings", s.solver.max_halvings},
-                   {"gauss_points", s.solver.gauss_points}};
+  const SolverParams& sp = s.solver;
+  doc["solver"] = {{"residual_tol", sp.residual_tol},
+                   {"constraint_tol_mm", sp.constraint_tol_mm},
+                   {"rounding_floor_factor", sp.rounding_floor_factor},
+                   {"max_newton_iterations", sp.max_newton_iterations},
+                   {"max_halvings", sp.max_halvings},
+                   {"gauss_points", sp.gauss_points},
+                   {"split_at_contact_points", sp.split_at_contact_points},
+                   {"contact_tolerance_mm", sp.contact_tolerance_mm}};
   json layers = json::array();
   for (const Layer& l : s.tissue.layers) {
     layers.push_back({{"name", l.name},

@@ -1,4 +1,4 @@
-#include "io/phantom.h"
+#include "io/phantom_file.h"
 
 #include <gtest/gtest.h>
 
@@ -7,6 +7,8 @@
 #include <functional>
 #include <sstream>
 #include <nlohmann/json.hpp>
+
+#include "support/fixtures.h"
 
 namespace needlelab {
 namespace {
@@ -29,7 +31,7 @@ std::string errorOf(const std::string& text) {
 }
 std::string errorOfJson(const nlohmann::json& j) { return errorOf(j.dump()); }
 
-TEST(PhantomIo, LoadsTheBundledProstatePhantom) {
+TEST(PhantomFile, LoadsTheBundledProstatePhantom) {
   const Phantom p = loadPhantom(kPhantom);
   ASSERT_EQ(p.scene.tissue.layers.size(), 5u);
   EXPECT_EQ(p.scene.tissue.layers[4].name, "prostate");
@@ -45,29 +47,64 @@ TEST(PhantomIo, LoadsTheBundledProstatePhantom) {
   EXPECT_GE(p.organs.size(), 3u);
 }
 
-TEST(PhantomIo, RoundTripsThroughJson) {
-  const Phantom a = loadPhantom(kPhantom);
-  const Phantom b = parsePhantom(phantomToJson(a), "roundtrip");
-  EXPECT_EQ(phantomToJson(a), phantomToJson(b));
-  EXPECT_EQ(b.targets.size(), a.targets.size());
-  EXPECT_DOUBLE_EQ(b.scene.tissue.layers[3].x_end_mm, 20.5);
+TEST(PhantomFile, EveryFieldRoundTrips) {
+  // Structs compared, not text: a field that is not written or not read comes back default.
+  const Phantom a = testing::everyFieldPhantom();
+  ASSERT_EQ(validateScene(a.scene), "");
+  ASSERT_EQ(validateTargets(a.scene, a.targets), "");
+  EXPECT_EQ(parsePhantom(phantomToJson(a), "roundtrip"), a);
+  const Phantom bundled = loadPhantom(kPhantom);
+  EXPECT_EQ(parsePhantom(phantomToJson(bundled), "roundtrip"), bundled);
+  // The fixture really differs from the defaults everywhere it should.
+  EXPECT_NE(a.scene.solver, SolverParams{});
+  EXPECT_NE(a.scene.needle, NeedleParams{});
 }
 
-TEST(PhantomIo, SaveAndLoadRoundTripOnDisk) {
-  const Phantom a = loadPhantom(kPhantom);
+TEST(PhantomFile, SaveAndLoadRoundTripOnDisk) {
+  const Phantom a = testing::everyFieldPhantom();
   const auto file = std::filesystem::temp_directory_path() / "needlelab_roundtrip.json";
   savePhantom(a, file);
-  EXPECT_EQ(phantomToJson(loadPhantom(file)), phantomToJson(a));
+  EXPECT_EQ(loadPhantom(file), a);
   std::filesystem::remove(file);
 }
 
-TEST(PhantomIo, SyntaxErrorNamesFileAndLine) {
+TEST(PhantomFile, CarriesAFormatVersionAndRefusesNewerOnes) {
+  const nlohmann::json written = nlohmann::json::parse(phantomToJson(loadPhantom(kPhantom)));
+  EXPECT_EQ(written["version"].get<int>(), kPhantomFormatVersion);
+  // Older files (version 1 had none, and fewer solver fields) are read.
+  nlohmann::json old = bundled();
+  old.erase("version");
+  EXPECT_EQ(errorOfJson(old), "");
+  old["version"] = 1;
+  EXPECT_EQ(errorOfJson(old), "");
+  nlohmann::json newer = bundled();
+  newer["version"] = kPhantomFormatVersion + 1;
+  EXPECT_NE(errorOfJson(newer).find("bad.json: version: format version " +
+                                    std::to_string(kPhantomFormatVersion + 1) +
+                                    " was written by a newer NeedleLab"),
+            std::string::npos)
+      << errorOfJson(newer);
+}
+
+TEST(PhantomFile, ReadsEverySolverSetting) {
+  // The README documents solver.split_at_contact_points; the first version refused it.
+  nlohmann::json j = bundled();
+  j["solver"] = {{"split_at_contact_points", true}, {"rounding_floor_factor", 4.0},
+                 {"contact_tolerance_mm", 1e-8}, {"constraint_tol_mm", 1e-10}};
+  const Phantom p = parsePhantom(j.dump(), "s.json");
+  EXPECT_TRUE(p.scene.solver.split_at_contact_points);
+  EXPECT_DOUBLE_EQ(p.scene.solver.rounding_floor_factor, 4.0);
+  EXPECT_DOUBLE_EQ(p.scene.solver.contact_tolerance_mm, 1e-8);
+  EXPECT_DOUBLE_EQ(p.scene.solver.constraint_tol_mm, 1e-10);
+}
+
+TEST(PhantomFile, SyntaxErrorNamesFileAndLine) {
   const std::string e = errorOf("{\n  \"name\": \"x\",\n  \"needle\": {,\n}");
   EXPECT_NE(e.find("bad.json"), std::string::npos) << e;
   EXPECT_NE(e.find("line 3"), std::string::npos) << e;
 }
 
-TEST(PhantomIo, NaNLiteralIsRejected) {
+TEST(PhantomFile, NaNLiteralIsRejected) {
   std::string text = bundled().dump();
   const std::string key = "\"mu_pa\":3200";
   const auto at = text.find(key);
@@ -76,21 +113,21 @@ TEST(PhantomIo, NaNLiteralIsRejected) {
   EXPECT_NE(errorOf(text).find("syntax error"), std::string::npos);
 }
 
-TEST(PhantomIo, MissingFieldIsNamed) {
+TEST(PhantomFile, MissingFieldIsNamed) {
   nlohmann::json j = bundled();
   j["needle"].erase("length_mm");
   EXPECT_NE(errorOfJson(j).find("bad.json: needle.length_mm: missing field"), std::string::npos)
       << errorOfJson(j);
 }
 
-TEST(PhantomIo, WrongTypeIsNamed) {
+TEST(PhantomFile, WrongTypeIsNamed) {
   nlohmann::json j = bundled();
   j["layers"][1]["mu_pa"] = "fifteen";
   EXPECT_NE(errorOfJson(j).find("layers[1].mu_pa: expected a number, got string"), std::string::npos)
       << errorOfJson(j);
 }
 
-TEST(PhantomIo, PhysicallyInvalidValuesAreNamed) {
+TEST(PhantomFile, PhysicallyInvalidValuesAreNamed) {
   struct Case {
     const char* what;
     std::function<void(nlohmann::json&)> edit;
@@ -126,7 +163,7 @@ TEST(PhantomIo, PhysicallyInvalidValuesAreNamed) {
   }
 }
 
-TEST(PhantomIo, MissingFileIsNamed) {
+TEST(PhantomFile, MissingFileIsNamed) {
   try {
     (void)loadPhantom("/nonexistent/phantom.json");
     FAIL() << "no error";
@@ -141,7 +178,7 @@ TEST(PhantomIo, MissingFileIsNamed) {
 namespace needlelab {
 namespace {
 
-TEST(PhantomIo, TheDocumentedExampleParses) {
+TEST(PhantomFile, TheDocumentedExampleParses) {
   std::ifstream in(NEEDLELAB_PHANTOM_DIR "/README.md");
   std::stringstream ss;
   ss << in.rdbuf();

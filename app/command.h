@@ -1,0 +1,59 @@
+#pragma once
+
+// The command table: each subcommand lives in app/commands/<name>.cpp and is listed once in
+// app/commands.cpp; CLI11 builds --help and per-command help from it.
+
+#include <CLI/App.hpp>
+#include <functional>
+#include <optional>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+
+#include "cli.h"
+
+namespace needlelab::cli {
+
+/// A usage error: wrong or missing option value (exit status 2).
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// What every command runs with: the streams, the GUI hooks and where to put its status.
+struct CommandContext {
+  std::ostream& out;
+  std::ostream& err;
+  const GuiHooks& hooks;
+  int status = kExitOk;
+};
+
+/// Defines one subcommand on `app`: its options and the callback that runs it (and sets
+/// ctx.status).
+using DefineCommand = void (*)(CLI::App& app, CommandContext& ctx);
+
+struct CommandEntry {
+  const char* name;
+  DefineCommand define;
+};
+
+/// Every subcommand, in the order --help lists them.
+extern const CommandEntry kCommands[];
+extern const std::size_t kCommandCount;
+
+/// The bundled prostate phantom (the default of --phantom).
+[[nodiscard]] std::string defaultPhantom();
+
+/// A whole decimal number for an option: throws UsageError "--depth: 'abc' is not a finite
+/// decimal number".
+[[nodiscard]] double decimalOption(const std::string& option, const std::string& text);
+/// A whole decimal integer for an option, at least `min`.
+[[nodiscard]] int integerOption(const std::string& option, const std::string& text, int min);
+/// "a,b,c" into its items; an empty item (",," or a trailing comma) or a repeated one is
+/// refused naming the option.
+[[nodiscard]] std::vector<std::string> listOption(const std::string& option,
+                                                  const std::string& text);
+
+/// Adds the --phantom option every simulation command has.
+CLI::Option* addPhantomOption(CLI::App& app, std::string& file);
+
+}  // namespace needlelab::cli

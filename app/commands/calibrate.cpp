@@ -1,0 +1,105 @@
+#include <filesystem>
+#include <memory>
+#include <ostream>
+
+#include "command.h"
+#include "calibrate/calibrate.h"
+#include "io/atomic_file.h"
+#include "io/calibration_report.h"
+#include "io/measurements_csv.h"
+#include "io/phantom_file.h"
+
+#include <nlohmann/json.hpp>
+
+namespace needlelab::cli {
+
+namespace {
+
+struct CalibrateOptions {
+  std::string phantom, data, fit = "bevel,mu-scale", out, report, max_iterations;
+  bool quiet = false;
+};
+
+int runCalibrateCommand(const CalibrateOptions& o, CommandContext& ctx) {
+  std::ostream& out = ctx.out;
+  std::ostream& err = ctx.err;
+  const std::string file = o.phantom.empty() ? defaultPhantom() : o.phantom;
+  const Phantom phantom = loadPhantom(file);
+  std::vector<FitParameter> fit;
+  try {
+    fit = parseFitList(o.fit, phantom.scene);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--fit: ") + e.what());
+  }
+  CalibrationOptions options;
+  if (!o.max_iterations.empty()) {
+    options.max_iterations = integerOption("--max-iterations", o.max_iterations, 1);
+  }
+  const MeasurementSet data = loadMeasurements(o.data, phantom.scene);
+  options.progress = [&](int iteration, double rms) {
+    if (!o.quiet) err << "calibrate: iteration " << iteration << ", residual RMS " << rms << " mm\n";
+    return true;
+  };
+  const CalibrationReport report = calibrate(phantom, data, fit, options);
+  Phantom calibrated = report.calibrated;
+  calibrated.name = phantom.name + " (calibrated to " +
+                    std::filesystem::path(o.data).filename().string() + ")";
+  if (const auto parent = std::filesystem::path(o.out).parent_path(); !parent.empty()) {
+    std::filesystem::create_directories(parent);
+  }
+  savePhantom(calibrated, o.out);
+  out << calibrationReportText(report);
+  if (!o.report.empty()) {
+    std::filesystem::create_directories(o.report);
+    const std::filesystem::path dir(o.report);
+    writeFileAtomically(dir / "calibration.txt", calibrationReportText(report));
+    writeFileAtomically(dir / "calibration.json", calibrationReportJson(report).dump(2) + "\n");
+    std::string plot_error;
+    if (ctx.hooks.calibration_plot && !ctx.hooks.calibration_plot(report, o.report, &plot_error)) {
+      err << "needlelab: plot: " << plot_error << '\n';
+      return kExitUsage;
+    }
+    out << "report written to " << o.report << " (calibration.txt, calibration.json"
+        << (ctx.hooks.calibration_plot ? ", calibration.png, calibration.svg" : "") << ")\n";
+  }
+  out << "calibrated phantom written to " << o.out << '\n';
+  if (!report.converged) {
+    err << "needlelab: calibration stopped without converging: " << report.stop_reason << '\n';
+    return kExitNotConverged;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void defineCalibrate(CLI::App& app, CommandContext& ctx) {
+  auto* sub = app.add_subcommand(
+      "calibrate", "Fit phantom parameters to measured straight insertions (bounded "
+                   "Levenberg–Marquardt).");
+  auto o = std::make_shared<CalibrateOptions>();
+  addPhantomOption(*sub, o->phantom)->description("phantom to start from");
+  sub->add_option("--data", o->data,
+                  "measurements: columns depth_mm,y_mm (tip) or depth_mm,x_mm,y_mm (shape "
+                  "points), optionally slope, insertion, y_entry_mm")
+      ->type_name("FILE.csv")
+      ->required();
+  sub->add_option("--fit", o->fit,
+                  "bevel, mu-scale, mu:LAYER, alpha:LAYER; moduli are fitted as log-scales, so "
+                  "they stay positive")
+      ->type_name("LIST")
+      ->default_str("bevel,mu-scale");
+  sub->add_option("--out", o->out, "the calibrated phantom (written atomically)")
+      ->type_name("FILE.json")
+      ->required();
+  sub->add_option("--report", o->report,
+                  "also write calibration.txt, calibration.json and the plot of measured against "
+                  "simulated deflection (calibration.png, calibration.svg)")
+      ->type_name("DIR");
+  sub->add_option("--max-iterations", o->max_iterations, "Levenberg–Marquardt iterations")
+      ->type_name("N")
+      ->default_str("50");
+  sub->add_flag("--quiet", o->quiet, "no progress lines");
+  sub->callback([o, &ctx] { ctx.status = runCalibrateCommand(*o, ctx); });
+}
+
+}  // namespace needlelab::cli

@@ -1,0 +1,101 @@
+#include "commands/tip_report.h"
+
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "command.h"
+#include "io/atomic_file.h"
+#include "io/phantom_file.h"
+#include "io/shape_csv.h"
+#include "sim/insertion.h"
+
+namespace needlelab::cli {
+
+namespace {
+
+/// Prints the outcome of an insert or solve, as text or one JSON object.
+int report(const Phantom& phantom, const std::string& phantom_file, const NeedleModel& model,
+           const SimState& state, const SolveReport& rep, bool as_json, std::ostream& out,
+           std::ostream& err) {
+  Workspace ws = model.makeWorkspace();
+  const TipState tip = model.tip(state);
+  const StretchSummary st = model.stretchSummary(state);
+  const Reactions re = model.reactions(state, ws);
+  if (as_json) {
+    nlohmann::json j;
+    j["phantom"] = phantom_file;
+    j["converged"] = rep.converged;
+    if (!rep.converged) j["error"] = rep.message;
+    j["tip"] = {{"x_mm", tip[0]}, {"y_mm", tip[1]}, {"slope", tip[2]}};
+    j["inputs"] = {{"x_base_mm", state.inputs[0]},
+                   {"y_base_mm", state.inputs[1]},
+                   {"y_template_mm", state.inputs[2]}};
+    j["min_stretch"] = st.min_stretch;
+    j["min_stretch_x_mm"] = st.x_mm;
+    j["over_compressed"] = st.over_compressed;
+    j["reactions"] = {{"base_force_n", re.base_force_n},
+                      {"base_moment_nmm", re.base_moment_nmm},
+                      {"template_force_n", re.template_force_n},
+                      {"tissue_force_n", re.tissue_force_n}};
+    j["contact_points"] = state.rest_path.size();
+    j["solves"] = rep.solves;
+    j["newton_iterations"] = rep.newton_iterations;
+    j["halvings"] = rep.halvings;
+    out << j.dump(2) << '\n';
+  } else {
+    out << std::fixed << std::setprecision(4);
+    out << "phantom       " << phantom.name << " (" << phantom_file << ")\n";
+    out << "inputs        x_base " << state.inputs[0] << " mm, y_base " << state.inputs[1]
+        << " mm, y_template " << state.inputs[2] << " mm\n";
+    out << "tip           x " << tip[0] << " mm, y " << tip[1] << " mm, slope " << tip[2]
+        << " (" << 100.0 * tip[2] << " %)\n";
+    out << "min stretch   " << st.min_stretch << " at x " << st.x_mm << " mm"
+        << (st.over_compressed ? "  ** OVER-COMPRESSED **" : "") << '\n';
+    out << "reactions     base " << re.base_force_n << " N, " << re.base_moment_nmm
+        << " N·mm; template " << re.template_force_n << " N; tissue " << re.tissue_force_n
+        << " N\n";
+    out << "solver        " << (rep.converged ? "converged" : "NOT CONVERGED") << ", "
+        << rep.solves << " solves, " << rep.newton_iterations << " Newton iterations, "
+        << rep.halvings << " halvings, " << state.rest_path.size() << " contact points\n";
+  }
+  if (!rep.converged) {
+    err << "needlelab: the solver did not converge: " << rep.message << '\n';
+    return kExitNotConverged;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int runInsertion(const InsertOptions& o, bool lateral, std::ostream& out, std::ostream& err) {
+  const std::string file = o.phantom.empty() ? defaultPhantom() : o.phantom;
+  const double depth = decimalOption("--depth", o.depth);
+  const double y_entry = decimalOption("--y-entry", o.y_entry);
+  const double base_y = lateral ? decimalOption("--base-y", o.base_y) : 0.0;
+  const double template_y = lateral ? decimalOption("--template-y", o.template_y) : 0.0;
+  const Phantom phantom = loadPhantom(file);
+  const std::vector<Layer>& layers = phantom.scene.tissue.layers;
+  if (depth <= 0.0 || depth > phantom.scene.needle.length_mm) {
+    throw UsageError("--depth: " + std::to_string(depth) + " mm must lie in (0, needle length]");
+  }
+  if (depth > layers.back().x_end_mm) {
+    err << "needlelab: note: depth " << depth << " mm is beyond the last tissue layer ("
+        << layers.back().x_end_mm << " mm)\n";
+  }
+  const NeedleModel model(phantom.scene);
+  Workspace ws = model.makeWorkspace();
+  Insertion ins = insertStraight(model, depth, y_entry, ws);
+  if (lateral && ins.report.converged) {
+    const SolveReport move = moveLaterally(model, base_y, template_y, ins.state, ws);
+    ins.report.solves += move.solves;
+    ins.report.newton_iterations += move.newton_iterations;
+    ins.report.halvings += move.halvings;
+    ins.report.converged = move.converged;
+    ins.report.message = move.message;
+  }
+  if (!o.shape_csv.empty()) writeFileAtomically(o.shape_csv, shapeCsv(model.shape(ins.state)));
+  return report(phantom, file, model, ins.state, ins.report, o.json, out, err);
+}
+
+}  // namespace needlelab::cli

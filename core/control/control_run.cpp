@@ -1,0 +1,184 @@
+#include "control/control_run.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "control/registry.h"
+
+namespace needlelab {
+
+namespace {
+
+/// History storage reserved at reset, so that steps do not reallocate it (longer runs grow
+/// it geometrically past this).
+constexpr int kReservedSteps = 4096;
+
+ControllerSettings validated(ControllerSettings s) {
+  if (const std::string err = validateControllerSettings(s); !err.empty()) {
+    throw std::invalid_argument(err);
+  }
+  return s;
+}
+
+}  // namespace
+
+Effort effort(const Inputs& initial, const std::vector<StepRecord>& history, double x_goal_mm) {
+  Effort e;
+  for (const StepRecord& r : history) {
+    e.p_base = std::max(e.p_base, std::abs(r.inputs[1] - initial[1]));
+    e.p_template = std::max(e.p_template, std::abs(r.inputs[2] - initial[2]));
+  }
+  e.p_base *= 100.0 / x_goal_mm;
+  e.p_template *= 100.0 / x_goal_mm;
+  return e;
+}
+
+ControlRun::ControlRun(const NeedleModel& plant_model, TargetPlan plan, Task task,
+                       ControllerSettings settings, const Scene* nominal)
+    : plan_(std::move(plan)),
+      task_(task),
+      settings_(validated(std::move(settings))),
+      plant_(plant_model),
+      sensor_(makeSensor(settings_.sensor)),
+      estimator_(makeEstimator(settings_, nominal ? *nominal : plant_model.scene())),
+      law_(settings_),
+      measure_([this](TipState& y) { return sensor_->measure(plant_, rng_, y); }) {
+  reset();
+}
+
+ControlRun::~ControlRun() = default;
+
+void ControlRun::reset() {
+  plant_.reset(plan_.y_entry_mm);
+  initial_inputs_ = plant_.inputs();
+  rng_.seed(settings_.seed);
+  history_.clear();
+  history_.reserve(static_cast<std::size_t>(std::min(settings_.max_steps, kReservedSteps)) + 1);
+  stop_ = StopReason::kRunning;
+  message_.clear();
+  idle_ = StepRecord{};
+  idle_.inputs = initial_inputs_;
+  idle_.y = idle_.y_true = idle_.y_after = idle_.y_meas = plant_.tip();
+  // The estimator's start (Broyden probes the plant), then the first measurement.
+  bool moved = false;
+  std::string why;
+  if (!estimator_->reset(plant_, measure_, moved, why)) {
+    stop_ = idle_.stop = StopReason::kSolverFailure;
+    message_ = idle_.message = why;
+    return;
+  }
+  if (moved) plant_.reset(plan_.y_entry_mm);  // exactly the start configuration
+  idle_.measured = measure_(y_);
+  if (!idle_.measured) y_ = plant_.tip();  // nothing seen yet: start from the plan's entry
+  idle_.y = idle_.y_meas = y_;
+}
+
+TipState ControlRun::desired(int n) const {
+  if (task_ == Task::kPathFollowing && n >= 0 && n < static_cast<int>(plan_.waypoints.size())) {
+    return plan_.waypoints[n];
+  }
+  return plan_.goal;
+}
+
+Effort ControlRun::effort() const {
+  return needlelab::effort(initial_inputs_, history_, plan_.goal[0]);
+}
+
+double ControlRun::goalError(const TipState& y) const {
+  return std::hypot(y[0] - plan_.goal[0], y[1] - plan_.goal[1]);
+}
+
+bool ControlRun::currentJacobian(Eigen::Matrix3d& j, std::string* why) {
+  std::string reason;
+  const bool ok = estimator_->jacobian(plant_, j, reason);
+  if (why) *why = reason;
+  return ok;
+}
+
+const StepRecord& ControlRun::finish(StepRecord& r, StopReason why, std::string message) {
+  r.stop = why;
+  r.message = std::move(message);
+  stop_ = why;
+  message_ = r.message;
+  return r;
+}
+
+const StepRecord& ControlRun::step() {
+  if (finished()) return history_.empty() ? idle_ : history_.back();
+  StepRecord& r = history_.emplace_back();
+  r.step = static_cast<int>(history_.size()) - 1;
+  r.y = y_;
+  r.y_true = plant_.tip();
+  r.inputs = plant_.inputs();
+  r.y_desired = desired(r.step);
+  // Already there (e.g. a target at the skin): stop without moving.
+  if (goalError(r.y) <= settings_.goal_tolerance_mm) {
+    r.y_after = r.y_true;
+    r.measured = true;
+    r.y_meas = r.y;
+    r.err_mm = goalError(r.y_true);
+    return finish(r, StopReason::kGoalReached);
+  }
+  r.error = r.y - r.y_desired;
+
+  // Jacobian: the data-driven estimate or the controller's model.
+  std::string why;
+  if (!estimator_->jacobian(plant_, r.jacobian, why)) {
+    r.y_after = r.y_true;
+    r.err_mm = goalError(r.y_true);
+    return finish(r, StopReason::kSolverFailure, std::move(why));
+  }
+
+  // The law: resolved rate, regulation, per-axis bounds, workspace.
+  const LawStep law = law_.step(r.jacobian, r.error, plant_.inputs());
+  r.dx_raw = law.dx_raw;
+  r.dx_applied = law.dx_applied;
+  r.condition = law.condition;
+  r.damped = law.damped;
+  r.regulated = law.regulated;
+  r.insertion_clipped = law.insertion_clipped;
+  r.lateral_limited = law.lateral_limited;
+
+  // Apply to the plant.
+  const Inputs before = plant_.inputs();
+  const SolveReport rep = plant_.moveTo(before + law.dx_applied);
+  r.newton_iterations = rep.newton_iterations;
+  r.inputs = plant_.inputs();
+  r.y_after = plant_.tip();
+  r.err_mm = goalError(r.y_after);
+  const StretchSummary st = plant_.stretch();
+  r.min_stretch = st.min_stretch;
+  if (!rep.converged) return finish(r, StopReason::kSolverFailure, "plant: " + rep.message);
+
+  // Measure, and let the estimator learn from the move.
+  r.measured = measure_(r.y_meas);
+  if (r.measured) {
+    const Eigen::Vector3d dy = r.y_meas - r.y;
+    estimator_->update(plant_.inputs() - before, dy);
+    y_ = r.y_meas;
+  }
+
+  // Stopping: goal (as measured), safety, step limit.
+  if (goalError(y_) <= settings_.goal_tolerance_mm) {
+    finish(r, StopReason::kGoalReached);
+  } else if (st.min_stretch < settings_.safety_min_stretch) {
+    finish(r, StopReason::kSafetyAbort,
+           "tissue over-compressed: stretch " + std::to_string(st.min_stretch) + " at x = " +
+               std::to_string(st.x_mm) + " mm");
+  } else if (r.y_after[0] > plan_.goal[0] + settings_.max_overshoot_mm) {
+    finish(r, StopReason::kSafetyAbort, "tip passed the goal depth by more than " +
+                                            std::to_string(settings_.max_overshoot_mm) + " mm");
+  } else if (r.step + 1 >= settings_.max_steps) {
+    finish(r, StopReason::kStepLimit,
+           "no success within " + std::to_string(settings_.max_steps) + " steps");
+  }
+  return r;
+}
+
+StopReason ControlRun::runToEnd() {
+  while (!finished()) step();
+  return stop_;
+}
+
+}  // namespace needlelab

@@ -1,0 +1,93 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/jacobian_estimator.h"
+#include "control/law.h"
+#include "control/plan.h"
+#include "control/plant.h"
+#include "control/sensor.h"
+#include "control/settings.h"
+#include "control/step_record.h"
+
+namespace needlelab {
+
+/// One controlled insertion toward one target, in the spirit of Drake's System/Context: the
+/// parts are the plant (the simulated needle), the sensor, the Jacobian estimator and the
+/// resolved-rate law; the run's state is the plant's state, the estimator's memory, the
+/// random generator and the history. A run is a sequence of step() calls and can be
+/// stopped, inspected and reset between any two; a GUI pauses it simply by not calling
+/// step(). After the first step, steps do not allocate (tested).
+///
+/// One step (MODEL.md §7): take the tip as last measured; stop if it is at the goal; get J
+/// from the estimator; compute, regulate and bound Δx with the law; move the plant; measure
+/// the tip; let the estimator learn from (Δx, Δy); stop at the goal, on a safety limit or at
+/// the step limit.
+class ControlRun {
+ public:
+  /// `plant_model` (the needle and tissue the run steers) must outlive the run. Mechanics-
+  /// based controllers model `nominal` (default: the plant's scene) scaled by their setting.
+  /// Throws std::invalid_argument if the settings are not valid.
+  ControlRun(const NeedleModel& plant_model, TargetPlan plan, Task task,
+             ControllerSettings settings, const Scene* nominal = nullptr);
+  ~ControlRun();
+  ControlRun(const ControlRun&) = delete;
+  ControlRun& operator=(const ControlRun&) = delete;
+
+  /// Back to the start configuration: plant, estimator (exploratory moves again), random
+  /// generator (reseeded) and history.
+  void reset();
+  /// Performs one control step and returns its record; once finished, returns the last
+  /// record without moving.
+  const StepRecord& step();
+  /// Steps until finished; returns the stop reason.
+  StopReason runToEnd();
+
+  [[nodiscard]] bool finished() const { return stop_ != StopReason::kRunning; }
+  [[nodiscard]] StopReason stopReason() const { return stop_; }
+  /// Why the run could not start or stopped (empty while running or on success).
+  [[nodiscard]] const std::string& message() const { return message_; }
+  [[nodiscard]] const std::vector<StepRecord>& history() const { return history_; }
+  [[nodiscard]] const Plant& plant() const { return plant_; }
+  [[nodiscard]] const SimState& plantState() const { return plant_.state(); }
+  [[nodiscard]] const TargetPlan& plan() const { return plan_; }
+  [[nodiscard]] Task task() const { return task_; }
+  [[nodiscard]] const ControllerSettings& settings() const { return settings_; }
+  [[nodiscard]] const Inputs& initialInputs() const { return initial_inputs_; }
+  /// The tip as the controller last saw it.
+  [[nodiscard]] const TipState& measuredTip() const { return y_; }
+  /// The data-driven estimate, or nullptr for model-based controllers.
+  [[nodiscard]] const Eigen::Matrix3d* estimatedJacobian() const { return estimator_->estimate(); }
+  /// The Jacobian the controller would use at the plant's current configuration (no side
+  /// effects on the run); false with `why` if its model fails there.
+  bool currentJacobian(Eigen::Matrix3d& j, std::string* why = nullptr);
+  /// The desired output of step n.
+  [[nodiscard]] TipState desired(int n) const;
+  [[nodiscard]] Effort effort() const;
+
+ private:
+  /// The goal distance ‖(x, y) − (x_goal, y_goal)‖.
+  [[nodiscard]] double goalError(const TipState& y) const;
+  const StepRecord& finish(StepRecord& r, StopReason why, std::string message = {});
+
+  TargetPlan plan_;
+  Task task_;
+  ControllerSettings settings_;
+  Plant plant_;
+  std::unique_ptr<Sensor> sensor_;
+  std::unique_ptr<JacobianEstimator> estimator_;
+  ResolvedRateLaw law_;
+  MeasureTip measure_;
+  // The run's state besides the plant's and the estimator's.
+  Rng rng_;
+  TipState y_ = TipState::Zero();  // the last measurement
+  Inputs initial_inputs_ = Inputs::Zero();
+  std::vector<StepRecord> history_;
+  StepRecord idle_;
+  StopReason stop_ = StopReason::kRunning;
+  std::string message_;
+};
+
+}  // namespace needlelab

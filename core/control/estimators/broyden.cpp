@@ -1,0 +1,43 @@
+#include "control/estimators/broyden.h"
+
+#include <cmath>
+
+namespace needlelab {
+
+bool BroydenEstimator::reset(Plant& plant, const MeasureTip& measure, bool& moved,
+                             std::string& why) {
+  // J⁽⁰⁾ from data: one small move per input on the plant, each undone before the next.
+  j_.setZero();
+  moved = true;
+  const Inputs start = plant.inputs();
+  TipState y0;
+  if (!measure(y0)) {
+    why = "exploratory move: the sensor did not see the tip at the start";
+    return false;
+  }
+  for (int c = 0; c < 3; ++c) {
+    Inputs u = start;
+    u[c] += probe_mm_;
+    const SolveReport there = plant.moveTo(u);
+    TipState y1;
+    const bool seen = there.converged && measure(y1);
+    const SolveReport back = plant.moveTo(start);
+    if (!there.converged || !back.converged) {
+      why = "exploratory move failed: " + (there.converged ? back.message : there.message);
+      return false;
+    }
+    if (!seen) {
+      why = "exploratory move: the sensor did not see the tip";
+      return false;
+    }
+    j_.col(c) = (y1 - y0) / probe_mm_;
+  }
+  return true;
+}
+
+void BroydenEstimator::update(const Eigen::Vector3d& dx, const Eigen::Vector3d& dy) {
+  const double n2 = dx.squaredNorm();
+  if (std::sqrt(n2) > min_step_mm_) j_ += (dy - j_ * dx) * dx.transpose() / n2;
+}
+
+}  // namespace needlelab

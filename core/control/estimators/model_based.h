@@ -1,0 +1,53 @@
+#pragma once
+
+#include "control/jacobian_estimator.h"
+#include "control/settings.h"
+
+namespace needlelab {
+
+/// The mechanics-based controller's own model of the needle (MODEL.md §7): the nominal
+/// scene with every layer's μ scaled by model_modulus_scale, evaluated at the plant's
+/// current configuration (inputs, needle shape and tissue rest path as tracked), so that its
+/// J differs from the plant's by the model error alone.
+class ModelBasedEstimator : public JacobianEstimator {
+ public:
+  ModelBasedEstimator(const ControllerSettings& s, const Scene& nominal)
+      : model_(withScaledModuli(nominal, s.model_modulus_scale)),
+        ws_(model_.makeWorkspace()),
+        eps_mm_(s.fd_epsilon_mm) {}
+
+  bool reset(Plant& plant, const MeasureTip&, bool&, std::string&) override {
+    // Scratch states that hold the plant's whole rest path without reallocating.
+    const std::size_t capacity = plant.state().rest_path.capacity();
+    for (SimState* s : {&probe_[0], &probe_[1]}) {
+      s->dofs.resize(model_.dofCount());
+      s->rest_path.reserve(capacity);
+    }
+    return true;
+  }
+  [[nodiscard]] const NeedleModel& model() const { return model_; }
+
+ protected:
+  NeedleModel model_;
+  Workspace ws_;
+  double eps_mm_;
+  SimState probe_[2];  ///< Copies of the plant's state for the model to move.
+};
+
+/// J by central differences of the model, J_ij = (f_i(u + ε e_j) − f_i(u − ε e_j)) / 2ε, each
+/// probe solved from the plant's configuration with the rest path frozen.
+class CentralDifferenceEstimator final : public ModelBasedEstimator {
+ public:
+  using ModelBasedEstimator::ModelBasedEstimator;
+  bool jacobian(const Plant& plant, Eigen::Matrix3d& j, std::string& why) override;
+};
+
+/// J by linearising the model's equilibrium at the plant's configuration
+/// (NeedleModel::tipJacobian, insertion derivative over ±ε like central differences).
+class ExactJacobianEstimator final : public ModelBasedEstimator {
+ public:
+  using ModelBasedEstimator::ModelBasedEstimator;
+  bool jacobian(const Plant& plant, Eigen::Matrix3d& j, std::string& why) override;
+};
+
+}  // namespace needlelab

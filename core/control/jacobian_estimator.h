@@ -1,0 +1,42 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+
+#include "control/plant.h"
+
+namespace needlelab {
+
+/// Measures the plant's tip through the run's sensor; false when it saw nothing.
+using MeasureTip = std::function<bool(TipState&)>;
+
+/// Where a resolved-rate controller's Jacobian J = ∂y/∂u (outputs × inputs) comes from: an
+/// estimate learned from data or a model of the needle. An estimator holds the controller's
+/// memory (Broyden's J) and its scratch; reset() restores its initial state.
+class JacobianEstimator {
+ public:
+  virtual ~JacobianEstimator() = default;
+
+  /// The run (re)starts with the plant at its start configuration. Data-driven estimators
+  /// may probe the plant (exploratory moves, measured through `measure`) and leave it where
+  /// it started; if they moved it, `moved` is set so that the run restores the exact start.
+  /// False with `why` on failure.
+  virtual bool reset(Plant& plant, const MeasureTip& measure, bool& moved, std::string& why) = 0;
+
+  /// The J for the step from the plant's current configuration. False with `why` if it
+  /// cannot be had (a model that does not converge).
+  virtual bool jacobian(const Plant& plant, Eigen::Matrix3d& j, std::string& why) = 0;
+
+  /// After a move by dx (as applied) that changed the measurement by dy. Not called for a
+  /// step without a measurement.
+  virtual void update(const Eigen::Vector3d& dx, const Eigen::Vector3d& dy) {
+    (void)dx;
+    (void)dy;
+  }
+
+  /// The data-driven estimate, for display; nullptr for model-based estimators.
+  [[nodiscard]] virtual const Eigen::Matrix3d* estimate() const { return nullptr; }
+};
+
+}  // namespace needlelab

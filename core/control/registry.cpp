@@ -1,0 +1,147 @@
+#include "control/registry.h"
+
+#include <stdexcept>
+
+#include "control/estimators/broyden.h"
+#include "control/estimators/model_based.h"
+#include "io/numbers.h"
+
+namespace needlelab {
+
+namespace {
+
+constexpr std::string_view kExactSuffix = "-exact";
+
+// Data-driven kinds: one name each.
+std::optional<ControllerSettings> parseData(std::string_view name) {
+  if (name != "data") return std::nullopt;
+  ControllerSettings s;
+  s.kind = "data";
+  s.name = std::string(name);
+  s.regulate = true;
+  return s;
+}
+std::optional<ControllerSettings> parseDataRaw(std::string_view name) {
+  if (name != "data-raw") return std::nullopt;
+  ControllerSettings s;
+  s.kind = "data-raw";
+  s.name = std::string(name);
+  s.regulate = false;
+  return s;
+}
+std::string nameData(const ControllerSettings&) { return "data"; }
+std::string nameDataRaw(const ControllerSettings&) { return "data-raw"; }
+
+// Mechanics-based kinds: "mech" with a model scale of "+50", "-50" or "*S", and "-exact" for
+// the linearised Jacobian.
+std::optional<ControllerSettings> parseMech(std::string_view name, bool exact) {
+  std::string_view base = name;
+  if (exact) {
+    if (base.size() <= kExactSuffix.size() || !base.ends_with(kExactSuffix)) return std::nullopt;
+    base.remove_suffix(kExactSuffix.size());
+  }
+  if (!base.starts_with("mech")) return std::nullopt;
+  const std::string_view scale = base.substr(4);
+  ControllerSettings s;
+  s.kind = exact ? "mech-exact" : "mech";
+  s.name = std::string(name);
+  s.regulate = false;
+  if (scale.empty()) {
+    s.model_modulus_scale = 1.0;
+  } else if (scale == "+50") {
+    s.model_modulus_scale = 1.5;
+  } else if (scale == "-50") {
+    s.model_modulus_scale = 0.5;
+  } else if (scale.starts_with("*")) {
+    const std::optional<double> v = parseDecimal(scale.substr(1));
+    if (!v || *v <= 0.0) return std::nullopt;
+    s.model_modulus_scale = *v;
+  } else {
+    return std::nullopt;
+  }
+  return s;
+}
+std::string nameMech(const ControllerSettings& s, bool exact) {
+  const double k = s.model_modulus_scale;
+  std::string name = k == 1.0   ? "mech"
+                     : k == 1.5 ? "mech+50"
+                     : k == 0.5 ? "mech-50"
+                                : "mech*" + shortestDecimal(k);
+  return exact ? name + std::string(kExactSuffix) : name;
+}
+
+std::unique_ptr<JacobianEstimator> makeBroyden(const ControllerSettings& s, const Scene&) {
+  return std::make_unique<BroydenEstimator>(s);
+}
+std::unique_ptr<JacobianEstimator> makeCentralDifference(const ControllerSettings& s,
+                                                         const Scene& nominal) {
+  return std::make_unique<CentralDifferenceEstimator>(s, nominal);
+}
+std::unique_ptr<JacobianEstimator> makeExact(const ControllerSettings& s, const Scene& nominal) {
+  return std::make_unique<ExactJacobianEstimator>(s, nominal);
+}
+
+// The registry. A new controller: its estimator in control/estimators/, and a row here.
+const ControllerKind kKinds[] = {
+    {"data", "data-driven (regulated)",
+     "Broyden-updated Jacobian from exploratory moves; lateral steps regulated to the bound",
+     false, parseData, nameData, makeBroyden},
+    {"data-raw", "data-driven (unregulated)",
+     "Broyden-updated Jacobian from exploratory moves; lateral steps as computed", false,
+     parseDataRaw, nameDataRaw, makeBroyden},
+    {"mech", "mechanics-based (central differences)",
+     "Jacobian by central differences of a model whose moduli are the plant's × scale", true,
+     [](std::string_view n) { return parseMech(n, false); },
+     [](const ControllerSettings& s) { return nameMech(s, false); }, makeCentralDifference},
+    {"mech-exact", "mechanics-based (exact Jacobian)",
+     "Jacobian by linearising the model's equilibrium (one factorisation for all inputs)", true,
+     [](std::string_view n) { return parseMech(n, true); },
+     [](const ControllerSettings& s) { return nameMech(s, true); }, makeExact},
+};
+
+}  // namespace
+
+std::span<const ControllerKind> controllerKinds() { return kKinds; }
+
+const ControllerKind* findControllerKind(std::string_view id) {
+  for (const ControllerKind& k : kKinds) {
+    if (id == k.id) return &k;
+  }
+  return nullptr;
+}
+
+std::string controllerKindList() {
+  std::string out;
+  for (const ControllerKind& k : kKinds) out += (out.empty() ? "" : ", ") + std::string(k.id);
+  return out;
+}
+
+std::string acceptedControllerNames() {
+  return "data, data-raw, mech, mech+50, mech-50, mech*S with S > 0, each mech one optionally "
+         "with -exact";
+}
+
+ControllerSettings controllerByName(const std::string& name) {
+  for (const ControllerKind& k : kKinds) {
+    if (std::optional<ControllerSettings> s = k.parse(name)) return *s;
+  }
+  throw std::invalid_argument("unknown controller '" + name + "' (accepted: " +
+                              acceptedControllerNames() + ")");
+}
+
+std::string controllerName(const ControllerSettings& settings) {
+  const ControllerKind* k = findControllerKind(settings.kind);
+  return k ? k->name_of(settings) : settings.name;
+}
+
+std::unique_ptr<JacobianEstimator> makeEstimator(const ControllerSettings& settings,
+                                                 const Scene& nominal) {
+  const ControllerKind* k = findControllerKind(settings.kind);
+  if (!k) {
+    throw std::invalid_argument("unknown controller kind '" + settings.kind + "' (" +
+                                controllerKindList() + ")");
+  }
+  return k->make_estimator(settings, nominal);
+}
+
+}  // namespace needlelab

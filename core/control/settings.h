@@ -1,0 +1,81 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <variant>
+
+namespace needlelab {
+
+/// Settings of one controlled run: which controller (a kind of the registry,
+/// control/registry.h), its gains and limits, how the tip is sensed. Defaults are MODEL.md
+/// §7–8's. Every field is listed in controllerSettingFields(), from which files, the
+/// command line and the controller panel read and write it.
+struct ControllerSettings {
+  std::string kind = "data";  ///< Registry id: "data", "data-raw", "mech", "mech-exact".
+  std::string name = "data";  ///< Label as the user named it ("mech+50"), for tables and plots.
+  Eigen::Vector3d kp = Eigen::Vector3d(0.5, 1.0, 0.1);  ///< Gains on [x_tip, y_tip, k_tip].
+
+  // Data-driven.
+  bool regulate = true;               ///< Scale lateral steps down to regulation_bound_mm.
+  double regulation_bound_mm = 0.5;   ///< Per-step bound of max(|Δy_base|, |Δy_template|).
+  double probe_step_mm = 0.1;         ///< Exploratory move per input for J⁽⁰⁾.
+  double broyden_min_step_mm = 1e-9;  ///< No update when ‖Δx‖ is below this.
+
+  // Mechanics-based.
+  double model_modulus_scale = 1.0;  ///< The model's moduli = plant's × this (1.5: "+50 %").
+  double fd_epsilon_mm = 1e-3;       ///< Central-difference step (and the exact J's ∂R/∂x scale).
+
+  // Limits, reported when they act.
+  double max_insertion_step_mm = 1.0;  ///< |Δx_base| per step.
+  double lateral_limit_mm = 40.0;      ///< Workspace |y_base|, |y_template|.
+  double condition_bound = 1e6;        ///< Damped least squares past this cond(J).
+
+  // Stopping.
+  double goal_tolerance_mm = 0.25;
+  int max_steps = 400;
+  double safety_min_stretch = 0.1;   ///< Abort when the tissue is compressed beyond this λ.
+  double max_overshoot_mm = 10.0;    ///< Abort when the tip passes the goal depth by this.
+
+  // Sensing.
+  std::string sensor = "ideal";  ///< Sensor spec (control/sensor.h).
+  std::uint64_t seed = 1;        ///< Seed of the run's random generator (sensor noise).
+
+  bool operator==(const ControllerSettings&) const = default;
+};
+
+/// One field of ControllerSettings: its key in files and on the command line, a label and
+/// unit for people, what it does, and its valid range (inclusive; numbers only).
+struct SettingField {
+  using Member = std::variant<double ControllerSettings::*, int ControllerSettings::*,
+                              bool ControllerSettings::*, Eigen::Vector3d ControllerSettings::*,
+                              std::string ControllerSettings::*,
+                              std::uint64_t ControllerSettings::*>;
+  const char* key;
+  const char* label;
+  const char* unit;  ///< "" when dimensionless.
+  const char* help;
+  Member member;
+  double min;
+  double max;
+};
+
+/// Every field of ControllerSettings, in a stable order.
+[[nodiscard]] std::span<const SettingField> controllerSettingFields();
+
+/// The field with this key, or nullptr.
+[[nodiscard]] const SettingField* controllerSettingField(const std::string& key);
+
+/// What is wrong with settings: the field's key and why.
+struct SettingsProblem {
+  std::string key;
+  std::string what;
+};
+/// The first problem: an unknown kind or sensor, a number outside its field's range.
+[[nodiscard]] std::optional<SettingsProblem> checkControllerSettings(const ControllerSettings& s);
+/// An empty string if the settings are valid, otherwise "controller.<key>: what".
+[[nodiscard]] std::string validateControllerSettings(const ControllerSettings& s);
+
+}  // namespace needlelab

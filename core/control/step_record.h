@@ -1,0 +1,45 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "control/task.h"
+#include "sim/needle_model.h"
+
+namespace needlelab {
+
+/// Everything one control step did, for display, the run's files and the session.
+struct StepRecord {
+  int step = 0;                        ///< 0-based index n of the step.
+  TipState y = TipState::Zero();       ///< y⁽ⁿ⁾ as the controller saw it before the move.
+  TipState y_true = TipState::Zero();  ///< The plant's true tip before the move.
+  TipState y_desired = TipState::Zero();
+  Eigen::Vector3d error = Eigen::Vector3d::Zero();     ///< y − y_d.
+  Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();  ///< The J used for this step.
+  double condition = 0.0;                              ///< cond₂(J).
+  Eigen::Vector3d dx_raw = Eigen::Vector3d::Zero();     ///< −J⁺Kp(y − y_d).
+  Eigen::Vector3d dx_applied = Eigen::Vector3d::Zero(); ///< After regulation and bounds.
+  bool damped = false, regulated = false, insertion_clipped = false, lateral_limited = false;
+  Inputs inputs = Inputs::Zero();      ///< After the move.
+  TipState y_after = TipState::Zero(); ///< The plant's true tip after the move.
+  bool measured = false;               ///< The sensor saw the tip after the move.
+  TipState y_meas = TipState::Zero();  ///< What it measured (when measured).
+  double err_mm = 0.0;                 ///< ‖(x, y) − goal‖ of the true tip after the move.
+  double min_stretch = 1.0;            ///< Smallest tissue stretch λ after the move.
+  int newton_iterations = 0;
+  StopReason stop = StopReason::kRunning;
+  std::string message;                 ///< Why it stopped, for failures.
+
+  bool operator==(const StepRecord&) const = default;
+};
+
+/// Effort metric of MODEL.md §8: P = max_n |y⁽ⁿ⁾ − y⁽⁰⁾| / x_goal × 100.
+struct Effort {
+  double p_base = 0.0;
+  double p_template = 0.0;
+};
+[[nodiscard]] Effort effort(const Inputs& initial, const std::vector<StepRecord>& history,
+                            double x_goal_mm);
+
+}  // namespace needlelab

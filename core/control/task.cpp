@@ -1,0 +1,37 @@
+#include "control/task.h"
+
+namespace needlelab {
+
+namespace {
+constexpr StopReason kStopReasons[] = {StopReason::kRunning, StopReason::kGoalReached,
+                                       StopReason::kStepLimit, StopReason::kSolverFailure,
+                                       StopReason::kSafetyAbort};
+}  // namespace
+
+const char* taskName(Task t) { return t == Task::kPathFollowing ? "path" : "point"; }
+
+std::optional<Task> taskFromName(std::string_view name) {
+  if (name == "path") return Task::kPathFollowing;
+  if (name == "point") return Task::kPointStabilization;
+  return std::nullopt;
+}
+
+const char* stopReasonName(StopReason r) {
+  switch (r) {
+    case StopReason::kRunning: return "running";
+    case StopReason::kGoalReached: return "goal";
+    case StopReason::kStepLimit: return "step-limit";
+    case StopReason::kSolverFailure: return "solver-failure";
+    case StopReason::kSafetyAbort: return "safety-abort";
+  }
+  return "?";
+}
+
+std::optional<StopReason> stopReasonFromName(std::string_view name) {
+  for (StopReason r : kStopReasons) {
+    if (name == stopReasonName(r)) return r;
+  }
+  return std::nullopt;
+}
+
+}  // namespace needlelab

@@ -1,0 +1,20 @@
+#pragma once
+
+#include <optional>
+#include <string_view>
+
+namespace needlelab {
+
+/// What the controller is asked to do (MODEL.md §8).
+enum class Task { kPathFollowing, kPointStabilization };
+
+/// Why a run stopped (kRunning while it has not).
+enum class StopReason { kRunning, kGoalReached, kStepLimit, kSolverFailure, kSafetyAbort };
+
+[[nodiscard]] const char* taskName(Task t);              ///< "path" or "point"
+[[nodiscard]] std::optional<Task> taskFromName(std::string_view name);
+[[nodiscard]] const char* stopReasonName(StopReason r);  ///< "goal", "step-limit", ...
+/// The reason named by stopReasonName, or nullopt for any other text.
+[[nodiscard]] std::optional<StopReason> stopReasonFromName(std::string_view name);
+
+}  // namespace needlelab

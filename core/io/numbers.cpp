@@ -1,0 +1,34 @@
+#include "io/numbers.h"
+
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+namespace needlelab {
+
+std::optional<double> parseDecimal(std::string_view text) {
+  if (text.empty()) return std::nullopt;
+  double v = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v, std::chars_format::general);
+  if (ec != std::errc() || ptr != end || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::optional<int> parseInteger(std::string_view text) {
+  if (text.empty()) return std::nullopt;
+  long long v = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v, 10);
+  if (ec != std::errc() || ptr != end) return std::nullopt;
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) return std::nullopt;
+  return static_cast<int>(v);
+}
+
+std::string shortestDecimal(double v) {
+  char buf[64];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, ptr) : std::string("nan");
+}
+
+}  // namespace needlelab

@@ -1,0 +1,177 @@
+#include "control/control_run.h"
+
+#include <gtest/gtest.h>
+
+#include "../sim/test_scenes.h"
+#include "control/registry.h"
+#include "support/compare.h"
+#include "test_targets.h"
+
+namespace needlelab {
+namespace {
+
+using testing::prostateScene;
+using testing::target;
+
+class ReachesNearbyTarget : public ::testing::TestWithParam<std::tuple<std::string, Task>> {};
+
+TEST_P(ReachesNearbyTarget, WithinTheGoalTolerance) {
+  const auto& [name, task] = GetParam();
+  const NeedleModel model(prostateScene());
+  TargetPlan plan = planTarget(model, target(3, 35.0, -1.2));
+  ControlRun run(model, plan, task, controllerByName(name));
+  EXPECT_EQ(run.runToEnd(), StopReason::kGoalReached) << run.history().back().message;
+  EXPECT_LE(run.history().back().err_mm, 0.25);
+  EXPECT_LT(run.history().size(), 80u);
+  // The effort metric is non-negative and small for a planned, nearby target.
+  EXPECT_LT(run.effort().p_base, 15.0);
+  // Every step records the true tip and the measurement (the ideal sensor: equal).
+  for (const StepRecord& r : run.history()) {
+    EXPECT_TRUE(r.measured);
+    EXPECT_TRUE(testing::compareMatrices(r.y_meas, r.y_after, 0.0));
+    EXPECT_TRUE(testing::compareMatrices(r.y, r.y_true, 0.0));
+  }
+  // Reset returns to the start configuration and replays the run exactly.
+  const std::vector<StepRecord> first = run.history();
+  run.reset();
+  EXPECT_TRUE(run.history().empty());
+  EXPECT_TRUE(testing::compareMatrices(run.plantState().inputs, run.initialInputs(), 0.0));
+  run.runToEnd();
+  EXPECT_EQ(run.history(), first);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Controllers, ReachesNearbyTarget,
+    ::testing::Combine(::testing::Values("data", "data-raw", "mech+50", "mech-50", "mech-exact"),
+                       ::testing::Values(Task::kPathFollowing, Task::kPointStabilization)));
+
+TEST(Effort, MatchesAHandMadeTrajectory) {
+  std::vector<StepRecord> h(3);
+  h[0].inputs = Inputs(-169, 1.0, 1.0);
+  h[1].inputs = Inputs(-168, 3.0, -0.5);
+  h[2].inputs = Inputs(-167, 0.5, 1.2);
+  const Effort e = effort(Inputs(-170, 1.0, 1.0), h, 50.0);
+  EXPECT_DOUBLE_EQ(e.p_base, 2.0 / 50.0 * 100.0);
+  EXPECT_DOUBLE_EQ(e.p_template, 1.5 / 50.0 * 100.0);
+}
+
+TEST(ControlRun, ReportsSaturation) {
+  const NeedleModel model(prostateScene());
+  ControllerSettings s = controllerByName("data");
+  s.regulation_bound_mm = 0.01;
+  TargetPlan plan = planTarget(model, target(1, 30.0, -1.0));
+  plan.goal[1] = 3.0;  // far off the nominal path: large lateral corrections
+  ControlRun run(model, plan, Task::kPointStabilization, s);
+  bool clipped = false, regulated = false;
+  for (int i = 0; i < 20 && !run.finished(); ++i) {
+    const StepRecord& r = run.step();
+    clipped = clipped || r.insertion_clipped;
+    regulated = regulated || r.regulated;
+    if (r.regulated) {
+      EXPECT_LE(std::max(std::abs(r.dx_applied[1]), std::abs(r.dx_applied[2])), 0.01 + 1e-12);
+    }
+    EXPECT_LE(std::abs(r.dx_applied[0]), 1.0 + 1e-12);
+  }
+  EXPECT_TRUE(clipped);
+  EXPECT_TRUE(regulated);
+}
+
+TEST(ControlRun, StopsAtTheStepLimit) {
+  const NeedleModel model(prostateScene());
+  ControllerSettings s = controllerByName("mech");
+  s.max_steps = 5;
+  ControlRun run(model, planTarget(model, target(1, 40.0, -1.8)), Task::kPathFollowing, s);
+  EXPECT_EQ(run.runToEnd(), StopReason::kStepLimit);
+  EXPECT_EQ(run.history().size(), 5u);
+  EXPECT_FALSE(run.history().back().message.empty());
+  EXPECT_EQ(run.message(), run.history().back().message);
+}
+
+TEST(ControlRun, AbortsWhenTheTissueIsOverCompressed) {
+  // A safety stretch the pre-compressed contact points already violate.
+  const NeedleModel model(prostateScene());
+  ControllerSettings s = controllerByName("mech+50");
+  s.safety_min_stretch = 0.9999;
+  ControlRun run(model, planTarget(model, target(1, 40.0, -1.8)), Task::kPointStabilization, s);
+  EXPECT_EQ(run.runToEnd(), StopReason::kSafetyAbort);
+  EXPECT_LT(run.history().back().min_stretch, 0.9999);
+  EXPECT_NE(run.message().find("tissue over-compressed"), std::string::npos) << run.message();
+}
+
+TEST(ControlRun, AbortsWhenTheTipOvershootsTheGoalDepth) {
+  const NeedleModel model(prostateScene());
+  ControllerSettings s = controllerByName("mech");
+  s.max_overshoot_mm = 0.0;
+  s.kp[0] = 1.9;  // the insertion overshoots the goal depth
+  TargetPlan plan = planTarget(model, target(1, 10.5, -0.2));
+  plan.goal[1] += 5.0;  // far off laterally: not reached before the depth is passed
+  ControlRun run(model, plan, Task::kPointStabilization, s);
+  EXPECT_EQ(run.runToEnd(), StopReason::kSafetyAbort);
+  EXPECT_NE(run.message().find("passed the goal depth"), std::string::npos) << run.message();
+}
+
+TEST(ControlRun, UsesDampedLeastSquaresPastTheConditionBound) {
+  const NeedleModel model(prostateScene());
+  ControllerSettings s = controllerByName("mech");
+  s.condition_bound = 2.0;  // every J of this needle is worse conditioned than that
+  ControlRun run(model, planTarget(model, target(1, 35.0, -1.0)), Task::kPathFollowing, s);
+  for (int i = 0; i < 5; ++i) {
+    const StepRecord& r = run.step();
+    EXPECT_TRUE(r.damped) << "step " << i;
+    EXPECT_GT(r.condition, 2.0);
+  }
+}
+
+TEST(ControlRun, HoldsTheLateralWorkspace) {
+  const NeedleModel model(prostateScene());
+  ControllerSettings s = controllerByName("data-raw");
+  s.lateral_limit_mm = 0.8;
+  TargetPlan plan = planTarget(model, target(1, 35.0, -1.0));
+  plan.goal[1] = 6.0;  // needs more than the workspace allows
+  ControlRun run(model, plan, Task::kPointStabilization, s);
+  run.runToEnd();
+  bool limited = false;
+  for (const StepRecord& r : run.history()) {
+    limited = limited || r.lateral_limited;
+    EXPECT_LE(std::abs(r.inputs[1]), 0.8 + 1e-12);
+    EXPECT_LE(std::abs(r.inputs[2]), 0.8 + 1e-12);
+  }
+  EXPECT_TRUE(limited);
+  EXPECT_NE(run.stopReason(), StopReason::kGoalReached);
+}
+
+TEST(ControlRun, ReportsASolverFailureInTheMiddleOfARun) {
+  // The plant's tissue starts 5 mm deep and its solver may iterate once: the needle moves
+  // freely through the air, then the first step into tissue cannot converge.
+  Scene hard = prostateScene();
+  for (Layer& l : hard.tissue.layers) {
+    l.x_start_mm += 5.0;
+    l.x_end_mm += 5.0;
+  }
+  hard.solver.max_newton_iterations = 1;  // a linear (tissue-free) solve needs one
+  hard.solver.max_halvings = 0;
+  hard.solver.residual_tol = 1e-14;
+  const NeedleModel plant(hard);
+  const NeedleModel nominal(prostateScene());
+  ControlRun run(plant, planTarget(nominal, target(1, 30.0, -0.6)), Task::kPathFollowing,
+                 controllerByName("mech"), &nominal.scene());
+  EXPECT_EQ(run.runToEnd(), StopReason::kSolverFailure);
+  ASSERT_GT(run.history().size(), 3u);  // it got through the air first
+  EXPECT_GT(run.history().back().inputs[0] + plant.lengthMm(), 4.0);
+  EXPECT_EQ(run.history().back().stop, StopReason::kSolverFailure);
+  EXPECT_NE(run.message().find("plant:"), std::string::npos) << run.message();
+  // A stopped run does not move again.
+  const StepRecord last = run.history().back();
+  EXPECT_EQ(run.step(), last);
+}
+
+TEST(ControlRun, RefusesInvalidSettings) {
+  const NeedleModel model(prostateScene());
+  ControllerSettings s = controllerByName("data");
+  s.max_steps = 0;
+  EXPECT_THROW(ControlRun(model, planTarget(model, target(1, 30.0, -0.6)), Task::kPathFollowing, s),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace needlelab

@@ -1,0 +1,36 @@
+#pragma once
+
+#include <QString>
+
+class QWidget;
+
+namespace needlelab::ui {
+
+/// The file name as the user meant it: if it has no suffix of the chosen filter (e.g.
+/// "plan1" with "NeedleLab session (*.nlsession)"), the filter's first suffix is added, so
+/// that the file shows in the Open dialog and its format is known.
+[[nodiscard]] QString withFilterSuffix(const QString& file, const QString& selected_filter);
+
+/// The questions the window asks. The window asks them through this interface, so that GUI
+/// tests can answer them (the default shows Qt's dialogs).
+class Dialogs {
+ public:
+  virtual ~Dialogs() = default;
+  /// A file to open, or empty.
+  virtual QString openFile(QWidget* parent, const QString& title, const QString& filters);
+  /// A file to write and the filter chosen (filters separated by ";;"), or empty.
+  virtual QString pickSaveFile(QWidget* parent, const QString& title, const QString& suggested,
+                               const QString& filters, QString* selected_filter);
+  enum class Answer { kSave, kDiscard, kCancel };
+  /// "Save changes to …?" before the work would be replaced or lost.
+  virtual Answer askToSave(QWidget* parent, const QString& question);
+  /// A yes/no question (replace existing files?).
+  virtual bool confirm(QWidget* parent, const QString& title, const QString& question);
+  virtual void warn(QWidget* parent, const QString& title, const QString& text);
+
+  /// pickSaveFile with the chosen filter's suffix added where missing.
+  QString saveFile(QWidget* parent, const QString& title, const QString& suggested,
+                   const QString& filters);
+};
+
+}  // namespace needlelab::ui

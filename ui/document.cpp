@@ -1,0 +1,147 @@
+#include "document.h"
+
+#include <QUndoCommand>
+#include <QUndoStack>
+#include <functional>
+#include <optional>
+
+#include "control/registry.h"
+
+namespace needlelab::ui {
+
+/// One undoable edit of one part of the document, both versions kept whole.
+class DocumentCommand : public QUndoCommand {
+ public:
+  template <class Part>
+  DocumentCommand(Document* doc, Part before, Part after, const QString& text)
+      : QUndoCommand(text) {
+    apply_before_ = [doc, p = std::move(before)] { doc->applyPart(p); };
+    apply_after_ = [doc, p = std::move(after)] { doc->applyPart(p); };
+  }
+  void undo() override { apply_before_(); }
+  void redo() override { apply_after_(); }
+
+ private:
+  std::function<void()> apply_before_, apply_after_;
+};
+
+/// Removes every kept run; undo restores them.
+class ClearRunsCommand : public QUndoCommand {
+ public:
+  explicit ClearRunsCommand(Document* doc) : QUndoCommand("clear kept runs"), doc_(doc) {}
+  void redo() override {
+    removed_ = std::move(doc_->session_.runs);
+    doc_->session_.runs.clear();
+    emit doc_->runsChanged();
+  }
+  void undo() override {
+    // Runs kept since the clear stay, after the restored ones.
+    std::vector<RunTrace>& runs = doc_->session_.runs;
+    runs.insert(runs.begin(), std::make_move_iterator(removed_.begin()),
+                std::make_move_iterator(removed_.end()));
+    removed_.clear();
+    emit doc_->runsChanged();
+  }
+
+ private:
+  Document* doc_;
+  std::vector<RunTrace> removed_;
+};
+
+Document::Document(QObject* parent) : QObject(parent), undo_(new QUndoStack(this)) {
+  connect(undo_, &QUndoStack::cleanChanged, this, [this](bool clean) {
+    emit modifiedChanged(!clean || runs_dirty_);
+  });
+}
+
+Document::~Document() = default;
+
+bool Document::isModified() const { return !undo_->isClean() || runs_dirty_; }
+
+void Document::setRunsDirty(bool dirty) {
+  const bool before = isModified();
+  runs_dirty_ = dirty;
+  if (isModified() != before) emit modifiedChanged(isModified());
+}
+
+void Document::replace(Session session, const QString& file_path) {
+  undo_->clear();
+  session_ = std::move(session);
+  if (!session_.phantom.findTarget(session_.selected_target)) session_.selected_target = -1;
+  file_path_ = file_path;
+  runs_dirty_ = false;
+  emit filePathChanged(file_path_);
+  emit phantomChanged();
+  emit selectionChanged(session_.selected_target);
+  emit controllerChanged();
+  emit runsChanged();
+  emit modifiedChanged(false);
+}
+
+void Document::markSaved(const QString& file_path) {
+  file_path_ = file_path;
+  runs_dirty_ = false;
+  undo_->setClean();
+  emit filePathChanged(file_path_);
+  emit modifiedChanged(false);
+}
+
+bool Document::editPhantom(const Phantom& edited, const QString& what, int select_after,
+                           QString* error) {
+  std::string err = validateScene(edited.scene);
+  if (err.empty()) err = validateTargets(edited.scene, edited.targets);
+  if (!err.empty()) {
+    if (error) *error = what + " refused: " + QString::fromStdString(err);
+    return false;
+  }
+  int sel = select_after == kKeepSelection ? session_.selected_target : select_after;
+  if (!edited.findTarget(sel)) sel = edited.targets.empty() ? -1 : edited.targets.back().id;
+  undo_->push(new DocumentCommand(this, Document::PhantomPart{session_.phantom, session_.selected_target},
+                                  Document::PhantomPart{edited, sel}, what));
+  return true;
+}
+
+bool Document::editController(Task task, const ControllerSettings& settings, const QString& what,
+                              QString* error) {
+  if (const std::string err = validateControllerSettings(settings); !err.empty()) {
+    if (error) *error = what + " refused: " + QString::fromStdString(err);
+    return false;
+  }
+  if (task == session_.task && settings == session_.controller) return true;  // nothing to do
+  undo_->push(new DocumentCommand(this, Document::ControllerPart{session_.task, session_.controller},
+                                  Document::ControllerPart{task, settings}, what));
+  return true;
+}
+
+void Document::keepRun(RunTrace run) {
+  session_.runs.push_back(std::move(run));
+  if (session_.runs.size() > kMaxKeptRuns) session_.runs.erase(session_.runs.begin());
+  emit runsChanged();
+  setRunsDirty(true);
+}
+
+void Document::clearKeptRuns() {
+  if (!session_.runs.empty()) undo_->push(new ClearRunsCommand(this));
+}
+
+void Document::applyPart(const PhantomPart& part) {
+  session_.phantom = part.phantom;
+  const bool selection = session_.selected_target != part.selected;
+  session_.selected_target = part.selected;
+  emit phantomChanged();
+  if (selection) emit selectionChanged(part.selected);
+}
+
+void Document::applyPart(const ControllerPart& part) {
+  session_.task = part.task;
+  session_.controller = part.settings;
+  emit controllerChanged();
+}
+
+void Document::selectTarget(int id) {
+  if (id == session_.selected_target || !session_.phantom.findTarget(id)) return;
+  session_.selected_target = id;
+  emit selectionChanged(id);
+}
+
+}  // namespace needlelab::ui

@@ -1,0 +1,97 @@
+#pragma once
+
+#include <QObject>
+#include <QString>
+#include <vector>
+
+#include "session/session.h"
+
+class QUndoStack;
+
+namespace needlelab::ui {
+
+/// The open document behind the window: the phantom with its targets, the selected target,
+/// the task and controller settings, and the kept runs, with one undo stack. Every edit goes
+/// through an undoable command; runs are kept as they finish (not undoable, so that keeping
+/// a run never cuts the redo history) and mark the document modified too. Panels observe the
+/// signals and never hold their own copy of the data.
+class Document : public QObject {
+  Q_OBJECT
+
+ public:
+  /// For editPhantom: keep the current selection if the target still exists.
+  static constexpr int kKeepSelection = -2;
+  /// Kept runs beyond this are dropped, oldest first.
+  static constexpr std::size_t kMaxKeptRuns = 50;
+
+  explicit Document(QObject* parent = nullptr);
+  ~Document() override;
+
+  [[nodiscard]] const Phantom& phantom() const { return session_.phantom; }
+  [[nodiscard]] int selectedTarget() const { return session_.selected_target; }
+  [[nodiscard]] Task task() const { return session_.task; }
+  [[nodiscard]] const ControllerSettings& controller() const { return session_.controller; }
+  [[nodiscard]] const std::vector<RunTrace>& keptRuns() const { return session_.runs; }
+  /// Everything, as saved (without a run in progress, which the window adds).
+  [[nodiscard]] const Session& session() const { return session_; }
+  [[nodiscard]] QUndoStack* undoStack() const { return undo_; }
+
+  /// The session file this document was opened from or saved to (empty for a phantom).
+  [[nodiscard]] const QString& filePath() const { return file_path_; }
+  /// Unsaved changes.
+  [[nodiscard]] bool isModified() const;
+
+  /// Replaces the whole document (a file was opened): clears the undo history, clean.
+  void replace(Session session, const QString& file_path);
+  /// The document was saved to `file_path`: clean from here.
+  void markSaved(const QString& file_path);
+
+  // Edits. Each is one undoable command; a refused one changes nothing and says why.
+  /// The phantom (targets, layers, parameters), validated first; then selects
+  /// `select_after` (a target id) or keeps the selection.
+  bool editPhantom(const Phantom& edited, const QString& what, int select_after = kKeepSelection,
+                   QString* error = nullptr);
+  /// Task and controller settings, validated first.
+  bool editController(Task task, const ControllerSettings& settings, const QString& what,
+                      QString* error = nullptr);
+  /// Adds a run to the kept runs (marks the document modified; not an undoable edit).
+  void keepRun(RunTrace run);
+  /// Removes every kept run (undoable).
+  void clearKeptRuns();
+
+  /// Selection is not an edit (not undoable, does not mark the document modified), but it is
+  /// saved with it.
+  void selectTarget(int id);
+
+ signals:
+  void phantomChanged();
+  void selectionChanged(int id);
+  void controllerChanged();
+  void runsChanged();
+  void modifiedChanged(bool modified);
+  void filePathChanged(const QString& path);
+
+ private:
+  friend class DocumentCommand;
+  friend class ClearRunsCommand;
+  /// The parts an edit replaces whole (undo and redo apply one of them).
+  struct PhantomPart {
+    Phantom phantom;
+    int selected;
+  };
+  struct ControllerPart {
+    Task task;
+    ControllerSettings settings;
+  };
+  void applyPart(const PhantomPart& part);
+  void applyPart(const ControllerPart& part);
+
+  void setRunsDirty(bool dirty);
+
+  Session session_;
+  QString file_path_;
+  QUndoStack* undo_ = nullptr;
+  bool runs_dirty_ = false;  // runs kept since the last save
+};
+
+}  // namespace needlelab::ui

@@ -1,0 +1,330 @@
+#include "panels/controller_panel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QToolButton>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "control/registry.h"
+#include "document.h"
+#include "io/numbers.h"
+
+namespace needlelab::ui {
+
+namespace {
+
+using S = ControllerSettings;
+
+/// Fields edited elsewhere: the kind has its combo box, the name follows the kind and
+/// parameters, and regulation is what tells "data" from "data-raw".
+bool shownAsField(const SettingField& f) {
+  const std::string k = f.key;
+  return k != "kind" && k != "name" && k != "regulate";
+}
+
+/// Settings only one family of controllers reads.
+bool dataOnly(const std::string& k) {
+  return k == "regulation_bound_mm" || k == "probe_step_mm" || k == "broyden_min_step_mm";
+}
+bool modelOnly(const std::string& k) { return k == "model_modulus_scale" || k == "fd_epsilon_mm"; }
+/// Settings most users keep: behind "More settings".
+bool advanced(const std::string& k) {
+  return k == "probe_step_mm" || k == "broyden_min_step_mm" || k == "fd_epsilon_mm" ||
+         k == "condition_bound" || k == "safety_min_stretch" || k == "max_overshoot_mm" ||
+         k == "sensor" || k == "seed";
+}
+
+/// A spin box for a number of modest range, a line edit (strictly parsed) otherwise.
+QWidget* numberEditor(const SettingField& f) {
+  if (f.min >= 1e-3 - 1e-12 && f.max <= 1e3) {
+    auto* spin = new QDoubleSpinBox;
+    spin->setRange(f.min, f.max);
+    spin->setDecimals(3);
+    spin->setSingleStep(f.max <= 2.0 ? 0.05 : 0.1);
+    if (*f.unit) spin->setSuffix(QString(" ") + f.unit);
+    spin->setKeyboardTracking(false);
+    return spin;
+  }
+  return new QLineEdit;
+}
+
+QString tooltip(const SettingField& f) {
+  return QString("%1%2\nRange %3 to %4").arg(f.help, *f.unit ? QString(" [%1]").arg(f.unit) : QString())
+      .arg(f.min).arg(f.max);
+}
+
+}  // namespace
+
+ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
+  auto* outer = new QVBoxLayout(this);
+  auto* form = new QFormLayout;
+  outer->addLayout(form);
+  task_ = new QComboBox;
+  task_->addItem("point stabilisation", "point");
+  task_->addItem("path following", "path");
+  task_->setToolTip("Point stabilisation: only the target is given. Path following: the planned "
+                    "straight insertion's path, one waypoint per mm");
+  form->addRow("Task", task_);
+  kind_ = new QComboBox;
+  for (const ControllerKind& k : controllerKinds()) {
+    kind_->addItem(k.display_name, QString(k.id));
+    kind_->setItemData(kind_->count() - 1, k.summary, Qt::ToolTipRole);
+  }
+  form->addRow("Controller", kind_);
+
+  // The settings, from the field table; the advanced ones in a section that opens.
+  auto* more_button = new QToolButton;
+  more_button->setText("More settings");
+  more_button->setCheckable(true);
+  more_button->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  more_button->setArrowType(Qt::RightArrow);
+  auto* more = new QWidget;
+  auto* more_form = new QFormLayout(more);
+  more_form->setContentsMargins(0, 0, 0, 0);
+  more->setVisible(false);
+  for (const SettingField& f : controllerSettingFields()) {
+    if (!shownAsField(f)) continue;
+    addField(f, advanced(f.key) ? more : this);
+    QWidget* editor = editors_.count(f.key) ? editors_.at(f.key) : editors_.at(std::string(f.key) + "[0]")->parentWidget();
+    auto* label = new QLabel(f.label);
+    label->setToolTip(tooltip(f));
+    (advanced(f.key) ? more_form : form)->addRow(label, editor);
+  }
+  form->addRow(more_button);
+  outer->addWidget(more);
+  connect(more_button, &QToolButton::toggled, this, [more, more_button](bool open) {
+    more->setVisible(open);
+    more_button->setArrowType(open ? Qt::DownArrow : Qt::RightArrow);
+  });
+
+  speed_ = new QSpinBox;
+  speed_->setRange(0, 2000);
+  speed_->setValue(40);
+  speed_->setSuffix(" ms/step");
+  speed_->setToolTip("Pause between steps while running (0: as fast as the simulation goes)");
+  auto* speed_form = new QFormLayout;
+  speed_form->addRow("Run speed", speed_);
+  outer->addLayout(speed_form);
+
+  auto* buttons = new QHBoxLayout;
+  step_ = new QPushButton("Step");
+  run_ = new QPushButton("Run");
+  pause_ = new QPushButton("Pause");
+  reset_ = new QPushButton("Reset");
+  step_->setToolTip("One control step");
+  run_->setToolTip("Step until the run ends");
+  pause_->setToolTip("Stop stepping (the run can go on)");
+  reset_->setToolTip("Back to the start; the run is kept for comparison");
+  for (QPushButton* b : {step_, run_, pause_, reset_}) buttons->addWidget(b);
+  outer->addLayout(buttons);
+  clear_ = new QPushButton("Clear kept runs");
+  clear_->setToolTip("Remove the kept runs from the charts and the session (undo with Ctrl+Z)");
+  outer->addWidget(clear_);
+  live_ = new QLabel;
+  QFont mono("monospace");
+  mono.setStyleHint(QFont::Monospace);
+  mono.setPointSizeF(8.5);
+  live_->setFont(mono);
+  live_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  outer->addWidget(live_);
+  outer->addStretch(1);
+
+  connect(step_, &QPushButton::clicked, this, [this] { emit stepRequested(); });
+  connect(run_, &QPushButton::clicked, this, [this] { emit runRequested(speed_->value()); });
+  connect(pause_, &QPushButton::clicked, this, [this] { emit pauseRequested(); });
+  connect(reset_, &QPushButton::clicked, this, [this] { emit resetRequested(); });
+  connect(clear_, &QPushButton::clicked, this, [this] { doc_->clearKeptRuns(); });
+  connect(task_, &QComboBox::currentIndexChanged, this, [this] { commit("set task"); });
+  connect(kind_, &QComboBox::currentIndexChanged, this, [this] { commit("set controller"); });
+  connect(doc_, &Document::controllerChanged, this, &ControllerPanel::refresh);
+  refresh();
+}
+
+void ControllerPanel::addField(const SettingField& f, QWidget*) {
+  const std::string key = f.key;
+  const QString what = QString("set %1").arg(f.label);
+  if (std::holds_alternative<Eigen::Vector3d S::*>(f.member)) {
+    auto* row = new QWidget;
+    auto* h = new QHBoxLayout(row);
+    h->setContentsMargins(0, 0, 0, 0);
+    const char* names[3] = {"x", "y", "slope"};
+    for (int i = 0; i < 3; ++i) {
+      auto* spin = new QDoubleSpinBox;
+      spin->setRange(f.min, f.max);
+      spin->setDecimals(3);
+      spin->setSingleStep(0.05);
+      spin->setKeyboardTracking(false);
+      spin->setToolTip(QString("%1: gain on the tip's %2").arg(f.label, names[i]));
+      h->addWidget(spin);
+      editors_[key + "[" + std::to_string(i) + "]"] = spin;
+      connect(spin, &QDoubleSpinBox::valueChanged, this, [this, what] { commit(what); });
+    }
+    return;
+  }
+  QWidget* editor = nullptr;
+  if (std::holds_alternative<bool S::*>(f.member)) {
+    auto* box = new QCheckBox;
+    connect(box, &QCheckBox::toggled, this, [this, what] { commit(what); });
+    editor = box;
+  } else if (std::holds_alternative<int S::*>(f.member)) {
+    auto* spin = new QSpinBox;
+    spin->setRange(static_cast<int>(f.min), static_cast<int>(f.max));
+    if (*f.unit) spin->setSuffix(QString(" ") + f.unit);
+    spin->setKeyboardTracking(false);
+    connect(spin, &QSpinBox::valueChanged, this, [this, what] { commit(what); });
+    editor = spin;
+  } else if (key == "sensor") {
+    auto* combo = new QComboBox;
+    combo->addItem("ideal (the true tip)", "ideal");
+    connect(combo, &QComboBox::currentIndexChanged, this, [this, what] { commit(what); });
+    editor = combo;
+  } else if (std::holds_alternative<double S::*>(f.member)) {
+    editor = numberEditor(f);
+    if (auto* spin = qobject_cast<QDoubleSpinBox*>(editor)) {
+      connect(spin, &QDoubleSpinBox::valueChanged, this, [this, what] { commit(what); });
+    } else {
+      connect(static_cast<QLineEdit*>(editor), &QLineEdit::editingFinished, this,
+              [this, what] { commit(what); });
+    }
+  } else {
+    auto* line = new QLineEdit;  // the seed
+    connect(line, &QLineEdit::editingFinished, this, [this, what] { commit(what); });
+    editor = line;
+  }
+  editor->setToolTip(tooltip(f));
+  editors_[key] = editor;
+}
+
+QWidget* ControllerPanel::fieldEditor(const std::string& key) const {
+  const auto it = editors_.find(key);
+  return it == editors_.end() ? nullptr : it->second;
+}
+
+int ControllerPanel::runIntervalMs() const { return speed_->value(); }
+void ControllerPanel::setLiveText(const QString& text) { live_->setText(text); }
+QString ControllerPanel::liveText() const { return live_->text(); }
+
+void ControllerPanel::refresh() {
+  refreshing_ = true;
+  const ControllerSettings& s = doc_->controller();
+  task_->setCurrentIndex(doc_->task() == Task::kPathFollowing ? 1 : 0);
+  kind_->setCurrentIndex(std::max(0, kind_->findData(QString::fromStdString(s.kind))));
+  const ControllerKind* kind = findControllerKind(s.kind);
+  for (const SettingField& f : controllerSettingFields()) {
+    if (!shownAsField(f)) continue;
+    const std::string key = f.key;
+    const bool relevant = !kind || !((dataOnly(key) && kind->model_based) || (modelOnly(key) && !kind->model_based));
+    std::visit(
+        [&](auto member) {
+          const auto& v = s.*member;
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
+            for (int i = 0; i < 3; ++i) {
+              static_cast<QDoubleSpinBox*>(editors_.at(key + "[" + std::to_string(i) + "]"))->setValue(v[i]);
+            }
+          } else if constexpr (std::is_same_v<T, bool>) {
+            static_cast<QCheckBox*>(editors_.at(key))->setChecked(v);
+          } else if constexpr (std::is_same_v<T, int>) {
+            static_cast<QSpinBox*>(editors_.at(key))->setValue(v);
+          } else if constexpr (std::is_same_v<T, double>) {
+            QWidget* e = editors_.at(key);
+            if (auto* spin = qobject_cast<QDoubleSpinBox*>(e)) {
+              spin->setValue(v);
+            } else {
+              static_cast<QLineEdit*>(e)->setText(QString::number(v, 'g', 12));
+            }
+          } else if constexpr (std::is_same_v<T, std::string>) {
+            auto* combo = static_cast<QComboBox*>(editors_.at(key));
+            combo->setCurrentIndex(std::max(0, combo->findData(QString::fromStdString(v))));
+          } else {
+            static_cast<QLineEdit*>(editors_.at(key))->setText(QString::number(v));
+          }
+        },
+        f.member);
+    if (QWidget* e = fieldEditor(key)) e->setEnabled(relevant);
+    if (QWidget* e = fieldEditor(key + "[0]")) e->parentWidget()->setEnabled(relevant);
+  }
+  refreshing_ = false;
+}
+
+void ControllerPanel::commit(const QString& what) {
+  if (refreshing_) return;
+  ControllerSettings s = doc_->controller();
+  const Task task = task_->currentData().toString() == "path" ? Task::kPathFollowing : Task::kPointStabilization;
+  const std::string kind = kind_->currentData().toString().toStdString();
+  if (kind != s.kind) {
+    // A new kind starts from its defaults; the limits, gains and stopping rules carry over.
+    const ControllerKind* k = findControllerKind(kind);
+    ControllerSettings fresh;
+    fresh.kind = kind;
+    fresh = *k->parse(k->name_of(fresh));
+    const ControllerSettings old = s;
+    s = fresh;
+    for (const SettingField& f : controllerSettingFields()) {
+      const std::string key = f.key;
+      if (key == "kind" || key == "name" || key == "regulate") continue;
+      std::visit([&](auto member) { s.*member = old.*member; }, f.member);
+    }
+  } else {
+    for (const SettingField& f : controllerSettingFields()) {
+      if (!shownAsField(f)) continue;
+      const std::string key = f.key;
+      bool bad = false;
+      std::visit(
+          [&](auto member) {
+            auto& v = s.*member;
+            using T = std::decay_t<decltype(v)>;
+            if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
+              for (int i = 0; i < 3; ++i) {
+                v[i] = static_cast<QDoubleSpinBox*>(editors_.at(key + "[" + std::to_string(i) + "]"))->value();
+              }
+            } else if constexpr (std::is_same_v<T, bool>) {
+              v = static_cast<QCheckBox*>(editors_.at(key))->isChecked();
+            } else if constexpr (std::is_same_v<T, int>) {
+              v = static_cast<QSpinBox*>(editors_.at(key))->value();
+            } else if constexpr (std::is_same_v<T, double>) {
+              QWidget* e = editors_.at(key);
+              if (auto* spin = qobject_cast<QDoubleSpinBox*>(e)) {
+                v = spin->value();
+              } else if (const auto d = parseDecimal(static_cast<QLineEdit*>(e)->text().trimmed().toStdString())) {
+                v = *d;
+              } else {
+                bad = true;
+              }
+            } else if constexpr (std::is_same_v<T, std::string>) {
+              v = static_cast<QComboBox*>(editors_.at(key))->currentData().toString().toStdString();
+            } else {
+              bool ok = false;
+              const qulonglong seed = static_cast<QLineEdit*>(editors_.at(key))->text().trimmed().toULongLong(&ok);
+              if (ok) {
+                v = seed;
+              } else {
+                bad = true;
+              }
+            }
+          },
+          f.member);
+      if (bad) {
+        emit message(QString("%1: not a number").arg(f.label));
+        refresh();
+        return;
+      }
+    }
+  }
+  s.name = controllerName(s);
+  QString error;
+  if (!doc_->editController(task, s, what, &error)) {
+    emit message(error);
+    refresh();
+  }
+}
+
+}  // namespace needlelab::ui

@@ -1,0 +1,66 @@
+#pragma once
+
+#include <QWidget>
+#include <map>
+
+#include "control/settings.h"
+#include "control/task.h"
+
+class QComboBox;
+class QLabel;
+class QPushButton;
+class QSpinBox;
+class QWidget;
+
+namespace needlelab::ui {
+
+class Document;
+
+/// The controller: task, controller kind (from the registry), every setting of
+/// controllerSettingFields() with its unit and what it does, the run buttons and the live
+/// read-out. A changed setting is an undoable edit of the document.
+class ControllerPanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit ControllerPanel(Document* doc, QWidget* parent = nullptr);
+
+  [[nodiscard]] QComboBox* taskCombo() const { return task_; }
+  [[nodiscard]] QComboBox* controllerCombo() const { return kind_; }
+  [[nodiscard]] QPushButton* stepButton() const { return step_; }
+  [[nodiscard]] QPushButton* runButton() const { return run_; }
+  [[nodiscard]] QPushButton* pauseButton() const { return pause_; }
+  [[nodiscard]] QPushButton* resetButton() const { return reset_; }
+  [[nodiscard]] QPushButton* clearRunsButton() const { return clear_; }
+  /// The editor of a setting (QDoubleSpinBox, QSpinBox, QCheckBox, QLineEdit or QComboBox),
+  /// by its key; for Kp the three spin boxes are "kp[0]" … "kp[2]".
+  [[nodiscard]] QWidget* fieldEditor(const std::string& key) const;
+  [[nodiscard]] int runIntervalMs() const;
+  void setLiveText(const QString& text);
+  [[nodiscard]] QString liveText() const;
+
+ signals:
+  void stepRequested();
+  void runRequested(int interval_ms);
+  void pauseRequested();
+  void resetRequested();
+  void message(const QString& text);
+
+ private:
+  void refresh();
+  /// The settings as the widgets show them (kind defaults for a changed kind).
+  void commit(const QString& what);
+  void addField(const SettingField& f, QWidget* container);
+
+  Document* doc_;
+  QComboBox* task_ = nullptr;
+  QComboBox* kind_ = nullptr;
+  std::map<std::string, QWidget*> editors_;
+  QSpinBox* speed_ = nullptr;
+  QPushButton *step_ = nullptr, *run_ = nullptr, *pause_ = nullptr, *reset_ = nullptr,
+              *clear_ = nullptr;
+  QLabel* live_ = nullptr;
+  bool refreshing_ = false;
+};
+
+}  // namespace needlelab::ui

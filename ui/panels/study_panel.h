@@ -1,0 +1,54 @@
+#pragma once
+
+#include <QWidget>
+#include <vector>
+
+#include "study/study.h"
+
+class QComboBox;
+class QProgressBar;
+class QPushButton;
+class QTableWidget;
+
+namespace needlelab::ui {
+
+class BackgroundJob;
+class Document;
+
+/// The 12-target study of the document's phantom, run in the background with progress and
+/// cancel; its table of efforts P per target and controller; a click on a row shows that
+/// target's runs.
+class StudyPanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit StudyPanel(Document* doc, QWidget* parent = nullptr);
+  ~StudyPanel() override;
+
+  void start();
+  void cancel();
+  [[nodiscard]] bool running() const;
+  [[nodiscard]] const std::vector<RunResult>& results() const { return results_; }
+  [[nodiscard]] QTableWidget* table() const { return table_; }
+  [[nodiscard]] BackgroundJob& job() const { return *job_; }
+
+ signals:
+  /// The runs of one target and task, to chart.
+  void runsSelected(const std::vector<needlelab::RunResult>& runs, const QString& what);
+  void message(const QString& text);
+
+ private:
+  void fill();
+  void showRow(int row);
+  [[nodiscard]] Task shownTask() const;
+
+  Document* doc_;
+  BackgroundJob* job_ = nullptr;
+  QPushButton *start_ = nullptr, *cancel_ = nullptr;
+  QComboBox* task_ = nullptr;
+  QProgressBar* progress_ = nullptr;
+  QTableWidget* table_ = nullptr;
+  std::vector<RunResult> results_;
+};
+
+}  // namespace needlelab::ui
