@@ -148,8 +148,17 @@ MainWindow::MainWindow(QWidget* parent)
 
   QSettings settings;
   restoreGeometry(settings.value("window/geometry").toByteArray());
-  restoreState(settings.value("window/state").toByteArray());
-  if (settings.value("window/geometry").isNull()) resize(1600, 1000);
+  if (!restoreState(settings.value("window/state").toByteArray())) {
+    // First start: the slice view gets most of the room, the charts a third of the height.
+    resize(1600, 1000);
+    auto* targets = findChild<QDockWidget*>("targets");
+    auto* phantom = findChild<QDockWidget*>("phantom");
+    auto* controller = findChild<QDockWidget*>("controller");
+    auto* charts = findChild<QDockWidget*>("charts");
+    resizeDocks({targets, phantom}, {300, 320}, Qt::Vertical);
+    resizeDocks({targets, controller}, {380, 440}, Qt::Horizontal);
+    resizeDocks({charts}, {320}, Qt::Vertical);
+  }
   updateTitle();
 }
 
