@@ -7,6 +7,7 @@ add_library(needlelab_cli STATIC
   commands/insert.cpp
   commands/solve.cpp
   commands/study.cpp
+  commands/merge.cpp
   commands/calibrate.cpp
   commands/screenshot.cpp
 )

@@ -6,6 +6,7 @@
 
 #include "command.h"
 #include "io/measurements_csv.h"
+#include "io/monte_carlo_files.h"
 #include "io/phantom_file.h"
 #include "io/session_file.h"
 
@@ -76,6 +77,8 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     err << "needlelab: invalid phantom: " << e.what() << '\n';
   } catch (const SessionError& e) {
     err << "needlelab: invalid session: " << e.what() << '\n';
+  } catch (const CampaignError& e) {
+    err << "needlelab: " << e.what() << '\n';
   } catch (const std::exception& e) {
     err << "needlelab: " << e.what() << '\n';
   }

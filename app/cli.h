@@ -8,6 +8,8 @@
 namespace needlelab {
 struct RunResult;
 struct CalibrationReport;
+struct MonteCarloResult;
+struct MonteCarloSpec;
 }  // namespace needlelab
 
 namespace needlelab::cli {
@@ -34,6 +36,10 @@ struct GuiHooks {
   /// `study --plots`: each run's charts into DIR/plots.
   std::function<bool(const std::vector<RunResult>&, const std::string& dir, std::string* error)>
       study_plots;
+  /// `study --samples … --plots`: box plots and histograms into DIR/plots.
+  std::function<bool(const MonteCarloResult&, const MonteCarloSpec&, const std::string& dir,
+                     std::string* error)>
+      campaign_plots;
   /// `calibrate --report`: the measured-against-simulated plot into DIR.
   std::function<bool(const CalibrationReport&, const std::string& dir, std::string* error)>
       calibration_plot;

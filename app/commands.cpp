@@ -15,12 +15,13 @@ void defineSolve(CLI::App& app, CommandContext& ctx);
 void defineStudy(CLI::App& app, CommandContext& ctx);
 void defineCalibrate(CLI::App& app, CommandContext& ctx);
 void defineScreenshot(CLI::App& app, CommandContext& ctx);
+void defineMerge(CLI::App& app, CommandContext& ctx);
 
 // The table: a new subcommand is a file in app/commands/ and a row here.
 const CommandEntry kCommands[] = {
     {"insert", defineInsert},       {"solve", defineSolve},
-    {"study", defineStudy},         {"calibrate", defineCalibrate},
-    {"screenshot", defineScreenshot},
+    {"study", defineStudy},         {"merge", defineMerge},
+    {"calibrate", defineCalibrate}, {"screenshot", defineScreenshot},
 };
 const std::size_t kCommandCount = sizeof kCommands / sizeof kCommands[0];
 

@@ -1,5 +1,6 @@
 # needlelab_core: the Qt-free simulation and control library.
 add_library(needlelab_core
+  version.cpp
   tissue/tissue.cpp
   tissue/rest_path.cpp
   solver/banded_spd.cpp
@@ -11,12 +12,16 @@ add_library(needlelab_core
   control/settings.cpp
   control/plan.cpp
   control/sensor.cpp
+  control/tip_filter.cpp
   control/law.cpp
   control/estimators/broyden.cpp
   control/estimators/model_based.cpp
   control/registry.cpp
   control/control_run.cpp
+  study/parallel.cpp
   study/study.cpp
+  study/variation.cpp
+  study/monte_carlo.cpp
   calibrate/calibrate.cpp
   io/atomic_file.cpp
   io/numbers.cpp
@@ -26,7 +31,9 @@ add_library(needlelab_core
   io/study_files.cpp
   io/shape_csv.cpp
   io/calibration_report.cpp
+  io/monte_carlo_files.cpp
 )
 target_include_directories(needlelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(needlelab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(needlelab_core PRIVATE NEEDLELAB_VERSION="${PROJECT_VERSION}")
 needlelab_target_options(needlelab_core)

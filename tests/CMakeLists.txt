@@ -19,8 +19,10 @@ if(NEEDLELAB_BUILD_TESTS)
     core/sim/jacobian_test.cpp)
   needlelab_add_test(control_test core/control/plan_test.cpp core/control/registry_test.cpp
     core/control/law_test.cpp core/control/control_run_test.cpp
-    core/control/estimators/broyden_test.cpp)
-  needlelab_add_test(study_test core/study/study_test.cpp)
+    core/control/estimators/broyden_test.cpp core/control/sensor_test.cpp
+    core/control/tip_filter_test.cpp)
+  needlelab_add_test(study_test core/study/study_test.cpp core/study/variation_test.cpp
+    core/study/monte_carlo_test.cpp)
   needlelab_add_test(calibrate_test core/calibrate/calibrate_test.cpp)
   needlelab_add_test(io_test core/io/phantom_file_test.cpp core/io/atomic_file_test.cpp
     core/io/session_file_test.cpp core/io/measurements_csv_test.cpp core/io/numbers_test.cpp)
@@ -33,7 +35,8 @@ if(NEEDLELAB_BUILD_TESTS)
   target_link_libraries(needlelab_core_nomalloc PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                         Threads::Threads)
   # Eigen's guard is an eigen_assert: keep assertions on whatever the build type.
-  target_compile_definitions(needlelab_core_nomalloc PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+  target_compile_definitions(needlelab_core_nomalloc PUBLIC EIGEN_RUNTIME_NO_MALLOC
+                             PRIVATE NEEDLELAB_VERSION="${PROJECT_VERSION}")
   target_compile_options(needlelab_core_nomalloc PUBLIC -UNDEBUG)
   needlelab_target_options(needlelab_core_nomalloc)
   add_executable(no_malloc_test core/sim/no_malloc_test.cpp)

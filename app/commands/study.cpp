@@ -9,8 +9,11 @@
 
 #include "command.h"
 #include "control/registry.h"
+#include "io/monte_carlo_files.h"
+#include "io/numbers.h"
 #include "io/phantom_file.h"
 #include "io/study_files.h"
+#include "study/monte_carlo.h"
 #include "study/study.h"
 
 namespace needlelab::cli {
@@ -21,7 +24,114 @@ struct StudyOptions {
   std::string phantom, out, targets, tasks, controllers, jobs;
   bool quiet = false, plots = false;
   bool targets_given = false, tasks_given = false, controllers_given = false;
+  // Monte-Carlo options: all but --samples need it.
+  std::string samples, seed = "1", vary = "none", sensor = "ideal", filter = "none",
+              lesion_radius = "5", core_length = "20", shard = "0/1", runs = "first";
+  std::vector<std::string> campaign_options_given;  // the ones given besides --samples
 };
+
+/// "K/N" of --shard.
+void parseShard(const std::string& text, int& index, int& count) {
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos) throw UsageError("--shard: '" + text + "' is not K/N");
+  index = integerOption("--shard", text.substr(0, slash), 0);
+  count = integerOption("--shard", text.substr(slash + 1), 1);
+  if (index >= count) {
+    throw UsageError("--shard: " + text + " is not a shard (K/N needs 0 <= K < N)");
+  }
+}
+
+/// The output directory before any work, so that a typo does not cost a whole study.
+void checkOutputDirectory(const std::string& out) {
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec || !std::filesystem::is_directory(out) || access(out.c_str(), W_OK) != 0) {
+    throw UsageError("--out: " + out + ": not a writable directory" +
+                     (ec ? " (" + ec.message() + ")" : std::string()));
+  }
+}
+
+/// A progress line: live on a terminal, every 10 % otherwise.
+struct Progress {
+  Progress(std::ostream& e, bool q, const char* w) : err(e), quiet(q), what(w) {}
+  std::ostream& err;
+  bool quiet;
+  const char* what;
+  bool tty = isatty(STDERR_FILENO) == 1;
+  std::mutex mutex;
+  int last_decile = -1;
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  void operator()(int done, int total) {
+    if (quiet) return;
+    std::lock_guard lock(mutex);
+    const double secs = seconds();
+    if (tty) {
+      err << '\r' << what << ": " << done << "/" << total << " (" << std::fixed
+          << std::setprecision(1) << secs << " s)" << std::flush;
+    } else if (done * 10 / total != last_decile) {
+      last_decile = done * 10 / total;
+      err << what << ": " << done << "/" << total << " (" << std::fixed << std::setprecision(1)
+          << secs << " s)\n";
+    }
+  }
+  [[nodiscard]] double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  void end() {
+    if (tty && !quiet) err << '\n';
+  }
+};
+
+int runCampaign(const StudyOptions& o, const StudySpec& study, const Phantom& phantom,
+                const std::string& file, CommandContext& ctx) {
+  MonteCarloSpec spec;
+  spec.study = study;
+  spec.samples = integerOption("--samples", o.samples, 1);
+  const std::optional<unsigned long long> seed = parseUnsigned64(o.seed);
+  if (!seed) throw UsageError("--seed: '" + o.seed + "' is not a non-negative decimal integer");
+  spec.seed = *seed;
+  spec.vary = o.vary;
+  spec.sensor = o.sensor;
+  spec.filter = o.filter;
+  spec.lesion_radius_mm = decimalOption("--lesion-radius", o.lesion_radius);
+  spec.core_length_mm = decimalOption("--core-length", o.core_length);
+  parseShard(o.shard, spec.shard_index, spec.shard_count);
+  if (o.runs == "first") {
+    spec.runs = MonteCarloSpec::KeepRuns::kFirst;
+  } else if (o.runs == "all") {
+    spec.runs = MonteCarloSpec::KeepRuns::kAll;
+  } else if (o.runs == "none") {
+    spec.runs = MonteCarloSpec::KeepRuns::kNone;
+  } else {
+    throw UsageError("--runs: '" + o.runs + "' is not first, all or none");
+  }
+  try {
+    validateMonteCarloSpec(phantom, spec);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  if (o.plots && !ctx.hooks.campaign_plots) throw UsageError("--plots: this build has no chart renderer");
+  checkOutputDirectory(o.out);
+  Progress progress(ctx.err, o.quiet, "campaign");
+  const MonteCarloResult result = runMonteCarlo(phantom, spec, std::ref(progress));
+  progress.end();
+  writeMonteCarlo(result, spec, phantom, file, o.out);
+  if (o.plots) {
+    std::string error;
+    if (!ctx.hooks.campaign_plots(result, spec, o.out, &error)) {
+      ctx.err << "needlelab: plots: " << error << '\n';
+      return kExitUsage;
+    }
+    ctx.out << "plots written to " << o.out << "/plots\n";
+  }
+  if (spec.shard_count == 1) ctx.out << sampleSummaryMarkdown(summarizeSamples(result), spec) << '\n';
+  ctx.out << "campaign: " << result.rows.size() << " sample runs"
+          << (spec.shard_count > 1 ? " (shard " + o.shard + ")" : std::string()) << " in "
+          << std::fixed << std::setprecision(2) << progress.seconds() << " s; written to " << o.out
+          << " (manifest.json, samples.csv" << (spec.shard_count == 1 ? ", summary.csv, summary.md" : "")
+          << ", runs/)\n";
+  return kExitOk;
+}
 
 int runStudyCommand(const StudyOptions& o, CommandContext& ctx) {
   std::ostream& out = ctx.out;
@@ -51,36 +161,15 @@ int runStudyCommand(const StudyOptions& o, CommandContext& ctx) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  // The output directory before any work, so that a typo does not cost a whole study.
-  std::error_code ec;
-  std::filesystem::create_directories(o.out, ec);
-  if (ec || !std::filesystem::is_directory(o.out) || access(o.out.c_str(), W_OK) != 0) {
-    throw UsageError("--out: " + o.out + ": not a writable directory" +
-                     (ec ? " (" + ec.message() + ")" : std::string()));
+  if (!o.samples.empty()) return runCampaign(o, spec, phantom, file, ctx);
+  if (!o.campaign_options_given.empty()) {
+    throw UsageError(o.campaign_options_given.front() + " needs --samples (a Monte-Carlo study)");
   }
-
-  // Progress: a live line on a terminal, otherwise a line every 10 %.
-  const bool tty = isatty(STDERR_FILENO) == 1;
-  std::mutex progress_mutex;
-  int last_decile = -1;
-  const auto t0 = std::chrono::steady_clock::now();
-  auto progress = [&](int done, int total) {
-    if (o.quiet) return;
-    std::lock_guard lock(progress_mutex);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (tty) {
-      err << "\rstudy: " << done << "/" << total << " (" << std::fixed << std::setprecision(1)
-          << secs << " s)" << std::flush;
-    } else if (done * 10 / total != last_decile) {
-      last_decile = done * 10 / total;
-      err << "study: " << done << "/" << total << " (" << std::fixed << std::setprecision(1)
-          << secs << " s)\n";
-    }
-  };
-  const std::vector<RunResult> results = runStudy(phantom, spec, progress);
-  if (tty && !o.quiet) err << '\n';
-  const double study_secs =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  checkOutputDirectory(o.out);
+  Progress progress(err, o.quiet, "study");
+  const std::vector<RunResult> results = runStudy(phantom, spec, std::ref(progress));
+  progress.end();
+  const double study_secs = progress.seconds();
   writeStudy(results, o.out);
   if (o.plots) {
     std::string plot_error;
@@ -129,13 +218,54 @@ void defineStudy(CLI::App& app, CommandContext& ctx) {
       ->type_name("N")
       ->default_str("the number of cores");
   sub->add_flag("--quiet", o->quiet, "no progress lines");
+  // The Monte-Carlo study.
+  sub->add_option("--samples", o->samples,
+                                  "a Monte-Carlo study: every target × task × controller on N samples of "
+                                  "the tissue and the sensor noise (writes manifest.json, samples.csv, "
+                                  "summary.csv, summary.md, runs/)")
+                      ->type_name("N");
+  std::vector<CLI::Option*> campaign = {
+      sub->add_option("--seed", o->seed, "campaign seed S; sample k's streams come from (S, k)")
+          ->type_name("S")
+          ->default_str("1"),
+      sub->add_option("--vary", o->vary,
+                      "tissue variation: mu:CV, mu:LAYER:CV, alpha:SD, boundary:SD (mm), bevel:SD (mm), "
+                      "tref:CV, comma-separated, or none")
+          ->type_name("SPEC")
+          ->default_str("none"),
+      sub->add_option("--sensor", o->sensor,
+                      "ideal, gaussian:S[:K] (S mm on x, y; K on the slope, default S/20 mm), "
+                      "ultrasound:S:D (dropout probability D), fbg:K (curvature noise per mm)")
+          ->type_name("SPEC")
+          ->default_str("ideal"),
+      sub->add_option("--filter", o->filter, "none or kalman")->type_name("F")->default_str("none"),
+      sub->add_option("--lesion-radius", o->lesion_radius,
+                      "a hit: the biopsy core passes within this of the target")
+          ->type_name("MM")
+          ->default_str("5"),
+      sub->add_option("--core-length", o->core_length, "length of the biopsy core, centred on the final tip")
+          ->type_name("MM")
+          ->default_str("20"),
+      sub->add_option("--shard", o->shard,
+                      "run the samples k with k mod N = K into a shard directory; combine with merge")
+          ->type_name("K/N")
+          ->default_str("0/1"),
+      sub->add_option("--runs", o->runs, "step files of the first sample, all samples or none")
+          ->type_name("first|all|none")
+          ->default_str("first")};
   sub->add_flag("--plots", o->plots,
                 "also render each run's tip, input and error charts (offscreen) to "
-                "DIR/plots/<target>_<task>_<controller>_{tip,inputs,error}.{png,svg}");
-  sub->callback([o, targets, tasks, controllers, &ctx] {
+                "DIR/plots/<target>_<task>_<controller>_{tip,inputs,error}.{png,svg}; with "
+                "--samples, box plots of pass distance and P per controller and a histogram of "
+                "pass distance per target");
+  sub->callback([o, targets, tasks, controllers, campaign, &ctx] {
     o->targets_given = targets->count() > 0;
     o->tasks_given = tasks->count() > 0;
     o->controllers_given = controllers->count() > 0;
+    o->campaign_options_given.clear();
+    for (CLI::Option* opt : campaign) {
+      if (opt->count() > 0) o->campaign_options_given.push_back(opt->get_name());
+    }
     ctx.status = runStudyCommand(*o, ctx);
   });
 }

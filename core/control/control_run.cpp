@@ -21,6 +21,11 @@ ControllerSettings validated(ControllerSettings s) {
   return s;
 }
 
+TipFilter makeFilter(const ControllerSettings& s) {
+  return TipFilter(*tipFilterKind(s.filter),
+                   Eigen::Vector3d(s.process_noise_mm, s.process_noise_mm, s.process_noise_slope));
+}
+
 }  // namespace
 
 Effort effort(const Inputs& initial, const std::vector<StepRecord>& history, double x_goal_mm) {
@@ -42,8 +47,14 @@ ControlRun::ControlRun(const NeedleModel& plant_model, TargetPlan plan, Task tas
       plant_(plant_model),
       sensor_(makeSensor(settings_.sensor)),
       estimator_(makeEstimator(settings_, nominal ? *nominal : plant_model.scene())),
-      law_(settings_),
-      measure_([this](TipState& y) { return sensor_->measure(plant_, rng_, y); }) {
+      law_(makeLaw(settings_)),
+      measure_([this](TipState& y) {
+        TipMeasurement m;
+        const bool seen = sensor_->measure(plant_, rng_, m);
+        y = m.y;
+        return seen;
+      }),
+      filter_(makeFilter(settings_)) {
   reset();
 }
 
@@ -69,9 +80,18 @@ void ControlRun::reset() {
     return;
   }
   if (moved) plant_.reset(plan_.y_entry_mm);  // exactly the start configuration
-  idle_.measured = measure_(y_);
-  if (!idle_.measured) y_ = plant_.tip();  // nothing seen yet: start from the plan's entry
-  idle_.y = idle_.y_meas = y_;
+  // The first estimate: the first measurement, or, if the tip was not seen, the start
+  // configuration the robot set (the straight needle at the skin), known exactly.
+  TipMeasurement m;
+  idle_.measured = sensor_->measure(plant_, rng_, m);
+  if (idle_.measured) {
+    filter_.reset(m.y, m.covariance);
+    idle_.y_meas = m.y;
+  } else {
+    filter_.reset(plant_.tip(), Eigen::Matrix3d::Zero());
+  }
+  idle_.y = idle_.y_est = filter_.estimate();
+  idle_.filter_covariance = filter_.covariance();
 }
 
 TipState ControlRun::desired(int n) const {
@@ -108,7 +128,7 @@ const StepRecord& ControlRun::step() {
   if (finished()) return history_.empty() ? idle_ : history_.back();
   StepRecord& r = history_.emplace_back();
   r.step = static_cast<int>(history_.size()) - 1;
-  r.y = y_;
+  r.y = filter_.estimate();
   r.y_true = plant_.tip();
   r.inputs = plant_.inputs();
   r.y_desired = desired(r.step);
@@ -116,7 +136,8 @@ const StepRecord& ControlRun::step() {
   if (goalError(r.y) <= settings_.goal_tolerance_mm) {
     r.y_after = r.y_true;
     r.measured = true;
-    r.y_meas = r.y;
+    r.y_meas = r.y_est = r.y;
+    r.filter_covariance = filter_.covariance();
     r.err_mm = goalError(r.y_true);
     return finish(r, StopReason::kGoalReached);
   }
@@ -126,12 +147,14 @@ const StepRecord& ControlRun::step() {
   std::string why;
   if (!estimator_->jacobian(plant_, r.jacobian, why)) {
     r.y_after = r.y_true;
+    r.y_est = r.y;
     r.err_mm = goalError(r.y_true);
     return finish(r, StopReason::kSolverFailure, std::move(why));
   }
 
   // The law: resolved rate, regulation, per-axis bounds, workspace.
-  const LawStep law = law_.step(r.jacobian, r.error, plant_.inputs());
+  const double goal_base_x = plan_.goal[0] - plant_.model().lengthMm();
+  const LawStep law = law_->step({r.jacobian, r.error, plant_.inputs(), goal_base_x});
   r.dx_raw = law.dx_raw;
   r.dx_applied = law.dx_applied;
   r.condition = law.condition;
@@ -149,18 +172,29 @@ const StepRecord& ControlRun::step() {
   r.err_mm = goalError(r.y_after);
   const StretchSummary st = plant_.stretch();
   r.min_stretch = st.min_stretch;
-  if (!rep.converged) return finish(r, StopReason::kSolverFailure, "plant: " + rep.message);
-
-  // Measure, and let the estimator learn from the move.
-  r.measured = measure_(r.y_meas);
-  if (r.measured) {
-    const Eigen::Vector3d dy = r.y_meas - r.y;
-    estimator_->update(plant_.inputs() - before, dy);
-    y_ = r.y_meas;
+  if (!rep.converged) {
+    r.y_est = r.y;
+    return finish(r, StopReason::kSolverFailure, "plant: " + rep.message);
   }
 
-  // Stopping: goal (as measured), safety, step limit.
-  if (goalError(y_) <= settings_.goal_tolerance_mm) {
+  // Predict with J·Δx, correct with the measurement, and let the estimator learn.
+  const Eigen::Vector3d dx = plant_.inputs() - before;
+  filter_.predict(r.jacobian, dx);
+  TipMeasurement m;
+  r.measured = sensor_->measure(plant_, rng_, m);
+  if (r.measured) {
+    r.y_meas = m.y;
+    filter_.update(m);
+    const Eigen::Vector3d dy = filter_.estimate() - r.y;
+    estimator_->update(dx, dy);
+  }
+  r.y_est = filter_.estimate();
+  r.filter_gain = filter_.gain();
+  r.filter_covariance = filter_.covariance();
+
+  // Stopping: goal (as estimated), safety, step limit, an open-loop law at its depth.
+  const bool law_done = law_->done({r.jacobian, r.error, plant_.inputs(), goal_base_x});
+  if (goalError(r.y_est) <= settings_.goal_tolerance_mm) {
     finish(r, StopReason::kGoalReached);
   } else if (st.min_stretch < settings_.safety_min_stretch) {
     finish(r, StopReason::kSafetyAbort,
@@ -169,6 +203,8 @@ const StepRecord& ControlRun::step() {
   } else if (r.y_after[0] > plan_.goal[0] + settings_.max_overshoot_mm) {
     finish(r, StopReason::kSafetyAbort, "tip passed the goal depth by more than " +
                                             std::to_string(settings_.max_overshoot_mm) + " mm");
+  } else if (law_done) {
+    finish(r, StopReason::kAtDepth, "at the target's depth without steering");
   } else if (r.step + 1 >= settings_.max_steps) {
     finish(r, StopReason::kStepLimit,
            "no success within " + std::to_string(settings_.max_steps) + " steps");

@@ -11,6 +11,7 @@
 #include "control/sensor.h"
 #include "control/settings.h"
 #include "control/step_record.h"
+#include "control/tip_filter.h"
 
 namespace needlelab {
 
@@ -21,10 +22,11 @@ namespace needlelab {
 /// stopped, inspected and reset between any two; a GUI pauses it simply by not calling
 /// step(). After the first step, steps do not allocate (tested).
 ///
-/// One step (MODEL.md §7): take the tip as last measured; stop if it is at the goal; get J
-/// from the estimator; compute, regulate and bound Δx with the law; move the plant; measure
-/// the tip; let the estimator learn from (Δx, Δy); stop at the goal, on a safety limit or at
-/// the step limit.
+/// One step (MODEL.md §7): take the tip as the controller estimates it; stop if it is at the
+/// goal; get J from the estimator; compute, regulate and bound Δx with the law; move the
+/// plant; predict the tip with J·Δx and correct it with the measurement (TipFilter); let the
+/// estimator learn from (Δx, Δŷ) when there was a measurement; stop at the goal, on a safety
+/// limit, at the step limit or when an open-loop law is done.
 class ControlRun {
  public:
   /// `plant_model` (the needle and tissue the run steers) must outlive the run. Mechanics-
@@ -56,8 +58,8 @@ class ControlRun {
   [[nodiscard]] Task task() const { return task_; }
   [[nodiscard]] const ControllerSettings& settings() const { return settings_; }
   [[nodiscard]] const Inputs& initialInputs() const { return initial_inputs_; }
-  /// The tip as the controller last saw it.
-  [[nodiscard]] const TipState& measuredTip() const { return y_; }
+  /// The tip as the controller estimates it now.
+  [[nodiscard]] const TipState& estimatedTip() const { return filter_.estimate(); }
   /// The data-driven estimate, or nullptr for model-based controllers.
   [[nodiscard]] const Eigen::Matrix3d* estimatedJacobian() const { return estimator_->estimate(); }
   /// The Jacobian the controller would use at the plant's current configuration (no side
@@ -78,11 +80,11 @@ class ControlRun {
   Plant plant_;
   std::unique_ptr<Sensor> sensor_;
   std::unique_ptr<JacobianEstimator> estimator_;
-  ResolvedRateLaw law_;
+  std::unique_ptr<Law> law_;
   MeasureTip measure_;
   // The run's state besides the plant's and the estimator's.
   Rng rng_;
-  TipState y_ = TipState::Zero();  // the last measurement
+  TipFilter filter_;
   Inputs initial_inputs_ = Inputs::Zero();
   std::vector<StepRecord> history_;
   StepRecord idle_;

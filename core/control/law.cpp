@@ -80,4 +80,21 @@ LawStep ResolvedRateLaw::step(const Eigen::Matrix3d& j, const Eigen::Vector3d& e
   return out;
 }
 
+LawStep StraightInsertionLaw::step(const LawInput& in) const {
+  LawStep out;
+  const double remaining = in.goal_base_x_mm - in.inputs[0];
+  out.dx_raw = Eigen::Vector3d(remaining, 0.0, 0.0);
+  out.dx_applied = out.dx_raw;
+  if (std::abs(remaining) > step_mm_) {
+    out.dx_applied[0] = std::copysign(step_mm_, remaining);
+    out.insertion_clipped = true;
+  }
+  out.condition = 1.0;
+  return out;
+}
+
+bool StraightInsertionLaw::done(const LawInput& in) const {
+  return std::abs(in.goal_base_x_mm - in.inputs[0]) <= 1e-9;
+}
+
 }  // namespace needlelab

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "control/estimators/broyden.h"
+#include "control/estimators/insertion_axis.h"
 #include "control/estimators/model_based.h"
 #include "io/numbers.h"
 
@@ -31,6 +32,17 @@ std::optional<ControllerSettings> parseDataRaw(std::string_view name) {
 }
 std::string nameData(const ControllerSettings&) { return "data"; }
 std::string nameDataRaw(const ControllerSettings&) { return "data-raw"; }
+
+// The open-loop baseline.
+std::optional<ControllerSettings> parseNone(std::string_view name) {
+  if (name != "none") return std::nullopt;
+  ControllerSettings s;
+  s.kind = "none";
+  s.name = "none";
+  s.regulate = false;
+  return s;
+}
+std::string nameNone(const ControllerSettings&) { return "none"; }
 
 // Mechanics-based kinds: "mech" with a model scale of "+50", "-50" or "*S", and "-exact" for
 // the linearised Jacobian.
@@ -80,23 +92,36 @@ std::unique_ptr<JacobianEstimator> makeCentralDifference(const ControllerSetting
 std::unique_ptr<JacobianEstimator> makeExact(const ControllerSettings& s, const Scene& nominal) {
   return std::make_unique<ExactJacobianEstimator>(s, nominal);
 }
+std::unique_ptr<JacobianEstimator> makeInsertionAxis(const ControllerSettings&, const Scene&) {
+  return std::make_unique<InsertionAxisEstimator>();
+}
+std::unique_ptr<Law> makeResolvedRate(const ControllerSettings& s) {
+  return std::make_unique<ResolvedRateLaw>(s);
+}
+std::unique_ptr<Law> makeStraight(const ControllerSettings& s) {
+  return std::make_unique<StraightInsertionLaw>(s);
+}
 
 // The registry. A new controller: its estimator in control/estimators/, and a row here.
 const ControllerKind kKinds[] = {
     {"data", "data-driven (regulated)",
      "Broyden-updated Jacobian from exploratory moves; lateral steps regulated to the bound",
-     false, parseData, nameData, makeBroyden},
+     false, parseData, nameData, makeBroyden, makeResolvedRate},
     {"data-raw", "data-driven (unregulated)",
      "Broyden-updated Jacobian from exploratory moves; lateral steps as computed", false,
-     parseDataRaw, nameDataRaw, makeBroyden},
+     parseDataRaw, nameDataRaw, makeBroyden, makeResolvedRate},
     {"mech", "mechanics-based (central differences)",
      "Jacobian by central differences of a model whose moduli are the plant's × scale", true,
      [](std::string_view n) { return parseMech(n, false); },
-     [](const ControllerSettings& s) { return nameMech(s, false); }, makeCentralDifference},
+     [](const ControllerSettings& s) { return nameMech(s, false); }, makeCentralDifference,
+     makeResolvedRate},
     {"mech-exact", "mechanics-based (exact Jacobian)",
      "Jacobian by linearising the model's equilibrium (one factorisation for all inputs)", true,
      [](std::string_view n) { return parseMech(n, true); },
-     [](const ControllerSettings& s) { return nameMech(s, true); }, makeExact},
+     [](const ControllerSettings& s) { return nameMech(s, true); }, makeExact, makeResolvedRate},
+    {"none", "no steering (straight insertion)",
+     "The planned straight insertion to the target's depth, base and template held: the baseline",
+     false, parseNone, nameNone, makeInsertionAxis, makeStraight},
 };
 
 }  // namespace
@@ -118,7 +143,7 @@ std::string controllerKindList() {
 
 std::string acceptedControllerNames() {
   return "data, data-raw, mech, mech+50, mech-50, mech*S with S > 0, each mech one optionally "
-         "with -exact";
+         "with -exact, none";
 }
 
 ControllerSettings controllerByName(const std::string& name) {
@@ -142,6 +167,15 @@ std::unique_ptr<JacobianEstimator> makeEstimator(const ControllerSettings& setti
                                 controllerKindList() + ")");
   }
   return k->make_estimator(settings, nominal);
+}
+
+std::unique_ptr<Law> makeLaw(const ControllerSettings& settings) {
+  const ControllerKind* k = findControllerKind(settings.kind);
+  if (!k) {
+    throw std::invalid_argument("unknown controller kind '" + settings.kind + "' (" +
+                                controllerKindList() + ")");
+  }
+  return k->make_law(settings);
 }
 
 }  // namespace needlelab

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "control/jacobian_estimator.h"
+#include "control/law.h"
 #include "control/settings.h"
 #include "sim/scene.h"
 
@@ -29,6 +30,8 @@ struct ControllerKind {
   /// settings' modulus scale.
   std::unique_ptr<JacobianEstimator> (*make_estimator)(const ControllerSettings& settings,
                                                        const Scene& nominal);
+  /// How it moves the inputs.
+  std::unique_ptr<Law> (*make_law)(const ControllerSettings& settings);
 };
 
 /// Every kind, in the order the window lists them.
@@ -40,7 +43,8 @@ struct ControllerKind {
 
 /// Settings for a study name: "data" (regulated Broyden), "data-raw" (unregulated),
 /// "mech+50", "mech-50", "mech" and "mech*S" (any scale S > 0), each mechanics-based one
-/// with an "-exact" suffix for the linearised Jacobian ("mech+50-exact"). The settings'
+/// with an "-exact" suffix for the linearised Jacobian ("mech+50-exact"), and "none" (the
+/// planned straight insertion without steering). The settings'
 /// `name` is the name as given. Throws std::invalid_argument naming the bad name and the
 /// accepted ones.
 [[nodiscard]] ControllerSettings controllerByName(const std::string& name);
@@ -56,5 +60,7 @@ struct ControllerKind {
 /// unknown kind).
 [[nodiscard]] std::unique_ptr<JacobianEstimator> makeEstimator(const ControllerSettings& settings,
                                                                const Scene& nominal);
+/// The law of a run with these settings (likewise).
+[[nodiscard]] std::unique_ptr<Law> makeLaw(const ControllerSettings& settings);
 
 }  // namespace needlelab

@@ -1,38 +1,81 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <memory>
-#include <random>
 #include <string>
 
 #include "control/plant.h"
+#include "control/random.h"
 
 namespace needlelab {
 
-/// The random generator of a run. It lives in the run's state and is reseeded on reset, so
-/// that a run with a noisy sensor replays exactly.
-using Rng = std::mt19937_64;
+/// One reading of the tip: y = [x_tip, y_tip, k_tip] and the covariance of its error.
+struct TipMeasurement {
+  TipState y = TipState::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
 
 /// Produces the measurement of the tip from the plant's true state. Sensors hold only their
 /// parameters; every random draw comes from the run's generator.
 class Sensor {
  public:
   virtual ~Sensor() = default;
-  /// Measures y = [x_tip, y_tip, k_tip]; false when the tip was not detected this time.
-  virtual bool measure(const Plant& plant, Rng& rng, TipState& y) const = 0;
+  /// Measures the tip; false when the tip was not detected this time.
+  virtual bool measure(const Plant& plant, Rng& rng, TipMeasurement& m) const = 0;
 };
 
 /// Perfect sensing: the true tip (the paper's experiment).
 class IdealSensor final : public Sensor {
  public:
-  bool measure(const Plant& plant, Rng&, TipState& y) const override {
-    y = plant.tip();
-    return true;
-  }
+  bool measure(const Plant& plant, Rng&, TipMeasurement& m) const override;
 };
 
-/// An empty string if `spec` names a sensor ("ideal"), otherwise why not.
+/// `gaussian:S[:K]`: an electromagnetic tracker at the tip: independent zero-mean normal
+/// errors of standard deviation S mm on x and y and K on the slope (default S / 20 mm).
+class GaussianSensor final : public Sensor {
+ public:
+  GaussianSensor(double sigma_mm, double slope_sigma) : s_(sigma_mm), k_(slope_sigma) {}
+  bool measure(const Plant& plant, Rng& rng, TipMeasurement& m) const override;
+
+ private:
+  double s_, k_;
+};
+
+/// `ultrasound:S:D`: 2-D ultrasound tip localisation: errors of S mm on x and y, the slope
+/// from the visible shaft (S / 20 mm), and with probability D no detection at all.
+class UltrasoundSensor final : public Sensor {
+ public:
+  UltrasoundSensor(double sigma_mm, double dropout) : s_(sigma_mm), d_(dropout) {}
+  bool measure(const Plant& plant, Rng& rng, TipMeasurement& m) const override;
+
+ private:
+  double s_, d_;
+};
+
+/// `fbg:K`: fibre-Bragg shape sensing: the curvature v'' sampled every 0.5 mm from the
+/// template to the tip, each sample with independent normal noise of K per mm, integrated to
+/// the tip's position and slope. The reference is the template (its position is the known
+/// input y_template); the needle between base clamp and template is in air, a cubic through
+/// the clamp (y_base, slope 0) and the template, whose curvature there is the first sample:
+/// that gives the slope at the template. Between samples the curvature is taken as linear
+/// (exact for the Hermite-beam model). x comes from the insertion axis (exact).
+class FbgSensor final : public Sensor {
+ public:
+  static constexpr double kSpacingMm = 0.5;
+  explicit FbgSensor(double curvature_sigma_per_mm) : k_(curvature_sigma_per_mm) {}
+  bool measure(const Plant& plant, Rng& rng, TipMeasurement& m) const override;
+
+ private:
+  double k_;
+};
+
+/// The slope error of the position sensors, S over this length (the shaft seen near the tip).
+inline constexpr double kSlopeBaseMm = 20.0;
+
+/// An empty string if `spec` names a sensor: "ideal", "gaussian:S[:K]" (S > 0 mm, K ≥ 0),
+/// "ultrasound:S:D" (S > 0 mm, 0 ≤ D < 1), "fbg:K" (K ≥ 0 per mm); otherwise why not.
 [[nodiscard]] std::string validateSensorSpec(const std::string& spec);
-/// The sensor of a spec; throws std::invalid_argument naming the spec if it is not valid.
+/// The sensor of a spec; throws std::invalid_argument with validateSensorSpec's message.
 [[nodiscard]] std::unique_ptr<Sensor> makeSensor(const std::string& spec);
 
 }  // namespace needlelab

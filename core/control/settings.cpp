@@ -6,6 +6,7 @@
 
 #include "control/registry.h"
 #include "control/sensor.h"
+#include "control/tip_filter.h"
 
 namespace needlelab {
 
@@ -63,6 +64,15 @@ const SettingField kFields[] = {
     {"sensor", "Sensor", "", "How the tip is measured (ideal: the true tip)", &S::sensor, 0, 0},
     {"seed", "Random seed", "", "Seed of the run's random generator (sensor noise)", &S::seed, 0,
      0},
+    {"filter", "Tip filter", "",
+     "none: the controller uses each measurement as it is; kalman: a Kalman filter predicting with "
+     "the controller's Jacobian",
+     &S::filter, 0, 0},
+    {"process_noise_mm", "Process noise (x, y)", "mm",
+     "Kalman filter: how far the tip may move per step beyond the J·Δx prediction",
+     &S::process_noise_mm, 1e-6, 100.0},
+    {"process_noise_slope", "Process noise (slope)", "",
+     "Kalman filter: the same for the tip slope", &S::process_noise_slope, 1e-8, 1.0},
 };
 
 }  // namespace
@@ -83,6 +93,9 @@ std::optional<SettingsProblem> checkControllerSettings(const ControllerSettings&
   }
   if (const std::string err = validateSensorSpec(s.sensor); !err.empty()) {
     return SettingsProblem{"sensor", err};
+  }
+  if (!tipFilterKind(s.filter)) {
+    return SettingsProblem{"filter", "unknown filter '" + s.filter + "' (accepted: none, kalman)"};
   }
   for (const SettingField& f : kFields) {
     bool bad = false;

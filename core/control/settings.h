@@ -14,7 +14,7 @@ namespace needlelab {
 /// §7–8's. Every field is listed in controllerSettingFields(), from which files, the
 /// command line and the controller panel read and write it.
 struct ControllerSettings {
-  std::string kind = "data";  ///< Registry id: "data", "data-raw", "mech", "mech-exact".
+  std::string kind = "data";  ///< Registry id: "data", "data-raw", "mech", "mech-exact", "none".
   std::string name = "data";  ///< Label as the user named it ("mech+50"), for tables and plots.
   Eigen::Vector3d kp = Eigen::Vector3d(0.5, 1.0, 0.1);  ///< Gains on [x_tip, y_tip, k_tip].
 
@@ -39,9 +39,12 @@ struct ControllerSettings {
   double safety_min_stretch = 0.1;   ///< Abort when the tissue is compressed beyond this λ.
   double max_overshoot_mm = 10.0;    ///< Abort when the tip passes the goal depth by this.
 
-  // Sensing.
+  // Sensing and estimation.
   std::string sensor = "ideal";  ///< Sensor spec (control/sensor.h).
   std::uint64_t seed = 1;        ///< Seed of the run's random generator (sensor noise).
+  std::string filter = "none";   ///< Tip estimate: "none" (the measurement) or "kalman".
+  double process_noise_mm = 0.1;     ///< Kalman Q: error of the J·Δx prediction per step (x, y).
+  double process_noise_slope = 0.005;  ///< ... and of the slope.
 
   bool operator==(const ControllerSettings&) const = default;
 };

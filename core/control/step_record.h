@@ -25,6 +25,9 @@ struct StepRecord {
   TipState y_after = TipState::Zero(); ///< The plant's true tip after the move.
   bool measured = false;               ///< The sensor saw the tip after the move.
   TipState y_meas = TipState::Zero();  ///< What it measured (when measured).
+  TipState y_est = TipState::Zero();   ///< The controller's estimate after the move.
+  Eigen::Matrix3d filter_gain = Eigen::Matrix3d::Zero();        ///< Kalman gain of the update.
+  Eigen::Matrix3d filter_covariance = Eigen::Matrix3d::Zero();  ///< Covariance of y_est.
   double err_mm = 0.0;                 ///< ‖(x, y) − goal‖ of the true tip after the move.
   double min_stretch = 1.0;            ///< Smallest tissue stretch λ after the move.
   int newton_iterations = 0;

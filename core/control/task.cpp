@@ -5,7 +5,7 @@ namespace needlelab {
 namespace {
 constexpr StopReason kStopReasons[] = {StopReason::kRunning, StopReason::kGoalReached,
                                        StopReason::kStepLimit, StopReason::kSolverFailure,
-                                       StopReason::kSafetyAbort};
+                                       StopReason::kSafetyAbort, StopReason::kAtDepth};
 }  // namespace
 
 const char* taskName(Task t) { return t == Task::kPathFollowing ? "path" : "point"; }
@@ -23,6 +23,7 @@ const char* stopReasonName(StopReason r) {
     case StopReason::kStepLimit: return "step-limit";
     case StopReason::kSolverFailure: return "solver-failure";
     case StopReason::kSafetyAbort: return "safety-abort";
+    case StopReason::kAtDepth: return "at-depth";
   }
   return "?";
 }

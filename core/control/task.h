@@ -8,8 +8,9 @@ namespace needlelab {
 /// What the controller is asked to do (MODEL.md §8).
 enum class Task { kPathFollowing, kPointStabilization };
 
-/// Why a run stopped (kRunning while it has not).
-enum class StopReason { kRunning, kGoalReached, kStepLimit, kSolverFailure, kSafetyAbort };
+/// Why a run stopped (kRunning while it has not). kAtDepth: an open-loop insertion reached
+/// the target's depth without the tip within the goal tolerance.
+enum class StopReason { kRunning, kGoalReached, kStepLimit, kSolverFailure, kSafetyAbort, kAtDepth };
 
 [[nodiscard]] const char* taskName(Task t);              ///< "path" or "point"
 [[nodiscard]] std::optional<Task> taskFromName(std::string_view name);

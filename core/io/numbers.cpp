@@ -25,6 +25,15 @@ std::optional<int> parseInteger(std::string_view text) {
   return static_cast<int>(v);
 }
 
+std::optional<unsigned long long> parseUnsigned64(std::string_view text) {
+  if (text.empty() || text.front() == '-') return std::nullopt;
+  unsigned long long v = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v, 10);
+  if (ec != std::errc() || ptr != end) return std::nullopt;
+  return v;
+}
+
 std::string shortestDecimal(double v) {
   char buf[64];
   const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);

@@ -13,6 +13,9 @@ namespace needlelab {
 /// A decimal integer ("-12") that fits an int, spelled out in full. nullopt otherwise.
 [[nodiscard]] std::optional<int> parseInteger(std::string_view text);
 
+/// A decimal unsigned 64-bit integer ("42"), spelled out in full. nullopt otherwise.
+[[nodiscard]] std::optional<unsigned long long> parseUnsigned64(std::string_view text);
+
 /// The shortest decimal text that parseDecimal reads back as exactly v (for names such as
 /// "mech*1.2").
 [[nodiscard]] std::string shortestDecimal(double v);

@@ -52,6 +52,9 @@ json stepJson(const StepRecord& st) {
             {"y_after", vec3(st.y_after)},
             {"measured", st.measured},
             {"y_meas", vec3(st.y_meas)},
+            {"y_est", vec3(st.y_est)},
+            {"filter_gain", matrix3(st.filter_gain)},
+            {"filter_covariance", matrix3(st.filter_covariance)},
             {"err_mm", st.err_mm},
             {"min_stretch", st.min_stretch},
             {"newton_iterations", st.newton_iterations},
@@ -120,8 +123,9 @@ class SessionReader {
     f_.onlyKeys(j, path,
                 {"step", "y", "y_true", "y_desired", "error", "jacobian", "condition", "dx_raw",
                  "dx_applied", "damped", "regulated", "insertion_clipped", "lateral_limited",
-                 "inputs", "y_after", "measured", "y_meas", "err_mm", "min_stretch",
-                 "newton_iterations", "stop", "message"});
+                 "inputs", "y_after", "measured", "y_meas", "y_est", "filter_gain",
+                 "filter_covariance", "err_mm", "min_stretch", "newton_iterations", "stop",
+                 "message"});
     StepRecord st;
     st.step = f_.integer(j, path, "step");
     st.y = vec(j, path, "y");
@@ -140,6 +144,10 @@ class SessionReader {
     st.y_after = vec(j, path, "y_after");
     st.measured = f_.boolean(j, path, "measured", true);
     st.y_meas = vec(j, path, "y_meas");
+    // Written since the filter came (same format version: absent means the measurement).
+    st.y_est = j.contains("y_est") ? vec(j, path, "y_est") : st.y_meas;
+    if (j.contains("filter_gain")) st.filter_gain = matrix(j, path, "filter_gain");
+    if (j.contains("filter_covariance")) st.filter_covariance = matrix(j, path, "filter_covariance");
     st.err_mm = f_.number(j, path, "err_mm");
     st.min_stretch = f_.number(j, path, "min_stretch");
     st.newton_iterations = f_.integer(j, path, "newton_iterations", 0);
@@ -195,7 +203,7 @@ class SessionReader {
     st.y_desired = TipState(v[4], v[5], v[6]);
     st.error = st.y - st.y_desired;
     st.inputs = Inputs(v[7], v[8], v[9]);
-    st.y_after = st.y_meas = TipState(v[10], v[11], v[12]);
+    st.y_after = st.y_meas = st.y_est = TipState(v[10], v[11], v[12]);
     st.measured = true;
     st.err_mm = v[13];
     st.condition = v[14];

@@ -135,20 +135,35 @@ std::string studySummaryMarkdown(const std::vector<RunResult>& results) {
   return s.str();
 }
 
-std::string runStepsCsv(const RunResult& r) {
+std::string runStepsCsv(const RunResult& r, bool with_estimates) {
   std::ostringstream s;
   s << std::setprecision(10);
-  s << "step,x_tip_mm,y_tip_mm,k_tip,x_d_mm,y_d_mm,k_d,x_base_mm,y_base_mm,y_template_mm,"
+  s << "step,x_tip_mm,y_tip_mm,k_tip,";
+  if (with_estimates) s << "measured,x_meas_mm,y_meas_mm,k_meas,x_est_mm,y_est_mm,k_est,";
+  s << "x_d_mm,y_d_mm,k_d,x_base_mm,y_base_mm,y_template_mm,"
        "err_mm,dx_base_mm,dy_base_mm,dy_template_mm,jacobian_condition,damped,regulated,"
        "insertion_clipped,lateral_limited,min_stretch,stop\n";
   // Row 0 is the start configuration; row n + 1 is the state after step n.
-  const TipState y0 = r.history.empty() ? TipState::Zero() : r.history.front().y;
-  s << 0 << ',' << y0[0] << ',' << y0[1] << ',' << y0[2] << ",,,," << r.initial_inputs[0] << ','
-    << r.initial_inputs[1] << ',' << r.initial_inputs[2] << ','
+  const TipState y0 = r.history.empty() ? TipState::Zero() : r.history.front().y_true;
+  s << 0 << ',' << y0[0] << ',' << y0[1] << ',' << y0[2] << ',';
+  if (with_estimates) {
+    const TipState e0 = r.history.empty() ? TipState::Zero() : r.history.front().y;
+    s << ",,,," << e0[0] << ',' << e0[1] << ',' << e0[2] << ',';
+  }
+  s << ",,," << r.initial_inputs[0] << ',' << r.initial_inputs[1] << ',' << r.initial_inputs[2] << ','
     << std::hypot(y0[0] - r.plan.goal[0], y0[1] - r.plan.goal[1]) << ",,,,,,,,,1,running\n";
   for (const StepRecord& st : r.history) {
-    s << st.step + 1 << ',' << st.y_after[0] << ',' << st.y_after[1] << ',' << st.y_after[2] << ','
-      << st.y_desired[0] << ',' << st.y_desired[1] << ',' << st.y_desired[2] << ','
+    s << st.step + 1 << ',' << st.y_after[0] << ',' << st.y_after[1] << ',' << st.y_after[2] << ',';
+    if (with_estimates) {
+      s << (st.measured ? 1 : 0) << ',';
+      if (st.measured) {
+        s << st.y_meas[0] << ',' << st.y_meas[1] << ',' << st.y_meas[2] << ',';
+      } else {
+        s << ",,,";
+      }
+      s << st.y_est[0] << ',' << st.y_est[1] << ',' << st.y_est[2] << ',';
+    }
+    s << st.y_desired[0] << ',' << st.y_desired[1] << ',' << st.y_desired[2] << ','
       << st.inputs[0] << ',' << st.inputs[1] << ',' << st.inputs[2] << ',' << st.err_mm << ','
       << st.dx_applied[0] << ',' << st.dx_applied[1] << ',' << st.dx_applied[2] << ','
       << st.condition << ',' << st.damped << ',' << st.regulated << ',' << st.insertion_clipped

@@ -53,6 +53,11 @@ Eigen::Vector4d hermiteShapeSlope(double xi, double h) {
           3.0 * x2 - 2.0 * xi};
 }
 
+Eigen::Vector4d hermiteShapeCurvature(double xi, double h) {
+  return {(-6.0 + 12.0 * xi) / (h * h), (-4.0 + 6.0 * xi) / h, (6.0 - 12.0 * xi) / (h * h),
+          (6.0 * xi - 2.0) / h};
+}
+
 NeedleModel::NeedleModel(Scene scene) : scene_(std::move(scene)) {
   if (const std::string err = validateScene(scene_); !err.empty()) {
     throw std::invalid_argument(err);
@@ -622,6 +627,11 @@ Eigen::Vector2d NeedleModel::deflectionAt(const SimState& state, double s_mm) co
   const double xi = s_mm / h_ - e;
   const Eigen::Vector4d de = state.dofs.segment<4>(2 * e);
   return {hermiteShape(xi, h_).dot(de), hermiteShapeSlope(xi, h_).dot(de)};
+}
+
+double NeedleModel::curvatureAt(const SimState& state, double s_mm) const {
+  const int e = std::clamp(static_cast<int>(std::floor(s_mm / h_)), 0, elements_ - 1);
+  return hermiteShapeCurvature(s_mm / h_ - e, h_).dot(state.dofs.segment<4>(2 * e));
 }
 
 NeedleShape NeedleModel::shape(const SimState& state) const {

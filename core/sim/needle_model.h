@@ -109,6 +109,8 @@ class NeedleModel {
   [[nodiscard]] TipState tip(const SimState& state) const;
   /// Deflection v and slope at arclength s from the base.
   [[nodiscard]] Eigen::Vector2d deflectionAt(const SimState& state, double s_mm) const;
+  /// Curvature v'' (1/mm) at arclength s from the base (linear within an element).
+  [[nodiscard]] double curvatureAt(const SimState& state, double s_mm) const;
   [[nodiscard]] NeedleShape shape(const SimState& state) const;
   [[nodiscard]] StretchSummary stretchSummary(const SimState& state) const;
   [[nodiscard]] Reactions reactions(const SimState& state, Workspace& ws) const;
@@ -194,5 +196,7 @@ class NeedleModel {
 [[nodiscard]] Eigen::Vector4d hermiteShape(double xi, double h);
 /// dv/dx of the same, in 1/mm (for the v dofs) and 1 (for the θ dofs).
 [[nodiscard]] Eigen::Vector4d hermiteShapeSlope(double xi, double h);
+/// d²v/dx² of the same, in 1/mm² (v dofs) and 1/mm (θ dofs).
+[[nodiscard]] Eigen::Vector4d hermiteShapeCurvature(double xi, double h);
 
 }  // namespace needlelab

@@ -34,6 +34,12 @@ struct RunResult {
   [[nodiscard]] bool success() const { return stop == StopReason::kGoalReached; }
 };
 
+/// The spec's targets (all of the phantom's if none are named), ascending in depth, then id.
+[[nodiscard]] std::vector<Target> studyTargets(const Phantom& phantom, const StudySpec& spec);
+
+/// The outcome of a finished run, under the given controller label.
+[[nodiscard]] RunResult runResultOf(const ControlRun& run, std::string controller);
+
 /// Checks a spec against the phantom (target ids exist, controller names parse); throws
 /// std::invalid_argument with a message naming the bad item.
 void validateStudySpec(const Phantom& phantom, const StudySpec& spec);

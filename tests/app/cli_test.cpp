@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <tuple>
@@ -205,6 +206,70 @@ TEST(Cli, ListsAreCheckedForEmptyAndRepeatedItems) {
     EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
   }
   EXPECT_FALSE(std::filesystem::exists("/tmp/needlelab_never"));
+}
+
+/// Every file below dir, relative path → bytes.
+std::map<std::string, std::string> filesOf(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    out[std::filesystem::relative(e.path(), dir).string()] = s.str();
+  }
+  return out;
+}
+
+TEST(Cli, ThreeShardsInSeparateProcessesMergeToTheWholeCampaign) {
+  const auto root = std::filesystem::temp_directory_path() / "needlelab_cli_shards";
+  std::filesystem::remove_all(root);
+  const std::string campaign =
+      "study --quiet --samples 7 --seed 5 --targets 2,9 --tasks point --controllers none,data,mech-50 "
+      "--vary mu:0.3,boundary:0.5 --sensor ultrasound:1.2:0.1 --filter kalman --phantom " +
+      std::string(NEEDLELAB_DEFAULT_PHANTOM);
+  ASSERT_EQ(exe(campaign + " --out " + (root / "whole").string()).status, 0);
+  std::string merge = "merge --out " + (root / "merged").string();
+  for (int k = 0; k < 3; ++k) {
+    const std::string shard = (root / ("shard" + std::to_string(k))).string();
+    ASSERT_EQ(exe(campaign + " --shard " + std::to_string(k) + "/3 --out " + shard).status, 0) << k;
+    EXPECT_FALSE(std::filesystem::exists(shard + "/summary.csv"));  // a shard is not a summary
+    merge += " " + shard;
+  }
+  ASSERT_EQ(exe(merge).status, 0);
+  const auto whole = filesOf(root / "whole");
+  const auto merged = filesOf(root / "merged");
+  ASSERT_EQ(whole.size(), merged.size());
+  for (const auto& [name, bytes] : whole) {
+    ASSERT_TRUE(merged.count(name)) << name;
+    EXPECT_EQ(merged.at(name), bytes) << name << " differs";
+  }
+  EXPECT_TRUE(whole.count("samples.csv") && whole.count("summary.md") && whole.count("manifest.json"));
+  // A missing shard is refused.
+  const CliRun missing = cli({"merge", "--out", (root / "bad").string(), (root / "shard0").string(),
+                              (root / "shard2").string()});
+  EXPECT_EQ(missing.status, cli::kExitUsage);
+  EXPECT_NE(missing.err.find("shard 1/3 is missing"), std::string::npos) << missing.err;
+  std::filesystem::remove_all(root);
+}
+
+TEST(Cli, CampaignOptionsAreCheckedAndNamed) {
+  for (const auto& [args, what] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--samples", "3", "--shard", "3/2"}, "--shard: 3/2"},
+           {{"--samples", "3", "--vary", "mu:-1"}, "--vary: 'mu:-1'"},
+           {{"--samples", "3", "--vary", "mu:liver:0.2"}, "no layer named 'liver'"},
+           {{"--samples", "3", "--sensor", "gaussian:nan"}, "--sensor: "},
+           {{"--samples", "3", "--filter", "magic"}, "--filter: "},
+           {{"--samples", "0"}, "--samples: must be at least 1"},
+           {{"--samples", "3", "--seed", "-1"}, "--seed: "},
+           {{"--vary", "mu:0.3"}, "--vary needs --samples"}}) {
+    std::vector<std::string> full = {"study", "--out", "/tmp/needlelab_never_mc"};
+    full.insert(full.end(), args.begin(), args.end());
+    const CliRun r = cli(full);
+    EXPECT_EQ(r.status, cli::kExitUsage) << what;
+    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists("/tmp/needlelab_never_mc"));
 }
 
 }  // namespace

@@ -23,9 +23,9 @@ static_assert(fieldCount<Scene>() == 5, "Scene changed: update the fixture and t
 static_assert(fieldCount<Target>() == 6, "Target changed: update the fixture and the phantom file");
 static_assert(fieldCount<Organ>() == 2, "Organ changed: update the fixture and the phantom file");
 static_assert(fieldCount<Phantom>() == 5, "Phantom changed: update the fixture and the phantom file");
-static_assert(fieldCount<ControllerSettings>() == 18,
+static_assert(fieldCount<ControllerSettings>() == 21,
               "ControllerSettings changed: add the field to controllerSettingFields() and the fixture");
-static_assert(fieldCount<StepRecord>() == 22, "StepRecord changed: update the fixture and the session file");
+static_assert(fieldCount<StepRecord>() == 25, "StepRecord changed: update the fixture and the session file");
 static_assert(fieldCount<RunTrace>() == 8, "RunTrace changed: update the fixture and the session file");
 static_assert(fieldCount<Session>() == 5, "Session changed: update the fixture and the session file");
 static_assert(fieldCount<Measurement>() == 9, "Measurement changed: update the fixture and the CSV format");
@@ -75,8 +75,11 @@ inline ControllerSettings everyFieldSettings() {
   c.max_steps = 250;
   c.safety_min_stretch = 0.15;
   c.max_overshoot_mm = 8.0;
-  c.sensor = "ideal";  // the only sensor yet; the field is written and read all the same
+  c.sensor = "ultrasound:1.2:0.1";
   c.seed = 123456789012345ull;
+  c.filter = "kalman";
+  c.process_noise_mm = 0.07;
+  c.process_noise_slope = 0.003;
   return c;
 }
 
@@ -97,6 +100,9 @@ inline StepRecord everyFieldStep(int n) {
   r.y_after = TipState(2.0 + n, -0.31, -0.021);
   r.measured = n % 2 == 0;  // false is the non-default of a step that saw the tip
   r.y_meas = TipState(2.02 + n, -0.3, -0.02);
+  r.y_est = TipState(2.01 + n, -0.305, -0.0205);
+  r.filter_gain << 0.5, 0.0, 0.0, 0.0, 0.4, 0.01, 0.0, 0.01, 0.3;
+  r.filter_covariance << 0.02, 0.0, 0.0, 0.0, 0.03, 1e-4, 0.0, 1e-4, 2e-5;
   r.err_mm = 12.5;
   r.min_stretch = 0.93;
   r.newton_iterations = 9;

@@ -39,7 +39,14 @@ bool modelOnly(const std::string& k) { return k == "model_modulus_scale" || k ==
 bool advanced(const std::string& k) {
   return k == "probe_step_mm" || k == "broyden_min_step_mm" || k == "fd_epsilon_mm" ||
          k == "condition_bound" || k == "safety_min_stretch" || k == "max_overshoot_mm" ||
-         k == "sensor" || k == "seed";
+         k == "seed" || k == "process_noise_mm" || k == "process_noise_slope";
+}
+
+/// The choices of a text setting (the sensor's can also be typed: "gaussian:0.8").
+QStringList choicesOf(const std::string& key) {
+  if (key == "sensor") return {"ideal", "gaussian:0.5", "gaussian:1", "ultrasound:1.2:0.1", "fbg:0.0005"};
+  if (key == "filter") return {"none", "kalman"};
+  return {};
 }
 
 /// A spin box for a number of modest range, a line edit (strictly parsed) otherwise.
@@ -181,10 +188,16 @@ void ControllerPanel::addField(const SettingField& f, QWidget*) {
     spin->setKeyboardTracking(false);
     connect(spin, &QSpinBox::valueChanged, this, [this, what] { commit(what); });
     editor = spin;
-  } else if (key == "sensor") {
+  } else if (std::holds_alternative<std::string S::*>(f.member)) {
     auto* combo = new QComboBox;
-    combo->addItem("ideal (the true tip)", "ideal");
-    connect(combo, &QComboBox::currentIndexChanged, this, [this, what] { commit(what); });
+    combo->addItems(choicesOf(key));
+    combo->setEditable(key == "sensor");
+    if (combo->isEditable()) {
+      connect(combo->lineEdit(), &QLineEdit::editingFinished, this, [this, what] { commit(what); });
+      connect(combo, &QComboBox::activated, this, [this, what] { commit(what); });
+    } else {
+      connect(combo, &QComboBox::currentIndexChanged, this, [this, what] { commit(what); });
+    }
     editor = combo;
   } else if (std::holds_alternative<double S::*>(f.member)) {
     editor = numberEditor(f);
@@ -243,7 +256,9 @@ void ControllerPanel::refresh() {
             }
           } else if constexpr (std::is_same_v<T, std::string>) {
             auto* combo = static_cast<QComboBox*>(editors_.at(key));
-            combo->setCurrentIndex(std::max(0, combo->findData(QString::fromStdString(v))));
+            const QString text = QString::fromStdString(v);
+            if (combo->findText(text) < 0) combo->addItem(text);
+            combo->setCurrentIndex(combo->findText(text));
           } else {
             static_cast<QLineEdit*>(editors_.at(key))->setText(QString::number(v));
           }
@@ -300,7 +315,7 @@ void ControllerPanel::commit(const QString& what) {
                 bad = true;
               }
             } else if constexpr (std::is_same_v<T, std::string>) {
-              v = static_cast<QComboBox*>(editors_.at(key))->currentData().toString().toStdString();
+              v = static_cast<QComboBox*>(editors_.at(key))->currentText().trimmed().toStdString();
             } else {
               bool ok = false;
               const qulonglong seed = static_cast<QLineEdit*>(editors_.at(key))->text().trimmed().toULongLong(&ok);

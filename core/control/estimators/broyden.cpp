@@ -4,6 +4,20 @@
 
 namespace needlelab {
 
+namespace {
+
+/// A sensor that misses the tip is asked again (another image) up to this many times.
+constexpr int kProbeAttempts = 20;
+
+bool measureAgain(const MeasureTip& measure, TipState& y) {
+  for (int i = 0; i < kProbeAttempts; ++i) {
+    if (measure(y)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 bool BroydenEstimator::reset(Plant& plant, const MeasureTip& measure, bool& moved,
                              std::string& why) {
   // J⁽⁰⁾ from data: one small move per input on the plant, each undone before the next.
@@ -11,7 +25,7 @@ bool BroydenEstimator::reset(Plant& plant, const MeasureTip& measure, bool& move
   moved = true;
   const Inputs start = plant.inputs();
   TipState y0;
-  if (!measure(y0)) {
+  if (!measureAgain(measure, y0)) {
     why = "exploratory move: the sensor did not see the tip at the start";
     return false;
   }
@@ -20,7 +34,7 @@ bool BroydenEstimator::reset(Plant& plant, const MeasureTip& measure, bool& move
     u[c] += probe_mm_;
     const SolveReport there = plant.moveTo(u);
     TipState y1;
-    const bool seen = there.converged && measure(y1);
+    const bool seen = there.converged && measureAgain(measure, y1);
     const SolveReport back = plant.moveTo(start);
     if (!there.converged || !back.converged) {
       why = "exploratory move failed: " + (there.converged ? back.message : there.message);

@@ -57,7 +57,9 @@ TEST(Registry, EveryKindParsesItsOwnNameAndBuildsAnEstimator) {
     EXPECT_EQ(parsed->kind, k.id);
     EXPECT_EQ(findControllerKind(k.id), &k);
     EXPECT_NE(makeEstimator(*parsed, scene), nullptr) << k.id;
-    EXPECT_EQ(makeEstimator(*parsed, scene)->estimate() == nullptr, k.model_based) << k.id;
+    // Only the data-driven kinds learn an estimate of their own.
+    EXPECT_EQ(makeEstimator(*parsed, scene)->estimate() != nullptr, std::string(k.id).starts_with("data")) << k.id;
+    EXPECT_NE(makeLaw(*parsed), nullptr) << k.id;
   }
   EXPECT_EQ(findControllerKind("magic"), nullptr);
   ControllerSettings bad;
@@ -68,7 +70,7 @@ TEST(Registry, EveryKindParsesItsOwnNameAndBuildsAnEstimator) {
 TEST(Settings, EveryFieldIsListedOnceAndRangesAreChecked) {
   std::set<std::string> keys;
   for (const SettingField& f : controllerSettingFields()) EXPECT_TRUE(keys.insert(f.key).second) << f.key;
-  EXPECT_EQ(keys.size(), 18u);
+  EXPECT_EQ(keys.size(), 21u);
   EXPECT_EQ(validateControllerSettings(ControllerSettings{}), "");
   ControllerSettings s;
   s.goal_tolerance_mm = 0.0;

@@ -1,0 +1,191 @@
+#include "study/variation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/numbers.h"
+
+namespace needlelab {
+
+namespace {
+
+using Kind = VariationTerm::Kind;
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> out;
+  std::string item;
+  std::istringstream in(text);
+  while (std::getline(in, item, sep)) out.push_back(item);
+  if (!text.empty() && text.back() == sep) out.push_back("");
+  return out;
+}
+
+/// Indices i of the layers whose end touches the next layer's start (interior boundaries).
+std::vector<int> interiorBoundaries(const Scene& scene) {
+  std::vector<int> out;
+  const std::vector<Layer>& l = scene.tissue.layers;
+  for (int i = 0; i + 1 < static_cast<int>(l.size()); ++i) {
+    if (l[i].x_end_mm == l[i + 1].x_start_mm) out.push_back(i);
+  }
+  return out;
+}
+
+double logNormalFactor(double cv, Rng& rng) {
+  const double sigma = std::sqrt(std::log(1.0 + cv * cv));
+  return std::exp(sigma * standardNormal(rng));
+}
+
+}  // namespace
+
+VariationSpec parseVariation(const std::string& spec, const Scene& scene) {
+  VariationSpec out;
+  if (spec == "none") return out;
+  if (spec.empty()) throw std::invalid_argument("empty variation (give none for no variation)");
+  const std::string accepted =
+      " (accepted: mu:CV, mu:LAYER:CV, alpha:SD, boundary:SD, bevel:SD, tref:CV, or none)";
+  std::vector<std::string> seen;
+  for (const std::string& item : split(spec, ',')) {
+    if (item.empty()) throw std::invalid_argument("empty item in '" + spec + "'");
+    if (std::find(seen.begin(), seen.end(), item) != seen.end()) {
+      throw std::invalid_argument("'" + item + "' is listed twice");
+    }
+    seen.push_back(item);
+    const std::vector<std::string> f = split(item, ':');
+    VariationTerm t;
+    auto amount = [&](const std::string& text, bool cv) {
+      const std::optional<double> v = parseDecimal(text);
+      if (!v || *v < 0.0) {
+        throw std::invalid_argument("'" + item + "': " + (cv ? "the coefficient of variation" : "the standard deviation") +
+                                    " '" + text + "' must be a finite decimal number >= 0");
+      }
+      return *v;
+    };
+    if (f[0] == "mu" && f.size() == 2) {
+      t.kind = Kind::kMu;
+      t.amount = amount(f[1], true);
+    } else if (f[0] == "mu" && f.size() == 3) {
+      t.kind = Kind::kMuLayer;
+      const std::vector<Layer>& layers = scene.tissue.layers;
+      const auto it = std::find_if(layers.begin(), layers.end(), [&](const Layer& l) { return l.name == f[1]; });
+      if (it == layers.end()) {
+        std::string names;
+        for (const Layer& l : layers) names += (names.empty() ? "" : ", ") + l.name;
+        throw std::invalid_argument("'" + item + "': no layer named '" + f[1] + "' (layers: " + names + ")");
+      }
+      t.layer = static_cast<int>(it - layers.begin());
+      t.amount = amount(f[2], true);
+    } else if (f.size() == 2 && (f[0] == "alpha" || f[0] == "boundary" || f[0] == "bevel" || f[0] == "tref")) {
+      t.kind = f[0] == "alpha" ? Kind::kAlpha : f[0] == "boundary" ? Kind::kBoundary
+               : f[0] == "bevel" ? Kind::kBevel : Kind::kTref;
+      t.amount = amount(f[1], t.kind == Kind::kTref);
+    } else {
+      throw std::invalid_argument("unknown variation '" + item + "'" + accepted);
+    }
+    out.terms.push_back(t);
+  }
+  return out;
+}
+
+std::vector<std::string> variationParameterNames(const VariationSpec& spec, const Scene& scene) {
+  std::vector<std::string> out;
+  const std::vector<Layer>& layers = scene.tissue.layers;
+  auto has = [&](Kind k) {
+    return std::any_of(spec.terms.begin(), spec.terms.end(), [k](const VariationTerm& t) { return t.kind == k; });
+  };
+  // μ: one factor per layer that any term varies.
+  for (int i = 0; i < static_cast<int>(layers.size()); ++i) {
+    const bool varied = has(Kind::kMu) || std::any_of(spec.terms.begin(), spec.terms.end(), [i](const VariationTerm& t) {
+                          return t.kind == Kind::kMuLayer && t.layer == i;
+                        });
+    if (varied) out.push_back("mu_scale:" + layers[i].name);
+  }
+  if (has(Kind::kAlpha)) {
+    for (const Layer& l : layers) out.push_back("alpha_delta:" + l.name);
+  }
+  if (has(Kind::kBoundary)) {
+    for (int i : interiorBoundaries(scene)) {
+      out.push_back("boundary_shift_mm:" + layers[i].name + "|" + layers[i + 1].name);
+    }
+  }
+  if (has(Kind::kBevel)) out.push_back("bevel_delta_mm");
+  if (has(Kind::kTref)) {
+    for (const Layer& l : layers) out.push_back("tref_scale:" + l.name);
+  }
+  return out;
+}
+
+Scene sampleScene(const Scene& nominal, const VariationSpec& spec, Rng& rng, std::vector<double>* values) {
+  Scene s = nominal;
+  std::vector<Layer>& layers = s.tissue.layers;
+  const int n = static_cast<int>(layers.size());
+  std::vector<double> mu(n, 1.0), alpha(n, 0.0), tref(n, 1.0);
+  const std::vector<int> boundaries = interiorBoundaries(nominal);
+  std::vector<double> shift(boundaries.size(), 0.0);
+  double bevel = 0.0;
+  bool has_mu = false, has_alpha = false, has_boundary = false, has_bevel = false, has_tref = false;
+  std::vector<bool> mu_layer(n, false);
+  // Draws in the order of the terms, layers in order within a term.
+  for (const VariationTerm& t : spec.terms) {
+    switch (t.kind) {
+      case Kind::kMu:
+        has_mu = true;
+        for (int i = 0; i < n; ++i) mu[i] *= logNormalFactor(t.amount, rng);
+        break;
+      case Kind::kMuLayer:
+        mu_layer[t.layer] = true;
+        mu[t.layer] *= logNormalFactor(t.amount, rng);
+        break;
+      case Kind::kAlpha:
+        has_alpha = true;
+        for (int i = 0; i < n; ++i) alpha[i] += t.amount * standardNormal(rng);
+        break;
+      case Kind::kBoundary:
+        has_boundary = true;
+        for (double& d : shift) d += t.amount * standardNormal(rng);
+        break;
+      case Kind::kBevel:
+        has_bevel = true;
+        bevel += t.amount * standardNormal(rng);
+        break;
+      case Kind::kTref:
+        has_tref = true;
+        for (int i = 0; i < n; ++i) tref[i] *= logNormalFactor(t.amount, rng);
+        break;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    layers[i].mu_pa *= mu[i];
+    layers[i].alpha += alpha[i];
+    layers[i].t_ref_mm *= tref[i];
+  }
+  s.bevel.offset_mm += bevel;
+  // Boundaries shifted, then kept in order with a minimum thickness (forward, then back).
+  if (!boundaries.empty()) {
+    std::vector<double> b(boundaries.size());
+    for (std::size_t k = 0; k < b.size(); ++k) b[k] = layers[boundaries[k]].x_end_mm + shift[k];
+    double prev = layers.front().x_start_mm;
+    for (std::size_t k = 0; k < b.size(); ++k) prev = b[k] = std::max(b[k], prev + kMinSampledLayerThicknessMm);
+    double next = layers.back().x_end_mm;
+    for (std::size_t k = b.size(); k-- > 0;) next = b[k] = std::min(b[k], next - kMinSampledLayerThicknessMm);
+    for (std::size_t k = 0; k < b.size(); ++k) {
+      layers[boundaries[k]].x_end_mm = b[k];
+      layers[boundaries[k] + 1].x_start_mm = b[k];
+    }
+    for (std::size_t k = 0; k < b.size(); ++k) shift[k] = b[k] - nominal.tissue.layers[boundaries[k]].x_end_mm;
+  }
+  if (values) {
+    values->clear();
+    for (int i = 0; i < n; ++i) {
+      if (has_mu || mu_layer[i]) values->push_back(mu[i]);
+    }
+    if (has_alpha) values->insert(values->end(), alpha.begin(), alpha.end());
+    if (has_boundary) values->insert(values->end(), shift.begin(), shift.end());
+    if (has_bevel) values->push_back(bevel);
+    if (has_tref) values->insert(values->end(), tref.begin(), tref.end());
+  }
+  return s;
+}
+
+}  // namespace needlelab
