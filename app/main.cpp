@@ -2,6 +2,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign_plots.h"
 #include "cli.h"
 #include "gui_main.h"
 
@@ -15,5 +16,6 @@ int main(int argc, char** argv) {
   hooks.screenshot = [&](const cli::ScreenshotRequest& r) { return ui::runScreenshot(argc, argv, r); };
   hooks.study_plots = &ui::renderStudyPlots;
   hooks.calibration_plot = &ui::renderCalibrationPlot;
+  hooks.campaign_plots = &ui::renderCampaignPlots;
   return cli::run(std::vector<std::string>(argv + 1, argv + argc), std::cout, std::cerr, hooks);
 }

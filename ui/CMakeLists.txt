@@ -24,10 +24,14 @@ add_library(needlelab_ui
   panels/controller_panel.cpp
   panels/study_panel.h
   panels/study_panel.cpp
+  panels/robustness_panel.h
+  panels/robustness_panel.cpp
   main_window.h
   main_window.cpp
   calibrate_dialog.h
   calibrate_dialog.cpp
+  campaign_plots.h
+  campaign_plots.cpp
   gui_main.cpp
 )
 target_include_directories(needlelab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -54,6 +54,8 @@ bool openInto(MainWindow& w, const std::string& phantom, const std::string& sess
 
 }  // namespace
 
+std::unique_ptr<QApplication> headlessApplication() { return ensureApp(g_argc, g_argv); }
+
 void selectPlatformForHeadless() {
   if (!qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) return;
   if (qEnvironmentVariableIsEmpty("DISPLAY") && qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY")) {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <QApplication>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -10,6 +12,10 @@ namespace needlelab::ui {
 
 /// Sets QT_QPA_PLATFORM=offscreen when there is no display (and no platform was asked for).
 void selectPlatformForHeadless();
+
+/// A QApplication for rendering charts from the command line, or nullptr if one runs
+/// already; keep it alive while rendering.
+[[nodiscard]] std::unique_ptr<QApplication> headlessApplication();
 
 /// Opens the window on a phantom or a session file; returns the application's exit status.
 int runGui(int argc, char** argv, const std::string& phantom_file, const std::string& session_file);

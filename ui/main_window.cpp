@@ -31,6 +31,7 @@
 #include "io/study_files.h"
 #include "panels/controller_panel.h"
 #include "panels/phantom_editor.h"
+#include "panels/robustness_panel.h"
 #include "panels/study_panel.h"
 #include "panels/targets_panel.h"
 #include "slice_view.h"
@@ -164,6 +165,7 @@ MainWindow::MainWindow(QWidget* parent)
 
 MainWindow::~MainWindow() {
   cancelStudy();
+  robustness_->cancel();
   sim_thread_->quit();
   sim_thread_->wait();
 }
@@ -173,11 +175,13 @@ void MainWindow::buildDocks() {
   editor_ = new PhantomEditor(doc_);
   controller_ = new ControllerPanel(doc_);
   study_ = new StudyPanel(doc_);
+  robustness_ = new RobustnessPanel(doc_);
   const auto show = [this](const QString& m) { setMessage(m); };
   connect(targets_, &TargetsPanel::message, this, show);
   connect(editor_, &PhantomEditor::message, this, show);
   connect(controller_, &ControllerPanel::message, this, show);
   connect(study_, &StudyPanel::message, this, show);
+  connect(robustness_, &RobustnessPanel::message, this, show);
   QDockWidget* targets_dock = dock(this, "Targets", "targets", targets_, false);
   addDockWidget(Qt::LeftDockWidgetArea, targets_dock);
   addDockWidget(Qt::LeftDockWidgetArea, dock(this, "Phantom", "phantom", editor_, false));
@@ -197,7 +201,10 @@ void MainWindow::buildDocks() {
   tabs->setMinimumHeight(300);
   QDockWidget* charts_dock = dock(this, "Charts", "charts", tabs, false);
   addDockWidget(Qt::BottomDockWidgetArea, charts_dock);
-  QDockWidget* study_dock = dock(this, "Study", "study", study_, false);
+  auto* study_tabs = new QTabWidget;
+  study_tabs->addTab(study_, "Paper study");
+  study_tabs->addTab(robustness_, "Robustness (Monte Carlo)");
+  QDockWidget* study_dock = dock(this, "Study", "study", study_tabs, false);
   addDockWidget(Qt::BottomDockWidgetArea, study_dock);
   tabifyDockWidget(charts_dock, study_dock);
   charts_dock->raise();

@@ -25,6 +25,7 @@ class ControllerPanel;
 class Dialogs;
 class Document;
 class PhantomEditor;
+class RobustnessPanel;
 class SliceView;
 class StudyPanel;
 class TargetsPanel;
@@ -85,6 +86,7 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] TargetsPanel* targetsPanel() const { return targets_; }
   [[nodiscard]] ControllerPanel* controllerPanel() const { return controller_; }
   [[nodiscard]] StudyPanel* studyPanel() const { return study_; }
+  [[nodiscard]] RobustnessPanel* robustnessPanel() const { return robustness_; }
   [[nodiscard]] QTableWidget* layerTable() const;
   [[nodiscard]] QTableWidget* studyTable() const;
   [[nodiscard]] QPushButton* stepButton() const;
@@ -147,6 +149,7 @@ class MainWindow : public QMainWindow {
   PhantomEditor* editor_ = nullptr;
   ControllerPanel* controller_ = nullptr;
   StudyPanel* study_ = nullptr;
+  RobustnessPanel* robustness_ = nullptr;
   QMenu* recent_menu_ = nullptr;
   QLabel* mouse_label_ = nullptr;
   CalibrateDialog* calibrate_dialog_ = nullptr;

@@ -32,16 +32,25 @@ void RunCharts::show(const std::vector<ChartRun>& runs) {
     const QColor c = color(static_cast<int>(i));
     const QString id = QString::number(i);
     QVector<QPointF> tip{{r.start[0], r.start[1]}}, base{{0, r.initial_inputs[1]}},
-        templ{{0, r.initial_inputs[2]}}, err, desired;
+        templ{{0, r.initial_inputs[2]}}, err, desired, measured, estimate{{r.start[0], r.start[1]}};
+    bool sensed = false;  // a sensor that is not the truth: measurements and estimate shown
     for (const StepRecord& s : r.steps) {
       tip.append({s.y_after[0], s.y_after[1]});
       base.append({s.step + 1.0, s.inputs[1]});
       templ.append({s.step + 1.0, s.inputs[2]});
       err.append({s.step + 1.0, s.err_mm});
+      if (s.measured) measured.append({s.y_meas[0], s.y_meas[1]});
+      estimate.append({s.y_est[0], s.y_est[1]});
+      sensed = sensed || !s.measured || s.y_meas != s.y_after || s.y_est != s.y_after;
     }
     for (const TipState& d : r.desired_path) desired.append({d[0], d[1]});
     tip_->setSeries("tip" + id, r.label + ": tip", tip, c);
     tip_ids << "tip" + id;
+    if (sensed) {
+      tip_->setSeries("measured" + id, r.label + ": measured", measured, c.darker(130), SeriesStyle::kMarkers);
+      tip_->setSeries("estimate" + id, r.label + ": estimate", estimate, c.lighter(130), SeriesStyle::kDashed);
+      tip_ids << "measured" + id << "estimate" + id;
+    }
     if (!desired.isEmpty()) {
       tip_->setSeries("desired" + id, r.label + ": planned path", desired, c.lighter(150), SeriesStyle::kDashed);
       tip_ids << "desired" + id;

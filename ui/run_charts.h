@@ -22,8 +22,9 @@ struct ChartRun {
 };
 
 /// The live charts of a controlled insertion, shared by the window and headless export:
-/// tip deflection against depth (actual and desired), base and template against step,
-/// tip error against step. Several runs overlay in distinct colours.
+/// tip deflection against depth (the true tip, and with a sensor that is not ideal the
+/// measurements as dots and the controller's estimate; the planned path), base and
+/// template against step, tip error against step. Several runs overlay in distinct colours.
 class RunCharts {
  public:
   explicit RunCharts(QWidget* parent = nullptr);

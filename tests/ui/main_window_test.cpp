@@ -17,6 +17,7 @@
 #include <iostream>
 
 #include <QAction>
+#include <QLineEdit>
 #include <QSettings>
 #include <QSpinBox>
 #include <QDoubleSpinBox>
@@ -28,6 +29,8 @@
 #include "io/session_file.h"
 #include "main_window.h"
 #include "panels/controller_panel.h"
+#include "panels/robustness_panel.h"
+#include "plot/plot.h"
 #include "panels/targets_panel.h"
 #include "slice_view.h"
 
@@ -483,6 +486,55 @@ TEST_F(MainWindowTest, TheTestsKeepToTheirOwnSettings) {
   ASSERT_TRUE(w_->saveSessionTo(dir.filePath("recent.nlsession"), &err));
   QSettings in_own(own + "/NeedleLab/NeedleLab.ini", QSettings::IniFormat);
   EXPECT_TRUE(in_own.value("recentFiles").toStringList().contains(QFileInfo(dir.filePath("recent.nlsession")).absoluteFilePath()));
+}
+
+TEST_F(MainWindowTest, ANoisySensorShowsMeasurementsAndTheEstimate) {
+  auto* sensor = qobject_cast<QComboBox*>(w_->controllerPanel()->fieldEditor("sensor"));
+  auto* filter = qobject_cast<QComboBox*>(w_->controllerPanel()->fieldEditor("filter"));
+  ASSERT_NE(sensor, nullptr);
+  ASSERT_NE(filter, nullptr);
+  sensor->setCurrentText("gaussian:0.5");
+  emit sensor->activated(sensor->currentIndex());
+  filter->setCurrentIndex(filter->findText("kalman"));
+  waitForPlan();
+  EXPECT_EQ(w_->lastSnapshot().settings.sensor, "gaussian:0.5");
+  EXPECT_EQ(w_->lastSnapshot().settings.filter, "kalman");
+  step(1);
+  step(2);
+  step(3);
+  w_->renderFrame();
+  EXPECT_EQ(w_->charts().tip().pointCount("measured0"), 3);
+  EXPECT_EQ(w_->charts().tip().pointCount("estimate0"), 4);
+  const StepRecord& last = w_->liveSteps().back();
+  EXPECT_NE(last.y_meas, last.y_after);
+  EXPECT_GT(last.filter_covariance(1, 1), 0.0);
+  // The ideal sensor shows no such series.
+  sensor->setCurrentText("ideal");
+  emit sensor->activated(sensor->currentIndex());
+  waitForPlan();
+  step(1);
+  w_->renderFrame();
+  EXPECT_EQ(w_->charts().tip().pointCount("measured1"), -1);
+}
+
+TEST_F(MainWindowTest, TheRobustnessTabRunsACampaignInTheBackground) {
+  RobustnessPanel* lab = w_->robustnessPanel();
+  lab->samplesField()->setValue(3);
+  lab->targetsField()->setText("9");
+  lab->controllersField()->setText("none,mech-50");
+  lab->variationField()->setText("mu:prostate:0.3");
+  lab->sensorField()->setCurrentText("ultrasound:1.2:0.1");
+  ASSERT_TRUE(lab->start());
+  EXPECT_TRUE(lab->running());
+  ASSERT_TRUE(waitFor([&] { return !lab->running() && !lab->result().rows.empty(); }, 120000));
+  EXPECT_EQ(lab->result().rows.size(), 2u * 2u * 3u);  // tasks × controllers × samples
+  EXPECT_EQ(lab->table()->rowCount(), 4);
+  EXPECT_EQ(lab->plot().seriesCount(), 2 * 4);  // a box, a median and two whiskers each
+  EXPECT_TRUE(w_->lastMessage().contains("12 sample runs")) << w_->lastMessage().toStdString();
+  // A bad field is named, and nothing runs.
+  lab->variationField()->setText("mu:liver:0.3");
+  EXPECT_FALSE(lab->start());
+  EXPECT_TRUE(w_->lastMessage().contains("no layer named 'liver'")) << w_->lastMessage().toStdString();
 }
 
 }  // namespace

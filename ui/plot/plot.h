@@ -25,7 +25,8 @@ class Plot {
   virtual void setTitle(const QString& title) = 0;
   /// Axis titles, with units, e.g. "depth x [mm]".
   virtual void setAxisTitles(const QString& x, const QString& y) = 0;
-  /// Creates or replaces the series `id` (axes follow at finishFrame()).
+  /// Creates or replaces the series `id` (axes follow at finishFrame()). A series with an
+  /// empty label is drawn but left out of the legend.
   virtual void setSeries(const QString& id, const QString& label, const QVector<QPointF>& points,
                          const QColor& color, SeriesStyle style = SeriesStyle::kSolid) = 0;
   /// Ends a frame of setSeries calls: removes every series not in `keep` and rescales the

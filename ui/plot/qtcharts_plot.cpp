@@ -2,6 +2,7 @@
 #include <QChartView>
 #include <QFileInfo>
 #include <QLegend>
+#include <QLegendMarker>
 #include <QLineSeries>
 #include <QMap>
 #include <QPainter>
@@ -60,6 +61,8 @@ class QtChartsPlot final : public Plot {
     }
     if (s->pen() != pen) s->setPen(pen);
     s->replace(points);
+    // An unnamed series (a whisker, a box's median) stays out of the legend.
+    for (QLegendMarker* m : chart_->legend()->markers(s)) m->setVisible(!label.isEmpty());
   }
 
   void finishFrame(const QStringList& keep) override {
