@@ -94,6 +94,61 @@ void solveKernel(const double* a, int n, int kd_runtime, double* b) {
   }
 }
 
+// The beam's bandwidth 3 with the pending entries in registers: the same operations in the
+// same order as the generic kernel (bit for bit), without the store-to-load round trip that
+// otherwise sits on every step's critical path.
+template <>
+void solveKernel<3>(const double* a, int n, int, double* b) {
+  if (n < 4) {
+    solveKernel<0>(a, n, 3, b);
+    return;
+  }
+  // Forward: w0, w1, w2 hold b[j], b[j+1], b[j+2] with the updates of the columns before j.
+  double w0 = b[0], w1 = b[1], w2 = b[2];
+  int j = 0;
+  for (; j + 3 < n; ++j) {
+    const double* col = a + 4 * j;
+    const double bj = w0;
+    w0 = w1 - col[1] * bj;
+    w1 = w2 - col[2] * bj;
+    w2 = b[j + 3] - col[3] * bj;
+    b[j] = bj * col[0];
+  }
+  // The last three columns (j = n − 3, n − 2, n − 1).
+  {
+    const double* col = a + 4 * j;
+    const double bj = w0;
+    w0 = w1 - col[1] * bj;
+    w1 = w2 - col[2] * bj;
+    b[j] = bj * col[0];
+    ++j;
+    col = a + 4 * j;
+    const double bk = w0;
+    w0 = w1 - col[1] * bk;
+    b[j] = bk * col[0];
+    ++j;
+    col = a + 4 * j;
+    b[j] = w0 * col[0];
+  }
+  // Back: x[j] = ((z[j] − l1·x[j+1]) − l2·x[j+2]) − l3·x[j+3], the x's in registers.
+  double x1 = b[n - 1];
+  double x2 = b[n - 2] - a[4 * (n - 2) + 1] * x1;
+  b[n - 2] = x2;
+  std::swap(x1, x2);  // x1 = x[n−2], x2 = x[n−1]
+  double x3 = b[n - 3] - a[4 * (n - 3) + 1] * x1 - a[4 * (n - 3) + 2] * x2;
+  b[n - 3] = x3;
+  // Rotate: (x1, x2, x3) = (x[j+1], x[j+2], x[j+3]).
+  double r1 = x3, r2 = x1, r3 = x2;
+  for (int i = n - 4; i >= 0; --i) {
+    const double* col = a + 4 * i;
+    const double s = b[i] - col[1] * r1 - col[2] * r2 - col[3] * r3;
+    b[i] = s;
+    r3 = r2;
+    r2 = r1;
+    r1 = s;
+  }
+}
+
 }  // namespace
 
 void BandedSpdMatrix::multiply(const Eigen::Ref<const Eigen::VectorXd>& x,
