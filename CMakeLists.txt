@@ -17,7 +17,8 @@ find_package(CLI11 REQUIRED)
 
 # Warnings as errors on our own targets only (not on Eigen, Qt or GoogleTest headers).
 function(needlelab_target_options target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Werror)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Werror
+    -fno-math-errno)  # std::sqrt without the errno branch; results are the same
   if(NEEDLELAB_SANITIZE)
     list(JOIN NEEDLELAB_SANITIZE "," _san)
     target_compile_options(${target} PRIVATE -fsanitize=${_san} -fno-omit-frame-pointer)

@@ -237,22 +237,49 @@ void NeedleModel::addTissue(const SimState& state, Eigen::Ref<Eigen::VectorXd> r
 
 void NeedleModel::addTissueAt(const SimState& state, double x_base,
                               Eigen::Ref<Eigen::VectorXd> residual, BandedSpdMatrix* tangent) const {
-  // ∫ N·k(λ)c dx and ∫ N·Nᵀ·(−dq/dc) dx over the cut tissue.
+  // ∫ N·k(λ)c dx and ∫ N·Nᵀ·(−dq/dc) dx over the cut tissue, accumulated element by element
+  // in registers: every entry receives the same additions in the same order as when added to
+  // the global arrays point by point (bit for bit), without the round trip through memory.
   const double lambda_min = scene_.tissue.lambda_min;
   const std::vector<Layer>& layers = scene_.tissue.layers;
+  int element = -1;
+  Eigen::Vector4d r_e = Eigen::Vector4d::Zero();
+  double k_e[10] = {};  // lower triangle of the element's 4 × 4 block, row by row
+  auto flush = [&] {
+    if (element < 0) return;
+    residual.segment<4>(2 * element) = r_e;
+    if (!tangent) return;
+    int i = 0;
+    for (int a = 0; a < 4; ++a) {
+      for (int b = 0; b <= a; ++b) tangent->lower(2 * element + a, 2 * element + b) = k_e[i++];
+    }
+  };
   forEachTissuePoint(state, x_base, [&](int e, double xi, double w, double, double r, int li) {
+    if (e != element) {
+      flush();
+      element = e;
+      r_e = residual.segment<4>(2 * e);
+      if (tangent) {
+        int i = 0;
+        for (int a = 0; a < 4; ++a) {
+          for (int b = 0; b <= a; ++b) k_e[i++] = tangent->lower(2 * e + a, 2 * e + b);
+        }
+      }
+    }
     const Eigen::Vector4d n = hermiteShape(xi, h_);
     const double c = n.dot(state.dofs.segment<4>(2 * e)) - r;
     const TissueResponse t =
         tissueResponse(layer_mu_[li], layers[li].alpha, layers[li].t_ref_mm, lambda_min, c);
-    residual.segment<4>(2 * e) -= (w * t.force_n_per_mm) * n;
+    r_e -= (w * t.force_n_per_mm) * n;
     if (tangent) {
       const double wt = w * t.tangent;
+      int i = 0;
       for (int a = 0; a < 4; ++a) {
-        for (int b = 0; b <= a; ++b) tangent->addLower(2 * e + a, 2 * e + b, wt * n[a] * n[b]);
+        for (int b = 0; b <= a; ++b) k_e[i++] += wt * n[a] * n[b];
       }
     }
   });
+  flush();
 }
 
 bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) const {

@@ -72,6 +72,66 @@ bool factorizeKernel(double* a, int n, int kd_runtime) {
   return true;
 }
 
+// Bandwidth 3 with the trailing entries that column j updates held in registers: the same
+// operations in the same order as the generic kernel, bit for bit. With column j's entries
+// c1..c3 and t_pq = A(j + p, j + q) (1 ≤ q ≤ p ≤ 3) of the trailing block: t_pq −= c_p·inv·c_q,
+// then column j + 1 is (t11, t21, t31, A(j + 4, j + 1)) and the new trailing block is
+// (t22, t32, t33; A(j+4, j+2), A(j+4, j+3), A(j+4, j+4)).
+template <>
+bool factorizeKernel<3>(double* a, int n, int) {
+  if (n < 5) return factorizeKernel<0>(a, n, 3);
+  // t(p, q) of column 0's trailing block, read from the band.
+  double t11 = a[4 * 1 + 0], t21 = a[4 * 1 + 1], t31 = a[4 * 1 + 2];
+  double t22 = a[4 * 2 + 0], t32 = a[4 * 2 + 1], t33 = a[4 * 3 + 0];
+  double c1 = a[1], c2 = a[2], c3 = a[3];
+  double d = a[0];
+  int j = 0;
+  for (; j + 4 < n; ++j) {
+    double* c = a + 4 * j;
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    const double inv = 1.0 / d;
+    c[0] = inv;
+    // q = 1: p = 1, 2, 3.
+    t11 -= c1 * inv * c1;
+    t21 -= c2 * inv * c1;
+    t31 -= c3 * inv * c1;
+    // q = 2: p = 2, 3.
+    t22 -= c2 * inv * c2;
+    t32 -= c3 * inv * c2;
+    // q = 3: p = 3.
+    t33 -= c3 * inv * c3;
+    c[1] = c1 * inv;
+    c[2] = c2 * inv;
+    c[3] = c3 * inv;
+    // Column j + 1 becomes the current one; its fourth entry and the new trailing row
+    // (A(j + 4, ·)) come from the band, untouched so far.
+    const double* next = a + 4 * (j + 1);
+    d = t11;
+    c1 = t21;
+    c2 = t31;
+    c3 = next[3];
+    t11 = t22;
+    t21 = t32;
+    t31 = a[4 * (j + 2) + 2];
+    t22 = t33;
+    t32 = a[4 * (j + 3) + 1];
+    t33 = a[4 * (j + 4) + 0];
+  }
+  // Write the registers back for the last columns and finish them generically.
+  double* c = a + 4 * j;
+  c[0] = d;
+  c[1] = c1;
+  c[2] = c2;
+  c[3] = c3;
+  a[4 * (j + 1) + 0] = t11;
+  a[4 * (j + 1) + 1] = t21;
+  a[4 * (j + 1) + 2] = t31;
+  a[4 * (j + 2) + 0] = t22;
+  a[4 * (j + 2) + 1] = t32;
+  a[4 * (j + 3) + 0] = t33;
+  return factorizeKernel<0>(a + 4 * j, n - j, 3);
+}
+
 template <int KD>
 void solveKernel(const double* a, int n, int kd_runtime, double* b) {
   const int kd = KD > 0 ? KD : kd_runtime;

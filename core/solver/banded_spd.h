@@ -23,6 +23,8 @@ class BandedSpdMatrix {
 
   /// Adds v to A(i, j) (and so to A(j, i)); requires 0 <= i − j <= kd.
   void addLower(int i, int j, double v) { band_(i - j, j) += v; }
+  /// A(i, j) itself, for assembly; requires 0 <= i − j <= kd.
+  [[nodiscard]] double& lower(int i, int j) { return band_(i - j, j); }
   /// A(i, j) for |i − j| <= kd (0 outside the band).
   [[nodiscard]] double coeff(int i, int j) const;
 
