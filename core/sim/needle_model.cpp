@@ -96,6 +96,13 @@ Workspace NeedleModel::makeWorkspace() const {
   ws.rhs.setZero(dofCount());
   ws.constraint_solve.setZero(dofCount());
   ws.backup.setZero(dofCount());
+  // Every element in tissue gives one segment, plus one more per boundary inside it (skin,
+  // layer ends, the cut end, and contact points if those split too).
+  std::size_t segments = static_cast<std::size_t>(elements_) + 2 * scene_.tissue.layers.size() + 4;
+  if (scene_.solver.split_at_contact_points) {
+    segments += static_cast<std::size_t>(lengthMm() / scene_.bevel.contact_interval_mm) + 16;
+  }
+  ws.points.reserve(segments * gauss_xi_.size());
   return ws;
 }
 
@@ -123,7 +130,7 @@ bool NeedleModel::templateActive(const Inputs& inputs, double* s_mm) const {
   return t.enabled && s >= t.min_arclength_from_base_mm && s <= lengthMm();
 }
 
-template <class F>
+template <bool kSpeeds, class F>
 void NeedleModel::forEachTissueSegment(const SimState& state, double x_base, F&& f) const {
   const RestPath& path = state.rest_path;
   if (path.empty()) return;
@@ -174,15 +181,17 @@ void NeedleModel::forEachTissueSegment(const SimState& state, double x_base, F&&
         if (k < pts.size()) next = std::min(next, pts[k].x_mm);
         ci = k;
       }
-      const Speed start_speed = speed(cursor, layer, k, true);
-      const Speed end_speed = speed(next, layer, k, false);
       if (inside) {
         seg.a = cursor;
         seg.b = next;
-        seg.va_fwd = start_speed.fwd;
-        seg.va_back = start_speed.back;
-        seg.vb_fwd = end_speed.fwd;
-        seg.vb_back = end_speed.back;
+        if constexpr (kSpeeds) {
+          const Speed start_speed = speed(cursor, layer, k, true);
+          const Speed end_speed = speed(next, layer, k, false);
+          seg.va_fwd = start_speed.fwd;
+          seg.va_back = start_speed.back;
+          seg.vb_fwd = end_speed.fwd;
+          seg.vb_back = end_speed.back;
+        }
         seg.layer = static_cast<int>(li);
         f(seg);
       }
@@ -207,7 +216,7 @@ void NeedleModel::forEachTissuePoint(const SimState& state, double x_base, F&& f
     const ContactPoint& pb = pts[ci];
     return pa.r_mm + (pb.r_mm - pa.r_mm) * (x - pa.x_mm) / (pb.x_mm - pa.x_mm);
   };
-  forEachTissueSegment(state, x_base, [&](const TissueSegment& s) {
+  forEachTissueSegment<false>(state, x_base, [&](const TissueSegment& s) {
     const double len = s.b - s.a;
     for (std::size_t k = 0; k < gauss_xi_.size(); ++k) {
       const double x = s.a + gauss_xi_[k] * len;
@@ -237,6 +246,37 @@ void NeedleModel::addTissue(const SimState& state, Eigen::Ref<Eigen::VectorXd> r
 
 void NeedleModel::addTissueAt(const SimState& state, double x_base,
                               Eigen::Ref<Eigen::VectorXd> residual, BandedSpdMatrix* tangent) const {
+  accumulateTissue(
+      state,
+      [&](const auto& visit) {
+        forEachTissuePoint(state, x_base, [&](int e, double xi, double w, double, double r, int li) {
+          visit(TissuePoint{hermiteShape(xi, h_), w, r, e, li});
+        });
+      },
+      residual, tangent);
+}
+
+void NeedleModel::residualAndTangentCached(const SimState& state, Workspace& ws) const {
+  // As residualAndTangent, with the tissue's quadrature points from the cache.
+  beam_stiffness_.multiply(state.dofs, ws.residual);
+  ws.tangent.assign(beam_stiffness_);
+  accumulateTissue(
+      state,
+      [&](const auto& visit) {
+        for (const TissuePoint& p : ws.points) visit(p);
+      },
+      ws.residual, &ws.tangent);
+  double s_t = 0.0;
+  if (templateActive(state.inputs, &s_t)) {
+    const int e = std::min(elements_ - 1, static_cast<int>(std::floor(s_t / h_)));
+    ws.residual.segment<4>(2 * e) -= state.template_force_n * hermiteShape(s_t / h_ - e, h_);
+  }
+}
+
+template <class Points>
+void NeedleModel::accumulateTissue(const SimState& state, Points&& points,
+                                   Eigen::Ref<Eigen::VectorXd> residual,
+                                   BandedSpdMatrix* tangent) const {
   // ∫ N·k(λ)c dx and ∫ N·Nᵀ·(−dq/dc) dx over the cut tissue, accumulated element by element
   // in registers: every entry receives the same additions in the same order as when added to
   // the global arrays point by point (bit for bit), without the round trip through memory.
@@ -254,7 +294,8 @@ void NeedleModel::addTissueAt(const SimState& state, double x_base,
       for (int b = 0; b <= a; ++b) tangent->lower(2 * element + a, 2 * element + b) = k_e[i++];
     }
   };
-  forEachTissuePoint(state, x_base, [&](int e, double xi, double w, double, double r, int li) {
+  points([&](const TissuePoint& p) {
+    const int e = p.element;
     if (e != element) {
       flush();
       element = e;
@@ -266,13 +307,13 @@ void NeedleModel::addTissueAt(const SimState& state, double x_base,
         }
       }
     }
-    const Eigen::Vector4d n = hermiteShape(xi, h_);
-    const double c = n.dot(state.dofs.segment<4>(2 * e)) - r;
-    const TissueResponse t =
-        tissueResponse(layer_mu_[li], layers[li].alpha, layers[li].t_ref_mm, lambda_min, c);
-    r_e -= (w * t.force_n_per_mm) * n;
+    const Eigen::Vector4d& n = p.n;
+    const double c = n.dot(state.dofs.segment<4>(2 * e)) - p.r;
+    const Layer& l = layers[p.layer];
+    const TissueResponse t = tissueResponse(layer_mu_[p.layer], l.alpha, l.t_ref_mm, lambda_min, c);
+    r_e -= (p.w * t.force_n_per_mm) * n;
     if (tangent) {
-      const double wt = w * t.tangent;
+      const double wt = p.w * t.tangent;
       int i = 0;
       for (int a = 0; a < 4; ++a) {
         for (int b = 0; b <= a; ++b) k_e[i++] += wt * n[a] * n[b];
@@ -302,9 +343,14 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
   Eigen::Vector4d g_free = g;
   if (et == 0) g_free.head<2>().setZero();  // the base dofs are prescribed
 
+  // The tissue's quadrature points, fixed for this solve.
+  ws.points.clear();
+  forEachTissuePoint(state, u[0], [&](int e, double xi, double w, double, double r, int li) {
+    ws.points.push_back(TissuePoint{hermiteShape(xi, h_), w, r, e, li});
+  });
   for (int iter = 0;; ++iter) {
     // Residual of equilibrium on the free dofs, R(d) − g·F_T.
-    residualAndTangent(state, ws.residual, &ws.tangent);
+    residualAndTangentCached(state, ws);
     ws.residual[0] = 0.0;
     ws.residual[1] = 0.0;
     const double norm = ws.residual.lpNorm<Eigen::Infinity>();
@@ -336,11 +382,14 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
     }
     ws.rhs = -ws.residual;
     if (constrained) ws.rhs.segment<4>(2 * et) -= state.template_force_n * g_free;
-    ws.tangent.solveInPlace(ws.rhs);
     if (constrained) {
       ws.constraint_solve.setZero();
       ws.constraint_solve.segment<4>(2 * et) = g_free;
-      ws.tangent.solveInPlace(ws.constraint_solve);
+      ws.tangent.solveInPlace(ws.rhs, ws.constraint_solve);
+    } else {
+      ws.tangent.solveInPlace(ws.rhs);
+    }
+    if (constrained) {
       const double gb = g_free.dot(ws.constraint_solve.segment<4>(2 * et));
       const double force = (constraint_err - g_free.dot(ws.rhs.segment<4>(2 * et))) / gb;
       ws.rhs += force * ws.constraint_solve;
@@ -485,7 +534,7 @@ void NeedleModel::addTissueInsertionDerivative(const SimState& state,
   const TissueParams& tissue_params = scene_.tissue;
   const RestPath& path = state.rest_path;
   const double tie = scene_.solver.contact_tolerance_mm;
-  forEachTissueSegment(state, state.inputs[0], [&](const TissueSegment& sg) {
+  forEachTissueSegment<true>(state, state.inputs[0], [&](const TissueSegment& sg) {
     const Layer& l = tissue_params.layers[sg.layer];
     const double len = sg.b - sg.a;
     if (len <= tie) return;  // a sliver at a tie: the node terms below

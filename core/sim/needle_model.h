@@ -24,6 +24,16 @@ struct SimState {
   double template_force_n = 0.0;  ///< Lateral force of the template on the needle (N).
 };
 
+/// A tissue quadrature point as the assembly needs it: shape functions, weight, rest path
+/// and layer stay fixed while the inputs and the rest path do (the iterations of one solve).
+struct TissuePoint {
+  Eigen::Vector4d n;  ///< N(ξ) of the element.
+  double w = 0.0;     ///< Quadrature weight (mm).
+  double r = 0.0;     ///< Rest path there (mm).
+  int element = 0;
+  int layer = 0;
+};
+
 /// Scratch buffers of the solver, sized once per model; not part of the state.
 struct Workspace {
   BandedSpdMatrix tangent;
@@ -31,6 +41,7 @@ struct Workspace {
   Eigen::VectorXd rhs;
   Eigen::VectorXd constraint_solve;
   Eigen::VectorXd backup;
+  std::vector<TissuePoint> points;  ///< The quadrature points of the solve in progress.
 };
 
 /// Result of one equilibrium solve or one sub-stepped move.
@@ -170,8 +181,9 @@ class NeedleModel {
     int layer = 0;
   };
   /// Calls f(segment) for every integration segment of the cut tissue, in increasing x, with
-  /// the needle's base at x_base (state.inputs[0] but for probes of ∂R/∂x_base).
-  template <class F>
+  /// the needle's base at x_base (state.inputs[0] but for probes of ∂R/∂x_base); the end
+  /// speeds are filled only with kSpeeds (the insertion derivative needs them).
+  template <bool kSpeeds, class F>
   void forEachTissueSegment(const SimState& state, double x_base, F&& f) const;
   /// Calls f(element, ξ, weight_mm, x_mm, r_mm, layer) for every tissue quadrature point,
   /// r being the rest path there.
@@ -180,6 +192,13 @@ class NeedleModel {
   /// addTissue with the base at x_base instead of state.inputs[0].
   void addTissueAt(const SimState& state, double x_base, Eigen::Ref<Eigen::VectorXd> residual,
                    BandedSpdMatrix* tangent) const;
+  /// Adds the tissue's forces and tangent at points(f) (f visits TissuePoints), element by
+  /// element; the one accumulation behind addTissueAt and the Newton iterations' cache.
+  template <class Points>
+  void accumulateTissue(const SimState& state, Points&& points, Eigen::Ref<Eigen::VectorXd> residual,
+                        BandedSpdMatrix* tangent) const;
+  /// Residual and tangent of `state` with the quadrature points in ws.points.
+  void residualAndTangentCached(const SimState& state, Workspace& ws) const;
 
   Scene scene_;
   int elements_ = 0;

@@ -47,6 +47,53 @@ void multiplyKernel(const double* a, int n, int kd_runtime, const double* x, dou
   }
 }
 
+// Bandwidth 3 with the four entries of y that column j adds to in registers; each y[i]
+// receives the same products in the same order as in the generic kernel (bit for bit).
+template <>
+void multiplyKernel<3>(const double* a, int n, int, const double* x, double* y) {
+  if (n < 4) {
+    multiplyKernel<0>(a, n, 3, x, y);
+    return;
+  }
+  // y0..y3 = y[j], y[j+1], y[j+2], y[j+3] with the contributions of the columns before j.
+  double y0 = 0.0, y1 = 0.0, y2 = 0.0, y3 = 0.0;
+  int j = 0;
+  for (; j + 3 < n; ++j) {
+    const double* col = a + 4 * j;
+    const double xj = x[j];
+    y0 += col[0] * xj;
+    y1 += col[1] * xj;
+    y0 += col[1] * x[j + 1];
+    y2 += col[2] * xj;
+    y0 += col[2] * x[j + 2];
+    y3 += col[3] * xj;
+    y0 += col[3] * x[j + 3];
+    y[j] = y0;
+    y0 = y1;
+    y1 = y2;
+    y2 = y3;
+    y3 = 0.0;
+  }
+  // The last three columns.
+  for (; j < n; ++j) {
+    const double* col = a + 4 * j;
+    const double xj = x[j];
+    y0 += col[0] * xj;
+    if (j + 1 < n) {
+      y1 += col[1] * xj;
+      y0 += col[1] * x[j + 1];
+    }
+    if (j + 2 < n) {
+      y2 += col[2] * xj;
+      y0 += col[2] * x[j + 2];
+    }
+    y[j] = y0;
+    y0 = y1;
+    y1 = y2;
+    y2 = 0.0;
+  }
+}
+
 // Right-looking LDLᵀ, A = L·D·Lᵀ with L unit lower: for each column j, d_j = A(j,j),
 // L(j+p, j) = A(j+p, j)/d_j, then A(j+p, j+q) −= L(j+p, j)·A(j+q, j) on the trailing block.
 // The column's diagonal slot then holds 1/d_j and the rest holds L, so solves need no
@@ -209,7 +256,90 @@ void solveKernel<3>(const double* a, int n, int, double* b) {
   }
 }
 
+// Two right-hand sides at once, bandwidth 3: each gets exactly solveKernel<3>'s operations;
+// interleaved, the two dependency chains overlap.
+void solveKernel3Twice(const double* a, int n, double* b, double* c) {
+  if (n < 4) {
+    solveKernel<0>(a, n, 3, b);
+    solveKernel<0>(a, n, 3, c);
+    return;
+  }
+  double w0 = b[0], w1 = b[1], w2 = b[2];
+  double v0 = c[0], v1 = c[1], v2 = c[2];
+  int j = 0;
+  for (; j + 3 < n; ++j) {
+    const double* col = a + 4 * j;
+    const double bj = w0, cj = v0;
+    w0 = w1 - col[1] * bj;
+    v0 = v1 - col[1] * cj;
+    w1 = w2 - col[2] * bj;
+    v1 = v2 - col[2] * cj;
+    w2 = b[j + 3] - col[3] * bj;
+    v2 = c[j + 3] - col[3] * cj;
+    b[j] = bj * col[0];
+    c[j] = cj * col[0];
+  }
+  {
+    const double* col = a + 4 * j;
+    double bj = w0, cj = v0;
+    w0 = w1 - col[1] * bj;
+    v0 = v1 - col[1] * cj;
+    w1 = w2 - col[2] * bj;
+    v1 = v2 - col[2] * cj;
+    b[j] = bj * col[0];
+    c[j] = cj * col[0];
+    ++j;
+    col = a + 4 * j;
+    bj = w0;
+    cj = v0;
+    w0 = w1 - col[1] * bj;
+    v0 = v1 - col[1] * cj;
+    b[j] = bj * col[0];
+    c[j] = cj * col[0];
+    ++j;
+    col = a + 4 * j;
+    b[j] = w0 * col[0];
+    c[j] = v0 * col[0];
+  }
+  // Back substitution, as in solveKernel<3>.
+  const double* last2 = a + 4 * (n - 2);
+  const double* last3 = a + 4 * (n - 3);
+  double bx2 = b[n - 1], cx2 = c[n - 1];
+  double bx1 = b[n - 2] - last2[1] * bx2, cx1 = c[n - 2] - last2[1] * cx2;
+  b[n - 2] = bx1;
+  c[n - 2] = cx1;
+  double bx0 = b[n - 3] - last3[1] * bx1 - last3[2] * bx2;
+  double cx0 = c[n - 3] - last3[1] * cx1 - last3[2] * cx2;
+  b[n - 3] = bx0;
+  c[n - 3] = cx0;
+  double br1 = bx0, br2 = bx1, br3 = bx2;
+  double cr1 = cx0, cr2 = cx1, cr3 = cx2;
+  for (int i = n - 4; i >= 0; --i) {
+    const double* col = a + 4 * i;
+    const double sb = b[i] - col[1] * br1 - col[2] * br2 - col[3] * br3;
+    const double sc = c[i] - col[1] * cr1 - col[2] * cr2 - col[3] * cr3;
+    b[i] = sb;
+    c[i] = sc;
+    br3 = br2;
+    br2 = br1;
+    br1 = sb;
+    cr3 = cr2;
+    cr2 = cr1;
+    cr1 = sc;
+  }
+}
+
 }  // namespace
+
+void BandedSpdMatrix::solveInPlace(Eigen::Ref<Eigen::VectorXd> b, Eigen::Ref<Eigen::VectorXd> c) const {
+  assert(factored_);
+  if (kd_ == 3) {
+    solveKernel3Twice(band_.data(), n_, b.data(), c.data());
+  } else {
+    solveKernel<0>(band_.data(), n_, kd_, b.data());
+    solveKernel<0>(band_.data(), n_, kd_, c.data());
+  }
+}
 
 void BandedSpdMatrix::multiply(const Eigen::Ref<const Eigen::VectorXd>& x,
                                Eigen::Ref<Eigen::VectorXd> y) const {

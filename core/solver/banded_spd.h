@@ -43,6 +43,8 @@ class BandedSpdMatrix {
 
   /// Solves A·x = b in place (b becomes x). Requires a successful factorize().
   void solveInPlace(Eigen::Ref<Eigen::VectorXd> b) const;
+  /// The same for two right-hand sides at once (exactly as two calls, in less time).
+  void solveInPlace(Eigen::Ref<Eigen::VectorXd> b, Eigen::Ref<Eigen::VectorXd> c) const;
 
   /// Dense copy, for tests and debugging only.
   [[nodiscard]] Eigen::MatrixXd toDense() const;
