@@ -4,6 +4,7 @@
 #include "control/control_run.h"
 #include "control/registry.h"
 #include "io/phantom_file.h"
+#include "study/monte_carlo.h"
 #include "study/study.h"
 
 namespace needlelab {
@@ -54,6 +55,20 @@ void BM_DefaultStudy(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(runStudy(prostatePhantom(), spec).size());
 }
 BENCHMARK(BM_DefaultStudy)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+// The robustness lab's workload: 1000 samples × target 9 × point stabilisation × the four
+// paper controllers, tissue μ varied by 30 % and an EM tracker of 0.5 mm (wall time, 2 threads).
+void BM_MonteCarlo1000SamplesTarget9(benchmark::State& st) {
+  MonteCarloSpec spec;
+  spec.study.target_ids = {9};
+  spec.study.tasks = {Task::kPointStabilization};
+  spec.study.jobs = 2;
+  spec.samples = 1000;
+  spec.vary = "mu:0.3";
+  spec.sensor = "gaussian:0.5";
+  for (auto _ : st) benchmark::DoNotOptimize(runMonteCarlo(prostatePhantom(), spec).rows.size());
+}
+BENCHMARK(BM_MonteCarlo1000SamplesTarget9)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 }  // namespace needlelab
