@@ -14,6 +14,7 @@ add_library(needlelab_core
   control/sensor.cpp
   control/tip_filter.cpp
   control/law.cpp
+  control/small_qp.cpp
   control/estimators/broyden.cpp
   control/estimators/model_based.cpp
   control/registry.cpp

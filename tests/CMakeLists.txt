@@ -18,7 +18,8 @@ if(NEEDLELAB_BUILD_TESTS)
   needlelab_add_test(sim_test core/sim/needle_model_test.cpp core/sim/insertion_test.cpp
     core/sim/jacobian_test.cpp)
   needlelab_add_test(control_test core/control/plan_test.cpp core/control/registry_test.cpp
-    core/control/law_test.cpp core/control/control_run_test.cpp
+    core/control/law_test.cpp core/control/law_constraints_test.cpp core/control/small_qp_test.cpp
+    core/control/control_run_test.cpp
     core/control/estimators/broyden_test.cpp core/control/sensor_test.cpp
     core/control/tip_filter_test.cpp)
   needlelab_add_test(study_test core/study/study_test.cpp core/study/variation_test.cpp

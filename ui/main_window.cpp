@@ -650,7 +650,15 @@ QString MainWindow::liveValuesText() const {
     if (r.regulated) sat << "regulated";
     if (r.insertion_clipped) sat << "insertion clipped";
     if (r.lateral_limited) sat << "workspace limit";
-    if (!sat.isEmpty()) t += "saturation: " + sat.join(", ") + "\n";
+    if (r.base_budget_active) sat << "base budget";
+    if (r.template_budget_active) sat << "template budget";
+    if (r.stretch_active) sat << "stretch limit";
+    if (!sat.isEmpty()) t += "active: " + sat.join(", ") + "\n";
+    if (r.predicted_stretch > 0.0) {
+      t += QString("stretch λ %1 (model predicted %2)\n").arg(r.min_stretch, 0, 'f', 3).arg(r.predicted_stretch, 0, 'f', 3);
+    }
+    if (r.ls_residual > 0.0) t += QString("least-squares residual %1\n").arg(r.ls_residual, 0, 'g', 3);
+    if (r.stop != StopReason::kRunning && !r.message.empty()) t += QString::fromStdString(r.message) + "\n";
     t += "J used by the controller:\n" + matrixText(r.jacobian);
   }
   if (snapshot_.broyden.cwiseAbs().maxCoeff() > 0.0) t += "data-driven J (Broyden):\n" + matrixText(snapshot_.broyden);

@@ -6,6 +6,7 @@
 #include <memory>
 #include <mutex>
 #include <ostream>
+#include <tuple>
 
 #include "command.h"
 #include "control/registry.h"
@@ -28,6 +29,31 @@ struct StudyOptions {
   std::string samples, seed = "1", vary = "none", sensor = "ideal", filter = "none",
               lesion_radius = "5", core_length = "20", shard = "0/1", runs = "first";
   std::vector<std::string> campaign_options_given;  // the ones given besides --samples
+  // The law's options, applied to every controller: (option, setting key, text), in order.
+  std::vector<std::tuple<std::string, std::string, std::string>> law;
+  std::vector<std::string> set;  // --set KEY=VALUE
+};
+
+/// The study's options that are controller settings: option name and settings key.
+struct LawOption {
+  const char* option;
+  const char* key;
+  const char* type;
+  const char* help;
+};
+constexpr LawOption kLawOptions[] = {
+    {"--inputs", "inputs", "LIST",
+     "inputs the controllers move, any of insert,base,template (default all); the others stay put"},
+    {"--outputs", "outputs", "LIST", "tip outputs they steer, any of x,y,slope (default all)"},
+    {"--redundancy", "redundancy", "R",
+     "more inputs than outputs: min-norm (default), min-effort (pull base and template back in "
+     "the null space), max-stretch (raise the model's minimum stretch; mechanics-based)"},
+    {"--base-budget", "base_budget_mm", "MM", "|y_base − y_base(0)| never exceeds this (a QP per step)"},
+    {"--template-budget", "template_budget_mm", "MM",
+     "|y_template − y_template(0)| never exceeds this (a QP per step)"},
+    {"--min-stretch", "min_stretch", "L",
+     "each step keeps the model's predicted minimum tissue stretch ≥ L (mechanics-based "
+     "controllers; a QP per step; the run stops as infeasible when no step can)"},
 };
 
 /// "K/N" of --shard.
@@ -154,12 +180,41 @@ int runStudyCommand(const StudyOptions& o, CommandContext& ctx) {
     }
   }
   if (o.controllers_given) spec.controllers = listOption("--controllers", o.controllers);
+  // The law's options, each checked here so that the error names the option.
+  for (const auto& [option, key, text] : o.law) {
+    ControllerSettings probe;
+    std::string why;
+    if (!setControllerField(probe, key, text, why)) throw UsageError(option + ": " + why);
+    // Range and name errors here; "needs a mechanics-based controller" per controller below.
+    if (const std::optional<SettingsProblem> p = checkControllerSettings(probe);
+        p && p->key == key && p->what.find("needs a mechanics-based") == std::string::npos) {
+      throw UsageError(option + ": " + p->what);
+    }
+    spec.settings.emplace_back(key, text);
+  }
+  for (const std::string& kv : o.set) {
+    const std::size_t eq = kv.find('=');
+    if (eq == std::string::npos) throw UsageError("--set: '" + kv + "' is not KEY=VALUE");
+    const std::string key = kv.substr(0, eq), text = kv.substr(eq + 1);
+    ControllerSettings probe;
+    std::string why;
+    if (!setControllerField(probe, key, text, why)) throw UsageError("--set " + key + ": " + why);
+    spec.settings.emplace_back(key, text);
+  }
   if (!o.jobs.empty()) spec.jobs = integerOption("--jobs", o.jobs, 1);
   const Phantom phantom = loadPhantom(file);
   try {
     validateStudySpec(phantom, spec);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
+    std::string what = e.what();
+    // A setting refused for one controller: name the option that set it.
+    for (const LawOption& lo : kLawOptions) {
+      if (what.find(std::string(": ") + lo.key + ": ") != std::string::npos) {
+        what = std::string(lo.option) + ": " + what;
+        break;
+      }
+    }
+    throw UsageError(what);
   }
   if (!o.samples.empty()) return runCampaign(o, spec, phantom, file, ctx);
   if (!o.campaign_options_given.empty()) {
@@ -218,6 +273,17 @@ void defineStudy(CLI::App& app, CommandContext& ctx) {
       ->type_name("N")
       ->default_str("the number of cores");
   sub->add_flag("--quiet", o->quiet, "no progress lines");
+  // The law's options (issue: fewer or more inputs than outputs, constraints).
+  std::vector<std::pair<CLI::Option*, const LawOption*>> law;
+  auto law_values = std::make_shared<std::vector<std::string>>(std::size(kLawOptions));
+  for (std::size_t i = 0; i < std::size(kLawOptions); ++i) {
+    const LawOption& lo = kLawOptions[i];
+    law.emplace_back(sub->add_option(lo.option, (*law_values)[i], lo.help)->type_name(lo.type), &lo);
+  }
+  sub->add_option("--set", o->set,
+                  "any controller setting for every controller, KEY=VALUE (repeatable; keys as in "
+                  "the session file's controller object, e.g. nullspace_gain=0.3)")
+      ->type_name("KEY=VALUE");
   // The Monte-Carlo study.
   sub->add_option("--samples", o->samples,
                                   "a Monte-Carlo study: every target × task × controller on N samples of "
@@ -258,7 +324,13 @@ void defineStudy(CLI::App& app, CommandContext& ctx) {
                 "DIR/plots/<target>_<task>_<controller>_{tip,inputs,error}.{png,svg}; with "
                 "--samples, box plots of pass distance and P per controller and a histogram of "
                 "pass distance per target");
-  sub->callback([o, targets, tasks, controllers, campaign, &ctx] {
+  sub->callback([o, targets, tasks, controllers, campaign, law, law_values, &ctx] {
+    o->law.clear();
+    for (std::size_t i = 0; i < law.size(); ++i) {
+      if (law[i].first->count() > 0) {
+        o->law.emplace_back(law[i].second->option, law[i].second->key, (*law_values)[i]);
+      }
+    }
     o->targets_given = targets->count() > 0;
     o->tasks_given = tasks->count() > 0;
     o->controllers_given = controllers->count() > 0;

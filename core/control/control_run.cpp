@@ -154,7 +154,9 @@ const StepRecord& ControlRun::step() {
 
   // The law: resolved rate, regulation, per-axis bounds, workspace.
   const double goal_base_x = plan_.goal[0] - plant_.model().lengthMm();
-  const LawStep law = law_->step({r.jacobian, r.error, plant_.inputs(), goal_base_x});
+  const StretchSensitivity* stretch = estimator_->stretch();
+  const LawStep law =
+      law_->step({r.jacobian, r.error, plant_.inputs(), goal_base_x, initial_inputs_, stretch});
   r.dx_raw = law.dx_raw;
   r.dx_applied = law.dx_applied;
   r.condition = law.condition;
@@ -162,6 +164,19 @@ const StepRecord& ControlRun::step() {
   r.regulated = law.regulated;
   r.insertion_clipped = law.insertion_clipped;
   r.lateral_limited = law.lateral_limited;
+  r.ls_residual = law.ls_residual;
+  r.predicted_stretch = law.predicted_stretch;
+  r.base_budget_active = law.base_budget_active;
+  r.template_budget_active = law.template_budget_active;
+  r.stretch_active = law.stretch_active;
+  if (law.infeasible) {
+    r.dx_applied.setZero();
+    r.y_after = r.y_true;
+    r.y_est = r.y;
+    r.err_mm = goalError(r.y_true);
+    r.min_stretch = plant_.stretch().min_stretch;
+    return finish(r, StopReason::kInfeasible, law.infeasible_reason);
+  }
 
   // Apply to the plant.
   const Inputs before = plant_.inputs();
@@ -193,7 +208,8 @@ const StepRecord& ControlRun::step() {
   r.filter_covariance = filter_.covariance();
 
   // Stopping: goal (as estimated), safety, step limit, an open-loop law at its depth.
-  const bool law_done = law_->done({r.jacobian, r.error, plant_.inputs(), goal_base_x});
+  const bool law_done =
+      law_->done({r.jacobian, r.error, plant_.inputs(), goal_base_x, initial_inputs_, stretch});
   if (goalError(r.y_est) <= settings_.goal_tolerance_mm) {
     finish(r, StopReason::kGoalReached);
   } else if (st.min_stretch < settings_.safety_min_stretch) {

@@ -37,6 +37,11 @@ class JacobianEstimator {
 
   /// The data-driven estimate, for display; nullptr for model-based estimators.
   [[nodiscard]] virtual const Eigen::Matrix3d* estimate() const { return nullptr; }
+
+  /// The controller model's minimum tissue stretch and its gradient at the configuration of
+  /// the last jacobian() call, if this estimator has a model and was asked for it
+  /// (needsStretchSensitivity); nullptr otherwise.
+  [[nodiscard]] virtual const StretchSensitivity* stretch() const { return nullptr; }
 };
 
 }  // namespace needlelab

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+
+#include "control/small_qp.h"
 
 namespace needlelab {
 
@@ -42,7 +45,243 @@ pseudoInverseStep(const Matrix& j, const Vector& v, double condition_bound, doub
 
 #pragma GCC diagnostic pop
 
+/// The constrained step stops the run as infeasible when, with a budget or the stretch
+/// limit binding, it achieves less than this fraction of the resolved-rate step's output
+/// change (the constraints hold the tip away from the target).
+constexpr double kStallFraction = 0.01;
+
+/// The projector onto the null space of J (m × n): V's columns past J's numerical rank
+/// (singular values above σ_max / condition_bound).
+Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3> nullSpaceProjector(
+    const JacobianMxN& j, double condition_bound) {
+  const Eigen::JacobiSVD<JacobianMxN> svd(j, Eigen::ComputeFullV);
+  const auto& sigma = svd.singularValues();
+  const Eigen::Index n = j.cols();
+  Eigen::Index rank = 0;
+  while (rank < sigma.size() && sigma[rank] > 0.0 && sigma[rank] * condition_bound > sigma[0]) ++rank;
+  const auto v_null = svd.matrixV().rightCols(n - rank);
+  return v_null * v_null.transpose();
+}
+
 }  // namespace
+
+ResolvedRateLaw::ResolvedRateLaw(const ControllerSettings& s) : s_(s), general_(usesGeneralLaw(s)) {
+  std::string why;
+  const std::optional<AxisMask> in = parseInputSelection(s.inputs, why);
+  if (!in) throw std::invalid_argument("controller.inputs: " + why);
+  const std::optional<AxisMask> out = parseOutputSelection(s.outputs, why);
+  if (!out) throw std::invalid_argument("controller.outputs: " + why);
+  inputs_ = *in;
+  outputs_ = *out;
+}
+
+LawStep ResolvedRateLaw::step(const LawInput& in) const {
+  return general_ ? generalStep(in) : step(in.jacobian, in.error, in.inputs);
+}
+
+LawStep ResolvedRateLaw::generalStep(const LawInput& in) const {
+  LawStep out;
+  const Inputs& u = in.inputs;
+  const Inputs& u0 = in.start_inputs;
+  int cols[3], rows[3];
+  int n = 0, m = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (inputs_[a]) cols[n++] = a;
+    if (outputs_[a]) rows[m++] = a;
+  }
+  // The chosen block of J, the weighted error and the weights.
+  const Eigen::Vector3d weights = s_.output_weights.isZero() ? s_.kp : s_.output_weights;
+  JacobianMxN js(m, n);
+  VectorUpTo3 v(m), sqrt_w(m);
+  for (int i = 0; i < m; ++i) {
+    v[i] = s_.kp[rows[i]] * in.error[rows[i]];
+    sqrt_w[i] = std::sqrt(weights[rows[i]]);
+    for (int k = 0; k < n; ++k) js(i, k) = in.jacobian(rows[i], cols[k]);
+  }
+  const JacobianMxN jw = sqrt_w.asDiagonal() * js;
+
+  VectorUpTo3 dxs(n);
+  if (n < m) {
+    // Weighted least squares: what the inputs cannot do is left in the residual.
+    const VectorUpTo3 vw = sqrt_w.cwiseProduct(v);
+    dxs = pseudoInverseStep(jw, vw, s_.condition_bound, out.condition, out.damped);
+    out.ls_residual = (jw * dxs + vw).norm();
+  } else if (n == 3 && m == 3) {
+    // All of them (constraints only): the square law's fixed-size SVD, bit for bit.
+    dxs = pseudoInverseStep(Eigen::Matrix3d(js), Eigen::Vector3d(v), s_.condition_bound,
+                            out.condition, out.damped);
+  } else {
+    dxs = pseudoInverseStep(js, v, s_.condition_bound, out.condition, out.damped);
+  }
+  if (n > m && s_.redundancy != "min-norm") {
+    VectorUpTo3 z = VectorUpTo3::Zero(n);
+    if (s_.redundancy == "min-effort") {
+      for (int k = 0; k < n; ++k) {
+        if (cols[k] > 0) z[k] = -s_.nullspace_gain * (u[cols[k]] - u0[cols[k]]);
+      }
+    } else if (in.stretch) {  // max-stretch
+      for (int k = 0; k < n; ++k) z[k] = in.stretch->gradient[cols[k]];
+      const double norm = z.norm();
+      z = norm > 0.0 ? VectorUpTo3(z * (s_.stretch_ascent_mm / norm)) : VectorUpTo3::Zero(n);
+    }
+    dxs += nullSpaceProjector(js, s_.condition_bound) * z;
+  }
+  for (int k = 0; k < n; ++k) out.dx_raw[cols[k]] = dxs[k];
+  Eigen::Vector3d dx = out.dx_raw;
+
+  // Regulation of the lateral step, as in the square law.
+  if (s_.regulate) {
+    const double mx = std::max(std::abs(dx[1]), std::abs(dx[2]));
+    if (mx > s_.regulation_bound_mm) {
+      dx.tail<2>() *= s_.regulation_bound_mm / mx;
+      out.regulated = true;
+    }
+  }
+
+  if (!hasLawConstraints(s_)) {
+    // Per-axis bounds on the chosen inputs.
+    if (inputs_[0] && std::abs(dx[0]) > s_.max_insertion_step_mm) {
+      dx[0] = std::copysign(s_.max_insertion_step_mm, dx[0]);
+      out.insertion_clipped = true;
+    }
+    for (int a = 0; a < 3; ++a) {
+      if (!inputs_[a]) continue;
+      double target = u[a] + dx[a];
+      if (a > 0) {
+        const double clamped = std::clamp(target, -s_.lateral_limit_mm, s_.lateral_limit_mm);
+        if (clamped != target) out.lateral_limited = true;
+        target = clamped;
+      }
+      dx[a] = target - u[a];  // as the square law: the move the inputs make
+    }
+    out.dx_applied = dx;
+    if (in.stretch) out.predicted_stretch = in.stretch->min_stretch + in.stretch->gradient.dot(dx);
+    return out;
+  }
+
+  // The constrained step: a QP in the chosen inputs. Each input's interval is the
+  // intersection of its bounds; which one binds is reported.
+  enum Bound { kStepBound, kWorkspace, kBudget, kTrust };
+  SmallQp qp;
+  qp.h = jw.transpose() * jw + kQpInputWeight * SmallQp::Matrix::Identity(n, n);
+  SmallQp::Vector ref(n), lo(n), hi(n);
+  Bound lo_by[3], hi_by[3];
+  const bool with_stretch = s_.min_stretch > 0.0;
+  for (int k = 0; k < n; ++k) {
+    const int a = cols[k];
+    // The reference is the step the unconstrained law would take: the insertion clipped on
+    // its own, so that the tracking does not ask the lateral inputs to make up for it.
+    ref[k] = a == 0 ? std::clamp(dx[a], -s_.max_insertion_step_mm, s_.max_insertion_step_mm) : dx[a];
+    auto tighten = [&](double l, double h, Bound by) {
+      if (l > lo[k]) {
+        lo[k] = l;
+        lo_by[k] = by;
+      }
+      if (h < hi[k]) {
+        hi[k] = h;
+        hi_by[k] = by;
+      }
+    };
+    if (a == 0) {
+      lo[k] = -s_.max_insertion_step_mm;
+      hi[k] = s_.max_insertion_step_mm;
+      lo_by[k] = hi_by[k] = kStepBound;
+      continue;
+    }
+    lo[k] = -s_.lateral_limit_mm - u[a];
+    hi[k] = s_.lateral_limit_mm - u[a];
+    lo_by[k] = hi_by[k] = kWorkspace;
+    const double budget = a == 1 ? s_.base_budget_mm : s_.template_budget_mm;
+    if (budget > 0.0) tighten(u0[a] - budget - u[a], u0[a] + budget - u[a], kBudget);
+    if (with_stretch) tighten(-s_.stretch_trust_region_mm, s_.stretch_trust_region_mm, kTrust);
+    if (lo[k] > hi[k]) {
+      out.infeasible = true;
+      out.infeasible_reason = "an input is already outside its workspace or budget";
+      return out;
+    }
+  }
+  qp.f = -(qp.h * ref);
+  if (with_stretch && !in.stretch) {
+    out.infeasible = true;
+    out.infeasible_reason = "the minimum stretch needs the model's stretch prediction";
+    return out;
+  }
+  const int rows_qp = 2 * n + (with_stretch ? 1 : 0);
+  qp.a = SmallQp::RowMatrix::Zero(rows_qp, n);
+  qp.b.resize(rows_qp);
+  for (int k = 0; k < n; ++k) {
+    qp.a(2 * k, k) = 1.0;
+    qp.b[2 * k] = hi[k];
+    qp.a(2 * k + 1, k) = -1.0;
+    qp.b[2 * k + 1] = -lo[k];
+  }
+  SmallQp::Vector g(n), x0(n);
+  for (int k = 0; k < n; ++k) x0[k] = std::clamp(0.0, lo[k], hi[k]);
+  if (with_stretch) {
+    // λ + ∇λ·Δx ≥ λ_req  ⇔  −∇λ·Δx ≤ λ − λ_req, with λ_req = min(L, λ): where the tissue is
+    // already past the limit (model error, or the first step into tissue, whose gradient is
+    // 0 before any tissue is loaded), the step may not compress it further.
+    for (int k = 0; k < n; ++k) g[k] = in.stretch->gradient[cols[k]];
+    qp.a.row(2 * n) = -g.transpose();
+    const double required = std::min(s_.min_stretch, in.stretch->min_stretch);
+    const double slack = in.stretch->min_stretch - required;
+    qp.b[2 * n] = slack;
+    if (g.dot(x0) < -slack) {
+      // x0 = 0 clamped into the box moved λ down: start where the box raises it most.
+      SmallQp::Vector best(n);
+      for (int k = 0; k < n; ++k) best[k] = g[k] > 0.0 ? hi[k] : lo[k];
+      const double reach = g.dot(best - x0);
+      if (g.dot(best) < -slack || reach <= 0.0) {
+        out.infeasible = true;
+        out.infeasible_reason =
+            "no step within the bounds keeps the predicted tissue stretch at its minimum";
+        out.predicted_stretch = in.stretch->min_stretch + g.dot(best);
+        return out;
+      }
+      x0 += std::min(1.0, (-slack - g.dot(x0)) / reach) * (best - x0);
+    }
+  }
+  // The unconstrained step where it is feasible (the QP's minimum then; exact and cheap).
+  bool ref_feasible = true;
+  for (int r = 0; r < rows_qp; ++r) ref_feasible = ref_feasible && qp.a.row(r).dot(ref) <= qp.b[r];
+  const SmallQpResult sol = ref_feasible ? SmallQpResult{ref, {}, SmallQp::RowVector::Zero(rows_qp), 0, true}
+                                         : solveSmallQp(qp, x0);
+  if (!sol.converged) {
+    out.infeasible = true;
+    out.infeasible_reason = "the constrained step did not converge";
+    return out;
+  }
+  dx.setZero();
+  constexpr double kActiveTol = 1e-9;
+  auto report = [&](int axis, Bound by) {
+    switch (by) {
+      case kStepBound: out.insertion_clipped = true; break;
+      case kWorkspace: out.lateral_limited = true; break;
+      case kBudget: (axis == 1 ? out.base_budget_active : out.template_budget_active) = true; break;
+      case kTrust: out.regulated = true; break;
+    }
+  };
+  for (int k = 0; k < n; ++k) {
+    dx[cols[k]] = (u[cols[k]] + sol.x[k]) - u[cols[k]];  // as the square law
+    if (sol.active[2 * k] || hi[k] - sol.x[k] <= kActiveTol) report(cols[k], hi_by[k]);
+    if (sol.active[2 * k + 1] || sol.x[k] - lo[k] <= kActiveTol) report(cols[k], lo_by[k]);
+  }
+  if (with_stretch) {
+    out.predicted_stretch = in.stretch->min_stretch + g.dot(sol.x);
+    out.stretch_active = sol.active[2 * n] || in.stretch->min_stretch < s_.min_stretch ||
+                         out.predicted_stretch - s_.min_stretch <= kActiveTol;
+  } else if (in.stretch) {
+    out.predicted_stretch = in.stretch->min_stretch + in.stretch->gradient.dot(dx);
+  }
+  out.dx_applied = dx;
+  const bool bound = out.base_budget_active || out.template_budget_active || out.stretch_active;
+  const double demanded = (jw * ref).norm();
+  if (bound && demanded > 0.0 && (jw * sol.x).norm() < kStallFraction * demanded) {
+    out.infeasible = true;
+    out.infeasible_reason = "the constraints hold the tip away from the target";
+  }
+  return out;
+}
 
 VectorUpTo3 ResolvedRateLaw::resolve(const JacobianMxN& j, const VectorUpTo3& v,
                                      double& condition, bool& damped) const {

@@ -17,16 +17,28 @@ struct LawStep {
   Eigen::Vector3d dx_raw = Eigen::Vector3d::Zero();      ///< −J⁺·Kp·(y − y_d), all inputs.
   Eigen::Vector3d dx_applied = Eigen::Vector3d::Zero();  ///< After regulation and bounds.
   double condition = 0.0;                                ///< cond₂(J).
+  /// `regulated` also when the stretch trust region bounded a lateral input.
   bool damped = false, regulated = false, insertion_clipped = false, lateral_limited = false;
+  /// Fewer inputs than outputs: ‖W^½·(J·Δx_raw + Kp·e)‖, what least squares leaves undone.
+  double ls_residual = 0.0;
+  /// The model's λ_min predicted after the step (0 when not predicted).
+  double predicted_stretch = 0.0;
+  bool base_budget_active = false, template_budget_active = false, stretch_active = false;
+  /// No step meets the constraints; `infeasible_reason` says which (a static string).
+  bool infeasible = false;
+  const char* infeasible_reason = "";
 };
 
 /// What a law decides from: the Jacobian, the tip error y − y_d (as the controller sees y),
-/// the inputs now, and where the base stands when the tip is at the target's depth.
+/// the inputs now and at the start, where the base stands when the tip is at the target's
+/// depth, and the controller model's stretch linearisation (nullptr without a model).
 struct LawInput {
   const Eigen::Matrix3d& jacobian;
   const Eigen::Vector3d& error;
   const Inputs& inputs;
   double goal_base_x_mm;
+  const Inputs& start_inputs;
+  const StretchSensitivity* stretch = nullptr;
 };
 
 /// How a controller turns its Jacobian and the tip error into a move of the inputs.
@@ -50,15 +62,33 @@ class Law {
 /// the bound), the insertion step bound (the x_base component clipped, the lateral ones
 /// untouched) and the lateral workspace (each of y_base, y_template clamped). Every one of
 /// these is reported in the LawStep.
+///
+/// With the settings' inputs and outputs, J is the m × n block of the chosen rows and
+/// columns; the inputs left out never move. Fewer inputs than outputs (n < m): weighted
+/// least squares, Δx = −(W^½J)⁺·W^½·Kp·e with W = diag(output_weights) (the gains when
+/// zero). More (n > m): the minimum-norm step plus, by `redundancy`, a null-space step
+/// (I − J⁺J)·z that leaves the outputs unchanged to first order:
+///   min-effort:  z = −nullspace_gain·(u − u⁽⁰⁾) on base and template (P falls);
+///   max-stretch: z = stretch_ascent_mm·∇λ/‖∇λ‖ (the model's minimum stretch rises).
+/// With budgets or a minimum stretch the bounds become constraints of a QP (small_qp.h):
+///   min ‖W^½·J·(Δx − Δx_r)‖² + ρ‖Δx − Δx_r‖²   (Δx_r the regulated resolved-rate step
+///                                              with its insertion clipped, as unconstrained)
+///   s.t. |Δx_base| ≤ insertion bound, |u_a + Δx_a| ≤ workspace, |u_a + Δx_a − u_a⁽⁰⁾| ≤ budget_a,
+///        and with a minimum stretch L: λ_min + ∇λ·Δx ≥ min(L, λ_min) and |Δx_a| ≤ the
+///        stretch trust region (a = base, template),
+/// so that where a constraint binds the other inputs take over what they can of the tracking.
+/// Where the tissue is already past L (model error; or the first step into tissue, whose
+/// gradient is 0 before any tissue is loaded) the step may not compress it further. When a
+/// budget or the stretch limit binds and the step achieves less than 1 % of the
+/// resolved-rate step's output change, the step is infeasible: the constraints hold the tip
+/// away from the target.
 class ResolvedRateLaw final : public Law {
  public:
-  explicit ResolvedRateLaw(const ControllerSettings& s) : s_(s) {}
+  explicit ResolvedRateLaw(const ControllerSettings& s);
 
-  [[nodiscard]] LawStep step(const LawInput& in) const override {
-    return step(in.jacobian, in.error, in.inputs);
-  }
-  /// The step from inputs u with Jacobian J (all three outputs and inputs) and tip error
-  /// e = y − y_d.
+  [[nodiscard]] LawStep step(const LawInput& in) const override;
+  /// The paper's square step from inputs u with Jacobian J (all three outputs and inputs)
+  /// and tip error e = y − y_d (no subsets, no constraints).
   [[nodiscard]] LawStep step(const Eigen::Matrix3d& j, const Eigen::Vector3d& error,
                              const Inputs& u) const;
 
@@ -67,8 +97,18 @@ class ResolvedRateLaw final : public Law {
   [[nodiscard]] VectorUpTo3 resolve(const JacobianMxN& j, const VectorUpTo3& v, double& condition,
                                     bool& damped) const;
 
+  /// The weight of ‖Δx − Δx_r‖² in the QP's objective, against ‖W^½·J·(Δx − Δx_r)‖²: small,
+  /// so that tracking dominates, and positive, so that the problem is strictly convex when J
+  /// has a null space (then it keeps Δx_r's null-space part).
+  static constexpr double kQpInputWeight = 1e-4;
+
  private:
+  [[nodiscard]] LawStep generalStep(const LawInput& in) const;
+
   ControllerSettings s_;
+  bool general_ = false;
+  AxisMask inputs_{true, true, true};
+  AxisMask outputs_{true, true, true};
 };
 
 /// No steering (the `none` controller, the open-loop baseline): the planned straight

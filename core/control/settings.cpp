@@ -7,6 +7,7 @@
 #include "control/registry.h"
 #include "control/sensor.h"
 #include "control/tip_filter.h"
+#include "io/numbers.h"
 
 namespace needlelab {
 
@@ -73,9 +74,164 @@ const SettingField kFields[] = {
      &S::process_noise_mm, 1e-6, 100.0},
     {"process_noise_slope", "Process noise (slope)", "",
      "Kalman filter: the same for the tip slope", &S::process_noise_slope, 1e-8, 1.0},
+    {"inputs", "Inputs", "",
+     "The inputs the controller moves, any of insert (x_base), base (y_base), template "
+     "(y_template); the others stay where they start",
+     &S::inputs, 0, 0},
+    {"outputs", "Outputs", "", "The tip outputs it steers, any of x, y, slope", &S::outputs, 0, 0},
+    {"output_weights", "Output weights (x, y, slope)", "",
+     "Weights of the least-squares step when there are fewer inputs than outputs, and of the "
+     "constrained step's tracking; 0, 0, 0: the gains Kp",
+     &S::output_weights, 0.0, 1e6},
+    {"redundancy", "Redundancy", "",
+     "More inputs than outputs: min-norm (smallest step), min-effort (pull base and template "
+     "back to their start in the null space), max-stretch (raise the model's minimum tissue "
+     "stretch in the null space; mechanics-based)",
+     &S::redundancy, 0, 0},
+    {"nullspace_gain", "Null-space gain", "1/step",
+     "min-effort: the fraction of the base and template offsets pulled back per step",
+     &S::nullspace_gain, 0.0, 1.0},
+    {"stretch_ascent_mm", "Stretch ascent", "mm",
+     "max-stretch: the null-space move per step along the stretch gradient",
+     &S::stretch_ascent_mm, 0.0, 10.0},
+    {"base_budget_mm", "Base budget ±", "mm",
+     "The base never moves further than this from where it started (0: no budget)",
+     &S::base_budget_mm, 0.0, 500.0},
+    {"template_budget_mm", "Template budget ±", "mm",
+     "The template never moves further than this from where it started (0: no budget)",
+     &S::template_budget_mm, 0.0, 500.0},
+    {"min_stretch", "Minimum stretch", "",
+     "Each step keeps the model's predicted minimum tissue stretch λ at or above this "
+     "(mechanics-based controllers; 0: off)",
+     &S::min_stretch, 0.0, 0.999},
+    {"stretch_trust_region_mm", "Stretch trust region", "mm",
+     "With a minimum stretch: the largest base and template move per step, within which the "
+     "model's linearised stretch prediction holds",
+     &S::stretch_trust_region_mm, 0.01, 50.0},
 };
 
+std::optional<AxisMask> parseSelection(const std::string& text, const char* const names[3],
+                                       const char* accepted, std::string& why) {
+  AxisMask mask{false, false, false};
+  std::size_t pos = 0;
+  bool any = false;
+  while (pos <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', pos), text.size());
+    const std::string item = text.substr(pos, comma - pos);
+    int which = -1;
+    for (int k = 0; k < 3; ++k) {
+      if (item == names[k]) which = k;
+    }
+    if (which < 0) {
+      why = "'" + item + "' is not one of " + accepted;
+      return std::nullopt;
+    }
+    if (mask[which]) {
+      why = "'" + item + "' is given twice";
+      return std::nullopt;
+    }
+    mask[which] = any = true;
+    pos = comma + 1;
+  }
+  if (!any) {
+    why = std::string("give at least one of ") + accepted;
+    return std::nullopt;
+  }
+  return mask;
+}
+
 }  // namespace
+
+std::optional<AxisMask> parseInputSelection(const std::string& text, std::string& why) {
+  static const char* const names[3] = {"insert", "base", "template"};
+  return parseSelection(text, names, "insert, base, template", why);
+}
+
+std::optional<AxisMask> parseOutputSelection(const std::string& text, std::string& why) {
+  static const char* const names[3] = {"x", "y", "slope"};
+  return parseSelection(text, names, "x, y, slope", why);
+}
+
+bool isRedundancyName(const std::string& name) {
+  return name == "min-norm" || name == "min-effort" || name == "max-stretch";
+}
+
+bool hasLawConstraints(const ControllerSettings& s) {
+  return s.base_budget_mm > 0.0 || s.template_budget_mm > 0.0 || s.min_stretch > 0.0;
+}
+
+bool usesGeneralLaw(const ControllerSettings& s) {
+  const ControllerSettings defaults;
+  return s.inputs != defaults.inputs || s.outputs != defaults.outputs || hasLawConstraints(s);
+}
+
+bool needsStretchSensitivity(const ControllerSettings& s) {
+  return s.min_stretch > 0.0 || s.redundancy == "max-stretch";
+}
+
+bool setControllerField(ControllerSettings& s, const std::string& key, const std::string& text,
+                        std::string& why) {
+  const SettingField* f = controllerSettingField(key);
+  if (!f) {
+    why = "unknown controller setting";
+    return false;
+  }
+  auto number = [&](double& out) {
+    const std::optional<double> v = parseDecimal(text);
+    if (!v) why = "'" + text + "' is not a decimal number";
+    if (v) out = *v;
+    return v.has_value();
+  };
+  if (const auto* d = std::get_if<double S::*>(&f->member)) return number(s.**d);
+  if (const auto* i = std::get_if<int S::*>(&f->member)) {
+    const std::optional<int> v = parseInteger(text);
+    if (!v) {
+      why = "'" + text + "' is not an integer";
+      return false;
+    }
+    s.**i = *v;
+    return true;
+  }
+  if (const auto* b = std::get_if<bool S::*>(&f->member)) {
+    if (text != "true" && text != "false" && text != "1" && text != "0") {
+      why = "'" + text + "' is not true or false";
+      return false;
+    }
+    s.**b = text == "true" || text == "1";
+    return true;
+  }
+  if (const auto* v = std::get_if<Eigen::Vector3d S::*>(&f->member)) {
+    Eigen::Vector3d out;
+    std::size_t pos = 0;
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t comma = k < 2 ? text.find(',', pos) : text.size();
+      if (comma == std::string::npos || (k == 2 && text.find(',', pos) != std::string::npos)) {
+        why = "'" + text + "' is not three comma-separated numbers";
+        return false;
+      }
+      const std::optional<double> x = parseDecimal(text.substr(pos, comma - pos));
+      if (!x) {
+        why = "'" + text + "' is not three comma-separated numbers";
+        return false;
+      }
+      out[k] = *x;
+      pos = comma + 1;
+    }
+    s.**v = out;
+    return true;
+  }
+  if (const auto* u = std::get_if<std::uint64_t S::*>(&f->member)) {
+    const std::optional<unsigned long long> v = parseUnsigned64(text);
+    if (!v) {
+      why = "'" + text + "' is not a non-negative integer";
+      return false;
+    }
+    s.**u = *v;
+    return true;
+  }
+  s.*std::get<std::string S::*>(f->member) = text;
+  return true;
+}
 
 std::span<const SettingField> controllerSettingFields() { return kFields; }
 
@@ -96,6 +252,18 @@ std::optional<SettingsProblem> checkControllerSettings(const ControllerSettings&
   }
   if (!tipFilterKind(s.filter)) {
     return SettingsProblem{"filter", "unknown filter '" + s.filter + "' (accepted: none, kalman)"};
+  }
+  std::string why;
+  if (!parseInputSelection(s.inputs, why)) return SettingsProblem{"inputs", why};
+  if (!parseOutputSelection(s.outputs, why)) return SettingsProblem{"outputs", why};
+  if (!isRedundancyName(s.redundancy)) {
+    return SettingsProblem{"redundancy", "unknown redundancy resolution '" + s.redundancy +
+                                             "' (accepted: min-norm, min-effort, max-stretch)"};
+  }
+  if (needsStretchSensitivity(s) && !findControllerKind(s.kind)->model_based) {
+    return SettingsProblem{s.min_stretch > 0.0 ? "min_stretch" : "redundancy",
+                           "needs a mechanics-based controller (its model predicts the tissue "
+                           "stretch); '" + s.kind + "' has none"};
   }
   for (const SettingField& f : kFields) {
     bool bad = false;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -46,6 +47,26 @@ struct ControllerSettings {
   double process_noise_mm = 0.1;     ///< Kalman Q: error of the J·Δx prediction per step (x, y).
   double process_noise_slope = 0.005;  ///< ... and of the slope.
 
+  // Inputs and outputs of the controller's choosing (parseInputSelection / parseOutputSelection).
+  std::string inputs = "insert,base,template";  ///< The inputs it moves; the others stay put.
+  std::string outputs = "x,y,slope";            ///< The outputs it steers.
+  /// Weighted least squares when fewer inputs than outputs, and the QP's tracking norm:
+  /// weights on [x, y, slope]; all zero means the gains Kp.
+  Eigen::Vector3d output_weights = Eigen::Vector3d::Zero();
+  /// More inputs than outputs: "min-norm", "min-effort" (null-space pull of base and template
+  /// back to their start) or "max-stretch" (null-space push up the model's stretch gradient).
+  std::string redundancy = "min-norm";
+  double nullspace_gain = 0.2;     ///< min-effort: fraction of the lateral offset pulled back per step.
+  double stretch_ascent_mm = 0.2;  ///< max-stretch: null-space move per step along the stretch gradient.
+
+  // Constraints of the law (a small QP per step when any is set).
+  double base_budget_mm = 0.0;      ///< |y_base − y_base⁽⁰⁾| ≤ this; 0: no budget.
+  double template_budget_mm = 0.0;  ///< |y_template − y_template⁽⁰⁾| ≤ this; 0: no budget.
+  double min_stretch = 0.0;         ///< Predicted λ_min after each step ≥ this (model-based); 0: off.
+  /// With min_stretch: |Δy_base|, |Δy_template| per step ≤ this, where the stretch's
+  /// linearisation holds.
+  double stretch_trust_region_mm = 1.0;
+
   bool operator==(const ControllerSettings&) const = default;
 };
 
@@ -70,6 +91,30 @@ struct SettingField {
 
 /// The field with this key, or nullptr.
 [[nodiscard]] const SettingField* controllerSettingField(const std::string& key);
+
+/// Which of three axes a controller uses: inputs [x_base, y_base, y_template] or outputs
+/// [x_tip, y_tip, slope].
+using AxisMask = std::array<bool, 3>;
+/// "insert,base,template" in any order and any non-empty subset; nullopt with `why`.
+[[nodiscard]] std::optional<AxisMask> parseInputSelection(const std::string& text, std::string& why);
+/// "x,y,slope" likewise.
+[[nodiscard]] std::optional<AxisMask> parseOutputSelection(const std::string& text, std::string& why);
+/// The law's redundancy resolutions, for messages: "min-norm, min-effort, max-stretch".
+[[nodiscard]] bool isRedundancyName(const std::string& name);
+
+/// Any of the law's constraints (budgets, minimum stretch) is set: the step is a QP.
+[[nodiscard]] bool hasLawConstraints(const ControllerSettings& s);
+/// The settings need the general law: a subset of inputs or outputs, or constraints. The
+/// default (all three of each, no constraints) takes the paper's square path, bit for bit.
+[[nodiscard]] bool usesGeneralLaw(const ControllerSettings& s);
+/// The settings need the model's stretch sensitivity (min_stretch or max-stretch).
+[[nodiscard]] bool needsStretchSensitivity(const ControllerSettings& s);
+
+/// Sets the field `key` from text as the command line gives it ("0.5", "true", "1,1,0.1",
+/// "insert,template"). False with `why` (naming neither key nor file) if the key is unknown
+/// or the text does not parse; ranges are checked by checkControllerSettings.
+bool setControllerField(ControllerSettings& s, const std::string& key, const std::string& text,
+                        std::string& why);
 
 /// What is wrong with settings: the field's key and why.
 struct SettingsProblem {

@@ -21,6 +21,9 @@ struct StepRecord {
   Eigen::Vector3d dx_raw = Eigen::Vector3d::Zero();     ///< −J⁺Kp(y − y_d).
   Eigen::Vector3d dx_applied = Eigen::Vector3d::Zero(); ///< After regulation and bounds.
   bool damped = false, regulated = false, insertion_clipped = false, lateral_limited = false;
+  double ls_residual = 0.0;        ///< Least squares' residual (fewer inputs than outputs).
+  double predicted_stretch = 0.0;  ///< The model's λ_min predicted after the move (0: none).
+  bool base_budget_active = false, template_budget_active = false, stretch_active = false;
   Inputs inputs = Inputs::Zero();      ///< After the move.
   TipState y_after = TipState::Zero(); ///< The plant's true tip after the move.
   bool measured = false;               ///< The sensor saw the tip after the move.

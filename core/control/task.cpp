@@ -5,7 +5,8 @@ namespace needlelab {
 namespace {
 constexpr StopReason kStopReasons[] = {StopReason::kRunning, StopReason::kGoalReached,
                                        StopReason::kStepLimit, StopReason::kSolverFailure,
-                                       StopReason::kSafetyAbort, StopReason::kAtDepth};
+                                       StopReason::kSafetyAbort, StopReason::kAtDepth,
+                                       StopReason::kInfeasible};
 }  // namespace
 
 const char* taskName(Task t) { return t == Task::kPathFollowing ? "path" : "point"; }
@@ -24,6 +25,7 @@ const char* stopReasonName(StopReason r) {
     case StopReason::kSolverFailure: return "solver-failure";
     case StopReason::kSafetyAbort: return "safety-abort";
     case StopReason::kAtDepth: return "at-depth";
+    case StopReason::kInfeasible: return "infeasible";
   }
   return "?";
 }

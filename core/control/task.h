@@ -9,8 +9,17 @@ namespace needlelab {
 enum class Task { kPathFollowing, kPointStabilization };
 
 /// Why a run stopped (kRunning while it has not). kAtDepth: an open-loop insertion reached
-/// the target's depth without the tip within the goal tolerance.
-enum class StopReason { kRunning, kGoalReached, kStepLimit, kSolverFailure, kSafetyAbort, kAtDepth };
+/// the target's depth without the tip within the goal tolerance. kInfeasible: the law's
+/// constraints (budgets, minimum stretch) admit no step toward the target.
+enum class StopReason {
+  kRunning,
+  kGoalReached,
+  kStepLimit,
+  kSolverFailure,
+  kSafetyAbort,
+  kAtDepth,
+  kInfeasible
+};
 
 [[nodiscard]] const char* taskName(Task t);              ///< "path" or "point"
 [[nodiscard]] std::optional<Task> taskFromName(std::string_view name);

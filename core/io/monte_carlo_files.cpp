@@ -54,6 +54,13 @@ std::vector<std::string> splitCsv(const std::string& line) {
   return out;
 }
 
+/// The study's controller settings as [[key, value], ...].
+json settingsJson(const std::vector<std::pair<std::string, std::string>>& settings) {
+  json out = json::array();
+  for (const auto& [key, value] : settings) out.push_back({key, value});
+  return out;
+}
+
 /// The campaign part of a manifest: everything that defines the results.
 json campaignJson(const MonteCarloSpec& spec, const Phantom& phantom) {
   json tasks = json::array();
@@ -63,6 +70,7 @@ json campaignJson(const MonteCarloSpec& spec, const Phantom& phantom) {
   return {{"targets", targets},
           {"tasks", tasks},
           {"controllers", spec.study.controllers},
+          {"controller_settings", settingsJson(spec.study.settings)},
           {"samples", spec.samples},
           {"seed", spec.seed},
           {"vary", spec.vary},
@@ -288,6 +296,11 @@ int mergeShards(const std::vector<std::filesystem::path>& shards, const std::fil
   for (const auto& t : c["tasks"]) spec.study.tasks.push_back(*taskFromName(t.get<std::string>()));
   spec.study.controllers = c["controllers"].get<std::vector<std::string>>();
   spec.study.target_ids = c["targets"].get<std::vector<int>>();
+  if (c.contains("controller_settings")) {
+    for (const auto& kv : c["controller_settings"]) {
+      spec.study.settings.emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<std::string>());
+    }
+  }
   spec.samples = c["samples"].get<int>();
   spec.seed = c["seed"].get<std::uint64_t>();
   spec.vary = c["vary"].get<std::string>();

@@ -48,6 +48,11 @@ json stepJson(const StepRecord& st) {
             {"regulated", st.regulated},
             {"insertion_clipped", st.insertion_clipped},
             {"lateral_limited", st.lateral_limited},
+            {"ls_residual", st.ls_residual},
+            {"predicted_stretch", st.predicted_stretch},
+            {"base_budget_active", st.base_budget_active},
+            {"template_budget_active", st.template_budget_active},
+            {"stretch_active", st.stretch_active},
             {"inputs", vec3(st.inputs)},
             {"y_after", vec3(st.y_after)},
             {"measured", st.measured},
@@ -107,7 +112,8 @@ class SessionReader {
     if (!r) {
       f_.fail(Fields::join(path, "stop"),
               "unknown stop reason \"" + s +
-                  "\" (expected running, goal, step-limit, solver-failure or safety-abort)");
+                  "\" (expected running, goal, step-limit, solver-failure, safety-abort, "
+                  "at-depth or infeasible)");
     }
     return *r;
   }
@@ -123,7 +129,8 @@ class SessionReader {
     f_.onlyKeys(j, path,
                 {"step", "y", "y_true", "y_desired", "error", "jacobian", "condition", "dx_raw",
                  "dx_applied", "damped", "regulated", "insertion_clipped", "lateral_limited",
-                 "inputs", "y_after", "measured", "y_meas", "y_est", "filter_gain",
+                 "ls_residual", "predicted_stretch", "base_budget_active",
+                 "template_budget_active", "stretch_active", "inputs", "y_after", "measured", "y_meas", "y_est", "filter_gain",
                  "filter_covariance", "err_mm", "min_stretch", "newton_iterations", "stop",
                  "message"});
     StepRecord st;
@@ -140,6 +147,12 @@ class SessionReader {
     st.regulated = f_.boolean(j, path, "regulated", false);
     st.insertion_clipped = f_.boolean(j, path, "insertion_clipped", false);
     st.lateral_limited = f_.boolean(j, path, "lateral_limited", false);
+    // Written since the constrained law came (absent: an unconstrained step).
+    st.ls_residual = f_.number(j, path, "ls_residual", 0.0);
+    st.predicted_stretch = f_.number(j, path, "predicted_stretch", 0.0);
+    st.base_budget_active = f_.boolean(j, path, "base_budget_active", false);
+    st.template_budget_active = f_.boolean(j, path, "template_budget_active", false);
+    st.stretch_active = f_.boolean(j, path, "stretch_active", false);
     st.inputs = vec(j, path, "inputs");
     st.y_after = vec(j, path, "y_after");
     st.measured = f_.boolean(j, path, "measured", true);

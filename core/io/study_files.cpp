@@ -142,7 +142,13 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
   if (with_estimates) s << "measured,x_meas_mm,y_meas_mm,k_meas,x_est_mm,y_est_mm,k_est,";
   s << "x_d_mm,y_d_mm,k_d,x_base_mm,y_base_mm,y_template_mm,"
        "err_mm,dx_base_mm,dy_base_mm,dy_template_mm,jacobian_condition,damped,regulated,"
-       "insertion_clipped,lateral_limited,min_stretch,stop\n";
+       "insertion_clipped,lateral_limited,min_stretch,";
+  // The general law's columns only for runs that use it: the paper's runs keep their format.
+  const bool with_law = usesGeneralLaw(r.settings);
+  if (with_law) {
+    s << "ls_residual,predicted_stretch,base_budget_active,template_budget_active,stretch_active,";
+  }
+  s << "stop\n";
   // Row 0 is the start configuration; row n + 1 is the state after step n.
   const TipState y0 = r.history.empty() ? TipState::Zero() : r.history.front().y_true;
   s << 0 << ',' << y0[0] << ',' << y0[1] << ',' << y0[2] << ',';
@@ -151,7 +157,8 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
     s << ",,,," << e0[0] << ',' << e0[1] << ',' << e0[2] << ',';
   }
   s << ",,," << r.initial_inputs[0] << ',' << r.initial_inputs[1] << ',' << r.initial_inputs[2] << ','
-    << std::hypot(y0[0] - r.plan.goal[0], y0[1] - r.plan.goal[1]) << ",,,,,,,,,1,running\n";
+    << std::hypot(y0[0] - r.plan.goal[0], y0[1] - r.plan.goal[1]) << ",,,,,,,,,1,"
+    << (with_law ? ",,,,," : "") << "running\n";
   for (const StepRecord& st : r.history) {
     s << st.step + 1 << ',' << st.y_after[0] << ',' << st.y_after[1] << ',' << st.y_after[2] << ',';
     if (with_estimates) {
@@ -167,8 +174,12 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
       << st.inputs[0] << ',' << st.inputs[1] << ',' << st.inputs[2] << ',' << st.err_mm << ','
       << st.dx_applied[0] << ',' << st.dx_applied[1] << ',' << st.dx_applied[2] << ','
       << st.condition << ',' << st.damped << ',' << st.regulated << ',' << st.insertion_clipped
-      << ',' << st.lateral_limited << ',' << st.min_stretch << ',' << stopReasonName(st.stop)
-      << '\n';
+      << ',' << st.lateral_limited << ',' << st.min_stretch << ',';
+    if (with_law) {
+      s << st.ls_residual << ',' << st.predicted_stretch << ',' << st.base_budget_active << ','
+        << st.template_budget_active << ',' << st.stretch_active << ',';
+    }
+    s << stopReasonName(st.stop) << '\n';
   }
   return s.str();
 }

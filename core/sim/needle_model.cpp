@@ -610,8 +610,28 @@ void NeedleModel::addTissueInsertionDerivative(const SimState& state,
 }
 
 bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matrix3d& jacobian,
-                              double insertion_scale_mm) const {
+                              double insertion_scale_mm, StretchSensitivity* stretch) const {
   const int n = dofCount();
+  // The most compressed point, for the stretch sensitivity: dλ/dv there (0 if clamped).
+  int stretch_element = 0;
+  double stretch_xi = 0.0, dlambda_dv = 0.0;
+  if (stretch) {
+    *stretch = StretchSensitivity{};
+    const TissueParams& tissue = scene_.tissue;
+    forEachTissuePoint(state, state.inputs[0], [&](int e, double xi, double, double x, double r, int li) {
+      const double c = hermiteShape(xi, h_).dot(state.dofs.segment<4>(2 * e)) - r;
+      const double t = tissue.layers[li].t_ref_mm;
+      const double raw = 1.0 - std::abs(c) / t;
+      const double lambda = std::max(tissue.lambda_min, raw);
+      if (lambda < stretch->min_stretch) {
+        stretch->min_stretch = lambda;
+        stretch->x_mm = x;
+        stretch_element = e;
+        stretch_xi = xi;
+        dlambda_dv = raw > tissue.lambda_min ? -std::copysign(1.0, c) / t : 0.0;
+      }
+    });
+  }
   // Tangent at the current equilibrium, base dofs eliminated; column 0 of K (the coupling
   // of v_0 to the free dofs) is kept for the y_base column.
   residualAndTangent(state, ws.residual, &ws.tangent);
@@ -643,6 +663,8 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matri
   // Solves K·δd − g·δF = rhs, gᵀδd = e_c (rhs in ws.rhs, with its base rows zero) and
   // writes the tip rows of δd into column `col`, after adding the prescribed base motion.
   const int tip_v = 2 * elements_;
+  // Solves for δd and, with col ≥ 0, writes its tip rows into J's column col; returns the
+  // stretch's implicit derivative dλ/dv·N·δd at the most compressed point.
   auto column = [&](double e_c, double base_dv, int col) {
     ws.rhs[0] = 0.0;
     ws.rhs[1] = 0.0;
@@ -652,45 +674,73 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matri
       ws.rhs += df * b;
     }
     ws.rhs[0] = base_dv;
-    jacobian(1, col) = ws.rhs[tip_v];
-    jacobian(2, col) = ws.rhs[tip_v + 1];
+    if (col >= 0) {
+      jacobian(1, col) = ws.rhs[tip_v];
+      jacobian(2, col) = ws.rhs[tip_v + 1];
+    }
+    return stretch ? dlambda_dv * hermiteShape(stretch_xi, h_).dot(ws.rhs.segment<4>(2 * stretch_element))
+                   : 0.0;
   };
 
   // y_base: the base dof v_0 moves by 1; its coupling goes to the right-hand side.
   ws.rhs.setZero();
   for (int i = 1; i <= 3 && i < n; ++i) ws.rhs[i] = -k_base_col[i];
-  column(constrained ? -g[0] * (et == 0) : 0.0, 1.0, 1);
+  const double dlambda_base = column(constrained ? -g[0] * (et == 0) : 0.0, 1.0, 1);
   // y_template: only the constraint's right-hand side changes.
   ws.rhs.setZero();
-  column(constrained ? 1.0 : 0.0, 0.0, 2);
+  const double dlambda_template = column(constrained ? 1.0 : 0.0, 0.0, 2);
 
-  // x_base: the tissue's ∂R/∂x_base (rest path frozen), then the template's terms.
-  ws.rhs.setZero();
-  if (insertion_scale_mm > 0.0) {
-    // The secant [R(x_base + ε) − R(x_base − ε)] / 2ε of the tissue's nodal forces.
-    const double x_base = state.inputs[0];
-    ws.residual.setZero();
-    addTissueAt(state, x_base + insertion_scale_mm, ws.rhs, nullptr);
-    addTissueAt(state, x_base - insertion_scale_mm, ws.residual, nullptr);
-    ws.rhs -= ws.residual;
-    ws.rhs *= -0.5 / insertion_scale_mm;
-  } else {
-    addTissueInsertionDerivative(state, ws.rhs);
-    ws.rhs = -ws.rhs;
-  }
-  double e_c = 0.0;
-  if (constrained) {
-    // ∂g/∂x_base = −g' (s_T = x_T − x_base): the force term and the constraint both move.
-    const Eigen::Vector4d g_slope_free = et == 0 ? Eigen::Vector4d(0, 0, g_slope[2], g_slope[3])
-                                                 : g_slope;
-    ws.rhs.segment<4>(2 * et) -= state.template_force_n * g_slope_free;
-    e_c = g_slope.dot(state.dofs.segment<4>(2 * et));
-  }
-  column(e_c, 0.0, 0);
+  // x_base: the tissue's ∂R/∂x_base (rest path frozen), then the template's terms; the
+  // tissue part as the secant over ±scale, or the point derivative for scale 0.
+  const double x_base = state.inputs[0];
+  auto insertion = [&](double scale) {
+    ws.rhs.setZero();
+    if (scale > 0.0) {
+      // The secant [R(x_base + ε) − R(x_base − ε)] / 2ε of the tissue's nodal forces.
+      ws.residual.setZero();
+      addTissueAt(state, x_base + scale, ws.rhs, nullptr);
+      addTissueAt(state, x_base - scale, ws.residual, nullptr);
+      ws.rhs -= ws.residual;
+      ws.rhs *= -0.5 / scale;
+    } else {
+      addTissueInsertionDerivative(state, ws.rhs);
+      ws.rhs = -ws.rhs;
+    }
+    double e_c = 0.0;
+    if (constrained) {
+      // ∂g/∂x_base = −g' (s_T = x_T − x_base): the force term and the constraint both move.
+      const Eigen::Vector4d g_slope_free = et == 0 ? Eigen::Vector4d(0, 0, g_slope[2], g_slope[3])
+                                                   : g_slope;
+      ws.rhs.segment<4>(2 * et) -= state.template_force_n * g_slope_free;
+      e_c = g_slope.dot(state.dofs.segment<4>(2 * et));
+    }
+    return e_c;
+  };
+  double dlambda_insert = column(insertion(insertion_scale_mm), 0.0, 0);
 
   // x_tip = x_base + L exactly.
   jacobian.row(0) << 1.0, 0.0, 0.0;
+
+  if (stretch) {
+    // The insertion over the wide secant (kStretchSecantMm): the equilibrium's response to
+    // the tissue forces' secant, plus the needle sliding through the tissue with its shape
+    // frozen.
+    const double h = kStretchSecantMm;
+    dlambda_insert = column(insertion(h), 0.0, -1);
+    dlambda_insert += (minStretchAt(state, x_base + h) - minStretchAt(state, x_base - h)) / (2.0 * h);
+    stretch->gradient = Eigen::Vector3d(dlambda_insert, dlambda_base, dlambda_template);
+  }
   return true;
+}
+
+double NeedleModel::minStretchAt(const SimState& state, double x_base_mm) const {
+  const TissueParams& tissue = scene_.tissue;
+  double out = 1.0;
+  forEachTissuePoint(state, x_base_mm, [&](int e, double xi, double, double, double r, int li) {
+    const double c = hermiteShape(xi, h_).dot(state.dofs.segment<4>(2 * e)) - r;
+    out = std::min(out, std::max(tissue.lambda_min, 1.0 - std::abs(c) / tissue.layers[li].t_ref_mm));
+  });
+  return out;
 }
 
 TipState NeedleModel::tip(const SimState& state) const {

@@ -75,6 +75,16 @@ struct StretchSummary {
   bool over_compressed = false;  ///< min_stretch < λ_warn.
 };
 
+/// The minimum tissue stretch of an equilibrium and its linearisation in the inputs,
+///   λ_min(u + δu) ≈ min_stretch + gradient·δu,
+/// taken at the most compressed quadrature point (λ_min is a minimum over points, so the
+/// linearisation holds while that point stays the most compressed).
+struct StretchSensitivity {
+  double min_stretch = 1.0;
+  double x_mm = 0.0;                                   ///< Where the minimum is.
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();  ///< ∂λ_min/∂[x_base, y_base, y_template], 1/mm.
+};
+
 /// Needle shape sampled at the nodes, with the tissue quantities there.
 struct NeedleShape {
   std::vector<double> x_mm, y_mm, slope, rest_y_mm, force_n_per_mm, stretch;
@@ -124,6 +134,9 @@ class NeedleModel {
   [[nodiscard]] double curvatureAt(const SimState& state, double s_mm) const;
   [[nodiscard]] NeedleShape shape(const SimState& state) const;
   [[nodiscard]] StretchSummary stretchSummary(const SimState& state) const;
+  /// The minimum stretch with the needle's base at x_base and its dofs and the rest path
+  /// as they are in `state` (the needle slid through the tissue without deforming).
+  [[nodiscard]] double minStretchAt(const SimState& state, double x_base_mm) const;
   [[nodiscard]] Reactions reactions(const SimState& state, Workspace& ws) const;
 
   /// Residual R(d) − f_supports and tangent of the current state (for tests of the tangent).
@@ -155,8 +168,20 @@ class NeedleModel {
   /// their fd_epsilon_mm, so that "-exact" and central differences steer alike.
   /// `state` must be an equilibrium of this model. Returns false (J untouched) if the
   /// tangent is not positive definite.
+  ///
+  /// With `stretch`, the same factorisation also gives the minimum stretch's sensitivity:
+  /// at the most compressed point, λ = 1 − |c|/t_ref and c = v − r, so
+  ///   ∂λ/∂u = −sign(c)/t_ref · N(ξ)·∂d/∂u   (0 where λ is clamped at λ_min),
+  /// plus, for x_base, the change of λ_min as the needle slides through the tissue with its
+  /// dofs frozen, as the secant over ±kStretchSecantMm. That secant is wide on purpose:
+  /// λ_min is a minimum over quadrature points, and as element ends slide past a fixed
+  /// boundary (the skin, a layer interface) the point derivative swings by orders of
+  /// magnitude within hundredths of a millimetre (−0.4 /mm at ±1e-3 mm, −0.0001 /mm at
+  /// ±0.5 mm, just inside the skin); a controller stepping 1 mm needs the latter.
   bool tipJacobian(const SimState& state, Workspace& ws, Eigen::Matrix3d& jacobian,
-                   double insertion_scale_mm = 0.0) const;
+                   double insertion_scale_mm = 0.0, StretchSensitivity* stretch = nullptr) const;
+  /// The half-width of the stretch's sliding secant: half the default insertion step.
+  static constexpr double kStretchSecantMm = 0.5;
 
   /// Is the template constraint active in this configuration, and where on the needle.
   [[nodiscard]] bool templateActive(const Inputs& inputs, double* s_mm = nullptr) const;

@@ -105,7 +105,7 @@ MonteCarloResult runMonteCarlo(const Phantom& phantom, const MonteCarloSpec& spe
   // Every target × task × controller × sample, each into its own slot.
   std::vector<ControllerSettings> settings(n_ctrl);
   for (int c = 0; c < n_ctrl; ++c) {
-    settings[c] = controllerByName(spec.study.controllers[c]);
+    settings[c] = studyControllerSettings(spec.study, spec.study.controllers[c]);
     settings[c].sensor = spec.sensor;
     settings[c].filter = spec.filter;
   }

@@ -27,6 +27,7 @@ RunResult runResultOf(const ControlRun& run, std::string controller) {
   r.plan = run.plan();
   r.task = run.task();
   r.controller = std::move(controller);
+  r.settings = run.settings();
   r.stop = run.stopReason();
   r.history = run.history();
   r.initial_inputs = run.initialInputs();
@@ -38,6 +39,20 @@ RunResult runResultOf(const ControlRun& run, std::string controller) {
   return r;
 }
 
+ControllerSettings studyControllerSettings(const StudySpec& spec, const std::string& name) {
+  ControllerSettings s = controllerByName(name);
+  for (const auto& [key, text] : spec.settings) {
+    std::string why;
+    if (!setControllerField(s, key, text, why)) {
+      throw std::invalid_argument("controller setting " + key + ": " + why);
+    }
+  }
+  if (const std::optional<SettingsProblem> p = checkControllerSettings(s)) {
+    throw std::invalid_argument("controller " + name + ": " + p->key + ": " + p->what);
+  }
+  return s;
+}
+
 void validateStudySpec(const Phantom& phantom, const StudySpec& spec) {
   for (int id : spec.target_ids) {
     if (!phantom.findTarget(id)) {
@@ -47,7 +62,7 @@ void validateStudySpec(const Phantom& phantom, const StudySpec& spec) {
                                   phantom.name + "' (its targets: " + ids + ")");
     }
   }
-  for (const std::string& c : spec.controllers) (void)controllerByName(c);
+  for (const std::string& c : spec.controllers) (void)studyControllerSettings(spec, c);
   if (spec.tasks.empty()) throw std::invalid_argument("no task selected");
   if (spec.controllers.empty()) throw std::invalid_argument("no controller selected");
   if (phantom.targets.empty() && spec.target_ids.empty()) {
@@ -79,13 +94,15 @@ std::vector<RunResult> runStudy(const Phantom& phantom, const StudySpec& spec,
   if (!error.empty()) throw std::runtime_error(error);
 
   // Phase 2: every target × task × controller.
+  std::vector<ControllerSettings> settings;
+  for (const std::string& c : spec.controllers) settings.push_back(studyControllerSettings(spec, c));
   std::vector<RunResult> results(n_runs);
   std::vector<char> finished(n_runs, 0);
   error = parallelFor(n_runs, spec.jobs, [&](int k) {
     const int t = k / (n_tasks * n_ctrl);
     const int task = (k / n_ctrl) % n_tasks;
     const int c = k % n_ctrl;
-    ControlRun run(plant, plans[t], spec.tasks[task], controllerByName(spec.controllers[c]));
+    ControlRun run(plant, plans[t], spec.tasks[task], settings[c]);
     run.runToEnd();
     results[k] = runResultOf(run, spec.controllers[c]);
     finished[k] = 1;

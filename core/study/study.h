@@ -3,6 +3,7 @@
 #include <atomic>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "control/control_run.h"
@@ -16,13 +17,21 @@ struct StudySpec {
   std::vector<Task> tasks = {Task::kPathFollowing, Task::kPointStabilization};
   std::vector<std::string> controllers = {"data", "data-raw", "mech+50", "mech-50"};
   int jobs = 0;                           ///< Worker threads; 0: the number of cores.
+  /// Controller settings applied to every controller after its name's, in order, as
+  /// (key, text) for setControllerField: {"inputs", "insert,template"}, {"min_stretch", "0.95"}.
+  std::vector<std::pair<std::string, std::string>> settings;
 };
+
+/// The settings of controller `name` in this study: controllerByName(name) with the spec's
+/// settings applied. Throws std::invalid_argument naming the bad name, key or value.
+[[nodiscard]] ControllerSettings studyControllerSettings(const StudySpec& spec, const std::string& name);
 
 /// The outcome of one run.
 struct RunResult {
   TargetPlan plan;
   Task task = Task::kPathFollowing;
   std::string controller;
+  ControllerSettings settings;  ///< Those the run used.
   StopReason stop = StopReason::kRunning;
   std::string message;
   int steps = 0;

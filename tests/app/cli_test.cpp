@@ -272,5 +272,49 @@ TEST(Cli, CampaignOptionsAreCheckedAndNamed) {
   EXPECT_FALSE(std::filesystem::exists("/tmp/needlelab_never_mc"));
 }
 
+TEST(Cli, LawOptionsAreCheckedAndNamed) {
+  for (const auto& [args, what] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--inputs", "insert,elbow"}, "--inputs: 'elbow' is not one of insert, base, template"},
+           {{"--outputs", ""}, "--outputs: "},
+           {{"--redundancy", "max-effort"}, "--redundancy: unknown redundancy resolution"},
+           {{"--template-budget", "-1"}, "--template-budget: -1 is outside [0, 500] mm"},
+           {{"--base-budget", "wide"}, "--base-budget: 'wide' is not a decimal number"},
+           {{"--min-stretch", "0.95"}, "--min-stretch: controller data: min_stretch: needs a mechanics-based"},
+           {{"--min-stretch", "1.5", "--controllers", "mech"}, "--min-stretch: controller mech: min_stretch: 1.5 is outside"},
+           {{"--set", "no_such=1"}, "--set no_such: unknown controller setting"},
+           {{"--set", "nullspace_gain"}, "--set: 'nullspace_gain' is not KEY=VALUE"}}) {
+    std::vector<std::string> full = {"study", "--out", "/tmp/needlelab_never_law"};
+    full.insert(full.end(), args.begin(), args.end());
+    const CliRun r = cli(full);
+    EXPECT_EQ(r.status, cli::kExitUsage) << what;
+    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists("/tmp/needlelab_never_law"));
+}
+
+TEST(Cli, LawOptionsReachTheRuns) {
+  const std::string dir = "/tmp/needlelab_cli_law";
+  std::filesystem::remove_all(dir);
+  const CliRun r = cli({"study", "--out", dir, "--targets", "9", "--tasks", "point", "--controllers",
+                        "data-raw", "--template-budget", "10", "--inputs", "insert,base,template",
+                        "--quiet"});
+  ASSERT_EQ(r.status, cli::kExitOk) << r.err;
+  std::ifstream f(dir + "/runs/9_point_data-raw.csv");
+  std::string header, line, last;
+  std::getline(f, header);
+  EXPECT_NE(header.find("template_budget_active"), std::string::npos);
+  double worst = 0.0;
+  const std::size_t col = 9;  // y_template_mm
+  while (std::getline(f, line)) {
+    std::stringstream cells(line);
+    std::string cell;
+    for (std::size_t i = 0; i <= col && std::getline(cells, cell, ','); ++i) {}
+    if (line.rfind("0,", 0) != 0) worst = std::max(worst, std::abs(std::stod(cell) + 1.0245854));
+  }
+  EXPECT_LE(worst, 10.0 + 1e-6);  // y_template⁽⁰⁾ = y_entry = −1.0245854 mm for target 9
+  EXPECT_GT(worst, 9.9);           // and the budget bound (unconstrained: 20 mm)
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace needlelab

@@ -15,25 +15,49 @@ const Phantom& prostatePhantom() {
   return p;
 }
 
-// One control step of a mechanics-based (+50 %) controller on target 9's path following,
-// model Jacobian plus plant move, measured over the whole run and restarted when it ends.
-void mechanicsStep(benchmark::State& st, const char* controller) {
+// One control step of a mechanics-based (+50 %) controller on target 9, model Jacobian plus
+// plant move, measured over the whole run and restarted when it ends. `constrained`: the
+// law's QP with a minimum stretch of 0.95 and budgets of 10 mm (template) and 25 mm (base),
+// the model's stretch sensitivity computed at every step.
+void mechanicsStep(benchmark::State& st, const char* controller, Task task = Task::kPathFollowing,
+                   bool constrained = false) {
   const NeedleModel plant(prostatePhantom().scene);
   const TargetPlan plan = planTarget(plant, *prostatePhantom().findTarget(9));
-  ControlRun run(plant, plan, Task::kPathFollowing, controllerByName(controller));
+  ControllerSettings s = controllerByName(controller);
+  if (constrained) {
+    s.min_stretch = 0.95;
+    s.template_budget_mm = 10.0;
+    s.base_budget_mm = 25.0;
+  }
+  ControlRun run(plant, plan, task, s);
+  long qp_steps = 0, steps = 0;
   for (auto _ : st) {
     if (run.finished()) {
       st.PauseTiming();
       run.reset();
       st.ResumeTiming();
     }
-    benchmark::DoNotOptimize(run.step().err_mm);
+    const StepRecord& r = run.step();
+    benchmark::DoNotOptimize(r.err_mm);
+    qp_steps += r.stretch_active || r.template_budget_active || r.base_budget_active;
+    ++steps;
   }
+  st.counters["binding"] = steps > 0 ? static_cast<double>(qp_steps) / steps : 0.0;
 }
 void BM_MechanicsStepCentralDifference(benchmark::State& st) { mechanicsStep(st, "mech+50"); }
 void BM_MechanicsStepExactJacobian(benchmark::State& st) { mechanicsStep(st, "mech+50-exact"); }
 BENCHMARK(BM_MechanicsStepCentralDifference)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MechanicsStepExactJacobian)->Unit(benchmark::kMicrosecond);
+// The constrained step against the unconstrained one (goal ≤ 1.5×), on point stabilisation,
+// where the stretch limit binds in most steps.
+void BM_MechanicsStepExactJacobianPoint(benchmark::State& st) {
+  mechanicsStep(st, "mech+50-exact", Task::kPointStabilization);
+}
+void BM_MechanicsStepExactJacobianPointConstrained(benchmark::State& st) {
+  mechanicsStep(st, "mech+50-exact", Task::kPointStabilization, true);
+}
+BENCHMARK(BM_MechanicsStepExactJacobianPoint)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MechanicsStepExactJacobianPointConstrained)->Unit(benchmark::kMicrosecond);
 
 // The Jacobian alone, at target 9's depth.
 void BM_ModelJacobianAt69mm(benchmark::State& st, const char* controller) {

@@ -23,9 +23,9 @@ static_assert(fieldCount<Scene>() == 5, "Scene changed: update the fixture and t
 static_assert(fieldCount<Target>() == 6, "Target changed: update the fixture and the phantom file");
 static_assert(fieldCount<Organ>() == 2, "Organ changed: update the fixture and the phantom file");
 static_assert(fieldCount<Phantom>() == 5, "Phantom changed: update the fixture and the phantom file");
-static_assert(fieldCount<ControllerSettings>() == 21,
+static_assert(fieldCount<ControllerSettings>() == 31,
               "ControllerSettings changed: add the field to controllerSettingFields() and the fixture");
-static_assert(fieldCount<StepRecord>() == 25, "StepRecord changed: update the fixture and the session file");
+static_assert(fieldCount<StepRecord>() == 30, "StepRecord changed: update the fixture and the session file");
 static_assert(fieldCount<RunTrace>() == 8, "RunTrace changed: update the fixture and the session file");
 static_assert(fieldCount<Session>() == 5, "Session changed: update the fixture and the session file");
 static_assert(fieldCount<Measurement>() == 9, "Measurement changed: update the fixture and the CSV format");
@@ -80,6 +80,16 @@ inline ControllerSettings everyFieldSettings() {
   c.filter = "kalman";
   c.process_noise_mm = 0.07;
   c.process_noise_slope = 0.003;
+  c.inputs = "template,insert";
+  c.outputs = "y,x";
+  c.output_weights = Eigen::Vector3d(0.25, 2.0, 0.0);
+  c.redundancy = "max-stretch";
+  c.nullspace_gain = 0.35;
+  c.stretch_ascent_mm = 0.15;
+  c.base_budget_mm = 12.5;
+  c.template_budget_mm = 7.5;
+  c.min_stretch = 0.9;
+  c.stretch_trust_region_mm = 0.5;
   return c;
 }
 
@@ -96,6 +106,9 @@ inline StepRecord everyFieldStep(int n) {
   r.dx_raw = Eigen::Vector3d(1.5, -0.2, 0.3);
   r.dx_applied = Eigen::Vector3d(1.0, -0.1, 0.15);
   r.damped = r.regulated = r.insertion_clipped = r.lateral_limited = true;
+  r.ls_residual = 0.0125;
+  r.predicted_stretch = 0.91;
+  r.base_budget_active = r.template_budget_active = r.stretch_active = true;
   r.inputs = Inputs(-168.0 + n, -0.4, -0.25);
   r.y_after = TipState(2.0 + n, -0.31, -0.021);
   r.measured = n % 2 == 0;  // false is the non-default of a step that saw the tip

@@ -34,7 +34,16 @@ bool shownAsField(const SettingField& f) {
 bool dataOnly(const std::string& k) {
   return k == "regulation_bound_mm" || k == "probe_step_mm" || k == "broyden_min_step_mm";
 }
-bool modelOnly(const std::string& k) { return k == "model_modulus_scale" || k == "fd_epsilon_mm"; }
+bool modelOnly(const std::string& k) {
+  return k == "model_modulus_scale" || k == "fd_epsilon_mm" || k == "min_stretch" ||
+         k == "stretch_ascent_mm" || k == "stretch_trust_region_mm";
+}
+/// The law's inputs, outputs, redundancy and constraints: a section of their own.
+bool lawOption(const std::string& k) {
+  return k == "inputs" || k == "outputs" || k == "output_weights" || k == "redundancy" ||
+         k == "nullspace_gain" || k == "stretch_ascent_mm" || k == "base_budget_mm" ||
+         k == "template_budget_mm" || k == "min_stretch" || k == "stretch_trust_region_mm";
+}
 /// Settings most users keep: behind "More settings".
 bool advanced(const std::string& k) {
   return k == "probe_step_mm" || k == "broyden_min_step_mm" || k == "fd_epsilon_mm" ||
@@ -46,6 +55,9 @@ bool advanced(const std::string& k) {
 QStringList choicesOf(const std::string& key) {
   if (key == "sensor") return {"ideal", "gaussian:0.5", "gaussian:1", "ultrasound:1.2:0.1", "fbg:0.0005"};
   if (key == "filter") return {"none", "kalman"};
+  if (key == "inputs") return {"insert,base,template", "insert,template", "insert,base", "base,template"};
+  if (key == "outputs") return {"x,y,slope", "x,y", "y,slope", "x,slope"};
+  if (key == "redundancy") return {"min-norm", "min-effort", "max-stretch"};
   return {};
 }
 
@@ -97,20 +109,37 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   auto* more_form = new QFormLayout(more);
   more_form->setContentsMargins(0, 0, 0, 0);
   more->setVisible(false);
+  auto* law_button = new QToolButton;
+  law_button->setText("Inputs, outputs and constraints");
+  law_button->setToolTip("Which inputs and outputs the controller uses, how it resolves "
+                         "redundancy, budgets for base and template, a minimum tissue stretch");
+  law_button->setCheckable(true);
+  law_button->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  law_button->setArrowType(Qt::RightArrow);
+  auto* law = new QWidget;
+  auto* law_form = new QFormLayout(law);
+  law_form->setContentsMargins(0, 0, 0, 0);
+  law->setVisible(false);
   for (const SettingField& f : controllerSettingFields()) {
     if (!shownAsField(f)) continue;
-    addField(f, advanced(f.key) ? more : this);
+    addField(f, this);
     QWidget* editor = editors_.count(f.key) ? editors_.at(f.key) : editors_.at(std::string(f.key) + "[0]")->parentWidget();
     auto* label = new QLabel(f.label);
     label->setToolTip(tooltip(f));
-    (advanced(f.key) ? more_form : form)->addRow(label, editor);
+    (lawOption(f.key) ? law_form : advanced(f.key) ? more_form : form)->addRow(label, editor);
   }
   form->addRow(more_button);
   outer->addWidget(more);
-  connect(more_button, &QToolButton::toggled, this, [more, more_button](bool open) {
-    more->setVisible(open);
-    more_button->setArrowType(open ? Qt::DownArrow : Qt::RightArrow);
-  });
+  auto* law_row = new QFormLayout;
+  law_row->addRow(law_button);
+  outer->addLayout(law_row);
+  outer->addWidget(law);
+  for (auto [button, section] : {std::pair{more_button, more}, std::pair{law_button, law}}) {
+    connect(button, &QToolButton::toggled, this, [section, button](bool open) {
+      section->setVisible(open);
+      button->setArrowType(open ? Qt::DownArrow : Qt::RightArrow);
+    });
+  }
 
   speed_ = new QSpinBox;
   speed_->setRange(0, 2000);
@@ -169,7 +198,7 @@ void ControllerPanel::addField(const SettingField& f, QWidget*) {
       spin->setDecimals(3);
       spin->setSingleStep(0.05);
       spin->setKeyboardTracking(false);
-      spin->setToolTip(QString("%1: gain on the tip's %2").arg(f.label, names[i]));
+      spin->setToolTip(QString("%1, the tip's %2\n%3").arg(f.label, names[i], f.help));
       h->addWidget(spin);
       editors_[key + "[" + std::to_string(i) + "]"] = spin;
       connect(spin, &QDoubleSpinBox::valueChanged, this, [this, what] { commit(what); });
@@ -191,7 +220,7 @@ void ControllerPanel::addField(const SettingField& f, QWidget*) {
   } else if (std::holds_alternative<std::string S::*>(f.member)) {
     auto* combo = new QComboBox;
     combo->addItems(choicesOf(key));
-    combo->setEditable(key == "sensor");
+    combo->setEditable(key == "sensor" || key == "inputs" || key == "outputs");
     if (combo->isEditable()) {
       connect(combo->lineEdit(), &QLineEdit::editingFinished, this, [this, what] { commit(what); });
       connect(combo, &QComboBox::activated, this, [this, what] { commit(what); });

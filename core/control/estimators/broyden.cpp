@@ -30,6 +30,7 @@ bool BroydenEstimator::reset(Plant& plant, const MeasureTip& measure, bool& move
     return false;
   }
   for (int c = 0; c < 3; ++c) {
+    if (!inputs_[c]) continue;
     Inputs u = start;
     u[c] += probe_mm_;
     const SolveReport there = plant.moveTo(u);

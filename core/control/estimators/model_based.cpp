@@ -2,11 +2,25 @@
 
 namespace needlelab {
 
+void ModelBasedEstimator::sensedStretch(const Plant& plant) {
+  // λ_min is geometric (1 − |v − r|/t_ref): from the needle's shape as the plant has it; the
+  // model supplies only its change with the inputs.
+  const StretchSummary now = model_.stretchSummary(plant.state());
+  stretch_.min_stretch = now.min_stretch;
+  stretch_.x_mm = now.x_mm;
+}
+
 bool CentralDifferenceEstimator::jacobian(const Plant& plant, Eigen::Matrix3d& j,
                                           std::string& why) {
   // Central differences of the model around the plant's state, rest path frozen.
   const Inputs& u = plant.inputs();
+  double lambda[2] = {1.0, 1.0};
   for (int c = 0; c < 3; ++c) {
+    if (!inputs_[c]) {
+      j.col(c).setZero();
+      stretch_.gradient[c] = 0.0;
+      continue;
+    }
     for (int side = 0; side < 2; ++side) {
       SimState& s = probe_[side];
       s = plant.state();
@@ -17,9 +31,30 @@ bool CentralDifferenceEstimator::jacobian(const Plant& plant, Eigen::Matrix3d& j
         why = "model probe failed: " + r.message;
         return false;
       }
+      if (want_stretch_) lambda[side] = model_.stretchSummary(s).min_stretch;
     }
     j.col(c) = (model_.tip(probe_[0]) - model_.tip(probe_[1])) / (2.0 * eps_mm_);
+    if (want_stretch_) stretch_.gradient[c] = (lambda[0] - lambda[1]) / (2.0 * eps_mm_);
   }
+  if (want_stretch_ && inputs_[0]) {
+    // The insertion column over the wide secant of NeedleModel::kStretchSecantMm: λ_min is
+    // a minimum over quadrature points, rough at the scale of ε (see tipJacobian).
+    const double h = NeedleModel::kStretchSecantMm;
+    for (int side = 0; side < 2; ++side) {
+      SimState& s = probe_[side];
+      s = plant.state();
+      Inputs up = u;
+      up[0] += side == 0 ? h : -h;
+      const SolveReport r = model_.moveTo(up, s, ws_, ContactUpdate::kFreeze);
+      if (!r.converged) {
+        why = "model stretch probe failed: " + r.message;
+        return false;
+      }
+      lambda[side] = model_.stretchSummary(s).min_stretch;
+    }
+    stretch_.gradient[0] = (lambda[0] - lambda[1]) / (2.0 * h);
+  }
+  if (want_stretch_) sensedStretch(plant);
   return true;
 }
 
@@ -32,10 +67,11 @@ bool ExactJacobianEstimator::jacobian(const Plant& plant, Eigen::Matrix3d& j, st
     why = "model equilibrium failed: " + r.message;
     return false;
   }
-  if (!model_.tipJacobian(s, ws_, j, eps_mm_)) {
+  if (!model_.tipJacobian(s, ws_, j, eps_mm_, want_stretch_ ? &stretch_ : nullptr)) {
     why = "model tangent not positive definite";
     return false;
   }
+  if (want_stretch_) sensedStretch(plant);
   return true;
 }
 

@@ -14,7 +14,11 @@ class ModelBasedEstimator : public JacobianEstimator {
   ModelBasedEstimator(const ControllerSettings& s, const Scene& nominal)
       : model_(withScaledModuli(nominal, s.model_modulus_scale)),
         ws_(model_.makeWorkspace()),
-        eps_mm_(s.fd_epsilon_mm) {}
+        eps_mm_(s.fd_epsilon_mm),
+        want_stretch_(needsStretchSensitivity(s)) {
+    std::string why;
+    inputs_ = parseInputSelection(s.inputs, why).value_or(AxisMask{true, true, true});
+  }
 
   bool reset(Plant& plant, const MeasureTip&, bool&, std::string&) override {
     // Scratch states that hold the plant's whole rest path without reallocating.
@@ -26,16 +30,27 @@ class ModelBasedEstimator : public JacobianEstimator {
     return true;
   }
   [[nodiscard]] const NeedleModel& model() const { return model_; }
+  [[nodiscard]] const StretchSensitivity* stretch() const override {
+    return want_stretch_ ? &stretch_ : nullptr;
+  }
 
  protected:
+  /// The stretch now from the plant's needle shape (the configuration this estimator
+  /// already evaluates its model at), keeping the model's gradient.
+  void sensedStretch(const Plant& plant);
+
   NeedleModel model_;
   Workspace ws_;
   double eps_mm_;
+  bool want_stretch_;
+  AxisMask inputs_{true, true, true};  ///< Columns of J the law uses; the others are left 0.
+  StretchSensitivity stretch_;
   SimState probe_[2];  ///< Copies of the plant's state for the model to move.
 };
 
 /// J by central differences of the model, J_ij = (f_i(u + ε e_j) − f_i(u − ε e_j)) / 2ε, each
-/// probe solved from the plant's configuration with the rest path frozen.
+/// probe solved from the plant's configuration with the rest path frozen; the stretch
+/// gradient ∂λ_min/∂u_j by the same differences (the insertion column over ±kStretchSecantMm).
 class CentralDifferenceEstimator final : public ModelBasedEstimator {
  public:
   using ModelBasedEstimator::ModelBasedEstimator;
@@ -43,7 +58,8 @@ class CentralDifferenceEstimator final : public ModelBasedEstimator {
 };
 
 /// J by linearising the model's equilibrium at the plant's configuration
-/// (NeedleModel::tipJacobian, insertion derivative over ±ε like central differences).
+/// (NeedleModel::tipJacobian, insertion derivative over ±ε like central differences), and
+/// the stretch sensitivity from the same factorisation.
 class ExactJacobianEstimator final : public ModelBasedEstimator {
  public:
   using ModelBasedEstimator::ModelBasedEstimator;

@@ -209,3 +209,58 @@ TEST(ExactJacobian, PointDerivativeAgreesWithCentralDifferencesBetweenContactPoi
 
 }  // namespace
 }  // namespace needlelab
+
+namespace needlelab {
+namespace {
+
+// The minimum stretch's sensitivity from the tangent (tipJacobian with `stretch`) against
+// central differences of λ_min over whole model solves, along an insertion whose base and
+// template move enough to compress the tissue (λ_min down to ~0.8).
+TEST(StretchSensitivity, AgreesWithCentralDifferencesOfTheMinimumStretch) {
+  const double eps = 1e-3;
+  const NeedleModel model(tightlySolved(prostateScene()));
+  Workspace ws = model.makeWorkspace();
+  SimState s = model.initialState(0.0);
+  int checked = 0, compressed = 0, kinks = 0;
+  for (int k = 0; k < 70; ++k) {
+    const Inputs u(s.inputs[0] + 0.9, 0.08 * k * std::sin(0.11 * k), -0.05 * k);
+    ASSERT_TRUE(model.moveTo(u, s, ws).converged) << k;
+    Eigen::Matrix3d j;
+    StretchSensitivity st;
+    ASSERT_TRUE(model.tipJacobian(s, ws, j, eps, &st));
+    EXPECT_DOUBLE_EQ(st.min_stretch, model.stretchSummary(s).min_stretch);
+    Eigen::Vector3d cd;
+    for (int c = 0; c < 3; ++c) {
+      // The insertion column over the same wide secant as the model's sliding term.
+      const double h = c == 0 ? NeedleModel::kStretchSecantMm : eps;
+      SimState p = s, m = s;
+      Inputs up = s.inputs, um = s.inputs;
+      up[c] += h;
+      um[c] -= h;
+      ASSERT_TRUE(model.moveTo(up, p, ws, ContactUpdate::kFreeze).converged);
+      ASSERT_TRUE(model.moveTo(um, m, ws, ContactUpdate::kFreeze).converged);
+      cd[c] = (model.stretchSummary(p).min_stretch - model.stretchSummary(m).min_stretch) / (2.0 * h);
+    }
+    // Lateral columns: the linearisation, to 1e-4 relative.
+    for (int c = 1; c < 3; ++c) {
+      EXPECT_LE(std::abs(st.gradient[c] - cd[c]), 1e-4 * std::abs(cd[c]) + 1e-7)
+          << "column " << c << ", tip at " << model.tip(s)[0] << " mm, λ_min " << st.min_stretch
+          << "\nexact " << st.gradient.transpose() << "\ncd    " << cd.transpose();
+    }
+    // The insertion column (the tangent's response to the tissue forces' secant plus the
+    // frozen needle's sliding secant) against the secant of whole solves over ±0.5 mm: to 2 %
+    // or 1e-5 /mm, but where the stencil straddles a kink (a node on a layer interface; two
+    // states of 70) the two part by up to 7e-4 /mm: a 1 mm step's prediction off by 0.0007.
+    const double d0 = std::abs(st.gradient[0] - cd[0]);
+    EXPECT_LE(d0, 1e-3) << "tip at " << model.tip(s)[0] << " mm";
+    kinks += d0 > 0.02 * std::abs(cd[0]) + 1e-5;
+    ++checked;
+    compressed += st.min_stretch < 0.95;
+  }
+  EXPECT_EQ(checked, 70);
+  EXPECT_LE(kinks, 2);
+  EXPECT_GT(compressed, 15);  // the check covers compressed tissue, not only λ ≈ 1
+}
+
+}  // namespace
+}  // namespace needlelab

@@ -110,5 +110,37 @@ TEST_P(ControlStepsDoNotAllocate, AfterTheFirstStep) {
 INSTANTIATE_TEST_SUITE_P(Controllers, ControlStepsDoNotAllocate,
                          ::testing::Values("data", "data-raw", "mech+50", "mech-50-exact"));
 
+// The general law: subsets, redundancy and the QP with every constraint, no allocation.
+TEST(ConstrainedControlStepsDoNotAllocate, AfterTheFirstStep) {
+  const NeedleModel model(testing::prostateScene());
+  for (const char* name : {"mech+50", "mech-50-exact", "data"}) {
+    ControllerSettings s = controllerByName(name);
+    s.template_budget_mm = 3.0;
+    s.base_budget_mm = 5.0;
+    if (s.kind != "data") s.min_stretch = 0.95;
+    ControlRun run(model, planTarget(model, testing::target(9, 69.02, -4.55)),
+                   Task::kPointStabilization, s);
+    run.step();
+    int steps = 0;
+    const long n = allocationsOf([&] {
+      for (; steps < 20 && !run.finished(); ++steps) run.step();
+    });
+    EXPECT_EQ(n, 0) << name;
+    EXPECT_EQ(steps, 20) << name;
+    ControllerSettings r = controllerByName(name);
+    r.outputs = "x,y";
+    r.redundancy = r.kind == "data" ? "min-effort" : "max-stretch";
+    ControlRun redundant(model, planTarget(model, testing::target(9, 69.02, -4.55)),
+                         Task::kPathFollowing, r);
+    redundant.step();
+    steps = 0;
+    const long m = allocationsOf([&] {
+      for (; steps < 20 && !redundant.finished(); ++steps) redundant.step();
+    });
+    EXPECT_EQ(m, 0) << name << " redundant";
+    EXPECT_EQ(steps, 20) << name;
+  }
+}
+
 }  // namespace
 }  // namespace needlelab

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "control/plan.h"
+#include "control/registry.h"
 #include "io/phantom_file.h"
 
 namespace needlelab {
@@ -120,6 +122,115 @@ TEST(Study, CancelStopsARunningStudy) {
   EXPECT_GE(results.size(), 5u);
   EXPECT_LT(results.size(), 96u / 2);
   for (const RunResult& r : results) EXPECT_NE(r.stop, StopReason::kRunning);
+}
+
+}  // namespace
+}  // namespace needlelab
+
+namespace needlelab {
+namespace {
+
+// The paper's future work: input subsets, budgets and the stretch limit over the 12 targets.
+
+TEST(StudyBeyondThePaper, InputsLeftOutNeverMoveInAnyStep) {
+  const Phantom p = prostate();
+  for (const auto& [inputs, fixed] : {std::pair{"insert,template", 1}, std::pair{"insert,base", 2}}) {
+    StudySpec spec;
+    spec.target_ids = {1, 9};
+    spec.settings = {{"inputs", inputs}};
+    const auto results = runStudy(p, spec);
+    ASSERT_EQ(results.size(), 2u * 2u * 4u);
+    for (const RunResult& r : results) {
+      ASSERT_FALSE(r.history.empty());
+      for (const StepRecord& st : r.history) {
+        ASSERT_EQ(st.inputs[fixed], r.initial_inputs[fixed]) << inputs << " " << runFileStem(r);
+        ASSERT_EQ(st.dx_applied[fixed], 0.0);
+      }
+    }
+  }
+}
+
+TEST(StudyBeyondThePaper, BudgetsAreNeverExceededAndTheyBind) {
+  const Phantom p = prostate();
+  StudySpec spec;
+  spec.settings = {{"template_budget_mm", "10"}, {"base_budget_mm", "25"}};
+  const auto results = runStudy(p, spec);
+  int bound = 0;
+  for (const RunResult& r : results) {
+    for (const StepRecord& st : r.history) {
+      EXPECT_LE(std::abs(st.inputs[2] - r.initial_inputs[2]), 10.0 + 1e-9) << runFileStem(r);
+      EXPECT_LE(std::abs(st.inputs[1] - r.initial_inputs[1]), 25.0 + 1e-9) << runFileStem(r);
+      bound += st.template_budget_active || st.base_budget_active;
+    }
+    // The run CSV carries the constraint columns.
+    EXPECT_NE(runStepsCsv(r).find("template_budget_active"), std::string::npos);
+  }
+  EXPECT_GT(bound, 20);  // data-raw's pivoting on the deep targets meets the budgets
+}
+
+TEST(StudyBeyondThePaper, TheStretchLimitHoldsWithinItsLinearisation) {
+  // The exact model (scale 1): the only error left is the linearisation over one step, and
+  // the first step into tissue (whose gradient is 0 before any tissue is loaded).
+  const Phantom p = prostate();
+  StudySpec spec;
+  spec.controllers = {"mech", "mech-exact"};
+  spec.settings = {{"min_stretch", "0.95"}};
+  const auto results = runStudy(p, spec);
+  StudySpec free = spec;
+  free.settings.clear();
+  const auto unconstrained = runStudy(p, free);
+  double worst = 1.0, worst_free = 1.0;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    EXPECT_TRUE(results[i].success()) << runFileStem(results[i]) << ": " << results[i].message;
+    worst = std::min(worst, results[i].min_stretch);
+    worst_free = std::min(worst_free, unconstrained[i].min_stretch);
+    for (const StepRecord& st : results[i].history) {
+      // Where the limit bound, the tissue ends within the linearisation of it.
+      if (st.stretch_active) {
+        EXPECT_GE(st.min_stretch, 0.95 - 0.003) << runFileStem(results[i]);
+      }
+    }
+  }
+  EXPECT_LT(worst_free, 0.93);     // unconstrained, the deep point tasks compress to 0.926
+  EXPECT_GE(worst, 0.95 - 0.003);  // constrained, within the linearisation (0.947)
+}
+
+TEST(StudyBeyondThePaper, AnImpossibleBudgetStopsAsInfeasible) {
+  // The paper's targets lie on their planned straight insertions, which need no lateral
+  // move at all; a lesion found 4 mm off its plan does. Budgets of 0.5 mm cannot reach it.
+  const Phantom p = prostate();
+  const NeedleModel plant(p.scene);
+  TargetPlan plan = planTarget(plant, *p.findTarget(9));
+  plan.goal[1] -= 4.0;
+  for (const char* name : {"data", "data-raw", "mech+50", "mech-50"}) {
+    ControllerSettings s = controllerByName(name);
+    s.template_budget_mm = 0.5;
+    s.base_budget_mm = 0.5;
+    ControlRun run(plant, plan, Task::kPointStabilization, s);
+    EXPECT_EQ(run.runToEnd(), StopReason::kInfeasible) << name << ": " << stopReasonName(run.stopReason());
+    EXPECT_NE(run.message().find("constraints hold the tip away"), std::string::npos) << run.message();
+    EXPECT_GT(run.history().back().err_mm, 1.0);
+    // Unconstrained, the same controller reaches it.
+    ControllerSettings free = controllerByName(name);
+    ControlRun reach(plant, plan, Task::kPointStabilization, free);
+    EXPECT_EQ(reach.runToEnd(), StopReason::kGoalReached) << name;
+  }
+}
+
+TEST(StudyBeyondThePaper, BadSettingsAreRefusedNamingTheSetting) {
+  const Phantom p = prostate();
+  StudySpec spec;
+  spec.settings = {{"min_stretch", "0.95"}};  // the data-driven controllers have no model
+  try {
+    validateStudySpec(p, spec);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("controller data: min_stretch: needs a mechanics-based"),
+              std::string::npos)
+        << e.what();
+  }
+  spec.settings = {{"inputs", "insert,elbow"}};
+  EXPECT_THROW(validateStudySpec(p, spec), std::invalid_argument);
 }
 
 }  // namespace
