@@ -554,3 +554,40 @@ int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }
+
+namespace needlelab::ui {
+namespace {
+
+// Issue 12 in the window: the law's options are panel fields; their effect shows live.
+TEST_F(MainWindowTest, TheLawsInputsAndBudgetsAreSetInThePanelAndShownLive) {
+  auto* inputs = qobject_cast<QComboBox*>(w_->controllerPanel()->fieldEditor("inputs"));
+  auto* budget = qobject_cast<QLineEdit*>(w_->controllerPanel()->fieldEditor("template_budget_mm"));
+  ASSERT_NE(inputs, nullptr);
+  ASSERT_NE(budget, nullptr);
+  EXPECT_TRUE(inputs->isEditable());
+  inputs->setCurrentText("insert,template");
+  emit inputs->activated(inputs->currentIndex());
+  budget->setText("0.5");
+  emit budget->editingFinished();
+  waitForPlan();
+  EXPECT_EQ(w_->document().controller().inputs, "insert,template");
+  EXPECT_DOUBLE_EQ(w_->document().controller().template_budget_mm, 0.5);
+  bool shown = false;
+  for (std::size_t n = 1; n <= 12; ++n) {
+    step(n);
+    const StepRecord& r = w_->liveSteps().back();
+    EXPECT_EQ(r.inputs[1], w_->liveSteps().front().inputs[1] - w_->liveSteps().front().dx_applied[1]);
+    EXPECT_LE(std::abs(r.inputs[2] - (w_->liveSteps().front().inputs[2] - w_->liveSteps().front().dx_applied[2])),
+              0.5 + 1e-9);
+    shown = shown || (w_->liveValuesText().contains("active: ") && w_->liveValuesText().contains("template budget"));
+    if (w_->lastSnapshot().stop != StopReason::kRunning) break;
+  }
+  EXPECT_TRUE(shown) << w_->liveValuesText().toStdString();
+  // A bad subset typed into the combo is refused with the field named, the settings kept.
+  inputs->setCurrentText("insert,elbow");
+  emit inputs->activated(inputs->currentIndex());
+  EXPECT_EQ(w_->document().controller().inputs, "insert,template");
+}
+
+}  // namespace
+}  // namespace needlelab::ui
