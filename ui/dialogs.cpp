@@ -1,6 +1,10 @@
 #include "dialogs.h"
 
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QFileDialog>
+#include <QFormLayout>
+#include <QSpinBox>
 #include <QFileInfo>
 #include <QMessageBox>
 #include <QRegularExpression>
@@ -45,6 +49,34 @@ bool Dialogs::confirm(QWidget* parent, const QString& title, const QString& ques
 
 void Dialogs::warn(QWidget* parent, const QString& title, const QString& text) {
   QMessageBox::warning(parent, title, text);
+}
+
+void Dialogs::inform(QWidget* parent, const QString& title, const QString& text) {
+  QMessageBox box(QMessageBox::Information, title, text, QMessageBox::Ok, parent);
+  box.setTextFormat(Qt::RichText);
+  box.exec();
+}
+
+QSize Dialogs::chooseSize(QWidget* parent, const QString& title, QSize suggested) {
+  QDialog d(parent);
+  d.setWindowTitle(title);
+  auto* form = new QFormLayout(&d);
+  auto* w = new QSpinBox;
+  auto* h = new QSpinBox;
+  for (QSpinBox* b : {w, h}) {
+    b->setRange(100, 8000);
+    b->setSuffix(" px");
+  }
+  w->setValue(suggested.width());
+  h->setValue(suggested.height());
+  w->setToolTip("Width of the image (PNG is written at twice this many pixels for sharp print)");
+  form->addRow("Width", w);
+  form->addRow("Height", h);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  QObject::connect(buttons, &QDialogButtonBox::accepted, &d, &QDialog::accept);
+  QObject::connect(buttons, &QDialogButtonBox::rejected, &d, &QDialog::reject);
+  form->addRow(buttons);
+  return d.exec() == QDialog::Accepted ? QSize(w->value(), h->value()) : QSize();
 }
 
 QString Dialogs::saveFile(QWidget* parent, const QString& title, const QString& suggested,

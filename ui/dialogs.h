@@ -1,5 +1,6 @@
 #pragma once
 
+#include <QSize>
 #include <QString>
 
 class QWidget;
@@ -27,6 +28,10 @@ class Dialogs {
   /// A yes/no question (replace existing files?).
   virtual bool confirm(QWidget* parent, const QString& title, const QString& question);
   virtual void warn(QWidget* parent, const QString& title, const QString& text);
+  /// Information to read (About, keyboard shortcuts); rich text allowed.
+  virtual void inform(QWidget* parent, const QString& title, const QString& text);
+  /// An image size in pixels for an export, or an empty size if cancelled.
+  virtual QSize chooseSize(QWidget* parent, const QString& title, QSize suggested);
 
   /// pickSaveFile with the chosen filter's suffix added where missing.
   QString saveFile(QWidget* parent, const QString& title, const QString& suggested,

@@ -9,8 +9,15 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QFileInfo>
+#include <QFile>
 #include <QLabel>
 #include <QMenuBar>
+#include <QPainter>
+#include <QPdfWriter>
+#include <QScreen>
+#include <QSvgGenerator>
+#include <QTextBrowser>
+#include <QToolButton>
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSettings>
@@ -22,7 +29,10 @@
 #include <QUndoStack>
 #include <cmath>
 
+#include <Eigen/Core>
+
 #include "calibrate_dialog.h"
+#include "control/registry.h"
 #include "dialogs.h"
 #include "document.h"
 #include "io/atomic_file.h"
@@ -35,6 +45,7 @@
 #include "panels/study_panel.h"
 #include "panels/targets_panel.h"
 #include "slice_view.h"
+#include "version.h"
 
 namespace needlelab::ui {
 
@@ -46,15 +57,20 @@ constexpr const char* kSessionFilter = "NeedleLab session (*.nlsession)";
 constexpr const char* kOpenSessionFilter = "NeedleLab session (*.nlsession *.json)";
 constexpr const char* kPhantomFilter = "Phantom (*.json)";
 
-QString matrixText(const Eigen::Matrix3d& m) {
-  QString s;
-  for (int r = 0; r < 3; ++r) {
-    s += QString("  [%1 %2 %3]\n")
-             .arg(m(r, 0), 9, 'f', 4)
-             .arg(m(r, 1), 9, 'f', 4)
-             .arg(m(r, 2), 9, 'f', 4);
+/// Three matrices side by side, four decimals, labelled.
+QString matricesText(const std::vector<std::pair<QString, Eigen::Matrix3d>>& ms) {
+  QString head, rows[3];
+  for (const auto& [name, m] : ms) {
+    head += name.leftJustified(28);
+    for (int r = 0; r < 3; ++r) {
+      rows[r] += QString("[%1 %2 %3]  ")
+                     .arg(m(r, 0), 7, 'f', 4)
+                     .arg(m(r, 1), 7, 'f', 4)
+                     .arg(m(r, 2), 7, 'f', 4)
+                     .leftJustified(28);
+    }
   }
-  return s;
+  return head.trimmed() + "\n" + rows[0] + "\n" + rows[1] + "\n" + rows[2];
 }
 
 QString vecText(const Eigen::Vector3d& v) {
@@ -136,30 +152,44 @@ MainWindow::MainWindow(QWidget* parent)
   connect(view_, &SliceView::mouseMovedMm, this, [this](double x, double y) {
     mouse_label_->setText(QString("x %1 mm, y %2 mm").arg(x, 0, 'f', 2).arg(y, 0, 'f', 2));
   });
-  auto* exaggeration = new QDoubleSpinBox;
-  exaggeration->setRange(0.5, 20.0);
-  exaggeration->setValue(view_->lateralExaggeration());
-  exaggeration->setPrefix("lateral ×");
-  exaggeration->setToolTip("Lateral distances drawn this many times larger than depths");
-  statusBar()->addPermanentWidget(exaggeration);
-  connect(exaggeration, &QDoubleSpinBox::valueChanged, this, [this](double v) {
-    view_->setLateralExaggeration(v);
+  // Lateral exaggeration: off (true scale) by default; a toggle in the View menu and here.
+  auto* factor = new QDoubleSpinBox;
+  factor->setObjectName("exaggeration_factor");
+  factor->setRange(1.5, 20.0);
+  factor->setValue(5.0);
+  factor->setPrefix("×");
+  factor->setToolTip("How many times larger lateral distances are drawn when exaggerating");
+  auto* toggle = new QToolButton;
+  toggle->setDefaultAction(exaggerate_);
+  toggle->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  statusBar()->addPermanentWidget(toggle);
+  statusBar()->addPermanentWidget(factor);
+  auto apply = [this, factor] {
+    view_->setLateralExaggeration(exaggerate_->isChecked() ? factor->value() : 1.0);
     view_->fitAll();
+  };
+  connect(exaggerate_, &QAction::toggled, this, apply);
+  connect(factor, &QDoubleSpinBox::valueChanged, this, [this, apply] {
+    if (exaggerate_->isChecked()) apply();
   });
 
+  // Size: the last one, clamped to the screen; at first start most of the screen.
   QSettings settings;
-  restoreGeometry(settings.value("window/geometry").toByteArray());
-  if (!restoreState(settings.value("window/state").toByteArray())) {
-    // First start: the slice view gets most of the room, the charts a third of the height.
-    resize(1600, 1000);
+  const QRect avail = screen() ? screen()->availableGeometry() : QRect(0, 0, 1600, 1000);
+  const bool restored = restoreGeometry(settings.value("window/geometry").toByteArray());
+  if (!restoreState(settings.value("window/state").toByteArray()) || !restored) {
+    const QSize first(std::min(1600, avail.width() * 95 / 100), std::min(1000, avail.height() * 92 / 100));
+    resize(first);
+    move(avail.center() - QPoint(first.width() / 2, first.height() / 2));
     auto* targets = findChild<QDockWidget*>("targets");
     auto* phantom = findChild<QDockWidget*>("phantom");
     auto* controller = findChild<QDockWidget*>("controller");
     auto* charts = findChild<QDockWidget*>("charts");
-    resizeDocks({targets, phantom}, {300, 320}, Qt::Vertical);
-    resizeDocks({targets, controller}, {380, 440}, Qt::Horizontal);
-    resizeDocks({charts}, {320}, Qt::Vertical);
+    resizeDocks({targets, phantom}, {first.height() * 30 / 100, first.height() * 30 / 100}, Qt::Vertical);
+    resizeDocks({targets, controller}, {first.width() * 24 / 100, first.width() * 25 / 100}, Qt::Horizontal);
+    resizeDocks({charts}, {first.height() * 33 / 100}, Qt::Vertical);
   }
+  clampToScreen();
   updateTitle();
 }
 
@@ -168,6 +198,21 @@ MainWindow::~MainWindow() {
   robustness_->cancel();
   sim_thread_->quit();
   sim_thread_->wait();
+}
+
+void MainWindow::clampToScreen() {
+  const QRect avail = screen() ? screen()->availableGeometry() : QRect(0, 0, 1600, 1000);
+  QRect g = frameGeometry();
+  const QSize frame = g.size() - geometry().size();
+  QSize inner = size();
+  if (g.width() > avail.width()) inner.setWidth(avail.width() - frame.width());
+  if (g.height() > avail.height()) inner.setHeight(avail.height() - frame.height());
+  if (inner != size()) resize(inner);
+  g = frameGeometry();
+  QPoint at = g.topLeft();
+  at.setX(std::clamp(at.x(), avail.left(), std::max(avail.left(), avail.right() - g.width() + 1)));
+  at.setY(std::clamp(at.y(), avail.top(), std::max(avail.top(), avail.bottom() - g.height() + 1)));
+  if (at != g.topLeft()) move(at);
 }
 
 void MainWindow::buildDocks() {
@@ -197,8 +242,14 @@ void MainWindow::buildDocks() {
   charts_ = std::make_unique<RunCharts>(tabs);
   tabs->addTab(charts_->tip().widget(), "Tip");
   tabs->addTab(charts_->inputs().widget(), "Inputs");
-  tabs->addTab(charts_->error().widget(), "Error");
-  tabs->setMinimumHeight(300);
+  tabs->addTab(charts_->error().widget(), "Lateral error");
+  tabs->addTab(charts_->conditioning().widget(), "cond(J) and limits");
+  tabs->setTabToolTip(0, "Tip deflection against depth: true tip, measurements, estimate, plan");
+  tabs->setTabToolTip(1, "Base (blue, solid) and template (orange, dashed) against step");
+  tabs->setTabToolTip(2, "Lateral error y − y_d against depth");
+  tabs->setTabToolTip(3, "log₁₀ cond(J) per step, and the steps in which a limit acted");
+  tabs->setMinimumHeight(200);
+  charts_tabs_ = tabs;
   QDockWidget* charts_dock = dock(this, "Charts", "charts", tabs, false);
   addDockWidget(Qt::BottomDockWidgetArea, charts_dock);
   auto* study_tabs = new QTabWidget;
@@ -208,13 +259,22 @@ void MainWindow::buildDocks() {
   addDockWidget(Qt::BottomDockWidgetArea, study_dock);
   tabifyDockWidget(charts_dock, study_dock);
   charts_dock->raise();
-  targets_dock->setMinimumWidth(330);
+  targets_dock->setMinimumWidth(280);
+  // The session's notes (the bundled examples explain their lesson here), beside the slice.
+  notes_ = new QTextBrowser;
+  notes_->setOpenExternalLinks(true);
+  notes_->setMinimumWidth(220);
+  QDockWidget* notes_dock = dock(this, "Notes", "notes", notes_, false);
+  notes_dock->setToolTip("What this session is about");
+  addDockWidget(Qt::RightDockWidgetArea, notes_dock);
+  splitDockWidget(notes_dock, findChild<QDockWidget*>("controller"), Qt::Vertical);
+  notes_dock->hide();
   connect(study_, &StudyPanel::runsSelected, this,
           [this](const std::vector<RunResult>& runs, const QString& what) {
             std::vector<ChartRun> charts;
             for (const RunResult& r : runs) {
               ChartRun c;
-              c.label = QString::fromStdString(r.controller);
+              c.label = runLabel(r.plan.target.id, r.task, r.settings);
               c.initial_inputs = r.initial_inputs;
               c.steps = r.history;
               c.start = r.history.empty() ? TipState::Zero() : r.history.front().y;
@@ -224,7 +284,13 @@ void MainWindow::buildDocks() {
               }
               charts.push_back(std::move(c));
             }
-            charts_->show(charts);
+            charts_->show(charts, runs.empty() ? QString()
+                                               : QString("study, target %1 · %2")
+                                                     .arg(runs.front().plan.target.id)
+                                                     .arg(taskName(runs.front().task) == std::string("path")
+                                                              ? "path following"
+                                                              : "point stabilisation"));
+            charts_frozen_ = true;  // until the next live step
             setMessage(what);
           });
 }
@@ -275,14 +341,37 @@ void MainWindow::buildMenus() {
       setMessage("run data written to " + f);
     }
   });
-  addAction(file, "export_slice", "Export s&lice view (PNG, SVG)…", [this] {
-    const QString f = dialogs_->saveFile(this, "Export slice", last_export_dir_, "PNG (*.png);;SVG (*.svg)");
-    QString err;
+  addAction(file, "export_slice", "Export s&lice view (PNG, SVG, PDF)…", [this] {
+    const QString f = dialogs_->saveFile(this, "Export slice", last_export_dir_,
+                                         "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)");
     if (f.isEmpty()) return;
-    if (!exportSlice(f, &err)) {
+    const QSize size = dialogs_->chooseSize(this, "Slice image size", kSliceExportSize);
+    if (size.isEmpty()) return;
+    QString err;
+    if (!exportSlice(f, &err, size)) {
       dialogs_->warn(this, "Export", err);
     } else {
       setMessage("slice written to " + f);
+    }
+  });
+  addAction(file, "export_study", "Export the s&tudy table (CSV)…", [this] {
+    const QString f = dialogs_->saveFile(this, "Export study table", last_export_dir_, "CSV (*.csv)");
+    QString err;
+    if (f.isEmpty()) return;
+    if (!exportStudyCsv(f, &err)) {
+      dialogs_->warn(this, "Export", err);
+    } else {
+      setMessage("study table written to " + f);
+    }
+  });
+  addAction(file, "export_overlaid", "Export the &overlaid runs (CSV)…", [this] {
+    const QString f = dialogs_->saveFile(this, "Export overlaid runs", last_export_dir_, "CSV (*.csv)");
+    QString err;
+    if (f.isEmpty()) return;
+    if (!exportOverlaidRunsCsv(f, &err)) {
+      dialogs_->warn(this, "Export", err);
+    } else {
+      setMessage("overlaid runs written to " + f);
     }
   });
   file->addSeparator();
@@ -294,12 +383,57 @@ void MainWindow::buildMenus() {
   redo->setShortcut(QKeySequence::Redo);
   edit->addAction(undo);
   edit->addAction(redo);
+  connect(undo, &QAction::triggered, this, [this] { setMessage("undone: " + doc_->undoStack()->redoText()); });
+  connect(redo, &QAction::triggered, this, [this] { setMessage("redone: " + doc_->undoStack()->undoText()); });
   QMenu* view = menuBar()->addMenu("&View");
-  addAction(view, "fit", "&Fit to view", [this] { view_->fitAll(); });
+  addAction(view, "fit", "&Fit the whole scene", [this] { view_->fitAll(); })
+      ->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_0));
   view->addAction("Zoom &in", QKeySequence::ZoomIn, this, [this] { view_->scale(1.25, 1.25); });
   view->addAction("Zoom &out", QKeySequence::ZoomOut, this, [this] { view_->scale(0.8, 0.8); });
+  exaggerate_ = new QAction("&Exaggerate lateral distances", this);
+  exaggerate_->setObjectName("exaggerate");
+  exaggerate_->setCheckable(true);
+  exaggerate_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
+  exaggerate_->setToolTip("Draw lateral distances larger than depths (not to scale; the y ruler "
+                          "stays in true millimetres) (Ctrl+E)");
+  view->addAction(exaggerate_);
+  view->addSeparator();
+  panels_menu_ = view->addMenu("&Panels");
+  for (QDockWidget* d : findChildren<QDockWidget*>()) panels_menu_->addAction(d->toggleViewAction());
+
+  QMenu* run = menuBar()->addMenu("&Run");
+  addAction(run, "step", "&Step", [this] { controller_->stepButton()->click(); })
+      ->setShortcut(QKeySequence(Qt::Key_F10));
+  addAction(run, "run_pause", "&Run / Pause", [this] {
+    if (snapshot_.running) {
+      emit pauseRequested();
+    } else if (snapshot_.stop == StopReason::kRunning) {
+      emit runRequested(controller_->runIntervalMs());
+    }
+  })->setShortcut(QKeySequence(Qt::Key_F5));
+  addAction(run, "reset", "R&eset", [this] { emit resetRequested(); })
+      ->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_F5));
+  run->addSeparator();
+  addAction(run, "run_study", "Run the &study of all targets", [this] { startStudy(); });
+  for (QAction* a : run->actions()) a->setShortcutContext(Qt::ApplicationShortcut);
+
   QMenu* tools = menuBar()->addMenu("&Tools");
   addAction(tools, "calibrate", "&Calibrate phantom to measurements…", [this] { calibrateDialog()->show(); });
+
+  QMenu* help = menuBar()->addMenu("&Help");
+  QMenu* examples = help->addMenu("&Examples");
+  examples->setObjectName("examples_menu");
+  for (const QString& e : exampleResources()) {
+    examples->addAction(exampleTitle(e), this, [this, e] {
+      if (!maybeSave("Open an example")) return;
+      QString err;
+      if (!openExample(e, &err)) dialogs_->warn(this, "Open example", err);
+    });
+  }
+  addAction(help, "shortcuts", "&Keyboard shortcuts", [this] {
+    dialogs_->inform(this, "Keyboard shortcuts", shortcutsText());
+  });
+  addAction(help, "about", "&About NeedleLab", [this] { dialogs_->inform(this, "About NeedleLab", aboutText()); });
   rebuildRecentMenu();
 }
 
@@ -340,8 +474,9 @@ bool MainWindow::hasUnsavedChanges() const {
 }
 
 void MainWindow::updateTitle() {
-  const QString name = doc_->filePath().isEmpty() ? QString::fromStdString(doc_->phantom().name)
-                                                  : QFileInfo(doc_->filePath()).fileName();
+  const QString name = !doc_->filePath().isEmpty() ? QFileInfo(doc_->filePath()).fileName()
+                       : !example_title_.isEmpty() ? "example: " + example_title_
+                                                   : QString::fromStdString(doc_->phantom().name);
   setWindowTitle(QString("NeedleLab — %1[*]").arg(name));
   setWindowModified(hasUnsavedChanges());
 }
@@ -401,6 +536,8 @@ bool MainWindow::loadPhantomFile(const QString& file, QString* error) {
     live_ = ChartRun{};  // the old run belongs to the old document
     live_saved_steps_ = 0;
     doc_->replace(std::move(s), {});
+    example_title_.clear();
+    showNotes();
     addRecentFile(file);
     view_->fitAll();
     setMessage("opened phantom " + file);
@@ -447,6 +584,8 @@ bool MainWindow::openSession(const QString& file, QString* error) {
   live_ = ChartRun{};
   live_saved_steps_ = 0;
   doc_->replace(std::move(s), file);
+  example_title_.clear();
+  showNotes();
   addRecentFile(file);
   view_->fitAll();
   setMessage("opened session " + file);
@@ -486,7 +625,14 @@ bool MainWindow::addTarget(double x_mm, double y_mm) {
     setMessage(err);
     return false;
   }
-  setMessage(QString("added target %1 at depth %2 mm, y %3 mm").arg(id).arg(x_mm, 0, 'f', 1).arg(y_mm, 0, 'f', 1));
+  QString where;
+  for (const Organ& o : now.organs) {
+    if (QString::fromStdString(o.name).compare("prostate", Qt::CaseInsensitive) != 0) continue;
+    QPolygonF poly;
+    for (const auto& q : o.outline_mm) poly << QPointF(q[0], q[1]);
+    if (!poly.containsPoint(QPointF(x_mm, y_mm), Qt::OddEvenFill)) where = " — outside the prostate";
+  }
+  setMessage(QString("added target %1 at depth %2 mm, y %3 mm%4").arg(id).arg(x_mm, 0, 'f', 1).arg(y_mm, 0, 'f', 1).arg(where));
   return true;
 }
 
@@ -564,7 +710,7 @@ void MainWindow::onSnapshot(const SimSnapshot& s) {
   live_.steps.insert(live_.steps.end(), s.new_steps.begin(), s.new_steps.end());
   live_.start = s.start;
   live_.initial_inputs = s.initial_inputs;
-  live_.label = QString("T%1 %2").arg(s.plan.target.id).arg(QString::fromStdString(s.settings.name));
+  live_.label = runLabel(s.plan.target.id, s.task, s.settings);
   live_.desired_path.clear();
   if (s.has_plan) {
     live_.desired_path = s.plan.waypoints;
@@ -631,21 +777,58 @@ void MainWindow::renderFrame() {
     runs.insert(runs.begin(), std::move(c));
   }
   runs.push_back(live_);
-  charts_->show(runs);
+  QString context;
+  if (snapshot_.has_plan) {
+    context = QString("target %1 · %2")
+                  .arg(snapshot_.plan.target.id)
+                  .arg(snapshot_.task == Task::kPathFollowing ? "path following" : "point stabilisation");
+  }
+  if (!charts_frozen_ || !live_.steps.empty()) {
+    charts_frozen_ = false;
+    charts_->show(runs, context);
+  }
   controller_->setLiveText(liveValuesText());
+  controller_->setJacobiansText(jacobiansText());
+  const bool finished = snapshot_.stop != StopReason::kRunning;
+  QString reason = stopReasonName(snapshot_.stop);
+  if (snapshot_.stop == StopReason::kGoalReached) reason = "goal reached";
+  if (finished && !live_.steps.empty() && !live_.steps.back().message.empty()) {
+    reason += " (" + QString::fromStdString(live_.steps.back().message) + ")";
+  }
+  controller_->setRunState(snapshot_.running, finished && snapshot_.has_plan,
+                           static_cast<int>(live_.steps.size()), reason);
+}
+
+QString MainWindow::runLabel(int target_id, Task task, const ControllerSettings& settings) {
+  return QString("target %1 · %2 · %3")
+      .arg(target_id)
+      .arg(task == Task::kPathFollowing ? "path" : "point")
+      .arg(QString::fromStdString(controllerDisplayName(settings)));
+}
+
+QString MainWindow::jacobiansText() const {
+  if (!snapshot_.has_plan) return {};
+  std::vector<std::pair<QString, Eigen::Matrix3d>> ms;
+  if (!live_.steps.empty()) ms.push_back({"J used (this step)", live_.steps.back().jacobian});
+  if (snapshot_.broyden.cwiseAbs().maxCoeff() > 0.0) ms.push_back({"data-driven J (Broyden)", snapshot_.broyden});
+  ms.push_back({"mechanics J (nominal model)", snapshot_.model_j});
+  return "rows x, y, slope; columns x_base, y_base, y_template\n" + matricesText(ms);
 }
 
 QString MainWindow::liveValuesText() const {
   if (!snapshot_.has_plan) return "Select or add a target to plan and steer.";
   QString t;
   t += QString("target %1: goal %2\n").arg(snapshot_.plan.target.id).arg(vecText(snapshot_.plan.goal));
-  t += QString("entry offset %1 mm\n").arg(snapshot_.plan.y_entry_mm, 0, 'f', 3);
-  t += QString("step %1  %2\n").arg(live_.steps.size()).arg(stopReasonName(snapshot_.stop));
+  t += QString("entry offset %1 mm · step %2\n").arg(snapshot_.plan.y_entry_mm, 0, 'f', 3).arg(live_.steps.size());
   if (!live_.steps.empty()) {
     const StepRecord& r = live_.steps.back();
     t += "y    " + vecText(r.y_after) + "\n";
     t += "y_d  " + vecText(r.y_desired) + "\n";
-    t += QString("err  %1 mm   cond(J) %2%3\n").arg(r.err_mm, 0, 'f', 3).arg(r.condition, 0, 'g', 4).arg(r.damped ? " (damped)" : "");
+    t += QString("error %1 mm · lateral %2 mm\ncond(J) %3%4\n")
+             .arg(r.err_mm, 0, 'f', 3)
+             .arg(r.y_after[1] - r.y_desired[1], 0, 'f', 3)
+             .arg(r.condition, 0, 'g', 4)
+             .arg(r.damped ? " (damped)" : "");
     QStringList sat;
     if (r.regulated) sat << "regulated";
     if (r.insertion_clipped) sat << "insertion clipped";
@@ -654,16 +837,13 @@ QString MainWindow::liveValuesText() const {
     if (r.template_budget_active) sat << "template budget";
     if (r.stretch_active) sat << "stretch limit";
     if (!sat.isEmpty()) t += "active: " + sat.join(", ") + "\n";
-    if (r.predicted_stretch > 0.0) {
-      t += QString("stretch λ %1 (model predicted %2)\n").arg(r.min_stretch, 0, 'f', 3).arg(r.predicted_stretch, 0, 'f', 3);
-    }
+    t += QString("stretch λ %1").arg(r.min_stretch, 0, 'f', 3);
+    if (r.predicted_stretch > 0.0) t += QString(" (model predicted %1)").arg(r.predicted_stretch, 0, 'f', 3);
+    t += "\n";
     if (r.ls_residual > 0.0) t += QString("least-squares residual %1\n").arg(r.ls_residual, 0, 'g', 3);
     if (r.stop != StopReason::kRunning && !r.message.empty()) t += QString::fromStdString(r.message) + "\n";
-    t += "J used by the controller:\n" + matrixText(r.jacobian);
   }
-  if (snapshot_.broyden.cwiseAbs().maxCoeff() > 0.0) t += "data-driven J (Broyden):\n" + matrixText(snapshot_.broyden);
-  t += "mechanics J (nominal model):\n" + matrixText(snapshot_.model_j);
-  return t;
+  return t.trimmed();
 }
 
 // ---------------------------------------------------------------------------------------
@@ -716,9 +896,68 @@ void MainWindow::exportChartsInteractive() {
   }
 }
 
-bool MainWindow::exportSlice(const QString& file, QString* error) {
+bool MainWindow::exportSlice(const QString& file, QString* error, QSize size) {
   renderFrame();
-  return exportWidget(view_, file, view_->size().expandedTo(QSize(800, 500)), error);
+  const QString suffix = QFileInfo(file).suffix().toLower();
+  const QString tmp = file + ".tmp." + suffix;
+  bool ok = false;
+  if (suffix == "png") {
+    // Two device pixels per screen pixel: sharp in print and on high-density screens.
+    QImage image(size * 2, QImage::Format_ARGB32);
+    image.setDevicePixelRatio(2.0);
+    image.fill(Qt::white);
+    QPainter p(&image);
+    p.setRenderHint(QPainter::Antialiasing);
+    view_->renderScene(&p, size);
+    p.end();
+    ok = image.save(tmp, "PNG");
+  } else if (suffix == "svg" || suffix == "pdf") {
+    std::unique_ptr<QPaintDevice> device;
+    if (suffix == "svg") {
+      auto svg = std::make_unique<QSvgGenerator>();
+      svg->setFileName(tmp);
+      svg->setSize(size);
+      svg->setViewBox(QRect(QPoint(0, 0), size));
+      svg->setTitle("NeedleLab slice");
+      device = std::move(svg);
+    } else {
+      auto pdf = std::make_unique<QPdfWriter>(tmp);
+      pdf->setPageSize(QPageSize(QSizeF(size), QPageSize::Point));
+      pdf->setResolution(72);
+      pdf->setPageMargins(QMarginsF(0, 0, 0, 0));
+      device = std::move(pdf);
+    }
+    QPainter p;
+    ok = p.begin(device.get());
+    if (ok) {
+      view_->renderScene(&p, size);
+      p.end();
+    }
+  } else {
+    if (error) *error = file + ": unknown format '" + suffix + "' (use .png, .svg or .pdf)";
+    return false;
+  }
+  if (ok) ok = QFile::remove(file) || !QFileInfo::exists(file);
+  if (ok) ok = QFile::rename(tmp, file);
+  if (!ok) {
+    QFile::remove(tmp);
+    if (error) *error = file + ": could not be written";
+  }
+  return ok;
+}
+
+RunResult MainWindow::liveResult() const {
+  RunResult r;
+  r.plan = snapshot_.plan;
+  r.task = snapshot_.task;
+  r.settings = snapshot_.settings;
+  r.controller = snapshot_.settings.name;
+  r.stop = snapshot_.stop;
+  r.initial_inputs = live_.initial_inputs;
+  r.history = live_.steps;
+  r.steps = static_cast<int>(r.history.size());
+  if (!r.history.empty()) r.message = r.history.back().message;
+  return r;
 }
 
 bool MainWindow::exportRunCsv(const QString& file, QString* error) {
@@ -726,12 +965,76 @@ bool MainWindow::exportRunCsv(const QString& file, QString* error) {
     if (error) *error = "no run to export: select a target first";
     return false;
   }
-  RunResult r;
-  r.plan = snapshot_.plan;
-  r.initial_inputs = live_.initial_inputs;
-  r.history = live_.steps;
   try {
-    writeFileAtomically(file.toStdString(), runStepsCsv(r));
+    writeRunFiles(liveResult(), file.toStdString());
+  } catch (const std::exception& e) {
+    if (error) *error = e.what();
+    return false;
+  }
+  return true;
+}
+
+bool MainWindow::exportStudyCsv(const QString& file, QString* error) {
+  if (study_->results().empty()) {
+    if (error) *error = "no study to export: run it first (Run ▸ Run the study of all targets)";
+    return false;
+  }
+  try {
+    writeFileAtomically(file.toStdString(), studySummaryCsv(study_->results()));
+  } catch (const std::exception& e) {
+    if (error) *error = e.what();
+    return false;
+  }
+  return true;
+}
+
+bool MainWindow::exportOverlaidRunsCsv(const QString& file, QString* error) {
+  // The kept runs of the shown target and the live one, as the charts overlay them: one
+  // long table with the run's label in the first column.
+  if (!snapshot_.has_plan) {
+    if (error) *error = "no runs to export: select a target first";
+    return false;
+  }
+  std::vector<RunResult> runs;
+  for (const RunTrace& t : doc_->keptRuns()) {
+    if (t.target_id != snapshot_.plan.target.id) continue;
+    RunResult r;
+    r.plan = snapshot_.plan;
+    r.task = t.task;
+    r.settings = t.controller;
+    r.controller = t.label;
+    r.initial_inputs = t.initial_inputs;
+    r.history = t.steps;
+    runs.push_back(std::move(r));
+  }
+  if (!live_.steps.empty()) {
+    runs.push_back(liveResult());
+    runs.back().controller = live_.label.toStdString();
+  }
+  if (runs.empty()) {
+    if (error) *error = "no runs to export: step or run a controller first";
+    return false;
+  }
+  std::string out;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string csv = runStepsCsv(runs[i]);
+    std::size_t line_start = 0;
+    bool header = true;
+    const std::string label = "\"" + runs[i].controller + "\"";
+    while (line_start < csv.size()) {
+      const std::size_t end = csv.find('\n', line_start);
+      const std::string line = csv.substr(line_start, end - line_start);
+      if (header) {
+        if (i == 0) out += "run,label," + line + "\n";
+      } else {
+        out += std::to_string(i) + "," + label + "," + line + "\n";
+      }
+      header = false;
+      line_start = end + 1;
+    }
+  }
+  try {
+    writeFileAtomically(file.toStdString(), out);
   } catch (const std::exception& e) {
     if (error) *error = e.what();
     return false;
@@ -753,6 +1056,107 @@ CalibrateDialog* MainWindow::calibrateDialog() {
   }
   calibrate_dialog_->setPhantom(doc_->phantom());
   return calibrate_dialog_;
+}
+
+// ---------------------------------------------------------------------------------------
+// Help: examples, shortcuts, about
+
+QStringList MainWindow::exampleResources() {
+  QStringList out;
+  for (const QString& f : QDir(":/examples").entryList({"*.nlsession"}, QDir::Files, QDir::Name)) {
+    out << ":/examples/" + f;
+  }
+  return out;
+}
+
+QString MainWindow::exampleTitle(const QString& resource) {
+  QFile f(resource);
+  if (!f.open(QIODevice::ReadOnly)) return QFileInfo(resource).completeBaseName();
+  try {
+    const Session s = parseSession(f.readAll().toStdString(), resource.toStdString());
+    const QString first = QString::fromStdString(s.notes).section('\n', 0, 0).trimmed();
+    if (!first.isEmpty()) return first;
+  } catch (const std::exception&) {
+  }
+  return QFileInfo(resource).completeBaseName();
+}
+
+bool MainWindow::openExample(const QString& resource, QString* error) {
+  QFile f(resource);
+  if (!f.open(QIODevice::ReadOnly)) {
+    if (error) *error = resource + ": cannot be read";
+    return false;
+  }
+  Session s;
+  try {
+    s = parseSession(f.readAll().toStdString(), QFileInfo(resource).fileName().toStdString());
+  } catch (const std::exception& e) {
+    if (error) *error = e.what();
+    return false;
+  }
+  live_ = ChartRun{};
+  live_saved_steps_ = 0;
+  // Not a file of the user's: Save asks where to keep it.
+  doc_->replace(std::move(s), {});
+  example_title_ = exampleTitle(resource);
+  showNotes();
+  updateTitle();
+  view_->fitAll();
+  setMessage("opened example: " + example_title_);
+  return true;
+}
+
+void MainWindow::showNotes() {
+  const QString notes = QString::fromStdString(doc_->session().notes);
+  auto* dock = findChild<QDockWidget*>("notes");
+  if (notes.isEmpty()) {
+    notes_->clear();
+    dock->hide();
+    return;
+  }
+  // Plain text with paragraphs; the first line is the title.
+  QString html = "<h3>" + notes.section('\n', 0, 0).toHtmlEscaped() + "</h3>";
+  for (const QString& para : notes.section('\n', 1).split("\n\n", Qt::SkipEmptyParts)) {
+    html += "<p>" + para.trimmed().toHtmlEscaped().replace('\n', ' ') + "</p>";
+  }
+  notes_->setHtml(html);
+  dock->show();
+  dock->raise();
+}
+
+QString MainWindow::shortcutsText() {
+  return "<table cellpadding='3'>"
+         "<tr><td><b>F10</b></td><td>Step: one control step</td></tr>"
+         "<tr><td><b>F5</b></td><td>Run / Pause (toggles)</td></tr>"
+         "<tr><td><b>Shift+F5</b></td><td>Reset the run (it stays on the charts)</td></tr>"
+         "<tr><td><b>Ctrl+0</b></td><td>Fit the whole scene in the slice view</td></tr>"
+         "<tr><td><b>Ctrl+E</b></td><td>Exaggerate lateral distances on and off</td></tr>"
+         "<tr><td><b>Ctrl++ / Ctrl+−</b></td><td>Zoom the slice view in and out</td></tr>"
+         "<tr><td><b>Delete</b></td><td>Delete the selected target (slice view)</td></tr>"
+         "<tr><td><b>Ctrl+Z / Ctrl+Shift+Z</b></td><td>Undo / redo an edit</td></tr>"
+         "<tr><td><b>Ctrl+O / Ctrl+S / Ctrl+Shift+S</b></td><td>Open, save, save session as</td></tr>"
+         "<tr><td><b>Ctrl+Q</b></td><td>Quit (asks to save first)</td></tr>"
+         "</table><p>Charts: drag a rectangle to zoom, right-click to see all the data, click a "
+         "legend entry to hide or show its series.</p>";
+}
+
+QString MainWindow::aboutText() {
+  return QString("<h3>NeedleLab %1</h3>"
+                 "<p>Simulation and steering of bevel-tip biopsy needles through a movable "
+                 "template into layered tissue.</p>"
+                 "<p>The model and controllers follow Y. Wang, L. Al-Zogbi, J. Liu, L. Shepard, "
+                 "A. Ghazi, J. Tokuda, S. Leonard, A. Krieger and I. Iordachita, <i>Shape "
+                 "Manipulation of Bevel-Tip Needles for Prostate Biopsy Procedures: A Comparison of "
+                 "Two Resolved-Rate Controllers</i>.</p>"
+                 "<p>Built with Qt %2 (running %3) and Eigen %4.%5.%6.</p>"
+                 "<p>Licence: none chosen yet by the project (there is no LICENSE file); ask the "
+                 "NeedleLab team before redistributing.</p>")
+      .arg(needlelabVersion())
+      .arg(QT_VERSION_STR)
+      .arg(qVersion())
+      .arg(EIGEN_WORLD_VERSION)
+      .arg(EIGEN_MAJOR_VERSION)
+      .arg(EIGEN_MINOR_VERSION);
 }
 
 // ---------------------------------------------------------------------------------------

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QMainWindow>
+#include <QSize>
 #include <memory>
 #include <optional>
 
@@ -14,6 +15,8 @@ class QComboBox;
 class QLabel;
 class QPushButton;
 class QTableWidget;
+class QTabWidget;
+class QTextBrowser;
 class QThread;
 class QTimer;
 class QUndoStack;
@@ -64,8 +67,33 @@ class MainWindow : public QMainWindow {
   // only with `replace`.
   bool exportCharts(const QString& directory, const QString& stem, const QStringList& formats,
                     QString* error, bool replace = false);
-  bool exportSlice(const QString& file, QString* error);
+  /// The slice scene rendered at `size` (PNG at two device pixels per pixel, SVG, PDF).
+  bool exportSlice(const QString& file, QString* error, QSize size = kSliceExportSize);
+  /// The live run's CSV and its metadata sidecar (<file>.meta.json).
   bool exportRunCsv(const QString& file, QString* error);
+  /// The study's summary table (as summary.csv).
+  bool exportStudyCsv(const QString& file, QString* error);
+  /// Every run the charts overlay (kept runs of the shown target and the live run), one long
+  /// table with the run's number and label first.
+  bool exportOverlaidRunsCsv(const QString& file, QString* error);
+  static constexpr QSize kSliceExportSize{1200, 700};
+
+  // Help.
+  /// The bundled example sessions (":/examples/*.nlsession"), in order.
+  [[nodiscard]] static QStringList exampleResources();
+  /// An example's title: the first line of its notes.
+  [[nodiscard]] static QString exampleTitle(const QString& resource);
+  /// Opens a bundled example (not as a file of the user's: Save asks where).
+  bool openExample(const QString& resource, QString* error);
+  [[nodiscard]] static QString shortcutsText();
+  [[nodiscard]] static QString aboutText();
+  /// "target 9 · point · mechanics −50 %": how legends and kept runs name a run.
+  [[nodiscard]] static QString runLabel(int target_id, Task task, const ControllerSettings& settings);
+  [[nodiscard]] QString jacobiansText() const;
+  [[nodiscard]] QTextBrowser* notesView() const { return notes_; }
+  [[nodiscard]] QTabWidget* chartTabs() const { return charts_tabs_; }
+  /// Keeps the window on its screen (a restored geometry from a larger screen).
+  void clampToScreen();
 
   /// The Calibrate dialog (created on first use), set to the current phantom.
   CalibrateDialog* calibrateDialog();
@@ -139,6 +167,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] std::optional<RunTrace> liveTrace() const;
   void addRecentFile(const QString& file);
   void rebuildRecentMenu();
+  void showNotes();
+  [[nodiscard]] RunResult liveResult() const;
 
   Document* doc_ = nullptr;
   std::unique_ptr<Dialogs> dialogs_;
@@ -154,6 +184,12 @@ class MainWindow : public QMainWindow {
   QLabel* mouse_label_ = nullptr;
   CalibrateDialog* calibrate_dialog_ = nullptr;
   QString last_export_dir_;
+  QAction* exaggerate_ = nullptr;
+  QMenu* panels_menu_ = nullptr;
+  QTextBrowser* notes_ = nullptr;
+  QTabWidget* charts_tabs_ = nullptr;
+  QString example_title_;
+  bool charts_frozen_ = false;  // showing a study row's runs until the next live step
 
   QThread* sim_thread_ = nullptr;
   SimWorker* worker_ = nullptr;

@@ -3,48 +3,107 @@
 #include <QDir>
 #include <QStringList>
 #include <QWidget>
+#include <cmath>
 
 namespace needlelab::ui {
 
+namespace {
+
+/// The limits reported per step, in the conditioning chart's rows (top to bottom).
+struct Flag {
+  const char* id;
+  const char* label;
+  bool StepRecord::*member;
+  QColor color;
+};
+const Flag kFlags[] = {
+    {"regulated", "lateral step regulated", &StepRecord::regulated, QColor(100, 100, 100)},
+    {"clipped", "insertion clipped", &StepRecord::insertion_clipped, QColor(31, 119, 180)},
+    {"workspace", "workspace limit", &StepRecord::lateral_limited, QColor(214, 39, 40)},
+    {"damped", "damped (cond bound)", &StepRecord::damped, QColor(148, 103, 189)},
+    {"base_budget", "base budget", &StepRecord::base_budget_active, QColor(44, 160, 44)},
+    {"template_budget", "template budget", &StepRecord::template_budget_active, QColor(255, 127, 14)},
+    {"stretch", "stretch limit", &StepRecord::stretch_active, QColor(140, 86, 75)},
+};
+
+QString titled(const QString& what, const QString& context) {
+  return context.isEmpty() ? what : what + " — " + context;
+}
+
+}  // namespace
+
 RunCharts::RunCharts(QWidget* parent)
-    : tip_(makePlot(parent)), inputs_(makePlot(parent)), error_(makePlot(parent)) {
-  tip_->setTitle("Needle tip");
-  tip_->setAxisTitles("tip depth x [mm]", "tip deflection y [mm]");
-  inputs_->setTitle("Base and template inputs");
-  inputs_->setAxisTitles("control step n", "lateral position y [mm]");
-  error_->setTitle("Tip error to the goal");
-  error_->setAxisTitles("control step n", "error ‖(x, y) − goal‖ [mm]");
+    : tip_(makePlot(parent)),
+      inputs_(makePlot(parent)),
+      error_(makePlot(parent)),
+      conditioning_(makePlot(parent)) {
+  tip_->setAxisTitles("depth x [mm]", "tip y [mm]");
+  inputs_->setAxisTitles("step", "lateral y [mm]");
+  error_->setAxisTitles("depth x [mm]", "y − y_d [mm]");
+  conditioning_->setAxisTitles("step", "log₁₀ cond(J)");
+  show({});
 }
 
 RunCharts::~RunCharts() = default;
 
 QColor RunCharts::color(int i) {
   static const QColor kPalette[] = {QColor(31, 119, 180), QColor(214, 39, 40),
-                                    QColor(44, 160, 44),  QColor(255, 127, 14),
-                                    QColor(148, 103, 189), QColor(140, 86, 75)};
-  return kPalette[i % 6];
+                                    QColor(44, 160, 44),  QColor(148, 103, 189),
+                                    QColor(140, 86, 75),  QColor(23, 190, 207),
+                                    QColor(188, 189, 34)};
+  return kPalette[i % 7];
 }
 
-void RunCharts::show(const std::vector<ChartRun>& runs) {
-  QStringList tip_ids, input_ids, error_ids;
+QColor RunCharts::baseColor(int i) {
+  static const QColor kBlues[] = {QColor(31, 119, 180), QColor(23, 190, 207), QColor(57, 59, 121),
+                                  QColor(107, 174, 214), QColor(49, 130, 189), QColor(8, 69, 148),
+                                  QColor(0, 128, 128)};
+  return kBlues[i % 7];
+}
+
+QColor RunCharts::templateColor(int i) {
+  static const QColor kOranges[] = {QColor(255, 127, 14), QColor(214, 39, 40), QColor(140, 45, 4),
+                                    QColor(253, 174, 107), QColor(230, 85, 13), QColor(166, 54, 3),
+                                    QColor(200, 120, 0)};
+  return kOranges[i % 7];
+}
+
+void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) {
+  tip_->setTitle(titled("Tip deflection against depth", context));
+  inputs_->setTitle(titled("Base and template lateral position", context));
+  error_->setTitle(titled("Lateral error against depth", context));
+  conditioning_->setTitle(titled("Conditioning of J and limits that acted", context));
+  QStringList tip_ids, input_ids, error_ids, cond_ids;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const ChartRun& r = runs[i];
     const QColor c = color(static_cast<int>(i));
     const QString id = QString::number(i);
     QVector<QPointF> tip{{r.start[0], r.start[1]}}, base{{0, r.initial_inputs[1]}},
-        templ{{0, r.initial_inputs[2]}}, err, desired, measured, estimate{{r.start[0], r.start[1]}};
+        templ{{0, r.initial_inputs[2]}}, err, cond, desired, measured,
+        estimate{{r.start[0], r.start[1]}};
     bool sensed = false;  // a sensor that is not the truth: measurements and estimate shown
+    QVector<QPointF> flags[std::size(kFlags)];
+    // Flag rows below the cond(J) curve: one row per limit, 0.4 apart, under its minimum.
+    double lowest = 0.0;
     for (const StepRecord& s : r.steps) {
+      if (s.condition > 0.0 && std::isfinite(s.condition)) lowest = std::min(lowest, std::log10(s.condition));
+    }
+    for (const StepRecord& s : r.steps) {
+      const double n = s.step + 1.0;
       tip.append({s.y_after[0], s.y_after[1]});
-      base.append({s.step + 1.0, s.inputs[1]});
-      templ.append({s.step + 1.0, s.inputs[2]});
-      err.append({s.step + 1.0, s.err_mm});
+      base.append({n, s.inputs[1]});
+      templ.append({n, s.inputs[2]});
+      err.append({s.y_after[0], s.y_after[1] - s.y_desired[1]});
+      if (s.condition > 0.0 && std::isfinite(s.condition)) cond.append({n, std::log10(s.condition)});
+      for (std::size_t f = 0; f < std::size(kFlags); ++f) {
+        if (s.*kFlags[f].member) flags[f].append({n, lowest - 0.5 - 0.4 * static_cast<double>(f)});
+      }
       if (s.measured) measured.append({s.y_meas[0], s.y_meas[1]});
       estimate.append({s.y_est[0], s.y_est[1]});
       sensed = sensed || !s.measured || s.y_meas != s.y_after || s.y_est != s.y_after;
     }
     for (const TipState& d : r.desired_path) desired.append({d[0], d[1]});
-    tip_->setSeries("tip" + id, r.label + ": tip", tip, c);
+    tip_->setSeries("tip" + id, r.label, tip, c);
     tip_ids << "tip" + id;
     if (sensed) {
       tip_->setSeries("measured" + id, r.label + ": measured", measured, c.darker(130), SeriesStyle::kMarkers);
@@ -52,36 +111,52 @@ void RunCharts::show(const std::vector<ChartRun>& runs) {
       tip_ids << "measured" + id << "estimate" + id;
     }
     if (!desired.isEmpty()) {
-      tip_->setSeries("desired" + id, r.label + ": planned path", desired, c.lighter(150), SeriesStyle::kDashed);
+      tip_->setSeries("desired" + id, r.label + ": plan", desired, c.lighter(150), SeriesStyle::kDotted);
       tip_ids << "desired" + id;
     }
-    inputs_->setSeries("base" + id, r.label + ": base", base, c);
-    inputs_->setSeries("template" + id, r.label + ": template", templ, c.darker(160), SeriesStyle::kDashed);
+    inputs_->setSeries("base" + id, r.label + ": base", base, baseColor(static_cast<int>(i)));
+    inputs_->setSeries("template" + id, r.label + ": template", templ, templateColor(static_cast<int>(i)),
+                       SeriesStyle::kDashed);
     input_ids << "base" + id << "template" + id;
     error_->setSeries("error" + id, r.label, err, c);
     error_ids << "error" + id;
+    conditioning_->setSeries("cond" + id, r.label + ": cond(J)", cond, c);
+    cond_ids << "cond" + id;
+    for (std::size_t f = 0; f < std::size(kFlags); ++f) {
+      if (flags[f].isEmpty()) continue;
+      const QString fid = QString(kFlags[f].id) + id;
+      // One legend entry per limit (the first run that shows it); marks of later runs unnamed.
+      bool named = false;
+      for (const QString& existing : cond_ids) named = named || existing.startsWith(kFlags[f].id);
+      conditioning_->setSeries(fid, named ? QString() : QString(kFlags[f].label), flags[f],
+                               kFlags[f].color, SeriesStyle::kMarkers);
+      cond_ids << fid;
+    }
   }
   tip_->finishFrame(tip_ids);
   inputs_->finishFrame(input_ids);
   error_->finishFrame(error_ids);
+  conditioning_->finishFrame(cond_ids);
 }
 
 QStringList RunCharts::exportNames(const QString& stem, const QStringList& formats) {
   QStringList names;
-  for (const char* chart : {"tip", "inputs", "error"}) {
+  for (const char* chart : {"tip", "inputs", "error", "conditioning"}) {
     for (const QString& f : formats) names << stem + "_" + chart + "." + f;
   }
   return names;
 }
 
 bool RunCharts::exportAll(const QString& dir, const QString& stem, const QStringList& formats,
-                          QString* error) {
-  const std::pair<const char*, Plot*> plots[] = {
-      {"tip", tip_.get()}, {"inputs", inputs_.get()}, {"error", error_.get()}};
+                          QString* error, QSize size) {
+  const std::pair<const char*, Plot*> plots[] = {{"tip", tip_.get()},
+                                                 {"inputs", inputs_.get()},
+                                                 {"error", error_.get()},
+                                                 {"conditioning", conditioning_.get()}};
   for (const auto& [name, plot] : plots) {
     for (const QString& f : formats) {
       const QString file = QDir(dir).filePath(stem + "_" + name + "." + f);
-      if (!plot->exportTo(file, QSize(900, 600), error)) return false;
+      if (!plot->exportTo(file, size, error)) return false;
     }
   }
   return true;
@@ -90,7 +165,7 @@ bool RunCharts::exportAll(const QString& dir, const QString& stem, const QString
 bool renderRunPlots(const ChartRun& run, const QString& dir, const QString& stem,
                     QString* error) {
   RunCharts charts;
-  charts.show({run});
+  charts.show({run}, run.label);
   return charts.exportAll(dir, stem, {"png", "svg"}, error);
 }
 

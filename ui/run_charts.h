@@ -14,7 +14,7 @@ namespace needlelab::ui {
 
 /// One run as the charts draw it.
 struct ChartRun {
-  QString label;
+  QString label;                         ///< For people: "target 9 · point · mechanics −50 %".
   TipState start = TipState::Zero();     ///< Tip before the first step.
   Inputs initial_inputs = Inputs::Zero();
   std::vector<StepRecord> steps;
@@ -22,32 +22,46 @@ struct ChartRun {
 };
 
 /// The live charts of a controlled insertion, shared by the window and headless export:
-/// tip deflection against depth (the true tip, and with a sensor that is not ideal the
-/// measurements as dots and the controller's estimate; the planned path), base and
-/// template against step, tip error against step. Several runs overlay in distinct colours.
+///   tip:          tip deflection against depth (the true tip; with a sensor that is not
+///                 ideal the measurements as dots and the controller's estimate; the plan);
+///   inputs:       base (blue, solid) and template (orange, dashed) against step;
+///   error:        the lateral error y − y_d against depth (the remaining depth would
+///                 dominate ‖(x, y) − goal‖ and make every run the same straight line);
+///   conditioning: log₁₀ cond(J) against step, and below it a row of marks for each step
+///                 in which a limit acted (regulation, insertion clip, workspace, budgets,
+///                 stretch limit).
+/// Several runs overlay; the legend names them for people.
 class RunCharts {
  public:
   explicit RunCharts(QWidget* parent = nullptr);
   ~RunCharts();
 
   /// Replaces every series (one replace per series: call once per frame at most).
-  void show(const std::vector<ChartRun>& runs);
+  /// `context` ("target 9 · point stabilisation") goes into the chart titles.
+  void show(const std::vector<ChartRun>& runs, const QString& context = {});
 
   [[nodiscard]] Plot& tip() { return *tip_; }
   [[nodiscard]] Plot& inputs() { return *inputs_; }
   [[nodiscard]] Plot& error() { return *error_; }
+  [[nodiscard]] Plot& conditioning() { return *conditioning_; }
 
-  /// Writes <stem>_tip, <stem>_inputs, <stem>_error in each format ("png", "svg", "pdf").
+  /// Writes <stem>_tip, <stem>_inputs, <stem>_error, <stem>_conditioning in each format
+  /// ("png", "svg", "pdf") at `size` pixels.
   bool exportAll(const QString& dir, const QString& stem, const QStringList& formats,
-                 QString* error);
+                 QString* error, QSize size = kDefaultExportSize);
   /// The file names exportAll writes.
   [[nodiscard]] static QStringList exportNames(const QString& stem, const QStringList& formats);
+  static constexpr QSize kDefaultExportSize{900, 600};
 
-  /// The colour of run i.
+  /// The colour of run i on the tip, error and conditioning charts.
   [[nodiscard]] static QColor color(int i);
+  /// The base's and the template's colours for run i on the inputs chart: two families
+  /// (blues, oranges), darker for later runs.
+  [[nodiscard]] static QColor baseColor(int i);
+  [[nodiscard]] static QColor templateColor(int i);
 
  private:
-  std::unique_ptr<Plot> tip_, inputs_, error_;
+  std::unique_ptr<Plot> tip_, inputs_, error_, conditioning_;
 };
 
 /// Renders one study run's charts offscreen to PNG and SVG (needlelab study --plots).

@@ -1,11 +1,16 @@
 #include "slice_view.h"
 
+#include <QApplication>
+#include <QDateTime>
 #include <QGraphicsEllipseItem>
+#include <QGraphicsLineItem>
+#include <QGraphicsPathItem>
 #include <QGraphicsPolygonItem>
 #include <QGraphicsScene>
 #include <QGraphicsSimpleTextItem>
 #include <QKeyEvent>
 #include <QMouseEvent>
+#include <QPainterPath>
 #include <QScrollBar>
 #include <QWheelEvent>
 #include <cmath>
@@ -18,12 +23,50 @@ constexpr double kBandHalfHeightMm = 40.0;  // lateral extent drawn for the laye
 constexpr double kHolePitchMm = 5.0;        // template hole grid
 constexpr double kTemplateHalfHeightMm = 30.0;
 constexpr double kTargetRadiusPx = 6.0;
+constexpr int kRulerPx = 18;         // height of the top ruler, width of the left one is 2×
+constexpr qint64 kActivationClickMs = 300;  // a press this soon after activation only activates
 
 /// Green (λ = 1) through yellow to red (λ <= λ_warn): tissue compression along the shaft.
 QColor compressionColor(double lambda, double lambda_warn) {
   const double t = std::clamp((1.0 - lambda) / (1.0 - lambda_warn), 0.0, 1.0);
   return QColor::fromHsvF((1.0 - t) * 0.33, 0.9, 0.85);
 }
+
+QColor layerColor(std::size_t i) {
+  return QColor::fromHsv(30 + 25 * static_cast<int>(i), 40, 245 - 8 * static_cast<int>(i % 2));
+}
+
+/// A tick step of 1, 2 or 5 × 10^k near `raw`.
+double niceStep(double raw) {
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double f : {1.0, 2.0, 5.0, 10.0}) {
+    if (f * mag >= raw) return f * mag;
+  }
+  return 10.0 * mag;
+}
+
+QString tickText(double v, double step) {
+  const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step)));
+  return QString::number(std::abs(v) < 1e-9 ? 0.0 : v, 'f', decimals);
+}
+
+/// When did the window last become active (ms since epoch), by window.
+QMap<const QWidget*, qint64>& activations() {
+  static QMap<const QWidget*, qint64> m;
+  return m;
+}
+
+/// Records window activations (a click that activates a window must not add a target).
+class ActivationWatcher : public QObject {
+ public:
+  using QObject::QObject;
+  bool eventFilter(QObject* o, QEvent* e) override {
+    if (e->type() == QEvent::WindowActivate) {
+      if (auto* w = qobject_cast<QWidget*>(o)) activations()[w] = QDateTime::currentMSecsSinceEpoch();
+    }
+    return false;
+  }
+};
 
 }  // namespace
 
@@ -32,8 +75,23 @@ SliceView::SliceView(QWidget* parent) : QGraphicsView(parent) {
   setRenderHint(QPainter::Antialiasing);
   setMouseTracking(true);
   setTransformationAnchor(QGraphicsView::AnchorUnderMouse);
+  setViewportUpdateMode(QGraphicsView::FullViewportUpdate);  // overlays are in viewport pixels
   setBackgroundBrush(QColor(250, 250, 250));
-  setMinimumSize(400, 300);
+  setMinimumSize(300, 220);
+  setToolTip({});
+  // The dynamic items, made once and updated in place.
+  QPen rest_pen(QColor(120, 120, 120), 0, Qt::DashLine);
+  rest_ = scene()->addPath({}, rest_pen);
+  QPen desired_pen(QColor(30, 90, 200), 1.5, Qt::DotLine);
+  desired_pen.setCosmetic(true);
+  desired_ = scene()->addPath({}, desired_pen);
+  QPen trace_pen(QColor(255, 127, 14), 1.5);
+  trace_pen.setCosmetic(true);
+  trace_ = scene()->addPath({}, trace_pen);
+  for (QGraphicsItem* i : {static_cast<QGraphicsItem*>(rest_), static_cast<QGraphicsItem*>(desired_),
+                           static_cast<QGraphicsItem*>(trace_)}) {
+    i->setZValue(5);
+  }
 }
 
 QPointF SliceView::toScene(double x_mm, double y_mm) const {
@@ -42,116 +100,135 @@ QPointF SliceView::toScene(double x_mm, double y_mm) const {
 
 QPointF SliceView::toMm(const QPointF& s) const { return {s.x(), -s.y() / exaggeration_}; }
 
+int SliceView::itemCount() const { return static_cast<int>(scene()->items().size()); }
+
 void SliceView::setPhantom(const Phantom& phantom) {
+  const bool statics_changed = phantom.scene.tissue.layers != phantom_.scene.tissue.layers ||
+                               phantom.organs != phantom_.organs ||
+                               phantom.scene.needle_template != phantom_.scene.needle_template ||
+                               static_builds_ == 0;
   phantom_ = phantom;
-  rebuild();
+  if (statics_changed) rebuildStatic();
+  rebuildTargets();
 }
 
 void SliceView::setOverlay(const SliceOverlay& overlay) {
   overlay_ = overlay;
-  rebuild();
+  updateDynamic();
 }
 
 void SliceView::setTargetInfo(const QMap<int, TargetInfo>& info) {
   info_ = info;
-  rebuild();
+  rebuildTargets();
 }
 
 void SliceView::setSelectedTarget(int id) {
   selected_ = id;
-  rebuild();
+  restyleTargets();
 }
 
 void SliceView::setLateralExaggeration(double factor) {
-  exaggeration_ = std::max(0.1, factor);
-  rebuild();
+  const double f = std::max(0.1, factor);
+  if (f == exaggeration_) return;
+  const QPointF centre = toMm(mapToScene(viewport()->rect().center()));
+  exaggeration_ = f;
+  rebuildStatic();
+  rebuildTargets();
+  updateDynamic();
+  centerOn(toScene(centre.x(), centre.y()));
   viewport()->update();
 }
 
 void SliceView::fitAll() {
-  const double x_end =
-      phantom_.scene.tissue.layers.empty() ? 80.0 : phantom_.scene.tissue.layers.back().x_end_mm;
-  const double x0 = std::min(phantom_.scene.needle_template.x_mm, 0.0) - 10.0;
-  const QRectF r(QPointF(x0, -kBandHalfHeightMm * 0.5 * std::min(exaggeration_, 2.0)),
-                 QPointF(x_end + 10.0, kBandHalfHeightMm * 0.5 * std::min(exaggeration_, 2.0)));
-  fitInView(r, Qt::KeepAspectRatio);
+  QRectF r;
+  for (QGraphicsItem* i : static_items_) r |= i->sceneBoundingRect();
+  for (QGraphicsItem* i : {static_cast<QGraphicsItem*>(rest_), static_cast<QGraphicsItem*>(desired_),
+                           static_cast<QGraphicsItem*>(trace_)}) {
+    if (!i->boundingRect().isEmpty()) r |= i->sceneBoundingRect();
+  }
+  for (QGraphicsLineItem* l : needle_) {
+    if (l->isVisible()) r |= l->sceneBoundingRect();
+  }
+  if (r.isEmpty()) r = QRectF(-30, -40, 120, 80);
+  // Room for the rulers and legends drawn over the edges.
+  const double mx = 0.04 * r.width(), my = 0.08 * r.height();
+  fitInView(r.adjusted(-mx - 8, -my - 6, mx, my), Qt::KeepAspectRatio);
 }
 
-void SliceView::rebuild() {
+void SliceView::rebuildStatic() {
+  ++static_builds_;
   QGraphicsScene* s = scene();
-  s->clear();
+  for (QGraphicsItem* i : static_items_) {
+    s->removeItem(i);
+    delete i;
+  }
+  static_items_.clear();
   const double e = exaggeration_;
   const double band = kBandHalfHeightMm * e;
   QFont label_font;
   label_font.setPointSizeF(8);
 
-  // Tissue layer bands with their names.
+  // Tissue layer bands (their names are in the legend, never on the bands).
   const std::vector<Layer>& layers = phantom_.scene.tissue.layers;
   for (std::size_t i = 0; i < layers.size(); ++i) {
     const Layer& l = layers[i];
-    const QColor fill = QColor::fromHsv(30 + 25 * static_cast<int>(i), 40, 245 - 8 * (i % 2));
-    s->addRect(QRectF(l.x_start_mm, -band, l.x_end_mm - l.x_start_mm, 2 * band), QPen(QColor(200, 190, 180), 0), fill);
-    auto* t = s->addSimpleText(QString::fromStdString(l.name), label_font);
-    t->setFlag(QGraphicsItem::ItemIgnoresTransformations);
-    t->setPos(l.x_start_mm + 0.3, -band);
-    t->setBrush(QColor(90, 80, 70));
+    auto* r = s->addRect(QRectF(l.x_start_mm, -band, l.x_end_mm - l.x_start_mm, 2 * band),
+                         QPen(QColor(200, 190, 180), 0), layerColor(i));
+    r->setToolTip(QString("%1: %2–%3 mm, μ %4 Pa, α %5")
+                      .arg(QString::fromStdString(l.name))
+                      .arg(l.x_start_mm)
+                      .arg(l.x_end_mm)
+                      .arg(l.mu_pa)
+                      .arg(l.alpha));
+    r->setZValue(0);
+    static_items_.push_back(r);
   }
   // Organ outlines.
   for (const Organ& o : phantom_.organs) {
     QPolygonF poly;
     for (const auto& p : o.outline_mm) poly << toScene(p[0], p[1]);
-    s->addPolygon(poly, QPen(QColor(120, 60, 140), 0), QColor(180, 120, 200, 40));
+    auto* item = s->addPolygon(poly, QPen(QColor(120, 60, 140), 0), QColor(180, 120, 200, 40));
+    item->setZValue(1);
+    static_items_.push_back(item);
     auto* t = s->addSimpleText(QString::fromStdString(o.name), label_font);
     t->setFlag(QGraphicsItem::ItemIgnoresTransformations);
-    t->setPos(poly.boundingRect().center());
+    const QRectF b = poly.boundingRect();
+    // The prostate's name inside it, high up (the targets run through its middle); the
+    // thin organs' names beside them.
+    t->setPos(o.name == "prostate" ? QPointF(b.center().x(), b.top() + 0.15 * b.height()) : b.topRight());
     t->setBrush(QColor(120, 60, 140));
+    t->setZValue(2);
+    static_items_.push_back(t);
   }
   // Template with its hole grid.
   const TemplateParams& tp = phantom_.scene.needle_template;
   if (tp.enabled) {
-    s->addRect(QRectF(tp.x_mm - 1.5, -kTemplateHalfHeightMm * e, 3.0, 2 * kTemplateHalfHeightMm * e),
-               QPen(QColor(90, 90, 90), 0), QColor(200, 200, 200));
+    auto* r = s->addRect(QRectF(tp.x_mm - 1.5, -kTemplateHalfHeightMm * e, 3.0, 2 * kTemplateHalfHeightMm * e),
+                         QPen(QColor(90, 90, 90), 0), QColor(200, 200, 200));
+    r->setToolTip(QString("Template at x = %1 mm, holes every %2 mm").arg(tp.x_mm).arg(kHolePitchMm));
+    static_items_.push_back(r);
     for (double y = -kTemplateHalfHeightMm; y <= kTemplateHalfHeightMm + 1e-9; y += kHolePitchMm) {
-      s->addLine(QLineF(toScene(tp.x_mm - 1.5, y), toScene(tp.x_mm + 1.5, y)), QPen(QColor(60, 60, 60), 0));
+      static_items_.push_back(
+          s->addLine(QLineF(toScene(tp.x_mm - 1.5, y), toScene(tp.x_mm + 1.5, y)), QPen(QColor(60, 60, 60), 0)));
     }
     auto* t = s->addSimpleText("template", label_font);
     t->setFlag(QGraphicsItem::ItemIgnoresTransformations);
-    t->setPos(tp.x_mm - 4.0, -kTemplateHalfHeightMm * e - 4.0);
+    t->setPos(toScene(tp.x_mm - 4.0, kTemplateHalfHeightMm) + QPointF(0, -2));
+    static_items_.push_back(t);
   }
-  // Paths: rest path (cut tissue), desired path, tip trace.
-  auto polyline = [&](const QVector<QPointF>& mm, const QPen& pen) {
-    for (int i = 1; i < mm.size(); ++i) {
-      s->addLine(QLineF(toScene(mm[i - 1].x(), mm[i - 1].y()), toScene(mm[i].x(), mm[i].y())), pen);
-    }
-  };
-  QVector<QPointF> rest;
-  for (const ContactPoint& c : overlay_.rest_path) rest.append({c.x_mm, c.r_mm});
-  QPen rest_pen(QColor(120, 120, 120), 0, Qt::DashLine);
-  polyline(rest, rest_pen);
-  QPen desired_pen(QColor(30, 90, 200), 0, Qt::DotLine);
-  desired_pen.setCosmetic(true);
-  desired_pen.setWidthF(1.5);
-  polyline(overlay_.desired_path, desired_pen);
-  QPen trace_pen(QColor(255, 127, 14));
-  trace_pen.setCosmetic(true);
-  trace_pen.setWidthF(1.5);
-  polyline(overlay_.tip_trace, trace_pen);
-  // Needle coloured by compression; over-compressed stretches drawn thicker.
-  const NeedleShape& n = overlay_.needle;
-  for (std::size_t i = 1; i < n.x_mm.size(); ++i) {
-    const double lambda = std::min(n.stretch[i - 1], n.stretch[i]);
-    QPen pen(compressionColor(lambda, overlay_.lambda_warn));
-    pen.setCosmetic(true);
-    pen.setWidthF(lambda < overlay_.lambda_warn ? 5.0 : 2.5);
-    s->addLine(QLineF(toScene(n.x_mm[i - 1], n.y_mm[i - 1]), toScene(n.x_mm[i], n.y_mm[i])), pen);
+  s->setSceneRect(QRectF(-260, -band - 40, 420, 2 * band + 80));
+}
+
+void SliceView::rebuildTargets() {
+  QGraphicsScene* s = scene();
+  for (QGraphicsEllipseItem* d : dots_) {
+    s->removeItem(d);
+    delete d;
   }
-  // Targets.
+  dots_.clear();
   for (const Target& t : phantom_.targets) {
-    const bool sel = t.id == selected_;
     auto* dot = s->addEllipse(QRectF(-kTargetRadiusPx, -kTargetRadiusPx, 2 * kTargetRadiusPx,
-                                     2 * kTargetRadiusPx),
-                              QPen(sel ? Qt::black : QColor(150, 0, 0), sel ? 2.5 : 1.2),
-                              sel ? QColor(255, 60, 60) : QColor(255, 150, 150));
+                                     2 * kTargetRadiusPx));
     dot->setFlag(QGraphicsItem::ItemIgnoresTransformations);
     dot->setPos(toScene(t.depth_mm, t.y_mm));
     dot->setData(0, t.id);
@@ -167,12 +244,63 @@ void SliceView::rebuild() {
                  .arg(info_[t.id].nearest_hole_mm, 0, 'f', 0);
     }
     dot->setToolTip(tip);
-    auto* label = s->addSimpleText(QString::number(t.id), label_font);
-    label->setFlag(QGraphicsItem::ItemIgnoresTransformations);
-    label->setPos(toScene(t.depth_mm, t.y_mm) + QPointF(0.6, 0));
-    label->setZValue(10);
+    dots_.push_back(dot);
   }
-  s->setSceneRect(s->itemsBoundingRect().adjusted(-20, -20, 20, 20));
+  restyleTargets();
+}
+
+void SliceView::restyleTargets() {
+  for (QGraphicsEllipseItem* dot : dots_) {
+    const bool sel = dot->data(0).toInt() == selected_;
+    dot->setPen(QPen(sel ? Qt::black : QColor(150, 0, 0), sel ? 2.5 : 1.2));
+    dot->setBrush(sel ? QColor(255, 60, 60) : QColor(255, 150, 150));
+    dot->setZValue(sel ? 11 : 10);
+  }
+  viewport()->update();
+}
+
+void SliceView::updateDynamic() {
+  auto path = [&](const QVector<QPointF>& mm) {
+    QPainterPath p;
+    for (int i = 0; i < mm.size(); ++i) {
+      const QPointF q = toScene(mm[i].x(), mm[i].y());
+      if (i == 0) {
+        p.moveTo(q);
+      } else {
+        p.lineTo(q);
+      }
+    }
+    return p;
+  };
+  QVector<QPointF> rest;
+  for (const ContactPoint& c : overlay_.rest_path) rest.append({c.x_mm, c.r_mm});
+  rest_->setPath(path(rest));
+  desired_->setPath(path(overlay_.desired_path));
+  desired_->setPos(0, 0);
+  trace_->setPath(path(overlay_.tip_trace));
+  // The needle: one segment per element, coloured by compression; over-compressed
+  // stretches drawn thicker. The items are reused from frame to frame.
+  const NeedleShape& n = overlay_.needle;
+  const std::size_t segments = n.x_mm.size() > 1 ? n.x_mm.size() - 1 : 0;
+  while (needle_.size() < segments) {
+    QGraphicsLineItem* l = scene()->addLine(QLineF());
+    l->setZValue(6);
+    needle_.push_back(l);
+  }
+  for (std::size_t i = 0; i < needle_.size(); ++i) {
+    QGraphicsLineItem* l = needle_[i];
+    if (i >= segments) {
+      l->setVisible(false);
+      continue;
+    }
+    const double lambda = std::min(n.stretch[i], n.stretch[i + 1]);
+    QPen pen(compressionColor(lambda, overlay_.lambda_warn));
+    pen.setCosmetic(true);
+    pen.setWidthF(lambda < overlay_.lambda_warn ? 5.0 : 2.5);
+    l->setPen(pen);
+    l->setLine(QLineF(toScene(n.x_mm[i], n.y_mm[i]), toScene(n.x_mm[i + 1], n.y_mm[i + 1])));
+    l->setVisible(true);
+  }
 }
 
 int SliceView::targetAt(const QPoint& viewPos) const {
@@ -182,6 +310,12 @@ int SliceView::targetAt(const QPoint& viewPos) const {
   return -1;
 }
 
+QRectF SliceView::visibleMm() const {
+  const QRectF s = mapToScene(viewport()->rect()).boundingRect();
+  const QPointF a = toMm(s.topLeft()), b = toMm(s.bottomRight());
+  return QRectF(QPointF(a.x(), std::min(a.y(), b.y())), QPointF(b.x(), std::max(a.y(), b.y())));
+}
+
 void SliceView::wheelEvent(QWheelEvent* e) {
   const double f = std::pow(1.0015, e->angleDelta().y());
   scale(f, f);
@@ -189,6 +323,14 @@ void SliceView::wheelEvent(QWheelEvent* e) {
 
 void SliceView::mousePressEvent(QMouseEvent* e) {
   press_pos_ = last_pos_ = e->pos();
+  // A click that activated the window only activates it (the window manager delivers it
+  // right after activating).
+  static ActivationWatcher* watcher = nullptr;
+  if (!watcher) watcher = new ActivationWatcher(qApp);
+  window()->removeEventFilter(watcher);
+  window()->installEventFilter(watcher);
+  const qint64 since = QDateTime::currentMSecsSinceEpoch() - activations().value(window(), 0);
+  activating_click_ = since >= 0 && since < kActivationClickMs;
   if (e->button() == Qt::RightButton || e->button() == Qt::MiddleButton) {
     panning_ = true;
     setCursor(Qt::ClosedHandCursor);
@@ -198,8 +340,9 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
     dragging_ = targetAt(e->pos());
     if (dragging_ >= 0) {
       selected_ = dragging_;
+      drag_start_scene_ = mapToScene(e->pos());
       emit targetSelected(dragging_);
-      rebuild();
+      restyleTargets();
     }
   }
 }
@@ -212,10 +355,15 @@ void SliceView::mouseMoveEvent(QMouseEvent* e) {
     horizontalScrollBar()->setValue(horizontalScrollBar()->value() - d.x());
     verticalScrollBar()->setValue(verticalScrollBar()->value() - d.y());
   } else if (dragging_ >= 0) {
-    // Move the dot only; the model changes on release (one undoable edit per drag).
-    for (QGraphicsItem* item : scene()->items()) {
-      if (item->data(0).isValid() && item->data(0).toInt() == dragging_) item->setPos(mapToScene(e->pos()));
+    // The dot, its label and its planned path follow; the model changes on release (one
+    // undoable edit per drag). The plan of a moved target is, to first order, the old one
+    // shifted (translation invariance of the straight insertion).
+    const QPointF here = mapToScene(e->pos());
+    for (QGraphicsEllipseItem* dot : dots_) {
+      if (dot->data(0).toInt() == dragging_) dot->setPos(here);
     }
+    if (dragging_ == selected_) desired_->setPos(here - drag_start_scene_);
+    viewport()->update();
   }
   last_pos_ = e->pos();
 }
@@ -230,9 +378,10 @@ void SliceView::mouseReleaseEvent(QMouseEvent* e) {
     const int id = dragging_;
     dragging_ = -1;
     if (moved) emit moveTargetRequested(id, mm.x(), mm.y());
-  } else if (e->button() == Qt::LeftButton && !moved) {
+  } else if (e->button() == Qt::LeftButton && !moved && !activating_click_) {
     emit addTargetRequested(mm.x(), mm.y());
   }
+  activating_click_ = false;
 }
 
 void SliceView::keyPressEvent(QKeyEvent* e) {
@@ -243,28 +392,199 @@ void SliceView::keyPressEvent(QKeyEvent* e) {
   QGraphicsView::keyPressEvent(e);
 }
 
-void SliceView::drawForeground(QPainter* p, const QRectF&) {
-  // Overlays in viewport pixels: compression legend and the exaggeration factor.
-  p->save();
-  p->resetTransform();
+std::vector<TargetLabel> SliceView::layoutLabels() const {
+  QFont f = font();
+  f.setPointSizeF(8.5);
+  const QFontMetrics fm(f);
+  // Targets at one spot (within 3 px) share a label: "4, 12".
+  struct Group {
+    QPoint at;
+    QStringList ids;
+  };
+  std::vector<Group> groups;
+  for (const QGraphicsEllipseItem* dot : dots_) {
+    const QPoint p = mapFromScene(dot->pos());
+    const QString id = QString::number(dot->data(0).toInt());
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&](const Group& g) { return (g.at - p).manhattanLength() <= 3; });
+    if (it == groups.end()) {
+      groups.push_back({p, {id}});
+    } else {
+      it->ids << id;
+    }
+  }
+  // Greedy placement around each dot, avoiding the other labels and every dot.
+  std::vector<QRect> taken;
+  const int r = static_cast<int>(kTargetRadiusPx) + 1;
+  for (const Group& g : groups) taken.push_back(QRect(g.at - QPoint(r, r), QSize(2 * r, 2 * r)));
+  std::vector<TargetLabel> out;
+  for (const Group& g : groups) {
+    const QString text = g.ids.join(", ");
+    const QSize size(fm.horizontalAdvance(text) + 4, fm.height());
+    const int w = size.width(), h = size.height();
+    QRect chosen;
+    for (int ring = 0; ring < 6 && chosen.isNull(); ++ring) {
+      const int d = r + 2 + ring * (h + 2);
+      const QPoint candidates[] = {{d, -h}, {d, 0}, {-d - w, -h}, {-d - w, 0},
+                                   {-w / 2, -d - h}, {-w / 2, d}};
+      for (const QPoint& c : candidates) {
+        const QRect rect(g.at + c, size);
+        if (std::none_of(taken.begin(), taken.end(), [&](const QRect& t) { return t.intersects(rect); })) {
+          chosen = rect;
+          break;
+        }
+      }
+    }
+    if (chosen.isNull()) chosen = QRect(g.at + QPoint(r + 2, -h), size);  // crowded: overlap
+    taken.push_back(chosen);
+    out.push_back({text, chosen});
+  }
+  return out;
+}
+
+std::vector<TargetLabel> SliceView::targetLabels() const { return layoutLabels(); }
+
+void SliceView::drawRulers(QPainter* p) const {
+  const QRect vp = viewport()->rect();
+  const QRectF mm = visibleMm();
+  QFont f = font();
+  f.setPointSizeF(7.5);
+  p->setFont(f);
+  const QFontMetrics fm(f);
+  const int left = fm.horizontalAdvance("−000.0") + 8;
+  p->setPen(Qt::NoPen);
+  p->setBrush(QColor(255, 255, 255, 215));
+  p->drawRect(QRect(0, 0, vp.width(), kRulerPx));
+  p->drawRect(QRect(0, kRulerPx, left, vp.height() - kRulerPx));
+  p->setPen(QColor(60, 60, 60));
+  // x: depth from the skin (mm).
+  const double x_step = niceStep(70.0 * mm.width() / std::max(1, vp.width()));
+  for (double x = std::ceil(mm.left() / x_step) * x_step; x <= mm.right(); x += x_step) {
+    const int px = mapFromScene(toScene(x, 0)).x();
+    if (px < left + 4) continue;
+    p->drawLine(px, kRulerPx - 5, px, kRulerPx);
+    p->drawText(px + 2, kRulerPx - 6, tickText(x, x_step));
+  }
+  p->drawText(left + 4, kRulerPx - 6 + fm.height() + 2 + kRulerPx, "x [mm]");
+  // y: true millimetres whatever the exaggeration.
+  const double y_step = niceStep(45.0 * mm.height() / std::max(1, vp.height()));
+  for (double y = std::ceil(mm.top() / y_step) * y_step; y <= mm.bottom(); y += y_step) {
+    const int py = mapFromScene(toScene(0, y)).y();
+    if (py < kRulerPx + 6) continue;
+    p->drawLine(left - 5, py, left, py);
+    const QString t = tickText(y, y_step);
+    p->drawText(left - 7 - fm.horizontalAdvance(t), py + fm.ascent() / 2 - 1, t);
+  }
+  p->drawText(2, kRulerPx + fm.height() + 2, "y [mm]");
+  p->setPen(QColor(160, 160, 160));
+  p->drawLine(0, kRulerPx, vp.width(), kRulerPx);
+  p->drawLine(left, kRulerPx, left, vp.height());
+}
+
+void SliceView::drawLegends(QPainter* p) const {
+  const QRect vp = viewport()->rect();
   QFont f = font();
   f.setPointSizeF(8);
   p->setFont(f);
-  const int x = 10, y = viewport()->height() - 28, w = 140, h = 10;
-  for (int i = 0; i < w; ++i) {
-    const double lambda = 1.0 - (1.0 - overlay_.lambda_warn) * i / (w - 1.0);
+  const QFontMetrics fm(f);
+  // Layers, top right: swatch, name, extent.
+  const std::vector<Layer>& layers = phantom_.scene.tissue.layers;
+  QStringList lines;
+  int w = 0;
+  for (const Layer& l : layers) {
+    lines << QString("%1  %2–%3 mm").arg(QString::fromStdString(l.name)).arg(l.x_start_mm).arg(l.x_end_mm);
+    w = std::max(w, fm.horizontalAdvance(lines.back()));
+  }
+  const int line_h = fm.height() + 1;
+  const int box_w = w + 26, box_h = line_h * static_cast<int>(lines.size()) + 8;
+  const QRect box(vp.width() - box_w - 8, kRulerPx + 6, box_w, box_h);
+  p->setPen(QColor(190, 190, 190));
+  p->setBrush(QColor(255, 255, 255, 225));
+  p->drawRect(box);
+  for (int i = 0; i < lines.size(); ++i) {
+    const int y = box.top() + 4 + i * line_h;
+    p->setPen(QColor(150, 140, 130));
+    p->setBrush(layerColor(static_cast<std::size_t>(i)));
+    p->drawRect(box.left() + 5, y + 2, 12, line_h - 4);
+    p->setPen(QColor(50, 50, 50));
+    p->drawText(box.left() + 22, y + fm.ascent(), lines[i]);
+  }
+  // Compression colour bar, bottom left.
+  const int x = fm.horizontalAdvance("−000.0") + 16, y = vp.height() - 26, bar = 140, h = 9;
+  p->setPen(Qt::NoPen);
+  p->setBrush(QColor(255, 255, 255, 215));
+  p->drawRect(x - 4, y - fm.height() - 4, bar + 70, h + 2 * fm.height() + 6);
+  for (int i = 0; i < bar; ++i) {
+    const double lambda = 1.0 - (1.0 - overlay_.lambda_warn) * i / (bar - 1.0);
     p->setPen(compressionColor(lambda, overlay_.lambda_warn));
     p->drawLine(x + i, y, x + i, y + h);
   }
   p->setPen(Qt::black);
-  p->drawText(x, y - 3, "tissue stretch λ along the shaft");
-  p->drawText(x, y + h + 11, "1.0");
-  p->drawText(x + w - 40, y + h + 11, QString("≤ %1 over").arg(overlay_.lambda_warn));
-  if (std::abs(exaggeration_ - 1.0) > 1e-9) {
-    p->setPen(QColor(180, 0, 0));
-    p->drawText(10, 16, QString("lateral (y) exaggerated %1×").arg(exaggeration_));
+  p->drawText(x, y - 3, "needle: tissue stretch λ");
+  p->drawText(x, y + h + fm.ascent() + 1, "1.0");
+  p->drawText(x + bar - 30, y + h + fm.ascent() + 1, QString("≤ %1").arg(overlay_.lambda_warn));
+  // Exaggeration: impossible to miss.
+  if (isExaggerated()) {
+    QPen frame(QColor(200, 0, 0));
+    frame.setWidth(3);
+    p->setPen(frame);
+    p->setBrush(Qt::NoBrush);
+    p->drawRect(vp.adjusted(1, 1, -2, -2));
+    const QString t = QString("NOT TO SCALE: lateral distances ×%1 (View ▸ Exaggerate lateral distances)")
+                          .arg(exaggeration_);
+    QFont b = f;
+    b.setBold(true);
+    p->setFont(b);
+    const QFontMetrics bm(b);
+    const QRect banner(vp.width() / 2 - bm.horizontalAdvance(t) / 2 - 6, kRulerPx + 4,
+                       bm.horizontalAdvance(t) + 12, bm.height() + 4);
+    p->setPen(Qt::NoPen);
+    p->setBrush(QColor(200, 0, 0));
+    p->drawRect(banner);
+    p->setPen(Qt::white);
+    p->drawText(banner, Qt::AlignCenter, t);
   }
+}
+
+void SliceView::drawForeground(QPainter* p, const QRectF&) {
+  // Overlays in viewport pixels: target labels, rulers, legends.
+  p->save();
+  p->resetTransform();
+  QFont f = font();
+  f.setPointSizeF(8.5);
+  for (const TargetLabel& l : layoutLabels()) {
+    const bool sel = l.text.split(", ").contains(QString::number(selected_));
+    QFont lf = f;
+    lf.setBold(sel);
+    p->setFont(lf);
+    p->setPen(Qt::NoPen);
+    p->setBrush(QColor(255, 255, 255, 200));
+    p->drawRect(l.rect);
+    p->setPen(sel ? Qt::black : QColor(120, 0, 0));
+    p->drawText(l.rect, Qt::AlignCenter, l.text);
+  }
+  drawRulers(p);
+  drawLegends(p);
   p->restore();
+}
+
+void SliceView::renderScene(QPainter* painter, QSize out_size) {
+  // A twin view of the export's size, never shown on screen: the window's view keeps its
+  // zoom, scroll position and size.
+  SliceView twin;
+  twin.setAttribute(Qt::WA_DontShowOnScreen);
+  twin.setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  twin.setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  twin.setFrameShape(QFrame::NoFrame);
+  twin.setLateralExaggeration(exaggeration_);
+  twin.setPhantom(phantom_);
+  twin.setTargetInfo(info_);
+  twin.setSelectedTarget(selected_);
+  twin.setOverlay(overlay_);
+  twin.resize(out_size);
+  twin.show();
+  twin.fitAll();
+  twin.viewport()->render(painter);
 }
 
 }  // namespace needlelab::ui

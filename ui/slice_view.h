@@ -4,9 +4,15 @@
 #include <QMap>
 #include <QPointF>
 #include <QVector>
+#include <vector>
 
 #include "phantom/phantom.h"
 #include "sim/needle_model.h"
+
+class QGraphicsEllipseItem;
+class QGraphicsItem;
+class QGraphicsLineItem;
+class QGraphicsPathItem;
 
 namespace needlelab::ui {
 
@@ -25,11 +31,24 @@ struct TargetInfo {
   double nearest_hole_mm = 0.0;
 };
 
+/// One target label as laid out on the viewport (for tests: labels never overlap).
+struct TargetLabel {
+  QString text;   ///< "9", or "4, 12" for targets drawn at one spot.
+  QRect rect;     ///< Viewport pixels.
+};
+
 /// The sagittal plane (x to the right, y up, mm): tissue layer bands, organ outlines, the
 /// template and its hole grid, the targets, the needle coloured by tissue compression,
-/// the rest path, the desired path and the tip's trace. Lateral distances can be
-/// exaggerated. Wheel zooms, right or middle drag pans, a left click on tissue asks for a
-/// new target, dragging a target asks to move it, Delete asks to remove the selected one.
+/// the rest path, the desired path and the tip's trace, with rulers in mm on both axes and
+/// a legend of the layers. True scale by default; lateral distances can be exaggerated
+/// (a red banner and frame say so, and the y ruler keeps true millimetres).
+///
+/// The static scene (bands, organs, template) is built once per phantom or exaggeration
+/// change; the needle, paths and targets are items updated in place.
+///
+/// Wheel zooms, right or middle drag pans, a left click on tissue asks for a new target (a
+/// click that only activates the window does not), dragging a target asks to move it
+/// (its label and planned path follow), Delete asks to remove the selected one.
 class SliceView : public QGraphicsView {
   Q_OBJECT
 
@@ -43,12 +62,25 @@ class SliceView : public QGraphicsView {
   [[nodiscard]] int selectedTarget() const { return selected_; }
   void setLateralExaggeration(double factor);
   [[nodiscard]] double lateralExaggeration() const { return exaggeration_; }
-  /// Fits the tissue and the needle's free end into the view.
+  [[nodiscard]] bool isExaggerated() const { return exaggeration_ != 1.0; }
+  /// Fits the whole scene: needle base, template, tissue, organs.
   void fitAll();
 
   /// Scene position of a point in mm (for tests and hit testing).
   [[nodiscard]] QPointF toScene(double x_mm, double y_mm) const;
   [[nodiscard]] QPointF toMm(const QPointF& scene) const;
+
+  /// Renders the scene as it would fit a view of `size` pixels (overlays, rulers and
+  /// legends included, no scroll bars) into `painter`.
+  void renderScene(QPainter* painter, QSize out_size);
+
+  // For tests.
+  [[nodiscard]] int staticBuilds() const { return static_builds_; }
+  [[nodiscard]] int itemCount() const;
+  /// The target labels as the last paint laid them out.
+  [[nodiscard]] std::vector<TargetLabel> targetLabels() const;
+  /// The x range (mm) the view shows now.
+  [[nodiscard]] QRectF visibleMm() const;
 
  signals:
   void addTargetRequested(double x_mm, double y_mm);
@@ -66,18 +98,33 @@ class SliceView : public QGraphicsView {
   void drawForeground(QPainter* painter, const QRectF& rect) override;
 
  private:
-  void rebuild();
+  void rebuildStatic();
+  void rebuildTargets();
+  void updateDynamic();
+  void restyleTargets();
   int targetAt(const QPoint& viewPos) const;
+  [[nodiscard]] std::vector<TargetLabel> layoutLabels() const;
+  void drawRulers(QPainter* p) const;
+  void drawLegends(QPainter* p) const;
 
   Phantom phantom_;
   SliceOverlay overlay_;
   QMap<int, TargetInfo> info_;
   int selected_ = -1;
-  double exaggeration_ = 5.0;
+  double exaggeration_ = 1.0;
+  int static_builds_ = 0;
+  // Items.
+  std::vector<QGraphicsItem*> static_items_;
+  QGraphicsPathItem* rest_ = nullptr;
+  QGraphicsPathItem* desired_ = nullptr;
+  QGraphicsPathItem* trace_ = nullptr;
+  std::vector<QGraphicsLineItem*> needle_;
+  std::vector<QGraphicsEllipseItem*> dots_;
   // Mouse interaction.
   int dragging_ = -1;
-  QPointF drag_mm_;
+  QPointF drag_start_scene_;
   bool panning_ = false;
+  bool activating_click_ = false;
   QPoint press_pos_, last_pos_;
 };
 

@@ -1,5 +1,7 @@
 #include "control/registry.h"
 
+#include <cmath>
+
 #include <stdexcept>
 
 #include "control/estimators/broyden.h"
@@ -152,6 +154,23 @@ ControllerSettings controllerByName(const std::string& name) {
   }
   throw std::invalid_argument("unknown controller '" + name + "' (accepted: " +
                               acceptedControllerNames() + ")");
+}
+
+std::string controllerDisplayName(const ControllerSettings& s) {
+  if (s.kind == "data") return "data-driven, regulated";
+  if (s.kind == "data-raw") return "data-driven, unregulated";
+  if (s.kind == "none") return "no steering";
+  if (s.kind == "mech" || s.kind == "mech-exact") {
+    const double k = s.model_modulus_scale;
+    const double percent = std::round((k - 1.0) * 1000.0) / 10.0;
+    std::string name = k == 1.0 ? "mechanics, true moduli"
+                       : std::abs(percent - (k - 1.0) * 100.0) < 1e-9
+                           ? "mechanics " + std::string(percent > 0 ? "+" : "−") +
+                                 shortestDecimal(std::abs(percent)) + " %"
+                           : "mechanics ×" + shortestDecimal(k);
+    return s.kind == "mech-exact" ? name + ", linearised J" : name;
+  }
+  return s.name;
 }
 
 std::string controllerName(const ControllerSettings& settings) {

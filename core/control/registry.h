@@ -53,6 +53,10 @@ struct ControllerKind {
 /// same kind and scale back).
 [[nodiscard]] std::string controllerName(const ControllerSettings& settings);
 
+/// The controller as people name it, for legends and tables: "data-driven, regulated",
+/// "mechanics −50 %", "mechanics ×1.25, linearised J", "no steering".
+[[nodiscard]] std::string controllerDisplayName(const ControllerSettings& settings);
+
 /// The accepted names, for --help and error messages.
 [[nodiscard]] std::string acceptedControllerNames();
 

@@ -224,8 +224,8 @@ void writeMonteCarlo(const MonteCarloResult& result, const MonteCarloSpec& spec,
     writeFileAtomically(dir / "summary.md", sampleSummaryMarkdown(summary, spec));
   }
   for (std::size_t i = 0; i < result.runs.size(); ++i) {
-    writeFileAtomically(dir / "runs" / (runStem(result.runs[i], result.run_samples[i]) + ".csv"),
-                        runStepsCsv(result.runs[i], true));
+    writeRunFiles(result.runs[i], dir / "runs" / (runStem(result.runs[i], result.run_samples[i]) + ".csv"),
+                  true);
   }
 }
 

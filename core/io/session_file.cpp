@@ -253,6 +253,7 @@ std::string sessionToJson(const Session& s) {
     runs.push_back(std::move(rj));
   }
   doc["runs"] = runs;
+  if (!s.notes.empty()) doc["notes"] = s.notes;
   return doc.dump(1) + "\n";
 }
 
@@ -263,7 +264,7 @@ Session parseSession(const std::string& text, const std::string& source) {
   if (f.string(doc, "", "format") != kFormat) f.fail("format", "not a NeedleLab session file");
   const int version = f.formatVersion(doc, "version", kSessionFormatVersion, 1);
   f.onlyKeys(doc, "", {"format", "version", "phantom", "selected_target", "task", "controller",
-                       "runs"});
+                       "runs", "notes"});
   const SessionReader read(f, version);
   Session s;
   try {
@@ -277,6 +278,7 @@ Session parseSession(const std::string& text, const std::string& source) {
   }
   s.task = read.task(doc, "");
   s.controller = read.controller(f.member(doc, "", "controller"), "controller");
+  s.notes = f.string(doc, "", "notes", "");
 
   const json& runs = f.array(doc, "", "runs");
   for (std::size_t i = 0; i < runs.size(); ++i) {

@@ -7,7 +7,10 @@
 #include <sstream>
 #include <tuple>
 
+#include "control/registry.h"
 #include "io/atomic_file.h"
+#include "io/settings_json.h"
+#include "version.h"
 
 namespace needlelab {
 
@@ -184,13 +187,52 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
   return s.str();
 }
 
+std::string runMetadataJson(const RunResult& r) {
+  nlohmann::json target = {{"id", r.plan.target.id},
+                           {"depth_mm", r.plan.target.depth_mm},
+                           {"y_mm", r.plan.target.y_mm},
+                           {"y_entry_mm", r.plan.y_entry_mm}};
+  if (!r.plan.target.name.empty()) target["name"] = r.plan.target.name;
+  nlohmann::json j = {
+      {"format", "needlelab-run"},
+      {"version", 1},
+      {"needlelab_version", needlelabVersion()},
+      {"target", target},
+      {"task", taskName(r.task)},
+      {"controller",
+       {{"name", r.controller},
+        {"for_people", controllerDisplayName(r.settings)},
+        {"kind", r.settings.kind},
+        {"model_modulus_scale", r.settings.model_modulus_scale},
+        {"sensor", r.settings.sensor},
+        {"filter", r.settings.filter},
+        {"settings", controllerSettingsJson(r.settings)}}},
+      {"stop_reason", stopReasonName(r.stop)},
+      {"steps", r.steps},
+      {"initial_inputs_mm", {r.initial_inputs[0], r.initial_inputs[1], r.initial_inputs[2]}},
+      {"units",
+       "mm for positions and steps, slopes k as dy/dx, row 0 the start configuration, row n the "
+       "state after step n"}};
+  if (!r.message.empty()) j["message"] = r.message;
+  return j.dump(2) + "\n";
+}
+
+std::filesystem::path runMetadataPath(const std::filesystem::path& csv) {
+  std::filesystem::path p = csv;
+  p.replace_extension(".meta.json");
+  return p;
+}
+
+void writeRunFiles(const RunResult& r, const std::filesystem::path& csv, bool with_estimates) {
+  writeFileAtomically(csv, runStepsCsv(r, with_estimates));
+  writeFileAtomically(runMetadataPath(csv), runMetadataJson(r));
+}
+
 void writeStudy(const std::vector<RunResult>& results, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir / "runs");
   writeFileAtomically(dir / "summary.csv", studySummaryCsv(results));
   writeFileAtomically(dir / "summary.md", studySummaryMarkdown(results));
-  for (const RunResult& r : results) {
-    writeFileAtomically(dir / "runs" / (runFileStem(r) + ".csv"), runStepsCsv(r));
-  }
+  for (const RunResult& r : results) writeRunFiles(r, dir / "runs" / (runFileStem(r) + ".csv"));
 }
 
 }  // namespace needlelab

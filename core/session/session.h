@@ -33,6 +33,9 @@ struct Session {
   Task task = Task::kPointStabilization;
   ControllerSettings controller;
   std::vector<RunTrace> runs;
+  /// What the session is about, shown beside the slice (the bundled examples explain
+  /// their lesson here); plain text, paragraphs separated by blank lines.
+  std::string notes;
 
   bool operator==(const Session&) const = default;
 };

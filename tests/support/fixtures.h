@@ -27,7 +27,7 @@ static_assert(fieldCount<ControllerSettings>() == 31,
               "ControllerSettings changed: add the field to controllerSettingFields() and the fixture");
 static_assert(fieldCount<StepRecord>() == 30, "StepRecord changed: update the fixture and the session file");
 static_assert(fieldCount<RunTrace>() == 8, "RunTrace changed: update the fixture and the session file");
-static_assert(fieldCount<Session>() == 5, "Session changed: update the fixture and the session file");
+static_assert(fieldCount<Session>() == 6, "Session changed: update the fixture and the session file");
 static_assert(fieldCount<Measurement>() == 9, "Measurement changed: update the fixture and the CSV format");
 static_assert(fieldCount<MeasurementSet>() == 2, "MeasurementSet changed: update the fixture and the CSV format");
 
@@ -142,6 +142,7 @@ inline Session everyFieldSession() {
   t.initial_inputs = Inputs(-150.0, 0.2, 0.3);
   t.steps = {everyFieldStep(0), everyFieldStep(1), everyFieldStep(2)};
   s.runs = {t};
+  s.notes = "Two paragraphs of notes, with \"quotes\" and a unicode λ.\n\nThe second one.";
   return s;
 }
 

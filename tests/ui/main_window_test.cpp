@@ -91,6 +91,19 @@ class ScriptedDialogs : public Dialogs {
     confirmations.pop_front();
     return c;
   }
+  std::deque<QSize> sizes;  // chooseSize answers; the suggestion when empty
+  int informed = 0;
+  QString last_information;
+  QSize chooseSize(QWidget*, const QString&, QSize suggested) override {
+    if (sizes.empty()) return suggested;
+    const QSize s = sizes.front();
+    sizes.pop_front();
+    return s;
+  }
+  void inform(QWidget*, const QString&, const QString& text) override {
+    ++informed;
+    last_information = text;
+  }
   void warn(QWidget*, const QString&, const QString& text) override {
     ++warnings;
     last_warning = text;
@@ -203,8 +216,12 @@ TEST_F(MainWindowTest, StepUpdatesChartsAndLiveValues) {
   EXPECT_EQ(w_->charts().error().pointCount("error0"), 3);
   const QString live = w_->liveValuesText();
   EXPECT_TRUE(live.contains("step 3")) << live.toStdString();
-  EXPECT_TRUE(live.contains("data-driven J (Broyden)"));
-  EXPECT_TRUE(live.contains("mechanics J (nominal model)"));
+  // The Jacobians moved out of the compact live values into their own
+  // collapsible section.
+  EXPECT_FALSE(live.contains("data-driven J (Broyden)"));
+  const QString jac = w_->jacobiansText();
+  EXPECT_TRUE(jac.contains("data-driven J (Broyden)")) << jac.toStdString();
+  EXPECT_TRUE(jac.contains("mechanics J (nominal model)"));
   // Reset: back to the start, and the run is kept for overlaying.
   QTest::mouseClick(w_->resetButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return w_->liveSteps().empty(); }));

@@ -84,6 +84,8 @@ QString tooltip(const SettingField& f) {
 
 ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
   auto* outer = new QVBoxLayout(this);
+  outer->setContentsMargins(6, 4, 6, 4);
+  outer->setSpacing(4);
   auto* form = new QFormLayout;
   outer->addLayout(form);
   task_ = new QComboBox;
@@ -97,11 +99,68 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
     kind_->addItem(k.display_name, QString(k.id));
     kind_->setItemData(kind_->count() - 1, k.summary, Qt::ToolTipRole);
   }
+  kind_->setToolTip("Which controller steers: data-driven (Broyden) or mechanics-based (a model "
+                    "of the needle), or none (the planned straight insertion)");
   form->addRow("Controller", kind_);
 
-  // The settings, from the field table; the advanced ones in a section that opens.
+  // The run buttons and what the run is doing, first: they are what a user steps with.
+  auto* buttons = new QHBoxLayout;
+  step_ = new QPushButton("Step");
+  run_ = new QPushButton("Run");
+  pause_ = new QPushButton("Pause");
+  reset_ = new QPushButton("Reset");
+  step_->setToolTip("One control step (F10)");
+  run_->setToolTip("Step until the run ends (F5; F5 again pauses)");
+  pause_->setToolTip("Stop stepping; the run can go on (F5)");
+  reset_->setToolTip("Back to the start; the run is kept on the charts for comparison (Shift+F5)");
+  for (QPushButton* b : {step_, run_, pause_, reset_}) {
+    b->setMinimumWidth(48);
+    buttons->addWidget(b);
+  }
+  outer->addLayout(buttons);
+  state_ = new QLabel("idle");
+  state_->setToolTip("idle (no step yet), running, paused, or finished with the reason");
+  QFont bold = state_->font();
+  bold.setBold(true);
+  state_->setFont(bold);
+  state_->setWordWrap(true);
+  outer->addWidget(state_);
+  live_ = new QLabel;
+  QFont mono("monospace");
+  mono.setStyleHint(QFont::Monospace);
+  mono.setPointSizeF(8.5);
+  live_->setFont(mono);
+  live_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  live_->setWordWrap(true);
+  outer->addWidget(live_);
+  auto* jac_button = new QToolButton;
+  jac_button->setText("Jacobians");
+  jac_button->setToolTip("The J the controller used, its data-driven estimate and the nominal "
+                         "model's J, side by side");
+  jac_button->setCheckable(true);
+  jac_button->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  jac_button->setArrowType(Qt::RightArrow);
+  jacobians_ = new QLabel;
+  jacobians_->setFont(mono);
+  jacobians_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  jacobians_->setVisible(false);
+  outer->addWidget(jac_button);
+  outer->addWidget(jacobians_);
+  connect(jac_button, &QToolButton::toggled, this, [this, jac_button](bool open) {
+    jacobians_->setVisible(open);
+    jac_button->setArrowType(open ? Qt::DownArrow : Qt::RightArrow);
+  });
+
+  // The settings, from the field table; the advanced ones in sections that open.
+  auto* settings_title = new QLabel("Settings");
+  settings_title->setFont(bold);
+  outer->addWidget(settings_title);
+  auto* settings_form = new QFormLayout;
+  outer->addLayout(settings_form);
   auto* more_button = new QToolButton;
   more_button->setText("More settings");
+  more_button->setToolTip("Exploratory move, Broyden and difference steps, condition bound, "
+                          "safety limits, random seed, Kalman process noise");
   more_button->setCheckable(true);
   more_button->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
   more_button->setArrowType(Qt::RightArrow);
@@ -126,9 +185,18 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
     QWidget* editor = editors_.count(f.key) ? editors_.at(f.key) : editors_.at(std::string(f.key) + "[0]")->parentWidget();
     auto* label = new QLabel(f.label);
     label->setToolTip(tooltip(f));
-    (lawOption(f.key) ? law_form : advanced(f.key) ? more_form : form)->addRow(label, editor);
+    editor->setMinimumWidth(60);
+    (lawOption(f.key) ? law_form : advanced(f.key) ? more_form : settings_form)->addRow(label, editor);
   }
-  form->addRow(more_button);
+  speed_ = new QSpinBox;
+  speed_->setRange(0, 2000);
+  speed_->setValue(40);
+  speed_->setSuffix(" ms/step");
+  speed_->setToolTip("Pause between steps while running (0: as fast as the simulation goes)");
+  settings_form->addRow("Run speed", speed_);
+  auto* sections = new QFormLayout;
+  sections->addRow(more_button);
+  outer->addLayout(sections);
   outer->addWidget(more);
   auto* law_row = new QFormLayout;
   law_row->addRow(law_button);
@@ -140,37 +208,9 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
       button->setArrowType(open ? Qt::DownArrow : Qt::RightArrow);
     });
   }
-
-  speed_ = new QSpinBox;
-  speed_->setRange(0, 2000);
-  speed_->setValue(40);
-  speed_->setSuffix(" ms/step");
-  speed_->setToolTip("Pause between steps while running (0: as fast as the simulation goes)");
-  auto* speed_form = new QFormLayout;
-  speed_form->addRow("Run speed", speed_);
-  outer->addLayout(speed_form);
-
-  auto* buttons = new QHBoxLayout;
-  step_ = new QPushButton("Step");
-  run_ = new QPushButton("Run");
-  pause_ = new QPushButton("Pause");
-  reset_ = new QPushButton("Reset");
-  step_->setToolTip("One control step");
-  run_->setToolTip("Step until the run ends");
-  pause_->setToolTip("Stop stepping (the run can go on)");
-  reset_->setToolTip("Back to the start; the run is kept for comparison");
-  for (QPushButton* b : {step_, run_, pause_, reset_}) buttons->addWidget(b);
-  outer->addLayout(buttons);
   clear_ = new QPushButton("Clear kept runs");
   clear_->setToolTip("Remove the kept runs from the charts and the session (undo with Ctrl+Z)");
   outer->addWidget(clear_);
-  live_ = new QLabel;
-  QFont mono("monospace");
-  mono.setStyleHint(QFont::Monospace);
-  mono.setPointSizeF(8.5);
-  live_->setFont(mono);
-  live_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  outer->addWidget(live_);
   outer->addStretch(1);
 
   connect(step_, &QPushButton::clicked, this, [this] { emit stepRequested(); });
@@ -181,8 +221,32 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   connect(task_, &QComboBox::currentIndexChanged, this, [this] { commit("set task"); });
   connect(kind_, &QComboBox::currentIndexChanged, this, [this] { commit("set controller"); });
   connect(doc_, &Document::controllerChanged, this, &ControllerPanel::refresh);
+  setRunState(false, false, 0, {});
   refresh();
 }
+
+void ControllerPanel::setRunState(bool running, bool finished, int steps, const QString& reason) {
+  run_->setEnabled(!running && !finished);
+  pause_->setEnabled(running);
+  step_->setEnabled(!running && !finished);
+  QString text;
+  if (finished) {
+    text = QString("finished after %1 steps: %2").arg(steps).arg(reason);
+  } else if (running) {
+    text = QString("running (step %1)").arg(steps);
+  } else if (steps > 0) {
+    text = QString("paused at step %1").arg(steps);
+  } else {
+    text = "idle: Step (F10) or Run (F5)";
+  }
+  state_->setText(text);
+  state_->setStyleSheet(finished ? (reason.startsWith("goal") ? "color: #1a7f37" : "color: #b00020")
+                                 : QString());
+}
+
+QString ControllerPanel::stateText() const { return state_->text(); }
+void ControllerPanel::setJacobiansText(const QString& text) { jacobians_->setText(text); }
+QString ControllerPanel::jacobiansText() const { return jacobians_->text(); }
 
 void ControllerPanel::addField(const SettingField& f, QWidget*) {
   const std::string key = f.key;

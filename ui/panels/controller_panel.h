@@ -38,6 +38,13 @@ class ControllerPanel : public QWidget {
   [[nodiscard]] int runIntervalMs() const;
   void setLiveText(const QString& text);
   [[nodiscard]] QString liveText() const;
+  /// The three Jacobians, shown in a section that opens ("Jacobians"), closed at first.
+  void setJacobiansText(const QString& text);
+  [[nodiscard]] QString jacobiansText() const;
+  /// What the run is doing: idle, running, paused, or finished with the reason; the
+  /// buttons follow (Run and Step off while running or finished, Pause only while running).
+  void setRunState(bool running, bool finished, int steps, const QString& reason);
+  [[nodiscard]] QString stateText() const;
 
  signals:
   void stepRequested();
@@ -60,6 +67,8 @@ class ControllerPanel : public QWidget {
   QPushButton *step_ = nullptr, *run_ = nullptr, *pause_ = nullptr, *reset_ = nullptr,
               *clear_ = nullptr;
   QLabel* live_ = nullptr;
+  QLabel* jacobians_ = nullptr;
+  QLabel* state_ = nullptr;
   bool refreshing_ = false;
 };
 

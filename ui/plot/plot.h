@@ -2,6 +2,7 @@
 
 #include <QColor>
 #include <QPointF>
+#include <QRectF>
 #include <QSize>
 #include <QString>
 #include <QStringList>
@@ -12,8 +13,8 @@ class QWidget;
 
 namespace needlelab::ui {
 
-/// How a series is drawn.
-enum class SeriesStyle { kSolid, kDashed, kMarkers };
+/// How a series is drawn (the legend entry shows the same line or marker).
+enum class SeriesStyle { kSolid, kDashed, kDotted, kMarkers };
 
 /// Our plotting interface: the rest of the UI talks to this, never to Qt Charts, so that
 /// Qt Graphs or another backend can replace it. Series are replaced whole (one call per
@@ -38,6 +39,21 @@ class Plot {
   /// Writes PNG, SVG or PDF (by the file's suffix) at `size` pixels; false and a message
   /// naming the file on failure.
   virtual bool exportTo(const QString& file, QSize size, QString* error) = 0;
+
+  // Interaction: a rubber band zooms into the data (the axes then stop following it), a
+  // right click or resetZoom() returns to the whole data; a click on a legend entry hides or
+  // shows its series.
+  /// Zooms to the rectangle in data coordinates, as a rubber band over it does.
+  virtual void zoomTo(const QRectF& data_rect) = 0;
+  virtual void resetZoom() = 0;
+  [[nodiscard]] virtual bool isZoomed() const = 0;
+  /// What a click on the legend entry of series `id` does: hides or shows it.
+  virtual void clickLegend(const QString& id) = 0;
+  [[nodiscard]] virtual bool seriesVisible(const QString& id) const = 0;
+  /// The axes' ranges, (min, max).
+  [[nodiscard]] virtual QPointF xRange() const = 0;
+  [[nodiscard]] virtual QPointF yRange() const = 0;
+  [[nodiscard]] virtual QString title() const = 0;
 };
 
 /// The Qt Charts backend.

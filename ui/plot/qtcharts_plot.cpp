@@ -5,12 +5,16 @@
 #include <QLegendMarker>
 #include <QLineSeries>
 #include <QMap>
+#include <QMouseEvent>
+#include <QSet>
 #include <QPainter>
 #include <QPdfWriter>
 #include <QPen>
 #include <QSvgGenerator>
 #include <QValueAxis>
 #include <algorithm>
+#include <cmath>
+#include <functional>
 #include <filesystem>
 #include <limits>
 
@@ -20,20 +24,64 @@ namespace needlelab::ui {
 
 namespace {
 
+/// A chart view whose rubber band zooms and whose right click returns to the whole data.
+class ChartView final : public QChartView {
+ public:
+  ChartView(QChart* chart, QWidget* parent) : QChartView(chart, parent) {
+    setRubberBand(QChartView::RectangleRubberBand);
+    setToolTip("Drag a rectangle to zoom, right-click to see all the data again; click a "
+               "legend entry to hide or show its series");
+  }
+  std::function<void()> on_reset;
+
+ protected:
+  void mouseReleaseEvent(QMouseEvent* e) override {
+    if (e->button() == Qt::RightButton) {
+      if (on_reset) on_reset();
+      e->accept();
+      return;
+    }
+    QChartView::mouseReleaseEvent(e);
+  }
+};
+
+/// A tick step of 1, 2, 2.5 or 5 × 10^k near `raw`.
+double niceStep(double raw) {
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double f : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+    if (f * mag >= raw) return f * mag;
+  }
+  return 10.0 * mag;
+}
+
 class QtChartsPlot final : public Plot {
  public:
-  explicit QtChartsPlot(QWidget* parent) : chart_(new QChart), view_(new QChartView(chart_, parent)) {
+  explicit QtChartsPlot(QWidget* parent) : chart_(new QChart), view_(new ChartView(chart_, parent)) {
     view_->setRenderHint(QPainter::Antialiasing);
+    view_->on_reset = [this] { resetZoom(); };
     chart_->addAxis(x_, Qt::AlignBottom);
     chart_->addAxis(y_, Qt::AlignLeft);
     chart_->legend()->setAlignment(Qt::AlignBottom);
+    // Legend entries drawn like their series: a dashed line looks dashed there too.
+    chart_->legend()->setMarkerShape(QLegend::MarkerShapeFromSeries);
     chart_->setMargins(QMargins(4, 4, 4, 4));
-    x_->setLabelFormat("%.3g");
-    y_->setLabelFormat("%.3g");
+    QFont title_font = chart_->titleFont();
+    title_font.setPointSizeF(std::max(8.0, title_font.pointSizeF()));
+    title_font.setBold(true);
+    chart_->setTitleFont(title_font);
+    for (QValueAxis* axis : {x_, y_}) {
+      axis->setLabelFormat("%.4g");
+      QObject::connect(axis, &QValueAxis::rangeChanged, view_, [this] {
+        if (!rescaling_) zoomed_ = true;  // the rubber band, not our fit
+      });
+    }
   }
 
   QWidget* widget() override { return view_; }
-  void setTitle(const QString& title) override { chart_->setTitle(title); }
+  void setTitle(const QString& title) override {
+    if (chart_->title() != title) chart_->setTitle(title);
+  }
+  QString title() const override { return chart_->title(); }
   void setAxisTitles(const QString& x, const QString& y) override {
     x_->setTitleText(x);
     y_->setTitleText(y);
@@ -48,21 +96,34 @@ class QtChartsPlot final : public Plot {
       s->attachAxis(x_);
       s->attachAxis(y_);
       series_.insert(id, s);
+      for (QLegendMarker* m : chart_->legend()->markers(s)) {
+        QObject::connect(m, &QLegendMarker::clicked, view_, [this, id] { clickLegend(id); });
+      }
     }
     if (s->name() != label) s->setName(label);
     QPen pen(color);
     pen.setWidthF(2.0);
     if (style == SeriesStyle::kDashed) pen.setStyle(Qt::DashLine);
+    if (style == SeriesStyle::kDotted) pen.setStyle(Qt::DotLine);
     if (style == SeriesStyle::kMarkers) {
       pen.setStyle(Qt::NoPen);
       s->setPointsVisible(true);
-      s->setMarkerSize(9.0);
+      s->setMarkerSize(8.0);
       s->setBrush(color);
+      s->setColor(color);
     }
     if (s->pen() != pen) s->setPen(pen);
     s->replace(points);
-    // An unnamed series (a whisker, a box's median) stays out of the legend.
-    for (QLegendMarker* m : chart_->legend()->markers(s)) m->setVisible(!label.isEmpty());
+    const bool hidden = hidden_.contains(id);
+    if (s->isVisible() == hidden) s->setVisible(!hidden);
+    // An unnamed series (a whisker, a box's median) stays out of the legend; a hidden one
+    // keeps its entry, dimmed, so that a click can bring it back.
+    for (QLegendMarker* m : chart_->legend()->markers(s)) {
+      m->setVisible(!label.isEmpty());
+      QColor text = chart_->legend()->labelColor();
+      text.setAlphaF(hidden ? 0.35 : 1.0);
+      m->setLabelBrush(text);
+    }
   }
 
   void finishFrame(const QStringList& keep) override {
@@ -73,7 +134,7 @@ class QtChartsPlot final : public Plot {
         delete s;
       }
     }
-    rescale();
+    rescale(false);
   }
 
   int seriesCount() const override { return static_cast<int>(series_.size()); }
@@ -85,13 +146,52 @@ class QtChartsPlot final : public Plot {
     return exportWidget(view_, file, size, error);
   }
 
+  void zoomTo(const QRectF& r) override {
+    x_->setRange(r.left(), r.right());
+    y_->setRange(std::min(r.top(), r.bottom()), std::max(r.top(), r.bottom()));
+    zoomed_ = true;
+  }
+  void resetZoom() override {
+    zoomed_ = false;
+    rescale(true);
+  }
+  bool isZoomed() const override { return zoomed_; }
+  void clickLegend(const QString& id) override {
+    QLineSeries* s = series_.value(id, nullptr);
+    if (!s) return;
+    if (hidden_.contains(id)) {
+      hidden_.remove(id);
+    } else {
+      hidden_.insert(id);
+    }
+    setSeries(id, s->name(), s->points(), s->pen().style() == Qt::NoPen ? s->color() : s->pen().color(),
+              styleOf(s));
+    rescale(true);
+  }
+  bool seriesVisible(const QString& id) const override {
+    const QLineSeries* s = series_.value(id, nullptr);
+    return s && s->isVisible();
+  }
+  QPointF xRange() const override { return {x_->min(), x_->max()}; }
+  QPointF yRange() const override { return {y_->min(), y_->max()}; }
+
  private:
-  // Axes span every series with a 5 % margin (never collapsing to a point). They change only
-  // when the data leave the current range or fill less than half of it: a relayout of the
-  // chart is the expensive part of a frame.
-  void rescale() {
+  static SeriesStyle styleOf(const QLineSeries* s) {
+    if (s->pen().style() == Qt::NoPen) return SeriesStyle::kMarkers;
+    if (s->pen().style() == Qt::DashLine) return SeriesStyle::kDashed;
+    if (s->pen().style() == Qt::DotLine) return SeriesStyle::kDotted;
+    return SeriesStyle::kSolid;
+  }
+
+  // Axes span the visible series with a small margin, on round ticks (never collapsing to
+  // a point, never running far past the data). They change only when the data leave the
+  // current range or fill less than half of it (`force`: always): a relayout of the chart is
+  // the expensive part of a frame. A zoomed chart keeps the user's ranges.
+  void rescale(bool force) {
+    if (zoomed_) return;
     double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
     for (const QLineSeries* s : series_) {
+      if (!s->isVisible()) continue;
       for (const QPointF& p : s->points()) {
         x0 = std::min(x0, p.x());
         x1 = std::max(x1, p.x());
@@ -100,28 +200,37 @@ class QtChartsPlot final : public Plot {
       }
     }
     if (!(x1 >= x0)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
-    fit(x_, x0, x1);
-    fit(y_, y0, y1);
+    rescaling_ = true;
+    fit(x_, x0, x1, force);
+    fit(y_, y0, y1, force);
+    rescaling_ = false;
   }
 
-  static void fit(QValueAxis* axis, double lo, double hi) {
-    const double m = std::max(0.05 * (hi - lo), 1e-3 * std::max(1.0, std::abs(lo)));
+  static void fit(QValueAxis* axis, double lo, double hi, bool force) {
+    const double m = std::max(0.03 * (hi - lo), 1e-3 * std::max(1.0, std::abs(lo)));
     const bool non_negative = lo >= 0.0;
+    const double data_lo = lo, data_hi = hi;
     lo -= m;
     hi += m;
     if (non_negative) lo = std::max(lo, 0.0);  // steps and depths start at 0, not below
-    const bool outside = lo < axis->min() || hi > axis->max();
+    const bool outside = data_lo < axis->min() || data_hi > axis->max();
     const bool loose = (hi - lo) < 0.5 * (axis->max() - axis->min());
-    if (!outside && !loose) return;
-    axis->setRange(lo, hi);
-    axis->applyNiceNumbers();
+    if (!force && !outside && !loose) return;
+    // Round ticks: 4–8 intervals of 1, 2, 2.5 or 5 × 10^k, the range a whole number of them.
+    const double step = niceStep((hi - lo) / 6.0);
+    const double a = std::floor(lo / step + 1e-9) * step, b = std::ceil(hi / step - 1e-9) * step;
+    axis->setRange(a, b);
+    axis->setTickCount(std::clamp(static_cast<int>(std::lround((b - a) / step)) + 1, 2, 12));
   }
 
   QChart* chart_;
-  QChartView* view_;
+  ChartView* view_;
   QValueAxis* x_ = new QValueAxis;
   QValueAxis* y_ = new QValueAxis;
   QMap<QString, QLineSeries*> series_;
+  QSet<QString> hidden_;
+  bool zoomed_ = false;
+  bool rescaling_ = false;
 };
 
 }  // namespace
