@@ -9,6 +9,7 @@ add_library(needlelab_cli STATIC
   commands/study.cpp
   commands/merge.cpp
   commands/calibrate.cpp
+  commands/session.cpp
   commands/screenshot.cpp
 )
 target_include_directories(needlelab_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

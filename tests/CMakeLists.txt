@@ -50,7 +50,8 @@ if(NEEDLELAB_BUILD_TESTS)
   # GUI tests: real widgets, offscreen, settings kept out of the user's home.
   add_executable(ui_test ui/main_window_test.cpp)
   target_link_libraries(ui_test PRIVATE needlelab_ui GTest::gtest Qt6::Test Qt6::Svg)
-  target_compile_definitions(ui_test PRIVATE NEEDLELAB_PHANTOM_DIR="${NEEDLELAB_PHANTOM_DIR}")
+  target_compile_definitions(ui_test PRIVATE NEEDLELAB_PHANTOM_DIR="${NEEDLELAB_PHANTOM_DIR}"
+                           NEEDLELAB_VERSION_FOR_TESTS="${PROJECT_VERSION}")
   needlelab_target_options(ui_test)
   gtest_discover_tests(ui_test DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT
@@ -63,6 +64,17 @@ if(NEEDLELAB_BUILD_TESTS)
     NEEDLELAB_EXE="$<TARGET_FILE:needlelab>"
     NEEDLELAB_VERSION="${PROJECT_VERSION}"
     NEEDLELAB_DEFAULT_PHANTOM="${NEEDLELAB_PHANTOM_DIR}/prostate.json")
+
+  # resources/: the bundled examples are current and render; the desktop files validate.
+  add_test(NAME resources.examples_current_and_rendered
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resources/examples_test.sh
+                   $<TARGET_FILE:needlelab> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/examples_test)
+  set_tests_properties(resources.examples_current_and_rendered PROPERTIES
+    ENVIRONMENT "XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-config" TIMEOUT 300)
+  add_test(NAME resources.desktop_entry_and_metainfo_validate
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resources/desktop_files_test.sh
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
 endif()
 
 if(NEEDLELAB_BUILD_BENCHMARKS)

@@ -1,6 +1,9 @@
 # needlelab_ui: the Qt 6 Widgets application (slice view, charts, panels, study).
 set(CMAKE_AUTOMOC ON)
 find_package(Qt6 REQUIRED COMPONENTS Concurrent)
+# The icons and the bundled example sessions (resources/needlelab.qrc), compiled in; the
+# library is static, so the window calls Q_INIT_RESOURCE(needlelab) once.
+qt_add_resources(needlelab_rcc ${PROJECT_SOURCE_DIR}/resources/needlelab.qrc)
 add_library(needlelab_ui
   metatypes.h
   plot/plot.h
@@ -33,6 +36,7 @@ add_library(needlelab_ui
   campaign_plots.h
   campaign_plots.cpp
   gui_main.cpp
+  ${needlelab_rcc}
 )
 target_include_directories(needlelab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # gui_main.h reads the command line's screenshot request (app/cli.h, a plain header).

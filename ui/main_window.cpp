@@ -47,6 +47,11 @@
 #include "slice_view.h"
 #include "version.h"
 
+// The compiled-in resources (resources/needlelab.qrc) live in this static library: register
+// them before the first window looks for its icons or examples. Outside any namespace, as
+// Q_INIT_RESOURCE requires.
+static void initNeedlelabResources() { Q_INIT_RESOURCE(needlelab); }
+
 namespace needlelab::ui {
 
 namespace {
@@ -101,6 +106,8 @@ QDockWidget* dock(QMainWindow* w, const QString& title, const QString& name, QWi
 
 MainWindow::MainWindow(QWidget* parent)
     : QMainWindow(parent), doc_(new Document(this)), dialogs_(std::make_unique<Dialogs>()) {
+  initNeedlelabResources();
+  setWindowIcon(applicationIcon());
   view_ = new SliceView(this);
   setCentralWidget(view_);
   buildDocks();
@@ -255,7 +262,8 @@ void MainWindow::buildDocks() {
   auto* study_tabs = new QTabWidget;
   study_tabs->addTab(study_, "Paper study");
   study_tabs->addTab(robustness_, "Robustness (Monte Carlo)");
-  QDockWidget* study_dock = dock(this, "Study", "study", study_tabs, false);
+  // The robustness form is tall: the dock scrolls rather than raise the window's minimum.
+  QDockWidget* study_dock = dock(this, "Study", "study", study_tabs, true);
   addDockWidget(Qt::BottomDockWidgetArea, study_dock);
   tabifyDockWidget(charts_dock, study_dock);
   charts_dock->raise();
@@ -404,6 +412,7 @@ void MainWindow::buildMenus() {
   QMenu* run = menuBar()->addMenu("&Run");
   addAction(run, "step", "&Step", [this] { controller_->stepButton()->click(); })
       ->setShortcut(QKeySequence(Qt::Key_F10));
+  run->actions().back()->setIcon(QIcon(":/icons/step.svg"));
   addAction(run, "run_pause", "&Run / Pause", [this] {
     if (snapshot_.running) {
       emit pauseRequested();
@@ -411,10 +420,12 @@ void MainWindow::buildMenus() {
       emit runRequested(controller_->runIntervalMs());
     }
   })->setShortcut(QKeySequence(Qt::Key_F5));
+  run->actions().back()->setIcon(QIcon(":/icons/run.svg"));
   addAction(run, "reset", "R&eset", [this] { emit resetRequested(); })
       ->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_F5));
+  run->actions().back()->setIcon(QIcon(":/icons/reset.svg"));
   run->addSeparator();
-  addAction(run, "run_study", "Run the &study of all targets", [this] { startStudy(); });
+  addAction(run, "run_study", "Run the biopsy-target &study", [this] { startStudy(); });
   for (QAction* a : run->actions()) a->setShortcutContext(Qt::ApplicationShortcut);
 
   QMenu* tools = menuBar()->addMenu("&Tools");
@@ -800,10 +811,7 @@ void MainWindow::renderFrame() {
 }
 
 QString MainWindow::runLabel(int target_id, Task task, const ControllerSettings& settings) {
-  return QString("target %1 · %2 · %3")
-      .arg(target_id)
-      .arg(task == Task::kPathFollowing ? "path" : "point")
-      .arg(QString::fromStdString(controllerDisplayName(settings)));
+  return QString::fromStdString(runDisplayName(target_id, task, settings));
 }
 
 QString MainWindow::jacobiansText() const {
@@ -918,6 +926,7 @@ bool MainWindow::exportSlice(const QString& file, QString* error, QSize size) {
       svg->setFileName(tmp);
       svg->setSize(size);
       svg->setViewBox(QRect(QPoint(0, 0), size));
+      svg->setResolution(96);  // CSS pixels: browsers and editors open it at `size`
       svg->setTitle("NeedleLab slice");
       device = std::move(svg);
     } else {
@@ -976,7 +985,7 @@ bool MainWindow::exportRunCsv(const QString& file, QString* error) {
 
 bool MainWindow::exportStudyCsv(const QString& file, QString* error) {
   if (study_->results().empty()) {
-    if (error) *error = "no study to export: run it first (Run ▸ Run the study of all targets)";
+    if (error) *error = "no study to export: run it first (Run ▸ Run the biopsy-target study)";
     return false;
   }
   try {
@@ -1061,7 +1070,18 @@ CalibrateDialog* MainWindow::calibrateDialog() {
 // ---------------------------------------------------------------------------------------
 // Help: examples, shortcuts, about
 
+QIcon MainWindow::applicationIcon() {
+  initNeedlelabResources();
+  // The PNG sizes, drawn from resources/icons/needlelab.svg (an SVG engine would hide them).
+  QIcon icon;
+  for (int size : {16, 32, 48, 64, 128, 256}) {
+    icon.addFile(QString(":/icons/needlelab-%1.png").arg(size), QSize(size, size));
+  }
+  return icon;
+}
+
 QStringList MainWindow::exampleResources() {
+  initNeedlelabResources();
   QStringList out;
   for (const QString& f : QDir(":/examples").entryList({"*.nlsession"}, QDir::Files, QDir::Name)) {
     out << ":/examples/" + f;

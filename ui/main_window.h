@@ -1,5 +1,6 @@
 #pragma once
 
+#include <QIcon>
 #include <QMainWindow>
 #include <QSize>
 #include <memory>
@@ -63,7 +64,7 @@ class MainWindow : public QMainWindow {
   bool renameTarget(int id, const QString& name);
   void selectTarget(int id);
 
-  // Exports. Chart files are <stem>_{tip,inputs,error}.<format>; existing ones are replaced
+  // Exports. Chart files are <stem>_{tip,inputs,error,conditioning}.<format>; existing ones are replaced
   // only with `replace`.
   bool exportCharts(const QString& directory, const QString& stem, const QStringList& formats,
                     QString* error, bool replace = false);
@@ -79,6 +80,8 @@ class MainWindow : public QMainWindow {
   static constexpr QSize kSliceExportSize{1200, 700};
 
   // Help.
+  /// The application icon: the SVG and its PNG sizes from resources/.
+  [[nodiscard]] static QIcon applicationIcon();
   /// The bundled example sessions (":/examples/*.nlsession"), in order.
   [[nodiscard]] static QStringList exampleResources();
   /// An example's title: the first line of its notes.

@@ -247,7 +247,7 @@ int runStudyCommand(const StudyOptions& o, CommandContext& ctx) {
 
 void defineStudy(CLI::App& app, CommandContext& ctx) {
   auto* sub = app.add_subcommand(
-      "study", "The 12-core biopsy study: every target × task × controller, run headless on all "
+      "study", "The study of the biopsy targets (the paper's twelve cores): every target × task × controller, run headless on all "
                "processor cores.");
   auto o = std::make_shared<StudyOptions>();
   addPhantomOption(*sub, o->phantom);

@@ -156,7 +156,10 @@ ControllerSettings controllerByName(const std::string& name) {
                               acceptedControllerNames() + ")");
 }
 
-std::string controllerDisplayName(const ControllerSettings& s) {
+namespace {
+
+/// The controller's kind and model for people, without its constraints.
+std::string kindDisplayName(const ControllerSettings& s) {
   if (s.kind == "data") return "data-driven, regulated";
   if (s.kind == "data-raw") return "data-driven, unregulated";
   if (s.kind == "none") return "no steering";
@@ -171,6 +174,25 @@ std::string controllerDisplayName(const ControllerSettings& s) {
     return s.kind == "mech-exact" ? name + ", linearised J" : name;
   }
   return s.name;
+}
+
+}  // namespace
+
+std::string controllerDisplayName(const ControllerSettings& s) {
+  // The constraints that change what a run does, so that two runs differing only in them
+  // are told apart on a legend.
+  std::string name = kindDisplayName(s);
+  if (s.min_stretch > 0.0) name += ", λ ≥ " + shortestDecimal(s.min_stretch);
+  if (s.base_budget_mm > 0.0) name += ", base ≤ " + shortestDecimal(s.base_budget_mm) + " mm";
+  if (s.template_budget_mm > 0.0) {
+    name += ", template ≤ " + shortestDecimal(s.template_budget_mm) + " mm";
+  }
+  return name;
+}
+
+std::string runDisplayName(int target_id, Task task, const ControllerSettings& settings) {
+  return "target " + std::to_string(target_id) + " · " + taskName(task) + " · " +
+         controllerDisplayName(settings);
 }
 
 std::string controllerName(const ControllerSettings& settings) {

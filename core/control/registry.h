@@ -9,6 +9,7 @@
 #include "control/jacobian_estimator.h"
 #include "control/law.h"
 #include "control/settings.h"
+#include "control/task.h"
 #include "sim/scene.h"
 
 namespace needlelab {
@@ -56,6 +57,9 @@ struct ControllerKind {
 /// The controller as people name it, for legends and tables: "data-driven, regulated",
 /// "mechanics −50 %", "mechanics ×1.25, linearised J", "no steering".
 [[nodiscard]] std::string controllerDisplayName(const ControllerSettings& settings);
+
+/// A run for people: "target 9 · path · mechanics −50 %" (chart legends, kept runs).
+[[nodiscard]] std::string runDisplayName(int target_id, Task task, const ControllerSettings& settings);
 
 /// The accepted names, for --help and error messages.
 [[nodiscard]] std::string acceptedControllerNames();

@@ -1,5 +1,7 @@
 #include "cli.h"
 
+#include "io/session_file.h"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -172,7 +174,7 @@ TEST(Cli, CalibrateRejectsBadMeasurements) {
 TEST(Cli, HelpDocumentsEveryCommandAndOption) {
   const CliRun top = exe("--help");
   EXPECT_EQ(top.status, 0);
-  for (const char* cmd : {"insert", "solve", "study", "calibrate", "screenshot", "--session", "--version"}) {
+  for (const char* cmd : {"insert", "solve", "study", "calibrate", "session", "screenshot", "--session", "--version"}) {
     EXPECT_NE(top.out.find(cmd), std::string::npos) << cmd;
   }
   const CliRun all = exe("--help-all");
@@ -313,6 +315,47 @@ TEST(Cli, LawOptionsReachTheRuns) {
   }
   EXPECT_LE(worst, 10.0 + 1e-6);  // y_template⁽⁰⁾ = y_entry = −1.0245854 mm for target 9
   EXPECT_GT(worst, 9.9);           // and the budget bound (unconstrained: 20 mm)
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, SessionWritesWhatTheWindowOpensWithItsRunsAndNotes) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "needlelab_cli_session";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream notes(dir / "notes.txt");
+    notes << "A lesson\n\nWhat it shows.\n\n";
+  }
+  const std::string file = (dir / "s.nlsession").string();
+  const CliRun r = cli({"session", "--out", file, "--add-target", "50,1.5", "--target", "13", "--task",
+                        "path", "--controller", "mech-50", "--notes", (dir / "notes.txt").string(),
+                        "--run", "path:data", "--run", "point:mech;min_stretch=0.9"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Session s = loadSession(file);
+  EXPECT_EQ(s.selected_target, 13);
+  ASSERT_NE(s.phantom.findTarget(13), nullptr);
+  EXPECT_DOUBLE_EQ(s.phantom.findTarget(13)->depth_mm, 50.0);
+  EXPECT_EQ(s.task, Task::kPathFollowing);
+  EXPECT_EQ(s.controller.model_modulus_scale, 0.5);
+  EXPECT_EQ(s.notes, "A lesson\n\nWhat it shows.");
+  ASSERT_EQ(s.runs.size(), 2u);
+  EXPECT_EQ(s.runs[0].label, "target 13 · path · data-driven, regulated");
+  EXPECT_EQ(s.runs[0].stop, StopReason::kGoalReached);
+  EXPECT_GT(s.runs[0].steps.size(), 10u);
+  EXPECT_DOUBLE_EQ(s.runs[1].controller.min_stretch, 0.9);  // the run's own setting
+  EXPECT_DOUBLE_EQ(s.controller.min_stretch, 0.0);          // not the panel's
+  // Bad input names the option and writes nothing.
+  std::filesystem::remove(file);
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--target", "99"}, {"--run", "path"}, {"--run", "sideways:data"},
+        {"--run", "point:data;min_stretch=0.9"}, {"--add-target", "500,0"}, {"--set", "kp"}}) {
+    std::vector<std::string> args = {"session", "--out", file};
+    args.insert(args.end(), bad.begin(), bad.end());
+    const CliRun b = cli(args);
+    EXPECT_EQ(b.status, 2) << bad[1];
+    EXPECT_NE(b.err.find(bad[0]), std::string::npos) << b.err;
+    EXPECT_FALSE(std::filesystem::exists(file)) << bad[1];
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -17,6 +17,13 @@
 #include <iostream>
 
 #include <QAction>
+#include <QDockWidget>
+#include <QMenu>
+#include <QToolButton>
+#include <QScreen>
+#include <QTextBrowser>
+#include <QTabWidget>
+#include <nlohmann/json.hpp>
 #include <QLineEdit>
 #include <QSettings>
 #include <QSpinBox>
@@ -24,12 +31,14 @@
 #include <deque>
 
 #include "calibrate_dialog.h"
+#include "control/registry.h"
 #include "dialogs.h"
 #include "document.h"
 #include "io/session_file.h"
 #include "main_window.h"
 #include "panels/controller_panel.h"
 #include "panels/robustness_panel.h"
+#include "panels/study_panel.h"
 #include "plot/plot.h"
 #include "panels/targets_panel.h"
 #include "slice_view.h"
@@ -604,6 +613,322 @@ TEST_F(MainWindowTest, TheLawsInputsAndBudgetsAreSetInThePanelAndShownLive) {
   inputs->setCurrentText("insert,elbow");
   emit inputs->activated(inputs->currentIndex());
   EXPECT_EQ(w_->document().controller().inputs, "insert,template");
+}
+
+// ---------------------------------------------------------------------------------------
+// The window for real screens and users (issue 9)
+
+TEST_F(MainWindowTest, EveryExampleOpensShowsItsLessonStepsAndRuns) {
+  const QStringList examples = MainWindow::exampleResources();
+  // Every file of resources/examples is compiled in.
+  const QStringList files = QDir(NEEDLELAB_PHANTOM_DIR "/../resources/examples")
+                                .entryList({"*.nlsession"}, QDir::Files, QDir::Name);
+  ASSERT_GE(files.size(), 4);
+  ASSERT_EQ(examples.size(), files.size());
+  for (const QString& e : examples) {
+    SCOPED_TRACE(e.toStdString());
+    QString err;
+    ASSERT_TRUE(w_->openExample(e, &err)) << err.toStdString();
+    const QString title = MainWindow::exampleTitle(e);
+    EXPECT_FALSE(title.endsWith(".nlsession"));
+    EXPECT_TRUE(w_->findChild<QDockWidget*>("notes")->isVisible());
+    EXPECT_TRUE(w_->notesView()->toPlainText().startsWith(title)) << w_->notesView()->toPlainText().toStdString();
+    EXPECT_GE(w_->session().runs.size(), 2u);  // the lesson's runs, kept for comparison
+    EXPECT_TRUE(w_->windowTitle().contains(title)) << w_->windowTitle().toStdString();
+    waitForPlan();
+    step(1);
+    QTest::mouseClick(w_->runButton(), Qt::LeftButton);
+    ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().stop != StopReason::kRunning; }, 60000));
+    EXPECT_EQ(w_->lastSnapshot().stop, StopReason::kGoalReached);
+    w_->renderFrame();
+    // The kept runs and the live one are overlaid.
+    EXPECT_GE(w_->charts().tip().seriesCount(), 3);
+    EXPECT_TRUE(w_->controllerPanel()->stateText().startsWith("finished after"))
+        << w_->controllerPanel()->stateText().toStdString();
+    // Not the user's file: saving asks where.
+    EXPECT_TRUE(w_->hasUnsavedChanges());
+  }
+}
+
+TEST_F(MainWindowTest, TheWindowFitsALaptopScreenAfterSteppingAndRunning) {
+  for (std::size_t n = 1; n <= 3; ++n) step(n);
+  w_->renderFrame();
+  QApplication::processEvents();
+  // Every dock shown, the Jacobians opened: the window still fits 1280×800 (minus a title bar).
+  for (QDockWidget* d : w_->findChildren<QDockWidget*>()) d->show();
+  w_->controllerPanel()->findChild<QToolButton*>("jacobians_toggle")->setChecked(true);
+  QApplication::processEvents();
+  EXPECT_LE(w_->minimumSizeHint().width(), 1280);
+  EXPECT_LE(w_->minimumSizeHint().height(), 760);
+  EXPECT_LE(w_->minimumSize().height(), 760);
+  w_->resize(1280, 760);
+  QApplication::processEvents();
+  EXPECT_LE(w_->height(), 760);
+  // A geometry from a larger screen is brought back onto this one.
+  w_->setGeometry(5000, 4000, 3000, 2000);
+  w_->clampToScreen();
+  const QRect screen = w_->screen()->availableGeometry();
+  EXPECT_TRUE(screen.contains(w_->frameGeometry().topLeft())) << screen.width() << "x" << screen.height();
+  // (The offscreen screen is 800×600, smaller than the window's minimum: then the minimum.)
+  EXPECT_LE(w_->width(), std::max(screen.width(), w_->minimumSizeHint().width()));
+  EXPECT_LE(w_->height(), std::max(screen.height(), w_->minimumSizeHint().height()));
+}
+
+TEST_F(MainWindowTest, DebuggerShortcutsStepRunPauseAndResetAndTheStateSaysSo) {
+  EXPECT_TRUE(w_->controllerPanel()->stateText().startsWith("idle"));
+  EXPECT_EQ(w_->action("step")->shortcut(), QKeySequence(Qt::Key_F10));
+  EXPECT_EQ(w_->action("run_pause")->shortcut(), QKeySequence(Qt::Key_F5));
+  EXPECT_EQ(w_->action("reset")->shortcut(), QKeySequence(Qt::SHIFT | Qt::Key_F5));
+  EXPECT_EQ(w_->action("fit")->shortcut(), QKeySequence(Qt::CTRL | Qt::Key_0));
+  EXPECT_TRUE(w_->stepButton()->toolTip().contains("F10"));
+  EXPECT_TRUE(w_->runButton()->toolTip().contains("F5"));
+  EXPECT_TRUE(w_->resetButton()->toolTip().contains("Shift+F5"));
+  for (const char* key : {"F10", "F5", "Shift+F5", "Ctrl+0"}) {
+    EXPECT_TRUE(MainWindow::shortcutsText().contains(key)) << key;
+  }
+  w_->action("step")->trigger();  // F10
+  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().size() == 1; }));
+  w_->renderFrame();
+  EXPECT_EQ(w_->controllerPanel()->stateText(), "paused at step 1");
+  w_->action("run_pause")->trigger();  // F5: run
+  ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().running; }));
+  w_->renderFrame();
+  EXPECT_TRUE(w_->controllerPanel()->stateText().startsWith("running")) << w_->controllerPanel()->stateText().toStdString();
+  w_->action("run_pause")->trigger();  // F5 again: pause
+  ASSERT_TRUE(waitFor([&] { return !w_->lastSnapshot().running; }));
+  w_->renderFrame();
+  EXPECT_TRUE(w_->controllerPanel()->stateText().startsWith("paused at step") ||
+              w_->controllerPanel()->stateText().startsWith("finished"))
+      << w_->controllerPanel()->stateText().toStdString();
+  w_->action("reset")->trigger();  // Shift+F5
+  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().empty(); }));
+  w_->renderFrame();
+  EXPECT_TRUE(w_->controllerPanel()->stateText().startsWith("idle"));
+  // A finished run says why.
+  w_->action("run_pause")->trigger();
+  ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().stop != StopReason::kRunning; }, 60000));
+  w_->renderFrame();
+  EXPECT_TRUE(w_->controllerPanel()->stateText().contains("goal")) << w_->controllerPanel()->stateText().toStdString();
+}
+
+TEST_F(MainWindowTest, ChartsNameRunsForPeopleZoomAndHideSeriesFromTheLegend) {
+  for (std::size_t n = 1; n <= 5; ++n) step(n);
+  w_->renderFrame();
+  Plot& inputs = w_->charts().inputs();
+  EXPECT_TRUE(inputs.title().contains("target 9")) << inputs.title().toStdString();
+  // The x axis fits the run (5 steps), not a fixed 100.
+  EXPECT_LE(inputs.xRange().y(), 10.0);
+  EXPECT_GE(inputs.xRange().y(), 5.0);
+  // Legend click hides and shows a series.
+  ASSERT_TRUE(inputs.seriesVisible("base0"));
+  inputs.clickLegend("base0");
+  EXPECT_FALSE(inputs.seriesVisible("base0"));
+  inputs.clickLegend("base0");
+  EXPECT_TRUE(inputs.seriesVisible("base0"));
+  // Zoom to a rectangle, and back; a zoomed chart keeps its range while the run goes on.
+  Plot& tip = w_->charts().tip();
+  tip.zoomTo(QRectF(QPointF(0.0, -1.0), QPointF(5.0, 1.0)));
+  EXPECT_TRUE(tip.isZoomed());
+  EXPECT_NEAR(tip.xRange().y(), 5.0, 1e-9);
+  step(6);
+  w_->renderFrame();
+  EXPECT_NEAR(tip.xRange().y(), 5.0, 1e-9);
+  tip.resetZoom();
+  EXPECT_FALSE(tip.isZoomed());
+  EXPECT_GT(tip.xRange().y(), 5.0);
+  // The lateral error is against depth, and cond(J) has a value per step.
+  EXPECT_EQ(w_->charts().error().pointCount("error0"), 6);
+  EXPECT_EQ(w_->charts().conditioning().pointCount("cond0"), 6);
+  EXPECT_EQ(MainWindow::runLabel(9, Task::kPointStabilization, controllerByName("mech-50")),
+            "target 9 · point · mechanics −50 %");
+}
+
+TEST_F(MainWindowTest, TheSliceIsBuiltOncePerPhantomAndUpdatedInPlace) {
+  SliceView* v = w_->sliceView();
+  const int builds = v->staticBuilds();
+  const int items = v->itemCount();
+  for (std::size_t n = 1; n <= 5; ++n) step(n);
+  for (int i = 0; i < 5; ++i) w_->renderFrame();
+  EXPECT_EQ(v->staticBuilds(), builds);
+  EXPECT_LE(v->itemCount(), items + 64);  // the needle's segments, reused from frame to frame
+  const int after_steps = v->itemCount();
+  step(6);
+  w_->renderFrame();
+  EXPECT_EQ(v->itemCount(), after_steps);
+  // A phantom change rebuilds it once.
+  w_->layerTable()->item(4, 3)->setText("1600");
+  ASSERT_TRUE(waitFor([&] { return v->staticBuilds() > builds; }));
+  EXPECT_EQ(v->staticBuilds(), builds + 1);
+}
+
+TEST_F(MainWindowTest, TrueScaleByDefaultExaggerationIsAToggle) {
+  SliceView* v = w_->sliceView();
+  EXPECT_FALSE(v->isExaggerated());
+  EXPECT_DOUBLE_EQ(v->lateralExaggeration(), 1.0);
+  const QPointF a = v->toScene(50.0, 0.0), b = v->toScene(50.0, 10.0), c = v->toScene(60.0, 0.0);
+  EXPECT_NEAR(std::abs(b.y() - a.y()), std::abs(c.x() - a.x()), 1e-9);  // 10 mm is 10 mm both ways
+  w_->action("exaggerate")->trigger();
+  EXPECT_TRUE(v->isExaggerated());
+  EXPECT_GT(v->lateralExaggeration(), 1.0);
+  const QPointF b2 = v->toScene(50.0, 10.0), a2 = v->toScene(50.0, 0.0);
+  EXPECT_NEAR(std::abs(b2.y() - a2.y()), v->lateralExaggeration() * std::abs(c.x() - a.x()), 1e-6);
+  // Mapping back stays in true mm.
+  EXPECT_NEAR(v->toMm(b2).y(), 10.0, 1e-9);
+  w_->action("exaggerate")->trigger();
+  EXPECT_FALSE(v->isExaggerated());
+}
+
+TEST_F(MainWindowTest, TargetLabelsNeverOverlapAndTargetsAtOneSpotShareALabel) {
+  w_->sliceView()->fitAll();
+  w_->renderFrame();
+  const std::vector<TargetLabel> labels = w_->sliceView()->targetLabels();
+  ASSERT_FALSE(labels.empty());
+  bool merged = false;
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    merged = merged || labels[i].text == "4, 12" || labels[i].text == "12, 4";
+    for (std::size_t j = i + 1; j < labels.size(); ++j) {
+      EXPECT_FALSE(labels[i].rect.intersects(labels[j].rect))
+          << labels[i].text.toStdString() << " overlaps " << labels[j].text.toStdString();
+    }
+  }
+  EXPECT_TRUE(merged);  // targets 4 and 12 sit at the same spot
+  // Zoomed in, every target still has its label.
+  w_->sliceView()->scale(3.0, 3.0);
+  w_->renderFrame();
+  const std::vector<TargetLabel> zoomed = w_->sliceView()->targetLabels();
+  for (std::size_t i = 0; i < zoomed.size(); ++i) {
+    for (std::size_t j = i + 1; j < zoomed.size(); ++j) {
+      EXPECT_FALSE(zoomed[i].rect.intersects(zoomed[j].rect))
+          << zoomed[i].text.toStdString() << " overlaps " << zoomed[j].text.toStdString();
+    }
+  }
+}
+
+TEST_F(MainWindowTest, AClickThatOnlyActivatesTheWindowAddsNoTarget) {
+  const std::size_t before = w_->phantom().targets.size();
+  QEvent activate(QEvent::WindowActivate);
+  clickAtMm(50.0, 2.0);  // first click installs the watcher and adds a target
+  ASSERT_EQ(w_->phantom().targets.size(), before + 1);
+  QApplication::sendEvent(w_.get(), &activate);
+  clickAtMm(55.0, 3.0);  // right after activation: only activates
+  EXPECT_EQ(w_->phantom().targets.size(), before + 1);
+  QThread::msleep(350);
+  clickAtMm(55.0, 3.0);
+  EXPECT_EQ(w_->phantom().targets.size(), before + 2);
+}
+
+TEST_F(MainWindowTest, ATargetOutsideTheProstateIsAddedWithAWarning) {
+  const std::size_t before = w_->phantom().targets.size();
+  ASSERT_TRUE(w_->addTarget(15.0, 0.0));  // soft tissue, in front of the gland
+  EXPECT_EQ(w_->phantom().targets.size(), before + 1);
+  EXPECT_TRUE(w_->lastMessage().contains("outside the prostate")) << w_->lastMessage().toStdString();
+  ASSERT_TRUE(w_->addTarget(50.0, 1.0));
+  EXPECT_FALSE(w_->lastMessage().contains("outside the prostate")) << w_->lastMessage().toStdString();
+}
+
+TEST_F(MainWindowTest, ExportsRenderTheSceneAtTheChosenSizeAndRunsCarryMetadata) {
+  step(1);
+  step(2);
+  QTemporaryDir dir;
+  QString err;
+  ASSERT_TRUE(w_->exportSlice(dir.filePath("s.png"), &err, QSize(600, 400))) << err.toStdString();
+  const QImage png(dir.filePath("s.png"));
+  EXPECT_EQ(png.size(), QSize(1200, 800));  // two device pixels per pixel
+  ASSERT_TRUE(w_->exportSlice(dir.filePath("s.pdf"), &err, QSize(600, 400)));
+  QFile pdf(dir.filePath("s.pdf"));
+  ASSERT_TRUE(pdf.open(QIODevice::ReadOnly));
+  EXPECT_TRUE(pdf.read(5) == "%PDF-");
+  ASSERT_TRUE(w_->exportSlice(dir.filePath("s.svg"), &err, QSize(600, 400)));
+  QSvgRenderer svg(dir.filePath("s.svg"));
+  ASSERT_TRUE(svg.isValid());
+  EXPECT_EQ(svg.viewBox(), QRect(0, 0, 600, 400));
+  // The run's CSV and its sidecar.
+  ASSERT_TRUE(w_->exportRunCsv(dir.filePath("run.csv"), &err)) << err.toStdString();
+  QFile meta(dir.filePath("run.meta.json"));
+  ASSERT_TRUE(meta.open(QIODevice::ReadOnly)) << "no sidecar";
+  const nlohmann::json j = nlohmann::json::parse(meta.readAll().toStdString());
+  EXPECT_EQ(j.at("target").at("id"), 9);
+  EXPECT_EQ(j.at("controller").at("name"), "data");
+  EXPECT_EQ(j.at("steps"), 2);
+  EXPECT_EQ(j.at("needlelab_version"), NEEDLELAB_VERSION_FOR_TESTS);
+  // Every overlaid run in one table: reset keeps the run, one more live step.
+  QTest::mouseClick(w_->resetButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().empty(); }));
+  step(1);
+  ASSERT_TRUE(w_->exportOverlaidRunsCsv(dir.filePath("all.csv"), &err)) << err.toStdString();
+  QFile all(dir.filePath("all.csv"));
+  ASSERT_TRUE(all.open(QIODevice::ReadOnly));
+  const QList<QByteArray> lines = all.readAll().split('\n');
+  EXPECT_TRUE(lines[0].startsWith("run,label,")) << lines[0].toStdString();
+  EXPECT_EQ(lines.size(), 1 + 3 + 2 + 1);  // header, 3 rows of the kept run, 2 live, last newline
+  // No study yet: said, nothing written.
+  EXPECT_FALSE(w_->exportStudyCsv(dir.filePath("summary.csv"), &err));
+  EXPECT_TRUE(err.contains("no study")) << err.toStdString();
+  EXPECT_FALSE(QFile::exists(dir.filePath("summary.csv")));
+}
+
+TEST_F(MainWindowTest, TheStudyDockRunsTheChosenTargetsTasksAndControllers) {
+  StudyPanel* study = w_->studyPanel();
+  EXPECT_EQ(study->spec().controllers, (std::vector<std::string>{"data", "data-raw", "mech+50", "mech-50"}));
+  study->setChoice("9", false, true, "mech*0.25,mech-50-exact");
+  const StudySpec spec = study->spec();
+  EXPECT_EQ(spec.target_ids, std::vector<int>{9});
+  EXPECT_EQ(spec.tasks, std::vector<Task>{Task::kPointStabilization});
+  w_->startStudy();
+  ASSERT_TRUE(waitFor([&] { return !w_->studyRunning() && !w_->studyResults().empty(); }, 60000));
+  ASSERT_EQ(w_->studyResults().size(), 2u);
+  EXPECT_EQ(w_->studyResults()[0].controller, "mech*0.25");
+  EXPECT_EQ(w_->studyResults()[1].controller, "mech-50-exact");
+  QTemporaryDir dir;
+  QString err;
+  ASSERT_TRUE(w_->exportStudyCsv(dir.filePath("summary.csv"), &err)) << err.toStdString();
+  QFile csv(dir.filePath("summary.csv"));
+  ASSERT_TRUE(csv.open(QIODevice::ReadOnly));
+  EXPECT_EQ(csv.readAll().count('\n'), 3);
+  // A bad choice is refused, naming it; the results stay.
+  study->setChoice("9,99", true, true, "data");
+  w_->startStudy();
+  EXPECT_TRUE(w_->lastMessage().contains("99")) << w_->lastMessage().toStdString();
+  EXPECT_EQ(w_->studyResults().size(), 2u);
+  study->setChoice("", false, false, "data");
+  w_->startStudy();
+  EXPECT_TRUE(w_->lastMessage().contains("Tasks")) << w_->lastMessage().toStdString();
+}
+
+TEST_F(MainWindowTest, IconsHelpAndEveryDockFromTheViewMenu) {
+  EXPECT_FALSE(w_->windowIcon().isNull());
+  const QList<QSize> sizes = MainWindow::applicationIcon().availableSizes();
+  for (int s : {16, 32, 48, 64, 128, 256}) EXPECT_TRUE(sizes.contains(QSize(s, s))) << s;
+  EXPECT_FALSE(w_->stepButton()->icon().isNull());
+  EXPECT_FALSE(w_->runButton()->icon().isNull());
+  EXPECT_FALSE(w_->pauseButton()->icon().isNull());
+  EXPECT_FALSE(w_->resetButton()->icon().isNull());
+  const QString about = MainWindow::aboutText();
+  EXPECT_TRUE(about.contains(NEEDLELAB_VERSION_FOR_TESTS));
+  EXPECT_TRUE(about.contains(QT_VERSION_STR));
+  EXPECT_TRUE(about.contains("Eigen"));
+  EXPECT_TRUE(about.contains("Resolved-Rate Controllers"));
+  EXPECT_TRUE(about.contains("Licence"));
+  // Every dock can be closed and reopened from View → Panels.
+  for (QDockWidget* d : w_->findChildren<QDockWidget*>()) {
+    SCOPED_TRACE(d->objectName().toStdString());
+    d->close();
+    EXPECT_FALSE(d->isVisible());
+    d->toggleViewAction()->trigger();
+    EXPECT_TRUE(d->isVisible());
+    bool listed = false;
+    for (QMenu* m : w_->findChildren<QMenu*>()) listed = listed || m->actions().contains(d->toggleViewAction());
+    EXPECT_TRUE(listed);
+  }
+  // Every settings control says what it is.
+  for (QWidget* c : w_->controllerPanel()->findChildren<QWidget*>()) {
+    if (qobject_cast<QLineEdit*>(c) || qobject_cast<QComboBox*>(c) || qobject_cast<QPushButton*>(c) ||
+        qobject_cast<QAbstractSpinBox*>(c) || qobject_cast<QToolButton*>(c)) {
+      // A combo's or spin box's own line edit.
+      if (qobject_cast<QComboBox*>(c->parent()) || qobject_cast<QAbstractSpinBox*>(c->parent())) continue;
+      EXPECT_FALSE(c->toolTip().isEmpty()) << c->metaObject()->className() << " " << c->objectName().toStdString();
+    }
+  }
 }
 
 }  // namespace

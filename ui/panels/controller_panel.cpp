@@ -7,6 +7,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QIcon>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QToolButton>
@@ -113,6 +114,10 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   run_->setToolTip("Step until the run ends (F5; F5 again pauses)");
   pause_->setToolTip("Stop stepping; the run can go on (F5)");
   reset_->setToolTip("Back to the start; the run is kept on the charts for comparison (Shift+F5)");
+  step_->setIcon(QIcon(":/icons/step.svg"));
+  run_->setIcon(QIcon(":/icons/run.svg"));
+  pause_->setIcon(QIcon(":/icons/pause.svg"));
+  reset_->setIcon(QIcon(":/icons/reset.svg"));
   for (QPushButton* b : {step_, run_, pause_, reset_}) {
     b->setMinimumWidth(48);
     buttons->addWidget(b);
@@ -134,6 +139,7 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   live_->setWordWrap(true);
   outer->addWidget(live_);
   auto* jac_button = new QToolButton;
+  jac_button->setObjectName("jacobians_toggle");
   jac_button->setText("Jacobians");
   jac_button->setToolTip("The J the controller used, its data-driven estimate and the nominal "
                          "model's J, side by side");

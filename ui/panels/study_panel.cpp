@@ -1,6 +1,8 @@
 #include "panels/study_panel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
+#include <QLineEdit>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QProgressBar>
@@ -10,23 +12,57 @@
 #include <memory>
 
 #include "background_job.h"
+#include "control/registry.h"
 #include "document.h"
+#include "io/numbers.h"
 
 namespace needlelab::ui {
 
 StudyPanel::StudyPanel(Document* doc, QWidget* parent)
     : QWidget(parent), doc_(doc), job_(new BackgroundJob(this)) {
   auto* layout = new QVBoxLayout(this);
+  // What to run: targets × tasks × controllers.
+  auto* choice = new QHBoxLayout;
+  targets_ = new QLineEdit;
+  targets_->setPlaceholderText("all");
+  targets_->setToolTip("Biopsy target ids to run, comma-separated (e.g. 8,9); empty: every target "
+                       "of the phantom");
+  path_ = new QCheckBox("path");
+  path_->setChecked(true);
+  path_->setToolTip("Path following: the goal moves along the planned path ahead of the tip");
+  point_ = new QCheckBox("point");
+  point_->setChecked(true);
+  point_->setToolTip("Point stabilisation: the goal is the target at every step");
+  const StudySpec defaults;
+  QStringList names;
+  for (const std::string& c : defaults.controllers) names << QString::fromStdString(c);
+  controllers_ = new QLineEdit(names.join(","));
+  controllers_->setToolTip(QString::fromStdString(
+      "Controllers, comma-separated: " + acceptedControllerNames() +
+      ". mech*S scales the model's tissue moduli by S (mech*0.25); -exact takes the linearised "
+      "Jacobian (mech-50-exact)"));
+  choice->addWidget(new QLabel("Targets"));
+  choice->addWidget(targets_, 1);
+  choice->addWidget(new QLabel("Tasks"));
+  choice->addWidget(path_);
+  choice->addWidget(point_);
+  choice->addWidget(new QLabel("Controllers"));
+  choice->addWidget(controllers_, 3);
+  layout->addLayout(choice);
+
   auto* bar = new QHBoxLayout;
-  start_ = new QPushButton("Run the study of all targets");
-  start_->setToolTip("Every target × task × controller (data, data-raw, mech+50, mech-50) on all "
-                     "processor cores, in the background");
+  start_ = new QPushButton("Run the study");
+  start_->setToolTip("Every chosen biopsy target × task × controller, on all processor cores, in "
+                     "the background (Run menu)");
   cancel_ = new QPushButton("Cancel");
   cancel_->setEnabled(false);
+  cancel_->setToolTip("Stop the study; the finished runs are kept");
   task_ = new QComboBox;
   task_->addItem("point stabilisation", "point");
   task_->addItem("path following", "path");
+  task_->setToolTip("Which task the table shows");
   progress_ = new QProgressBar;
+  progress_->setToolTip("Runs finished of the study's runs");
   bar->addWidget(start_);
   bar->addWidget(cancel_);
   bar->addWidget(new QLabel("show"));
@@ -56,13 +92,50 @@ StudyPanel::~StudyPanel() = default;
 
 bool StudyPanel::running() const { return job_->running(); }
 
+StudySpec StudyPanel::spec() const {
+  StudySpec spec;
+  const QString targets = targets_->text().trimmed();
+  if (!targets.isEmpty()) {
+    for (const QString& item : targets.split(',')) {
+      const std::optional<int> id = parseInteger(item.trimmed().toStdString());
+      if (!id) throw std::invalid_argument("Targets: '" + item.trimmed().toStdString() + "' is not a target id");
+      spec.target_ids.push_back(*id);
+    }
+  }
+  spec.tasks.clear();
+  if (path_->isChecked()) spec.tasks.push_back(Task::kPathFollowing);
+  if (point_->isChecked()) spec.tasks.push_back(Task::kPointStabilization);
+  if (spec.tasks.empty()) throw std::invalid_argument("Tasks: choose path, point or both");
+  spec.controllers.clear();
+  for (const QString& item : controllers_->text().split(',', Qt::SkipEmptyParts)) {
+    spec.controllers.push_back(item.trimmed().toStdString());
+  }
+  if (spec.controllers.empty()) throw std::invalid_argument("Controllers: none given");
+  validateStudySpec(doc_->phantom(), spec);
+  return spec;
+}
+
+void StudyPanel::setChoice(const QString& targets, bool path, bool point, const QString& controllers) {
+  targets_->setText(targets);
+  path_->setChecked(path);
+  point_->setChecked(point);
+  controllers_->setText(controllers);
+}
+
 void StudyPanel::start() {
+  StudySpec spec;
+  try {
+    spec = this->spec();
+  } catch (const std::invalid_argument& e) {
+    emit message(QString("study not started: ") + e.what());
+    return;
+  }
   auto results = std::make_shared<std::vector<RunResult>>();
   const Phantom phantom = doc_->phantom();
   progress_->setValue(0);
   const bool started = job_->start(
-      [phantom, results](const JobControl& control) {
-        *results = runStudy(phantom, StudySpec{}, [&](int done, int total) { control.progress(done, total); },
+      [phantom, spec, results](const JobControl& control) {
+        *results = runStudy(phantom, spec, [&](int done, int total) { control.progress(done, total); },
                             control.cancelFlag());
       },
       [this, results](const QString& error) {

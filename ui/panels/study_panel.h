@@ -5,7 +5,9 @@
 
 #include "study/study.h"
 
+class QCheckBox;
 class QComboBox;
+class QLineEdit;
 class QProgressBar;
 class QPushButton;
 class QTableWidget;
@@ -15,9 +17,10 @@ namespace needlelab::ui {
 class BackgroundJob;
 class Document;
 
-/// The 12-target study of the document's phantom, run in the background with progress and
-/// cancel; its table of efforts P per target and controller; a click on a row shows that
-/// target's runs.
+/// The study of the document's biopsy targets: the targets, tasks and controllers chosen
+/// (every target and the paper's four controllers by default), run in the background with
+/// progress and cancel; its table of efforts P per target and controller; a click on a row
+/// shows that target's runs.
 class StudyPanel : public QWidget {
   Q_OBJECT
 
@@ -27,6 +30,11 @@ class StudyPanel : public QWidget {
 
   void start();
   void cancel();
+  /// What start() runs: the choice of targets, tasks and controllers. Throws
+  /// std::invalid_argument naming the field and the bad item.
+  [[nodiscard]] StudySpec spec() const;
+  /// Sets the choice: target ids ("" for all), tasks, controller names (comma-separated).
+  void setChoice(const QString& targets, bool path, bool point, const QString& controllers);
   [[nodiscard]] bool running() const;
   [[nodiscard]] const std::vector<RunResult>& results() const { return results_; }
   [[nodiscard]] QTableWidget* table() const { return table_; }
@@ -46,6 +54,8 @@ class StudyPanel : public QWidget {
   BackgroundJob* job_ = nullptr;
   QPushButton *start_ = nullptr, *cancel_ = nullptr;
   QComboBox* task_ = nullptr;
+  QLineEdit *targets_ = nullptr, *controllers_ = nullptr;
+  QCheckBox *path_ = nullptr, *point_ = nullptr;
   QProgressBar* progress_ = nullptr;
   QTableWidget* table_ = nullptr;
   std::vector<RunResult> results_;

@@ -88,5 +88,22 @@ TEST(Settings, EveryFieldIsListedOnceAndRangesAreChecked) {
   EXPECT_NE(validateControllerSettings(s).find("controller.kind"), std::string::npos);
 }
 
+TEST(ControllerRegistry, DisplayNamesAreForPeopleAndTellConstrainedRunsApart) {
+  EXPECT_EQ(controllerDisplayName(controllerByName("data")), "data-driven, regulated");
+  EXPECT_EQ(controllerDisplayName(controllerByName("data-raw")), "data-driven, unregulated");
+  EXPECT_EQ(controllerDisplayName(controllerByName("mech-50")), "mechanics −50 %");
+  EXPECT_EQ(controllerDisplayName(controllerByName("mech+50-exact")),
+            "mechanics +50 %, linearised J");
+  EXPECT_EQ(controllerDisplayName(controllerByName("mech")), "mechanics, true moduli");
+  EXPECT_EQ(controllerDisplayName(controllerByName("mech*0.37")), "mechanics −63 %");
+  EXPECT_EQ(controllerDisplayName(controllerByName("mech*0.3333")), "mechanics ×0.3333");
+  ControllerSettings s = controllerByName("mech");
+  s.min_stretch = 0.95;
+  s.template_budget_mm = 2.0;
+  EXPECT_EQ(controllerDisplayName(s), "mechanics, true moduli, λ ≥ 0.95, template ≤ 2 mm");
+  EXPECT_EQ(runDisplayName(9, Task::kPathFollowing, controllerByName("mech-50")),
+            "target 9 · path · mechanics −50 %");
+}
+
 }  // namespace
 }  // namespace needlelab
