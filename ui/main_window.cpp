@@ -23,10 +23,12 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QScrollBar>
 #include <QTableWidget>
 #include <QThread>
 #include <QTimer>
 #include <QUndoStack>
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Core>
@@ -57,6 +59,9 @@ namespace needlelab::ui {
 namespace {
 
 constexpr int kFrameMs = 30;  // chart and view refresh: coalesced, one replace per series
+/// The docks' arrangement saved between sessions; a new arrangement raises it, so that an old
+/// saved one is not restored over it.
+constexpr int kDockLayoutVersion = 2;
 constexpr int kOverlaidRuns = 6;  // kept runs of the target shown beside the live one
 constexpr const char* kSessionFilter = "NeedleLab session (*.nlsession)";
 constexpr const char* kOpenSessionFilter = "NeedleLab session (*.nlsession *.json)";
@@ -184,17 +189,16 @@ MainWindow::MainWindow(QWidget* parent)
   QSettings settings;
   const QRect avail = screen() ? screen()->availableGeometry() : QRect(0, 0, 1600, 1000);
   const bool restored = restoreGeometry(settings.value("window/geometry").toByteArray());
-  if (!restoreState(settings.value("window/state").toByteArray()) || !restored) {
+  if (!restoreState(settings.value("window/state").toByteArray(), kDockLayoutVersion) || !restored) {
     const QSize first(std::min(1600, avail.width() * 95 / 100), std::min(1000, avail.height() * 92 / 100));
     resize(first);
     move(avail.center() - QPoint(first.width() / 2, first.height() / 2));
     auto* targets = findChild<QDockWidget*>("targets");
-    auto* phantom = findChild<QDockWidget*>("phantom");
     auto* controller = findChild<QDockWidget*>("controller");
     auto* charts = findChild<QDockWidget*>("charts");
-    resizeDocks({targets, phantom}, {first.height() * 30 / 100, first.height() * 30 / 100}, Qt::Vertical);
-    resizeDocks({targets, controller}, {first.width() * 24 / 100, first.width() * 25 / 100}, Qt::Horizontal);
-    resizeDocks({charts}, {first.height() * 33 / 100}, Qt::Vertical);
+    resizeDocks({targets, controller}, {first.width() * 22 / 100, first.width() * 25 / 100}, Qt::Horizontal);
+    resizeDocks({charts}, {first.height() * 40 / 100}, Qt::Vertical);
+    targets->raise();
   }
   clampToScreen();
   updateTitle();
@@ -236,8 +240,18 @@ void MainWindow::buildDocks() {
   connect(robustness_, &RobustnessPanel::message, this, show);
   QDockWidget* targets_dock = dock(this, "Targets", "targets", targets_, false);
   addDockWidget(Qt::LeftDockWidgetArea, targets_dock);
-  addDockWidget(Qt::LeftDockWidgetArea, dock(this, "Phantom", "phantom", editor_, false));
-  addDockWidget(Qt::RightDockWidgetArea, dock(this, "Controller", "controller", controller_, true));
+  // Targets and phantom share the left column as tabs: each gets its whole height.
+  QDockWidget* phantom_dock = dock(this, "Phantom", "phantom", editor_, false);
+  addDockWidget(Qt::LeftDockWidgetArea, phantom_dock);
+  tabifyDockWidget(targets_dock, phantom_dock);
+  QDockWidget* controller_dock = dock(this, "Controller", "controller", controller_, true);
+  addDockWidget(Qt::RightDockWidgetArea, controller_dock);
+  // Never wider than it can show: the settings fit the dock, which scrolls only vertically.
+  if (auto* area = qobject_cast<QScrollArea*>(controller_dock->widget())) {
+    area->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    controller_dock->setMinimumWidth(controller_->minimumSizeHint().width() +
+                                     area->verticalScrollBar()->sizeHint().width() + 6);
+  }
 
   connect(controller_, &ControllerPanel::stepRequested, this, [this] { emit stepRequested(); });
   connect(controller_, &ControllerPanel::runRequested, this, [this](int ms) { emit runRequested(ms); });
@@ -610,7 +624,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
   }
   QSettings settings;
   settings.setValue("window/geometry", saveGeometry());
-  settings.setValue("window/state", saveState());
+  settings.setValue("window/state", saveState(kDockLayoutVersion));
   e->accept();
 }
 
@@ -788,6 +802,7 @@ void MainWindow::renderFrame() {
     runs.insert(runs.begin(), std::move(c));
   }
   runs.push_back(live_);
+  if (runs.size() > 1) runs.back().label += " (live)";  // beside kept runs of the same name
   QString context;
   if (snapshot_.has_plan) {
     context = QString("target %1 · %2")
@@ -848,6 +863,14 @@ QString MainWindow::liveValuesText() const {
     t += QString("stretch λ %1").arg(r.min_stretch, 0, 'f', 3);
     if (r.predicted_stretch > 0.0) t += QString(" (model predicted %1)").arg(r.predicted_stretch, 0, 'f', 3);
     t += "\n";
+    // The run's most compressed moment: over-compression mid-run is gone by the end.
+    const auto worst = std::min_element(live_.steps.begin(), live_.steps.end(),
+                                        [](const StepRecord& a, const StepRecord& b) { return a.min_stretch < b.min_stretch; });
+    const double warn = doc_->phantom().scene.tissue.lambda_warn;
+    t += QString("run's min λ %1 at step %2%3\n")
+             .arg(worst->min_stretch, 0, 'f', 3)
+             .arg(worst - live_.steps.begin() + 1)
+             .arg(worst->min_stretch < warn ? QString(" — below the warning level %1").arg(warn) : QString());
     if (r.ls_residual > 0.0) t += QString("least-squares residual %1\n").arg(r.ls_residual, 0, 'g', 3);
     if (r.stop != StopReason::kRunning && !r.message.empty()) t += QString::fromStdString(r.message) + "\n";
   }

@@ -74,8 +74,18 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
   error_->setTitle(titled("Lateral error against depth", context));
   conditioning_->setTitle(titled("Conditioning of J and limits that acted", context));
   QStringList tip_ids, input_ids, error_ids, cond_ids;
+  // "target 9 · point · " common to every run is in the title: the legend keeps the rest.
+  QString common;
+  if (!context.isEmpty() && !runs.empty()) {
+    const QStringList parts = runs.front().label.split(" · ");
+    if (parts.size() > 2) common = parts[0] + " · " + parts[1] + " · ";
+    for (const ChartRun& r : runs) {
+      if (!r.label.startsWith(common) || r.label.size() == common.size()) common.clear();
+    }
+  }
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const ChartRun& r = runs[i];
+    const QString label = r.label.mid(common.size());
     const QColor c = color(static_cast<int>(i));
     const QString id = QString::number(i);
     QVector<QPointF> tip{{r.start[0], r.start[1]}}, base{{0, r.initial_inputs[1]}},
@@ -103,24 +113,24 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
       sensed = sensed || !s.measured || s.y_meas != s.y_after || s.y_est != s.y_after;
     }
     for (const TipState& d : r.desired_path) desired.append({d[0], d[1]});
-    tip_->setSeries("tip" + id, r.label, tip, c);
+    tip_->setSeries("tip" + id, label, tip, c);
     tip_ids << "tip" + id;
     if (sensed) {
-      tip_->setSeries("measured" + id, r.label + ": measured", measured, c.darker(130), SeriesStyle::kMarkers);
-      tip_->setSeries("estimate" + id, r.label + ": estimate", estimate, c.lighter(130), SeriesStyle::kDashed);
+      tip_->setSeries("measured" + id, label + ": measured", measured, c.darker(130), SeriesStyle::kMarkers);
+      tip_->setSeries("estimate" + id, label + ": estimate", estimate, c.lighter(130), SeriesStyle::kDashed);
       tip_ids << "measured" + id << "estimate" + id;
     }
     if (!desired.isEmpty()) {
-      tip_->setSeries("desired" + id, r.label + ": plan", desired, c.lighter(150), SeriesStyle::kDotted);
+      tip_->setSeries("desired" + id, "planned path", desired, c.lighter(150), SeriesStyle::kDotted);
       tip_ids << "desired" + id;
     }
-    inputs_->setSeries("base" + id, r.label + ": base", base, baseColor(static_cast<int>(i)));
-    inputs_->setSeries("template" + id, r.label + ": template", templ, templateColor(static_cast<int>(i)),
+    inputs_->setSeries("base" + id, label + ": base", base, baseColor(static_cast<int>(i)));
+    inputs_->setSeries("template" + id, label + ": template", templ, templateColor(static_cast<int>(i)),
                        SeriesStyle::kDashed);
     input_ids << "base" + id << "template" + id;
-    error_->setSeries("error" + id, r.label, err, c);
+    error_->setSeries("error" + id, label, err, c);
     error_ids << "error" + id;
-    conditioning_->setSeries("cond" + id, r.label + ": cond(J)", cond, c);
+    conditioning_->setSeries("cond" + id, label + ": cond(J)", cond, c);
     cond_ids << "cond" + id;
     for (std::size_t f = 0; f < std::size(kFlags); ++f) {
       if (flags[f].isEmpty()) continue;

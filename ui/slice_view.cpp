@@ -475,7 +475,12 @@ void SliceView::drawRulers(QPainter* p) const {
     const QString t = tickText(y, y_step);
     p->drawText(left - 7 - fm.horizontalAdvance(t), py + fm.ascent() / 2 - 1, t);
   }
-  p->drawText(2, kRulerPx + fm.height() + 2, "y [mm]");
+  // Along the left ruler, read bottom to top, clear of the tick labels' column.
+  p->save();
+  p->translate(fm.height() - 2, kRulerPx + 6 + fm.horizontalAdvance("y [mm]"));
+  p->rotate(-90.0);
+  p->drawText(0, 0, "y [mm]");
+  p->restore();
   p->setPen(QColor(160, 160, 160));
   p->drawLine(0, kRulerPx, vp.width(), kRulerPx);
   p->drawLine(left, kRulerPx, left, vp.height());

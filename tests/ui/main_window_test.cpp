@@ -130,12 +130,15 @@ class MainWindowTest : public ::testing::Test {
     ASSERT_TRUE(w_->loadPhantomFile(kPhantom, &err)) << err.toStdString();
     w_->resize(1400, 900);
     w_->show();
+    shown_.start();
     ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().has_plan; }));
     w_->sliceView()->fitAll();
     QApplication::processEvents();
   }
-  /// Left click on the slice view at a point given in mm.
+  /// Left click on the slice view at a point given in mm, as a user's: not in the moment
+  /// after the window was activated, when a click only activates it.
   void clickAtMm(double x, double y) {
+    while (shown_.elapsed() < 320) QTest::qWait(10);
     SliceView* v = w_->sliceView();
     const QPoint p = v->mapFromScene(v->toScene(x, y));
     QTest::mouseClick(v->viewport(), Qt::LeftButton, {}, p);
@@ -154,6 +157,7 @@ class MainWindowTest : public ::testing::Test {
   }
   std::unique_ptr<MainWindow> w_;
   ScriptedDialogs* dialogs_ = nullptr;
+  QElapsedTimer shown_;
 };
 
 TEST_F(MainWindowTest, ClickOnTheSliceAddsATargetAndUndoRemovesIt) {
@@ -191,6 +195,7 @@ TEST_F(MainWindowTest, DraggingATargetMovesIt) {
   const Target t9 = *w_->phantom().findTarget(9);
   const QPoint from = v->mapFromScene(v->toScene(t9.depth_mm, t9.y_mm));
   const QPoint to = v->mapFromScene(v->toScene(60.0, -2.0));
+  while (shown_.elapsed() < 320) QTest::qWait(10);
   QTest::mousePress(v->viewport(), Qt::LeftButton, {}, from);
   QMouseEvent move(QEvent::MouseMove, QPointF(to), v->viewport()->mapToGlobal(QPointF(to)), Qt::NoButton,
                    Qt::LeftButton, Qt::NoModifier);
@@ -252,7 +257,7 @@ TEST_F(MainWindowTest, MechanicsBasedRunReachesTarget9) {
 }
 
 TEST_F(MainWindowTest, SaveAndReopenGiveTheSameSession) {
-  clickAtMm(45.0, 1.0);
+  clickAtMm(45.0, 8.0);
   QTest::mouseClick(w_->stepButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return w_->liveSteps().size() == 1; }));
   QTest::mouseClick(w_->resetButton(), Qt::LeftButton);  // keeps the run in the session
@@ -274,7 +279,7 @@ TEST_F(MainWindowTest, SaveAndReopenGiveTheSameSession) {
 }
 
 TEST_F(MainWindowTest, ACorruptSessionIsRefusedAndTheWorkIsKept) {
-  clickAtMm(45.0, 1.0);
+  clickAtMm(45.0, 8.0);
   const Session before = w_->session();
   QTemporaryDir dir;
   const QString file = dir.filePath("bad.nlsession");
@@ -401,7 +406,7 @@ TEST_F(MainWindowTest, ControllerChangesMarkTheSessionModifiedAndSurviveSaving) 
 
 // Bug: opening a session or phantom over unsaved changes did not ask first; quitting asks.
 TEST_F(MainWindowTest, OpeningOrQuittingOverUnsavedChangesAsksFirst) {
-  clickAtMm(45.0, 1.0);
+  clickAtMm(45.0, 8.0);
   ASSERT_TRUE(w_->isWindowModified());
   const Session before = w_->session();
   // Cancel: nothing is opened, the work stays.
@@ -647,6 +652,9 @@ TEST_F(MainWindowTest, EveryExampleOpensShowsItsLessonStepsAndRuns) {
         << w_->controllerPanel()->stateText().toStdString();
     // Not the user's file: saving asks where.
     EXPECT_TRUE(w_->hasUnsavedChanges());
+    // The over-compression lesson: the live run went below the phantom's warning level.
+    EXPECT_EQ(w_->liveValuesText().contains("below the warning level"), e.contains("over-compression"))
+        << w_->liveValuesText().toStdString();
   }
 }
 

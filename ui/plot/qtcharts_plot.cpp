@@ -11,6 +11,7 @@
 #include <QPdfWriter>
 #include <QPen>
 #include <QSvgGenerator>
+#include <QGraphicsLayout>
 #include <QValueAxis>
 #include <algorithm>
 #include <cmath>
@@ -64,12 +65,20 @@ class QtChartsPlot final : public Plot {
     chart_->legend()->setAlignment(Qt::AlignBottom);
     // Legend entries drawn like their series: a dashed line looks dashed there too.
     chart_->legend()->setMarkerShape(QLegend::MarkerShapeFromSeries);
-    chart_->setMargins(QMargins(4, 4, 4, 4));
+    // Docked charts are short: small margins and fonts leave the room to the data.
+    chart_->setMargins(QMargins(2, 2, 2, 2));
+    chart_->layout()->setContentsMargins(0, 0, 0, 0);
+    chart_->setBackgroundRoundness(0);
     QFont title_font = chart_->titleFont();
-    title_font.setPointSizeF(std::max(8.0, title_font.pointSizeF()));
+    title_font.setPointSizeF(9.0);
     title_font.setBold(true);
     chart_->setTitleFont(title_font);
+    QFont small = chart_->legend()->font();
+    small.setPointSizeF(8.0);
+    chart_->legend()->setFont(small);
     for (QValueAxis* axis : {x_, y_}) {
+      axis->setLabelsFont(small);
+      axis->setTitleFont(small);
       axis->setLabelFormat("%.4g");
       QObject::connect(axis, &QValueAxis::rangeChanged, view_, [this] {
         if (!rescaling_) zoomed_ = true;  // the rubber band, not our fit
