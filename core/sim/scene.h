@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstddef>
+
 #include "needle/needle_params.h"
 #include "tissue/tissue.h"
 
@@ -54,6 +56,46 @@ struct Scene {
 
   bool operator==(const Scene&) const = default;
 };
+
+/// A number's accepted range, and why (phantoms/README.md, "Ranges").
+struct ScalarRange {
+  double min, max;
+  const char* unit;
+  const char* why = "";
+  bool positive = false;  ///< Also > 0 when min is 0.
+};
+
+/// The ranges of the scene's numbers: outside them the model computes something that does
+/// not describe a needle in tissue. Each is a named, documented choice.
+struct SceneRanges {
+  ScalarRange needle_length_mm{10.0, 1000.0, " mm", "a free needle length from 1 cm to 1 m"};
+  ScalarRange outer_diameter_mm{0.1, 10.0, " mm", "needles from 38 G to 4 mm"};
+  ScalarRange youngs_modulus_mpa{100.0, 1.0e6, " MPa", "from polymers to tungsten"};
+  ScalarRange element_length_mm{
+      0.1, 20.0, " mm",
+      "below 0.1 mm the beam's stiffness (1/h³) buries the tissue load under rounding; above "
+      "20 mm the bevel's contact points are not resolved"};
+  ScalarRange template_x_mm{-500.0, 0.0, " mm", "the template stands before the skin"};
+  ScalarRange contact_interval_mm{
+      0.05, 10.0, " mm",
+      "a contact point at least every 0.05 mm: finer spacing only multiplies the work"};
+  ScalarRange tissue_depth_mm{0.0, 1000.0, " mm", "layers end within 1 m of the skin"};
+  ScalarRange mu_pa{0.0, 1.0e7, " Pa", "soft tissue and gels: 0 to 10 MPa"};
+  ScalarRange alpha{-30.0, 30.0, "", "Ogden exponents of soft tissue lie well inside ±30"};
+  ScalarRange t_ref_mm{1.0, 1.0e12, " mm",
+                       "an undeformed tissue extent of at least 1 mm; very large values make "
+                       "the tissue linear (a Winkler foundation)",
+                       true};
+  ScalarRange residual_tol{1.0e-14, 1.0e-2, " N", ""};
+  ScalarRange constraint_tol_mm{1.0e-14, 1.0e-3, " mm", ""};
+  ScalarRange rounding_floor_factor{1.0, 1.0e6, "", ""};
+  ScalarRange contact_tolerance_mm{0.0, 0.01, " mm", ""};
+  ScalarRange max_newton_iterations{1.0, 1000.0, "", "bounded work per solve"};
+  ScalarRange max_halvings{0.0, 60.0, "", "bounded work per solve"};
+};
+inline constexpr SceneRanges kRanges{};
+/// At most this many tissue layers (bounded work per solve).
+inline constexpr std::size_t kMaxLayers = 1000;
 
 /// Returns an empty string when the scene is physically valid, otherwise what is wrong,
 /// naming the field as the phantom file does (e.g. "layers[2].mu_pa: must be >= 0").

@@ -115,10 +115,10 @@ TEST(Cli, BadInputGivesAMessageAndNonZeroStatus) {
 }
 
 TEST(Cli, NonConvergenceExitsWithItsOwnStatus) {
-  // A phantom whose solver may not iterate at all cannot converge once tissue is cut.
+  // A phantom whose solver may iterate only once cannot converge once tissue is cut.
   std::ifstream in(NEEDLELAB_DEFAULT_PHANTOM);
   auto j = nlohmann::json::parse(in);
-  j["solver"] = {{"max_newton_iterations", 0}, {"max_halvings", 0}};
+  j["solver"] = {{"max_newton_iterations", 1}, {"max_halvings", 0}, {"residual_tol", 1e-14}};
   const auto file = std::filesystem::temp_directory_path() / "needlelab_cli_noconv.json";
   std::ofstream(file) << j.dump();
   const CliRun r = cli({"insert", "--depth", "30", "--phantom", file.string(), "--json"});
