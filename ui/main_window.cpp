@@ -805,9 +805,12 @@ void MainWindow::renderFrame() {
   if (runs.size() > 1) runs.back().label += " (live)";  // beside kept runs of the same name
   QString context;
   if (snapshot_.has_plan) {
-    context = QString("target %1 · %2")
-                  .arg(snapshot_.plan.target.id)
-                  .arg(snapshot_.task == Task::kPathFollowing ? "path following" : "point stabilisation");
+    // The task in the title only when every overlaid run has it (else the legend says).
+    const QString task = snapshot_.task == Task::kPathFollowing ? "path" : "point";
+    bool one_task = true;
+    for (const ChartRun& r : runs) one_task = one_task && r.label.section(" · ", 1, 1) == task;
+    context = QString("target %1").arg(snapshot_.plan.target.id);
+    if (one_task) context += task == "path" ? " · path following" : " · point stabilisation";
   }
   if (!charts_frozen_ || !live_.steps.empty()) {
     charts_frozen_ = false;
@@ -867,10 +870,10 @@ QString MainWindow::liveValuesText() const {
     const auto worst = std::min_element(live_.steps.begin(), live_.steps.end(),
                                         [](const StepRecord& a, const StepRecord& b) { return a.min_stretch < b.min_stretch; });
     const double warn = doc_->phantom().scene.tissue.lambda_warn;
-    t += QString("run's min λ %1 at step %2%3\n")
+    t += QString("run's min λ %1 at step %2\n")
              .arg(worst->min_stretch, 0, 'f', 3)
-             .arg(worst - live_.steps.begin() + 1)
-             .arg(worst->min_stretch < warn ? QString(" — below the warning level %1").arg(warn) : QString());
+             .arg(worst - live_.steps.begin() + 1);
+    if (worst->min_stretch < warn) t += QString("  below the warning level %1\n").arg(warn);
     if (r.ls_residual > 0.0) t += QString("least-squares residual %1\n").arg(r.ls_residual, 0, 'g', 3);
     if (r.stop != StopReason::kRunning && !r.message.empty()) t += QString::fromStdString(r.message) + "\n";
   }
@@ -1163,8 +1166,14 @@ void MainWindow::showNotes() {
     html += "<p>" + para.trimmed().toHtmlEscaped().replace('\n', ' ') + "</p>";
   }
   notes_->setHtml(html);
+  const bool was_hidden = dock->isHidden();
   dock->show();
   dock->raise();
+  // Room for the lesson: about a third of the right column, the controller below.
+  if (was_hidden) {
+    resizeDocks({dock, findChild<QDockWidget*>("controller")}, {height() * 30 / 100, height() * 45 / 100},
+                Qt::Vertical);
+  }
 }
 
 QString MainWindow::shortcutsText() {

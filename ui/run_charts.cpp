@@ -17,17 +17,50 @@ struct Flag {
   QColor color;
 };
 const Flag kFlags[] = {
-    {"regulated", "lateral step regulated", &StepRecord::regulated, QColor(100, 100, 100)},
-    {"clipped", "insertion clipped", &StepRecord::insertion_clipped, QColor(31, 119, 180)},
-    {"workspace", "workspace limit", &StepRecord::lateral_limited, QColor(214, 39, 40)},
-    {"damped", "damped (cond bound)", &StepRecord::damped, QColor(148, 103, 189)},
-    {"base_budget", "base budget", &StepRecord::base_budget_active, QColor(44, 160, 44)},
-    {"template_budget", "template budget", &StepRecord::template_budget_active, QColor(255, 127, 14)},
-    {"stretch", "stretch limit", &StepRecord::stretch_active, QColor(140, 86, 75)},
+    // Colours apart from the runs' (RunCharts::color): greys, black, pinks, gold.
+    {"regulated", "lateral step regulated", &StepRecord::regulated, QColor(127, 127, 127)},
+    {"clipped", "insertion clipped", &StepRecord::insertion_clipped, QColor(0, 0, 0)},
+    {"workspace", "workspace limit", &StepRecord::lateral_limited, QColor(227, 119, 194)},
+    {"damped", "damped (cond bound)", &StepRecord::damped, QColor(120, 60, 120)},
+    {"base_budget", "base budget", &StepRecord::base_budget_active, QColor(200, 160, 0)},
+    {"template_budget", "template budget", &StepRecord::template_budget_active, QColor(160, 100, 40)},
+    {"stretch", "stretch limit", &StepRecord::stretch_active, QColor(255, 80, 80)},
 };
 
 QString titled(const QString& what, const QString& context) {
   return context.isEmpty() ? what : what + " — " + context;
+}
+
+/// Legend names: the parts of "target 9 · point · mechanics −50 %" that differ between the
+/// runs (what they share is in the title), "(live)" kept, repeated names numbered.
+QStringList legendLabels(const std::vector<ChartRun>& runs, const QString& context) {
+  const QString kLive = " (live)";
+  std::vector<QStringList> parts;
+  for (const ChartRun& r : runs) {
+    QString l = r.label;
+    if (l.endsWith(kLive)) l.chop(kLive.size());
+    parts.push_back(l.split(" · "));
+  }
+  QStringList out;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    QStringList kept;
+    for (int k = 0; k < parts[i].size(); ++k) {
+      bool common = !context.isEmpty() && runs.size() > 0;
+      for (const QStringList& p : parts) common = common && p.size() == parts[i].size() && p[k] == parts[i][k];
+      // A part shared by every run is dropped, except the controller when all are shared.
+      if (!common || (k == parts[i].size() - 1 && kept.isEmpty())) kept << parts[i][k];
+    }
+    QString label = kept.join(" · ");
+    if (runs[i].label.endsWith(kLive)) label += kLive;
+    out << label;
+  }
+  // The same run kept twice (a reset replays it): "… (2)".
+  for (int i = 0; i < out.size(); ++i) {
+    int n = 1;
+    for (int j = 0; j < i; ++j) n += out[j] == out[i] || out[j].startsWith(out[i] + " (");
+    if (n > 1) out[i] += QString(" (%1)").arg(n);
+  }
+  return out;
 }
 
 }  // namespace
@@ -74,18 +107,10 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
   error_->setTitle(titled("Lateral error against depth", context));
   conditioning_->setTitle(titled("Conditioning of J and limits that acted", context));
   QStringList tip_ids, input_ids, error_ids, cond_ids;
-  // "target 9 · point · " common to every run is in the title: the legend keeps the rest.
-  QString common;
-  if (!context.isEmpty() && !runs.empty()) {
-    const QStringList parts = runs.front().label.split(" · ");
-    if (parts.size() > 2) common = parts[0] + " · " + parts[1] + " · ";
-    for (const ChartRun& r : runs) {
-      if (!r.label.startsWith(common) || r.label.size() == common.size()) common.clear();
-    }
-  }
+  const QStringList labels = legendLabels(runs, context);
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const ChartRun& r = runs[i];
-    const QString label = r.label.mid(common.size());
+    const QString& label = labels[static_cast<int>(i)];
     const QColor c = color(static_cast<int>(i));
     const QString id = QString::number(i);
     QVector<QPointF> tip{{r.start[0], r.start[1]}}, base{{0, r.initial_inputs[1]}},
@@ -93,7 +118,7 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
         estimate{{r.start[0], r.start[1]}};
     bool sensed = false;  // a sensor that is not the truth: measurements and estimate shown
     QVector<QPointF> flags[std::size(kFlags)];
-    // Flag rows below the cond(J) curve: one row per limit, 0.4 apart, under its minimum.
+    // Flag rows below the cond(J) curve: one row per limit, 0.8 apart, under its minimum.
     double lowest = 0.0;
     for (const StepRecord& s : r.steps) {
       if (s.condition > 0.0 && std::isfinite(s.condition)) lowest = std::min(lowest, std::log10(s.condition));
@@ -106,7 +131,7 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
       err.append({s.y_after[0], s.y_after[1] - s.y_desired[1]});
       if (s.condition > 0.0 && std::isfinite(s.condition)) cond.append({n, std::log10(s.condition)});
       for (std::size_t f = 0; f < std::size(kFlags); ++f) {
-        if (s.*kFlags[f].member) flags[f].append({n, lowest - 0.5 - 0.4 * static_cast<double>(f)});
+        if (s.*kFlags[f].member) flags[f].append({n, lowest - 0.8 - 0.8 * static_cast<double>(f)});
       }
       if (s.measured) measured.append({s.y_meas[0], s.y_meas[1]});
       estimate.append({s.y_est[0], s.y_est[1]});

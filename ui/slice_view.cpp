@@ -500,8 +500,18 @@ void SliceView::drawLegends(QPainter* p) const {
     lines << QString("%1  %2–%3 mm").arg(QString::fromStdString(l.name)).arg(l.x_start_mm).arg(l.x_end_mm);
     w = std::max(w, fm.horizontalAdvance(lines.back()));
   }
+  // ... and the lines drawn over them, in their own pens.
+  struct Line {
+    QString text;
+    QPen pen;
+  };
+  const Line kLines[] = {{"planned path", desired_->pen()},
+                         {"tip trace", trace_->pen()},
+                         {"cut rest path", rest_->pen()}};
+  for (const Line& l : kLines) w = std::max(w, fm.horizontalAdvance(l.text));
   const int line_h = fm.height() + 1;
-  const int box_w = w + 26, box_h = line_h * static_cast<int>(lines.size()) + 8;
+  const int rows = static_cast<int>(lines.size()) + static_cast<int>(std::size(kLines));
+  const int box_w = w + 26, box_h = line_h * rows + 8;
   const QRect box(vp.width() - box_w - 8, kRulerPx + 6, box_w, box_h);
   p->setPen(QColor(190, 190, 190));
   p->setBrush(QColor(255, 255, 255, 225));
@@ -513,6 +523,15 @@ void SliceView::drawLegends(QPainter* p) const {
     p->drawRect(box.left() + 5, y + 2, 12, line_h - 4);
     p->setPen(QColor(50, 50, 50));
     p->drawText(box.left() + 22, y + fm.ascent(), lines[i]);
+  }
+  for (std::size_t k = 0; k < std::size(kLines); ++k) {
+    const int y = box.top() + 4 + (static_cast<int>(lines.size()) + static_cast<int>(k)) * line_h;
+    QPen pen = kLines[k].pen;
+    pen.setWidthF(2.0);
+    p->setPen(pen);
+    p->drawLine(box.left() + 4, y + line_h / 2, box.left() + 18, y + line_h / 2);
+    p->setPen(QColor(50, 50, 50));
+    p->drawText(box.left() + 22, y + fm.ascent(), kLines[k].text);
   }
   // Compression colour bar, bottom left.
   const int x = fm.horizontalAdvance("−000.0") + 16, y = vp.height() - 26, bar = 140, h = 9;
@@ -535,14 +554,14 @@ void SliceView::drawLegends(QPainter* p) const {
     p->setPen(frame);
     p->setBrush(Qt::NoBrush);
     p->drawRect(vp.adjusted(1, 1, -2, -2));
-    const QString t = QString("NOT TO SCALE: lateral distances ×%1 (View ▸ Exaggerate lateral distances)")
-                          .arg(exaggeration_);
+    const QString t = QString("NOT TO SCALE: lateral distances ×%1 (Ctrl+E)").arg(exaggeration_);
     QFont b = f;
     b.setBold(true);
     p->setFont(b);
     const QFontMetrics bm(b);
-    const QRect banner(vp.width() / 2 - bm.horizontalAdvance(t) / 2 - 6, kRulerPx + 4,
-                       bm.horizontalAdvance(t) + 12, bm.height() + 4);
+    // Bottom right, clear of the rulers, the legends and the colour bar.
+    const int bw = bm.horizontalAdvance(t) + 12, bh = bm.height() + 4;
+    const QRect banner(vp.width() - bw - 10, vp.height() - bh - 10, bw, bh);
     p->setPen(Qt::NoPen);
     p->setBrush(QColor(200, 0, 0));
     p->drawRect(banner);

@@ -646,8 +646,14 @@ TEST_F(MainWindowTest, EveryExampleOpensShowsItsLessonStepsAndRuns) {
     ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().stop != StopReason::kRunning; }, 60000));
     EXPECT_EQ(w_->lastSnapshot().stop, StopReason::kGoalReached);
     w_->renderFrame();
-    // The kept runs and the live one are overlaid.
+    // The kept runs and the live one are overlaid, named by what tells them apart.
     EXPECT_GE(w_->charts().tip().seriesCount(), 3);
+    if (e.contains("path-or-point")) {
+      EXPECT_EQ(w_->charts().inputs().seriesLabel("base0"), "path: base");
+      EXPECT_EQ(w_->charts().inputs().seriesLabel("base1"), "point: base");
+      EXPECT_EQ(w_->charts().inputs().seriesLabel("template2"), "path (live): template");
+      EXPECT_EQ(w_->charts().inputs().title(), "Base and template lateral position — target 9");
+    }
     EXPECT_TRUE(w_->controllerPanel()->stateText().startsWith("finished after"))
         << w_->controllerPanel()->stateText().toStdString();
     // Not the user's file: saving asks where.
@@ -749,6 +755,20 @@ TEST_F(MainWindowTest, ChartsNameRunsForPeopleZoomAndHideSeriesFromTheLegend) {
   EXPECT_EQ(w_->charts().conditioning().pointCount("cond0"), 6);
   EXPECT_EQ(MainWindow::runLabel(9, Task::kPointStabilization, controllerByName("mech-50")),
             "target 9 · point · mechanics −50 %");
+  // A reset keeps the run; replayed, the two same names are numbered.
+  QTest::mouseClick(w_->resetButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().empty(); }));
+  step(1);
+  w_->renderFrame();
+  EXPECT_EQ(w_->charts().tip().seriesLabel("tip0"), "data-driven, regulated");
+  EXPECT_EQ(w_->charts().tip().seriesLabel("tip1"), "data-driven, regulated (live)");
+  QTest::mouseClick(w_->resetButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().empty(); }));
+  step(1);
+  w_->renderFrame();
+  EXPECT_EQ(w_->charts().tip().seriesLabel("tip1"), "data-driven, regulated (2)");
+  EXPECT_EQ(w_->charts().tip().seriesLabel("tip2"), "data-driven, regulated (live)");
+  EXPECT_EQ(inputs.title(), "Base and template lateral position — target 9 · point stabilisation");
 }
 
 TEST_F(MainWindowTest, TheSliceIsBuiltOncePerPhantomAndUpdatedInPlace) {

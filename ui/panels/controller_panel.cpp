@@ -1,5 +1,7 @@
 #include "panels/controller_panel.h"
 
+#include <algorithm>
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -229,6 +231,11 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   connect(doc_, &Document::controllerChanged, this, &ControllerPanel::refresh);
   setRunState(false, false, 0, {});
   refresh();
+  // Wide enough for the collapsed sections too (hidden widgets do not count in the hint):
+  // the dock never has to cut a row when one is opened.
+  const QMargins m = outer->contentsMargins();
+  setMinimumWidth(std::max({minimumSizeHint().width(), more->minimumSizeHint().width() + m.left() + m.right(),
+                            law->minimumSizeHint().width() + m.left() + m.right()}));
 }
 
 void ControllerPanel::setRunState(bool running, bool finished, int steps, const QString& reason) {
@@ -267,6 +274,7 @@ void ControllerPanel::addField(const SettingField& f, QWidget*) {
       spin->setRange(f.min, f.max);
       spin->setDecimals(3);
       spin->setSingleStep(0.05);
+      spin->setMinimumWidth(64);
       spin->setKeyboardTracking(false);
       spin->setToolTip(QString("%1, the tip's %2\n%3").arg(f.label, names[i], f.help));
       h->addWidget(spin);

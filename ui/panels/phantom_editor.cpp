@@ -91,6 +91,9 @@ PhantomEditor::PhantomEditor(Document* doc, QWidget* parent) : QWidget(parent), 
   params_ = new QTableWidget(static_cast<int>(std::size(kFields)), 1);
   params_->setHorizontalHeaderLabels({"value"});
   params_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  // The values stay visible in a narrow dock: long names are cut, and in full in tooltips.
+  params_->horizontalHeader()->setMinimumSectionSize(80);
+  params_->verticalHeader()->setMaximumWidth(190);
   QStringList rows;
   for (const PhantomField& f : kFields) rows << withUnit(f.label, f.unit);
   params_->setVerticalHeaderLabels(rows);

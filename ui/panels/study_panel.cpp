@@ -171,7 +171,7 @@ void StudyPanel::fill() {
   table_->clear();
   table_->setColumnCount(3 + static_cast<int>(controllers.size()));
   QStringList headers = {"Target", "Depth [mm]", "Deflection [mm]"};
-  for (const QString& c : controllers) headers << c + "  P base / template [%]";
+  for (const QString& c : controllers) headers << c + ": P base / template [% of depth]";
   table_->setHorizontalHeaderLabels(headers);
   table_->setRowCount(static_cast<int>(targets.size()));
   for (int row = 0; row < targets.size(); ++row) {
@@ -188,6 +188,12 @@ void StudyPanel::fill() {
       if (!r.success()) item->setForeground(Qt::red);
       table_->setItem(row, col, item);
     }
+  }
+  for (int c = 3; c < table_->columnCount(); ++c) {
+    table_->horizontalHeaderItem(c)->setToolTip(
+        "Effort P: the largest lateral excursion of the base / of the template from its start "
+        "during the run, in % of the target depth (the paper's Table II); ✗ and the reason when "
+        "the run failed");
   }
   table_->resizeColumnsToContents();
 }

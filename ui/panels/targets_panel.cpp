@@ -18,13 +18,14 @@ TargetsPanel::TargetsPanel(Document* doc, QWidget* parent) : QWidget(parent), do
   auto* layout = new QVBoxLayout(this);
   table_ = new QTableWidget(0, kColumns);
   table_->setHorizontalHeaderLabels(
-      {"#", "Name", "Depth [mm]", "y [mm]", "Entry [mm]", "Hole [mm]"});
+      {"#", "Name", "x [mm]", "y [mm]", "entry [mm]", "hole [mm]"});
+  table_->horizontalHeaderItem(kName)->setToolTip("The target's name (double-click to rename)");
   table_->horizontalHeaderItem(kEntry)->setToolTip(
       "Planned entry offset: where base and template start so that a straight insertion reaches "
       "the target");
   table_->horizontalHeaderItem(kHole)->setToolTip("Nearest template hole (5 mm pitch) to the entry");
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  table_->horizontalHeader()->setSectionResizeMode(kName, QHeaderView::Stretch);
+  table_->horizontalHeader()->setStretchLastSection(true);
   table_->verticalHeader()->setVisible(false);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);

@@ -54,6 +54,8 @@ class Plot {
   [[nodiscard]] virtual QPointF xRange() const = 0;
   [[nodiscard]] virtual QPointF yRange() const = 0;
   [[nodiscard]] virtual QString title() const = 0;
+  /// The legend name of series `id` ("" when it has none or does not exist).
+  [[nodiscard]] virtual QString seriesLabel(const QString& id) const = 0;
 };
 
 /// The Qt Charts backend.

@@ -91,6 +91,10 @@ class QtChartsPlot final : public Plot {
     if (chart_->title() != title) chart_->setTitle(title);
   }
   QString title() const override { return chart_->title(); }
+  QString seriesLabel(const QString& id) const override {
+    const QLineSeries* s = series_.value(id, nullptr);
+    return s ? s->name() : QString();
+  }
   void setAxisTitles(const QString& x, const QString& y) override {
     x_->setTitleText(x);
     y_->setTitleText(y);
@@ -117,9 +121,11 @@ class QtChartsPlot final : public Plot {
     if (style == SeriesStyle::kMarkers) {
       pen.setStyle(Qt::NoPen);
       s->setPointsVisible(true);
-      s->setMarkerSize(8.0);
+      s->setMarkerSize(7.0);
       s->setBrush(color);
       s->setColor(color);
+      // The legend draws marks as a dot (a line with no pen would be invisible).
+      for (QLegendMarker* m : chart_->legend()->markers(s)) m->setShape(QLegend::MarkerShapeCircle);
     }
     if (s->pen() != pen) s->setPen(pen);
     s->replace(points);
@@ -210,12 +216,12 @@ class QtChartsPlot final : public Plot {
     }
     if (!(x1 >= x0)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
     rescaling_ = true;
-    fit(x_, x0, x1, force);
-    fit(y_, y0, y1, force);
+    fit(x_, x0, x1, force, 6.0);
+    fit(y_, y0, y1, force, 4.0);  // docked charts are short: few y labels, none elided
     rescaling_ = false;
   }
 
-  static void fit(QValueAxis* axis, double lo, double hi, bool force) {
+  static void fit(QValueAxis* axis, double lo, double hi, bool force, double intervals) {
     const double m = std::max(0.03 * (hi - lo), 1e-3 * std::max(1.0, std::abs(lo)));
     const bool non_negative = lo >= 0.0;
     const double data_lo = lo, data_hi = hi;
@@ -225,8 +231,9 @@ class QtChartsPlot final : public Plot {
     const bool outside = data_lo < axis->min() || data_hi > axis->max();
     const bool loose = (hi - lo) < 0.5 * (axis->max() - axis->min());
     if (!force && !outside && !loose) return;
-    // Round ticks: 4–8 intervals of 1, 2, 2.5 or 5 × 10^k, the range a whole number of them.
-    const double step = niceStep((hi - lo) / 6.0);
+    // Round ticks: about `intervals` intervals of 1, 2, 2.5 or 5 × 10^k, the range a whole
+    // number of them.
+    const double step = niceStep((hi - lo) / intervals);
     const double a = std::floor(lo / step + 1e-9) * step, b = std::ceil(hi / step - 1e-9) * step;
     axis->setRange(a, b);
     axis->setTickCount(std::clamp(static_cast<int>(std::lround((b - a) / step)) + 1, 2, 12));
