@@ -150,6 +150,21 @@ void SliceView::fitAll() {
     if (l->isVisible()) r |= l->sceneBoundingRect();
   }
   if (r.isEmpty()) r = QRectF(-30, -40, 120, 80);
+  if (isExaggerated()) {
+    // Exaggerated, the whole scene is a thin strip: keep its depth range and fit the height
+    // to the needle and the targets, where the enlarged lateral detail is.
+    QRectF detail;
+    for (const QGraphicsEllipseItem* d : dots_) detail |= d->sceneBoundingRect();
+    if (!trace_->boundingRect().isEmpty()) detail |= trace_->sceneBoundingRect();
+    const std::vector<Layer>& layers = phantom_.scene.tissue.layers;
+    if (!detail.isEmpty() && !layers.empty()) {
+      // From just before the template to just past the tissue; 5 mm either side, exaggerated.
+      const double left = toScene(std::min(phantom_.scene.needle_template.x_mm, 0.0) - 10.0, 0.0).x();
+      const double right = toScene(layers.back().x_end_mm + 5.0, 0.0).x();
+      const double pad = 5.0 * exaggeration_;
+      r = QRectF(QPointF(left, detail.top() - pad), QPointF(right, detail.bottom() + pad));
+    }
+  }
   // Room for the rulers and legends drawn over the edges.
   const double mx = 0.04 * r.width(), my = 0.08 * r.height();
   fitInView(r.adjusted(-mx - 8, -my - 6, mx, my), Qt::KeepAspectRatio);
