@@ -91,11 +91,27 @@ int runScreenshot(int argc, char** argv, const cli::ScreenshotRequest& r) {
   }
   w.resize(width, height);
   w.show();
-  waitFor([&] { return w.lastSnapshot().has_plan || w.selectedTarget() < 0; }, 10000);
+  // A picture of a plan that could not be made, or of steps not taken, is not what was asked
+  // for: say why and exit 3.
+  const auto failed = [&](const QString& why) {
+    std::cerr << "needlelab screenshot: " << why.toStdString() << '\n';
+    return cli::kExitNotConverged;
+  };
+  if (steps > 0 && w.selectedTarget() < 0) return failed("no target is selected: there is nothing to step");
+  waitFor([&] {
+    return w.lastSnapshot().has_plan || w.selectedTarget() < 0 || !w.simulationFailure().isEmpty();
+  }, 60000);
+  if (!w.simulationFailure().isEmpty()) return failed("cannot plan: " + w.simulationFailure());
+  if (w.selectedTarget() >= 0 && !w.lastSnapshot().has_plan) return failed("planning did not finish in 60 s");
   for (int i = 0; i < steps; ++i) emit w.stepRequested();
   waitFor([&] {
-    return static_cast<int>(w.liveSteps().size()) >= steps || w.lastSnapshot().stop != StopReason::kRunning;
-  }, 60000);
+    return static_cast<int>(w.liveSteps().size()) >= steps || w.lastSnapshot().stop != StopReason::kRunning ||
+           !w.simulationFailure().isEmpty();
+  }, 120000);
+  if (!w.simulationFailure().isEmpty()) return failed("cannot step: " + w.simulationFailure());
+  if (static_cast<int>(w.liveSteps().size()) < steps && w.lastSnapshot().stop == StopReason::kRunning) {
+    return failed(QString("only %1 of %2 steps were made in 120 s").arg(w.liveSteps().size()).arg(steps));
+  }
   w.renderFrame();
   w.sliceView()->fitAll();
   QApplication::processEvents();

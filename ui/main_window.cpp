@@ -129,7 +129,10 @@ MainWindow::MainWindow(QWidget* parent)
   connect(this, &MainWindow::pauseRequested, worker_, &SimWorker::pause);
   connect(this, &MainWindow::resetRequested, worker_, &SimWorker::reset);
   connect(worker_, &SimWorker::snapshot, this, &MainWindow::onSnapshot);
-  connect(worker_, &SimWorker::failed, this, [this](const QString& m) { setMessage(m); });
+  connect(worker_, &SimWorker::failed, this, [this](const QString& m) {
+    sim_failure_ = m;
+    setMessage(m);
+  });
   sim_thread_->start();
 
   // Frame timer: render what arrived since the last frame.
@@ -692,6 +695,7 @@ void MainWindow::selectTarget(int id) { doc_->selectTarget(id); }
 // Simulation
 
 void MainWindow::reconfigure() {
+  sim_failure_.clear();
   keepLiveRun();
   live_ = ChartRun{};
   live_saved_steps_ = 0;

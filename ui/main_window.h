@@ -133,6 +133,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] const std::vector<StepRecord>& liveSteps() const { return live_.steps; }
   [[nodiscard]] QString liveValuesText() const;
   [[nodiscard]] QString lastMessage() const { return last_message_; }
+  /// Why the simulation could not plan or step the current scene ("" when it could).
+  [[nodiscard]] QString simulationFailure() const { return sim_failure_; }
   /// Renders pending snapshots now (the frame timer does it every 30 ms).
   void renderFrame();
   /// Event-loop responsiveness: between start and stop, the longest gap between the ticks
@@ -176,6 +178,7 @@ class MainWindow : public QMainWindow {
   Document* doc_ = nullptr;
   std::unique_ptr<Dialogs> dialogs_;
   QString last_message_;
+  QString sim_failure_;
   SliceView* view_ = nullptr;
   std::unique_ptr<RunCharts> charts_;
   TargetsPanel* targets_ = nullptr;

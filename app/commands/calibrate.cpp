@@ -1,3 +1,4 @@
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <ostream>
@@ -41,6 +42,11 @@ int runCalibrateCommand(const CalibrateOptions& o, CommandContext& ctx) {
     return true;
   };
   const CalibrationReport report = calibrate(phantom, data, fit, options);
+  if (!std::isfinite(report.rms_after_mm)) {
+    // Nothing worth keeping: no phantom is written.
+    err << "needlelab: calibration failed: " << report.stop_reason << "; " << o.out << " not written\n";
+    return kExitNotConverged;
+  }
   Phantom calibrated = report.calibrated;
   calibrated.name = phantom.name + " (calibrated to " +
                     std::filesystem::path(o.data).filename().string() + ")";

@@ -348,6 +348,13 @@ CalibrationReport calibrate(const Phantom& phantom, const MeasurementSet& data,
     row.simulated_slope_after = after.slope[i];
     rep.rows.push_back(row);
   }
+  // A fit whose residual is not a finite number has not converged, whatever the iteration
+  // said (the simulated deflection overflowed, or a solve failed silently).
+  if (!std::isfinite(rep.rms_after_mm) || !std::isfinite(rep.max_after_mm)) {
+    rep.converged = false;
+    rep.stop_reason = "the residual after the fit is not a finite number (RMS " +
+                      std::to_string(rep.rms_after_mm) + " mm)";
+  }
   return rep;
 }
 

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <random>
@@ -90,16 +91,52 @@ void writeFileAtomically(const std::filesystem::path& file, std::string_view con
   }
 }
 
-std::string readFile(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
+std::string readFile(const std::filesystem::path& file, std::size_t max_bytes) {
+  // Regular files only, checked before opening: a FIFO would block for ever, a device
+  // (/dev/zero) would be read until memory runs out, a directory is not a document.
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0) {
     const int err = errno;
-    throw std::runtime_error(file.string() + ": cannot open file: " +
-                             (err ? std::strerror(err) : "unknown reason"));
+    throw std::runtime_error(file.string() + ": cannot open file: " + std::strerror(err));
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  if (!S_ISREG(st.st_mode)) {
+    const char* what = S_ISDIR(st.st_mode)    ? "a directory"
+                       : S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)"
+                       : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                                              : "not a regular file";
+    throw std::runtime_error(file.string() + ": cannot read: " + what + ", not a regular file");
+  }
+  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) {
+    throw std::runtime_error(file.string() + ": " + std::to_string(st.st_size) +
+                             " bytes, more than the limit of " + std::to_string(max_bytes >> 20) +
+                             " MiB for this kind of file");
+  }
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) {
+    const int err = errno;
+    throw std::runtime_error(file.string() + ": cannot open file: " + std::strerror(err));
+  }
+  std::string out;
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      throw std::runtime_error(file.string() + ": cannot read: " + std::strerror(err));
+    }
+    if (n == 0) break;
+    out.append(buf, static_cast<std::size_t>(n));
+    if (out.size() > max_bytes) {  // grew while being read
+      ::close(fd);
+      throw std::runtime_error(file.string() + ": more than the limit of " +
+                               std::to_string(max_bytes >> 20) + " MiB for this kind of file");
+    }
+  }
+  ::close(fd);
+  return out;
 }
 
 }  // namespace needlelab

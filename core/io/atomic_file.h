@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <string_view>
@@ -13,9 +14,16 @@ namespace needlelab {
 /// the old file is then byte for byte as it was and no temporary is left.
 void writeFileAtomically(const std::filesystem::path& file, std::string_view content);
 
-/// Reads a whole file; throws std::runtime_error naming the file and the reason if it cannot
-/// be read.
-[[nodiscard]] std::string readFile(const std::filesystem::path& file);
+/// Size limits of what NeedleLab reads: JSON documents (phantoms, sessions, manifests) and
+/// CSV tables (measurements, samples, runs).
+inline constexpr std::size_t kMaxDocumentBytes = std::size_t{16} << 20;
+inline constexpr std::size_t kMaxCsvBytes = std::size_t{64} << 20;
+
+/// Reads a whole regular file of at most `max_bytes`; throws std::runtime_error naming the
+/// file and the reason (the system's, or: a directory, a FIFO, a device, too large) if it
+/// cannot be read. Never blocks on a FIFO and never reads a device.
+[[nodiscard]] std::string readFile(const std::filesystem::path& file,
+                                   std::size_t max_bytes = kMaxDocumentBytes);
 
 /// The steps of writeFileAtomically, for tests that make one of them fail.
 enum class AtomicWriteStep { kCreate, kWrite, kSync, kRename };

@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace needlelab {
 
@@ -119,23 +120,66 @@ class JsonFields {
     return v;
   }
 
-  /// Parses text, turning a syntax error into "source: line L, column C: what".
+  /// Parses a whole document strictly: a syntax error, a NUL byte, content after the
+  /// document, a key twice in one object, nesting deeper than kMaxDepth or a number beyond
+  /// double's range is refused as "source: line L, column C: what".
   nlohmann::json parse(const std::string& text) const {
-    try {
-      return nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-      std::size_t line = 1, col = 1;
-      for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-        if (text[i] == '\n') {
-          ++line;
-          col = 1;
-        } else {
-          ++col;
-        }
-      }
-      throw E(source_ + ": JSON syntax error at line " + std::to_string(line) + ", column " +
-              std::to_string(col) + " (not valid JSON; NaN and Infinity are not allowed)");
+    // nlohmann's lexer takes a NUL byte for the end of the input: anything after one would
+    // be ignored unseen.
+    if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
+      throw E(source_ + ": " + where(text, nul) + ": a NUL byte (not a text file, or content after the document)");
     }
+    // Keys seen per open object (duplicates refused: JSON leaves them undefined, and
+    // "last one wins" would hide a typo), and the nesting depth.
+    std::vector<std::vector<std::string>> keys;
+    std::string problem;
+    const auto check = [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+      using Event = nlohmann::json::parse_event_t;
+      if (depth > kMaxDepth && problem.empty()) problem = "nested deeper than " + std::to_string(kMaxDepth) + " levels";
+      if (event == Event::object_start || event == Event::array_start) keys.emplace_back();
+      if ((event == Event::object_end || event == Event::array_end) && !keys.empty()) keys.pop_back();
+      if (event == Event::key && !keys.empty() && problem.empty()) {
+        const std::string k = parsed.get<std::string>();
+        for (const std::string& seen : keys.back()) {
+          if (seen == k) problem = "the key \"" + k + "\" appears twice in one object";
+        }
+        keys.back().push_back(k);
+      }
+      return problem.empty();
+    };
+    try {
+      nlohmann::json j = nlohmann::json::parse(text, check);
+      if (!problem.empty()) throw E(source_ + ": " + problem);
+      return j;
+    } catch (const nlohmann::json::parse_error& e) {
+      if (!problem.empty()) throw E(source_ + ": " + problem);
+      throw E(source_ + ": JSON syntax error at " + where(text, e.byte == 0 ? 0 : e.byte - 1) +
+              " (not valid JSON; NaN and Infinity are not allowed)");
+    } catch (const nlohmann::json::out_of_range& e) {
+      // "number overflow parsing '1e400'": point at the number.
+      std::string what = e.what();
+      const std::size_t q = what.find('\'');
+      const std::string number =
+          q == std::string::npos ? std::string() : what.substr(q + 1, what.rfind('\'') - q - 1);
+      const std::size_t at = number.empty() ? std::string::npos : text.find(number);
+      throw E(source_ + ": " + (at == std::string::npos ? std::string() : where(text, at) + ": ") +
+              "the number " + number + " is beyond the range of a double");
+    }
+  }
+  static constexpr int kMaxDepth = 64;  ///< JSON nesting limit (NeedleLab's formats use < 10).
+
+  /// "line L, column C" of a byte offset.
+  static std::string where(const std::string& text, std::size_t byte) {
+    std::size_t line = 1, col = 1;
+    for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
+      }
+    }
+    return "line " + std::to_string(line) + ", column " + std::to_string(col);
   }
 
   static std::string typeName(const nlohmann::json& v) { return v.type_name(); }

@@ -28,11 +28,27 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
 
 }  // namespace
 
+std::string normalizedCsvText(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  std::size_t i = 0;
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) i = 3;  // the UTF-8 BOM spreadsheets write
+  for (; i < text.size(); ++i) {
+    if (text[i] == '\r') {
+      out += '\n';
+      if (i + 1 < text.size() && text[i + 1] == '\n') ++i;  // CRLF
+    } else {
+      out += text[i];
+    }
+  }
+  return out;
+}
+
 MeasurementSet parseMeasurements(const std::string& text, const std::string& source,
                                  const Scene& scene) {
   MeasurementSet set;
   set.source = source;
-  std::stringstream in(text);
+  std::stringstream in(normalizedCsvText(text));
   std::string line;
   int line_no = 0;
   auto fail = [&](const std::string& what) -> void {
@@ -43,7 +59,10 @@ MeasurementSet parseMeasurements(const std::string& text, const std::string& sou
   std::size_t n_cols = 0;
   while (std::getline(in, line)) {
     ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    if (const std::size_t first = line.find_first_not_of(" \t\r");
+        first == std::string::npos || line[first] == '#') {
+      continue;  // blank, or a comment (indented ones too)
+    }
     const std::vector<std::string> names = splitCsvLine(line);
     n_cols = names.size();
     for (std::size_t i = 0; i < names.size(); ++i) {
@@ -69,7 +88,10 @@ MeasurementSet parseMeasurements(const std::string& text, const std::string& sou
   // Rows.
   while (std::getline(in, line)) {
     ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    if (const std::size_t first = line.find_first_not_of(" \t\r");
+        first == std::string::npos || line[first] == '#') {
+      continue;  // blank, or a comment (indented ones too)
+    }
     const std::vector<std::string> cells = splitCsvLine(line);
     if (cells.size() != n_cols) {
       fail("expected " + std::to_string(n_cols) + " fields, found " + std::to_string(cells.size()));
@@ -98,6 +120,19 @@ MeasurementSet parseMeasurements(const std::string& text, const std::string& sou
       m.insertion = static_cast<int>(id);
     }
     if (col.count("y_entry_mm")) m.y_entry_mm = number("y_entry_mm");
+    // Physically possible values only (a lateral position of 1e308 mm would make the fit's
+    // residual infinite): phantoms/measurements/README.md, "Ranges".
+    if (std::abs(m.y_mm) > kMaxLateralMm) {
+      fail("y_mm " + std::to_string(m.y_mm) + " is outside [-" + std::to_string(int(kMaxLateralMm)) + ", " +
+           std::to_string(int(kMaxLateralMm)) + "] mm");
+    }
+    if (std::abs(m.y_entry_mm) > kMaxLateralMm) {
+      fail("y_entry_mm " + std::to_string(m.y_entry_mm) + " is outside [-" + std::to_string(int(kMaxLateralMm)) +
+           ", " + std::to_string(int(kMaxLateralMm)) + "] mm");
+    }
+    if (m.has_slope && std::abs(m.slope) > kMaxSlope) {
+      fail("slope " + std::to_string(m.slope) + " is outside [-1, 1] (dy/dx, not percent)");
+    }
     if (m.depth_mm <= 0.0 || m.depth_mm > tissue_end) {
       fail("depth " + std::to_string(m.depth_mm) + " mm is outside the phantom's tissue (0 to " +
            std::to_string(tissue_end) + " mm)");
@@ -115,7 +150,7 @@ MeasurementSet parseMeasurements(const std::string& text, const std::string& sou
 MeasurementSet loadMeasurements(const std::filesystem::path& file, const Scene& scene) {
   std::string text;
   try {
-    text = readFile(file);
+    text = readFile(file, kMaxCsvBytes);
   } catch (const std::runtime_error& e) {
     throw MeasurementError(e.what());
   }

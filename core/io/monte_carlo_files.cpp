@@ -323,7 +323,7 @@ int mergeShards(const std::vector<std::filesystem::path>& shards, const std::fil
   for (const auto& [index, dir] : by_index) {
     std::vector<std::string> names;
     std::vector<SampleRow> rows;
-    parseSamplesCsv(readFile(dir / "samples.csv"), (dir / "samples.csv").string(), names, rows);
+    parseSamplesCsv(readFile(dir / "samples.csv", kMaxCsvBytes), (dir / "samples.csv").string(), names, rows);
     if (index == 0) {
       result.param_names = names;
     } else if (names != result.param_names) {
@@ -377,7 +377,7 @@ int mergeShards(const std::vector<std::filesystem::path>& shards, const std::fil
   for (const auto& [index, dir] : by_index) {
     if (!fs::is_directory(dir / "runs")) continue;
     for (const auto& e : fs::directory_iterator(dir / "runs")) {
-      writeFileAtomically(out / "runs" / e.path().filename(), readFile(e.path()));
+      writeFileAtomically(out / "runs" / e.path().filename(), readFile(e.path(), kMaxCsvBytes));
     }
   }
   return static_cast<int>(result.rows.size());

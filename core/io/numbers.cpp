@@ -1,7 +1,12 @@
 #include "io/numbers.h"
 
+#include <locale.h>
+#include <stdlib.h>
+
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 #include <limits>
 
 namespace needlelab {
@@ -11,6 +16,15 @@ std::optional<double> parseDecimal(std::string_view text) {
   double v = 0.0;
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, v, std::chars_format::general);
+  if (ec == std::errc::result_out_of_range && ptr == end) {
+    // Underflow (1e-320, a subnormal, or 1e-400, which rounds to 0) is a number; overflow
+    // is not. strtod tells them apart, in the C locale whatever the user's.
+    static const locale_t c_locale = newlocale(LC_ALL_MASK, "C", static_cast<locale_t>(nullptr));
+    const std::string copy(text);
+    const double u = strtod_l(copy.c_str(), nullptr, c_locale);
+    if (std::isfinite(u) && std::abs(u) < 1.0) return u;
+    return std::nullopt;
+  }
   if (ec != std::errc() || ptr != end || !std::isfinite(v)) return std::nullopt;
   return v;
 }

@@ -359,5 +359,22 @@ TEST(Cli, SessionWritesWhatTheWindowOpensWithItsRunsAndNotes) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Cli, AScreenshotOfStepsThatCannotBeMadeFailsWithItsReason) {
+  // selected_target -1 and --steps 3: nothing to step; exit 3, not a picture and 0.
+  const auto dir = std::filesystem::temp_directory_path() / "needlelab_cli_shot";
+  std::filesystem::create_directories(dir);
+  const std::string file = (dir / "s.nlsession").string();
+  ASSERT_EQ(cli({"session", "--out", file, "--target", "9"}).status, 0);
+  std::ifstream in(file);
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["selected_target"] = -1;
+  std::ofstream(file) << j.dump();
+  const std::string png = (dir / "x.png").string();
+  const CliRun r = exe("screenshot --session " + file + " --out " + png + " --steps 3");
+  EXPECT_EQ(r.status, cli::kExitNotConverged);
+  EXPECT_FALSE(std::filesystem::exists(png));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace needlelab

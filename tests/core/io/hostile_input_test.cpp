@@ -1,0 +1,162 @@
+// Hostile input: special files, malformed documents, extreme values. Every case is refused
+// with the file and the cause named, never read for ever, never silently accepted. The
+// input files are in tests/core/io/hostile/ or made here (FIFOs, big files).
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "io/atomic_file.h"
+#include "io/measurements_csv.h"
+#include "io/numbers.h"
+#include "io/phantom_file.h"
+#include "io/session_file.h"
+#include "support/fixtures.h"
+
+namespace needlelab {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kHostile = fs::path(NEEDLELAB_PHANTOM_DIR) / "../tests/core/io/hostile";
+
+std::string phantomError(const fs::path& file) {
+  try {
+    (void)loadPhantom(file);
+  } catch (const PhantomError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+class HostileFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("needlelab_hostile_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(HostileFiles, SpecialFilesAreRefusedAtOnceByName) {
+  const fs::path fifo = dir_ / "pipe.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(phantomError(fifo).find("pipe.json: cannot read: a FIFO (named pipe), not a regular file"),
+            std::string::npos);  // and did not block: the test is still running
+  EXPECT_NE(phantomError("/dev/zero").find("/dev/zero: cannot read: a device"), std::string::npos);
+  EXPECT_NE(phantomError(dir_).find("cannot read: a directory"), std::string::npos);
+  EXPECT_NE(phantomError(dir_ / "missing.json").find("missing.json: cannot open file: No such file or directory"),
+            std::string::npos);
+  const fs::path loop = dir_ / "loop.json";
+  fs::create_symlink(loop, loop);
+  EXPECT_NE(phantomError(loop).find("Too many levels of symbolic links"), std::string::npos) << phantomError(loop);
+}
+
+TEST_F(HostileFiles, DocumentsLargerThanTheLimitAreRefusedBeforeReading) {
+  const fs::path big = dir_ / "big.json";
+  {
+    std::ofstream out(big);
+    out << std::string(kMaxDocumentBytes + 1, ' ');
+  }
+  EXPECT_NE(phantomError(big).find("more than the limit of 16 MiB"), std::string::npos) << phantomError(big);
+}
+
+TEST(HostileDocuments, StrictJsonNamesFileAndPlace) {
+  struct Case {
+    const char* file;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"trailing_nul.json", "trailing_nul.json: line"},
+      {"duplicate_key.json", "the key \"length_mm\" appears twice in one object"},
+      {"number_overflow.json", "the number 1e400 is beyond the range of a double"},
+      {"deep_nesting.json", "nested deeper than 64 levels"},
+      {"element_length_tiny.json", "needle.element_length_mm: 0.015 is outside [0.1, 20] mm"},
+      {"contact_interval_subnormal.json", "bevel.contact_interval_mm: 9.9998"},
+      {"bevel_offset_10.json", "bevel.offset_mm: 10 is outside [-1.27, 1.27] mm"},
+      {"needle_length_1e308.json", "needle.length_mm: 1e+308 is outside [10, 1000] mm"},
+      {"target_id_too_big.json", "targets[0].id: integer out of range (4294967297)"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = phantomError(kHostile / c.file);
+    EXPECT_NE(e.find(c.file), std::string::npos) << c.file << ": " << e;
+    EXPECT_NE(e.find(c.expect), std::string::npos) << c.file << ": " << e;
+  }
+}
+
+TEST(HostileDocuments, SessionsAreStrictToo) {
+  for (const auto& [file, expect] : {std::pair{"session_unknown_key.nlsession", "unknwon_field: unknown field"},
+                                     std::pair{"session_bad_stop.nlsession", "runs[0].stop"}}) {
+    try {
+      (void)loadSession(kHostile / file);
+      ADD_FAILURE() << file << ": accepted";
+    } catch (const SessionError& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(HostileCsv, SpreadsheetConventionsAreReadAndExtremesRefused) {
+  const Phantom phantom = loadPhantom(NEEDLELAB_PHANTOM_DIR "/prostate.json");
+  const Scene& scene = phantom.scene;
+  // A BOM (as Excel writes), CR-only and CRLF endings, an indented comment: all read.
+  for (const std::string& text : {std::string("\xEF\xBB\xBF") + "depth_mm,y_mm\n30,-1\n",
+                                 std::string("depth_mm,y_mm\r30,-1\r40,-1.5\r"),
+                                 std::string("depth_mm,y_mm\r\n  # measured by hand\r\n30,-1\r\n")}) {
+    const MeasurementSet m = parseMeasurements(text, "m.csv", scene);
+    EXPECT_GE(m.points.size(), 1u);
+    EXPECT_DOUBLE_EQ(m.points[0].y_mm, -1.0);
+  }
+  // A subnormal is a number; hexadecimal and overflowing ones are not.
+  EXPECT_EQ(parseDecimal("1e-320").value_or(1.0) > 0.0, true);
+  EXPECT_LT(parseDecimal("1e-320").value_or(1.0), 1e-300);
+  EXPECT_FALSE(parseDecimal("0x10"));
+  EXPECT_FALSE(parseDecimal("1e400"));
+  for (const auto& [text, expect] :
+       {std::pair{"depth_mm,y_mm\n30,-1e308\n", "y_mm -1000000"},
+        std::pair{"depth_mm,y_mm,slope\n30,-1,1e308\n", "slope"},
+        std::pair{"depth_mm,y_mm,y_entry_mm\n30,-1,1e308\n", "y_entry_mm"},
+        std::pair{"depth_mm,y_mm\n30,0x10\n", "is not a finite decimal number"}}) {
+    try {
+      (void)parseMeasurements(text, "m.csv", scene);
+      ADD_FAILURE() << text << ": accepted";
+    } catch (const MeasurementError& e) {
+      EXPECT_NE(std::string(e.what()).find("m.csv:2: "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST_F(HostileFiles, AFailedSaveKeepsTheOldFileItsModeAndTheCause) {
+  const fs::path file = dir_ / "keep.json";
+  writeFileAtomically(file, "old");
+  ::chmod(file.c_str(), 0640);
+  for (const AtomicWriteStep step : {AtomicWriteStep::kCreate, AtomicWriteStep::kWrite, AtomicWriteStep::kSync,
+                                     AtomicWriteStep::kRename}) {
+    setAtomicWriteFaultInjector([step](AtomicWriteStep s) { return s != step; });
+    try {
+      writeFileAtomically(file, "new content");
+      ADD_FAILURE() << "step " << static_cast<int>(step) << ": no error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("keep.json"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("Input/output error"), std::string::npos) << e.what();
+    }
+    setAtomicWriteFaultInjector({});
+    EXPECT_EQ(readFile(file), "old");
+    std::size_t entries = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir_)) ++entries;
+    EXPECT_EQ(entries, 1u) << "a temporary file was left";
+  }
+  writeFileAtomically(file, "new");
+  EXPECT_EQ(readFile(file), "new");
+  struct stat st {};
+  ASSERT_EQ(::stat(file.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0640u);  // the replaced file's mode is kept
+}
+
+}  // namespace
+}  // namespace needlelab
