@@ -19,6 +19,8 @@ target_compile_definitions(needlelab_cli PRIVATE
   NEEDLELAB_VERSION="${PROJECT_VERSION}")
 needlelab_target_options(needlelab_cli)
 
-add_executable(needlelab main.cpp)
-target_link_libraries(needlelab PRIVATE needlelab_cli needlelab_ui)
-needlelab_target_options(needlelab)
+if(NEEDLELAB_BUILD_GUI)
+  add_executable(needlelab main.cpp)
+  target_link_libraries(needlelab PRIVATE needlelab_cli needlelab_ui)
+  needlelab_target_options(needlelab)
+endif()

@@ -55,7 +55,7 @@ if(NEEDLELAB_BUILD_TESTS)
   needlelab_target_options(ui_test)
   gtest_discover_tests(ui_test DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT
-      "QT_QPA_PLATFORM=offscreen;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-config")
+      "QT_QPA_PLATFORM=offscreen;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-config;XDG_DATA_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-data")
 
   needlelab_add_test(cli_test app/cli_test.cpp)
   target_link_libraries(cli_test PRIVATE needlelab_cli)

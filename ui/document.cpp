@@ -78,6 +78,8 @@ void Document::replace(Session session, const QString& file_path) {
   emit modifiedChanged(false);
 }
 
+void Document::markModified() { setRunsDirty(true); }
+
 void Document::markSaved(const QString& file_path) {
   file_path_ = file_path;
   runs_dirty_ = false;

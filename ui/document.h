@@ -45,6 +45,8 @@ class Document : public QObject {
   void replace(Session session, const QString& file_path);
   /// The document was saved to `file_path`: clean from here.
   void markSaved(const QString& file_path);
+  /// Unsaved changes that no edit made (work recovered after a crash).
+  void markModified();
 
   // Edits. Each is one undoable command; a refused one changes nothing and says why.
   /// The phantom (targets, layers, parameters), validated first; then selects

@@ -73,6 +73,7 @@ int runGui(int argc, char** argv, const std::string& phantom_file, const std::st
   }
   w.show();
   w.sliceView()->fitAll();
+  w.offerRecovery();  // the work of a window that crashed or was killed
   return QApplication::exec();
 }
 

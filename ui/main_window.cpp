@@ -1,5 +1,9 @@
 #include "main_window.h"
 
+#include <signal.h>
+
+#include <cerrno>
+
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
@@ -24,6 +28,8 @@
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QScrollBar>
+#include <QStandardPaths>
+#include <QCoreApplication>
 #include <QTableWidget>
 #include <QThread>
 #include <QTimer>
@@ -62,6 +68,7 @@ constexpr int kFrameMs = 30;  // chart and view refresh: coalesced, one replace 
 /// The docks' arrangement saved between sessions; a new arrangement raises it, so that an old
 /// saved one is not restored over it.
 constexpr int kDockLayoutVersion = 2;
+constexpr int kAutosaveDefaultS = 60;  ///< Autosave of unsaved work, seconds (setting autosave/interval_s).
 constexpr int kOverlaidRuns = 6;  // kept runs of the target shown beside the live one
 constexpr const char* kSessionFilter = "NeedleLab session (*.nlsession)";
 constexpr const char* kOpenSessionFilter = "NeedleLab session (*.nlsession *.json)";
@@ -140,6 +147,11 @@ MainWindow::MainWindow(QWidget* parent)
   frame_timer_->setInterval(kFrameMs);
   connect(frame_timer_, &QTimer::timeout, this, &MainWindow::renderFrame);
   frame_timer_->start();
+
+  // Autosave of unsaved work, for recovery after a crash.
+  autosave_timer_ = new QTimer(this);
+  connect(autosave_timer_, &QTimer::timeout, this, &MainWindow::autosaveNow);
+  if (autosaveIntervalS() > 0) autosave_timer_->start(autosaveIntervalS() * 1000);
 
   // The document drives the view and the simulation.
   connect(doc_, &Document::phantomChanged, this, [this] {
@@ -593,6 +605,8 @@ bool MainWindow::saveSessionTo(const QString& file, QString* error) {
   }
   live_saved_steps_ = live_.steps.size();
   doc_->markSaved(file);
+  QFile::remove(recoveryFile());  // saved: nothing to recover
+  QFile::remove(recoveryFile() + ".origin");
   addRecentFile(file);
   updateTitle();
   setMessage("session saved to " + file);
@@ -628,7 +642,80 @@ void MainWindow::closeEvent(QCloseEvent* e) {
   QSettings settings;
   settings.setValue("window/geometry", saveGeometry());
   settings.setValue("window/state", saveState(kDockLayoutVersion));
+  // A normal quit: the work was saved or deliberately discarded.
+  QFile::remove(recoveryFile());
+  QFile::remove(recoveryFile() + ".origin");
   e->accept();
+}
+
+QString MainWindow::recoveryDirectory() {
+  return QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/recovery";
+}
+
+QString MainWindow::recoveryFileOf(qint64 pid) {
+  return recoveryDirectory() + QString("/session-%1.nlsession").arg(pid);
+}
+
+QString MainWindow::recoveryFile() const { return recoveryFileOf(QCoreApplication::applicationPid()); }
+
+int MainWindow::autosaveIntervalS() {
+  return std::max(0, QSettings().value("autosave/interval_s", kAutosaveDefaultS).toInt());
+}
+
+void MainWindow::autosaveNow() {
+  if (!hasUnsavedChanges()) {
+    QFile::remove(recoveryFile());
+    QFile::remove(recoveryFile() + ".origin");
+    return;
+  }
+  try {
+    QDir().mkpath(recoveryDirectory());
+    writeFileAtomically(recoveryFile().toStdString(), sessionToJson(session()));
+    writeFileAtomically((recoveryFile() + ".origin").toStdString(), doc_->filePath().toStdString());
+  } catch (const std::exception& e) {
+    setMessage(QString("autosave failed: ") + e.what());
+  }
+}
+
+bool MainWindow::offerRecovery() {
+  bool recovered = false;
+  const QDir dir(recoveryDirectory());
+  for (const QFileInfo& f : dir.entryInfoList({"session-*.nlsession"}, QDir::Files, QDir::Time)) {
+    bool ok = false;
+    const qint64 pid = f.completeBaseName().mid(QString("session-").size()).toLongLong(&ok);
+    // Another NeedleLab that is still running keeps its own file.
+    if (!ok || pid == QCoreApplication::applicationPid() || (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM)) {
+      continue;
+    }
+    if (recovered) continue;  // one at a time: the others stay for the next start
+    QFile origin_file(f.filePath() + ".origin");
+    QString origin;
+    if (origin_file.open(QIODevice::ReadOnly)) origin = QString::fromUtf8(origin_file.readAll());
+    const QString what = origin.isEmpty() ? QString("an unsaved session") : origin;
+    if (dialogs_->confirm(this, "Recover unsaved work",
+                                        QString("NeedleLab did not close normally. Recover the work on %1 "
+                                                "autosaved at %2?")
+                                            .arg(what, f.lastModified().toString("yyyy-MM-dd hh:mm:ss")))) {
+      try {
+        Session s = loadSession(f.filePath().toStdString());
+        live_ = ChartRun{};
+        live_saved_steps_ = 0;
+        doc_->replace(std::move(s), origin);
+        doc_->markModified();
+        showNotes();
+        view_->fitAll();
+        recovered = true;
+        setMessage("recovered the work autosaved at " + f.lastModified().toString("hh:mm:ss") +
+                   ": save it to keep it");
+      } catch (const std::exception& e) {
+        setMessage(QString("could not recover: ") + e.what());
+        continue;  // keep the file for another try
+      }
+    }
+    QFile::remove(f.filePath());
+    QFile::remove(f.filePath() + ".origin");
+  }
+  return recovered;
 }
 
 // ---------------------------------------------------------------------------------------

@@ -98,6 +98,19 @@ class MainWindow : public QMainWindow {
   /// Keeps the window on its screen (a restored geometry from a larger screen).
   void clampToScreen();
 
+  // Autosave and recovery. Unsaved work is written every autosaveIntervalS() seconds
+  // (setting "autosave/interval_s", default 60, 0 for never) to recoveryFile(); a normal
+  // quit or a save removes it. A recovery file of a process that is gone (a crash, a kill)
+  // is offered at the next start.
+  [[nodiscard]] static QString recoveryDirectory();
+  [[nodiscard]] static QString recoveryFileOf(qint64 pid);
+  [[nodiscard]] QString recoveryFile() const;
+  [[nodiscard]] static int autosaveIntervalS();
+  /// Writes the unsaved work now (removes the recovery file when there is none).
+  void autosaveNow();
+  /// Offers the work of a window that did not close normally; true if it was recovered.
+  bool offerRecovery();
+
   /// The Calibrate dialog (created on first use), set to the current phantom.
   CalibrateDialog* calibrateDialog();
 
@@ -205,6 +218,7 @@ class MainWindow : public QMainWindow {
   std::size_t live_saved_steps_ = 0;  // steps of the live run when last saved
   bool frame_dirty_ = false;
   QTimer* frame_timer_ = nullptr;
+  QTimer* autosave_timer_ = nullptr;
   QTimer* probe_timer_ = nullptr;
   qint64 last_probe_ms_ = 0;
   double max_stall_ms_ = 0.0;

@@ -1,4 +1,7 @@
 // GUI tests: drive the real window offscreen (QT_QPA_PLATFORM=offscreen, set by ctest).
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <QApplication>
@@ -957,6 +960,58 @@ TEST_F(MainWindowTest, IconsHelpAndEveryDockFromTheViewMenu) {
       EXPECT_FALSE(c->toolTip().isEmpty()) << c->metaObject()->className() << " " << c->objectName().toStdString();
     }
   }
+}
+
+TEST_F(MainWindowTest, UnsavedWorkIsAutosavedAndANormalQuitRemovesIt) {
+  EXPECT_GT(MainWindow::autosaveIntervalS(), 0);
+  // No changes: nothing to keep.
+  w_->autosaveNow();
+  EXPECT_FALSE(QFile::exists(w_->recoveryFile()));
+  clickAtMm(45.0, 8.0);
+  ASSERT_TRUE(w_->hasUnsavedChanges());
+  w_->autosaveNow();
+  ASSERT_TRUE(QFile::exists(w_->recoveryFile()));
+  EXPECT_TRUE(w_->recoveryFile().startsWith(QString::fromLocal8Bit(qgetenv("XDG_DATA_HOME"))));
+  EXPECT_EQ(loadSession(w_->recoveryFile().toStdString()), w_->session());
+  // Quitting, the user discards the changes: the recovery file goes too.
+  dialogs_->save_answers.push_back(Dialogs::Answer::kDiscard);
+  EXPECT_TRUE(w_->close());
+  EXPECT_FALSE(QFile::exists(w_->recoveryFile()));
+}
+
+TEST_F(MainWindowTest, TheWorkOfAWindowThatDiedIsOfferedAtTheNextStart) {
+  // A process that is gone: a child that exited.
+  const pid_t dead = fork();
+  if (dead == 0) _exit(0);
+  ASSERT_GT(dead, 0);
+  waitpid(dead, nullptr, 0);
+  Session lost = w_->session();
+  Target t;
+  t.id = 77;
+  t.depth_mm = 50.0;
+  t.y_mm = 3.0;
+  lost.phantom.targets.push_back(t);
+  QDir().mkpath(MainWindow::recoveryDirectory());
+  saveSession(lost, MainWindow::recoveryFileOf(dead).toStdString());
+  // Declined: the file is removed, the work in the window untouched.
+  dialogs_->confirmations.push_back(false);
+  EXPECT_FALSE(w_->offerRecovery());
+  EXPECT_EQ(w_->phantom().findTarget(77), nullptr);
+  EXPECT_FALSE(QFile::exists(MainWindow::recoveryFileOf(dead)));
+  // Accepted: the lost session is back, marked unsaved.
+  saveSession(lost, MainWindow::recoveryFileOf(dead).toStdString());
+  dialogs_->confirmations.push_back(true);
+  EXPECT_TRUE(w_->offerRecovery());
+  ASSERT_NE(w_->phantom().findTarget(77), nullptr);
+  EXPECT_TRUE(w_->hasUnsavedChanges());
+  EXPECT_FALSE(QFile::exists(MainWindow::recoveryFileOf(dead)));
+  // A file of a process still running (ours) is never offered.
+  dialogs_->confirmations.push_back(true);
+  saveSession(lost, w_->recoveryFile().toStdString());
+  const int asked = dialogs_->confirmed;
+  EXPECT_FALSE(w_->offerRecovery());
+  EXPECT_EQ(dialogs_->confirmed, asked);
+  QFile::remove(w_->recoveryFile());
 }
 
 }  // namespace
