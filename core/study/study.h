@@ -20,6 +20,8 @@ struct StudySpec {
   /// Controller settings applied to every controller after its name's, in order, as
   /// (key, text) for setControllerField: {"inputs", "insert,template"}, {"min_stretch", "0.95"}.
   std::vector<std::pair<std::string, std::string>> settings;
+
+  bool operator==(const StudySpec&) const = default;
 };
 
 /// The settings of controller `name` in this study: controllerByName(name) with the spec's
