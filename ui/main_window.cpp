@@ -1,9 +1,5 @@
 #include "main_window.h"
 
-#include <signal.h>
-
-#include <cerrno>
-
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
@@ -14,6 +10,7 @@
 #include <QDoubleSpinBox>
 #include <QFileInfo>
 #include <QFile>
+#include <QLockFile>
 #include <QLabel>
 #include <QMenuBar>
 #include <QPainter>
@@ -149,6 +146,12 @@ MainWindow::MainWindow(QWidget* parent)
   frame_timer_->start();
 
   // Autosave of unsaved work, for recovery after a crash.
+  // This window's claim on its recovery file: a lock file that Qt recognises as stale once
+  // the process is gone (same host), so that another window never takes a live one's work.
+  recovery_lock_ = std::make_unique<QLockFile>(recoveryFile() + ".lock");
+  recovery_lock_->setStaleLockTime(0);  // stale only when its process is gone, never by age
+  QDir().mkpath(recoveryDirectory());
+  (void)recovery_lock_->tryLock(0);
   autosave_timer_ = new QTimer(this);
   connect(autosave_timer_, &QTimer::timeout, this, &MainWindow::autosaveNow);
   if (autosaveIntervalS() > 0) autosave_timer_->start(autosaveIntervalS() * 1000);
@@ -220,6 +223,9 @@ MainWindow::MainWindow(QWidget* parent)
 }
 
 MainWindow::~MainWindow() {
+  // Destroyed without a crash (a screenshot, a test): nothing to recover.
+  QFile::remove(recoveryFile());
+  QFile::remove(recoveryFile() + ".origin");
   cancelStudy();
   robustness_->cancel();
   sim_thread_->quit();
@@ -659,7 +665,7 @@ QString MainWindow::recoveryFileOf(qint64 pid) {
 QString MainWindow::recoveryFile() const { return recoveryFileOf(QCoreApplication::applicationPid()); }
 
 int MainWindow::autosaveIntervalS() {
-  return std::max(0, QSettings().value("autosave/interval_s", kAutosaveDefaultS).toInt());
+  return std::clamp(QSettings().value("autosave/interval_s", kAutosaveDefaultS).toInt(), 0, 86400);
 }
 
 void MainWindow::autosaveNow() {
@@ -683,11 +689,13 @@ bool MainWindow::offerRecovery() {
   for (const QFileInfo& f : dir.entryInfoList({"session-*.nlsession"}, QDir::Files, QDir::Time)) {
     bool ok = false;
     const qint64 pid = f.completeBaseName().mid(QString("session-").size()).toLongLong(&ok);
-    // Another NeedleLab that is still running keeps its own file.
-    if (!ok || pid == QCoreApplication::applicationPid() || (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM)) {
-      continue;
-    }
+    if (!ok || pid == QCoreApplication::applicationPid()) continue;
     if (recovered) continue;  // one at a time: the others stay for the next start
+    // Another NeedleLab that is still running holds its lock; a crashed one's lock is stale
+    // and taken over here (so two windows starting together do not both offer it).
+    QLockFile claim(f.filePath() + ".lock");
+    claim.setStaleLockTime(0);
+    if (!claim.tryLock(0)) continue;
     QFile origin_file(f.filePath() + ".origin");
     QString origin;
     if (origin_file.open(QIODevice::ReadOnly)) origin = QString::fromUtf8(origin_file.readAll());
@@ -705,6 +713,7 @@ bool MainWindow::offerRecovery() {
         showNotes();
         view_->fitAll();
         recovered = true;
+        autosaveNow();  // under this window's own name before the old file goes
         setMessage("recovered the work autosaved at " + f.lastModified().toString("hh:mm:ss") +
                    ": save it to keep it");
       } catch (const std::exception& e) {
@@ -714,6 +723,7 @@ bool MainWindow::offerRecovery() {
     }
     QFile::remove(f.filePath());
     QFile::remove(f.filePath() + ".origin");
+    claim.unlock();  // removes the lock file
   }
   return recovered;
 }

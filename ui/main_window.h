@@ -12,6 +12,7 @@
 #include "study/study.h"
 
 class QAction;
+class QLockFile;
 class QComboBox;
 class QLabel;
 class QPushButton;
@@ -219,6 +220,7 @@ class MainWindow : public QMainWindow {
   bool frame_dirty_ = false;
   QTimer* frame_timer_ = nullptr;
   QTimer* autosave_timer_ = nullptr;
+  std::unique_ptr<QLockFile> recovery_lock_;
   QTimer* probe_timer_ = nullptr;
   qint64 last_probe_ms_ = 0;
   double max_stall_ms_ = 0.0;

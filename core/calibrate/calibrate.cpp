@@ -17,7 +17,8 @@ namespace needlelab {
 
 namespace {
 
-constexpr double kBevelBoundMm = 3.0;     // |b| at most this
+// |b| at most the needle's outer diameter: the phantom's range (SceneRanges), so that every
+// trial of the fit is a valid scene.
 constexpr double kLogScaleBound = 4.6;    // scales within e^±4.6 ≈ 1/100 … 100
 constexpr double kAlphaBound = 10.0;
 constexpr double kIdentifiabilityRatio = 1e-6;  // singular value ratio of the scaled Jacobian
@@ -145,8 +146,8 @@ std::vector<FitParameter> parseFitList(const std::string& list, const Scene& sce
     };
     if (item == "bevel") {
       f.kind = Kind::kBevelOffset;
-      f.lower = -kBevelBoundMm;
-      f.upper = kBevelBoundMm;
+      f.lower = -scene.needle.outer_diameter_mm;
+      f.upper = scene.needle.outer_diameter_mm;
     } else if (item == "mu-scale") {
       f.kind = Kind::kModulusScale;
       f.lower = -kLogScaleBound;

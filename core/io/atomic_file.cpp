@@ -117,6 +117,13 @@ std::string readFile(const std::filesystem::path& file, std::size_t max_bytes) {
     const int err = errno;
     throw std::runtime_error(file.string() + ": cannot open file: " + std::strerror(err));
   }
+  // The file that was opened, not the one that was checked (it may have been swapped).
+  struct stat opened {};
+  if (::fstat(fd, &opened) != 0 || !S_ISREG(opened.st_mode) ||
+      static_cast<std::uintmax_t>(opened.st_size) > max_bytes) {
+    ::close(fd);
+    throw std::runtime_error(file.string() + ": cannot read: changed while being opened, or not a regular file");
+  }
   std::string out;
   char buf[1 << 16];
   for (;;) {

@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 namespace needlelab {
@@ -131,19 +132,20 @@ class JsonFields {
     }
     // Keys seen per open object (duplicates refused: JSON leaves them undefined, and
     // "last one wins" would hide a typo), and the nesting depth.
-    std::vector<std::vector<std::string>> keys;
+    std::vector<std::unordered_set<std::string>> keys;
     std::string problem;
     const auto check = [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
       using Event = nlohmann::json::parse_event_t;
-      if (depth > kMaxDepth && problem.empty()) problem = "nested deeper than " + std::to_string(kMaxDepth) + " levels";
+      if (!problem.empty()) return false;  // refused already: keep nothing more
+      if (depth > kMaxDepth) {
+        problem = "nested deeper than " + std::to_string(kMaxDepth) + " levels";
+        return false;
+      }
       if (event == Event::object_start || event == Event::array_start) keys.emplace_back();
       if ((event == Event::object_end || event == Event::array_end) && !keys.empty()) keys.pop_back();
-      if (event == Event::key && !keys.empty() && problem.empty()) {
-        const std::string k = parsed.get<std::string>();
-        for (const std::string& seen : keys.back()) {
-          if (seen == k) problem = "the key \"" + k + "\" appears twice in one object";
-        }
-        keys.back().push_back(k);
+      if (event == Event::key && !keys.empty()) {
+        const std::string& k = parsed.get_ref<const std::string&>();
+        if (!keys.back().insert(k).second) problem = "the key \"" + k + "\" appears twice in one object";
       }
       return problem.empty();
     };
@@ -156,6 +158,7 @@ class JsonFields {
       throw E(source_ + ": JSON syntax error at " + where(text, e.byte == 0 ? 0 : e.byte - 1) +
               " (not valid JSON; NaN and Infinity are not allowed)");
     } catch (const nlohmann::json::out_of_range& e) {
+      if (!problem.empty()) throw E(source_ + ": " + problem);
       // "number overflow parsing '1e400'": point at the number.
       std::string what = e.what();
       const std::size_t q = what.find('\'');

@@ -116,7 +116,9 @@ MeasurementSet parseMeasurements(const std::string& text, const std::string& sou
     }
     if (col.count("insertion")) {
       const double id = number("insertion");
-      if (id != std::floor(id)) fail("column 'insertion': must be an integer");
+      if (id != std::floor(id) || id < 0.0 || id > 1e6) {
+        fail("column 'insertion': must be an integer from 0 to 1000000");
+      }
       m.insertion = static_cast<int>(id);
     }
     if (col.count("y_entry_mm")) m.y_entry_mm = number("y_entry_mm");

@@ -211,6 +211,9 @@ class SessionReader {
     double v[16];
     for (int c = 0; c < 16; ++c) v[c] = f_.numberValue(j[c], Fields::index(path, c));
     StepRecord st;
+    if (v[0] != std::floor(v[0]) || v[0] < 0.0 || v[0] > 1e6) {
+      f_.fail(Fields::index(path, 0), "the step number must be an integer from 0 to 1000000");
+    }
     st.step = static_cast<int>(v[0]);
     st.y = st.y_true = TipState(v[1], v[2], v[3]);
     st.y_desired = TipState(v[4], v[5], v[6]);

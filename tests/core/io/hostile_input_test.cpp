@@ -88,6 +88,15 @@ TEST(HostileDocuments, StrictJsonNamesFileAndPlace) {
   }
 }
 
+TEST(HostileDocuments, AMillionOpenBracketsAreRefusedWithoutKeepingThem) {
+  try {
+    (void)parsePhantom(std::string(1'000'000, '['), "deep.json");
+    ADD_FAILURE() << "accepted";
+  } catch (const PhantomError& e) {
+    EXPECT_NE(std::string(e.what()).find("deep.json: nested deeper than 64 levels"), std::string::npos) << e.what();
+  }
+}
+
 TEST(HostileDocuments, SessionsAreStrictToo) {
   for (const auto& [file, expect] : {std::pair{"session_unknown_key.nlsession", "unknwon_field: unknown field"},
                                      std::pair{"session_bad_stop.nlsession", "runs[0].stop"}}) {
@@ -120,7 +129,8 @@ TEST(HostileCsv, SpreadsheetConventionsAreReadAndExtremesRefused) {
        {std::pair{"depth_mm,y_mm\n30,-1e308\n", "y_mm -1000000"},
         std::pair{"depth_mm,y_mm,slope\n30,-1,1e308\n", "slope"},
         std::pair{"depth_mm,y_mm,y_entry_mm\n30,-1,1e308\n", "y_entry_mm"},
-        std::pair{"depth_mm,y_mm\n30,0x10\n", "is not a finite decimal number"}}) {
+        std::pair{"depth_mm,y_mm\n30,0x10\n", "is not a finite decimal number"},
+        std::pair{"depth_mm,y_mm,insertion\n30,-1,1e10\n", "column 'insertion': must be an integer"}}) {
     try {
       (void)parseMeasurements(text, "m.csv", scene);
       ADD_FAILURE() << text << ": accepted";
