@@ -213,8 +213,12 @@ TEST_F(MainWindowTest, EditingMuInTheLayerTableChangesTheNeedle) {
   const int gen = w_->lastSnapshot().generation;
   w_->layerTable()->item(4, 3)->setText("1600");  // prostate μ: 3200 → 1600 Pa
   EXPECT_DOUBLE_EQ(w_->phantom().scene.tissue.layers[4].mu_pa, 1600.0);
-  ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().generation > gen; }));
-  EXPECT_GT(std::abs(w_->lastSnapshot().plan.deflection_mm - deflection), 0.05);
+  // The re-plan arrives after the snapshots already on their way (a slow build, ASan, shows
+  // those first): wait for a newer generation whose plan has the softer prostate.
+  EXPECT_TRUE(waitFor([&] {
+    return w_->lastSnapshot().generation > gen &&
+           std::abs(w_->lastSnapshot().plan.deflection_mm - deflection) > 0.05;
+  })) << "deflection " << w_->lastSnapshot().plan.deflection_mm << " against " << deflection;
   w_->undoStack()->undo();
   EXPECT_DOUBLE_EQ(w_->phantom().scene.tissue.layers[4].mu_pa, 3200.0);
   // An invalid edit is refused and the table shows the value in force.
