@@ -9,6 +9,7 @@
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "cli.h"
 
@@ -52,6 +53,10 @@ extern const std::size_t kCommandCount;
 /// refused naming the option.
 [[nodiscard]] std::vector<std::string> listOption(const std::string& option,
                                                   const std::string& text);
+
+/// "KEY=VALUE" of --set into its parts: throws UsageError "OPTION: 'x' is not KEY=VALUE".
+[[nodiscard]] std::pair<std::string, std::string> settingOption(const std::string& option,
+                                                                const std::string& text);
 
 /// Adds the --phantom option every simulation command has.
 CLI::Option* addPhantomOption(CLI::App& app, std::string& file);

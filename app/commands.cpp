@@ -56,6 +56,12 @@ std::vector<std::string> listOption(const std::string& option, const std::string
   return items;
 }
 
+std::pair<std::string, std::string> settingOption(const std::string& option, const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) throw UsageError(option + ": '" + text + "' is not KEY=VALUE");
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
 CLI::Option* addPhantomOption(CLI::App& app, std::string& file) {
   return app.add_option("--phantom", file, "phantom JSON file (phantoms/README.md)")
       ->type_name("FILE")

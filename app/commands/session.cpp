@@ -49,13 +49,6 @@ Target targetOption(const std::string& text, const Phantom& phantom) {
   return t;
 }
 
-/// "KEY=VALUE" into its parts, naming the option on error.
-std::pair<std::string, std::string> settingOption(const std::string& option, const std::string& kv) {
-  const std::size_t eq = kv.find('=');
-  if (eq == std::string::npos || eq == 0) throw UsageError(option + ": '" + kv + "' is not KEY=VALUE");
-  return {kv.substr(0, eq), kv.substr(eq + 1)};
-}
-
 /// The controller of the panel and of each run: its name's settings, then --set in order.
 ControllerSettings controllerOption(const std::string& option, const std::string& name,
                                     const std::vector<std::pair<std::string, std::string>>& set) {

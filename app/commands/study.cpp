@@ -193,9 +193,7 @@ int runStudyCommand(const StudyOptions& o, CommandContext& ctx) {
     spec.settings.emplace_back(key, text);
   }
   for (const std::string& kv : o.set) {
-    const std::size_t eq = kv.find('=');
-    if (eq == std::string::npos) throw UsageError("--set: '" + kv + "' is not KEY=VALUE");
-    const std::string key = kv.substr(0, eq), text = kv.substr(eq + 1);
+    const auto [key, text] = settingOption("--set", kv);
     ControllerSettings probe;
     std::string why;
     if (!setControllerField(probe, key, text, why)) throw UsageError("--set " + key + ": " + why);

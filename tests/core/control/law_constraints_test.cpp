@@ -7,31 +7,18 @@
 
 #include "control/law.h"
 #include "support/compare.h"
+#include "support/law_fixtures.h"
 
 namespace needlelab {
 namespace {
 
 using testing::compareMatrices;
-
-ControllerSettings unbounded() {
-  ControllerSettings s;
-  s.regulate = false;
-  s.max_insertion_step_mm = 20.0;
-  s.lateral_limit_mm = 500.0;
-  return s;
-}
-
-Eigen::Matrix3d plantJacobian() {
-  Eigen::Matrix3d j;
-  j << 1.0, 0.0, 0.0,  //
-      -0.03, -0.45, 1.3,  //
-      -0.001, -0.012, 0.011;
-  return j;
-}
+using testing::unbounded;
+using testing::wellConditioned;
 
 LawStep stepOf(const ControllerSettings& s, const Eigen::Vector3d& e, const Inputs& u,
                const Inputs& u0, const StretchSensitivity* stretch = nullptr,
-               const Eigen::Matrix3d& j = plantJacobian()) {
+               const Eigen::Matrix3d& j = wellConditioned()) {
   return ResolvedRateLaw(s).step(LawInput{j, e, u, 0.0, u0, stretch});
 }
 
@@ -41,7 +28,7 @@ const Eigen::Vector3d kError(-2.0, 0.4, 0.02);
 TEST(GeneralLaw, TheDefaultSettingsTakeThePapersSquarePathBitForBit) {
   const ControllerSettings s = unbounded();
   const LawStep a = stepOf(s, kError, kStart, kStart);
-  const LawStep b = ResolvedRateLaw(s).step(plantJacobian(), kError, kStart);
+  const LawStep b = ResolvedRateLaw(s).step(wellConditioned(), kError, kStart);
   EXPECT_TRUE(compareMatrices(a.dx_applied, b.dx_applied, 0.0));
 }
 
@@ -68,8 +55,8 @@ TEST(GeneralLaw, FewerInputsThanOutputsIsWeightedLeastSquares) {
   const LawStep st = stepOf(s, kError, kStart, kStart);
   // Columns 0 and 2 of J; Δx = −(JᵀWJ)⁻¹JᵀW·Kp·e.
   Eigen::Matrix<double, 3, 2> j;
-  j.col(0) = plantJacobian().col(0);
-  j.col(1) = plantJacobian().col(2);
+  j.col(0) = wellConditioned().col(0);
+  j.col(1) = wellConditioned().col(2);
   const Eigen::Matrix3d w = s.output_weights.asDiagonal();
   const Eigen::Vector3d v = s.kp.cwiseProduct(kError);
   const Eigen::Vector2d expected = -(j.transpose() * w * j).inverse() * j.transpose() * w * v;
@@ -92,7 +79,7 @@ class Redundancy : public ::testing::Test {
   Redundancy() {
     s_ = unbounded();
     s_.outputs = "x,y";
-    j2_ = plantJacobian().topRows<2>();
+    j2_ = wellConditioned().topRows<2>();
     const Eigen::Vector2d v = s_.kp.head<2>().cwiseProduct(kError.head<2>());
     min_norm_ = -j2_.transpose() * (j2_ * j2_.transpose()).inverse() * v;
   }
@@ -160,7 +147,7 @@ TEST(ConstrainedLaw, TheQpWithNothingBindingIsTheResolvedRateStep) {
   s.template_budget_mm = 100.0;
   s.base_budget_mm = 100.0;
   const LawStep st = stepOf(s, kError, kStart, kStart);
-  const LawStep free = ResolvedRateLaw(unbounded()).step(plantJacobian(), kError, kStart);
+  const LawStep free = ResolvedRateLaw(unbounded()).step(wellConditioned(), kError, kStart);
   EXPECT_TRUE(compareMatrices(st.dx_applied, free.dx_applied, 1e-9));
   EXPECT_FALSE(st.base_budget_active || st.template_budget_active || st.stretch_active);
 }

@@ -5,27 +5,14 @@
 #include <Eigen/Dense>
 
 #include "support/compare.h"
+#include "support/law_fixtures.h"
 
 namespace needlelab {
 namespace {
 
 using testing::compareMatrices;
-
-ControllerSettings unbounded() {
-  ControllerSettings s;
-  s.regulate = false;
-  s.max_insertion_step_mm = 20.0;
-  s.lateral_limit_mm = 500.0;
-  return s;
-}
-
-Eigen::Matrix3d wellConditioned() {
-  Eigen::Matrix3d j;
-  j << 1.0, 0.0, 0.0,  //
-      -0.03, -0.45, 1.3,  //
-      -0.001, -0.012, 0.011;
-  return j;
-}
+using testing::unbounded;
+using testing::wellConditioned;
 
 TEST(ResolvedRateLaw, InvertsARegularSquareJacobian) {
   const ControllerSettings s = unbounded();
