@@ -25,6 +25,7 @@ add_library(needlelab_core
   study/monte_carlo.cpp
   calibrate/calibrate.cpp
   io/atomic_file.cpp
+  io/json_fields.cpp
   io/numbers.cpp
   io/phantom_file.cpp
   io/session_file.cpp

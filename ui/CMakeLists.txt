@@ -19,6 +19,7 @@ add_library(needlelab_ui
   background_job.cpp
   dialogs.h
   dialogs.cpp
+  panels/table_refill.h
   panels/targets_panel.h
   panels/targets_panel.cpp
   panels/phantom_editor.h

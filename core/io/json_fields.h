@@ -7,10 +7,15 @@
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
-#include <unordered_set>
 #include <vector>
 
 namespace needlelab {
+
+/// What makes `text` unacceptable as a NeedleLab JSON document ("line L, column C: what"),
+/// or empty: a syntax error, a NUL byte, content after the document, a key twice in one
+/// object, nesting deeper than `max_depth` or a number beyond double's range. Linear in the
+/// text (json_fields.cpp).
+std::string checkStrictJson(const std::string& text, int max_depth);
 
 /// Typed, path-aware access to a JSON document, so that every error names the source file
 /// and the field: "prostate.json: layers[2].mu_pa: expected a number, got string".
@@ -125,49 +130,10 @@ class JsonFields {
   /// document, a key twice in one object, nesting deeper than kMaxDepth or a number beyond
   /// double's range is refused as "source: line L, column C: what".
   nlohmann::json parse(const std::string& text) const {
-    // nlohmann's lexer takes a NUL byte for the end of the input: anything after one would
-    // be ignored unseen.
-    if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
-      throw E(source_ + ": " + where(text, nul) + ": a NUL byte (not a text file, or content after the document)");
+    if (const std::string problem = checkStrictJson(text, kMaxDepth); !problem.empty()) {
+      throw E(source_ + ": " + problem);
     }
-    // Keys seen per open object (duplicates refused: JSON leaves them undefined, and
-    // "last one wins" would hide a typo), and the nesting depth.
-    std::vector<std::unordered_set<std::string>> keys;
-    std::string problem;
-    const auto check = [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
-      using Event = nlohmann::json::parse_event_t;
-      if (!problem.empty()) return false;  // refused already: keep nothing more
-      if (depth > kMaxDepth) {
-        problem = "nested deeper than " + std::to_string(kMaxDepth) + " levels";
-        return false;
-      }
-      if (event == Event::object_start || event == Event::array_start) keys.emplace_back();
-      if ((event == Event::object_end || event == Event::array_end) && !keys.empty()) keys.pop_back();
-      if (event == Event::key && !keys.empty()) {
-        const std::string& k = parsed.get_ref<const std::string&>();
-        if (!keys.back().insert(k).second) problem = "the key \"" + k + "\" appears twice in one object";
-      }
-      return problem.empty();
-    };
-    try {
-      nlohmann::json j = nlohmann::json::parse(text, check);
-      if (!problem.empty()) throw E(source_ + ": " + problem);
-      return j;
-    } catch (const nlohmann::json::parse_error& e) {
-      if (!problem.empty()) throw E(source_ + ": " + problem);
-      throw E(source_ + ": JSON syntax error at " + where(text, e.byte == 0 ? 0 : e.byte - 1) +
-              " (not valid JSON; NaN and Infinity are not allowed)");
-    } catch (const nlohmann::json::out_of_range& e) {
-      if (!problem.empty()) throw E(source_ + ": " + problem);
-      // "number overflow parsing '1e400'": point at the number.
-      std::string what = e.what();
-      const std::size_t q = what.find('\'');
-      const std::string number =
-          q == std::string::npos ? std::string() : what.substr(q + 1, what.rfind('\'') - q - 1);
-      const std::size_t at = number.empty() ? std::string::npos : text.find(number);
-      throw E(source_ + ": " + (at == std::string::npos ? std::string() : where(text, at) + ": ") +
-              "the number " + number + " is beyond the range of a double");
-    }
+    return nlohmann::json::parse(text);  // checked above: cannot throw
   }
   static constexpr int kMaxDepth = 64;  ///< JSON nesting limit (NeedleLab's formats use < 10).
 

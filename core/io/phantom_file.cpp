@@ -68,12 +68,16 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
   if (doc.contains("solver")) {
     const json& sj = f.object(doc["solver"], "solver");
     f.onlyKeys(sj, "solver", {"residual_tol", "constraint_tol_mm", "rounding_floor_factor",
+                              "rounding_floor_load_fraction", "rounding_step_tol_mm",
                               "max_newton_iterations", "max_halvings", "gauss_points",
                               "split_at_contact_points", "contact_tolerance_mm"});
     sp.residual_tol = f.number(sj, "solver", "residual_tol", sp.residual_tol);
     sp.constraint_tol_mm = f.number(sj, "solver", "constraint_tol_mm", sp.constraint_tol_mm);
     sp.rounding_floor_factor =
         f.number(sj, "solver", "rounding_floor_factor", sp.rounding_floor_factor);
+    sp.rounding_floor_load_fraction =
+        f.number(sj, "solver", "rounding_floor_load_fraction", sp.rounding_floor_load_fraction);
+    sp.rounding_step_tol_mm = f.number(sj, "solver", "rounding_step_tol_mm", sp.rounding_step_tol_mm);
     sp.max_newton_iterations =
         f.integer(sj, "solver", "max_newton_iterations", sp.max_newton_iterations);
     sp.max_halvings = f.integer(sj, "solver", "max_halvings", sp.max_halvings);
@@ -106,6 +110,9 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
   // Targets.
   if (doc.contains("targets")) {
     const json& tj = f.array(doc, "", "targets");
+    if (tj.size() > kMaxTargets) {
+      f.fail("targets", std::to_string(tj.size()) + " targets, more than the limit of " + std::to_string(kMaxTargets));
+    }
     for (std::size_t i = 0; i < tj.size(); ++i) {
       const std::string at = JsonFields<PhantomError>::index("targets", i);
       const json& t = f.object(tj[i], at);
@@ -127,6 +134,9 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
   // Organ outlines (display only).
   if (doc.contains("organs")) {
     const json& oj = f.array(doc, "", "organs");
+    if (oj.size() > kMaxOrgans) {
+      f.fail("organs", std::to_string(oj.size()) + " organs, more than the limit of " + std::to_string(kMaxOrgans));
+    }
     for (std::size_t i = 0; i < oj.size(); ++i) {
       const std::string at = JsonFields<PhantomError>::index("organs", i);
       const json& o = f.object(oj[i], at);
@@ -135,6 +145,10 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
       organ.name = f.string(o, at, "name");
       const json& pts = f.array(o, at, "outline_mm");
       if (pts.size() < 3) f.fail(at + ".outline_mm", "an outline needs at least 3 points");
+      if (pts.size() > kMaxOutlinePoints) {
+        f.fail(at + ".outline_mm", std::to_string(pts.size()) + " points, more than the limit of " +
+                                       std::to_string(kMaxOutlinePoints));
+      }
       for (std::size_t k = 0; k < pts.size(); ++k) {
         const std::string pk = JsonFields<PhantomError>::index(at + ".outline_mm", k);
         if (!pts[k].is_array() || pts[k].size() != 2) f.fail(pk, "expected a pair [x_mm, y_mm]");
@@ -182,6 +196,8 @@ nlohmann::json phantomJson(const Phantom& p) {
   doc["solver"] = {{"residual_tol", sp.residual_tol},
                    {"constraint_tol_mm", sp.constraint_tol_mm},
                    {"rounding_floor_factor", sp.rounding_floor_factor},
+                   {"rounding_floor_load_fraction", sp.rounding_floor_load_fraction},
+                   {"rounding_step_tol_mm", sp.rounding_step_tol_mm},
                    {"max_newton_iterations", sp.max_newton_iterations},
                    {"max_halvings", sp.max_halvings},
                    {"gauss_points", sp.gauss_points},

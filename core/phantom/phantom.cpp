@@ -15,6 +15,10 @@ const Target* Phantom::findTarget(int id) const {
 std::string validateTargets(const Scene& scene, const std::vector<Target>& targets) {
   const std::vector<Layer>& layers = scene.tissue.layers;
   const double tissue_end = layers.empty() ? 0.0 : layers.back().x_end_mm;
+  if (targets.size() > kMaxTargets) {
+    return "targets: " + std::to_string(targets.size()) + " targets, more than the limit of " +
+           std::to_string(kMaxTargets);
+  }
   std::set<int> ids;
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const Target& t = targets[i];

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,14 @@ struct Organ {
   bool operator==(const Organ&) const = default;
 };
 
+/// Bounds on what a phantom holds, so that loading and drawing stay fast (phantoms/README.md,
+/// "Ranges"; measured in BENCHMARKS.md: 10⁴ targets open in the window in 1.3 s, 10⁵ took 26 s;
+/// 10⁵ organs took 9 s, 10⁵ outline points 0.5 s). The paper's phantom has 12 targets and 3
+/// organs; a 13 × 13 template grid at 50 depths is 8,450 targets.
+inline constexpr std::size_t kMaxTargets = 10000;
+inline constexpr std::size_t kMaxOrgans = 100;
+inline constexpr std::size_t kMaxOutlinePoints = 100000;  ///< Per organ.
+
 /// A phantom: the mechanics scene plus targets and display outlines (format:
 /// phantoms/README.md, read and written by io/phantom_file.h).
 struct Phantom {
@@ -43,7 +52,8 @@ struct Phantom {
   bool operator==(const Phantom&) const = default;
 };
 
-/// Validates targets against the scene: depth inside the tissue, finite, unique ids.
+/// Validates targets against the scene: at most kMaxTargets, depth inside the tissue, finite,
+/// unique ids.
 /// Returns an empty string or "targets[i].field: what".
 [[nodiscard]] std::string validateTargets(const Scene& scene, const std::vector<Target>& targets);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -323,6 +324,14 @@ void NeedleModel::accumulateTissue(const SimState& state, Points&& points,
   flush();
 }
 
+namespace {
+std::string threeDigits(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", v);
+  return text;
+}
+}  // namespace
+
 bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) const {
   const SolverParams& sp = scene_.solver;
   const Inputs& u = state.inputs;
@@ -348,6 +357,9 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
   forEachTissuePoint(state, u[0], [&](int e, double xi, double w, double, double r, int li) {
     ws.points.push_back(TissuePoint{hermiteShape(xi, h_), w, r, e, li});
   });
+  // The last Newton correction, ‖Δd‖∞ (mm and slope): what a residual at its rounding floor
+  // still hides. None yet, so a start that already sits below the floor takes one step.
+  double last_step = std::numeric_limits<double>::infinity();
   for (int iter = 0;; ++iter) {
     // Residual of equilibrium on the free dofs, R(d) − g·F_T.
     residualAndTangentCached(state, ws);
@@ -357,18 +369,35 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
     const double constraint_err =
         constrained ? u[2] - g.dot(state.dofs.segment<4>(2 * et)) : 0.0;
     report.residual = norm;
-    // Residual tolerance, raised to the rounding floor of K·d on fine meshes.
-    const double tol = std::max(sp.residual_tol, sp.rounding_floor_factor * kEpsilon *
-                                                     beam_max_entry_ *
-                                                     std::max(1.0, state.dofs.lpNorm<Eigen::Infinity>()));
+    // The rounding floor of K·d: on fine meshes or stiff needles rounding alone keeps ‖R‖
+    // above residual_tol.
+    const double floor = sp.rounding_floor_factor * kEpsilon * beam_max_entry_ *
+                         std::max(1.0, state.dofs.lpNorm<Eigen::Infinity>());
     if (!std::isfinite(norm)) {
       report.message = "equilibrium residual is not finite";
       return false;
     }
-    if (norm <= tol && std::abs(constraint_err) <= sp.constraint_tol_mm) return true;
+    if (std::abs(constraint_err) <= sp.constraint_tol_mm) {
+      if (norm <= sp.residual_tol) return true;
+      // Below the floor only: converged when the floor is small against the load the needle
+      // carries (‖K·d‖∞ on the free dofs), or once a Newton correction was negligible, or
+      // after one step without tissue (linear: that step was exact). A floor above the whole
+      // load would otherwise pass the start (a straight needle) after no iteration.
+      if (norm <= floor) {
+        if (last_step <= sp.rounding_step_tol_mm || (iter > 0 && ws.points.empty())) return true;
+        beam_stiffness_.multiply(state.dofs, ws.rhs);
+        ws.rhs[0] = 0.0;
+        ws.rhs[1] = 0.0;
+        if (floor <= sp.rounding_floor_load_fraction * ws.rhs.lpNorm<Eigen::Infinity>()) return true;
+      }
+    }
     if (iter >= sp.max_newton_iterations) {
       report.message = "Newton did not converge in " + std::to_string(sp.max_newton_iterations) +
-                       " iterations (residual " + std::to_string(norm) + ")";
+                       " iterations (residual " + threeDigits(norm) + " N" +
+                       (norm <= floor ? ", below its rounding floor " + threeDigits(floor) +
+                                            " N, but the last correction was " + threeDigits(last_step) +
+                                            " mm: the mesh is too fine for this needle's stiffness)"
+                                      : ")");
       return false;
     }
     // Newton step: K·Δd − g·F_T' = −(R + g·F_T)… written with the total force F_T':
@@ -396,6 +425,7 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
       state.template_force_n = force;
     }
     state.dofs += ws.rhs;
+    last_step = ws.rhs.lpNorm<Eigen::Infinity>();
     ++report.newton_iterations;
     if (!state.dofs.allFinite()) {
       report.message = "Newton produced a non-finite configuration";

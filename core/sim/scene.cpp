@@ -117,6 +117,9 @@ std::string validateScene(const Scene& s) {
   if (!inRange(sp.residual_tol, "solver.residual_tol", kRanges.residual_tol) ||
       !inRange(sp.constraint_tol_mm, "solver.constraint_tol_mm", kRanges.constraint_tol_mm) ||
       !inRange(sp.rounding_floor_factor, "solver.rounding_floor_factor", kRanges.rounding_floor_factor) ||
+      !inRange(sp.rounding_floor_load_fraction, "solver.rounding_floor_load_fraction",
+               kRanges.rounding_floor_load_fraction) ||
+      !inRange(sp.rounding_step_tol_mm, "solver.rounding_step_tol_mm", kRanges.rounding_step_tol_mm) ||
       !inRange(sp.contact_tolerance_mm, "solver.contact_tolerance_mm", kRanges.contact_tolerance_mm) ||
       !inRange(sp.max_newton_iterations, "solver.max_newton_iterations", kRanges.max_newton_iterations) ||
       !inRange(sp.max_halvings, "solver.max_halvings", kRanges.max_halvings)) {

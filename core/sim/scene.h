@@ -32,8 +32,14 @@ struct SolverParams {
   double residual_tol = 1e-8;        ///< Converged when ‖R‖∞ (N, N·mm) is at most this.
   double constraint_tol_mm = 1e-9;   ///< ... and the template constraint holds to this.
   /// On fine meshes rounding in K·d (entries up to 24·EI/h³) keeps ‖R‖ above residual_tol;
-  /// the tolerance is raised to factor·ε·max|K|·max(1, ‖d‖∞) there.
+  /// the tolerance is raised to factor·ε·max|K|·max(1, ‖d‖∞) there...
   double rounding_floor_factor = 16.0;
+  /// ... but a residual below that floor counts as converged only where the floor is at most
+  /// this fraction of the load (‖K·d‖∞ on the free dofs)...
+  double rounding_floor_load_fraction = 1e-3;
+  /// ... or once a Newton correction was at most this (‖Δd‖∞, mm): where the floor exceeds the
+  /// whole load (stiff needles, fine meshes), the start is not a solution.
+  double rounding_step_tol_mm = 1e-6;
   int max_newton_iterations = 25;    ///< Per attempt.
   int max_halvings = 10;             ///< Input-increment halvings before giving up.
   int gauss_points = 3;              ///< Gauss–Legendre points per integration segment (1–5).
@@ -89,6 +95,8 @@ struct SceneRanges {
   ScalarRange residual_tol{1.0e-14, 1.0e-2, " N", ""};
   ScalarRange constraint_tol_mm{1.0e-14, 1.0e-3, " mm", ""};
   ScalarRange rounding_floor_factor{1.0, 1.0e6, "", ""};
+  ScalarRange rounding_floor_load_fraction{1.0e-12, 1.0, "", ""};
+  ScalarRange rounding_step_tol_mm{1.0e-12, 1.0e-3, " mm", ""};
   ScalarRange contact_tolerance_mm{0.0, 0.01, " mm", ""};
   ScalarRange max_newton_iterations{1.0, 1000.0, "", "bounded work per solve"};
   ScalarRange max_halvings{0.0, 60.0, "", "bounded work per solve"};

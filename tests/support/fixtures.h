@@ -16,7 +16,7 @@ namespace needlelab::testing {
 static_assert(fieldCount<NeedleParams>() == 5, "NeedleParams changed: update the fixture and the phantom file");
 static_assert(fieldCount<TemplateParams>() == 3, "TemplateParams changed: update the fixture and the phantom file");
 static_assert(fieldCount<BevelParams>() == 3, "BevelParams changed: update the fixture and the phantom file");
-static_assert(fieldCount<SolverParams>() == 8, "SolverParams changed: update the fixture and the phantom file");
+static_assert(fieldCount<SolverParams>() == 10, "SolverParams changed: update the fixture and the phantom file");
 static_assert(fieldCount<Layer>() == 6, "Layer changed: update the fixture and the phantom file");
 static_assert(fieldCount<TissueParams>() == 3, "TissueParams changed: update the fixture and the phantom file");
 static_assert(fieldCount<Scene>() == 5, "Scene changed: update the fixture and the phantom file");
@@ -46,6 +46,8 @@ inline Phantom everyFieldPhantom() {
   s.solver.residual_tol = 2e-9;
   s.solver.constraint_tol_mm = 3e-10;
   s.solver.rounding_floor_factor = 8.0;
+  s.solver.rounding_floor_load_fraction = 2e-4;
+  s.solver.rounding_step_tol_mm = 3e-7;
   s.solver.max_newton_iterations = 30;
   s.solver.max_halvings = 7;
   s.solver.gauss_points = 4;

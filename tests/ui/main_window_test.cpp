@@ -9,6 +9,7 @@
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QHeaderView>
 #include <QImage>
 #include <QPushButton>
 #include <QSvgRenderer>
@@ -37,6 +38,7 @@
 #include "control/registry.h"
 #include "dialogs.h"
 #include "document.h"
+#include "io/phantom_file.h"
 #include "io/session_file.h"
 #include "main_window.h"
 #include "panels/controller_panel.h"
@@ -512,6 +514,26 @@ TEST_F(MainWindowTest, RenamingATargetKeepsTheWholeName) {
   EXPECT_EQ(w_->phantom().findTarget(9)->name, "Target 3 left apex: lateral, 2nd core");
   w_->undoStack()->undo();
   EXPECT_EQ(w_->phantom().findTarget(9)->name, "");
+}
+
+// A refill of the target table fits the columns once, keeps them fitting later edits, and is
+// not taken for an edit (no rename from the refill's own cell changes).
+TEST_F(MainWindowTest, AFullTargetTableStillFitsItsColumnsAndEditsStillWork) {
+  Phantom p = w_->phantom();
+  p.targets.clear();
+  for (int i = 0; i < 2000; ++i) p.targets.push_back(Target{i + 1, "", 30.0 + 0.01 * i, -1.0, 0.0, false});
+  p.targets.back().name = "a long name that must fit its column";
+  QTemporaryDir dir;
+  savePhantom(p, dir.filePath("many.json").toStdString());
+  QString err;
+  ASSERT_TRUE(w_->loadPhantomFile(dir.filePath("many.json"), &err)) << err.toStdString();
+  QTableWidget* table = w_->targetsPanel()->table();
+  ASSERT_EQ(table->rowCount(), 2000);
+  EXPECT_EQ(table->horizontalHeader()->sectionResizeMode(0), QHeaderView::ResizeToContents);
+  EXPECT_GE(table->columnWidth(1), table->fontMetrics().horizontalAdvance("a long name that must fit its column"));
+  EXPECT_EQ(w_->undoStack()->count(), 0);  // the refill was no edit
+  table->item(0, 1)->setText("first");
+  EXPECT_EQ(w_->phantom().findTarget(1)->name, "first");
 }
 
 // Bug: the tests wrote into the user's real settings.

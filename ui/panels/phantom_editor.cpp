@@ -7,6 +7,7 @@
 
 #include "document.h"
 #include "io/numbers.h"
+#include "panels/table_refill.h"
 
 namespace needlelab::ui {
 
@@ -111,7 +112,7 @@ PhantomEditor::PhantomEditor(Document* doc, QWidget* parent) : QWidget(parent), 
 
 void PhantomEditor::refresh() {
   {
-    const QSignalBlocker block(layers_);
+    const TableRefill refill(layers_);
     const std::vector<Layer>& layers = doc_->phantom().scene.tissue.layers;
     layers_->setRowCount(static_cast<int>(layers.size()));
     for (int r = 0; r < static_cast<int>(layers.size()); ++r) {

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "document.h"
+#include "panels/table_refill.h"
 
 namespace needlelab::ui {
 
@@ -86,7 +87,7 @@ bool TargetsPanel::deleteTarget(int id) {
 }
 
 void TargetsPanel::refresh() {
-  const QSignalBlocker block(table_);
+  const TableRefill refill(table_);
   const std::vector<Target>& targets = doc_->phantom().targets;
   table_->setRowCount(static_cast<int>(targets.size()));
   auto cell = [](const QString& text, bool editable = false) {

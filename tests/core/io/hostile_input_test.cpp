@@ -11,6 +11,7 @@
 #include <string>
 
 #include "io/atomic_file.h"
+#include "io/json_fields.h"
 #include "io/measurements_csv.h"
 #include "io/numbers.h"
 #include "io/phantom_file.h"
@@ -95,6 +96,62 @@ TEST(HostileDocuments, AMillionOpenBracketsAreRefusedWithoutKeepingThem) {
   } catch (const PhantomError& e) {
     EXPECT_NE(std::string(e.what()).find("deep.json: nested deeper than 64 levels"), std::string::npos) << e.what();
   }
+}
+
+// Counts are bounded (phantom.h): one more than each limit is refused with the field, the
+// count and the limit; at the limit the file loads, and nothing is lost or merged.
+TEST(HostileDocuments, CountsBeyondTheLimitsAreRefusedAndAtTheLimitsRead) {
+  const Phantom prostate = loadPhantom(NEEDLELAB_PHANTOM_DIR "/prostate.json");
+  const auto withTargets = [&](std::size_t n) {
+    Phantom p = prostate;
+    p.targets.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      p.targets.push_back(Target{static_cast<int>(i) + 1, "", 30.0 + 0.001 * static_cast<double>(i), -1.0, 0.0, false});
+    }
+    return p;
+  };
+  const Phantom at_limit = parsePhantom(phantomToJson(withTargets(kMaxTargets)), "many.json");
+  ASSERT_EQ(at_limit.targets.size(), kMaxTargets);
+  EXPECT_EQ(at_limit.targets.back().id, static_cast<int>(kMaxTargets));
+  const auto refusal = [](const std::string& text) {
+    try {
+      (void)parsePhantom(text, "many.json");
+    } catch (const PhantomError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refusal(phantomToJson(withTargets(kMaxTargets + 1)))
+                .find("many.json: targets: 10001 targets, more than the limit of 10000"),
+            std::string::npos);
+  // The same limit holds for targets added in the window (validateTargets).
+  EXPECT_NE(validateTargets(prostate.scene, withTargets(kMaxTargets + 1).targets).find("more than the limit"),
+            std::string::npos);
+
+  Phantom organs = prostate;
+  organs.organs.assign(kMaxOrgans + 1, prostate.organs.front());
+  EXPECT_NE(refusal(phantomToJson(organs)).find("organs: 101 organs, more than the limit of 100"), std::string::npos);
+  Phantom outline = prostate;
+  outline.organs.resize(1);
+  outline.organs[0].outline_mm.assign(kMaxOutlinePoints + 1, {50.0, 0.0});
+  EXPECT_NE(refusal(phantomToJson(outline)).find("organs[0].outline_mm: 100001 points, more than the limit of 100000"),
+            std::string::npos);
+  outline.organs[0].outline_mm.resize(kMaxOutlinePoints);
+  EXPECT_EQ(parsePhantom(phantomToJson(outline), "o.json").organs[0].outline_mm.size(), kMaxOutlinePoints);
+}
+
+// The strict check stays exact on big documents: a duplicate key deep in the last of 10⁵
+// objects is still found, with its line.
+TEST(HostileDocuments, ADuplicateKeyInTheLastOfManyObjectsIsFound) {
+  std::string text = "[";
+  for (int i = 0; i < 100000; ++i) text += "{\"a\":1,\"b\":2},\n";
+  text += "{\"a\":1,\"a\":2}]";
+  EXPECT_EQ(checkStrictJson(text, 64), "the key \"a\" appears twice in one object");
+  // Keys may repeat across sibling and nested objects.
+  EXPECT_EQ(checkStrictJson(R"({"a":{"a":1,"b":{"a":2}},"b":[{"a":1},{"a":2}]})", 64), "");
+  EXPECT_EQ(checkStrictJson("{\"x\": 1} 2", 64).rfind("JSON syntax error at line 1, column 10", 0), 0u)
+      << checkStrictJson("{\"x\": 1} 2", 64);
+  EXPECT_EQ(checkStrictJson("[1,\n 1e400]", 64), "line 2, column 2: the number 1e400 is beyond the range of a double");
 }
 
 TEST(HostileDocuments, SessionsAreStrictToo) {

@@ -102,6 +102,41 @@ TEST(NeedleModel, MeshRefinementConverges) {
   EXPECT_GT(d1, 1e-6);  // the coarsest mesh is measurably off
 }
 
+// A stiff needle on a fine mesh: the rounding floor of K·d (∝ EI/h³) exceeds the whole
+// tissue load, so the straight start already "met" the raised tolerance and the solver
+// returned it after zero Newton iterations as converged (tip y exactly 0 at h = 0.2 mm, a
+// 10 mm tungsten rod). Below the floor a solve now needs a negligible Newton correction.
+TEST(NeedleModel, AResidualBelowTheRoundingFloorIsNotAcceptedUnsolved) {
+  const auto tipAt = [](double h, double step_tol_mm, SolveReport* report) {
+    Scene scene = prostateScene();
+    scene.needle.outer_diameter_mm = 10.0;
+    scene.needle.inner_diameter_mm = 0.0;
+    scene.needle.youngs_modulus_mpa = 1.0e6;
+    scene.needle.element_length_mm = h;
+    scene.solver.rounding_step_tol_mm = step_tol_mm;
+    const NeedleModel model(scene);
+    Workspace ws = model.makeWorkspace();
+    const Insertion ins = insertStraight(model, 69.0, 0.0, ws);
+    *report = ins.report;
+    return model.tip(ins.state)[1];
+  };
+  SolveReport coarse, fine, finer;
+  const double y1 = tipAt(1.0, 1e-6, &coarse);
+  const double y02 = tipAt(0.2, 1e-6, &fine);
+  const double y01 = tipAt(0.1, 1e-6, &finer);
+  ASSERT_TRUE(coarse.converged && fine.converged && finer.converged) << fine.message << finer.message;
+  ASSERT_LT(y1, -1e-4);  // the bevel deflects even this rod, by about 0.4 µm
+  EXPECT_NEAR(y02, y1, 1e-3 * std::abs(y1));
+  EXPECT_NEAR(y01, y1, 1e-3 * std::abs(y1));
+  EXPECT_GT(fine.newton_iterations, fine.solves);  // every solve iterated
+  // Asked for a correction below what rounding allows, the solve says so instead of passing.
+  SolveReport strict;
+  (void)tipAt(0.1, 1e-12, &strict);
+  EXPECT_FALSE(strict.converged);
+  EXPECT_NE(strict.message.find("below its rounding floor"), std::string::npos) << strict.message;
+  EXPECT_NE(strict.message.find("the mesh is too fine for this needle's stiffness"), std::string::npos);
+}
+
 TEST(NeedleModel, DefaultQuadratureIsCloseToKinkResolvingQuadrature) {
   // MODEL.md's quadrature ignores the rest path's kinks at contact points; the cost of that
   // shortcut is small against the deflection (~3.5 mm at 69 mm).
