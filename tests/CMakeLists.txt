@@ -47,6 +47,8 @@ if(NEEDLELAB_BUILD_TESTS)
   needlelab_target_options(no_malloc_test)
   gtest_discover_tests(no_malloc_test DISCOVERY_TIMEOUT 60)
 
+  # The executable's tests: they need the window (the tsan preset builds without it).
+  if(NEEDLELAB_BUILD_GUI)
   # GUI tests: real widgets, offscreen, settings kept out of the user's home.
   add_executable(ui_test ui/main_window_test.cpp)
   target_link_libraries(ui_test PRIVATE needlelab_ui GTest::gtest Qt6::Test Qt6::Svg)
@@ -75,6 +77,7 @@ if(NEEDLELAB_BUILD_TESTS)
   add_test(NAME resources.desktop_entry_and_metainfo_validate
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resources/desktop_files_test.sh
                    ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
+  endif()
 endif()
 
 if(NEEDLELAB_BUILD_BENCHMARKS)

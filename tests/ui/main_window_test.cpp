@@ -1,5 +1,6 @@
 // GUI tests: drive the real window offscreen (QT_QPA_PLATFORM=offscreen, set by ctest).
 #include <sys/wait.h>
+#include <csignal>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 #include <QFile>
 #include <QHeaderView>
 #include <QImage>
+#include <QProcess>
 #include <QPushButton>
 #include <QSvgRenderer>
 #include <QTableWidget>
@@ -1038,6 +1040,55 @@ TEST_F(MainWindowTest, TheWorkOfAWindowThatDiedIsOfferedAtTheNextStart) {
   EXPECT_FALSE(w_->offerRecovery());
   EXPECT_EQ(dialogs_->confirmed, asked);
   QFile::remove(w_->recoveryFile());
+}
+
+// The child half of the next test, run only by it: a real window process whose own timer
+// autosaves the unsaved work (interval 1 s), then waits for its SIGKILL.
+TEST(RecoveryChild, DISABLED_AutosavesAndWaitsToBeKilled) {
+  QSettings().setValue("autosave/interval_s", 1);
+  MainWindow w;
+  QString err;
+  ASSERT_TRUE(w.loadPhantomFile(kPhantom, &err)) << err.toStdString();
+  w.show();
+  ASSERT_TRUE(w.addTarget(47.5, 6.25)) << w.lastMessage().toStdString();
+  ASSERT_TRUE(waitFor([&] { return QFile::exists(w.recoveryFile()); }, 20000));
+  std::cout << "autosaved " << w.recoveryFile().toStdString() << std::endl;
+  for (;;) QTest::qWait(100);
+}
+
+TEST_F(MainWindowTest, AWindowKilledWithSigkillHasItsWorkOfferedAtTheNextStart) {
+  QProcess child;
+  child.setProgram(QCoreApplication::applicationFilePath());
+  child.setArguments({"--gtest_also_run_disabled_tests", "--gtest_filter=RecoveryChild.DISABLED_AutosavesAndWaitsToBeKilled"});
+  child.setProcessChannelMode(QProcess::MergedChannels);
+  child.start();
+  ASSERT_TRUE(child.waitForStarted(10000));
+  QByteArray out;
+  ASSERT_TRUE(waitFor([&] {
+    out += child.readAll();
+    return out.contains("autosaved ") || child.state() == QProcess::NotRunning;
+  }, 60000)) << out.toStdString();
+  ASSERT_TRUE(out.contains("autosaved ")) << out.toStdString();
+  const QString lost_file = MainWindow::recoveryFileOf(child.processId());
+  ASSERT_TRUE(QFile::exists(lost_file));
+  ASSERT_EQ(::kill(static_cast<pid_t>(child.processId()), SIGKILL), 0);
+  ASSERT_TRUE(child.waitForFinished(10000));
+  EXPECT_EQ(child.exitStatus(), QProcess::CrashExit);
+  EXPECT_TRUE(QFile::exists(lost_file));  // a kill runs no cleanup
+
+  // The next start (this window) offers it; accepted, the killed window's target is back.
+  const auto added = [&] {
+    for (const Target& t : w_->phantom().targets) {
+      if (std::abs(t.depth_mm - 47.5) < 1e-9 && std::abs(t.y_mm - 6.25) < 1e-9) return true;
+    }
+    return false;
+  };
+  ASSERT_FALSE(added());
+  dialogs_->confirmations.push_back(true);
+  EXPECT_TRUE(w_->offerRecovery());
+  EXPECT_TRUE(added());
+  EXPECT_TRUE(w_->hasUnsavedChanges());
+  EXPECT_FALSE(QFile::exists(lost_file));
 }
 
 }  // namespace
