@@ -57,6 +57,18 @@ void validateMonteCarloSpec(const Phantom& phantom, const MonteCarloSpec& spec) 
   if (!(spec.core_length_mm >= 0.0) || !std::isfinite(spec.core_length_mm)) {
     throw std::invalid_argument("--core-length: must be a finite number >= 0 mm");
   }
+  // Bounded work: the runs of this process, counted without overflow.
+  const std::int64_t shard_samples =
+      (static_cast<std::int64_t>(spec.samples) - spec.shard_index + spec.shard_count - 1) / spec.shard_count;
+  const std::int64_t runs = shard_samples * static_cast<std::int64_t>(studyTargets(phantom, spec.study).size()) *
+                            static_cast<std::int64_t>(spec.study.tasks.size()) *
+                            static_cast<std::int64_t>(spec.study.controllers.size());
+  if (runs > kMaxRunsPerShard) {
+    throw std::invalid_argument("--samples: " + std::to_string(runs) + " runs in one process (" +
+                                std::to_string(shard_samples) + " samples × targets × tasks × controllers), more than "
+                                "the limit of " + std::to_string(kMaxRunsPerShard) +
+                                ": split the campaign with --shard K/N");
+  }
 }
 
 MonteCarloResult runMonteCarlo(const Phantom& phantom, const MonteCarloSpec& spec,

@@ -30,6 +30,11 @@ struct MonteCarloSpec {
   bool operator==(const MonteCarloSpec&) const = default;
 };
 
+/// At most this many runs in one process (a campaign or one of its shards: samples per shard ×
+/// targets × tasks × controllers). At about 150 runs/s on two cores that is ~18 hours and
+/// ~2 GB of rows; larger campaigns are split with --shard K/N (and merged).
+inline constexpr std::int64_t kMaxRunsPerShard = 10'000'000;
+
 /// One sample run's outcome (a row of samples.csv).
 struct SampleRow {
   int sample = 0;

@@ -128,6 +128,18 @@ TEST(HostileDocuments, CountsBeyondTheLimitsAreRefusedAndAtTheLimitsRead) {
   EXPECT_NE(validateTargets(prostate.scene, withTargets(kMaxTargets + 1).targets).find("more than the limit"),
             std::string::npos);
 
+  Phantom layers = prostate;
+  layers.scene.tissue.layers.clear();
+  for (std::size_t i = 0; i <= kMaxLayers; ++i) {
+    Layer l = prostate.scene.tissue.layers.back();
+    l.x_start_mm = 0.05 * static_cast<double>(i);
+    l.x_end_mm = l.x_start_mm + 0.05;
+    layers.scene.tissue.layers.push_back(l);
+  }
+  layers.targets.clear();
+  EXPECT_NE(refusal(phantomToJson(layers)).find("layers: 1001 layers, more than the limit of 1000"), std::string::npos)
+      << refusal(phantomToJson(layers));
+
   Phantom organs = prostate;
   organs.organs.assign(kMaxOrgans + 1, prostate.organs.front());
   EXPECT_NE(refusal(phantomToJson(organs)).find("organs: 101 organs, more than the limit of 100"), std::string::npos);

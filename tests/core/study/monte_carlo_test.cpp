@@ -161,6 +161,22 @@ TEST(MonteCarlo, BadSpecsNameTheOption) {
   s = smallCampaign();
   s.samples = 0;
   EXPECT_NE(error(s).find("--samples"), std::string::npos);
+  // Bounded work: more runs in one process than the limit are refused before any work (2e9
+  // samples used to overflow the run count and end in bad_alloc); sharding brings each
+  // process under it, counted per shard.
+  s = smallCampaign();
+  s.study.target_ids = {9};
+  s.study.tasks = {Task::kPointStabilization, Task::kPathFollowing};
+  s.study.controllers = {"data", "mech"};
+  s.samples = 2'000'000'000;  // × 1 target × 2 tasks × 2 controllers
+  EXPECT_NE(error(s).find("--samples: 8000000000 runs in one process"), std::string::npos) << error(s);
+  EXPECT_NE(error(s).find("split the campaign with --shard K/N"), std::string::npos);
+  s.samples = static_cast<int>(kMaxRunsPerShard / 4);  // exactly at the limit
+  EXPECT_EQ(error(s), "");
+  s.samples += 1;
+  EXPECT_NE(error(s).find("more than the limit of 10000000"), std::string::npos);
+  s.shard_count = 2;  // each shard runs half
+  EXPECT_EQ(error(s), "");
 }
 
 }  // namespace
