@@ -18,6 +18,9 @@ void writeFileAtomically(const std::filesystem::path& file, std::string_view con
 /// CSV tables (measurements, samples, runs).
 inline constexpr std::size_t kMaxDocumentBytes = std::size_t{16} << 20;
 inline constexpr std::size_t kMaxCsvBytes = std::size_t{64} << 20;
+/// A shard's samples.csv, read back by `merge`: NeedleLab's own output, up to the
+/// kMaxRunsPerShard rows one process may make (~250 bytes each).
+inline constexpr std::size_t kMaxSamplesCsvBytes = std::size_t{4} << 30;
 
 /// Reads a whole regular file of at most `max_bytes`; throws std::runtime_error naming the
 /// file and the reason (the system's, or: a directory, a FIFO, a device, too large) if it

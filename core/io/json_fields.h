@@ -11,10 +11,10 @@
 
 namespace needlelab {
 
-/// What makes `text` unacceptable as a NeedleLab JSON document ("line L, column C: what"),
-/// or empty: a syntax error, a NUL byte, content after the document, a key twice in one
-/// object, nesting deeper than `max_depth` or a number beyond double's range. Linear in the
-/// text (json_fields.cpp).
+/// What makes `text` unacceptable as a NeedleLab JSON document, or empty: a syntax error, a
+/// NUL byte, content after the document or a number beyond double's range ("line L, column
+/// C: what"), a key twice in one object (named by the key) or nesting deeper than
+/// `max_depth`. Linear in the text (json_fields.cpp).
 std::string checkStrictJson(const std::string& text, int max_depth);
 
 /// Typed, path-aware access to a JSON document, so that every error names the source file
@@ -126,9 +126,8 @@ class JsonFields {
     return v;
   }
 
-  /// Parses a whole document strictly: a syntax error, a NUL byte, content after the
-  /// document, a key twice in one object, nesting deeper than kMaxDepth or a number beyond
-  /// double's range is refused as "source: line L, column C: what".
+  /// Parses a whole document strictly: what checkStrictJson refuses is refused as
+  /// "source: what" (with "line L, column C" where the parser knows the place).
   nlohmann::json parse(const std::string& text) const {
     if (const std::string problem = checkStrictJson(text, kMaxDepth); !problem.empty()) {
       throw E(source_ + ": " + problem);

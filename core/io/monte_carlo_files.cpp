@@ -323,7 +323,7 @@ int mergeShards(const std::vector<std::filesystem::path>& shards, const std::fil
   for (const auto& [index, dir] : by_index) {
     std::vector<std::string> names;
     std::vector<SampleRow> rows;
-    parseSamplesCsv(readFile(dir / "samples.csv", kMaxCsvBytes), (dir / "samples.csv").string(), names, rows);
+    parseSamplesCsv(readFile(dir / "samples.csv", kMaxSamplesCsvBytes), (dir / "samples.csv").string(), names, rows);
     if (index == 0) {
       result.param_names = names;
     } else if (names != result.param_names) {

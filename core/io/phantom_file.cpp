@@ -196,13 +196,20 @@ nlohmann::json phantomJson(const Phantom& p) {
   doc["solver"] = {{"residual_tol", sp.residual_tol},
                    {"constraint_tol_mm", sp.constraint_tol_mm},
                    {"rounding_floor_factor", sp.rounding_floor_factor},
-                   {"rounding_floor_load_fraction", sp.rounding_floor_load_fraction},
-                   {"rounding_step_tol_mm", sp.rounding_step_tol_mm},
                    {"max_newton_iterations", sp.max_newton_iterations},
                    {"max_halvings", sp.max_halvings},
                    {"gauss_points", sp.gauss_points},
                    {"split_at_contact_points", sp.split_at_contact_points},
                    {"contact_tolerance_mm", sp.contact_tolerance_mm}};
+  // Newer settings are written only when set, so that a file with the defaults still opens in
+  // the NeedleLab before them (format version 2 either way: absent means the default).
+  const SolverParams defaults;
+  if (sp.rounding_floor_load_fraction != defaults.rounding_floor_load_fraction) {
+    doc["solver"]["rounding_floor_load_fraction"] = sp.rounding_floor_load_fraction;
+  }
+  if (sp.rounding_step_tol_mm != defaults.rounding_step_tol_mm) {
+    doc["solver"]["rounding_step_tol_mm"] = sp.rounding_step_tol_mm;
+  }
   json layers = json::array();
   for (const Layer& l : s.tissue.layers) {
     layers.push_back({{"name", l.name},

@@ -30,8 +30,8 @@ struct Organ {
 };
 
 /// Bounds on what a phantom holds, so that loading and drawing stay fast (phantoms/README.md,
-/// "Ranges"; measured in BENCHMARKS.md: 10⁴ targets open in the window in 1.3 s, 10⁵ took 26 s;
-/// 10⁵ organs took 9 s, 10⁵ outline points 0.5 s). The paper's phantom has 12 targets and 3
+/// "Ranges"; measured in BENCHMARKS.md, "Scale": 10⁴ targets open in the window in 0.6 s, 10⁵
+/// took 26 s; 10⁵ organs took 9 s, 10⁵ outline points 0.5 s). The paper's phantom has 12 targets and 3
 /// organs; a 13 × 13 template grid at 50 depths is 8,450 targets.
 inline constexpr std::size_t kMaxTargets = 10000;
 inline constexpr std::size_t kMaxOrgans = 100;

@@ -360,6 +360,7 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
   // The last Newton correction, ‖Δd‖∞ (mm and slope): what a residual at its rounding floor
   // still hides. None yet, so a start that already sits below the floor takes one step.
   double last_step = std::numeric_limits<double>::infinity();
+  double previous_step = std::numeric_limits<double>::infinity();
   for (int iter = 0;; ++iter) {
     // Residual of equilibrium on the free dofs, R(d) − g·F_T.
     residualAndTangentCached(state, ws);
@@ -380,11 +381,15 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
     if (std::abs(constraint_err) <= sp.constraint_tol_mm) {
       if (norm <= sp.residual_tol) return true;
       // Below the floor only: converged when the floor is small against the load the needle
-      // carries (‖K·d‖∞ on the free dofs), or once a Newton correction was negligible, or
-      // after one step without tissue (linear: that step was exact). A floor above the whole
-      // load would otherwise pass the start (a straight needle) after no iteration.
+      // carries (‖K·d‖∞ on the free dofs), or once a Newton correction was negligible, or no
+      // longer shrinking (rounding noise: Newton's corrections shrink quadratically until
+      // then), or after one step without tissue (linear: that step was exact). A floor above
+      // the whole load would otherwise pass the start (a straight needle) after no iteration.
       if (norm <= floor) {
-        if (last_step <= sp.rounding_step_tol_mm || (iter > 0 && ws.points.empty())) return true;
+        if (last_step <= sp.rounding_step_tol_mm || (std::isfinite(previous_step) && last_step >= 0.5 * previous_step) ||
+            (iter > 0 && ws.points.empty())) {
+          return true;
+        }
         beam_stiffness_.multiply(state.dofs, ws.rhs);
         ws.rhs[0] = 0.0;
         ws.rhs[1] = 0.0;
@@ -392,12 +397,15 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
       }
     }
     if (iter >= sp.max_newton_iterations) {
+      std::string why;
+      if (std::abs(constraint_err) > sp.constraint_tol_mm) {
+        why = ", template constraint off by " + threeDigits(constraint_err) + " mm";
+      } else if (norm <= floor && norm > sp.residual_tol) {
+        why = ", below its rounding floor " + threeDigits(floor) + " N, but the last correction was " +
+              threeDigits(last_step) + " mm: the mesh is too fine for this needle's stiffness";
+      }
       report.message = "Newton did not converge in " + std::to_string(sp.max_newton_iterations) +
-                       " iterations (residual " + threeDigits(norm) + " N" +
-                       (norm <= floor ? ", below its rounding floor " + threeDigits(floor) +
-                                            " N, but the last correction was " + threeDigits(last_step) +
-                                            " mm: the mesh is too fine for this needle's stiffness)"
-                                      : ")");
+                       " iterations (residual " + threeDigits(norm) + " N" + why + ")";
       return false;
     }
     // Newton step: K·Δd − g·F_T' = −(R + g·F_T)… written with the total force F_T':
@@ -425,6 +433,7 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
       state.template_force_n = force;
     }
     state.dofs += ws.rhs;
+    previous_step = last_step;
     last_step = ws.rhs.lpNorm<Eigen::Infinity>();
     ++report.newton_iterations;
     if (!state.dofs.allFinite()) {

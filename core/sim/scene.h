@@ -37,8 +37,9 @@ struct SolverParams {
   /// ... but a residual below that floor counts as converged only where the floor is at most
   /// this fraction of the load (‖K·d‖∞ on the free dofs)...
   double rounding_floor_load_fraction = 1e-3;
-  /// ... or once a Newton correction was at most this (‖Δd‖∞, mm): where the floor exceeds the
-  /// whole load (stiff needles, fine meshes), the start is not a solution.
+  /// ... or once a Newton correction was at most this (‖Δd‖∞, mm) or no longer shrank (rounding
+  /// noise): where the floor exceeds the whole load (stiff needles, fine meshes), the start is
+  /// not a solution.
   double rounding_step_tol_mm = 1e-6;
   int max_newton_iterations = 25;    ///< Per attempt.
   int max_halvings = 10;             ///< Input-increment halvings before giving up.

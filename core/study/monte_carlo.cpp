@@ -81,7 +81,9 @@ MonteCarloResult runMonteCarlo(const Phantom& phantom, const MonteCarloSpec& spe
   const std::vector<Target> targets = studyTargets(phantom, spec.study);
   // This shard's samples.
   std::vector<int> samples;
-  for (int k = spec.shard_index; k < spec.samples; k += spec.shard_count) samples.push_back(k);
+  for (std::int64_t k = spec.shard_index; k < spec.samples; k += spec.shard_count) {
+    samples.push_back(static_cast<int>(k));  // k < samples: an int (the sum may not be)
+  }
   const int n_targets = static_cast<int>(targets.size());
   const int n_tasks = static_cast<int>(spec.study.tasks.size());
   const int n_ctrl = static_cast<int>(spec.study.controllers.size());

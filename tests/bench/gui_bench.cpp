@@ -79,7 +79,10 @@ void BM_OpenPhantomWithTargets(benchmark::State& st) {
     w.resize(1400, 900);
     w.show();
     QApplication::processEvents();
-    if (w.targetsPanel()->table()->rowCount() != st.range(0)) st.SkipWithError("the table is not filled");
+    if (w.targetsPanel()->table()->rowCount() != st.range(0)) {
+      st.SkipWithError("the table is not filled");
+      break;
+    }
   }
   st.SetComplexityN(st.range(0));
 }

@@ -518,19 +518,20 @@ TEST_F(MainWindowTest, RenamingATargetKeepsTheWholeName) {
   EXPECT_EQ(w_->phantom().findTarget(9)->name, "");
 }
 
-// A refill of the target table fits the columns once, keeps them fitting later edits, and is
-// not taken for an edit (no rename from the refill's own cell changes).
+// A refill of the target table fits the columns once (to every row), and is not taken for an
+// edit (no rename from the refill's own cell changes); edits still work.
 TEST_F(MainWindowTest, AFullTargetTableStillFitsItsColumnsAndEditsStillWork) {
   Phantom p = w_->phantom();
   p.targets.clear();
-  for (int i = 0; i < 2000; ++i) p.targets.push_back(Target{i + 1, "", 30.0 + 0.01 * i, -1.0, 0.0, false});
-  p.targets.back().name = "a long name that must fit its column";
+  // 900 rows: Qt fits columns to at most resizeContentsPrecision() (1000) rows, all of these.
+  for (int i = 0; i < 900; ++i) p.targets.push_back(Target{i + 1, "", 30.0 + 0.01 * i, -1.0, 0.0, false});
+  p.targets[450].name = "a long name that must fit its column";  // neither selected nor shown
   QTemporaryDir dir;
   savePhantom(p, dir.filePath("many.json").toStdString());
   QString err;
   ASSERT_TRUE(w_->loadPhantomFile(dir.filePath("many.json"), &err)) << err.toStdString();
   QTableWidget* table = w_->targetsPanel()->table();
-  ASSERT_EQ(table->rowCount(), 2000);
+  ASSERT_EQ(table->rowCount(), 900);
   EXPECT_EQ(table->horizontalHeader()->sectionResizeMode(0), QHeaderView::ResizeToContents);
   EXPECT_GE(table->columnWidth(1), table->fontMetrics().horizontalAdvance("a long name that must fit its column"));
   EXPECT_EQ(w_->undoStack()->count(), 0);  // the refill was no edit
@@ -1053,7 +1054,8 @@ TEST(RecoveryChild, DISABLED_AutosavesAndWaitsToBeKilled) {
   ASSERT_TRUE(w.addTarget(47.5, 6.25)) << w.lastMessage().toStdString();
   ASSERT_TRUE(waitFor([&] { return QFile::exists(w.recoveryFile()); }, 20000));
   std::cout << "autosaved " << w.recoveryFile().toStdString() << std::endl;
-  for (;;) QTest::qWait(100);
+  QTest::qWait(120000);  // killed long before, or gone by itself if the parent died
+  ADD_FAILURE() << "not killed within 120 s";
 }
 
 TEST_F(MainWindowTest, AWindowKilledWithSigkillHasItsWorkOfferedAtTheNextStart) {
@@ -1084,8 +1086,11 @@ TEST_F(MainWindowTest, AWindowKilledWithSigkillHasItsWorkOfferedAtTheNextStart) 
     return false;
   };
   ASSERT_FALSE(added());
-  dialogs_->confirmations.push_back(true);
-  EXPECT_TRUE(w_->offerRecovery());
+  // One file per offer; under ctest -j another test's dead window may be offered first.
+  for (int offers = 0; offers < 5 && QFile::exists(lost_file); ++offers) {
+    dialogs_->confirmations.push_back(true);
+    EXPECT_TRUE(w_->offerRecovery());
+  }
   EXPECT_TRUE(added());
   EXPECT_TRUE(w_->hasUnsavedChanges());
   EXPECT_FALSE(QFile::exists(lost_file));

@@ -7,7 +7,9 @@ namespace needlelab::ui {
 
 /// Refills a table whose columns fit their contents in one pass: while it lives the header
 /// does not re-measure (with ResizeToContents every setItem re-measures every row, so filling
-/// N rows is quadratic: 200 targets took 8 s), and on destruction the columns are fitted once.
+/// N rows is quadratic: 200 targets took 8 s), and on destruction the columns are fitted once
+/// (Qt measures at most resizeContentsPrecision() rows, 1000 by default). The header's mode
+/// is taken from its first section and given back to all (the tables here use one mode).
 /// Signals of the table are blocked meanwhile, as a refill is not an edit.
 class TableRefill {
  public:

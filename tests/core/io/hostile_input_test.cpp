@@ -152,8 +152,8 @@ TEST(HostileDocuments, CountsBeyondTheLimitsAreRefusedAndAtTheLimitsRead) {
   EXPECT_EQ(parsePhantom(phantomToJson(outline), "o.json").organs[0].outline_mm.size(), kMaxOutlinePoints);
 }
 
-// The strict check stays exact on big documents: a duplicate key deep in the last of 10⁵
-// objects is still found, with its line.
+// The strict check stays exact on big documents: a duplicate key in the last of 10⁵ objects
+// is still found (named by the key: nlohmann's SAX interface gives keys no position).
 TEST(HostileDocuments, ADuplicateKeyInTheLastOfManyObjectsIsFound) {
   std::string text = "[";
   for (int i = 0; i < 100000; ++i) text += "{\"a\":1,\"b\":2},\n";
@@ -164,6 +164,19 @@ TEST(HostileDocuments, ADuplicateKeyInTheLastOfManyObjectsIsFound) {
   EXPECT_EQ(checkStrictJson("{\"x\": 1} 2", 64).rfind("JSON syntax error at line 1, column 10", 0), 0u)
       << checkStrictJson("{\"x\": 1} 2", 64);
   EXPECT_EQ(checkStrictJson("[1,\n 1e400]", 64), "line 2, column 2: the number 1e400 is beyond the range of a double");
+  // The number's own place, not an earlier copy of its text.
+  EXPECT_EQ(checkStrictJson(R"({"s": "1e400", "n": 1e400})", 64).rfind("line 1, column 21: the number 1e400", 0), 0u)
+      << checkStrictJson(R"({"s": "1e400", "n": 1e400})", 64);
+  // Nesting: 64 levels are read, 65 refused (objects and arrays alike).
+  const auto nested = [](int levels) {
+    std::string t;
+    for (int i = 0; i < levels; ++i) t += i % 2 ? "[" : "{\"k\":";
+    t += "1";
+    for (int i = levels - 1; i >= 0; --i) t += i % 2 ? "]" : "}";
+    return t;
+  };
+  EXPECT_EQ(checkStrictJson(nested(64), 64), "");
+  EXPECT_EQ(checkStrictJson(nested(65), 64), "nested deeper than 64 levels");
 }
 
 TEST(HostileDocuments, SessionsAreStrictToo) {

@@ -107,13 +107,14 @@ TEST(NeedleModel, MeshRefinementConverges) {
 // returned it after zero Newton iterations as converged (tip y exactly 0 at h = 0.2 mm, a
 // 10 mm tungsten rod). Below the floor a solve now needs a negligible Newton correction.
 TEST(NeedleModel, AResidualBelowTheRoundingFloorIsNotAcceptedUnsolved) {
-  const auto tipAt = [](double h, double step_tol_mm, SolveReport* report) {
+  const auto tipAt = [](double h, double step_tol_mm, int max_iterations, SolveReport* report) {
     Scene scene = prostateScene();
     scene.needle.outer_diameter_mm = 10.0;
     scene.needle.inner_diameter_mm = 0.0;
     scene.needle.youngs_modulus_mpa = 1.0e6;
     scene.needle.element_length_mm = h;
     scene.solver.rounding_step_tol_mm = step_tol_mm;
+    scene.solver.max_newton_iterations = max_iterations;
     const NeedleModel model(scene);
     Workspace ws = model.makeWorkspace();
     const Insertion ins = insertStraight(model, 69.0, 0.0, ws);
@@ -121,20 +122,25 @@ TEST(NeedleModel, AResidualBelowTheRoundingFloorIsNotAcceptedUnsolved) {
     return model.tip(ins.state)[1];
   };
   SolveReport coarse, fine, finer;
-  const double y1 = tipAt(1.0, 1e-6, &coarse);
-  const double y02 = tipAt(0.2, 1e-6, &fine);
-  const double y01 = tipAt(0.1, 1e-6, &finer);
+  const double y1 = tipAt(1.0, 1e-6, 25, &coarse);
+  const double y02 = tipAt(0.2, 1e-6, 25, &fine);
+  const double y01 = tipAt(0.1, 1e-6, 25, &finer);
   ASSERT_TRUE(coarse.converged && fine.converged && finer.converged) << fine.message << finer.message;
   ASSERT_LT(y1, -1e-4);  // the bevel deflects even this rod, by about 0.4 µm
   EXPECT_NEAR(y02, y1, 1e-3 * std::abs(y1));
   EXPECT_NEAR(y01, y1, 1e-3 * std::abs(y1));
-  EXPECT_GT(fine.newton_iterations, fine.solves);  // every solve iterated
-  // Asked for a correction below what rounding allows, the solve says so instead of passing.
-  SolveReport strict;
-  (void)tipAt(0.1, 1e-12, &strict);
-  EXPECT_FALSE(strict.converged);
-  EXPECT_NE(strict.message.find("below its rounding floor"), std::string::npos) << strict.message;
-  EXPECT_NE(strict.message.find("the mesh is too fine for this needle's stiffness"), std::string::npos);
+  // With no usable bound on the correction, corrections that stop shrinking (rounding noise)
+  // end the solve: the same answer.
+  SolveReport noise;
+  EXPECT_NEAR(tipAt(0.1, 1e-12, 25, &noise), y1, 1e-3 * std::abs(y1));
+  EXPECT_TRUE(noise.converged) << noise.message;
+  // One iteration allowed: the start is below the floor but not a solution; the solve fails
+  // and says why instead of passing.
+  SolveReport one;
+  (void)tipAt(0.1, 1e-6, 1, &one);
+  EXPECT_FALSE(one.converged);
+  EXPECT_NE(one.message.find("below its rounding floor"), std::string::npos) << one.message;
+  EXPECT_NE(one.message.find("the mesh is too fine for this needle's stiffness"), std::string::npos);
 }
 
 TEST(NeedleModel, DefaultQuadratureIsCloseToKinkResolvingQuadrature) {
