@@ -357,8 +357,9 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
   forEachTissuePoint(state, u[0], [&](int e, double xi, double w, double, double r, int li) {
     ws.points.push_back(TissuePoint{hermiteShape(xi, h_), w, r, e, li});
   });
-  // The last Newton correction, ‖Δd‖∞ (mm and slope): what a residual at its rounding floor
-  // still hides. None yet, so a start that already sits below the floor takes one step.
+  // The last two Newton corrections, ‖Δd‖∞ (mm and slope): what a residual at its rounding
+  // floor still hides. None yet: a start below the floor passes only if the floor is small
+  // against the load, otherwise it takes a step.
   double last_step = std::numeric_limits<double>::infinity();
   double previous_step = std::numeric_limits<double>::infinity();
   for (int iter = 0;; ++iter) {
