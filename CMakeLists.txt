@@ -9,6 +9,7 @@ option(NEEDLELAB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(NEEDLELAB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(NEEDLELAB_BUILD_GUI "Build the Qt window and the needlelab executable" ON)
 option(NEEDLELAB_BUILD_FUZZERS "Build the libFuzzer harnesses (clang; the fuzz preset)" OFF)
+option(NEEDLELAB_BUILD_PYTHON "Build the needlelab Python module (pybind11, NumPy) into <build>/python" ON)
 option(NEEDLELAB_WERROR "Warnings are errors on our targets (off for other compilers' builds)" ON)
 set(NEEDLELAB_SANITIZE "" CACHE STRING "Sanitizers for our targets, e.g. address;undefined")
 
@@ -19,6 +20,12 @@ if(NEEDLELAB_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Charts Svg Concurrent Test)
 endif()
 find_package(CLI11 REQUIRED)
+find_package(Ceres 2.0 REQUIRED)
+if(NEEDLELAB_BUILD_PYTHON)
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  math(EXPR NEEDLELAB_PYTHON_NEXT_MINOR "${Python3_VERSION_MINOR} + 1")
+endif()
 
 # Warnings as errors on our own targets only (not on Eigen, Qt or GoogleTest headers).
 function(needlelab_target_options target)
@@ -39,11 +46,25 @@ endfunction()
 # Where the bundled phantoms live, for the executable's default and for tests.
 set(NEEDLELAB_PHANTOM_DIR "${CMAKE_CURRENT_SOURCE_DIR}/phantoms")
 
+# The install layout (README, "Install"): bin/needlelab, share/needlelab/{phantoms,examples},
+# the desktop entry, icons and metainfo, and the Python module. The installed program finds
+# share/needlelab from its own path, so the prefix may move (a package, a copy).
+include(GNUInstallDirs)
+set(NEEDLELAB_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/needlelab")
+file(RELATIVE_PATH NEEDLELAB_DATA_DIR_FROM_BIN "/prefix/${CMAKE_INSTALL_BINDIR}"
+     "/prefix/${NEEDLELAB_INSTALL_DATADIR}")
+set(NEEDLELAB_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+    "Where the Python package goes under the prefix (Debian's layout by default)")
+
 add_subdirectory(core)
 if(NEEDLELAB_BUILD_GUI)
   add_subdirectory(ui)
 endif()
 add_subdirectory(app)
+if(NEEDLELAB_BUILD_PYTHON)
+  add_subdirectory(app/python)
+endif()
+add_subdirectory(resources)
 if(NEEDLELAB_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()
@@ -52,3 +73,31 @@ if(NEEDLELAB_BUILD_TESTS OR NEEDLELAB_BUILD_BENCHMARKS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# `cpack -G DEB` in a build tree: needlelab_<version>_<arch>.deb (README, "Install").
+set(CPACK_PACKAGE_NAME "needlelab")
+set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
+set(CPACK_PACKAGE_VENDOR "NeedleLab")
+set(CPACK_PACKAGE_CONTACT "NeedleLab developers <needlelab@users.noreply.github.com>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Simulate and steer bevel-tip biopsy needles")
+set(CPACK_PACKAGE_DESCRIPTION
+    "NeedleLab simulates a bevel-tip needle that passes through a movable template into layered, strain-hardening tissue, and steers it with data-driven and mechanics-based resolved-rate controllers. A Qt window, a command line and a Python module.")
+set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION "science")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # dependencies from the binaries (dpkg-shlibdeps)
+set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS OFF)
+# What dpkg-shlibdeps cannot see: Qt's platform plugins (the window), and the Python module's
+# interpreter (its ABI: this minor version) and NumPy.
+set(_needlelab_depends "")
+if(NEEDLELAB_BUILD_GUI)
+  list(APPEND _needlelab_depends "qt6-qpa-plugins")
+endif()
+if(NEEDLELAB_BUILD_PYTHON)
+  list(APPEND _needlelab_depends
+       "python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR})"
+       "python3 (<< ${Python3_VERSION_MAJOR}.${NEEDLELAB_PYTHON_NEXT_MINOR})" "python3-numpy")
+endif()
+list(JOIN _needlelab_depends ", " CPACK_DEBIAN_PACKAGE_DEPENDS)
+set(CPACK_STRIP_FILES ON)
+include(CPack)

@@ -15,12 +15,17 @@ add_library(needlelab_cli STATIC
 target_include_directories(needlelab_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(needlelab_cli PUBLIC needlelab_core CLI11::CLI11)
 target_compile_definitions(needlelab_cli PRIVATE
-  NEEDLELAB_DEFAULT_PHANTOM="${NEEDLELAB_PHANTOM_DIR}/prostate.json"
+  NEEDLELAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}"
+  NEEDLELAB_DATA_DIR_FROM_BIN="${NEEDLELAB_DATA_DIR_FROM_BIN}"
   NEEDLELAB_VERSION="${PROJECT_VERSION}")
 needlelab_target_options(needlelab_cli)
+# Linked into the Python module (a shared object) too.
+set_target_properties(needlelab_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(needlelab_cli PRIVATE -fno-semantic-interposition)
 
 if(NEEDLELAB_BUILD_GUI)
   add_executable(needlelab main.cpp)
   target_link_libraries(needlelab PRIVATE needlelab_cli needlelab_ui)
   needlelab_target_options(needlelab)
+  install(TARGETS needlelab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

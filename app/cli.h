@@ -45,6 +45,17 @@ struct GuiHooks {
       calibration_plot;
 };
 
+/// Where the bundled data (phantoms/, examples/) is: `<prefix>/share/needlelab` of an
+/// installed program (found from the running executable, or from `setDataDirectory`), else the
+/// source tree the program was built from (a build tree's program and the tests).
+[[nodiscard]] std::string dataDirectory();
+/// Makes `dir` the bundled data's directory if it holds phantoms/prostate.json (the Python
+/// module calls it with the directory beside its own install prefix); returns whether it did.
+bool setDataDirectory(const std::string& dir);
+
+/// The bundled prostate phantom (the default of --phantom): dataDirectory()/phantoms/prostate.json.
+[[nodiscard]] std::string defaultPhantom();
+
 /// Runs the command line (args without the program name): a subcommand, --help, --version,
 /// or the window. Output goes to out and err; returns the exit status.
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,

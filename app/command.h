@@ -41,9 +41,6 @@ struct CommandEntry {
 extern const CommandEntry kCommands[];
 extern const std::size_t kCommandCount;
 
-/// The bundled prostate phantom (the default of --phantom).
-[[nodiscard]] std::string defaultPhantom();
-
 /// A whole decimal number for an option: throws UsageError "--depth: 'abc' is not a finite
 /// decimal number".
 [[nodiscard]] double decimalOption(const std::string& option, const std::string& text);

@@ -1,11 +1,15 @@
+#include <filesystem>
 #include <set>
 #include <sstream>
 
 #include "command.h"
 #include "io/numbers.h"
 
-#ifndef NEEDLELAB_DEFAULT_PHANTOM
-#define NEEDLELAB_DEFAULT_PHANTOM "phantoms/prostate.json"
+#ifndef NEEDLELAB_SOURCE_DATA_DIR
+#define NEEDLELAB_SOURCE_DATA_DIR "."
+#endif
+#ifndef NEEDLELAB_DATA_DIR_FROM_BIN
+#define NEEDLELAB_DATA_DIR_FROM_BIN "../share/needlelab"
 #endif
 
 namespace needlelab::cli {
@@ -27,7 +31,42 @@ const CommandEntry kCommands[] = {
 };
 const std::size_t kCommandCount = sizeof kCommands / sizeof kCommands[0];
 
-std::string defaultPhantom() { return NEEDLELAB_DEFAULT_PHANTOM; }
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The data directory's mark: the bundled prostate phantom.
+bool holdsBundledData(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_regular_file(dir / "phantoms" / "prostate.json", ec);
+}
+
+fs::path& dataDirectoryOverride() {
+  static fs::path dir;
+  return dir;
+}
+
+}  // namespace
+
+bool setDataDirectory(const std::string& dir) {
+  if (!holdsBundledData(dir)) return false;
+  dataDirectoryOverride() = dir;
+  return true;
+}
+
+std::string dataDirectory() {
+  if (!dataDirectoryOverride().empty()) return dataDirectoryOverride().string();
+  // An installed program: <prefix>/bin/needlelab beside <prefix>/share/needlelab.
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = (exe.parent_path() / NEEDLELAB_DATA_DIR_FROM_BIN).lexically_normal();
+    if (holdsBundledData(installed)) return installed.string();
+  }
+  return NEEDLELAB_SOURCE_DATA_DIR;
+}
+
+std::string defaultPhantom() { return (fs::path(dataDirectory()) / "phantoms" / "prostate.json").string(); }
 
 double decimalOption(const std::string& option, const std::string& text) {
   const std::optional<double> v = parseDecimal(text);

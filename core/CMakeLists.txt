@@ -37,5 +37,12 @@ add_library(needlelab_core
 )
 target_include_directories(needlelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(needlelab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+# Ceres Solver: the calibration's least squares (calibrate/calibrate.cpp only).
+target_link_libraries(needlelab_core PRIVATE Ceres::ceres)
 target_compile_definitions(needlelab_core PRIVATE NEEDLELAB_VERSION="${PROJECT_VERSION}")
 needlelab_target_options(needlelab_core)
+# Position-independent for the Python module (a shared object). Without semantic
+# interposition the compiler still inlines and calls the library's functions directly, as
+# in the executables: the same code and the same answers.
+set_target_properties(needlelab_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(needlelab_core PRIVATE -fno-semantic-interposition)

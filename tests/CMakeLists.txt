@@ -74,6 +74,13 @@ if(NEEDLELAB_BUILD_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/examples_test)
   set_tests_properties(resources.examples_current_and_rendered PROPERTIES
     ENVIRONMENT "XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-config" TIMEOUT 300)
+  # The Python module against the command line (pytest).
+  if(NEEDLELAB_BUILD_PYTHON)
+    add_test(NAME python.pytest
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.pytest PROPERTIES TIMEOUT 300 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;NEEDLELAB_EXE=$<TARGET_FILE:needlelab>;NEEDLELAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-config")
+  endif()
   add_test(NAME resources.desktop_entry_and_metainfo_validate
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resources/desktop_files_test.sh
                    ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})

@@ -85,15 +85,8 @@ int runInsertion(const InsertOptions& o, bool lateral, std::ostream& out, std::o
   }
   const NeedleModel model(phantom.scene);
   Workspace ws = model.makeWorkspace();
-  Insertion ins = insertStraight(model, depth, y_entry, ws);
-  if (lateral && ins.report.converged) {
-    const SolveReport move = moveLaterally(model, base_y, template_y, ins.state, ws);
-    ins.report.solves += move.solves;
-    ins.report.newton_iterations += move.newton_iterations;
-    ins.report.halvings += move.halvings;
-    ins.report.converged = move.converged;
-    ins.report.message = move.message;
-  }
+  const Insertion ins = lateral ? insertThenMove(model, depth, y_entry, base_y, template_y, ws)
+                                : insertStraight(model, depth, y_entry, ws);
   if (!o.shape_csv.empty()) writeFileAtomically(o.shape_csv, shapeCsv(model.shape(ins.state)));
   return report(phantom, file, model, ins.state, ins.report, o.json, out, err);
 }

@@ -49,4 +49,17 @@ SolveReport moveLaterally(const NeedleModel& model, double base_y_mm, double tem
   return model.moveTo(u, state, ws);
 }
 
+Insertion insertThenMove(const NeedleModel& model, double depth_mm, double y_entry_mm,
+                         double base_y_mm, double template_y_mm, Workspace& ws) {
+  Insertion ins = insertStraight(model, depth_mm, y_entry_mm, ws);
+  if (!ins.report.converged) return ins;
+  const SolveReport move = moveLaterally(model, base_y_mm, template_y_mm, ins.state, ws);
+  ins.report.solves += move.solves;
+  ins.report.newton_iterations += move.newton_iterations;
+  ins.report.halvings += move.halvings;
+  ins.report.converged = move.converged;
+  ins.report.message = move.message;
+  return ins;
+}
+
 }  // namespace needlelab

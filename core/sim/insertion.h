@@ -30,4 +30,11 @@ struct InsertionTrace {
 SolveReport moveLaterally(const NeedleModel& model, double base_y_mm, double template_y_mm,
                           SimState& state, Workspace& ws);
 
+/// `needlelab solve` (and the Python module's Model.solve): the straight insertion to
+/// `depth_mm` from `y_entry_mm`, then base and template moved laterally to (base_y,
+/// template_y) if the insertion converged. The report counts the work of both; its message
+/// is the first failure's.
+[[nodiscard]] Insertion insertThenMove(const NeedleModel& model, double depth_mm, double y_entry_mm,
+                                       double base_y_mm, double template_y_mm, Workspace& ws);
+
 }  // namespace needlelab

@@ -1,0 +1,425 @@
+// The needlelab Python module's compiled part (_needlelab): phantoms, the model, control
+// runs and the command line, on the same core as the CLI and the window. The Python package
+// (needlelab/__init__.py) adds study(), which runs the CLI's study command in process.
+//
+// The GIL is released around every solve, control step and command, so that Python threads
+// can run several at once (the core's objects are the caller's; nothing is shared).
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "control/control_run.h"
+#include "control/plan.h"
+#include "control/registry.h"
+#include "io/phantom_file.h"
+#include "sim/insertion.h"
+#include "version.h"
+
+namespace py = pybind11;
+using namespace pybind11::literals;
+
+namespace needlelab::python {
+
+namespace {
+
+py::array_t<double> toArray(const std::vector<double>& v) {
+  return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
+}
+
+py::array_t<double> toArray(const Eigen::Vector3d& v) { return py::array_t<double>(3, v.data()); }
+
+py::array_t<double> toArray(const Eigen::Matrix3d& m) {
+  py::array_t<double> a({3, 3});
+  auto r = a.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < 3; ++i) {
+    for (py::ssize_t j = 0; j < 3; ++j) r(i, j) = m(i, j);
+  }
+  return a;
+}
+
+py::dict tipDict(const TipState& t) { return py::dict("x_mm"_a = t[0], "y_mm"_a = t[1], "slope"_a = t[2]); }
+
+py::dict inputsDict(const Inputs& u) {
+  return py::dict("x_base_mm"_a = u[0], "y_base_mm"_a = u[1], "y_template_mm"_a = u[2]);
+}
+
+double finiteArgument(const char* name, double v) {
+  if (!std::isfinite(v)) throw py::value_error(std::string(name) + ": not a finite number");
+  return v;
+}
+
+py::dict targetDict(const Target& t) {
+  py::dict d("id"_a = t.id, "name"_a = t.name, "depth_mm"_a = t.depth_mm, "y_mm"_a = t.y_mm);
+  d["slope"] = t.has_slope ? py::object(py::float_(t.slope)) : py::object(py::none());
+  return d;
+}
+
+Target targetFromDict(const py::dict& d) {
+  Target t;
+  for (const auto& [k, v] : d) {
+    const std::string key = py::str(k);
+    if (key == "id") {
+      t.id = v.cast<int>();
+    } else if (key == "name") {
+      t.name = v.cast<std::string>();
+    } else if (key == "depth_mm") {
+      t.depth_mm = v.cast<double>();
+    } else if (key == "y_mm") {
+      t.y_mm = v.cast<double>();
+    } else if (key == "slope") {
+      t.has_slope = !v.is_none();
+      if (t.has_slope) t.slope = v.cast<double>();
+    } else {
+      throw py::value_error("target: unknown key '" + key + "' (accepted: id, name, depth_mm, y_mm, slope)");
+    }
+  }
+  if (!d.contains("id") || !d.contains("depth_mm") || !d.contains("y_mm")) {
+    throw py::value_error("target: needs id, depth_mm and y_mm");
+  }
+  return t;
+}
+
+/// The outcome of Model.insert and Model.solve (the CLI's `insert --json` and `--shape-csv`).
+struct SolveResult {
+  bool converged = false;
+  std::string message;
+  py::dict tip, inputs, reactions, shape;
+  double min_stretch = 1.0, min_stretch_x_mm = 0.0;
+  bool over_compressed = false;
+  int contact_points = 0, solves = 0, newton_iterations = 0, halvings = 0;
+};
+
+/// A phantom and its needle-in-tissue model.
+class Model {
+ public:
+  explicit Model(Phantom phantom) : phantom_(std::move(phantom)), model_(phantom_.scene) {}
+
+  [[nodiscard]] const Phantom& phantom() const { return phantom_; }
+  [[nodiscard]] const NeedleModel& model() const { return model_; }
+
+  SolveResult insert(double depth_mm, double y_entry_mm) const {
+    checkDepth(depth_mm);
+    finiteArgument("y_entry_mm", y_entry_mm);
+    Workspace ws = model_.makeWorkspace();
+    Insertion ins;
+    {
+      py::gil_scoped_release release;
+      ins = insertStraight(model_, depth_mm, y_entry_mm, ws);
+    }
+    return result(ins, ws);
+  }
+
+  SolveResult solve(double depth_mm, double base_y_mm, double template_y_mm, double y_entry_mm) const {
+    checkDepth(depth_mm);
+    finiteArgument("base_y_mm", base_y_mm);
+    finiteArgument("template_y_mm", template_y_mm);
+    finiteArgument("y_entry_mm", y_entry_mm);
+    Workspace ws = model_.makeWorkspace();
+    Insertion ins;
+    {
+      py::gil_scoped_release release;
+      ins = insertThenMove(model_, depth_mm, y_entry_mm, base_y_mm, template_y_mm, ws);
+    }
+    return result(ins, ws);
+  }
+
+ private:
+  void checkDepth(double depth_mm) const {
+    finiteArgument("depth_mm", depth_mm);
+    if (depth_mm <= 0.0 || depth_mm > phantom_.scene.needle.length_mm) {
+      throw py::value_error("depth_mm: " + std::to_string(depth_mm) +
+                            " mm must lie in (0, needle length]");
+    }
+  }
+
+  SolveResult result(const Insertion& ins, Workspace& ws) const {
+    SolveResult r;
+    r.converged = ins.report.converged;
+    r.message = ins.report.message;
+    r.tip = tipDict(model_.tip(ins.state));
+    r.inputs = inputsDict(ins.state.inputs);
+    const StretchSummary st = model_.stretchSummary(ins.state);
+    r.min_stretch = st.min_stretch;
+    r.min_stretch_x_mm = st.x_mm;
+    r.over_compressed = st.over_compressed;
+    const Reactions re = model_.reactions(ins.state, ws);
+    r.reactions = py::dict("base_force_n"_a = re.base_force_n, "base_moment_nmm"_a = re.base_moment_nmm,
+                           "template_force_n"_a = re.template_force_n,
+                           "tissue_force_n"_a = re.tissue_force_n);
+    const NeedleShape sh = model_.shape(ins.state);
+    r.shape = py::dict("x_mm"_a = toArray(sh.x_mm), "y_mm"_a = toArray(sh.y_mm),
+                       "slope"_a = toArray(sh.slope), "rest_y_mm"_a = toArray(sh.rest_y_mm),
+                       "force_n_per_mm"_a = toArray(sh.force_n_per_mm),
+                       "stretch"_a = toArray(sh.stretch));
+    r.contact_points = static_cast<int>(ins.state.rest_path.size());
+    r.solves = ins.report.solves;
+    r.newton_iterations = ins.report.newton_iterations;
+    r.halvings = ins.report.halvings;
+    return r;
+  }
+
+  Phantom phantom_;
+  NeedleModel model_;
+};
+
+py::dict stepDict(const StepRecord& s) {
+  py::dict d;
+  d["step"] = s.step;
+  d["y"] = toArray(s.y);
+  d["y_true"] = toArray(s.y_true);
+  d["y_desired"] = toArray(s.y_desired);
+  d["error"] = toArray(s.error);
+  d["jacobian"] = toArray(s.jacobian);
+  d["condition"] = s.condition;
+  d["dx_raw"] = toArray(s.dx_raw);
+  d["dx_applied"] = toArray(s.dx_applied);
+  d["damped"] = s.damped;
+  d["regulated"] = s.regulated;
+  d["insertion_clipped"] = s.insertion_clipped;
+  d["lateral_limited"] = s.lateral_limited;
+  d["ls_residual"] = s.ls_residual;
+  d["predicted_stretch"] = s.predicted_stretch;
+  d["base_budget_active"] = s.base_budget_active;
+  d["template_budget_active"] = s.template_budget_active;
+  d["stretch_active"] = s.stretch_active;
+  d["inputs"] = toArray(s.inputs);
+  d["y_after"] = toArray(s.y_after);
+  d["measured"] = s.measured;
+  d["y_meas"] = toArray(s.y_meas);
+  d["y_est"] = toArray(s.y_est);
+  d["err_mm"] = s.err_mm;
+  d["min_stretch"] = s.min_stretch;
+  d["newton_iterations"] = s.newton_iterations;
+  d["stop"] = stopReasonName(s.stop);
+  d["message"] = s.message;
+  return d;
+}
+
+/// A control run on a Model (kept alive by the run).
+class PyControlRun {
+ public:
+  PyControlRun(py::object model, const py::object& target, const std::string& task,
+               const std::string& controller, const py::dict& settings)
+      : model_ref_(std::move(model)) {
+    const Model& m = model_ref_.cast<const Model&>();
+    Target t;
+    if (py::isinstance<py::int_>(target)) {
+      const Target* found = m.phantom().findTarget(target.cast<int>());
+      if (!found) {
+        throw py::value_error("target " + std::to_string(target.cast<int>()) + " is not in phantom '" +
+                              m.phantom().name + "'");
+      }
+      t = *found;
+    } else {
+      t = targetFromDict(target.cast<py::dict>());
+    }
+    const std::optional<Task> k = taskFromName(task);
+    if (!k) throw py::value_error("task: unknown task '" + task + "' (accepted: path, point)");
+    ControllerSettings s = controllerByName(controller);
+    for (const auto& [key, value] : settings) {
+      const std::string name = py::str(key);
+      std::string why;
+      if (!setControllerField(s, name, py::str(value), why)) {
+        throw py::value_error("controller setting " + name + ": " + why);
+      }
+    }
+    TargetPlan plan;
+    {
+      py::gil_scoped_release release;
+      plan = planTarget(m.model(), t);
+    }
+    run_ = std::make_unique<ControlRun>(m.model(), std::move(plan), *k, std::move(s));
+  }
+
+  py::dict step() {
+    const StepRecord* r = nullptr;
+    {
+      py::gil_scoped_release release;
+      r = &run_->step();
+    }
+    return stepDict(*r);
+  }
+
+  std::string runToEnd() {
+    StopReason why{};
+    {
+      py::gil_scoped_release release;
+      why = run_->runToEnd();
+    }
+    return stopReasonName(why);
+  }
+
+  void reset() { run_->reset(); }
+  [[nodiscard]] bool finished() const { return run_->finished(); }
+  [[nodiscard]] std::string stopReason() const { return stopReasonName(run_->stopReason()); }
+  [[nodiscard]] const std::string& message() const { return run_->message(); }
+
+  [[nodiscard]] py::list history() const {
+    py::list out;
+    for (const StepRecord& s : run_->history()) out.append(stepDict(s));
+    return out;
+  }
+
+  [[nodiscard]] py::dict plan() const {
+    const TargetPlan& p = run_->plan();
+    return py::dict("target"_a = targetDict(p.target), "y_entry_mm"_a = p.y_entry_mm,
+                    "deflection_mm"_a = p.deflection_mm, "goal"_a = tipDict(p.goal));
+  }
+
+  [[nodiscard]] py::dict effort() const {
+    const Effort e = run_->effort();
+    return py::dict("p_base"_a = e.p_base, "p_template"_a = e.p_template);
+  }
+
+  [[nodiscard]] py::dict estimatedTip() const { return tipDict(run_->estimatedTip()); }
+  [[nodiscard]] py::dict plantTip() const { return tipDict(run_->plant().model().tip(run_->plantState())); }
+  [[nodiscard]] py::dict plantInputs() const { return inputsDict(run_->plantState().inputs); }
+  [[nodiscard]] std::string controller() const { return controllerName(run_->settings()); }
+  [[nodiscard]] std::string task() const { return taskName(run_->task()); }
+
+ private:
+  py::object model_ref_;
+  std::unique_ptr<ControlRun> run_;
+};
+
+/// The command line in process: (status, stdout, stderr).
+py::tuple runCli(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  int status = 0;
+  {
+    py::gil_scoped_release release;
+    status = cli::run(args, out, err);
+  }
+  return py::make_tuple(status, out.str(), err.str());
+}
+
+}  // namespace
+
+}  // namespace needlelab::python
+
+PYBIND11_MODULE(_needlelab, m) {
+  using namespace needlelab;
+  using namespace needlelab::python;
+  m.doc() = "NeedleLab's compiled core (use the needlelab package)";
+  m.attr("__version__") = needlelabVersion();
+
+  static py::exception<std::runtime_error> error(m, "NeedleLabError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const py::error_already_set&) {
+      throw;
+    } catch (const py::builtin_exception&) {
+      throw;
+    } catch (const PhantomError& e) {
+      error((std::string("invalid phantom: ") + e.what()).c_str());  // as the CLI says it
+    } catch (const std::exception& e) {
+      error(e.what());
+    }
+  });
+
+  py::class_<Phantom>(m, "Phantom", "A phantom: needle, template, bevel, tissue layers, targets, organs")
+      .def_readwrite("name", &Phantom::name)
+      .def_readwrite("description", &Phantom::description)
+      .def_property(
+          "targets",
+          [](const Phantom& p) {
+            py::list l;
+            for (const Target& t : p.targets) l.append(targetDict(t));
+            return l;
+          },
+          [](Phantom& p, const py::list& l) {
+            std::vector<Target> targets;
+            for (const auto& item : l) targets.push_back(targetFromDict(item.cast<py::dict>()));
+            if (const std::string why = validateTargets(p.scene, targets); !why.empty()) {
+              throw py::value_error(why);
+            }
+            p.targets = std::move(targets);
+          },
+          "the biopsy targets, as dicts (id, name, depth_mm, y_mm, slope); assigning validates")
+      .def_property_readonly("layers",
+                             [](const Phantom& p) {
+                               py::list l;
+                               for (const Layer& y : p.scene.tissue.layers) {
+                                 l.append(py::dict("name"_a = y.name, "x_start_mm"_a = y.x_start_mm,
+                                                   "x_end_mm"_a = y.x_end_mm, "mu_pa"_a = y.mu_pa,
+                                                   "alpha"_a = y.alpha, "t_ref_mm"_a = y.t_ref_mm));
+                               }
+                               return l;
+                             })
+      .def_property_readonly("needle_length_mm", [](const Phantom& p) { return p.scene.needle.length_mm; })
+      .def("__eq__", [](const Phantom& a, const Phantom& b) { return a == b; })
+      .def("__repr__", [](const Phantom& p) {
+        return "<needlelab.Phantom '" + p.name + "': " + std::to_string(p.scene.tissue.layers.size()) +
+               " layers, " + std::to_string(p.targets.size()) + " targets>";
+      });
+
+  m.def("load_phantom", [](const std::string& path) { return loadPhantom(path); }, "path"_a,
+        "Reads a phantom JSON file (phantoms/README.md); raises NeedleLabError naming the file and field");
+  m.def("save_phantom", [](const Phantom& p, const std::string& path) { savePhantom(p, path); },
+        "phantom"_a, "path"_a, "Writes a phantom file atomically (a failed save leaves the old file)");
+  m.def("default_phantom", &cli::defaultPhantom, "The bundled prostate phantom's path");
+  m.def("_set_data_directory", &cli::setDataDirectory, "dir"_a);
+  m.def("_run_cli", &runCli, "args"_a, "The command line in process: (status, stdout, stderr)");
+
+  py::class_<SolveResult>(m, "SolveResult", "The outcome of Model.insert / Model.solve")
+      .def_readonly("converged", &SolveResult::converged)
+      .def_readonly("message", &SolveResult::message, "why it failed; empty on success")
+      .def_readonly("tip", &SolveResult::tip, "dict x_mm, y_mm, slope")
+      .def_readonly("inputs", &SolveResult::inputs, "dict x_base_mm, y_base_mm, y_template_mm")
+      .def_readonly("reactions", &SolveResult::reactions)
+      .def_readonly("shape", &SolveResult::shape,
+                    "dict of arrays at the nodes: x_mm, y_mm, slope, rest_y_mm (NaN where no tissue is cut), "
+                    "force_n_per_mm, stretch")
+      .def_readonly("min_stretch", &SolveResult::min_stretch)
+      .def_readonly("min_stretch_x_mm", &SolveResult::min_stretch_x_mm)
+      .def_readonly("over_compressed", &SolveResult::over_compressed)
+      .def_readonly("contact_points", &SolveResult::contact_points)
+      .def_readonly("solves", &SolveResult::solves)
+      .def_readonly("newton_iterations", &SolveResult::newton_iterations)
+      .def_readonly("halvings", &SolveResult::halvings)
+      .def("__repr__", [](const SolveResult& r) {
+        std::ostringstream s;
+        s << "<needlelab.SolveResult " << (r.converged ? "converged" : "NOT converged") << ", tip y "
+          << py::str(r.tip["y_mm"]).cast<std::string>() << " mm>";
+        return s.str();
+      });
+
+  py::class_<Model>(m, "Model", "A phantom's needle-in-tissue model")
+      .def(py::init<Phantom>(), "phantom"_a)
+      .def_property_readonly("phantom", &Model::phantom)
+      .def("insert", &Model::insert, "depth_mm"_a, "y_entry_mm"_a = 0.0,
+           "Straight insertion from the skin to depth_mm, base and template at y_entry_mm")
+      .def("solve", &Model::solve, "depth_mm"_a, "base_y_mm"_a, "template_y_mm"_a, "y_entry_mm"_a = 0.0,
+           "The straight insertion, then base and template moved laterally");
+
+  py::class_<PyControlRun>(m, "ControlRun", "One controlled insertion toward a target")
+      .def(py::init<py::object, py::object, std::string, std::string, py::dict>(), "model"_a, "target"_a,
+           "task"_a = "path", "controller"_a = "data", "settings"_a = py::dict(),
+           "target: an id of the model's phantom or a dict (id, depth_mm, y_mm); task: path or point; "
+           "controller: a study name (data, data-raw, mech+50, ...); settings: controller keys as in "
+           "the session file (like the CLI's --set)")
+      .def("step", &PyControlRun::step, "One control step; returns its record")
+      .def("run_to_end", &PyControlRun::runToEnd, "Steps until finished; returns the stop reason")
+      .def("reset", &PyControlRun::reset)
+      .def_property_readonly("finished", &PyControlRun::finished)
+      .def_property_readonly("stop_reason", &PyControlRun::stopReason)
+      .def_property_readonly("message", &PyControlRun::message)
+      .def_property_readonly("history", &PyControlRun::history, "the step records so far")
+      .def_property_readonly("plan", &PyControlRun::plan)
+      .def_property_readonly("effort", &PyControlRun::effort, "P of base and template, % (MODEL.md §8)")
+      .def_property_readonly("estimated_tip", &PyControlRun::estimatedTip)
+      .def_property_readonly("tip", &PyControlRun::plantTip, "the plant's true tip")
+      .def_property_readonly("inputs", &PyControlRun::plantInputs)
+      .def_property_readonly("controller", &PyControlRun::controller)
+      .def_property_readonly("task", &PyControlRun::task);
+}
