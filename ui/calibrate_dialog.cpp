@@ -31,6 +31,11 @@ CalibrateDialog::CalibrateDialog(QWidget* parent)
   fit_edit_ = new QLineEdit("bevel,mu-scale");
   fit_edit_->setToolTip("bevel, mu-scale, mu:LAYER, alpha:LAYER");
   form->addRow("Fit", fit_edit_);
+  loss_edit_ = new QLineEdit("squared");
+  loss_edit_->setObjectName("calibrate_loss");
+  loss_edit_->setToolTip("squared (least squares), huber:S or cauchy:S with S in mm: measurements "
+                         "off by more than S count less, so that an outlier does not pull the fit");
+  form->addRow("Loss", loss_edit_);
   layout->addLayout(form);
   auto* buttons = new QHBoxLayout;
   run_button_ = new QPushButton("Fit");
@@ -82,15 +87,18 @@ bool CalibrateDialog::running() const { return job_->running(); }
 
 void CalibrateDialog::setDataFile(const QString& file) { data_edit_->setText(file); }
 void CalibrateDialog::setFitList(const QString& list) { fit_edit_->setText(list); }
+void CalibrateDialog::setLoss(const QString& loss) { loss_edit_->setText(loss); }
 QString CalibrateDialog::message() const { return status_->text(); }
 
 bool CalibrateDialog::start() {
   if (running()) return false;
   MeasurementSet measurements;
   std::vector<FitParameter> fit;
+  CalibrationLoss loss;
   try {
     measurements = loadMeasurements(data_edit_->text().toStdString(), phantom_.scene);
     fit = parseFitList(fit_edit_->text().toStdString(), phantom_.scene);
+    loss = parseCalibrationLoss(loss_edit_->text().trimmed().toStdString());
   } catch (const std::exception& e) {
     status_->setText(QString("cannot fit: ") + e.what());
     return false;
@@ -104,8 +112,9 @@ bool CalibrateDialog::start() {
   auto result = std::make_shared<std::optional<CalibrationReport>>();
   const Phantom phantom = phantom_;
   return job_->start(
-      [phantom, measurements, fit, result](const JobControl& control) {
+      [phantom, measurements, fit, loss, result](const JobControl& control) {
         CalibrationOptions options;
+        options.loss = loss;
         options.progress = [&control](int iteration, double rms) {
           control.progress(iteration, 0,
                            QString("iteration %1, residual RMS %2 mm").arg(iteration).arg(rms, 0, 'f', 4));

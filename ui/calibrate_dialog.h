@@ -32,6 +32,8 @@ class CalibrateDialog : public QDialog {
   void setPhantom(const Phantom& phantom) { phantom_ = phantom; }
   void setDataFile(const QString& file);
   void setFitList(const QString& list);
+  /// "squared", "huber:S" or "cauchy:S" (S in mm), as the command line's --loss.
+  void setLoss(const QString& loss);
   /// Starts the fit; false (with message()) if the inputs are invalid.
   bool start();
   void cancel();
@@ -51,6 +53,7 @@ class CalibrateDialog : public QDialog {
   Phantom phantom_;
   QLineEdit* data_edit_ = nullptr;
   QLineEdit* fit_edit_ = nullptr;
+  QLineEdit* loss_edit_ = nullptr;
   QPushButton *run_button_ = nullptr, *cancel_button_ = nullptr, *apply_button_ = nullptr;
   QProgressBar* progress_ = nullptr;
   QLabel* status_ = nullptr;

@@ -17,7 +17,7 @@ namespace needlelab::cli {
 namespace {
 
 struct CalibrateOptions {
-  std::string phantom, data, fit = "bevel,mu-scale", out, report, max_iterations;
+  std::string phantom, data, fit = "bevel,mu-scale", out, report, max_iterations, loss = "squared";
   bool quiet = false;
 };
 
@@ -35,6 +35,11 @@ int runCalibrateCommand(const CalibrateOptions& o, CommandContext& ctx) {
   CalibrationOptions options;
   if (!o.max_iterations.empty()) {
     options.max_iterations = integerOption("--max-iterations", o.max_iterations, 1);
+  }
+  try {
+    options.loss = parseCalibrationLoss(o.loss);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--loss: ") + e.what());
   }
   const MeasurementSet data = loadMeasurements(o.data, phantom.scene);
   options.progress = [&](int iteration, double rms) {
@@ -80,8 +85,8 @@ int runCalibrateCommand(const CalibrateOptions& o, CommandContext& ctx) {
 
 void defineCalibrate(CLI::App& app, CommandContext& ctx) {
   auto* sub = app.add_subcommand(
-      "calibrate", "Fit phantom parameters to measured straight insertions (bounded "
-                   "Levenberg–Marquardt).");
+      "calibrate", "Fit phantom parameters to measured straight insertions (Ceres Solver: "
+                   "bounded Levenberg–Marquardt, optionally a robust loss).");
   auto o = std::make_shared<CalibrateOptions>();
   addPhantomOption(*sub, o->phantom)->description("phantom to start from");
   sub->add_option("--data", o->data,
@@ -101,6 +106,12 @@ void defineCalibrate(CLI::App& app, CommandContext& ctx) {
                   "also write calibration.txt, calibration.json and the plot of measured against "
                   "simulated deflection (calibration.png, calibration.svg)")
       ->type_name("DIR");
+  sub->add_option("--loss", o->loss,
+                  "squared (least squares), huber:S or cauchy:S: a robust loss on each "
+                  "measurement, S in mm (residuals beyond S count less, so that an outlier does "
+                  "not pull the fit)")
+      ->type_name("LOSS")
+      ->default_str("squared");
   sub->add_option("--max-iterations", o->max_iterations, "Levenberg–Marquardt iterations")
       ->type_name("N")
       ->default_str("50");

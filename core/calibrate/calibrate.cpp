@@ -1,7 +1,7 @@
 #include "calibrate/calibrate.h"
 
-#include <Eigen/Cholesky>
-#include <Eigen/LU>
+#include <ceres/ceres.h>
+
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/numbers.h"
 #include "sim/needle_model.h"
 
 namespace needlelab {
@@ -22,6 +23,7 @@ namespace {
 constexpr double kLogScaleBound = 4.6;    // scales within e^±4.6 ≈ 1/100 … 100
 constexpr double kAlphaBound = 10.0;
 constexpr double kIdentifiabilityRatio = 1e-6;  // singular value ratio of the scaled Jacobian
+constexpr double kParameterTolerance = 1e-10;   // Ceres stops when a step changes θ by less (relative)
 
 using Kind = FitParameter::Kind;
 
@@ -180,101 +182,211 @@ Eigen::VectorXd calibrationResiduals(const Phantom& phantom, const MeasurementSe
   return residualVector(simulate(phantom, data), data, slope_weight_mm);
 }
 
-CalibrationReport calibrate(const Phantom& phantom, const MeasurementSet& data,
-                            const std::vector<FitParameter>& fit, const CalibrationOptions& opt) {
-  CalibrationReport rep;
-  const int n = static_cast<int>(fit.size());
-  Eigen::VectorXd lo(n), hi(n);
-  for (int i = 0; i < n; ++i) {
-    lo[i] = fit[i].lower;
-    hi[i] = fit[i].upper;
+CalibrationLoss parseCalibrationLoss(const std::string& text) {
+  CalibrationLoss loss;
+  if (text == "squared") return loss;
+  const std::size_t colon = text.find(':');
+  const std::string kind = text.substr(0, colon);
+  if ((kind != "huber" && kind != "cauchy") || colon == std::string::npos) {
+    throw std::invalid_argument("'" + text + "' is not squared, huber:S or cauchy:S (S in mm)");
   }
-  // Residuals at θ; false if a simulation failed there.
-  auto eval = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& r) {
-    ++rep.evaluations;
-    try {
-      r = residualVector(simulate(applyParameters(phantom, fit, theta), data), data, opt.slope_weight_mm);
-      return true;
-    } catch (const std::exception&) {
-      return false;
+  const std::optional<double> scale = parseDecimal(text.substr(colon + 1));
+  if (!scale || *scale <= 0.0) {
+    throw std::invalid_argument("'" + text + "': the scale S must be a number of mm above 0");
+  }
+  loss.kind = kind == "huber" ? CalibrationLoss::Kind::kHuber : CalibrationLoss::Kind::kCauchy;
+  loss.scale_mm = *scale;
+  return loss;
+}
+
+std::string calibrationLossName(const CalibrationLoss& loss) {
+  if (loss.kind == CalibrationLoss::Kind::kSquared) return "squared";
+  std::ostringstream s;
+  s << (loss.kind == CalibrationLoss::Kind::kHuber ? "huber:" : "cauchy:") << loss.scale_mm;
+  return s.str();
+}
+
+namespace {
+
+/// The whole data set simulated at θ, with the forward-difference Jacobian when asked: every
+/// measurement's residual block reads its rows from here, so that one Ceres evaluation of all
+/// blocks at one θ simulates the insertions once (n + 1 times with the Jacobian).
+class SharedSimulation {
+ public:
+  SharedSimulation(const Phantom& phantom, const MeasurementSet& data, const std::vector<FitParameter>& fit,
+                   const CalibrationOptions& opt, int& evaluations)
+      : phantom_(phantom), data_(data), fit_(fit), opt_(opt), evaluations_(evaluations) {}
+
+  /// Residuals (and J) at θ; nullptr if a simulation failed there.
+  const Eigen::VectorXd* residuals(const double* theta, Eigen::MatrixXd* jacobian) {
+    const Eigen::Map<const Eigen::VectorXd> t(theta, static_cast<Eigen::Index>(fit_.size()));
+    if (!has_theta_ || t != theta_) {
+      theta_ = t;
+      has_theta_ = true;
+      has_r_ = eval(theta_, r_);
+      has_j_ = false;
     }
-  };
-  // Forward-difference Jacobian, stepping inward at a bound.
-  auto jacobian = [&](const Eigen::VectorXd& theta, const Eigen::VectorXd& r, Eigen::MatrixXd& J) {
+    if (!has_r_) return nullptr;
+    if (jacobian) {
+      if (!has_j_) has_j_ = differentiate(theta_, r_, j_);
+      if (!has_j_) return nullptr;
+      *jacobian = j_;
+    }
+    return &r_;
+  }
+
+ private:
+  /// Forward differences, stepping inward at a bound (every trial is a valid scene).
+  bool differentiate(const Eigen::VectorXd& theta, const Eigen::VectorXd& r, Eigen::MatrixXd& J) {
+    const int n = static_cast<int>(fit_.size());
     J.resize(r.size(), n);
     for (int j = 0; j < n; ++j) {
-      double h = opt.fd_step * (1.0 + std::abs(theta[j]));
-      if (theta[j] + h > hi[j]) h = -h;
+      double h = opt_.fd_step * (1.0 + std::abs(theta[j]));
+      if (theta[j] + h > fit_[j].upper) h = -h;
       Eigen::VectorXd t = theta, rj;
       t[j] += h;
       if (!eval(t, rj)) return false;
       J.col(j) = (rj - r) / h;
     }
     return true;
-  };
+  }
 
-  const Eigen::VectorXd theta0 = initialTheta(phantom, fit);
-  Eigen::VectorXd theta = theta0.cwiseMax(lo).cwiseMin(hi), r;
-  const Simulated before = simulate(applyParameters(phantom, fit, theta), data);  // throws
-  r = residualVector(before, data, opt.slope_weight_mm);
-  double cost = 0.5 * r.squaredNorm();
-  double lambda = 1e-3;
-  Eigen::MatrixXd J;
-
-  // Levenberg–Marquardt: (JᵀJ + λ·diag(JᵀJ))·δ = −Jᵀr, projected onto the bounds.
-  rep.stop_reason = "iteration limit";
-  for (rep.iterations = 1; rep.iterations <= opt.max_iterations; ++rep.iterations) {
-    if (!jacobian(theta, r, J)) {
-      rep.stop_reason = "a simulation failed while differentiating";
-      break;
-    }
-    const Eigen::MatrixXd A = J.transpose() * J;
-    const Eigen::VectorXd g = J.transpose() * r;
-    bool accepted = false, done = false;
-    while (!accepted) {
-      Eigen::MatrixXd M = A;
-      M.diagonal() += lambda * A.diagonal().cwiseMax(1e-12);
-      const Eigen::VectorXd step = M.ldlt().solve(-g);
-      const Eigen::VectorXd trial = (theta + step).cwiseMax(lo).cwiseMin(hi);
-      Eigen::VectorXd rt;
-      if (eval(trial, rt) && 0.5 * rt.squaredNorm() < cost) {
-        const double new_cost = 0.5 * rt.squaredNorm();
-        done = cost - new_cost <= opt.tolerance * cost || (trial - theta).lpNorm<Eigen::Infinity>() < 1e-10;
-        theta = trial;
-        r = rt;
-        cost = new_cost;
-        lambda = std::max(lambda / 3.0, 1e-12);
-        accepted = true;
-      } else {
-        lambda *= 4.0;
-        if (lambda > 1e12) {
-          done = true;  // no step lowers the cost: a (constrained) minimum
-          break;
-        }
-      }
-    }
-    if (opt.progress && !opt.progress(rep.iterations, std::sqrt(r.squaredNorm() / r.size()))) {
-      rep.cancelled = true;
-      rep.stop_reason = "cancelled";
-      break;
-    }
-    if (done) {
-      rep.converged = true;
-      rep.stop_reason = "converged (relative decrease of the cost below " +
-                        [&] {
-                          std::ostringstream s;
-                          s << opt.tolerance;
-                          return s.str();
-                        }() + ")";
-      break;
+  bool eval(const Eigen::VectorXd& theta, Eigen::VectorXd& r) {
+    ++evaluations_;
+    try {
+      r = residualVector(simulate(applyParameters(phantom_, fit_, theta), data_), data_, opt_.slope_weight_mm);
+      return r.allFinite();
+    } catch (const std::exception&) {
+      return false;
     }
   }
-  rep.iterations = std::min(rep.iterations, opt.max_iterations);
 
-  // Uncertainty: Cov ≈ σ²(JᵀJ)⁻¹ at the solution, σ² = ‖r‖²/(m − n).
-  if (!rep.cancelled) jacobian(theta, r, J);
-  const int m = static_cast<int>(r.size());
-  const double sigma2 = m > n ? r.squaredNorm() / (m - n) : std::numeric_limits<double>::quiet_NaN();
+  const Phantom& phantom_;
+  const MeasurementSet& data_;
+  const std::vector<FitParameter>& fit_;
+  const CalibrationOptions& opt_;
+  int& evaluations_;
+  Eigen::VectorXd theta_, r_;
+  Eigen::MatrixXd j_;
+  bool has_theta_ = false, has_r_ = false, has_j_ = false;
+};
+
+/// One measurement's residuals (its deflection, and its weighted slope when measured): rows
+/// [first, first + count) of the data set's residual vector.
+class MeasurementCost final : public ceres::CostFunction {
+ public:
+  MeasurementCost(SharedSimulation& sim, int first, int count, int parameters) : sim_(sim), first_(first) {
+    set_num_residuals(count);
+    mutable_parameter_block_sizes()->push_back(parameters);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const bool want_j = jacobians != nullptr && jacobians[0] != nullptr;
+    Eigen::MatrixXd J;
+    const Eigen::VectorXd* r = sim_.residuals(parameters[0], want_j ? &J : nullptr);
+    if (!r) return false;
+    const int m = num_residuals();
+    for (int k = 0; k < m; ++k) residuals[k] = (*r)[first_ + k];
+    if (want_j) {
+      const auto n = static_cast<int>(J.cols());
+      for (int k = 0; k < m; ++k) {
+        for (int j = 0; j < n; ++j) jacobians[0][k * n + j] = J(first_ + k, j);  // row-major
+      }
+    }
+    return true;
+  }
+
+ private:
+  SharedSimulation& sim_;
+  int first_;
+};
+
+ceres::LossFunction* makeLoss(const CalibrationLoss& loss) {
+  switch (loss.kind) {
+    case CalibrationLoss::Kind::kSquared: return nullptr;
+    case CalibrationLoss::Kind::kHuber: return new ceres::HuberLoss(loss.scale_mm);
+    case CalibrationLoss::Kind::kCauchy: return new ceres::CauchyLoss(loss.scale_mm);
+  }
+  return nullptr;
+}
+
+/// The options' progress callback after every Ceres iteration (not the initial point).
+class ProgressCallback final : public ceres::IterationCallback {
+ public:
+  ProgressCallback(const CalibrationOptions& opt, int residuals, bool& cancelled)
+      : opt_(opt), residuals_(residuals), cancelled_(cancelled) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    if (it.iteration == 0 || !opt_.progress) return ceres::SOLVER_CONTINUE;
+    if (!opt_.progress(it.iteration, std::sqrt(2.0 * it.cost / residuals_))) {
+      cancelled_ = true;
+      return ceres::SOLVER_ABORT;
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const CalibrationOptions& opt_;
+  int residuals_;
+  bool& cancelled_;
+};
+
+}  // namespace
+
+CalibrationReport calibrate(const Phantom& phantom, const MeasurementSet& data,
+                            const std::vector<FitParameter>& fit, const CalibrationOptions& opt) {
+  CalibrationReport rep;
+  rep.loss = calibrationLossName(opt.loss);
+  const int n = static_cast<int>(fit.size());
+  Eigen::VectorXd lo(n), hi(n);
+  for (int i = 0; i < n; ++i) {
+    lo[i] = fit[i].lower;
+    hi[i] = fit[i].upper;
+  }
+  const Eigen::VectorXd theta0 = initialTheta(phantom, fit);
+  Eigen::VectorXd theta = theta0.cwiseMax(lo).cwiseMin(hi);
+  const Simulated before = simulate(applyParameters(phantom, fit, theta), data);  // throws
+  ++rep.evaluations;
+
+  // One residual block per measurement, so that a robust loss acts on each one.
+  SharedSimulation sim(phantom, data, fit, opt, rep.evaluations);
+  ceres::Problem problem;  // owns the cost, loss and manifold objects
+  int m = 0;
+  for (const Measurement& p : data.points) {
+    const int count = p.has_slope ? 2 : 1;
+    problem.AddResidualBlock(new MeasurementCost(sim, m, count, n), makeLoss(opt.loss), theta.data());
+    m += count;
+  }
+  for (int i = 0; i < n; ++i) {
+    problem.SetParameterLowerBound(theta.data(), i, lo[i]);
+    problem.SetParameterUpperBound(theta.data(), i, hi[i]);
+  }
+  ceres::Solver::Options so;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = opt.max_iterations;
+  so.function_tolerance = opt.tolerance;
+  so.parameter_tolerance = kParameterTolerance;
+  so.num_threads = 1;  // the blocks share one simulation
+  so.logging_type = ceres::SILENT;
+  ProgressCallback progress(opt, m, rep.cancelled);
+  so.callbacks.push_back(&progress);
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  rep.iterations = std::clamp(static_cast<int>(summary.iterations.size()) - 1, 0, opt.max_iterations);
+  if (rep.cancelled) {
+    rep.stop_reason = "cancelled";
+  } else if (summary.termination_type == ceres::CONVERGENCE) {
+    rep.converged = true;
+    rep.stop_reason = "converged (Ceres: " + summary.message + ")";
+  } else if (summary.termination_type == ceres::NO_CONVERGENCE) {
+    rep.stop_reason = "iteration limit";
+  } else {
+    rep.stop_reason = "the solver failed (Ceres: " + summary.message + ")";
+  }
+
+  // Identifiability, from the scaled Jacobian at the solution.
+  Eigen::MatrixXd J;
+  if (!sim.residuals(theta.data(), &J)) J = Eigen::MatrixXd::Zero(m, n);
   Eigen::VectorXd col_norm = J.colwise().norm().transpose();
   Eigen::MatrixXd Js = J;
   for (int j = 0; j < n; ++j) Js.col(j) /= std::max(col_norm[j], 1e-300);
@@ -291,20 +403,30 @@ CalibrationReport calibrate(const Phantom& phantom, const MeasurementSet& data,
       }
     }
   }
-  // Covariance of the identifiable parameters (the others have none).
+  // Uncertainty: Cov = σ²·(JᵀJ)⁻¹ at the solution (ceres::Covariance; with a robust loss, of
+  // the loss-weighted Jacobian), σ² = 2·cost/(m − n), over the identifiable parameters (the
+  // others are held constant and have none).
+  const double sigma2 = m > n ? 2.0 * summary.final_cost / (m - n) : std::numeric_limits<double>::quiet_NaN();
   Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
-  std::vector<int> ids;
+  std::vector<int> fixed;
   for (int j = 0; j < n; ++j) {
-    if (identifiable[j]) ids.push_back(j);
+    if (!identifiable[j]) fixed.push_back(j);
   }
-  if (!ids.empty()) {
-    Eigen::MatrixXd Ji(J.rows(), static_cast<Eigen::Index>(ids.size()));
-    for (std::size_t k = 0; k < ids.size(); ++k) Ji.col(k) = J.col(ids[k]);
-    const Eigen::FullPivLU<Eigen::MatrixXd> lu(Ji.transpose() * Ji);
-    if (lu.isInvertible()) {
-      const Eigen::MatrixXd ci = sigma2 * lu.inverse();
-      for (std::size_t a = 0; a < ids.size(); ++a) {
-        for (std::size_t b = 0; b < ids.size(); ++b) cov(ids[a], ids[b]) = ci(a, b);
+  if (static_cast<int>(fixed.size()) < n && std::isfinite(sigma2)) {
+    if (!fixed.empty()) problem.SetManifold(theta.data(), new ceres::SubsetManifold(n, fixed));
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;  // a direction the data do not constrain is dropped, not inverted
+    co.num_threads = 1;
+    ceres::Covariance covariance(co);
+    const std::vector<std::pair<const double*, const double*>> blocks = {{theta.data(), theta.data()}};
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(n, n);
+    if (covariance.Compute(blocks, &problem) &&
+        covariance.GetCovarianceBlock(theta.data(), theta.data(), c.data())) {
+      for (int a = 0; a < n; ++a) {
+        for (int b = 0; b < n; ++b) {
+          if (identifiable[a] && identifiable[b]) cov(a, b) = sigma2 * c(a, b);
+        }
       }
     }
   }

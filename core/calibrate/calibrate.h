@@ -24,8 +24,25 @@ struct FitParameter {
 /// bad item (unknown kind, unknown layer, duplicate).
 [[nodiscard]] std::vector<FitParameter> parseFitList(const std::string& list, const Scene& scene);
 
+/// How residuals count (Ceres' loss functions on each measurement's residuals): squared (plain
+/// least squares), Huber (quadratic within S mm, linear beyond) or Cauchy (log beyond S mm),
+/// so that a gross outlier in measured data does not pull the fit.
+struct CalibrationLoss {
+  enum class Kind { kSquared, kHuber, kCauchy };
+  Kind kind = Kind::kSquared;
+  double scale_mm = 0.0;  ///< S, for Huber and Cauchy.
+
+  bool operator==(const CalibrationLoss&) const = default;
+};
+
+/// Parses "squared", "huber:S" or "cauchy:S" (S > 0, mm); throws std::invalid_argument.
+[[nodiscard]] CalibrationLoss parseCalibrationLoss(const std::string& text);
+/// The text parseCalibrationLoss reads ("huber:0.2").
+[[nodiscard]] std::string calibrationLossName(const CalibrationLoss& loss);
+
 struct CalibrationOptions {
   int max_iterations = 50;
+  CalibrationLoss loss;
   double slope_weight_mm = 10.0;  ///< A slope residual counts as weight × Δslope mm.
   double fd_step = 1e-4;          ///< Finite-difference step in θ (relative to 1 + |θ|).
   double tolerance = 1e-10;       ///< Stop when the cost falls by less than this fraction.
@@ -38,7 +55,7 @@ struct ParameterEstimate {
   std::string unit;          ///< "mm", "× nominal", "1".
   double initial = 0.0;      ///< In natural units (offset mm, scale factor, α).
   double value = 0.0;
-  double std_error = 0.0;    ///< Approximate, from the Jacobian at the solution.
+  double std_error = 0.0;    ///< Approximate: σ²·(JᵀJ)⁻¹ at the solution (ceres::Covariance).
   bool identifiable = true;
 };
 
@@ -55,6 +72,7 @@ struct CalibrationReport {
   bool converged = false;
   bool cancelled = false;
   std::string stop_reason;
+  std::string loss = "squared";   ///< calibrationLossName of the options' loss.
   int iterations = 0;
   int evaluations = 0;            ///< Simulated data sets (each: every insertion once).
   double rms_before_mm = 0.0, max_before_mm = 0.0;
@@ -65,8 +83,9 @@ struct CalibrationReport {
   Phantom calibrated;
 };
 
-/// Fits the parameters by Levenberg–Marquardt on residuals of whole simulated straight
-/// insertions (Jacobian by forward differences), within bounds. The phantom's other
+/// Fits the parameters with Ceres Solver (Levenberg–Marquardt, bounds, the loss of the options)
+/// on residuals of whole simulated straight insertions, the Jacobian by forward differences
+/// (stepping inward at a bound); standard errors from ceres::Covariance. The phantom's other
 /// parameters stay as they are. Throws std::runtime_error if the initial simulation fails.
 [[nodiscard]] CalibrationReport calibrate(const Phantom& phantom, const MeasurementSet& data,
                                           const std::vector<FitParameter>& fit,

@@ -11,7 +11,7 @@ std::string calibrationReportText(const CalibrationReport& r) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(4);
   s << "Calibration: " << r.stop_reason << " after " << r.iterations << " iterations ("
-    << r.evaluations << " simulated data sets)\n";
+    << r.evaluations << " simulated data sets; loss " << r.loss << ")\n";
   s << "deflection residual RMS " << r.rms_before_mm << " mm -> " << r.rms_after_mm
     << " mm; max " << r.max_before_mm << " mm -> " << r.max_after_mm << " mm\n\n";
   s << "parameter        initial        fitted      std.error  unit\n";
@@ -36,6 +36,7 @@ nlohmann::json calibrationReportJson(const CalibrationReport& r) {
   j["converged"] = r.converged;
   j["cancelled"] = r.cancelled;
   j["stop_reason"] = r.stop_reason;
+  j["loss"] = r.loss;
   j["iterations"] = r.iterations;
   j["evaluations"] = r.evaluations;
   j["residual_rms_before_mm"] = r.rms_before_mm;

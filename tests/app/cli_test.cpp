@@ -132,13 +132,14 @@ TEST(Cli, CalibrateWritesPhantomReportAndPlot) {
   const auto dir = std::filesystem::temp_directory_path() / "needlelab_cli_calibrate";
   std::filesystem::remove_all(dir);
   const std::string data = std::string(NEEDLELAB_PHANTOM_DIR) + "/measurements/paper_deflection.csv";
-  const CliRun r = exe("calibrate --quiet --data " + data + " --fit bevel,mu-scale --out " +
+  const CliRun r = exe("calibrate --quiet --data " + data + " --fit bevel,mu-scale --loss huber:0.5 --out " +
                        (dir / "cal.json").string() + " --report " + (dir / "report").string());
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(r.out.find("NOT IDENTIFIABLE"), std::string::npos) << r.out;
   std::ifstream report(dir / "report" / "calibration.json");
   const auto j = nlohmann::json::parse(report);
   EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_EQ(j["loss"], "huber:0.5");
   EXPECT_LT(j["residual_rms_after_mm"].get<double>(), j["residual_rms_before_mm"].get<double>());
   EXPECT_EQ(j["parameters"].size(), 2u);
   EXPECT_EQ(j["residuals"].size(), 10u);
@@ -167,6 +168,12 @@ TEST(Cli, CalibrateRejectsBadMeasurements) {
   EXPECT_EQ(bad_fit.status, cli::kExitUsage);
   EXPECT_NE(bad_fit.err.find("--fit: "), std::string::npos) << bad_fit.err;
   EXPECT_NE(bad_fit.err.find("no layer named 'liver'"), std::string::npos) << bad_fit.err;
+  EXPECT_FALSE(std::filesystem::exists("/tmp/never.json"));
+  const CliRun bad_loss = cli({"calibrate", "--data", good, "--out", "/tmp/never.json", "--loss", "huber:-2"});
+  EXPECT_EQ(bad_loss.status, cli::kExitUsage);
+  EXPECT_NE(bad_loss.err.find("--loss: 'huber:-2': the scale S must be a number of mm above 0"),
+            std::string::npos)
+      << bad_loss.err;
   EXPECT_FALSE(std::filesystem::exists("/tmp/never.json"));
   std::filesystem::remove(file);
 }

@@ -354,6 +354,19 @@ TEST_F(MainWindowTest, CalibrateDialogFitsAndAppliesWithUndo) {
   d->setDataFile("/nonexistent.csv");
   EXPECT_FALSE(d->start());
   EXPECT_TRUE(d->message().contains("/nonexistent.csv")) << d->message().toStdString();
+  // The loss, typed in its field as on the command line: a bad one is refused by name, a
+  // robust one is the fit's.
+  d->setDataFile(NEEDLELAB_PHANTOM_DIR "/measurements/paper_deflection.csv");
+  auto* loss = d->findChild<QLineEdit*>("calibrate_loss");
+  ASSERT_NE(loss, nullptr);
+  loss->setText("huber:-1");
+  EXPECT_FALSE(d->start());
+  EXPECT_TRUE(d->message().contains("huber:-1")) << d->message().toStdString();
+  loss->setText("cauchy:0.5");
+  ASSERT_TRUE(d->start()) << d->message().toStdString();
+  ASSERT_TRUE(waitFor([&] { return !d->running(); }, 60000));
+  ASSERT_TRUE(d->report().has_value()) << d->message().toStdString();
+  EXPECT_EQ(d->report()->loss, "cauchy:0.5");
 }
 
 TEST_F(MainWindowTest, TheStudyRunsInTheBackgroundAndFillsTheTable) {

@@ -65,6 +65,52 @@ TEST(Calibrate, NoisyDataRecoverWithinTheReportedUncertainty) {
   EXPECT_NEAR(r.rms_after_mm, 0.02, 0.015);  // about the noise level
 }
 
+TEST(Calibrate, ARobustLossIsNotPulledByAGrossOutlier) {
+  MeasurementSet data = synthetic(withTruth(-0.45, 1.6), kDepths, 0.02, 7);
+  data.points[7].y_mm += 3.0;  // one gross outlier, 3 mm off, at 55 mm
+  const auto fit = parseFitList("bevel,mu-scale", prostate().scene);
+  auto within2 = [](const CalibrationReport& r) {
+    return std::abs(r.parameters[0].value + 0.45) <= 0.02 * 0.45 &&
+           std::abs(r.parameters[1].value - 1.6) <= 0.02 * 1.6;
+  };
+  const CalibrationReport plain = calibrate(prostate(), data, fit);
+  ASSERT_TRUE(plain.converged) << plain.stop_reason;
+  EXPECT_FALSE(within2(plain)) << plain.parameters[0].value << ", " << plain.parameters[1].value;
+  // The criterion: Huber with S = 0.2 mm recovers both within 2 %. Cauchy (which
+  // discounts large residuals harder, and the noise with them) within 3 standard errors.
+  for (const char* loss : {"huber:0.2", "cauchy:0.2"}) {
+    CalibrationOptions o;
+    o.loss = parseCalibrationLoss(loss);
+    const CalibrationReport robust = calibrate(prostate(), data, fit, o);
+    ASSERT_TRUE(robust.converged) << loss << ": " << robust.stop_reason;
+    const std::string got = std::string(loss) + ": " + std::to_string(robust.parameters[0].value) + ", " +
+                            std::to_string(robust.parameters[1].value) + " (plain " +
+                            std::to_string(plain.parameters[0].value) + ", " +
+                            std::to_string(plain.parameters[1].value) + ")";
+    if (std::string(loss) == "huber:0.2") {
+      EXPECT_TRUE(within2(robust)) << got;
+    }
+    EXPECT_NEAR(robust.parameters[0].value, -0.45, 3.0 * robust.parameters[0].std_error) << got;
+    EXPECT_NEAR(robust.parameters[1].value, 1.6, 3.0 * robust.parameters[1].std_error) << got;
+    EXPECT_LT(std::abs(robust.parameters[1].value - 1.6), 0.5 * std::abs(plain.parameters[1].value - 1.6)) << got;
+    EXPECT_EQ(robust.loss, loss);
+    EXPECT_GT(robust.parameters[1].std_error, 0.0);
+    // The outlier's residual stays: the fit does not bend to it.
+    EXPECT_GT(std::abs(robust.rows[7].simulated_after_mm - robust.rows[7].measured_mm), 2.9) << got;
+  }
+}
+
+TEST(Calibrate, LossNamesRoundTripAndBadOnesAreRefused) {
+  for (const char* name : {"squared", "huber:0.2", "cauchy:1.5"}) {
+    EXPECT_EQ(calibrationLossName(parseCalibrationLoss(name)), name);
+  }
+  EXPECT_EQ(parseCalibrationLoss("huber:0.2").kind, CalibrationLoss::Kind::kHuber);
+  EXPECT_DOUBLE_EQ(parseCalibrationLoss("cauchy:1.5").scale_mm, 1.5);
+  for (const char* bad : {"", "huber", "huber:", "huber:0", "huber:-1", "huber:abc", "cauchy:nan", "l1:1", "squared:1"}) {
+    EXPECT_THROW((void)parseCalibrationLoss(bad), std::invalid_argument) << bad;
+  }
+}
+
 TEST(Calibrate, ReportsAParameterTheDataCannotSee) {
   // Insertions that stop before the prostate say nothing about its modulus.
   const MeasurementSet data = synthetic(prostate(), {5, 8, 11, 14, 17}, 0.0, 1);
