@@ -20,7 +20,7 @@ if(NEEDLELAB_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Charts Svg Concurrent Test)
 endif()
 find_package(CLI11 REQUIRED)
-find_package(Ceres 2.0 REQUIRED)
+find_package(Ceres 2.1 REQUIRED)  # SubsetManifold
 if(NEEDLELAB_BUILD_PYTHON)
   find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 2.6 CONFIG REQUIRED)

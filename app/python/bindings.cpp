@@ -3,17 +3,23 @@
 // (needlelab/__init__.py) adds study(), which runs the CLI's study command in process.
 //
 // The GIL is released around every solve, control step and command, so that Python threads
-// can run several at once (the core's objects are the caller's; nothing is shared).
+// can run several at once: a Model is immutable once made; a ControlRun serialises the calls
+// of several threads on it with its own mutex.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <dlfcn.h>
+
 #include <cmath>
+#include <filesystem>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "cli.h"
@@ -210,6 +216,7 @@ class PyControlRun {
   PyControlRun(py::object model, const py::object& target, const std::string& task,
                const std::string& controller, const py::dict& settings)
       : model_ref_(std::move(model)) {
+    if (!py::isinstance<Model>(model_ref_)) throw py::type_error("ControlRun: model must be a needlelab.Model");
     const Model& m = model_ref_.cast<const Model&>();
     Target t;
     if (py::isinstance<py::int_>(target)) {
@@ -241,55 +248,93 @@ class PyControlRun {
   }
 
   py::dict step() {
-    const StepRecord* r = nullptr;
+    StepRecord r;
     {
       py::gil_scoped_release release;
-      r = &run_->step();
+      const std::lock_guard lock(mutex_);
+      r = run_->step();
     }
-    return stepDict(*r);
+    return stepDict(r);
   }
 
   std::string runToEnd() {
     StopReason why{};
     {
       py::gil_scoped_release release;
+      const std::lock_guard lock(mutex_);
       why = run_->runToEnd();
     }
     return stopReasonName(why);
   }
 
-  void reset() { run_->reset(); }
-  [[nodiscard]] bool finished() const { return run_->finished(); }
-  [[nodiscard]] std::string stopReason() const { return stopReasonName(run_->stopReason()); }
-  [[nodiscard]] const std::string& message() const { return run_->message(); }
+  void reset() {
+    locked([this] { run_->reset(); });
+  }
+  [[nodiscard]] bool finished() { return locked([this] { return run_->finished(); }); }
+  [[nodiscard]] std::string stopReason() {
+    return locked([this] { return std::string(stopReasonName(run_->stopReason())); });
+  }
+  [[nodiscard]] std::string message() { return locked([this] { return run_->message(); }); }
 
-  [[nodiscard]] py::list history() const {
-    py::list out;
-    for (const StepRecord& s : run_->history()) out.append(stepDict(s));
-    return out;
+  [[nodiscard]] py::list history() {
+    return locked([this] {
+      py::list out;
+      for (const StepRecord& s : run_->history()) out.append(stepDict(s));
+      return out;
+    });
   }
 
-  [[nodiscard]] py::dict plan() const {
-    const TargetPlan& p = run_->plan();
-    return py::dict("target"_a = targetDict(p.target), "y_entry_mm"_a = p.y_entry_mm,
-                    "deflection_mm"_a = p.deflection_mm, "goal"_a = tipDict(p.goal));
+  [[nodiscard]] py::dict plan() {
+    return locked([this] {
+      const TargetPlan& p = run_->plan();
+      return py::dict("target"_a = targetDict(p.target), "y_entry_mm"_a = p.y_entry_mm,
+                      "deflection_mm"_a = p.deflection_mm, "goal"_a = tipDict(p.goal));
+    });
   }
 
-  [[nodiscard]] py::dict effort() const {
-    const Effort e = run_->effort();
-    return py::dict("p_base"_a = e.p_base, "p_template"_a = e.p_template);
+  [[nodiscard]] py::dict effort() {
+    return locked([this] {
+      const Effort e = run_->effort();
+      return py::dict("p_base"_a = e.p_base, "p_template"_a = e.p_template);
+    });
   }
 
-  [[nodiscard]] py::dict estimatedTip() const { return tipDict(run_->estimatedTip()); }
-  [[nodiscard]] py::dict plantTip() const { return tipDict(run_->plant().model().tip(run_->plantState())); }
-  [[nodiscard]] py::dict plantInputs() const { return inputsDict(run_->plantState().inputs); }
-  [[nodiscard]] std::string controller() const { return controllerName(run_->settings()); }
-  [[nodiscard]] std::string task() const { return taskName(run_->task()); }
+  [[nodiscard]] py::dict estimatedTip() { return locked([this] { return tipDict(run_->estimatedTip()); }); }
+  [[nodiscard]] py::dict plantTip() {
+    return locked([this] { return tipDict(run_->plant().model().tip(run_->plantState())); });
+  }
+  [[nodiscard]] py::dict plantInputs() { return locked([this] { return inputsDict(run_->plantState().inputs); }); }
+  [[nodiscard]] std::string controller() { return locked([this] { return controllerName(run_->settings()); }); }
+  [[nodiscard]] std::string task() { return locked([this] { return std::string(taskName(run_->task())); }); }
 
  private:
+  /// f() under the run's mutex, taken without the GIL (a step in another thread holds the
+  /// mutex without the GIL), then with the GIL again to build Python objects.
+  template <class F>
+  std::invoke_result_t<F> locked(F f) {
+    py::gil_scoped_release release;
+    const std::lock_guard lock(mutex_);
+    py::gil_scoped_acquire acquire;
+    return f();
+  }
+
   py::object model_ref_;
   std::unique_ptr<ControlRun> run_;
+  std::mutex mutex_;
 };
+
+/// Points the bundled data at this module's own install: <prefix>/<python dir>/needlelab/
+/// beside <prefix>/share/needlelab; a module in a build tree uses the source tree's (never
+/// the running interpreter's prefix, which may hold another installed NeedleLab).
+void findDataDirectory() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<const void*>(&findDataDirectory), &info) != 0 && info.dli_fname) {
+    const std::filesystem::path installed =
+        (std::filesystem::path(info.dli_fname).parent_path() / NEEDLELAB_DATA_DIR_FROM_PYTHON).lexically_normal();
+    if (cli::setDataDirectory(installed.string())) return;
+  }
+  (void)cli::setDataDirectory(NEEDLELAB_SOURCE_DATA_DIR);
+}
 
 /// The command line in process: (status, stdout, stderr).
 py::tuple runCli(const std::vector<std::string>& args) {
@@ -311,15 +356,19 @@ PYBIND11_MODULE(_needlelab, m) {
   using namespace needlelab::python;
   m.doc() = "NeedleLab's compiled core (use the needlelab package)";
   m.attr("__version__") = needlelabVersion();
+  findDataDirectory();
 
   static py::exception<std::runtime_error> error(m, "NeedleLabError", PyExc_ValueError);
-  py::register_exception_translator([](std::exception_ptr p) {
+  // Local: other extension modules' exceptions stay theirs.
+  py::register_local_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const py::error_already_set&) {
       throw;
     } catch (const py::builtin_exception&) {
       throw;
+    } catch (const std::bad_alloc&) {
+      throw;  // pybind11's MemoryError
     } catch (const PhantomError& e) {
       error((std::string("invalid phantom: ") + e.what()).c_str());  // as the CLI says it
     } catch (const std::exception& e) {
@@ -368,7 +417,6 @@ PYBIND11_MODULE(_needlelab, m) {
   m.def("save_phantom", [](const Phantom& p, const std::string& path) { savePhantom(p, path); },
         "phantom"_a, "path"_a, "Writes a phantom file atomically (a failed save leaves the old file)");
   m.def("default_phantom", &cli::defaultPhantom, "The bundled prostate phantom's path");
-  m.def("_set_data_directory", &cli::setDataDirectory, "dir"_a);
   m.def("_run_cli", &runCli, "args"_a, "The command line in process: (status, stdout, stderr)");
 
   py::class_<SolveResult>(m, "SolveResult", "The outcome of Model.insert / Model.solve")
@@ -396,7 +444,8 @@ PYBIND11_MODULE(_needlelab, m) {
 
   py::class_<Model>(m, "Model", "A phantom's needle-in-tissue model")
       .def(py::init<Phantom>(), "phantom"_a)
-      .def_property_readonly("phantom", &Model::phantom)
+      .def_property_readonly("phantom", &Model::phantom, py::return_value_policy::copy,
+                             "a copy of the model's phantom (the model does not change)")
       .def("insert", &Model::insert, "depth_mm"_a, "y_entry_mm"_a = 0.0,
            "Straight insertion from the skin to depth_mm, base and template at y_entry_mm")
       .def("solve", &Model::solve, "depth_mm"_a, "base_y_mm"_a, "template_y_mm"_a, "y_entry_mm"_a = 0.0,

@@ -4,6 +4,7 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <iomanip>
 #include <map>
@@ -201,9 +202,10 @@ CalibrationLoss parseCalibrationLoss(const std::string& text) {
 
 std::string calibrationLossName(const CalibrationLoss& loss) {
   if (loss.kind == CalibrationLoss::Kind::kSquared) return "squared";
-  std::ostringstream s;
-  s << (loss.kind == CalibrationLoss::Kind::kHuber ? "huber:" : "cauchy:") << loss.scale_mm;
-  return s.str();
+  // The shortest text that reads back as the same double ("0.2", "0.1234567").
+  char digits[32];
+  const auto end = std::to_chars(digits, digits + sizeof digits, loss.scale_mm).ptr;
+  return (loss.kind == CalibrationLoss::Kind::kHuber ? "huber:" : "cauchy:") + std::string(digits, end);
 }
 
 namespace {
@@ -310,23 +312,29 @@ ceres::LossFunction* makeLoss(const CalibrationLoss& loss) {
   return nullptr;
 }
 
-/// The options' progress callback after every Ceres iteration (not the initial point).
+/// The options' progress callback after every Ceres iteration (not the initial point), with
+/// the RMS of the plain residuals at the accepted θ (not of the loss, which a robust loss
+/// makes smaller). A cancel ends the solve keeping the best θ so far.
 class ProgressCallback final : public ceres::IterationCallback {
  public:
-  ProgressCallback(const CalibrationOptions& opt, int residuals, bool& cancelled)
-      : opt_(opt), residuals_(residuals), cancelled_(cancelled) {}
+  ProgressCallback(const CalibrationOptions& opt, SharedSimulation& sim, const double* theta, bool& cancelled)
+      : opt_(opt), sim_(sim), theta_(theta), cancelled_(cancelled) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
     if (it.iteration == 0 || !opt_.progress) return ceres::SOLVER_CONTINUE;
-    if (!opt_.progress(it.iteration, std::sqrt(2.0 * it.cost / residuals_))) {
+    const Eigen::VectorXd* r = sim_.residuals(theta_, nullptr);
+    const double rms = r ? std::sqrt(r->squaredNorm() / static_cast<double>(r->size()))
+                         : std::numeric_limits<double>::quiet_NaN();
+    if (!opt_.progress(it.iteration, rms)) {
       cancelled_ = true;
-      return ceres::SOLVER_ABORT;
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;  // the parameters keep the accepted θ
     }
     return ceres::SOLVER_CONTINUE;
   }
 
  private:
   const CalibrationOptions& opt_;
-  int residuals_;
+  SharedSimulation& sim_;
+  const double* theta_;
   bool& cancelled_;
 };
 
@@ -368,8 +376,9 @@ CalibrationReport calibrate(const Phantom& phantom, const MeasurementSet& data,
   so.parameter_tolerance = kParameterTolerance;
   so.num_threads = 1;  // the blocks share one simulation
   so.logging_type = ceres::SILENT;
-  ProgressCallback progress(opt, m, rep.cancelled);
+  ProgressCallback progress(opt, sim, theta.data(), rep.cancelled);
   so.callbacks.push_back(&progress);
+  so.update_state_every_iteration = true;  // θ is the accepted point when the callback runs
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   rep.iterations = std::clamp(static_cast<int>(summary.iterations.size()) - 1, 0, opt.max_iterations);
@@ -403,16 +412,18 @@ CalibrationReport calibrate(const Phantom& phantom, const MeasurementSet& data,
       }
     }
   }
-  // Uncertainty: Cov = σ²·(JᵀJ)⁻¹ at the solution (ceres::Covariance; with a robust loss, of
-  // the loss-weighted Jacobian), σ² = 2·cost/(m − n), over the identifiable parameters (the
-  // others are held constant and have none).
-  const double sigma2 = m > n ? 2.0 * summary.final_cost / (m - n) : std::numeric_limits<double>::quiet_NaN();
-  Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
+  // Uncertainty: Cov = σ²·(JᵀJ)⁻¹ at the solution (ceres::Covariance) over the identifiable
+  // parameters (the others are held constant and have none), σ² = 2·cost/(m − n_estimated).
+  // With a robust loss it is approximate: Ceres corrects J by the loss, and the cost is ½Σρ.
   std::vector<int> fixed;
   for (int j = 0; j < n; ++j) {
     if (!identifiable[j]) fixed.push_back(j);
   }
-  if (static_cast<int>(fixed.size()) < n && std::isfinite(sigma2)) {
+  const int estimated = n - static_cast<int>(fixed.size());
+  const double sigma2 = m > estimated ? 2.0 * summary.final_cost / (m - estimated)
+                                      : std::numeric_limits<double>::quiet_NaN();
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
+  if (estimated > 0 && std::isfinite(sigma2)) {
     if (!fixed.empty()) problem.SetManifold(theta.data(), new ceres::SubsetManifold(n, fixed));
     ceres::Covariance::Options co;
     co.algorithm_type = ceres::DENSE_SVD;

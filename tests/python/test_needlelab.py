@@ -171,6 +171,45 @@ def test_a_phantom_round_trips_and_its_targets_are_validated(tmp_path):
     assert len(p.targets) == 13  # refused assignments change nothing
 
 
+def test_a_reused_out_directory_returns_only_this_studys_rows(tmp_path):
+    needlelab.study(PHANTOM, out=tmp_path, targets=[9], tasks=["point"], controllers=["data"], samples=2, runs="none")
+    s = needlelab.study(PHANTOM, out=tmp_path, targets=[1], tasks=["path"], controllers=["data"])
+    assert s.samples == [] and [r["target"] for r in s.summary] == [1]
+
+
+def test_the_module_uses_the_source_trees_phantoms_in_a_build_tree():
+    assert needlelab.default_phantom() == PHANTOM
+
+
+def test_a_control_run_is_safe_to_use_from_two_threads(model):
+    run = needlelab.ControlRun(model, 9, task="point", controller="data")
+    stop = threading.Event()
+    seen = []
+    def reader():
+        while not stop.is_set():
+            seen.append(len(run.history))
+            run.effort
+    t = threading.Thread(target=reader)
+    t.start()
+    try:
+        assert run.run_to_end() == "goal"
+        for _ in range(3):
+            run.reset()
+            run.step()
+    finally:
+        stop.set()
+        t.join()
+    assert len(run.history) == 1 and seen
+
+
+def test_a_study_of_an_edited_phantom_object():
+    p = needlelab.load_phantom(PHANTOM)
+    p.targets = [{"id": 5, "name": "edited", "depth_mm": 50.0, "y_mm": -2.0}]
+    s = needlelab.study(p, controllers=["data"], tasks=["point"])
+    assert [(r["target"], r["depth_mm"], r["controller"]) for r in s.summary] == [(5, 50.0, "data")]
+    assert s.out is None  # no directory was asked for: the files went with the scratch one
+
+
 def test_bad_input_raises_with_the_cli_message(model, tmp_path):
     bad = tmp_path / "bad.json"
     text = (SOURCE / "phantoms" / "prostate.json").read_text()
@@ -202,7 +241,13 @@ def test_bad_input_raises_with_the_cli_message(model, tmp_path):
         needlelab.ControlRun(model, 1, task="circle")
     with pytest.raises(ValueError, match="not in phantom"):
         needlelab.ControlRun(model, 99)
+    with pytest.raises(TypeError, match="needlelab.Model"):
+        needlelab.ControlRun(needlelab.load_phantom(PHANTOM), 1)
     assert issubclass(needlelab.NeedleLabError, ValueError)
+    # The model's phantom is a copy: editing it leaves the model as it was.
+    edited = model.phantom
+    edited.targets = []
+    assert len(model.phantom.targets) == 12
 
 
 def test_a_study_releases_the_gil():
@@ -214,8 +259,8 @@ def test_a_study_releases_the_gil():
         needlelab.study(PHANTOM, jobs=1)
         duration.append(time.monotonic() - t0)
     t = threading.Thread(target=work)
+    last, longest_stall = time.monotonic(), 0.0  # before start(): a stall inside it counts too
     t.start()
-    last, longest_stall = time.monotonic(), 0.0
     while t.is_alive():
         now = time.monotonic()
         longest_stall = max(longest_stall, now - last)

@@ -345,6 +345,14 @@ TEST_F(MainWindowTest, CalibrateDialogFitsAndAppliesWithUndo) {
   EXPECT_LT(d->report()->rms_after_mm, d->report()->rms_before_mm);
   EXPECT_EQ(d->plot().seriesCount(), 3);  // measured, before, after
   EXPECT_EQ(d->plot().pointCount("measured"), 10);
+  // The axes span the data (a bug: attaching the first series was taken for a zoom, and the
+  // plot stayed on 0–1 with every point outside it).
+  EXPECT_FALSE(d->plot().isZoomed());
+  EXPECT_LE(d->plot().xRange().x(), 30.62);
+  EXPECT_GE(d->plot().xRange().y(), 69.02);
+  EXPECT_LE(d->plot().yRange().x(), -4.55);
+  EXPECT_GE(d->plot().yRange().y(), -1.0);
+  EXPECT_LT(d->plot().yRange().y(), 1.0);
   QTest::mouseClick(d->applyButton(), Qt::LeftButton);
   EXPECT_NEAR(w_->phantom().scene.bevel.offset_mm, d->report()->parameters[0].value, 1e-12);
   EXPECT_EQ(w_->phantom().targets.size(), 12u);

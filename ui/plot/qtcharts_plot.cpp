@@ -104,10 +104,13 @@ class QtChartsPlot final : public Plot {
                  const QColor& color, SeriesStyle style) override {
     QLineSeries* s = series_.value(id, nullptr);
     if (!s) {
+      // Attaching a series lets Qt Charts set the axes' range: not the user's zoom.
+      rescaling_ = true;
       s = new QLineSeries;
       chart_->addSeries(s);
       s->attachAxis(x_);
       s->attachAxis(y_);
+      rescaling_ = false;
       series_.insert(id, s);
       for (QLegendMarker* m : chart_->legend()->markers(s)) {
         QObject::connect(m, &QLegendMarker::clicked, view_, [this, id] { clickLegend(id); });

@@ -10,7 +10,6 @@ raised as needlelab.NeedleLabError (a ValueError) with the command line's messag
 
 import csv
 import os
-import pathlib
 import tempfile
 
 from ._needlelab import (  # noqa: F401  (the public API)
@@ -30,13 +29,6 @@ __all__ = [
     "ControlRun", "Model", "NeedleLabError", "Phantom", "SolveResult", "StudyResult",
     "default_phantom", "load_phantom", "save_phantom", "run_cli", "study", "__version__",
 ]
-
-# An installed package: <prefix>/lib/python3/dist-packages/needlelab/__init__.py beside
-# <prefix>/share/needlelab (the bundled phantoms). A build tree's package keeps the source's.
-_here = pathlib.Path(__file__).resolve()
-if len(_here.parents) > 4:
-    _needlelab._set_data_directory(str(_here.parents[4] / "share" / "needlelab"))
-
 
 def run_cli(*args):
     """Runs a needlelab command in this process: returns (status, stdout, stderr)."""
@@ -64,10 +56,12 @@ def _option_args(options):
 
 
 def _column_type(values):
-    """int if every value of a CSV column is an integer, float if every one is a number, else str."""
+    """int if every non-empty value of a CSV column is an integer, float if every one is a
+    number, else str (an empty cell of a numeric column reads as None)."""
+    present = [v for v in values if v != ""]
     for kind in (int, float):
         try:
-            for v in values:
+            for v in present:
                 kind(v)
             return kind
         except ValueError:
@@ -81,7 +75,8 @@ def _read_rows(path):
     if not rows:
         return []
     types = {k: _column_type([r[k] for r in rows]) for k in rows[0]}
-    return [{k: types[k](v) for k, v in r.items()} for r in rows]
+    return [{k: (None if v == "" and types[k] is not str else types[k](v)) for k, v in r.items()}
+            for r in rows]
 
 
 def _cli_message(err):
@@ -125,11 +120,15 @@ def study(phantom=None, out=None, **options):
         status, report, err = run_cli(*args)
         if status != 0:
             raise NeedleLabError(_cli_message(err))
-        samples_csv = os.path.join(directory, "samples.csv")
+        # A Monte-Carlo study writes samples.csv (and a shard no summary.csv); a reused `out`
+        # may hold an earlier study's files, so only what this one wrote is read.
+        campaign = options.get("samples") is not None
+        sharded = campaign and str(options.get("shard", "0/1")).split("/")[-1] != "1"
         summary_csv = os.path.join(directory, "summary.csv")
+        samples_csv = os.path.join(directory, "samples.csv")
         return StudyResult(
-            summary=_read_rows(summary_csv) if os.path.exists(summary_csv) else [],
-            samples=_read_rows(samples_csv) if os.path.exists(samples_csv) else [],
+            summary=[] if sharded else _read_rows(summary_csv),
+            samples=_read_rows(samples_csv) if campaign else [],
             report=report,
             out=directory if out is not None else None,
         )

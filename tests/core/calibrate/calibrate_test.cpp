@@ -100,8 +100,40 @@ TEST(Calibrate, ARobustLossIsNotPulledByAGrossOutlier) {
   }
 }
 
+TEST(Calibrate, ProgressShowsThePlainResidualAndACancelKeepsTheBestSoFar) {
+  const Phantom p = prostate();
+  const MeasurementSet data = loadMeasurements(NEEDLELAB_PHANTOM_DIR "/measurements/paper_deflection.csv", p.scene);
+  const auto fit = parseFitList("bevel,mu-scale", p.scene);
+  CalibrationOptions o;
+  o.loss = parseCalibrationLoss("huber:0.2");
+  std::vector<double> rms;
+  o.progress = [&](int, double r) {
+    rms.push_back(r);
+    return true;
+  };
+  const CalibrationReport full = calibrate(p, data, fit, o);
+  ASSERT_TRUE(full.converged) << full.stop_reason;
+  ASSERT_FALSE(rms.empty());
+  // The residual RMS in mm (this data set has no slope rows), not the Huber cost's.
+  EXPECT_NEAR(rms.back(), full.rms_after_mm, 1e-9);
+  rms.clear();
+  o.progress = [&](int iteration, double r) {
+    rms.push_back(r);
+    return iteration < 2;
+  };
+  const CalibrationReport cancelled = calibrate(p, data, fit, o);
+  EXPECT_TRUE(cancelled.cancelled);
+  EXPECT_FALSE(cancelled.converged);
+  EXPECT_EQ(cancelled.stop_reason, "cancelled");
+  ASSERT_EQ(rms.size(), 2u);
+  // The fit so far, not the start: the calibrated phantom has the second iteration's residual.
+  EXPECT_NE(cancelled.parameters[1].value, 1.0);
+  EXPECT_NEAR(cancelled.rms_after_mm, rms.back(), 1e-9);
+  EXPECT_LT(cancelled.rms_after_mm, cancelled.rms_before_mm);
+}
+
 TEST(Calibrate, LossNamesRoundTripAndBadOnesAreRefused) {
-  for (const char* name : {"squared", "huber:0.2", "cauchy:1.5"}) {
+  for (const char* name : {"squared", "huber:0.2", "cauchy:1.5", "huber:0.1234567"}) {
     EXPECT_EQ(calibrationLossName(parseCalibrationLoss(name)), name);
   }
   EXPECT_EQ(parseCalibrationLoss("huber:0.2").kind, CalibrationLoss::Kind::kHuber);
