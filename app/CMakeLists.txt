@@ -11,6 +11,7 @@ add_library(needlelab_cli STATIC
   commands/calibrate.cpp
   commands/session.cpp
   commands/screenshot.cpp
+  commands/report.cpp
 )
 target_include_directories(needlelab_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(needlelab_cli PUBLIC needlelab_core CLI11::CLI11)

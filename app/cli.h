@@ -10,6 +10,8 @@ struct RunResult;
 struct CalibrationReport;
 struct MonteCarloResult;
 struct MonteCarloSpec;
+struct PlanReport;
+struct Phantom;
 }  // namespace needlelab
 
 namespace needlelab::cli {
@@ -43,6 +45,10 @@ struct GuiHooks {
   /// `calibrate --report`: the measured-against-simulated plot into DIR.
   std::function<bool(const CalibrationReport&, const std::string& dir, std::string* error)>
       calibration_plot;
+  /// `report`: the plan report's PDF (`source` names the phantom or session file).
+  std::function<bool(const PlanReport&, const Phantom&, const std::string& source, const std::string& pdf,
+                     std::string* error)>
+      plan_report;
 };
 
 /// Where the bundled data (phantoms/, examples/) is: `<prefix>/share/needlelab` of an

@@ -21,13 +21,14 @@ void defineCalibrate(CLI::App& app, CommandContext& ctx);
 void defineScreenshot(CLI::App& app, CommandContext& ctx);
 void defineMerge(CLI::App& app, CommandContext& ctx);
 void defineSession(CLI::App& app, CommandContext& ctx);
+void defineReport(CLI::App& app, CommandContext& ctx);
 
 // The table: a new subcommand is a file in app/commands/ and a row here.
 const CommandEntry kCommands[] = {
     {"insert", defineInsert},       {"solve", defineSolve},
     {"study", defineStudy},         {"merge", defineMerge},
     {"calibrate", defineCalibrate}, {"session", defineSession},
-    {"screenshot", defineScreenshot},
+    {"screenshot", defineScreenshot}, {"report", defineReport},
 };
 const std::size_t kCommandCount = sizeof kCommands / sizeof kCommands[0];
 

@@ -17,5 +17,6 @@ int main(int argc, char** argv) {
   hooks.study_plots = &ui::renderStudyPlots;
   hooks.calibration_plot = &ui::renderCalibrationPlot;
   hooks.campaign_plots = &ui::renderCampaignPlots;
+  hooks.plan_report = &ui::renderPlanReport;
   return cli::run(std::vector<std::string>(argv + 1, argv + argc), std::cout, std::cerr, hooks);
 }

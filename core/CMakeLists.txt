@@ -8,6 +8,7 @@ add_library(needlelab_core
   sim/needle_model.cpp
   sim/insertion.cpp
   phantom/phantom.cpp
+  phantom/plan_safety.cpp
   control/task.cpp
   control/settings.cpp
   control/plan.cpp
@@ -23,6 +24,7 @@ add_library(needlelab_core
   study/study.cpp
   study/variation.cpp
   study/monte_carlo.cpp
+  study/plan_report.cpp
   calibrate/calibrate.cpp
   io/atomic_file.cpp
   io/json_fields.cpp
@@ -34,6 +36,7 @@ add_library(needlelab_core
   io/shape_csv.cpp
   io/calibration_report.cpp
   io/monte_carlo_files.cpp
+  io/plan_report_csv.cpp
 )
 target_include_directories(needlelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(needlelab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)

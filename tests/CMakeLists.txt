@@ -25,6 +25,7 @@ if(NEEDLELAB_BUILD_TESTS)
   needlelab_add_test(study_test core/study/study_test.cpp core/study/variation_test.cpp
     core/study/monte_carlo_test.cpp)
   needlelab_add_test(calibrate_test core/calibrate/calibrate_test.cpp)
+  needlelab_add_test(phantom_test core/phantom/plan_safety_test.cpp)
   needlelab_add_test(io_test core/io/phantom_file_test.cpp core/io/atomic_file_test.cpp core/io/hostile_input_test.cpp
     core/io/session_file_test.cpp core/io/measurements_csv_test.cpp core/io/numbers_test.cpp)
 

@@ -34,6 +34,8 @@ add_library(needlelab_ui
   main_window.cpp
   calibrate_dialog.h
   calibrate_dialog.cpp
+  plan_report_pdf.h
+  plan_report_pdf.cpp
   campaign_plots.h
   campaign_plots.cpp
   gui_main.cpp

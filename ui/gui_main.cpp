@@ -152,6 +152,7 @@ bool renderStudyPlots(const std::vector<RunResult>& results, const std::string& 
 }  // namespace needlelab::ui
 
 #include "calibrate/calibrate.h"
+#include "plan_report_pdf.h"
 #include "plot/plot.h"
 
 namespace needlelab::ui {
@@ -183,6 +184,17 @@ bool renderCalibrationPlot(const CalibrationReport& report, const std::string& d
       if (error) *error = err.toStdString();
       return false;
     }
+  }
+  return true;
+}
+
+bool renderPlanReport(const PlanReport& report, const Phantom& phantom, const std::string& source,
+                      const std::string& pdf, std::string* error) {
+  auto app = ensureApp(g_argc, g_argv);
+  QString err;
+  if (!writePlanReportPdf(report, phantom, QString::fromStdString(source), QString::fromStdString(pdf), &err)) {
+    if (error) *error = err.toStdString();
+    return false;
   }
   return true;
 }

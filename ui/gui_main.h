@@ -33,6 +33,8 @@ bool renderStudyPlots(const std::vector<RunResult>& results, const std::string& 
 
 namespace needlelab {
 struct CalibrationReport;
+struct PlanReport;
+struct Phantom;
 }
 
 namespace needlelab::ui {
@@ -40,6 +42,10 @@ namespace needlelab::ui {
 /// Plots measured against simulated deflection (before and after) of a calibration to
 /// DIR/calibration.png and DIR/calibration.svg.
 bool renderCalibrationPlot(const CalibrationReport& report, const std::string& dir, std::string* error);
+
+/// `needlelab report`: the plan report's PDF (a QApplication is made if there is none).
+bool renderPlanReport(const PlanReport& report, const Phantom& phantom, const std::string& source,
+                      const std::string& pdf, std::string* error);
 
 class Plot;
 /// Fills a plot with a calibration's measured, initial and calibrated deflections.

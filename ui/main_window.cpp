@@ -21,6 +21,7 @@
 #include <QToolButton>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QScopeGuard>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTabWidget>
@@ -41,6 +42,8 @@
 #include "dialogs.h"
 #include "document.h"
 #include "io/atomic_file.h"
+#include "io/plan_report_csv.h"
+#include "plan_report_pdf.h"
 #include "io/phantom_file.h"
 #include "io/session_file.h"
 #include "io/study_files.h"
@@ -125,6 +128,7 @@ MainWindow::MainWindow(QWidget* parent)
   // The simulation thread.
   sim_thread_ = new QThread(this);
   worker_ = new SimWorker;
+  worker_->setOrganMargin(organMarginMm());  // before it runs on its thread
   worker_->moveToThread(sim_thread_);
   connect(sim_thread_, &QThread::finished, worker_, &QObject::deleteLater);
   connect(this, &MainWindow::configureRequested, worker_, &SimWorker::configure);
@@ -255,6 +259,8 @@ void MainWindow::buildDocks() {
   robustness_ = new RobustnessPanel(doc_);
   const auto show = [this](const QString& m) { setMessage(m); };
   connect(targets_, &TargetsPanel::message, this, show);
+  targets_->setOrganMargin(organMarginMm());
+  connect(targets_, &TargetsPanel::organMarginChanged, this, &MainWindow::setOrganMarginMm);
   connect(editor_, &PhantomEditor::message, this, show);
   connect(controller_, &ControllerPanel::message, this, show);
   connect(study_, &StudyPanel::message, this, show);
@@ -382,6 +388,17 @@ void MainWindow::buildMenus() {
       dialogs_->warn(this, "Export", err);
     } else {
       setMessage("run data written to " + f);
+    }
+  });
+  addAction(file, "export_report", "Export plan &report (PDF, CSV)…", [this] {
+    const QString f = dialogs_->saveFile(this, "Export plan report", last_export_dir_, "PDF (*.pdf)");
+    if (f.isEmpty()) return;
+    QString err;
+    if (!exportPlanReport(f, &err)) {
+      dialogs_->warn(this, "Export", err);
+    } else {
+      setMessage("plan report written to " + f + " and " + QFileInfo(f).path() + "/" +
+                 QFileInfo(f).completeBaseName() + ".csv");
     }
   });
   addAction(file, "export_slice", "Export s&lice view (PNG, SVG, PDF)…", [this] {
@@ -844,10 +861,12 @@ void MainWindow::onSnapshot(const SimSnapshot& s) {
   }
   if (s.new_steps.empty()) {
     // A new plan: entry offsets changed.
-    targets_->setEntryOffsets(s.entry_offsets_mm);
+    targets_->setTargetChecks(s.target_checks);
     QMap<int, TargetInfo> info;
-    for (const auto& [id, y] : s.entry_offsets_mm) {
-      info[id] = {y, std::round(y / TargetsPanel::kHolePitchMm) * TargetsPanel::kHolePitchMm};
+    for (const auto& [id, c] : s.target_checks) {
+      QStringList warnings;
+      for (const std::string& w : c.warnings) warnings << QString::fromStdString(w);
+      info[id] = {c.y_entry_mm, QString::fromStdString(templateHoleName(c.hole)), warnings};
     }
     view_->setTargetInfo(info);
   }
@@ -889,6 +908,11 @@ void MainWindow::renderFrame() {
   for (const TipState& d : live_.desired_path) o.desired_path.append({d[0], d[1]});
   o.tip_trace.append({live_.start[0], live_.start[1]});
   for (const StepRecord& r : live_.steps) o.tip_trace.append({r.y_after[0], r.y_after[1]});
+  // Stretches of the planned path and of the needle near an organ at risk.
+  const NearOrgans near = nearOrgans();
+  for (const auto* stretches : {&near.planned, &near.needle}) {
+    for (const auto& [segment, line] : *stretches) o.warning_segments.append(line);
+  }
   view_->setOverlay(o);
   // Charts: the newest kept runs of the same target, then the live one.
   std::vector<ChartRun> runs;
@@ -942,6 +966,41 @@ QString MainWindow::jacobiansText() const {
   return "rows x, y, slope; columns x_base, y_base, y_template\n" + matricesText(ms);
 }
 
+MainWindow::NearOrgans MainWindow::nearOrgans() const {
+  NearOrgans out;
+  if (!snapshot_.has_plan) return out;
+  const Phantom& phantom = doc_->phantom();
+  auto collect = [&](const Polyline& path, std::vector<std::pair<OrganProximity, QLineF>>& into) {
+    for (const OrganProximity& p : organsNear(phantom, path, organMarginMm())) {
+      for (std::size_t s = p.first_segment; s <= p.last_segment; ++s) {
+        into.push_back({p, QLineF(path[s][0], path[s][1], path[s + 1][0], path[s + 1][1])});
+      }
+    }
+  };
+  collect(plannedTipPath(snapshot_.plan), out.planned);
+  // The needle inside the tissue (x ≥ 0): the part before the skin is in the template's air.
+  Polyline needle;
+  const NeedleShape& n = snapshot_.needle;
+  for (std::size_t i = 0; i < n.x_mm.size(); ++i) {
+    if (n.x_mm[i] >= 0.0) needle.push_back({n.x_mm[i], n.y_mm[i]});
+  }
+  collect(needle, out.needle);
+  return out;
+}
+
+double MainWindow::organMarginMm() const {
+  return QSettings().value("plan/organ_margin_mm", kDefaultOrganMarginMm).toDouble();
+}
+
+void MainWindow::setOrganMarginMm(double margin_mm) {
+  if (margin_mm == organMarginMm()) return;
+  QSettings().setValue("plan/organ_margin_mm", margin_mm);
+  targets_->setOrganMargin(margin_mm);
+  QMetaObject::invokeMethod(worker_, [w = worker_, margin_mm] { w->setOrganMargin(margin_mm); });
+  reconfigure();  // the targets' warnings again, with the new margin
+  frame_dirty_ = true;
+}
+
 QString MainWindow::liveValuesText() const {
   if (!snapshot_.has_plan) return "Select or add a target to plan and steer.";
   QString t;
@@ -976,6 +1035,14 @@ QString MainWindow::liveValuesText() const {
              .arg(worst - live_.steps.begin() + 1);
     if (worst->min_stretch < warn) t += QString("  below the warning level %1\n").arg(warn);
     if (r.ls_residual > 0.0) t += QString("least-squares residual %1\n").arg(r.ls_residual, 0, 'g', 3);
+    // The needle near an organ at risk (one line per organ and stretch).
+    std::vector<OrganProximity> seen;
+    for (const auto& [p, line] : nearOrgans().needle) {
+      if (seen.empty() || seen.back().first_segment != p.first_segment || seen.back().organ != p.organ) {
+        seen.push_back(p);
+        t += "needle " + QString::fromStdString(proximityText(p)) + "\n";
+      }
+    }
     if (r.stop != StopReason::kRunning && !r.message.empty()) t += QString::fromStdString(r.message) + "\n";
   }
   return t.trimmed();
@@ -1028,6 +1095,25 @@ void MainWindow::exportChartsInteractive() {
     setMessage("charts written to " + RunCharts::exportNames(stem, formats).join(", ") + " in " + dir);
   } else {
     setMessage("charts not exported: " + err);
+  }
+}
+
+bool MainWindow::exportPlanReport(const QString& file, QString* error) {
+  QString pdf = file;
+  if (QFileInfo(pdf).suffix().toLower() != "pdf") pdf += ".pdf";
+  const QString csv = QFileInfo(pdf).path() + "/" + QFileInfo(pdf).completeBaseName() + ".csv";
+  QApplication::setOverrideCursor(Qt::WaitCursor);
+  const auto restore = qScopeGuard([] { QApplication::restoreOverrideCursor(); });
+  try {
+    // The plan as it is now: the document's phantom and controller, the window's margin.
+    const PlanReport report =
+        makePlanReport(doc_->phantom(), controllerName(doc_->controller()), organMarginMm());
+    writeFileAtomically(csv.toStdString(), planReportCsv(report));
+    const QString source = doc_->filePath().isEmpty() ? "(unsaved plan)" : doc_->filePath();
+    return writePlanReportPdf(report, doc_->phantom(), source, pdf, error);
+  } catch (const std::exception& e) {
+    if (error) *error = QString("plan report: ") + e.what();
+    return false;
   }
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <QLineF>
 #include <QIcon>
 #include <QMainWindow>
 #include <QSize>
@@ -71,6 +72,8 @@ class MainWindow : public QMainWindow {
                     QString* error, bool replace = false);
   /// The slice scene rendered at `size` (PNG at two device pixels per pixel, SVG, PDF).
   bool exportSlice(const QString& file, QString* error, QSize size = kSliceExportSize);
+  /// The plan report: `file` (.pdf) and the same rows as CSV beside it (.csv).
+  bool exportPlanReport(const QString& file, QString* error);
   /// The live run's CSV and its metadata sidecar (<file>.meta.json).
   bool exportRunCsv(const QString& file, QString* error);
   /// The study's summary table (as summary.csv).
@@ -146,6 +149,15 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] const SimSnapshot& lastSnapshot() const { return snapshot_; }
   [[nodiscard]] const std::vector<StepRecord>& liveSteps() const { return live_.steps; }
   [[nodiscard]] QString liveValuesText() const;
+  /// Stretches of the planned path and of the live needle within the organ margin of an
+  /// organ at risk: the proximity and the segment (mm), in path order.
+  struct NearOrgans {
+    std::vector<std::pair<OrganProximity, QLineF>> planned, needle;
+  };
+  [[nodiscard]] NearOrgans nearOrgans() const;
+  /// The margin around organs at risk (setting plan/organ_margin_mm, default 2 mm).
+  [[nodiscard]] double organMarginMm() const;
+  void setOrganMarginMm(double margin_mm);
   [[nodiscard]] QString lastMessage() const { return last_message_; }
   /// Why the simulation could not plan or step the current scene ("" when it could).
   [[nodiscard]] QString simulationFailure() const { return sim_failure_; }

@@ -29,18 +29,8 @@ void SimWorker::configure(const Phantom& phantom, int target_id, Task task,
   run_.reset();
   try {
     plant_ = std::make_unique<NeedleModel>(phantom.scene);
-    // Entry offsets of every target from one nominal insertion (translation invariance).
-    entry_offsets_.clear();
-    std::vector<Target> by_depth = phantom.targets;
-    std::sort(by_depth.begin(), by_depth.end(),
-              [](const Target& a, const Target& b) { return a.depth_mm < b.depth_mm; });
-    std::vector<double> depths;
-    for (const Target& t : by_depth) depths.push_back(t.depth_mm);
-    Workspace ws = plant_->makeWorkspace();
-    const InsertionTrace trace = traceStraightInsertion(*plant_, depths, 0.0, ws);
-    for (std::size_t i = 0; i < trace.tips.size(); ++i) {
-      entry_offsets_[by_depth[i].id] = by_depth[i].y_mm - trace.tips[i][1];
-    }
+    // Entry, hole and warnings of every target from one nominal insertion.
+    target_checks_ = checkTargets(phantom, *plant_, organ_margin_mm_);
     const Target* target = phantom.findTarget(target_id);
     if (!target) {
       // No target: show the straight needle at the skin.
@@ -50,7 +40,7 @@ void SimWorker::configure(const Phantom& phantom, int target_id, Task task,
       s.needle = plant_->shape(st);
       s.start = plant_->tip(st);
       s.initial_inputs = st.inputs;
-      s.entry_offsets_mm = entry_offsets_;
+      s.target_checks = target_checks_;
       emit snapshot(s);
       return;
     }
@@ -66,7 +56,7 @@ void SimWorker::publish(std::vector<StepRecord> new_steps) {
   SimSnapshot s;
   s.generation = generation_;
   s.running = running_;
-  s.entry_offsets_mm = entry_offsets_;
+  s.target_checks = target_checks_;
   if (run_) {
     s.has_plan = true;
     s.plan = run_->plan();

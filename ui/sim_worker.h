@@ -32,7 +32,7 @@ struct SimSnapshot {
   Eigen::Matrix3d broyden = Eigen::Matrix3d::Zero();  ///< Data-driven estimate (if any).
   Eigen::Matrix3d model_j = Eigen::Matrix3d::Zero();  ///< The nominal model's J here.
   bool running = false;
-  std::map<int, double> entry_offsets_mm;  ///< Planned y_entry of every target.
+  std::map<int, TargetCheck> target_checks;  ///< Entry, template hole and warnings per target.
 };
 
 /// Owns the plant and the controller of the current plan and advances them on its own
@@ -48,6 +48,8 @@ class SimWorker : public QObject {
   /// New phantom, target, task or controller: plans the target and resets the run.
   void configure(const needlelab::Phantom& phantom, int target_id, needlelab::Task task,
                  const needlelab::ControllerSettings& settings);
+  /// The margin around organs at risk for the targets' warnings (applies at the next configure).
+  void setOrganMargin(double margin_mm) { organ_margin_mm_ = margin_mm; }
   void step();
   void run(int interval_ms);
   void pause();
@@ -63,7 +65,8 @@ class SimWorker : public QObject {
 
   std::unique_ptr<NeedleModel> plant_;
   std::unique_ptr<ControlRun> run_;
-  std::map<int, double> entry_offsets_;
+  std::map<int, TargetCheck> target_checks_;
+  double organ_margin_mm_ = kDefaultOrganMarginMm;
   QTimer* timer_ = nullptr;
   int generation_ = 0;
   bool running_ = false;

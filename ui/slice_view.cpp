@@ -20,7 +20,6 @@ namespace needlelab::ui {
 namespace {
 
 constexpr double kBandHalfHeightMm = 40.0;  // lateral extent drawn for the layer bands
-constexpr double kHolePitchMm = 5.0;        // template hole grid
 constexpr double kTemplateHalfHeightMm = 30.0;
 constexpr double kTargetRadiusPx = 6.0;
 constexpr int kRulerPx = 18;         // height of the top ruler, width of the left one is 2×
@@ -92,6 +91,10 @@ SliceView::SliceView(QWidget* parent) : QGraphicsView(parent) {
                            static_cast<QGraphicsItem*>(trace_)}) {
     i->setZValue(5);
   }
+  QPen warn_pen(QColor(255, 110, 0, 150), 8.0, Qt::SolidLine, Qt::RoundCap);
+  warn_pen.setCosmetic(true);
+  warn_ = scene()->addPath({}, warn_pen);
+  warn_->setZValue(4);
 }
 
 QPointF SliceView::toScene(double x_mm, double y_mm) const {
@@ -220,9 +223,16 @@ void SliceView::rebuildStatic() {
   if (tp.enabled) {
     auto* r = s->addRect(QRectF(tp.x_mm - 1.5, -kTemplateHalfHeightMm * e, 3.0, 2 * kTemplateHalfHeightMm * e),
                          QPen(QColor(90, 90, 90), 0), QColor(200, 200, 200));
-    r->setToolTip(QString("Template at x = %1 mm, holes every %2 mm").arg(tp.x_mm).arg(kHolePitchMm));
+    r->setToolTip(QString("Template at x = %1 mm, holes every %2 mm, row 0 at y = %3 mm")
+                      .arg(tp.x_mm)
+                      .arg(tp.hole_pitch_mm)
+                      .arg(tp.reference_row_y_mm));
     static_items_.push_back(r);
-    for (double y = -kTemplateHalfHeightMm; y <= kTemplateHalfHeightMm + 1e-9; y += kHolePitchMm) {
+    // The hole rows: reference + k·pitch on the template's face.
+    const int k0 = static_cast<int>(std::ceil((-kTemplateHalfHeightMm - tp.reference_row_y_mm) / tp.hole_pitch_mm));
+    const int k1 = static_cast<int>(std::floor((kTemplateHalfHeightMm - tp.reference_row_y_mm) / tp.hole_pitch_mm));
+    for (int k = k0; k <= k1; ++k) {
+      const double y = tp.reference_row_y_mm + k * tp.hole_pitch_mm;
       static_items_.push_back(
           s->addLine(QLineF(toScene(tp.x_mm - 1.5, y), toScene(tp.x_mm + 1.5, y)), QPen(QColor(60, 60, 60), 0)));
     }
@@ -254,9 +264,9 @@ void SliceView::rebuildTargets() {
                       .arg(t.depth_mm, 0, 'f', 2)
                       .arg(t.y_mm, 0, 'f', 2);
     if (info_.contains(t.id)) {
-      tip += QString("\nentry offset %1 mm, nearest hole %2 mm")
-                 .arg(info_[t.id].y_entry_mm, 0, 'f', 2)
-                 .arg(info_[t.id].nearest_hole_mm, 0, 'f', 0);
+      const TargetInfo& i = info_[t.id];
+      tip += QString("\nentry offset %1 mm, template %2").arg(i.y_entry_mm, 0, 'f', 2).arg(i.hole);
+      for (const QString& w : i.warnings) tip += "\n\u26a0 " + w;
     }
     dot->setToolTip(tip);
     dots_.push_back(dot);
@@ -266,8 +276,12 @@ void SliceView::rebuildTargets() {
 
 void SliceView::restyleTargets() {
   for (QGraphicsEllipseItem* dot : dots_) {
-    const bool sel = dot->data(0).toInt() == selected_;
-    dot->setPen(QPen(sel ? Qt::black : QColor(150, 0, 0), sel ? 2.5 : 1.2));
+    const int id = dot->data(0).toInt();
+    const bool sel = id == selected_;
+    const bool warned = info_.contains(id) && !info_[id].warnings.isEmpty();
+    dot->setPen(sel      ? QPen(Qt::black, 2.5)
+                : warned ? QPen(QColor(230, 120, 0), 2.5)  // a warning: an orange ring
+                         : QPen(QColor(150, 0, 0), 1.2));
     dot->setBrush(sel ? QColor(255, 60, 60) : QColor(255, 150, 150));
     dot->setZValue(sel ? 11 : 10);
   }
@@ -293,6 +307,12 @@ void SliceView::updateDynamic() {
   desired_->setPath(path(overlay_.desired_path));
   desired_->setPos(0, 0);
   trace_->setPath(path(overlay_.tip_trace));
+  QPainterPath warn;
+  for (const QLineF& l : overlay_.warning_segments) {
+    warn.moveTo(toScene(l.x1(), l.y1()));
+    warn.lineTo(toScene(l.x2(), l.y2()));
+  }
+  warn_->setPath(warn);
   // The needle: one segment per element, coloured by compression; over-compressed
   // stretches drawn thicker. The items are reused from frame to frame.
   const NeedleShape& n = overlay_.needle;
@@ -522,7 +542,8 @@ void SliceView::drawLegends(QPainter* p) const {
   };
   const Line kLines[] = {{"planned path", desired_->pen()},
                          {"tip trace", trace_->pen()},
-                         {"cut rest path", rest_->pen()}};
+                         {"cut rest path", rest_->pen()},
+                         {"near an organ at risk", warn_->pen()}};
   for (const Line& l : kLines) w = std::max(w, fm.horizontalAdvance(l.text));
   const int line_h = fm.height() + 1;
   const int rows = static_cast<int>(lines.size()) + static_cast<int>(std::size(kLines));

@@ -3,6 +3,8 @@
 #include <QGraphicsView>
 #include <QMap>
 #include <QPointF>
+#include <QLineF>
+#include <QStringList>
 #include <QVector>
 #include <vector>
 
@@ -22,13 +24,15 @@ struct SliceOverlay {
   std::vector<ContactPoint> rest_path;
   QVector<QPointF> desired_path;      ///< Planned tip path (mm).
   QVector<QPointF> tip_trace;         ///< Tip positions so far (mm).
+  QVector<QLineF> warning_segments;   ///< Planned path or needle near an organ at risk (mm).
   double lambda_warn = 0.5;
 };
 
 /// Per-target planning information shown on the slice.
 struct TargetInfo {
   double y_entry_mm = 0.0;
-  double nearest_hole_mm = 0.0;
+  QString hole;          ///< The template hole, "row 0 −1.02 mm".
+  QStringList warnings;  ///< Near organs at risk, outside the biopsy organ.
 };
 
 /// One target label as laid out on the viewport (for tests: labels never overlap).
@@ -118,6 +122,7 @@ class SliceView : public QGraphicsView {
   QGraphicsPathItem* rest_ = nullptr;
   QGraphicsPathItem* desired_ = nullptr;
   QGraphicsPathItem* trace_ = nullptr;
+  QGraphicsPathItem* warn_ = nullptr;  ///< Stretches near organs at risk, under the paths.
   std::vector<QGraphicsLineItem*> needle_;
   std::vector<QGraphicsEllipseItem*> dots_;
   // Mouse interaction.

@@ -1,5 +1,6 @@
 #include "control/plan.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -38,6 +39,50 @@ TargetPlan planTarget(const NeedleModel& nominal, const Target& target,
     plan.waypoints.push_back(w);
   }
   return plan;
+}
+
+std::vector<std::array<double, 2>> plannedTipPath(const TargetPlan& plan) {
+  std::vector<std::array<double, 2>> path = {{0.0, plan.y_entry_mm}};
+  for (const TipState& w : plan.waypoints) path.push_back({w[0], w[1]});
+  path.push_back({plan.goal[0], plan.goal[1]});
+  return path;
+}
+
+std::map<int, TargetCheck> checkTargets(const Phantom& phantom, const NeedleModel& nominal,
+                                        double margin_mm, double spacing_mm) {
+  const TissueParams& tissue = nominal.scene().tissue;
+  std::vector<const Target*> inside;
+  double deepest = 0.0;
+  for (const Target& t : phantom.targets) {
+    if (!std::isfinite(t.depth_mm) || tissue.layerAt(t.depth_mm) < 0) continue;
+    inside.push_back(&t);
+    deepest = std::max(deepest, t.depth_mm);
+  }
+  std::map<int, TargetCheck> out;
+  if (inside.empty()) return out;
+  std::vector<double> depths;
+  for (double x = spacing_mm; x < deepest - 1e-9; x += spacing_mm) depths.push_back(x);
+  for (const Target* t : inside) depths.push_back(t->depth_mm);
+  std::sort(depths.begin(), depths.end());
+  depths.erase(std::unique(depths.begin(), depths.end()), depths.end());
+  Workspace ws = nominal.makeWorkspace();
+  const InsertionTrace trace = traceStraightInsertion(nominal, depths, 0.0, ws);
+  if (!trace.report.converged) {
+    throw std::runtime_error("checking the targets: the nominal insertion failed: " + trace.report.message);
+  }
+  for (const Target* t : inside) {
+    const std::size_t k = static_cast<std::size_t>(
+        std::lower_bound(depths.begin(), depths.end(), t->depth_mm) - depths.begin());
+    TargetCheck c;
+    c.y_entry_mm = t->y_mm - trace.tips[k][1];
+    c.hole = templateHole(nominal.scene().needle_template, c.y_entry_mm);
+    std::vector<std::array<double, 2>> path = {{0.0, c.y_entry_mm}};
+    for (std::size_t i = 0; i < k; ++i) path.push_back({depths[i], c.y_entry_mm + trace.tips[i][1]});
+    path.push_back({t->depth_mm, t->y_mm});
+    c.warnings = targetWarnings(phantom, *t, path, margin_mm);
+    out[t->id] = std::move(c);
+  }
+  return out;
 }
 
 }  // namespace needlelab

@@ -1,8 +1,12 @@
 #pragma once
 
+#include <array>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "phantom/phantom.h"
+#include "phantom/plan_safety.h"
 #include "sim/needle_model.h"
 
 namespace needlelab {
@@ -25,5 +29,24 @@ struct TargetPlan {
 /// std::invalid_argument if the target is outside the tissue.
 [[nodiscard]] TargetPlan planTarget(const NeedleModel& nominal, const Target& target,
                                     double waypoint_spacing_mm = 1.0);
+
+/// The planned tip path as points (x, y) mm: the entry at the skin, the waypoints, the goal.
+[[nodiscard]] std::vector<std::array<double, 2>> plannedTipPath(const TargetPlan& plan);
+
+/// A target's entry, template hole and warnings (organs at risk, biopsy organ).
+struct TargetCheck {
+  double y_entry_mm = 0.0;
+  TemplateHole hole;
+  std::vector<std::string> warnings;
+
+  bool operator==(const TargetCheck&) const = default;
+};
+
+/// Every target's check from one nominal straight insertion (translation invariance: the
+/// planned path of a target is that insertion's tip path shifted by its entry offset), with
+/// tip positions every `spacing_mm`. Targets outside the tissue are left out. Throws
+/// std::runtime_error if the insertion fails.
+[[nodiscard]] std::map<int, TargetCheck> checkTargets(const Phantom& phantom, const NeedleModel& nominal,
+                                                      double margin_mm, double spacing_mm = 1.0);
 
 }  // namespace needlelab

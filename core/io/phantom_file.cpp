@@ -37,11 +37,14 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
   TemplateParams& tp = p.scene.needle_template;
   if (doc.contains("template")) {
     const json& tj = f.object(doc["template"], "template");
-    f.onlyKeys(tj, "template", {"x_mm", "enabled", "min_arclength_from_base_mm"});
+    f.onlyKeys(tj, "template", {"x_mm", "enabled", "min_arclength_from_base_mm", "hole_pitch_mm",
+                                "reference_row_y_mm"});
     tp.x_mm = f.number(tj, "template", "x_mm");
     tp.enabled = f.boolean(tj, "template", "enabled", true);
     tp.min_arclength_from_base_mm =
         f.number(tj, "template", "min_arclength_from_base_mm", tp.min_arclength_from_base_mm);
+    tp.hole_pitch_mm = f.number(tj, "template", "hole_pitch_mm", tp.hole_pitch_mm);
+    tp.reference_row_y_mm = f.number(tj, "template", "reference_row_y_mm", tp.reference_row_y_mm);
   } else {
     tp.enabled = false;
   }
@@ -140,9 +143,14 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
     for (std::size_t i = 0; i < oj.size(); ++i) {
       const std::string at = JsonFields<PhantomError>::index("organs", i);
       const json& o = f.object(oj[i], at);
-      f.onlyKeys(o, at, {"name", "outline_mm"});
+      f.onlyKeys(o, at, {"name", "outline_mm", "at_risk", "biopsy"});
       Organ organ;
       organ.name = f.string(o, at, "name");
+      organ.at_risk = f.boolean(o, at, "at_risk", false);
+      organ.biopsy = f.boolean(o, at, "biopsy", false);
+      if (organ.at_risk && organ.biopsy) {
+        f.fail(at + ".biopsy", "an organ is either at risk or the biopsy organ, not both");
+      }
       const json& pts = f.array(o, at, "outline_mm");
       if (pts.size() < 3) f.fail(at + ".outline_mm", "an outline needs at least 3 points");
       if (pts.size() > kMaxOutlinePoints) {
@@ -157,6 +165,9 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
       }
       p.organs.push_back(std::move(organ));
     }
+    int biopsy_organs = 0;
+    for (const Organ& o : p.organs) biopsy_organs += o.biopsy;
+    if (biopsy_organs > 1) f.fail("organs", "more than one organ is marked biopsy");
   }
   return p;
 }
@@ -187,6 +198,14 @@ nlohmann::json phantomJson(const Phantom& p) {
   doc["template"] = {{"x_mm", s.needle_template.x_mm},
                      {"enabled", s.needle_template.enabled},
                      {"min_arclength_from_base_mm", s.needle_template.min_arclength_from_base_mm}};
+  // Written only when set, so that such files still open in the NeedleLab before them.
+  const TemplateParams template_defaults;
+  if (s.needle_template.hole_pitch_mm != template_defaults.hole_pitch_mm) {
+    doc["template"]["hole_pitch_mm"] = s.needle_template.hole_pitch_mm;
+  }
+  if (s.needle_template.reference_row_y_mm != template_defaults.reference_row_y_mm) {
+    doc["template"]["reference_row_y_mm"] = s.needle_template.reference_row_y_mm;
+  }
   doc["bevel"] = {{"offset_mm", s.bevel.offset_mm},
                   {"contact_interval_mm", s.bevel.contact_interval_mm},
                   {"smoothing", s.bevel.smoothing}};
@@ -232,7 +251,10 @@ nlohmann::json phantomJson(const Phantom& p) {
   for (const Organ& o : p.organs) {
     json pts = json::array();
     for (const auto& pt : o.outline_mm) pts.push_back({pt[0], pt[1]});
-    organs.push_back({{"name", o.name}, {"outline_mm", pts}});
+    json oj = {{"name", o.name}, {"outline_mm", pts}};
+    if (o.at_risk) oj["at_risk"] = true;
+    if (o.biopsy) oj["biopsy"] = true;
+    organs.push_back(oj);
   }
   doc["organs"] = organs;
   return doc;

@@ -25,6 +25,8 @@ struct Target {
 struct Organ {
   std::string name;
   std::vector<std::array<double, 2>> outline_mm;
+  bool at_risk = false;  ///< Warn when a planned path or the needle passes near it.
+  bool biopsy = false;   ///< The organ the targets should lie in (at most one).
 
   bool operator==(const Organ&) const = default;
 };

@@ -55,7 +55,9 @@ std::string validateScene(const Scene& s) {
     return "template.x_mm: the template must stand before the skin (x <= 0)";
   }
   if (!inRange(s.needle_template.min_arclength_from_base_mm, "template.min_arclength_from_base_mm",
-               {0.0, n.length_mm, " mm", "between the base clamp and the tip"})) {
+               {0.0, n.length_mm, " mm", "between the base clamp and the tip"}) ||
+      !inRange(s.needle_template.hole_pitch_mm, "template.hole_pitch_mm", kRanges.hole_pitch_mm) ||
+      !inRange(s.needle_template.reference_row_y_mm, "template.reference_row_y_mm", kRanges.reference_row_y_mm)) {
     return err.str();
   }
   const BevelParams& b = s.bevel;

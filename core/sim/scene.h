@@ -14,6 +14,10 @@ struct TemplateParams {
   /// The constraint is active only while the template lies on the needle at least this far
   /// from the base clamp (the base hub cannot pass through the template).
   double min_arclength_from_base_mm = 1.0;
+  /// The physical template's grid (brachytherapy/biopsy templates: 5 mm): holes at
+  /// reference_row_y_mm + k·hole_pitch_mm, row k named by its offset from the reference row.
+  double hole_pitch_mm = 5.0;
+  double reference_row_y_mm = 0.0;
 
   bool operator==(const TemplateParams&) const = default;
 };
@@ -83,6 +87,8 @@ struct SceneRanges {
       "below 0.1 mm the beam's stiffness (1/h³) buries the tissue load under rounding; above "
       "20 mm the bevel's contact points are not resolved"};
   ScalarRange template_x_mm{-500.0, 0.0, " mm", "the template stands before the skin"};
+  ScalarRange hole_pitch_mm{1.0, 20.0, " mm", "templates have holes 1 to 20 mm apart (5 mm is usual)"};
+  ScalarRange reference_row_y_mm{-100.0, 100.0, " mm", "on the template's face"};
   ScalarRange contact_interval_mm{
       0.05, 10.0, " mm",
       "a contact point at least every 0.05 mm: finer spacing only multiplies the work"};

@@ -128,6 +128,63 @@ TEST(Cli, NonConvergenceExitsWithItsOwnStatus) {
   std::filesystem::remove(file);
 }
 
+/// Output of a shell command (the PDF tools).
+std::string shell(const std::string& cmd) {
+  FILE* pipe = popen((cmd + " 2>/dev/null").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe && fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  if (pipe) pclose(pipe);
+  return out;
+}
+
+TEST(Cli, ReportWritesAPdfWithEveryTargetAndItsCsv) {
+  const auto dir = std::filesystem::temp_directory_path() / "needlelab_cli_report";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  // A session's phantom with one target near the urethra.
+  const std::string session = (dir / "plan.nlsession").string();
+  ASSERT_EQ(exe("session --out " + session + " --add-target 40.0,9,40 --target 40").status, 0);
+  const CliRun r = exe("report --session " + session + " --out " + (dir / "out" / "plan.pdf").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("13 targets (1 with warnings; controller data)"), std::string::npos) << r.out;
+  const std::string pdf = (dir / "out" / "plan.pdf").string();
+  ASSERT_TRUE(std::filesystem::exists(pdf));
+  EXPECT_NE(shell("pdfinfo " + pdf).find("Pages:"), std::string::npos);
+  const std::string text = shell("pdftotext -layout " + pdf + " -");
+  EXPECT_NE(text.find("comes from a simulation"), std::string::npos) << text;
+  EXPECT_NE(text.find(session), std::string::npos);
+  // Every target's row: its id, then its depth.
+  const Phantom phantom = loadSession(session).phantom;
+  for (const Target& t : phantom.targets) {
+    std::ostringstream row;
+    row << t.id << ' ';
+    char depth_text[32];
+    std::snprintf(depth_text, sizeof depth_text, "%.2f", t.depth_mm);
+    const std::string depth = depth_text;
+    bool found = false;
+    for (std::size_t at = text.find(row.str()); at != std::string::npos; at = text.find(row.str(), at + 1)) {
+      const std::size_t line_end = text.find('\n', at);
+      found |= text.substr(at, line_end - at).find(depth) != std::string::npos &&
+               (at == 0 || text[at - 1] == '\n' || text[at - 1] == ' ');
+    }
+    EXPECT_TRUE(found) << "target " << t.id << " (" << depth << " mm) not in the PDF's table";
+  }
+  EXPECT_NE(text.find("urethra"), std::string::npos);
+  // plan.csv beside it, one row per target.
+  std::ifstream csv(dir / "out" / "plan.csv");
+  std::string line;
+  int lines = 0;
+  while (std::getline(csv, line)) ++lines;
+  EXPECT_EQ(lines, 14);
+  // Bad input: not a PDF name, an unknown controller; nothing written.
+  EXPECT_EQ(exe("report --out " + (dir / "x.png").string()).status, cli::kExitUsage);
+  EXPECT_EQ(exe("report --controller magic --out " + (dir / "y.pdf").string()).status, cli::kExitUsage);
+  EXPECT_FALSE(std::filesystem::exists(dir / "y.pdf"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "y.csv"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, CalibrateWritesPhantomReportAndPlot) {
   const auto dir = std::filesystem::temp_directory_path() / "needlelab_cli_calibrate";
   std::filesystem::remove_all(dir);

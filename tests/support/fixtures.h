@@ -14,14 +14,14 @@
 namespace needlelab::testing {
 
 static_assert(fieldCount<NeedleParams>() == 5, "NeedleParams changed: update the fixture and the phantom file");
-static_assert(fieldCount<TemplateParams>() == 3, "TemplateParams changed: update the fixture and the phantom file");
+static_assert(fieldCount<TemplateParams>() == 5, "TemplateParams changed: update the fixture and the phantom file");
 static_assert(fieldCount<BevelParams>() == 3, "BevelParams changed: update the fixture and the phantom file");
 static_assert(fieldCount<SolverParams>() == 10, "SolverParams changed: update the fixture and the phantom file");
 static_assert(fieldCount<Layer>() == 6, "Layer changed: update the fixture and the phantom file");
 static_assert(fieldCount<TissueParams>() == 3, "TissueParams changed: update the fixture and the phantom file");
 static_assert(fieldCount<Scene>() == 5, "Scene changed: update the fixture and the phantom file");
 static_assert(fieldCount<Target>() == 6, "Target changed: update the fixture and the phantom file");
-static_assert(fieldCount<Organ>() == 2, "Organ changed: update the fixture and the phantom file");
+static_assert(fieldCount<Organ>() == 4, "Organ changed: update the fixture and the phantom file");
 static_assert(fieldCount<Phantom>() == 5, "Phantom changed: update the fixture and the phantom file");
 static_assert(fieldCount<ControllerSettings>() == 31,
               "ControllerSettings changed: add the field to controllerSettingFields() and the fixture");
@@ -38,7 +38,7 @@ inline Phantom everyFieldPhantom() {
   p.description = "every field set";
   Scene& s = p.scene;
   s.needle = {150.0, 1.1, 0.4, 190e3, 0.75};
-  s.needle_template = {-25.5, false, 2.5};
+  s.needle_template = {-25.5, false, 2.5, 4.0, 1.5};
   s.bevel = {0.35, 0.45, 0.3};
   s.tissue.layers = {{"outer", 0.5, 3.0, 150.0, 1.5, 40.0}, {"inner", 3.0, 60.0, 2500.0, -0.5, 45.0}};
   s.tissue.lambda_min = 0.07;
@@ -54,7 +54,8 @@ inline Phantom everyFieldPhantom() {
   s.solver.split_at_contact_points = true;
   s.solver.contact_tolerance_mm = 2e-9;
   p.targets = {{3, "apex", 40.0, -1.25, -0.031, true}, {7, "", 20.5, 0.5, 0.0, false}};
-  p.organs = {{"gland", {{{10.0, -5.0}}, {{50.0, -5.0}}, {{30.0, 8.0}}}}};
+  p.organs = {{"gland", {{{10.0, -5.0}}, {{50.0, -5.0}}, {{30.0, 8.0}}}, false, true},
+              {"duct", {{{10.0, 9.0}}, {{50.0, 9.0}}, {{30.0, 12.0}}}, true, false}};
   return p;
 }
 

@@ -183,11 +183,59 @@ TEST_F(MainWindowTest, ClickOnTheSliceAddsATargetAndUndoRemovesIt) {
 }
 
 TEST_F(MainWindowTest, EveryTargetShowsItsEntryOffsetAndHole) {
-  const auto& offsets = w_->lastSnapshot().entry_offsets_mm;
-  ASSERT_EQ(offsets.size(), 12u);
+  const auto& checks = w_->lastSnapshot().target_checks;
+  ASSERT_EQ(checks.size(), 12u);
   // Same insertion, stopped at other depths on the way: equal to the solver tolerance.
-  EXPECT_NEAR(offsets.at(9), w_->lastSnapshot().plan.y_entry_mm, 1e-6);  // target 9 is selected
-  EXPECT_GT(offsets.at(1), offsets.at(9));  // deeper targets deflect more: enter further up
+  EXPECT_NEAR(checks.at(9).y_entry_mm, w_->lastSnapshot().plan.y_entry_mm, 1e-6);  // target 9 is selected
+  EXPECT_GT(checks.at(1).y_entry_mm, checks.at(9).y_entry_mm);  // deeper targets deflect more
+  // The hole as on the device, in the table; no warnings for the paper's targets.
+  QTableWidget* t = w_->targetsPanel()->table();
+  int row9 = -1;
+  for (int r = 0; r < t->rowCount(); ++r) {
+    if (t->item(r, 0)->text() == "9") row9 = r;
+  }
+  ASSERT_GE(row9, 0);
+  EXPECT_EQ(t->item(row9, 5)->text(), "row 0 \u22121.02 mm");
+  EXPECT_EQ(t->item(row9, 6)->text(), "\u2013");
+  EXPECT_TRUE(checks.at(9).warnings.empty());
+}
+
+TEST_F(MainWindowTest, APlanNearAnOrganAtRiskIsWarnedInTheListOnTheSliceAndWhileSteering) {
+  // A target in the urethra's way (the urethra is marked at_risk in the bundled phantom).
+  Phantom p = w_->phantom();
+  p.targets.push_back({40, "", 40.0, 9.0, 0.0, false});
+  QString error;
+  ASSERT_TRUE(w_->document().editPhantom(p, "add target 40", Document::kKeepSelection, &error))
+      << error.toStdString();
+  w_->document().selectTarget(40);
+  ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().has_plan && w_->lastSnapshot().plan.target.id == 40; }, 20000));
+  ASSERT_TRUE(w_->lastSnapshot().target_checks.contains(40));
+  const TargetCheck& c = w_->lastSnapshot().target_checks.at(40);
+  ASSERT_FALSE(c.warnings.empty());
+  EXPECT_NE(c.warnings.front().find("urethra"), std::string::npos) << c.warnings.front();
+  QTableWidget* t = w_->targetsPanel()->table();
+  bool listed = false;
+  for (int r = 0; r < t->rowCount(); ++r) {
+    if (t->item(r, 0)->text() == "40") listed = t->item(r, 6)->text().contains("urethra");
+  }
+  EXPECT_TRUE(listed);
+  // The planned path's stretch near the urethra is highlighted on the slice.
+  w_->renderFrame();
+  const MainWindow::NearOrgans near = w_->nearOrgans();
+  ASSERT_FALSE(near.planned.empty());
+  EXPECT_EQ(near.planned.front().first.organ, "urethra");
+  // Steering there: the needle itself comes near it, and the live values say so.
+  QTest::mouseClick(w_->runButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().stop != StopReason::kRunning; }, 60000));
+  w_->renderFrame();
+  EXPECT_FALSE(w_->nearOrgans().needle.empty());
+  EXPECT_TRUE(w_->liveValuesText().contains("needle passes") || w_->liveValuesText().contains("needle enters"))
+      << w_->liveValuesText().toStdString();
+  // A smaller margin is a setting: at 0 mm only entering counts.
+  w_->targetsPanel()->organMarginBox()->setValue(0.0);
+  EXPECT_DOUBLE_EQ(w_->organMarginMm(), 0.0);
+  w_->targetsPanel()->organMarginBox()->setValue(2.0);
+  EXPECT_DOUBLE_EQ(w_->organMarginMm(), 2.0);
 }
 
 TEST_F(MainWindowTest, ATargetOutsideTheTissueIsRefused) {
@@ -1115,6 +1163,22 @@ TEST_F(MainWindowTest, AWindowKilledWithSigkillHasItsWorkOfferedAtTheNextStart) 
   EXPECT_TRUE(added());
   EXPECT_TRUE(w_->hasUnsavedChanges());
   EXPECT_FALSE(QFile::exists(lost_file));
+}
+
+TEST_F(MainWindowTest, ExportPlanReportWritesAPdfAndItsCsv) {
+  QTemporaryDir dir;
+  dialogs_->save_files = {{dir.filePath("plan"), "PDF (*.pdf)"}};
+  w_->action("export_report")->trigger();
+  EXPECT_EQ(dialogs_->warnings, 0) << dialogs_->last_warning.toStdString();
+  QFile pdf(dir.filePath("plan.pdf"));
+  ASSERT_TRUE(pdf.open(QIODevice::ReadOnly)) << w_->lastMessage().toStdString();
+  EXPECT_TRUE(pdf.read(5) == "%PDF-");
+  QFile csv(dir.filePath("plan.csv"));
+  ASSERT_TRUE(csv.open(QIODevice::ReadOnly));
+  const QStringList lines = QString::fromUtf8(csv.readAll()).trimmed().split('\n');
+  EXPECT_EQ(lines.size(), 13);  // header + the 12 targets
+  EXPECT_TRUE(lines.front().startsWith("target,name,depth_mm"));
+  EXPECT_TRUE(w_->lastMessage().contains("plan report written")) << w_->lastMessage().toStdString();
 }
 
 }  // namespace

@@ -1,6 +1,10 @@
 #include "panels/targets_panel.h"
 
+#include <QDoubleSpinBox>
+#include <QHBoxLayout>
 #include <QHeaderView>
+#include <QLabel>
+#include <QSignalBlocker>
 #include <QPushButton>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -12,19 +16,24 @@
 namespace needlelab::ui {
 
 namespace {
-enum Column { kId, kName, kDepth, kLateral, kEntry, kHole, kColumns };
+enum Column { kId, kName, kDepth, kLateral, kEntry, kHole, kWarnings, kColumns };
 }  // namespace
 
 TargetsPanel::TargetsPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
   auto* layout = new QVBoxLayout(this);
   table_ = new QTableWidget(0, kColumns);
   table_->setHorizontalHeaderLabels(
-      {"#", "Name", "x [mm]", "y [mm]", "entry [mm]", "hole [mm]"});
+      {"#", "Name", "x [mm]", "y [mm]", "entry [mm]", "hole", "warnings"});
   table_->horizontalHeaderItem(kName)->setToolTip("The target's name (double-click to rename)");
   table_->horizontalHeaderItem(kEntry)->setToolTip(
       "Planned entry offset: where base and template start so that a straight insertion reaches "
       "the target");
-  table_->horizontalHeaderItem(kHole)->setToolTip("Nearest template hole (5 mm pitch) to the entry");
+  table_->horizontalHeaderItem(kHole)->setToolTip(
+      "The template hole the planned entry uses, as on the device: rows by their offset from the "
+      "reference row (template.hole_pitch_mm apart), and the offset from the hole's centre when "
+      "the entry falls between holes");
+  table_->horizontalHeaderItem(kWarnings)->setToolTip(
+      "The planned path within the margin of an organ at risk, or the target outside the biopsy organ");
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setStretchLastSection(true);
   table_->verticalHeader()->setVisible(false);
@@ -33,6 +42,19 @@ TargetsPanel::TargetsPanel(Document* doc, QWidget* parent) : QWidget(parent), do
   table_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
   table_->setToolTip("Click the slice to add a target, drag it to move; double-click a name to rename");
   layout->addWidget(table_);
+  auto* margin_row = new QHBoxLayout;
+  auto* margin_label = new QLabel("Organ-at-risk margin");
+  margin_ = new QDoubleSpinBox;
+  margin_->setObjectName("organ_margin");
+  margin_->setRange(0.0, 20.0);
+  margin_->setDecimals(1);
+  margin_->setSingleStep(0.5);
+  margin_->setSuffix(" mm");
+  margin_->setToolTip("Warn when a planned path or the needle passes this close to an organ marked at_risk");
+  margin_label->setBuddy(margin_);
+  margin_row->addWidget(margin_label);
+  margin_row->addWidget(margin_, 1);
+  layout->addLayout(margin_row);
   auto* del = new QPushButton("Delete target");
   del->setToolTip("Remove the selected target (undo with Ctrl+Z)");
   layout->addWidget(del);
@@ -46,14 +68,20 @@ TargetsPanel::TargetsPanel(Document* doc, QWidget* parent) : QWidget(parent), do
     if (col != kName || !table_->item(row, kId)) return;
     renameTarget(table_->item(row, kId)->data(Qt::UserRole).toInt(), table_->item(row, kName)->text());
   });
+  connect(margin_, &QDoubleSpinBox::valueChanged, this, [this](double v) { emit organMarginChanged(v); });
   connect(doc_, &Document::phantomChanged, this, &TargetsPanel::refresh);
   connect(doc_, &Document::selectionChanged, this, &TargetsPanel::refresh);
   refresh();
 }
 
-void TargetsPanel::setEntryOffsets(const std::map<int, double>& offsets_mm) {
-  offsets_ = offsets_mm;
+void TargetsPanel::setTargetChecks(const std::map<int, TargetCheck>& checks) {
+  checks_ = checks;
   refresh();
+}
+
+void TargetsPanel::setOrganMargin(double margin_mm) {
+  const QSignalBlocker block(margin_);
+  margin_->setValue(margin_mm);
 }
 
 bool TargetsPanel::renameTarget(int id, const QString& name) {
@@ -104,14 +132,23 @@ void TargetsPanel::refresh() {
     table_->setItem(r, kName, cell(QString::fromStdString(t.name), true));
     table_->setItem(r, kDepth, cell(QString::number(t.depth_mm, 'f', 2)));
     table_->setItem(r, kLateral, cell(QString::number(t.y_mm, 'f', 2)));
-    const auto entry = offsets_.find(t.id);
-    if (entry != offsets_.end()) {
-      const double hole = std::round(entry->second / kHolePitchMm) * kHolePitchMm;
-      table_->setItem(r, kEntry, cell(QString::number(entry->second, 'f', 2)));
-      table_->setItem(r, kHole, cell(QString::number(hole, 'f', 0)));
+    const auto check = checks_.find(t.id);
+    if (check != checks_.end()) {
+      const TargetCheck& c = check->second;
+      table_->setItem(r, kEntry, cell(QString::number(c.y_entry_mm, 'f', 2)));
+      table_->setItem(r, kHole, cell(QString::fromStdString(templateHoleName(c.hole))));
+      QStringList warnings;
+      for (const std::string& w : c.warnings) warnings << QString::fromStdString(w);
+      QTableWidgetItem* w = cell(warnings.isEmpty() ? QString("–") : "\u26a0 " + warnings.join("; "));
+      if (!warnings.isEmpty()) {
+        w->setForeground(QColor(180, 60, 0));
+        w->setToolTip(warnings.join("\n"));
+      }
+      table_->setItem(r, kWarnings, w);
     } else {
       table_->setItem(r, kEntry, cell("–"));
       table_->setItem(r, kHole, cell("–"));
+      table_->setItem(r, kWarnings, cell("–"));
     }
     if (t.id == doc_->selectedTarget()) selected_row = r;
   }

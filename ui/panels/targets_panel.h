@@ -3,6 +3,9 @@
 #include <QWidget>
 #include <map>
 
+#include "control/plan.h"
+
+class QDoubleSpinBox;
 class QTableWidget;
 
 namespace needlelab::ui {
@@ -10,7 +13,7 @@ namespace needlelab::ui {
 class Document;
 
 /// The targets of the plan: one row each (id, name, depth, lateral position, planned entry
-/// offset and the nearest template hole). Select a row to steer to it, edit the name cell to
+/// offset, the template hole it uses, warnings near organs at risk). Select a row to steer to it, edit the name cell to
 /// rename, Delete target removes it; every change is an undoable edit of the document.
 class TargetsPanel : public QWidget {
   Q_OBJECT
@@ -18,10 +21,11 @@ class TargetsPanel : public QWidget {
  public:
   explicit TargetsPanel(Document* doc, QWidget* parent = nullptr);
 
-  /// Planned entry offsets y_entry per target id (from the simulation thread).
-  void setEntryOffsets(const std::map<int, double>& offsets_mm);
-  /// Template hole pitch for "nearest hole".
-  static constexpr double kHolePitchMm = 5.0;
+  /// Planned entry, template hole and warnings per target id (from the simulation thread).
+  void setTargetChecks(const std::map<int, TargetCheck>& checks);
+  /// The margin around organs at risk shown in its box (the window owns the setting).
+  void setOrganMargin(double margin_mm);
+  [[nodiscard]] QDoubleSpinBox* organMarginBox() const { return margin_; }
 
   [[nodiscard]] QTableWidget* table() const { return table_; }
   /// Renames a target (the whole text becomes its name); false with a message if refused.
@@ -30,13 +34,16 @@ class TargetsPanel : public QWidget {
 
  signals:
   void message(const QString& text);
+  /// The user changed the margin around organs at risk (mm).
+  void organMarginChanged(double margin_mm);
 
  private:
   void refresh();
 
   Document* doc_;
   QTableWidget* table_ = nullptr;
-  std::map<int, double> offsets_;
+  std::map<int, TargetCheck> checks_;
+  QDoubleSpinBox* margin_ = nullptr;
 };
 
 }  // namespace needlelab::ui

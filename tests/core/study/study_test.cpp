@@ -4,12 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
 #include "control/plan.h"
 #include "control/registry.h"
 #include "io/phantom_file.h"
+#include "io/plan_report_csv.h"
+#include "study/plan_report.h"
 
 namespace needlelab {
 namespace {
@@ -231,6 +234,33 @@ TEST(StudyBeyondThePaper, BadSettingsAreRefusedNamingTheSetting) {
   }
   spec.settings = {{"inputs", "insert,elbow"}};
   EXPECT_THROW(validateStudySpec(p, spec), std::invalid_argument);
+}
+
+TEST(PlanReport, EveryTargetHasItsHoleEffortStretchAndWarnings) {
+  Phantom p = loadPhantom(NEEDLELAB_PHANTOM_DIR "/prostate.json");
+  p.targets.push_back({40, "near urethra", 40.0, 9.0, 0.0, false});
+  const PlanReport r = makePlanReport(p, "mech-50", kDefaultOrganMarginMm, 2);
+  ASSERT_EQ(r.rows.size(), 13u);
+  double depth = 0.0;
+  for (const PlanReportRow& row : r.rows) {
+    EXPECT_GE(row.target.depth_mm, depth);  // the study's order: ascending in depth
+    depth = row.target.depth_mm;
+    EXPECT_EQ(row.check.hole, templateHole(p.scene.needle_template, row.check.y_entry_mm));
+    EXPECT_NEAR(row.check.y_entry_mm, row.target.y_mm - row.deflection_mm, 1e-12);
+    EXPECT_EQ(row.path.controller, "mech-50");
+    EXPECT_EQ(row.path.task, Task::kPathFollowing);
+    EXPECT_EQ(row.point.task, Task::kPointStabilization);
+    EXPECT_GT(row.path.steps, 0);
+    // The planned straight insertion reaches the target in the model up to its step size.
+    EXPECT_LT(row.unsteered_error_mm, 0.5) << row.target.id;
+    EXPECT_EQ(row.check.warnings.empty(), row.target.id != 40) << row.target.id;
+  }
+  const std::string csv = planReportCsv(r);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 14);
+  EXPECT_NE(csv.find("40,\"near urethra\",40,9,"), std::string::npos);
+  EXPECT_NE(csv.find("urethra (x"), std::string::npos);
+  EXPECT_THROW((void)makePlanReport(p, "magic"), std::invalid_argument);
+  EXPECT_THROW((void)makePlanReport(p, "data", -1.0), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,0 +1,45 @@
+#include "study/plan_report.h"
+
+#include <iomanip>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace needlelab {
+
+PlanReport makePlanReport(const Phantom& phantom, const std::string& controller, double margin_mm, int jobs) {
+  if (!(margin_mm >= 0.0) || margin_mm > 100.0) {
+    throw std::invalid_argument("organ margin " + std::to_string(margin_mm) + " mm: must lie in [0, 100] mm");
+  }
+  StudySpec spec;
+  spec.controllers = controller == "none" ? std::vector<std::string>{"none"}
+                                          : std::vector<std::string>{"none", controller};
+  spec.jobs = jobs;
+  validateStudySpec(phantom, spec);
+  const std::vector<RunResult> results = runStudy(phantom, spec);
+  const std::map<int, TargetCheck> checks = checkTargets(phantom, NeedleModel(phantom.scene), margin_mm);
+
+  PlanReport report;
+  report.controller = controller;
+  report.margin_mm = margin_mm;
+  std::map<int, std::size_t> row_of;
+  for (const RunResult& r : results) {
+    const int id = r.plan.target.id;
+    if (!row_of.contains(id)) {
+      row_of[id] = report.rows.size();
+      PlanReportRow row;
+      row.target = r.plan.target;
+      row.deflection_mm = r.plan.deflection_mm;
+      if (const auto c = checks.find(id); c != checks.end()) row.check = c->second;
+      row.check.y_entry_mm = r.plan.y_entry_mm;  // the run's own plan
+      row.check.hole = templateHole(phantom.scene.needle_template, r.plan.y_entry_mm);
+      report.rows.push_back(std::move(row));
+    }
+    PlanReportRow& row = report.rows[row_of[id]];
+    if (r.controller == "none" && r.task == Task::kPathFollowing) row.unsteered_error_mm = r.final_err_mm;
+    if (r.controller == controller) (r.task == Task::kPathFollowing ? row.path : row.point) = r;
+  }
+  return report;
+}
+
+}  // namespace needlelab

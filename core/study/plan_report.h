@@ -1,0 +1,37 @@
+#pragma once
+
+// The plan report (`needlelab report`, File → Export plan report…): per target, where it is,
+// the template hole and entry, what a straight insertion does, what the chosen controller
+// costs on both tasks, and the warnings near organs at risk. Simulated figures only.
+
+#include <string>
+#include <vector>
+
+#include "control/plan.h"
+#include "study/study.h"
+
+namespace needlelab {
+
+struct PlanReportRow {
+  Target target;
+  TargetCheck check;            ///< Entry offset, template hole, warnings.
+  double deflection_mm = 0.0;   ///< δ(x_goal) of a straight insertion (the plan compensates it).
+  /// The planned straight insertion without steering (controller "none", path task): how
+  /// far its tip ends from the target in the model.
+  double unsteered_error_mm = 0.0;
+  RunResult path, point;        ///< The chosen controller on each task.
+};
+
+struct PlanReport {
+  std::string controller;
+  double margin_mm = kDefaultOrganMarginMm;
+  std::vector<PlanReportRow> rows;  ///< Targets ascending in depth, then id (as the study).
+};
+
+/// Plans and simulates every target of the phantom (the study's runner: `none` and the
+/// controller on both tasks). Throws std::invalid_argument for a bad controller name or a
+/// phantom without targets, std::runtime_error if a plan fails.
+[[nodiscard]] PlanReport makePlanReport(const Phantom& phantom, const std::string& controller,
+                                        double margin_mm = kDefaultOrganMarginMm, int jobs = 0);
+
+}  // namespace needlelab
