@@ -21,6 +21,7 @@ if(NEEDLELAB_BUILD_GUI)
 endif()
 find_package(CLI11 REQUIRED)
 find_package(Ceres 2.1 REQUIRED)  # SubsetManifold
+find_package(DCMTK REQUIRED CONFIG)
 if(NEEDLELAB_BUILD_PYTHON)
   find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 2.6 CONFIG REQUIRED)

@@ -37,11 +37,14 @@ add_library(needlelab_core
   io/calibration_report.cpp
   io/monte_carlo_files.cpp
   io/plan_report_csv.cpp
+  io/dicom_image.cpp
 )
 target_include_directories(needlelab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(needlelab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 # Ceres Solver: the calibration's least squares (calibrate/calibrate.cpp only).
 target_link_libraries(needlelab_core PRIVATE Ceres::ceres)
+# DCMTK: DICOM slices as background images (io/dicom_image.cpp only).
+target_link_libraries(needlelab_core PRIVATE DCMTK::dcmdata)
 target_compile_definitions(needlelab_core PRIVATE NEEDLELAB_VERSION="${PROJECT_VERSION}")
 needlelab_target_options(needlelab_core)
 # Position-independent for the Python module (a shared object). Without semantic

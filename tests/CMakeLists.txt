@@ -27,7 +27,9 @@ if(NEEDLELAB_BUILD_TESTS)
   needlelab_add_test(calibrate_test core/calibrate/calibrate_test.cpp)
   needlelab_add_test(phantom_test core/phantom/plan_safety_test.cpp)
   needlelab_add_test(io_test core/io/phantom_file_test.cpp core/io/atomic_file_test.cpp core/io/hostile_input_test.cpp
-    core/io/session_file_test.cpp core/io/measurements_csv_test.cpp core/io/numbers_test.cpp)
+    core/io/session_file_test.cpp core/io/measurements_csv_test.cpp core/io/numbers_test.cpp
+    core/io/dicom_image_test.cpp)
+  target_link_libraries(io_test PRIVATE DCMTK::dcmdata)  # the test writes its own DICOM files
 
   # The core compiled again with Eigen's allocation guard, for the no-allocation test.
   get_target_property(_core_sources needlelab_core SOURCES)

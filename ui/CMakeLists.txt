@@ -36,6 +36,8 @@ add_library(needlelab_ui
   calibrate_dialog.cpp
   plan_report_pdf.h
   plan_report_pdf.cpp
+  slice_image.h
+  slice_image.cpp
   campaign_plots.h
   campaign_plots.cpp
   gui_main.cpp

@@ -4,6 +4,7 @@
 #include <QDialogButtonBox>
 #include <QFileDialog>
 #include <QFormLayout>
+#include <QInputDialog>
 #include <QSpinBox>
 #include <QFileInfo>
 #include <QMessageBox>
@@ -55,6 +56,14 @@ void Dialogs::inform(QWidget* parent, const QString& title, const QString& text)
   QMessageBox box(QMessageBox::Information, title, text, QMessageBox::Ok, parent);
   box.setTextFormat(Qt::RichText);
   box.exec();
+}
+
+bool Dialogs::askNumber(QWidget* parent, const QString& title, const QString& label, double suggested,
+                        double min, double max, double* value) {
+  bool ok = false;
+  const double v = QInputDialog::getDouble(parent, title, label, suggested, min, max, 2, &ok);
+  if (ok && value) *value = v;
+  return ok;
 }
 
 QSize Dialogs::chooseSize(QWidget* parent, const QString& title, QSize suggested) {

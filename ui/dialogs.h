@@ -32,6 +32,9 @@ class Dialogs {
   virtual void inform(QWidget* parent, const QString& title, const QString& text);
   /// An image size in pixels for an export, or an empty size if cancelled.
   virtual QSize chooseSize(QWidget* parent, const QString& title, QSize suggested);
+  /// A number (a distance in mm), or false if cancelled.
+  virtual bool askNumber(QWidget* parent, const QString& title, const QString& label, double suggested,
+                         double min, double max, double* value);
 
   /// pickSaveFile with the chosen filter's suffix added where missing.
   QString saveFile(QWidget* parent, const QString& title, const QString& suggested,

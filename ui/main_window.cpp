@@ -23,6 +23,8 @@
 #include <QScrollArea>
 #include <QScopeGuard>
 #include <QSettings>
+#include <QSignalBlocker>
+#include <QSlider>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QScrollBar>
@@ -206,6 +208,24 @@ MainWindow::MainWindow(QWidget* parent)
   connect(factor, &QDoubleSpinBox::valueChanged, this, [this, apply] {
     if (exaggerate_->isChecked()) apply();
   });
+  // The slice image's opacity (enabled when there is one); one undoable edit per change.
+  opacity_ = new QSlider(Qt::Horizontal);
+  opacity_->setObjectName("image_opacity");
+  opacity_->setRange(0, 100);
+  opacity_->setFixedWidth(90);
+  opacity_->setToolTip("Opacity of the slice image under the plan (File → Import slice image…)");
+  auto* opacity_label = new QLabel("image");
+  statusBar()->addPermanentWidget(opacity_label);
+  statusBar()->addPermanentWidget(opacity_);
+  auto set_opacity = [this] {
+    if (!opacity_->isSliderDown()) setImageOpacity(opacity_->value() / 100.0);
+  };
+  connect(opacity_, &QSlider::valueChanged, this, set_opacity);
+  connect(opacity_, &QSlider::sliderReleased, this, set_opacity);
+  connect(view_, &SliceView::scalePointsPicked, this, [this](QPointF a, QPointF b) { setImageScale(a, b); });
+  connect(view_, &SliceView::imageMoveRequested, this, [this](double dx, double dy) { moveImage(dx, dy); });
+  connect(doc_, &Document::phantomChanged, this, [this] { showImageState(); });
+  showImageState();
 
   // Size: the last one, clamped to the screen; at first start most of the screen.
   QSettings settings;
@@ -390,6 +410,13 @@ void MainWindow::buildMenus() {
       setMessage("run data written to " + f);
     }
   });
+  addAction(file, "import_image", "&Import slice image (PNG, JPEG, DICOM)…", [this] {
+    const QString f = dialogs_->openFile(this, "Import slice image",
+                                         "Slice images (*.png *.jpg *.jpeg *.dcm *.dicom);;All files (*)");
+    if (f.isEmpty()) return;
+    QString err;
+    if (!importSliceImage(f, &err)) dialogs_->warn(this, "Import slice image", err);
+  });
   addAction(file, "export_report", "Export plan &report (PDF, CSV)…", [this] {
     const QString f = dialogs_->saveFile(this, "Export plan report", last_export_dir_, "PDF (*.pdf)");
     if (f.isEmpty()) return;
@@ -482,6 +509,20 @@ void MainWindow::buildMenus() {
 
   QMenu* tools = menuBar()->addMenu("&Tools");
   addAction(tools, "calibrate", "&Calibrate phantom to measurements…", [this] { calibrateDialog()->show(); });
+  tools->addSeparator();
+  addAction(tools, "image_scale", "Set slice image &scale (two clicks)…", [this] {
+    if (!doc_->phantom().background) return setMessage("no slice image: File → Import slice image…");
+    view_->setTool(SliceView::Tool::kPickScalePoints);
+    setMessage("click two points of known distance on the image");
+  });
+  QAction* move = addAction(tools, "image_move", "&Move slice image (drag)", [this] {
+    view_->setTool(action("image_move")->isChecked() ? SliceView::Tool::kMoveImage : SliceView::Tool::kTargets);
+    if (action("image_move")->isChecked()) setMessage("drag the image to align it; uncheck Tools → Move slice image to edit targets");
+  });
+  move->setCheckable(true);
+  addAction(tools, "image_remove", "&Remove slice image", [this] {
+    if (doc_->phantom().background) editBackground(std::nullopt, "remove slice image");
+  });
 
   QMenu* help = menuBar()->addMenu("&Help");
   QMenu* examples = help->addMenu("&Examples");
@@ -1096,6 +1137,97 @@ void MainWindow::exportChartsInteractive() {
   } else {
     setMessage("charts not exported: " + err);
   }
+}
+
+bool MainWindow::editBackground(const std::optional<BackgroundImage>& background, const QString& what) {
+  Phantom p = doc_->phantom();
+  if (p.background == background) return true;
+  p.background = background;
+  QString error;
+  const bool ok = doc_->editPhantom(p, what, Document::kKeepSelection, &error);
+  if (!ok) setMessage(error);
+  return ok;
+}
+
+bool MainWindow::importSliceImage(const QString& file, QString* error) {
+  LoadedSliceImage loaded;
+  if (!loadSliceImage(file, loaded, error)) return false;  // the plan stays as it is
+  BackgroundImage b;
+  b.file = QFileInfo(file).absoluteFilePath().toStdString();
+  const std::vector<Layer>& layers = doc_->phantom().scene.tissue.layers;
+  std::array<double, 2> sp{};
+  if (loaded.dicom_has_spacing) {
+    b.has_spacing = false;  // the file's own
+    sp = loaded.dicom_spacing_mm;
+  } else {
+    // A first guess until Tools → Set slice image scale: the image as wide as the tissue.
+    b.has_spacing = true;
+    const double depth = layers.empty() ? 100.0 : layers.back().x_end_mm;
+    const double s = std::clamp(depth / loaded.image.width(), 1e-4, 100.0);
+    b.pixel_spacing_mm = {s, s};
+    sp = b.pixel_spacing_mm;
+  }
+  // The left edge at the skin, centred on the insertion axis.
+  b.origin_mm = {0.5 * sp[0], 0.5 * (loaded.image.height() - 1) * sp[1]};
+  if (!editBackground(b, "import slice image")) {
+    if (error) *error = lastMessage();
+    return false;
+  }
+  setMessage(QString("slice image %1 (%2 × %3 px, %4 mm per pixel%5)")
+                 .arg(QFileInfo(file).fileName())
+                 .arg(loaded.image.width())
+                 .arg(loaded.image.height())
+                 .arg(sp[0], 0, 'g', 4)
+                 .arg(loaded.dicom_has_spacing ? ", from the DICOM" : "; set its scale with Tools → Set slice image scale"));
+  return true;
+}
+
+void MainWindow::setImageScale(QPointF a_mm, QPointF b_mm) {
+  if (!doc_->phantom().background) return;
+  BackgroundImage b = *doc_->phantom().background;
+  const std::array<double, 2> sp = effectiveSpacing(b, view_->backgroundImage());
+  const double measured = std::hypot(b_mm.x() - a_mm.x(), b_mm.y() - a_mm.y());
+  if (!(measured > 0.0)) return setMessage("the two points are the same: no scale");
+  double typed = 0.0;
+  if (!dialogs_->askNumber(this, "Set slice image scale",
+                           QString("The two points are %1 mm apart at the image's present scale. "
+                                   "Their true distance (mm):").arg(measured, 0, 'f', 2),
+                           measured, 1e-3, 1e4, &typed)) {
+    return;
+  }
+  const double f = typed / measured;
+  // The first point keeps its place: its pixel coordinates, at the new spacing.
+  const double i = (a_mm.x() - b.origin_mm[0]) / sp[0], j = (b.origin_mm[1] - a_mm.y()) / sp[1];
+  b.has_spacing = true;
+  b.pixel_spacing_mm = {sp[0] * f, sp[1] * f};
+  b.origin_mm = {a_mm.x() - i * b.pixel_spacing_mm[0], a_mm.y() + j * b.pixel_spacing_mm[1]};
+  if (editBackground(b, "set slice image scale")) {
+    setMessage(QString("slice image: %1 mm per pixel").arg(b.pixel_spacing_mm[0], 0, 'g', 4));
+  }
+}
+
+void MainWindow::moveImage(double dx_mm, double dy_mm) {
+  if (!doc_->phantom().background) return;
+  BackgroundImage b = *doc_->phantom().background;
+  b.origin_mm = {b.origin_mm[0] + dx_mm, b.origin_mm[1] + dy_mm};
+  editBackground(b, "move slice image");
+}
+
+void MainWindow::setImageOpacity(double opacity) {
+  if (!doc_->phantom().background) return;
+  BackgroundImage b = *doc_->phantom().background;
+  b.opacity = std::clamp(opacity, 0.0, 1.0);
+  editBackground(b, "slice image opacity");
+}
+
+void MainWindow::showImageState() {
+  const std::optional<BackgroundImage>& b = doc_->phantom().background;
+  opacity_->setEnabled(b.has_value());
+  if (b) {
+    const QSignalBlocker block(opacity_);
+    opacity_->setValue(static_cast<int>(std::lround(b->opacity * 100.0)));
+  }
+  if (b && !view_->backgroundError().isEmpty()) setMessage("slice image not shown: " + view_->backgroundError());
 }
 
 bool MainWindow::exportPlanReport(const QString& file, QString* error) {

@@ -24,6 +24,8 @@ class QThread;
 class QTimer;
 class QUndoStack;
 
+class QSlider;
+
 namespace needlelab::ui {
 
 class CalibrateDialog;
@@ -74,6 +76,13 @@ class MainWindow : public QMainWindow {
   bool exportSlice(const QString& file, QString* error, QSize size = kSliceExportSize);
   /// The plan report: `file` (.pdf) and the same rows as CSV beside it (.csv).
   bool exportPlanReport(const QString& file, QString* error);
+  /// The slice image under the plan (PNG, JPEG, DICOM): false with the reason if it cannot
+  /// be read (the plan is kept). Each change below is one undoable edit.
+  bool importSliceImage(const QString& file, QString* error);
+  /// The two points' true distance is asked; the first point keeps its place.
+  void setImageScale(QPointF first_mm, QPointF second_mm);
+  void moveImage(double dx_mm, double dy_mm);
+  void setImageOpacity(double opacity);
   /// The live run's CSV and its metadata sidecar (<file>.meta.json).
   bool exportRunCsv(const QString& file, QString* error);
   /// The study's summary table (as summary.csv).
@@ -206,6 +215,9 @@ class MainWindow : public QMainWindow {
   QString last_message_;
   QString sim_failure_;
   SliceView* view_ = nullptr;
+  QSlider* opacity_ = nullptr;
+  bool editBackground(const std::optional<BackgroundImage>& background, const QString& what);
+  void showImageState();
   std::unique_ptr<RunCharts> charts_;
   TargetsPanel* targets_ = nullptr;
   PhantomEditor* editor_ = nullptr;

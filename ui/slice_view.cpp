@@ -10,6 +10,7 @@
 #include <QGraphicsSimpleTextItem>
 #include <QKeyEvent>
 #include <QMouseEvent>
+#include <QGraphicsPixmapItem>
 #include <QPainterPath>
 #include <QScrollBar>
 #include <QWheelEvent>
@@ -109,7 +110,15 @@ void SliceView::setPhantom(const Phantom& phantom) {
   const bool statics_changed = phantom.scene.tissue.layers != phantom_.scene.tissue.layers ||
                                phantom.organs != phantom_.organs ||
                                phantom.scene.needle_template != phantom_.scene.needle_template ||
-                               static_builds_ == 0;
+                               phantom.background != phantom_.background || static_builds_ == 0;
+  // The image file is read when it changes (not when only its placement does).
+  const QString file = phantom.background ? QString::fromStdString(phantom.background->file) : QString();
+  if (file != background_file_) {
+    background_file_ = file;
+    background_ = {};
+    background_error_.clear();
+    if (!file.isEmpty()) loadSliceImage(file, background_, &background_error_);
+  }
   phantom_ = phantom;
   if (statics_changed) rebuildStatic();
   rebuildTargets();
@@ -186,12 +195,38 @@ void SliceView::rebuildStatic() {
   QFont label_font;
   label_font.setPointSizeF(8);
 
-  // Tissue layer bands (their names are in the legend, never on the bands).
+  // The slice image, under everything, at true scale (and exaggerated with the rest).
+  background_item_ = nullptr;
+  const bool has_image = phantom_.background && !background_.image.isNull();
+  if (has_image) {
+    const BackgroundImage& b = *phantom_.background;
+    const std::array<double, 2> sp = effectiveSpacing(b, background_);
+    auto* item = s->addPixmap(QPixmap::fromImage(background_.image));
+    item->setTransformationMode(Qt::SmoothTransformation);
+    // Pixel (i, j)'s centre at (x0 + i·sx, y0 − j·sy): the item's (i + ½, j + ½).
+    item->setTransform(QTransform::fromScale(sp[0], sp[1] * e));
+    item->setPos(toScene(b.origin_mm[0] - 0.5 * sp[0], b.origin_mm[1] + 0.5 * sp[1]));
+    item->setOpacity(b.opacity);
+    item->setZValue(-10);
+    item->setToolTip(QString("%1\n%2 × %3 pixels, %4 × %5 mm per pixel")
+                         .arg(QString::fromStdString(b.file))
+                         .arg(background_.image.width())
+                         .arg(background_.image.height())
+                         .arg(sp[0])
+                         .arg(sp[1]));
+    background_item_ = item;
+    static_items_.push_back(item);
+  }
+
+  // Tissue layer bands (their names are in the legend, never on the bands); see-through
+  // over a slice image.
   const std::vector<Layer>& layers = phantom_.scene.tissue.layers;
   for (std::size_t i = 0; i < layers.size(); ++i) {
     const Layer& l = layers[i];
+    QColor fill = layerColor(i);
+    if (has_image) fill.setAlpha(60);
     auto* r = s->addRect(QRectF(l.x_start_mm, -band, l.x_end_mm - l.x_start_mm, 2 * band),
-                         QPen(QColor(200, 190, 180), 0), layerColor(i));
+                         QPen(QColor(200, 190, 180), 0), fill);
     r->setToolTip(QString("%1: %2–%3 mm, μ %4 Pa, α %5")
                       .arg(QString::fromStdString(l.name))
                       .arg(l.x_start_mm)
@@ -356,8 +391,24 @@ void SliceView::wheelEvent(QWheelEvent* e) {
   scale(f, f);
 }
 
+void SliceView::setTool(Tool tool) {
+  tool_ = tool;
+  picked_mm_.clear();
+  moving_image_ = false;
+  if (tool == Tool::kTargets) {
+    unsetCursor();
+  } else {
+    setCursor(tool == Tool::kMoveImage ? Qt::SizeAllCursor : Qt::CrossCursor);
+  }
+}
+
 void SliceView::mousePressEvent(QMouseEvent* e) {
   press_pos_ = last_pos_ = e->pos();
+  if (e->button() == Qt::LeftButton && tool_ == Tool::kMoveImage && background_item_) {
+    moving_image_ = true;
+    drag_start_scene_ = mapToScene(e->pos());
+    return;
+  }
   // A click that activated the window only activates it (the window manager delivers it
   // right after activating).
   static ActivationWatcher* watcher = nullptr;
@@ -385,7 +436,13 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
 void SliceView::mouseMoveEvent(QMouseEvent* e) {
   const QPointF mm = toMm(mapToScene(e->pos()));
   emit mouseMovedMm(mm.x(), mm.y());
-  if (panning_) {
+  if (moving_image_) {
+    const QPointF here = mapToScene(e->pos());
+    const BackgroundImage& b = *phantom_.background;
+    const std::array<double, 2> sp = effectiveSpacing(b, background_);
+    background_item_->setPos(toScene(b.origin_mm[0] - 0.5 * sp[0], b.origin_mm[1] + 0.5 * sp[1]) + here -
+                             drag_start_scene_);
+  } else if (panning_) {
     const QPoint d = e->pos() - last_pos_;
     horizontalScrollBar()->setValue(horizontalScrollBar()->value() - d.x());
     verticalScrollBar()->setValue(verticalScrollBar()->value() - d.y());
@@ -406,6 +463,21 @@ void SliceView::mouseMoveEvent(QMouseEvent* e) {
 void SliceView::mouseReleaseEvent(QMouseEvent* e) {
   const QPointF mm = toMm(mapToScene(e->pos()));
   const bool moved = (e->pos() - press_pos_).manhattanLength() > 3;
+  if (moving_image_) {
+    moving_image_ = false;
+    const QPointF a = toMm(drag_start_scene_), b = toMm(mapToScene(e->pos()));
+    if (moved) emit imageMoveRequested(b.x() - a.x(), b.y() - a.y());
+    return;
+  }
+  if (tool_ == Tool::kPickScalePoints && e->button() == Qt::LeftButton && !moved) {
+    picked_mm_.push_back(mm);
+    if (picked_mm_.size() == 2) {
+      const QPointF first = picked_mm_[0], second = picked_mm_[1];
+      setTool(Tool::kTargets);
+      emit scalePointsPicked(first, second);
+    }
+    return;
+  }
   if (panning_) {
     panning_ = false;
     unsetCursor();

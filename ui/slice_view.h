@@ -9,12 +9,14 @@
 #include <vector>
 
 #include "phantom/phantom.h"
+#include "slice_image.h"
 #include "sim/needle_model.h"
 
 class QGraphicsEllipseItem;
 class QGraphicsItem;
 class QGraphicsLineItem;
 class QGraphicsPathItem;
+class QGraphicsPixmapItem;
 
 namespace needlelab::ui {
 
@@ -70,6 +72,17 @@ class SliceView : public QGraphicsView {
   /// Fits the whole scene: needle base, template, tissue, organs.
   void fitAll();
 
+  /// What a left click or drag does: targets (add, select, move), pick the two points of the
+  /// image's scale, or move the background image.
+  enum class Tool { kTargets, kPickScalePoints, kMoveImage };
+  void setTool(Tool tool);
+  [[nodiscard]] Tool tool() const { return tool_; }
+  /// The background image as drawn (nullptr when there is none or it could not be read),
+  /// and why it could not be read.
+  [[nodiscard]] const QGraphicsPixmapItem* backgroundItem() const { return background_item_; }
+  [[nodiscard]] const QString& backgroundError() const { return background_error_; }
+  [[nodiscard]] const LoadedSliceImage& backgroundImage() const { return background_; }
+
   /// Scene position of a point in mm (for tests and hit testing).
   [[nodiscard]] QPointF toScene(double x_mm, double y_mm) const;
   [[nodiscard]] QPointF toMm(const QPointF& scene) const;
@@ -92,6 +105,10 @@ class SliceView : public QGraphicsView {
   void deleteTargetRequested(int id);
   void targetSelected(int id);
   void mouseMovedMm(double x_mm, double y_mm);
+  /// The two points of Tool::kPickScalePoints (mm, as the image is placed now).
+  void scalePointsPicked(QPointF first_mm, QPointF second_mm);
+  /// A drag of Tool::kMoveImage ended: move the image's origin by this much (mm).
+  void imageMoveRequested(double dx_mm, double dy_mm);
 
  protected:
   void wheelEvent(QWheelEvent* e) override;
@@ -125,6 +142,13 @@ class SliceView : public QGraphicsView {
   QGraphicsPathItem* warn_ = nullptr;  ///< Stretches near organs at risk, under the paths.
   std::vector<QGraphicsLineItem*> needle_;
   std::vector<QGraphicsEllipseItem*> dots_;
+  // The background image and the tools.
+  LoadedSliceImage background_;
+  QString background_file_, background_error_;
+  QGraphicsPixmapItem* background_item_ = nullptr;
+  Tool tool_ = Tool::kTargets;
+  std::vector<QPointF> picked_mm_;
+  bool moving_image_ = false;
   // Mouse interaction.
   int dragging_ = -1;
   QPointF drag_start_scene_;

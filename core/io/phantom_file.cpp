@@ -16,7 +16,7 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
   const JsonFields<PhantomError> f(source, prefix);
   f.object(doc, "");
   f.onlyKeys(doc, "", {"version", "name", "needle", "template", "bevel", "layers", "targets",
-                       "organs", "tissue_model", "solver", "description"});
+                       "organs", "tissue_model", "solver", "description", "background"});
   f.formatVersion(doc, "version", kPhantomFormatVersion, /*absent_means=*/1);
   Phantom p;
   p.name = f.string(doc, "", "name", "unnamed phantom");
@@ -165,9 +165,50 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
       }
       p.organs.push_back(std::move(organ));
     }
-    int biopsy_organs = 0;
+    int biopsy_organs = 0;  // (organs)
     for (const Organ& o : p.organs) biopsy_organs += o.biopsy;
     if (biopsy_organs > 1) f.fail("organs", "more than one organ is marked biopsy");
+  }
+
+  // The slice image under the plan (optional). Its file is relative to this file.
+  if (doc.contains("background")) {
+    const json& bj = f.object(doc["background"], "background");
+    f.onlyKeys(bj, "background", {"file", "pixel_spacing_mm", "origin_mm", "opacity"});
+    BackgroundImage bg;
+    bg.file = f.string(bj, "background", "file");
+    if (bg.file.empty()) f.fail("background.file", "empty");
+    std::filesystem::path path(bg.file);
+    if (path.is_relative()) {
+      const std::filesystem::path base = std::filesystem::path(source).parent_path();
+      path = (base / path).lexically_normal();
+    }
+    bg.file = path.string();
+    auto pair = [&](const char* key, double lo, double hi, const char* unit) {
+      const std::string at = std::string("background.") + key;
+      const json& v = bj[key];
+      if (!v.is_array() || v.size() != 2) f.fail(at, "expected a pair [x, y]");
+      std::array<double, 2> out{};
+      for (int k = 0; k < 2; ++k) {
+        out[k] = f.numberValue(v[k], at + "[" + std::to_string(k) + "]");
+        if (out[k] < lo || out[k] > hi) {
+          std::ostringstream m;
+          m << out[k] << unit << " is outside [" << lo << ", " << hi << "]" << unit;
+          f.fail(at + "[" + std::to_string(k) + "]", m.str());
+        }
+      }
+      return out;
+    };
+    if (bj.contains("pixel_spacing_mm")) {
+      bg.has_spacing = true;
+      bg.pixel_spacing_mm = pair("pixel_spacing_mm", 1e-4, 100.0, " mm");
+      for (double s : bg.pixel_spacing_mm) {
+        if (!(s > 0.0)) f.fail("background.pixel_spacing_mm", "must be > 0");
+      }
+    }
+    if (bj.contains("origin_mm")) bg.origin_mm = pair("origin_mm", -1e4, 1e4, " mm");
+    bg.opacity = f.number(bj, "background", "opacity", bg.opacity);
+    if (bg.opacity < 0.0 || bg.opacity > 1.0) f.fail("background.opacity", "must lie in [0, 1]");
+    p.background = bg;
   }
   return p;
 }
@@ -182,9 +223,11 @@ Phantom loadPhantom(const std::filesystem::path& file) {
   return parsePhantom(text, file.string());
 }
 
-std::string phantomToJson(const Phantom& p) { return phantomJson(p).dump(2) + "\n"; }
+std::string phantomToJson(const Phantom& p, const std::filesystem::path& relative_to) {
+  return phantomJson(p, relative_to).dump(2) + "\n";
+}
 
-nlohmann::json phantomJson(const Phantom& p) {
+nlohmann::json phantomJson(const Phantom& p, const std::filesystem::path& relative_to) {
   const Scene& s = p.scene;
   json doc;
   doc["version"] = kPhantomFormatVersion;
@@ -257,11 +300,24 @@ nlohmann::json phantomJson(const Phantom& p) {
     organs.push_back(oj);
   }
   doc["organs"] = organs;
+  if (p.background) {
+    const BackgroundImage& b = *p.background;
+    std::filesystem::path file(b.file);
+    if (!relative_to.empty() && file.is_absolute()) {
+      const std::filesystem::path rel = file.lexically_relative(std::filesystem::absolute(relative_to));
+      if (!rel.empty()) file = rel;
+    }
+    json bj = {{"file", file.string()},
+               {"origin_mm", {b.origin_mm[0], b.origin_mm[1]}},
+               {"opacity", b.opacity}};
+    if (b.has_spacing) bj["pixel_spacing_mm"] = {b.pixel_spacing_mm[0], b.pixel_spacing_mm[1]};
+    doc["background"] = bj;
+  }
   return doc;
 }
 
 void savePhantom(const Phantom& phantom, const std::filesystem::path& file) {
-  writeFileAtomically(file, phantomToJson(phantom));
+  writeFileAtomically(file, phantomToJson(phantom, file.parent_path().empty() ? "." : file.parent_path()));
 }
 
 }  // namespace needlelab

@@ -29,10 +29,11 @@ class PhantomError : public std::runtime_error {
 [[nodiscard]] Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
                                       const std::string& prefix);
 /// The phantom as a JSON object (what phantomToJson prints): every field of every struct.
-[[nodiscard]] nlohmann::json phantomJson(const Phantom& phantom);
+/// A background image's file is written relative to `relative_to` (the file's directory).
+[[nodiscard]] nlohmann::json phantomJson(const Phantom& phantom, const std::filesystem::path& relative_to = {});
 
 /// Serialises a phantom to JSON text that parsePhantom reads back equal.
-[[nodiscard]] std::string phantomToJson(const Phantom& phantom);
+[[nodiscard]] std::string phantomToJson(const Phantom& phantom, const std::filesystem::path& relative_to = {});
 
 /// Writes a phantom file atomically (temporary file, then rename).
 void savePhantom(const Phantom& phantom, const std::filesystem::path& file);

@@ -233,11 +233,11 @@ class SessionReader {
 
 }  // namespace
 
-std::string sessionToJson(const Session& s) {
+std::string sessionToJson(const Session& s, const std::filesystem::path& relative_to) {
   json doc;
   doc["format"] = kFormat;
   doc["version"] = kSessionFormatVersion;
-  doc["phantom"] = phantomJson(s.phantom);
+  doc["phantom"] = phantomJson(s.phantom, relative_to);
   doc["selected_target"] = s.selected_target;
   doc["task"] = taskName(s.task);
   doc["controller"] = controllerSettingsJson(s.controller);
@@ -330,7 +330,7 @@ Session loadSession(const std::filesystem::path& file) {
 }
 
 void saveSession(const Session& session, const std::filesystem::path& file) {
-  writeFileAtomically(file, sessionToJson(session));
+  writeFileAtomically(file, sessionToJson(session, file.parent_path().empty() ? "." : file.parent_path()));
 }
 
 }  // namespace needlelab

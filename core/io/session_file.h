@@ -19,7 +19,8 @@ class SessionError : public std::runtime_error {
 };
 
 /// The session as JSON text: every field of every struct, steps with named fields.
-[[nodiscard]] std::string sessionToJson(const Session& session);
+/// A background image's file is written relative to `relative_to` (the file's directory).
+[[nodiscard]] std::string sessionToJson(const Session& session, const std::filesystem::path& relative_to = {});
 /// Throws SessionError (the phantom part's errors are reported as "phantom.<field>").
 [[nodiscard]] Session parseSession(const std::string& text, const std::string& source);
 [[nodiscard]] Session loadSession(const std::filesystem::path& file);

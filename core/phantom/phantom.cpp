@@ -36,4 +36,8 @@ std::string validateTargets(const Scene& scene, const std::vector<Target>& targe
   return {};
 }
 
+std::array<double, 2> backgroundPixelToMm(const BackgroundImage& b, double i, double j) {
+  return {b.origin_mm[0] + i * b.pixel_spacing_mm[0], b.origin_mm[1] - j * b.pixel_spacing_mm[1]};
+}
+
 }  // namespace needlelab

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,21 @@ struct Organ {
 /// "Ranges"; measured in BENCHMARKS.md, "Scale": 10⁴ targets open in the window in 0.6 s, 10⁵
 /// took 26 s; 10⁵ organs took 9 s, 10⁵ outline points 0.5 s). The paper's phantom has 12 targets and 3
 /// organs; a 13 × 13 template grid at 50 depths is 8,450 targets.
+/// A slice image under the plan (MRI, ultrasound, a photograph of a gel phantom): pixel
+/// (i, j) — column i, row j from the top-left — has its centre at
+/// (origin_x + i·spacing_x, origin_y − j·spacing_y) mm (image rows run towards −y).
+struct BackgroundImage {
+  std::string file;  ///< Absolute in memory; written relative to the phantom or session file.
+  bool has_spacing = false;  ///< false: a DICOM's own spacing (PixelSpacing, else ImagerPixelSpacing).
+  std::array<double, 2> pixel_spacing_mm{1.0, 1.0};  ///< Along columns (x) and rows (y).
+  std::array<double, 2> origin_mm{0.0, 0.0};          ///< Centre of the top-left pixel.
+  double opacity = 0.6;
+
+  bool operator==(const BackgroundImage&) const = default;
+};
+/// The mm position of pixel (i, j)'s centre.
+[[nodiscard]] std::array<double, 2> backgroundPixelToMm(const BackgroundImage& b, double i, double j);
+
 inline constexpr std::size_t kMaxTargets = 10000;
 inline constexpr std::size_t kMaxOrgans = 100;
 inline constexpr std::size_t kMaxOutlinePoints = 100000;  ///< Per organ.
@@ -47,6 +63,7 @@ struct Phantom {
   Scene scene;
   std::vector<Target> targets;
   std::vector<Organ> organs;
+  std::optional<BackgroundImage> background;
 
   /// The target with this id, or nullptr.
   [[nodiscard]] const Target* findTarget(int id) const;

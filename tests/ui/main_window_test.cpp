@@ -30,7 +30,9 @@
 #include <QTextBrowser>
 #include <QTabWidget>
 #include <nlohmann/json.hpp>
+#include <QGraphicsPixmapItem>
 #include <QLineEdit>
+#include <QSlider>
 #include <QSettings>
 #include <QSpinBox>
 #include <QDoubleSpinBox>
@@ -106,6 +108,13 @@ class ScriptedDialogs : public Dialogs {
     const bool c = confirmations.front();
     confirmations.pop_front();
     return c;
+  }
+  std::deque<double> numbers;  // askNumber answers; cancelled when empty
+  bool askNumber(QWidget*, const QString&, const QString&, double, double, double, double* value) override {
+    if (numbers.empty()) return false;
+    *value = numbers.front();
+    numbers.pop_front();
+    return true;
   }
   std::deque<QSize> sizes;  // chooseSize answers; the suggestion when empty
   int informed = 0;
@@ -1179,6 +1188,98 @@ TEST_F(MainWindowTest, ExportPlanReportWritesAPdfAndItsCsv) {
   EXPECT_EQ(lines.size(), 13);  // header + the 12 targets
   EXPECT_TRUE(lines.front().startsWith("target,name,depth_mm"));
   EXPECT_TRUE(w_->lastMessage().contains("plan report written")) << w_->lastMessage().toStdString();
+}
+
+TEST_F(MainWindowTest, ASliceImageSitsAtTrueScaleAndIsScaledMovedAndSavedWithThePlan) {
+  QTemporaryDir dir;
+  QImage png(200, 100, QImage::Format_RGB32);
+  png.fill(Qt::gray);
+  ASSERT_TRUE(png.save(dir.filePath("us.png")));
+  // Known spacing and origin: pixel (i, j) lands at (x0 + i·sx, y0 − j·sy), also exaggerated.
+  Phantom p = w_->phantom();
+  p.background = BackgroundImage{dir.filePath("us.png").toStdString(), true, {{0.2, 0.3}}, {{-5.0, 12.0}}, 0.6};
+  QString error;
+  ASSERT_TRUE(w_->document().editPhantom(p, "image", Document::kKeepSelection, &error)) << error.toStdString();
+  SliceView* v = w_->sliceView();
+  ASSERT_NE(v->backgroundItem(), nullptr) << v->backgroundError().toStdString();
+  for (double factor : {1.0, 5.0}) {
+    v->setLateralExaggeration(factor);
+    for (auto [i, j] : {std::pair{0, 0}, std::pair{100, 40}, std::pair{199, 99}}) {
+      const QPointF drawn = v->backgroundItem()->mapToScene(QPointF(i + 0.5, j + 0.5));
+      const std::array<double, 2> mm = backgroundPixelToMm(*p.background, i, j);
+      const QPointF expected = v->toScene(mm[0], mm[1]);
+      EXPECT_NEAR(drawn.x(), expected.x(), 1e-9) << i << "," << j;
+      EXPECT_NEAR(drawn.y(), expected.y(), 1e-9) << i << "," << j;
+    }
+  }
+  v->setLateralExaggeration(1.0);
+  EXPECT_NEAR(v->backgroundItem()->opacity(), 0.6, 1e-12);
+  // Two clicks 20 mm apart at the present scale are said to be 10 mm apart: half the spacing,
+  // the first point in place.
+  const std::size_t targets = w_->phantom().targets.size();
+  w_->action("image_scale")->trigger();
+  dialogs_->numbers = {10.0};
+  clickAtMm(10.0, 0.0);
+  clickAtMm(30.0, 0.0);
+  EXPECT_EQ(w_->phantom().targets.size(), targets);  // the clicks were the tool's, not new targets
+  ASSERT_TRUE(w_->phantom().background.has_value());
+  const BackgroundImage& scaled = *w_->phantom().background;
+  EXPECT_NEAR(scaled.pixel_spacing_mm[0], 0.1, 1e-3);
+  EXPECT_NEAR(scaled.pixel_spacing_mm[1], 0.15, 1e-3);
+  const double i10 = (10.0 - scaled.origin_mm[0]) / scaled.pixel_spacing_mm[0];
+  EXPECT_NEAR(i10, (10.0 + 5.0) / 0.2, 0.5);  // the first point is still over the same pixel
+  w_->undoStack()->undo();
+  EXPECT_DOUBLE_EQ(w_->phantom().background->pixel_spacing_mm[0], 0.2);
+  // A drag with the move tool moves the origin by the drag.
+  w_->action("image_move")->trigger();
+  ASSERT_EQ(v->tool(), SliceView::Tool::kMoveImage);
+  const QPoint from = v->mapFromScene(v->toScene(20.0, 0.0)), to = v->mapFromScene(v->toScene(30.0, 5.0));
+  QTest::mousePress(v->viewport(), Qt::LeftButton, {}, from);
+  QTest::mouseMove(v->viewport(), to);
+  QTest::mouseRelease(v->viewport(), Qt::LeftButton, {}, to);
+  EXPECT_NEAR(w_->phantom().background->origin_mm[0], -5.0 + 10.0, 0.5);
+  EXPECT_NEAR(w_->phantom().background->origin_mm[1], 12.0 + 5.0, 0.5);
+  w_->action("image_move")->trigger();
+  EXPECT_EQ(v->tool(), SliceView::Tool::kTargets);
+  // The opacity slider.
+  w_->findChild<QSlider*>("image_opacity")->setValue(30);
+  EXPECT_NEAR(w_->phantom().background->opacity, 0.3, 1e-12);
+  // Saved with the plan, relative to it, and shown again when it is opened.
+  dialogs_->save_files = {{dir.filePath("plan.nlsession"), "NeedleLab session (*.nlsession)"}};
+  w_->action("save_session_as")->trigger();
+  QFile saved(dir.filePath("plan.nlsession"));
+  ASSERT_TRUE(saved.open(QIODevice::ReadOnly));
+  EXPECT_TRUE(saved.readAll().contains("\"file\": \"us.png\""));
+  const Session back = loadSession(dir.filePath("plan.nlsession").toStdString());
+  ASSERT_TRUE(back.phantom.background.has_value());
+  EXPECT_EQ(back.phantom.background->file, dir.filePath("us.png").toStdString());
+}
+
+TEST_F(MainWindowTest, ImportingASliceImageGuessesAScaleAndABadOneKeepsThePlan) {
+  QTemporaryDir dir;
+  QImage png(300, 150, QImage::Format_RGB32);
+  png.fill(Qt::darkGray);
+  ASSERT_TRUE(png.save(dir.filePath("gel.jpg")));
+  dialogs_->open_files = {dir.filePath("gel.jpg")};
+  w_->action("import_image")->trigger();
+  ASSERT_TRUE(w_->phantom().background.has_value()) << dialogs_->last_warning.toStdString();
+  const BackgroundImage& b = *w_->phantom().background;
+  // As wide as the tissue (75.5 mm), the left edge at the skin, centred on the axis.
+  EXPECT_NEAR(b.pixel_spacing_mm[0] * 300, 75.5, 1e-9);
+  EXPECT_NEAR(b.origin_mm[0] - 0.5 * b.pixel_spacing_mm[0], 0.0, 1e-12);
+  EXPECT_NEAR(b.origin_mm[1] - 149 * b.pixel_spacing_mm[1] / 2, 0.0, 1e-12);
+  EXPECT_TRUE(w_->lastMessage().contains("Set slice image scale")) << w_->lastMessage().toStdString();
+  // A corrupt DICOM: refused with the file and the reason; the plan as it was.
+  QFile bad(dir.filePath("bad.dcm"));
+  ASSERT_TRUE(bad.open(QIODevice::WriteOnly));
+  bad.write(QByteArray(128, '\0') + "DICM" + QByteArray(40, '\x7f'));
+  bad.close();
+  const Phantom before = w_->phantom();
+  dialogs_->open_files = {dir.filePath("bad.dcm")};
+  w_->action("import_image")->trigger();
+  EXPECT_EQ(dialogs_->warnings, 1);
+  EXPECT_TRUE(dialogs_->last_warning.contains("bad.dcm")) << dialogs_->last_warning.toStdString();
+  EXPECT_EQ(w_->phantom(), before);
 }
 
 }  // namespace

@@ -1,0 +1,107 @@
+#include "io/dicom_image.h"
+
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dctk.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+namespace needlelab {
+
+bool looksLikeDicom(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  char magic[132] = {};
+  return in.read(magic, sizeof magic) && std::string(magic + 128, 4) == "DICM";
+}
+
+DicomSlice loadDicomSlice(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  auto fail = [&](const std::string& why) -> ImageError { return ImageError(name + ": " + why); };
+  DcmFileFormat ff;
+  const OFCondition loaded = ff.loadFile(name.c_str());
+  if (loaded.bad()) throw fail(std::string("not a readable DICOM file (") + loaded.text() + ")");
+  DcmDataset* ds = ff.getDataset();
+  auto u16 = [&](const DcmTagKey& tag, const char* what) {
+    Uint16 v = 0;
+    if (ds->findAndGetUint16(tag, v).bad()) throw fail(std::string("no ") + what);
+    return v;
+  };
+  const Uint16 rows = u16(DCM_Rows, "Rows"), cols = u16(DCM_Columns, "Columns");
+  const Uint16 bits = u16(DCM_BitsAllocated, "BitsAllocated");
+  Uint16 samples = 1, representation = 0, u = 0;
+  if (ds->findAndGetUint16(DCM_SamplesPerPixel, u).good()) samples = u;
+  if (ds->findAndGetUint16(DCM_PixelRepresentation, u).good()) representation = u;
+  OFString photometric;
+  ds->findAndGetOFString(DCM_PhotometricInterpretation, photometric);
+  if (samples != 1 || (photometric != "MONOCHROME1" && photometric != "MONOCHROME2")) {
+    throw fail("only monochrome images are read (PhotometricInterpretation '" +
+               std::string(photometric.c_str()) + "', " + std::to_string(samples) + " samples per pixel)");
+  }
+  if (bits != 8 && bits != 16) throw fail(std::to_string(bits) + " bits per pixel (8 or 16 are read)");
+  if (rows == 0 || cols == 0) throw fail("an empty image");
+  const E_TransferSyntax xfer = ds->getOriginalXfer();
+  if (DcmXfer(xfer).isEncapsulated()) {
+    throw fail(std::string("compressed pixel data (") + DcmXfer(xfer).getXferName() + ") is not read");
+  }
+  const std::size_t n = static_cast<std::size_t>(rows) * cols;
+  std::vector<double> values(n);
+  if (bits == 8) {
+    const Uint8* p = nullptr;
+    unsigned long count = 0;
+    if (ds->findAndGetUint8Array(DCM_PixelData, p, &count).bad() || !p || count < n) {
+      throw fail("pixel data missing or shorter than Rows × Columns");
+    }
+    for (std::size_t k = 0; k < n; ++k) values[k] = representation ? static_cast<Sint8>(p[k]) : p[k];
+  } else {
+    const Uint16* p = nullptr;
+    unsigned long count = 0;
+    if (ds->findAndGetUint16Array(DCM_PixelData, p, &count).bad() || !p || count < n) {
+      throw fail("pixel data missing or shorter than Rows × Columns");
+    }
+    for (std::size_t k = 0; k < n; ++k) values[k] = representation ? static_cast<Sint16>(p[k]) : p[k];
+  }
+  // DCMTK's findAndGet* set the value to 0 when the tag is absent: read into temporaries.
+  Float64 slope = 1.0, intercept = 0.0, v = 0.0;
+  if (ds->findAndGetFloat64(DCM_RescaleSlope, v).good() && v != 0.0 && std::isfinite(v)) slope = v;
+  if (ds->findAndGetFloat64(DCM_RescaleIntercept, v).good() && std::isfinite(v)) intercept = v;
+  for (double& x : values) x = x * slope + intercept;
+
+  DicomSlice s;
+  s.width = cols;
+  s.height = rows;
+  s.bits_allocated = bits;
+  // PixelSpacing is (between rows, between columns): y first.
+  for (const DcmTagKey& tag : {DCM_PixelSpacing, DCM_ImagerPixelSpacing}) {
+    Float64 row_spacing = 0.0, col_spacing = 0.0;
+    if (ds->findAndGetFloat64(tag, row_spacing, 0).good() && ds->findAndGetFloat64(tag, col_spacing, 1).good() &&
+        row_spacing > 0.0 && col_spacing > 0.0 && std::isfinite(row_spacing) && std::isfinite(col_spacing)) {
+      s.has_spacing = true;
+      s.spacing_mm = {col_spacing, row_spacing};
+      break;
+    }
+  }
+  Float64 center = 0.0, width = 0.0;
+  if (ds->findAndGetFloat64(DCM_WindowCenter, center).good() && ds->findAndGetFloat64(DCM_WindowWidth, width).good() &&
+      width >= 1.0) {
+    s.window_center = center;
+    s.window_width = width;
+  } else {
+    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+    s.window_center = 0.5 * (*lo + *hi);
+    s.window_width = std::max(1.0, *hi - *lo);
+  }
+  // The DICOM linear window (PS3.3 C.11.2.1.2).
+  const double c = s.window_center, w = s.window_width;
+  s.gray.resize(n);
+  const bool invert = photometric == "MONOCHROME1";
+  for (std::size_t k = 0; k < n; ++k) {
+    double g = w <= 1.0 ? (values[k] <= c - 0.5 ? 0.0 : 1.0) : ((values[k] - (c - 0.5)) / (w - 1.0) + 0.5);
+    g = std::clamp(g, 0.0, 1.0);
+    if (invert) g = 1.0 - g;
+    s.gray[k] = static_cast<std::uint8_t>(std::lround(g * 255.0));
+  }
+  return s;
+}
+
+}  // namespace needlelab

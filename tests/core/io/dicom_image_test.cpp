@@ -1,0 +1,137 @@
+#include "io/dicom_image.h"
+
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dctk.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "io/phantom_file.h"
+
+namespace needlelab {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A 16-bit 4 × 3 MONOCHROME2 slice written by DCMTK, with the given spacing tag.
+fs::path writeDicom(const fs::path& file, const DcmTagKey& spacing_tag, const char* spacing, bool window) {
+  DcmFileFormat ff;
+  DcmDataset* ds = ff.getDataset();
+  ds->putAndInsertString(DCM_SOPClassUID, UID_SecondaryCaptureImageStorage);
+  ds->putAndInsertString(DCM_SOPInstanceUID, "1.2.826.0.1.3680043.2.1143.1");
+  ds->putAndInsertString(DCM_PhotometricInterpretation, "MONOCHROME2");
+  ds->putAndInsertUint16(DCM_SamplesPerPixel, 1);
+  ds->putAndInsertUint16(DCM_Rows, 3);
+  ds->putAndInsertUint16(DCM_Columns, 4);
+  ds->putAndInsertUint16(DCM_BitsAllocated, 16);
+  ds->putAndInsertUint16(DCM_BitsStored, 12);
+  ds->putAndInsertUint16(DCM_HighBit, 11);
+  ds->putAndInsertUint16(DCM_PixelRepresentation, 0);
+  if (spacing) ds->putAndInsertString(spacing_tag, spacing);
+  if (window) {
+    ds->putAndInsertString(DCM_WindowCenter, "1000");
+    ds->putAndInsertString(DCM_WindowWidth, "1001");
+  }
+  const Uint16 pixels[12] = {0, 500, 1000, 1500, 2000, 4095, 0, 0, 0, 0, 0, 600};
+  ds->putAndInsertUint16Array(DCM_PixelData, pixels, 12);
+  EXPECT_TRUE(ff.saveFile(file.c_str(), EXS_LittleEndianExplicit).good());
+  return file;
+}
+
+TEST(DicomSlice, AWrittenSliceIsReadBackWithItsSpacingAndWindow) {
+  const fs::path dir = fs::temp_directory_path() / "needlelab_dicom_test";
+  fs::create_directories(dir);
+  // PixelSpacing is (row spacing, column spacing): y 0.5 mm between rows, x 0.25 between columns.
+  const fs::path f = writeDicom(dir / "slice.dcm", DCM_PixelSpacing, "0.5\\0.25", true);
+  ASSERT_TRUE(looksLikeDicom(f));
+  const DicomSlice s = loadDicomSlice(f);
+  EXPECT_EQ(s.width, 4);
+  EXPECT_EQ(s.height, 3);
+  EXPECT_EQ(s.bits_allocated, 16);
+  ASSERT_TRUE(s.has_spacing);
+  EXPECT_DOUBLE_EQ(s.spacing_mm[0], 0.25);
+  EXPECT_DOUBLE_EQ(s.spacing_mm[1], 0.5);
+  EXPECT_DOUBLE_EQ(s.window_center, 1000.0);
+  EXPECT_DOUBLE_EQ(s.window_width, 1001.0);
+  // The linear window: c − 0.5 − (w − 1)/2 = 500 is black, 1500 white, 1000 mid-grey.
+  EXPECT_EQ(s.gray[0], 0);
+  EXPECT_EQ(s.gray[1], 0);
+  EXPECT_EQ(s.gray[2], 128);
+  EXPECT_EQ(s.gray[3], 255);
+  EXPECT_EQ(s.gray[5], 255);
+  // ImagerPixelSpacing when there is no PixelSpacing; the pixel range without a window.
+  const DicomSlice t = loadDicomSlice(writeDicom(dir / "imager.dcm", DCM_ImagerPixelSpacing, "0.2\\0.1", false));
+  ASSERT_TRUE(t.has_spacing);
+  EXPECT_DOUBLE_EQ(t.spacing_mm[0], 0.1);
+  EXPECT_DOUBLE_EQ(t.window_center, 4095.0 / 2);
+  EXPECT_DOUBLE_EQ(t.window_width, 4095.0);
+  EXPECT_EQ(t.gray[5], 255);
+  EXPECT_EQ(t.gray[0], 0);
+  EXPECT_FALSE(loadDicomSlice(writeDicom(dir / "none.dcm", DCM_PixelSpacing, nullptr, true)).has_spacing);
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+TEST(DicomSlice, ACorruptFileIsRefusedWithTheFileAndTheReason) {
+  const fs::path dir = fs::temp_directory_path() / "needlelab_dicom_bad";
+  fs::create_directories(dir);
+  const fs::path good = writeDicom(dir / "good.dcm", DCM_PixelSpacing, "0.5\\0.5", true);
+  // Cut in the middle of the pixel data.
+  const auto size = fs::file_size(good);
+  fs::copy_file(good, dir / "cut.dcm");
+  fs::resize_file(dir / "cut.dcm", size - 10);
+  try {
+    (void)loadDicomSlice(dir / "cut.dcm");
+    ADD_FAILURE() << "a truncated DICOM was read";
+  } catch (const ImageError& e) {
+    EXPECT_NE(std::string(e.what()).find((dir / "cut.dcm").string()), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "text.dcm") << "not a DICOM file at all";
+  try {
+    (void)loadDicomSlice(dir / "text.dcm");
+    ADD_FAILURE() << "a text file was read";
+  } catch (const ImageError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a readable DICOM file"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(looksLikeDicom(dir / "text.dcm"));
+  fs::remove_all(dir);
+}
+
+TEST(BackgroundImage, APixelMapsToItsMmPositionAndTheFileIsRelativeToThePhantom) {
+  BackgroundImage b{"slice.png", true, {{0.2, 0.3}}, {{-5.0, 12.0}}, 0.6};
+  EXPECT_EQ(backgroundPixelToMm(b, 0, 0), (std::array<double, 2>{-5.0, 12.0}));
+  const auto p = backgroundPixelToMm(b, 100, 40);  // 100 columns right, 40 rows down
+  EXPECT_NEAR(p[0], 15.0, 1e-12);
+  EXPECT_NEAR(p[1], 0.0, 1e-12);
+  // Written relative to the file, read back absolute, equal.
+  const fs::path dir = fs::temp_directory_path() / "needlelab_bg_test";
+  fs::create_directories(dir / "images");
+  Phantom ph = loadPhantom(NEEDLELAB_PHANTOM_DIR "/prostate.json");
+  b.file = (dir / "images" / "slice.png").string();
+  ph.background = b;
+  savePhantom(ph, dir / "plan.json");
+  std::ifstream in(dir / "plan.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"file\": \"images/slice.png\""), std::string::npos);
+  EXPECT_EQ(loadPhantom(dir / "plan.json"), ph);
+  // Bad fields are refused by name.
+  auto refuse = [&](const std::string& background, const std::string& field) {
+    nlohmann::json doc = nlohmann::json::parse(text);
+    doc["background"] = nlohmann::json::parse(background);
+    try {
+      (void)parsePhantom(doc.dump(), "bad.json");
+      ADD_FAILURE() << background;
+    } catch (const PhantomError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  refuse(R"({"file": "a.png", "pixel_spacing_mm": [0, 0.1]})", "background.pixel_spacing_mm[0]");
+  refuse(R"({"file": "a.png", "opacity": 1.5})", "background.opacity");
+  refuse(R"({"file": ""})", "background.file");
+  refuse(R"({"file": "a.png", "origin_mm": [1]})", "background.origin_mm");
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace needlelab

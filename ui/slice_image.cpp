@@ -1,0 +1,48 @@
+#include "slice_image.h"
+
+#include <QFileInfo>
+#include <QImageReader>
+
+#include "io/dicom_image.h"
+
+namespace needlelab::ui {
+
+bool loadSliceImage(const QString& file, LoadedSliceImage& out, QString* error) {
+  out = {};
+  if (!QFileInfo(file).isFile()) {
+    if (error) *error = file + ": no such file";
+    return false;
+  }
+  if (looksLikeDicom(file.toStdString())) {
+    try {
+      const DicomSlice s = loadDicomSlice(file.toStdString());
+      QImage image(s.width, s.height, QImage::Format_Grayscale8);
+      for (int r = 0; r < s.height; ++r) {
+        std::copy_n(s.gray.data() + static_cast<std::size_t>(r) * s.width, s.width, image.scanLine(r));
+      }
+      out.image = image;
+      out.from_dicom = true;
+      out.dicom_has_spacing = s.has_spacing;
+      out.dicom_spacing_mm = s.spacing_mm;
+      return true;
+    } catch (const std::exception& e) {
+      if (error) *error = e.what();
+      return false;
+    }
+  }
+  QImageReader reader(file);
+  const QImage image = reader.read();
+  if (image.isNull()) {
+    if (error) *error = file + ": cannot read the image (" + reader.errorString() + ")";
+    return false;
+  }
+  out.image = image;
+  return true;
+}
+
+std::array<double, 2> effectiveSpacing(const BackgroundImage& b, const LoadedSliceImage& loaded) {
+  if (b.has_spacing || !loaded.dicom_has_spacing) return b.pixel_spacing_mm;
+  return loaded.dicom_spacing_mm;
+}
+
+}  // namespace needlelab::ui
