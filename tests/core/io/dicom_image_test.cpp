@@ -73,6 +73,34 @@ TEST(DicomSlice, AWrittenSliceIsReadBackWithItsSpacingAndWindow) {
   if (!HasFailure()) fs::remove_all(dir);
 }
 
+TEST(DicomSlice, An8BitMonochrome1SliceIsReadInverted) {
+  const fs::path file = fs::temp_directory_path() / "needlelab_dicom_8bit.dcm";
+  DcmFileFormat ff;
+  DcmDataset* ds = ff.getDataset();
+  ds->putAndInsertString(DCM_SOPClassUID, UID_SecondaryCaptureImageStorage);
+  ds->putAndInsertString(DCM_SOPInstanceUID, "1.2.826.0.1.3680043.2.1143.2");
+  ds->putAndInsertString(DCM_PhotometricInterpretation, "MONOCHROME1");  // 0 is white
+  ds->putAndInsertUint16(DCM_SamplesPerPixel, 1);
+  ds->putAndInsertUint16(DCM_Rows, 1);
+  ds->putAndInsertUint16(DCM_Columns, 3);
+  ds->putAndInsertUint16(DCM_BitsAllocated, 8);
+  ds->putAndInsertUint16(DCM_BitsStored, 8);
+  ds->putAndInsertUint16(DCM_HighBit, 7);
+  ds->putAndInsertUint16(DCM_PixelRepresentation, 0);
+  const Uint8 pixels[4] = {10, 110, 210, 0};  // padded to an even length
+  ds->putAndInsertUint8Array(DCM_PixelData, pixels, 4);
+  ASSERT_TRUE(ff.saveFile(file.c_str(), EXS_LittleEndianExplicit).good());
+  const DicomSlice s = loadDicomSlice(file);
+  EXPECT_EQ(s.bits_allocated, 8);
+  EXPECT_EQ(s.width, 3);
+  EXPECT_FALSE(s.has_spacing);
+  // The pixel range 10–210 as the window, inverted: 10 white, 210 black, 110 mid-grey.
+  EXPECT_EQ(s.gray[0], 255);
+  EXPECT_EQ(s.gray[2], 0);
+  EXPECT_NEAR(s.gray[1], 128, 1);
+  fs::remove(file);
+}
+
 TEST(DicomSlice, ACorruptFileIsRefusedWithTheFileAndTheReason) {
   const fs::path dir = fs::temp_directory_path() / "needlelab_dicom_bad";
   fs::create_directories(dir);
