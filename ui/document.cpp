@@ -92,6 +92,7 @@ bool Document::editPhantom(const Phantom& edited, const QString& what, int selec
                            QString* error) {
   std::string err = validateScene(edited.scene);
   if (err.empty()) err = validateTargets(edited.scene, edited.targets);
+  if (err.empty() && edited.background) err = validateBackground(*edited.background);
   if (!err.empty()) {
     if (error) *error = what + " refused: " + QString::fromStdString(err);
     return false;

@@ -130,7 +130,8 @@ MainWindow::MainWindow(QWidget* parent)
   // The simulation thread.
   sim_thread_ = new QThread(this);
   worker_ = new SimWorker;
-  worker_->setOrganMargin(organMarginMm());  // before it runs on its thread
+  organ_margin_mm_ = QSettings().value("plan/organ_margin_mm", kDefaultOrganMarginMm).toDouble();
+  worker_->setOrganMargin(organ_margin_mm_);  // before it runs on its thread (no plant yet)
   worker_->moveToThread(sim_thread_);
   connect(sim_thread_, &QThread::finished, worker_, &QObject::deleteLater);
   connect(this, &MainWindow::configureRequested, worker_, &SimWorker::configure);
@@ -900,8 +901,9 @@ void MainWindow::onSnapshot(const SimSnapshot& s) {
     live_.desired_path = s.plan.waypoints;
     live_.desired_path.push_back(s.plan.goal);
   }
-  if (s.new_steps.empty()) {
-    // A new plan: entry offsets changed.
+  if (s.has_target_checks) {
+    // A new phantom or margin: entries, holes and warnings changed.
+    target_checks_ = s.target_checks;
     targets_->setTargetChecks(s.target_checks);
     QMap<int, TargetInfo> info;
     for (const auto& [id, c] : s.target_checks) {
@@ -949,8 +951,10 @@ void MainWindow::renderFrame() {
   for (const TipState& d : live_.desired_path) o.desired_path.append({d[0], d[1]});
   o.tip_trace.append({live_.start[0], live_.start[1]});
   for (const StepRecord& r : live_.steps) o.tip_trace.append({r.y_after[0], r.y_after[1]});
-  // Stretches of the planned path and of the needle near an organ at risk.
-  const NearOrgans near = nearOrgans();
+  // Stretches of the planned path and of the needle near an organ at risk (once a frame;
+  // the live values read them too).
+  near_ = nearOrgans();
+  const NearOrgans& near = near_;
   for (const auto* stretches : {&near.planned, &near.needle}) {
     for (const auto& [segment, line] : *stretches) o.warning_segments.append(line);
   }
@@ -1029,16 +1033,15 @@ MainWindow::NearOrgans MainWindow::nearOrgans() const {
   return out;
 }
 
-double MainWindow::organMarginMm() const {
-  return QSettings().value("plan/organ_margin_mm", kDefaultOrganMarginMm).toDouble();
-}
+double MainWindow::organMarginMm() const { return organ_margin_mm_; }
 
 void MainWindow::setOrganMarginMm(double margin_mm) {
-  if (margin_mm == organMarginMm()) return;
+  if (margin_mm == organ_margin_mm_) return;
+  organ_margin_mm_ = margin_mm;
   QSettings().setValue("plan/organ_margin_mm", margin_mm);
   targets_->setOrganMargin(margin_mm);
+  // The worker checks the targets again and sends them; the live run goes on.
   QMetaObject::invokeMethod(worker_, [w = worker_, margin_mm] { w->setOrganMargin(margin_mm); });
-  reconfigure();  // the targets' warnings again, with the new margin
   frame_dirty_ = true;
 }
 
@@ -1078,7 +1081,7 @@ QString MainWindow::liveValuesText() const {
     if (r.ls_residual > 0.0) t += QString("least-squares residual %1\n").arg(r.ls_residual, 0, 'g', 3);
     // The needle near an organ at risk (one line per organ and stretch).
     std::vector<OrganProximity> seen;
-    for (const auto& [p, line] : nearOrgans().needle) {
+    for (const auto& [p, line] : near_.needle) {
       if (seen.empty() || seen.back().first_segment != p.first_segment || seen.back().organ != p.organ) {
         seen.push_back(p);
         t += "needle " + QString::fromStdString(proximityText(p)) + "\n";
@@ -1240,9 +1243,11 @@ bool MainWindow::exportPlanReport(const QString& file, QString* error) {
     // The plan as it is now: the document's phantom and controller, the window's margin.
     const PlanReport report =
         makePlanReport(doc_->phantom(), controllerName(doc_->controller()), organMarginMm());
-    writeFileAtomically(csv.toStdString(), planReportCsv(report));
     const QString source = doc_->filePath().isEmpty() ? "(unsaved plan)" : doc_->filePath();
-    return writePlanReportPdf(report, doc_->phantom(), source, pdf, error);
+    // The PDF first: if it cannot be written, no new CSV stands beside an old PDF.
+    if (!writePlanReportPdf(report, doc_->phantom(), source, pdf, error)) return false;
+    writeFileAtomically(csv.toStdString(), planReportCsv(report));
+    return true;
   } catch (const std::exception& e) {
     if (error) *error = QString("plan report: ") + e.what();
     return false;

@@ -166,6 +166,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] NearOrgans nearOrgans() const;
   /// The margin around organs at risk (setting plan/organ_margin_mm, default 2 mm).
   [[nodiscard]] double organMarginMm() const;
+  /// Every target's entry, template hole and warnings, as the simulation last sent them.
+  [[nodiscard]] const std::map<int, TargetCheck>& targetChecks() const { return target_checks_; }
   void setOrganMarginMm(double margin_mm);
   [[nodiscard]] QString lastMessage() const { return last_message_; }
   /// Why the simulation could not plan or step the current scene ("" when it could).
@@ -216,6 +218,9 @@ class MainWindow : public QMainWindow {
   QString sim_failure_;
   SliceView* view_ = nullptr;
   QSlider* opacity_ = nullptr;
+  double organ_margin_mm_ = kDefaultOrganMarginMm;
+  std::map<int, TargetCheck> target_checks_;
+  NearOrgans near_;  ///< Of the last frame.
   bool editBackground(const std::optional<BackgroundImage>& background, const QString& what);
   void showImageState();
   std::unique_ptr<RunCharts> charts_;

@@ -23,9 +23,10 @@ QString num(double v, int decimals) { return QString::number(v, 'f', decimals); 
 QString esc(const std::string& s) { return QString::fromStdString(s).toHtmlEscaped(); }
 
 /// The slice with every target (labels, template, organs), as the window draws it.
-QImage sliceImage(const Phantom& phantom, const PlanReport& report) {
+QImage sliceImage(const Phantom& phantom, const PlanReport& report, QString* image_error) {
   SliceView view;
   view.setPhantom(phantom);
+  *image_error = view.backgroundError();
   QMap<int, TargetInfo> info;
   for (const PlanReportRow& r : report.rows) {
     QStringList warnings;
@@ -49,7 +50,8 @@ QString runCells(const RunResult& r) {
       .arg(r.steps);
 }
 
-QString html(const PlanReport& report, const Phantom& phantom, const QString& source_file) {
+QString html(const PlanReport& report, const Phantom& phantom, const QString& source_file,
+             const QString& image_error) {
   const QString controller = QString::fromStdString(controllerDisplayName(controllerByName(report.controller)));
   QString h;
   h += "<html><body style='font-family: sans-serif; font-size: 8pt'>";
@@ -62,6 +64,9 @@ QString html(const PlanReport& report, const Phantom& phantom, const QString& so
   h += "<p style='background-color: #fff3cd'><b>Every figure in this report comes from a simulation</b> of the "
        "phantom's needle and tissue model (NeedleLab). None is a measurement, and none is a clinical "
        "prediction for a patient.</p>";
+  if (!image_error.isEmpty()) {
+    h += "<p><b>The slice image is not shown:</b> " + image_error.toHtmlEscaped() + "</p>";
+  }
   h += "<p align=center><img src='slice.png' width='640'></p>";
   h += "<table border=1 cellspacing=0 cellpadding=3 width='100%'>";
   h += "<tr style='background-color: #eeeeee'><th rowspan=2>target</th><th rowspan=2>depth<br>[mm]</th>"
@@ -110,8 +115,9 @@ bool writePlanReportPdf(const PlanReport& report, const Phantom& phantom, const 
     writer.setTitle("Biopsy plan: " + QString::fromStdString(phantom.name));
     writer.setCreator(QString("NeedleLab ") + needlelabVersion());
     QTextDocument doc;
-    doc.addResource(QTextDocument::ImageResource, QUrl("slice.png"), sliceImage(phantom, report));
-    doc.setHtml(html(report, phantom, source_file));
+    QString image_error;
+    doc.addResource(QTextDocument::ImageResource, QUrl("slice.png"), sliceImage(phantom, report, &image_error));
+    doc.setHtml(html(report, phantom, source_file, image_error));
     doc.print(&writer);
   }
   if (!file.commit()) {

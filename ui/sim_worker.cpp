@@ -30,7 +30,9 @@ void SimWorker::configure(const Phantom& phantom, int target_id, Task task,
   try {
     plant_ = std::make_unique<NeedleModel>(phantom.scene);
     // Entry, hole and warnings of every target from one nominal insertion.
+    phantom_ = phantom;
     target_checks_ = checkTargets(phantom, *plant_, organ_margin_mm_);
+    checks_pending_ = true;
     const Target* target = phantom.findTarget(target_id);
     if (!target) {
       // No target: show the straight needle at the skin.
@@ -40,7 +42,9 @@ void SimWorker::configure(const Phantom& phantom, int target_id, Task task,
       s.needle = plant_->shape(st);
       s.start = plant_->tip(st);
       s.initial_inputs = st.inputs;
+      s.has_target_checks = true;
       s.target_checks = target_checks_;
+      checks_pending_ = false;
       emit snapshot(s);
       return;
     }
@@ -52,11 +56,28 @@ void SimWorker::configure(const Phantom& phantom, int target_id, Task task,
   publish({});
 }
 
+void SimWorker::setOrganMargin(double margin_mm) {
+  organ_margin_mm_ = margin_mm;
+  if (!plant_) return;
+  try {
+    target_checks_ = checkTargets(phantom_, *plant_, organ_margin_mm_);
+  } catch (const std::exception& e) {
+    emit failed(QString::fromStdString(e.what()));
+    return;
+  }
+  checks_pending_ = true;
+  publish({});
+}
+
 void SimWorker::publish(std::vector<StepRecord> new_steps) {
   SimSnapshot s;
   s.generation = generation_;
   s.running = running_;
-  s.target_checks = target_checks_;
+  if (checks_pending_) {
+    s.has_target_checks = true;
+    s.target_checks = target_checks_;
+    checks_pending_ = false;
+  }
   if (run_) {
     s.has_plan = true;
     s.plan = run_->plan();

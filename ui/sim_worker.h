@@ -32,7 +32,10 @@ struct SimSnapshot {
   Eigen::Matrix3d broyden = Eigen::Matrix3d::Zero();  ///< Data-driven estimate (if any).
   Eigen::Matrix3d model_j = Eigen::Matrix3d::Zero();  ///< The nominal model's J here.
   bool running = false;
-  std::map<int, TargetCheck> target_checks;  ///< Entry, template hole and warnings per target.
+  /// Entry, template hole and warnings per target: sent when they change (a new phantom or
+  /// margin), not with every step.
+  bool has_target_checks = false;
+  std::map<int, TargetCheck> target_checks;
 };
 
 /// Owns the plant and the controller of the current plan and advances them on its own
@@ -48,8 +51,9 @@ class SimWorker : public QObject {
   /// New phantom, target, task or controller: plans the target and resets the run.
   void configure(const needlelab::Phantom& phantom, int target_id, needlelab::Task task,
                  const needlelab::ControllerSettings& settings);
-  /// The margin around organs at risk for the targets' warnings (applies at the next configure).
-  void setOrganMargin(double margin_mm) { organ_margin_mm_ = margin_mm; }
+  /// The margin around organs at risk for the targets' warnings: checks them again (the run
+  /// goes on) and sends them.
+  void setOrganMargin(double margin_mm);
   void step();
   void run(int interval_ms);
   void pause();
@@ -66,6 +70,8 @@ class SimWorker : public QObject {
   std::unique_ptr<NeedleModel> plant_;
   std::unique_ptr<ControlRun> run_;
   std::map<int, TargetCheck> target_checks_;
+  bool checks_pending_ = false;  ///< Send target_checks_ with the next snapshot.
+  Phantom phantom_;
   double organ_margin_mm_ = kDefaultOrganMarginMm;
   QTimer* timer_ = nullptr;
   int generation_ = 0;

@@ -31,6 +31,7 @@ bool loadSliceImage(const QString& file, LoadedSliceImage& out, QString* error) 
     }
   }
   QImageReader reader(file);
+  reader.setAutoTransform(true);  // a phone's photograph of a gel phantom, upright
   const QImage image = reader.read();
   if (image.isNull()) {
     if (error) *error = file + ": cannot read the image (" + reader.errorString() + ")";

@@ -404,11 +404,12 @@ void SliceView::setTool(Tool tool) {
 
 void SliceView::mousePressEvent(QMouseEvent* e) {
   press_pos_ = last_pos_ = e->pos();
-  if (e->button() == Qt::LeftButton && tool_ == Tool::kMoveImage && background_item_) {
-    moving_image_ = true;
+  if (e->button() == Qt::LeftButton && tool_ == Tool::kMoveImage) {
+    moving_image_ = background_item_ != nullptr && phantom_.background.has_value();
     drag_start_scene_ = mapToScene(e->pos());
     return;
   }
+  if (e->button() == Qt::LeftButton && tool_ == Tool::kPickScalePoints) return;  // a point, not a target
   // A click that activated the window only activates it (the window manager delivers it
   // right after activating).
   static ActivationWatcher* watcher = nullptr;
@@ -436,7 +437,7 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
 void SliceView::mouseMoveEvent(QMouseEvent* e) {
   const QPointF mm = toMm(mapToScene(e->pos()));
   emit mouseMovedMm(mm.x(), mm.y());
-  if (moving_image_) {
+  if (moving_image_ && background_item_ && phantom_.background) {
     const QPointF here = mapToScene(e->pos());
     const BackgroundImage& b = *phantom_.background;
     const std::array<double, 2> sp = effectiveSpacing(b, background_);
@@ -463,10 +464,15 @@ void SliceView::mouseMoveEvent(QMouseEvent* e) {
 void SliceView::mouseReleaseEvent(QMouseEvent* e) {
   const QPointF mm = toMm(mapToScene(e->pos()));
   const bool moved = (e->pos() - press_pos_).manhattanLength() > 3;
-  if (moving_image_) {
+  if (tool_ == Tool::kMoveImage && e->button() == Qt::LeftButton) {
+    if (!moving_image_) return;
     moving_image_ = false;
     const QPointF a = toMm(drag_start_scene_), b = toMm(mapToScene(e->pos()));
-    if (moved) emit imageMoveRequested(b.x() - a.x(), b.y() - a.y());
+    if (moved) {
+      emit imageMoveRequested(b.x() - a.x(), b.y() - a.y());
+    } else if (background_item_ && phantom_.background) {
+      rebuildStatic();  // a click, not a drag: the image back where it is
+    }
     return;
   }
   if (tool_ == Tool::kPickScalePoints && e->button() == Qt::LeftButton && !moved) {

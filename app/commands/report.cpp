@@ -51,12 +51,13 @@ int runReportCommand(const ReportOptions& o, CommandContext& ctx) {
   }
   if (const auto parent = pdf.parent_path(); !parent.empty()) std::filesystem::create_directories(parent);
   const std::filesystem::path csv = std::filesystem::path(pdf).replace_extension(".csv");
-  writeFileAtomically(csv, planReportCsv(report));
+  // The PDF first: if it cannot be written, no new plan.csv stands beside an old PDF.
   std::string error;
   if (!ctx.hooks.plan_report(report, phantom, source, o.out, &error)) {
     ctx.err << "needlelab: report: " << error << '\n';
     return kExitUsage;
   }
+  writeFileAtomically(csv, planReportCsv(report));
   int warned = 0;
   for (const PlanReportRow& r : report.rows) warned += !r.check.warnings.empty();
   ctx.out << "plan report of " << report.rows.size() << " targets (" << warned

@@ -60,24 +60,37 @@ std::map<int, TargetCheck> checkTargets(const Phantom& phantom, const NeedleMode
   }
   std::map<int, TargetCheck> out;
   if (inside.empty()) return out;
+  // One insertion stopping on a grid and at every target; a target's path is the grid points
+  // before it and the target (not the other targets' depths: the work stays linear in them).
   std::vector<double> depths;
   for (double x = spacing_mm; x < deepest - 1e-9; x += spacing_mm) depths.push_back(x);
+  const std::size_t grid = depths.size();
   for (const Target* t : inside) depths.push_back(t->depth_mm);
   std::sort(depths.begin(), depths.end());
   depths.erase(std::unique(depths.begin(), depths.end()), depths.end());
   Workspace ws = nominal.makeWorkspace();
   const InsertionTrace trace = traceStraightInsertion(nominal, depths, 0.0, ws);
-  if (!trace.report.converged) {
-    throw std::runtime_error("checking the targets: the nominal insertion failed: " + trace.report.message);
+  // δ at the grid depths, in order (the trace has every reached depth).
+  std::vector<std::pair<double, double>> grid_tips;
+  grid_tips.reserve(grid);
+  for (std::size_t i = 0, g = 1; i < trace.tips.size(); ++i) {
+    if (std::abs(depths[i] - static_cast<double>(g) * spacing_mm) < 1e-9) {
+      grid_tips.emplace_back(depths[i], trace.tips[i][1]);
+      ++g;
+    }
   }
   for (const Target* t : inside) {
     const std::size_t k = static_cast<std::size_t>(
         std::lower_bound(depths.begin(), depths.end(), t->depth_mm) - depths.begin());
+    if (k >= trace.tips.size()) continue;  // beyond where the insertion failed: no plan
     TargetCheck c;
     c.y_entry_mm = t->y_mm - trace.tips[k][1];
     c.hole = templateHole(nominal.scene().needle_template, c.y_entry_mm);
     std::vector<std::array<double, 2>> path = {{0.0, c.y_entry_mm}};
-    for (std::size_t i = 0; i < k; ++i) path.push_back({depths[i], c.y_entry_mm + trace.tips[i][1]});
+    for (const auto& [x, dy] : grid_tips) {
+      if (x >= t->depth_mm - 1e-9) break;
+      path.push_back({x, c.y_entry_mm + dy});
+    }
     path.push_back({t->depth_mm, t->y_mm});
     c.warnings = targetWarnings(phantom, *t, path, margin_mm);
     out[t->id] = std::move(c);

@@ -44,8 +44,8 @@ struct TargetCheck {
 
 /// Every target's check from one nominal straight insertion (translation invariance: the
 /// planned path of a target is that insertion's tip path shifted by its entry offset), with
-/// tip positions every `spacing_mm`. Targets outside the tissue are left out. Throws
-/// std::runtime_error if the insertion fails.
+/// tip positions every `spacing_mm`. Targets outside the tissue are left out, and so are
+/// those beyond a depth where the insertion failed (the shallower ones keep their checks).
 [[nodiscard]] std::map<int, TargetCheck> checkTargets(const Phantom& phantom, const NeedleModel& nominal,
                                                       double margin_mm, double spacing_mm = 1.0);
 

@@ -45,21 +45,36 @@ DicomSlice loadDicomSlice(const std::filesystem::path& file) {
     throw fail(std::string("compressed pixel data (") + DcmXfer(xfer).getXferName() + ") is not read");
   }
   const std::size_t n = static_cast<std::size_t>(rows) * cols;
-  std::vector<double> values(n);
+  // Bits Stored and High Bit: the value's bits within each sample (the rest may be overlays).
+  Uint16 stored = bits, high = static_cast<Uint16>(bits - 1);
+  if (ds->findAndGetUint16(DCM_BitsStored, u).good() && u >= 1 && u <= bits) stored = u;
+  if (ds->findAndGetUint16(DCM_HighBit, u).good() && u + 1 >= stored && u < bits) high = u;
+  const unsigned shift = high + 1u - stored;
+  const std::uint32_t mask = (stored >= 32 ? 0xffffffffu : ((1u << stored) - 1u));
+  auto sample = [&](std::uint32_t raw) -> double {
+    const std::uint32_t v = (raw >> shift) & mask;
+    if (representation && (v >> (stored - 1)) & 1u) return static_cast<double>(v) - static_cast<double>(1ull << stored);
+    return static_cast<double>(v);
+  };
+  std::vector<double> values;
   if (bits == 8) {
     const Uint8* p = nullptr;
     unsigned long count = 0;
     if (ds->findAndGetUint8Array(DCM_PixelData, p, &count).bad() || !p || count < n) {
-      throw fail("pixel data missing or shorter than Rows × Columns");
+      throw fail("pixel data missing or shorter than Rows × Columns (" + std::to_string(count) + " of " +
+                 std::to_string(n) + " samples)");
     }
-    for (std::size_t k = 0; k < n; ++k) values[k] = representation ? static_cast<Sint8>(p[k]) : p[k];
+    values.resize(n);
+    for (std::size_t k = 0; k < n; ++k) values[k] = sample(p[k]);
   } else {
     const Uint16* p = nullptr;
     unsigned long count = 0;
     if (ds->findAndGetUint16Array(DCM_PixelData, p, &count).bad() || !p || count < n) {
-      throw fail("pixel data missing or shorter than Rows × Columns");
+      throw fail("pixel data missing or shorter than Rows × Columns (" + std::to_string(count) + " of " +
+                 std::to_string(n) + " samples)");
     }
-    for (std::size_t k = 0; k < n; ++k) values[k] = representation ? static_cast<Sint16>(p[k]) : p[k];
+    values.resize(n);
+    for (std::size_t k = 0; k < n; ++k) values[k] = sample(p[k]);
   }
   // DCMTK's findAndGet* set the value to 0 when the tag is absent: read into temporaries.
   Float64 slope = 1.0, intercept = 0.0, v = 0.0;

@@ -170,7 +170,8 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
     if (biopsy_organs > 1) f.fail("organs", "more than one organ is marked biopsy");
   }
 
-  // The slice image under the plan (optional). Its file is relative to this file.
+  // The slice image under the plan (optional). Its file is relative to this file; in memory
+  // it is absolute, so that a save elsewhere writes it relative to the new place.
   if (doc.contains("background")) {
     const json& bj = f.object(doc["background"], "background");
     f.onlyKeys(bj, "background", {"file", "pixel_spacing_mm", "origin_mm", "opacity"});
@@ -178,36 +179,24 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
     bg.file = f.string(bj, "background", "file");
     if (bg.file.empty()) f.fail("background.file", "empty");
     std::filesystem::path path(bg.file);
-    if (path.is_relative()) {
-      const std::filesystem::path base = std::filesystem::path(source).parent_path();
-      path = (base / path).lexically_normal();
-    }
-    bg.file = path.string();
-    auto pair = [&](const char* key, double lo, double hi, const char* unit) {
+    if (path.is_relative()) path = std::filesystem::path(source).parent_path() / path;
+    bg.file = std::filesystem::absolute(path).lexically_normal().string();
+    auto pair = [&](const char* key) {
       const std::string at = std::string("background.") + key;
       const json& v = bj[key];
       if (!v.is_array() || v.size() != 2) f.fail(at, "expected a pair [x, y]");
-      std::array<double, 2> out{};
-      for (int k = 0; k < 2; ++k) {
-        out[k] = f.numberValue(v[k], at + "[" + std::to_string(k) + "]");
-        if (out[k] < lo || out[k] > hi) {
-          std::ostringstream m;
-          m << out[k] << unit << " is outside [" << lo << ", " << hi << "]" << unit;
-          f.fail(at + "[" + std::to_string(k) + "]", m.str());
-        }
-      }
-      return out;
+      return std::array<double, 2>{f.numberValue(v[0], at + "[0]"), f.numberValue(v[1], at + "[1]")};
     };
     if (bj.contains("pixel_spacing_mm")) {
       bg.has_spacing = true;
-      bg.pixel_spacing_mm = pair("pixel_spacing_mm", 1e-4, 100.0, " mm");
-      for (double s : bg.pixel_spacing_mm) {
-        if (!(s > 0.0)) f.fail("background.pixel_spacing_mm", "must be > 0");
-      }
+      bg.pixel_spacing_mm = pair("pixel_spacing_mm");
     }
-    if (bj.contains("origin_mm")) bg.origin_mm = pair("origin_mm", -1e4, 1e4, " mm");
+    if (bj.contains("origin_mm")) bg.origin_mm = pair("origin_mm");
     bg.opacity = f.number(bj, "background", "opacity", bg.opacity);
-    if (bg.opacity < 0.0 || bg.opacity > 1.0) f.fail("background.opacity", "must lie in [0, 1]");
+    if (const std::string why = validateBackground(bg); !why.empty()) {
+      const std::size_t colon = why.find(": ");
+      f.fail(why.substr(0, colon), why.substr(colon + 2));
+    }
     p.background = bg;
   }
   return p;
@@ -304,7 +293,8 @@ nlohmann::json phantomJson(const Phantom& p, const std::filesystem::path& relati
     const BackgroundImage& b = *p.background;
     std::filesystem::path file(b.file);
     if (!relative_to.empty() && file.is_absolute()) {
-      const std::filesystem::path rel = file.lexically_relative(std::filesystem::absolute(relative_to));
+      const std::filesystem::path rel =
+          file.lexically_normal().lexically_relative(std::filesystem::absolute(relative_to).lexically_normal());
       if (!rel.empty()) file = rel;
     }
     json bj = {{"file", file.string()},

@@ -1,5 +1,7 @@
 #include "phantom/phantom.h"
 
+#include <sstream>
+
 #include <cmath>
 #include <set>
 
@@ -38,6 +40,26 @@ std::string validateTargets(const Scene& scene, const std::vector<Target>& targe
 
 std::array<double, 2> backgroundPixelToMm(const BackgroundImage& b, double i, double j) {
   return {b.origin_mm[0] + i * b.pixel_spacing_mm[0], b.origin_mm[1] - j * b.pixel_spacing_mm[1]};
+}
+
+std::string validateBackground(const BackgroundImage& b) {
+  if (b.file.empty()) return "background.file: empty";
+  auto range = [](const std::string& field, double v, double lo, double hi, const char* unit) {
+    if (std::isfinite(v) && v >= lo && v <= hi) return std::string();
+    std::ostringstream m;
+    m << field << ": " << v << unit << " is outside [" << lo << ", " << hi << "]" << unit;
+    return m.str();
+  };
+  // (Field names spelled out: GCC 12 warns falsely on "[" + std::to_string(k) + "]" at -O3.)
+  const char* const spacing_field[2] = {"background.pixel_spacing_mm[0]", "background.pixel_spacing_mm[1]"};
+  const char* const origin_field[2] = {"background.origin_mm[0]", "background.origin_mm[1]"};
+  for (int k = 0; k < 2; ++k) {
+    if (b.has_spacing) {
+      if (std::string e = range(spacing_field[k], b.pixel_spacing_mm[k], 1e-4, 100.0, " mm"); !e.empty()) return e;
+    }
+    if (std::string e = range(origin_field[k], b.origin_mm[k], -1e4, 1e4, " mm"); !e.empty()) return e;
+  }
+  return range("background.opacity", b.opacity, 0.0, 1.0, "");
 }
 
 }  // namespace needlelab

@@ -48,6 +48,10 @@ struct BackgroundImage {
 
   bool operator==(const BackgroundImage&) const = default;
 };
+/// Empty when the background's numbers are in range, else what is wrong, naming the field as
+/// the phantom file does ("background.pixel_spacing_mm[0]: …"): spacing 10⁻⁴–100 mm, origin
+/// ±10⁴ mm, opacity 0–1, a file named.
+[[nodiscard]] std::string validateBackground(const BackgroundImage& b);
 /// The mm position of pixel (i, j)'s centre.
 [[nodiscard]] std::array<double, 2> backgroundPixelToMm(const BackgroundImage& b, double i, double j);
 

@@ -192,7 +192,7 @@ TEST_F(MainWindowTest, ClickOnTheSliceAddsATargetAndUndoRemovesIt) {
 }
 
 TEST_F(MainWindowTest, EveryTargetShowsItsEntryOffsetAndHole) {
-  const auto& checks = w_->lastSnapshot().target_checks;
+  const auto& checks = w_->targetChecks();
   ASSERT_EQ(checks.size(), 12u);
   // Same insertion, stopped at other depths on the way: equal to the solver tolerance.
   EXPECT_NEAR(checks.at(9).y_entry_mm, w_->lastSnapshot().plan.y_entry_mm, 1e-6);  // target 9 is selected
@@ -218,8 +218,8 @@ TEST_F(MainWindowTest, APlanNearAnOrganAtRiskIsWarnedInTheListOnTheSliceAndWhile
       << error.toStdString();
   w_->document().selectTarget(40);
   ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().has_plan && w_->lastSnapshot().plan.target.id == 40; }, 20000));
-  ASSERT_TRUE(w_->lastSnapshot().target_checks.contains(40));
-  const TargetCheck& c = w_->lastSnapshot().target_checks.at(40);
+  ASSERT_TRUE(w_->targetChecks().contains(40));
+  const TargetCheck c = w_->targetChecks().at(40);
   ASSERT_FALSE(c.warnings.empty());
   EXPECT_NE(c.warnings.front().find("urethra"), std::string::npos) << c.warnings.front();
   QTableWidget* t = w_->targetsPanel()->table();
@@ -240,11 +240,17 @@ TEST_F(MainWindowTest, APlanNearAnOrganAtRiskIsWarnedInTheListOnTheSliceAndWhile
   EXPECT_FALSE(w_->nearOrgans().needle.empty());
   EXPECT_TRUE(w_->liveValuesText().contains("needle passes") || w_->liveValuesText().contains("needle enters"))
       << w_->liveValuesText().toStdString();
-  // A smaller margin is a setting: at 0 mm only entering counts.
-  w_->targetsPanel()->organMarginBox()->setValue(0.0);
-  EXPECT_DOUBLE_EQ(w_->organMarginMm(), 0.0);
+  // The margin is a setting: at 20 mm target 9's path (8.5 mm below the urethra) is warned
+  // too, at 2 mm again not; the finished run stays as it is.
+  const std::size_t steps = w_->liveSteps().size();
+  ASSERT_TRUE(w_->targetChecks().contains(9));
+  EXPECT_TRUE(w_->targetChecks().at(9).warnings.empty());
+  w_->targetsPanel()->organMarginBox()->setValue(20.0);
+  EXPECT_DOUBLE_EQ(w_->organMarginMm(), 20.0);
+  EXPECT_TRUE(waitFor([&] { return !w_->targetChecks().at(9).warnings.empty(); }, 20000));
   w_->targetsPanel()->organMarginBox()->setValue(2.0);
-  EXPECT_DOUBLE_EQ(w_->organMarginMm(), 2.0);
+  EXPECT_TRUE(waitFor([&] { return w_->targetChecks().at(9).warnings.empty(); }, 20000));
+  EXPECT_EQ(w_->liveSteps().size(), steps);
 }
 
 TEST_F(MainWindowTest, ATargetOutsideTheTissueIsRefused) {

@@ -101,6 +101,33 @@ TEST(DicomSlice, An8BitMonochrome1SliceIsReadInverted) {
   fs::remove(file);
 }
 
+TEST(DicomSlice, Signed12BitSamplesAreSignExtendedAndOverlayBitsIgnored) {
+  const fs::path file = fs::temp_directory_path() / "needlelab_dicom_12bit.dcm";
+  DcmFileFormat ff;
+  DcmDataset* ds = ff.getDataset();
+  ds->putAndInsertString(DCM_SOPClassUID, UID_SecondaryCaptureImageStorage);
+  ds->putAndInsertString(DCM_SOPInstanceUID, "1.2.826.0.1.3680043.2.1143.3");
+  ds->putAndInsertString(DCM_PhotometricInterpretation, "MONOCHROME2");
+  ds->putAndInsertUint16(DCM_SamplesPerPixel, 1);
+  ds->putAndInsertUint16(DCM_Rows, 1);
+  ds->putAndInsertUint16(DCM_Columns, 3);
+  ds->putAndInsertUint16(DCM_BitsAllocated, 16);
+  ds->putAndInsertUint16(DCM_BitsStored, 12);
+  ds->putAndInsertUint16(DCM_HighBit, 11);
+  ds->putAndInsertUint16(DCM_PixelRepresentation, 1);
+  ds->putAndInsertString(DCM_WindowCenter, "0");
+  ds->putAndInsertString(DCM_WindowWidth, "2001");
+  // −1000 as 12-bit two's complement (0xC18), 0, and 1000 with an overlay bit (bit 15) set.
+  const Uint16 pixels[3] = {0x0C18, 0x0000, static_cast<Uint16>(0x8000 | 1000)};
+  ds->putAndInsertUint16Array(DCM_PixelData, pixels, 3);
+  ASSERT_TRUE(ff.saveFile(file.c_str(), EXS_LittleEndianExplicit).good());
+  const DicomSlice s = loadDicomSlice(file);
+  EXPECT_EQ(s.gray[0], 0);    // −1000: the window's bottom
+  EXPECT_EQ(s.gray[1], 128);  // 0: the centre
+  EXPECT_EQ(s.gray[2], 255);  // 1000, the overlay bit ignored
+  fs::remove(file);
+}
+
 TEST(DicomSlice, ACorruptFileIsRefusedWithTheFileAndTheReason) {
   const fs::path dir = fs::temp_directory_path() / "needlelab_dicom_bad";
   fs::create_directories(dir);
@@ -114,6 +141,19 @@ TEST(DicomSlice, ACorruptFileIsRefusedWithTheFileAndTheReason) {
     ADD_FAILURE() << "a truncated DICOM was read";
   } catch (const ImageError& e) {
     EXPECT_NE(std::string(e.what()).find((dir / "cut.dcm").string()), std::string::npos) << e.what();
+  }
+  // A well-formed file whose pixel data is shorter than Rows × Columns.
+  {
+    DcmFileFormat ff;
+    ASSERT_TRUE(ff.loadFile(good.c_str()).good());
+    ff.getDataset()->putAndInsertUint16(DCM_Rows, 300);
+    ASSERT_TRUE(ff.saveFile((dir / "short.dcm").c_str(), EXS_LittleEndianExplicit).good());
+  }
+  try {
+    (void)loadDicomSlice(dir / "short.dcm");
+    ADD_FAILURE() << "pixel data shorter than the image was read";
+  } catch (const ImageError& e) {
+    EXPECT_NE(std::string(e.what()).find("shorter than Rows"), std::string::npos) << e.what();
   }
   std::ofstream(dir / "text.dcm") << "not a DICOM file at all";
   try {
