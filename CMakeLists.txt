@@ -41,6 +41,12 @@ function(needlelab_target_options target)
     target_compile_options(${target} PRIVATE -fsanitize=${_san} -fno-omit-frame-pointer
       -fno-sanitize-recover=all)
     target_link_options(${target} PRIVATE -fsanitize=${_san})
+    if("address" IN_LIST NEEDLELAB_SANITIZE)
+      # Under ASan, Eigen stops trusting malloc's 16-byte alignment and over-allocates by
+      # hand; Ceres (a library built without ASan) frees such blocks with plain free, which
+      # ASan reports as a bad free. Trust malloc as Ceres does (glibc and ASan align to 16).
+      target_compile_definitions(${target} PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+    endif()
   endif()
 endfunction()
 
