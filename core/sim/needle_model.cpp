@@ -104,6 +104,7 @@ Workspace NeedleModel::makeWorkspace() const {
     segments += static_cast<std::size_t>(lengthMm() / scene_.bevel.contact_interval_mm) + 16;
   }
   ws.points.reserve(segments * gauss_xi_.size());
+  ws.point_tangent.reserve(segments * gauss_xi_.size());
   return ws;
 }
 
@@ -257,16 +258,17 @@ void NeedleModel::addTissueAt(const SimState& state, double x_base,
       residual, tangent);
 }
 
-void NeedleModel::residualAndTangentCached(const SimState& state, Workspace& ws) const {
-  // As residualAndTangent, with the tissue's quadrature points from the cache.
+void NeedleModel::residualCached(const SimState& state, Workspace& ws) const {
+  // As residualAndTangent without the tangent, with the tissue's quadrature points from the
+  // cache.
   beam_stiffness_.multiply(state.dofs, ws.residual);
-  ws.tangent.assign(beam_stiffness_);
+  ws.point_tangent.resize(ws.points.size());  // within the reserved capacity
   accumulateTissue(
       state,
       [&](const auto& visit) {
         for (const TissuePoint& p : ws.points) visit(p);
       },
-      ws.residual, &ws.tangent);
+      ws.residual, nullptr, ws.point_tangent.data());
   double s_t = 0.0;
   if (templateActive(state.inputs, &s_t)) {
     const int e = std::min(elements_ - 1, static_cast<int>(std::floor(s_t / h_)));
@@ -274,10 +276,52 @@ void NeedleModel::residualAndTangentCached(const SimState& state, Workspace& ws)
   }
 }
 
+namespace {
+// The lower triangle of one element's 4 × 4 tangent block, row by row, held in registers
+// while the element's points add to it.
+struct ElementTangent {
+  double k[10] = {};
+  void load(BandedSpdMatrix& m, int e) {
+    int i = 0;
+    for (int a = 0; a < 4; ++a) {
+      for (int b = 0; b <= a; ++b) k[i++] = m.lower(2 * e + a, 2 * e + b);
+    }
+  }
+  void store(BandedSpdMatrix& m, int e) const {
+    int i = 0;
+    for (int a = 0; a < 4; ++a) {
+      for (int b = 0; b <= a; ++b) m.lower(2 * e + a, 2 * e + b) = k[i++];
+    }
+  }
+  void add(double wt, const Eigen::Vector4d& n) {
+    int i = 0;
+    for (int a = 0; a < 4; ++a) {
+      for (int b = 0; b <= a; ++b) k[i++] += wt * n[a] * n[b];
+    }
+  }
+};
+}  // namespace
+
+void NeedleModel::tangentCached(Workspace& ws) const {
+  ws.tangent.assign(beam_stiffness_);
+  int element = -1;
+  ElementTangent k_e;
+  for (std::size_t i = 0; i < ws.points.size(); ++i) {
+    const TissuePoint& p = ws.points[i];
+    if (p.element != element) {
+      if (element >= 0) k_e.store(ws.tangent, element);
+      element = p.element;
+      k_e.load(ws.tangent, element);
+    }
+    k_e.add(ws.point_tangent[i], p.n);
+  }
+  if (element >= 0) k_e.store(ws.tangent, element);
+}
+
 template <class Points>
 void NeedleModel::accumulateTissue(const SimState& state, Points&& points,
-                                   Eigen::Ref<Eigen::VectorXd> residual,
-                                   BandedSpdMatrix* tangent) const {
+                                   Eigen::Ref<Eigen::VectorXd> residual, BandedSpdMatrix* tangent,
+                                   double* point_tangent) const {
   // ∫ N·k(λ)c dx and ∫ N·Nᵀ·(−dq/dc) dx over the cut tissue, accumulated element by element
   // in registers: every entry receives the same additions in the same order as when added to
   // the global arrays point by point (bit for bit), without the round trip through memory.
@@ -285,15 +329,11 @@ void NeedleModel::accumulateTissue(const SimState& state, Points&& points,
   const std::vector<Layer>& layers = scene_.tissue.layers;
   int element = -1;
   Eigen::Vector4d r_e = Eigen::Vector4d::Zero();
-  double k_e[10] = {};  // lower triangle of the element's 4 × 4 block, row by row
+  ElementTangent k_e;
   auto flush = [&] {
     if (element < 0) return;
     residual.segment<4>(2 * element) = r_e;
-    if (!tangent) return;
-    int i = 0;
-    for (int a = 0; a < 4; ++a) {
-      for (int b = 0; b <= a; ++b) tangent->lower(2 * element + a, 2 * element + b) = k_e[i++];
-    }
+    if (tangent) k_e.store(*tangent, element);
   };
   points([&](const TissuePoint& p) {
     const int e = p.element;
@@ -301,25 +341,16 @@ void NeedleModel::accumulateTissue(const SimState& state, Points&& points,
       flush();
       element = e;
       r_e = residual.segment<4>(2 * e);
-      if (tangent) {
-        int i = 0;
-        for (int a = 0; a < 4; ++a) {
-          for (int b = 0; b <= a; ++b) k_e[i++] = tangent->lower(2 * e + a, 2 * e + b);
-        }
-      }
+      if (tangent) k_e.load(*tangent, e);
     }
     const Eigen::Vector4d& n = p.n;
     const double c = n.dot(state.dofs.segment<4>(2 * e)) - p.r;
     const Layer& l = layers[p.layer];
     const TissueResponse t = tissueResponse(layer_mu_[p.layer], l.alpha, l.t_ref_mm, lambda_min, c);
     r_e -= (p.w * t.force_n_per_mm) * n;
-    if (tangent) {
-      const double wt = p.w * t.tangent;
-      int i = 0;
-      for (int a = 0; a < 4; ++a) {
-        for (int b = 0; b <= a; ++b) k_e[i++] += wt * n[a] * n[b];
-      }
-    }
+    const double wt = p.w * t.tangent;
+    if (tangent) k_e.add(wt, n);
+    if (point_tangent) *point_tangent++ = wt;
   });
   flush();
 }
@@ -364,7 +395,7 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
   double previous_step = std::numeric_limits<double>::infinity();
   for (int iter = 0;; ++iter) {
     // Residual of equilibrium on the free dofs, R(d) − g·F_T.
-    residualAndTangentCached(state, ws);
+    residualCached(state, ws);
     ws.residual[0] = 0.0;
     ws.residual[1] = 0.0;
     const double norm = ws.residual.lpNorm<Eigen::Infinity>();
@@ -412,6 +443,7 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
     // Newton step: K·Δd − g·F_T' = −(R + g·F_T)… written with the total force F_T':
     //   Δd = a + F_T'·b,  a = K⁻¹(−R_d),  b = K⁻¹g,  F_T' = (e_c − gᵀa)/(gᵀb),
     // where R_d excludes the template force.
+    tangentCached(ws);
     ws.tangent.setIdentityRowCol(0);
     ws.tangent.setIdentityRowCol(1);
     if (!ws.tangent.factorize()) {
