@@ -57,24 +57,24 @@ DicomSlice loadDicomSlice(const std::filesystem::path& file) {
     return static_cast<double>(v);
   };
   std::vector<double> values;
+  // The pixel data as 8- or 16-bit samples: length checked before anything is allocated.
+  auto convert = [&](const OFCondition& got, const auto* p, unsigned long count) {
+    if (got.bad() || !p || count < n) {
+      throw fail("pixel data missing or shorter than Rows × Columns (" + std::to_string(count) + " of " +
+                 std::to_string(n) + " samples)");
+    }
+    values.resize(n);
+    for (std::size_t k = 0; k < n; ++k) values[k] = sample(p[k]);
+  };
+  unsigned long count = 0;
   if (bits == 8) {
     const Uint8* p = nullptr;
-    unsigned long count = 0;
-    if (ds->findAndGetUint8Array(DCM_PixelData, p, &count).bad() || !p || count < n) {
-      throw fail("pixel data missing or shorter than Rows × Columns (" + std::to_string(count) + " of " +
-                 std::to_string(n) + " samples)");
-    }
-    values.resize(n);
-    for (std::size_t k = 0; k < n; ++k) values[k] = sample(p[k]);
+    const OFCondition got = ds->findAndGetUint8Array(DCM_PixelData, p, &count);
+    convert(got, p, count);
   } else {
     const Uint16* p = nullptr;
-    unsigned long count = 0;
-    if (ds->findAndGetUint16Array(DCM_PixelData, p, &count).bad() || !p || count < n) {
-      throw fail("pixel data missing or shorter than Rows × Columns (" + std::to_string(count) + " of " +
-                 std::to_string(n) + " samples)");
-    }
-    values.resize(n);
-    for (std::size_t k = 0; k < n; ++k) values[k] = sample(p[k]);
+    const OFCondition got = ds->findAndGetUint16Array(DCM_PixelData, p, &count);
+    convert(got, p, count);
   }
   // DCMTK's findAndGet* set the value to 0 when the tag is absent: read into temporaries.
   Float64 slope = 1.0, intercept = 0.0, v = 0.0;

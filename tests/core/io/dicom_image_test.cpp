@@ -15,20 +15,26 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// The header of a one-sample-per-pixel slice; High Bit is Bits Stored − 1.
+void putHeader(DcmDataset* ds, const char* instance_uid, const char* photometric, Uint16 rows, Uint16 columns,
+               Uint16 bits_allocated, Uint16 bits_stored, Uint16 representation) {
+  ds->putAndInsertString(DCM_SOPClassUID, UID_SecondaryCaptureImageStorage);
+  ds->putAndInsertString(DCM_SOPInstanceUID, instance_uid);
+  ds->putAndInsertString(DCM_PhotometricInterpretation, photometric);
+  ds->putAndInsertUint16(DCM_SamplesPerPixel, 1);
+  ds->putAndInsertUint16(DCM_Rows, rows);
+  ds->putAndInsertUint16(DCM_Columns, columns);
+  ds->putAndInsertUint16(DCM_BitsAllocated, bits_allocated);
+  ds->putAndInsertUint16(DCM_BitsStored, bits_stored);
+  ds->putAndInsertUint16(DCM_HighBit, static_cast<Uint16>(bits_stored - 1));
+  ds->putAndInsertUint16(DCM_PixelRepresentation, representation);
+}
+
 /// A 16-bit 4 × 3 MONOCHROME2 slice written by DCMTK, with the given spacing tag.
 fs::path writeDicom(const fs::path& file, const DcmTagKey& spacing_tag, const char* spacing, bool window) {
   DcmFileFormat ff;
   DcmDataset* ds = ff.getDataset();
-  ds->putAndInsertString(DCM_SOPClassUID, UID_SecondaryCaptureImageStorage);
-  ds->putAndInsertString(DCM_SOPInstanceUID, "1.2.826.0.1.3680043.2.1143.1");
-  ds->putAndInsertString(DCM_PhotometricInterpretation, "MONOCHROME2");
-  ds->putAndInsertUint16(DCM_SamplesPerPixel, 1);
-  ds->putAndInsertUint16(DCM_Rows, 3);
-  ds->putAndInsertUint16(DCM_Columns, 4);
-  ds->putAndInsertUint16(DCM_BitsAllocated, 16);
-  ds->putAndInsertUint16(DCM_BitsStored, 12);
-  ds->putAndInsertUint16(DCM_HighBit, 11);
-  ds->putAndInsertUint16(DCM_PixelRepresentation, 0);
+  putHeader(ds, "1.2.826.0.1.3680043.2.1143.1", "MONOCHROME2", 3, 4, 16, 12, 0);
   if (spacing) ds->putAndInsertString(spacing_tag, spacing);
   if (window) {
     ds->putAndInsertString(DCM_WindowCenter, "1000");
@@ -77,16 +83,7 @@ TEST(DicomSlice, An8BitMonochrome1SliceIsReadInverted) {
   const fs::path file = fs::temp_directory_path() / "needlelab_dicom_8bit.dcm";
   DcmFileFormat ff;
   DcmDataset* ds = ff.getDataset();
-  ds->putAndInsertString(DCM_SOPClassUID, UID_SecondaryCaptureImageStorage);
-  ds->putAndInsertString(DCM_SOPInstanceUID, "1.2.826.0.1.3680043.2.1143.2");
-  ds->putAndInsertString(DCM_PhotometricInterpretation, "MONOCHROME1");  // 0 is white
-  ds->putAndInsertUint16(DCM_SamplesPerPixel, 1);
-  ds->putAndInsertUint16(DCM_Rows, 1);
-  ds->putAndInsertUint16(DCM_Columns, 3);
-  ds->putAndInsertUint16(DCM_BitsAllocated, 8);
-  ds->putAndInsertUint16(DCM_BitsStored, 8);
-  ds->putAndInsertUint16(DCM_HighBit, 7);
-  ds->putAndInsertUint16(DCM_PixelRepresentation, 0);
+  putHeader(ds, "1.2.826.0.1.3680043.2.1143.2", "MONOCHROME1", 1, 3, 8, 8, 0);  // 0 is white
   const Uint8 pixels[4] = {10, 110, 210, 0};  // padded to an even length
   ds->putAndInsertUint8Array(DCM_PixelData, pixels, 4);
   ASSERT_TRUE(ff.saveFile(file.c_str(), EXS_LittleEndianExplicit).good());
@@ -105,16 +102,7 @@ TEST(DicomSlice, Signed12BitSamplesAreSignExtendedAndOverlayBitsIgnored) {
   const fs::path file = fs::temp_directory_path() / "needlelab_dicom_12bit.dcm";
   DcmFileFormat ff;
   DcmDataset* ds = ff.getDataset();
-  ds->putAndInsertString(DCM_SOPClassUID, UID_SecondaryCaptureImageStorage);
-  ds->putAndInsertString(DCM_SOPInstanceUID, "1.2.826.0.1.3680043.2.1143.3");
-  ds->putAndInsertString(DCM_PhotometricInterpretation, "MONOCHROME2");
-  ds->putAndInsertUint16(DCM_SamplesPerPixel, 1);
-  ds->putAndInsertUint16(DCM_Rows, 1);
-  ds->putAndInsertUint16(DCM_Columns, 3);
-  ds->putAndInsertUint16(DCM_BitsAllocated, 16);
-  ds->putAndInsertUint16(DCM_BitsStored, 12);
-  ds->putAndInsertUint16(DCM_HighBit, 11);
-  ds->putAndInsertUint16(DCM_PixelRepresentation, 1);
+  putHeader(ds, "1.2.826.0.1.3680043.2.1143.3", "MONOCHROME2", 1, 3, 16, 12, 1);
   ds->putAndInsertString(DCM_WindowCenter, "0");
   ds->putAndInsertString(DCM_WindowWidth, "2001");
   // −1000 as 12-bit two's complement (0xC18), 0, and 1000 with an overlay bit (bit 15) set.
