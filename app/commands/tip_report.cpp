@@ -76,8 +76,8 @@ int runInsertion(const InsertOptions& o, bool lateral, std::ostream& out, std::o
   const double template_y = lateral ? decimalOption("--template-y", o.template_y) : 0.0;
   const Phantom phantom = loadPhantom(file);
   const std::vector<Layer>& layers = phantom.scene.tissue.layers;
-  if (depth <= 0.0 || depth > phantom.scene.needle.length_mm) {
-    throw UsageError("--depth: " + std::to_string(depth) + " mm must lie in (0, needle length]");
+  if (const std::string why = insertionDepthProblem(phantom.scene, depth); !why.empty()) {
+    throw UsageError("--depth: " + why);
   }
   if (depth > layers.back().x_end_mm) {
     err << "needlelab: note: depth " << depth << " mm is beyond the last tissue layer ("

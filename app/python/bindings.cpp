@@ -141,10 +141,8 @@ class Model {
  private:
   void checkDepth(double depth_mm) const {
     finiteArgument("depth_mm", depth_mm);
-    if (depth_mm <= 0.0 || depth_mm > phantom_.scene.needle.length_mm) {
-      throw py::value_error("depth_mm: " + std::to_string(depth_mm) +
-                            " mm must lie in (0, needle length]");
-    }
+    const std::string why = insertionDepthProblem(phantom_.scene, depth_mm);
+    if (!why.empty()) throw py::value_error("depth_mm: " + why);
   }
 
   SolveResult result(const Insertion& ins, Workspace& ws) const {
@@ -247,25 +245,9 @@ class PyControlRun {
     run_ = std::make_unique<ControlRun>(m.model(), std::move(plan), *k, std::move(s));
   }
 
-  py::dict step() {
-    StepRecord r;
-    {
-      py::gil_scoped_release release;
-      const std::lock_guard lock(mutex_);
-      r = run_->step();
-    }
-    return stepDict(r);
-  }
+  py::dict step() { return stepDict(lockedWithoutGil([this] { return run_->step(); })); }
 
-  std::string runToEnd() {
-    StopReason why{};
-    {
-      py::gil_scoped_release release;
-      const std::lock_guard lock(mutex_);
-      why = run_->runToEnd();
-    }
-    return stopReasonName(why);
-  }
+  std::string runToEnd() { return stopReasonName(lockedWithoutGil([this] { return run_->runToEnd(); })); }
 
   void reset() {
     locked([this] { run_->reset(); });
@@ -308,14 +290,22 @@ class PyControlRun {
   [[nodiscard]] std::string task() { return locked([this] { return std::string(taskName(run_->task())); }); }
 
  private:
+  /// f() under the run's mutex, without the GIL: the simulation work of a step, during which
+  /// other Python threads run.
+  template <class F>
+  std::invoke_result_t<F> lockedWithoutGil(F f) {
+    py::gil_scoped_release release;
+    const std::lock_guard lock(mutex_);
+    return f();
+  }
   /// f() under the run's mutex, taken without the GIL (a step in another thread holds the
   /// mutex without the GIL), then with the GIL again to build Python objects.
   template <class F>
   std::invoke_result_t<F> locked(F f) {
-    py::gil_scoped_release release;
-    const std::lock_guard lock(mutex_);
-    py::gil_scoped_acquire acquire;
-    return f();
+    return lockedWithoutGil([&f] {
+      py::gil_scoped_acquire acquire;
+      return f();
+    });
   }
 
   py::object model_ref_;

@@ -37,6 +37,11 @@ InsertionTrace traceStraightInsertion(const NeedleModel& model, const std::vecto
   return out;
 }
 
+std::string insertionDepthProblem(const Scene& scene, double depth_mm) {
+  if (depth_mm > 0.0 && depth_mm <= scene.needle.length_mm) return {};
+  return std::to_string(depth_mm) + " mm must lie in (0, needle length]";
+}
+
 Insertion insertStraight(const NeedleModel& model, double depth_mm, double y_entry_mm,
                          Workspace& ws) {
   InsertionTrace t = traceStraightInsertion(model, {depth_mm}, y_entry_mm, ws);

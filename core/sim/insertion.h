@@ -1,10 +1,15 @@
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "sim/needle_model.h"
 
 namespace needlelab {
+
+/// Why `depth_mm` cannot be an insertion depth of this needle (empty if it can): it must lie
+/// in (0, needle length]. The CLI and the Python module prefix their argument's name.
+[[nodiscard]] std::string insertionDepthProblem(const Scene& scene, double depth_mm);
 
 /// Straight insertion (MODEL.md §8, step 1): base and template held at y_entry while the
 /// base advances until the tip is at `depth_mm`. Starts from the initial state (tip at skin).

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "test_scenes.h"
 
 namespace needlelab {
@@ -29,6 +31,17 @@ TEST(Insertion, AcceptsRepeatedDepths) {
   const InsertionTrace trace = traceStraightInsertion(model, {30.62, 40.22, 40.22, 54.62}, 0.0, ws);
   ASSERT_EQ(trace.tips.size(), 4u);
   EXPECT_DOUBLE_EQ(trace.tips[1][1], trace.tips[2][1]);
+}
+
+TEST(Insertion, ADepthMustLieWithinTheNeedle) {
+  const Scene scene = testing::prostateScene();
+  const double length = scene.needle.length_mm;
+  EXPECT_EQ(insertionDepthProblem(scene, 30.0), "");
+  EXPECT_EQ(insertionDepthProblem(scene, length), "");
+  for (const double bad : {0.0, -5.0, length + 1e-9, std::nan("")}) {
+    const std::string why = insertionDepthProblem(scene, bad);
+    EXPECT_NE(why.find("must lie in (0, needle length]"), std::string::npos) << bad;
+  }
 }
 
 TEST(Insertion, RejectsDescendingDepths) {
