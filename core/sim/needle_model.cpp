@@ -6,6 +6,12 @@
 #include <limits>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include "tissue/tissue_pair.h"
+
 namespace needlelab {
 
 namespace {
@@ -104,6 +110,7 @@ Workspace NeedleModel::makeWorkspace() const {
     segments += static_cast<std::size_t>(lengthMm() / scene_.bevel.contact_interval_mm) + 16;
   }
   ws.points.reserve(segments * gauss_xi_.size());
+  ws.point_load.reserve(segments * gauss_xi_.size());
   ws.point_tangent.reserve(segments * gauss_xi_.size());
   return ws;
 }
@@ -258,27 +265,54 @@ void NeedleModel::addTissueAt(const SimState& state, double x_base,
       residual, tangent);
 }
 
-void NeedleModel::residualCached(const SimState& state, Workspace& ws) const {
-  // As residualAndTangent without the tangent, with the tissue's quadrature points from the
-  // cache.
-  beam_stiffness_.multiply(state.dofs, ws.residual);
-  ws.point_tangent.resize(ws.points.size());  // within the reserved capacity
-  accumulateTissue(
-      state,
-      [&](const auto& visit) {
-        for (const TissuePoint& p : ws.points) visit(p);
-      },
-      ws.residual, nullptr, ws.point_tangent.data());
-  double s_t = 0.0;
-  if (templateActive(state.inputs, &s_t)) {
-    const int e = std::min(elements_ - 1, static_cast<int>(std::floor(s_t / h_)));
-    ws.residual.segment<4>(2 * e) -= state.template_force_n * hermiteShape(s_t / h_ - e, h_);
-  }
-}
-
 namespace {
-// The lower triangle of one element's 4 × 4 tangent block, row by row, held in registers
-// while the element's points add to it.
+#if defined(__SSE2__)
+// One element's 4 × 4 tangent block (its lower triangle) held in registers while the
+// element's points add to it, as five pairs of entries: (00, 10) (20, 30) (11, 21) (31, 22)
+// (32, 33). Each lane adds (w·n_a)·n_b, the scalar expression, so the sums are the same bit
+// for bit; in pairs because scalar entries kept on the stack stalled on partial stores.
+struct ElementTangent {
+  __m128d k0 = _mm_setzero_pd(), k1 = _mm_setzero_pd(), k2 = _mm_setzero_pd(), k3 = _mm_setzero_pd(),
+          k4 = _mm_setzero_pd();
+  void load(BandedSpdMatrix& m, int e) {
+    const int d = 2 * e;
+    k0 = _mm_set_pd(m.lower(d + 1, d), m.lower(d, d));  // _mm_set_pd(high, low)
+    k1 = _mm_set_pd(m.lower(d + 3, d), m.lower(d + 2, d));
+    k2 = _mm_set_pd(m.lower(d + 2, d + 1), m.lower(d + 1, d + 1));
+    k3 = _mm_set_pd(m.lower(d + 2, d + 2), m.lower(d + 3, d + 1));
+    k4 = _mm_set_pd(m.lower(d + 3, d + 3), m.lower(d + 3, d + 2));
+  }
+  void store(BandedSpdMatrix& m, int e) const {
+    const int d = 2 * e;
+    _mm_storel_pd(&m.lower(d, d), k0);
+    _mm_storeh_pd(&m.lower(d + 1, d), k0);
+    _mm_storel_pd(&m.lower(d + 2, d), k1);
+    _mm_storeh_pd(&m.lower(d + 3, d), k1);
+    _mm_storel_pd(&m.lower(d + 1, d + 1), k2);
+    _mm_storeh_pd(&m.lower(d + 2, d + 1), k2);
+    _mm_storel_pd(&m.lower(d + 3, d + 1), k3);
+    _mm_storeh_pd(&m.lower(d + 2, d + 2), k3);
+    _mm_storel_pd(&m.lower(d + 3, d + 2), k4);
+    _mm_storeh_pd(&m.lower(d + 3, d + 3), k4);
+  }
+  void add(double wt, const Eigen::Vector4d& n) {
+    const __m128d n01 = _mm_loadu_pd(n.data());
+    const __m128d n23 = _mm_loadu_pd(n.data() + 2);
+    const __m128d w = _mm_set1_pd(wt);
+    const __m128d wn01 = _mm_mul_pd(w, n01);  // (w·n0, w·n1)
+    const __m128d wn23 = _mm_mul_pd(w, n23);
+    const __m128d n0 = _mm_unpacklo_pd(n01, n01);
+    const __m128d n1 = _mm_unpackhi_pd(n01, n01);
+    k0 = _mm_add_pd(k0, _mm_mul_pd(wn01, n0));                                // 00, 10
+    k1 = _mm_add_pd(k1, _mm_mul_pd(wn23, n0));                                // 20, 30
+    k2 = _mm_add_pd(k2, _mm_mul_pd(_mm_shuffle_pd(wn01, wn23, 1), n1));       // 11, 21
+    k3 = _mm_add_pd(k3, _mm_mul_pd(_mm_shuffle_pd(wn23, wn23, 1), _mm_shuffle_pd(n01, n23, 1)));  // 31, 22
+    k4 = _mm_add_pd(k4, _mm_mul_pd(_mm_unpackhi_pd(wn23, wn23), n23));        // 32, 33
+  }
+};
+#else
+// The lower triangle of one element's 4 × 4 tangent block, row by row, held while the
+// element's points add to it.
 struct ElementTangent {
   double k[10] = {};
   void load(BandedSpdMatrix& m, int e) {
@@ -300,7 +334,63 @@ struct ElementTangent {
     }
   }
 };
+#endif
 }  // namespace
+
+void NeedleModel::residualCached(const SimState& state, Workspace& ws) const {
+  // As residualAndTangent without the tangent, with the tissue's quadrature points from the
+  // cache, in two passes: every point's response (neighbours in one layer two at a time, see
+  // tissue_pair.h), then the element-by-element accumulation of accumulateTissue (the same
+  // additions in the same order: bit for bit).
+  beam_stiffness_.multiply(state.dofs, ws.residual);
+  const std::vector<TissuePoint>& points = ws.points;
+  const std::size_t n = points.size();
+  ws.point_load.resize(n);  // within the reserved capacity
+  ws.point_tangent.resize(n);
+  double* load = ws.point_load.data();
+  double* tangent = ws.point_tangent.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const TissuePoint& p = points[i];
+    load[i] = p.n.dot(state.dofs.segment<4>(2 * p.element)) - p.r;  // the compression c
+  }
+  const double lambda_min = scene_.tissue.lambda_min;
+  const std::vector<Layer>& layers = scene_.tissue.layers;
+  for (std::size_t i = 0; i < n;) {
+    const int li = points[i].layer;
+    const Layer& l = layers[li];
+    if (i + 1 < n && points[i + 1].layer == li) {
+      const double c[2] = {load[i], load[i + 1]};
+      tissueResponsePair(layer_mu_[li], l.alpha, l.t_ref_mm, lambda_min, c, load + i, tangent + i);
+      for (std::size_t j = i; j < i + 2; ++j) {
+        load[j] = points[j].w * load[j];
+        tangent[j] = points[j].w * tangent[j];
+      }
+      i += 2;
+    } else {
+      const TissueResponse t = tissueResponse(layer_mu_[li], l.alpha, l.t_ref_mm, lambda_min, load[i]);
+      load[i] = points[i].w * t.force_n_per_mm;
+      tangent[i] = points[i].w * t.tangent;
+      i += 1;
+    }
+  }
+  int element = -1;
+  Eigen::Vector4d r_e = Eigen::Vector4d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const TissuePoint& p = points[i];
+    if (p.element != element) {
+      if (element >= 0) ws.residual.segment<4>(2 * element) = r_e;
+      element = p.element;
+      r_e = ws.residual.segment<4>(2 * element);
+    }
+    r_e -= load[i] * p.n;
+  }
+  if (element >= 0) ws.residual.segment<4>(2 * element) = r_e;
+  double s_t = 0.0;
+  if (templateActive(state.inputs, &s_t)) {
+    const int e = std::min(elements_ - 1, static_cast<int>(std::floor(s_t / h_)));
+    ws.residual.segment<4>(2 * e) -= state.template_force_n * hermiteShape(s_t / h_ - e, h_);
+  }
+}
 
 void NeedleModel::tangentCached(Workspace& ws) const {
   ws.tangent.assign(beam_stiffness_);
@@ -320,8 +410,8 @@ void NeedleModel::tangentCached(Workspace& ws) const {
 
 template <class Points>
 void NeedleModel::accumulateTissue(const SimState& state, Points&& points,
-                                   Eigen::Ref<Eigen::VectorXd> residual, BandedSpdMatrix* tangent,
-                                   double* point_tangent) const {
+                                   Eigen::Ref<Eigen::VectorXd> residual,
+                                   BandedSpdMatrix* tangent) const {
   // ∫ N·k(λ)c dx and ∫ N·Nᵀ·(−dq/dc) dx over the cut tissue, accumulated element by element
   // in registers: every entry receives the same additions in the same order as when added to
   // the global arrays point by point (bit for bit), without the round trip through memory.
@@ -348,9 +438,7 @@ void NeedleModel::accumulateTissue(const SimState& state, Points&& points,
     const Layer& l = layers[p.layer];
     const TissueResponse t = tissueResponse(layer_mu_[p.layer], l.alpha, l.t_ref_mm, lambda_min, c);
     r_e -= (p.w * t.force_n_per_mm) * n;
-    const double wt = p.w * t.tangent;
-    if (tangent) k_e.add(wt, n);
-    if (point_tangent) *point_tangent++ = wt;
+    if (tangent) k_e.add(p.w * t.tangent, n);
   });
   flush();
 }

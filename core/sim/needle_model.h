@@ -42,6 +42,8 @@ struct Workspace {
   Eigen::VectorXd constraint_solve;
   Eigen::VectorXd backup;
   std::vector<TissuePoint> points;  ///< The quadrature points of the solve in progress.
+  /// w·q at each of `points` for the current iterate.
+  std::vector<double> point_load;
   /// w·(−dq/dc) at each of `points` for the current iterate: its tangent, assembled only when
   /// Newton takes a step (not at the iterate that converges).
   std::vector<double> point_tangent;
@@ -222,11 +224,11 @@ class NeedleModel {
                    BandedSpdMatrix* tangent) const;
   /// Adds the tissue's forces and tangent at points(f) (f visits TissuePoints), element by
   /// element; the one accumulation behind addTissueAt and the Newton iterations' cache.
-  /// With point_tangent, also stores each point's w·(−dq/dc) there, in visiting order.
   template <class Points>
   void accumulateTissue(const SimState& state, Points&& points, Eigen::Ref<Eigen::VectorXd> residual,
-                        BandedSpdMatrix* tangent, double* point_tangent = nullptr) const;
-  /// Residual of `state` with the quadrature points in ws.points (ws.point_tangent filled).
+                        BandedSpdMatrix* tangent) const;
+  /// Residual of `state` with the quadrature points in ws.points (ws.point_load and
+  /// ws.point_tangent filled).
   void residualCached(const SimState& state, Workspace& ws) const;
   /// The tangent at the iterate of the last residualCached, into ws.tangent: the same
   /// additions in the same order as residualAndTangent's (bit for bit).

@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "tissue/tissue_pair.h"
 
 namespace needlelab {
 namespace {
@@ -67,6 +71,28 @@ TEST(TissueResponse, StretchIsClampedAtLambdaMin) {
   EXPECT_DOUBLE_EQ(r.stretch, 0.05);
   // In the clamp the stiffness is frozen: q is linear in c with slope k(λ_min).
   EXPECT_DOUBLE_EQ(r.tangent, ogdenStiffness(1e-3, 1.0, 0.05));
+}
+
+// The two-lane response is a speed-up of the residual: it must give tissueResponse's
+// results bit for bit, for every exponent (the packed ones and pow), clamped or not, either
+// sign of c, zero and NaN.
+TEST(TissueResponse, PairEqualsTheScalarResponseBitForBit) {
+  auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  const double mu = 3e-3, t_ref = 37.5, lambda_min = 0.05;
+  std::vector<double> cs = {0.0, -0.0, std::nan("")};
+  for (int i = -400; i <= 400; ++i) cs.push_back(i * 0.1234567);  // past the clamp at |c| = 35.6
+  for (const double alpha : {1.0, -1.0, 2.0, 1.5}) {
+    for (std::size_t i = 0; i + 1 < cs.size(); ++i) {
+      const double c[2] = {cs[i], cs[cs.size() - 1 - i]};
+      double force[2], tangent[2];
+      tissueResponsePair(mu, alpha, t_ref, lambda_min, c, force, tangent);
+      for (int j = 0; j < 2; ++j) {
+        const TissueResponse t = tissueResponse(mu, alpha, t_ref, lambda_min, c[j]);
+        ASSERT_TRUE(same(force[j], t.force_n_per_mm)) << "alpha " << alpha << " c " << c[j];
+        ASSERT_TRUE(same(tangent[j], t.tangent)) << "alpha " << alpha << " c " << c[j];
+      }
+    }
+  }
 }
 
 TEST(TissueParams, LayerLookupUsesHalfOpenIntervals) {
