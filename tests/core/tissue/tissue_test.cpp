@@ -75,9 +75,12 @@ TEST(TissueResponse, StretchIsClampedAtLambdaMin) {
 
 // The two-lane response is a speed-up of the residual: it must give tissueResponse's
 // results bit for bit, for every exponent (the packed ones and pow), clamped or not, either
-// sign of c, zero and NaN.
+// sign of c and zero (and a NaN for a NaN).
 TEST(TissueResponse, PairEqualsTheScalarResponseBitForBit) {
-  auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  // Bit for bit; a NaN (never an answer: Newton stops on it) only has to stay a NaN.
+  auto same = [](double a, double b) {
+    return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof a) == 0;
+  };
   const double mu = 3e-3, t_ref = 37.5, lambda_min = 0.05;
   std::vector<double> cs = {0.0, -0.0, std::nan("")};
   for (int i = -400; i <= 400; ++i) cs.push_back(i * 0.1234567);  // past the clamp at |c| = 35.6
