@@ -1,8 +1,11 @@
 #include "sim/needle_model.h"
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -66,6 +69,8 @@ Eigen::Vector4d hermiteShapeCurvature(double xi, double h) {
 }
 
 NeedleModel::NeedleModel(Scene scene) : scene_(std::move(scene)) {
+  static std::atomic<std::uint64_t> models{0};
+  id_ = ++models;  // never 0, the id of no model (a fresh workspace's)
   if (const std::string err = validateScene(scene_); !err.empty()) {
     throw std::invalid_argument(err);
   }
@@ -112,6 +117,7 @@ Workspace NeedleModel::makeWorkspace() const {
   ws.points.reserve(segments * gauss_xi_.size());
   ws.point_load.reserve(segments * gauss_xi_.size());
   ws.point_tangent.reserve(segments * gauss_xi_.size());
+  ws.points_path.reserve(static_cast<std::size_t>(lengthMm() / scene_.bevel.contact_interval_mm + 16));
   return ws;
 }
 
@@ -471,11 +477,23 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
   Eigen::Vector4d g_free = g;
   if (et == 0) g_free.head<2>().setZero();  // the base dofs are prescribed
 
-  // The tissue's quadrature points, fixed for this solve.
-  ws.points.clear();
-  forEachTissuePoint(state, u[0], [&](int e, double xi, double w, double, double r, int li) {
-    ws.points.push_back(TissuePoint{hermiteShape(xi, h_), w, r, e, li});
-  });
+  // The tissue's quadrature points, fixed for this solve: found again only if the model, the
+  // base x or the cut path differ from the last solve's (compared bit for bit, so that the
+  // points kept are exactly those that would be found).
+  const std::vector<ContactPoint>& path = state.rest_path.points();
+  const bool same_points =
+      ws.points_model == id_ && std::bit_cast<std::uint64_t>(ws.points_x_base) == std::bit_cast<std::uint64_t>(u[0]) &&
+      ws.points_path.size() == path.size() &&
+      (path.empty() || std::memcmp(ws.points_path.data(), path.data(), path.size() * sizeof(ContactPoint)) == 0);
+  if (!same_points) {
+    ws.points.clear();
+    forEachTissuePoint(state, u[0], [&](int e, double xi, double w, double, double r, int li) {
+      ws.points.push_back(TissuePoint{hermiteShape(xi, h_), w, r, e, li});
+    });
+    ws.points_model = id_;
+    ws.points_x_base = u[0];
+    ws.points_path.assign(path.begin(), path.end());  // within the reserved capacity
+  }
   // The last two Newton corrections, ‖Δd‖∞ (mm and slope): what a residual at its rounding
   // floor still hides. None yet: a start below the floor passes only if the floor is small
   // against the load, otherwise it takes a step.

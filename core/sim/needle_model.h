@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,11 @@ struct Workspace {
   Eigen::VectorXd constraint_solve;
   Eigen::VectorXd backup;
   std::vector<TissuePoint> points;  ///< The quadrature points of the solve in progress.
+  /// What `points` were found for: the model, the base x and the cut path. A solve with the
+  /// same three (a lateral move, a probe of a lateral input) keeps them.
+  std::uint64_t points_model = 0;
+  double points_x_base = 0.0;
+  std::vector<ContactPoint> points_path;
   /// w·q at each of `points` for the current iterate.
   std::vector<double> point_load;
   /// w·(−dq/dc) at each of `points` for the current iterate: its tangent, assembled only when
@@ -235,6 +241,7 @@ class NeedleModel {
   void tangentCached(Workspace& ws) const;
 
   Scene scene_;
+  std::uint64_t id_ = 0;  // unique per constructed model (copies share it with the scene)
   int elements_ = 0;
   double h_ = 0.0;
   double ei_ = 0.0;
