@@ -1,5 +1,6 @@
 #include "io/phantom_file.h"
 
+#include "count_limits.h"
 #include "io/atomic_file.h"
 #include "io/json_fields.h"
 
@@ -114,7 +115,7 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
   if (doc.contains("targets")) {
     const json& tj = f.array(doc, "", "targets");
     if (tj.size() > kMaxTargets) {
-      f.fail("targets", std::to_string(tj.size()) + " targets, more than the limit of " + std::to_string(kMaxTargets));
+      f.fail("targets", overLimit(tj.size(), "targets", kMaxTargets));
     }
     for (std::size_t i = 0; i < tj.size(); ++i) {
       const std::string at = JsonFields<PhantomError>::index("targets", i);
@@ -138,7 +139,7 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
   if (doc.contains("organs")) {
     const json& oj = f.array(doc, "", "organs");
     if (oj.size() > kMaxOrgans) {
-      f.fail("organs", std::to_string(oj.size()) + " organs, more than the limit of " + std::to_string(kMaxOrgans));
+      f.fail("organs", overLimit(oj.size(), "organs", kMaxOrgans));
     }
     for (std::size_t i = 0; i < oj.size(); ++i) {
       const std::string at = JsonFields<PhantomError>::index("organs", i);
@@ -154,8 +155,7 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
       const json& pts = f.array(o, at, "outline_mm");
       if (pts.size() < 3) f.fail(at + ".outline_mm", "an outline needs at least 3 points");
       if (pts.size() > kMaxOutlinePoints) {
-        f.fail(at + ".outline_mm", std::to_string(pts.size()) + " points, more than the limit of " +
-                                       std::to_string(kMaxOutlinePoints));
+        f.fail(at + ".outline_mm", overLimit(pts.size(), "points", kMaxOutlinePoints));
       }
       for (std::size_t k = 0; k < pts.size(); ++k) {
         const std::string pk = JsonFields<PhantomError>::index(at + ".outline_mm", k);

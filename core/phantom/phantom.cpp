@@ -1,9 +1,10 @@
 #include "phantom/phantom.h"
 
-#include <sstream>
-
 #include <cmath>
 #include <set>
+#include <sstream>
+
+#include "count_limits.h"
 
 namespace needlelab {
 
@@ -18,8 +19,7 @@ std::string validateTargets(const Scene& scene, const std::vector<Target>& targe
   const std::vector<Layer>& layers = scene.tissue.layers;
   const double tissue_end = layers.empty() ? 0.0 : layers.back().x_end_mm;
   if (targets.size() > kMaxTargets) {
-    return "targets: " + std::to_string(targets.size()) + " targets, more than the limit of " +
-           std::to_string(kMaxTargets);
+    return "targets: " + overLimit(targets.size(), "targets", kMaxTargets);
   }
   std::set<int> ids;
   for (std::size_t i = 0; i < targets.size(); ++i) {

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "count_limits.h"
+
 namespace needlelab {
 
 namespace {
@@ -80,8 +82,7 @@ std::string validateScene(const Scene& s) {
     return "tissue.lambda_warn: must lie in [lambda_min, 1)";
   }
   if (t.layers.size() > kMaxLayers) {
-    err << "layers: " << t.layers.size() << " layers, more than the limit of " << kMaxLayers;
-    return err.str();
+    return "layers: " + overLimit(t.layers.size(), "layers", kMaxLayers);
   }
   double previous_end = 0.0;
   for (std::size_t i = 0; i < t.layers.size(); ++i) {
