@@ -21,7 +21,7 @@
 #include <QToolButton>
 #include <QPushButton>
 #include <QScrollArea>
-#include <QScopeGuard>
+#include <QProgressDialog>
 #include <QSettings>
 #include <QSignalBlocker>
 #include <QSlider>
@@ -39,6 +39,7 @@
 
 #include <Eigen/Core>
 
+#include "background_job.h"
 #include "calibrate_dialog.h"
 #include "control/registry.h"
 #include "dialogs.h"
@@ -119,7 +120,10 @@ QDockWidget* dock(QMainWindow* w, const QString& title, const QString& name, QWi
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent)
-    : QMainWindow(parent), doc_(new Document(this)), dialogs_(std::make_unique<Dialogs>()) {
+    : QMainWindow(parent),
+      doc_(new Document(this)),
+      report_job_(new BackgroundJob(this)),
+      dialogs_(std::make_unique<Dialogs>()) {
   initNeedlelabResources();
   setWindowIcon(applicationIcon());
   view_ = new SliceView(this);
@@ -422,12 +426,7 @@ void MainWindow::buildMenus() {
     const QString f = dialogs_->saveFile(this, "Export plan report", last_export_dir_, "PDF (*.pdf)");
     if (f.isEmpty()) return;
     QString err;
-    if (!exportPlanReport(f, &err)) {
-      dialogs_->warn(this, "Export", err);
-    } else {
-      setMessage("plan report written to " + f + " and " + QFileInfo(f).path() + "/" +
-                 QFileInfo(f).completeBaseName() + ".csv");
-    }
+    if (!startPlanReport(f, &err)) dialogs_->warn(this, "Export", err);
   });
   addAction(file, "export_slice", "Export s&lice view (PNG, SVG, PDF)…", [this] {
     const QString f = dialogs_->saveFile(this, "Export slice", last_export_dir_,
@@ -1233,25 +1232,65 @@ void MainWindow::showImageState() {
   if (b && !view_->backgroundError().isEmpty()) setMessage("slice image not shown: " + view_->backgroundError());
 }
 
-bool MainWindow::exportPlanReport(const QString& file, QString* error) {
+bool MainWindow::startPlanReport(const QString& file, QString* error) {
+  if (report_job_->running()) {
+    if (error) *error = "a plan report is being made: wait for it or cancel it";
+    return false;
+  }
   QString pdf = file;
   if (QFileInfo(pdf).suffix().toLower() != "pdf") pdf += ".pdf";
   const QString csv = QFileInfo(pdf).path() + "/" + QFileInfo(pdf).completeBaseName() + ".csv";
-  QApplication::setOverrideCursor(Qt::WaitCursor);
-  const auto restore = qScopeGuard([] { QApplication::restoreOverrideCursor(); });
-  try {
-    // The plan as it is now: the document's phantom and controller, the window's margin.
-    const PlanReport report =
-        makePlanReport(doc_->phantom(), controllerName(doc_->controller()), organMarginMm());
-    const QString source = doc_->filePath().isEmpty() ? "(unsaved plan)" : doc_->filePath();
-    // The PDF first: if it cannot be written, no new CSV stands beside an old PDF.
-    if (!writePlanReportPdf(report, doc_->phantom(), source, pdf, error)) return false;
-    writeFileAtomically(csv.toStdString(), planReportCsv(report));
+  // The file dialog asked about the PDF; the CSV beside it is this action's own choice.
+  if (QFileInfo::exists(csv) &&
+      !dialogs_->confirm(this, "Export plan report",
+                         QFileInfo(csv).fileName() + " already exists beside the report. Replace it?")) {
+    setMessage("plan report not written: " + csv + " kept");
     return true;
-  } catch (const std::exception& e) {
-    if (error) *error = QString("plan report: ") + e.what();
-    return false;
   }
+  // The plan as it is now: the document's phantom and controller, the window's margin.
+  auto phantom = std::make_shared<const Phantom>(doc_->phantom());
+  const std::string controller = controllerName(doc_->controller());
+  const double margin = organMarginMm();
+  const QString source = doc_->filePath().isEmpty() ? "(unsaved plan)" : doc_->filePath();
+  auto report = std::make_shared<PlanReport>();
+  report_progress_ = new QProgressDialog("Simulating the plan report…", "Cancel", 0, 0, this);
+  report_progress_->setWindowTitle("Export plan report");
+  report_progress_->setWindowModality(Qt::WindowModal);
+  report_progress_->setMinimumDuration(500);
+  connect(report_progress_, &QProgressDialog::canceled, report_job_, &BackgroundJob::cancel);
+  connect(report_job_, &BackgroundJob::progressed, report_progress_, [bar = report_progress_](int done, int total) {
+    bar->setMaximum(total);
+    bar->setValue(done);
+    bar->setLabelText(QString("Simulating the plan report: %1 of %2 plans and runs").arg(done).arg(total));
+  });
+  report_job_->start(
+      [phantom, controller, margin, report](const JobControl& control) {
+        *report = makePlanReport(
+            *phantom, controller, margin, 0, [&control](int done, int total) { control.progress(done, total); },
+            control.cancelFlag());
+      },
+      [this, phantom, report, source, pdf, csv](const QString& failure) {
+        report_progress_->deleteLater();
+        report_progress_ = nullptr;
+        if (report_job_->cancelled()) {
+          setMessage("plan report cancelled: nothing written");
+          return;
+        }
+        QString why = failure.isEmpty() ? QString() : "plan report: " + failure;
+        // The PDF first: if it cannot be written, no new CSV stands beside an old PDF.
+        if (why.isEmpty() && writePlanReportPdf(*report, *phantom, source, pdf, &why)) {
+          try {
+            writeFileAtomically(csv.toStdString(), planReportCsv(*report));
+            setMessage("plan report written to " + pdf + " and " + csv);
+            return;
+          } catch (const std::exception& e) {
+            why = QString("plan report: ") + e.what();
+          }
+        }
+        setMessage(why);
+        dialogs_->warn(this, "Export plan report", why);
+      });
+  return true;
 }
 
 bool MainWindow::exportSlice(const QString& file, QString* error, QSize size) {

@@ -16,6 +16,7 @@ class QAction;
 class QLockFile;
 class QComboBox;
 class QLabel;
+class QProgressDialog;
 class QPushButton;
 class QTableWidget;
 class QTabWidget;
@@ -28,6 +29,7 @@ class QSlider;
 
 namespace needlelab::ui {
 
+class BackgroundJob;
 class CalibrateDialog;
 class ControllerPanel;
 class Dialogs;
@@ -74,8 +76,12 @@ class MainWindow : public QMainWindow {
                     QString* error, bool replace = false);
   /// The slice scene rendered at `size` (PNG at two device pixels per pixel, SVG, PDF).
   bool exportSlice(const QString& file, QString* error, QSize size = kSliceExportSize);
-  /// The plan report: `file` (.pdf) and the same rows as CSV beside it (.csv).
-  bool exportPlanReport(const QString& file, QString* error);
+  /// Starts the plan report: `file` (.pdf) and the same rows as CSV beside it (.csv), of the
+  /// plan as it is now. Its runs go on reportJob() with a progress dialog that can cancel;
+  /// when they end, the PDF and then the CSV are written (or a warning says why not). Asks
+  /// before replacing an existing CSV. False with the reason if it cannot start.
+  bool startPlanReport(const QString& file, QString* error);
+  [[nodiscard]] BackgroundJob& reportJob() const { return *report_job_; }
   /// The slice image under the plan (PNG, JPEG, DICOM): false with the reason if it cannot
   /// be read (the plan is kept). Each change below is one undoable edit.
   bool importSliceImage(const QString& file, QString* error);
@@ -213,6 +219,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] RunResult liveResult() const;
 
   Document* doc_ = nullptr;
+  BackgroundJob* report_job_ = nullptr;
+  QProgressDialog* report_progress_ = nullptr;  ///< While reportJob() runs.
   std::unique_ptr<Dialogs> dialogs_;
   QString last_message_;
   QString sim_failure_;

@@ -7,7 +7,8 @@
 
 namespace needlelab {
 
-PlanReport makePlanReport(const Phantom& phantom, const std::string& controller, double margin_mm, int jobs) {
+PlanReport makePlanReport(const Phantom& phantom, const std::string& controller, double margin_mm, int jobs,
+                          const std::function<void(int, int)>& progress, const std::atomic<bool>* cancel) {
   if (!(margin_mm >= 0.0) || margin_mm > 100.0) {
     throw std::invalid_argument("organ margin " + std::to_string(margin_mm) + " mm: must lie in [0, 100] mm");
   }
@@ -16,7 +17,8 @@ PlanReport makePlanReport(const Phantom& phantom, const std::string& controller,
                                           : std::vector<std::string>{"none", controller};
   spec.jobs = jobs;
   validateStudySpec(phantom, spec);
-  const std::vector<RunResult> results = runStudy(phantom, spec);
+  const std::vector<RunResult> results = runStudy(phantom, spec, progress, cancel);
+  if (cancel && cancel->load()) throw std::runtime_error("the plan report was cancelled");
   const std::map<int, TargetCheck> checks = checkTargets(phantom, NeedleModel(phantom.scene), margin_mm);
 
   PlanReport report;

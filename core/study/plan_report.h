@@ -4,6 +4,8 @@
 // the template hole and entry, what a straight insertion does, what the chosen controller
 // costs on both tasks, and the warnings near organs at risk. Simulated figures only.
 
+#include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,8 +32,11 @@ struct PlanReport {
 
 /// Plans and simulates every target of the phantom (the study's runner: `none` and the
 /// controller on both tasks). Throws std::invalid_argument for a bad controller name or a
-/// phantom without targets, std::runtime_error if a plan fails.
+/// phantom without targets, std::runtime_error if a plan fails or `cancel` was set.
+/// `progress(done, total)` as runStudy's (from worker threads).
 [[nodiscard]] PlanReport makePlanReport(const Phantom& phantom, const std::string& controller,
-                                        double margin_mm = kDefaultOrganMarginMm, int jobs = 0);
+                                        double margin_mm = kDefaultOrganMarginMm, int jobs = 0,
+                                        const std::function<void(int, int)>& progress = {},
+                                        const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace needlelab

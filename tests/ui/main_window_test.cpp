@@ -38,6 +38,7 @@
 #include <QDoubleSpinBox>
 #include <deque>
 
+#include "background_job.h"
 #include "calibrate_dialog.h"
 #include "control/registry.h"
 #include "dialogs.h"
@@ -46,6 +47,7 @@
 #include "io/session_file.h"
 #include "main_window.h"
 #include "panels/controller_panel.h"
+#include "panels/phantom_editor.h"
 #include "panels/robustness_panel.h"
 #include "panels/study_panel.h"
 #include "plot/plot.h"
@@ -207,6 +209,40 @@ TEST_F(MainWindowTest, EveryTargetShowsItsEntryOffsetAndHole) {
   EXPECT_EQ(t->item(row9, 5)->text(), "row 0 \u22121.02 mm");
   EXPECT_EQ(t->item(row9, 6)->text(), "\u2013");
   EXPECT_TRUE(checks.at(9).warnings.empty());
+}
+
+TEST_F(MainWindowTest, TheTemplatesHolePitchAndReferenceRowAreEditedInThePhantomEditor) {
+  auto* editor = w_->findChild<PhantomEditor*>();
+  ASSERT_NE(editor, nullptr);
+  QTableWidget* params = editor->parameterTable();
+  auto rowOf = [&](const QString& label) {
+    for (int r = 0; r < params->rowCount(); ++r) {
+      if (params->verticalHeaderItem(r)->text().startsWith(label)) return r;
+    }
+    return -1;
+  };
+  const int pitch = rowOf("template hole pitch"), reference = rowOf("template reference row y");
+  ASSERT_GE(pitch, 0);
+  ASSERT_GE(reference, 0);
+  QTableWidget* t = w_->targetsPanel()->table();
+  int row9 = -1;
+  for (int r = 0; r < t->rowCount(); ++r) {
+    if (t->item(r, 0)->text() == "9") row9 = r;
+  }
+  ASSERT_GE(row9, 0);
+  ASSERT_TRUE(waitFor([&] { return t->item(row9, 5)->text() == "row 0 \u22121.02 mm"; }));
+  params->item(pitch, 0)->setText("4");
+  EXPECT_DOUBLE_EQ(w_->phantom().scene.needle_template.hole_pitch_mm, 4.0);
+  // Row 0 moved to y = 1: target 9's entry (y −1.02) is now nearest the row at −3 (one pitch below).
+  params->item(reference, 0)->setText("1");
+  EXPECT_DOUBLE_EQ(w_->phantom().scene.needle_template.reference_row_y_mm, 1.0);
+  EXPECT_TRUE(waitFor([&] { return t->item(row9, 5)->text().startsWith("row \u22121 "); }))
+      << t->item(row9, 5)->text().toStdString();
+  // Out of range: refused by name, the value in force shown again.
+  params->item(pitch, 0)->setText("0.5");
+  EXPECT_DOUBLE_EQ(w_->phantom().scene.needle_template.hole_pitch_mm, 4.0);
+  EXPECT_TRUE(w_->lastMessage().contains("hole_pitch_mm")) << w_->lastMessage().toStdString();
+  EXPECT_EQ(params->item(pitch, 0)->text(), "4");
 }
 
 TEST_F(MainWindowTest, APlanNearAnOrganAtRiskIsWarnedInTheListOnTheSliceAndWhileSteering) {
@@ -1184,6 +1220,10 @@ TEST_F(MainWindowTest, ExportPlanReportWritesAPdfAndItsCsv) {
   QTemporaryDir dir;
   dialogs_->save_files = {{dir.filePath("plan"), "PDF (*.pdf)"}};
   w_->action("export_report")->trigger();
+  // The runs go on a worker: the window keeps its event loop, nothing is written yet.
+  EXPECT_TRUE(w_->reportJob().running());
+  EXPECT_FALSE(QFile::exists(dir.filePath("plan.pdf")));
+  ASSERT_TRUE(waitFor([&] { return !w_->reportJob().running(); }, 60000));
   EXPECT_EQ(dialogs_->warnings, 0) << dialogs_->last_warning.toStdString();
   QFile pdf(dir.filePath("plan.pdf"));
   ASSERT_TRUE(pdf.open(QIODevice::ReadOnly)) << w_->lastMessage().toStdString();
@@ -1194,6 +1234,44 @@ TEST_F(MainWindowTest, ExportPlanReportWritesAPdfAndItsCsv) {
   EXPECT_EQ(lines.size(), 13);  // header + the 12 targets
   EXPECT_TRUE(lines.front().startsWith("target,name,depth_mm"));
   EXPECT_TRUE(w_->lastMessage().contains("plan report written")) << w_->lastMessage().toStdString();
+}
+
+TEST_F(MainWindowTest, ACancelledPlanReportWritesNothing) {
+  QTemporaryDir dir;
+  dialogs_->save_files = {{dir.filePath("plan.pdf"), "PDF (*.pdf)"}};
+  w_->action("export_report")->trigger();
+  ASSERT_TRUE(w_->reportJob().running());
+  w_->reportJob().cancel();  // what the progress dialog's Cancel does
+  ASSERT_TRUE(waitFor([&] { return !w_->reportJob().running(); }, 60000));
+  EXPECT_EQ(dialogs_->warnings, 0) << dialogs_->last_warning.toStdString();
+  EXPECT_FALSE(QFile::exists(dir.filePath("plan.pdf")));
+  EXPECT_FALSE(QFile::exists(dir.filePath("plan.csv")));
+  EXPECT_TRUE(w_->lastMessage().contains("cancelled")) << w_->lastMessage().toStdString();
+}
+
+TEST_F(MainWindowTest, APlanReportAsksBeforeReplacingTheCsvBesideIt) {
+  QTemporaryDir dir;
+  QFile old(dir.filePath("plan.csv"));
+  ASSERT_TRUE(old.open(QIODevice::WriteOnly));
+  old.write("someone's table\n");
+  old.close();
+  // Declined: nothing starts, the old CSV stays, no PDF.
+  dialogs_->save_files = {{dir.filePath("plan.pdf"), "PDF (*.pdf)"}};
+  dialogs_->confirmations = {false};
+  w_->action("export_report")->trigger();
+  EXPECT_FALSE(w_->reportJob().running());
+  EXPECT_FALSE(QFile::exists(dir.filePath("plan.pdf")));
+  ASSERT_TRUE(old.open(QIODevice::ReadOnly));
+  EXPECT_EQ(old.readAll(), QByteArray("someone's table\n"));
+  old.close();
+  // Accepted: both are written.
+  dialogs_->save_files = {{dir.filePath("plan.pdf"), "PDF (*.pdf)"}};
+  dialogs_->confirmations = {true};
+  w_->action("export_report")->trigger();
+  ASSERT_TRUE(waitFor([&] { return !w_->reportJob().running(); }, 60000));
+  EXPECT_TRUE(QFile::exists(dir.filePath("plan.pdf")));
+  ASSERT_TRUE(old.open(QIODevice::ReadOnly));
+  EXPECT_TRUE(old.readAll().startsWith("target,name,depth_mm"));
 }
 
 TEST_F(MainWindowTest, ASliceImageSitsAtTrueScaleAndIsScaledMovedAndSavedWithThePlan) {
