@@ -422,12 +422,14 @@ void MainWindow::buildMenus() {
     QString err;
     if (!importSliceImage(f, &err)) dialogs_->warn(this, "Import slice image", err);
   });
-  addAction(file, "export_report", "Export plan &report (PDF, CSV)…", [this] {
+  QAction* export_report = addAction(file, "export_report", "Export plan &report (PDF, CSV)…", [this] {
     const QString f = dialogs_->saveFile(this, "Export plan report", last_export_dir_, "PDF (*.pdf)");
     if (f.isEmpty()) return;
     QString err;
     if (!startPlanReport(f, &err)) dialogs_->warn(this, "Export", err);
   });
+  connect(report_job_, &BackgroundJob::runningChanged, export_report,
+          [export_report](bool running) { export_report->setEnabled(!running); });
   addAction(file, "export_slice", "Export s&lice view (PNG, SVG, PDF)…", [this] {
     const QString f = dialogs_->saveFile(this, "Export slice", last_export_dir_,
                                          "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)");
@@ -709,6 +711,8 @@ void MainWindow::closeEvent(QCloseEvent* e) {
   // A normal quit: the work was saved or deliberately discarded.
   QFile::remove(recoveryFile());
   QFile::remove(recoveryFile() + ".origin");
+  // A plan report still simulating is dropped (its files are not written).
+  report_job_->cancel();
   e->accept();
 }
 
@@ -1270,6 +1274,10 @@ bool MainWindow::startPlanReport(const QString& file, QString* error) {
             control.cancelFlag());
       },
       [this, phantom, report, source, pdf, csv](const QString& failure) {
+        // Closed now: a dialog left short of its maximum (a failure) would stay up behind the
+        // warning until the deferred delete.
+        report_progress_->reset();
+        report_progress_->hide();
         report_progress_->deleteLater();
         report_progress_ = nullptr;
         if (report_job_->cancelled()) {

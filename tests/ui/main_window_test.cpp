@@ -13,6 +13,7 @@
 #include <QHeaderView>
 #include <QImage>
 #include <QProcess>
+#include <QProgressDialog>
 #include <QPushButton>
 #include <QSvgRenderer>
 #include <QTableWidget>
@@ -1239,10 +1240,21 @@ TEST_F(MainWindowTest, ExportPlanReportWritesAPdfAndItsCsv) {
 TEST_F(MainWindowTest, ACancelledPlanReportWritesNothing) {
   QTemporaryDir dir;
   dialogs_->save_files = {{dir.filePath("plan.pdf"), "PDF (*.pdf)"}};
+  int done = 0, total = 0;
+  QObject::connect(&w_->reportJob(), &BackgroundJob::progressed, [&](int d, int t) {
+    done = d;
+    total = t;
+  });
   w_->action("export_report")->trigger();
   ASSERT_TRUE(w_->reportJob().running());
-  w_->reportJob().cancel();  // what the progress dialog's Cancel does
+  EXPECT_FALSE(w_->action("export_report")->isEnabled());  // one report at a time
+  auto* progress = w_->findChild<QProgressDialog*>();
+  ASSERT_NE(progress, nullptr);
+  emit progress->canceled();  // its Cancel button
   ASSERT_TRUE(waitFor([&] { return !w_->reportJob().running(); }, 60000));
+  EXPECT_TRUE(w_->action("export_report")->isEnabled());
+  // The runs stopped early: the 12 plans and 48 runs did not all finish.
+  EXPECT_TRUE(total == 0 || done < total) << done << " of " << total;
   EXPECT_EQ(dialogs_->warnings, 0) << dialogs_->last_warning.toStdString();
   EXPECT_FALSE(QFile::exists(dir.filePath("plan.pdf")));
   EXPECT_FALSE(QFile::exists(dir.filePath("plan.csv")));
