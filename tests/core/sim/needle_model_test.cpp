@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 #include "sim/insertion.h"
 #include "support/compare.h"
@@ -183,6 +185,48 @@ TEST(NeedleModel, LateralTranslationShiftsTheWholeSolution) {
   EXPECT_NEAR(model.tip(b.state)[2], model.tip(a.state)[2], 1e-10);
   EXPECT_NEAR(model.stretchSummary(b.state).min_stretch,
               model.stretchSummary(a.state).min_stretch, 1e-10);
+}
+
+// A workspace keeps the last solve's quadrature points for the next solve at the same model,
+// base x and cut path. Whatever it keeps, every solve must end where a fresh workspace's
+// does, bit for bit: after lateral moves (points kept), an insertion step (new base x) and on
+// a second model with a moved layer boundary (the same base x and path, other points).
+TEST(NeedleModel, KeptQuadraturePointsGiveWhatFreshOnesGive) {
+  Scene other_scene = prostateScene();
+  other_scene.tissue.layers[3].x_end_mm -= 2.0;  // soft tissue ends, prostate starts 2 mm earlier
+  other_scene.tissue.layers[4].x_start_mm -= 2.0;
+  const NeedleModel model(prostateScene()), other(other_scene);
+  Workspace warm = model.makeWorkspace();
+  const Insertion start = insertStraight(model, 50.0, 0.0, warm);
+  ASSERT_TRUE(start.report.converged);
+  auto same = [](const SimState& a, const SimState& b) {
+    return a.dofs.size() == b.dofs.size() &&
+           std::memcmp(a.dofs.data(), b.dofs.data(), sizeof(double) * a.dofs.size()) == 0;
+  };
+  const Inputs u = start.state.inputs;
+  const std::vector<Inputs> moves = {
+      Inputs(u[0], u[1], u[2] + 0.5), Inputs(u[0], u[1] + 0.3, u[2] + 0.5),  // lateral: kept
+      Inputs(u[0] + 0.7, u[1] + 0.3, u[2] + 0.5),                           // deeper: found again
+      Inputs(u[0] + 0.7, u[1], u[2])};                                      // lateral: kept
+  SimState s_warm = start.state;
+  for (const Inputs& target : moves) {
+    SimState s_fresh = s_warm;
+    Workspace fresh = model.makeWorkspace();
+    ASSERT_TRUE(model.solveAt(target, s_warm, warm).converged);
+    ASSERT_TRUE(model.solveAt(target, s_fresh, fresh).converged);
+    EXPECT_TRUE(same(s_warm, s_fresh));
+  }
+  // One workspace for two models at the same base x and path, one solve each in turn.
+  SimState s_model = start.state, s_other = start.state;
+  for (const Inputs& target : {moves[0], moves[1]}) {
+    ASSERT_TRUE(model.solveAt(target, s_model, warm).converged);
+    SimState o_fresh = s_other;
+    Workspace fresh_other = other.makeWorkspace();
+    ASSERT_TRUE(other.solveAt(target, s_other, warm).converged);
+    ASSERT_TRUE(other.solveAt(target, o_fresh, fresh_other).converged);
+    EXPECT_TRUE(same(s_other, o_fresh));
+    EXPECT_FALSE(same(s_other, s_model));  // the moved boundary matters
+  }
 }
 
 TEST(NeedleModel, TangentMatchesFiniteDifferenceOfResidual) {
