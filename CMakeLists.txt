@@ -31,7 +31,9 @@ endif()
 # Warnings as errors on our own targets only (not on Eigen, Qt or GoogleTest headers).
 function(needlelab_target_options target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
-    -fno-math-errno)  # std::sqrt without the errno branch; results are the same
+    -fno-math-errno   # std::sqrt without the errno branch; results are the same
+    -ffp-contract=off)  # no fused multiply-add where a -march allows it: the packed and the
+                        # scalar tissue response (core/tissue/tissue_pair.h) round alike
   if(NEEDLELAB_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
