@@ -222,7 +222,7 @@ TEST_F(MainWindowTest, TheTemplatesHolePitchAndReferenceRowAreEditedInThePhantom
     }
     return -1;
   };
-  const int pitch = rowOf("template hole pitch"), reference = rowOf("template reference row y");
+  const int pitch = rowOf("template hole pitch"), reference = rowOf("template row 0 y");
   ASSERT_GE(pitch, 0);
   ASSERT_GE(reference, 0);
   QTableWidget* t = w_->targetsPanel()->table();

@@ -42,7 +42,7 @@ const PhantomField kFields[] = {
     {"template hole pitch", "mm", "Distance between the template's rows of holes (5 mm is usual)",
      [](const Scene& s) { return s.needle_template.hole_pitch_mm; },
      [](Scene& s, double v) { s.needle_template.hole_pitch_mm = v; }},
-    {"template reference row y", "mm", "Lateral position of the template's row 0",
+    {"template row 0 y", "mm", "Lateral position of the template's reference row (row 0)",
      [](const Scene& s) { return s.needle_template.reference_row_y_mm; },
      [](Scene& s, double v) { s.needle_template.reference_row_y_mm = v; }},
     {"bevel offset b", "mm", "Offset of each new contact point; its sign is the bevel's direction",
