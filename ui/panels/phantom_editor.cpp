@@ -35,7 +35,7 @@ const PhantomField kFields[] = {
     {"template enabled", "0/1", "1: the template holds the needle; 0: no template",
      [](const Scene& s) { return s.needle_template.enabled ? 1.0 : 0.0; },
      [](Scene& s, double v) { s.needle_template.enabled = v != 0.0; }},
-    {"template clearance from base", "mm",
+    {"template clearance", "mm",
      "The template is inactive while it is closer than this to the base clamp",
      [](const Scene& s) { return s.needle_template.min_arclength_from_base_mm; },
      [](Scene& s, double v) { s.needle_template.min_arclength_from_base_mm = v; }},
