@@ -92,7 +92,13 @@ QString Dialogs::saveFile(QWidget* parent, const QString& title, const QString& 
                           const QString& filters) {
   QString selected = filters.section(";;", 0, 0);
   const QString file = pickSaveFile(parent, title, suggested, filters, &selected);
-  return withFilterSuffix(file, selected);
+  const QString named = withFilterSuffix(file, selected);
+  // The file dialog asked about the name typed; with the suffix added it names another file.
+  if (named != file && QFileInfo::exists(named) &&
+      !confirm(parent, title, QFileInfo(named).fileName() + " already exists. Replace it?")) {
+    return {};
+  }
+  return named;
 }
 
 }  // namespace needlelab::ui

@@ -36,7 +36,8 @@ class Dialogs {
   virtual bool askNumber(QWidget* parent, const QString& title, const QString& label, double suggested,
                          double min, double max, double* value);
 
-  /// pickSaveFile with the chosen filter's suffix added where missing.
+  /// pickSaveFile with the chosen filter's suffix added where missing; when that names an
+  /// existing file, confirm() asks before it is chosen (empty if declined).
   QString saveFile(QWidget* parent, const QString& title, const QString& suggested,
                    const QString& filters);
 };

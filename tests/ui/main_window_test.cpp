@@ -594,6 +594,28 @@ TEST_F(MainWindowTest, SaveAndExportAddTheChosenFiltersExtension) {
   EXPECT_EQ(withFilterSuffix("a.tar", "PNG (*.png)"), "a.tar.png");
 }
 
+// The file dialog asks before replacing the name typed; the suffix added after it names
+// another file, which must be asked about too.
+TEST_F(MainWindowTest, AnExportAsksBeforeReplacingTheFileItsSuffixNames) {
+  QTemporaryDir dir;
+  QFile old(dir.filePath("slice.png"));
+  ASSERT_TRUE(old.open(QIODevice::WriteOnly));
+  old.write("not a picture");
+  old.close();
+  dialogs_->save_files = {{dir.filePath("slice"), "PNG (*.png)"}};
+  dialogs_->confirmations = {false};
+  w_->action("export_slice")->trigger();
+  EXPECT_EQ(dialogs_->confirmed, 1);
+  ASSERT_TRUE(old.open(QIODevice::ReadOnly));
+  EXPECT_EQ(old.readAll(), QByteArray("not a picture"));
+  old.close();
+  dialogs_->save_files = {{dir.filePath("slice"), "PNG (*.png)"}};
+  dialogs_->confirmations = {true};
+  w_->action("export_slice")->trigger();
+  EXPECT_EQ(dialogs_->confirmed, 2);
+  EXPECT_FALSE(QImage(dir.filePath("slice.png")).isNull()) << w_->lastMessage().toStdString();
+}
+
 // Bug: chart export wrote fixed names into the folder and silently replaced earlier files.
 TEST_F(MainWindowTest, ChartExportAsksBeforeReplacingFiles) {
   step(1);
