@@ -7,6 +7,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 option(NEEDLELAB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(NEEDLELAB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(NEEDLELAB_BUILD_NOMALLOC_TEST
+       "Build the no-allocation test (the core compiled a second time; off in the sanitizer trees)" ON)
+option(NEEDLELAB_THREADED_TESTS_ONLY
+       "Build only the tests of the code that runs threads, the study's (the tsan tree)" OFF)
 option(NEEDLELAB_BUILD_GUI "Build the Qt window and the needlelab executable" ON)
 option(NEEDLELAB_BUILD_FUZZERS "Build the libFuzzer harnesses (clang; the fuzz preset)" OFF)
 option(NEEDLELAB_BUILD_PYTHON "Build the needlelab Python module (pybind11, NumPy) into <build>/python" ON)

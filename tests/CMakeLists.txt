@@ -13,42 +13,55 @@ if(NEEDLELAB_BUILD_TESTS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endfunction()
 
-  needlelab_add_test(tissue_test core/tissue/tissue_test.cpp core/tissue/rest_path_test.cpp)
-  needlelab_add_test(solver_test core/solver/banded_spd_test.cpp)
-  needlelab_add_test(sim_test core/sim/needle_model_test.cpp core/sim/insertion_test.cpp
-    core/sim/jacobian_test.cpp)
-  needlelab_add_test(control_test core/control/plan_test.cpp core/control/registry_test.cpp
-    core/control/law_test.cpp core/control/law_constraints_test.cpp core/control/small_qp_test.cpp
-    core/control/control_run_test.cpp
-    core/control/estimators/broyden_test.cpp core/control/sensor_test.cpp
-    core/control/tip_filter_test.cpp)
+  # The study's tests (the study runner's and the Monte-Carlo campaign's worker threads) are
+  # built in every tree; the others run no threads of their own, so the tsan tree leaves them
+  # out (NEEDLELAB_THREADED_TESTS_ONLY).
   needlelab_add_test(study_test core/study/study_test.cpp core/study/variation_test.cpp
     core/study/monte_carlo_test.cpp)
-  needlelab_add_test(calibrate_test core/calibrate/calibrate_test.cpp)
-  needlelab_add_test(phantom_test core/phantom/plan_safety_test.cpp)
-  needlelab_add_test(io_test core/io/phantom_file_test.cpp core/io/atomic_file_test.cpp core/io/hostile_input_test.cpp
-    core/io/session_file_test.cpp core/io/measurements_csv_test.cpp core/io/numbers_test.cpp
-    core/io/dicom_image_test.cpp)
-  target_link_libraries(io_test PRIVATE DCMTK::dcmdata)  # the test writes its own DICOM files
+  if(NOT NEEDLELAB_THREADED_TESTS_ONLY)
+    needlelab_add_test(tissue_test core/tissue/tissue_test.cpp core/tissue/rest_path_test.cpp)
+    needlelab_add_test(solver_test core/solver/banded_spd_test.cpp)
+    needlelab_add_test(sim_test core/sim/needle_model_test.cpp core/sim/insertion_test.cpp
+      core/sim/jacobian_test.cpp)
+    needlelab_add_test(control_test core/control/plan_test.cpp core/control/registry_test.cpp
+      core/control/law_test.cpp core/control/law_constraints_test.cpp core/control/small_qp_test.cpp
+      core/control/control_run_test.cpp
+      core/control/estimators/broyden_test.cpp core/control/sensor_test.cpp
+      core/control/tip_filter_test.cpp)
+    needlelab_add_test(calibrate_test core/calibrate/calibrate_test.cpp)
+    needlelab_add_test(phantom_test core/phantom/plan_safety_test.cpp)
+    needlelab_add_test(io_test core/io/phantom_file_test.cpp core/io/atomic_file_test.cpp core/io/hostile_input_test.cpp
+      core/io/session_file_test.cpp core/io/measurements_csv_test.cpp core/io/numbers_test.cpp
+      core/io/dicom_image_test.cpp)
+    target_link_libraries(io_test PRIVATE DCMTK::dcmdata)  # the test writes its own DICOM files
+  endif()
 
-  # The core compiled again with Eigen's allocation guard, for the no-allocation test.
-  get_target_property(_core_sources needlelab_core SOURCES)
-  list(TRANSFORM _core_sources PREPEND ${PROJECT_SOURCE_DIR}/core/)
-  add_library(needlelab_core_nomalloc STATIC ${_core_sources})
-  target_include_directories(needlelab_core_nomalloc PUBLIC ${PROJECT_SOURCE_DIR}/core)
-  target_link_libraries(needlelab_core_nomalloc PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-                        Threads::Threads)
-  # Eigen's guard is an eigen_assert: keep assertions on whatever the build type.
-  target_compile_definitions(needlelab_core_nomalloc PUBLIC EIGEN_RUNTIME_NO_MALLOC
-                             PRIVATE NEEDLELAB_VERSION="${PROJECT_VERSION}")
-  target_compile_options(needlelab_core_nomalloc PUBLIC -UNDEBUG)
-  needlelab_target_options(needlelab_core_nomalloc)
-  add_executable(no_malloc_test core/sim/no_malloc_test.cpp)
-  target_link_libraries(no_malloc_test PRIVATE needlelab_core_nomalloc GTest::gtest_main)
-  target_include_directories(no_malloc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(no_malloc_test PRIVATE NEEDLELAB_PHANTOM_DIR="${NEEDLELAB_PHANTOM_DIR}")
-  needlelab_target_options(no_malloc_test)
-  gtest_discover_tests(no_malloc_test DISCOVERY_TIMEOUT 60)
+  # The core compiled again with Eigen's allocation guard, for the no-allocation test. Not in
+  # the sanitizer trees: what it checks does not depend on the instrumentation, and a second
+  # sanitized core would lengthen their builds by a third.
+  if(NEEDLELAB_BUILD_NOMALLOC_TEST)
+    # Only the parts it runs (model, solver, control): the files, the study and the
+    # calibration would double the dev build's longest stretch for nothing it tests.
+    get_target_property(_core_sources needlelab_core SOURCES)
+    list(FILTER _core_sources EXCLUDE REGEX "^(io|study|calibrate)/")
+    list(APPEND _core_sources io/numbers.cpp io/json_fields.cpp io/phantom_file.cpp io/atomic_file.cpp)
+    list(TRANSFORM _core_sources PREPEND ${PROJECT_SOURCE_DIR}/core/)
+    add_library(needlelab_core_nomalloc STATIC ${_core_sources})
+    target_include_directories(needlelab_core_nomalloc PUBLIC ${PROJECT_SOURCE_DIR}/core)
+    target_link_libraries(needlelab_core_nomalloc PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                          Threads::Threads)
+    # Eigen's guard is an eigen_assert: keep assertions on whatever the build type.
+    target_compile_definitions(needlelab_core_nomalloc PUBLIC EIGEN_RUNTIME_NO_MALLOC
+                               PRIVATE NEEDLELAB_VERSION="${PROJECT_VERSION}")
+    target_compile_options(needlelab_core_nomalloc PUBLIC -UNDEBUG)
+    needlelab_target_options(needlelab_core_nomalloc)
+    add_executable(no_malloc_test core/sim/no_malloc_test.cpp)
+    target_link_libraries(no_malloc_test PRIVATE needlelab_core_nomalloc GTest::gtest_main)
+    target_include_directories(no_malloc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(no_malloc_test PRIVATE NEEDLELAB_PHANTOM_DIR="${NEEDLELAB_PHANTOM_DIR}")
+    needlelab_target_options(no_malloc_test)
+    gtest_discover_tests(no_malloc_test DISCOVERY_TIMEOUT 60)
+  endif()
 
   # The executable's tests: they need the window (the tsan preset builds without it).
   if(NEEDLELAB_BUILD_GUI)
