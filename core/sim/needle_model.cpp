@@ -246,12 +246,15 @@ void NeedleModel::residualAndTangent(const SimState& state, Eigen::Ref<Eigen::Ve
   beam_stiffness_.multiply(state.dofs, residual);
   if (tangent) tangent->assign(beam_stiffness_);
   addTissue(state, residual, tangent);
-  // Template support: subtract g·F_T.
+  subtractTemplateForce(state, residual);
+}
+
+void NeedleModel::subtractTemplateForce(const SimState& state,
+                                        Eigen::Ref<Eigen::VectorXd> residual) const {
   double s_t = 0.0;
-  if (templateActive(state.inputs, &s_t)) {
-    const int e = std::min(elements_ - 1, static_cast<int>(std::floor(s_t / h_)));
-    residual.segment<4>(2 * e) -= state.template_force_n * hermiteShape(s_t / h_ - e, h_);
-  }
+  if (!templateActive(state.inputs, &s_t)) return;
+  const int e = std::min(elements_ - 1, static_cast<int>(std::floor(s_t / h_)));
+  residual.segment<4>(2 * e) -= state.template_force_n * hermiteShape(s_t / h_ - e, h_);
 }
 
 void NeedleModel::addTissue(const SimState& state, Eigen::Ref<Eigen::VectorXd> residual,
@@ -391,11 +394,7 @@ void NeedleModel::residualCached(const SimState& state, Workspace& ws) const {
     r_e -= load[i] * p.n;
   }
   if (element >= 0) ws.residual.segment<4>(2 * element) = r_e;
-  double s_t = 0.0;
-  if (templateActive(state.inputs, &s_t)) {
-    const int e = std::min(elements_ - 1, static_cast<int>(std::floor(s_t / h_)));
-    ws.residual.segment<4>(2 * e) -= state.template_force_n * hermiteShape(s_t / h_ - e, h_);
-  }
+  subtractTemplateForce(state, ws.residual);
 }
 
 void NeedleModel::tangentCached(Workspace& ws) const {

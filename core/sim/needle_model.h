@@ -229,10 +229,14 @@ class NeedleModel {
   void addTissueAt(const SimState& state, double x_base, Eigen::Ref<Eigen::VectorXd> residual,
                    BandedSpdMatrix* tangent) const;
   /// Adds the tissue's forces and tangent at points(f) (f visits TissuePoints), element by
-  /// element; the one accumulation behind addTissueAt and the Newton iterations' cache.
+  /// element, behind addTissueAt (residualCached adds the same terms in the same order from
+  /// the kept points).
   template <class Points>
   void accumulateTissue(const SimState& state, Points&& points, Eigen::Ref<Eigen::VectorXd> residual,
                         BandedSpdMatrix* tangent) const;
+  /// Subtracts the template's support g·F_T (state.template_force_n) from the residual of the
+  /// element that holds the template, when it holds the needle.
+  void subtractTemplateForce(const SimState& state, Eigen::Ref<Eigen::VectorXd> residual) const;
   /// Residual of `state` with the quadrature points in ws.points (ws.point_load and
   /// ws.point_tangent filled).
   void residualCached(const SimState& state, Workspace& ws) const;

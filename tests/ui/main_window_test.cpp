@@ -73,6 +73,19 @@ bool waitFor(F done, int timeout_ms = 20000) {
   return true;
 }
 
+/// Writes a file with these bytes (someone's file that an export must keep or replace).
+void writeBytes(const QString& path, const QByteArray& bytes) {
+  QFile f(path);
+  ASSERT_TRUE(f.open(QIODevice::WriteOnly)) << path.toStdString();
+  ASSERT_EQ(f.write(bytes), bytes.size()) << path.toStdString();
+}
+
+/// The file's bytes; empty when it cannot be read.
+QByteArray readBytes(const QString& path) {
+  QFile f(path);
+  return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
+
 /// Answers the window's questions from a script and counts them.
 class ScriptedDialogs : public Dialogs {
  public:
@@ -598,17 +611,12 @@ TEST_F(MainWindowTest, SaveAndExportAddTheChosenFiltersExtension) {
 // another file, which must be asked about too.
 TEST_F(MainWindowTest, AnExportAsksBeforeReplacingTheFileItsSuffixNames) {
   QTemporaryDir dir;
-  QFile old(dir.filePath("slice.png"));
-  ASSERT_TRUE(old.open(QIODevice::WriteOnly));
-  old.write("not a picture");
-  old.close();
+  ASSERT_NO_FATAL_FAILURE(writeBytes(dir.filePath("slice.png"), "not a picture"));
   dialogs_->save_files = {{dir.filePath("slice"), "PNG (*.png)"}};
   dialogs_->confirmations = {false};
   w_->action("export_slice")->trigger();
   EXPECT_EQ(dialogs_->confirmed, 1);
-  ASSERT_TRUE(old.open(QIODevice::ReadOnly));
-  EXPECT_EQ(old.readAll(), QByteArray("not a picture"));
-  old.close();
+  EXPECT_EQ(readBytes(dir.filePath("slice.png")), QByteArray("not a picture"));
   dialogs_->save_files = {{dir.filePath("slice"), "PNG (*.png)"}};
   dialogs_->confirmations = {true};
   w_->action("export_slice")->trigger();
@@ -620,10 +628,7 @@ TEST_F(MainWindowTest, AnExportAsksBeforeReplacingTheFileItsSuffixNames) {
 TEST_F(MainWindowTest, ChartExportAsksBeforeReplacingFiles) {
   step(1);
   QTemporaryDir dir;
-  auto readAll = [&](const QString& name) {
-    QFile f(dir.filePath(name));
-    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
-  };
+  auto readAll = [&](const QString& name) { return readBytes(dir.filePath(name)); };
   dialogs_->save_files = {{dir.filePath("first"), "SVG (*.svg)"}};
   w_->action("export_charts")->trigger();
   for (const char* name : {"first_tip.svg", "first_inputs.svg", "first_error.svg"}) {
@@ -1285,27 +1290,21 @@ TEST_F(MainWindowTest, ACancelledPlanReportWritesNothing) {
 
 TEST_F(MainWindowTest, APlanReportAsksBeforeReplacingTheCsvBesideIt) {
   QTemporaryDir dir;
-  QFile old(dir.filePath("plan.csv"));
-  ASSERT_TRUE(old.open(QIODevice::WriteOnly));
-  old.write("someone's table\n");
-  old.close();
+  ASSERT_NO_FATAL_FAILURE(writeBytes(dir.filePath("plan.csv"), "someone's table\n"));
   // Declined: nothing starts, the old CSV stays, no PDF.
   dialogs_->save_files = {{dir.filePath("plan.pdf"), "PDF (*.pdf)"}};
   dialogs_->confirmations = {false};
   w_->action("export_report")->trigger();
   EXPECT_FALSE(w_->reportJob().running());
   EXPECT_FALSE(QFile::exists(dir.filePath("plan.pdf")));
-  ASSERT_TRUE(old.open(QIODevice::ReadOnly));
-  EXPECT_EQ(old.readAll(), QByteArray("someone's table\n"));
-  old.close();
+  EXPECT_EQ(readBytes(dir.filePath("plan.csv")), QByteArray("someone's table\n"));
   // Accepted: both are written.
   dialogs_->save_files = {{dir.filePath("plan.pdf"), "PDF (*.pdf)"}};
   dialogs_->confirmations = {true};
   w_->action("export_report")->trigger();
   ASSERT_TRUE(waitFor([&] { return !w_->reportJob().running(); }, 60000));
   EXPECT_TRUE(QFile::exists(dir.filePath("plan.pdf")));
-  ASSERT_TRUE(old.open(QIODevice::ReadOnly));
-  EXPECT_TRUE(old.readAll().startsWith("target,name,depth_mm"));
+  EXPECT_TRUE(readBytes(dir.filePath("plan.csv")).startsWith("target,name,depth_mm"));
 }
 
 TEST_F(MainWindowTest, ASliceImageSitsAtTrueScaleAndIsScaledMovedAndSavedWithThePlan) {
