@@ -13,9 +13,12 @@ namespace needlelab {
 namespace {
 
 // GCC 12 takes JacobiSVD's fixed-size singular values for uninitialised when it inlines the
-// copy below (a known false positive with Eigen); they are set by the decomposition.
+// copy below (a known false positive with Eigen); they are set by the decomposition. (Clang
+// has no such warning, and would warn about the unknown name.)
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 /// Δx = −J⁺·v through the SVD J = U·Σ·Vᵀ, damped past the condition bound: one formula for
 /// the fixed 3 × 3 J of the square controllers (whose results the study keeps to the last
@@ -43,7 +46,9 @@ pseudoInverseStep(const Matrix& j, const Vector& v, double condition_bound, doub
   }
 }
 
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 
 /// The constrained step stops the run as infeasible when, with a budget or the stretch
 /// limit binding, it achieves less than this fraction of the resolved-rate step's output

@@ -370,6 +370,32 @@ TEST_F(MainWindowTest, StepUpdatesChartsAndLiveValues) {
   EXPECT_EQ(w_->charts().tip().pointCount("tip1"), 2);  // the live one
 }
 
+// The controller panel's two collapsed sections: each button opens its own section (more
+// widgets visible, the arrow down) and closes it again.
+TEST_F(MainWindowTest, TheControllerPanelsCollapsedSectionsOpenAndClose) {
+  QWidget* panel = w_->controllerPanel();
+  auto visible = [&] {
+    int n = 0;
+    for (QWidget* c : panel->findChildren<QWidget*>()) n += c->isVisibleTo(panel) ? 1 : 0;
+    return n;
+  };
+  for (const char* text : {"More settings", "Inputs, outputs and constraints"}) {
+    QToolButton* button = nullptr;
+    for (QToolButton* b : panel->findChildren<QToolButton*>()) {
+      if (b->text() == text) button = b;
+    }
+    ASSERT_NE(button, nullptr) << text;
+    const int closed = visible();
+    EXPECT_EQ(button->arrowType(), Qt::RightArrow);
+    button->setChecked(true);
+    EXPECT_GT(visible(), closed) << text;
+    EXPECT_EQ(button->arrowType(), Qt::DownArrow);
+    button->setChecked(false);
+    EXPECT_EQ(visible(), closed) << text;
+    EXPECT_EQ(button->arrowType(), Qt::RightArrow);
+  }
+}
+
 TEST_F(MainWindowTest, MechanicsBasedRunReachesTarget9) {
   w_->controllerCombo()->setCurrentIndex(w_->controllerCombo()->findData("mech"));
   waitForPlan();

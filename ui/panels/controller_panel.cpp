@@ -210,7 +210,10 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   law_row->addRow(law_button);
   outer->addLayout(law_row);
   outer->addWidget(law);
-  for (auto [button, section] : {std::pair{more_button, more}, std::pair{law_button, law}}) {
+  for (const auto& pair : {std::pair{more_button, more}, std::pair{law_button, law}}) {
+    // Copies, not structured bindings: clang 14 cannot capture those in a lambda.
+    QToolButton* button = pair.first;
+    QWidget* section = pair.second;
     connect(button, &QToolButton::toggled, this, [section, button](bool open) {
       section->setVisible(open);
       button->setArrowType(open ? Qt::DownArrow : Qt::RightArrow);
