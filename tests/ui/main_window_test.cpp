@@ -433,10 +433,8 @@ TEST_F(MainWindowTest, ACorruptSessionIsRefusedAndTheWorkIsKept) {
   const Session before = w_->session();
   QTemporaryDir dir;
   const QString file = dir.filePath("bad.nlsession");
-  QFile f(file);
-  ASSERT_TRUE(f.open(QIODevice::WriteOnly));
-  f.write("{\"format\": \"needlelab-session\", \"version\": 1, \"phantom\": {\"needle\": ");
-  f.close();
+  ASSERT_NO_FATAL_FAILURE(
+      writeBytes(file, "{\"format\": \"needlelab-session\", \"version\": 1, \"phantom\": {\"needle\": "));
   QString err;
   EXPECT_FALSE(w_->openSession(file, &err));
   EXPECT_TRUE(err.contains(file)) << err.toStdString();
@@ -1413,10 +1411,8 @@ TEST_F(MainWindowTest, ImportingASliceImageGuessesAScaleAndABadOneKeepsThePlan) 
   EXPECT_NEAR(b.origin_mm[1] - 149 * b.pixel_spacing_mm[1] / 2, 0.0, 1e-12);
   EXPECT_TRUE(w_->lastMessage().contains("Set slice image scale")) << w_->lastMessage().toStdString();
   // A corrupt DICOM: refused with the file and the reason; the plan as it was.
-  QFile bad(dir.filePath("bad.dcm"));
-  ASSERT_TRUE(bad.open(QIODevice::WriteOnly));
-  bad.write(QByteArray(128, '\0') + "DICM" + QByteArray(40, '\x7f'));
-  bad.close();
+  ASSERT_NO_FATAL_FAILURE(
+      writeBytes(dir.filePath("bad.dcm"), QByteArray(128, '\0') + "DICM" + QByteArray(40, '\x7f')));
   const Phantom before = w_->phantom();
   dialogs_->open_files = {dir.filePath("bad.dcm")};
   w_->action("import_image")->trigger();
