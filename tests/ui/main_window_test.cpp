@@ -433,8 +433,8 @@ TEST_F(MainWindowTest, ACorruptSessionIsRefusedAndTheWorkIsKept) {
   const Session before = w_->session();
   QTemporaryDir dir;
   const QString file = dir.filePath("bad.nlsession");
-  ASSERT_NO_FATAL_FAILURE(
-      writeBytes(file, "{\"format\": \"needlelab-session\", \"version\": 1, \"phantom\": {\"needle\": "));
+  ASSERT_NO_FATAL_FAILURE(writeBytes(
+      file, "{\"format\": \"needlelab-session\", \"version\": 1, \"phantom\": {\"needle\": "));
   QString err;
   EXPECT_FALSE(w_->openSession(file, &err));
   EXPECT_TRUE(err.contains(file)) << err.toStdString();
