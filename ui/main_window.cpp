@@ -1257,16 +1257,28 @@ bool MainWindow::startPlanReport(const QString& file, QString* error) {
   const double margin = organMarginMm();
   const QString source = doc_->filePath().isEmpty() ? "(unsaved plan)" : doc_->filePath();
   auto report = std::make_shared<PlanReport>();
-  report_progress_ = new QProgressDialog("Simulating the plan report…", "Cancel", 0, 0, this);
-  report_progress_->setWindowTitle("Export plan report");
-  report_progress_->setWindowModality(Qt::WindowModal);
+  // One dialog for the window's life: a modal progress dialog's setValue processes events,
+  // in which the job can finish, so deleting the dialog when it does freed it under its own
+  // setValue (ASan saw it). Progress that arrives after the job ended is dropped.
+  if (!report_progress_) {
+    report_progress_ = new QProgressDialog(this);
+    report_progress_->setWindowTitle("Export plan report");
+    report_progress_->setCancelButtonText("Cancel");
+    report_progress_->setWindowModality(Qt::WindowModal);
+    report_progress_->reset();  // not shown until a report starts
+    connect(report_progress_, &QProgressDialog::canceled, report_job_, &BackgroundJob::cancel);
+    connect(report_job_, &BackgroundJob::progressed, report_progress_, [this](int done, int total) {
+      if (!report_job_->running()) return;
+      report_progress_->setMaximum(total);
+      report_progress_->setLabelText(
+          QString("Simulating the plan report: %1 of %2 plans and runs").arg(done).arg(total));
+      report_progress_->setValue(done);
+    });
+  }
+  report_progress_->setRange(0, 0);
+  report_progress_->setLabelText("Simulating the plan report…");
   report_progress_->setMinimumDuration(500);
-  connect(report_progress_, &QProgressDialog::canceled, report_job_, &BackgroundJob::cancel);
-  connect(report_job_, &BackgroundJob::progressed, report_progress_, [bar = report_progress_](int done, int total) {
-    bar->setMaximum(total);
-    bar->setValue(done);
-    bar->setLabelText(QString("Simulating the plan report: %1 of %2 plans and runs").arg(done).arg(total));
-  });
+  report_progress_->setValue(0);  // from now: shown if the report takes longer than that
   report_job_->start(
       [phantom, controller, margin, report](const JobControl& control) {
         *report = makePlanReport(
@@ -1274,12 +1286,10 @@ bool MainWindow::startPlanReport(const QString& file, QString* error) {
             control.cancelFlag());
       },
       [this, phantom, report, source, pdf, csv](const QString& failure) {
-        // Closed now: a dialog left short of its maximum (a failure) would stay up behind the
-        // warning until the deferred delete.
+        // Closed now: a dialog left short of its maximum (a failure or a cancel) would stay up
+        // behind the warning.
         report_progress_->reset();
         report_progress_->hide();
-        report_progress_->deleteLater();
-        report_progress_ = nullptr;
         if (report_job_->cancelled()) {
           setMessage("plan report cancelled: nothing written");
           return;

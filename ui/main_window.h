@@ -220,7 +220,7 @@ class MainWindow : public QMainWindow {
 
   Document* doc_ = nullptr;
   BackgroundJob* report_job_ = nullptr;
-  QProgressDialog* report_progress_ = nullptr;  ///< While reportJob() runs.
+  QProgressDialog* report_progress_ = nullptr;  ///< Shown while reportJob() runs (made once).
   std::unique_ptr<Dialogs> dialogs_;
   QString last_message_;
   QString sim_failure_;
