@@ -45,8 +45,9 @@ struct GuiHooks {
   /// `calibrate --report`: the measured-against-simulated plot into DIR.
   std::function<bool(const CalibrationReport&, const std::string& dir, std::string* error)>
       calibration_plot;
-  /// `report`: the plan report's PDF (`source` names the phantom or session file).
-  std::function<bool(const PlanReport&, const Phantom&, const std::string& source, const std::string& pdf,
+  /// `report`: the plan report's PDF into `pdf` (`source` names the phantom or session
+  /// file); the command writes it and its CSV together.
+  std::function<bool(const PlanReport&, const Phantom&, const std::string& source, std::string* pdf,
                      std::string* error)>
       plan_report;
 };

@@ -75,13 +75,14 @@ if(NEEDLELAB_BUILD_TESTS)
     PROPERTIES ENVIRONMENT
       "QT_QPA_PLATFORM=offscreen;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-config;XDG_DATA_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-data")
 
-  needlelab_add_test(cli_test app/cli_test.cpp)
+  needlelab_add_test(cli_test app/cli_test.cpp app/golden_test.cpp)
   target_link_libraries(cli_test PRIVATE needlelab_cli)
   add_dependencies(cli_test needlelab)
   target_compile_definitions(cli_test PRIVATE
     NEEDLELAB_EXE="$<TARGET_FILE:needlelab>"
     NEEDLELAB_VERSION="${PROJECT_VERSION}"
-    NEEDLELAB_DEFAULT_PHANTOM="${NEEDLELAB_PHANTOM_DIR}/prostate.json")
+    NEEDLELAB_DEFAULT_PHANTOM="${NEEDLELAB_PHANTOM_DIR}/prostate.json"
+    NEEDLELAB_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 
   # resources/: the bundled examples are current and render; the desktop files validate.
   add_test(NAME resources.examples_current_and_rendered

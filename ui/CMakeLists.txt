@@ -34,6 +34,8 @@ add_library(needlelab_ui
   main_window.cpp
   calibrate_dialog.h
   calibrate_dialog.cpp
+  render_file.h
+  render_file.cpp
   plan_report_pdf.h
   plan_report_pdf.cpp
   slice_image.h

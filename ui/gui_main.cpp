@@ -9,9 +9,11 @@
 #include <iostream>
 #include <memory>
 
+#include "io/atomic_file.h"
 #include "io/study_files.h"
 #include "main_window.h"
 #include "slice_view.h"
+#include "render_file.h"
 #include "run_charts.h"
 
 namespace needlelab::ui {
@@ -90,6 +92,15 @@ int runScreenshot(int argc, char** argv, const cli::ScreenshotRequest& r) {
     std::cerr << "needlelab screenshot: " << err.toStdString() << '\n';
     return 2;
   }
+  // The slice image under the plan is an input too: never written over.
+  if (const std::optional<BackgroundImage>& b = w.phantom().background) {
+    try {
+      checkOutputSpareInputs("--out", out, {{"the slice image", b->file}});
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "needlelab screenshot: " << e.what() << '\n';
+      return 2;
+    }
+  }
   w.resize(width, height);
   w.show();
   // A picture of a plan that could not be made, or of steps not taken, is not what was asked
@@ -117,8 +128,9 @@ int runScreenshot(int argc, char** argv, const cli::ScreenshotRequest& r) {
   w.sliceView()->fitAll();
   QApplication::processEvents();
   const QImage image = w.grab().toImage();
-  if (!image.save(QString::fromStdString(out), "PNG")) {
-    std::cerr << "needlelab screenshot: " << out << ": could not be written\n";
+  QString write_error;
+  if (!saveBytes(QString::fromStdString(out), pngBytes(image), &write_error)) {
+    std::cerr << "needlelab screenshot: " << write_error.toStdString() << '\n';
     return 2;
   }
   std::cout << "screenshot written to " << out << " (" << image.width() << "x" << image.height() << ")\n";
@@ -189,13 +201,15 @@ bool renderCalibrationPlot(const CalibrationReport& report, const std::string& d
 }
 
 bool renderPlanReport(const PlanReport& report, const Phantom& phantom, const std::string& source,
-                      const std::string& pdf, std::string* error) {
+                      std::string* pdf, std::string* error) {
   auto app = ensureApp(g_argc, g_argv);
   QString err;
-  if (!writePlanReportPdf(report, phantom, QString::fromStdString(source), QString::fromStdString(pdf), &err)) {
+  QByteArray bytes;
+  if (!planReportPdf(report, phantom, QString::fromStdString(source), &bytes, &err)) {
     if (error) *error = err.toStdString();
     return false;
   }
+  pdf->assign(bytes.constData(), static_cast<std::size_t>(bytes.size()));
   return true;
 }
 

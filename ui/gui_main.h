@@ -43,9 +43,9 @@ namespace needlelab::ui {
 /// DIR/calibration.png and DIR/calibration.svg.
 bool renderCalibrationPlot(const CalibrationReport& report, const std::string& dir, std::string* error);
 
-/// `needlelab report`: the plan report's PDF (a QApplication is made if there is none).
+/// `needlelab report`: the plan report's PDF into `pdf` (a QApplication is made if there is none).
 bool renderPlanReport(const PlanReport& report, const Phantom& phantom, const std::string& source,
-                      const std::string& pdf, std::string* error);
+                      std::string* pdf, std::string* error);
 
 class Plot;
 /// Fills a plot with a calibration's measured, initial and calibrated deflections.

@@ -47,6 +47,7 @@
 #include "io/atomic_file.h"
 #include "io/plan_report_csv.h"
 #include "plan_report_pdf.h"
+#include "render_file.h"
 #include "io/phantom_file.h"
 #include "io/session_file.h"
 #include "io/study_files.h"
@@ -951,6 +952,7 @@ void MainWindow::renderFrame() {
   o.needle = snapshot_.needle;
   o.rest_path = snapshot_.rest_path;
   o.lambda_warn = doc_->phantom().scene.tissue.lambda_warn;
+  if (!live_.steps.empty()) o.template_shift_mm = live_.steps.back().inputs[2] - live_.initial_inputs[2];
   for (const TipState& d : live_.desired_path) o.desired_path.append({d[0], d[1]});
   o.tip_trace.append({live_.start[0], live_.start[1]});
   for (const StepRecord& r : live_.steps) o.tip_trace.append({r.y_after[0], r.y_after[1]});
@@ -1253,7 +1255,7 @@ bool MainWindow::startPlanReport(const QString& file, QString* error) {
   }
   // The plan as it is now: the document's phantom and controller, the window's margin.
   auto phantom = std::make_shared<const Phantom>(doc_->phantom());
-  const std::string controller = controllerName(doc_->controller());
+  const ControllerSettings controller = doc_->controller();  // every setting, as the window runs it
   const double margin = organMarginMm();
   const QString source = doc_->filePath().isEmpty() ? "(unsaved plan)" : doc_->filePath();
   auto report = std::make_shared<PlanReport>();
@@ -1295,10 +1297,14 @@ bool MainWindow::startPlanReport(const QString& file, QString* error) {
           return;
         }
         QString why = failure.isEmpty() ? QString() : "plan report: " + failure;
-        // The PDF first: if it cannot be written, no new CSV stands beside an old PDF.
-        if (why.isEmpty() && writePlanReportPdf(*report, *phantom, source, pdf, &why)) {
+        // The PDF and its CSV together: both replaced, or neither.
+        QByteArray bytes;
+        if (why.isEmpty() && planReportPdf(*report, *phantom, source, &bytes, &why)) {
           try {
-            writeFileAtomically(csv.toStdString(), planReportCsv(*report));
+            const std::string table = planReportCsv(*report);
+            const FileContent files[] = {{pdf.toStdString(), std::string_view(bytes.constData(), bytes.size())},
+                                         {csv.toStdString(), table}};
+            writeFilesAtomically(files);
             setMessage("plan report written to " + pdf + " and " + csv);
             return;
           } catch (const std::exception& e) {
@@ -1313,53 +1319,13 @@ bool MainWindow::startPlanReport(const QString& file, QString* error) {
 
 bool MainWindow::exportSlice(const QString& file, QString* error, QSize size) {
   renderFrame();
-  const QString suffix = QFileInfo(file).suffix().toLower();
-  const QString tmp = file + ".tmp." + suffix;
-  bool ok = false;
-  if (suffix == "png") {
-    // Two device pixels per screen pixel: sharp in print and on high-density screens.
-    QImage image(size * 2, QImage::Format_ARGB32);
-    image.setDevicePixelRatio(2.0);
-    image.fill(Qt::white);
-    QPainter p(&image);
-    p.setRenderHint(QPainter::Antialiasing);
-    view_->renderScene(&p, size);
-    p.end();
-    ok = image.save(tmp, "PNG");
-  } else if (suffix == "svg" || suffix == "pdf") {
-    std::unique_ptr<QPaintDevice> device;
-    if (suffix == "svg") {
-      auto svg = std::make_unique<QSvgGenerator>();
-      svg->setFileName(tmp);
-      svg->setSize(size);
-      svg->setViewBox(QRect(QPoint(0, 0), size));
-      svg->setResolution(96);  // CSS pixels: browsers and editors open it at `size`
-      svg->setTitle("NeedleLab slice");
-      device = std::move(svg);
-    } else {
-      auto pdf = std::make_unique<QPdfWriter>(tmp);
-      pdf->setPageSize(QPageSize(QSizeF(size), QPageSize::Point));
-      pdf->setResolution(72);
-      pdf->setPageMargins(QMarginsF(0, 0, 0, 0));
-      device = std::move(pdf);
-    }
-    QPainter p;
-    ok = p.begin(device.get());
-    if (ok) {
-      view_->renderScene(&p, size);
-      p.end();
-    }
-  } else {
-    if (error) *error = file + ": unknown format '" + suffix + "' (use .png, .svg or .pdf)";
-    return false;
-  }
-  if (ok) ok = QFile::remove(file) || !QFileInfo::exists(file);
-  if (ok) ok = QFile::rename(tmp, file);
-  if (!ok) {
-    QFile::remove(tmp);
-    if (error) *error = file + ": could not be written";
-  }
-  return ok;
+  // PNG at two device pixels per screen pixel: sharp in print and on high-density screens;
+  // SVG in CSS pixels, so that browsers and editors open it at `size`.
+  RenderOptions options;
+  options.png_pixel_ratio = 2.0;
+  options.svg_resolution = 96;
+  options.title = "NeedleLab slice";
+  return renderToFile(file, size, [&](QPainter& p) { view_->renderScene(&p, size); }, error, options);
 }
 
 RunResult MainWindow::liveResult() const {

@@ -6,7 +6,7 @@
 #include <QPageSize>
 #include <QPainter>
 #include <QPdfWriter>
-#include <QSaveFile>
+#include <QBuffer>
 #include <QTextDocument>
 #include <QUrl>
 
@@ -52,15 +52,23 @@ QString runCells(const RunResult& r) {
 
 QString html(const PlanReport& report, const Phantom& phantom, const QString& source_file,
              const QString& image_error) {
-  const QString controller = QString::fromStdString(controllerDisplayName(controllerByName(report.controller)));
+  const QString controller = QString::fromStdString(controllerDisplayName(report.controller));
+  // Every setting that differs from the controller's defaults, so that a reader can run it again.
+  QStringList changed;
+  for (const auto& [key, text] : settingsDifferingFromKind(report.controller)) {
+    changed << QString::fromStdString(key + " = " + text).toHtmlEscaped();
+  }
+  const QString settings = changed.isEmpty() ? QString("the controller's defaults") : changed.join(", ");
   QString h;
   h += "<html><body style='font-family: sans-serif; font-size: 8pt'>";
   h += QString("<h2>Biopsy plan: %1</h2>").arg(esc(phantom.name));
   h += QString("<p>Phantom or session file: <b>%1</b><br>Date: %2 · NeedleLab %3 · controller: %4 (%5) · "
-               "organ-at-risk margin %6 mm</p>")
+               "organ-at-risk margin %6 mm<br>Controller settings: %7 · sensor %8 · filter %9</p>")
            .arg(source_file.toHtmlEscaped(), QDateTime::currentDateTime().toString("yyyy-MM-dd HH:mm"),
-                needlelabVersion(), controller.toHtmlEscaped(), QString::fromStdString(report.controller))
-           .arg(report.margin_mm);
+                needlelabVersion(), controller.toHtmlEscaped(), QString::fromStdString(report.controller_name))
+           .arg(report.margin_mm)
+           .arg(settings, QString::fromStdString(report.controller.sensor).toHtmlEscaped(),
+                QString::fromStdString(report.controller.filter).toHtmlEscaped());
   h += "<p style='background-color: #fff3cd'><b>Every figure in this report comes from a simulation</b> of the "
        "phantom's needle and tissue model (NeedleLab). None is a measurement, and none is a clinical "
        "prediction for a patient.</p>";
@@ -99,29 +107,28 @@ QString html(const PlanReport& report, const Phantom& phantom, const QString& so
 
 }  // namespace
 
-bool writePlanReportPdf(const PlanReport& report, const Phantom& phantom, const QString& source_file,
-                        const QString& pdf_file, QString* error) {
-  QSaveFile file(pdf_file);
-  if (!file.open(QIODevice::WriteOnly)) {
-    if (error) *error = pdf_file + ": " + file.errorString();
+bool planReportPdf(const PlanReport& report, const Phantom& phantom, const QString& source_file, QByteArray* pdf,
+                   QString* error) {
+  pdf->clear();
+  QBuffer buffer(pdf);
+  if (!buffer.open(QIODevice::WriteOnly)) {
+    if (error) *error = "the PDF could not be made in memory";
     return false;
   }
-  {
-    QPdfWriter writer(&file);
-    writer.setPageSize(QPageSize(QPageSize::A4));
-    writer.setPageOrientation(QPageLayout::Landscape);
-    writer.setPageMargins(QMarginsF(12, 12, 12, 12), QPageLayout::Millimeter);
-    writer.setResolution(150);
-    writer.setTitle("Biopsy plan: " + QString::fromStdString(phantom.name));
-    writer.setCreator(QString("NeedleLab ") + needlelabVersion());
-    QTextDocument doc;
-    QString image_error;
-    doc.addResource(QTextDocument::ImageResource, QUrl("slice.png"), sliceImage(phantom, report, &image_error));
-    doc.setHtml(html(report, phantom, source_file, image_error));
-    doc.print(&writer);
-  }
-  if (!file.commit()) {
-    if (error) *error = pdf_file + ": " + file.errorString();
+  QPdfWriter writer(&buffer);
+  writer.setPageSize(QPageSize(QPageSize::A4));
+  writer.setPageOrientation(QPageLayout::Landscape);
+  writer.setPageMargins(QMarginsF(12, 12, 12, 12), QPageLayout::Millimeter);
+  writer.setResolution(150);
+  writer.setTitle("Biopsy plan: " + QString::fromStdString(phantom.name));
+  writer.setCreator(QString("NeedleLab ") + needlelabVersion());
+  QTextDocument doc;
+  QString image_error;
+  doc.addResource(QTextDocument::ImageResource, QUrl("slice.png"), sliceImage(phantom, report, &image_error));
+  doc.setHtml(html(report, phantom, source_file, image_error));
+  doc.print(&writer);
+  if (pdf->isEmpty()) {
+    if (error) *error = "the PDF could not be made";
     return false;
   }
   return true;

@@ -1,5 +1,7 @@
 #include "slice_view.h"
 
+#include <limits>
+
 #include <QApplication>
 #include <QDateTime>
 #include <QGraphicsEllipseItem>
@@ -106,6 +108,11 @@ QPointF SliceView::toMm(const QPointF& s) const { return {s.x(), -s.y() / exagge
 
 int SliceView::itemCount() const { return static_cast<int>(scene()->items().size()); }
 
+double SliceView::drawnTemplateCentreMm() const {
+  if (template_items_.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return toMm(template_items_.front().first->sceneBoundingRect().center()).y();
+}
+
 void SliceView::setPhantom(const Phantom& phantom) {
   const bool statics_changed = phantom.scene.tissue.layers != phantom_.scene.tissue.layers ||
                                phantom.organs != phantom_.organs ||
@@ -190,6 +197,7 @@ void SliceView::rebuildStatic() {
     delete i;
   }
   static_items_.clear();
+  template_items_.clear();
   const double e = exaggeration_;
   const double band = kBandHalfHeightMm * e;
   QFont label_font;
@@ -258,23 +266,27 @@ void SliceView::rebuildStatic() {
   if (tp.enabled) {
     auto* r = s->addRect(QRectF(tp.x_mm - 1.5, -kTemplateHalfHeightMm * e, 3.0, 2 * kTemplateHalfHeightMm * e),
                          QPen(QColor(90, 90, 90), 0), QColor(200, 200, 200));
-    r->setToolTip(QString("Template at x = %1 mm, holes every %2 mm, row 0 at y = %3 mm")
+    r->setToolTip(QString("Template at x = %1 mm, holes every %2 mm, row 0 at y = %3 mm (at its start; it "
+                          "is drawn where its input moves it)")
                       .arg(tp.x_mm)
                       .arg(tp.hole_pitch_mm)
                       .arg(tp.reference_row_y_mm));
     static_items_.push_back(r);
+    template_items_.emplace_back(r, r->pos());
     // The hole rows: reference + k·pitch on the template's face.
     const int k0 = static_cast<int>(std::ceil((-kTemplateHalfHeightMm - tp.reference_row_y_mm) / tp.hole_pitch_mm));
     const int k1 = static_cast<int>(std::floor((kTemplateHalfHeightMm - tp.reference_row_y_mm) / tp.hole_pitch_mm));
     for (int k = k0; k <= k1; ++k) {
       const double y = tp.reference_row_y_mm + k * tp.hole_pitch_mm;
-      static_items_.push_back(
-          s->addLine(QLineF(toScene(tp.x_mm - 1.5, y), toScene(tp.x_mm + 1.5, y)), QPen(QColor(60, 60, 60), 0)));
+      QGraphicsItem* hole = s->addLine(QLineF(toScene(tp.x_mm - 1.5, y), toScene(tp.x_mm + 1.5, y)), QPen(QColor(60, 60, 60), 0));
+      static_items_.push_back(hole);
+      template_items_.emplace_back(hole, hole->pos());
     }
     auto* t = s->addSimpleText("template", label_font);
     t->setFlag(QGraphicsItem::ItemIgnoresTransformations);
     t->setPos(toScene(tp.x_mm - 4.0, kTemplateHalfHeightMm) + QPointF(0, -2));
     static_items_.push_back(t);
+    template_items_.emplace_back(t, t->pos());
   }
   s->setSceneRect(QRectF(-260, -band - 40, 420, 2 * band + 80));
 }
@@ -336,6 +348,9 @@ void SliceView::updateDynamic() {
     }
     return p;
   };
+  // The template where its input has moved it.
+  const double template_dy = toScene(0.0, overlay_.template_shift_mm).y() - toScene(0.0, 0.0).y();
+  for (const auto& [item, base] : template_items_) item->setPos(base + QPointF(0.0, template_dy));
   QVector<QPointF> rest;
   for (const ContactPoint& c : overlay_.rest_path) rest.append({c.x_mm, c.r_mm});
   rest_->setPath(path(rest));

@@ -28,6 +28,9 @@ struct SliceOverlay {
   QVector<QPointF> tip_trace;         ///< Tip positions so far (mm).
   QVector<QLineF> warning_segments;   ///< Planned path or needle near an organ at risk (mm).
   double lambda_warn = 0.5;
+  /// How far the template has moved from its start (y_template − y_template⁽⁰⁾, mm): the
+  /// template and its holes are drawn where they are, so the needle stays in its hole.
+  double template_shift_mm = 0.0;
 };
 
 /// Per-target planning information shown on the slice.
@@ -94,6 +97,9 @@ class SliceView : public QGraphicsView {
   // For tests.
   [[nodiscard]] int staticBuilds() const { return static_builds_; }
   [[nodiscard]] int itemCount() const;
+  /// The lateral position (mm) at which the template's plate is drawn: its centre, 0 at the
+  /// start, moved with the template's input (NaN without a template).
+  [[nodiscard]] double drawnTemplateCentreMm() const;
   /// The target labels as the last paint laid them out.
   [[nodiscard]] std::vector<TargetLabel> targetLabels() const;
   /// The x range (mm) the view shows now.
@@ -136,6 +142,8 @@ class SliceView : public QGraphicsView {
   int static_builds_ = 0;
   // Items.
   std::vector<QGraphicsItem*> static_items_;
+  /// The template's items (plate, holes, label) and where each sits unshifted.
+  std::vector<std::pair<QGraphicsItem*, QPointF>> template_items_;
   QGraphicsPathItem* rest_ = nullptr;
   QGraphicsPathItem* desired_ = nullptr;
   QGraphicsPathItem* trace_ = nullptr;

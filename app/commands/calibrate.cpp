@@ -25,6 +25,21 @@ int runCalibrateCommand(const CalibrateOptions& o, CommandContext& ctx) {
   std::ostream& out = ctx.out;
   std::ostream& err = ctx.err;
   const std::string file = o.phantom.empty() ? defaultPhantom() : o.phantom;
+  // The outputs checked before the fit: a phantom file and a report directory that spare
+  // every input; the report is written as a whole (StagedDirectory).
+  std::unique_ptr<StagedDirectory> report_dir;
+  try {
+    checkOutputFileName("--out", o.out, {".json"});
+    checkOutputSpareInputs("--out", o.out, {{"--phantom", file}, {"--data", o.data}});
+    if (!o.report.empty()) {
+      checkOutputSpareInputs("--report", o.report, {{"--phantom", file}, {"--data", o.data}, {"--out", o.out}});
+      report_dir = std::make_unique<StagedDirectory>(o.report);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  } catch (const std::runtime_error& e) {
+    throw UsageError(std::string("--report: ") + e.what());
+  }
   const Phantom phantom = loadPhantom(file);
   std::vector<FitParameter> fit;
   try {
@@ -55,21 +70,22 @@ int runCalibrateCommand(const CalibrateOptions& o, CommandContext& ctx) {
   Phantom calibrated = report.calibrated;
   calibrated.name = phantom.name + " (calibrated to " +
                     std::filesystem::path(o.data).filename().string() + ")";
-  if (const auto parent = std::filesystem::path(o.out).parent_path(); !parent.empty()) {
-    std::filesystem::create_directories(parent);
-  }
-  savePhantom(calibrated, o.out);
-  out << calibrationReportText(report);
-  if (!o.report.empty()) {
-    std::filesystem::create_directories(o.report);
-    const std::filesystem::path dir(o.report);
+  // The report first (staged, put in place whole), then the phantom: a failed plot leaves
+  // neither a new report nor a new phantom.
+  if (report_dir) {
+    const std::filesystem::path dir = report_dir->path();
     writeFileAtomically(dir / "calibration.txt", calibrationReportText(report));
     writeFileAtomically(dir / "calibration.json", calibrationReportJson(report).dump(2) + "\n");
     std::string plot_error;
-    if (ctx.hooks.calibration_plot && !ctx.hooks.calibration_plot(report, o.report, &plot_error)) {
-      err << "needlelab: plot: " << plot_error << '\n';
+    if (ctx.hooks.calibration_plot && !ctx.hooks.calibration_plot(report, dir.string(), &plot_error)) {
+      err << "needlelab: plot: " << plot_error << "; " << o.report << " and " << o.out << " not written\n";
       return kExitUsage;
     }
+  }
+  savePhantom(calibrated, o.out);
+  if (report_dir) report_dir->commit();
+  out << calibrationReportText(report);
+  if (report_dir) {
     out << "report written to " << o.report << " (calibration.txt, calibration.json"
         << (ctx.hooks.calibration_plot ? ", calibration.png, calibration.svg" : "") << ")\n";
   }

@@ -26,42 +26,58 @@ int runReportCommand(const ReportOptions& o, CommandContext& ctx) {
   if (!ctx.hooks.plan_report) throw UsageError("this build has no PDF renderer");
   if (!o.phantom.empty() && !o.session.empty()) throw UsageError("report: give --phantom or --session, not both");
   const std::filesystem::path pdf(o.out);
-  if (pdf.extension() != ".pdf") throw UsageError("--out: '" + o.out + "' is not a .pdf file");
+  const std::filesystem::path csv = std::filesystem::path(pdf).replace_extension(".csv");
   const double margin = o.margin.empty() ? kDefaultOrganMarginMm : decimalOption("--margin", o.margin);
   if (margin < 0.0 || margin > 100.0) throw UsageError("--margin: must lie in [0, 100] mm");
   const int jobs = o.jobs.empty() ? 0 : integerOption("--jobs", o.jobs, 1);
   // The session's phantom and controller, or a phantom file (the bundled one by default).
+  // A session's controller is taken whole (every setting, its sensor and filter), as the
+  // window runs it; --controller names one with its defaults instead.
   std::string source = o.session;
   Phantom phantom;
-  std::string controller = o.controller;
+  ControllerSettings controller = controllerByName("data");
   if (!o.session.empty()) {
     const Session s = loadSession(o.session);
     phantom = s.phantom;
-    if (controller.empty()) controller = controllerName(s.controller);
+    controller = s.controller;
   } else {
     source = o.phantom.empty() ? defaultPhantom() : o.phantom;
     phantom = loadPhantom(source);
   }
-  if (controller.empty()) controller = "data";
+  // Both outputs checked before any work or writing: names, directories, and that neither
+  // is an input (the phantom or session, its slice image).
+  try {
+    checkOutputFileName("--out", pdf, {".pdf"});
+    std::vector<NamedPath> inputs{{o.session.empty() ? "--phantom" : "--session", source}};
+    if (phantom.background) inputs.push_back({"the slice image", phantom.background->file});
+    checkOutputSpareInputs("--out", pdf, inputs);
+    checkOutputSpareInputs("--out (its CSV)", csv, inputs);
+    if (std::filesystem::is_directory(csv)) {
+      throw std::invalid_argument("--out: the plan CSV beside it, " + csv.string() + ", is a directory");
+    }
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
   PlanReport report;
   try {
+    if (!o.controller.empty()) controller = controllerByName(o.controller);
     report = makePlanReport(phantom, controller, margin, jobs);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("report: ") + e.what());
   }
-  if (const auto parent = pdf.parent_path(); !parent.empty()) std::filesystem::create_directories(parent);
-  const std::filesystem::path csv = std::filesystem::path(pdf).replace_extension(".csv");
-  // The PDF first: if it cannot be written, no new plan.csv stands beside an old PDF.
-  std::string error;
-  if (!ctx.hooks.plan_report(report, phantom, source, o.out, &error)) {
+  std::string error, bytes;
+  if (!ctx.hooks.plan_report(report, phantom, source, &bytes, &error)) {
     ctx.err << "needlelab: report: " << error << '\n';
     return kExitUsage;
   }
-  writeFileAtomically(csv, planReportCsv(report));
+  // The PDF and its CSV together: both replaced, or (a full disk, a refused path) neither.
+  const std::string table = planReportCsv(report);
+  const FileContent files[] = {{pdf, bytes}, {csv, table}};
+  writeFilesAtomically(files);
   int warned = 0;
   for (const PlanReportRow& r : report.rows) warned += !r.check.warnings.empty();
   ctx.out << "plan report of " << report.rows.size() << " targets (" << warned
-          << " with warnings; controller " << controller << ") written to " << o.out << " and "
+          << " with warnings; controller " << report.controller_name << ") written to " << o.out << " and "
           << csv.string() << '\n';
   return kExitOk;
 }
@@ -75,11 +91,15 @@ void defineReport(CLI::App& app, CommandContext& ctx) {
                 "both tasks, warnings near organs at risk), and the same rows as CSV beside it.");
   auto o = std::make_shared<ReportOptions>();
   addPhantomOption(*sub, o->phantom);
-  sub->add_option("--session", o->session, "a session file: its phantom and controller")->type_name("FILE");
+  sub->add_option("--session", o->session,
+                  "a session file: its phantom and its controller with every setting (constraints, sensor, filter)")
+      ->type_name("FILE");
   sub->add_option("--out", o->out, "the PDF to write; plan.csv goes beside it (same name, .csv)")
       ->type_name("FILE.pdf")
       ->required();
-  sub->add_option("--controller", o->controller, "the controller whose effort is reported: " + acceptedControllerNames())
+  sub->add_option("--controller", o->controller,
+                  "the controller whose effort is reported, with its defaults (instead of the session's): " +
+                      acceptedControllerNames())
       ->type_name("NAME")
       ->default_str("the session's, else data");
   sub->add_option("--margin", o->margin, "warn when a planned path passes this close to an organ at risk")

@@ -1,6 +1,7 @@
 #include <memory>
 
 #include "command.h"
+#include "io/atomic_file.h"
 
 namespace needlelab::cli {
 
@@ -14,6 +15,12 @@ int runScreenshotCommand(const ScreenshotOptions& o, CommandContext& ctx) {
   if (!ctx.hooks.screenshot) throw UsageError("this build has no window to render");
   if (o.phantom.empty() == o.session.empty()) {
     throw UsageError("screenshot: give exactly one of --phantom, --session");
+  }
+  try {
+    checkOutputFileName("--out", o.out, {".png"});
+    checkOutputSpareInputs("--out", o.out, {{"--phantom", o.phantom}, {"--session", o.session}});
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
   }
   ScreenshotRequest r;
   r.phantom = o.phantom;

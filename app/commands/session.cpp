@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "command.h"
+#include "io/atomic_file.h"
 #include "control/registry.h"
 #include "io/phantom_file.h"
 #include "io/session_file.h"
@@ -63,6 +64,12 @@ ControllerSettings controllerOption(const std::string& option, const std::string
 
 int runSessionCommand(const SessionOptions& o, CommandContext& ctx) {
   const std::string file = o.phantom.empty() ? defaultPhantom() : o.phantom;
+  try {
+    checkOutputFileName("--out", o.out, {".nlsession"});
+    checkOutputSpareInputs("--out", o.out, {{"--phantom", file}, {"--notes", o.notes}});
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
   Session s;
   s.phantom = loadPhantom(file);
   for (const std::string& text : o.add_targets) s.phantom.targets.push_back(targetOption(text, s.phantom));

@@ -10,6 +10,7 @@
 
 #include "command.h"
 #include "control/registry.h"
+#include "io/atomic_file.h"
 #include "io/monte_carlo_files.h"
 #include "io/numbers.h"
 #include "io/phantom_file.h"
@@ -67,13 +68,15 @@ void parseShard(const std::string& text, int& index, int& count) {
   }
 }
 
-/// The output directory before any work, so that a typo does not cost a whole study.
-void checkOutputDirectory(const std::string& out) {
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec || !std::filesystem::is_directory(out) || access(out.c_str(), W_OK) != 0) {
-    throw UsageError("--out: " + out + ": not a writable directory" +
-                     (ec ? " (" + ec.message() + ")" : std::string()));
+/// The output directory, checked before any work (so that a typo does not cost a whole
+/// study): written as a whole and put in place of the old one at the end (StagedDirectory).
+std::unique_ptr<StagedDirectory> stagedOutput(const std::string& out, const std::string& phantom_file) {
+  try {
+    checkOutputSpareInputs("--out", out, {{"--phantom", phantom_file}});
+    return std::make_unique<StagedDirectory>(out);
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    throw UsageError(what.rfind("--out", 0) == 0 ? what : "--out: " + what);
   }
 }
 
@@ -137,19 +140,22 @@ int runCampaign(const StudyOptions& o, const StudySpec& study, const Phantom& ph
     throw UsageError(e.what());
   }
   if (o.plots && !ctx.hooks.campaign_plots) throw UsageError("--plots: this build has no chart renderer");
-  checkOutputDirectory(o.out);
+  const std::unique_ptr<StagedDirectory> staged = stagedOutput(o.out, file);
   Progress progress(ctx.err, o.quiet, "campaign");
   const MonteCarloResult result = runMonteCarlo(phantom, spec, std::ref(progress));
   progress.end();
-  writeMonteCarlo(result, spec, phantom, file, o.out);
+  // Everything into the staged directory, then in place of the old outputs at once.
+  const std::filesystem::path dir = staged->path();
+  writeMonteCarlo(result, spec, phantom, file, dir);
   if (o.plots) {
     std::string error;
-    if (!ctx.hooks.campaign_plots(result, spec, o.out, &error)) {
-      ctx.err << "needlelab: plots: " << error << '\n';
+    if (!ctx.hooks.campaign_plots(result, spec, dir.string(), &error)) {
+      ctx.err << "needlelab: plots: " << error << "; " << o.out << " was left as it was\n";
       return kExitUsage;
     }
-    ctx.out << "plots written to " << o.out << "/plots\n";
   }
+  staged->commit();
+  if (o.plots) ctx.out << "plots written to " << o.out << "/plots\n";
   if (spec.shard_count == 1) ctx.out << sampleSummaryMarkdown(summarizeSamples(result), spec) << '\n';
   ctx.out << "campaign: " << result.rows.size() << " sample runs"
           << (spec.shard_count > 1 ? " (shard " + o.shard + ")" : std::string()) << " in "
@@ -218,20 +224,23 @@ int runStudyCommand(const StudyOptions& o, CommandContext& ctx) {
   if (!o.campaign_options_given.empty()) {
     throw UsageError(o.campaign_options_given.front() + " needs --samples (a Monte-Carlo study)");
   }
-  checkOutputDirectory(o.out);
+  const std::unique_ptr<StagedDirectory> staged = stagedOutput(o.out, file);
   Progress progress(err, o.quiet, "study");
   const std::vector<RunResult> results = runStudy(phantom, spec, std::ref(progress));
   progress.end();
   const double study_secs = progress.seconds();
-  writeStudy(results, o.out);
+  // Everything into the staged directory, then in place of the old outputs at once.
+  const std::filesystem::path dir = staged->path();
+  writeStudy(results, dir);
   if (o.plots) {
     std::string plot_error;
-    if (!ctx.hooks.study_plots(results, o.out, &plot_error)) {
-      err << "needlelab: plots: " << plot_error << '\n';
+    if (!ctx.hooks.study_plots(results, dir.string(), &plot_error)) {
+      err << "needlelab: plots: " << plot_error << "; " << o.out << " was left as it was\n";
       return kExitUsage;
     }
-    out << "plots written to " << o.out << "/plots\n";
   }
+  staged->commit();
+  if (o.plots) out << "plots written to " << o.out << "/plots\n";
   int ok = 0;
   for (const RunResult& r : results) ok += r.success();
   out << studySummaryMarkdown(results) << '\n';

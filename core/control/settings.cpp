@@ -289,6 +289,43 @@ std::optional<SettingsProblem> checkControllerSettings(const ControllerSettings&
   return std::nullopt;
 }
 
+std::string controllerFieldText(const ControllerSettings& s, const SettingField& f) {
+  return std::visit(
+      [&](auto member) -> std::string {
+        const auto& v = s.*member;
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, double>) {
+          return shortestDecimal(v);
+        } else if constexpr (std::is_same_v<T, bool>) {
+          return v ? "true" : "false";
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          return v;
+        } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
+          return shortestDecimal(v[0]) + "," + shortestDecimal(v[1]) + "," + shortestDecimal(v[2]);
+        } else {
+          return std::to_string(v);
+        }
+      },
+      f.member);
+}
+
+std::vector<std::pair<std::string, std::string>> settingsDifferingFromKind(const ControllerSettings& s) {
+  std::vector<std::pair<std::string, std::string>> out;
+  const ControllerKind* k = findControllerKind(s.kind);
+  if (!k) return out;
+  ControllerSettings defaults;
+  defaults.kind = s.kind;
+  defaults.model_modulus_scale = s.model_modulus_scale;  // part of the kind's name ("mech+50")
+  const std::optional<ControllerSettings> parsed = k->parse(k->name_of(defaults));
+  if (parsed) defaults = *parsed;
+  for (const SettingField& f : kFields) {
+    if (std::string_view(f.key) == "kind" || std::string_view(f.key) == "name") continue;
+    const std::string text = controllerFieldText(s, f);
+    if (text != controllerFieldText(defaults, f)) out.emplace_back(f.key, text);
+  }
+  return out;
+}
+
 std::string validateControllerSettings(const ControllerSettings& s) {
   const std::optional<SettingsProblem> p = checkControllerSettings(s);
   return p ? "controller." + p->key + ": " + p->what : std::string();

@@ -6,7 +6,9 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <variant>
+#include <vector>
 
 namespace needlelab {
 
@@ -115,6 +117,14 @@ using AxisMask = std::array<bool, 3>;
 /// or the text does not parse; ranges are checked by checkControllerSettings.
 bool setControllerField(ControllerSettings& s, const std::string& key, const std::string& text,
                         std::string& why);
+
+/// The field's value as the command line writes it ("0.5", "true", "1,1,0.1", "insert,base").
+[[nodiscard]] std::string controllerFieldText(const ControllerSettings& s, const SettingField& f);
+
+/// Every field (but `kind` and `name`) whose value differs from the defaults of the settings'
+/// kind, as (key, text): what a report or a legend must print for a run to be reproduced.
+[[nodiscard]] std::vector<std::pair<std::string, std::string>> settingsDifferingFromKind(
+    const ControllerSettings& s);
 
 /// What is wrong with settings: the field's key and why.
 struct SettingsProblem {

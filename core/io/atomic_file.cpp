@@ -4,8 +4,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <random>
@@ -38,13 +40,18 @@ bool allowed(AtomicWriteStep step) {
 
 }  // namespace
 
-void setAtomicWriteFaultInjector(std::function<bool(AtomicWriteStep)> f) { injector() = std::move(f); }
+void setAtomicWriteFaultInjector(std::function<bool(AtomicWriteStep)> f) {
+  injector() = std::move(f);
+}
 
-void writeFileAtomically(const std::filesystem::path& file, std::string_view content) {
+namespace {
+
+/// Writes `content` to a new temporary file beside `file`, with the old file's permissions,
+/// flushed to the disk and closed; returns its name. Throws (no temporary left) on failure.
+std::string stageFile(const std::filesystem::path& file, std::string_view content) {
   // A unique temporary name in the same directory, so that rename() stays on one filesystem.
   std::random_device rd;
   const std::string tmp = file.string() + ".tmp-" + std::to_string(rd());
-  const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : ".";
   // Keep the permissions of the file being replaced.
   mode_t mode = 0644;
   struct stat old {};
@@ -78,16 +85,242 @@ void writeFileAtomically(const std::filesystem::path& file, std::string_view con
     ::unlink(tmp.c_str());
     fail(file, "cannot close the temporary file", err);
   }
-  // Replace, then flush the directory so that the rename itself survives a power cut.
+  return tmp;
+}
+
+/// Flushes a directory's entries (a rename in it) to the disk; best effort.
+void syncDirectory(const std::filesystem::path& dir) {
+  const int dfd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+/// Renames a staged temporary over its file; throws (temporary removed) on failure.
+void replaceWith(const std::filesystem::path& file, const std::string& tmp) {
   if (!allowed(AtomicWriteStep::kRename) || ::rename(tmp.c_str(), file.c_str()) != 0) {
     const int err = errno;
     ::unlink(tmp.c_str());
     fail(file, "cannot replace the file", err);
   }
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
+}
+
+}  // namespace
+
+void writeFileAtomically(const std::filesystem::path& file, std::string_view content) {
+  const std::string tmp = stageFile(file, content);
+  // Replace, then flush the directory so that the rename itself survives a power cut.
+  replaceWith(file, tmp);
+  syncDirectory(file.parent_path());
+}
+
+void writeFilesAtomically(std::span<const FileContent> files) {
+  // A directory where a file should go is the one refusal a rename could still meet once the
+  // temporaries beside it were made (their directory is writable): checked first.
+  for (const FileContent& f : files) {
+    struct stat st {};
+    if (::stat(f.file.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+      fail(f.file, "cannot replace it", EISDIR);
+  }
+  // Every temporary complete before any file is replaced.
+  std::vector<std::string> staged;
+  try {
+    for (const FileContent& f : files) staged.push_back(stageFile(f.file, f.content));
+  } catch (...) {
+    for (const std::string& tmp : staged) ::unlink(tmp.c_str());
+    throw;
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    try {
+      replaceWith(files[i].file, staged[i]);
+    } catch (...) {
+      for (std::size_t k = i + 1; k < staged.size(); ++k) ::unlink(staged[k].c_str());
+      throw;
+    }
+  }
+  for (const FileContent& f : files) syncDirectory(f.file.parent_path());
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The directory a path names, without a trailing separator ("out/" is "out").
+fs::path directoryName(const fs::path& dir) {
+  fs::path d = dir.lexically_normal();
+  if (d.filename().empty() && d.has_parent_path()) d = d.parent_path();
+  return d;
+}
+
+bool isOutputName(const std::string& name) {
+  for (std::string_view n : kOutputDirectoryNames) {
+    if (name == n) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+StagedDirectory::StagedDirectory(fs::path dir) : dir_(directoryName(dir)) {
+  const std::string name = dir_.string();
+  if (name.empty() || dir_ == "." || dir_ == ".." || dir_ == "/") {
+    throw std::runtime_error("'" + dir.string() + "': give a directory of its own for the outputs");
+  }
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(dir_, ec);
+  if (fs::exists(st)) {
+    if (fs::is_symlink(st)) {
+      throw std::runtime_error(name + ": a symbolic link; give the output directory itself");
+    }
+    if (!fs::is_directory(st)) throw std::runtime_error(name + ": exists and is not a directory");
+    for (const fs::directory_entry& e : fs::directory_iterator(dir_, ec)) {
+      const std::string entry = e.path().filename().string();
+      if (!isOutputName(entry)) {
+        throw std::runtime_error(name + ": holds '" + entry +
+                                 "', which NeedleLab did not write; give an empty directory, a new "
+                                 "one, or one that holds only NeedleLab's outputs");
+      }
+    }
+    if (ec) throw std::runtime_error(name + ": cannot be read: " + ec.message());
+  }
+  const fs::path parent = dir_.has_parent_path() ? dir_.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent, ec)) {
+    throw std::runtime_error(name + ": its directory " + parent.string() + " does not exist");
+  }
+  if (::access(parent.c_str(), W_OK) != 0) {
+    const int err = errno;
+    throw std::runtime_error(name + ": cannot write in " + parent.string() + ": " +
+                             std::strerror(err));
+  }
+}
+
+StagedDirectory::~StagedDirectory() {
+  if (!committed_ && !tmp_.empty()) {
+    std::error_code ec;
+    fs::remove_all(tmp_, ec);
+  }
+}
+
+const fs::path& StagedDirectory::path() {
+  if (tmp_.empty()) {
+    std::random_device rd;
+    fs::path tmp = dir_.string() + ".tmp-" + std::to_string(rd());
+    if (::mkdir(tmp.c_str(), 0755) != 0) {
+      const int err = errno;
+      throw std::runtime_error(dir_.string() + ": cannot create the temporary directory " +
+                               tmp.string() + " beside it: " + std::strerror(err));
+    }
+    tmp_ = std::move(tmp);
+  }
+  return tmp_;
+}
+
+void StagedDirectory::commit() {
+  (void)path();  // an empty output is still a directory
+  syncDirectory(tmp_);
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(dir_, ec))) {
+    // Exchange the two in one step, then remove the old outputs (now at the temporary's name).
+    if (::renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, dir_.c_str(), RENAME_EXCHANGE) != 0) {
+      const int err = errno;
+      if (err != EINVAL && err != ENOSYS && err != EXDEV) {
+        throw std::runtime_error(dir_.string() + ": cannot replace it: " + std::strerror(err) +
+                                 "; the old outputs were left as they were");
+      }
+      // A filesystem without the exchange: the old one aside, the new one in, the old one out.
+      const fs::path old = tmp_.string() + ".old";
+      fs::rename(dir_, old, ec);
+      if (ec) throw std::runtime_error(dir_.string() + ": cannot replace it: " + ec.message());
+      fs::rename(tmp_, dir_, ec);
+      if (ec) {
+        fs::rename(old, dir_);
+        throw std::runtime_error(dir_.string() + ": cannot replace it: " + ec.message());
+      }
+      committed_ = true;
+      fs::remove_all(old, ec);
+    } else {
+      committed_ = true;
+      fs::remove_all(tmp_, ec);
+    }
+  } else {
+    if (::rename(tmp_.c_str(), dir_.c_str()) != 0) {
+      const int err = errno;
+      throw std::runtime_error(dir_.string() +
+                               ": cannot put the outputs in place: " + std::strerror(err));
+    }
+    committed_ = true;
+  }
+  syncDirectory(dir_.has_parent_path() ? dir_.parent_path() : fs::path("."));
+}
+
+namespace {
+
+/// The path with links resolved as far as it exists.
+fs::path resolved(const fs::path& p) {
+  std::error_code ec;
+  fs::path r = fs::weakly_canonical(fs::absolute(p, ec), ec);
+  return ec ? fs::absolute(p).lexically_normal() : r;
+}
+
+/// `inner` lies inside `outer` (both resolved), or is it.
+bool within(const fs::path& inner, const fs::path& outer) {
+  auto i = inner.begin();
+  for (auto o = outer.begin(); o != outer.end(); ++o, ++i) {
+    if (o->empty()) continue;  // a trailing separator
+    if (i == inner.end() || *i != *o) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void checkOutputSpareInputs(const std::string& option, const fs::path& out,
+                            const std::vector<NamedPath>& inputs) {
+  const fs::path out_r = resolved(out);
+  for (const NamedPath& in : inputs) {
+    if (in.path.empty()) continue;
+    std::error_code ec;
+    const fs::path in_r = resolved(in.path);
+    const bool same =
+        (fs::exists(out, ec) && fs::exists(in.path, ec) && fs::equivalent(out, in.path, ec)) ||
+        out_r == in_r;
+    std::string how;
+    if (same) {
+      how = "is the input of " + in.option;
+    } else if (fs::is_directory(out, ec) && within(in_r, out_r)) {
+      how = "holds the input of " + in.option;
+    } else if (fs::is_directory(in.path, ec) && within(out_r, in_r)) {
+      how = "lies inside the input of " + in.option;
+    }
+    if (!how.empty()) {
+      throw std::invalid_argument(option + ": '" + out.string() + "' " + how + " ('" +
+                                  in.path.string() +
+                                  "'); writing it would destroy that input: choose another output");
+    }
+  }
+}
+
+void checkOutputFileName(const std::string& option, const fs::path& out,
+                         std::initializer_list<std::string_view> extensions) {
+  std::string ext = out.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  bool known = false;
+  std::string list;
+  for (std::string_view e : extensions) {
+    known |= ext == e;
+    list += (list.empty() ? "" : ", ") + std::string(e);
+  }
+  if (!known) {
+    throw std::invalid_argument(option + ": '" + out.string() + "' is not a " + list + " file");
+  }
+  std::error_code ec;
+  if (fs::is_directory(out, ec))
+    throw std::invalid_argument(option + ": '" + out.string() + "' is a directory");
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent, ec)) {
+    throw std::invalid_argument(option + ": '" + out.string() + "': the directory " +
+                                parent.string() + " does not exist");
   }
 }
 
@@ -100,11 +333,11 @@ std::string readFile(const std::filesystem::path& file, std::size_t max_bytes) {
     throw std::runtime_error(file.string() + ": cannot open file: " + std::strerror(err));
   }
   if (!S_ISREG(st.st_mode)) {
-    const char* what = S_ISDIR(st.st_mode)    ? "a directory"
-                       : S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)"
+    const char* what = S_ISDIR(st.st_mode)                          ? "a directory"
+                       : S_ISFIFO(st.st_mode)                       ? "a FIFO (named pipe)"
                        : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
-                       : S_ISSOCK(st.st_mode) ? "a socket"
-                                              : "not a regular file";
+                       : S_ISSOCK(st.st_mode)                       ? "a socket"
+                                                                    : "not a regular file";
     throw std::runtime_error(file.string() + ": cannot read: " + what + ", not a regular file");
   }
   if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) {
@@ -122,7 +355,8 @@ std::string readFile(const std::filesystem::path& file, std::size_t max_bytes) {
   if (::fstat(fd, &opened) != 0 || !S_ISREG(opened.st_mode) ||
       static_cast<std::uintmax_t>(opened.st_size) > max_bytes) {
     ::close(fd);
-    throw std::runtime_error(file.string() + ": cannot read: changed while being opened, or not a regular file");
+    throw std::runtime_error(file.string() +
+                             ": cannot read: changed while being opened, or not a regular file");
   }
   std::string out;
   char buf[1 << 16];

@@ -3,7 +3,10 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <span>
+#include <string>
 #include <string_view>
+#include <vector>
 
 namespace needlelab {
 
@@ -13,6 +16,67 @@ namespace needlelab {
 /// flushed. Throws std::runtime_error naming the file and the system's reason on failure;
 /// the old file is then byte for byte as it was and no temporary is left.
 void writeFileAtomically(const std::filesystem::path& file, std::string_view content);
+
+/// One file of a set written together.
+struct FileContent {
+  std::filesystem::path file;
+  std::string_view content;
+};
+/// Writes several files as one (a report's PDF and its CSV): every file's temporary is
+/// written and flushed first, and only when all are complete are they renamed into place, so
+/// that a full disk or a refused path leaves every old file as it was and the set never out
+/// of step. Throws std::runtime_error as writeFileAtomically.
+void writeFilesAtomically(std::span<const FileContent> files);
+
+/// An output directory written as a whole (a study, a campaign, a merge, a calibration
+/// report): the files go into a temporary sibling, and commit() puts it in the place of the
+/// old directory in one step (Linux's renameat2 with RENAME_EXCHANGE; the old one is then
+/// removed), so that a reader sees either the old outputs or the complete new ones, never a
+/// mix of two studies and never a summary listing runs that are not there. An interrupt or a
+/// failure before commit() leaves the old directory whole (the destructor removes the
+/// temporary; after a kill it stays as `<dir>.tmp-N`, beside it).
+///
+/// The directory must be missing (its parent must exist), empty, or hold only what NeedleLab
+/// writes there (kOutputDirectoryNames): anything else is refused before any work, so that
+/// `--out .` or `--out ~` never replaces someone's files.
+class StagedDirectory {
+ public:
+  /// Checks `dir` (throws std::runtime_error naming it and why it cannot be replaced).
+  explicit StagedDirectory(std::filesystem::path dir);
+  ~StagedDirectory();
+  StagedDirectory(const StagedDirectory&) = delete;
+  StagedDirectory& operator=(const StagedDirectory&) = delete;
+
+  /// The temporary directory to write into (created on the first call).
+  [[nodiscard]] const std::filesystem::path& path();
+  /// Puts the temporary in place of the directory. Throws std::runtime_error on failure,
+  /// the old directory then being as it was.
+  void commit();
+
+ private:
+  std::filesystem::path dir_, tmp_;
+  bool committed_ = false;
+};
+/// What NeedleLab writes in an output directory; StagedDirectory replaces only a directory
+/// holding nothing else.
+inline constexpr std::string_view kOutputDirectoryNames[] = {
+    "summary.csv", "summary.md",      "manifest.json",    "samples.csv",     "runs",
+    "plots",       "calibration.txt", "calibration.json", "calibration.png", "calibration.svg"};
+
+/// A file or directory the command reads (an option's name and its path).
+struct NamedPath {
+  std::string option;
+  std::filesystem::path path;
+};
+/// Refuses an output that would destroy an input: the same file after resolving links (or
+/// a hard link to it), an input inside an output directory, or an output inside an input
+/// directory. Throws std::invalid_argument "OPTION: 'out' is the input of --phantom ('in')".
+void checkOutputSpareInputs(const std::string& option, const std::filesystem::path& out,
+                            const std::vector<NamedPath>& inputs);
+/// Refuses an output file whose name does not end in one of `extensions` (".pdf"), and one
+/// whose directory does not exist. Throws std::invalid_argument "OPTION: why".
+void checkOutputFileName(const std::string& option, const std::filesystem::path& out,
+                         std::initializer_list<std::string_view> extensions);
 
 /// Size limits of what NeedleLab reads: JSON documents (phantoms, sessions, manifests) and
 /// CSV tables (measurements, samples, runs).

@@ -1,5 +1,7 @@
 #include "io/monte_carlo_files.h"
 
+#include <memory>
+
 #include <algorithm>
 #include <iomanip>
 #include <map>
@@ -232,6 +234,18 @@ void writeMonteCarlo(const MonteCarloResult& result, const MonteCarloSpec& spec,
 int mergeShards(const std::vector<std::filesystem::path>& shards, const std::filesystem::path& out) {
   namespace fs = std::filesystem;
   if (shards.empty()) throw CampaignError("merge: no shard directories given");
+  // The output checked before any work: never one of the shards (nor inside one, nor holding
+  // one), and replaced as a whole at the end.
+  std::vector<NamedPath> inputs;
+  for (const fs::path& dir : shards) inputs.push_back({"a shard", dir});
+  std::unique_ptr<StagedDirectory> staged;
+  try {
+    checkOutputSpareInputs("merge: --out", out, inputs);
+    staged = std::make_unique<StagedDirectory>(out);
+  } catch (const std::exception& e) {
+    throw CampaignError(std::string(e.what()).rfind("merge", 0) == 0 ? e.what()
+                                                                     : "merge: --out: " + std::string(e.what()));
+  }
   // Manifests: one campaign, every shard once.
   json first;
   std::map<int, fs::path> by_index;
@@ -364,22 +378,24 @@ int mergeShards(const std::vector<std::filesystem::path>& shards, const std::fil
     result.plans.push_back(p);
   }
 
-  // Write what the unsharded run writes.
-  fs::create_directories(out / "runs");
+  // Write what the unsharded run writes, into the staged directory, then put it in place.
+  const fs::path& dir_out = staged->path();
+  fs::create_directories(dir_out / "runs");
   spec.shard_index = 0;
   spec.shard_count = 1;
-  writeFileAtomically(out / "manifest.json",
+  writeFileAtomically(dir_out / "manifest.json",
                       campaignManifest(spec, phantom, first["phantom_file"].get<std::string>()));
-  writeFileAtomically(out / "samples.csv", samplesCsv(result));
+  writeFileAtomically(dir_out / "samples.csv", samplesCsv(result));
   const std::vector<SampleSummary> summary = summarizeSamples(result);
-  writeFileAtomically(out / "summary.csv", sampleSummaryCsv(summary));
-  writeFileAtomically(out / "summary.md", sampleSummaryMarkdown(summary, spec));
+  writeFileAtomically(dir_out / "summary.csv", sampleSummaryCsv(summary));
+  writeFileAtomically(dir_out / "summary.md", sampleSummaryMarkdown(summary, spec));
   for (const auto& [index, dir] : by_index) {
     if (!fs::is_directory(dir / "runs")) continue;
     for (const auto& e : fs::directory_iterator(dir / "runs")) {
-      writeFileAtomically(out / "runs" / e.path().filename(), readFile(e.path(), kMaxCsvBytes));
+      writeFileAtomically(dir_out / "runs" / e.path().filename(), readFile(e.path(), kMaxCsvBytes));
     }
   }
+  staged->commit();
   return static_cast<int>(result.rows.size());
 }
 

@@ -5,24 +5,29 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "control/registry.h"
+
 namespace needlelab {
 
-PlanReport makePlanReport(const Phantom& phantom, const std::string& controller, double margin_mm, int jobs,
-                          const std::function<void(int, int)>& progress, const std::atomic<bool>* cancel) {
+PlanReport makePlanReport(const Phantom& phantom, const ControllerSettings& controller, double margin_mm,
+                          int jobs, const std::function<void(int, int)>& progress,
+                          const std::atomic<bool>* cancel) {
   if (!(margin_mm >= 0.0) || margin_mm > 100.0) {
     throw std::invalid_argument("organ margin " + std::to_string(margin_mm) + " mm: must lie in [0, 100] mm");
   }
-  StudySpec spec;
-  spec.controllers = controller == "none" ? std::vector<std::string>{"none"}
-                                          : std::vector<std::string>{"none", controller};
-  spec.jobs = jobs;
-  validateStudySpec(phantom, spec);
-  const std::vector<RunResult> results = runStudy(phantom, spec, progress, cancel);
+  if (phantom.targets.empty()) throw std::invalid_argument("phantom '" + phantom.name + "' has no targets");
+  // The open-loop baseline under its own label, and the controller with its settings as given.
+  const std::string name = controllerName(controller);
+  std::vector<StudyController> controllers{{"none", controllerByName("none")}};
+  if (controller.kind != "none") controllers.push_back({name, controller});
+  const std::vector<RunResult> results = runControllers(phantom, studyTargets(phantom, StudySpec{}),
+                                                        StudySpec{}.tasks, controllers, jobs, progress, cancel);
   if (cancel && cancel->load()) throw std::runtime_error("the plan report was cancelled");
   const std::map<int, TargetCheck> checks = checkTargets(phantom, NeedleModel(phantom.scene), margin_mm);
 
   PlanReport report;
   report.controller = controller;
+  report.controller_name = name;
   report.margin_mm = margin_mm;
   std::map<int, std::size_t> row_of;
   for (const RunResult& r : results) {
@@ -39,7 +44,7 @@ PlanReport makePlanReport(const Phantom& phantom, const std::string& controller,
     }
     PlanReportRow& row = report.rows[row_of[id]];
     if (r.controller == "none" && r.task == Task::kPathFollowing) row.unsteered_error_mm = r.final_err_mm;
-    if (r.controller == controller) (r.task == Task::kPathFollowing ? row.path : row.point) = r;
+    if (r.controller == controllers.back().label) (r.task == Task::kPathFollowing ? row.path : row.point) = r;
   }
   return report;
 }

@@ -25,16 +25,19 @@ struct PlanReportRow {
 };
 
 struct PlanReport {
-  std::string controller;
+  ControllerSettings controller;  ///< Exactly those the runs used (a session's, every setting).
+  std::string controller_name;    ///< controllerName(controller): "mech", "data", ...
   double margin_mm = kDefaultOrganMarginMm;
   std::vector<PlanReportRow> rows;  ///< Targets ascending in depth, then id (as the study).
 };
 
 /// Plans and simulates every target of the phantom (the study's runner: `none` and the
-/// controller on both tasks). Throws std::invalid_argument for a bad controller name or a
-/// phantom without targets, std::runtime_error if a plan fails or `cancel` was set.
+/// controller on both tasks), the controller with exactly these settings (a session's: its
+/// constraints, sensor, filter and seed), so that a row equals the window's run of that
+/// target and task. Throws std::invalid_argument for invalid settings or a phantom without
+/// targets, std::runtime_error if a plan fails or `cancel` was set.
 /// `progress(done, total)` as runStudy's (from worker threads).
-[[nodiscard]] PlanReport makePlanReport(const Phantom& phantom, const std::string& controller,
+[[nodiscard]] PlanReport makePlanReport(const Phantom& phantom, const ControllerSettings& controller,
                                         double margin_mm = kDefaultOrganMarginMm, int jobs = 0,
                                         const std::function<void(int, int)>& progress = {},
                                         const std::atomic<bool>* cancel = nullptr);

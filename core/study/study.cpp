@@ -74,11 +74,26 @@ std::vector<RunResult> runStudy(const Phantom& phantom, const StudySpec& spec,
                                 const std::function<void(int, int)>& progress,
                                 const std::atomic<bool>* cancel) {
   validateStudySpec(phantom, spec);
+  std::vector<StudyController> controllers;
+  for (const std::string& c : spec.controllers) controllers.push_back({c, studyControllerSettings(spec, c)});
+  return runControllers(phantom, studyTargets(phantom, spec), spec.tasks, controllers, spec.jobs, progress,
+                        cancel);
+}
+
+std::vector<RunResult> runControllers(const Phantom& phantom, const std::vector<Target>& targets,
+                                      const std::vector<Task>& tasks,
+                                      const std::vector<StudyController>& controllers, int jobs,
+                                      const std::function<void(int, int)>& progress,
+                                      const std::atomic<bool>* cancel) {
+  for (const StudyController& c : controllers) {
+    if (const std::string err = validateControllerSettings(c.settings); !err.empty()) {
+      throw std::invalid_argument(c.label + ": " + err);
+    }
+  }
   const NeedleModel plant(phantom.scene);
-  const std::vector<Target> targets = studyTargets(phantom, spec);
   const int n_targets = static_cast<int>(targets.size());
-  const int n_tasks = static_cast<int>(spec.tasks.size());
-  const int n_ctrl = static_cast<int>(spec.controllers.size());
+  const int n_tasks = static_cast<int>(tasks.size());
+  const int n_ctrl = static_cast<int>(controllers.size());
   const int n_runs = n_targets * n_tasks * n_ctrl;
   const int total = n_targets + n_runs;
   std::atomic<int> done{0};
@@ -90,21 +105,19 @@ std::vector<RunResult> runStudy(const Phantom& phantom, const StudySpec& spec,
   // Phase 1: the nominal plan of every target.
   std::vector<TargetPlan> plans(n_targets);
   std::string error = parallelFor(
-      n_targets, spec.jobs, [&](int t) { plans[t] = planTarget(plant, targets[t]); }, cancel, tick);
+      n_targets, jobs, [&](int t) { plans[t] = planTarget(plant, targets[t]); }, cancel, tick);
   if (!error.empty()) throw std::runtime_error(error);
 
   // Phase 2: every target × task × controller.
-  std::vector<ControllerSettings> settings;
-  for (const std::string& c : spec.controllers) settings.push_back(studyControllerSettings(spec, c));
   std::vector<RunResult> results(n_runs);
   std::vector<char> finished(n_runs, 0);
-  error = parallelFor(n_runs, spec.jobs, [&](int k) {
+  error = parallelFor(n_runs, jobs, [&](int k) {
     const int t = k / (n_tasks * n_ctrl);
     const int task = (k / n_ctrl) % n_tasks;
     const int c = k % n_ctrl;
-    ControlRun run(plant, plans[t], spec.tasks[task], settings[c]);
+    ControlRun run(plant, plans[t], tasks[task], controllers[c].settings);
     run.runToEnd();
-    results[k] = runResultOf(run, spec.controllers[c]);
+    results[k] = runResultOf(run, controllers[c].label);
     finished[k] = 1;
   }, cancel, tick);
   if (!error.empty()) throw std::runtime_error(error);

@@ -63,4 +63,19 @@ void validateStudySpec(const Phantom& phantom, const StudySpec& spec);
     const Phantom& phantom, const StudySpec& spec,
     const std::function<void(int, int)>& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
+/// A controller of a study with exactly these settings, under this label (RunResult::controller).
+struct StudyController {
+  std::string label;
+  ControllerSettings settings;
+};
+
+/// What runStudy does once the names are resolved: plans `targets` (in the order given) and
+/// runs every target × task × controller with the controllers' settings as they are, so
+/// that a run equals the window's run of the same target, task and settings. Throws
+/// std::invalid_argument if a controller's settings are not valid.
+[[nodiscard]] std::vector<RunResult> runControllers(
+    const Phantom& phantom, const std::vector<Target>& targets, const std::vector<Task>& tasks,
+    const std::vector<StudyController>& controllers, int jobs,
+    const std::function<void(int, int)>& progress = {}, const std::atomic<bool>* cancel = nullptr);
+
 }  // namespace needlelab

@@ -1,6 +1,12 @@
 #include "cli.h"
 
+#include <unistd.h>
+
 #include "io/session_file.h"
+#include "support/small_disk.h"
+#include <algorithm>
+#include "control/control_run.h"
+#include "control/plan.h"
 
 #include <gtest/gtest.h>
 
@@ -28,8 +34,8 @@ CliRun cli(std::vector<std::string> args) {
 }
 
 /// Runs the real executable end to end; returns its exit status and standard output.
-CliRun exe(const std::string& args) {
-  const std::string cmd = std::string(NEEDLELAB_EXE) + " " + args + " 2>/dev/null";
+CliRun exe(const std::string& args, const std::string& err_file = "/dev/null") {
+  const std::string cmd = std::string(NEEDLELAB_EXE) + " " + args + " 2>" + err_file;
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -145,6 +151,7 @@ TEST(Cli, ReportWritesAPdfWithEveryTargetAndItsCsv) {
   // A session's phantom with one target near the urethra.
   const std::string session = (dir / "plan.nlsession").string();
   ASSERT_EQ(exe("session --out " + session + " --add-target 40.0,9,40 --target 40").status, 0);
+  std::filesystem::create_directories(dir / "out");  // outputs never create missing directories
   const CliRun r = exe("report --session " + session + " --out " + (dir / "out" / "plan.pdf").string());
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("13 targets (1 with warnings; controller data)"), std::string::npos) << r.out;
@@ -185,9 +192,54 @@ TEST(Cli, ReportWritesAPdfWithEveryTargetAndItsCsv) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Cli, ReportOfASessionRunsItsControllerWithEverySetting) {
+  // Example 5's controller keeps a minimum stretch of 0.95: its point-stabilisation run of
+  // target 8 stays above 0.9, where the unconstrained mechanics-based run drops to 0.86.
+  const auto dir = std::filesystem::temp_directory_path() / "needlelab_cli_report_session";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string session =
+      std::string(NEEDLELAB_PHANTOM_DIR) + "/../resources/examples/5-minimum-stretch.nlsession";
+  auto pointStretchOf8 = [&](const std::string& args) {
+    const CliRun r = exe("report --session " + session + " --jobs 2 --out " + (dir / "r.pdf").string() + args);
+    EXPECT_EQ(r.status, 0) << r.out;
+    std::ifstream csv(dir / "r.csv");
+    std::string header, line;
+    std::getline(csv, header);
+    std::vector<std::string> names;
+    std::stringstream hs(header);
+    for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+    const auto at = std::find(names.begin(), names.end(), "point_min_stretch") - names.begin();
+    while (std::getline(csv, line)) {
+      if (line.rfind("8,", 0) != 0) continue;
+      std::vector<std::string> cells;
+      std::stringstream ls(line);
+      for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+      return std::stod(cells.at(static_cast<std::size_t>(at)));
+    }
+    ADD_FAILURE() << "no row for target 8";
+    return 0.0;
+  };
+  const ControllerSettings s = loadSession(session).controller;
+  ASSERT_EQ(s.min_stretch, 0.95);
+  // The same run in process, as the window makes it.
+  const Phantom phantom = loadSession(session).phantom;
+  const NeedleModel plant(phantom.scene);
+  ControlRun run(plant, planTarget(plant, *phantom.findTarget(8)), Task::kPointStabilization, s);
+  run.runToEnd();
+  double run_min = 1.0;
+  for (const StepRecord& r : run.history()) run_min = std::min(run_min, r.min_stretch);
+  EXPECT_NEAR(pointStretchOf8(""), run_min, 1e-7);
+  EXPECT_GT(run_min, 0.9);
+  // --controller names a controller with its defaults instead.
+  EXPECT_LT(pointStretchOf8(" --controller mech"), 0.9);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, CalibrateWritesPhantomReportAndPlot) {
   const auto dir = std::filesystem::temp_directory_path() / "needlelab_cli_calibrate";
   std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);  // outputs never create missing directories
   const std::string data = std::string(NEEDLELAB_PHANTOM_DIR) + "/measurements/paper_deflection.csv";
   const CliRun r = exe("calibrate --quiet --data " + data + " --fit bevel,mu-scale --loss huber:0.5 --out " +
                        (dir / "cal.json").string() + " --report " + (dir / "report").string());
@@ -233,6 +285,171 @@ TEST(Cli, CalibrateRejectsBadMeasurements) {
       << bad_loss.err;
   EXPECT_FALSE(std::filesystem::exists("/tmp/never.json"));
   std::filesystem::remove(file);
+}
+
+/// The bytes of a file ("" when it cannot be read).
+std::string bytesOf(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+/// The names in a directory, sorted.
+std::vector<std::string> namesIn(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// Runs the executable with its standard error kept (for the system's reason).
+CliRun exeWithErr(const std::string& args) {
+  // One file per process: ctest runs the tests side by side.
+  const std::string err_file =
+      (std::filesystem::temp_directory_path() / ("needlelab_cli_err_" + std::to_string(getpid()) + ".txt")).string();
+  CliRun r = exe(args, err_file);
+  r.err = bytesOf(err_file);
+  std::filesystem::remove(err_file);
+  return r;
+}
+
+TEST(CliFullDisk, ReportFailsAndKeepsTheOldPdfAndCsv) {
+  testing::SmallDisk disk(2048);
+  if (!disk.mounted()) GTEST_SKIP() << disk.why();
+  const auto pdf = disk.path() / "plan.pdf", csv = disk.path() / "plan.csv";
+  ASSERT_EQ(exe("report --jobs 2 --out " + pdf.string()).status, 0);
+  const std::string old_pdf = bytesOf(pdf), old_csv = bytesOf(csv);
+  ASSERT_GT(old_pdf.size(), 1000u);
+  // Room for the CSV but not for the PDF: the report fails, names the file and the reason,
+  // and both old files stay whole (today's main exits 0 with a truncated PDF).
+  disk.leave(old_pdf.size() / 2);
+  const CliRun r = exeWithErr("report --jobs 2 --out " + pdf.string());
+  EXPECT_NE(r.status, 0) << r.out;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(pdf.string()), std::string::npos) << r.err;
+  EXPECT_EQ(bytesOf(pdf), old_pdf);
+  EXPECT_EQ(bytesOf(csv), old_csv);
+  EXPECT_EQ(namesIn(disk.path()), (std::vector<std::string>{"ballast", "plan.csv", "plan.pdf"}));
+}
+
+TEST(CliFullDisk, ScreenshotFailsAndKeepsTheOldPng) {
+  testing::SmallDisk disk(2048);
+  if (!disk.mounted()) GTEST_SKIP() << disk.why();
+  const auto png = disk.path() / "window.png";
+  ASSERT_EQ(exe("screenshot --phantom " NEEDLELAB_DEFAULT_PHANTOM " --size 800x600 --out " + png.string()).status, 0);
+  const std::string old_png = bytesOf(png);
+  ASSERT_GT(old_png.size(), 1000u);
+  disk.leave(old_png.size() / 4);
+  const CliRun r = exeWithErr("screenshot --phantom " NEEDLELAB_DEFAULT_PHANTOM " --size 800x600 --out " + png.string());
+  EXPECT_NE(r.status, 0) << r.out;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_EQ(bytesOf(png), old_png);
+  EXPECT_EQ(namesIn(disk.path()), (std::vector<std::string>{"ballast", "window.png"}));
+}
+
+TEST(CliFullDisk, StudyFailsAndKeepsTheOldStudyWhole) {
+  testing::SmallDisk disk(4096);
+  if (!disk.mounted()) GTEST_SKIP() << disk.why();
+  const auto out = disk.path() / "study";
+  const std::string args = "study --quiet --targets 9,8 --tasks point --controllers data --out " + out.string();
+  ASSERT_EQ(exe(args).status, 0);
+  const std::string old_summary = bytesOf(out / "summary.csv");
+  const std::vector<std::string> old_runs = namesIn(out / "runs");
+  ASSERT_EQ(old_runs.size(), 4u);  // two runs and their sidecars
+  // Room for a summary, not for the runs: the old study stays as it was (today's main
+  // replaced the summary first and then failed on the runs).
+  disk.leave(4 * 1024);
+  const CliRun r = exeWithErr(args);
+  EXPECT_NE(r.status, 0) << r.out;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_EQ(bytesOf(out / "summary.csv"), old_summary);
+  EXPECT_EQ(namesIn(out / "runs"), old_runs);
+  EXPECT_EQ(namesIn(disk.path()), (std::vector<std::string>{"ballast", "study"}));  // no temporary
+}
+
+TEST(Cli, AStudyDirectoryNeverMixesTwoStudies) {
+  const auto root = std::filesystem::temp_directory_path() / "needlelab_cli_mixed";
+  std::filesystem::remove_all(root);
+  std::filesystem::create_directories(root);
+  const std::string dir = (root / "out").string();
+  // A campaign, then a plain study into the same directory: nothing of the campaign is left.
+  ASSERT_EQ(cli({"study", "--quiet", "--targets", "9", "--tasks", "point", "--controllers", "data", "--samples", "2",
+                 "--out", dir}).status, 0);
+  ASSERT_TRUE(std::filesystem::exists(root / "out" / "manifest.json"));
+  ASSERT_EQ(cli({"study", "--quiet", "--targets", "9", "--tasks", "point", "--controllers", "data", "--out", dir}).status, 0);
+  EXPECT_EQ(namesIn(root / "out"), (std::vector<std::string>{"runs", "summary.csv", "summary.md"}));
+  for (const std::string& run : namesIn(root / "out" / "runs")) EXPECT_EQ(run.find("_s"), std::string::npos) << run;
+  // And a shard into the study's directory: no summary of the study beside the shard.
+  ASSERT_EQ(cli({"study", "--quiet", "--targets", "9", "--tasks", "point", "--controllers", "data", "--samples", "2",
+                 "--shard", "0/2", "--out", dir}).status, 0);
+  EXPECT_EQ(namesIn(root / "out"), (std::vector<std::string>{"manifest.json", "runs", "samples.csv"}));
+  // A directory holding someone's files is refused before any work, and kept.
+  std::filesystem::create_directories(root / "mine");
+  std::ofstream(root / "mine" / "notes.txt") << "mine";
+  const CliRun refused = cli({"study", "--quiet", "--targets", "9", "--out", (root / "mine").string()});
+  EXPECT_EQ(refused.status, cli::kExitUsage);
+  EXPECT_NE(refused.err.find("holds 'notes.txt'"), std::string::npos) << refused.err;
+  EXPECT_EQ(namesIn(root / "mine"), std::vector<std::string>{"notes.txt"});
+  std::filesystem::remove_all(root);
+}
+
+TEST(Cli, NoOutputIsWrittenOverAnInput) {
+  const auto dir = std::filesystem::temp_directory_path() / "needlelab_cli_over_inputs";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto phantom = dir / "p.json";
+  std::filesystem::copy_file(NEEDLELAB_DEFAULT_PHANTOM, phantom);
+  std::filesystem::create_symlink(phantom, dir / "link.json");
+  const std::string original = bytesOf(phantom);
+  auto refused = [&](const std::vector<std::string>& args, const std::string& what) {
+    std::string line;
+    for (const std::string& a : args) line += (line.empty() ? "" : " ") + a;
+    const CliRun r = exeWithErr(line);  // the executable: screenshot and report need its window
+    EXPECT_EQ(r.status, cli::kExitUsage) << what;
+    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+  };
+  const std::string p = phantom.string();
+  refused({"screenshot", "--phantom", p, "--out", p}, "is not a .png file");
+  refused({"session", "--phantom", p, "--out", p}, "is not a .nlsession file");
+  refused({"calibrate", "--phantom", p, "--data", NEEDLELAB_PHANTOM_DIR "/measurements/paper_deflection.csv", "--out",
+           (dir / "link.json").string()},
+          "is the input of --phantom");
+  refused({"insert", "--phantom", p, "--depth", "30", "--shape-csv", p}, "is not a .csv file");
+  refused({"study", "--phantom", p, "--out", dir.string()}, "holds the input of --phantom");
+  // The report's CSV beside the PDF would replace the phantom (q.csv as phantom file).
+  const auto q = dir / "q.csv";
+  std::filesystem::copy_file(phantom, q);
+  refused({"report", "--phantom", q.string(), "--out", (dir / "q.pdf").string()}, "is the input of --phantom");
+  EXPECT_EQ(bytesOf(q), original);
+  EXPECT_FALSE(std::filesystem::exists(dir / "q.pdf"));
+  // A merge into one of its own shards.
+  const std::string s0 = (dir / "s0").string(), s1 = (dir / "s1").string();
+  for (const auto& [k, s] : {std::pair{"0/2", s0}, std::pair{"1/2", s1}}) {
+    ASSERT_EQ(cli({"study", "--quiet", "--targets", "9", "--tasks", "point", "--controllers", "data", "--samples", "2",
+                   "--shard", k, "--out", s}).status, 0);
+  }
+  const std::string shard0 = bytesOf(dir / "s0" / "samples.csv");
+  const CliRun merge = cli({"merge", "--out", s0, s0, s1});
+  EXPECT_EQ(merge.status, cli::kExitUsage);
+  EXPECT_NE(merge.err.find("is the input of a shard"), std::string::npos) << merge.err;
+  EXPECT_EQ(bytesOf(dir / "s0" / "samples.csv"), shard0);
+  EXPECT_EQ(cli({"merge", "--out", (dir / "merged").string(), s0, s1}).status, 0);  // and it still merges
+  EXPECT_EQ(bytesOf(phantom), original);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, AReportChecksBothOfItsFilesBeforeWritingEither) {
+  const auto dir = std::filesystem::temp_directory_path() / "needlelab_cli_report_pair";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "x.csv");  // where the CSV should go: a directory
+  const CliRun r = exeWithErr("report --out " + (dir / "x.pdf").string());
+  EXPECT_EQ(r.status, cli::kExitUsage);
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.pdf"));
+  const CliRun missing = exeWithErr("report --out " + (dir / "nowhere" / "x.pdf").string());
+  EXPECT_EQ(missing.status, cli::kExitUsage);
+  EXPECT_NE(missing.err.find("does not exist"), std::string::npos) << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "nowhere"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Cli, HelpDocumentsEveryCommandAndOption) {
@@ -290,6 +507,7 @@ std::map<std::string, std::string> filesOf(const std::filesystem::path& dir) {
 TEST(Cli, ThreeShardsInSeparateProcessesMergeToTheWholeCampaign) {
   const auto root = std::filesystem::temp_directory_path() / "needlelab_cli_shards";
   std::filesystem::remove_all(root);
+  std::filesystem::create_directories(root);
   const std::string campaign =
       "study --quiet --samples 7 --seed 5 --targets 2,9 --tasks point --controllers none,data,mech-50 "
       "--vary mu:0.3,boundary:0.5 --sensor ultrasound:1.2:0.1 --filter kalman --phantom " +

@@ -36,6 +36,7 @@
 #include <QSlider>
 #include <QSettings>
 #include <QSpinBox>
+#include <QStandardPaths>
 #include <QDoubleSpinBox>
 #include <deque>
 
@@ -520,6 +521,10 @@ TEST_F(MainWindowTest, TheStudyRunsInTheBackgroundAndFillsTheTable) {
   ASSERT_TRUE(waitFor([&] { return !w_->studyRunning() && !w_->studyResults().empty(); }, 120000));
   EXPECT_EQ(w_->studyResults().size(), 96u);
   EXPECT_EQ(w_->studyTable()->rowCount(), 12);
+  // Columns named for what they hold: the third is the target's y (it said "Deflection").
+  EXPECT_EQ(w_->studyTable()->horizontalHeaderItem(2)->text(), "Target y [mm]");
+  EXPECT_EQ(w_->studyTable()->item(11, 2)->text(),
+            QString::number(w_->phantom().findTarget(9)->y_mm, 'f', 2));
   w_->studyTable()->cellClicked(11, 0);  // the deepest target's runs
   EXPECT_EQ(w_->charts().tip().seriesCount(), 4 + 1);  // four controllers + desired path
   EXPECT_TRUE(w_->lastMessage().contains("target 9")) << w_->lastMessage().toStdString();
@@ -929,6 +934,38 @@ TEST_F(MainWindowTest, DebuggerShortcutsStepRunPauseAndResetAndTheStateSaysSo) {
   EXPECT_TRUE(w_->controllerPanel()->stateText().contains("goal")) << w_->controllerPanel()->stateText().toStdString();
 }
 
+TEST_F(MainWindowTest, TheReadmeNamesTheRecoveryFolderWhereItIs) {
+  // The README said ~/.local/share/NeedleLab/recovery; the files are one level deeper.
+  const QString data_home = QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation);
+  QString relative = MainWindow::recoveryDirectory();
+  ASSERT_TRUE(relative.startsWith(data_home)) << relative.toStdString();
+  relative = relative.mid(data_home.size());  // "/NeedleLab/NeedleLab/recovery"
+  const QString readme = QString::fromUtf8(readBytes(NEEDLELAB_PHANTOM_DIR "/../README.md"));
+  EXPECT_TRUE(readme.contains("~/.local/share" + relative + "/")) << relative.toStdString();
+}
+
+TEST_F(MainWindowTest, TheTemplateIsDrawnWhereItsInputMovesIt) {
+  // Example 4's unregulated run moves the template by about 22 mm; the plate and its holes
+  // follow (they stayed at 0, and the needle crossed the drawn grid between holes).
+  QString err;
+  ASSERT_TRUE(w_->openExample(":/examples/4-over-compression.nlsession", &err)) << err.toStdString();
+  w_->renderFrame();
+  EXPECT_NEAR(w_->sliceView()->drawnTemplateCentreMm(), 0.0, 1e-9);
+  for (int i = 0; i < 44; ++i) emit w_->stepRequested();
+  ASSERT_TRUE(waitFor([&] {
+    return w_->liveSteps().size() >= 44 || w_->lastSnapshot().stop != StopReason::kRunning;
+  }, 60000));
+  w_->renderFrame();
+  const StepRecord& last = w_->liveSteps().back();
+  const double shift = last.inputs[2] - w_->lastSnapshot().initial_inputs[2];
+  EXPECT_GT(std::abs(shift), 5.0);
+  EXPECT_NEAR(w_->sliceView()->drawnTemplateCentreMm(), shift, 1e-6);
+  // Exaggerated, it moves by the same true millimetres.
+  w_->sliceView()->setLateralExaggeration(5.0);
+  w_->renderFrame();
+  EXPECT_NEAR(w_->sliceView()->drawnTemplateCentreMm(), shift, 1e-6);
+}
+
 TEST_F(MainWindowTest, ChartsNameRunsForPeopleZoomAndHideSeriesFromTheLegend) {
   for (std::size_t n = 1; n <= 5; ++n) step(n);
   w_->renderFrame();
@@ -1286,6 +1323,47 @@ TEST_F(MainWindowTest, ExportPlanReportWritesAPdfAndItsCsv) {
   EXPECT_EQ(lines.size(), 13);  // header + the 12 targets
   EXPECT_TRUE(lines.front().startsWith("target,name,depth_mm"));
   EXPECT_TRUE(w_->lastMessage().contains("plan report written")) << w_->lastMessage().toStdString();
+}
+
+TEST_F(MainWindowTest, ThePlanReportRunsTheSessionsControllerAsTheWindowDoes) {
+  // Example 5: mechanics-based with a minimum stretch of 0.95 on target 8, point
+  // stabilisation. The report's row must be the window's run, not the unconstrained one.
+  QString err;
+  ASSERT_TRUE(w_->openExample(":/examples/5-minimum-stretch.nlsession", &err)) << err.toStdString();
+  ASSERT_EQ(w_->selectedTarget(), 8);
+  ASSERT_EQ(w_->document().task(), Task::kPointStabilization);
+  ASSERT_EQ(w_->document().controller().min_stretch, 0.95);
+  w_->action("run_pause")->trigger();
+  ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().stop != StopReason::kRunning; }, 60000));
+  ASSERT_TRUE(waitFor([&] { return static_cast<int>(w_->liveSteps().size()) == w_->lastSnapshot().total_steps; }));
+  double window_min = 1.0;
+  for (const StepRecord& r : w_->liveSteps()) window_min = std::min(window_min, r.min_stretch);
+  const int window_steps = static_cast<int>(w_->liveSteps().size());
+  EXPECT_GT(window_min, 0.9);  // the constraint acted (the plain run reaches 0.86)
+
+  QTemporaryDir dir;
+  dialogs_->save_files = {{dir.filePath("plan.pdf"), "PDF (*.pdf)"}};
+  w_->action("export_report")->trigger();
+  ASSERT_TRUE(waitFor([&] { return !w_->reportJob().running(); }, 120000));
+  EXPECT_EQ(dialogs_->warnings, 0) << dialogs_->last_warning.toStdString();
+  const QStringList lines = QString::fromUtf8(readBytes(dir.filePath("plan.csv"))).trimmed().split('\n');
+  ASSERT_GT(lines.size(), 1);
+  const QStringList header = lines.front().split(',');
+  const int at_stretch = header.indexOf("point_min_stretch");
+  const int at_settings = header.indexOf("controller_settings");
+  ASSERT_GE(at_stretch, 0);
+  ASSERT_GE(at_settings, 0);
+  bool found = false;
+  for (const QString& line : lines) {
+    if (!line.startsWith("8,")) continue;
+    found = true;
+    // No field before these holds a comma (names and holes are quoted without one here).
+    const QStringList cells = line.split(',');
+    EXPECT_NEAR(cells.value(at_stretch).toDouble(), window_min, 1e-7) << line.toStdString();
+    EXPECT_TRUE(cells.value(at_settings).contains("min_stretch=0.95")) << line.toStdString();
+  }
+  EXPECT_TRUE(found);
+  EXPECT_GT(window_steps, 0);
 }
 
 TEST_F(MainWindowTest, ACancelledPlanReportWritesNothing) {

@@ -170,9 +170,13 @@ void StudyPanel::fill() {
   }
   table_->clear();
   table_->setColumnCount(3 + static_cast<int>(controllers.size()));
-  QStringList headers = {"Target", "Depth [mm]", "Deflection [mm]"};
+  // Each column named for what it holds: the target's depth x and its lateral position y.
+  QStringList headers = {"Target", "Depth x [mm]", "Target y [mm]"};
   for (const QString& c : controllers) headers << c + ": P base / template [% of depth]";
   table_->setHorizontalHeaderLabels(headers);
+  table_->horizontalHeaderItem(1)->setToolTip("The target's depth along the insertion axis");
+  table_->horizontalHeaderItem(2)->setToolTip(
+      "The target's lateral position y on the slice (not the needle's deflection)");
   table_->setRowCount(static_cast<int>(targets.size()));
   for (int row = 0; row < targets.size(); ++row) {
     for (const RunResult& r : results_) {

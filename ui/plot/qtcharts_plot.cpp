@@ -20,6 +20,7 @@
 #include <limits>
 
 #include "plot/plot.h"
+#include "render_file.h"
 
 namespace needlelab::ui {
 
@@ -257,57 +258,12 @@ class QtChartsPlot final : public Plot {
 std::unique_ptr<Plot> makePlot(QWidget* parent) { return std::make_unique<QtChartsPlot>(parent); }
 
 bool exportWidget(QWidget* widget, const QString& file, QSize size, QString* error) {
-  const QString suffix = QFileInfo(file).suffix().toLower();
   const QSize old = widget->size();
   widget->resize(size);
-  bool ok = true;
-  QString tmp = file + ".tmp." + suffix;
-  if (suffix == "png") {
-    QImage image(size, QImage::Format_ARGB32);
-    image.fill(Qt::white);
-    QPainter p(&image);
-    widget->render(&p);
-    p.end();
-    ok = image.save(tmp, "PNG");
-  } else if (suffix == "svg") {
-    QSvgGenerator gen;
-    gen.setFileName(tmp);
-    gen.setSize(size);
-    gen.setViewBox(QRect(QPoint(0, 0), size));
-    gen.setTitle(QFileInfo(file).completeBaseName());
-    QPainter p;
-    ok = p.begin(&gen);
-    if (ok) {
-      widget->render(&p);
-      p.end();
-    }
-  } else if (suffix == "pdf") {
-    QPdfWriter pdf(tmp);
-    pdf.setPageSize(QPageSize(QSizeF(size), QPageSize::Point));
-    pdf.setResolution(72);
-    pdf.setPageMargins(QMarginsF(0, 0, 0, 0));
-    QPainter p;
-    ok = p.begin(&pdf);
-    if (ok) {
-      widget->render(&p);
-      p.end();
-    }
-  } else {
-    widget->resize(old);
-    if (error) *error = file + ": unknown format '" + suffix + "' (use .png, .svg or .pdf)";
-    return false;
-  }
+  RenderOptions options;
+  options.title = QFileInfo(file).completeBaseName();
+  const bool ok = renderToFile(file, size, [&](QPainter& p) { widget->render(&p); }, error, options);
   widget->resize(old);
-  // Atomic: the file appears complete or not at all.
-  if (ok) {
-    std::error_code ec;
-    std::filesystem::rename(tmp.toStdString(), file.toStdString(), ec);
-    ok = !ec;
-  }
-  if (!ok) {
-    QFile::remove(tmp);
-    if (error) *error = file + ": could not be written";
-  }
   return ok;
 }
 

@@ -239,7 +239,7 @@ TEST(StudyBeyondThePaper, BadSettingsAreRefusedNamingTheSetting) {
 TEST(PlanReport, EveryTargetHasItsHoleEffortStretchAndWarnings) {
   Phantom p = loadPhantom(NEEDLELAB_PHANTOM_DIR "/prostate.json");
   p.targets.push_back({40, "near urethra", 40.0, 9.0, 0.0, false});
-  const PlanReport r = makePlanReport(p, "mech-50", kDefaultOrganMarginMm, 2);
+  const PlanReport r = makePlanReport(p, controllerByName("mech-50"), kDefaultOrganMarginMm, 2);
   ASSERT_EQ(r.rows.size(), 13u);
   double depth = 0.0;
   for (const PlanReportRow& row : r.rows) {
@@ -259,8 +259,44 @@ TEST(PlanReport, EveryTargetHasItsHoleEffortStretchAndWarnings) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 14);
   EXPECT_NE(csv.find("40,\"near urethra\",40,9,"), std::string::npos);
   EXPECT_NE(csv.find("urethra (x"), std::string::npos);
-  EXPECT_THROW((void)makePlanReport(p, "magic"), std::invalid_argument);
-  EXPECT_THROW((void)makePlanReport(p, "data", -1.0), std::invalid_argument);
+  ControllerSettings bad = controllerByName("data");
+  bad.goal_tolerance_mm = -1.0;
+  EXPECT_THROW((void)makePlanReport(p, bad), std::invalid_argument);
+  EXPECT_THROW((void)makePlanReport(p, controllerByName("data"), -1.0), std::invalid_argument);
+}
+
+TEST(PlanReport, RunsTheControllerWithEverySettingAsGiven) {
+  // A session's controller with a constraint, a sensor and a filter (example 5's lesson): the
+  // report's row is the run of exactly those settings, not of the controller's name.
+  const Phantom p = loadPhantom(NEEDLELAB_PHANTOM_DIR "/prostate.json");
+  ControllerSettings s = controllerByName("mech");
+  s.min_stretch = 0.95;
+  s.sensor = "gaussian:0.2";
+  s.filter = "kalman";
+  s.seed = 7;
+  Phantom one = p;
+  one.targets = {*p.findTarget(8)};
+  const PlanReport r = makePlanReport(one, s, kDefaultOrganMarginMm, 1);
+  ASSERT_EQ(r.rows.size(), 1u);
+  EXPECT_EQ(r.controller, s);
+  EXPECT_EQ(r.controller_name, "mech");
+  const NeedleModel plant(p.scene);
+  const TargetPlan plan = planTarget(plant, *p.findTarget(8));
+  for (const Task task : {Task::kPathFollowing, Task::kPointStabilization}) {
+    ControlRun run(plant, plan, task, s);
+    run.runToEnd();
+    const RunResult& row = task == Task::kPathFollowing ? r.rows[0].path : r.rows[0].point;
+    EXPECT_EQ(row.settings, s);
+    EXPECT_EQ(row.steps, static_cast<int>(run.history().size()));
+    EXPECT_EQ(row.history, run.history());
+    EXPECT_EQ(row.effort.p_base, run.effort().p_base);
+  }
+  // The unconstrained controller of the same name gives another run (the bug this guards).
+  const PlanReport plain = makePlanReport(one, controllerByName("mech"), kDefaultOrganMarginMm, 1);
+  EXPECT_NE(plain.rows[0].point.history, r.rows[0].point.history);
+  // The CSV names the settings that differ from the kind's defaults.
+  const std::string csv = planReportCsv(r);
+  EXPECT_NE(csv.find("sensor=gaussian:0.2; seed=7; filter=kalman; min_stretch=0.95"), std::string::npos) << csv;
 }
 
 }  // namespace
