@@ -184,14 +184,22 @@ StagedDirectory::StagedDirectory(fs::path dir) : dir_(directoryName(dir)) {
     }
     if (ec) throw std::runtime_error(name + ": cannot be read: " + ec.message());
   }
-  const fs::path parent = dir_.has_parent_path() ? dir_.parent_path() : fs::path(".");
+  // Missing parents are made when the outputs are written (a cluster's shards/K); the
+  // nearest one that exists must be a directory this process can write in.
+  fs::path parent = dir_.has_parent_path() ? dir_.parent_path() : fs::path(".");
+  while (!fs::exists(parent, ec)) {
+    if (!parent.has_parent_path() || parent == parent.parent_path()) {
+      parent = parent.is_absolute() ? parent.root_path() : fs::path(".");
+      break;
+    }
+    parent = parent.parent_path();
+  }
   if (!fs::is_directory(parent, ec)) {
-    throw std::runtime_error(name + ": its directory " + parent.string() + " does not exist");
+    throw std::runtime_error(name + ": " + parent.string() + " is not a directory");
   }
   if (::access(parent.c_str(), W_OK) != 0) {
     const int err = errno;
-    throw std::runtime_error(name + ": cannot write in " + parent.string() + ": " +
-                             std::strerror(err));
+    throw std::runtime_error(name + ": cannot write in " + parent.string() + ": " + std::strerror(err));
   }
 }
 
@@ -204,6 +212,11 @@ StagedDirectory::~StagedDirectory() {
 
 const fs::path& StagedDirectory::path() {
   if (tmp_.empty()) {
+    if (dir_.has_parent_path()) {
+      std::error_code ec;
+      fs::create_directories(dir_.parent_path(), ec);
+      if (ec) throw std::runtime_error(dir_.string() + ": cannot create " + dir_.parent_path().string() + ": " + ec.message());
+    }
     std::random_device rd;
     fs::path tmp = dir_.string() + ".tmp-" + std::to_string(rd());
     if (::mkdir(tmp.c_str(), 0755) != 0) {

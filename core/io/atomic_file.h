@@ -36,9 +36,10 @@ void writeFilesAtomically(std::span<const FileContent> files);
 /// failure before commit() leaves the old directory whole (the destructor removes the
 /// temporary; after a kill it stays as `<dir>.tmp-N`, beside it).
 ///
-/// The directory must be missing (its parent must exist), empty, or hold only what NeedleLab
-/// writes there (kOutputDirectoryNames): anything else is refused before any work, so that
-/// `--out .` or `--out ~` never replaces someone's files.
+/// The directory must be missing (its missing parents are made, as `mkdir -p` would: a
+/// cluster's `shards/K`), empty, or hold only what NeedleLab writes there
+/// (kOutputDirectoryNames): anything else is refused before any work, so that `--out .` or
+/// `--out ~` never replaces someone's files.
 class StagedDirectory {
  public:
   /// Checks `dir` (throws std::runtime_error naming it and why it cannot be replaced).

@@ -189,9 +189,27 @@ TEST(StagedDirectory, RefusesADirectoryWithSomeoneElsesFiles) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("holds 'thesis.tex'"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(StagedDirectory(top / "missing" / "out"), std::runtime_error);  // no parent
   writeFileAtomically(top / "a_file", "x");
   EXPECT_THROW(StagedDirectory(top / "a_file"), std::runtime_error);
+  EXPECT_THROW(StagedDirectory(top / "a_file" / "out"), std::runtime_error);  // a file as its parent
+  {
+    // Missing parents are made, as mkdir -p would (a cluster's shards/K), at the first write.
+    StagedDirectory staged(top / "shards" / "3");
+    EXPECT_FALSE(fs::exists(top / "shards"));
+    writeFileAtomically(staged.path() / "samples.csv", "x");
+    staged.commit();
+  }
+  EXPECT_EQ(readFile(top / "shards" / "3" / "samples.csv"), "x");
+  {
+    // And relative to the working directory.
+    const fs::path cwd = fs::current_path();
+    fs::current_path(top);
+    StagedDirectory staged(fs::path("relative") / "1");
+    writeFileAtomically(staged.path() / "samples.csv", "y");
+    staged.commit();
+    fs::current_path(cwd);
+  }
+  EXPECT_EQ(readFile(top / "relative" / "1" / "samples.csv"), "y");
   EXPECT_THROW(StagedDirectory("."), std::runtime_error);
   EXPECT_EQ(readFile(top / "home" / "thesis.tex"), "years of work");
   fs::remove_all(top);
