@@ -16,6 +16,7 @@
 #include <QPainter>
 #include <QPdfWriter>
 #include <QScreen>
+#include <QSplitter>
 #include <QSvgGenerator>
 #include <QTextBrowser>
 #include <QToolButton>
@@ -317,7 +318,13 @@ void MainWindow::buildDocks() {
   tabs->addTab(charts_->tip().widget(), "Tip");
   tabs->addTab(charts_->inputs().widget(), "Inputs");
   tabs->addTab(charts_->error().widget(), "Lateral error");
-  tabs->addTab(charts_->conditioning().widget(), "cond(J) and limits");
+  // cond(J) above, the limits that acted in their own strip beneath it (per run, by name).
+  auto* cond_and_limits = new QSplitter(Qt::Vertical);
+  cond_and_limits->addWidget(charts_->conditioning().widget());
+  cond_and_limits->addWidget(charts_->limits().widget());
+  cond_and_limits->setStretchFactor(0, 3);
+  cond_and_limits->setStretchFactor(1, 2);
+  tabs->addTab(cond_and_limits, "cond(J) and limits");
   tabs->setTabToolTip(0, "Tip deflection against depth: true tip, measurements, estimate, plan");
   tabs->setTabToolTip(1, "Base (blue, solid) and template (orange, dashed) against step");
   tabs->setTabToolTip(2, "Lateral error y − y_d against depth");

@@ -9,7 +9,7 @@ namespace needlelab::ui {
 
 namespace {
 
-/// The limits reported per step, in the conditioning chart's rows (top to bottom).
+/// The limits reported per step, in the limits strip's rows (top to bottom within a run).
 struct Flag {
   const char* id;
   const char* label;
@@ -69,11 +69,13 @@ RunCharts::RunCharts(QWidget* parent)
     : tip_(makePlot(parent)),
       inputs_(makePlot(parent)),
       error_(makePlot(parent)),
-      conditioning_(makePlot(parent)) {
+      conditioning_(makePlot(parent)),
+      limits_(makePlot(parent)) {
   tip_->setAxisTitles("depth x [mm]", "tip y [mm]");
   inputs_->setAxisTitles("step", "lateral y [mm]");
   error_->setAxisTitles("depth x [mm]", "y − y_d [mm]");
   conditioning_->setAxisTitles("step", "log₁₀ cond(J)");
+  limits_->setAxisTitles("step", "row: run · limit");
   show({});
 }
 
@@ -105,8 +107,16 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
   tip_->setTitle(titled("Tip deflection against depth", context));
   inputs_->setTitle(titled("Base and template lateral position", context));
   error_->setTitle(titled("Lateral error against depth", context));
-  conditioning_->setTitle(titled("Conditioning of J and limits that acted", context));
-  QStringList tip_ids, input_ids, error_ids, cond_ids;
+  conditioning_->setTitle(titled("Conditioning of J", context));
+  limits_->setTitle(titled("Limits that acted (a mark per step)", context));
+  QStringList tip_ids, input_ids, error_ids, cond_ids, limit_ids;
+  // The limits strip: one row per run and limit that acted, the first run's rows on top.
+  struct LimitRow {
+    QString id, label;
+    QColor color;
+    QVector<QPointF> marks;
+  };
+  std::vector<LimitRow> limit_rows;
   const QStringList labels = legendLabels(runs, context);
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const ChartRun& r = runs[i];
@@ -118,11 +128,6 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
         estimate{{r.start[0], r.start[1]}};
     bool sensed = false;  // a sensor that is not the truth: measurements and estimate shown
     QVector<QPointF> flags[std::size(kFlags)];
-    // Flag rows below the cond(J) curve: one row per limit, 0.8 apart, under its minimum.
-    double lowest = 0.0;
-    for (const StepRecord& s : r.steps) {
-      if (s.condition > 0.0 && std::isfinite(s.condition)) lowest = std::min(lowest, std::log10(s.condition));
-    }
     for (const StepRecord& s : r.steps) {
       const double n = s.step + 1.0;
       tip.append({s.y_after[0], s.y_after[1]});
@@ -131,7 +136,7 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
       err.append({s.y_after[0], s.y_after[1] - s.y_desired[1]});
       if (s.condition > 0.0 && std::isfinite(s.condition)) cond.append({n, std::log10(s.condition)});
       for (std::size_t f = 0; f < std::size(kFlags); ++f) {
-        if (s.*kFlags[f].member) flags[f].append({n, lowest - 0.8 - 0.8 * static_cast<double>(f)});
+        if (s.*kFlags[f].member) flags[f].append({n, 0.0});
       }
       if (s.measured) measured.append({s.y_meas[0], s.y_meas[1]});
       estimate.append({s.y_est[0], s.y_est[1]});
@@ -159,24 +164,27 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
     cond_ids << "cond" + id;
     for (std::size_t f = 0; f < std::size(kFlags); ++f) {
       if (flags[f].isEmpty()) continue;
-      const QString fid = QString(kFlags[f].id) + id;
-      // One legend entry per limit (the first run that shows it); marks of later runs unnamed.
-      bool named = false;
-      for (const QString& existing : cond_ids) named = named || existing.startsWith(kFlags[f].id);
-      conditioning_->setSeries(fid, named ? QString() : QString(kFlags[f].label), flags[f],
-                               kFlags[f].color, SeriesStyle::kMarkers);
-      cond_ids << fid;
+      limit_rows.push_back({QString(kFlags[f].id) + id, label + ": " + kFlags[f].label, kFlags[f].color, flags[f]});
     }
+  }
+  // Rows from the top: the first run's first limit at the largest y.
+  const double rows = static_cast<double>(limit_rows.size());
+  for (std::size_t k = 0; k < limit_rows.size(); ++k) {
+    LimitRow& row = limit_rows[k];
+    for (QPointF& p : row.marks) p.setY(rows - static_cast<double>(k));
+    limits_->setSeries(row.id, row.label, row.marks, row.color, SeriesStyle::kMarkers);
+    limit_ids << row.id;
   }
   tip_->finishFrame(tip_ids);
   inputs_->finishFrame(input_ids);
   error_->finishFrame(error_ids);
   conditioning_->finishFrame(cond_ids);
+  limits_->finishFrame(limit_ids);
 }
 
 QStringList RunCharts::exportNames(const QString& stem, const QStringList& formats) {
   QStringList names;
-  for (const char* chart : {"tip", "inputs", "error", "conditioning"}) {
+  for (const char* chart : {"tip", "inputs", "error", "conditioning", "limits"}) {
     for (const QString& f : formats) names << stem + "_" + chart + "." + f;
   }
   return names;
@@ -187,7 +195,8 @@ bool RunCharts::exportAll(const QString& dir, const QString& stem, const QString
   const std::pair<const char*, Plot*> plots[] = {{"tip", tip_.get()},
                                                  {"inputs", inputs_.get()},
                                                  {"error", error_.get()},
-                                                 {"conditioning", conditioning_.get()}};
+                                                 {"conditioning", conditioning_.get()},
+                                                 {"limits", limits_.get()}};
   for (const auto& [name, plot] : plots) {
     for (const QString& f : formats) {
       const QString file = QDir(dir).filePath(stem + "_" + name + "." + f);

@@ -27,9 +27,10 @@ struct ChartRun {
 ///   inputs:       base (blue, solid) and template (orange, dashed) against step;
 ///   error:        the lateral error y − y_d against depth (the remaining depth would
 ///                 dominate ‖(x, y) − goal‖ and make every run the same straight line);
-///   conditioning: log₁₀ cond(J) against step, and below it a row of marks for each step
-///                 in which a limit acted (regulation, insertion clip, workspace, budgets,
-///                 stretch limit).
+///   conditioning: log₁₀ cond(J) against step;
+///   limits:       a strip beneath it, one row per run and limit that acted (regulation,
+///                 insertion clip, workspace, damping, budgets, stretch limit) with a mark
+///                 at each step in which it did, the row named for its run.
 /// Several runs overlay; the legend names them for people.
 class RunCharts {
  public:
@@ -44,8 +45,9 @@ class RunCharts {
   [[nodiscard]] Plot& inputs() { return *inputs_; }
   [[nodiscard]] Plot& error() { return *error_; }
   [[nodiscard]] Plot& conditioning() { return *conditioning_; }
+  [[nodiscard]] Plot& limits() { return *limits_; }
 
-  /// Writes <stem>_tip, <stem>_inputs, <stem>_error, <stem>_conditioning in each format
+  /// Writes <stem>_tip, <stem>_inputs, <stem>_error, <stem>_conditioning, <stem>_limits in each format
   /// ("png", "svg", "pdf") at `size` pixels.
   bool exportAll(const QString& dir, const QString& stem, const QStringList& formats,
                  QString* error, QSize size = kDefaultExportSize);
@@ -61,7 +63,7 @@ class RunCharts {
   [[nodiscard]] static QColor templateColor(int i);
 
  private:
-  std::unique_ptr<Plot> tip_, inputs_, error_, conditioning_;
+  std::unique_ptr<Plot> tip_, inputs_, error_, conditioning_, limits_;
 };
 
 /// Renders one study run's charts offscreen to PNG and SVG (needlelab study --plots).

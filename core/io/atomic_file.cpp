@@ -165,7 +165,10 @@ bool isOutputName(const std::string& name) {
 StagedDirectory::StagedDirectory(fs::path dir) : dir_(directoryName(dir)) {
   const std::string name = dir_.string();
   if (name.empty() || dir_ == "." || dir_ == ".." || dir_ == "/") {
-    throw std::runtime_error("'" + dir.string() + "': give a directory of its own for the outputs");
+    // (Appended, not "'" + …: GCC 12 at -O3 warns falsely of an overlapping copy there.)
+    std::string what = dir.empty() ? std::string("an empty name") : dir.string();
+    what.append(": give a directory of its own for the outputs");
+    throw std::runtime_error(what);
   }
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(dir_, ec);

@@ -994,6 +994,11 @@ TEST_F(MainWindowTest, ChartsNameRunsForPeopleZoomAndHideSeriesFromTheLegend) {
   // The lateral error is against depth, and cond(J) has a value per step.
   EXPECT_EQ(w_->charts().error().pointCount("error0"), 6);
   EXPECT_EQ(w_->charts().conditioning().pointCount("cond0"), 6);
+  // The limits that acted are in their own strip, named for their run: the cond(J) axis
+  // keeps to cond ≥ 1 (its marks were rows at log₁₀ cond −0.8 … −5.6, the axis to −7.5).
+  EXPECT_GT(w_->charts().conditioning().yRange().x(), -0.5);
+  ASSERT_GT(w_->charts().limits().pointCount("clipped0"), 0);  // the 1 mm insertion bound acts
+  EXPECT_EQ(w_->charts().limits().seriesLabel("clipped0"), w_->charts().tip().seriesLabel("tip0") + ": insertion clipped");
   EXPECT_EQ(MainWindow::runLabel(9, Task::kPointStabilization, controllerByName("mech-50")),
             "target 9 · point · mechanics −50 %");
   // A reset keeps the run; replayed, the two same names are numbered.
