@@ -138,7 +138,7 @@ void CalibrateDialog::finished(std::optional<CalibrationReport> report, const QS
   text_->setPlainText(QString::fromStdString(calibrationReportText(*report_)));
   status_->setText(QString::fromStdString(report_->stop_reason) +
                    QString(": residual RMS %1 → %2 mm").arg(report_->rms_before_mm, 0, 'f', 4).arg(report_->rms_after_mm, 0, 'f', 4));
-  apply_button_->setEnabled(!report_->cancelled);
+  apply_button_->setEnabled(!report_->cancelled && !report_->failed);
 }
 
 }  // namespace needlelab::ui

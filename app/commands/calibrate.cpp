@@ -47,8 +47,9 @@ int runCalibrateCommand(const CalibrateOptions& o, CommandContext& ctx) {
     return true;
   };
   const CalibrationReport report = calibrate(phantom, data, fit, options);
-  if (!std::isfinite(report.rms_after_mm)) {
-    // Nothing worth keeping: no phantom is written.
+  if (report.failed) {
+    // Not a fit (a cost that is not finite, no step from a start that is not a minimum, a
+    // residual that overflowed): nothing is written.
     err << "needlelab: calibration failed: " << report.stop_reason << "; " << o.out << " not written\n";
     return kExitNotConverged;
   }
@@ -108,8 +109,8 @@ void defineCalibrate(CLI::App& app, CommandContext& ctx) {
       ->type_name("DIR");
   sub->add_option("--loss", o->loss,
                   "squared (least squares), huber:S or cauchy:S: a robust loss on each "
-                  "measurement, S in mm (residuals beyond S count less, so that an outlier does "
-                  "not pull the fit)")
+                  "measurement, S in mm from 0.001 to 1000 (residuals beyond S count less, so "
+                  "that an outlier does not pull the fit)")
       ->type_name("LOSS")
       ->default_str("squared");
   sub->add_option("--max-iterations", o->max_iterations, "Levenberg–Marquardt iterations")

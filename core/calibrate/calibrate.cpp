@@ -8,6 +8,7 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -25,6 +26,16 @@ constexpr double kLogScaleBound = 4.6;    // scales within e^±4.6 ≈ 1/100 …
 constexpr double kAlphaBound = 10.0;
 constexpr double kIdentifiabilityRatio = 1e-6;  // singular value ratio of the scaled Jacobian
 constexpr double kParameterTolerance = 1e-10;   // Ceres stops when a step changes θ by less (relative)
+// A fit that made no step stands at a minimum only if a Gauss–Newton step from there would
+// remove at most this fraction of the (loss-weighted) squared residual; Ceres stops at a
+// relative cost change of 1e-10 (CalibrationOptions::tolerance), so a minimum it found is
+// far below this, and a start it could not leave while the linearised model promises more
+// is not a fit.
+constexpr double kNoStepDecreaseFraction = 1e-6;
+// Residuals of at most this RMS are fitted already: 0.1 µm, three orders below what images
+// of a needle resolve (about 0.1 mm). A start there needs no step, and a loss may round them
+// away (Cauchy at S = 1000 mm resolves residuals down to √ε·S ≈ 1e-5 mm).
+constexpr double kNegligibleResidualMm = 1e-4;
 
 using Kind = FitParameter::Kind;
 
@@ -195,6 +206,13 @@ CalibrationLoss parseCalibrationLoss(const std::string& text) {
   if (!scale || *scale <= 0.0) {
     throw std::invalid_argument("'" + text + "': the scale S must be a number of mm above 0");
   }
+  if (*scale < kMinLossScaleMm || *scale > kMaxLossScaleMm) {
+    throw std::invalid_argument(
+        "'" + text + "': the scale S must lie in [" + shortestDecimal(kMinLossScaleMm) + ", " +
+        shortestDecimal(kMaxLossScaleMm) +
+        "] mm (residuals are deflections of a few mm: below 1 µm every one is an outlier and the "
+        "fit cannot move, above 1 m the loss is least squares, use squared)");
+  }
   loss.kind = kind == "huber" ? CalibrationLoss::Kind::kHuber : CalibrationLoss::Kind::kCauchy;
   loss.scale_mm = *scale;
   return loss;
@@ -312,6 +330,52 @@ ceres::LossFunction* makeLoss(const CalibrationLoss& loss) {
   return nullptr;
 }
 
+/// The fraction of the loss-weighted squared residual that one Gauss–Newton step from θ would
+/// remove, over the parameters that their bound does not hold: 0 at a minimum. The weights
+/// are the loss's ρ'(‖r_i‖²) per measurement (1 for squared), the first-order IRLS weights:
+/// the cost's gradient is Jᵀ·diag(ρ')·r.
+double gaussNewtonDecreaseFraction(const Eigen::VectorXd& r, const Eigen::MatrixXd& J,
+                                   const MeasurementSet& data, const CalibrationLoss& loss,
+                                   const Eigen::VectorXd& theta, const Eigen::VectorXd& lo,
+                                   const Eigen::VectorXd& hi) {
+  const std::unique_ptr<ceres::LossFunction> rho(makeLoss(loss));
+  Eigen::VectorXd rw = r;
+  Eigen::MatrixXd Jw = J;
+  Eigen::Index row = 0;
+  for (const Measurement& p : data.points) {
+    const Eigen::Index count = p.has_slope ? 2 : 1;
+    double w = 1.0;
+    if (rho) {
+      double out[3];
+      rho->Evaluate(r.segment(row, count).squaredNorm(), out);
+      w = out[1];
+    }
+    const double sw = std::sqrt(std::max(0.0, w));
+    rw.segment(row, count) *= sw;
+    Jw.middleRows(row, count) *= sw;
+    row += count;
+  }
+  const double total = rw.squaredNorm();
+  if (!(total > 0.0)) return 0.0;
+  // Columns free to move downhill: not at a bound that the gradient pushes against.
+  const Eigen::VectorXd g = Jw.transpose() * rw;
+  std::vector<Eigen::Index> free;
+  for (Eigen::Index j = 0; j < J.cols(); ++j) {
+    const bool held =
+        (theta[j] <= lo[j] + 1e-9 && g[j] > 0.0) || (theta[j] >= hi[j] - 1e-9 && g[j] < 0.0);
+    const double norm = Jw.col(j).norm();
+    if (!held && norm > 0.0) free.push_back(j);
+  }
+  if (free.empty()) return 0.0;
+  Eigen::MatrixXd A(Jw.rows(), static_cast<Eigen::Index>(free.size()));
+  for (std::size_t k = 0; k < free.size(); ++k)
+    A.col(static_cast<Eigen::Index>(k)) = Jw.col(free[k]).normalized();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(kIdentifiabilityRatio);
+  const Eigen::VectorXd step = svd.solve(rw);
+  return (A * step).squaredNorm() / total;
+}
+
 /// The options' progress callback after every Ceres iteration (not the initial point), with
 /// the RMS of the plain residuals at the accepted θ (not of the loss, which a robust loss
 /// makes smaller). A cancel ends the solve keeping the best θ so far.
@@ -393,9 +457,61 @@ CalibrationReport calibrate(const Phantom& phantom, const MeasurementSet& data,
     rep.stop_reason = "the solver failed (Ceres: " + summary.message + ")";
   }
 
+  // A cost or gradient that is not a finite number is no fit (the loss or a simulation
+  // overflowed), whatever Ceres concluded from it.
+  auto fail = [&](const std::string& why) {
+    rep.failed = true;
+    rep.converged = false;
+    rep.stop_reason = why;
+  };
+  int steps_taken = 0;
+  for (const ceres::IterationSummary& it : summary.iterations) {
+    if (!std::isfinite(it.cost) || !std::isfinite(it.gradient_max_norm)) {
+      std::ostringstream why;
+      why << "the cost or its gradient is not a finite number at iteration " << it.iteration
+          << " (cost " << it.cost << ", gradient " << it.gradient_max_norm << ")";
+      fail(why.str());
+      break;
+    }
+    if (it.iteration > 0 && it.step_is_successful) ++steps_taken;
+  }
+  if (!rep.failed && (!std::isfinite(summary.initial_cost) || !std::isfinite(summary.final_cost))) {
+    std::ostringstream why;
+    why << "the cost is not a finite number (initial " << summary.initial_cost << ", final "
+        << summary.final_cost << ")";
+    fail(why.str());
+  }
+
   // Identifiability, from the scaled Jacobian at the solution.
   Eigen::MatrixXd J;
-  if (!sim.residuals(theta.data(), &J)) J = Eigen::MatrixXd::Zero(m, n);
+  const Eigen::VectorXd* r_final = sim.residuals(theta.data(), &J);
+  if (!r_final) J = Eigen::MatrixXd::Zero(m, n);
+
+  // A loss that rounds residuals away: a cost of 0 where the residuals are not (Cauchy's
+  // log(1 + r²/S²) with S far beyond them), Ceres' "converged" at |cost_change|/cost = 0/0.
+  const double rms_final =
+      r_final ? std::sqrt(r_final->squaredNorm() / static_cast<double>(r_final->size())) : 0.0;
+  if (!rep.failed && r_final && !(summary.final_cost > 0.0) && rms_final > kNegligibleResidualMm) {
+    std::ostringstream why;
+    why << "the loss rounds the cost to 0 although the residuals are not (RMS " << rms_final
+        << " mm): its scale is beyond what double precision resolves";
+    fail(why.str());
+  }
+  // No step from a start that is not a minimum: Ceres "converged" where it began (a cost
+  // that rounds to 0, a gradient below its tolerance) although the linearised residuals say
+  // the parameters can do better.
+  if (!rep.failed && !rep.cancelled && steps_taken == 0 && r_final &&
+      rms_final > kNegligibleResidualMm) {
+    const double fraction = gaussNewtonDecreaseFraction(*r_final, J, data, opt.loss, theta, lo, hi);
+    if (fraction > kNoStepDecreaseFraction) {
+      std::ostringstream why;
+      why << "no step was taken from the start, which is not a minimum (a Gauss-Newton step "
+             "would remove "
+          << std::setprecision(3) << 100.0 * fraction
+          << " % of the weighted squared residual; Ceres: " << summary.message << ")";
+      fail(why.str());
+    }
+  }
   Eigen::VectorXd col_norm = J.colwise().norm().transpose();
   Eigen::MatrixXd Js = J;
   for (int j = 0; j < n; ++j) Js.col(j) /= std::max(col_norm[j], 1e-300);
@@ -485,9 +601,8 @@ CalibrationReport calibrate(const Phantom& phantom, const MeasurementSet& data,
   // A fit whose residual is not a finite number has not converged, whatever the iteration
   // said (the simulated deflection overflowed, or a solve failed silently).
   if (!std::isfinite(rep.rms_after_mm) || !std::isfinite(rep.max_after_mm)) {
-    rep.converged = false;
-    rep.stop_reason = "the residual after the fit is not a finite number (RMS " +
-                      std::to_string(rep.rms_after_mm) + " mm)";
+    fail("the residual after the fit is not a finite number (RMS " +
+         std::to_string(rep.rms_after_mm) + " mm)");
   }
   return rep;
 }

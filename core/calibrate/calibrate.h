@@ -35,7 +35,17 @@ struct CalibrationLoss {
   bool operator==(const CalibrationLoss&) const = default;
 };
 
-/// Parses "squared", "huber:S" or "cauchy:S" (S > 0, mm); throws std::invalid_argument.
+/// The range of a robust loss's scale S (mm). Residuals are deflections in mm, measured to
+/// about 0.01–0.1 mm and at most tens of mm for a 170 mm needle. Below 1 µm every residual
+/// is an "outlier": the loss's gradient falls by S²/r² (1e-12 at S = 1e-6 mm, r = 1 mm)
+/// beneath Ceres' gradient tolerance, so the fit stops where it starts. Above 1 m the loss is
+/// least squares to 1e-6 for any residual a needle makes (use squared); and from about 1e8 mm
+/// Cauchy's log(1 + r²/S²) rounds to 0 in double precision, so the cost vanishes.
+inline constexpr double kMinLossScaleMm = 1e-3;
+inline constexpr double kMaxLossScaleMm = 1e3;
+
+/// Parses "squared", "huber:S" or "cauchy:S" (S in [kMinLossScaleMm, kMaxLossScaleMm], mm);
+/// throws std::invalid_argument.
 [[nodiscard]] CalibrationLoss parseCalibrationLoss(const std::string& text);
 /// The text parseCalibrationLoss reads ("huber:0.2").
 [[nodiscard]] std::string calibrationLossName(const CalibrationLoss& loss);
@@ -71,6 +81,10 @@ struct ResidualRow {
 struct CalibrationReport {
   bool converged = false;
   bool cancelled = false;
+  /// The fit did not work (its cost or gradient was not a finite number, it made no step
+  /// from a start that is not a minimum, or the residual after it is not finite): the
+  /// parameters are not a fit, and nothing should be written or applied. stop_reason says why.
+  bool failed = false;
   std::string stop_reason;
   std::string loss = "squared";   ///< calibrationLossName of the options' loss.
   int iterations = 0;

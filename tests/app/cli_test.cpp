@@ -232,6 +232,18 @@ TEST(Cli, CalibrateRejectsBadMeasurements) {
             std::string::npos)
       << bad_loss.err;
   EXPECT_FALSE(std::filesystem::exists("/tmp/never.json"));
+  // A scale whose loss rounds to 0 (the fit "converged" after 0 iterations at -nan and wrote
+  // the unfitted phantom) or underflows is refused before fitting.
+  for (const char* loss : {"cauchy:1e8", "cauchy:1e-6", "cauchy:1e-300", "huber:1e200"}) {
+    const CliRun r_loss =
+        cli({"calibrate", "--data", good, "--out", "/tmp/never.json", "--loss", loss});
+    EXPECT_EQ(r_loss.status, cli::kExitUsage) << loss;
+    EXPECT_NE(r_loss.err.find("--loss: '" + std::string(loss) +
+                              "': the scale S must lie in [0.001, 1000] mm"),
+              std::string::npos)
+        << r_loss.err;
+    EXPECT_FALSE(std::filesystem::exists("/tmp/never.json"));
+  }
   std::filesystem::remove(file);
 }
 

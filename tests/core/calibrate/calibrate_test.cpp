@@ -143,6 +143,69 @@ TEST(Calibrate, LossNamesRoundTripAndBadOnesAreRefused) {
   }
 }
 
+TEST(Calibrate, LossScalesHaveARange) {
+  // Residuals are deflections in mm: a scale below 1 µm or above 1 m is refused by name.
+  for (const char* bad : {"cauchy:1e8", "cauchy:1e10", "cauchy:1e200", "cauchy:1e-6",
+                          "cauchy:1e-300", "huber:1e4", "huber:0.0009"}) {
+    try {
+      (void)parseCalibrationLoss(bad);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("the scale S must lie in [0.001, 1000] mm"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_DOUBLE_EQ(parseCalibrationLoss("cauchy:0.001").scale_mm, 1e-3);
+  EXPECT_DOUBLE_EQ(parseCalibrationLoss("huber:1000").scale_mm, 1e3);
+}
+
+TEST(Calibrate, AFitWhoseCostIsNotFiniteOrThatCannotLeaveItsStartFails) {
+  // Bypassing the parser: Cauchy at 1e8 mm rounds log(1 + r²/S²) to 0, so Ceres "converged"
+  // with |cost_change|/cost = 0/0; at 1e-6 mm the gradient (×S²/r²) is below Ceres'
+  // tolerance and it "converged" where it started; at 1e-300 mm S² underflows and the cost
+  // is NaN. None is a fit.
+  const Phantom start = prostate();
+  const MeasurementSet data = synthetic(withTruth(-0.45, 1.6), kDepths, 0.0, 1);
+  const std::vector<FitParameter> fit = parseFitList("bevel,mu-scale", start.scene);
+  CalibrationOptions huge;
+  huge.loss = {CalibrationLoss::Kind::kCauchy, 1e8};
+  const CalibrationReport a = calibrate(start, data, fit, huge);
+  EXPECT_TRUE(a.failed);
+  EXPECT_FALSE(a.converged);
+  EXPECT_NE(a.stop_reason.find("the loss rounds the cost to 0 although the residuals are not"),
+            std::string::npos)
+      << a.stop_reason;
+  CalibrationOptions small;
+  small.loss = {CalibrationLoss::Kind::kCauchy, 1e-6};
+  const CalibrationReport s = calibrate(start, data, fit, small);
+  EXPECT_TRUE(s.failed);
+  EXPECT_FALSE(s.converged);
+  EXPECT_EQ(s.iterations, 0);
+  EXPECT_NE(s.stop_reason.find("no step was taken from the start, which is not a minimum"),
+            std::string::npos)
+      << s.stop_reason;
+  CalibrationOptions tiny;
+  tiny.loss = {CalibrationLoss::Kind::kCauchy, 1e-300};
+  const CalibrationReport b = calibrate(start, data, fit, tiny);
+  EXPECT_TRUE(b.failed);
+  EXPECT_FALSE(b.converged);
+  EXPECT_NE(b.stop_reason.find("not a finite number"), std::string::npos) << b.stop_reason;
+  // A start that is the minimum (data simulated by the phantom itself) may end without a
+  // step: that is a fit.
+  const CalibrationReport c = calibrate(start, synthetic(start, kDepths, 0.0, 1), fit);
+  EXPECT_FALSE(c.failed) << c.stop_reason;
+  EXPECT_TRUE(c.converged) << c.stop_reason;
+  // The ends of the range still fit the offset data.
+  for (const char* loss : {"cauchy:0.001", "cauchy:1000", "huber:0.001", "huber:1000"}) {
+    CalibrationOptions o;
+    o.loss = parseCalibrationLoss(loss);
+    const CalibrationReport r = calibrate(start, data, fit, o);
+    EXPECT_FALSE(r.failed) << loss << ": " << r.stop_reason;
+    EXPECT_LT(r.rms_after_mm, 0.1 * r.rms_before_mm) << loss << ": " << r.stop_reason;
+  }
+}
+
 TEST(Calibrate, ReportsAParameterTheDataCannotSee) {
   // Insertions that stop before the prostate say nothing about its modulus.
   const MeasurementSet data = synthetic(prostate(), {5, 8, 11, 14, 17}, 0.0, 1);
