@@ -9,7 +9,9 @@ namespace needlelab::cli {
 void addInsertOptions(CLI::App& sub, InsertOptions& o) {
   addPhantomOption(sub, o.phantom);
   sub.add_option("--depth", o.depth, "tip depth below the skin, mm")->type_name("MM")->required();
-  sub.add_option("--y-entry", o.y_entry, "lateral entry offset of base and template, mm")
+  sub.add_option("--y-entry", o.y_entry,
+                 "lateral entry offset of base and template, mm, within ±100 (the model's lateral "
+                 "range)")
       ->type_name("MM")
       ->default_str("0");
   sub.add_flag("--json", o.json,

@@ -13,10 +13,14 @@ void defineSolve(CLI::App& app, CommandContext& ctx) {
                "solve.");
   auto o = std::make_shared<InsertOptions>();
   addInsertOptions(*sub, *o);
-  sub->add_option("--base-y", o->base_y, "lateral base position at the depth, mm")
+  sub->add_option("--base-y", o->base_y,
+                  "lateral base position at the depth, mm, within ±100 and at most 0.2 × the "
+                  "needle length from --y-entry (small deflection)")
       ->type_name("MM")
       ->required();
-  sub->add_option("--template-y", o->template_y, "lateral template position at the depth, mm")
+  sub->add_option("--template-y", o->template_y,
+                  "lateral template position at the depth, mm, within ±100 and at most 0.2 × "
+                  "the needle length from --y-entry (small deflection)")
       ->type_name("MM")
       ->required();
   sub->callback([o, &ctx] { ctx.status = runInsertion(*o, true, ctx.out, ctx.err); });

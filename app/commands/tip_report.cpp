@@ -3,6 +3,7 @@
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <utility>
 
 #include "command.h"
 #include "io/atomic_file.h"
@@ -74,7 +75,25 @@ int runInsertion(const InsertOptions& o, bool lateral, std::ostream& out, std::o
   const double y_entry = decimalOption("--y-entry", o.y_entry);
   const double base_y = lateral ? decimalOption("--base-y", o.base_y) : 0.0;
   const double template_y = lateral ? decimalOption("--template-y", o.template_y) : 0.0;
+  auto checkPosition = [](const char* option, double y) {
+    if (const std::string why = lateralPositionProblem(y); !why.empty()) {
+      throw UsageError(std::string(option) + ": " + why);
+    }
+  };
+  checkPosition("--y-entry", y_entry);
+  if (lateral) {
+    checkPosition("--base-y", base_y);
+    checkPosition("--template-y", template_y);
+  }
   const Phantom phantom = loadPhantom(file);
+  if (lateral) {
+    for (const auto& [option, y] :
+         {std::pair{"--base-y", base_y}, std::pair{"--template-y", template_y}}) {
+      if (const std::string why = lateralOffsetProblem(phantom.scene, y - y_entry); !why.empty()) {
+        throw UsageError(std::string(option) + ": " + why);
+      }
+    }
+  }
   const std::vector<Layer>& layers = phantom.scene.tissue.layers;
   if (const std::string why = insertionDepthProblem(phantom.scene, depth); !why.empty()) {
     throw UsageError("--depth: " + why);

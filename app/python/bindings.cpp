@@ -114,7 +114,7 @@ class Model {
 
   SolveResult insert(double depth_mm, double y_entry_mm) const {
     checkDepth(depth_mm);
-    finiteArgument("y_entry_mm", y_entry_mm);
+    checkLateral("y_entry_mm", y_entry_mm, y_entry_mm);
     Workspace ws = model_.makeWorkspace();
     Insertion ins;
     {
@@ -126,9 +126,9 @@ class Model {
 
   SolveResult solve(double depth_mm, double base_y_mm, double template_y_mm, double y_entry_mm) const {
     checkDepth(depth_mm);
-    finiteArgument("base_y_mm", base_y_mm);
-    finiteArgument("template_y_mm", template_y_mm);
-    finiteArgument("y_entry_mm", y_entry_mm);
+    checkLateral("y_entry_mm", y_entry_mm, y_entry_mm);
+    checkLateral("base_y_mm", base_y_mm, y_entry_mm);
+    checkLateral("template_y_mm", template_y_mm, y_entry_mm);
     Workspace ws = model_.makeWorkspace();
     Insertion ins;
     {
@@ -143,6 +143,14 @@ class Model {
     finiteArgument("depth_mm", depth_mm);
     const std::string why = insertionDepthProblem(phantom_.scene, depth_mm);
     if (!why.empty()) throw py::value_error("depth_mm: " + why);
+  }
+
+  /// A lateral position within the model's range, and (base, template) within the
+  /// small-deflection offset from the entry (the CLI's check, named as Python names it).
+  void checkLateral(const char* name, double y_mm, double y_entry_mm) const {
+    std::string why = lateralPositionProblem(y_mm);
+    if (why.empty()) why = lateralOffsetProblem(phantom_.scene, y_mm - y_entry_mm);
+    if (!why.empty()) throw py::value_error(std::string(name) + ": " + why);
   }
 
   SolveResult result(const Insertion& ins, Workspace& ws) const {

@@ -8,6 +8,7 @@
 #include "control/sensor.h"
 #include "control/tip_filter.h"
 #include "io/numbers.h"
+#include "sim/scene.h"
 
 namespace needlelab {
 
@@ -48,7 +49,8 @@ const SettingField kFields[] = {
      "Largest |Δx_base| per step; the insertion is clipped, the lateral steps are not",
      &S::max_insertion_step_mm, 1e-3, 20.0},
     {"lateral_limit_mm", "Lateral workspace ±", "mm",
-     "Base and template stay within ±this of the axis", &S::lateral_limit_mm, 0.1, 500.0},
+     "Base and template stay within ±this of the axis (at most the model's lateral range)",
+     &S::lateral_limit_mm, 0.1, kRanges.lateral_mm.max},
     {"condition_bound", "Condition bound", "",
      "Damped least squares when cond(J) exceeds this", &S::condition_bound, 1.0, 1e16},
     {"goal_tolerance_mm", "Goal tolerance", "mm",

@@ -29,6 +29,13 @@ std::string validateTargets(const Scene& scene, const std::vector<Target>& targe
     if (!std::isfinite(t.depth_mm) || !std::isfinite(t.y_mm)) {
       return at + ": depth_mm and y_mm must be finite numbers";
     }
+    if (t.y_mm < kRanges.lateral_mm.min || t.y_mm > kRanges.lateral_mm.max) {
+      std::ostringstream m;
+      m << at << ".y_mm: target " << t.id << " at " << t.y_mm << " mm is outside ["
+        << kRanges.lateral_mm.min << ", " << kRanges.lateral_mm.max << "]"
+        << kRanges.lateral_mm.unit << " (" << kRanges.lateral_mm.why << ")";
+      return m.str();
+    }
     if (t.depth_mm <= 0.0 || t.depth_mm >= tissue_end || scene.tissue.layerAt(t.depth_mm) < 0) {
       return at + ".depth_mm: target " + std::to_string(t.id) + " at " +
              std::to_string(t.depth_mm) + " mm lies outside the tissue (tissue spans 0 to " +

@@ -1,5 +1,7 @@
 #include "sim/insertion.h"
 
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace needlelab {
@@ -40,6 +42,28 @@ InsertionTrace traceStraightInsertion(const NeedleModel& model, const std::vecto
 std::string insertionDepthProblem(const Scene& scene, double depth_mm) {
   if (depth_mm > 0.0 && depth_mm <= scene.needle.length_mm) return {};
   return std::to_string(depth_mm) + " mm must lie in (0, needle length]";
+}
+
+std::string lateralPositionProblem(double y_mm) {
+  const ScalarRange& r = kRanges.lateral_mm;
+  if (!std::isfinite(y_mm)) return "must be a finite number";
+  if (y_mm >= r.min && y_mm <= r.max) return {};
+  std::ostringstream m;
+  m.precision(12);
+  m << y_mm << " mm is outside [" << r.min << ", " << r.max << "]" << r.unit << " (" << r.why
+    << ")";
+  return m.str();
+}
+
+std::string lateralOffsetProblem(const Scene& scene, double offset_mm) {
+  const double limit = kSmallDeflectionMaxSlope * scene.needle.length_mm;
+  if (std::abs(offset_mm) <= limit) return {};
+  std::ostringstream m;
+  m.precision(12);
+  m << std::abs(offset_mm) << " mm from the entry offset is more than " << limit << " mm ("
+    << kSmallDeflectionMaxSlope << " × the needle length " << scene.needle.length_mm
+    << " mm: the small-deflection beam describes slopes up to " << kSmallDeflectionMaxSlope << ")";
+  return m.str();
 }
 
 Insertion insertStraight(const NeedleModel& model, double depth_mm, double y_entry_mm,

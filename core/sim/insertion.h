@@ -11,6 +11,16 @@ namespace needlelab {
 /// in (0, needle length]. The CLI and the Python module prefix their argument's name.
 [[nodiscard]] std::string insertionDepthProblem(const Scene& scene, double depth_mm);
 
+/// Why `y_mm` cannot be a lateral position of the entry, base or template (empty if it can):
+/// it must be finite and lie in kRanges.lateral_mm. The CLI and the Python module prefix
+/// their argument's name.
+[[nodiscard]] std::string lateralPositionProblem(double y_mm);
+
+/// Why base or template cannot stand `offset_mm` from the entry offset (empty if they can):
+/// at most kSmallDeflectionMaxSlope × the needle length, beyond which the small-deflection
+/// beam cannot represent the bend.
+[[nodiscard]] std::string lateralOffsetProblem(const Scene& scene, double offset_mm);
+
 /// Straight insertion (MODEL.md §8, step 1): base and template held at y_entry while the
 /// base advances until the tip is at `depth_mm`. Starts from the initial state (tip at skin).
 struct Insertion {

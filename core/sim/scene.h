@@ -89,6 +89,13 @@ struct SceneRanges {
   ScalarRange template_x_mm{-500.0, 0.0, " mm", "the template stands before the skin"};
   ScalarRange hole_pitch_mm{1.0, 20.0, " mm", "templates have holes 1 to 20 mm apart (5 mm is usual)"};
   ScalarRange reference_row_y_mm{-100.0, 100.0, " mm", "on the template's face"};
+  /// Lateral positions: the entry offset, base and template (the command line, the Python
+  /// module, the controller's workspace) and the targets' y.
+  ScalarRange lateral_mm{
+      -100.0, 100.0, " mm",
+      "within 100 mm of the insertion axis: a biopsy template's grid is about 60 mm across; "
+      "the small-deflection model adds millimetre deflections to these positions, which far "
+      "off the axis rounding swallows"};
   ScalarRange contact_interval_mm{
       0.05, 10.0, " mm",
       "a contact point at least every 0.05 mm: finer spacing only multiplies the work"};
@@ -109,6 +116,14 @@ struct SceneRanges {
   ScalarRange max_halvings{0.0, 60.0, "", "bounded work per solve"};
 };
 inline constexpr SceneRanges kRanges{};
+/// The largest slope |dv/dx| the small-deflection Euler–Bernoulli beam of MODEL.md §2
+/// describes. It takes the curvature as v'' (not v''/(1 + v'²)^{3/2}) and arclength as x
+/// (x_i = x_base + s_i): at a slope of 0.2 the curvature it neglects is 6 % and the
+/// foreshortening √(1 + v'²) − 1 is 2 %, beyond that its answers are no longer the needle's.
+/// A result steeper than this is reported (modelValidityWarnings); base and template move
+/// at most this × the needle length from the entry offset (the offset spread over the
+/// needle is a slope).
+inline constexpr double kSmallDeflectionMaxSlope = 0.2;
 /// At most this many tissue layers (bounded work per solve).
 inline constexpr std::size_t kMaxLayers = 1000;
 

@@ -68,6 +68,54 @@ TEST(Cli, SolveMovesBaseAndTemplate) {
   EXPECT_GT(j["tip"]["y_mm"].get<double>(), straight["tip"]["y_mm"].get<double>() + 0.5);
 }
 
+TEST(Cli, LateralInputsHaveTheModelsRange) {
+  // Far off the axis rounding ate the deflection: --y-entry 1e12 "converged" with slope
+  // -0.552 (-0.040 at 0) and --base-y 1e6 gave slope 927.
+  CliRun r = cli({"insert", "--depth", "30", "--y-entry", "1e12"});
+  EXPECT_EQ(r.status, cli::kExitUsage);
+  EXPECT_NE(r.err.find("--y-entry: 1e+12 mm is outside [-100, 100] mm"), std::string::npos)
+      << r.err;
+  r = cli({"solve", "--depth", "50", "--base-y", "1e6", "--template-y", "0"});
+  EXPECT_EQ(r.status, cli::kExitUsage);
+  EXPECT_NE(r.err.find("--base-y: 1000000 mm is outside [-100, 100] mm"), std::string::npos)
+      << r.err;
+  r = cli({"solve", "--depth", "50", "--base-y", "0", "--template-y", "-100.5"});
+  EXPECT_NE(r.err.find("--template-y: -100.5 mm is outside [-100, 100] mm"), std::string::npos)
+      << r.err;
+  // In range, but further from the entry than a small-deflection beam of 170 mm bends.
+  r = cli({"solve", "--depth", "50", "--y-entry", "20", "--base-y", "-15", "--template-y", "20"});
+  EXPECT_EQ(r.status, cli::kExitUsage);
+  EXPECT_NE(r.err.find("--base-y: 35 mm from the entry offset is more than 34 mm (0.2 × the needle "
+                       "length 170 mm"),
+            std::string::npos)
+      << r.err;
+  // At the ends of the range a pure shift translates the result to within the solver's
+  // tolerance (its rounding floor grows with ‖d‖∞: 2e-6 mm at 100 mm, 2e-4 mm at 1e6 mm, and
+  // at 1e10 mm the slope's sign flips).
+  const auto at0 = nlohmann::json::parse(cli({"insert", "--depth", "30", "--json"}).out);
+  for (const char* y : {"100", "-100"}) {
+    const CliRun shifted = cli({"insert", "--depth", "30", "--y-entry", y, "--json"});
+    ASSERT_EQ(shifted.status, 0) << shifted.err;
+    const auto j = nlohmann::json::parse(shifted.out);
+    EXPECT_NEAR(j["tip"]["y_mm"].get<double>() - at0["tip"]["y_mm"].get<double>(), std::stod(y),
+                1e-5);
+    EXPECT_NEAR(j["tip"]["slope"].get<double>(), at0["tip"]["slope"].get<double>(), 1e-6);
+    EXPECT_NEAR(j["min_stretch"].get<double>(), at0["min_stretch"].get<double>(), 1e-6);
+  }
+  // Targets and the controller's workspace share the range.
+  std::ifstream in(NEEDLELAB_DEFAULT_PHANTOM);
+  auto p = nlohmann::json::parse(in);
+  p["targets"][0]["y_mm"] = 500.0;
+  const auto file = std::filesystem::temp_directory_path() / "needlelab_cli_far_target.json";
+  std::ofstream(file) << p.dump();
+  r = cli({"insert", "--depth", "30", "--phantom", file.string()});
+  EXPECT_EQ(r.status, cli::kExitUsage);
+  EXPECT_NE(r.err.find("targets[0].y_mm: target 1 at 500 mm is outside [-100, 100] mm"),
+            std::string::npos)
+      << r.err;
+  std::filesystem::remove(file);
+}
+
 TEST(Cli, WritesTheShapeCsv) {
   const auto file = std::filesystem::temp_directory_path() / "needlelab_cli_shape.csv";
   const CliRun r = exe("insert --depth 30 --shape-csv " + file.string());

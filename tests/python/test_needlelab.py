@@ -77,6 +77,17 @@ def test_insert_equals_the_cli(model, depth, y_entry):
     assert_like_cli_json(r, j)
 
 
+def test_lateral_inputs_have_the_models_range(model):
+    # As the CLI: within 100 mm of the axis, base and template within 0.2 × 170 mm of the entry.
+    with pytest.raises(ValueError, match=r"y_entry_mm: 1e\+12 mm is outside \[-100, 100\] mm"):
+        model.insert(30.0, y_entry_mm=1e12)
+    with pytest.raises(ValueError, match=r"base_y_mm: 1000000 mm is outside"):
+        model.solve(50.0, base_y_mm=1e6, template_y_mm=0.0)
+    with pytest.raises(ValueError, match=r"template_y_mm: 40 mm from the entry offset is more than 34 mm"):
+        model.solve(50.0, base_y_mm=0.0, template_y_mm=40.0)
+    assert model.insert(30.0, y_entry_mm=100.0).converged
+
+
 def test_solve_equals_the_cli_and_its_shape_csv(model, tmp_path):
     shape_csv = tmp_path / "shape.csv"
     j = json.loads(cli("solve", "--phantom", PHANTOM, "--depth", 69, "--base-y", 2, "--template-y", -1,

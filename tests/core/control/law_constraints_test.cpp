@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include "control/law.h"
+#include "sim/scene.h"
 #include "support/compare.h"
 #include "support/law_fixtures.h"
 
@@ -225,6 +226,15 @@ TEST(Settings, SubsetsAndConstraintOptionsAreChecked) {
   s.template_budget_mm = -1.0;
   EXPECT_NE(validateControllerSettings(s).find("controller.template_budget_mm: -1 is outside"),
             std::string::npos);
+  // The lateral workspace is within the model's lateral range (it was up to 500 mm).
+  s = ControllerSettings{};
+  s.lateral_limit_mm = 500.0;
+  EXPECT_NE(validateControllerSettings(s).find(
+                "controller.lateral_limit_mm: 500 is outside [0.1, 100] mm"),
+            std::string::npos)
+      << validateControllerSettings(s);
+  s.lateral_limit_mm = kRanges.lateral_mm.max;
+  EXPECT_EQ(validateControllerSettings(s), "");
   s = ControllerSettings{};
   EXPECT_TRUE(setControllerField(s, "output_weights", "1,2,0.5", why));
   EXPECT_TRUE(compareMatrices(s.output_weights, Eigen::Vector3d(1, 2, 0.5), 0.0));
