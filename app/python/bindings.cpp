@@ -285,7 +285,8 @@ class PyControlRun {
   [[nodiscard]] py::dict effort() {
     return locked([this] {
       const Effort e = run_->effort();
-      return py::dict("p_base"_a = e.p_base, "p_template"_a = e.p_template);
+      return py::dict("p_base"_a = e.p_base, "p_template"_a = e.p_template,
+                      "template_held"_a = e.template_held);
     });
   }
 
@@ -463,7 +464,9 @@ PYBIND11_MODULE(_needlelab, m) {
       .def_property_readonly("message", &PyControlRun::message)
       .def_property_readonly("history", &PyControlRun::history, "the step records so far")
       .def_property_readonly("plan", &PyControlRun::plan)
-      .def_property_readonly("effort", &PyControlRun::effort, "P of base and template, % (MODEL.md §8)")
+      .def_property_readonly("effort", &PyControlRun::effort,
+                             "P of base and template, % (MODEL.md §8); template_held false: the "
+                             "template never held the needle and p_template is 0")
       .def_property_readonly("estimated_tip", &PyControlRun::estimatedTip)
       .def_property_readonly("tip", &PyControlRun::plantTip, "the plant's true tip")
       .def_property_readonly("inputs", &PyControlRun::plantInputs)

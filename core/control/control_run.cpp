@@ -28,10 +28,14 @@ TipFilter makeFilter(const ControllerSettings& s) {
 
 }  // namespace
 
-Effort effort(const Inputs& initial, const std::vector<StepRecord>& history, double x_goal_mm) {
+Effort effort(const Inputs& initial, const std::vector<StepRecord>& history, double x_goal_mm,
+              const NeedleModel* plant) {
   Effort e;
+  e.template_held = !plant || plant->templateActive(initial);
   for (const StepRecord& r : history) {
     e.p_base = std::max(e.p_base, std::abs(r.inputs[1] - initial[1]));
+    if (plant && !plant->templateActive(r.inputs)) continue;
+    e.template_held = true;
     e.p_template = std::max(e.p_template, std::abs(r.inputs[2] - initial[2]));
   }
   e.p_base *= 100.0 / x_goal_mm;
@@ -102,7 +106,7 @@ TipState ControlRun::desired(int n) const {
 }
 
 Effort ControlRun::effort() const {
-  return needlelab::effort(initial_inputs_, history_, plan_.goal[0]);
+  return needlelab::effort(initial_inputs_, history_, plan_.goal[0], &plant_.model());
 }
 
 double ControlRun::goalError(const TipState& y) const {

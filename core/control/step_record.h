@@ -40,12 +40,18 @@ struct StepRecord {
   bool operator==(const StepRecord&) const = default;
 };
 
-/// Effort metric of MODEL.md §8: P = max_n |y⁽ⁿ⁾ − y⁽⁰⁾| / x_goal × 100.
+/// Effort metric of MODEL.md §8: P = max_n |y⁽ⁿ⁾ − y⁽⁰⁾| / x_goal × 100, in %.
 struct Effort {
   double p_base = 0.0;
   double p_template = 0.0;
+  /// The template held the needle at some step. An input that does nothing has no effort:
+  /// where it did not (disabled, or off the needle), p_template is 0 and tables say "n/a".
+  bool template_held = true;
 };
+/// The effort of a history. With the plant's model, the template's excursion counts only at
+/// the steps where it held the needle (NeedleModel::templateActive): moving a template that
+/// is off the needle changes nothing.
 [[nodiscard]] Effort effort(const Inputs& initial, const std::vector<StepRecord>& history,
-                            double x_goal_mm);
+                            double x_goal_mm, const NeedleModel* plant = nullptr);
 
 }  // namespace needlelab

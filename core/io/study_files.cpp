@@ -74,6 +74,7 @@ std::string studySummaryMarkdown(const std::vector<RunResult>& results) {
   for (std::size_t i = 0; i < tasks.size() * controllers.size(); ++i) s << "---|";
   s << '\n';
   std::vector<std::string> failures;
+  int template_idle = 0;
   for (int id : target_order) {
     const Target& t = *targets[id];
     s << "| " << id << " | " << num(t.depth_mm, 2) << " | " << num(t.y_mm, 2) << " | "
@@ -86,8 +87,10 @@ std::string studySummaryMarkdown(const std::vector<RunResult>& results) {
           continue;
         }
         const RunResult& r = *it->second;
-        s << ' ' << num(r.effort.p_base, 2) << " / " << num(r.effort.p_template, 2)
+        s << ' ' << num(r.effort.p_base, 2) << " / "
+          << (r.effort.template_held ? num(r.effort.p_template, 2) : "n/a")
           << (r.success() ? "" : " ✗") << " |";
+        if (!r.effort.template_held) ++template_idle;
         if (!r.success()) {
           failures.push_back("target " + std::to_string(id) + ", " + taskName(task) + ", " + c +
                              ": " + stopReasonName(r.stop) + " after " +
@@ -97,6 +100,11 @@ std::string studySummaryMarkdown(const std::vector<RunResult>& results) {
       }
     }
     s << '\n';
+  }
+  if (template_idle > 0) {
+    s << "\nT n/a: in " << template_idle
+      << " run(s) the template never held the needle (disabled in the phantom), so moving it "
+         "did nothing; it has no effort (p_template 0 in summary.csv).\n";
   }
   // Success counts per task and controller.
   s << "\nReached targets:\n\n";

@@ -62,6 +62,19 @@ std::string validateScene(const Scene& s) {
       !inRange(s.needle_template.reference_row_y_mm, "template.reference_row_y_mm", kRanges.reference_row_y_mm)) {
     return err.str();
   }
+  // An insertion starts with the base at -L and only advances it: a template further back
+  // than the base plus its clearance never holds the needle (MODEL.md §3, "inactive when x_T
+  // is outside the needle"), yet the controllers would move it and report its effort.
+  if (const double first = -n.length_mm + s.needle_template.min_arclength_from_base_mm;
+      s.needle_template.enabled && s.needle_template.x_mm < first) {
+    err << "template.x_mm: " << s.needle_template.x_mm << " mm lies behind the needle's base ("
+        << -n.length_mm << " mm at the start of an insertion, needle.length_mm " << n.length_mm
+        << " mm, plus template.min_arclength_from_base_mm "
+        << s.needle_template.min_arclength_from_base_mm
+        << " mm): the template would never hold the needle; place it in [" << first
+        << ", 0] mm or set template.enabled to false";
+    return err.str();
+  }
   const BevelParams& b = s.bevel;
   if (!inRange(b.offset_mm, "bevel.offset_mm",
                {-n.outer_diameter_mm, n.outer_diameter_mm, " mm",

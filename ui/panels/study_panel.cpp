@@ -181,10 +181,12 @@ void StudyPanel::fill() {
       table_->setItem(row, 1, new QTableWidgetItem(QString::number(r.plan.target.depth_mm, 'f', 2)));
       table_->setItem(row, 2, new QTableWidgetItem(QString::number(r.plan.target.y_mm, 'f', 2)));
       const int col = 3 + static_cast<int>(controllers.indexOf(QString::fromStdString(r.controller)));
-      auto* item = new QTableWidgetItem(QString("%1 / %2%3")
-                                            .arg(r.effort.p_base, 0, 'f', 2)
-                                            .arg(r.effort.p_template, 0, 'f', 2)
-                                            .arg(r.success() ? "" : QString(" ✗ ") + stopReasonName(r.stop)));
+      auto* item = new QTableWidgetItem(
+          QString("%1 / %2%3")
+              .arg(r.effort.p_base, 0, 'f', 2)
+              .arg(r.effort.template_held ? QString::number(r.effort.p_template, 'f', 2)
+                                          : QString("n/a"))
+              .arg(r.success() ? "" : QString(" ✗ ") + stopReasonName(r.stop)));
       if (!r.success()) item->setForeground(Qt::red);
       table_->setItem(row, col, item);
     }
@@ -193,7 +195,7 @@ void StudyPanel::fill() {
     table_->horizontalHeaderItem(c)->setToolTip(
         "Effort P: the largest lateral excursion of the base / of the template from its start "
         "during the run, in % of the target depth (the paper's Table II); ✗ and the reason when "
-        "the run failed");
+        "the run failed; n/a: the template never held the needle (disabled), so it has no effort");
   }
   table_->resizeColumnsToContents();
 }

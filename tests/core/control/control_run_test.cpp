@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "../sim/test_scenes.h"
 #include "control/registry.h"
 #include "support/compare.h"
@@ -53,6 +56,37 @@ TEST(Effort, MatchesAHandMadeTrajectory) {
   const Effort e = effort(Inputs(-170, 1.0, 1.0), h, 50.0);
   EXPECT_DOUBLE_EQ(e.p_base, 2.0 / 50.0 * 100.0);
   EXPECT_DOUBLE_EQ(e.p_template, 1.5 / 50.0 * 100.0);
+}
+
+TEST(Effort, AnInputThatDoesNothingHasNone) {
+  // The template disabled: the data-driven controller still moves it (its probe sees no
+  // effect), but a template off the needle has no effort (it reported tens of %).
+  Scene scene = prostateScene();
+  scene.needle_template.enabled = false;
+  const NeedleModel model(scene);
+  TargetPlan plan = planTarget(model, target(3, 35.0, -1.2));
+  ControlRun run(model, plan, Task::kPointStabilization, controllerByName("data"));
+  run.runToEnd();
+  ASSERT_FALSE(run.history().empty());
+  double moved = 0.0;
+  for (const StepRecord& r : run.history())
+    moved = std::max(moved, std::abs(r.inputs[2] - run.initialInputs()[2]));
+  EXPECT_GT(moved, 1.0);  // it did move it
+  const Effort e = run.effort();
+  EXPECT_FALSE(e.template_held);
+  EXPECT_EQ(e.p_template, 0.0) << "the template moved " << moved << " mm off the needle";
+  // Without the model (a bare history) every step counts, as before.
+  const Effort bare = effort(run.initialInputs(), run.history(), plan.goal[0]);
+  EXPECT_TRUE(bare.template_held);
+  EXPECT_DOUBLE_EQ(bare.p_template, moved / plan.goal[0] * 100.0);
+  // With the template on the needle nothing changes.
+  const NeedleModel held(prostateScene());
+  ControlRun on(held, planTarget(held, target(3, 35.0, -1.2)), Task::kPointStabilization,
+                controllerByName("data"));
+  on.runToEnd();
+  EXPECT_TRUE(on.effort().template_held);
+  EXPECT_EQ(on.effort().p_template,
+            effort(on.initialInputs(), on.history(), on.plan().goal[0]).p_template);
 }
 
 TEST(ControlRun, ReportsSaturation) {

@@ -81,6 +81,10 @@ TEST(HostileDocuments, StrictJsonNamesFileAndPlace) {
       {"bevel_offset_10.json", "bevel.offset_mm: 10 is outside [-1.27, 1.27] mm"},
       {"needle_length_1e308.json", "needle.length_mm: 1e+308 is outside [10, 1000] mm"},
       {"target_id_too_big.json", "targets[0].id: integer out of range (4294967297)"},
+      // In range, but the template stands behind the needle's base: it never holds the needle.
+      {"template_behind_base.json",
+       "template.x_mm: -500 mm lies behind the needle's base (-170 mm at the start of an "
+       "insertion"},
       {"target_y_1e12.json", "targets[0].y_mm: target 1 at 1e+12 mm is outside [-100, 100] mm"},
   };
   for (const Case& c : cases) {
