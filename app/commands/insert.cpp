@@ -16,7 +16,8 @@ void addInsertOptions(CLI::App& sub, InsertOptions& o) {
       ->default_str("0");
   sub.add_flag("--json", o.json,
                "print one JSON object: tip.x_mm, tip.y_mm, tip.slope, min_stretch, converged, "
-               "inputs, reactions, solver counts");
+               "inputs, reactions, solver counts, warnings (where the result leaves the "
+               "small-deflection model)");
   sub.add_option("--shape-csv", o.shape_csv,
                  "write the needle shape at the nodes: x_mm,y_mm,slope,rest_y_mm,force_n_per_mm,"
                  "stretch (rest_y_mm empty where no tissue has been cut)")

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <utility>
+#include <vector>
 
 #include "command.h"
 #include "io/atomic_file.h"
@@ -23,6 +24,9 @@ int report(const Phantom& phantom, const std::string& phantom_file, const Needle
   const TipState tip = model.tip(state);
   const StretchSummary st = model.stretchSummary(state);
   const Reactions re = model.reactions(state, ws);
+  // Once per result: does it stay where the small-deflection model holds?
+  const std::vector<std::string> warnings =
+      rep.converged ? modelValidityWarnings(model, state) : std::vector<std::string>{};
   if (as_json) {
     nlohmann::json j;
     j["phantom"] = phantom_file;
@@ -43,6 +47,7 @@ int report(const Phantom& phantom, const std::string& phantom_file, const Needle
     j["solves"] = rep.solves;
     j["newton_iterations"] = rep.newton_iterations;
     j["halvings"] = rep.halvings;
+    j["warnings"] = warnings;
     out << j.dump(2) << '\n';
   } else {
     out << std::fixed << std::setprecision(4);
@@ -60,6 +65,7 @@ int report(const Phantom& phantom, const std::string& phantom_file, const Needle
         << rep.solves << " solves, " << rep.newton_iterations << " Newton iterations, "
         << rep.halvings << " halvings, " << state.rest_path.size() << " contact points\n";
   }
+  for (const std::string& w : warnings) err << "needlelab: warning: " << w << '\n';
   if (!rep.converged) {
     err << "needlelab: the solver did not converge: " << rep.message << '\n';
     return kExitNotConverged;

@@ -102,6 +102,7 @@ struct SolveResult {
   double min_stretch = 1.0, min_stretch_x_mm = 0.0;
   bool over_compressed = false;
   int contact_points = 0, solves = 0, newton_iterations = 0, halvings = 0;
+  std::vector<std::string> warnings;  ///< Where the result leaves the model's validity.
 };
 
 /// A phantom and its needle-in-tissue model.
@@ -176,6 +177,7 @@ class Model {
     r.solves = ins.report.solves;
     r.newton_iterations = ins.report.newton_iterations;
     r.halvings = ins.report.halvings;
+    if (r.converged) r.warnings = modelValidityWarnings(model_, ins.state);
     return r;
   }
 
@@ -434,6 +436,9 @@ PYBIND11_MODULE(_needlelab, m) {
       .def_readonly("solves", &SolveResult::solves)
       .def_readonly("newton_iterations", &SolveResult::newton_iterations)
       .def_readonly("halvings", &SolveResult::halvings)
+      .def_readonly("warnings", &SolveResult::warnings,
+                    "list of str: where the result leaves the small-deflection model (the CLI's "
+                    "--json warnings)")
       .def("__repr__", [](const SolveResult& r) {
         std::ostringstream s;
         s << "<needlelab.SolveResult " << (r.converged ? "converged" : "NOT converged") << ", tip y "

@@ -10,6 +10,7 @@
 #include "control/registry.h"
 #include "io/atomic_file.h"
 #include "io/settings_json.h"
+#include "sim/scene.h"
 #include "version.h"
 
 namespace needlelab {
@@ -142,6 +143,21 @@ std::string studySummaryMarkdown(const std::vector<RunResult>& results) {
   if (!failures.empty()) {
     s << "\nFailures:\n\n";
     for (const std::string& f : failures) s << "- " << f << '\n';
+  }
+  // Runs whose needle got steeper than the small-deflection model describes.
+  std::vector<std::string> steep;
+  for (const RunResult& r : results) {
+    if (!(r.max_abs_slope <= kSmallDeflectionMaxSlope)) {
+      steep.push_back("target " + std::to_string(r.plan.target.id) + ", " + taskName(r.task) +
+                      ", " + r.controller + ": slope up to " + num(r.max_abs_slope, 3));
+    }
+  }
+  if (!steep.empty()) {
+    s << "\nOutside the model's validity (MODEL.md §2, small deflection: |slope| <= "
+      << num(kSmallDeflectionMaxSlope, 2)
+      << ", where the curvature it neglects stays within 6 %); these runs bent the needle "
+         "further, so their numbers are only qualitative:\n\n";
+    for (const std::string& f : steep) s << "- " << f << '\n';
   }
   return s.str();
 }

@@ -66,6 +66,36 @@ std::string lateralOffsetProblem(const Scene& scene, double offset_mm) {
   return m.str();
 }
 
+SteepestSlope steepestSlope(const SimState& state, double element_length_mm) {
+  SteepestSlope out;
+  for (Eigen::Index i = 1; i < state.dofs.size(); i += 2) {
+    const double k = std::abs(state.dofs[i]);
+    if (k > out.abs_slope || !std::isfinite(k)) {
+      out.abs_slope = k;
+      out.x_mm = state.inputs[0] + static_cast<double>(i / 2) * element_length_mm;
+      if (!std::isfinite(k)) break;
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> modelValidityWarnings(const NeedleModel& model, const SimState& state,
+                                               double max_slope) {
+  std::vector<std::string> out;
+  const SteepestSlope s = steepestSlope(state, model.elementLengthMm());
+  if (!(s.abs_slope <= max_slope)) {
+    std::ostringstream m;
+    m.precision(3);
+    m << "the needle's slope reaches " << s.abs_slope << " at x " << s.x_mm << " mm, beyond "
+      << max_slope
+      << ", the slope up to which the small-deflection model holds (MODEL.md §2: it takes the "
+         "curvature as v'' and arclength as x, 6 % and 2 % off at 0.2): the result is only "
+         "qualitative";
+    out.push_back(m.str());
+  }
+  return out;
+}
+
 Insertion insertStraight(const NeedleModel& model, double depth_mm, double y_entry_mm,
                          Workspace& ws) {
   InsertionTrace t = traceStraightInsertion(model, {depth_mm}, y_entry_mm, ws);

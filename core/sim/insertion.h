@@ -21,6 +21,20 @@ namespace needlelab {
 /// beam cannot represent the bend.
 [[nodiscard]] std::string lateralOffsetProblem(const Scene& scene, double offset_mm);
 
+/// The steepest slope |dv/dx| along the needle's shaft (at the nodes) and where it is.
+struct SteepestSlope {
+  double abs_slope = 0.0;
+  double x_mm = 0.0;
+};
+[[nodiscard]] SteepestSlope steepestSlope(const SimState& state, double element_length_mm);
+
+/// Warnings when a result leaves the model's validity (MODEL.md §2: a small-deflection
+/// Euler–Bernoulli beam): one if the needle's steepest slope exceeds `max_slope` (default
+/// kSmallDeflectionMaxSlope, 0.2, where the neglected curvature term reaches 6 %). Empty
+/// within it. For a result, once: it is not a check of the solver's iterations.
+[[nodiscard]] std::vector<std::string> modelValidityWarnings(
+    const NeedleModel& model, const SimState& state, double max_slope = kSmallDeflectionMaxSlope);
+
 /// Straight insertion (MODEL.md §8, step 1): base and template held at y_entry while the
 /// base advances until the tip is at `depth_mm`. Starts from the initial state (tip at skin).
 struct Insertion {

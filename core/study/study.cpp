@@ -1,9 +1,11 @@
 #include "study/study.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "control/registry.h"
+#include "sim/insertion.h"
 #include "study/parallel.h"
 
 namespace needlelab {
@@ -35,6 +37,11 @@ RunResult runResultOf(const ControlRun& run, std::string controller) {
   r.message = run.message();
   r.final_err_mm = r.history.empty() ? 0.0 : r.history.back().err_mm;
   for (const StepRecord& s : r.history) r.min_stretch = std::min(r.min_stretch, s.min_stretch);
+  // Validity once per run, from what the steps recorded and the final shape.
+  r.max_abs_slope =
+      steepestSlope(run.plantState(), run.plant().model().elementLengthMm()).abs_slope;
+  for (const StepRecord& s : r.history)
+    r.max_abs_slope = std::max(r.max_abs_slope, std::abs(s.y_after[2]));
   r.effort = run.effort();
   return r;
 }

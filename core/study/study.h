@@ -39,6 +39,9 @@ struct RunResult {
   int steps = 0;
   double final_err_mm = 0.0;
   double min_stretch = 1.0;  ///< Smallest stretch seen over the run.
+  /// Steepest needle slope |dv/dx| of the run (every step's tip, the final shaft): beyond
+  /// kSmallDeflectionMaxSlope the run left the small-deflection model (the summary says so).
+  double max_abs_slope = 0.0;
   Effort effort;
   Inputs initial_inputs = Inputs::Zero();
   std::vector<StepRecord> history;

@@ -116,6 +116,35 @@ TEST(Cli, LateralInputsHaveTheModelsRange) {
   std::filesystem::remove(file);
 }
 
+TEST(Cli, AResultBeyondTheSmallDeflectionModelIsWarnedAbout) {
+  // In range, but a prostate of 10 MPa bends the needle to slopes near 0.7: the
+  // small-deflection beam (MODEL.md §2) no longer describes it, and the result said nothing.
+  std::ifstream in(NEEDLELAB_DEFAULT_PHANTOM);
+  auto p = nlohmann::json::parse(in);
+  p["layers"][4]["mu_pa"] = 1e7;
+  const auto file = std::filesystem::temp_directory_path() / "needlelab_cli_stiff.json";
+  std::ofstream(file) << p.dump();
+  const CliRun r = cli({"insert", "--depth", "60", "--phantom", file.string(), "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["warnings"].size(), 1u) << r.out;
+  EXPECT_NE(j["warnings"][0].get<std::string>().find(
+                "beyond 0.2, the slope up to which the small-deflection model holds"),
+            std::string::npos)
+      << j["warnings"][0];
+  EXPECT_NE(r.err.find("needlelab: warning: the needle's slope reaches"), std::string::npos)
+      << r.err;
+  const CliRun text = cli(
+      {"solve", "--depth", "60", "--phantom", file.string(), "--base-y", "0", "--template-y", "0"});
+  EXPECT_NE(text.err.find("needlelab: warning: the needle's slope reaches"), std::string::npos)
+      << text.err;
+  std::filesystem::remove(file);
+  // The paper's phantom stays well inside: no warning.
+  const CliRun ok = cli({"insert", "--depth", "60", "--json"});
+  EXPECT_TRUE(nlohmann::json::parse(ok.out)["warnings"].empty()) << ok.out;
+  EXPECT_EQ(ok.err, "");
+}
+
 TEST(Cli, WritesTheShapeCsv) {
   const auto file = std::filesystem::temp_directory_path() / "needlelab_cli_shape.csv";
   const CliRun r = exe("insert --depth 30 --shape-csv " + file.string());

@@ -91,6 +91,38 @@ TEST(Study, ExactJacobianControllersGiveTheCentralDifferenceEfforts) {
   EXPECT_EQ(figures, 96);
 }
 
+TEST(Study, TheSummaryNotesRunsOutsideTheModelAndInputsWithoutEffect) {
+  // The default study stays within the small-deflection model, and its template holds the
+  // needle: the summary has neither note.
+  const Phantom p = prostate();
+  StudySpec spec;
+  spec.target_ids = {9};
+  spec.controllers = {"data"};
+  std::vector<RunResult> runs = runStudy(p, spec);
+  ASSERT_EQ(runs.size(), 2u);
+  for (const RunResult& r : runs) {
+    EXPECT_GT(r.max_abs_slope, 0.0);
+    EXPECT_LE(r.max_abs_slope, kSmallDeflectionMaxSlope);
+    EXPECT_TRUE(r.effort.template_held);
+  }
+  std::string md = studySummaryMarkdown(runs);
+  EXPECT_EQ(md.find("Outside the model's validity"), std::string::npos) << md;
+  EXPECT_EQ(md.find("n/a"), std::string::npos) << md;
+  // A run that got steeper than 0.2 is listed; a template that never held the needle has no
+  // effort, shown as n/a.
+  runs[0].max_abs_slope = 0.71;
+  runs[1].effort.template_held = false;
+  runs[1].effort.p_template = 0.0;
+  md = studySummaryMarkdown(runs);
+  EXPECT_NE(md.find("Outside the model's validity (MODEL.md §2, small deflection: |slope| <= 0.20"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("- target 9, path, data: slope up to 0.710"), std::string::npos) << md;
+  EXPECT_NE(md.find(" / n/a |"), std::string::npos) << md;
+  EXPECT_NE(md.find("T n/a: in 1 run(s) the template never held the needle"), std::string::npos)
+      << md;
+}
+
 TEST(Study, RejectsUnknownTargetsAndControllers) {
   const Phantom p = prostate();
   StudySpec spec;
