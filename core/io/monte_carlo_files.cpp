@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "io/atomic_file.h"
 #include "io/json_fields.h"
@@ -106,7 +107,8 @@ std::string samplesCsv(const MonteCarloResult& result) {
 }
 
 void parseSamplesCsv(const std::string& text, const std::string& source,
-                     std::vector<std::string>& param_names, std::vector<SampleRow>& rows) {
+                     std::vector<std::string>& param_names, std::vector<SampleRow>& rows,
+                     const SampleRowDomain* domain) {
   std::istringstream in(text);
   std::string line;
   int line_no = 0;
@@ -121,6 +123,8 @@ void parseSamplesCsv(const std::string& text, const std::string& source,
     if (header[i] != kFixedColumns[i]) fail("column " + std::to_string(i + 1) + " is '" + header[i] + "', expected '" + kFixedColumns[i] + "'");
   }
   param_names.assign(header.begin() + kFixed, header.end());
+  const std::size_t first_row = rows.size();
+  std::vector<int> lines;  // of each row read here, with a domain
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty()) continue;
@@ -138,27 +142,91 @@ void parseSamplesCsv(const std::string& text, const std::string& source,
       if (!v) fail("column '" + header[i] + "': '" + c[i] + "' is not an integer");
       return *v;
     };
+    auto flag = [&](std::size_t i) {
+      const int v = integer(i);
+      if (v != 0 && v != 1) fail("column '" + header[i] + "': " + c[i] + " is not 0 or 1");
+      return v == 1;
+    };
+    auto atLeastZero = [&](std::size_t i) {
+      const double v = number(i);
+      if (v < 0.0) fail("column '" + header[i] + "': " + c[i] + " is negative");
+      return v;
+    };
     SampleRow r;
     r.sample = integer(0);
+    if (r.sample < 0) fail("column 'sample': " + c[0] + " is negative");
     r.target = integer(1);
     const std::optional<Task> task = taskFromName(c[2]);
     if (!task) fail("column 'task': '" + c[2] + "' is not path or point");
     r.task = *task;
     r.controller = c[3];
-    r.success = integer(4) != 0;
+    r.success = flag(4);
     r.steps = integer(5);
-    r.final_err_mm = number(6);
+    if (r.steps < 0) fail("column 'steps': " + c[5] + " is negative");
+    r.final_err_mm = atLeastZero(6);
     r.lateral_err_mm = number(7);
-    r.pass_distance_mm = number(8);
-    r.hit = integer(9) != 0;
-    r.p_base = number(10);
-    r.p_template = number(11);
+    r.pass_distance_mm = atLeastZero(8);
+    r.hit = flag(9);
+    r.p_base = atLeastZero(10);
+    r.p_template = atLeastZero(11);
     r.min_stretch = number(12);
+    if (r.min_stretch < 0.0 || r.min_stretch > 1.0) {
+      fail("column 'min_stretch': " + c[12] + " is outside [0, 1]");
+    }
     const std::optional<StopReason> stop = stopReasonFromName(c[13]);
     if (!stop) fail("column 'stop_reason': unknown stop reason '" + c[13] + "'");
     r.stop = *stop;
+    if (r.success != (r.stop == StopReason::kGoalReached)) {
+      fail("column 'success': " + c[4] + " contradicts stop_reason '" + c[13] + "'");
+    }
     for (std::size_t i = kFixed; i < c.size(); ++i) r.params.push_back(number(i));
+    if (domain) {
+      const auto has = [](const auto& list, const auto& item) {
+        return std::find(list.begin(), list.end(), item) != list.end();
+      };
+      if (r.sample >= domain->samples) {
+        fail("column 'sample': " + c[0] + " is not below the campaign's " +
+             std::to_string(domain->samples) + " samples");
+      }
+      if (r.sample % domain->shard_count != domain->shard_index) {
+        fail("column 'sample': sample " + c[0] + " does not belong to shard " +
+             std::to_string(domain->shard_index) + "/" + std::to_string(domain->shard_count));
+      }
+      if (!has(domain->targets, r.target))
+        fail("column 'target': " + c[1] + " is not a target of the campaign");
+      if (!has(domain->tasks, r.task))
+        fail("column 'task': '" + c[2] + "' is not a task of the campaign");
+      if (!has(domain->controllers, r.controller)) {
+        fail("column 'controller': '" + c[3] + "' is not a controller of the campaign");
+      }
+      if (r.hit != (r.pass_distance_mm <= domain->lesion_radius_mm)) {
+        fail("column 'hit': " + c[9] + " contradicts pass_distance_mm " + c[8] +
+             " and the lesion radius " + num(domain->lesion_radius_mm) + " mm");
+      }
+      lines.push_back(line_no);
+    }
     rows.push_back(std::move(r));
+  }
+  // No run twice: sorted by run, neighbours differ (the lines name both).
+  if (domain && rows.size() > first_row + 1) {
+    std::vector<std::size_t> order(rows.size() - first_row);
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    const auto key = [&](std::size_t i) {
+      const SampleRow& r = rows[first_row + i];
+      return std::tie(r.target, r.task, r.controller, r.sample);
+    };
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+    for (std::size_t k = 1; k < order.size(); ++k) {
+      if (key(order[k - 1]) == key(order[k])) {
+        const SampleRow& r = rows[first_row + order[k]];
+        const auto [a, b] = std::minmax(lines[order[k - 1]], lines[order[k]]);
+        line_no = b;
+        fail("the run of sample " + std::to_string(r.sample) + ", target " +
+             std::to_string(r.target) + ", " + taskName(r.task) + ", " + r.controller +
+             " is also on line " + std::to_string(a));
+      }
+    }
   }
 }
 
@@ -318,27 +386,34 @@ int mergeShards(const std::vector<std::filesystem::path>& shards, const std::fil
     throw CampaignError(e.what());
   }
 
-  // Rows of every shard, each checked to belong to it, in the campaign's order.
+  // Rows of every shard, each checked as any input (and to belong to it), in the campaign's
+  // order.
+  const std::vector<Target> targets = studyTargets(phantom, spec.study);
+  SampleRowDomain domain;
+  domain.samples = spec.samples;
+  for (const Target& t : targets) domain.targets.push_back(t.id);
+  domain.tasks = spec.study.tasks;
+  domain.controllers = spec.study.controllers;
+  domain.lesion_radius_mm = spec.lesion_radius_mm;
+  domain.shard_count = count;
   MonteCarloResult result;
   for (const auto& [index, dir] : by_index) {
     std::vector<std::string> names;
     std::vector<SampleRow> rows;
-    parseSamplesCsv(readFile(dir / "samples.csv", kMaxSamplesCsvBytes), (dir / "samples.csv").string(), names, rows);
+    domain.shard_index = index;
+    try {
+      parseSamplesCsv(readFile(dir / "samples.csv", kMaxSamplesCsvBytes),
+                      (dir / "samples.csv").string(), names, rows, &domain);
+    } catch (const CampaignError& e) {
+      throw CampaignError(std::string("merge: ") + e.what());
+    }
     if (index == 0) {
       result.param_names = names;
     } else if (names != result.param_names) {
       throw CampaignError("merge: " + (dir / "samples.csv").string() + ": its parameter columns differ");
     }
-    for (const SampleRow& r : rows) {
-      if (r.sample % count != index) {
-        throw CampaignError("merge: " + (dir / "samples.csv").string() + ": sample " +
-                            std::to_string(r.sample) + " does not belong to shard " +
-                            std::to_string(index) + "/" + std::to_string(count));
-      }
-    }
     result.rows.insert(result.rows.end(), rows.begin(), rows.end());
   }
-  const std::vector<Target> targets = studyTargets(phantom, spec.study);
   auto position = [](const auto& list, const auto& item) {
     return static_cast<int>(std::find(list.begin(), list.end(), item) - list.begin());
   };

@@ -18,9 +18,25 @@ class CampaignError : public std::runtime_error {
 /// samples.csv: one row per sample run, numbers in their shortest exact decimal form (so
 /// that reading them back gives the same doubles and a merge gives the same summary).
 [[nodiscard]] std::string samplesCsv(const MonteCarloResult& result);
-/// Reads samples.csv back (param names and rows); throws CampaignError with file:line.
+/// What the rows of one campaign's shard may hold (its manifest's samples, targets, tasks,
+/// controllers, lesion radius and shard), for parseSamplesCsv.
+struct SampleRowDomain {
+  int samples = 0;
+  std::vector<int> targets;
+  std::vector<Task> tasks;
+  std::vector<std::string> controllers;
+  double lesion_radius_mm = 0.0;
+  int shard_index = 0, shard_count = 1;
+};
+
+/// Reads samples.csv back (param names and rows); throws CampaignError "file:line: column
+/// 'name': why". Every row is checked as any input is: flags 0 or 1, counts, distances,
+/// efforts and errors not negative, λ in [0, 1], success agreeing with the stop reason; with
+/// a domain also the sample (of this shard), target, task and controller, the hit against
+/// the lesion radius, and no run twice.
 void parseSamplesCsv(const std::string& text, const std::string& source,
-                     std::vector<std::string>& param_names, std::vector<SampleRow>& rows);
+                     std::vector<std::string>& param_names, std::vector<SampleRow>& rows,
+                     const SampleRowDomain* domain = nullptr);
 
 /// summary.csv and summary.md of a campaign.
 [[nodiscard]] std::string sampleSummaryCsv(const std::vector<SampleSummary>& summary);

@@ -8,11 +8,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "io/atomic_file.h"
 #include "io/json_fields.h"
 #include "io/measurements_csv.h"
+#include "io/monte_carlo_files.h"
 #include "io/numbers.h"
 #include "io/phantom_file.h"
 #include "io/session_file.h"
@@ -253,6 +256,79 @@ TEST_F(HostileFiles, AFailedSaveKeepsTheOldFileItsModeAndTheCause) {
   struct stat st {};
   ASSERT_EQ(::stat(file.c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0640u);  // the replaced file's mode is kept
+}
+
+// A shard's samples.csv is input like any other: a flag of 7, a negative distance, a target
+// or controller the campaign does not have, a run given twice are refused with the file, the
+// line and the column (the merge counted success=7 as 1 and took pass_distance_mm -3).
+TEST_F(HostileFiles, ShardRowsAreValidatedNamingFileLineAndColumn) {
+  MonteCarloSpec spec;
+  spec.study.target_ids = {9};
+  spec.study.tasks = {Task::kPointStabilization};
+  spec.study.controllers = {"none"};
+  spec.samples = 2;
+  spec.runs = MonteCarloSpec::KeepRuns::kNone;
+  const Phantom phantom = loadPhantom(NEEDLELAB_PHANTOM_DIR "/prostate.json");
+  const fs::path shard = dir_ / "shard";
+  writeMonteCarlo(runMonteCarlo(phantom, spec), spec, phantom, "prostate.json", shard);
+  const std::string good = readFile(shard / "samples.csv");
+  ASSERT_EQ(mergeShards({shard}, dir_ / "merged"), 2);  // as written, it merges
+  fs::remove_all(dir_ / "merged");
+  // Row 2 of the file (line 3), one field at a time.
+  const auto lines = [&] {
+    std::vector<std::string> out;
+    std::istringstream in(good);
+    for (std::string l; std::getline(in, l);) out.push_back(l);
+    return out;
+  }();
+  ASSERT_EQ(lines.size(), 3u);
+  const auto withField = [&](std::size_t column, const std::string& value) {
+    std::vector<std::string> cells;
+    std::istringstream in(lines[2]);
+    for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+    cells.at(column) = value;
+    std::string row;
+    for (std::size_t i = 0; i < cells.size(); ++i) row += (i ? "," : "") + cells[i];
+    return lines[0] + "\n" + lines[1] + "\n" + row + "\n";
+  };
+  const auto mergeError = [&](const std::string& text) {
+    writeFileAtomically(shard / "samples.csv", text);
+    try {
+      (void)mergeShards({shard}, dir_ / "merged");
+    } catch (const CampaignError& e) {
+      return std::string(e.what());
+    }
+    return std::string("merged");
+  };
+  const std::string at = (shard / "samples.csv").string() + ":3: ";
+  struct Case {
+    std::size_t column;
+    const char* value;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {4, "7", "column 'success': 7 is not 0 or 1"},
+      {13, "step-limit", "column 'success': 1 contradicts stop_reason 'step-limit'"},
+      {8, "-3", "column 'pass_distance_mm': -3 is negative"},
+      {6, "-0.5", "column 'final_err_mm': -0.5 is negative"},
+      {9, "2", "column 'hit': 2 is not 0 or 1"},
+      {10, "-1", "column 'p_base': -1 is negative"},
+      {12, "1.5", "column 'min_stretch': 1.5 is outside [0, 1]"},
+      {5, "-4", "column 'steps': -4 is negative"},
+      {0, "7", "column 'sample': 7 is not below the campaign's 2 samples"},
+      {0, "0", "the run of sample 0, target 9, point, none is also on line 2"},
+      {1, "4", "column 'target': 4 is not a target of the campaign"},
+      {3, "data", "column 'controller': 'data' is not a controller of the campaign"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = mergeError(withField(c.column, c.value));
+    EXPECT_NE(e.find(at + c.expect), std::string::npos) << c.expect << "\n" << e;
+    EXPECT_FALSE(fs::exists(dir_ / "merged")) << c.expect;
+  }
+  // A hit that its pass distance contradicts (the lesion radius is 5 mm).
+  const std::string far = withField(8, "6");
+  const std::string e = mergeError(far);
+  EXPECT_NE(e.find(at + "column 'hit'"), std::string::npos) << e;
 }
 
 }  // namespace
