@@ -9,12 +9,15 @@ namespace needlelab::cli {
 void addInsertOptions(CLI::App& sub, InsertOptions& o) {
   addPhantomOption(sub, o.phantom);
   sub.add_option("--depth", o.depth, "tip depth below the skin, mm")->type_name("MM")->required();
-  sub.add_option("--y-entry", o.y_entry, "lateral entry offset of base and template, mm")
+  sub.add_option("--y-entry", o.y_entry,
+                 "lateral entry offset of base and template, mm, within ±100 (the model's lateral "
+                 "range)")
       ->type_name("MM")
       ->default_str("0");
   sub.add_flag("--json", o.json,
                "print one JSON object: tip.x_mm, tip.y_mm, tip.slope, min_stretch, converged, "
-               "inputs, reactions, solver counts");
+               "inputs, reactions, solver counts, warnings (where the result leaves the "
+               "small-deflection model)");
   sub.add_option("--shape-csv", o.shape_csv,
                  "write the needle shape at the nodes: x_mm,y_mm,slope,rest_y_mm,force_n_per_mm,"
                  "stretch (rest_y_mm empty where no tissue has been cut)")

@@ -3,6 +3,8 @@
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <utility>
+#include <vector>
 
 #include "command.h"
 #include "io/atomic_file.h"
@@ -22,6 +24,9 @@ int report(const Phantom& phantom, const std::string& phantom_file, const Needle
   const TipState tip = model.tip(state);
   const StretchSummary st = model.stretchSummary(state);
   const Reactions re = model.reactions(state, ws);
+  // Once per result: does it stay where the small-deflection model holds?
+  const std::vector<std::string> warnings =
+      rep.converged ? modelValidityWarnings(model, state) : std::vector<std::string>{};
   if (as_json) {
     nlohmann::json j;
     j["phantom"] = phantom_file;
@@ -42,6 +47,7 @@ int report(const Phantom& phantom, const std::string& phantom_file, const Needle
     j["solves"] = rep.solves;
     j["newton_iterations"] = rep.newton_iterations;
     j["halvings"] = rep.halvings;
+    j["warnings"] = warnings;
     out << j.dump(2) << '\n';
   } else {
     out << std::fixed << std::setprecision(4);
@@ -59,6 +65,7 @@ int report(const Phantom& phantom, const std::string& phantom_file, const Needle
         << rep.solves << " solves, " << rep.newton_iterations << " Newton iterations, "
         << rep.halvings << " halvings, " << state.rest_path.size() << " contact points\n";
   }
+  for (const std::string& w : warnings) err << "needlelab: warning: " << w << '\n';
   if (!rep.converged) {
     err << "needlelab: the solver did not converge: " << rep.message << '\n';
     return kExitNotConverged;
@@ -82,7 +89,25 @@ int runInsertion(const InsertOptions& o, bool lateral, std::ostream& out, std::o
       throw UsageError(e.what());
     }
   }
+  auto checkPosition = [](const char* option, double y) {
+    if (const std::string why = lateralPositionProblem(y); !why.empty()) {
+      throw UsageError(std::string(option) + ": " + why);
+    }
+  };
+  checkPosition("--y-entry", y_entry);
+  if (lateral) {
+    checkPosition("--base-y", base_y);
+    checkPosition("--template-y", template_y);
+  }
   const Phantom phantom = loadPhantom(file);
+  if (lateral) {
+    for (const auto& [option, y] :
+         {std::pair{"--base-y", base_y}, std::pair{"--template-y", template_y}}) {
+      if (const std::string why = lateralOffsetProblem(phantom.scene, y - y_entry); !why.empty()) {
+        throw UsageError(std::string(option) + ": " + why);
+      }
+    }
+  }
   const std::vector<Layer>& layers = phantom.scene.tissue.layers;
   if (const std::string why = insertionDepthProblem(phantom.scene, depth); !why.empty()) {
     throw UsageError("--depth: " + why);

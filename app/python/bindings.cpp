@@ -102,6 +102,7 @@ struct SolveResult {
   double min_stretch = 1.0, min_stretch_x_mm = 0.0;
   bool over_compressed = false;
   int contact_points = 0, solves = 0, newton_iterations = 0, halvings = 0;
+  std::vector<std::string> warnings;  ///< Where the result leaves the model's validity.
 };
 
 /// A phantom and its needle-in-tissue model.
@@ -114,7 +115,7 @@ class Model {
 
   SolveResult insert(double depth_mm, double y_entry_mm) const {
     checkDepth(depth_mm);
-    finiteArgument("y_entry_mm", y_entry_mm);
+    checkLateral("y_entry_mm", y_entry_mm, y_entry_mm);
     Workspace ws = model_.makeWorkspace();
     Insertion ins;
     {
@@ -126,9 +127,9 @@ class Model {
 
   SolveResult solve(double depth_mm, double base_y_mm, double template_y_mm, double y_entry_mm) const {
     checkDepth(depth_mm);
-    finiteArgument("base_y_mm", base_y_mm);
-    finiteArgument("template_y_mm", template_y_mm);
-    finiteArgument("y_entry_mm", y_entry_mm);
+    checkLateral("y_entry_mm", y_entry_mm, y_entry_mm);
+    checkLateral("base_y_mm", base_y_mm, y_entry_mm);
+    checkLateral("template_y_mm", template_y_mm, y_entry_mm);
     Workspace ws = model_.makeWorkspace();
     Insertion ins;
     {
@@ -143,6 +144,14 @@ class Model {
     finiteArgument("depth_mm", depth_mm);
     const std::string why = insertionDepthProblem(phantom_.scene, depth_mm);
     if (!why.empty()) throw py::value_error("depth_mm: " + why);
+  }
+
+  /// A lateral position within the model's range, and (base, template) within the
+  /// small-deflection offset from the entry (the CLI's check, named as Python names it).
+  void checkLateral(const char* name, double y_mm, double y_entry_mm) const {
+    std::string why = lateralPositionProblem(y_mm);
+    if (why.empty()) why = lateralOffsetProblem(phantom_.scene, y_mm - y_entry_mm);
+    if (!why.empty()) throw py::value_error(std::string(name) + ": " + why);
   }
 
   SolveResult result(const Insertion& ins, Workspace& ws) const {
@@ -168,6 +177,7 @@ class Model {
     r.solves = ins.report.solves;
     r.newton_iterations = ins.report.newton_iterations;
     r.halvings = ins.report.halvings;
+    if (r.converged) r.warnings = modelValidityWarnings(model_, ins.state);
     return r;
   }
 
@@ -277,7 +287,8 @@ class PyControlRun {
   [[nodiscard]] py::dict effort() {
     return locked([this] {
       const Effort e = run_->effort();
-      return py::dict("p_base"_a = e.p_base, "p_template"_a = e.p_template);
+      return py::dict("p_base"_a = e.p_base, "p_template"_a = e.p_template,
+                      "template_held"_a = e.template_held);
     });
   }
 
@@ -425,6 +436,9 @@ PYBIND11_MODULE(_needlelab, m) {
       .def_readonly("solves", &SolveResult::solves)
       .def_readonly("newton_iterations", &SolveResult::newton_iterations)
       .def_readonly("halvings", &SolveResult::halvings)
+      .def_readonly("warnings", &SolveResult::warnings,
+                    "list of str: where the result leaves the small-deflection model (the CLI's "
+                    "--json warnings)")
       .def("__repr__", [](const SolveResult& r) {
         std::ostringstream s;
         s << "<needlelab.SolveResult " << (r.converged ? "converged" : "NOT converged") << ", tip y "
@@ -455,7 +469,9 @@ PYBIND11_MODULE(_needlelab, m) {
       .def_property_readonly("message", &PyControlRun::message)
       .def_property_readonly("history", &PyControlRun::history, "the step records so far")
       .def_property_readonly("plan", &PyControlRun::plan)
-      .def_property_readonly("effort", &PyControlRun::effort, "P of base and template, % (MODEL.md §8)")
+      .def_property_readonly("effort", &PyControlRun::effort,
+                             "P of base and template, % (MODEL.md §8); template_held false: the "
+                             "template never held the needle and p_template is 0")
       .def_property_readonly("estimated_tip", &PyControlRun::estimatedTip)
       .def_property_readonly("tip", &PyControlRun::plantTip, "the plant's true tip")
       .def_property_readonly("inputs", &PyControlRun::plantInputs)

@@ -10,6 +10,7 @@
 #include "control/registry.h"
 #include "io/atomic_file.h"
 #include "io/settings_json.h"
+#include "sim/scene.h"
 #include "version.h"
 
 namespace needlelab {
@@ -74,6 +75,7 @@ std::string studySummaryMarkdown(const std::vector<RunResult>& results) {
   for (std::size_t i = 0; i < tasks.size() * controllers.size(); ++i) s << "---|";
   s << '\n';
   std::vector<std::string> failures;
+  int template_idle = 0;
   for (int id : target_order) {
     const Target& t = *targets[id];
     s << "| " << id << " | " << num(t.depth_mm, 2) << " | " << num(t.y_mm, 2) << " | "
@@ -86,8 +88,10 @@ std::string studySummaryMarkdown(const std::vector<RunResult>& results) {
           continue;
         }
         const RunResult& r = *it->second;
-        s << ' ' << num(r.effort.p_base, 2) << " / " << num(r.effort.p_template, 2)
+        s << ' ' << num(r.effort.p_base, 2) << " / "
+          << (r.effort.template_held ? num(r.effort.p_template, 2) : "n/a")
           << (r.success() ? "" : " ✗") << " |";
+        if (!r.effort.template_held) ++template_idle;
         if (!r.success()) {
           failures.push_back("target " + std::to_string(id) + ", " + taskName(task) + ", " + c +
                              ": " + stopReasonName(r.stop) + " after " +
@@ -97,6 +101,11 @@ std::string studySummaryMarkdown(const std::vector<RunResult>& results) {
       }
     }
     s << '\n';
+  }
+  if (template_idle > 0) {
+    s << "\nT n/a: in " << template_idle
+      << " run(s) the template never held the needle (disabled in the phantom), so moving it "
+         "did nothing; it has no effort (p_template 0 in summary.csv).\n";
   }
   // Success counts per task and controller.
   s << "\nReached targets:\n\n";
@@ -134,6 +143,21 @@ std::string studySummaryMarkdown(const std::vector<RunResult>& results) {
   if (!failures.empty()) {
     s << "\nFailures:\n\n";
     for (const std::string& f : failures) s << "- " << f << '\n';
+  }
+  // Runs whose needle got steeper than the small-deflection model describes.
+  std::vector<std::string> steep;
+  for (const RunResult& r : results) {
+    if (!(r.max_abs_slope <= kSmallDeflectionMaxSlope)) {
+      steep.push_back("target " + std::to_string(r.plan.target.id) + ", " + taskName(r.task) +
+                      ", " + r.controller + ": slope up to " + num(r.max_abs_slope, 3));
+    }
+  }
+  if (!steep.empty()) {
+    s << "\nOutside the model's validity (MODEL.md §2, small deflection: |slope| <= "
+      << num(kSmallDeflectionMaxSlope, 2)
+      << ", where the curvature it neglects stays within 6 %); these runs bent the needle "
+         "further, so their numbers are only qualitative:\n\n";
+    for (const std::string& f : steep) s << "- " << f << '\n';
   }
   return s.str();
 }
