@@ -40,6 +40,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       app.add_option("--session", session, "session file to open in the window")->type_name("FILE");
   phantom_opt->excludes(session_opt);
   for (std::size_t i = 0; i < kCommandCount; ++i) kCommands[i].define(app, ctx);
+  checkPathOptions(app);
   app.require_subcommand(0, 1);
   app.callback([&] {
     if (!app.get_subcommands().empty()) return;

@@ -55,6 +55,10 @@ extern const std::size_t kCommandCount;
 [[nodiscard]] std::pair<std::string, std::string> settingOption(const std::string& option,
                                                                 const std::string& text);
 
+/// Gives every option of `app` and its subcommands whose value is a path (type name FILE…
+/// or DIR…) a check that refuses an empty value: "--phantom: an empty path (…)".
+void checkPathOptions(CLI::App& app);
+
 /// Adds the --phantom option every simulation command has.
 CLI::Option* addPhantomOption(CLI::App& app, std::string& file);
 

@@ -102,6 +102,23 @@ std::pair<std::string, std::string> settingOption(const std::string& option, con
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
+void checkPathOptions(CLI::App& app) {
+  // An empty path would read as "not given" and silently become the default (the bundled
+  // phantom for --phantom): refused, naming the option.
+  const CLI::Validator non_empty(
+      [](const std::string& value) {
+        return value.empty()
+                   ? std::string("an empty path (give a file name, or leave the option out)")
+                   : std::string();
+      },
+      "", "non-empty path");
+  for (CLI::Option* opt : app.get_options()) {
+    const std::string& type = opt->get_type_name();
+    if (type.starts_with("FILE") || type.starts_with("DIR")) opt->check(non_empty);
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) checkPathOptions(*sub);
+}
+
 CLI::Option* addPhantomOption(CLI::App& app, std::string& file) {
   return app.add_option("--phantom", file, "phantom JSON file (phantoms/README.md)")
       ->type_name("FILE")

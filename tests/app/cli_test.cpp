@@ -1,8 +1,9 @@
 #include "cli.h"
 
-#include "io/session_file.h"
-
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -12,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <tuple>
+
+#include "io/session_file.h"
 
 namespace needlelab {
 namespace {
@@ -37,6 +40,42 @@ CliRun exe(const std::string& args) {
   const int raw = pipe ? pclose(pipe) : -1;
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out, ""};
 }
+
+/// The real executable with `env` (NAME=VALUE …) before it: status, stdout and stderr.
+CliRun exeWithErr(const std::string& args, const std::string& env = "") {
+  const auto err_file = std::filesystem::temp_directory_path() /
+                        ("needlelab_cli_stderr_" + std::to_string(::getpid()) + ".txt");
+  const std::string cmd = env + (env.empty() ? "" : " ") + std::string(NEEDLELAB_EXE) + " " + args +
+                          " 2>" + err_file.string();
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe && fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int raw = pipe ? pclose(pipe) : -1;
+  std::ifstream in(err_file);
+  std::ostringstream err;
+  err << in.rdbuf();
+  std::filesystem::remove(err_file);
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out, err.str()};
+}
+
+/// A scratch directory of the test's own, removed when it ends.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() { std::filesystem::remove_all(path_); }
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+  [[nodiscard]] std::string operator/(const std::string& name) const {
+    return (path_ / name).string();
+  }
+
+ private:
+  std::filesystem::path path_;
+};
 
 TEST(Cli, InsertPrintsJsonWithTheTipState) {
   const CliRun r = exe("insert --depth 40.22 --json");
@@ -438,6 +477,44 @@ TEST(Cli, AScreenshotOfStepsThatCannotBeMadeFailsWithItsReason) {
   EXPECT_EQ(r.status, cli::kExitNotConverged);
   EXPECT_FALSE(std::filesystem::exists(png));
   std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, AnEmptyPathIsAnErrorNamingTheOption) {
+  // '' used to read as "not given": the bundled phantom was used without a word.
+  ScratchDir dir("needlelab_cli_empty");
+  const std::string data =
+      std::string(NEEDLELAB_PHANTOM_DIR) + "/measurements/paper_deflection.csv";
+  const std::string session = dir / "s.nlsession";
+  ASSERT_EQ(cli({"session", "--out", session}).status, 0);
+  struct Case {
+    std::vector<std::string> args;
+    std::string option;
+  };
+  const std::vector<Case> cases = {
+      {{"insert", "--depth", "30", "--phantom", ""}, "--phantom"},
+      {{"solve", "--depth", "30", "--phantom", ""}, "--phantom"},
+      {{"study", "--out", dir / "study", "--phantom", ""}, "--phantom"},
+      {{"report", "--out", dir / "r.pdf", "--phantom", ""}, "--phantom"},
+      {{"report", "--out", dir / "r.pdf", "--session", ""}, "--session"},
+      {{"session", "--out", dir / "t.nlsession", "--phantom", ""}, "--phantom"},
+      {{"session", "--out", dir / "t.nlsession", "--notes", ""}, "--notes"},
+      {{"session", "--out", ""}, "--out"},
+      {{"calibrate", "--data", data, "--out", dir / "c.json", "--phantom", ""}, "--phantom"},
+      {{"calibrate", "--data", "", "--out", dir / "c.json"}, "--data"},
+      {{"screenshot", "--session", "", "--out", dir / "x.png"}, "--session"},
+      {{"--phantom", ""}, "--phantom"},
+      {{"--session", ""}, "--session"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = cli(c.args);
+    std::string line;
+    for (const std::string& a : c.args) line += " '" + a + "'";
+    EXPECT_EQ(r.status, cli::kExitUsage) << line;
+    EXPECT_NE(r.err.find(c.option + ": an empty path"), std::string::npos) << line << ": " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "study"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.nlsession"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.json"));
 }
 
 }  // namespace

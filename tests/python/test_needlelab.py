@@ -284,3 +284,8 @@ def test_the_table2_example_runs_and_plots(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "96 of 96 runs reached the goal" in r.stdout
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20000
+
+
+def test_an_empty_phantom_path_is_an_error_not_the_bundled_phantom():
+    with pytest.raises(needlelab.NeedleLabError, match="--phantom: an empty path"):
+        needlelab.study(phantom="", targets=[1])
