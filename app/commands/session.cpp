@@ -2,7 +2,6 @@
 // controller chosen, runs already made and kept for overlaying, and notes shown beside the
 // slice. The bundled examples (resources/examples/) are made with it (.ci/examples).
 
-#include <fstream>
 #include <memory>
 #include <ostream>
 #include <sstream>
@@ -80,12 +79,11 @@ int runSessionCommand(const SessionOptions& o, CommandContext& ctx) {
   for (const std::string& kv : o.set) set.push_back(settingOption("--set", kv));
   s.controller = controllerOption("--controller", o.controller, set);
   if (!o.notes.empty()) {
-    std::ifstream in(o.notes);
-    if (!in) throw UsageError("--notes: " + o.notes + ": cannot be read");
-    std::ostringstream text;
-    text << in.rdbuf();
-    s.notes = text.str();
-    while (!s.notes.empty() && (s.notes.back() == '\n' || s.notes.back() == ' ')) s.notes.pop_back();
+    try {
+      s.notes = loadNotes(o.notes);
+    } catch (const SessionError& e) {
+      throw UsageError(std::string("--notes: ") + e.what());
+    }
   }
   // The kept runs, made as the study makes them (one target, one task, one controller each).
   for (const std::string& run : o.runs) {

@@ -1,6 +1,7 @@
 #include "io/session_file.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
 
@@ -319,6 +320,63 @@ Session parseSession(const std::string& text, const std::string& source) {
   return s;
 }
 
+namespace {
+
+/// The offset of the first byte that is not part of well-formed UTF-8 (RFC 3629: no
+/// overlong forms, no surrogates, nothing beyond U+10FFFF), or npos.
+std::size_t invalidUtf8At(const std::string& text) {
+  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  std::size_t i = 0;
+  while (i < n) {
+    const unsigned c = p[i];
+    std::size_t len = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // the range of the second byte
+    if (c < 0x80) {
+      len = 1;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return i;
+    }
+    if (i + len > n) return i;
+    for (std::size_t k = 1; k < len; ++k) {
+      const unsigned b = p[i + k];
+      if (b < (k == 1 ? lo : 0x80) || b > (k == 1 ? hi : 0xBF)) return i;
+    }
+    i += len;
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
+std::string loadNotes(const std::filesystem::path& file) {
+  std::string text;
+  try {
+    text = readFile(file, kMaxNotesBytes);
+  } catch (const std::runtime_error& e) {
+    throw SessionError(e.what());
+  }
+  if (const std::size_t bad = invalidUtf8At(text); bad != std::string::npos) {
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(text[bad]));
+    throw SessionError(file.string() + ": " + Fields::where(text, bad) +
+                       ": not UTF-8 text (the byte " + byte + "); save the notes as UTF-8");
+  }
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r' || text.back() == ' '))
+    text.pop_back();
+  return text;
+}
+
 Session loadSession(const std::filesystem::path& file) {
   std::string text;
   try {
@@ -330,7 +388,20 @@ Session loadSession(const std::filesystem::path& file) {
 }
 
 void saveSession(const Session& session, const std::filesystem::path& file) {
-  writeFileAtomically(file, sessionToJson(session, file.parent_path().empty() ? "." : file.parent_path()));
+  std::string text;
+  try {
+    text = sessionToJson(session, file.parent_path().empty() ? "." : file.parent_path());
+  } catch (const json::type_error& e) {
+    // dump() refuses a string that is not UTF-8 (error 316), naming no file.
+    throw SessionError(file.string() + ": not written: a text of the session is not UTF-8 (" +
+                       e.what() + ")");
+  }
+  if (text.size() > kMaxDocumentBytes) {
+    throw SessionError(file.string() + ": not written: the session would be " +
+                       std::to_string(text.size()) + " bytes, more than the " +
+                       std::to_string(kMaxDocumentBytes >> 20) + " MiB NeedleLab opens");
+  }
+  writeFileAtomically(file, text);
 }
 
 }  // namespace needlelab

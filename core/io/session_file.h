@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -18,13 +19,25 @@ class SessionError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The longest notes text `session --notes` reads, in bytes: even written with every byte
+/// escaped (6 bytes per control character), the notes leave room within kMaxDocumentBytes
+/// for the phantom and the runs, so that the session NeedleLab writes also opens.
+inline constexpr std::size_t kMaxNotesBytes = std::size_t{1} << 20;
+
+/// Reads a session's notes from a text file with the documents' strict reader (a regular
+/// file only, never a FIFO or a device; at most kMaxNotesBytes; UTF-8), trailing blank lines
+/// and spaces dropped. Throws SessionError naming the file and the reason.
+[[nodiscard]] std::string loadNotes(const std::filesystem::path& file);
+
 /// The session as JSON text: every field of every struct, steps with named fields.
 /// A background image's file is written relative to `relative_to` (the file's directory).
 [[nodiscard]] std::string sessionToJson(const Session& session, const std::filesystem::path& relative_to = {});
 /// Throws SessionError (the phantom part's errors are reported as "phantom.<field>").
 [[nodiscard]] Session parseSession(const std::string& text, const std::string& source);
 [[nodiscard]] Session loadSession(const std::filesystem::path& file);
-/// Atomic: a failed save leaves the previous file as it was.
+/// Atomic: a failed save leaves the previous file as it was. A session that could not be
+/// opened again (text that is not UTF-8, a document beyond kMaxDocumentBytes) is refused with
+/// SessionError naming the file, and nothing is written.
 void saveSession(const Session& session, const std::filesystem::path& file);
 
 }  // namespace needlelab

@@ -517,5 +517,36 @@ TEST(Cli, AnEmptyPathIsAnErrorNamingTheOption) {
   EXPECT_FALSE(std::filesystem::exists(dir / "c.json"));
 }
 
+TEST(Cli, SessionNotesAreReadLikeDocuments) {
+  ScratchDir dir("needlelab_cli_notes");
+  const std::string out = dir / "s.nlsession";
+  const std::string fifo = dir / "notes.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string big = dir / "big.txt";
+  std::ofstream(big) << std::string(kMaxNotesBytes + 1, 'x');
+  const std::string latin1 =
+      std::string(NEEDLELAB_PHANTOM_DIR) + "/../tests/core/io/hostile/notes_latin1.txt";
+  struct Case {
+    std::string notes, expect;
+  };
+  for (const Case& c :
+       {Case{fifo, fifo + ": cannot read: a FIFO (named pipe)"},  // did not block
+        Case{"/dev/zero", "/dev/zero: cannot read: a device"},    // did not grow
+        Case{big, big + ": 1048577 bytes, more than the limit of 1 MiB"},
+        Case{latin1, "notes_latin1.txt: line 3, column 4: not UTF-8 text (the byte 0xE9)"},
+        Case{dir / "missing.txt", "missing.txt: cannot open file: No such file or directory"}}) {
+    const CliRun r = cli({"session", "--out", out, "--notes", c.notes});
+    EXPECT_EQ(r.status, cli::kExitUsage) << c.notes;
+    EXPECT_EQ(r.err.find("needlelab: --notes: "), 0u) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.notes;
+  }
+  // Notes at the limit make a session NeedleLab opens again.
+  std::ofstream(big, std::ios::trunc)
+      << std::string(kMaxNotesBytes, '\x01');  // 6 bytes each, escaped
+  ASSERT_EQ(cli({"session", "--out", out, "--notes", big}).status, 0);
+  EXPECT_EQ(loadSession(out).notes.size(), kMaxNotesBytes);
+}
+
 }  // namespace
 }  // namespace needlelab

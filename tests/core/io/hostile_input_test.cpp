@@ -250,5 +250,67 @@ TEST_F(HostileFiles, AFailedSaveKeepsTheOldFileItsModeAndTheCause) {
   EXPECT_EQ(st.st_mode & 0777, 0640u);  // the replaced file's mode is kept
 }
 
+TEST_F(HostileFiles, NotesAreReadWithTheDocumentsStrictReader) {
+  auto notesError = [](const fs::path& file) {
+    try {
+      (void)loadNotes(file);
+    } catch (const SessionError& e) {
+      return std::string(e.what());
+    }
+    return std::string("read");
+  };
+  const fs::path fifo = dir_ / "notes.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(notesError(fifo).find("notes.fifo: cannot read: a FIFO"), std::string::npos)
+      << notesError(fifo);
+  EXPECT_NE(notesError("/dev/zero").find("/dev/zero: cannot read: a device"), std::string::npos);
+  const fs::path big = dir_ / "big.txt";
+  std::ofstream(big) << std::string(kMaxNotesBytes + 1, 'x');
+  EXPECT_NE(notesError(big).find("big.txt: 1048577 bytes, more than the limit of 1 MiB"),
+            std::string::npos)
+      << notesError(big);
+  EXPECT_NE(notesError(kHostile / "notes_latin1.txt")
+                .find("notes_latin1.txt: line 3, column 4: not UTF-8 text (the byte 0xE9)"),
+            std::string::npos)
+      << notesError(kHostile / "notes_latin1.txt");
+  // Overlong forms, surrogates and a cut character are not UTF-8 either; the rest is read.
+  for (const std::string bad : {"\xC0\xAF", "\xED\xA0\x80", "ok \xE2\x82", "\xF4\x90\x80\x80"}) {
+    std::ofstream(dir_ / "bad.txt", std::ios::trunc | std::ios::binary) << bad;
+    EXPECT_NE(notesError(dir_ / "bad.txt").find("not UTF-8 text"), std::string::npos)
+        << notesError(dir_ / "bad.txt");
+  }
+  std::ofstream(dir_ / "good.txt", std::ios::binary)
+      << "Title \xE2\x80\x94 \xF0\x9F\x92\x89\n\nText.\n\n  ";
+  EXPECT_EQ(loadNotes(dir_ / "good.txt"), "Title \xE2\x80\x94 \xF0\x9F\x92\x89\n\nText.");
+}
+
+TEST_F(HostileFiles, ASessionThatCouldNotBeOpenedAgainIsNotWritten) {
+  const fs::path file = dir_ / "s.nlsession";
+  Session s;
+  s.phantom = loadPhantom(fs::path(NEEDLELAB_PHANTOM_DIR) / "prostate.json");
+  s.selected_target = 1;
+  saveSession(s, file);
+  const std::string before = readFile(file);
+  auto saveError = [&](const Session& bad) {
+    try {
+      saveSession(bad, file);
+    } catch (const SessionError& e) {
+      return std::string(e.what());
+    }
+    return std::string("written");
+  };
+  Session latin1 = s;
+  latin1.notes = "Caf\xE9";
+  EXPECT_NE(saveError(latin1).find("s.nlsession: not written: a text of the session is not UTF-8"),
+            std::string::npos)
+      << saveError(latin1);
+  Session big = s;
+  big.notes = std::string(kMaxDocumentBytes, 'x');
+  EXPECT_NE(saveError(big).find("s.nlsession: not written: the session would be"),
+            std::string::npos)
+      << saveError(big);
+  EXPECT_EQ(readFile(file), before);  // the old file as it was
+}
+
 }  // namespace
 }  // namespace needlelab
