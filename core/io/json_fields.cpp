@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <unordered_set>
 #include <vector>
 
@@ -40,6 +41,11 @@ class StrictChecker final : public nlohmann::json_sax<json> {
       const std::size_t start = position >= last_token.size() ? position - last_token.size() : 0;
       problem_ = JsonFields<std::runtime_error>::where(text_, start) + ": the number " + last_token +
                  " is beyond the range of a double";
+    } else if (std::string_view(e.what()).find("UTF-8") != std::string_view::npos) {
+      // Text in another encoding (Latin-1 notes, say): the place and the reason, not a syntax
+      // error.
+      problem_ = JsonFields<std::runtime_error>::where(text_, position == 0 ? 0 : position - 1) +
+                 ": not UTF-8 text (a byte that is not part of a UTF-8 character in a string)";
     } else {
       problem_ = "JSON syntax error at " +
                  JsonFields<std::runtime_error>::where(text_, position == 0 ? 0 : position - 1) +

@@ -312,5 +312,17 @@ TEST_F(HostileFiles, ASessionThatCouldNotBeOpenedAgainIsNotWritten) {
   EXPECT_EQ(readFile(file), before);  // the old file as it was
 }
 
+TEST(HostileDocuments, ASessionWhoseNotesAreNotUtf8NamesTheFileAndTheCause) {
+  try {
+    (void)loadSession(kHostile / "session_latin1_notes.nlsession");
+    ADD_FAILURE() << "accepted";
+  } catch (const SessionError& e) {
+    EXPECT_NE(std::string(e.what()).find("session_latin1_notes.nlsession: line 44, column "),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("not UTF-8 text"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace needlelab
