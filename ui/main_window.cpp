@@ -73,6 +73,10 @@ constexpr int kFrameMs = 30;  // chart and view refresh: coalesced, one replace 
 constexpr int kDockLayoutVersion = 2;
 constexpr int kAutosaveDefaultS = 60;  ///< Autosave of unsaved work, seconds (setting autosave/interval_s).
 constexpr int kOverlaidRuns = 6;  // kept runs of the target shown beside the live one
+constexpr int kMaxShownNotesChars =
+    20000;                                ///< Notes the dock lays out; the session keeps them all.
+constexpr int kMaxShownTitleChars = 200;  ///< The notes' title (first line) the dock shows.
+constexpr int kMaxUnbrokenChars = 60;     ///< A word this long gets a break opportunity.
 constexpr const char* kSessionFilter = "NeedleLab session (*.nlsession)";
 constexpr const char* kOpenSessionFilter = "NeedleLab session (*.nlsession *.json)";
 constexpr const char* kPhantomFilter = "Phantom (*.json)";
@@ -115,6 +119,62 @@ QDockWidget* dock(QMainWindow* w, const QString& title, const QString& name, QWi
     d->setWidget(panel);
   }
   return d;
+}
+
+/// Plain text for the notes dock, escaped, with a zero-width space (a break opportunity) after
+/// every kMaxUnbrokenChars characters without a space: Qt lays an unbroken line out in time
+/// quadratic in its length (a 0.25 MB token took 10 s), a broken one in linear time.
+QString breakableHtml(const QString& text) {
+  QString out;
+  out.reserve(text.size() + text.size() / kMaxUnbrokenChars + 16);
+  int run = 0;
+  for (const QChar c : text) {
+    run = c.isSpace() ? 0 : run + 1;
+    if (run > kMaxUnbrokenChars) {
+      out += QChar(0x200B);
+      run = 1;
+    }
+    if (c == '<') {
+      out += "&lt;";
+    } else if (c == '>') {
+      out += "&gt;";
+    } else if (c == '&') {
+      out += "&amp;";
+    } else if (c == '"') {
+      out += "&quot;";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+/// The notes as the dock shows them: the first line a title, paragraphs separated by blank
+/// lines. Layout is bounded: at most kMaxShownNotesChars characters are shown, with a line
+/// saying how many more the session holds, and long words are breakable.
+QString notesHtml(const QString& notes) {
+  QString title = notes.section('\n', 0, 0);
+  QString body = notes.section('\n', 1);
+  qsizetype hidden = 0;
+  if (title.size() > kMaxShownTitleChars) {
+    body = title.mid(kMaxShownTitleChars) + '\n' + body;
+    title = title.left(kMaxShownTitleChars) + QChar(0x2026);
+  }
+  if (body.size() > kMaxShownNotesChars) {
+    hidden = body.size() - kMaxShownNotesChars;
+    body.truncate(kMaxShownNotesChars);
+  }
+  QString html = "<h3>" + breakableHtml(title) + "</h3>";
+  for (const QString& para : body.split("\n\n", Qt::SkipEmptyParts)) {
+    html += "<p>" + breakableHtml(para.trimmed()).replace('\n', ' ') + "</p>";
+  }
+  if (hidden > 0) {
+    html +=
+        QString("<p><i>%1 (%2 more characters are not shown here; the session keeps them)</i></p>")
+            .arg(QChar(0x2026))
+            .arg(hidden);
+  }
+  return html;
 }
 
 }  // namespace
@@ -1542,11 +1602,7 @@ void MainWindow::showNotes() {
     return;
   }
   // Plain text with paragraphs; the first line is the title.
-  QString html = "<h3>" + notes.section('\n', 0, 0).toHtmlEscaped() + "</h3>";
-  for (const QString& para : notes.section('\n', 1).split("\n\n", Qt::SkipEmptyParts)) {
-    html += "<p>" + para.trimmed().toHtmlEscaped().replace('\n', ' ') + "</p>";
-  }
-  notes_->setHtml(html);
+  notes_->setHtml(notesHtml(notes));
   const bool was_hidden = dock->isHidden();
   dock->show();
   dock->raise();

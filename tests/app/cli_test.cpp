@@ -548,5 +548,19 @@ TEST(Cli, SessionNotesAreReadLikeDocuments) {
   EXPECT_EQ(loadSession(out).notes.size(), kMaxNotesBytes);
 }
 
+TEST(Cli, AScreenshotOfAMegabyteOfUnbrokenNotesFinishes) {
+  // One 1 MB token used to take Qt's text layout more than 100 s (0.25 MB: 10 s); the dock
+  // shows a bounded part of it, with breaks. No time is asserted: ctest's timeout is the bound.
+  ScratchDir dir("needlelab_cli_token");
+  const std::string notes = dir / "notes.txt";
+  std::ofstream(notes) << std::string(1000000, 'x');
+  const std::string session = dir / "s.nlsession";
+  ASSERT_EQ(cli({"session", "--out", session, "--notes", notes}).status, 0);
+  EXPECT_EQ(loadSession(session).notes.size(), 1000000u);  // kept whole
+  const CliRun r = exeWithErr("screenshot --session " + session + " --out " + (dir / "x.png"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "x.png"));
+}
+
 }  // namespace
 }  // namespace needlelab
