@@ -32,6 +32,16 @@ bool loadSliceImage(const QString& file, LoadedSliceImage& out, QString* error) 
   }
   QImageReader reader(file);
   reader.setAutoTransform(true);  // a phone's photograph of a gel phantom, upright
+  // The size from the header, before decoding: the same pixel limit as DICOM's. Qt's own
+  // allocation limit (MiB of the decoded image) is set to match it for formats whose header
+  // gives no size, at 4 bytes a pixel.
+  if (const QSize size = reader.size(); size.isValid()) {
+    if (const std::string why = imageSizeProblem(size.width(), size.height()); !why.empty()) {
+      if (error) *error = file + ": " + QString::fromStdString(why);
+      return false;
+    }
+  }
+  reader.setAllocationLimit(static_cast<int>(kMaxImagePixels * 4 / (1 << 20)) + 1);
   const QImage image = reader.read();
   if (image.isNull()) {
     if (error) *error = file + ": cannot read the image (" + reader.errorString() + ")";

@@ -9,6 +9,19 @@
 
 namespace needlelab {
 
+std::string imageSizeProblem(std::int64_t width, std::int64_t height, std::int64_t frames) {
+  // Each factor is at most 2^31 (DICOM's are 16-bit, Qt's int): the product is checked
+  // factor by factor so that it cannot overflow.
+  const bool within = width > 0 && height > 0 && frames > 0 && width <= kMaxImagePixels &&
+                      height <= kMaxImagePixels / width &&
+                      frames <= kMaxImagePixels / (width * height);
+  if (within) return {};
+  std::string size = std::to_string(width) + " × " + std::to_string(height) + " pixels";
+  if (frames != 1) size += " × " + std::to_string(frames) + " frames";
+  return size + ", more than the " + std::to_string(kMaxImagePixels) +
+         " pixels (8192 × 8192) NeedleLab reads";
+}
+
 bool looksLikeDicom(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   char magic[132] = {};
@@ -18,6 +31,28 @@ bool looksLikeDicom(const std::filesystem::path& file) {
 DicomSlice loadDicomSlice(const std::filesystem::path& file) {
   const std::string name = file.string();
   auto fail = [&](const std::string& why) -> ImageError { return ImageError(name + ": " + why); };
+  // The header first (parsing stops at the pixel data): the image's size is checked before
+  // a deflated or large pixel data element is inflated or read.
+  {
+    DcmFileFormat header;
+    // DCMTK warns that it stopped at the pixel data, as asked: not worth a line on stderr.
+    const auto level = DCM_dcmdataLogger.getLogLevel();
+    DCM_dcmdataLogger.setLogLevel(OFLogger::ERROR_LOG_LEVEL);
+    const OFCondition got = header.loadFileUntilTag(
+        name.c_str(), EXS_Unknown, EGL_noChange, DCM_MaxReadLength, ERM_autoDetect, DCM_PixelData);
+    DCM_dcmdataLogger.setLogLevel(level);
+    if (got.bad()) throw fail(std::string("not a readable DICOM file (") + got.text() + ")");
+    DcmDataset* h = header.getDataset();
+    Uint16 rows = 0, cols = 0;
+    Sint32 frames = 1;
+    // A missing or empty size is refused below, with the rest of the header's problems.
+    if (h->findAndGetUint16(DCM_Rows, rows).good() &&
+        h->findAndGetUint16(DCM_Columns, cols).good() && rows > 0 && cols > 0) {
+      if (h->findAndGetSint32(DCM_NumberOfFrames, frames).bad() || frames < 1) frames = 1;
+      if (const std::string why = imageSizeProblem(cols, rows, frames); !why.empty())
+        throw fail(why);
+    }
+  }
   DcmFileFormat ff;
   const OFCondition loaded = ff.loadFile(name.c_str());
   if (loaded.bad()) throw fail(std::string("not a readable DICOM file (") + loaded.text() + ")");

@@ -27,12 +27,24 @@ struct DicomSlice {
   int bits_allocated = 0;
 };
 
+/// The largest slice image NeedleLab decodes, in pixels, for every format (DICOM Rows ×
+/// Columns × frames, PNG and JPEG width × height): 8192 × 8192. It is checked from the
+/// file's header before any pixel is decoded, so that a small compressed file cannot make
+/// NeedleLab allocate gigabytes (a 20000 × 20000 deflated DICOM is 389 KB).
+inline constexpr std::int64_t kMaxImagePixels = std::int64_t{8192} * 8192;
+
+/// Empty if an image of `width` × `height` pixels and `frames` frames may be decoded, else
+/// the reason, naming the size and the limit ("20000 × 20000 pixels, more than …").
+[[nodiscard]] std::string imageSizeProblem(std::int64_t width, std::int64_t height,
+                                           std::int64_t frames = 1);
+
 /// Whether the file starts like a DICOM Part 10 file ("DICM" after the 128-byte preamble).
 [[nodiscard]] bool looksLikeDicom(const std::filesystem::path& file);
 
 /// Reads a monochrome slice (MONOCHROME1 or 2, 8 or 16 bits, signed or not, uncompressed),
 /// applying Rescale Slope/Intercept and the default window (WindowCenter/WindowWidth, else
-/// the pixel range). Throws ImageError naming the file and the reason.
+/// the pixel range). Throws ImageError naming the file and the reason; an image beyond
+/// kMaxImagePixels is refused from its header, before its pixel data are read.
 [[nodiscard]] DicomSlice loadDicomSlice(const std::filesystem::path& file);
 
 }  // namespace needlelab

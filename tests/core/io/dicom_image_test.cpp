@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "io/phantom_file.h"
 
@@ -152,6 +153,61 @@ TEST(DicomSlice, ACorruptFileIsRefusedWithTheFileAndTheReason) {
   }
   EXPECT_FALSE(looksLikeDicom(dir / "text.dcm"));
   fs::remove_all(dir);
+}
+
+/// An 8-bit MONOCHROME2 slice of rows × columns × frames, its pixel data `pixels` bytes of
+/// zeros, deflate-compressed (Deflated Explicit VR Little Endian).
+fs::path writeDeflatedDicom(const fs::path& file, Uint16 rows, Uint16 columns, const char* frames,
+                            std::size_t pixels) {
+  DcmFileFormat ff;
+  DcmDataset* ds = ff.getDataset();
+  putHeader(ds, "1.2.826.0.1.3680043.2.1143.4", "MONOCHROME2", rows, columns, 8, 8, 0);
+  if (frames) ds->putAndInsertString(DCM_NumberOfFrames, frames);
+  const std::vector<Uint8> zeros(pixels, 0);
+  ds->putAndInsertUint8Array(DCM_PixelData, zeros.data(), zeros.size());
+  EXPECT_TRUE(ff.saveFile(file.c_str(), EXS_DeflatedLittleEndianExplicit).good());
+  return file;
+}
+
+TEST(DicomSlice, AnImageBeyondThePixelLimitIsRefusedFromItsHeaderBeforeDecoding) {
+  const fs::path dir = fs::temp_directory_path() / "needlelab_dicom_huge";
+  fs::create_directories(dir);
+  auto refusal = [](const fs::path& f) {
+    try {
+      (void)loadDicomSlice(f);
+    } catch (const ImageError& e) {
+      return std::string(e.what());
+    }
+    return std::string("read");
+  };
+  // A real image one column beyond 8192 × 8192, compressed to a few hundred kB: refused with
+  // its size (it was decoded into 9 bytes a pixel before). At the limit, it is read.
+  const fs::path beyond =
+      writeDeflatedDicom(dir / "beyond.dcm", 8192, 8193, nullptr, std::size_t{8192} * 8193);
+  EXPECT_LT(fs::file_size(beyond), std::uintmax_t{2} << 20);
+  EXPECT_NE(refusal(beyond).find(beyond.string() +
+                                 ": 8193 × 8192 pixels, more than the 67108864 pixels (8192 × "
+                                 "8192) NeedleLab reads"),
+            std::string::npos)
+      << refusal(beyond);
+  // The 20000 × 20000 of the review, from the header alone (its pixel data is never reached),
+  // and a multi-frame image whose frames together pass the limit.
+  const fs::path huge = writeDeflatedDicom(dir / "huge.dcm", 20000, 20000, nullptr, 16);
+  EXPECT_NE(refusal(huge).find("huge.dcm: 20000 × 20000 pixels, more than"), std::string::npos)
+      << refusal(huge);
+  const fs::path frames = writeDeflatedDicom(dir / "frames.dcm", 4096, 4096, "5", 16);
+  EXPECT_NE(refusal(frames).find("frames.dcm: 4096 × 4096 pixels × 5 frames, more than"),
+            std::string::npos)
+      << refusal(frames);
+  EXPECT_EQ(imageSizeProblem(8192, 8192), "");
+  EXPECT_NE(imageSizeProblem(8192, 8193), "");
+  EXPECT_NE(imageSizeProblem(std::int64_t{1} << 31, std::int64_t{1} << 31, std::int64_t{1} << 31),
+            "");  // no overflow
+  // A small deflated slice is read as before.
+  const DicomSlice small = loadDicomSlice(writeDeflatedDicom(dir / "small.dcm", 3, 4, nullptr, 12));
+  EXPECT_EQ(small.width, 4);
+  EXPECT_EQ(small.height, 3);
+  if (!HasFailure()) fs::remove_all(dir);
 }
 
 TEST(BackgroundImage, APixelMapsToItsMmPositionAndTheFileIsRelativeToThePhantom) {
