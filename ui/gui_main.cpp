@@ -113,6 +113,11 @@ int runScreenshot(int argc, char** argv, const cli::ScreenshotRequest& r) {
   if (static_cast<int>(w.liveSteps().size()) < steps && w.lastSnapshot().stop == StopReason::kRunning) {
     return failed(QString("only %1 of %2 steps were made in 120 s").arg(w.liveSteps().size()).arg(steps));
   }
+  // The picture is made without a slice image that cannot be read: said, as the report says it.
+  if (const QString& why = w.sliceView()->backgroundError(); !why.isEmpty()) {
+    std::cerr << "needlelab screenshot: warning: the slice image is not shown: "
+              << why.toStdString() << '\n';
+  }
   w.renderFrame();
   w.sliceView()->fitAll();
   QApplication::processEvents();

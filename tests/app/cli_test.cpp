@@ -548,6 +548,54 @@ TEST(Cli, SessionNotesAreReadLikeDocuments) {
   EXPECT_EQ(loadSession(out).notes.size(), kMaxNotesBytes);
 }
 
+/// A PNG of width × height 8-bit grey pixels whose image data are cut short: a whole header
+/// (signature, IHDR, the start of an IDAT) that says the size, and pixels that cannot be read.
+std::string pngHeaderOnly(std::uint32_t width, std::uint32_t height) {
+  auto be32 = [](std::uint32_t v) {
+    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16),
+                       static_cast<char>(v >> 8), static_cast<char>(v)};
+  };
+  auto crc32 = [](const std::string& bytes) {
+    std::uint32_t c = 0xFFFFFFFFu;
+    for (const char ch : bytes) {
+      c ^= static_cast<unsigned char>(ch);
+      for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+    }
+    return c ^ 0xFFFFFFFFu;
+  };
+  const std::string ihdr = "IHDR" + be32(width) + be32(height) + std::string{8, 0, 0, 0, 0};
+  const std::string idat = "IDAT" + std::string(16, '\x01');
+  return std::string("\x89PNG\r\n\x1a\n", 8) + be32(13) + ihdr + be32(crc32(ihdr)) + be32(16) +
+         idat + be32(crc32(idat));
+}
+
+TEST(Cli, AScreenshotWithoutItsSliceImageSaysWhyOnStderr) {
+  ScratchDir dir("needlelab_cli_background");
+  std::ifstream in(NEEDLELAB_DEFAULT_PHANTOM);
+  const nlohmann::json base = nlohmann::json::parse(in);
+  std::ofstream(dir / "huge.png", std::ios::binary) << pngHeaderOnly(20000, 20000);
+  std::ofstream(dir / "truncated.png", std::ios::binary) << pngHeaderOnly(64, 64);
+  struct Case {
+    std::string image, expect;
+  };
+  for (const Case& c :
+       {Case{"absent.png", "absent.png: no such file"},
+        Case{"truncated.png", "truncated.png: cannot read the image"},
+        Case{"huge.png", "huge.png: 20000 × 20000 pixels, more than the 67108864 pixels"}}) {
+    nlohmann::json p = base;
+    p["background"] = {{"file", c.image}};
+    const std::string phantom = dir / "p.json";
+    std::ofstream(phantom, std::ios::trunc) << p.dump();
+    const std::string png = dir / "shot.png";
+    const CliRun r = exeWithErr("screenshot --size 400x300 --phantom " + phantom + " --out " + png);
+    EXPECT_EQ(r.status, 0) << c.image << ": " << r.err;  // the picture is made, without the image
+    EXPECT_TRUE(std::filesystem::exists(png)) << c.image;
+    EXPECT_NE(r.err.find("warning: the slice image is not shown: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    std::filesystem::remove(png);
+  }
+}
+
 TEST(Cli, AScreenshotOfAMegabyteOfUnbrokenNotesFinishes) {
   // One 1 MB token used to take Qt's text layout more than 100 s (0.25 MB: 10 s); the dock
   // shows a bounded part of it, with breaks. No time is asserted: ctest's timeout is the bound.
