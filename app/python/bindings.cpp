@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -69,21 +70,51 @@ py::dict targetDict(const Target& t) {
   return d;
 }
 
+/// A target id from Python: an int within C++ int's range. Not a bool, not 1.0: pybind11's
+/// cast would raise RuntimeError for those (and for 2**70); this raises NeedleLabError.
+int targetIdArgument(const py::handle& v) {
+  const std::string text = py::repr(v);
+  if (!py::isinstance<py::int_>(v) || py::isinstance<py::bool_>(v)) {
+    throw std::invalid_argument("target id: " + text + " is not an integer");
+  }
+  int overflow = 0;
+  const long long id = PyLong_AsLongLongAndOverflow(v.ptr(), &overflow);
+  if (overflow != 0 || id < std::numeric_limits<int>::min() ||
+      id > std::numeric_limits<int>::max()) {
+    throw std::invalid_argument("target id: " + text + " is out of range");
+  }
+  return static_cast<int>(id);
+}
+
+/// A target's number field: an int or a float (NeedleLabError, not RuntimeError, otherwise).
+double targetNumber(const std::string& key, const py::handle& v) {
+  if (py::isinstance<py::bool_>(v) ||
+      !(py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v))) {
+    throw std::invalid_argument("target: " + key + ": " + std::string(py::repr(v)) +
+                                " is not a number");
+  }
+  return v.cast<double>();
+}
+
 Target targetFromDict(const py::dict& d) {
   Target t;
   for (const auto& [k, v] : d) {
     const std::string key = py::str(k);
     if (key == "id") {
-      t.id = v.cast<int>();
+      t.id = targetIdArgument(v);
     } else if (key == "name") {
+      if (!py::isinstance<py::str>(v)) {
+        throw std::invalid_argument("target: name: " + std::string(py::repr(v)) +
+                                    " is not a string");
+      }
       t.name = v.cast<std::string>();
     } else if (key == "depth_mm") {
-      t.depth_mm = v.cast<double>();
+      t.depth_mm = targetNumber(key, v);
     } else if (key == "y_mm") {
-      t.y_mm = v.cast<double>();
+      t.y_mm = targetNumber(key, v);
     } else if (key == "slope") {
       t.has_slope = !v.is_none();
-      if (t.has_slope) t.slope = v.cast<double>();
+      if (t.has_slope) t.slope = targetNumber(key, v);
     } else {
       throw py::value_error("target: unknown key '" + key + "' (accepted: id, name, depth_mm, y_mm, slope)");
     }
@@ -217,15 +248,16 @@ class PyControlRun {
     if (!py::isinstance<Model>(model_ref_)) throw py::type_error("ControlRun: model must be a needlelab.Model");
     const Model& m = model_ref_.cast<const Model&>();
     Target t;
-    if (py::isinstance<py::int_>(target)) {
-      const Target* found = m.phantom().findTarget(target.cast<int>());
+    if (py::isinstance<py::dict>(target)) {
+      t = targetFromDict(target.cast<py::dict>());
+    } else {
+      const int id = targetIdArgument(target);
+      const Target* found = m.phantom().findTarget(id);
       if (!found) {
-        throw py::value_error("target " + std::to_string(target.cast<int>()) + " is not in phantom '" +
+        throw py::value_error("target " + std::to_string(id) + " is not in phantom '" +
                               m.phantom().name + "'");
       }
       t = *found;
-    } else {
-      t = targetFromDict(target.cast<py::dict>());
     }
     const std::optional<Task> k = taskFromName(task);
     if (!k) throw py::value_error("task: unknown task '" + task + "' (accepted: path, point)");
@@ -378,7 +410,13 @@ PYBIND11_MODULE(_needlelab, m) {
           },
           [](Phantom& p, const py::list& l) {
             std::vector<Target> targets;
-            for (const auto& item : l) targets.push_back(targetFromDict(item.cast<py::dict>()));
+            for (const auto& item : l) {
+              if (!py::isinstance<py::dict>(item)) {
+                throw std::invalid_argument("targets: " + std::string(py::repr(item)) +
+                                            " is not a dict");
+              }
+              targets.push_back(targetFromDict(item.cast<py::dict>()));
+            }
             if (const std::string why = validateTargets(p.scene, targets); !why.empty()) {
               throw py::value_error(why);
             }

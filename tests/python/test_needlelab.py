@@ -286,6 +286,28 @@ def test_the_table2_example_runs_and_plots(tmp_path):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20000
 
 
+@pytest.mark.parametrize("target", [1.0, 2**70, -2**70, True, "1", None])
+def test_a_target_id_that_is_not_an_int_raises_needlelab_error(model, target):
+    # pybind11's own cast raised RuntimeError for 1.0 and 2**70.
+    with pytest.raises(needlelab.NeedleLabError, match="target"):
+        needlelab.ControlRun(model, target)
+    p = needlelab.load_phantom(PHANTOM)
+    with pytest.raises(needlelab.NeedleLabError, match="target id"):
+        p.targets = [{"id": target, "depth_mm": 50.0, "y_mm": -2.0}]
+    with pytest.raises(needlelab.NeedleLabError, match="target"):
+        needlelab.ControlRun(model, {"id": target, "depth_mm": 50.0, "y_mm": -2.0})
+
+
+def test_a_target_field_of_the_wrong_type_raises_needlelab_error():
+    p = needlelab.load_phantom(PHANTOM)
+    with pytest.raises(needlelab.NeedleLabError, match="depth_mm"):
+        p.targets = [{"id": 1, "depth_mm": "deep", "y_mm": -2.0}]
+    with pytest.raises(needlelab.NeedleLabError, match="name"):
+        p.targets = [{"id": 1, "name": 7, "depth_mm": 50.0, "y_mm": -2.0}]
+    with pytest.raises(needlelab.NeedleLabError, match="not a dict"):
+        p.targets = [1]
+
+
 def test_an_empty_phantom_path_is_an_error_not_the_bundled_phantom():
     with pytest.raises(needlelab.NeedleLabError, match="--phantom: an empty path"):
         needlelab.study(phantom="", targets=[1])
