@@ -2,6 +2,11 @@ if(NEEDLELAB_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
 
+  # Where the tests' programs keep settings and data (the window's recovery/ folder, which
+  # `needlelab screenshot` runs), never the user's home.
+  set(NEEDLELAB_TEST_ENV
+    "XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-config;XDG_DATA_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-data")
+
   # One GoogleTest executable per module, discovered into ctest.
   function(needlelab_add_test name)
     add_executable(${name} ${ARGN})
@@ -10,7 +15,7 @@ if(NEEDLELAB_BUILD_TESTS)
     target_compile_definitions(${name} PRIVATE
       NEEDLELAB_PHANTOM_DIR="${NEEDLELAB_PHANTOM_DIR}")
     needlelab_target_options(${name})
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${NEEDLELAB_TEST_ENV}")
   endfunction()
 
   # The study's tests (the study runner's and the Monte-Carlo campaign's worker threads) are
@@ -73,7 +78,7 @@ if(NEEDLELAB_BUILD_TESTS)
   needlelab_target_options(ui_test)
   gtest_discover_tests(ui_test DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT
-      "QT_QPA_PLATFORM=offscreen;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-config;XDG_DATA_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-data")
+      "QT_QPA_PLATFORM=offscreen;${NEEDLELAB_TEST_ENV}")
 
   needlelab_add_test(cli_test app/cli_test.cpp)
   target_link_libraries(cli_test PRIVATE needlelab_cli)
@@ -89,13 +94,13 @@ if(NEEDLELAB_BUILD_TESTS)
                    $<TARGET_FILE:needlelab> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/examples_test)
   set_tests_properties(resources.examples_current_and_rendered PROPERTIES
-    ENVIRONMENT "XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-config" TIMEOUT 300)
+    ENVIRONMENT "${NEEDLELAB_TEST_ENV}" TIMEOUT 300)
   # The Python module against the command line (pytest).
   if(NEEDLELAB_BUILD_PYTHON)
     add_test(NAME python.pytest
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties(python.pytest PROPERTIES TIMEOUT 300 ENVIRONMENT
-      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;NEEDLELAB_EXE=$<TARGET_FILE:needlelab>;NEEDLELAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg;XDG_CONFIG_HOME=${CMAKE_CURRENT_BINARY_DIR}/ui-config")
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;NEEDLELAB_EXE=$<TARGET_FILE:needlelab>;NEEDLELAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg;${NEEDLELAB_TEST_ENV}")
   endif()
   add_test(NAME resources.desktop_entry_and_metainfo_validate
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resources/desktop_files_test.sh

@@ -219,10 +219,10 @@ MainWindow::MainWindow(QWidget* parent)
   // Autosave of unsaved work, for recovery after a crash.
   // This window's claim on its recovery file: a lock file that Qt recognises as stale once
   // the process is gone (same host), so that another window never takes a live one's work.
+  // Taken by the first autosave, before it writes: a window that never autosaves (a
+  // screenshot, a test) leaves no recovery folder in the user's data directory.
   recovery_lock_ = std::make_unique<QLockFile>(recoveryFile() + ".lock");
   recovery_lock_->setStaleLockTime(0);  // stale only when its process is gone, never by age
-  QDir().mkpath(recoveryDirectory());
-  (void)recovery_lock_->tryLock(0);
   autosave_timer_ = new QTimer(this);
   connect(autosave_timer_, &QTimer::timeout, this, &MainWindow::autosaveNow);
   if (autosaveIntervalS() > 0) autosave_timer_->start(autosaveIntervalS() * 1000);
@@ -798,6 +798,7 @@ void MainWindow::autosaveNow() {
   }
   try {
     QDir().mkpath(recoveryDirectory());
+    if (!recovery_lock_->isLocked()) (void)recovery_lock_->tryLock(0);
     writeFileAtomically(recoveryFile().toStdString(), sessionToJson(session()));
     writeFileAtomically((recoveryFile() + ".origin").toStdString(), doc_->filePath().toStdString());
   } catch (const std::exception& e) {

@@ -596,6 +596,23 @@ TEST(Cli, AScreenshotWithoutItsSliceImageSaysWhyOnStderr) {
   }
 }
 
+TEST(Cli, TheWindowsCodeLeavesNothingInTheUsersDataDirectory) {
+  // `screenshot` runs the window, whose recovery/ folder was made at start (an empty
+  // NeedleLab/NeedleLab/recovery in the user's data directory after every test run).
+  ScratchDir dir("needlelab_cli_xdg");
+  const std::string data_home = dir / "data";
+  std::filesystem::create_directories(data_home);
+  const CliRun r =
+      exeWithErr("screenshot --size 400x300 --phantom " + std::string(NEEDLELAB_DEFAULT_PHANTOM) +
+                     " --out " + (dir / "x.png"),
+                 "XDG_DATA_HOME=" + data_home);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<std::string> made;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(data_home))
+    made.push_back(e.path().string());
+  EXPECT_TRUE(made.empty()) << made.front();
+}
+
 TEST(Cli, AScreenshotOfAMegabyteOfUnbrokenNotesFinishes) {
   // One 1 MB token used to take Qt's text layout more than 100 s (0.25 MB: 10 s); the dock
   // shows a bounded part of it, with breaks. No time is asserted: ctest's timeout is the bound.
