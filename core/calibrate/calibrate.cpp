@@ -219,8 +219,10 @@ class SharedSimulation {
                    const CalibrationOptions& opt, int& evaluations)
       : phantom_(phantom), data_(data), fit_(fit), opt_(opt), evaluations_(evaluations) {}
 
-  /// Residuals (and J) at θ; nullptr if a simulation failed there.
-  const Eigen::VectorXd* residuals(const double* theta, Eigen::MatrixXd* jacobian) {
+  /// Residuals (and, when `jacobian` is given, J pointed to) at θ; nullptr if a simulation
+  /// failed there. Both stay valid until the next call at another θ: each block reads its own
+  /// rows in place (a copy of J per block would make one evaluation quadratic in the rows).
+  const Eigen::VectorXd* residuals(const double* theta, const Eigen::MatrixXd** jacobian) {
     const Eigen::Map<const Eigen::VectorXd> t(theta, static_cast<Eigen::Index>(fit_.size()));
     if (!has_theta_ || t != theta_) {
       theta_ = t;
@@ -232,7 +234,7 @@ class SharedSimulation {
     if (jacobian) {
       if (!has_j_) has_j_ = differentiate(theta_, r_, j_);
       if (!has_j_) return nullptr;
-      *jacobian = j_;
+      *jacobian = &j_;
     }
     return &r_;
   }
@@ -284,15 +286,15 @@ class MeasurementCost final : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const bool want_j = jacobians != nullptr && jacobians[0] != nullptr;
-    Eigen::MatrixXd J;
+    const Eigen::MatrixXd* J = nullptr;
     const Eigen::VectorXd* r = sim_.residuals(parameters[0], want_j ? &J : nullptr);
     if (!r) return false;
     const int m = num_residuals();
     for (int k = 0; k < m; ++k) residuals[k] = (*r)[first_ + k];
     if (want_j) {
-      const auto n = static_cast<int>(J.cols());
+      const auto n = static_cast<int>(J->cols());
       for (int k = 0; k < m; ++k) {
-        for (int j = 0; j < n; ++j) jacobians[0][k * n + j] = J(first_ + k, j);  // row-major
+        for (int j = 0; j < n; ++j) jacobians[0][k * n + j] = (*J)(first_ + k, j);  // row-major
       }
     }
     return true;
@@ -395,7 +397,11 @@ CalibrationReport calibrate(const Phantom& phantom, const MeasurementSet& data,
 
   // Identifiability, from the scaled Jacobian at the solution.
   Eigen::MatrixXd J;
-  if (!sim.residuals(theta.data(), &J)) J = Eigen::MatrixXd::Zero(m, n);
+  if (const Eigen::MatrixXd* at_solution = nullptr; sim.residuals(theta.data(), &at_solution)) {
+    J = *at_solution;
+  } else {
+    J = Eigen::MatrixXd::Zero(m, n);
+  }
   Eigen::VectorXd col_norm = J.colwise().norm().transpose();
   Eigen::MatrixXd Js = J;
   for (int j = 0; j < n; ++j) Js.col(j) /= std::max(col_norm[j], 1e-300);
