@@ -59,7 +59,7 @@ int runCalibrateCommand(const CalibrateOptions& o, CommandContext& ctx) {
     std::filesystem::create_directories(parent);
   }
   savePhantom(calibrated, o.out);
-  out << calibrationReportText(report);
+  out << calibrationReportText(report, !o.quiet);
   if (!o.report.empty()) {
     std::filesystem::create_directories(o.report);
     const std::filesystem::path dir(o.report);
@@ -115,7 +115,9 @@ void defineCalibrate(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--max-iterations", o->max_iterations, "Levenberg–Marquardt iterations")
       ->type_name("N")
       ->default_str("50");
-  sub->add_flag("--quiet", o->quiet, "no progress lines");
+  sub->add_flag("--quiet", o->quiet,
+                "no progress lines, and no residual table on the standard output (calibration.txt "
+                "of --report keeps it)");
   sub->callback([o, &ctx] { ctx.status = runCalibrateCommand(*o, ctx); });
 }
 

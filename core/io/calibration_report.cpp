@@ -7,7 +7,7 @@
 
 namespace needlelab {
 
-std::string calibrationReportText(const CalibrationReport& r) {
+std::string calibrationReportText(const CalibrationReport& r, bool with_rows) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(4);
   s << "Calibration: " << r.stop_reason << " after " << r.iterations << " iterations ("
@@ -21,6 +21,10 @@ std::string calibrationReportText(const CalibrationReport& r) {
       << (p.identifiable ? "" : "  NOT IDENTIFIABLE") << '\n';
   }
   for (const std::string& w : r.warnings) s << "warning: " << w << '\n';
+  if (!with_rows) {
+    s << "\n(the residuals of the " << r.rows.size() << " measurements are not listed)\n";
+    return s.str();
+  }
   s << "\nline  depth_mm      x_mm  measured_mm  before_mm  after_mm  residual_after_mm\n";
   for (const ResidualRow& row : r.rows) {
     s << std::setw(4) << row.line << std::setw(10) << row.depth_mm << std::setw(10) << row.x_mm

@@ -548,6 +548,28 @@ TEST(Cli, SessionNotesAreReadLikeDocuments) {
   EXPECT_EQ(loadSession(out).notes.size(), kMaxNotesBytes);
 }
 
+TEST(Cli, CalibrateQuietPrintsNoResidualTable) {
+  ScratchDir dir("needlelab_cli_quiet");
+  const std::string data =
+      std::string(NEEDLELAB_PHANTOM_DIR) + "/measurements/paper_deflection.csv";
+  const CliRun loud = cli({"calibrate", "--data", data, "--out", dir / "a.json"});
+  ASSERT_EQ(loud.status, 0) << loud.err;
+  EXPECT_NE(loud.out.find("residual_after_mm"), std::string::npos) << loud.out;
+  const CliRun quiet =
+      cli({"calibrate", "--quiet", "--data", data, "--out", dir / "b.json", "--report", dir / "r"});
+  ASSERT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_EQ(quiet.out.find("residual_after_mm"), std::string::npos) << quiet.out;
+  EXPECT_NE(quiet.out.find("the residuals of the 10 measurements are not listed"),
+            std::string::npos)
+      << quiet.out;
+  EXPECT_NE(quiet.out.find("std.error"), std::string::npos) << quiet.out;  // the parameters are
+  std::ifstream txt(dir / "r/calibration.txt");
+  std::ostringstream report;
+  report << txt.rdbuf();
+  EXPECT_NE(report.str().find("residual_after_mm"), std::string::npos);  // the file keeps the table
+}
+
 /// A PNG of width × height 8-bit grey pixels whose image data are cut short: a whole header
 /// (signature, IHDR, the start of an IDAT) that says the size, and pixels that cannot be read.
 std::string pngHeaderOnly(std::uint32_t width, std::uint32_t height) {
