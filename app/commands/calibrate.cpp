@@ -85,7 +85,7 @@ int runCalibrateCommand(const CalibrateOptions& o, CommandContext& ctx) {
   }
   savePhantom(calibrated, o.out);
   if (report_dir) report_dir->commit();
-  out << calibrationReportText(report);
+  out << calibrationReportText(report, !o.quiet);
   if (report_dir) {
     out << "report written to " << o.report << " (calibration.txt, calibration.json"
         << (ctx.hooks.calibration_plot ? ", calibration.png, calibration.svg" : "") << ")\n";
@@ -132,7 +132,9 @@ void defineCalibrate(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--max-iterations", o->max_iterations, "Levenberg–Marquardt iterations")
       ->type_name("N")
       ->default_str("50");
-  sub->add_flag("--quiet", o->quiet, "no progress lines");
+  sub->add_flag("--quiet", o->quiet,
+                "no progress lines, and no residual table on the standard output (calibration.txt "
+                "of --report keeps it)");
   sub->callback([o, &ctx] { ctx.status = runCalibrateCommand(*o, ctx); });
 }
 

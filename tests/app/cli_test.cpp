@@ -9,6 +9,9 @@
 #include "control/plan.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -18,6 +21,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <tuple>
+
+#include "io/session_file.h"
 
 namespace needlelab {
 namespace {
@@ -43,6 +48,42 @@ CliRun exe(const std::string& args, const std::string& err_file = "/dev/null") {
   const int raw = pipe ? pclose(pipe) : -1;
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out, ""};
 }
+
+/// The real executable with `env` (NAME=VALUE …) before it: status, stdout and stderr.
+CliRun exeWithErr(const std::string& args, const std::string& env = "") {
+  const auto err_file = std::filesystem::temp_directory_path() /
+                        ("needlelab_cli_stderr_" + std::to_string(::getpid()) + ".txt");
+  const std::string cmd = env + (env.empty() ? "" : " ") + std::string(NEEDLELAB_EXE) + " " + args +
+                          " 2>" + err_file.string();
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe && fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int raw = pipe ? pclose(pipe) : -1;
+  std::ifstream in(err_file);
+  std::ostringstream err;
+  err << in.rdbuf();
+  std::filesystem::remove(err_file);
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out, err.str()};
+}
+
+/// A scratch directory of the test's own, removed when it ends.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() { std::filesystem::remove_all(path_); }
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+  [[nodiscard]] std::string operator/(const std::string& name) const {
+    return (path_ / name).string();
+  }
+
+ private:
+  std::filesystem::path path_;
+};
 
 TEST(Cli, InsertPrintsJsonWithTheTipState) {
   const CliRun r = exe("insert --depth 40.22 --json");
@@ -745,6 +786,176 @@ TEST(Cli, AScreenshotOfStepsThatCannotBeMadeFailsWithItsReason) {
   EXPECT_EQ(r.status, cli::kExitNotConverged);
   EXPECT_FALSE(std::filesystem::exists(png));
   std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, AnEmptyPathIsAnErrorNamingTheOption) {
+  // '' used to read as "not given": the bundled phantom was used without a word.
+  ScratchDir dir("needlelab_cli_empty");
+  const std::string data =
+      std::string(NEEDLELAB_PHANTOM_DIR) + "/measurements/paper_deflection.csv";
+  const std::string session = dir / "s.nlsession";
+  ASSERT_EQ(cli({"session", "--out", session}).status, 0);
+  struct Case {
+    std::vector<std::string> args;
+    std::string option;
+  };
+  const std::vector<Case> cases = {
+      {{"insert", "--depth", "30", "--phantom", ""}, "--phantom"},
+      {{"solve", "--depth", "30", "--phantom", ""}, "--phantom"},
+      {{"study", "--out", dir / "study", "--phantom", ""}, "--phantom"},
+      {{"report", "--out", dir / "r.pdf", "--phantom", ""}, "--phantom"},
+      {{"report", "--out", dir / "r.pdf", "--session", ""}, "--session"},
+      {{"session", "--out", dir / "t.nlsession", "--phantom", ""}, "--phantom"},
+      {{"session", "--out", dir / "t.nlsession", "--notes", ""}, "--notes"},
+      {{"session", "--out", ""}, "--out"},
+      {{"calibrate", "--data", data, "--out", dir / "c.json", "--phantom", ""}, "--phantom"},
+      {{"calibrate", "--data", "", "--out", dir / "c.json"}, "--data"},
+      {{"screenshot", "--session", "", "--out", dir / "x.png"}, "--session"},
+      {{"--phantom", ""}, "--phantom"},
+      {{"--session", ""}, "--session"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = cli(c.args);
+    std::string line;
+    for (const std::string& a : c.args) line += " '" + a + "'";
+    EXPECT_EQ(r.status, cli::kExitUsage) << line;
+    EXPECT_NE(r.err.find(c.option + ": an empty path"), std::string::npos) << line << ": " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "study"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.nlsession"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.json"));
+}
+
+TEST(Cli, SessionNotesAreReadLikeDocuments) {
+  ScratchDir dir("needlelab_cli_notes");
+  const std::string out = dir / "s.nlsession";
+  const std::string fifo = dir / "notes.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string big = dir / "big.txt";
+  std::ofstream(big) << std::string(kMaxNotesBytes + 1, 'x');
+  const std::string latin1 =
+      std::string(NEEDLELAB_PHANTOM_DIR) + "/../tests/core/io/hostile/notes_latin1.txt";
+  struct Case {
+    std::string notes, expect;
+  };
+  for (const Case& c :
+       {Case{fifo, fifo + ": cannot read: a FIFO (named pipe)"},  // did not block
+        Case{"/dev/zero", "/dev/zero: cannot read: a device"},    // did not grow
+        Case{big, big + ": 1048577 bytes, more than the limit of 1 MiB"},
+        Case{latin1, "notes_latin1.txt: line 3, column 4: not UTF-8 text (the byte 0xE9)"},
+        Case{dir / "missing.txt", "missing.txt: cannot open file: No such file or directory"}}) {
+    const CliRun r = cli({"session", "--out", out, "--notes", c.notes});
+    EXPECT_EQ(r.status, cli::kExitUsage) << c.notes;
+    EXPECT_EQ(r.err.find("needlelab: --notes: "), 0u) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.notes;
+  }
+  // Notes at the limit make a session NeedleLab opens again.
+  std::ofstream(big, std::ios::trunc)
+      << std::string(kMaxNotesBytes, '\x01');  // 6 bytes each, escaped
+  ASSERT_EQ(cli({"session", "--out", out, "--notes", big}).status, 0);
+  EXPECT_EQ(loadSession(out).notes.size(), kMaxNotesBytes);
+}
+
+TEST(Cli, CalibrateQuietPrintsNoResidualTable) {
+  ScratchDir dir("needlelab_cli_quiet");
+  const std::string data =
+      std::string(NEEDLELAB_PHANTOM_DIR) + "/measurements/paper_deflection.csv";
+  const CliRun loud = cli({"calibrate", "--data", data, "--out", dir / "a.json"});
+  ASSERT_EQ(loud.status, 0) << loud.err;
+  EXPECT_NE(loud.out.find("residual_after_mm"), std::string::npos) << loud.out;
+  const CliRun quiet =
+      cli({"calibrate", "--quiet", "--data", data, "--out", dir / "b.json", "--report", dir / "r"});
+  ASSERT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_EQ(quiet.out.find("residual_after_mm"), std::string::npos) << quiet.out;
+  EXPECT_NE(quiet.out.find("the residuals of the 10 measurements are not listed"),
+            std::string::npos)
+      << quiet.out;
+  EXPECT_NE(quiet.out.find("std.error"), std::string::npos) << quiet.out;  // the parameters are
+  std::ifstream txt(dir / "r/calibration.txt");
+  std::ostringstream report;
+  report << txt.rdbuf();
+  EXPECT_NE(report.str().find("residual_after_mm"), std::string::npos);  // the file keeps the table
+}
+
+/// A PNG of width × height 8-bit grey pixels whose image data are cut short: a whole header
+/// (signature, IHDR, the start of an IDAT) that says the size, and pixels that cannot be read.
+std::string pngHeaderOnly(std::uint32_t width, std::uint32_t height) {
+  auto be32 = [](std::uint32_t v) {
+    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16),
+                       static_cast<char>(v >> 8), static_cast<char>(v)};
+  };
+  auto crc32 = [](const std::string& bytes) {
+    std::uint32_t c = 0xFFFFFFFFu;
+    for (const char ch : bytes) {
+      c ^= static_cast<unsigned char>(ch);
+      for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+    }
+    return c ^ 0xFFFFFFFFu;
+  };
+  const std::string ihdr = "IHDR" + be32(width) + be32(height) + std::string{8, 0, 0, 0, 0};
+  const std::string idat = "IDAT" + std::string(16, '\x01');
+  return std::string("\x89PNG\r\n\x1a\n", 8) + be32(13) + ihdr + be32(crc32(ihdr)) + be32(16) +
+         idat + be32(crc32(idat));
+}
+
+TEST(Cli, AScreenshotWithoutItsSliceImageSaysWhyOnStderr) {
+  ScratchDir dir("needlelab_cli_background");
+  std::ifstream in(NEEDLELAB_DEFAULT_PHANTOM);
+  const nlohmann::json base = nlohmann::json::parse(in);
+  std::ofstream(dir / "huge.png", std::ios::binary) << pngHeaderOnly(20000, 20000);
+  std::ofstream(dir / "truncated.png", std::ios::binary) << pngHeaderOnly(64, 64);
+  struct Case {
+    std::string image, expect;
+  };
+  for (const Case& c :
+       {Case{"absent.png", "absent.png: no such file"},
+        Case{"truncated.png", "truncated.png: cannot read the image"},
+        Case{"huge.png", "huge.png: 20000 × 20000 pixels, more than the 67108864 pixels"}}) {
+    nlohmann::json p = base;
+    p["background"] = {{"file", c.image}};
+    const std::string phantom = dir / "p.json";
+    std::ofstream(phantom, std::ios::trunc) << p.dump();
+    const std::string png = dir / "shot.png";
+    const CliRun r = exeWithErr("screenshot --size 400x300 --phantom " + phantom + " --out " + png);
+    EXPECT_EQ(r.status, 0) << c.image << ": " << r.err;  // the picture is made, without the image
+    EXPECT_TRUE(std::filesystem::exists(png)) << c.image;
+    EXPECT_NE(r.err.find("warning: the slice image is not shown: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    std::filesystem::remove(png);
+  }
+}
+
+TEST(Cli, TheWindowsCodeLeavesNothingInTheUsersDataDirectory) {
+  // `screenshot` runs the window, whose recovery/ folder was made at start (an empty
+  // NeedleLab/NeedleLab/recovery in the user's data directory after every test run).
+  ScratchDir dir("needlelab_cli_xdg");
+  const std::string data_home = dir / "data";
+  std::filesystem::create_directories(data_home);
+  const CliRun r =
+      exeWithErr("screenshot --size 400x300 --phantom " + std::string(NEEDLELAB_DEFAULT_PHANTOM) +
+                     " --out " + (dir / "x.png"),
+                 "XDG_DATA_HOME=" + data_home);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<std::string> made;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(data_home))
+    made.push_back(e.path().string());
+  EXPECT_TRUE(made.empty()) << made.front();
+}
+
+TEST(Cli, AScreenshotOfAMegabyteOfUnbrokenNotesFinishes) {
+  // One 1 MB token used to take Qt's text layout more than 100 s (0.25 MB: 10 s); the dock
+  // shows a bounded part of it, with breaks. No time is asserted: ctest's timeout is the bound.
+  ScratchDir dir("needlelab_cli_token");
+  const std::string notes = dir / "notes.txt";
+  std::ofstream(notes) << std::string(1000000, 'x');
+  const std::string session = dir / "s.nlsession";
+  ASSERT_EQ(cli({"session", "--out", session, "--notes", notes}).status, 0);
+  EXPECT_EQ(loadSession(session).notes.size(), 1000000u);  // kept whole
+  const CliRun r = exeWithErr("screenshot --session " + session + " --out " + (dir / "x.png"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "x.png"));
 }
 
 }  // namespace
