@@ -8,6 +8,14 @@
 
 namespace needlelab {
 
+const char* entryModeName(EntryMode mode) { return mode == EntryMode::kHole ? "hole" : "free"; }
+
+std::optional<EntryMode> parseEntryMode(const std::string& name) {
+  if (name == "free") return EntryMode::kFree;
+  if (name == "hole") return EntryMode::kHole;
+  return std::nullopt;
+}
+
 const Target* Phantom::findTarget(int id) const {
   for (const Target& t : targets) {
     if (t.id == id) return &t;

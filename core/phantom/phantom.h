@@ -59,6 +59,23 @@ inline constexpr std::size_t kMaxTargets = 10000;
 inline constexpr std::size_t kMaxOrgans = 100;
 inline constexpr std::size_t kMaxOutlinePoints = 100000;  ///< Per organ.
 
+/// Where a plan's needle enters (phantoms/README.md, "Planning"): `kFree`, at the continuous
+/// offset y_goal − δ(x_goal) that makes the straight insertion hit (MODEL.md §8); `kHole`, at
+/// the centre of the template hole nearest to that offset (ties to the lower row), leaving
+/// up to half a pitch for steering to correct.
+enum class EntryMode { kFree, kHole };
+/// "free" or "hole", as the phantom file and `--entry` spell it.
+[[nodiscard]] const char* entryModeName(EntryMode mode);
+/// The mode named "free" or "hole", or nullopt.
+[[nodiscard]] std::optional<EntryMode> parseEntryMode(const std::string& name);
+
+/// How the targets are planned (the phantom file's `planning` object).
+struct PlanningParams {
+  EntryMode entry = EntryMode::kFree;
+
+  bool operator==(const PlanningParams&) const = default;
+};
+
 /// A phantom: the mechanics scene plus targets and display outlines (format:
 /// phantoms/README.md, read and written by io/phantom_file.h).
 struct Phantom {
@@ -68,6 +85,7 @@ struct Phantom {
   std::vector<Target> targets;
   std::vector<Organ> organs;
   std::optional<BackgroundImage> background;
+  PlanningParams planning;
 
   /// The target with this id, or nullptr.
   [[nodiscard]] const Target* findTarget(int id) const;

@@ -10,12 +10,16 @@ namespace needlelab {
 
 TemplateHole templateHole(const TemplateParams& t, double y_entry_mm) {
   const double k = (y_entry_mm - t.reference_row_y_mm) / t.hole_pitch_mm;
-  // Round half towards the reference row.
-  const double row = k >= 0.0 ? std::ceil(k - 0.5) : std::floor(k + 0.5);
+  // Round half down: a tie goes to the lower row.
+  const double row = std::ceil(k - 0.5);
   TemplateHole h;
   h.row = static_cast<int>(row);
-  h.offset_mm = y_entry_mm - (t.reference_row_y_mm + row * t.hole_pitch_mm);
+  h.offset_mm = y_entry_mm - templateHoleCentreMm(t, h.row);
   return h;
+}
+
+double templateHoleCentreMm(const TemplateParams& t, int row) {
+  return t.reference_row_y_mm + static_cast<double>(row) * t.hole_pitch_mm;
 }
 
 std::string templateHoleName(const TemplateHole& hole, double on_hole_mm) {

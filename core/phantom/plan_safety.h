@@ -12,7 +12,8 @@
 namespace needlelab {
 
 /// The template hole of an entry offset: entry = reference_row_y + row·pitch + offset_mm,
-/// |offset_mm| ≤ pitch / 2 (ties go to the row nearer the reference).
+/// |offset_mm| ≤ pitch / 2, the nearest hole (a tie, offset +pitch/2, goes to the lower
+/// row: the same rule for the hole shown and for a plan entering through it).
 struct TemplateHole {
   int row = 0;
   double offset_mm = 0.0;
@@ -20,6 +21,8 @@ struct TemplateHole {
   bool operator==(const TemplateHole&) const = default;
 };
 [[nodiscard]] TemplateHole templateHole(const TemplateParams& t, double y_entry_mm);
+/// The centre of the hole, mm: reference_row_y_mm + row·hole_pitch_mm.
+[[nodiscard]] double templateHoleCentreMm(const TemplateParams& t, int row);
 /// "row 3", "row −2", and "row 3 +0.48 mm" when the entry falls between holes (offset above
 /// `on_hole_mm`, default 0.005 mm: closer than that the needle goes through the hole).
 [[nodiscard]] std::string templateHoleName(const TemplateHole& hole, double on_hole_mm = 0.005);

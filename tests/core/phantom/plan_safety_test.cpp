@@ -22,9 +22,12 @@ TEST(TemplateHoles, RowsAreNamedByTheirOffsetFromTheReferenceRow) {
   EXPECT_NEAR(between.offset_mm, 1.2, 1e-12);
   EXPECT_EQ(templateHoleName(between), "row 3 +1.20 mm");
   EXPECT_EQ(templateHoleName(templateHole(t, -1.025)), "row 0 \u22121.02 mm");  // target 9's entry
-  // Ties go to the row nearer the reference; the offset stays within half a pitch.
-  EXPECT_EQ(templateHole(t, 2.5).row, 0);
-  EXPECT_EQ(templateHole(t, -2.5).row, 0);
+  // Ties go to the lower row (on both sides of the reference); the offset stays within half
+  // a pitch.
+  EXPECT_EQ(templateHole(t, 2.5), (TemplateHole{0, 2.5}));
+  EXPECT_EQ(templateHole(t, -2.5), (TemplateHole{-1, 2.5}));
+  EXPECT_EQ(templateHole(t, 7.5), (TemplateHole{1, 2.5}));
+  EXPECT_DOUBLE_EQ(templateHoleCentreMm(t, -3), -15.0);
   for (double y = -30.0; y <= 30.0; y += 0.37) {
     const TemplateHole h = templateHole(t, y);
     EXPECT_LE(std::abs(h.offset_mm), 2.5 + 1e-12) << y;
@@ -35,6 +38,8 @@ TEST(TemplateHoles, RowsAreNamedByTheirOffsetFromTheReferenceRow) {
   t.reference_row_y_mm = 1.0;
   EXPECT_EQ(templateHole(t, 9.0), (TemplateHole{2, 0.0}));
   EXPECT_EQ(templateHole(t, -3.0), (TemplateHole{-1, 0.0}));
+  EXPECT_EQ(templateHole(t, 3.0), (TemplateHole{0, 2.0}));  // a tie off the reference: lower row
+  EXPECT_EQ(templateHole(t, -1.0), (TemplateHole{-1, 2.0}));
 }
 
 Phantom squareOrganPhantom(bool at_risk) {
