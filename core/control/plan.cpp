@@ -8,8 +8,35 @@
 
 namespace needlelab {
 
-TargetPlan planTarget(const NeedleModel& nominal, const Target& target,
-                      double waypoint_spacing_mm) {
+namespace {
+
+/// The entry of a target whose free entry is y_free_mm: (y_entry, hole, straight error).
+struct Entry {
+  double y_mm;
+  TemplateHole hole;
+  double straight_error_mm;
+};
+Entry chooseEntry(const TemplateParams& t, double y_free_mm, EntryMode mode) {
+  const TemplateHole nearest = templateHole(t, y_free_mm);
+  if (mode == EntryMode::kFree) return {y_free_mm, nearest, 0.0};
+  const double centre = templateHoleCentreMm(t, nearest.row);
+  return {centre, TemplateHole{nearest.row, 0.0}, y_free_mm - centre};
+}
+
+}  // namespace
+
+double plannedOffsetMm(double x_mm, double x_goal_mm, double error_mm, double* slope_out) {
+  const double u = x_goal_mm > 0.0 ? std::clamp(x_mm / x_goal_mm, 0.0, 1.0) : 1.0;
+  if (slope_out) {
+    *slope_out = x_goal_mm > 0.0 && x_mm > 0.0 && x_mm < x_goal_mm
+                     ? error_mm * 6.0 * u * (1.0 - u) / x_goal_mm
+                     : 0.0;
+  }
+  return error_mm * u * u * (3.0 - 2.0 * u);
+}
+
+TargetPlan planTarget(const NeedleModel& nominal, const Target& target, double waypoint_spacing_mm,
+                      EntryMode entry) {
   const TissueParams& tissue = nominal.scene().tissue;
   if (!std::isfinite(target.depth_mm) || tissue.layerAt(target.depth_mm) < 0) {
     throw std::invalid_argument("target " + std::to_string(target.id) + " at depth " +
@@ -30,12 +57,21 @@ TargetPlan planTarget(const NeedleModel& nominal, const Target& target,
   }
   TargetPlan plan;
   plan.target = target;
+  plan.entry = entry;
   plan.deflection_mm = trace.tips.back()[1];
-  plan.y_entry_mm = target.y_mm - plan.deflection_mm;
+  const Entry e =
+      chooseEntry(nominal.scene().needle_template, target.y_mm - plan.deflection_mm, entry);
+  plan.y_entry_mm = e.y_mm;
+  plan.hole = e.hole;
+  plan.straight_error_mm = e.straight_error_mm;  // exactly 0 for a free entry
   plan.goal = TipState(target.depth_mm, target.y_mm, trace.tips.back()[2]);
+  // The waypoints: the straight insertion from the entry, blended into the free plan's path.
   for (std::size_t i = 0; i + 1 < trace.tips.size(); ++i) {
     TipState w = trace.tips[i];
-    w[1] += plan.y_entry_mm;
+    double slope = 0.0;
+    w[1] +=
+        plan.y_entry_mm + plannedOffsetMm(w[0], target.depth_mm, plan.straight_error_mm, &slope);
+    w[2] += slope;
     plan.waypoints.push_back(w);
   }
   return plan;
@@ -84,12 +120,15 @@ std::map<int, TargetCheck> checkTargets(const Phantom& phantom, const NeedleMode
         std::lower_bound(depths.begin(), depths.end(), t->depth_mm) - depths.begin());
     if (k >= trace.tips.size()) continue;  // beyond where the insertion failed: no plan
     TargetCheck c;
-    c.y_entry_mm = t->y_mm - trace.tips[k][1];
-    c.hole = templateHole(nominal.scene().needle_template, c.y_entry_mm);
+    const Entry e = chooseEntry(nominal.scene().needle_template, t->y_mm - trace.tips[k][1],
+                                phantom.planning.entry);
+    c.y_entry_mm = e.y_mm;
+    c.hole = e.hole;
+    c.straight_error_mm = e.straight_error_mm;
     std::vector<std::array<double, 2>> path = {{0.0, c.y_entry_mm}};
     for (const auto& [x, dy] : grid_tips) {
       if (x >= t->depth_mm - 1e-9) break;
-      path.push_back({x, c.y_entry_mm + dy});
+      path.push_back({x, c.y_entry_mm + dy + plannedOffsetMm(x, t->depth_mm, c.straight_error_mm)});
     }
     path.push_back({t->depth_mm, t->y_mm});
     c.warnings = targetWarnings(phantom, *t, path, margin_mm);

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "calibrate/measurements.h"
+#include "control/plan.h"
 #include "phantom/phantom.h"
 #include "session/session.h"
 #include "support/field_count.h"
@@ -23,7 +24,13 @@ static_assert(fieldCount<Scene>() == 5, "Scene changed: update the fixture and t
 static_assert(fieldCount<Target>() == 6, "Target changed: update the fixture and the phantom file");
 static_assert(fieldCount<Organ>() == 4, "Organ changed: update the fixture and the phantom file");
 static_assert(fieldCount<BackgroundImage>() == 5, "BackgroundImage changed: update the fixture and the phantom file");
-static_assert(fieldCount<Phantom>() == 6, "Phantom changed: update the fixture and the phantom file");
+static_assert(fieldCount<PlanningParams>() == 1,
+              "PlanningParams changed: update the fixture and the phantom file");
+static_assert(fieldCount<Phantom>() == 7,
+              "Phantom changed: update the fixture and the phantom file");
+static_assert(fieldCount<TargetPlan>() == 8,
+              "TargetPlan changed: update the targets table, the plan report, plan.csv and the "
+              "Python plan()");
 static_assert(fieldCount<ControllerSettings>() == 31,
               "ControllerSettings changed: add the field to controllerSettingFields() and the fixture");
 static_assert(fieldCount<StepRecord>() == 30, "StepRecord changed: update the fixture and the session file");
@@ -58,6 +65,7 @@ inline Phantom everyFieldPhantom() {
   p.organs = {{"gland", {{{10.0, -5.0}}, {{50.0, -5.0}}, {{30.0, 8.0}}}, false, true},
               {"duct", {{{10.0, 9.0}}, {{50.0, 9.0}}, {{30.0, 12.0}}}, true, false}};
   p.background = BackgroundImage{"/tmp/needlelab-fixture/slice.png", true, {{0.125, 0.25}}, {{-3.5, 21.0}}, 0.4};
+  p.planning.entry = EntryMode::kHole;
   return p;
 }
 
