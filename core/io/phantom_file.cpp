@@ -16,8 +16,9 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
                         const std::string& prefix) {
   const JsonFields<PhantomError> f(source, prefix);
   f.object(doc, "");
-  f.onlyKeys(doc, "", {"version", "name", "needle", "template", "bevel", "layers", "targets",
-                       "organs", "tissue_model", "solver", "description", "background"});
+  f.onlyKeys(doc, "",
+             {"version", "name", "needle", "template", "bevel", "layers", "targets", "organs",
+              "tissue_model", "solver", "description", "background", "planning"});
   f.formatVersion(doc, "version", kPhantomFormatVersion, /*absent_means=*/1);
   Phantom p;
   p.name = f.string(doc, "", "name", "unnamed phantom");
@@ -199,6 +200,16 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
     }
     p.background = bg;
   }
+
+  // How the targets are planned (optional: a free entry).
+  if (doc.contains("planning")) {
+    const json& pj = f.object(doc["planning"], "planning");
+    f.onlyKeys(pj, "planning", {"entry"});
+    const std::string entry = f.string(pj, "planning", "entry", entryModeName(p.planning.entry));
+    const std::optional<EntryMode> mode = parseEntryMode(entry);
+    if (!mode) f.fail("planning.entry", "unknown entry '" + entry + "' (accepted: free, hole)");
+    p.planning.entry = *mode;
+  }
   return p;
 }
 
@@ -303,6 +314,9 @@ nlohmann::json phantomJson(const Phantom& p, const std::filesystem::path& relati
     if (b.has_spacing) bj["pixel_spacing_mm"] = {b.pixel_spacing_mm[0], b.pixel_spacing_mm[1]};
     doc["background"] = bj;
   }
+  // Written only when not the default, so that such files still open in the NeedleLab before it.
+  if (p.planning != PlanningParams{})
+    doc["planning"] = {{"entry", entryModeName(p.planning.entry)}};
   return doc;
 }
 

@@ -60,6 +60,24 @@ TEST(PhantomFile, EveryFieldRoundTrips) {
   EXPECT_NE(a.scene.needle, NeedleParams{});
 }
 
+TEST(PhantomFile, ThePlanningEntryIsOptionalFreeByDefaultAndRoundTrips) {
+  // Absent: a free entry, and a free entry is not written (older NeedleLabs open the file).
+  nlohmann::json j = bundled();
+  j.erase("planning");
+  const Phantom free = parsePhantom(j.dump(), "free.json");
+  EXPECT_EQ(free.planning.entry, EntryMode::kFree);
+  EXPECT_FALSE(nlohmann::json::parse(phantomToJson(free)).contains("planning"));
+  // Through a hole: written, and read back.
+  j["planning"] = {{"entry", "hole"}};
+  const Phantom hole = parsePhantom(j.dump(), "hole.json");
+  EXPECT_EQ(hole.planning.entry, EntryMode::kHole);
+  const nlohmann::json written = nlohmann::json::parse(phantomToJson(hole));
+  EXPECT_EQ(written["planning"], (nlohmann::json{{"entry", "hole"}}));
+  EXPECT_EQ(parsePhantom(written.dump(), "again.json"), hole);
+  j["planning"] = {{"entry", "free"}};
+  EXPECT_EQ(parsePhantom(j.dump(), "free.json").planning.entry, EntryMode::kFree);
+}
+
 TEST(PhantomFile, SaveAndLoadRoundTripOnDisk) {
   const Phantom a = testing::everyFieldPhantom();
   const auto file = std::filesystem::temp_directory_path() / "needlelab_roundtrip.json";
@@ -136,10 +154,12 @@ TEST(PhantomFile, PhysicallyInvalidValuesAreNamed) {
   const std::vector<Case> cases = {
       {"negative thickness", [](auto& j) { j["layers"][2]["x_end_mm"] = 4.0; },
        "layers[2].x_end_mm: must be greater than x_start_mm"},
-      {"negative mu", [](auto& j) { j["layers"][0]["mu_pa"] = -1.0; }, "layers[0].mu_pa: must be >= 0"},
+      {"negative mu", [](auto& j) { j["layers"][0]["mu_pa"] = -1.0; },
+       "layers[0].mu_pa: must be >= 0"},
       {"overlap", [](auto& j) { j["layers"][3]["x_start_mm"] = 9.0; },
        "layers[3].x_start_mm: overlaps or precedes"},
-      {"zero length", [](auto& j) { j["needle"]["length_mm"] = 0; }, "needle.length_mm: 0 is outside [10, 1000] mm"},
+      {"zero length", [](auto& j) { j["needle"]["length_mm"] = 0; },
+       "needle.length_mm: 0 is outside [10, 1000] mm"},
       {"negative diameter", [](auto& j) { j["needle"]["outer_diameter_mm"] = -1.27; },
        "needle.outer_diameter_mm: -1.27 is outside [0.1, 10] mm"},
       {"bad interval", [](auto& j) { j["bevel"]["contact_interval_mm"] = 0; },
@@ -153,17 +173,25 @@ TEST(PhantomFile, PhysicallyInvalidValuesAreNamed) {
        "needle.length_mm: 1e+308 is outside [10, 1000] mm"},
       {"bevel wider than the needle", [](auto& j) { j["bevel"]["offset_mm"] = 10.0; },
        "bevel.offset_mm: 10 is outside [-1.27, 1.27] mm"},
-      {"contact points that never advance", [](auto& j) { j["bevel"]["contact_interval_mm"] = 1e-320; },
+      {"contact points that never advance",
+       [](auto& j) { j["bevel"]["contact_interval_mm"] = 1e-320; },
        "bevel.contact_interval_mm: 9.9998"},
       {"modulus 1e308", [](auto& j) { j["layers"][4]["mu_pa"] = 1e308; },
        "layers[4].mu_pa: 1e+308 is outside [0, 10000000] Pa"},
       {"alpha 1e308", [](auto& j) { j["layers"][4]["alpha"] = -1e308; },
        "layers[4].alpha: -1e+308 is outside [-30, 30]"},
-      {"newton without iterations", [](auto& j) { j["solver"] = {{"max_newton_iterations", 0}}; },
+      {"newton without iterations",
+       [](auto& j) {
+         j["solver"] = {{"max_newton_iterations", 0}};
+       },
        "solver.max_newton_iterations: 0 is outside [1, 1000]"},
-      {"warning below the clamp", [](auto& j) { j["tissue_model"] = {{"lambda_warn", 0.01}}; },
+      {"warning below the clamp",
+       [](auto& j) {
+         j["tissue_model"] = {{"lambda_warn", 0.01}};
+       },
        "tissue.lambda_warn: must lie in [lambda_min, 1)"},
-      {"zero t_ref", [](auto& j) { j["layers"][4]["t_ref_mm"] = 0; }, "layers[4].t_ref_mm: must be > 0"},
+      {"zero t_ref", [](auto& j) { j["layers"][4]["t_ref_mm"] = 0; },
+       "layers[4].t_ref_mm: must be > 0"},
       {"target beyond tissue", [](auto& j) { j["targets"][0]["depth_mm"] = 90.0; },
        "targets[0].depth_mm: target 1 at 90"},
       {"duplicate target", [](auto& j) { j["targets"][1]["id"] = 1; }, "targets[1].id: duplicate"},
@@ -172,6 +200,23 @@ TEST(PhantomFile, PhysicallyInvalidValuesAreNamed) {
        "layers: at least one tissue layer"},
       {"template in tissue", [](auto& j) { j["template"]["x_mm"] = 5.0; }, "template.x_mm"},
       {"top level not object", [](auto& j) { j = nlohmann::json::array(); }, "expected an object"},
+      {"unknown entry",
+       [](auto& j) {
+         j["planning"] = {{"entry", "grid"}};
+       },
+       "planning.entry: unknown entry 'grid' (accepted: free, hole)"},
+      {"entry not a string",
+       [](auto& j) {
+         j["planning"] = {{"entry", 1}};
+       },
+       "planning.entry: expected a string"},
+      {"unknown planning key",
+       [](auto& j) {
+         j["planning"] = {{"entry", "hole"}, {"holes", 3}};
+       },
+       "planning.holes: unknown field"},
+      {"planning not an object", [](auto& j) { j["planning"] = "hole"; },
+       "planning: expected an object"},
   };
   for (const Case& c : cases) {
     nlohmann::json j = bundled();
@@ -208,6 +253,7 @@ TEST(PhantomFile, TheDocumentedExampleParses) {
   const Phantom p = parsePhantom(doc.substr(start + 8, end - start - 8), "phantoms/README.md");
   EXPECT_EQ(p.scene.tissue.layers.size(), 2u);
   EXPECT_EQ(p.targets.size(), 1u);
+  EXPECT_EQ(p.planning.entry, EntryMode::kHole);
 }
 
 }  // namespace

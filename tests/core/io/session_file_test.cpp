@@ -31,6 +31,7 @@ TEST(SessionFile, EveryFieldRoundTrips) {
   EXPECT_EQ(b.runs[0].steps, a.runs[0].steps);
   EXPECT_EQ(b.runs[0].controller, a.runs[0].controller);
   EXPECT_EQ(b, a);
+  EXPECT_EQ(b.phantom.planning.entry, EntryMode::kHole);  // the session's phantom carries it
 }
 
 TEST(SessionFile, ARealRunRoundTrips) {
@@ -106,6 +107,10 @@ TEST(SessionFile, DamagedFilesNameTheField) {
   };
   EXPECT_NE(withChange([](auto& j) { j["phantom"]["layers"][0]["mu_pa"] = -3; })
                 .find("s.json: phantom.layers[0].mu_pa: must be >= 0"),
+            std::string::npos);
+  EXPECT_NE(withChange([](auto& j) {
+              j["phantom"]["planning"]["entry"] = "nearest";
+            }).find("s.json: phantom.planning.entry: unknown entry 'nearest'"),
             std::string::npos);
   EXPECT_NE(withChange([](auto& j) { j["selected_target"] = 99; })
                 .find("selected_target: no target with id 99"),
