@@ -24,6 +24,7 @@ inline constexpr int kExitNotConverged = 3;  ///< The solver or a run did not co
 /// What `needlelab screenshot` asks the window to do.
 struct ScreenshotRequest {
   std::string phantom, session, out;
+  std::string entry;  ///< "free", "hole", or empty: the file's planning.entry.
   int steps = 0;
   int width = 1500, height = 950;
 };

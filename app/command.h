@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "cli.h"
+#include "phantom/phantom.h"
 
 namespace needlelab::cli {
 
@@ -57,5 +58,11 @@ extern const std::size_t kCommandCount;
 
 /// Adds the --phantom option every simulation command has.
 CLI::Option* addPhantomOption(CLI::App& app, std::string& file);
+
+/// Adds --entry free|hole: the plans' entry, overriding the phantom's planning.entry.
+CLI::Option* addEntryOption(CLI::App& app, std::string& entry);
+/// Sets the phantom's planning.entry from --entry's text (empty: the file's choice stays);
+/// throws UsageError naming --entry for another word.
+void applyEntryOption(const std::string& text, Phantom& phantom);
 
 }  // namespace needlelab::cli

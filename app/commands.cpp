@@ -108,4 +108,20 @@ CLI::Option* addPhantomOption(CLI::App& app, std::string& file) {
       ->default_str("the bundled prostate phantom");
 }
 
+CLI::Option* addEntryOption(CLI::App& app, std::string& entry) {
+  return app
+      .add_option("--entry", entry,
+                  "free: enter at the offset that makes the straight insertion hit; hole: at the "
+                  "centre of the template hole nearest to it (steering corrects the rest)")
+      ->type_name("free|hole")
+      ->default_str("the phantom's planning.entry (free if absent)");
+}
+
+void applyEntryOption(const std::string& text, Phantom& phantom) {
+  if (text.empty()) return;
+  const std::optional<EntryMode> mode = parseEntryMode(text);
+  if (!mode) throw UsageError("--entry: unknown entry '" + text + "' (accepted: free, hole)");
+  phantom.planning.entry = *mode;
+}
+
 }  // namespace needlelab::cli

@@ -19,7 +19,7 @@ namespace needlelab::cli {
 namespace {
 
 struct ReportOptions {
-  std::string phantom, session, out, controller, margin, jobs;
+  std::string phantom, session, out, controller, margin, jobs, entry;
 };
 
 int runReportCommand(const ReportOptions& o, CommandContext& ctx) {
@@ -44,6 +44,7 @@ int runReportCommand(const ReportOptions& o, CommandContext& ctx) {
     source = o.phantom.empty() ? defaultPhantom() : o.phantom;
     phantom = loadPhantom(source);
   }
+  applyEntryOption(o.entry, phantom);
   // Both outputs checked before any work or writing: names, directories, and that neither
   // is an input (the phantom or session, its slice image).
   try {
@@ -91,6 +92,7 @@ void defineReport(CLI::App& app, CommandContext& ctx) {
                 "both tasks, warnings near organs at risk), and the same rows as CSV beside it.");
   auto o = std::make_shared<ReportOptions>();
   addPhantomOption(*sub, o->phantom);
+  addEntryOption(*sub, o->entry);
   sub->add_option("--session", o->session,
                   "a session file: its phantom and its controller with every setting (constraints, sensor, filter)")
       ->type_name("FILE");

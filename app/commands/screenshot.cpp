@@ -8,7 +8,7 @@ namespace needlelab::cli {
 namespace {
 
 struct ScreenshotOptions {
-  std::string phantom, session, out, steps = "0", size = "1500x950";
+  std::string phantom, session, out, steps = "0", size = "1500x950", entry;
 };
 
 int runScreenshotCommand(const ScreenshotOptions& o, CommandContext& ctx) {
@@ -26,6 +26,10 @@ int runScreenshotCommand(const ScreenshotOptions& o, CommandContext& ctx) {
   r.phantom = o.phantom;
   r.session = o.session;
   r.out = o.out;
+  if (!o.entry.empty() && !parseEntryMode(o.entry)) {
+    throw UsageError("--entry: unknown entry '" + o.entry + "' (accepted: free, hole)");
+  }
+  r.entry = o.entry;
   r.steps = integerOption("--steps", o.steps, 0);
   const std::size_t x = o.size.find('x');
   if (x == std::string::npos) throw UsageError("--size: '" + o.size + "' is not WIDTHxHEIGHT");
@@ -43,6 +47,7 @@ void defineScreenshot(CLI::App& app, CommandContext& ctx) {
   auto o = std::make_shared<ScreenshotOptions>();
   sub->add_option("--phantom", o->phantom, "phantom to open")->type_name("FILE");
   sub->add_option("--session", o->session, "session to open")->type_name("FILE");
+  addEntryOption(*sub, o->entry);
   sub->add_option("--out", o->out, "the PNG to write")->type_name("FILE.png")->required();
   sub->add_option("--steps", o->steps, "controller steps before the picture")
       ->type_name("N")

@@ -20,7 +20,7 @@ namespace needlelab::cli {
 namespace {
 
 struct SessionOptions {
-  std::string phantom, out, target, task = "point", controller = "data", notes;
+  std::string phantom, out, target, task = "point", controller = "data", notes, entry;
   std::vector<std::string> add_targets;  // DEPTH,Y[,ID]
   std::vector<std::string> runs;         // TASK:CONTROLLER[;KEY=VALUE...]
   std::vector<std::string> set;          // KEY=VALUE
@@ -72,6 +72,7 @@ int runSessionCommand(const SessionOptions& o, CommandContext& ctx) {
   }
   Session s;
   s.phantom = loadPhantom(file);
+  applyEntryOption(o.entry, s.phantom);
   for (const std::string& text : o.add_targets) s.phantom.targets.push_back(targetOption(text, s.phantom));
   if (const std::string why = validateTargets(s.phantom.scene, s.phantom.targets); !why.empty()) {
     throw UsageError("--add-target: " + why);
@@ -143,6 +144,7 @@ void defineSession(CLI::App& app, CommandContext& ctx) {
                  "runs made and kept for overlaying, notes shown beside the slice.");
   auto o = std::make_shared<SessionOptions>();
   addPhantomOption(*sub, o->phantom);
+  addEntryOption(*sub, o->entry);
   sub->add_option("--out", o->out, "the session file to write")->type_name("FILE.nlsession")->required();
   sub->add_option("--add-target", o->add_targets,
                   "add a target at DEPTH,Y mm (and ID; the next free id if none); repeatable")

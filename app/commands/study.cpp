@@ -23,7 +23,7 @@ namespace needlelab::cli {
 namespace {
 
 struct StudyOptions {
-  std::string phantom, out, targets, tasks, controllers, jobs;
+  std::string phantom, out, targets, tasks, controllers, jobs, entry;
   bool quiet = false, plots = false;
   bool targets_given = false, tasks_given = false, controllers_given = false;
   // Monte-Carlo options: all but --samples need it.
@@ -206,7 +206,8 @@ int runStudyCommand(const StudyOptions& o, CommandContext& ctx) {
     spec.settings.emplace_back(key, text);
   }
   if (!o.jobs.empty()) spec.jobs = integerOption("--jobs", o.jobs, 1);
-  const Phantom phantom = loadPhantom(file);
+  Phantom phantom = loadPhantom(file);
+  applyEntryOption(o.entry, phantom);
   try {
     validateStudySpec(phantom, spec);
   } catch (const std::invalid_argument& e) {
@@ -258,6 +259,7 @@ void defineStudy(CLI::App& app, CommandContext& ctx) {
                "processor cores.");
   auto o = std::make_shared<StudyOptions>();
   addPhantomOption(*sub, o->phantom);
+  addEntryOption(*sub, o->entry);
   sub->add_option("--out", o->out,
                   "output directory: summary.csv, summary.md, runs/<target>_<task>_<ctrl>.csv")
       ->type_name("DIR")

@@ -240,7 +240,7 @@ class PyControlRun {
     TargetPlan plan;
     {
       py::gil_scoped_release release;
-      plan = planTarget(m.model(), t);
+      plan = planTarget(m.model(), t, 1.0, m.phantom().planning.entry);
     }
     run_ = std::make_unique<ControlRun>(m.model(), std::move(plan), *k, std::move(s));
   }
@@ -269,7 +269,9 @@ class PyControlRun {
   [[nodiscard]] py::dict plan() {
     return locked([this] {
       const TargetPlan& p = run_->plan();
-      return py::dict("target"_a = targetDict(p.target), "y_entry_mm"_a = p.y_entry_mm,
+      return py::dict("target"_a = targetDict(p.target), "entry"_a = entryModeName(p.entry),
+                      "y_entry_mm"_a = p.y_entry_mm, "hole_row"_a = p.hole.row,
+                      "straight_error_mm"_a = p.straight_error_mm,
                       "deflection_mm"_a = p.deflection_mm, "goal"_a = tipDict(p.goal));
     });
   }

@@ -193,6 +193,12 @@ std::string runMetadataJson(const RunResult& r) {
                            {"y_mm", r.plan.target.y_mm},
                            {"y_entry_mm", r.plan.y_entry_mm}};
   if (!r.plan.target.name.empty()) target["name"] = r.plan.target.name;
+  // Through a hole only (a free entry's files stay as before the choice existed).
+  if (r.plan.entry == EntryMode::kHole) {
+    target["entry"] = entryModeName(r.plan.entry);
+    target["hole_row"] = r.plan.hole.row;
+    target["straight_error_mm"] = r.plan.straight_error_mm;
+  }
   nlohmann::json j = {
       {"format", "needlelab-run"},
       {"version", 1},

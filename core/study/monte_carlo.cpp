@@ -102,7 +102,10 @@ MonteCarloResult runMonteCarlo(const Phantom& phantom, const MonteCarloSpec& spe
   // The nominal plans (the planner does not know the sample), then every sample's tissue.
   out.plans.resize(n_targets);
   std::string error = parallelFor(
-      n_targets, spec.study.jobs, [&](int t) { out.plans[t] = planTarget(nominal_model, targets[t]); },
+      n_targets, spec.study.jobs,
+      [&](int t) {
+        out.plans[t] = planTarget(nominal_model, targets[t], 1.0, phantom.planning.entry);
+      },
       cancel, tick);
   if (!error.empty()) throw std::runtime_error(error);
   std::vector<std::unique_ptr<NeedleModel>> plants(n_samples);

@@ -29,6 +29,7 @@ PlanReport makePlanReport(const Phantom& phantom, const ControllerSettings& cont
   report.controller = controller;
   report.controller_name = name;
   report.margin_mm = margin_mm;
+  report.entry = phantom.planning.entry;
   std::map<int, std::size_t> row_of;
   for (const RunResult& r : results) {
     const int id = r.plan.target.id;
@@ -39,7 +40,8 @@ PlanReport makePlanReport(const Phantom& phantom, const ControllerSettings& cont
       row.deflection_mm = r.plan.deflection_mm;
       if (const auto c = checks.find(id); c != checks.end()) row.check = c->second;
       row.check.y_entry_mm = r.plan.y_entry_mm;  // the run's own plan
-      row.check.hole = templateHole(phantom.scene.needle_template, r.plan.y_entry_mm);
+      row.check.hole = r.plan.hole;
+      row.check.straight_error_mm = r.plan.straight_error_mm;
       report.rows.push_back(std::move(row));
     }
     PlanReportRow& row = report.rows[row_of[id]];

@@ -16,7 +16,8 @@ namespace needlelab {
 
 struct PlanReportRow {
   Target target;
-  TargetCheck check;            ///< Entry offset, template hole, warnings.
+  /// Entry offset, template hole, straight-insertion error from the entry, warnings.
+  TargetCheck check;
   double deflection_mm = 0.0;   ///< δ(x_goal) of a straight insertion (the plan compensates it).
   /// The planned straight insertion without steering (controller "none", path task): how
   /// far its tip ends from the target in the model.
@@ -28,6 +29,7 @@ struct PlanReport {
   ControllerSettings controller;  ///< Exactly those the runs used (a session's, every setting).
   std::string controller_name;    ///< controllerName(controller): "mech", "data", ...
   double margin_mm = kDefaultOrganMarginMm;
+  EntryMode entry = EntryMode::kFree;  ///< The phantom's planning.entry, which the plans used.
   std::vector<PlanReportRow> rows;  ///< Targets ascending in depth, then id (as the study).
 };
 

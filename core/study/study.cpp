@@ -105,7 +105,9 @@ std::vector<RunResult> runControllers(const Phantom& phantom, const std::vector<
   // Phase 1: the nominal plan of every target.
   std::vector<TargetPlan> plans(n_targets);
   std::string error = parallelFor(
-      n_targets, jobs, [&](int t) { plans[t] = planTarget(plant, targets[t]); }, cancel, tick);
+      n_targets, jobs,
+      [&](int t) { plans[t] = planTarget(plant, targets[t], 1.0, phantom.planning.entry); }, cancel,
+      tick);
   if (!error.empty()) throw std::runtime_error(error);
 
   // Phase 2: every target × task × controller.
