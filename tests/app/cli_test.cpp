@@ -576,6 +576,54 @@ TEST(Cli, LawOptionsAreCheckedAndNamed) {
   EXPECT_FALSE(std::filesystem::exists("/tmp/needlelab_never_law"));
 }
 
+/// Successes per controller in a study's summary.csv.
+std::map<std::string, int> successesByController(const std::string& summary_csv) {
+  std::ifstream f(summary_csv);
+  std::string line;
+  std::getline(f, line);  // header: ..., task, controller, success, ...
+  std::map<std::string, int> out;
+  while (std::getline(f, line)) {
+    std::vector<std::string> cells;
+    std::stringstream in(line);
+    for (std::string c; std::getline(in, c, ',');) cells.push_back(c);
+    if (cells.size() > 6) out[cells[5]] += cells[6] == "1";
+  }
+  return out;
+}
+
+TEST(Cli, AStudyThroughTheTemplateHolesNeedsSteering) {
+  const std::string dir = "/tmp/needlelab_cli_entry_hole";
+  std::filesystem::remove_all(dir);
+  const CliRun r = cli({"study", "--out", dir, "--tasks", "path", "--controllers",
+                        "none,data,mech+50", "--entry", "hole", "--quiet"});
+  ASSERT_EQ(r.status, cli::kExitOk) << r.err;
+  const std::map<std::string, int> hits = successesByController(dir + "/summary.csv");
+  // Free, the open-loop insertion reaches every target; from the nearest hole it misses each
+  // of the paper's 12 by 0.37–1.02 mm (more than the 0.25 mm tolerance), and steering
+  // corrects it.
+  EXPECT_EQ(hits.at("none"), 0);
+  EXPECT_EQ(hits.at("data"), 12);
+  EXPECT_EQ(hits.at("mech+50"), 12);
+  // The runs start on a hole centre (5 mm pitch, reference row at 0) and say so.
+  std::ifstream meta(dir + "/runs/9_path_none.meta.json");
+  const nlohmann::json m = nlohmann::json::parse(meta);
+  EXPECT_EQ(m["target"]["entry"], "hole");
+  EXPECT_EQ(m["target"]["y_entry_mm"].get<double>(), 0.0);
+  EXPECT_EQ(m["target"]["hole_row"].get<int>(), 0);
+  EXPECT_NEAR(m["target"]["straight_error_mm"].get<double>(), -1.0245854, 1e-6);
+  std::filesystem::remove_all(dir);
+  // A bad value is refused by name, before any work.
+  const CliRun bad = cli({"study", "--out", dir, "--entry", "nearest", "--quiet"});
+  EXPECT_EQ(bad.status, cli::kExitUsage);
+  EXPECT_NE(bad.err.find("--entry: unknown entry 'nearest' (accepted: free, hole)"),
+            std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir));
+  for (const char* cmd : {"report", "session", "screenshot"}) {
+    EXPECT_NE(cli({cmd, "--help"}).out.find("--entry"), std::string::npos) << cmd;
+  }
+}
+
 TEST(Cli, LawOptionsReachTheRuns) {
   const std::string dir = "/tmp/needlelab_cli_law";
   std::filesystem::remove_all(dir);
