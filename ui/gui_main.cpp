@@ -9,12 +9,13 @@
 #include <iostream>
 #include <memory>
 
+#include "document.h"
 #include "io/atomic_file.h"
 #include "io/study_files.h"
 #include "main_window.h"
-#include "slice_view.h"
 #include "render_file.h"
 #include "run_charts.h"
+#include "slice_view.h"
 
 namespace needlelab::ui {
 
@@ -91,6 +92,16 @@ int runScreenshot(int argc, char** argv, const cli::ScreenshotRequest& r) {
   if (!openInto(w, phantom, session, &err)) {
     std::cerr << "needlelab screenshot: " << err.toStdString() << '\n';
     return 2;
+  }
+  // --entry: the plans' entry instead of the file's.
+  if (const std::optional<EntryMode> entry = parseEntryMode(r.entry);
+      entry && w.phantom().planning.entry != *entry) {
+    Phantom p = w.phantom();
+    p.planning.entry = *entry;
+    if (!w.document().editPhantom(p, "--entry", Document::kKeepSelection, &err)) {
+      std::cerr << "needlelab screenshot: " << err.toStdString() << '\n';
+      return 2;
+    }
   }
   // The slice image under the plan is an input too: never written over.
   if (const std::optional<BackgroundImage>& b = w.phantom().background) {

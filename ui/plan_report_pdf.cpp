@@ -77,30 +77,46 @@ QString html(const PlanReport& report, const Phantom& phantom, const QString& so
   }
   h += "<p align=center><img src='slice.png' width='640'></p>";
   h += "<table border=1 cellspacing=0 cellpadding=3 width='100%'>";
-  h += "<tr style='background-color: #eeeeee'><th rowspan=2>target</th><th rowspan=2>depth<br>[mm]</th>"
-       "<th rowspan=2>lateral<br>y [mm]</th><th rowspan=2>template<br>hole</th><th rowspan=2>entry<br>[mm]</th>"
-       "<th rowspan=2>straight<br>deflection<br>[mm]</th><th rowspan=2>error<br>unsteered<br>[mm]</th>"
-       "<th colspan=3>path following</th><th colspan=3>point stabilisation</th><th rowspan=2>warnings</th></tr>"
-       "<tr style='background-color: #eeeeee'><th>P base / template [%]</th><th>min λ</th><th>steps</th>"
+  h += "<tr style='background-color: #eeeeee'><th rowspan=2>target</th><th "
+       "rowspan=2>depth<br>[mm]</th>"
+       "<th rowspan=2>lateral<br>y [mm]</th><th rowspan=2>template<br>hole</th><th "
+       "rowspan=2>entry<br>[mm]</th>"
+       "<th rowspan=2>straight<br>error<br>[mm]</th>"
+       "<th rowspan=2>straight<br>deflection<br>[mm]</th><th "
+       "rowspan=2>error<br>unsteered<br>[mm]</th>"
+       "<th colspan=3>path following</th><th colspan=3>point stabilisation</th><th "
+       "rowspan=2>warnings</th></tr>"
+       "<tr style='background-color: #eeeeee'><th>P base / template [%]</th><th>min "
+       "λ</th><th>steps</th>"
        "<th>P base / template [%]</th><th>min λ</th><th>steps</th></tr>";
   for (const PlanReportRow& r : report.rows) {
     QString warnings;
     for (const std::string& w : r.check.warnings) warnings += (warnings.isEmpty() ? "" : "<br>") + esc(w);
     const QString id = QString::number(r.target.id) + (r.target.name.empty() ? "" : " " + esc(r.target.name));
-    h += QString("<tr><td>%1</td><td align=right>%2</td><td align=right>%3</td><td>%4</td><td align=right>%5</td>"
-                 "<td align=right>%6</td><td align=right>%7</td>%8%9<td style='color: #b43c00'>%10</td></tr>")
+    h += QString(
+             "<tr><td>%1</td><td align=right>%2</td><td align=right>%3</td><td>%4</td><td "
+             "align=right>%5</td>"
+             "<td align=right>%6</td><td align=right>%7</td><td align=right>%8</td>%9%10"
+             "<td style='color: #b43c00'>%11</td></tr>")
              .arg(id, num(r.target.depth_mm, 2), num(r.target.y_mm, 2),
-                  esc(templateHoleName(r.check.hole)), num(r.check.y_entry_mm, 2), num(r.deflection_mm, 2),
-                  num(r.unsteered_error_mm, 3), runCells(r.path), runCells(r.point))
-             .arg(warnings.isEmpty() ? "–" : warnings);
+                  esc(templateHoleName(r.check.hole)), num(r.check.y_entry_mm, 2),
+                  num(r.check.straight_error_mm, 2), num(r.deflection_mm, 2),
+                  num(r.unsteered_error_mm, 3), runCells(r.path))
+             .arg(runCells(r.point), warnings.isEmpty() ? "–" : warnings);
   }
   h += "</table>";
   h += "<p>P: the largest lateral travel of the needle base and of the template over the run, as a "
        "percentage of the target depth. min λ: the smallest tissue stretch along the needle (1: "
        "uncompressed; below the phantom's warning level the tissue is over-compressed). Template "
        "hole: rows by their offset from the template's reference row, with the entry's offset from "
-       "the hole centre when the plan falls between holes. Tip error without steering: the planned "
-       "straight insertion (entry offset compensating the deflection) in the model.</p>";
+       "the hole centre when the plan falls between holes. Straight error: how far the straight "
+       "insertion from the entry passes from the target at its depth (0 for a free entry; through "
+       "a hole, the part of the free entry's offset the hole cannot give, which steering must "
+       "correct). Tip error without steering: the planned straight insertion in the model.</p>";
+  h += QString("<p>Entry: <b>%1</b>.</p>")
+           .arg(report.entry == EntryMode::kHole
+                    ? "through the template hole nearest to the free entry"
+                    : "free (the offset that makes the straight insertion hit)");
   h += "</body></html>";
   return h;
 }

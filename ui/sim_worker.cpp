@@ -48,7 +48,8 @@ void SimWorker::configure(const Phantom& phantom, int target_id, Task task,
       emit snapshot(s);
       return;
     }
-    run_ = std::make_unique<ControlRun>(*plant_, planTarget(*plant_, *target), task, settings);
+    run_ = std::make_unique<ControlRun>(
+        *plant_, planTarget(*plant_, *target, 1.0, phantom.planning.entry), task, settings);
   } catch (const std::exception& e) {
     emit failed(QString::fromStdString(e.what()));
     return;

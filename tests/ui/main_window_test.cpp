@@ -222,8 +222,48 @@ TEST_F(MainWindowTest, EveryTargetShowsItsEntryOffsetAndHole) {
   }
   ASSERT_GE(row9, 0);
   EXPECT_EQ(t->item(row9, 5)->text(), "row 0 \u22121.02 mm");
-  EXPECT_EQ(t->item(row9, 6)->text(), "\u2013");
+  EXPECT_EQ(t->item(row9, 6)->text(), "0.00");  // a free entry: no straight-insertion error
+  EXPECT_EQ(t->item(row9, 7)->text(), "\u2013");
   EXPECT_TRUE(checks.at(9).warnings.empty());
+}
+
+TEST_F(MainWindowTest, TheEntryThroughTheNearestHoleIsChosenInTheTargetsDockAndUndone) {
+  QComboBox* entry = w_->targetsPanel()->entryBox();
+  ASSERT_NE(entry, nullptr);
+  EXPECT_EQ(entry->currentText(), "free");
+  QTableWidget* t = w_->targetsPanel()->table();
+  int row9 = -1;
+  for (int r = 0; r < t->rowCount(); ++r) {
+    if (t->item(r, 0)->text() == "9") row9 = r;
+  }
+  ASSERT_GE(row9, 0);
+  ASSERT_TRUE(waitFor([&] { return t->item(row9, 4)->text() == "-1.02"; }));
+  const double free_entry = w_->lastSnapshot().plan.y_entry_mm;  // target 9 is selected
+  // Through the nearest hole: target 9's entry moves to row 0's centre, y = 0; the straight
+  // insertion from there misses by the free entry's offset.
+  entry->setCurrentIndex(entry->findText("through the nearest hole"));
+  EXPECT_EQ(w_->phantom().planning.entry, EntryMode::kHole);
+  ASSERT_TRUE(waitFor([&] {
+    return w_->lastSnapshot().has_plan && w_->lastSnapshot().plan.entry == EntryMode::kHole &&
+           w_->targetChecks().at(9).y_entry_mm == 0.0;
+  }));
+  EXPECT_EQ(w_->lastSnapshot().plan.y_entry_mm, 0.0);
+  EXPECT_EQ(w_->lastSnapshot().initial_inputs[1], 0.0);
+  EXPECT_NEAR(w_->lastSnapshot().plan.straight_error_mm, free_entry, 1e-12);
+  EXPECT_EQ(t->item(row9, 4)->text(), "0.00");
+  EXPECT_EQ(t->item(row9, 5)->text(), "row 0");
+  EXPECT_EQ(t->item(row9, 6)->text(), "-1.02");
+  // Undo restores the free entry, in the model, the table and the box.
+  w_->undoStack()->undo();
+  EXPECT_EQ(w_->phantom().planning.entry, EntryMode::kFree);
+  EXPECT_EQ(entry->currentText(), "free");
+  ASSERT_TRUE(waitFor([&] {
+    return w_->lastSnapshot().has_plan && w_->lastSnapshot().plan.entry == EntryMode::kFree &&
+           w_->targetChecks().at(9).y_entry_mm != 0.0;
+  }));
+  EXPECT_EQ(w_->lastSnapshot().plan.y_entry_mm, free_entry);
+  EXPECT_EQ(t->item(row9, 4)->text(), "-1.02");
+  EXPECT_EQ(t->item(row9, 6)->text(), "0.00");
 }
 
 TEST_F(MainWindowTest, TheTemplatesHolePitchAndReferenceRowAreEditedInThePhantomEditor) {
@@ -276,7 +316,7 @@ TEST_F(MainWindowTest, APlanNearAnOrganAtRiskIsWarnedInTheListOnTheSliceAndWhile
   QTableWidget* t = w_->targetsPanel()->table();
   bool listed = false;
   for (int r = 0; r < t->rowCount(); ++r) {
-    if (t->item(r, 0)->text() == "40") listed = t->item(r, 6)->text().contains("urethra");
+    if (t->item(r, 0)->text() == "40") listed = t->item(r, 7)->text().contains("urethra");
   }
   EXPECT_TRUE(listed);
   // The planned path's stretch near the urethra is highlighted on the slice.

@@ -1,11 +1,12 @@
 #include "panels/targets_panel.h"
 
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
-#include <QSignalBlocker>
 #include <QPushButton>
+#include <QSignalBlocker>
 #include <QTableWidget>
 #include <QVBoxLayout>
 #include <cmath>
@@ -16,22 +17,29 @@
 namespace needlelab::ui {
 
 namespace {
-enum Column { kId, kName, kDepth, kLateral, kEntry, kHole, kWarnings, kColumns };
+enum Column { kId, kName, kDepth, kLateral, kEntry, kHole, kStraightError, kWarnings, kColumns };
 }  // namespace
 
 TargetsPanel::TargetsPanel(Document* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
   auto* layout = new QVBoxLayout(this);
   table_ = new QTableWidget(0, kColumns);
   table_->setHorizontalHeaderLabels(
-      {"#", "Name", "x [mm]", "y [mm]", "entry [mm]", "hole", "warnings"});
+      {"#", "Name", "x [mm]", "y [mm]", "entry [mm]", "hole", "straight error [mm]", "warnings"});
   table_->horizontalHeaderItem(kName)->setToolTip("The target's name (double-click to rename)");
   table_->horizontalHeaderItem(kEntry)->setToolTip(
-      "Planned entry offset: where base and template start so that a straight insertion reaches "
-      "the target");
+      "Planned entry offset: where base and template start (free entry: so that a straight "
+      "insertion reaches the target; through a hole: the centre of the hole nearest to that)");
   table_->horizontalHeaderItem(kHole)->setToolTip(
       "The template hole the planned entry uses, as on the device: rows by their offset from the "
       "reference row (template.hole_pitch_mm apart), and the offset from the hole's centre when "
       "the entry falls between holes");
+  table_->horizontalHeaderItem(kStraightError)
+      ->setToolTip(
+          "How far the straight insertion from the entry passes from the target at its depth (y of "
+          "the "
+          "target minus y of that insertion's tip): 0 for a free entry; through a hole, what "
+          "steering "
+          "must correct (at most half a pitch)");
   table_->horizontalHeaderItem(kWarnings)->setToolTip(
       "The planned path within the margin of an organ at risk, or the target outside the biopsy organ");
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
@@ -42,6 +50,20 @@ TargetsPanel::TargetsPanel(Document* doc, QWidget* parent) : QWidget(parent), do
   table_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
   table_->setToolTip("Click the slice to add a target, drag it to move; double-click a name to rename");
   layout->addWidget(table_);
+  auto* entry_row = new QHBoxLayout;
+  auto* entry_label = new QLabel("Entry");
+  entry_ = new QComboBox;
+  entry_->setObjectName("entry");
+  entry_->addItem("free", static_cast<int>(EntryMode::kFree));
+  entry_->addItem("through the nearest hole", static_cast<int>(EntryMode::kHole));
+  entry_->setToolTip(
+      "Free: base and template start at the offset that makes a straight insertion hit the target. "
+      "Through the nearest hole: at the centre of the template hole nearest to it (the phantom's "
+      "planning.entry); steering corrects the rest");
+  entry_label->setBuddy(entry_);
+  entry_row->addWidget(entry_label);
+  entry_row->addWidget(entry_, 1);
+  layout->addLayout(entry_row);
   auto* margin_row = new QHBoxLayout;
   auto* margin_label = new QLabel("Organ-at-risk margin");
   margin_ = new QDoubleSpinBox;
@@ -68,6 +90,8 @@ TargetsPanel::TargetsPanel(Document* doc, QWidget* parent) : QWidget(parent), do
     if (col != kName || !table_->item(row, kId)) return;
     renameTarget(table_->item(row, kId)->data(Qt::UserRole).toInt(), table_->item(row, kName)->text());
   });
+  connect(entry_, &QComboBox::currentIndexChanged, this,
+          [this](int index) { setEntry(static_cast<EntryMode>(entry_->itemData(index).toInt())); });
   connect(margin_, &QDoubleSpinBox::valueChanged, this, [this](double v) { emit organMarginChanged(v); });
   connect(doc_, &Document::phantomChanged, this, &TargetsPanel::refresh);
   connect(doc_, &Document::selectionChanged, this, &TargetsPanel::refresh);
@@ -100,6 +124,20 @@ bool TargetsPanel::renameTarget(int id, const QString& name) {
   return ok;
 }
 
+bool TargetsPanel::setEntry(EntryMode entry) {
+  Phantom p = doc_->phantom();
+  if (p.planning.entry == entry) return true;
+  p.planning.entry = entry;
+  QString error;
+  const QString what = entry == EntryMode::kHole ? "entry through the nearest hole" : "free entry";
+  const bool ok = doc_->editPhantom(p, what, Document::kKeepSelection, &error);
+  if (!ok) {
+    emit message(error);
+    refresh();  // the choice in force shown again
+  }
+  return ok;
+}
+
 bool TargetsPanel::deleteTarget(int id) {
   Phantom p = doc_->phantom();
   const auto it = std::find_if(p.targets.begin(), p.targets.end(), [id](const Target& t) { return t.id == id; });
@@ -115,6 +153,10 @@ bool TargetsPanel::deleteTarget(int id) {
 }
 
 void TargetsPanel::refresh() {
+  {
+    const QSignalBlocker block(entry_);
+    entry_->setCurrentIndex(entry_->findData(static_cast<int>(doc_->phantom().planning.entry)));
+  }
   const TableRefill refill(table_);
   const std::vector<Target>& targets = doc_->phantom().targets;
   table_->setRowCount(static_cast<int>(targets.size()));
@@ -137,6 +179,7 @@ void TargetsPanel::refresh() {
       const TargetCheck& c = check->second;
       table_->setItem(r, kEntry, cell(QString::number(c.y_entry_mm, 'f', 2)));
       table_->setItem(r, kHole, cell(QString::fromStdString(templateHoleName(c.hole))));
+      table_->setItem(r, kStraightError, cell(QString::number(c.straight_error_mm, 'f', 2)));
       QStringList warnings;
       for (const std::string& w : c.warnings) warnings << QString::fromStdString(w);
       QTableWidgetItem* w = cell(warnings.isEmpty() ? QString("–") : "\u26a0 " + warnings.join("; "));
@@ -148,6 +191,7 @@ void TargetsPanel::refresh() {
     } else {
       table_->setItem(r, kEntry, cell("–"));
       table_->setItem(r, kHole, cell("–"));
+      table_->setItem(r, kStraightError, cell("–"));
       table_->setItem(r, kWarnings, cell("–"));
     }
     if (t.id == doc_->selectedTarget()) selected_row = r;
