@@ -39,8 +39,8 @@ CliRun cli(std::vector<std::string> args) {
 }
 
 /// Runs the real executable end to end; returns its exit status and standard output.
-CliRun exe(const std::string& args, const std::string& err_file = "/dev/null") {
-  const std::string cmd = std::string(NEEDLELAB_EXE) + " " + args + " 2>" + err_file;
+CliRun exe(const std::string& args) {
+  const std::string cmd = std::string(NEEDLELAB_EXE) + " " + args + " 2>/dev/null";
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -431,16 +431,6 @@ std::vector<std::string> namesIn(const std::filesystem::path& dir) {
   return names;
 }
 
-/// Runs the executable with its standard error kept (for the system's reason).
-CliRun exeWithErr(const std::string& args) {
-  // One file per process: ctest runs the tests side by side.
-  const std::string err_file =
-      (std::filesystem::temp_directory_path() / ("needlelab_cli_err_" + std::to_string(getpid()) + ".txt")).string();
-  CliRun r = exe(args, err_file);
-  r.err = bytesOf(err_file);
-  std::filesystem::remove(err_file);
-  return r;
-}
 
 TEST(CliFullDisk, ReportFailsAndKeepsTheOldPdfAndCsv) {
   testing::SmallDisk disk(2048);
