@@ -16,7 +16,6 @@
 #include <QPainter>
 #include <QPdfWriter>
 #include <QScreen>
-#include <QSplitter>
 #include <QSvgGenerator>
 #include <QTextBrowser>
 #include <QToolButton>
@@ -378,17 +377,15 @@ void MainWindow::buildDocks() {
   tabs->addTab(charts_->tip().widget(), "Tip");
   tabs->addTab(charts_->inputs().widget(), "Inputs");
   tabs->addTab(charts_->error().widget(), "Lateral error");
-  // cond(J) above, the limits that acted in their own strip beneath it (per run, by name).
-  auto* cond_and_limits = new QSplitter(Qt::Vertical);
-  cond_and_limits->addWidget(charts_->conditioning().widget());
-  cond_and_limits->addWidget(charts_->limits().widget());
-  cond_and_limits->setStretchFactor(0, 3);
-  cond_and_limits->setStretchFactor(1, 2);
-  tabs->addTab(cond_and_limits, "cond(J) and limits");
+  // cond(J), and the limits that acted on a chart of their own (a row per run and limit,
+  // named for its run): beneath cond(J) both were too low to read at 1280×800.
+  tabs->addTab(charts_->conditioning().widget(), "cond(J)");
+  tabs->addTab(charts_->limits().widget(), "Limits");
   tabs->setTabToolTip(0, "Tip deflection against depth: true tip, measurements, estimate, plan");
   tabs->setTabToolTip(1, "Base (blue, solid) and template (orange, dashed) against step");
   tabs->setTabToolTip(2, "Lateral error y − y_d against depth");
-  tabs->setTabToolTip(3, "log₁₀ cond(J) per step, and the steps in which a limit acted");
+  tabs->setTabToolTip(3, "log₁₀ cond(J) per step");
+  tabs->setTabToolTip(4, "The steps in which a limit acted: a row per run and limit");
   tabs->setMinimumHeight(200);
   charts_tabs_ = tabs;
   QDockWidget* charts_dock = dock(this, "Charts", "charts", tabs, false);
