@@ -32,6 +32,7 @@
 #include <QTabWidget>
 #include <nlohmann/json.hpp>
 #include <QGraphicsPixmapItem>
+#include <QLabel>
 #include <QLineEdit>
 #include <QSlider>
 #include <QSettings>
@@ -972,6 +973,26 @@ TEST_F(MainWindowTest, DebuggerShortcutsStepRunPauseAndResetAndTheStateSaysSo) {
   ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().stop != StopReason::kRunning; }, 60000));
   w_->renderFrame();
   EXPECT_TRUE(w_->controllerPanel()->stateText().contains("goal")) << w_->controllerPanel()->stateText().toStdString();
+}
+
+TEST_F(MainWindowTest, EverySettingShowsItsUnit) {
+  // "Lateral step bound" is a text field (its range starts at 1e-6 mm): no suffix showed "mm".
+  int text_fields = 0;
+  for (const SettingField& f : controllerSettingFields()) {
+    auto* label = w_->controllerPanel()->findChild<QLabel*>(QString("label_") + f.key);
+    QWidget* editor = w_->controllerPanel()->fieldEditor(f.key);
+    if (!label || !editor || !*f.unit) continue;
+    if (auto* spin = qobject_cast<QDoubleSpinBox*>(editor)) {
+      EXPECT_EQ(spin->suffix(), QString(" ") + f.unit) << f.key;
+    } else if (qobject_cast<QLineEdit*>(editor)) {
+      ++text_fields;
+      EXPECT_TRUE(label->text().endsWith(QString("[%1]").arg(f.unit))) << f.key << ": " << label->text().toStdString();
+    }
+  }
+  EXPECT_GT(text_fields, 0);
+  auto* bound = w_->controllerPanel()->findChild<QLabel*>("label_regulation_bound_mm");
+  ASSERT_NE(bound, nullptr);
+  EXPECT_EQ(bound->text(), "Lateral step bound [mm]");
 }
 
 TEST_F(MainWindowTest, TheReadmeNamesTheRecoveryFolderWhereItIs) {

@@ -191,7 +191,10 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
     if (!shownAsField(f)) continue;
     addField(f, this);
     QWidget* editor = editors_.count(f.key) ? editors_.at(f.key) : editors_.at(std::string(f.key) + "[0]")->parentWidget();
-    auto* label = new QLabel(f.label);
+    // A text field has no suffix to show the unit: the label carries it ("Lateral step bound [mm]").
+    const bool unit_in_label = *f.unit && qobject_cast<QLineEdit*>(editor) != nullptr;
+    auto* label = new QLabel(unit_in_label ? QString("%1 [%2]").arg(f.label, f.unit) : QString(f.label));
+    label->setObjectName(QString("label_") + f.key);
     label->setToolTip(tooltip(f));
     editor->setMinimumWidth(60);
     (lawOption(f.key) ? law_form : advanced(f.key) ? more_form : settings_form)->addRow(label, editor);
