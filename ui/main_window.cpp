@@ -537,6 +537,15 @@ void MainWindow::buildMenus() {
   redo->setShortcut(QKeySequence::Redo);
   edit->addAction(undo);
   edit->addAction(redo);
+  edit->addSeparator();
+  // Delete the selected target (also the Delete key on the slice and in the targets table).
+  addAction(edit, "delete_target", "&Delete target", [this] {
+    if (doc_->selectedTarget() < 0) {
+      setMessage("no target is selected: nothing to delete");
+      return;
+    }
+    deleteTarget(doc_->selectedTarget());
+  });
   connect(undo, &QAction::triggered, this, [this] { setMessage("undone: " + doc_->undoStack()->redoText()); });
   connect(redo, &QAction::triggered, this, [this] { setMessage("redone: " + doc_->undoStack()->undoText()); });
   QMenu* view = menuBar()->addMenu("&View");

@@ -975,6 +975,30 @@ TEST_F(MainWindowTest, DebuggerShortcutsStepRunPauseAndResetAndTheStateSaysSo) {
   EXPECT_TRUE(w_->controllerPanel()->stateText().contains("goal")) << w_->controllerPanel()->stateText().toStdString();
 }
 
+TEST_F(MainWindowTest, ATargetIsDeletedFromTheTableTheEditMenuAndTheContextMenu) {
+  const std::size_t n = w_->phantom().targets.size();
+  QTableWidget* table = w_->targetsPanel()->table();
+  // The Delete key in the table.
+  w_->selectTarget(9);
+  table->setFocus();
+  QTest::keyClick(table, Qt::Key_Delete);
+  EXPECT_EQ(w_->phantom().targets.size(), n - 1);
+  EXPECT_EQ(w_->phantom().findTarget(9), nullptr);
+  // Edit → Delete target.
+  w_->selectTarget(8);
+  w_->action("delete_target")->trigger();
+  EXPECT_EQ(w_->phantom().findTarget(8), nullptr);
+  // The table's context menu offers it.
+  bool offered = false;
+  for (QAction* a : table->actions()) offered = offered || a->text() == "Delete target";
+  EXPECT_EQ(table->contextMenuPolicy(), Qt::ActionsContextMenu);
+  EXPECT_TRUE(offered);
+  // Each one undoable.
+  w_->undoStack()->undo();
+  w_->undoStack()->undo();
+  EXPECT_EQ(w_->phantom().targets.size(), n);
+}
+
 TEST_F(MainWindowTest, EverySettingShowsItsUnit) {
   // "Lateral step bound" is a text field (its range starts at 1e-6 mm): no suffix showed "mm".
   int text_fields = 0;

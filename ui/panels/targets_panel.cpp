@@ -1,5 +1,8 @@
 #include "panels/targets_panel.h"
 
+#include <QAction>
+#include <QKeySequence>
+
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
@@ -82,6 +85,14 @@ TargetsPanel::TargetsPanel(Document* doc, QWidget* parent) : QWidget(parent), do
   layout->addWidget(del);
 
   connect(del, &QPushButton::clicked, this, [this] { deleteTarget(doc_->selectedTarget()); });
+  // Delete from the table too: its Delete key and its context menu (the Edit menu has one).
+  auto* delete_action = new QAction("Delete target", table_);
+  delete_action->setObjectName("delete_target_in_table");
+  delete_action->setShortcut(QKeySequence::Delete);
+  delete_action->setShortcutContext(Qt::WidgetShortcut);  // not while a name is being edited
+  connect(delete_action, &QAction::triggered, this, [this] { deleteTarget(doc_->selectedTarget()); });
+  table_->addAction(delete_action);
+  table_->setContextMenuPolicy(Qt::ActionsContextMenu);
   connect(table_, &QTableWidget::currentCellChanged, this, [this](int row) {
     if (row < 0 || !table_->item(row, kId)) return;
     doc_->selectTarget(table_->item(row, kId)->data(Qt::UserRole).toInt());
