@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "cli.h"
+#include "io/atomic_file.h"
 #include "phantom/phantom.h"
 
 namespace needlelab::cli {
@@ -62,6 +63,13 @@ void checkPathOptions(CLI::App& app);
 
 /// Adds the --phantom option every simulation command has.
 CLI::Option* addPhantomOption(CLI::App& app, std::string& file);
+
+/// An output file of an option, checked before any work: one of `extensions`, in a directory
+/// that exists, and none of `inputs` (checkOutputFileName, checkOutputSpareInputs); throws
+/// UsageError naming the option.
+void checkOutputFileOption(const std::string& option, const std::filesystem::path& out,
+                           std::initializer_list<std::string_view> extensions,
+                           const std::vector<NamedPath>& inputs);
 
 /// Adds --entry free|hole: the plans' entry, overriding the phantom's planning.entry.
 CLI::Option* addEntryOption(CLI::App& app, std::string& entry);

@@ -119,6 +119,17 @@ void checkPathOptions(CLI::App& app) {
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) checkPathOptions(*sub);
 }
 
+void checkOutputFileOption(const std::string& option, const std::filesystem::path& out,
+                           std::initializer_list<std::string_view> extensions,
+                           const std::vector<NamedPath>& inputs) {
+  try {
+    checkOutputFileName(option, out, extensions);
+    checkOutputSpareInputs(option, out, inputs);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
 CLI::Option* addPhantomOption(CLI::App& app, std::string& file) {
   return app.add_option("--phantom", file, "phantom JSON file (phantoms/README.md)")
       ->type_name("FILE")

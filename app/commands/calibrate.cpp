@@ -27,10 +27,9 @@ int runCalibrateCommand(const CalibrateOptions& o, CommandContext& ctx) {
   const std::string file = o.phantom.empty() ? defaultPhantom() : o.phantom;
   // The outputs checked before the fit: a phantom file and a report directory that spare
   // every input; the report is written as a whole (StagedDirectory).
+  checkOutputFileOption("--out", o.out, {".json"}, {{"--phantom", file}, {"--data", o.data}});
   std::unique_ptr<StagedDirectory> report_dir;
   try {
-    checkOutputFileName("--out", o.out, {".json"});
-    checkOutputSpareInputs("--out", o.out, {{"--phantom", file}, {"--data", o.data}});
     if (!o.report.empty()) {
       checkOutputSpareInputs("--report", o.report, {{"--phantom", file}, {"--data", o.data}, {"--out", o.out}});
       report_dir = std::make_unique<StagedDirectory>(o.report);

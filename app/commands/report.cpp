@@ -47,11 +47,10 @@ int runReportCommand(const ReportOptions& o, CommandContext& ctx) {
   applyEntryOption(o.entry, phantom);
   // Both outputs checked before any work or writing: names, directories, and that neither
   // is an input (the phantom or session, its slice image).
+  std::vector<NamedPath> inputs{{o.session.empty() ? "--phantom" : "--session", source}};
+  if (phantom.background) inputs.push_back({"the slice image", phantom.background->file});
+  checkOutputFileOption("--out", pdf, {".pdf"}, inputs);
   try {
-    checkOutputFileName("--out", pdf, {".pdf"});
-    std::vector<NamedPath> inputs{{o.session.empty() ? "--phantom" : "--session", source}};
-    if (phantom.background) inputs.push_back({"the slice image", phantom.background->file});
-    checkOutputSpareInputs("--out", pdf, inputs);
     checkOutputSpareInputs("--out (its CSV)", csv, inputs);
     if (std::filesystem::is_directory(csv)) {
       throw std::invalid_argument("--out: the plan CSV beside it, " + csv.string() + ", is a directory");

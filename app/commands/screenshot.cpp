@@ -1,7 +1,6 @@
 #include <memory>
 
 #include "command.h"
-#include "io/atomic_file.h"
 
 namespace needlelab::cli {
 
@@ -16,12 +15,7 @@ int runScreenshotCommand(const ScreenshotOptions& o, CommandContext& ctx) {
   if (o.phantom.empty() == o.session.empty()) {
     throw UsageError("screenshot: give exactly one of --phantom, --session");
   }
-  try {
-    checkOutputFileName("--out", o.out, {".png"});
-    checkOutputSpareInputs("--out", o.out, {{"--phantom", o.phantom}, {"--session", o.session}});
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  checkOutputFileOption("--out", o.out, {".png"}, {{"--phantom", o.phantom}, {"--session", o.session}});
   ScreenshotRequest r;
   r.phantom = o.phantom;
   r.session = o.session;

@@ -63,12 +63,7 @@ ControllerSettings controllerOption(const std::string& option, const std::string
 
 int runSessionCommand(const SessionOptions& o, CommandContext& ctx) {
   const std::string file = o.phantom.empty() ? defaultPhantom() : o.phantom;
-  try {
-    checkOutputFileName("--out", o.out, {".nlsession"});
-    checkOutputSpareInputs("--out", o.out, {{"--phantom", file}, {"--notes", o.notes}});
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  checkOutputFileOption("--out", o.out, {".nlsession"}, {{"--phantom", file}, {"--notes", o.notes}});
   Session s;
   s.phantom = loadPhantom(file);
   applyEntryOption(o.entry, s.phantom);

@@ -81,14 +81,7 @@ int runInsertion(const InsertOptions& o, bool lateral, std::ostream& out, std::o
   const double y_entry = decimalOption("--y-entry", o.y_entry);
   const double base_y = lateral ? decimalOption("--base-y", o.base_y) : 0.0;
   const double template_y = lateral ? decimalOption("--template-y", o.template_y) : 0.0;
-  if (!o.shape_csv.empty()) {
-    try {
-      checkOutputFileName("--shape-csv", o.shape_csv, {".csv"});
-      checkOutputSpareInputs("--shape-csv", o.shape_csv, {{"--phantom", file}});
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(e.what());
-    }
-  }
+  if (!o.shape_csv.empty()) checkOutputFileOption("--shape-csv", o.shape_csv, {".csv"}, {{"--phantom", file}});
   auto checkPosition = [](const char* option, double y) {
     if (const std::string why = lateralPositionProblem(y); !why.empty()) {
       throw UsageError(std::string(option) + ": " + why);
