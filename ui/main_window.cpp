@@ -135,19 +135,9 @@ QString breakableHtml(const QString& text) {
       out += QChar(0x200B);
       run = 1;
     }
-    if (c == '<') {
-      out += "&lt;";
-    } else if (c == '>') {
-      out += "&gt;";
-    } else if (c == '&') {
-      out += "&amp;";
-    } else if (c == '"') {
-      out += "&quot;";
-    } else {
-      out += c;
-    }
+    out += c;
   }
-  return out;
+  return out.toHtmlEscaped();
 }
 
 /// The notes as the dock shows them: the first line a title, paragraphs separated by blank
