@@ -44,7 +44,7 @@ target_link_libraries(needlelab_core PUBLIC Eigen3::Eigen nlohmann_json::nlohman
 # Ceres Solver: the calibration's least squares (calibrate/calibrate.cpp only).
 target_link_libraries(needlelab_core PRIVATE Ceres::ceres)
 # DCMTK: DICOM slices as background images (io/dicom_image.cpp only).
-target_link_libraries(needlelab_core PRIVATE DCMTK::dcmdata)
+target_link_libraries(needlelab_core PRIVATE DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls)
 target_compile_definitions(needlelab_core PRIVATE NEEDLELAB_VERSION="${PROJECT_VERSION}")
 needlelab_target_options(needlelab_core)
 # Position-independent for the Python module (a shared object). Without semantic

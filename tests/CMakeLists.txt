@@ -53,7 +53,7 @@ if(NEEDLELAB_BUILD_TESTS)
     needlelab_add_test(io_test core/io/phantom_file_test.cpp core/io/atomic_file_test.cpp core/io/hostile_input_test.cpp
       core/io/session_file_test.cpp core/io/measurements_csv_test.cpp core/io/numbers_test.cpp
       core/io/dicom_image_test.cpp)
-    target_link_libraries(io_test PRIVATE DCMTK::dcmdata)  # the test writes its own DICOM files
+    target_link_libraries(io_test PRIVATE DCMTK::dcmdata DCMTK::dcmimage DCMTK::dcmjpeg DCMTK::dcmjpls)  # the test writes its own DICOM files
   endif()
 
   # The core compiled again with Eigen's allocation guard, for the no-allocation test. Not in
@@ -87,7 +87,7 @@ if(NEEDLELAB_BUILD_TESTS)
   if(NEEDLELAB_BUILD_GUI)
   # GUI tests: real widgets, offscreen, settings kept out of the user's home.
   add_executable(ui_test ui/main_window_test.cpp)
-  target_link_libraries(ui_test PRIVATE needlelab_ui GTest::gtest Qt6::Test Qt6::Svg)
+  target_link_libraries(ui_test PRIVATE needlelab_ui GTest::gtest Qt6::Test Qt6::Svg DCMTK::dcmdata)  # the test writes a DICOM
   target_compile_definitions(ui_test PRIVATE NEEDLELAB_PHANTOM_DIR="${NEEDLELAB_PHANTOM_DIR}"
                            NEEDLELAB_VERSION_FOR_TESTS="${PROJECT_VERSION}")
   needlelab_target_options(ui_test)

@@ -112,6 +112,13 @@ int runScreenshot(int argc, char** argv, const cli::ScreenshotRequest& r) {
       return 2;
     }
   }
+  // A slice image that cannot be read (absent, cut, a compression no codec here decodes) is
+  // refused: a picture without it is not the plan that was asked for.
+  if (const QString& why = w.sliceView()->backgroundError(); !why.isEmpty()) {
+    std::cerr << "needlelab screenshot: the slice image cannot be shown: " << why.toStdString()
+              << " (nothing written)\n";
+    return 2;
+  }
   w.resize(width, height);
   w.show();
   // A picture of a plan that could not be made, or of steps not taken, is not what was asked
@@ -134,11 +141,6 @@ int runScreenshot(int argc, char** argv, const cli::ScreenshotRequest& r) {
   if (!w.simulationFailure().isEmpty()) return failed("cannot step: " + w.simulationFailure());
   if (static_cast<int>(w.liveSteps().size()) < steps && w.lastSnapshot().stop == StopReason::kRunning) {
     return failed(QString("only %1 of %2 steps were made in 120 s").arg(w.liveSteps().size()).arg(steps));
-  }
-  // The picture is made without a slice image that cannot be read: said, as the report says it.
-  if (const QString& why = w.sliceView()->backgroundError(); !why.isEmpty()) {
-    std::cerr << "needlelab screenshot: warning: the slice image is not shown: "
-              << why.toStdString() << '\n';
   }
   w.renderFrame();
   w.sliceView()->fitAll();

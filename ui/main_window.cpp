@@ -475,7 +475,7 @@ void MainWindow::buildMenus() {
                                          "Slice images (*.png *.jpg *.jpeg *.dcm *.dicom);;All files (*)");
     if (f.isEmpty()) return;
     QString err;
-    if (!importSliceImage(f, &err)) dialogs_->warn(this, "Import slice image", err);
+    if (!importSliceImage(f, &err) && !err.isEmpty()) dialogs_->warn(this, "Import slice image", err);
   });
   QAction* export_report = addAction(file, "export_report", "Export plan &report (PDF, CSV)…", [this] {
     const QString f = dialogs_->saveFile(this, "Export plan report", last_export_dir_, "PDF (*.pdf)");
@@ -1226,6 +1226,20 @@ bool MainWindow::importSliceImage(const QString& file, QString* error) {
   if (!loadSliceImage(file, loaded, error)) return false;  // the plan stays as it is
   BackgroundImage b;
   b.file = QFileInfo(file).absoluteFilePath().toStdString();
+  // A multi-frame file (an ultrasound cine loop): the frame to show, the first by default.
+  if (loaded.frames > 1) {
+    double chosen = 0.0;
+    if (!dialogs_->askNumber(this, "Import slice image",
+                             QString("%1 has %2 frames. The frame to show (from 0):")
+                                 .arg(QFileInfo(file).fileName())
+                                 .arg(loaded.frames),
+                             0.0, 0.0, loaded.frames - 1.0, &chosen)) {
+      if (error) error->clear();  // cancelled: nothing to warn of
+      return false;
+    }
+    b.frame = static_cast<int>(std::lround(chosen));
+    if (b.frame != 0 && !loadSliceImage(file, loaded, error, b.frame)) return false;
+  }
   const std::vector<Layer>& layers = doc_->phantom().scene.tissue.layers;
   std::array<double, 2> sp{};
   if (loaded.dicom_has_spacing) {
@@ -1246,7 +1260,7 @@ bool MainWindow::importSliceImage(const QString& file, QString* error) {
     return false;
   }
   setMessage(QString("slice image %1 (%2 × %3 px, %4 mm per pixel%5)")
-                 .arg(QFileInfo(file).fileName())
+                 .arg(QFileInfo(file).fileName() + (loaded.frames > 1 ? QString(", frame %1").arg(b.frame) : QString()))
                  .arg(loaded.image.width())
                  .arg(loaded.image.height())
                  .arg(sp[0], 0, 'g', 4)

@@ -7,7 +7,7 @@
 
 namespace needlelab::ui {
 
-bool loadSliceImage(const QString& file, LoadedSliceImage& out, QString* error) {
+bool loadSliceImage(const QString& file, LoadedSliceImage& out, QString* error, int frame) {
   out = {};
   if (!QFileInfo(file).isFile()) {
     if (error) *error = file + ": no such file";
@@ -15,7 +15,7 @@ bool loadSliceImage(const QString& file, LoadedSliceImage& out, QString* error) 
   }
   if (looksLikeDicom(file.toStdString())) {
     try {
-      const DicomSlice s = loadDicomSlice(file.toStdString());
+      const DicomSlice s = loadDicomSlice(file.toStdString(), frame);
       QImage image(s.width, s.height, QImage::Format_Grayscale8);
       for (int r = 0; r < s.height; ++r) {
         std::copy_n(s.gray.data() + static_cast<std::size_t>(r) * s.width, s.width, image.scanLine(r));
@@ -24,11 +24,16 @@ bool loadSliceImage(const QString& file, LoadedSliceImage& out, QString* error) 
       out.from_dicom = true;
       out.dicom_has_spacing = s.has_spacing;
       out.dicom_spacing_mm = s.spacing_mm;
+      out.frames = s.frames;
       return true;
     } catch (const std::exception& e) {
       if (error) *error = e.what();
       return false;
     }
+  }
+  if (frame != 0) {
+    if (error) *error = file + QString(": frame %1 asked for, but a PNG or JPEG has only frame 0").arg(frame);
+    return false;
   }
   QImageReader reader(file);
   reader.setAutoTransform(true);  // a phone's photograph of a gel phantom, upright

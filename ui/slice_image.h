@@ -15,11 +15,12 @@ struct LoadedSliceImage {
   bool from_dicom = false;
   bool dicom_has_spacing = false;
   std::array<double, 2> dicom_spacing_mm{1.0, 1.0};
+  int frames = 1;  ///< How many frames the file has (a multi-frame DICOM's; else 1).
 };
 
-/// Reads PNG or JPEG (Qt) or DICOM (DCMTK, by its "DICM" signature); false with a message
-/// naming the file and the reason.
-bool loadSliceImage(const QString& file, LoadedSliceImage& out, QString* error);
+/// Reads PNG or JPEG (Qt) or frame `frame` of a DICOM (DCMTK, by its "DICM" signature); false
+/// with a message naming the file and the reason (a PNG or JPEG has only frame 0).
+bool loadSliceImage(const QString& file, LoadedSliceImage& out, QString* error, int frame = 0);
 
 /// The spacing that places the image: the background's own when set, else the DICOM's.
 [[nodiscard]] std::array<double, 2> effectiveSpacing(const BackgroundImage& b, const LoadedSliceImage& loaded);

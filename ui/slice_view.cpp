@@ -120,11 +120,13 @@ void SliceView::setPhantom(const Phantom& phantom) {
                                phantom.background != phantom_.background || static_builds_ == 0;
   // The image file is read when it changes (not when only its placement does).
   const QString file = phantom.background ? QString::fromStdString(phantom.background->file) : QString();
-  if (file != background_file_) {
+  const int frame = phantom.background ? phantom.background->frame : 0;
+  if (file != background_file_ || frame != background_frame_) {
     background_file_ = file;
+    background_frame_ = frame;
     background_ = {};
     background_error_.clear();
-    if (!file.isEmpty()) loadSliceImage(file, background_, &background_error_);
+    if (!file.isEmpty()) loadSliceImage(file, background_, &background_error_, frame);
   }
   phantom_ = phantom;
   if (statics_changed) rebuildStatic();

@@ -153,6 +153,7 @@ class SliceView : public QGraphicsView {
   // The background image and the tools.
   LoadedSliceImage background_;
   QString background_file_, background_error_;
+  int background_frame_ = 0;
   QGraphicsPixmapItem* background_item_ = nullptr;
   Tool tool_ = Tool::kTargets;
   std::vector<QPointF> picked_mm_;

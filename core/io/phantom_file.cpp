@@ -175,7 +175,7 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
   // it is absolute, so that a save elsewhere writes it relative to the new place.
   if (doc.contains("background")) {
     const json& bj = f.object(doc["background"], "background");
-    f.onlyKeys(bj, "background", {"file", "pixel_spacing_mm", "origin_mm", "opacity"});
+    f.onlyKeys(bj, "background", {"file", "pixel_spacing_mm", "origin_mm", "opacity", "frame"});
     BackgroundImage bg;
     bg.file = f.string(bj, "background", "file");
     if (bg.file.empty()) f.fail("background.file", "empty");
@@ -194,6 +194,15 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
     }
     if (bj.contains("origin_mm")) bg.origin_mm = pair("origin_mm");
     bg.opacity = f.number(bj, "background", "opacity", bg.opacity);
+    if (bj.contains("frame")) {
+      const json& v = bj["frame"];
+      if (!v.is_number_integer()) f.fail("background.frame", "expected a whole number (frames count from 0)");
+      const auto frame = v.get<std::int64_t>();
+      if (frame < 0 || frame > kMaxBackgroundFrame) {
+        f.fail("background.frame", std::to_string(frame) + " is outside [0, " + std::to_string(kMaxBackgroundFrame) + "]");
+      }
+      bg.frame = static_cast<int>(frame);
+    }
     if (const std::string why = validateBackground(bg); !why.empty()) {
       const std::size_t colon = why.find(": ");
       f.fail(why.substr(0, colon), why.substr(colon + 2));
@@ -312,6 +321,7 @@ nlohmann::json phantomJson(const Phantom& p, const std::filesystem::path& relati
                {"origin_mm", {b.origin_mm[0], b.origin_mm[1]}},
                {"opacity", b.opacity}};
     if (b.has_spacing) bj["pixel_spacing_mm"] = {b.pixel_spacing_mm[0], b.pixel_spacing_mm[1]};
+    if (b.frame != 0) bj["frame"] = b.frame;  // only a multi-frame file's: older files stay as they were
     doc["background"] = bj;
   }
   // Written only when not the default, so that such files still open in the NeedleLab before it.

@@ -74,7 +74,11 @@ std::string validateBackground(const BackgroundImage& b) {
     }
     if (std::string e = range(origin_field[k], b.origin_mm[k], -1e4, 1e4, " mm"); !e.empty()) return e;
   }
-  return range("background.opacity", b.opacity, 0.0, 1.0, "");
+  if (std::string e = range("background.opacity", b.opacity, 0.0, 1.0, ""); !e.empty()) return e;
+  if (b.frame < 0 || b.frame > kMaxBackgroundFrame) {
+    return "background.frame: " + std::to_string(b.frame) + " is outside [0, " + std::to_string(kMaxBackgroundFrame) + "]";
+  }
+  return {};
 }
 
 }  // namespace needlelab

@@ -45,13 +45,18 @@ struct BackgroundImage {
   std::array<double, 2> pixel_spacing_mm{1.0, 1.0};  ///< Along columns (x) and rows (y).
   std::array<double, 2> origin_mm{0.0, 0.0};          ///< Centre of the top-left pixel.
   double opacity = 0.6;
+  /// The frame of a multi-frame DICOM shown (from 0); a PNG or JPEG has only frame 0.
+  int frame = 0;
 
   bool operator==(const BackgroundImage&) const = default;
 };
 /// Empty when the background's numbers are in range, else what is wrong, naming the field as
 /// the phantom file does ("background.pixel_spacing_mm[0]: …"): spacing 10⁻⁴–100 mm, origin
-/// ±10⁴ mm, opacity 0–1, a file named.
+/// ±10⁴ mm, opacity 0–1, frame 0–kMaxBackgroundFrame, a file named.
 [[nodiscard]] std::string validateBackground(const BackgroundImage& b);
+/// The largest frame number a background may name (DICOM's NumberOfFrames is an IS, and
+/// NeedleLab's pixel limit allows at most this many 1-pixel frames anyway).
+inline constexpr int kMaxBackgroundFrame = 1 << 26;
 /// The mm position of pixel (i, j)'s centre.
 [[nodiscard]] std::array<double, 2> backgroundPixelToMm(const BackgroundImage& b, double i, double j);
 

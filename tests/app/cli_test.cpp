@@ -938,7 +938,7 @@ std::string pngHeaderOnly(std::uint32_t width, std::uint32_t height) {
          idat + be32(crc32(idat));
 }
 
-TEST(Cli, AScreenshotWithoutItsSliceImageSaysWhyOnStderr) {
+TEST(Cli, AScreenshotWhoseSliceImageCannotBeReadIsRefusedWithTheReason) {
   ScratchDir dir("needlelab_cli_background");
   std::ifstream in(NEEDLELAB_DEFAULT_PHANTOM);
   const nlohmann::json base = nlohmann::json::parse(in);
@@ -957,11 +957,10 @@ TEST(Cli, AScreenshotWithoutItsSliceImageSaysWhyOnStderr) {
     std::ofstream(phantom, std::ios::trunc) << p.dump();
     const std::string png = dir / "shot.png";
     const CliRun r = exeWithErr("screenshot --size 400x300 --phantom " + phantom + " --out " + png);
-    EXPECT_EQ(r.status, 0) << c.image << ": " << r.err;  // the picture is made, without the image
-    EXPECT_TRUE(std::filesystem::exists(png)) << c.image;
-    EXPECT_NE(r.err.find("warning: the slice image is not shown: "), std::string::npos) << r.err;
+    EXPECT_EQ(r.status, 2) << c.image << ": " << r.err;  // refused: not the plan asked for
+    EXPECT_FALSE(std::filesystem::exists(png)) << c.image;
+    EXPECT_NE(r.err.find("the slice image cannot be shown: "), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
-    std::filesystem::remove(png);
   }
 }
 

@@ -23,7 +23,7 @@ static_assert(fieldCount<TissueParams>() == 3, "TissueParams changed: update the
 static_assert(fieldCount<Scene>() == 5, "Scene changed: update the fixture and the phantom file");
 static_assert(fieldCount<Target>() == 6, "Target changed: update the fixture and the phantom file");
 static_assert(fieldCount<Organ>() == 4, "Organ changed: update the fixture and the phantom file");
-static_assert(fieldCount<BackgroundImage>() == 5, "BackgroundImage changed: update the fixture and the phantom file");
+static_assert(fieldCount<BackgroundImage>() == 6, "BackgroundImage changed: update the fixture and the phantom file");
 static_assert(fieldCount<PlanningParams>() == 1,
               "PlanningParams changed: update the fixture and the phantom file");
 static_assert(fieldCount<Phantom>() == 7,
@@ -64,7 +64,7 @@ inline Phantom everyFieldPhantom() {
   p.targets = {{3, "apex", 40.0, -1.25, -0.031, true}, {7, "", 20.5, 0.5, 0.0, false}};
   p.organs = {{"gland", {{{10.0, -5.0}}, {{50.0, -5.0}}, {{30.0, 8.0}}}, false, true},
               {"duct", {{{10.0, 9.0}}, {{50.0, 9.0}}, {{30.0, 12.0}}}, true, false}};
-  p.background = BackgroundImage{"/tmp/needlelab-fixture/slice.png", true, {{0.125, 0.25}}, {{-3.5, 21.0}}, 0.4};
+  p.background = BackgroundImage{"/tmp/needlelab-fixture/slice.png", true, {{0.125, 0.25}}, {{-3.5, 21.0}}, 0.4, 3};
   p.planning.entry = EntryMode::kHole;
   return p;
 }

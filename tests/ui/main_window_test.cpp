@@ -3,6 +3,8 @@
 #include <csignal>
 #include <unistd.h>
 
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dctk.h>
 #include <gtest/gtest.h>
 
 #include <QApplication>
@@ -1497,6 +1499,53 @@ TEST_F(MainWindowTest, APlanReportAsksBeforeReplacingTheCsvBesideIt) {
   ASSERT_TRUE(waitFor([&] { return !w_->reportJob().running(); }, 60000));
   EXPECT_TRUE(QFile::exists(dir.filePath("plan.pdf")));
   EXPECT_TRUE(readBytes(dir.filePath("plan.csv")).startsWith("target,name,depth_mm"));
+}
+
+TEST_F(MainWindowTest, AMultiFrameDicomIsImportedAtTheFrameTheUserChooses) {
+  QTemporaryDir dir;
+  const std::string file = dir.filePath("cine.dcm").toStdString();
+  {
+    // Three 2 × 1 frames: frame k is 100 k and 100 k + 10, shown through the identity window.
+    DcmFileFormat ff;
+    DcmDataset* ds = ff.getDataset();
+    ds->putAndInsertString(DCM_SOPClassUID, UID_UltrasoundMultiframeImageStorage);
+    ds->putAndInsertString(DCM_SOPInstanceUID, "1.2.826.0.1.3680043.2.1143.40");
+    ds->putAndInsertString(DCM_PhotometricInterpretation, "MONOCHROME2");
+    ds->putAndInsertUint16(DCM_SamplesPerPixel, 1);
+    ds->putAndInsertUint16(DCM_Rows, 1);
+    ds->putAndInsertUint16(DCM_Columns, 2);
+    ds->putAndInsertUint16(DCM_BitsAllocated, 8);
+    ds->putAndInsertUint16(DCM_BitsStored, 8);
+    ds->putAndInsertUint16(DCM_HighBit, 7);
+    ds->putAndInsertUint16(DCM_PixelRepresentation, 0);
+    ds->putAndInsertString(DCM_NumberOfFrames, "3");
+    ds->putAndInsertString(DCM_WindowCenter, "128");
+    ds->putAndInsertString(DCM_WindowWidth, "256");
+    const Uint8 px[6] = {0, 10, 100, 110, 200, 210};
+    ds->putAndInsertUint8Array(DCM_PixelData, px, 6);
+    ASSERT_TRUE(ff.saveFile(file.c_str(), EXS_LittleEndianExplicit).good());
+  }
+  // Asked which frame, the user cancels: nothing changes and nothing is said.
+  const int warnings = dialogs_->warnings;
+  dialogs_->open_files = {QString::fromStdString(file)};
+  w_->action("import_image")->trigger();
+  EXPECT_FALSE(w_->phantom().background.has_value());
+  EXPECT_EQ(dialogs_->warnings, warnings);
+  // Frame 2 chosen: the phantom names it, the view shows it, and a save keeps it.
+  dialogs_->open_files = {QString::fromStdString(file)};
+  dialogs_->numbers = {2.0};
+  w_->action("import_image")->trigger();
+  ASSERT_TRUE(w_->phantom().background.has_value());
+  EXPECT_EQ(w_->phantom().background->frame, 2);
+  const QImage& shown = w_->sliceView()->backgroundImage().image;
+  ASSERT_EQ(shown.width(), 2);
+  EXPECT_EQ(qGray(shown.pixel(0, 0)), 200);
+  EXPECT_EQ(qGray(shown.pixel(1, 0)), 210);
+  // Undo goes back to no image; redo shows frame 2 again, read anew.
+  w_->undoStack()->undo();
+  EXPECT_FALSE(w_->phantom().background.has_value());
+  w_->undoStack()->redo();
+  EXPECT_EQ(qGray(w_->sliceView()->backgroundImage().image.pixel(0, 0)), 200);
 }
 
 TEST_F(MainWindowTest, ASliceImageSitsAtTrueScaleAndIsScaledMovedAndSavedWithThePlan) {

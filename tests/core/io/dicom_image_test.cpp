@@ -1,8 +1,18 @@
 #include "io/dicom_image.h"
 
 #include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dcpixseq.h>
+#include <dcmtk/dcmdata/dcpxitem.h>
+#include <dcmtk/dcmdata/dcrleerg.h>
 #include <dcmtk/dcmdata/dctk.h>
+#include <dcmtk/dcmimage/diregist.h>  // colour images for the JPEG encoder
+#include <dcmtk/dcmjpeg/djencode.h>
+#include <dcmtk/dcmjpeg/djrplol.h>
+#include <dcmtk/dcmjpls/djencode.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <mutex>
 
 #include <filesystem>
 #include <fstream>
@@ -242,6 +252,275 @@ TEST(BackgroundImage, APixelMapsToItsMmPositionAndTheFileIsRelativeToThePhantom)
   refuse(R"({"file": "a.png", "opacity": 1.5})", "background.opacity");
   refuse(R"({"file": ""})", "background.file");
   refuse(R"({"file": "a.png", "origin_mm": [1]})", "background.origin_mm");
+  fs::remove_all(dir);
+}
+
+// ---- Real clinical images: compression, colour, frames, ultrasound calibration ----
+
+/// DCMTK's encoders, registered once: the tests write the compressed files they read.
+void registerEncoders() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    DJEncoderRegistration::registerCodecs();
+    DJLSEncoderRegistration::registerCodecs();
+    DcmRLEEncoderRegistration::registerCodecs();
+  });
+}
+
+/// A 16-bit MONOCHROME2 8 × 6 slice with a ramp and a bright spot, uncompressed.
+DcmFileFormat monochromeRamp() {
+  DcmFileFormat ff;
+  DcmDataset* ds = ff.getDataset();
+  putHeader(ds, "1.2.826.0.1.3680043.2.1143.20", "MONOCHROME2", 6, 8, 16, 12, 0);
+  std::vector<Uint16> px(48);
+  for (int k = 0; k < 48; ++k) px[k] = static_cast<Uint16>(40 * k + (k == 19 ? 2000 : 0));
+  ds->putAndInsertUint16Array(DCM_PixelData, px.data(), 48);
+  return ff;
+}
+
+TEST(DicomSlice, LosslessJpegJpegLsAndRleDecodeToTheUncompressedPixels) {
+  registerEncoders();
+  const fs::path dir = fs::temp_directory_path() / "needlelab_dicom_codecs";
+  fs::create_directories(dir);
+  DcmFileFormat plain = monochromeRamp();
+  ASSERT_TRUE(plain.saveFile((dir / "plain.dcm").c_str(), EXS_LittleEndianExplicit).good());
+  const DicomSlice reference = loadDicomSlice(dir / "plain.dcm");
+  for (const E_TransferSyntax xfer : {EXS_JPEGProcess14SV1, EXS_JPEGLSLossless, EXS_RLELossless}) {
+    DcmFileFormat ff = monochromeRamp();
+    const DcmRepresentationParameter* params = nullptr;
+    DJ_RPLossless lossless;
+    if (xfer == EXS_JPEGProcess14SV1) params = &lossless;
+    ASSERT_TRUE(ff.getDataset()->chooseRepresentation(xfer, params).good()) << DcmXfer(xfer).getXferName();
+    ASSERT_TRUE(ff.getDataset()->canWriteXfer(xfer)) << DcmXfer(xfer).getXferName();
+    const fs::path f = dir / (std::string("x") + std::to_string(static_cast<int>(xfer)) + ".dcm");
+    ASSERT_TRUE(ff.saveFile(f.c_str(), xfer).good()) << DcmXfer(xfer).getXferName();
+    const DicomSlice s = loadDicomSlice(f);
+    EXPECT_EQ(s.transfer_syntax, DcmXfer(xfer).getXferName());
+    EXPECT_EQ(s.gray, reference.gray) << DcmXfer(xfer).getXferName();
+    EXPECT_EQ(s.window_center, reference.window_center);
+  }
+  fs::remove_all(dir);
+}
+
+/// An 8-bit colour 4 × 2 slice of `photometric` with three samples a pixel.
+fs::path writeColour(const fs::path& file, const char* photometric, Uint16 planar, const std::vector<Uint8>& px) {
+  DcmFileFormat ff;
+  DcmDataset* ds = ff.getDataset();
+  putHeader(ds, "1.2.826.0.1.3680043.2.1143.21", photometric, 2, 4, 8, 8, 0);
+  ds->putAndInsertUint16(DCM_SamplesPerPixel, 3);
+  ds->putAndInsertUint16(DCM_PlanarConfiguration, planar);
+  ds->putAndInsertUint8Array(DCM_PixelData, px.data(), px.size());
+  EXPECT_TRUE(ff.saveFile(file.c_str(), EXS_LittleEndianExplicit).good());
+  return file;
+}
+
+TEST(DicomSlice, RgbAndYbrImagesAreReadAsTheirLuminance) {
+  const fs::path dir = fs::temp_directory_path() / "needlelab_dicom_colour";
+  fs::create_directories(dir);
+  // Pure red, green, blue, white, black, grey 100, (200, 50, 10), (10, 200, 250).
+  const std::vector<std::array<int, 3>> rgb = {{255, 0, 0},   {0, 255, 0},     {0, 0, 255},  {255, 255, 255},
+                                               {0, 0, 0},     {100, 100, 100}, {200, 50, 10}, {10, 200, 250}};
+  std::vector<Uint8> interleaved, planar(24);
+  std::vector<std::uint8_t> luma;
+  for (std::size_t k = 0; k < rgb.size(); ++k) {
+    for (int c = 0; c < 3; ++c) {
+      interleaved.push_back(static_cast<Uint8>(rgb[k][c]));
+      planar[c * 8 + k] = static_cast<Uint8>(rgb[k][c]);
+    }
+    // Rec. 601 luma: the grey a colour image is shown in, over the full 0–255 range.
+    luma.push_back(static_cast<std::uint8_t>(std::lround(0.299 * rgb[k][0] + 0.587 * rgb[k][1] + 0.114 * rgb[k][2])));
+  }
+  const DicomSlice a = loadDicomSlice(writeColour(dir / "rgb.dcm", "RGB", 0, interleaved));
+  EXPECT_EQ(a.gray, luma);
+  EXPECT_EQ(a.photometric, "RGB");
+  EXPECT_EQ(loadDicomSlice(writeColour(dir / "rgb_planar.dcm", "RGB", 1, planar)).gray, luma);
+  // YBR_FULL: the first sample is the luminance, whatever Cb and Cr are.
+  std::vector<Uint8> ybr;
+  for (std::uint8_t y : luma) ybr.insert(ybr.end(), {y, 17, 240});
+  EXPECT_EQ(loadDicomSlice(writeColour(dir / "ybr.dcm", "YBR_FULL", 0, ybr)).gray, luma);
+  // YBR_FULL_422: Y1 Y2 Cb Cr for each pair of pixels.
+  std::vector<Uint8> ybr422;
+  for (std::size_t k = 0; k < luma.size(); k += 2) ybr422.insert(ybr422.end(), {luma[k], luma[k + 1], 90, 160});
+  {
+    DcmFileFormat ff;
+    DcmDataset* ds = ff.getDataset();
+    putHeader(ds, "1.2.826.0.1.3680043.2.1143.22", "YBR_FULL_422", 2, 4, 8, 8, 0);
+    ds->putAndInsertUint16(DCM_SamplesPerPixel, 3);
+    ds->putAndInsertUint16(DCM_PlanarConfiguration, 0);
+    ds->putAndInsertUint8Array(DCM_PixelData, ybr422.data(), ybr422.size());
+    ASSERT_TRUE(ff.saveFile((dir / "ybr422.dcm").c_str(), EXS_LittleEndianExplicit).good());
+  }
+  EXPECT_EQ(loadDicomSlice(dir / "ybr422.dcm").gray, luma);
+  // A palette image is refused by its photometric interpretation.
+  {
+    DcmFileFormat ff;
+    putHeader(ff.getDataset(), "1.2.826.0.1.3680043.2.1143.23", "PALETTE COLOR", 2, 4, 8, 8, 0);
+    ff.getDataset()->putAndInsertUint8Array(DCM_PixelData, interleaved.data(), 8);
+    ASSERT_TRUE(ff.saveFile((dir / "palette.dcm").c_str(), EXS_LittleEndianExplicit).good());
+  }
+  try {
+    (void)loadDicomSlice(dir / "palette.dcm");
+    ADD_FAILURE() << "a palette image was read";
+  } catch (const ImageError& e) {
+    EXPECT_NE(std::string(e.what()).find("'PALETTE COLOR'"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+TEST(DicomSlice, AJpegCompressedUltrasoundFrameIsDecodedNearItsPixels) {
+  registerEncoders();
+  // A YBR_FULL_422 baseline JPEG as ultrasound systems export: an RGB 16 × 16 gradient
+  // compressed lossily; the decoder turns it back into RGB and the luminance stays close.
+  const fs::path file = fs::temp_directory_path() / "needlelab_dicom_jpeg_baseline.dcm";
+  DcmFileFormat ff;
+  DcmDataset* ds = ff.getDataset();
+  putHeader(ds, "1.2.826.0.1.3680043.2.1143.24", "RGB", 16, 16, 8, 8, 0);
+  ds->putAndInsertUint16(DCM_SamplesPerPixel, 3);
+  ds->putAndInsertUint16(DCM_PlanarConfiguration, 0);
+  std::vector<Uint8> px;
+  std::vector<double> luma;
+  for (int r = 0; r < 16; ++r) {
+    for (int c = 0; c < 16; ++c) {
+      const int red = 8 * c + 60, green = 6 * r + 40, blue = 120;
+      px.insert(px.end(), {static_cast<Uint8>(red), static_cast<Uint8>(green), static_cast<Uint8>(blue)});
+      luma.push_back(0.299 * red + 0.587 * green + 0.114 * blue);
+    }
+  }
+  ds->putAndInsertUint8Array(DCM_PixelData, px.data(), px.size());
+  ASSERT_TRUE(ds->chooseRepresentation(EXS_JPEGProcess1, nullptr).good());
+  ASSERT_TRUE(ds->canWriteXfer(EXS_JPEGProcess1));
+  ASSERT_TRUE(ff.saveFile(file.c_str(), EXS_JPEGProcess1).good());
+  const DicomSlice s = loadDicomSlice(file);
+  ASSERT_EQ(s.gray.size(), luma.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < luma.size(); ++k) worst = std::max(worst, std::fabs(s.gray[k] - luma[k]));
+  EXPECT_LT(worst, 12.0) << "a smooth gradient at the default quality";
+  EXPECT_GT(worst, 0.0) << "lossy: the file was really compressed";
+  fs::remove(file);
+}
+
+TEST(DicomSlice, ATransferSyntaxNoCodecDecodesIsRefusedByName) {
+  // JPEG 2000 pixel data (Debian's DCMTK has no codec for it): a well-formed encapsulated
+  // element with one fragment.
+  const fs::path file = fs::temp_directory_path() / "needlelab_dicom_j2k.dcm";
+  {
+    DcmFileFormat ff;
+    DcmDataset* ds = ff.getDataset();
+    putHeader(ds, "1.2.826.0.1.3680043.2.1143.25", "MONOCHROME2", 4, 4, 8, 8, 0);
+    auto* pixels = new DcmPixelData(DCM_PixelData);
+    auto* sequence = new DcmPixelSequence(DCM_PixelSequenceTag);
+    sequence->insert(new DcmPixelItem(DCM_PixelItemTag));  // the empty offset table
+    auto* fragment = new DcmPixelItem(DCM_PixelItemTag);
+    const Uint8 codestream[8] = {0xFF, 0x4F, 0xFF, 0x51, 0, 0, 0, 0};
+    fragment->putUint8Array(codestream, 8);
+    sequence->insert(fragment);
+    pixels->putOriginalRepresentation(EXS_JPEG2000LosslessOnly, nullptr, sequence);
+    ds->insert(pixels, true);
+    ASSERT_TRUE(ff.saveFile(file.c_str(), EXS_JPEG2000LosslessOnly).good());
+  }
+  try {
+    (void)loadDicomSlice(file);
+    ADD_FAILURE() << "JPEG 2000 pixel data were read";
+  } catch (const ImageError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+    EXPECT_NE(what.find("JPEG 2000"), std::string::npos) << what;
+    EXPECT_NE(what.find(UID_JPEG2000LosslessOnlyTransferSyntax), std::string::npos) << what;
+  }
+  fs::remove(file);
+}
+
+TEST(DicomSlice, AMultiFrameFileOpensAtTheChosenFrameAndRefusesOneItHasNot) {
+  const fs::path file = fs::temp_directory_path() / "needlelab_dicom_frames.dcm";
+  DcmFileFormat ff;
+  DcmDataset* ds = ff.getDataset();
+  putHeader(ds, "1.2.826.0.1.3680043.2.1143.26", "MONOCHROME2", 1, 2, 8, 8, 0);
+  ds->putAndInsertString(DCM_NumberOfFrames, "3");
+  ds->putAndInsertString(DCM_WindowCenter, "128");  // the identity window of 8 bits
+  ds->putAndInsertString(DCM_WindowWidth, "256");
+  const Uint8 px[6] = {0, 10, 100, 110, 200, 210};  // frame k: 100 k, 100 k + 10
+  ds->putAndInsertUint8Array(DCM_PixelData, px, 6);
+  ASSERT_TRUE(ff.saveFile(file.c_str(), EXS_LittleEndianExplicit).good());
+  for (int k = 0; k < 3; ++k) {
+    const DicomSlice s = loadDicomSlice(file, k);
+    EXPECT_EQ(s.frames, 3);
+    EXPECT_EQ(s.frame, k);
+    EXPECT_EQ(s.gray, (std::vector<std::uint8_t>{px[2 * k], px[2 * k + 1]})) << "frame " << k;
+  }
+  EXPECT_EQ(loadDicomSlice(file).gray, loadDicomSlice(file, 0).gray);  // the first by default
+  try {
+    (void)loadDicomSlice(file, 3);
+    ADD_FAILURE() << "frame 3 of 3 was read";
+  } catch (const ImageError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 3 asked for, but the file has 3 frames"), std::string::npos)
+        << e.what();
+  }
+  fs::remove(file);
+}
+
+TEST(DicomSlice, AnUltrasoundRegionsCalibrationGivesTheSpacingWhenNoPixelSpacingIs) {
+  const fs::path file = fs::temp_directory_path() / "needlelab_dicom_us.dcm";
+  auto write = [&](Uint16 unit, bool pixel_spacing) {
+    DcmFileFormat ff;
+    DcmDataset* ds = ff.getDataset();
+    putHeader(ds, "1.2.826.0.1.3680043.2.1143.27", "MONOCHROME2", 2, 2, 8, 8, 0);
+    if (pixel_spacing) ds->putAndInsertString(DCM_PixelSpacing, "0.3\\0.4");
+    // A first region in seconds (a Doppler strip: no length), then the B-mode region in cm.
+    for (const auto& [units, dx, dy] : {std::tuple<Uint16, double, double>{4, 0.01, 0.02},
+                                        std::tuple<Uint16, double, double>{unit, 0.021, -0.017}}) {
+      DcmItem* region = nullptr;
+      EXPECT_TRUE(ds->findOrCreateSequenceItem(DCM_SequenceOfUltrasoundRegions, region, -2).good());
+      region->putAndInsertUint16(DCM_PhysicalUnitsXDirection, units);
+      region->putAndInsertUint16(DCM_PhysicalUnitsYDirection, units);
+      region->putAndInsertFloat64(DCM_PhysicalDeltaX, dx);
+      region->putAndInsertFloat64(DCM_PhysicalDeltaY, dy);
+    }
+    const Uint8 px[4] = {0, 1, 2, 3};
+    ds->putAndInsertUint8Array(DCM_PixelData, px, 4);
+    EXPECT_TRUE(ff.saveFile(file.c_str(), EXS_LittleEndianExplicit).good());
+    return loadDicomSlice(file);
+  };
+  const DicomSlice us = write(3, false);
+  ASSERT_TRUE(us.has_spacing);
+  EXPECT_EQ(us.spacing_source, "SequenceOfUltrasoundRegions");
+  EXPECT_DOUBLE_EQ(us.spacing_mm[0], 0.21);  // 0.021 cm a pixel
+  EXPECT_DOUBLE_EQ(us.spacing_mm[1], 0.17);  // its size: rows may count upwards
+  EXPECT_FALSE(write(4, false).has_spacing) << "regions in seconds give no length";
+  const DicomSlice both = write(3, true);
+  EXPECT_EQ(both.spacing_source, "PixelSpacing");
+  EXPECT_DOUBLE_EQ(both.spacing_mm[0], 0.4);
+  fs::remove(file);
+}
+
+TEST(BackgroundImage, TheFrameOfAMultiFrameImageRoundTripsAndABadOneIsRefusedByName) {
+  const fs::path dir = fs::temp_directory_path() / "needlelab_background_frame";
+  fs::create_directories(dir);
+  std::ifstream in(NEEDLELAB_PHANTOM_DIR "/prostate.json");
+  nlohmann::json doc = nlohmann::json::parse(in);
+  doc["background"] = {{"file", "cine.dcm"}, {"frame", 7}};
+  const fs::path f = dir / "p.json";
+  std::ofstream(f) << doc.dump();
+  const Phantom p = loadPhantom(f.string());
+  ASSERT_TRUE(p.background);
+  EXPECT_EQ(p.background->frame, 7);
+  savePhantom(p, (dir / "q.json").string());
+  EXPECT_EQ(loadPhantom((dir / "q.json").string()).background->frame, 7);
+  // Frame 0 is not written: files without a frame stay as they were.
+  Phantom first = p;
+  first.background->frame = 0;
+  savePhantom(first, (dir / "r.json").string());
+  std::ifstream r(dir / "r.json");
+  EXPECT_FALSE(nlohmann::json::parse(r)["background"].contains("frame"));
+  for (const nlohmann::json& bad : {nlohmann::json(-1), nlohmann::json(1.5), nlohmann::json("2")}) {
+    doc["background"]["frame"] = bad;
+    std::ofstream(f, std::ios::trunc) << doc.dump();
+    try {
+      (void)loadPhantom(f.string());
+      ADD_FAILURE() << "frame " << bad.dump() << " was accepted";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find("background.frame"), std::string::npos) << e.what();
+    }
+  }
   fs::remove_all(dir);
 }
 
