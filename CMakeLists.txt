@@ -59,7 +59,7 @@ endfunction()
 # Where the bundled phantoms live, for the executable's default and for tests.
 set(NEEDLELAB_PHANTOM_DIR "${CMAKE_CURRENT_SOURCE_DIR}/phantoms")
 
-# The install layout (README, "Install"): bin/needlelab, share/needlelab/{phantoms,examples},
+# The install layout (docs/USER_GUIDE.md, "Install"): bin/needlelab, share/needlelab/{phantoms,examples},
 # the desktop entry, icons and metainfo, and the Python module. The installed program finds
 # share/needlelab from its own path, so the prefix may move (a package, a copy).
 include(GNUInstallDirs)
@@ -87,7 +87,7 @@ if(NEEDLELAB_BUILD_TESTS OR NEEDLELAB_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()
 
-# `cpack -G DEB` in a build tree: needlelab_<version>_<arch>.deb (README, "Install").
+# `cpack -G DEB` in a build tree: needlelab_<version>_<arch>.deb (docs/USER_GUIDE.md, "Install").
 set(CPACK_PACKAGE_NAME "needlelab")
 set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
 set(CPACK_PACKAGE_VENDOR "NeedleLab")

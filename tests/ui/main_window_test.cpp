@@ -1019,14 +1019,15 @@ TEST_F(MainWindowTest, EverySettingShowsItsUnit) {
   EXPECT_EQ(bound->text(), "Lateral step bound [mm]");
 }
 
-TEST_F(MainWindowTest, TheReadmeNamesTheRecoveryFolderWhereItIs) {
-  // The README said ~/.local/share/NeedleLab/recovery; the files are one level deeper.
+TEST_F(MainWindowTest, TheReliabilityPageNamesTheRecoveryFolderWhereItIs) {
+  // The README said ~/.local/share/NeedleLab/recovery; the files are one level deeper. The
+  // section moved from the README to docs/RELIABILITY.md.
   const QString data_home = QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation);
   QString relative = MainWindow::recoveryDirectory();
   ASSERT_TRUE(relative.startsWith(data_home)) << relative.toStdString();
   relative = relative.mid(data_home.size());  // "/NeedleLab/NeedleLab/recovery"
-  const QString readme = QString::fromUtf8(readBytes(NEEDLELAB_PHANTOM_DIR "/../README.md"));
-  EXPECT_TRUE(readme.contains("~/.local/share" + relative + "/")) << relative.toStdString();
+  const QString page = QString::fromUtf8(readBytes(NEEDLELAB_PHANTOM_DIR "/../docs/RELIABILITY.md"));
+  EXPECT_TRUE(page.contains("~/.local/share" + relative + "/")) << relative.toStdString();
 }
 
 TEST_F(MainWindowTest, TheTemplateIsDrawnWhereItsInputMovesIt) {
