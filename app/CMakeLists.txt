@@ -3,6 +3,7 @@
 add_library(needlelab_cli STATIC
   cli.cpp
   commands.cpp
+  help_markdown.cpp
   commands/tip_report.cpp
   commands/insert.cpp
   commands/solve.cpp

@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "command.h"
+#include "help_markdown.h"
 #include "io/measurements_csv.h"
 #include "io/monte_carlo_files.h"
 #include "io/phantom_file.h"
@@ -22,6 +23,9 @@ constexpr const char* kFooter =
     "Exit status: 0 success, 2 bad arguments or input file, 3 the solver or a run did not "
     "converge.\nPer-command options: needlelab COMMAND --help.";
 
+/// Thrown by --help-markdown as CLI11 throws CallForHelp, once the command table is defined.
+struct CallForMarkdownHelp {};
+
 }  // namespace
 
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
@@ -34,6 +38,9 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   app.footer(kFooter);
   app.set_version_flag("--version", std::string("needlelab ") + NEEDLELAB_VERSION);
   app.set_help_all_flag("--help-all", "Print the help of every command and exit");
+  app.add_flag_callback("--help-markdown", [] { throw CallForMarkdownHelp{}; },
+                        "Print the help of every command as Markdown (docs/CLI.md) and exit")
+      ->trigger_on_parse();
   std::string phantom, session;
   auto* phantom_opt = addPhantomOption(app, phantom);
   auto* session_opt =
@@ -64,6 +71,9 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     return kExitOk;
   } catch (const CLI::CallForAllHelp&) {
     out << app.help("", CLI::AppFormatMode::All);
+    return kExitOk;
+  } catch (const CallForMarkdownHelp&) {
+    out << helpMarkdown(app);
     return kExitOk;
   } catch (const CLI::CallForVersion& e) {
     out << e.what() << '\n';

@@ -110,6 +110,13 @@ if(NEEDLELAB_BUILD_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/examples_test)
   set_tests_properties(resources.examples_current_and_rendered PROPERTIES
     ENVIRONMENT "${NEEDLELAB_TEST_ENV_LIST}" TIMEOUT 300)
+  # docs/CLI.md is the command table's help as it is today.
+  add_test(NAME resources.cli_reference_current
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resources/cli_reference_test.sh
+                   $<TARGET_FILE:needlelab> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli_reference_test)
+  set_tests_properties(resources.cli_reference_current PROPERTIES
+    ENVIRONMENT "${NEEDLELAB_TEST_ENV_LIST}" TIMEOUT 60)
   # The Python module against the command line (pytest).
   if(NEEDLELAB_BUILD_PYTHON)
     add_test(NAME python.pytest
