@@ -78,6 +78,7 @@ if(NEEDLELAB_BUILD_PYTHON)
   add_subdirectory(app/python)
 endif()
 add_subdirectory(resources)
+add_subdirectory(packaging)
 if(NEEDLELAB_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()
@@ -93,8 +94,13 @@ set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
 set(CPACK_PACKAGE_VENDOR "NeedleLab")
 set(CPACK_PACKAGE_CONTACT "NeedleLab developers <needlelab@users.noreply.github.com>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Simulate and steer bevel-tip biopsy needles")
+# Lines of at most 80 characters (lintian's extended-description-line-too-long); CPack
+# indents each by one space.
 set(CPACK_PACKAGE_DESCRIPTION
-    "NeedleLab simulates a bevel-tip needle that passes through a movable template into layered, strain-hardening tissue, and steers it with data-driven and mechanics-based resolved-rate controllers. A Qt window, a command line and a Python module.")
+    "NeedleLab simulates a bevel-tip needle that passes through a movable template\n\
+into layered, strain-hardening tissue, and steers it with data-driven and\n\
+mechanics-based resolved-rate controllers. A Qt window, a command line and a\n\
+Python module.")
 set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION "science")
