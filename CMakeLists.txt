@@ -59,7 +59,7 @@ endfunction()
 # Where the bundled phantoms live, for the executable's default and for tests.
 set(NEEDLELAB_PHANTOM_DIR "${CMAKE_CURRENT_SOURCE_DIR}/phantoms")
 
-# The install layout (README, "Install"): bin/needlelab, share/needlelab/{phantoms,examples},
+# The install layout (docs/USER_GUIDE.md, "Install"): bin/needlelab, share/needlelab/{phantoms,examples},
 # the desktop entry, icons and metainfo, and the Python module. The installed program finds
 # share/needlelab from its own path, so the prefix may move (a package, a copy).
 include(GNUInstallDirs)
@@ -78,6 +78,7 @@ if(NEEDLELAB_BUILD_PYTHON)
   add_subdirectory(app/python)
 endif()
 add_subdirectory(resources)
+add_subdirectory(packaging)
 if(NEEDLELAB_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()
@@ -87,14 +88,19 @@ if(NEEDLELAB_BUILD_TESTS OR NEEDLELAB_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()
 
-# `cpack -G DEB` in a build tree: needlelab_<version>_<arch>.deb (README, "Install").
+# `cpack -G DEB` in a build tree: needlelab_<version>_<arch>.deb (docs/USER_GUIDE.md, "Install").
 set(CPACK_PACKAGE_NAME "needlelab")
 set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
 set(CPACK_PACKAGE_VENDOR "NeedleLab")
 set(CPACK_PACKAGE_CONTACT "NeedleLab developers <needlelab@users.noreply.github.com>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Simulate and steer bevel-tip biopsy needles")
+# Lines of at most 80 characters (lintian's extended-description-line-too-long); CPack
+# indents each by one space.
 set(CPACK_PACKAGE_DESCRIPTION
-    "NeedleLab simulates a bevel-tip needle that passes through a movable template into layered, strain-hardening tissue, and steers it with data-driven and mechanics-based resolved-rate controllers. A Qt window, a command line and a Python module.")
+    "NeedleLab simulates a bevel-tip needle that passes through a movable template\n\
+into layered, strain-hardening tissue, and steers it with data-driven and\n\
+mechanics-based resolved-rate controllers. A Qt window, a command line and a\n\
+Python module.")
 set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION "science")
