@@ -3,6 +3,7 @@ add_library(needlelab_core
   version.cpp
   tissue/tissue.cpp
   tissue/rest_path.cpp
+  tissue/tissue_motion.cpp
   solver/banded_spd.cpp
   sim/scene.cpp
   sim/needle_model.cpp
@@ -30,6 +31,7 @@ add_library(needlelab_core
   io/json_fields.cpp
   io/numbers.cpp
   io/phantom_file.cpp
+  io/motion_json.cpp
   io/session_file.cpp
   io/measurements_csv.cpp
   io/study_files.cpp

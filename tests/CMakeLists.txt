@@ -37,20 +37,20 @@ if(NEEDLELAB_BUILD_TESTS)
   # built in every tree; the others run no threads of their own, so the tsan tree leaves them
   # out (NEEDLELAB_THREADED_TESTS_ONLY).
   needlelab_add_test(study_test core/study/study_test.cpp core/study/variation_test.cpp
-    core/study/monte_carlo_test.cpp)
+    core/study/monte_carlo_test.cpp core/study/scenarios_test.cpp)
   if(NOT NEEDLELAB_THREADED_TESTS_ONLY)
     needlelab_add_test(tissue_test core/tissue/tissue_test.cpp core/tissue/rest_path_test.cpp)
     needlelab_add_test(solver_test core/solver/banded_spd_test.cpp)
     needlelab_add_test(sim_test core/sim/needle_model_test.cpp core/sim/insertion_test.cpp
-      core/sim/jacobian_test.cpp)
+      core/sim/jacobian_test.cpp core/sim/tissue_motion_test.cpp)
     needlelab_add_test(control_test core/control/plan_test.cpp core/control/registry_test.cpp
       core/control/law_test.cpp core/control/law_constraints_test.cpp core/control/small_qp_test.cpp
-      core/control/control_run_test.cpp
+      core/control/control_run_test.cpp core/control/moving_target_test.cpp
       core/control/estimators/broyden_test.cpp core/control/sensor_test.cpp
       core/control/tip_filter_test.cpp)
     needlelab_add_test(calibrate_test core/calibrate/calibrate_test.cpp)
     needlelab_add_test(phantom_test core/phantom/plan_safety_test.cpp)
-    needlelab_add_test(io_test core/io/phantom_file_test.cpp core/io/atomic_file_test.cpp core/io/hostile_input_test.cpp
+    needlelab_add_test(io_test core/io/phantom_file_test.cpp core/io/motion_json_test.cpp core/io/atomic_file_test.cpp core/io/hostile_input_test.cpp
       core/io/session_file_test.cpp core/io/measurements_csv_test.cpp core/io/numbers_test.cpp
       core/io/dicom_image_test.cpp)
     target_link_libraries(io_test PRIVATE DCMTK::dcmdata)  # the test writes its own DICOM files
@@ -64,7 +64,7 @@ if(NEEDLELAB_BUILD_TESTS)
     # calibration would double the dev build's longest stretch for nothing it tests.
     get_target_property(_core_sources needlelab_core SOURCES)
     list(FILTER _core_sources EXCLUDE REGEX "^(io|study|calibrate)/")
-    list(APPEND _core_sources io/numbers.cpp io/json_fields.cpp io/phantom_file.cpp io/atomic_file.cpp)
+    list(APPEND _core_sources io/numbers.cpp io/json_fields.cpp io/phantom_file.cpp io/motion_json.cpp io/atomic_file.cpp)
     list(TRANSFORM _core_sources PREPEND ${PROJECT_SOURCE_DIR}/core/)
     add_library(needlelab_core_nomalloc STATIC ${_core_sources})
     target_include_directories(needlelab_core_nomalloc PUBLIC ${PROJECT_SOURCE_DIR}/core)

@@ -48,6 +48,14 @@ int report(const Phantom& phantom, const std::string& phantom_file, const Needle
     j["newton_iterations"] = rep.newton_iterations;
     j["halvings"] = rep.halvings;
     j["warnings"] = warnings;
+    // Each moving layer's displacement (phantoms/README.md, "Motion"), with a moving tissue only.
+    if (!model.scene().motion.empty()) {
+      nlohmann::json motion = nlohmann::json::array();
+      for (const LayerShift& m : model.layerShifts(state)) {
+        motion.push_back({{"layer", m.layer}, {"lateral_mm", m.lateral_mm}, {"axial_mm", m.axial_mm}});
+      }
+      j["motion"] = motion;
+    }
     out << j.dump(2) << '\n';
   } else {
     out << std::fixed << std::setprecision(4);
@@ -64,6 +72,9 @@ int report(const Phantom& phantom, const std::string& phantom_file, const Needle
     out << "solver        " << (rep.converged ? "converged" : "NOT CONVERGED") << ", "
         << rep.solves << " solves, " << rep.newton_iterations << " Newton iterations, "
         << rep.halvings << " halvings, " << state.rest_path.size() << " contact points\n";
+    for (const LayerShift& m : model.layerShifts(state)) {
+      out << "motion        " << m.layer << ": lateral " << m.lateral_mm << " mm, axial " << m.axial_mm << " mm\n";
+    }
   }
   for (const std::string& w : warnings) err << "needlelab: warning: " << w << '\n';
   if (!rep.converged) {

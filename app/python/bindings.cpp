@@ -134,7 +134,17 @@ struct SolveResult {
   bool over_compressed = false;
   int contact_points = 0, solves = 0, newton_iterations = 0, halvings = 0;
   std::vector<std::string> warnings;  ///< Where the result leaves the model's validity.
+  py::list motion;  ///< Each moving layer's displacement (empty without motion).
 };
+
+/// A moving layer's displacement as Python sees it: {layer, lateral_mm, axial_mm}.
+py::list motionList(const std::vector<LayerShift>& shifts) {
+  py::list out;
+  for (const LayerShift& m : shifts) {
+    out.append(py::dict("layer"_a = m.layer, "lateral_mm"_a = m.lateral_mm, "axial_mm"_a = m.axial_mm));
+  }
+  return out;
+}
 
 /// A phantom and its needle-in-tissue model.
 class Model {
@@ -209,6 +219,7 @@ class Model {
     r.newton_iterations = ins.report.newton_iterations;
     r.halvings = ins.report.halvings;
     if (r.converged) r.warnings = modelValidityWarnings(model_, ins.state);
+    r.motion = motionList(model_.layerShifts(ins.state));
     return r;
   }
 
@@ -246,6 +257,7 @@ py::dict stepDict(const StepRecord& s) {
   d["newton_iterations"] = s.newton_iterations;
   d["stop"] = stopReasonName(s.stop);
   d["message"] = s.message;
+  d["motion"] = motionList(s.motion);
   return d;
 }
 
@@ -476,6 +488,9 @@ PYBIND11_MODULE(_needlelab, m) {
       .def_readonly("solves", &SolveResult::solves)
       .def_readonly("newton_iterations", &SolveResult::newton_iterations)
       .def_readonly("halvings", &SolveResult::halvings)
+      .def_readonly("motion", &SolveResult::motion,
+                    "list of dict {layer, lateral_mm, axial_mm}: each moving layer's displacement "
+                    "(the phantom's motion entries; empty without motion)")
       .def_readonly("warnings", &SolveResult::warnings,
                     "list of str: where the result leaves the small-deflection model (the CLI's "
                     "--json warnings)")

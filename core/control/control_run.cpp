@@ -99,10 +99,19 @@ void ControlRun::reset() {
 }
 
 TipState ControlRun::desired(int n) const {
-  if (task_ == Task::kPathFollowing && n >= 0 && n < static_cast<int>(plan_.waypoints.size())) {
-    return plan_.waypoints[n];
-  }
-  return plan_.goal;
+  const TipState& planned = task_ == Task::kPathFollowing && n >= 0 && n < static_cast<int>(plan_.waypoints.size())
+                                ? plan_.waypoints[n]
+                                : plan_.goal;
+  if (!plant_.state().motion.active()) return planned;
+  // Path following's path and the goal are material: they move with the tissue they lie in.
+  const std::array<double, 2> p = plant_.model().movedPoint(plant_.state(), planned[0], planned[1]);
+  return {p[0], p[1], planned[2]};
+}
+
+TipState ControlRun::goal() const {
+  if (!plant_.state().motion.active()) return plan_.goal;
+  const std::array<double, 2> p = plant_.model().movedPoint(plant_.state(), plan_.goal[0], plan_.goal[1]);
+  return {p[0], p[1], plan_.goal[2]};
 }
 
 Effort ControlRun::effort() const {
@@ -110,7 +119,8 @@ Effort ControlRun::effort() const {
 }
 
 double ControlRun::goalError(const TipState& y) const {
-  return std::hypot(y[0] - plan_.goal[0], y[1] - plan_.goal[1]);
+  const TipState g = goal();
+  return std::hypot(y[0] - g[0], y[1] - g[1]);
 }
 
 bool ControlRun::currentJacobian(Eigen::Matrix3d& j, std::string* why) {
@@ -157,7 +167,7 @@ const StepRecord& ControlRun::step() {
   }
 
   // The law: resolved rate, regulation, per-axis bounds, workspace.
-  const double goal_base_x = plan_.goal[0] - plant_.model().lengthMm();
+  const double goal_base_x = (law_->followsPlan() ? plan_.goal[0] : goal()[0]) - plant_.model().lengthMm();
   const StretchSensitivity* stretch = estimator_->stretch();
   const LawStep law =
       law_->step({r.jacobian, r.error, plant_.inputs(), goal_base_x, initial_inputs_, stretch});
@@ -191,6 +201,7 @@ const StepRecord& ControlRun::step() {
   r.err_mm = goalError(r.y_after);
   const StretchSummary st = plant_.stretch();
   r.min_stretch = st.min_stretch;
+  if (plant_.state().motion.active()) r.motion = plant_.model().layerShifts(plant_.state());
   if (!rep.converged) {
     r.y_est = r.y;
     return finish(r, StopReason::kSolverFailure, "plant: " + rep.message);
@@ -220,7 +231,7 @@ const StepRecord& ControlRun::step() {
     finish(r, StopReason::kSafetyAbort,
            "tissue over-compressed: stretch " + std::to_string(st.min_stretch) + " at x = " +
                std::to_string(st.x_mm) + " mm");
-  } else if (r.y_after[0] > plan_.goal[0] + settings_.max_overshoot_mm) {
+  } else if (r.y_after[0] > goal()[0] + settings_.max_overshoot_mm) {
     finish(r, StopReason::kSafetyAbort, "tip passed the goal depth by more than " +
                                             std::to_string(settings_.max_overshoot_mm) + " mm");
   } else if (law_done) {

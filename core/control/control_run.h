@@ -65,8 +65,11 @@ class ControlRun {
   /// The Jacobian the controller would use at the plant's current configuration (no side
   /// effects on the run); false with `why` if its model fails there.
   bool currentJacobian(Eigen::Matrix3d& j, std::string* why = nullptr);
-  /// The desired output of step n.
+  /// The desired output of step n, carried by the tissue it lies in (moved with its layer).
   [[nodiscard]] TipState desired(int n) const;
+  /// The target where it is now: the plan's goal moved with its layer's tissue (the plan's
+  /// goal without motion). Its slope is the plan's.
+  [[nodiscard]] TipState goal() const;
   [[nodiscard]] Effort effort() const;
 
  private:

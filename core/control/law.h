@@ -52,6 +52,9 @@ class Law {
     (void)in;
     return false;
   }
+  /// An open-loop law follows the plan and does not see the tissue move: it is given the
+  /// planned target's depth, the other laws the moved target's (tissue/tissue_motion.h).
+  [[nodiscard]] virtual bool followsPlan() const { return false; }
 };
 
 /// Resolved-rate control (MODEL.md §7) for an m × n Jacobian (outputs × inputs):
@@ -119,6 +122,7 @@ class StraightInsertionLaw final : public Law {
   explicit StraightInsertionLaw(const ControllerSettings& s) : step_mm_(s.max_insertion_step_mm) {}
   [[nodiscard]] LawStep step(const LawInput& in) const override;
   [[nodiscard]] bool done(const LawInput& in) const override;
+  [[nodiscard]] bool followsPlan() const override { return true; }
 
  private:
   double step_mm_;

@@ -37,6 +37,10 @@ double plannedOffsetMm(double x_mm, double x_goal_mm, double error_mm, double* s
 
 TargetPlan planTarget(const NeedleModel& nominal, const Target& target, double waypoint_spacing_mm,
                       EntryMode entry) {
+  // Plans are made on the tissue as planned: a moving tissue's plan is the still one's.
+  if (!nominal.scene().motion.empty()) {
+    return planTarget(NeedleModel(withoutMotion(nominal.scene())), target, waypoint_spacing_mm, entry);
+  }
   const TissueParams& tissue = nominal.scene().tissue;
   if (!std::isfinite(target.depth_mm) || tissue.layerAt(target.depth_mm) < 0) {
     throw std::invalid_argument("target " + std::to_string(target.id) + " at depth " +
@@ -86,6 +90,9 @@ std::vector<std::array<double, 2>> plannedTipPath(const TargetPlan& plan) {
 
 std::map<int, TargetCheck> checkTargets(const Phantom& phantom, const NeedleModel& nominal,
                                         double margin_mm, double spacing_mm) {
+  if (!nominal.scene().motion.empty()) {
+    return checkTargets(phantom, NeedleModel(withoutMotion(nominal.scene())), margin_mm, spacing_mm);
+  }
   const TissueParams& tissue = nominal.scene().tissue;
   std::vector<const Target*> inside;
   double deepest = 0.0;

@@ -36,6 +36,9 @@ struct StepRecord {
   int newton_iterations = 0;
   StopReason stop = StopReason::kRunning;
   std::string message;                 ///< Why it stopped, for failures.
+  /// Each moving layer's displacement after the move (the scene's motion entries, in order;
+  /// empty without motion).
+  std::vector<LayerShift> motion;
 
   bool operator==(const StepRecord&) const = default;
 };

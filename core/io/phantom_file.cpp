@@ -3,6 +3,7 @@
 #include "count_limits.h"
 #include "io/atomic_file.h"
 #include "io/json_fields.h"
+#include "io/motion_json.h"
 
 namespace needlelab {
 
@@ -18,7 +19,7 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
   f.object(doc, "");
   f.onlyKeys(doc, "",
              {"version", "name", "needle", "template", "bevel", "layers", "targets", "organs",
-              "tissue_model", "solver", "description", "background", "planning"});
+              "tissue_model", "solver", "description", "background", "planning", "motion"});
   f.formatVersion(doc, "version", kPhantomFormatVersion, /*absent_means=*/1);
   Phantom p;
   p.name = f.string(doc, "", "name", "unnamed phantom");
@@ -108,6 +109,7 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
     layer.t_ref_mm = f.number(l, at, "t_ref_mm", layer.t_ref_mm);
     tissue.layers.push_back(layer);
   }
+  p.scene.motion = motionFromJson(doc, f);  // tissue motion (optional; io/motion_json.h)
   if (const std::string err = validateScene(p.scene); !err.empty()) {
     throw PhantomError(source + ": " + prefix + err);
   }
@@ -282,6 +284,7 @@ nlohmann::json phantomJson(const Phantom& p, const std::filesystem::path& relati
                       {"t_ref_mm", l.t_ref_mm}});
   }
   doc["layers"] = layers;
+  if (!s.motion.empty()) doc["motion"] = motionJson(s.motion);  // only when the tissue moves
   json targets = json::array();
   for (const Target& t : p.targets) {
     json tj = {{"id", t.id}, {"depth_mm", t.depth_mm}, {"y_mm", t.y_mm}};

@@ -66,6 +66,10 @@ json stepJson(const StepRecord& st) {
             {"newton_iterations", st.newton_iterations},
             {"stop", stopReasonName(st.stop)}};
   if (!st.message.empty()) j["message"] = st.message;
+  // A moving tissue's displacements (only when the tissue moves).
+  for (const LayerShift& m : st.motion) {
+    j["motion"].push_back({{"layer", m.layer}, {"lateral_mm", m.lateral_mm}, {"axial_mm", m.axial_mm}});
+  }
   return j;
 }
 
@@ -133,7 +137,7 @@ class SessionReader {
                  "ls_residual", "predicted_stretch", "base_budget_active",
                  "template_budget_active", "stretch_active", "inputs", "y_after", "measured", "y_meas", "y_est", "filter_gain",
                  "filter_covariance", "err_mm", "min_stretch", "newton_iterations", "stop",
-                 "message"});
+                 "message", "motion"});
     StepRecord st;
     st.step = f_.integer(j, path, "step");
     st.y = vec(j, path, "y");
@@ -167,6 +171,16 @@ class SessionReader {
     st.newton_iterations = f_.integer(j, path, "newton_iterations", 0);
     st.stop = stop(j, path);
     st.message = f_.string(j, path, "message", "");
+    if (j.contains("motion")) {  // a moving tissue's displacements
+      const json& mj = f_.array(j, path, "motion");
+      for (std::size_t k = 0; k < mj.size(); ++k) {
+        const std::string at = Fields::index(Fields::join(path, "motion"), k);
+        f_.object(mj[k], at);
+        f_.onlyKeys(mj[k], at, {"layer", "lateral_mm", "axial_mm"});
+        st.motion.push_back({f_.string(mj[k], at, "layer"), f_.number(mj[k], at, "lateral_mm"),
+                             f_.number(mj[k], at, "axial_mm")});
+      }
+    }
     return st;
   }
 

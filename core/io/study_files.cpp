@@ -175,6 +175,10 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
   if (with_law) {
     s << "ls_residual,predicted_stretch,base_budget_active,template_budget_active,stretch_active,";
   }
+  // A moving tissue's columns (one pair per moving layer) only when it moves.
+  const std::vector<LayerShift> no_motion;
+  const std::vector<LayerShift>& moving = r.history.empty() ? no_motion : r.history.front().motion;
+  for (const LayerShift& m : moving) s << m.layer << "_lateral_mm," << m.layer << "_axial_mm,";
   s << "stop\n";
   // Row 0 is the start configuration; row n + 1 is the state after step n.
   const TipState y0 = r.history.empty() ? TipState::Zero() : r.history.front().y_true;
@@ -185,7 +189,7 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
   }
   s << ",,," << r.initial_inputs[0] << ',' << r.initial_inputs[1] << ',' << r.initial_inputs[2] << ','
     << std::hypot(y0[0] - r.plan.goal[0], y0[1] - r.plan.goal[1]) << ",,,,,,,,,1,"
-    << (with_law ? ",,,,," : "") << "running\n";
+    << (with_law ? ",,,,," : "") << std::string(2 * moving.size(), ',') << "running\n";
   for (const StepRecord& st : r.history) {
     s << st.step + 1 << ',' << st.y_after[0] << ',' << st.y_after[1] << ',' << st.y_after[2] << ',';
     if (with_estimates) {
@@ -205,6 +209,11 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
     if (with_law) {
       s << st.ls_residual << ',' << st.predicted_stretch << ',' << st.base_budget_active << ','
         << st.template_budget_active << ',' << st.stretch_active << ',';
+    }
+    for (std::size_t m = 0; m < moving.size(); ++m) {
+      if (m < st.motion.size()) s << st.motion[m].lateral_mm << ',' << st.motion[m].axial_mm;
+      else s << ',';
+      s << ',';
     }
     s << stopReasonName(st.stop) << '\n';
   }

@@ -134,6 +134,7 @@ SimState NeedleModel::initialState(double y_entry_mm, double x_tip_mm) const {
   for (int i = 0; i < nodeCount(); ++i) s.dofs[2 * i] = y_entry_mm;
   s.rest_path.reserve(static_cast<std::size_t>(
       lengthMm() / scene_.bevel.contact_interval_mm + 16));
+  if (!scene_.motion.empty()) updateMotion(s);  // (unloaded: moving tissue does not load it)
   updateContacts(s);  // straight and unloaded: an equilibrium, no tissue has been cut yet
   return s;
 }
@@ -150,7 +151,7 @@ void NeedleModel::forEachTissueSegment(const SimState& state, double x_base, F&&
   const RestPath& path = state.rest_path;
   if (path.empty()) return;
   const double x_cut = path.cutEndMm();
-  const std::vector<Layer>& layers = scene_.tissue.layers;
+  const std::vector<Layer>& layers = layersOf(state);
   const std::vector<ContactPoint>& pts = path.points();
   if (x_cut <= 0.0 || layers.empty()) return;
   const bool split_at_contacts = scene_.solver.split_at_contact_points;
@@ -482,6 +483,7 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
   const std::vector<ContactPoint>& path = state.rest_path.points();
   const bool same_points =
       ws.points_model == id_ && std::bit_cast<std::uint64_t>(ws.points_x_base) == std::bit_cast<std::uint64_t>(u[0]) &&
+      ws.points_motion == state.motion.serial &&
       ws.points_path.size() == path.size() &&
       (path.empty() || std::memcmp(ws.points_path.data(), path.data(), path.size() * sizeof(ContactPoint)) == 0);
   if (!same_points) {
@@ -491,6 +493,7 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
     });
     ws.points_model = id_;
     ws.points_x_base = u[0];
+    ws.points_motion = state.motion.serial;
     ws.points_path.assign(path.begin(), path.end());  // within the reserved capacity
   }
   // The last two Newton corrections, ‖Δd‖∞ (mm and slope): what a residual at its rounding
@@ -618,6 +621,10 @@ SolveReport NeedleModel::solveAt(const Inputs& target, SimState& state, Workspac
   return report;
 }
 
+bool NeedleModel::updateMotion(SimState& state) const {
+  return advanceMotion(scene_.tissue.layers, scene_.motion, tip(state)[0], state.motion, state.rest_path);
+}
+
 bool NeedleModel::updateContacts(SimState& state) const {
   const BevelParams& bevel = scene_.bevel;
   const double tol = scene_.solver.contact_tolerance_mm;
@@ -683,6 +690,13 @@ SolveReport NeedleModel::moveTo(const Inputs& target, SimState& state, Workspace
     const double frac =
         advance == 0.0 || std::abs(x_tip_goal - next) <= tol ? 1.0 : (next - x_tip_from) / advance;
     const Inputs u = frac >= 1.0 ? target : Inputs(from + frac * (target - from));
+    if (track && !scene_.motion.empty()) {
+      // The tissue moves with the tip's depth: where it is at this sub-step's inputs.
+      const Inputs at = state.inputs;
+      state.inputs = u;
+      updateMotion(state);
+      state.inputs = at;
+    }
     accumulate(solveAt(u, state, ws));
     if (!total.converged) return total;
     // A due contact point (or a retraction) changes the tissue: solve again with it.
@@ -751,8 +765,8 @@ void NeedleModel::addTissueInsertionDerivative(const SimState& state,
     // g = k·c of the tissue just left (side −1) or right (+1) of x, 0 in air or uncut tissue.
     auto loadBeside = [&](double x, int side, double v) {
       if (side > 0 ? (x < -tie || x >= x_cut - tie) : (x <= tie || x > x_cut + tie)) return 0.0;
-      for (std::size_t i = 0; i < tissue_params.layers.size(); ++i) {
-        const Layer& l = tissue_params.layers[i];
+      for (std::size_t i = 0; i < layersOf(state).size(); ++i) {
+        const Layer& l = layersOf(state)[i];
         const bool in = side > 0 ? (x >= l.x_start_mm - tie && x < l.x_end_mm - tie)
                                  : (x > l.x_start_mm + tie && x <= l.x_end_mm + tie);
         if (in) {
@@ -765,7 +779,7 @@ void NeedleModel::addTissueInsertionDerivative(const SimState& state,
     };
     auto atBoundary = [&](double x) {
       if (std::abs(x - x_cut) <= tie) return true;
-      for (const Layer& l : tissue_params.layers) {
+      for (const Layer& l : layersOf(state)) {
         if (std::abs(x - l.x_start_mm) <= tie || std::abs(x - l.x_end_mm) <= tie) return true;
       }
       return false;
@@ -947,6 +961,7 @@ NeedleShape NeedleModel::shape(const SimState& state) const {
   const RestPath& path = state.rest_path;
   const double x_cut = path.empty() ? -std::numeric_limits<double>::infinity() : path.cutEndMm();
   const TissueParams& tissue = scene_.tissue;
+  const std::vector<Layer>& layers = layersOf(state);
   for (int i = 0; i < nn; ++i) {
     const double x = state.inputs[0] + i * h_;
     out.x_mm[i] = x;
@@ -957,7 +972,10 @@ NeedleShape NeedleModel::shape(const SimState& state) const {
     out.stretch[i] = 1.0;
     if (x < 0.0 || x > x_cut) continue;
     out.rest_y_mm[i] = path.restAt(x);
-    const int li = tissue.layerAt(x);
+    int li = -1;
+    for (int k = 0; k < static_cast<int>(layers.size()) && li < 0; ++k) {
+      if (x >= layers[k].x_start_mm && x < layers[k].x_end_mm) li = k;
+    }
     if (li < 0) continue;
     const Layer& l = tissue.layers[li];
     const TissueResponse t = tissueResponse(layer_mu_[li], l.alpha, l.t_ref_mm, tissue.lambda_min,

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -23,6 +24,9 @@ struct SimState {
   Eigen::VectorXd dofs;        ///< [v_0, θ_0, v_1, θ_1, ...], node 0 at the base (mm, 1).
   RestPath rest_path;          ///< Contact points cut so far.
   double template_force_n = 0.0;  ///< Lateral force of the template on the needle (N).
+  /// Where moving tissue is now (scene.motion): empty without motion. Advanced with the tip
+  /// by moveTo (ContactUpdate::kTrack) and initialState; probes keep it as it is.
+  TissueMotionState motion;
 };
 
 /// A tissue quadrature point as the assembly needs it: shape functions, weight, rest path
@@ -47,6 +51,7 @@ struct Workspace {
   /// same three (a lateral move, a probe of a lateral input) keeps them.
   std::uint64_t points_model = 0;
   double points_x_base = 0.0;
+  std::uint64_t points_motion = 0;  ///< The motion's serial (0: none).
   std::vector<ContactPoint> points_path;
   /// w·q at each of `points` for the current iterate.
   std::vector<double> point_load;
@@ -194,12 +199,27 @@ class NeedleModel {
   /// The half-width of the stretch's sliding secant: half the default insertion step.
   static constexpr double kStretchSecantMm = 0.5;
 
+  /// The layers where they are in `state` (moved by the tissue motion) or as planned.
+  [[nodiscard]] const std::vector<Layer>& layersOf(const SimState& state) const {
+    return state.motion.active() ? state.motion.layers : scene_.tissue.layers;
+  }
+  /// Where the tissue point planned at (x, y) is in `state` (moved with its layer).
+  [[nodiscard]] std::array<double, 2> movedPoint(const SimState& state, double x_mm, double y_mm) const {
+    return needlelab::movedPoint(scene_.tissue.layers, state.motion, x_mm, y_mm);
+  }
+  /// Each motion entry's displacement in `state` (empty without motion).
+  [[nodiscard]] std::vector<LayerShift> layerShifts(const SimState& state) const {
+    return needlelab::layerShifts(scene_.tissue.layers, scene_.motion, state.motion);
+  }
+
   /// Is the template constraint active in this configuration, and where on the needle.
   [[nodiscard]] bool templateActive(const Inputs& inputs, double* s_mm = nullptr) const;
 
  private:
   /// Newton iterations at fixed inputs from the state's dofs as the initial guess.
   bool newton(SimState& state, Workspace& ws, SolveReport& report) const;
+  /// Moves the tissue to the motion at the state's tip depth; true if it moved.
+  bool updateMotion(SimState& state) const;
   /// Adds or removes contact points as the tip position requires; true if the path changed.
   bool updateContacts(SimState& state) const;
 

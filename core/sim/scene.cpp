@@ -127,6 +127,7 @@ std::string validateScene(const Scene& s) {
     if (!finite(l.t_ref_mm) || l.t_ref_mm <= 0.0) return bad("t_ref_mm", "must be > 0");
     if (std::string e = ranged(l.t_ref_mm, "t_ref_mm", kRanges.t_ref_mm); !e.empty()) return e;
   }
+  if (std::string e = validateMotion(t.layers, s.motion); !e.empty()) return e;
   const SolverParams& sp = s.solver;
   if (sp.gauss_points < 1 || sp.gauss_points > 5) return "solver.gauss_points: must be 1 to 5";
   if (!(sp.residual_tol > 0.0)) return "solver.residual_tol: must be > 0";
@@ -147,6 +148,12 @@ std::string validateScene(const Scene& s) {
 Scene withScaledModuli(const Scene& scene, double scale) {
   Scene out = scene;
   for (Layer& l : out.tissue.layers) l.mu_pa *= scale;
+  return out;
+}
+
+Scene withoutMotion(const Scene& scene) {
+  Scene out = scene;
+  out.motion.clear();
   return out;
 }
 

@@ -4,6 +4,7 @@
 
 #include "needle/needle_params.h"
 #include "tissue/tissue.h"
+#include "tissue/tissue_motion.h"
 
 namespace needlelab {
 
@@ -64,6 +65,8 @@ struct Scene {
   BevelParams bevel;
   TissueParams tissue;
   SolverParams solver;
+  /// Prescribed tissue motion (tissue/tissue_motion.h); empty: the tissue stays where planned.
+  std::vector<LayerMotion> motion;
 
   bool operator==(const Scene&) const = default;
 };
@@ -133,6 +136,9 @@ inline constexpr std::size_t kMaxLayers = 1000;
 
 /// The scene with every layer's shear modulus multiplied by `scale` (e.g. 1.5 for "+50 %").
 [[nodiscard]] Scene withScaledModuli(const Scene& scene, double scale);
+
+/// The scene without its tissue motion (the tissue as planned: what plans are made on).
+[[nodiscard]] Scene withoutMotion(const Scene& scene);
 
 /// The scene with the bevel rotated by 180° (the sign of the offset flipped).
 [[nodiscard]] Scene withFlippedBevel(const Scene& scene);

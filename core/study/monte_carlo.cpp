@@ -150,9 +150,10 @@ MonteCarloResult runMonteCarlo(const Phantom& phantom, const MonteCarloSpec& spe
         row.success = row.stop == StopReason::kGoalReached;
         row.steps = static_cast<int>(run.history().size());
         const TipState tip = run.history().empty() ? run.plant().tip() : run.history().back().y_after;
-        row.final_err_mm = std::hypot(tip[0] - plan.goal[0], tip[1] - plan.goal[1]);
-        row.lateral_err_mm = tip[1] - plan.goal[1];
-        row.pass_distance_mm = passDistanceMm(tip, plan.goal[0], plan.goal[1], spec.core_length_mm);
+        const TipState goal = run.goal();  // the target where its tissue has moved it
+        row.final_err_mm = std::hypot(tip[0] - goal[0], tip[1] - goal[1]);
+        row.lateral_err_mm = tip[1] - goal[1];
+        row.pass_distance_mm = passDistanceMm(tip, goal[0], goal[1], spec.core_length_mm);
         row.hit = row.pass_distance_mm <= spec.lesion_radius_mm;
         const Effort e = run.effort();
         row.p_base = e.p_base;

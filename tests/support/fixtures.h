@@ -20,7 +20,9 @@ static_assert(fieldCount<BevelParams>() == 3, "BevelParams changed: update the f
 static_assert(fieldCount<SolverParams>() == 10, "SolverParams changed: update the fixture and the phantom file");
 static_assert(fieldCount<Layer>() == 6, "Layer changed: update the fixture and the phantom file");
 static_assert(fieldCount<TissueParams>() == 3, "TissueParams changed: update the fixture and the phantom file");
-static_assert(fieldCount<Scene>() == 5, "Scene changed: update the fixture and the phantom file");
+static_assert(fieldCount<Scene>() == 6, "Scene changed: update the fixture and the phantom file");
+static_assert(fieldCount<LayerMotion>() == 5, "LayerMotion changed: update the fixture and the phantom file");
+static_assert(fieldCount<LayerShift>() == 3, "LayerShift changed: update the fixture and the session file");
 static_assert(fieldCount<Target>() == 6, "Target changed: update the fixture and the phantom file");
 static_assert(fieldCount<Organ>() == 4, "Organ changed: update the fixture and the phantom file");
 static_assert(fieldCount<BackgroundImage>() == 5, "BackgroundImage changed: update the fixture and the phantom file");
@@ -33,7 +35,7 @@ static_assert(fieldCount<TargetPlan>() == 8,
               "Python plan()");
 static_assert(fieldCount<ControllerSettings>() == 31,
               "ControllerSettings changed: add the field to controllerSettingFields() and the fixture");
-static_assert(fieldCount<StepRecord>() == 30, "StepRecord changed: update the fixture and the session file");
+static_assert(fieldCount<StepRecord>() == 31, "StepRecord changed: update the fixture and the session file");
 static_assert(fieldCount<RunTrace>() == 8, "RunTrace changed: update the fixture and the session file");
 static_assert(fieldCount<Session>() == 6, "Session changed: update the fixture and the session file");
 static_assert(fieldCount<Measurement>() == 9, "Measurement changed: update the fixture and the CSV format");
@@ -61,6 +63,7 @@ inline Phantom everyFieldPhantom() {
   s.solver.gauss_points = 4;
   s.solver.split_at_contact_points = true;
   s.solver.contact_tolerance_mm = 2e-9;
+  s.motion = {{"inner", 1.5, 2.0, 10.0, 30.0}};
   p.targets = {{3, "apex", 40.0, -1.25, -0.031, true}, {7, "", 20.5, 0.5, 0.0, false}};
   p.organs = {{"gland", {{{10.0, -5.0}}, {{50.0, -5.0}}, {{30.0, 8.0}}}, false, true},
               {"duct", {{{10.0, 9.0}}, {{50.0, 9.0}}, {{30.0, 12.0}}}, true, false}};
@@ -134,6 +137,7 @@ inline StepRecord everyFieldStep(int n) {
   r.newton_iterations = 9;
   r.stop = StopReason::kSafetyAbort;
   r.message = "tissue over-compressed";
+  r.motion = {{"inner", 0.75, 1.0}};
   return r;
 }
 
