@@ -32,6 +32,8 @@ add_library(needlelab_ui
   panels/robustness_panel.cpp
   main_window.h
   main_window.cpp
+  scenario_menu.h
+  scenario_menu.cpp
   calibrate_dialog.h
   calibrate_dialog.cpp
   render_file.h

@@ -1,4 +1,5 @@
 #include "main_window.h"
+#include "scenario_menu.h"
 
 #include <QAction>
 #include <QApplication>
@@ -441,6 +442,11 @@ void MainWindow::buildMenus() {
     QString err;
     if (!f.isEmpty() && !loadPhantomFile(f, &err)) dialogs_->warn(this, "Open phantom", err);
   });
+  addScenarioMenu(file, [this] { return scenario_dir_; }, [this](const QString& f) {  // scenario_menu.h
+    if (!maybeSave("Open a scenario")) return;
+    QString err;
+    if (!loadPhantomFile(f, &err)) dialogs_->warn(this, "Open scenario", err);
+  });
   addAction(file, "open_session", "&Open session…", [this] {
     if (!maybeSave("Open a session")) return;
     const QString f = dialogs_->openFile(this, "Open session", kOpenSessionFilter);
@@ -709,6 +715,7 @@ bool MainWindow::loadPhantomFile(const QString& file, QString* error) {
     example_title_.clear();
     showNotes();
     addRecentFile(file);
+    if (const QString d = scenarioDirectoryFor(file); !d.isEmpty()) scenario_dir_ = d;
     view_->fitAll();
     setMessage("opened phantom " + file);
     return true;

@@ -238,6 +238,7 @@ class MainWindow : public QMainWindow {
   StudyPanel* study_ = nullptr;
   RobustnessPanel* robustness_ = nullptr;
   QMenu* recent_menu_ = nullptr;
+  QString scenario_dir_;  ///< File → Open scenario's folder (scenario_menu.h), from the phantoms opened.
   QLabel* mouse_label_ = nullptr;
   CalibrateDialog* calibrate_dialog_ = nullptr;
   QString last_export_dir_;
