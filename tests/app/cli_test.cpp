@@ -115,6 +115,27 @@ TEST(Cli, SolveMovesBaseAndTemplate) {
   EXPECT_GT(j["tip"]["y_mm"].get<double>(), straight["tip"]["y_mm"].get<double>() + 0.5);
 }
 
+TEST(Cli, InsertAndSolveReportAMovingTissuesDisplacement) {
+  // Without motion nothing is added; drift-push ramps the prostate by (5, 3) mm over tip depths
+  // 20.5–40 mm: half-way at 30.25 mm, fully at 50 mm.
+  EXPECT_FALSE(nlohmann::json::parse(cli({"insert", "--depth", "50", "--json"}).out).contains("motion"));
+  const std::string file = std::string(NEEDLELAB_PHANTOM_DIR) + "/scenarios/drift-push.json";
+  const CliRun half = cli({"insert", "--phantom", file, "--depth", "30.25", "--json"});
+  ASSERT_EQ(half.status, 0) << half.err;
+  const auto m = nlohmann::json::parse(half.out)["motion"];
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0]["layer"], "prostate");
+  EXPECT_NEAR(m[0]["lateral_mm"].get<double>(), 1.5, 1e-12);
+  EXPECT_NEAR(m[0]["axial_mm"].get<double>(), 2.5, 1e-12);
+  const CliRun full = cli({"solve", "--phantom", file, "--depth", "50", "--base-y", "1", "--template-y", "0", "--json"});
+  ASSERT_EQ(full.status, 0) << full.err;
+  const auto f = nlohmann::json::parse(full.out)["motion"][0];
+  EXPECT_DOUBLE_EQ(f["lateral_mm"].get<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(f["axial_mm"].get<double>(), 5.0);
+  const CliRun text = cli({"insert", "--phantom", file, "--depth", "50"});
+  EXPECT_NE(text.out.find("motion        prostate: lateral 3.0000 mm, axial 5.0000 mm"), std::string::npos) << text.out;
+}
+
 TEST(Cli, LateralInputsHaveTheModelsRange) {
   // Far off the axis rounding ate the deflection: --y-entry 1e12 "converged" with slope
   // -0.552 (-0.040 at 0) and --base-y 1e6 gave slope 927.
