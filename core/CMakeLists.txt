@@ -18,6 +18,8 @@ add_library(needlelab_core
   control/small_qp.cpp
   control/estimators/broyden.cpp
   control/estimators/model_based.cpp
+  control/estimators/predictive.cpp
+  control/predictive_law.cpp
   control/registry.cpp
   control/control_run.cpp
   study/parallel.cpp

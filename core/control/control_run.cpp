@@ -59,6 +59,7 @@ ControlRun::ControlRun(const NeedleModel& plant_model, TargetPlan plan, Task tas
         return seen;
       }),
       filter_(makeFilter(settings_)) {
+  estimator_->setPlan(plan_, task_);
   reset();
 }
 
@@ -99,10 +100,7 @@ void ControlRun::reset() {
 }
 
 TipState ControlRun::desired(int n) const {
-  if (task_ == Task::kPathFollowing && n >= 0 && n < static_cast<int>(plan_.waypoints.size())) {
-    return plan_.waypoints[n];
-  }
-  return plan_.goal;
+  return desiredTip(plan_, task_ == Task::kPathFollowing, n);
 }
 
 Effort ControlRun::effort() const {
@@ -159,8 +157,8 @@ const StepRecord& ControlRun::step() {
   // The law: resolved rate, regulation, per-axis bounds, workspace.
   const double goal_base_x = plan_.goal[0] - plant_.model().lengthMm();
   const StretchSensitivity* stretch = estimator_->stretch();
-  const LawStep law =
-      law_->step({r.jacobian, r.error, plant_.inputs(), goal_base_x, initial_inputs_, stretch});
+  const LawStep law = law_->step({r.jacobian, r.error, plant_.inputs(), goal_base_x,
+                                  initial_inputs_, stretch, r.step, &r.y, estimator_->horizon()});
   r.dx_raw = law.dx_raw;
   r.dx_applied = law.dx_applied;
   r.condition = law.condition;
@@ -173,6 +171,7 @@ const StepRecord& ControlRun::step() {
   r.base_budget_active = law.base_budget_active;
   r.template_budget_active = law.template_budget_active;
   r.stretch_active = law.stretch_active;
+  r.predicted = law.predicted;
   if (law.infeasible) {
     r.dx_applied.setZero();
     r.y_after = r.y_true;

@@ -5,8 +5,12 @@
 #include <string>
 
 #include "control/plant.h"
+#include "control/task.h"
 
 namespace needlelab {
+
+struct HorizonPrediction;
+struct TargetPlan;
 
 /// Measures the plant's tip through the run's sensor; false when it saw nothing.
 using MeasureTip = std::function<bool(TipState&)>;
@@ -42,6 +46,16 @@ class JacobianEstimator {
   /// the last jacobian() call, if this estimator has a model and was asked for it
   /// (needsStretchSensitivity); nullptr otherwise.
   [[nodiscard]] virtual const StretchSensitivity* stretch() const { return nullptr; }
+
+  /// Predictive estimators: the run's plan and task (which they predict toward), given once
+  /// before the first reset(); `plan` outlives the estimator.
+  virtual void setPlan(const TargetPlan& plan, Task task) {
+    (void)plan;
+    (void)task;
+  }
+  /// Predictive estimators: the horizon predicted at the last jacobian() call; nullptr for
+  /// the others.
+  [[nodiscard]] virtual const HorizonPrediction* horizon() const { return nullptr; }
 };
 
 }  // namespace needlelab

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 
+#include "control/horizon.h"
 #include "control/settings.h"
 #include "sim/needle_model.h"
 
@@ -27,6 +28,8 @@ struct LawStep {
   /// No step meets the constraints; `infeasible_reason` says which (a static string).
   bool infeasible = false;
   const char* infeasible_reason = "";
+  /// The predictive law's planned tip trajectory over its horizon (count 0 for the others).
+  PredictedTips predicted;
 };
 
 /// What a law decides from: the Jacobian, the tip error y − y_d (as the controller sees y),
@@ -39,6 +42,11 @@ struct LawInput {
   double goal_base_x_mm;
   const Inputs& start_inputs;
   const StretchSensitivity* stretch = nullptr;
+  // For the predictive law: the step index n, the tip y as the controller sees it, and its
+  // model's horizon (control/horizon.h); the resolved-rate laws ignore them.
+  int step = 0;
+  const TipState* tip = nullptr;
+  const HorizonPrediction* horizon = nullptr;
 };
 
 /// How a controller turns its Jacobian and the tip error into a move of the inputs.

@@ -137,4 +137,11 @@ std::map<int, TargetCheck> checkTargets(const Phantom& phantom, const NeedleMode
   return out;
 }
 
+TipState desiredTip(const TargetPlan& plan, bool path_following, int n) {
+  if (path_following && n >= 0 && n < static_cast<int>(plan.waypoints.size())) {
+    return plan.waypoints[static_cast<std::size_t>(n)];
+  }
+  return plan.goal;
+}
+
 }  // namespace needlelab

@@ -53,6 +53,10 @@ struct TargetPlan {
 [[nodiscard]] double plannedOffsetMm(double x_mm, double x_goal_mm, double error_mm,
                                      double* slope_out = nullptr);
 
+/// The desired output of step n (MODEL.md §8): waypoint n for path following while there are
+/// waypoints, the goal otherwise and for point stabilisation.
+[[nodiscard]] TipState desiredTip(const TargetPlan& plan, bool path_following, int n);
+
 /// The planned tip path as points (x, y) mm: the entry at the skin, the waypoints, the goal.
 [[nodiscard]] std::vector<std::array<double, 2>> plannedTipPath(const TargetPlan& plan);
 

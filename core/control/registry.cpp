@@ -7,6 +7,8 @@
 #include "control/estimators/broyden.h"
 #include "control/estimators/insertion_axis.h"
 #include "control/estimators/model_based.h"
+#include "control/estimators/predictive.h"
+#include "control/predictive_law.h"
 #include "io/numbers.h"
 
 namespace needlelab {
@@ -84,6 +86,25 @@ std::string nameMech(const ControllerSettings& s, bool exact) {
   return exact ? name + std::string(kExactSuffix) : name;
 }
 
+// The predictive family: "mpc" with a model scale as "mech" has ("mpc+50", "mpc-50",
+// "mpc*S"); the model's exact linearisation along its rollout, no "-exact" variant.
+std::optional<ControllerSettings> parseMpc(std::string_view name) {
+  if (!name.starts_with("mpc")) return std::nullopt;
+  // The scale as the mechanics-based names spell it.
+  std::optional<ControllerSettings> s = parseMech("mech" + std::string(name.substr(3)), false);
+  if (!s) return std::nullopt;
+  s->kind = "mpc";
+  s->name = std::string(name);
+  return s;
+}
+std::string nameMpc(const ControllerSettings& s) { return "mpc" + nameMech(s, false).substr(4); }
+std::unique_ptr<JacobianEstimator> makePredictive(const ControllerSettings& s, const Scene& nominal) {
+  return std::make_unique<PredictiveEstimator>(s, nominal);
+}
+std::unique_ptr<Law> makePredictiveLaw(const ControllerSettings& s) {
+  return std::make_unique<PredictiveLaw>(s);
+}
+
 std::unique_ptr<JacobianEstimator> makeBroyden(const ControllerSettings& s, const Scene&) {
   return std::make_unique<BroydenEstimator>(s);
 }
@@ -121,6 +142,11 @@ const ControllerKind kKinds[] = {
      "Jacobian by linearising the model's equilibrium (one factorisation for all inputs)", true,
      [](std::string_view n) { return parseMech(n, true); },
      [](const ControllerSettings& s) { return nameMech(s, true); }, makeExact, makeResolvedRate},
+    // Predictive.
+    {"mpc", "predictive (model predictive control)",
+     "Plans the moves of the next horizon_mm of insertion with a model whose moduli are the "
+     "plant's × scale; applies the first",
+     true, parseMpc, nameMpc, makePredictive, makePredictiveLaw},
     {"none", "no steering (straight insertion)",
      "The planned straight insertion to the target's depth, base and template held: the baseline",
      false, parseNone, nameNone, makeInsertionAxis, makeStraight},
@@ -145,7 +171,7 @@ std::string controllerKindList() {
 
 std::string acceptedControllerNames() {
   return "data, data-raw, mech, mech+50, mech-50, mech*S with S > 0, each mech one optionally "
-         "with -exact, none";
+         "with -exact, mpc, mpc+50, mpc-50, mpc*S, none";
 }
 
 ControllerSettings controllerByName(const std::string& name) {
@@ -163,6 +189,11 @@ std::string kindDisplayName(const ControllerSettings& s) {
   if (s.kind == "data") return "data-driven, regulated";
   if (s.kind == "data-raw") return "data-driven, unregulated";
   if (s.kind == "none") return "no steering";
+  if (s.kind == "mpc") {
+    ControllerSettings m = s;
+    m.kind = "mech";
+    return "predictive, " + kindDisplayName(m);
+  }
   if (s.kind == "mech" || s.kind == "mech-exact") {
     const double k = s.model_modulus_scale;
     const double percent = std::round((k - 1.0) * 1000.0) / 10.0;

@@ -4,6 +4,7 @@
 #include <limits>
 #include <sstream>
 
+#include "control/horizon.h"
 #include "control/registry.h"
 #include "control/sensor.h"
 #include "control/tip_filter.h"
@@ -110,6 +111,19 @@ const SettingField kFields[] = {
      "With a minimum stretch: the largest base and template move per step, within which the "
      "model's linearised stretch prediction holds",
      &S::stretch_trust_region_mm, 0.01, 50.0},
+    // Predictive controllers (mpc).
+    {"horizon_mm", "Prediction horizon", "mm",
+     "Predictive controllers: how far ahead of the tip the plan looks, in insertion depth; it "
+     "is planned in steps of the insertion step bound (at most 30 steps)",
+     &S::horizon_mm, 1e-3, 200.0},
+    {"mpc_move_weight", "Move weight", "mm²/mm²",
+     "Predictive controllers: cost of base and template standing away from their start (the "
+     "effort), per mm² and predicted step, against the tip error's weighted mm²",
+     &S::mpc_move_weight, 0.0, 1e6},
+    {"mpc_rate_weight", "Rate weight", "mm²/mm²",
+     "Predictive controllers: cost of each base and template move per step, per mm², against "
+     "the tip error's weighted mm²",
+     &S::mpc_rate_weight, 0.0, 1e6},
 };
 
 std::optional<AxisMask> parseSelection(const std::string& text, const char* const names[3],
@@ -266,6 +280,13 @@ std::optional<SettingsProblem> checkControllerSettings(const ControllerSettings&
     return SettingsProblem{s.min_stretch > 0.0 ? "min_stretch" : "redundancy",
                            "needs a mechanics-based controller (its model predicts the tissue "
                            "stretch); '" + s.kind + "' has none"};
+  }
+  if (s.kind == "mpc" && s.max_insertion_step_mm > 0.0 &&
+      std::ceil(s.horizon_mm / s.max_insertion_step_mm - 1e-9) > kMaxHorizonSteps) {
+    return SettingsProblem{"horizon_mm",
+                           "at most " + std::to_string(kMaxHorizonSteps) +
+                               " insertion steps of max_insertion_step_mm (" +
+                               shortestDecimal(kMaxHorizonSteps * s.max_insertion_step_mm) + " mm)"};
   }
   for (const SettingField& f : kFields) {
     bool bad = false;

@@ -69,6 +69,17 @@ struct ControllerSettings {
   /// linearisation holds.
   double stretch_trust_region_mm = 1.0;
 
+  // Predictive (the `mpc` kinds, control/predictive_law.h).
+  /// How far ahead the plan looks: H = ⌈horizon_mm / max_insertion_step_mm⌉ insertion steps
+  /// (at most kMaxHorizonSteps). 10 mm: the depth over which the bevel's drift is well
+  /// predicted by the model's rollout, at ≈ 2 ms per step.
+  double horizon_mm = 10.0;
+  /// Weight of Σ_k ‖u_k − u⁽⁰⁾‖² (base and template away from their start, the effort P)
+  /// against the tip error's weighted squares (mm² per mm²).
+  double mpc_move_weight = 0.01;
+  /// Weight of Σ_k ‖Δu_k‖² (base and template moves per step) likewise.
+  double mpc_rate_weight = 0.1;
+
   bool operator==(const ControllerSettings&) const = default;
 };
 

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "control/horizon.h"
 #include "control/task.h"
 #include "sim/needle_model.h"
 
@@ -36,6 +37,9 @@ struct StepRecord {
   int newton_iterations = 0;
   StopReason stop = StopReason::kRunning;
   std::string message;                 ///< Why it stopped, for failures.
+  /// Predictive controllers: the tip trajectory planned over the horizon at this step
+  /// (tips[k] after the (k+1)-th planned move; count 0 for the others). Not written to files.
+  PredictedTips predicted;
 
   bool operator==(const StepRecord&) const = default;
 };

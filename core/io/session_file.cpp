@@ -66,6 +66,10 @@ json stepJson(const StepRecord& st) {
             {"newton_iterations", st.newton_iterations},
             {"stop", stopReasonName(st.stop)}};
   if (!st.message.empty()) j["message"] = st.message;
+  if (st.predicted.count > 0) {  // predictive controllers only: other sessions stay as they were
+    json& p = j["predicted"] = json::array();
+    for (int k = 0; k < st.predicted.count; ++k) p.push_back(vec3(st.predicted.tips[static_cast<std::size_t>(k)]));
+  }
   return j;
 }
 
@@ -133,7 +137,7 @@ class SessionReader {
                  "ls_residual", "predicted_stretch", "base_budget_active",
                  "template_budget_active", "stretch_active", "inputs", "y_after", "measured", "y_meas", "y_est", "filter_gain",
                  "filter_covariance", "err_mm", "min_stretch", "newton_iterations", "stop",
-                 "message"});
+                 "message", "predicted"});
     StepRecord st;
     st.step = f_.integer(j, path, "step");
     st.y = vec(j, path, "y");
@@ -167,6 +171,21 @@ class SessionReader {
     st.newton_iterations = f_.integer(j, path, "newton_iterations", 0);
     st.stop = stop(j, path);
     st.message = f_.string(j, path, "message", "");
+    if (j.contains("predicted")) {
+      const json& p = f_.array(j, path, "predicted");
+      const std::string at = Fields::join(path, "predicted");
+      if (p.size() > static_cast<std::size_t>(kMaxHorizonSteps)) {
+        f_.fail(at, "at most " + std::to_string(kMaxHorizonSteps) + " predicted tips");
+      }
+      st.predicted.count = static_cast<int>(p.size());
+      for (std::size_t k = 0; k < p.size(); ++k) {
+        const std::string ak = Fields::index(at, static_cast<int>(k));
+        if (!p[k].is_array() || p[k].size() != 3) f_.fail(ak, "expected 3 numbers");
+        for (int c = 0; c < 3; ++c) {
+          st.predicted.tips[k][c] = f_.numberValue(p[k][c], Fields::index(ak, c));
+        }
+      }
+    }
     return st;
   }
 

@@ -59,6 +59,14 @@ void BM_MechanicsStepExactJacobianPointConstrained(benchmark::State& st) {
 BENCHMARK(BM_MechanicsStepExactJacobianPoint)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MechanicsStepExactJacobianPointConstrained)->Unit(benchmark::kMicrosecond);
 
+// One step of the predictive controller (issue 29; goal ≤ 5 ms): the model's rollout over the
+// default horizon (10 mm, 10 steps) with its linearisation at every step, the QP of the plan,
+// and the plant's move; target 9 (69 mm), both tasks.
+void BM_MpcStep(benchmark::State& st) { mechanicsStep(st, "mpc+50"); }
+void BM_MpcStepPoint(benchmark::State& st) { mechanicsStep(st, "mpc+50", Task::kPointStabilization); }
+BENCHMARK(BM_MpcStep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MpcStepPoint)->Unit(benchmark::kMicrosecond);
+
 // The Jacobian alone, at target 9's depth.
 void BM_ModelJacobianAt69mm(benchmark::State& st, const char* controller) {
   const NeedleModel plant(prostatePhantom().scene);

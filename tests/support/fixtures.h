@@ -31,9 +31,9 @@ static_assert(fieldCount<Phantom>() == 7,
 static_assert(fieldCount<TargetPlan>() == 8,
               "TargetPlan changed: update the targets table, the plan report, plan.csv and the "
               "Python plan()");
-static_assert(fieldCount<ControllerSettings>() == 31,
+static_assert(fieldCount<ControllerSettings>() == 34,
               "ControllerSettings changed: add the field to controllerSettingFields() and the fixture");
-static_assert(fieldCount<StepRecord>() == 30, "StepRecord changed: update the fixture and the session file");
+static_assert(fieldCount<StepRecord>() == 31, "StepRecord changed: update the fixture and the session file");
 static_assert(fieldCount<RunTrace>() == 8, "RunTrace changed: update the fixture and the session file");
 static_assert(fieldCount<Session>() == 6, "Session changed: update the fixture and the session file");
 static_assert(fieldCount<Measurement>() == 9, "Measurement changed: update the fixture and the CSV format");
@@ -103,6 +103,9 @@ inline ControllerSettings everyFieldSettings() {
   c.template_budget_mm = 7.5;
   c.min_stretch = 0.9;
   c.stretch_trust_region_mm = 0.5;
+  c.horizon_mm = 12.0;
+  c.mpc_move_weight = 0.02;
+  c.mpc_rate_weight = 0.3;
   return c;
 }
 
@@ -134,6 +137,9 @@ inline StepRecord everyFieldStep(int n) {
   r.newton_iterations = 9;
   r.stop = StopReason::kSafetyAbort;
   r.message = "tissue over-compressed";
+  r.predicted.count = 2;
+  r.predicted.tips[0] = TipState(3.0 + n, -0.32, -0.022);
+  r.predicted.tips[1] = TipState(4.0 + n, -0.35, -0.024);
   return r;
 }
 

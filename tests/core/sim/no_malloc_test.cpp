@@ -108,12 +108,13 @@ TEST_P(ControlStepsDoNotAllocate, AfterTheFirstStep) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Controllers, ControlStepsDoNotAllocate,
-                         ::testing::Values("data", "data-raw", "mech+50", "mech-50-exact"));
+                         ::testing::Values("data", "data-raw", "mech+50", "mech-50-exact", "mpc+50",
+                                           "mpc-50"));
 
 // The general law: subsets, redundancy and the QP with every constraint, no allocation.
 TEST(ConstrainedControlStepsDoNotAllocate, AfterTheFirstStep) {
   const NeedleModel model(testing::prostateScene());
-  for (const char* name : {"mech+50", "mech-50-exact", "data"}) {
+  for (const char* name : {"mech+50", "mech-50-exact", "data", "mpc+50"}) {
     ControllerSettings s = controllerByName(name);
     s.template_budget_mm = 3.0;
     s.base_budget_mm = 5.0;
