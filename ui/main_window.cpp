@@ -1020,6 +1020,11 @@ void MainWindow::renderFrame() {
   for (const TipState& d : live_.desired_path) o.desired_path.append({d[0], d[1]});
   o.tip_trace.append({live_.start[0], live_.start[1]});
   for (const StepRecord& r : live_.steps) o.tip_trace.append({r.y_after[0], r.y_after[1]});
+  if (!live_.steps.empty() && live_.steps.back().predicted.count > 0) {  // predictive controllers
+    const StepRecord& r = live_.steps.back();
+    o.predicted_tips.append({r.y[0], r.y[1]});
+    for (int k = 0; k < r.predicted.count; ++k) o.predicted_tips.append({r.predicted.tips[k][0], r.predicted.tips[k][1]});
+  }
   // Stretches of the planned path and of the needle near an organ at risk (once a frame;
   // the live values read them too).
   near_ = nearOrgans();

@@ -90,8 +90,11 @@ SliceView::SliceView(QWidget* parent) : QGraphicsView(parent) {
   QPen trace_pen(QColor(255, 127, 14), 1.5);
   trace_pen.setCosmetic(true);
   trace_ = scene()->addPath({}, trace_pen);
+  QPen predicted_pen(QColor(214, 39, 40), 1.5, Qt::DotLine);
+  predicted_pen.setCosmetic(true);
+  predicted_ = scene()->addPath({}, predicted_pen);
   for (QGraphicsItem* i : {static_cast<QGraphicsItem*>(rest_), static_cast<QGraphicsItem*>(desired_),
-                           static_cast<QGraphicsItem*>(trace_)}) {
+                           static_cast<QGraphicsItem*>(trace_), static_cast<QGraphicsItem*>(predicted_)}) {
     i->setZValue(5);
   }
   QPen warn_pen(QColor(255, 110, 0, 150), 8.0, Qt::SolidLine, Qt::RoundCap);
@@ -357,6 +360,7 @@ void SliceView::updateDynamic() {
   desired_->setPath(path(overlay_.desired_path));
   desired_->setPos(0, 0);
   trace_->setPath(path(overlay_.tip_trace));
+  predicted_->setPath(path(overlay_.predicted_tips));
   QPainterPath warn;
   for (const QLineF& l : overlay_.warning_segments) {
     warn.moveTo(toScene(l.x1(), l.y1()));
