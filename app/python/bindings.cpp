@@ -499,7 +499,7 @@ PYBIND11_MODULE(_needlelab, m) {
       .def(py::init<py::object, py::object, std::string, std::string, py::dict>(), "model"_a, "target"_a,
            "task"_a = "path", "controller"_a = "data", "settings"_a = py::dict(),
            "target: an id of the model's phantom or a dict (id, depth_mm, y_mm); task: path or point; "
-           "controller: a study name (data, data-raw, mech+50, ...); settings: controller keys as in "
+           "controller: a study name (data, data-raw, mech+50, mpc-50, ...); settings: controller keys as in "
            "the session file (like the CLI's --set)")
       .def("step", &PyControlRun::step, "One control step; returns its record")
       .def("run_to_end", &PyControlRun::runToEnd, "Steps until finished; returns the stop reason")
