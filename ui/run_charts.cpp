@@ -124,7 +124,7 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
     const QColor c = color(static_cast<int>(i));
     const QString id = QString::number(i);
     QVector<QPointF> tip{{r.start[0], r.start[1]}}, base{{0, r.initial_inputs[1]}},
-        templ{{0, r.initial_inputs[2]}}, err, cond, desired, measured,
+        templ{{0, r.initial_inputs[2]}}, err, cond, desired, measured, predicted,
         estimate{{r.start[0], r.start[1]}};
     bool sensed = false;  // a sensor that is not the truth: measurements and estimate shown
     QVector<QPointF> flags[std::size(kFlags)];
@@ -140,6 +140,8 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
       }
       if (s.measured) measured.append({s.y_meas[0], s.y_meas[1]});
       estimate.append({s.y_est[0], s.y_est[1]});
+      // Predictive controllers: the tip their plan foresaw after this step's move.
+      if (s.predicted.count > 0) predicted.append({s.predicted.tips[0][0], s.predicted.tips[0][1]});
       sensed = sensed || !s.measured || s.y_meas != s.y_after || s.y_est != s.y_after;
     }
     for (const TipState& d : r.desired_path) desired.append({d[0], d[1]});
@@ -149,6 +151,10 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
       tip_->setSeries("measured" + id, label + ": measured", measured, c.darker(130), SeriesStyle::kMarkers);
       tip_->setSeries("estimate" + id, label + ": estimate", estimate, c.lighter(130), SeriesStyle::kDashed);
       tip_ids << "measured" + id << "estimate" + id;
+    }
+    if (!predicted.isEmpty()) {
+      tip_->setSeries("predicted" + id, label + ": predicted", predicted, c.darker(150), SeriesStyle::kMarkers);
+      tip_ids << "predicted" + id;
     }
     if (!desired.isEmpty()) {
       tip_->setSeries("desired" + id, "planned path", desired, c.lighter(150), SeriesStyle::kDotted);
