@@ -59,6 +59,7 @@ ControlRun::ControlRun(const NeedleModel& plant_model, TargetPlan plan, Task tas
         return seen;
       }),
       filter_(makeFilter(settings_)) {
+  estimator_->setPlan(plan_, task_);
   reset();
 }
 
@@ -99,9 +100,7 @@ void ControlRun::reset() {
 }
 
 TipState ControlRun::desired(int n) const {
-  const TipState& planned = task_ == Task::kPathFollowing && n >= 0 && n < static_cast<int>(plan_.waypoints.size())
-                                ? plan_.waypoints[n]
-                                : plan_.goal;
+  const TipState planned = desiredTip(plan_, task_ == Task::kPathFollowing, n);
   if (!plant_.state().motion.active()) return planned;
   // Path following's path and the goal are material: they move with the tissue they lie in.
   const std::array<double, 2> p = plant_.model().movedPoint(plant_.state(), planned[0], planned[1]);
@@ -169,8 +168,8 @@ const StepRecord& ControlRun::step() {
   // The law: resolved rate, regulation, per-axis bounds, workspace.
   const double goal_base_x = (law_->followsPlan() ? plan_.goal[0] : goal()[0]) - plant_.model().lengthMm();
   const StretchSensitivity* stretch = estimator_->stretch();
-  const LawStep law =
-      law_->step({r.jacobian, r.error, plant_.inputs(), goal_base_x, initial_inputs_, stretch});
+  const LawStep law = law_->step({r.jacobian, r.error, plant_.inputs(), goal_base_x,
+                                  initial_inputs_, stretch, r.step, &r.y, estimator_->horizon()});
   r.dx_raw = law.dx_raw;
   r.dx_applied = law.dx_applied;
   r.condition = law.condition;
@@ -183,6 +182,7 @@ const StepRecord& ControlRun::step() {
   r.base_budget_active = law.base_budget_active;
   r.template_budget_active = law.template_budget_active;
   r.stretch_active = law.stretch_active;
+  r.predicted = law.predicted;
   if (law.infeasible) {
     r.dx_applied.setZero();
     r.y_after = r.y_true;

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "control/horizon.h"
 #include "control/task.h"
 #include "sim/needle_model.h"
 
@@ -39,6 +40,9 @@ struct StepRecord {
   /// Each moving layer's displacement after the move (the scene's motion entries, in order;
   /// empty without motion).
   std::vector<LayerShift> motion;
+  /// Predictive controllers: the tip trajectory planned over the horizon at this step
+  /// (tips[k] after the (k+1)-th planned move; count 0 for the others). Not written to files.
+  PredictedTips predicted;
 
   bool operator==(const StepRecord&) const = default;
 };

@@ -70,6 +70,10 @@ json stepJson(const StepRecord& st) {
   for (const LayerShift& m : st.motion) {
     j["motion"].push_back({{"layer", m.layer}, {"lateral_mm", m.lateral_mm}, {"axial_mm", m.axial_mm}});
   }
+  if (st.predicted.count > 0) {  // predictive controllers only: other sessions stay as they were
+    json& p = j["predicted"] = json::array();
+    for (int k = 0; k < st.predicted.count; ++k) p.push_back(vec3(st.predicted.tips[static_cast<std::size_t>(k)]));
+  }
   return j;
 }
 
@@ -137,7 +141,7 @@ class SessionReader {
                  "ls_residual", "predicted_stretch", "base_budget_active",
                  "template_budget_active", "stretch_active", "inputs", "y_after", "measured", "y_meas", "y_est", "filter_gain",
                  "filter_covariance", "err_mm", "min_stretch", "newton_iterations", "stop",
-                 "message", "motion"});
+                 "message", "motion", "predicted"});
     StepRecord st;
     st.step = f_.integer(j, path, "step");
     st.y = vec(j, path, "y");
@@ -179,6 +183,21 @@ class SessionReader {
         f_.onlyKeys(mj[k], at, {"layer", "lateral_mm", "axial_mm"});
         st.motion.push_back({f_.string(mj[k], at, "layer"), f_.number(mj[k], at, "lateral_mm"),
                              f_.number(mj[k], at, "axial_mm")});
+      }
+    }
+    if (j.contains("predicted")) {
+      const json& p = f_.array(j, path, "predicted");
+      const std::string at = Fields::join(path, "predicted");
+      if (p.size() > static_cast<std::size_t>(kMaxHorizonSteps)) {
+        f_.fail(at, "at most " + std::to_string(kMaxHorizonSteps) + " predicted tips");
+      }
+      st.predicted.count = static_cast<int>(p.size());
+      for (std::size_t k = 0; k < p.size(); ++k) {
+        const std::string ak = Fields::index(at, static_cast<int>(k));
+        if (!p[k].is_array() || p[k].size() != 3) f_.fail(ak, "expected 3 numbers");
+        for (int c = 0; c < 3; ++c) {
+          st.predicted.tips[k][c] = f_.numberValue(p[k][c], Fields::index(ak, c));
+        }
       }
     }
     return st;
