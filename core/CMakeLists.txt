@@ -11,6 +11,7 @@ add_library(needlelab_core
   phantom/plan_safety.cpp
   control/task.cpp
   control/settings.cpp
+  control/step_fields.cpp
   control/plan.cpp
   control/sensor.cpp
   control/tip_filter.cpp

@@ -52,7 +52,7 @@ if(NEEDLELAB_BUILD_TESTS)
     needlelab_add_test(phantom_test core/phantom/plan_safety_test.cpp)
     needlelab_add_test(io_test core/io/phantom_file_test.cpp core/io/atomic_file_test.cpp core/io/hostile_input_test.cpp
       core/io/session_file_test.cpp core/io/measurements_csv_test.cpp core/io/numbers_test.cpp
-      core/io/dicom_image_test.cpp)
+      core/io/dicom_image_test.cpp core/io/step_fields_test.cpp)
     target_link_libraries(io_test PRIVATE DCMTK::dcmdata)  # the test writes its own DICOM files
   endif()
 

@@ -21,12 +21,14 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "cli.h"
 #include "control/control_run.h"
 #include "control/plan.h"
 #include "control/registry.h"
+#include "control/step_fields.h"
 #include "io/phantom_file.h"
 #include "sim/insertion.h"
 #include "version.h"
@@ -216,36 +218,23 @@ class Model {
   NeedleModel model_;
 };
 
+/// A step as a dict: every field of stepRecordFields() under its key.
 py::dict stepDict(const StepRecord& s) {
   py::dict d;
-  d["step"] = s.step;
-  d["y"] = toArray(s.y);
-  d["y_true"] = toArray(s.y_true);
-  d["y_desired"] = toArray(s.y_desired);
-  d["error"] = toArray(s.error);
-  d["jacobian"] = toArray(s.jacobian);
-  d["condition"] = s.condition;
-  d["dx_raw"] = toArray(s.dx_raw);
-  d["dx_applied"] = toArray(s.dx_applied);
-  d["damped"] = s.damped;
-  d["regulated"] = s.regulated;
-  d["insertion_clipped"] = s.insertion_clipped;
-  d["lateral_limited"] = s.lateral_limited;
-  d["ls_residual"] = s.ls_residual;
-  d["predicted_stretch"] = s.predicted_stretch;
-  d["base_budget_active"] = s.base_budget_active;
-  d["template_budget_active"] = s.template_budget_active;
-  d["stretch_active"] = s.stretch_active;
-  d["inputs"] = toArray(s.inputs);
-  d["y_after"] = toArray(s.y_after);
-  d["measured"] = s.measured;
-  d["y_meas"] = toArray(s.y_meas);
-  d["y_est"] = toArray(s.y_est);
-  d["err_mm"] = s.err_mm;
-  d["min_stretch"] = s.min_stretch;
-  d["newton_iterations"] = s.newton_iterations;
-  d["stop"] = stopReasonName(s.stop);
-  d["message"] = s.message;
+  for (const StepField& f : stepRecordFields()) {
+    std::visit(
+        [&](auto m) {
+          using T = std::remove_cvref_t<decltype(s.*m)>;
+          if constexpr (std::is_same_v<T, Eigen::Vector3d> || std::is_same_v<T, Eigen::Matrix3d>) {
+            d[f.key] = toArray(s.*m);
+          } else if constexpr (std::is_same_v<T, StopReason>) {
+            d[f.key] = stopReasonName(s.*m);
+          } else {
+            d[f.key] = s.*m;
+          }
+        },
+        f.member);
+  }
   return d;
 }
 
@@ -458,6 +447,17 @@ PYBIND11_MODULE(_needlelab, m) {
   m.def("save_phantom", [](const Phantom& p, const std::string& path) { savePhantom(p, path); },
         "phantom"_a, "path"_a, "Writes a phantom file atomically (a failed save leaves the old file)");
   m.def("default_phantom", &cli::defaultPhantom, "The bundled prostate phantom's path");
+  m.def(
+      "step_fields",
+      [] {
+        py::list out;
+        for (const StepField& f : stepRecordFields()) {
+          out.append(py::dict("key"_a = f.key, "label"_a = f.label, "unit"_a = f.unit,
+                              "help"_a = f.help));
+        }
+        return out;
+      },
+      "The fields of a step of ControlRun.history, in order: key, label, unit, help");
   m.def("_run_cli", &runCli, "args"_a, "The command line in process: (status, stdout, stderr)");
 
   py::class_<SolveResult>(m, "SolveResult", "The outcome of Model.insert / Model.solve")

@@ -57,6 +57,15 @@ class JsonFields {
     }
   }
 
+  /// As onlyKeys, for keys listed at run time (a field table's): `allowed(key)` says whether
+  /// a key is known.
+  template <class Allowed>
+  void onlyKeysWhere(const nlohmann::json& j, const std::string& path, Allowed allowed) const {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (!allowed(it.key())) fail(join(path, it.key()), "unknown field");
+    }
+  }
+
   const nlohmann::json& member(const nlohmann::json& j, const std::string& path,
                                const char* key) const {
     const auto it = j.find(key);

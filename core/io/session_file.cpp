@@ -1,11 +1,16 @@
 #include "io/session_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <span>
+#include <type_traits>
+#include <variant>
 
 #include "control/registry.h"
+#include "control/step_fields.h"
 #include "io/atomic_file.h"
 #include "io/json_fields.h"
 #include "io/phantom_file.h"
@@ -36,36 +41,27 @@ json extended(double v) {
 }
 
 json stepJson(const StepRecord& st) {
-  json j = {{"step", st.step},
-            {"y", vec3(st.y)},
-            {"y_true", vec3(st.y_true)},
-            {"y_desired", vec3(st.y_desired)},
-            {"error", vec3(st.error)},
-            {"jacobian", matrix3(st.jacobian)},
-            {"condition", extended(st.condition)},
-            {"dx_raw", vec3(st.dx_raw)},
-            {"dx_applied", vec3(st.dx_applied)},
-            {"damped", st.damped},
-            {"regulated", st.regulated},
-            {"insertion_clipped", st.insertion_clipped},
-            {"lateral_limited", st.lateral_limited},
-            {"ls_residual", st.ls_residual},
-            {"predicted_stretch", st.predicted_stretch},
-            {"base_budget_active", st.base_budget_active},
-            {"template_budget_active", st.template_budget_active},
-            {"stretch_active", st.stretch_active},
-            {"inputs", vec3(st.inputs)},
-            {"y_after", vec3(st.y_after)},
-            {"measured", st.measured},
-            {"y_meas", vec3(st.y_meas)},
-            {"y_est", vec3(st.y_est)},
-            {"filter_gain", matrix3(st.filter_gain)},
-            {"filter_covariance", matrix3(st.filter_covariance)},
-            {"err_mm", st.err_mm},
-            {"min_stretch", st.min_stretch},
-            {"newton_iterations", st.newton_iterations},
-            {"stop", stopReasonName(st.stop)}};
-  if (!st.message.empty()) j["message"] = st.message;
+  static const StepRecord kDefault;
+  json j = json::object();
+  for (const StepField& f : stepRecordFields()) {
+    std::visit(
+        [&](auto m) {
+          if (f.in_file == StepInFile::kWhenSet && st.*m == kDefault.*m) return;
+          using T = std::remove_cvref_t<decltype(st.*m)>;
+          if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
+            j[f.key] = vec3(st.*m);
+          } else if constexpr (std::is_same_v<T, Eigen::Matrix3d>) {
+            j[f.key] = matrix3(st.*m);
+          } else if constexpr (std::is_same_v<T, double>) {
+            j[f.key] = extended(st.*m);
+          } else if constexpr (std::is_same_v<T, StopReason>) {
+            j[f.key] = stopReasonName(st.*m);
+          } else {
+            j[f.key] = st.*m;
+          }
+        },
+        f.member);
+  }
   return j;
 }
 
@@ -107,11 +103,11 @@ class SessionReader {
     if (!task) f_.fail(Fields::join(path, "task"), "expected \"path\" or \"point\", got \"" + t + "\"");
     return *task;
   }
-  StopReason stop(const json& j, const std::string& path) const {
-    const std::string s = f_.string(j, path, "stop");
+  StopReason stop(const json& j, const std::string& path, const char* key = "stop") const {
+    const std::string s = f_.string(j, path, key);
     const std::optional<StopReason> r = stopReasonFromName(s);
     if (!r) {
-      f_.fail(Fields::join(path, "stop"),
+      f_.fail(Fields::join(path, key),
               "unknown stop reason \"" + s +
                   "\" (expected running, goal, step-limit, solver-failure, safety-abort, "
                   "at-depth or infeasible)");
@@ -127,46 +123,41 @@ class SessionReader {
   StepRecord step(const json& j, const std::string& path) const {
     if (version_ == 1) return stepV1(j, path);
     f_.object(j, path);
-    f_.onlyKeys(j, path,
-                {"step", "y", "y_true", "y_desired", "error", "jacobian", "condition", "dx_raw",
-                 "dx_applied", "damped", "regulated", "insertion_clipped", "lateral_limited",
-                 "ls_residual", "predicted_stretch", "base_budget_active",
-                 "template_budget_active", "stretch_active", "inputs", "y_after", "measured", "y_meas", "y_est", "filter_gain",
-                 "filter_covariance", "err_mm", "min_stretch", "newton_iterations", "stop",
-                 "message"});
+    const std::span<const StepField> fields = stepRecordFields();
+    f_.onlyKeysWhere(j, path, [&](const std::string& key) {
+      return std::any_of(fields.begin(), fields.end(),
+                         [&](const StepField& f) { return key == f.key; });
+    });
     StepRecord st;
-    st.step = f_.integer(j, path, "step");
-    st.y = vec(j, path, "y");
-    st.y_true = vec(j, path, "y_true");
-    st.y_desired = vec(j, path, "y_desired");
-    st.error = vec(j, path, "error");
-    st.jacobian = matrix(j, path, "jacobian");
-    st.condition = extendedNumber(j, path, "condition");
-    st.dx_raw = vec(j, path, "dx_raw");
-    st.dx_applied = vec(j, path, "dx_applied");
-    st.damped = f_.boolean(j, path, "damped", false);
-    st.regulated = f_.boolean(j, path, "regulated", false);
-    st.insertion_clipped = f_.boolean(j, path, "insertion_clipped", false);
-    st.lateral_limited = f_.boolean(j, path, "lateral_limited", false);
-    // Written since the constrained law came (absent: an unconstrained step).
-    st.ls_residual = f_.number(j, path, "ls_residual", 0.0);
-    st.predicted_stretch = f_.number(j, path, "predicted_stretch", 0.0);
-    st.base_budget_active = f_.boolean(j, path, "base_budget_active", false);
-    st.template_budget_active = f_.boolean(j, path, "template_budget_active", false);
-    st.stretch_active = f_.boolean(j, path, "stretch_active", false);
-    st.inputs = vec(j, path, "inputs");
-    st.y_after = vec(j, path, "y_after");
-    st.measured = f_.boolean(j, path, "measured", true);
-    st.y_meas = vec(j, path, "y_meas");
-    // Written since the filter came (same format version: absent means the measurement).
-    st.y_est = j.contains("y_est") ? vec(j, path, "y_est") : st.y_meas;
-    if (j.contains("filter_gain")) st.filter_gain = matrix(j, path, "filter_gain");
-    if (j.contains("filter_covariance")) st.filter_covariance = matrix(j, path, "filter_covariance");
-    st.err_mm = f_.number(j, path, "err_mm");
-    st.min_stretch = f_.number(j, path, "min_stretch");
-    st.newton_iterations = f_.integer(j, path, "newton_iterations", 0);
-    st.stop = stop(j, path);
-    st.message = f_.string(j, path, "message", "");
+    for (const StepField& f : fields) {
+      if (f.in_file != StepInFile::kRequired && !j.contains(f.key)) continue;  // the default
+      std::visit(
+          [&](auto m) {
+            using T = std::remove_cvref_t<decltype(st.*m)>;
+            if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
+              st.*m = vec(j, path, f.key);
+            } else if constexpr (std::is_same_v<T, Eigen::Matrix3d>) {
+              st.*m = matrix(j, path, f.key);
+            } else if constexpr (std::is_same_v<T, double>) {
+              st.*m = extendedNumber(j, path, f.key);
+            } else if constexpr (std::is_same_v<T, int>) {
+              st.*m = f_.integer(j, path, f.key);
+            } else if constexpr (std::is_same_v<T, bool>) {
+              if (!j.contains(f.key)) f_.fail(Fields::join(path, f.key), "missing field");
+              st.*m = f_.boolean(j, path, f.key, false);
+            } else if constexpr (std::is_same_v<T, std::string>) {
+              st.*m = f_.string(j, path, f.key);
+            } else {
+              static_assert(std::is_same_v<T, StopReason>);
+              st.*m = stop(j, path, f.key);
+            }
+          },
+          f.member);
+    }
+    // Steps written before the sensor model saw every tip; before the filter, the estimate
+    // was the measurement.
+    if (!j.contains("measured")) st.measured = true;
+    if (!j.contains("y_est")) st.y_est = st.y_meas;
     return st;
   }
 

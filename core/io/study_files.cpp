@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <iomanip>
 #include <map>
 #include <sstream>
 #include <tuple>
+#include <type_traits>
+#include <variant>
 
 #include "control/registry.h"
+#include "control/step_fields.h"
 #include "io/atomic_file.h"
 #include "io/settings_json.h"
 #include "sim/scene.h"
@@ -162,51 +166,101 @@ std::string studySummaryMarkdown(const std::vector<RunResult>& results) {
   return s.str();
 }
 
+namespace {
+
+bool inStepCsv(const StepField& f, bool with_estimates, bool with_law) {
+  switch (f.columns) {
+    case StepColumns::kNone: return false;
+    case StepColumns::kAlways: return true;
+    case StepColumns::kEstimates:
+    case StepColumns::kMeasured: return with_estimates;
+    case StepColumns::kLaw: return with_law;
+  }
+  return false;
+}
+
+std::size_t columnCount(const StepField& f) {
+  return 1 + static_cast<std::size_t>(std::count(f.csv, f.csv + std::strlen(f.csv), ','));
+}
+
+/// One field's cells of a step row, each followed by a comma.
+void stepCells(std::ostream& s, const StepRecord& st, const StepField& f) {
+  std::visit(
+      [&](auto m) {
+        using T = std::remove_cvref_t<decltype(st.*m)>;
+        const T& v = st.*m;
+        if constexpr (std::is_same_v<T, Eigen::Vector3d> || std::is_same_v<T, Eigen::Matrix3d>) {
+          for (Eigen::Index r = 0; r < v.rows(); ++r) {
+            for (Eigen::Index c = 0; c < v.cols(); ++c) s << v(r, c) << ',';
+          }
+        } else if constexpr (std::is_same_v<T, StopReason>) {
+          s << stopReasonName(v) << ',';
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          if (v.find_first_of(",\"\r\n") == std::string::npos) {
+            s << v << ',';
+          } else {
+            std::string q;
+            for (char ch : v) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+            s << '"' << q << "\",";
+          }
+        } else {
+          s << v << ',';
+        }
+      },
+      f.member);
+}
+
+}  // namespace
+
 std::string runStepsCsv(const RunResult& r, bool with_estimates) {
   std::ostringstream s;
   s << std::setprecision(10);
-  s << "step,x_tip_mm,y_tip_mm,k_tip,";
-  if (with_estimates) s << "measured,x_meas_mm,y_meas_mm,k_meas,x_est_mm,y_est_mm,k_est,";
-  s << "x_d_mm,y_d_mm,k_d,x_base_mm,y_base_mm,y_template_mm,"
-       "err_mm,dx_base_mm,dy_base_mm,dy_template_mm,jacobian_condition,damped,regulated,"
-       "insertion_clipped,lateral_limited,min_stretch,";
   // The general law's columns only for runs that use it: the paper's runs keep their format.
   const bool with_law = usesGeneralLaw(r.settings);
-  if (with_law) {
-    s << "ls_residual,predicted_stretch,base_budget_active,template_budget_active,stretch_active,";
+  std::vector<const StepField*> fields;
+  for (const StepField& f : stepRecordFields()) {
+    if (inStepCsv(f, with_estimates, with_law)) fields.push_back(&f);
   }
-  s << "stop\n";
+  // One line: the row number, then each field's cells (the last one's comma dropped).
+  const auto line = [&](auto&& cells) {
+    std::ostringstream row;
+    row << std::setprecision(10);
+    cells(row);
+    std::string text = row.str();
+    text.back() = '\n';
+    s << text;
+  };
+  line([&](std::ostream& o) {
+    o << "step,";
+    for (const StepField* f : fields) o << f->csv << ',';
+  });
   // Row 0 is the start configuration; row n + 1 is the state after step n.
-  const TipState y0 = r.history.empty() ? TipState::Zero() : r.history.front().y_true;
-  s << 0 << ',' << y0[0] << ',' << y0[1] << ',' << y0[2] << ',';
-  if (with_estimates) {
-    const TipState e0 = r.history.empty() ? TipState::Zero() : r.history.front().y;
-    s << ",,,," << e0[0] << ',' << e0[1] << ',' << e0[2] << ',';
-  }
-  s << ",,," << r.initial_inputs[0] << ',' << r.initial_inputs[1] << ',' << r.initial_inputs[2] << ','
-    << std::hypot(y0[0] - r.plan.goal[0], y0[1] - r.plan.goal[1]) << ",,,,,,,,,1,"
-    << (with_law ? ",,,,," : "") << "running\n";
-  for (const StepRecord& st : r.history) {
-    s << st.step + 1 << ',' << st.y_after[0] << ',' << st.y_after[1] << ',' << st.y_after[2] << ',';
-    if (with_estimates) {
-      s << (st.measured ? 1 : 0) << ',';
-      if (st.measured) {
-        s << st.y_meas[0] << ',' << st.y_meas[1] << ',' << st.y_meas[2] << ',';
+  StepRecord start;
+  start.y_after = r.history.empty() ? TipState::Zero() : r.history.front().y_true;
+  start.y_est = r.history.empty() ? TipState::Zero() : r.history.front().y;
+  start.inputs = r.initial_inputs;
+  start.err_mm = std::hypot(start.y_after[0] - r.plan.goal[0], start.y_after[1] - r.plan.goal[1]);
+  line([&](std::ostream& o) {
+    o << 0 << ',';
+    for (const StepField* f : fields) {
+      if (f->at_start) {
+        stepCells(o, start, *f);
       } else {
-        s << ",,,";
+        o << std::string(columnCount(*f), ',');
       }
-      s << st.y_est[0] << ',' << st.y_est[1] << ',' << st.y_est[2] << ',';
     }
-    s << st.y_desired[0] << ',' << st.y_desired[1] << ',' << st.y_desired[2] << ','
-      << st.inputs[0] << ',' << st.inputs[1] << ',' << st.inputs[2] << ',' << st.err_mm << ','
-      << st.dx_applied[0] << ',' << st.dx_applied[1] << ',' << st.dx_applied[2] << ','
-      << st.condition << ',' << st.damped << ',' << st.regulated << ',' << st.insertion_clipped
-      << ',' << st.lateral_limited << ',' << st.min_stretch << ',';
-    if (with_law) {
-      s << st.ls_residual << ',' << st.predicted_stretch << ',' << st.base_budget_active << ','
-        << st.template_budget_active << ',' << st.stretch_active << ',';
-    }
-    s << stopReasonName(st.stop) << '\n';
+  });
+  for (const StepRecord& st : r.history) {
+    line([&](std::ostream& o) {
+      o << st.step + 1 << ',';
+      for (const StepField* f : fields) {
+        if (f->columns == StepColumns::kMeasured && !st.measured) {
+          o << std::string(columnCount(*f), ',');
+        } else {
+          stepCells(o, st, *f);
+        }
+      }
+    });
   }
   return s.str();
 }

@@ -166,6 +166,18 @@ def test_a_control_run_steps_as_the_study_runs_it(model, tmp_path):
     assert again["err_mm"] == first["err_mm"]
 
 
+def test_a_step_dict_has_every_field_of_the_table(model):
+    run = needlelab.ControlRun(model, 9, task="point", controller="mech+50")
+    step = run.step()
+    fields = needlelab.step_fields()
+    assert [f["key"] for f in fields] == list(step.keys())
+    assert all(f["label"] and f["help"] for f in fields)
+    # Each value has its field's type: the table's vectors and matrices as arrays.
+    assert step["filter_gain"].shape == (3, 3) and step["y_est"].shape == (3,)
+    assert isinstance(step["step"], int) and isinstance(step["damped"], bool)
+    assert step["stop"] == "running" and step["message"] == ""
+
+
 def test_a_phantom_round_trips_and_its_targets_are_validated(tmp_path):
     p = needlelab.load_phantom(PHANTOM)
     targets = p.targets

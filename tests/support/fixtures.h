@@ -5,15 +5,20 @@
 // field added later (and not set here, not written by the file format) fail the tests.
 
 #include <limits>
+#include <string>
+#include <type_traits>
+#include <variant>
 
 #include "calibrate/measurements.h"
 #include "control/plan.h"
+#include "control/step_fields.h"
 #include "phantom/phantom.h"
 #include "session/session.h"
 #include "support/field_count.h"
 
 namespace needlelab::testing {
 
+// StepRecord is counted against its table instead (step_fields_test).
 static_assert(fieldCount<NeedleParams>() == 5, "NeedleParams changed: update the fixture and the phantom file");
 static_assert(fieldCount<TemplateParams>() == 5, "TemplateParams changed: update the fixture and the phantom file");
 static_assert(fieldCount<BevelParams>() == 3, "BevelParams changed: update the fixture and the phantom file");
@@ -33,7 +38,6 @@ static_assert(fieldCount<TargetPlan>() == 8,
               "Python plan()");
 static_assert(fieldCount<ControllerSettings>() == 31,
               "ControllerSettings changed: add the field to controllerSettingFields() and the fixture");
-static_assert(fieldCount<StepRecord>() == 30, "StepRecord changed: update the fixture and the session file");
 static_assert(fieldCount<RunTrace>() == 8, "RunTrace changed: update the fixture and the session file");
 static_assert(fieldCount<Session>() == 6, "Session changed: update the fixture and the session file");
 static_assert(fieldCount<Measurement>() == 9, "Measurement changed: update the fixture and the CSV format");
@@ -106,34 +110,41 @@ inline ControllerSettings everyFieldSettings() {
   return c;
 }
 
-/// A step record in which no field has its default value.
+/// A step record in which every field of stepRecordFields() has a value of its own: none
+/// its default, none another field's, and different in each n. Made from the table, so a
+/// field added with its row needs nothing here (step_fields_test checks that the table
+/// holds every field).
 inline StepRecord everyFieldStep(int n) {
+  const StepRecord defaults;
   StepRecord r;
+  double k = 10.0 * n;
+  for (const StepField& f : stepRecordFields()) {
+    k += 1.0;
+    std::visit(
+        [&](auto m) {
+          using T = std::remove_cvref_t<decltype(r.*m)>;
+          if constexpr (std::is_same_v<T, double>) {
+            r.*m = k + 0.25;
+          } else if constexpr (std::is_same_v<T, int>) {
+            r.*m = static_cast<int>(k) + 1000;
+          } else if constexpr (std::is_same_v<T, bool>) {
+            r.*m = !(defaults.*m);
+          } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
+            r.*m = Eigen::Vector3d(k + 0.5, -k - 0.125, k / 64.0);
+          } else if constexpr (std::is_same_v<T, Eigen::Matrix3d>) {
+            for (int i = 0; i < 9; ++i) (r.*m)(i / 3, i % 3) = k + i / 16.0;
+          } else if constexpr (std::is_same_v<T, std::string>) {
+            r.*m = std::string("λ ") + f.key + ", \"" + std::to_string(n) + "\"";
+          } else {
+            static_assert(std::is_same_v<T, StopReason>);
+            r.*m = StopReason::kSafetyAbort;
+          }
+        },
+        f.member);
+  }
   r.step = n;
-  r.y = TipState(1.0 + n, -0.2, -0.01);
-  r.y_true = TipState(1.01 + n, -0.21, -0.011);
-  r.y_desired = TipState(2.0 + n, -0.3, -0.02);
-  r.error = r.y - r.y_desired;
-  r.jacobian << 1.0, 0.0, 0.0, -0.003, -0.4, 1.2, -0.0001, -0.01, 0.012;
-  r.condition = n == 1 ? std::numeric_limits<double>::infinity() : 1234.5;
-  r.dx_raw = Eigen::Vector3d(1.5, -0.2, 0.3);
-  r.dx_applied = Eigen::Vector3d(1.0, -0.1, 0.15);
-  r.damped = r.regulated = r.insertion_clipped = r.lateral_limited = true;
-  r.ls_residual = 0.0125;
-  r.predicted_stretch = 0.91;
-  r.base_budget_active = r.template_budget_active = r.stretch_active = true;
-  r.inputs = Inputs(-168.0 + n, -0.4, -0.25);
-  r.y_after = TipState(2.0 + n, -0.31, -0.021);
+  r.condition = n == 1 ? std::numeric_limits<double>::infinity() : r.condition;
   r.measured = n % 2 == 0;  // false is the non-default of a step that saw the tip
-  r.y_meas = TipState(2.02 + n, -0.3, -0.02);
-  r.y_est = TipState(2.01 + n, -0.305, -0.0205);
-  r.filter_gain << 0.5, 0.0, 0.0, 0.0, 0.4, 0.01, 0.0, 0.01, 0.3;
-  r.filter_covariance << 0.02, 0.0, 0.0, 0.0, 0.03, 1e-4, 0.0, 1e-4, 2e-5;
-  r.err_mm = 12.5;
-  r.min_stretch = 0.93;
-  r.newton_iterations = 9;
-  r.stop = StopReason::kSafetyAbort;
-  r.message = "tissue over-compressed";
   return r;
 }
 

@@ -22,12 +22,14 @@ from ._needlelab import (  # noqa: F401  (the public API)
     default_phantom,
     load_phantom,
     save_phantom,
+    step_fields,
 )
 from . import _needlelab
 
 __all__ = [
     "ControlRun", "Model", "NeedleLabError", "Phantom", "SolveResult", "StudyResult",
-    "default_phantom", "load_phantom", "save_phantom", "run_cli", "study", "__version__",
+    "default_phantom", "load_phantom", "save_phantom", "run_cli", "step_fields", "study",
+    "__version__",
 ]
 
 def run_cli(*args):
