@@ -5,6 +5,7 @@ add_library(needlelab_core
   tissue/rest_path.cpp
   solver/banded_spd.cpp
   sim/scene.cpp
+  sim/scene_fields.cpp
   sim/needle_model.cpp
   sim/insertion.cpp
   phantom/phantom.cpp

@@ -52,7 +52,8 @@ if(NEEDLELAB_BUILD_TESTS)
     needlelab_add_test(phantom_test core/phantom/plan_safety_test.cpp)
     needlelab_add_test(io_test core/io/phantom_file_test.cpp core/io/atomic_file_test.cpp core/io/hostile_input_test.cpp
       core/io/session_file_test.cpp core/io/measurements_csv_test.cpp core/io/numbers_test.cpp
-      core/io/dicom_image_test.cpp core/io/step_fields_test.cpp)
+      core/io/dicom_image_test.cpp core/io/step_fields_test.cpp
+      core/io/scene_fields_test.cpp)
     target_link_libraries(io_test PRIVATE DCMTK::dcmdata)  # the test writes its own DICOM files
   endif()
 
@@ -88,6 +89,7 @@ if(NEEDLELAB_BUILD_TESTS)
   # GUI tests: real widgets, offscreen, settings kept out of the user's home.
   add_executable(ui_test ui/main_window_test.cpp)
   target_link_libraries(ui_test PRIVATE needlelab_ui GTest::gtest Qt6::Test Qt6::Svg)
+  target_include_directories(ui_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/
   target_compile_definitions(ui_test PRIVATE NEEDLELAB_PHANTOM_DIR="${NEEDLELAB_PHANTOM_DIR}"
                            NEEDLELAB_VERSION_FOR_TESTS="${PROJECT_VERSION}")
   needlelab_target_options(ui_test)

@@ -31,6 +31,7 @@
 #include "control/step_fields.h"
 #include "io/phantom_file.h"
 #include "sim/insertion.h"
+#include "sim/scene_fields.h"
 #include "version.h"
 
 namespace py = pybind11;
@@ -429,9 +430,11 @@ PYBIND11_MODULE(_needlelab, m) {
                              [](const Phantom& p) {
                                py::list l;
                                for (const Layer& y : p.scene.tissue.layers) {
-                                 l.append(py::dict("name"_a = y.name, "x_start_mm"_a = y.x_start_mm,
-                                                   "x_end_mm"_a = y.x_end_mm, "mu_pa"_a = y.mu_pa,
-                                                   "alpha"_a = y.alpha, "t_ref_mm"_a = y.t_ref_mm));
+                                 py::dict d;
+                                 for (const RecordField<Layer>& f : layerFields()) {
+                                   std::visit([&](auto member) { d[f.key] = y.*member; }, f.member);
+                                 }
+                                 l.append(d);
                                }
                                return l;
                              })

@@ -1,12 +1,69 @@
 #include "io/phantom_file.h"
 
+#include <algorithm>
+#include <type_traits>
+#include <variant>
+
 #include "count_limits.h"
 #include "io/atomic_file.h"
 #include "io/json_fields.h"
+#include "sim/scene_fields.h"
 
 namespace needlelab {
 
 using nlohmann::json;
+
+namespace {
+
+using Fields = JsonFields<PhantomError>;
+
+/// Reads the fields of one record (the needle, a layer, ...) at `path` as its table lists
+/// them: unknown keys refused, required ones checked, the others left at r's values.
+template <class R>
+void readRecord(const Fields& f, const json& j, const std::string& path,
+                std::span<const RecordField<R>> fields, R& r) {
+  f.onlyKeysWhere(j, path, [&](const std::string& key) {
+    return std::any_of(fields.begin(), fields.end(),
+                       [&](const RecordField<R>& field) { return key == field.key; });
+  });
+  for (const RecordField<R>& field : fields) {
+    if (field.in_file != InFile::kRequired && !j.contains(field.key)) continue;
+    std::visit(
+        [&](auto m) {
+          using V = std::remove_cvref_t<decltype(r.*m)>;
+          if constexpr (std::is_same_v<V, double>) {
+            r.*m = f.number(j, path, field.key);
+          } else if constexpr (std::is_same_v<V, int>) {
+            r.*m = f.integer(j, path, field.key);
+          } else if constexpr (std::is_same_v<V, bool>) {
+            if (!j.contains(field.key)) f.fail(Fields::join(path, field.key), "missing field");
+            r.*m = f.boolean(j, path, field.key, false);
+          } else {
+            static_assert(std::is_same_v<V, std::string>);
+            r.*m = f.string(j, path, field.key);
+          }
+        },
+        field.member);
+  }
+}
+
+/// A record as its table lists it.
+template <class R>
+json recordJson(const R& r, std::span<const RecordField<R>> fields) {
+  static const R defaults{};
+  json j = json::object();
+  for (const RecordField<R>& field : fields) {
+    std::visit(
+        [&](auto m) {
+          if (field.in_file == InFile::kWhenSet && r.*m == defaults.*m) return;
+          j[field.key] = r.*m;
+        },
+        field.member);
+  }
+  return j;
+}
+
+}  // namespace
 
 Phantom parsePhantom(const std::string& text, const std::string& source) {
   return phantomFromJson(JsonFields<PhantomError>(source).parse(text), source, "");
@@ -14,7 +71,7 @@ Phantom parsePhantom(const std::string& text, const std::string& source) {
 
 Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
                         const std::string& prefix) {
-  const JsonFields<PhantomError> f(source, prefix);
+  const Fields f(source, prefix);
   f.object(doc, "");
   f.onlyKeys(doc, "",
              {"version", "name", "needle", "template", "bevel", "layers", "targets", "organs",
@@ -25,87 +82,40 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
   p.description = f.string(doc, "", "description", "");
 
   // Needle.
-  const json& nj = f.object(f.member(doc, "", "needle"), "needle");
-  f.onlyKeys(nj, "needle", {"length_mm", "outer_diameter_mm", "inner_diameter_mm",
-                            "youngs_modulus_mpa", "element_length_mm"});
-  NeedleParams& n = p.scene.needle;
-  n.length_mm = f.number(nj, "needle", "length_mm");
-  n.outer_diameter_mm = f.number(nj, "needle", "outer_diameter_mm");
-  n.inner_diameter_mm = f.number(nj, "needle", "inner_diameter_mm", 0.0);
-  n.youngs_modulus_mpa = f.number(nj, "needle", "youngs_modulus_mpa");
-  n.element_length_mm = f.number(nj, "needle", "element_length_mm", n.element_length_mm);
+  readRecord(f, f.object(f.member(doc, "", "needle"), "needle"), "needle", needleFields(),
+             p.scene.needle);
 
   // Template (optional: absent means no template).
-  TemplateParams& tp = p.scene.needle_template;
   if (doc.contains("template")) {
-    const json& tj = f.object(doc["template"], "template");
-    f.onlyKeys(tj, "template", {"x_mm", "enabled", "min_arclength_from_base_mm", "hole_pitch_mm",
-                                "reference_row_y_mm"});
-    tp.x_mm = f.number(tj, "template", "x_mm");
-    tp.enabled = f.boolean(tj, "template", "enabled", true);
-    tp.min_arclength_from_base_mm =
-        f.number(tj, "template", "min_arclength_from_base_mm", tp.min_arclength_from_base_mm);
-    tp.hole_pitch_mm = f.number(tj, "template", "hole_pitch_mm", tp.hole_pitch_mm);
-    tp.reference_row_y_mm = f.number(tj, "template", "reference_row_y_mm", tp.reference_row_y_mm);
+    readRecord(f, f.object(doc["template"], "template"), "template", templateFields(),
+               p.scene.needle_template);
   } else {
-    tp.enabled = false;
+    p.scene.needle_template.enabled = false;
   }
 
-  // Bevel (optional: defaults of MODEL.md §5).
-  BevelParams& b = p.scene.bevel;
+  // Bevel (optional: defaults of MODEL.md §5), tissue-model constants and solver settings
+  // (optional).
   if (doc.contains("bevel")) {
-    const json& bj = f.object(doc["bevel"], "bevel");
-    f.onlyKeys(bj, "bevel", {"offset_mm", "contact_interval_mm", "smoothing"});
-    b.offset_mm = f.number(bj, "bevel", "offset_mm", b.offset_mm);
-    b.contact_interval_mm = f.number(bj, "bevel", "contact_interval_mm", b.contact_interval_mm);
-    b.smoothing = f.number(bj, "bevel", "smoothing", b.smoothing);
+    readRecord(f, f.object(doc["bevel"], "bevel"), "bevel", bevelFields(), p.scene.bevel);
   }
-
-  // Tissue-model constants and solver settings (optional).
   TissueParams& tissue = p.scene.tissue;
   if (doc.contains("tissue_model")) {
-    const json& mj = f.object(doc["tissue_model"], "tissue_model");
-    f.onlyKeys(mj, "tissue_model", {"lambda_min", "lambda_warn"});
-    tissue.lambda_min = f.number(mj, "tissue_model", "lambda_min", tissue.lambda_min);
-    tissue.lambda_warn = f.number(mj, "tissue_model", "lambda_warn", tissue.lambda_warn);
+    readRecord(f, f.object(doc["tissue_model"], "tissue_model"), "tissue_model",
+               tissueModelFields(), tissue);
   }
-  SolverParams& sp = p.scene.solver;
   if (doc.contains("solver")) {
-    const json& sj = f.object(doc["solver"], "solver");
-    f.onlyKeys(sj, "solver", {"residual_tol", "constraint_tol_mm", "rounding_floor_factor",
-                              "rounding_floor_load_fraction", "rounding_step_tol_mm",
-                              "max_newton_iterations", "max_halvings", "gauss_points",
-                              "split_at_contact_points", "contact_tolerance_mm"});
-    sp.residual_tol = f.number(sj, "solver", "residual_tol", sp.residual_tol);
-    sp.constraint_tol_mm = f.number(sj, "solver", "constraint_tol_mm", sp.constraint_tol_mm);
-    sp.rounding_floor_factor =
-        f.number(sj, "solver", "rounding_floor_factor", sp.rounding_floor_factor);
-    sp.rounding_floor_load_fraction =
-        f.number(sj, "solver", "rounding_floor_load_fraction", sp.rounding_floor_load_fraction);
-    sp.rounding_step_tol_mm = f.number(sj, "solver", "rounding_step_tol_mm", sp.rounding_step_tol_mm);
-    sp.max_newton_iterations =
-        f.integer(sj, "solver", "max_newton_iterations", sp.max_newton_iterations);
-    sp.max_halvings = f.integer(sj, "solver", "max_halvings", sp.max_halvings);
-    sp.gauss_points = f.integer(sj, "solver", "gauss_points", sp.gauss_points);
-    sp.split_at_contact_points =
-        f.boolean(sj, "solver", "split_at_contact_points", sp.split_at_contact_points);
-    sp.contact_tolerance_mm = f.number(sj, "solver", "contact_tolerance_mm", sp.contact_tolerance_mm);
+    readRecord(f, f.object(doc["solver"], "solver"), "solver", solverFields(), p.scene.solver);
   }
 
   // Layers.
   const json& lj = f.array(doc, "", "layers");
   if (lj.empty()) f.fail("layers", "at least one tissue layer is required");
   for (std::size_t i = 0; i < lj.size(); ++i) {
-    const std::string at = JsonFields<PhantomError>::index("layers", i);
+    const std::string at = Fields::index("layers", i);
     const json& l = f.object(lj[i], at);
-    f.onlyKeys(l, at, {"name", "x_start_mm", "x_end_mm", "mu_pa", "alpha", "t_ref_mm"});
     Layer layer;
-    layer.name = f.string(l, at, "name", "layer " + std::to_string(i));
-    layer.x_start_mm = f.number(l, at, "x_start_mm");
-    layer.x_end_mm = f.number(l, at, "x_end_mm");
-    layer.mu_pa = f.number(l, at, "mu_pa");
-    layer.alpha = f.number(l, at, "alpha");
-    layer.t_ref_mm = f.number(l, at, "t_ref_mm", layer.t_ref_mm);
+    layer.name = "layer " + std::to_string(i);  // unless named
+    readRecord(f, l, at, layerFields(), layer);
     tissue.layers.push_back(layer);
   }
   if (const std::string err = validateScene(p.scene); !err.empty()) {
@@ -233,54 +243,13 @@ nlohmann::json phantomJson(const Phantom& p, const std::filesystem::path& relati
   doc["version"] = kPhantomFormatVersion;
   doc["name"] = p.name;
   if (!p.description.empty()) doc["description"] = p.description;
-  doc["needle"] = {{"length_mm", s.needle.length_mm},
-                   {"outer_diameter_mm", s.needle.outer_diameter_mm},
-                   {"inner_diameter_mm", s.needle.inner_diameter_mm},
-                   {"youngs_modulus_mpa", s.needle.youngs_modulus_mpa},
-                   {"element_length_mm", s.needle.element_length_mm}};
-  doc["template"] = {{"x_mm", s.needle_template.x_mm},
-                     {"enabled", s.needle_template.enabled},
-                     {"min_arclength_from_base_mm", s.needle_template.min_arclength_from_base_mm}};
-  // Written only when set, so that such files still open in the NeedleLab before them.
-  const TemplateParams template_defaults;
-  if (s.needle_template.hole_pitch_mm != template_defaults.hole_pitch_mm) {
-    doc["template"]["hole_pitch_mm"] = s.needle_template.hole_pitch_mm;
-  }
-  if (s.needle_template.reference_row_y_mm != template_defaults.reference_row_y_mm) {
-    doc["template"]["reference_row_y_mm"] = s.needle_template.reference_row_y_mm;
-  }
-  doc["bevel"] = {{"offset_mm", s.bevel.offset_mm},
-                  {"contact_interval_mm", s.bevel.contact_interval_mm},
-                  {"smoothing", s.bevel.smoothing}};
-  doc["tissue_model"] = {{"lambda_min", s.tissue.lambda_min},
-                         {"lambda_warn", s.tissue.lambda_warn}};
-  const SolverParams& sp = s.solver;
-  doc["solver"] = {{"residual_tol", sp.residual_tol},
-                   {"constraint_tol_mm", sp.constraint_tol_mm},
-                   {"rounding_floor_factor", sp.rounding_floor_factor},
-                   {"max_newton_iterations", sp.max_newton_iterations},
-                   {"max_halvings", sp.max_halvings},
-                   {"gauss_points", sp.gauss_points},
-                   {"split_at_contact_points", sp.split_at_contact_points},
-                   {"contact_tolerance_mm", sp.contact_tolerance_mm}};
-  // Newer settings are written only when set, so that a file with the defaults still opens in
-  // the NeedleLab before them (format version 2 either way: absent means the default).
-  const SolverParams defaults;
-  if (sp.rounding_floor_load_fraction != defaults.rounding_floor_load_fraction) {
-    doc["solver"]["rounding_floor_load_fraction"] = sp.rounding_floor_load_fraction;
-  }
-  if (sp.rounding_step_tol_mm != defaults.rounding_step_tol_mm) {
-    doc["solver"]["rounding_step_tol_mm"] = sp.rounding_step_tol_mm;
-  }
+  doc["needle"] = recordJson(s.needle, needleFields());
+  doc["template"] = recordJson(s.needle_template, templateFields());
+  doc["bevel"] = recordJson(s.bevel, bevelFields());
+  doc["tissue_model"] = recordJson(s.tissue, tissueModelFields());
+  doc["solver"] = recordJson(s.solver, solverFields());
   json layers = json::array();
-  for (const Layer& l : s.tissue.layers) {
-    layers.push_back({{"name", l.name},
-                      {"x_start_mm", l.x_start_mm},
-                      {"x_end_mm", l.x_end_mm},
-                      {"mu_pa", l.mu_pa},
-                      {"alpha", l.alpha},
-                      {"t_ref_mm", l.t_ref_mm}});
-  }
+  for (const Layer& l : s.tissue.layers) layers.push_back(recordJson(l, layerFields()));
   doc["layers"] = layers;
   json targets = json::array();
   for (const Target& t : p.targets) {

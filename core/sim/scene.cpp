@@ -1,15 +1,32 @@
 #include "sim/scene.h"
 
 #include <cmath>
+#include <type_traits>
+#include <variant>
 #include <sstream>
 
 #include "count_limits.h"
+#include "sim/scene_fields.h"
 
 namespace needlelab {
 
 namespace {
 
 bool finite(double v) { return std::isfinite(v); }
+
+/// A numeric field's value as a double (0 for text).
+template <class R>
+double numberOf(const R& r, const RecordField<R>& f) {
+  return std::visit(
+      [&](auto m) -> double {
+        if constexpr (std::is_arithmetic_v<std::remove_cvref_t<decltype(r.*m)>>) {
+          return static_cast<double>(r.*m);
+        } else {
+          return 0.0;
+        }
+      },
+      f.member);
+}
 
 }  // namespace
 
@@ -36,13 +53,15 @@ std::string validateScene(const Scene& s) {
     }
     return true;
   };
+  // The fields with a range of their own (the tables' rows with one), at `path` + key.
+  auto ranges = [&](const auto& record, const auto& fields, const std::string& path) {
+    for (const auto& f : fields) {
+      if (f.range && !inRange(numberOf(record, f), path + f.key, *f.range)) return false;
+    }
+    return true;
+  };
   const NeedleParams& n = s.needle;
-  if (!inRange(n.length_mm, "needle.length_mm", kRanges.needle_length_mm) ||
-      !inRange(n.outer_diameter_mm, "needle.outer_diameter_mm", kRanges.outer_diameter_mm) ||
-      !inRange(n.youngs_modulus_mpa, "needle.youngs_modulus_mpa", kRanges.youngs_modulus_mpa) ||
-      !inRange(n.element_length_mm, "needle.element_length_mm", kRanges.element_length_mm)) {
-    return err.str();
-  }
+  if (!ranges(n, needleFields(), "needle.")) return err.str();
   if (!finite(n.inner_diameter_mm) || n.inner_diameter_mm < 0.0 ||
       n.inner_diameter_mm >= n.outer_diameter_mm) {
     err << "needle.inner_diameter_mm: must be >= 0 and smaller than outer_diameter_mm (got "
@@ -52,14 +71,12 @@ std::string validateScene(const Scene& s) {
   if (n.element_length_mm > n.length_mm) {
     return "needle.element_length_mm: must not exceed needle.length_mm";
   }
-  if (!inRange(s.needle_template.x_mm, "template.x_mm", kRanges.template_x_mm)) return err.str();
+  if (!ranges(s.needle_template, templateFields(), "template.")) return err.str();
   if (s.needle_template.x_mm > 0.0) {
     return "template.x_mm: the template must stand before the skin (x <= 0)";
   }
   if (!inRange(s.needle_template.min_arclength_from_base_mm, "template.min_arclength_from_base_mm",
-               {0.0, n.length_mm, " mm", "between the base clamp and the tip"}) ||
-      !inRange(s.needle_template.hole_pitch_mm, "template.hole_pitch_mm", kRanges.hole_pitch_mm) ||
-      !inRange(s.needle_template.reference_row_y_mm, "template.reference_row_y_mm", kRanges.reference_row_y_mm)) {
+               {0.0, n.length_mm, " mm", "between the base clamp and the tip"})) {
     return err.str();
   }
   // An insertion starts with the base at -L and only advances it: a template further back
@@ -81,9 +98,7 @@ std::string validateScene(const Scene& s) {
                 "the bevel's lateral offset is at most the needle's outer diameter"})) {
     return err.str();
   }
-  if (!inRange(b.contact_interval_mm, "bevel.contact_interval_mm", kRanges.contact_interval_mm)) {
-    return err.str();
-  }
+  if (!ranges(b, bevelFields(), "bevel.")) return err.str();
   if (!finite(b.smoothing) || b.smoothing < 0.0 || b.smoothing > 1.0) {
     return "bevel.smoothing: must lie in [0, 1]";
   }
@@ -94,6 +109,7 @@ std::string validateScene(const Scene& s) {
   if (!finite(t.lambda_warn) || t.lambda_warn < t.lambda_min || t.lambda_warn >= 1.0) {
     return "tissue.lambda_warn: must lie in [lambda_min, 1)";
   }
+  if (!ranges(t, tissueModelFields(), "tissue_model.")) return err.str();
   if (t.layers.size() > kMaxLayers) {
     return "layers: " + overLimit(t.layers.size(), "layers", kMaxLayers);
   }
@@ -105,9 +121,6 @@ std::string validateScene(const Scene& s) {
     auto bad = [&](const std::string& field, const std::string& what) {
       return at + "." + field + ": " + what + named;
     };
-    auto ranged = [&](double v, const char* field, const ScalarRange& r) {
-      return inRange(v, at + "." + field, r) ? std::string() : err.str() + named;
-    };
     if (!finite(l.x_start_mm)) return bad("x_start_mm", "must be a finite number");
     if (!finite(l.x_end_mm)) return bad("x_end_mm", "must be a finite number");
     if (l.x_start_mm < 0.0) return bad("x_start_mm", "tissue starts at the skin, x >= 0");
@@ -118,29 +131,16 @@ std::string validateScene(const Scene& s) {
       return bad("x_start_mm", "overlaps or precedes the previous layer (layers must be ordered "
                                "by x and must not overlap)");
     }
-    if (std::string e = ranged(l.x_end_mm, "x_end_mm", kRanges.tissue_depth_mm); !e.empty()) return e;
     previous_end = l.x_end_mm;
     if (!finite(l.mu_pa)) return bad("mu_pa", "must be a finite number");
     if (l.mu_pa < 0.0) return bad("mu_pa", "must be >= 0");
-    if (std::string e = ranged(l.mu_pa, "mu_pa", kRanges.mu_pa); !e.empty()) return e;
-    if (std::string e = ranged(l.alpha, "alpha", kRanges.alpha); !e.empty()) return e;
     if (!finite(l.t_ref_mm) || l.t_ref_mm <= 0.0) return bad("t_ref_mm", "must be > 0");
-    if (std::string e = ranged(l.t_ref_mm, "t_ref_mm", kRanges.t_ref_mm); !e.empty()) return e;
+    if (!ranges(l, layerFields(), at + ".")) return err.str() + named;
   }
   const SolverParams& sp = s.solver;
   if (sp.gauss_points < 1 || sp.gauss_points > 5) return "solver.gauss_points: must be 1 to 5";
   if (!(sp.residual_tol > 0.0)) return "solver.residual_tol: must be > 0";
-  if (!inRange(sp.residual_tol, "solver.residual_tol", kRanges.residual_tol) ||
-      !inRange(sp.constraint_tol_mm, "solver.constraint_tol_mm", kRanges.constraint_tol_mm) ||
-      !inRange(sp.rounding_floor_factor, "solver.rounding_floor_factor", kRanges.rounding_floor_factor) ||
-      !inRange(sp.rounding_floor_load_fraction, "solver.rounding_floor_load_fraction",
-               kRanges.rounding_floor_load_fraction) ||
-      !inRange(sp.rounding_step_tol_mm, "solver.rounding_step_tol_mm", kRanges.rounding_step_tol_mm) ||
-      !inRange(sp.contact_tolerance_mm, "solver.contact_tolerance_mm", kRanges.contact_tolerance_mm) ||
-      !inRange(sp.max_newton_iterations, "solver.max_newton_iterations", kRanges.max_newton_iterations) ||
-      !inRange(sp.max_halvings, "solver.max_halvings", kRanges.max_halvings)) {
-    return err.str();
-  }
+  if (!ranges(sp, solverFields(), "solver.")) return err.str();
   return {};
 }
 

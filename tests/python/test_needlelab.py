@@ -166,6 +166,15 @@ def test_a_control_run_steps_as_the_study_runs_it(model, tmp_path):
     assert again["err_mm"] == first["err_mm"]
 
 
+def test_a_layer_dict_has_every_field_of_the_file():
+    p = needlelab.load_phantom(PHANTOM)
+    with open(PHANTOM, encoding="utf-8") as f:
+        written = json.load(f)["layers"]
+    assert len(p.layers) == len(written)
+    for layer, in_file in zip(p.layers, written):
+        assert layer == in_file
+
+
 def test_a_step_dict_has_every_field_of_the_table(model):
     run = needlelab.ControlRun(model, 9, task="point", controller="mech+50")
     step = run.step()

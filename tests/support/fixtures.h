@@ -18,13 +18,8 @@
 
 namespace needlelab::testing {
 
-// StepRecord is counted against its table instead (step_fields_test).
-static_assert(fieldCount<NeedleParams>() == 5, "NeedleParams changed: update the fixture and the phantom file");
-static_assert(fieldCount<TemplateParams>() == 5, "TemplateParams changed: update the fixture and the phantom file");
-static_assert(fieldCount<BevelParams>() == 3, "BevelParams changed: update the fixture and the phantom file");
-static_assert(fieldCount<SolverParams>() == 10, "SolverParams changed: update the fixture and the phantom file");
-static_assert(fieldCount<Layer>() == 6, "Layer changed: update the fixture and the phantom file");
-static_assert(fieldCount<TissueParams>() == 3, "TissueParams changed: update the fixture and the phantom file");
+// The records with field tables (StepRecord, the layer, needle, template, bevel, tissue model
+// and solver) are counted against their tables instead (step_fields_test, scene_fields_test).
 static_assert(fieldCount<Scene>() == 5, "Scene changed: update the fixture and the phantom file");
 static_assert(fieldCount<Target>() == 6, "Target changed: update the fixture and the phantom file");
 static_assert(fieldCount<Organ>() == 4, "Organ changed: update the fixture and the phantom file");

@@ -56,6 +56,7 @@
 #include "plot/plot.h"
 #include "panels/targets_panel.h"
 #include "slice_view.h"
+#include "support/nudge.h"
 
 namespace needlelab::ui {
 namespace {
@@ -1587,6 +1588,55 @@ TEST_F(MainWindowTest, ImportingASliceImageGuessesAScaleAndABadOneKeepsThePlan) 
   EXPECT_EQ(dialogs_->warnings, 1);
   EXPECT_TRUE(dialogs_->last_warning.contains("bad.dcm")) << dialogs_->last_warning.toStdString();
   EXPECT_EQ(w_->phantom(), before);
+}
+
+TEST_F(MainWindowTest, ThePhantomEditorEditsEveryRowOfTheFieldTables) {
+  // Each row of the needle, template, bevel and tissue-model tables is a row of the editor,
+  // each row of the layer table a column: a valid new value typed into its cell is the
+  // phantom's.
+  auto* editor = w_->findChild<PhantomEditor*>();
+  ASSERT_NE(editor, nullptr);
+  QTableWidget* params = editor->parameterTable();
+  const std::vector<PhantomField>& rows = phantomFields();
+  ASSERT_EQ(params->rowCount(), static_cast<int>(rows.size()));
+  const auto editRows = [&](const auto& fields, auto record) {
+    for (const auto& f : fields) {
+      int row = -1;
+      for (int r = 0; r < static_cast<int>(rows.size()); ++r) {
+        if (std::string(rows[r].key) == f.key && std::string(rows[r].label) == f.label) row = r;
+      }
+      ASSERT_GE(row, 0) << f.key << " is not in the editor";
+      Phantom want = w_->phantom();
+      ASSERT_TRUE(needlelab::testing::nudgeField(want.scene, want.scene.*record, f)) << f.key;
+      params->item(row, 0)->setText(QString::number(rows[row].get(want.scene), 'g', 17));
+      EXPECT_EQ(w_->phantom().scene, want.scene) << f.key << ": " << w_->lastMessage().toStdString();
+    }
+  };
+  editRows(needleFields(), &Scene::needle);
+  editRows(templateFields(), &Scene::needle_template);
+  editRows(bevelFields(), &Scene::bevel);
+  editRows(tissueModelFields(), &Scene::tissue);
+
+  QTableWidget* layers = editor->layerTable();
+  ASSERT_EQ(layers->columnCount(), static_cast<int>(layerFields().size()));
+  for (int c = 0; c < layers->columnCount(); ++c) {
+    const RecordField<Layer>& f = layerFields()[c];
+    Phantom want = w_->phantom();
+    ASSERT_TRUE(needlelab::testing::nudgeField(want.scene, want.scene.tissue.layers[1], f)) << f.key;
+    const QString text = std::visit(
+        [&](auto m) {
+          const auto& v = want.scene.tissue.layers[1].*m;
+          if constexpr (std::is_same_v<std::remove_cvref_t<decltype(v)>, std::string>) {
+            return QString::fromStdString(v);
+          } else {
+            return QString::number(static_cast<double>(v), 'g', 17);
+          }
+        },
+        f.member);
+    layers->item(1, c)->setText(text);
+    EXPECT_EQ(w_->phantom().scene.tissue.layers[1], want.scene.tissue.layers[1])
+        << f.key << ": " << w_->lastMessage().toStdString();
+  }
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 #pragma once
 
 #include <QWidget>
-#include <span>
+#include <functional>
+#include <vector>
 
 #include "phantom/phantom.h"
 
@@ -11,25 +12,19 @@ namespace needlelab::ui {
 
 class Document;
 
-/// One editable number of the phantom: its label and unit for people, what it does, and how
-/// to read and write it. The editor's rows are this table; a new parameter is one row.
+/// One editable number of the needle, template, bevel and tissue model: a row of their field
+/// tables (sim/scene_fields.h), read and written as a number. The editor's rows are these; a
+/// new field of those records is a new row of its table. The layer table's columns are
+/// layerFields() likewise.
 struct PhantomField {
+  const char* key;
   const char* label;
   const char* unit;  ///< "" when dimensionless; "0/1" for a switch.
   const char* help;
-  double (*get)(const Scene&);
-  void (*set)(Scene&, double);
+  std::function<double(const Scene&)> get;
+  std::function<void(Scene&, double)> set;
 };
-[[nodiscard]] std::span<const PhantomField> phantomFields();
-/// The columns of the layer table, likewise.
-struct LayerField {
-  const char* label;
-  const char* unit;
-  const char* help;
-  double (*get)(const Layer&);
-  void (*set)(Layer&, double);
-};
-[[nodiscard]] std::span<const LayerField> layerFields();
+[[nodiscard]] const std::vector<PhantomField>& phantomFields();
 
 /// The tissue layers and the needle, template, bevel and tissue-model parameters as two
 /// tables. An edited cell is validated like a phantom file and applied as an undoable edit;
