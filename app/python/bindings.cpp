@@ -461,6 +461,17 @@ PYBIND11_MODULE(_needlelab, m) {
         return out;
       },
       "The fields of a step of ControlRun.history, in order: key, label, unit, help");
+  m.def(
+      "layer_fields",
+      [] {
+        py::list out;
+        for (const RecordField<Layer>& f : layerFields()) {
+          out.append(py::dict("key"_a = f.key, "label"_a = f.label, "unit"_a = f.unit,
+                              "help"_a = f.help));
+        }
+        return out;
+      },
+      "The fields of a layer of Phantom.layers, in order: key, label, unit, help");
   m.def("_run_cli", &runCli, "args"_a, "The command line in process: (status, stdout, stderr)");
 
   py::class_<SolveResult>(m, "SolveResult", "The outcome of Model.insert / Model.solve")

@@ -166,13 +166,17 @@ def test_a_control_run_steps_as_the_study_runs_it(model, tmp_path):
     assert again["err_mm"] == first["err_mm"]
 
 
-def test_a_layer_dict_has_every_field_of_the_file():
+def test_a_layer_dict_has_every_field_of_the_table_and_the_file():
     p = needlelab.load_phantom(PHANTOM)
     with open(PHANTOM, encoding="utf-8") as f:
         written = json.load(f)["layers"]
+    keys = [f["key"] for f in needlelab.layer_fields()]
+    assert all(f["label"] and f["help"] for f in needlelab.layer_fields())
     assert len(p.layers) == len(written)
     for layer, in_file in zip(p.layers, written):
-        assert layer == in_file
+        assert list(layer.keys()) == keys
+        # What the file has, the dict has (a field written only when set may be absent).
+        assert {k: layer[k] for k in in_file} == in_file
 
 
 def test_a_step_dict_has_every_field_of_the_table(model):

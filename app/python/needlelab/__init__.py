@@ -20,6 +20,7 @@ from ._needlelab import (  # noqa: F401  (the public API)
     SolveResult,
     __version__,
     default_phantom,
+    layer_fields,
     load_phantom,
     save_phantom,
     step_fields,
@@ -28,8 +29,8 @@ from . import _needlelab
 
 __all__ = [
     "ControlRun", "Model", "NeedleLabError", "Phantom", "SolveResult", "StudyResult",
-    "default_phantom", "load_phantom", "save_phantom", "run_cli", "step_fields", "study",
-    "__version__",
+    "default_phantom", "layer_fields", "load_phantom", "save_phantom", "run_cli", "step_fields",
+    "study", "__version__",
 ]
 
 def run_cli(*args):
