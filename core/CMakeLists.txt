@@ -6,12 +6,14 @@ add_library(needlelab_core
   tissue/tissue_motion.cpp
   solver/banded_spd.cpp
   sim/scene.cpp
+  sim/scene_fields.cpp
   sim/needle_model.cpp
   sim/insertion.cpp
   phantom/phantom.cpp
   phantom/plan_safety.cpp
   control/task.cpp
   control/settings.cpp
+  control/step_fields.cpp
   control/plan.cpp
   control/sensor.cpp
   control/tip_filter.cpp
