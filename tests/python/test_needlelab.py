@@ -183,7 +183,9 @@ def test_a_step_dict_has_every_field_of_the_table(model):
     run = needlelab.ControlRun(model, 9, task="point", controller="mech+50")
     step = run.step()
     fields = needlelab.step_fields()
-    assert [f["key"] for f in fields] == list(step.keys())
+    # Then the structured fields (their size varies: no row of their own), empty here.
+    assert [f["key"] for f in fields] + ["motion", "predicted"] == list(step.keys())
+    assert step["motion"] == [] and step["predicted"] == []
     assert all(f["label"] and f["help"] for f in fields)
     # Each value has its field's type: the table's vectors and matrices as arrays.
     assert step["filter_gain"].shape == (3, 3) and step["y_est"].shape == (3,)

@@ -33,10 +33,18 @@ bool nudgeField(Scene& scene, R& record, const RecordField<R>& f) {
         } else {
           candidates = {old + " λ"};
         }
+        // A layer's new name is also the name its motion entries refer to it by.
+        const std::vector<LayerMotion> motion = scene.motion;
         for (const V& c : candidates) {
           if (c == old) continue;
           record.*m = c;
+          if constexpr (std::is_same_v<V, std::string>) {
+            for (LayerMotion& lm : scene.motion) {
+              if (lm.layer == old) lm.layer = c;
+            }
+          }
           if (validateScene(scene).empty()) return true;
+          scene.motion = motion;
         }
         record.*m = old;
         return false;

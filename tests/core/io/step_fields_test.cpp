@@ -180,6 +180,18 @@ TEST(StepFields, EveryCsvColumnCarriesItsField) {
   std::size_t col = 1;
   for (const StepField& f : stepRecordFields()) {
     if (f.columns == StepColumns::kNone) continue;
+    if (std::string(f.key) == "stop") {
+      // A moving tissue's column pairs (a structured field) come just before the stop column.
+      for (const LayerShift& m : r.history[0].motion) {
+        ASSERT_LT(col + 1, header.size());
+        EXPECT_EQ(header[col], m.layer + "_lateral_mm");
+        EXPECT_EQ(header[col + 1], m.layer + "_axial_mm");
+        EXPECT_EQ(std::stod(seen[col]), m.lateral_mm);
+        EXPECT_EQ(std::stod(seen[col + 1]), m.axial_mm);
+        EXPECT_EQ(start[col], "");
+        col += 2;
+      }
+    }
     const std::vector<std::string> names = split(f.csv);
     const std::vector<std::string> want = expectedCells(r.history[0], f);
     const std::vector<std::string> want_unseen = expectedCells(r.history[1], f);
