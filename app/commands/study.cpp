@@ -10,6 +10,8 @@
 
 #include "command.h"
 #include "control/registry.h"
+#include "control/sensor.h"
+#include "control/tip_filter.h"
 #include "io/atomic_file.h"
 #include "io/monte_carlo_files.h"
 #include "io/numbers.h"
@@ -17,6 +19,7 @@
 #include "io/study_files.h"
 #include "study/monte_carlo.h"
 #include "study/study.h"
+#include "study/variation.h"
 
 namespace needlelab::cli {
 
@@ -272,10 +275,7 @@ void defineStudy(CLI::App& app, CommandContext& ctx) {
       ->type_name("LIST")
       ->default_str("both");
   auto* controllers = sub->add_option("--controllers", o->controllers,
-                  "comma-separated controllers: " + acceptedControllerNames() +
-                      ". data: Broyden with regulated lateral steps; data-raw: unregulated; "
-                      "mech+50 / mech-50: mechanics-based with every modulus ×1.5 / ×0.5; "
-                      "-exact: the linearised model Jacobian")
+                  "comma-separated controllers: " + controllerKindsHelp())
       ->type_name("LIST")
       ->default_str("data,data-raw,mech+50,mech-50");
   sub->add_option("--jobs", o->jobs, "worker threads; results do not depend on it")
@@ -304,16 +304,14 @@ void defineStudy(CLI::App& app, CommandContext& ctx) {
           ->type_name("S")
           ->default_str("1"),
       sub->add_option("--vary", o->vary,
-                      "tissue variation: mu:CV, mu:LAYER:CV, alpha:SD, boundary:SD (mm), bevel:SD (mm), "
-                      "tref:CV, comma-separated, or none")
+                      "tissue variation, comma-separated, or none: " + variationHelp())
           ->type_name("SPEC")
           ->default_str("none"),
       sub->add_option("--sensor", o->sensor,
-                      "ideal, gaussian:S[:K] (S mm on x, y; K on the slope, default S/20 mm), "
-                      "ultrasound:S:D (dropout probability D), fbg:K (curvature noise per mm)")
+                      "how the tip is measured: " + sensorHelp())
           ->type_name("SPEC")
           ->default_str("ideal"),
-      sub->add_option("--filter", o->filter, "none or kalman")->type_name("F")->default_str("none"),
+      sub->add_option("--filter", o->filter, "the tip estimate: " + choiceHelp(tipFilterChoices()))->type_name("F")->default_str("none"),
       sub->add_option("--lesion-radius", o->lesion_radius,
                       "a hit: the biopsy core passes within this of the target")
           ->type_name("MM")

@@ -104,27 +104,68 @@ std::unique_ptr<Law> makeStraight(const ControllerSettings& s) {
   return std::make_unique<StraightInsertionLaw>(s);
 }
 
+// For people: the kind and its model, without the constraints.
+std::string displayData(const ControllerSettings&) { return "data-driven, regulated"; }
+std::string displayDataRaw(const ControllerSettings&) { return "data-driven, unregulated"; }
+std::string displayNone(const ControllerSettings&) { return "no steering"; }
+std::string displayMech(const ControllerSettings& s, bool exact) {
+  const double k = s.model_modulus_scale;
+  const double percent = std::round((k - 1.0) * 1000.0) / 10.0;
+  std::string name = k == 1.0 ? "mechanics, true moduli"
+                     : std::abs(percent - (k - 1.0) * 100.0) < 1e-9
+                         ? "mechanics " + std::string(percent > 0 ? "+" : "−") +
+                               shortestDecimal(std::abs(percent)) + " %"
+                         : "mechanics ×" + shortestDecimal(k);
+  return exact ? name + ", linearised J" : name;
+}
+
+// The families. A new family: its value in ControllerFamily and a row here.
+constexpr const char* kDataSettings[] = {"regulation_bound_mm", "probe_step_mm",
+                                         "broyden_min_step_mm"};
+constexpr const char* kModelSettings[] = {"model_modulus_scale", "fd_epsilon_mm", "min_stretch",
+                                          "stretch_ascent_mm", "stretch_trust_region_mm"};
+const ControllerFamilyInfo kFamilies[] = {
+    {ControllerFamily::kDataDriven, "data-driven", "data-driven (Broyden)",
+     "learns the Jacobian from its own moves: exploratory moves, then Broyden updates", false,
+     kDataSettings},
+    {ControllerFamily::kModelBased, "model-based", "mechanics-based (a model of the needle)",
+     "takes the Jacobian from a mechanics model of its own, whose moduli are the plant's × a "
+     "scale",
+     true, kModelSettings},
+    {ControllerFamily::kOpenLoop, "open-loop", "no steering",
+     "the planned straight insertion, base and template held: the baseline", false, {}},
+};
+
 // The registry. A new controller: its estimator in control/estimators/, and a row here.
 const ControllerKind kKinds[] = {
-    {"data", "data-driven (regulated)",
+    {"data", ControllerFamily::kDataDriven, "data-driven (regulated)", "data",
      "Broyden-updated Jacobian from exploratory moves; lateral steps regulated to the bound",
-     false, parseData, nameData, makeBroyden, makeResolvedRate},
-    {"data-raw", "data-driven (unregulated)",
-     "Broyden-updated Jacobian from exploratory moves; lateral steps as computed", false,
-     parseDataRaw, nameDataRaw, makeBroyden, makeResolvedRate},
-    {"mech", "mechanics-based (central differences)",
-     "Jacobian by central differences of a model whose moduli are the plant's × scale", true,
+     parseData, nameData, displayData, makeBroyden, makeResolvedRate},
+    {"data-raw", ControllerFamily::kDataDriven, "data-driven (unregulated)", "data-raw",
+     "Broyden-updated Jacobian from exploratory moves; lateral steps as computed", parseDataRaw,
+     nameDataRaw, displayDataRaw, makeBroyden, makeResolvedRate},
+    {"mech", ControllerFamily::kModelBased, "mechanics-based (central differences)",
+     "mech, mech+50, mech-50, mech*S (S > 0)",
+     "Jacobian by central differences of a model whose moduli are the plant's × scale (+50: "
+     "×1.5, -50: ×0.5, *S: ×S)",
      [](std::string_view n) { return parseMech(n, false); },
-     [](const ControllerSettings& s) { return nameMech(s, false); }, makeCentralDifference,
+     [](const ControllerSettings& s) { return nameMech(s, false); },
+     [](const ControllerSettings& s) { return displayMech(s, false); }, makeCentralDifference,
      makeResolvedRate},
-    {"mech-exact", "mechanics-based (exact Jacobian)",
-     "Jacobian by linearising the model's equilibrium (one factorisation for all inputs)", true,
+    {"mech-exact", ControllerFamily::kModelBased, "mechanics-based (exact Jacobian)",
+     "mech-exact, mech+50-exact, mech-50-exact, mech*S-exact (S > 0)",
+     "Jacobian by linearising the model's equilibrium (one factorisation for all inputs)",
      [](std::string_view n) { return parseMech(n, true); },
-     [](const ControllerSettings& s) { return nameMech(s, true); }, makeExact, makeResolvedRate},
-    {"none", "no steering (straight insertion)",
+     [](const ControllerSettings& s) { return nameMech(s, true); },
+     [](const ControllerSettings& s) { return displayMech(s, true); }, makeExact,
+     makeResolvedRate},
+    {"none", ControllerFamily::kOpenLoop, "no steering (straight insertion)", "none",
      "The planned straight insertion to the target's depth, base and template held: the baseline",
-     false, parseNone, nameNone, makeInsertionAxis, makeStraight},
+     parseNone, nameNone, displayNone, makeInsertionAxis, makeStraight},
 };
+
+static_assert(std::size(kFamilies) == static_cast<std::size_t>(ControllerFamily::kOpenLoop) + 1,
+              "a row in kFamilies for every ControllerFamily, in the enum's order");
 
 }  // namespace
 
@@ -144,8 +185,35 @@ std::string controllerKindList() {
 }
 
 std::string acceptedControllerNames() {
-  return "data, data-raw, mech, mech+50, mech-50, mech*S with S > 0, each mech one optionally "
-         "with -exact, none";
+  std::string out;
+  for (const ControllerKind& k : kKinds) out += (out.empty() ? "" : ", ") + std::string(k.names);
+  return out;
+}
+
+std::string controllerKindsHelp() {
+  std::string out;
+  for (const ControllerKind& k : kKinds) {
+    out += (out.empty() ? "" : "; ") + std::string(k.names) + ": " + k.summary;
+  }
+  return out;
+}
+
+std::span<const ControllerFamilyInfo> controllerFamilies() { return kFamilies; }
+
+const ControllerFamilyInfo& familyInfo(ControllerFamily family) {
+  return kFamilies[static_cast<std::size_t>(family)];
+}
+
+bool familyReadsSetting(ControllerFamily family, std::string_view key) {
+  bool someone_owns = false;
+  for (const ControllerFamilyInfo& f : kFamilies) {
+    for (const char* own : f.own_settings) {
+      if (key != own) continue;
+      if (f.family == family) return true;
+      someone_owns = true;
+    }
+  }
+  return !someone_owns;
 }
 
 ControllerSettings controllerByName(const std::string& name) {
@@ -156,32 +224,11 @@ ControllerSettings controllerByName(const std::string& name) {
                               acceptedControllerNames() + ")");
 }
 
-namespace {
-
-/// The controller's kind and model for people, without its constraints.
-std::string kindDisplayName(const ControllerSettings& s) {
-  if (s.kind == "data") return "data-driven, regulated";
-  if (s.kind == "data-raw") return "data-driven, unregulated";
-  if (s.kind == "none") return "no steering";
-  if (s.kind == "mech" || s.kind == "mech-exact") {
-    const double k = s.model_modulus_scale;
-    const double percent = std::round((k - 1.0) * 1000.0) / 10.0;
-    std::string name = k == 1.0 ? "mechanics, true moduli"
-                       : std::abs(percent - (k - 1.0) * 100.0) < 1e-9
-                           ? "mechanics " + std::string(percent > 0 ? "+" : "−") +
-                                 shortestDecimal(std::abs(percent)) + " %"
-                           : "mechanics ×" + shortestDecimal(k);
-    return s.kind == "mech-exact" ? name + ", linearised J" : name;
-  }
-  return s.name;
-}
-
-}  // namespace
-
 std::string controllerDisplayName(const ControllerSettings& s) {
   // The constraints that change what a run does, so that two runs differing only in them
   // are told apart on a legend.
-  std::string name = kindDisplayName(s);
+  const ControllerKind* k = findControllerKind(s.kind);
+  std::string name = k ? k->display_of(s) : s.name;
   if (s.min_stretch > 0.0) name += ", λ ≥ " + shortestDecimal(s.min_stretch);
   if (s.base_budget_mm > 0.0) name += ", base ≤ " + shortestDecimal(s.base_budget_mm) + " mm";
   if (s.template_budget_mm > 0.0) {

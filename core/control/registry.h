@@ -14,19 +14,46 @@
 
 namespace needlelab {
 
+/// The families of controllers: where a kind's Jacobian comes from. A new family is one
+/// value here and one row in the family table (control/registry.cpp).
+enum class ControllerFamily {
+  kDataDriven,  ///< Learns J from its own moves (Broyden).
+  kModelBased,  ///< J from a model of the needle and tissue of its own.
+  kOpenLoop,    ///< Does not steer (the baseline).
+};
+
+/// A family: how it is named and shown, and which settings only its kinds read.
+struct ControllerFamilyInfo {
+  ControllerFamily family;
+  const char* id;            ///< "data-driven", "model-based", ...
+  const char* display_name;  ///< For lists: "data-driven (Broyden)".
+  const char* summary;       ///< One line for --help, tooltips and docs.
+  /// It has a model of the tissue of its own, which predicts the stretch (min_stretch,
+  /// max-stretch need one).
+  bool has_model;
+  /// The keys of the settings (controllerSettingFields()) that only this family reads; a
+  /// setting no family lists is read by every kind.
+  std::span<const char* const> own_settings;
+};
+
 /// A kind of controller: how it is named, shown and built. The registry's table
-/// (control/registry.cpp) is the one list the command line, the window, sessions and the
-/// study read; a new controller is a new estimator file plus one row there.
+/// (control/registry.cpp) is the one list the command line, the window, sessions, the study
+/// and the docs read; a new controller is a new estimator file plus one row there.
 struct ControllerKind {
   const char* id;            ///< Settings' `kind`: "data", "mech-exact", ...
-  const char* display_name;  ///< For people: "data-driven (regulated)".
-  const char* summary;       ///< One line for --help and tooltips.
-  bool model_based;          ///< Uses model_modulus_scale (a model of its own).
+  ControllerFamily family;
+  const char* display_name;  ///< For lists: "data-driven (regulated)".
+  /// The study names it accepts, for --help and messages, ", "-separated; a number in them
+  /// is S: "mech, mech+50, mech-50, mech*S (S > 0)".
+  const char* names;
+  const char* summary;  ///< One line for --help, tooltips and docs.
   /// Settings of this kind for a study name ("mech+50-exact"), or nullopt if the name is
   /// not of this kind.
   std::optional<ControllerSettings> (*parse)(std::string_view name);
   /// The study name of settings of this kind ("mech+50" for a ×1.5 model).
   std::string (*name_of)(const ControllerSettings& settings);
+  /// The kind and its model for people, without the constraints: "mechanics −50 %".
+  std::string (*display_of)(const ControllerSettings& settings);
   /// The Jacobian source of a run; the controller's model (if any) is `nominal` with the
   /// settings' modulus scale.
   std::unique_ptr<JacobianEstimator> (*make_estimator)(const ControllerSettings& settings,
@@ -34,6 +61,13 @@ struct ControllerKind {
   /// How it moves the inputs.
   std::unique_ptr<Law> (*make_law)(const ControllerSettings& settings);
 };
+
+/// Every family, in the order of the enum.
+[[nodiscard]] std::span<const ControllerFamilyInfo> controllerFamilies();
+/// The row of a family.
+[[nodiscard]] const ControllerFamilyInfo& familyInfo(ControllerFamily family);
+/// Whether kinds of this family read the setting `key` (the panel disables the others).
+[[nodiscard]] bool familyReadsSetting(ControllerFamily family, std::string_view key);
 
 /// Every kind, in the order the window lists them.
 [[nodiscard]] std::span<const ControllerKind> controllerKinds();
@@ -61,8 +95,10 @@ struct ControllerKind {
 /// A run for people: "target 9 · path · mechanics −50 %" (chart legends, kept runs).
 [[nodiscard]] std::string runDisplayName(int target_id, Task task, const ControllerSettings& settings);
 
-/// The accepted names, for --help and error messages.
+/// The accepted names, for --help and error messages: every kind's `names`.
 [[nodiscard]] std::string acceptedControllerNames();
+/// Every kind with its names and summary, for --help: "data: Broyden-updated ...; ...".
+[[nodiscard]] std::string controllerKindsHelp();
 
 /// The Jacobian source of a run with these settings (throws std::invalid_argument for an
 /// unknown kind).

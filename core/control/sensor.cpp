@@ -1,7 +1,9 @@
 #include "control/sensor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string_view>
 #include <vector>
 
 #include "io/numbers.h"
@@ -22,55 +24,72 @@ std::vector<std::string> specFields(const std::string& spec) {
   }
 }
 
-/// A parsed spec: the kind and up to two numbers.
-struct SensorSpec {
-  std::string kind;
-  double a = 0.0, b = 0.0;
-  bool has_b = false;
+std::string checkNone(const double*, int) { return {}; }
+std::string checkGaussian(const double* p, int n) {
+  if (!(p[0] > 0.0)) return "S must be > 0 mm";
+  if (n > 1 && p[1] < 0.0) return "K must be >= 0";
+  return {};
+}
+std::string checkUltrasound(const double* p, int) {
+  if (!(p[0] > 0.0)) return "S must be > 0 mm";
+  if (p[1] < 0.0 || p[1] >= 1.0) return "D must lie in [0, 1)";
+  return {};
+}
+std::string checkFbg(const double* p, int) { return p[0] < 0.0 ? "K must be >= 0 per mm" : ""; }
+
+// The sensors. A new sensor: its class in sensor.h and a row here.
+const SensorKind kSensors[] = {
+    {"ideal", "ideal", "the true tip (the paper's experiment)", "ideal", "", 0, checkNone,
+     [](const double*, int) -> std::unique_ptr<Sensor> { return std::make_unique<IdealSensor>(); }},
+    {"gaussian", "gaussian:S[:K]",
+     "an electromagnetic tracker at the tip: normal noise S mm on x and y, K on the slope "
+     "(default S/20 mm)",
+     "gaussian:0.5, gaussian:1", "SK", 1, checkGaussian,
+     [](const double* p, int n) -> std::unique_ptr<Sensor> {
+       return std::make_unique<GaussianSensor>(p[0], n > 1 ? p[1] : p[0] / kSlopeBaseMm);
+     }},
+    {"ultrasound", "ultrasound:S:D",
+     "2-D ultrasound localisation: noise S mm, no detection with probability D per step",
+     "ultrasound:1.2:0.1", "SD", 2, checkUltrasound,
+     [](const double* p, int) -> std::unique_ptr<Sensor> {
+       return std::make_unique<UltrasoundSensor>(p[0], p[1]);
+     }},
+    {"fbg", "fbg:K",
+     "fibre-Bragg shape sensing: curvature noise K per mm every 0.5 mm, integrated to the tip",
+     "fbg:0.0005", "K", 1, checkFbg,
+     [](const double* p, int) -> std::unique_ptr<Sensor> { return std::make_unique<FbgSensor>(p[0]); }},
 };
 
-std::string parseSpec(const std::string& spec, SensorSpec& out) {
+/// The most parameters a sensor's spec has.
+constexpr int kMaxSensorParams = 4;
+
+/// The sensor's kind and parameters, or why not.
+std::string parseSpec(const std::string& spec, const SensorKind*& kind, double (&p)[kMaxSensorParams], int& n) {
   const std::vector<std::string> f = specFields(spec);
-  out.kind = f[0];
-  auto number = [&](std::size_t i, const char* what, double& v) -> std::string {
-    const std::optional<double> d = parseDecimal(f[i]);
-    if (!d) return "sensor '" + spec + "': " + what + " '" + f[i] + "' is not a finite decimal number";
-    v = *d;
-    return {};
-  };
-  const char* accepted =
-      " (accepted: ideal, gaussian:S[:K], ultrasound:S:D, fbg:K; S in mm, K for the slope or per "
-      "mm of curvature, D a probability)";
-  if (out.kind == "ideal") {
-    if (f.size() != 1) return "sensor '" + spec + "': ideal takes no parameters";
-    return {};
+  kind = nullptr;
+  for (const SensorKind& k : kSensors) {
+    if (f[0] == k.id) kind = &k;
   }
-  if (out.kind == "gaussian") {
-    if (f.size() < 2 || f.size() > 3) return "sensor '" + spec + "': expected gaussian:S or gaussian:S:K";
-    if (std::string e = number(1, "S", out.a); !e.empty()) return e;
-    if (!(out.a > 0.0)) return "sensor '" + spec + "': S must be > 0 mm";
-    out.has_b = f.size() == 3;
-    if (out.has_b) {
-      if (std::string e = number(2, "K", out.b); !e.empty()) return e;
-      if (out.b < 0.0) return "sensor '" + spec + "': K must be >= 0";
+  if (!kind) {
+    return "unknown sensor '" + spec + "' (accepted: " + sensorSyntaxList() +
+           "; S in mm, K for the slope or per mm of curvature, D a probability)";
+  }
+  const int most = static_cast<int>(std::string_view(kind->params).size());
+  n = static_cast<int>(f.size()) - 1;
+  if (most == 0 && n > 0) return "sensor '" + spec + "': " + kind->id + " takes no parameters";
+  if (n < kind->required || n > std::min(most, kMaxSensorParams)) {
+    return "sensor '" + spec + "': expected " + kind->syntax;
+  }
+  for (int i = 0; i < n; ++i) {
+    const std::optional<double> d = parseDecimal(f[i + 1]);
+    if (!d) {
+      return "sensor '" + spec + "': " + std::string(1, kind->params[i]) + " '" + f[i + 1] +
+             "' is not a finite decimal number";
     }
-    return {};
+    p[i] = *d;
   }
-  if (out.kind == "ultrasound") {
-    if (f.size() != 3) return "sensor '" + spec + "': expected ultrasound:S:D";
-    if (std::string e = number(1, "S", out.a); !e.empty()) return e;
-    if (std::string e = number(2, "D", out.b); !e.empty()) return e;
-    if (!(out.a > 0.0)) return "sensor '" + spec + "': S must be > 0 mm";
-    if (out.b < 0.0 || out.b >= 1.0) return "sensor '" + spec + "': D must lie in [0, 1)";
-    return {};
-  }
-  if (out.kind == "fbg") {
-    if (f.size() != 2) return "sensor '" + spec + "': expected fbg:K";
-    if (std::string e = number(1, "K", out.a); !e.empty()) return e;
-    if (out.a < 0.0) return "sensor '" + spec + "': K must be >= 0 per mm";
-    return {};
-  }
-  return "unknown sensor '" + spec + "'" + accepted;
+  if (const std::string why = kind->check(p, n); !why.empty()) return "sensor '" + spec + "': " + why;
+  return {};
 }
 
 /// Adds independent normal errors (standard deviations s) to y and sets the covariance.
@@ -165,18 +184,49 @@ bool FbgSensor::measure(const Plant& plant, Rng& rng, TipMeasurement& m) const {
   return true;
 }
 
+std::span<const SensorKind> sensorKinds() { return kSensors; }
+
+std::string sensorSyntaxList() {
+  std::string out;
+  for (const SensorKind& k : kSensors) out += (out.empty() ? "" : ", ") + std::string(k.syntax);
+  return out;
+}
+
+std::string sensorHelp() {
+  std::string out;
+  for (const SensorKind& k : kSensors) {
+    out += (out.empty() ? "" : "; ") + std::string(k.syntax) + ": " + k.summary;
+  }
+  return out;
+}
+
+SettingChoices sensorChoices() {
+  SettingChoices out;
+  out.open = true;
+  for (const SensorKind& k : kSensors) {
+    std::string_view examples = k.examples;
+    while (!examples.empty()) {
+      const std::size_t comma = std::min(examples.find(", "), examples.size());
+      out.values.push_back({std::string(examples.substr(0, comma)), k.summary});
+      examples.remove_prefix(std::min(comma + 2, examples.size()));
+    }
+  }
+  return out;
+}
+
 std::string validateSensorSpec(const std::string& spec) {
-  SensorSpec s;
-  return parseSpec(spec, s);
+  const SensorKind* kind = nullptr;
+  double p[kMaxSensorParams] = {};
+  int n = 0;
+  return parseSpec(spec, kind, p, n);
 }
 
 std::unique_ptr<Sensor> makeSensor(const std::string& spec) {
-  SensorSpec s;
-  if (const std::string err = parseSpec(spec, s); !err.empty()) throw std::invalid_argument(err);
-  if (s.kind == "gaussian") return std::make_unique<GaussianSensor>(s.a, s.has_b ? s.b : s.a / kSlopeBaseMm);
-  if (s.kind == "ultrasound") return std::make_unique<UltrasoundSensor>(s.a, s.b);
-  if (s.kind == "fbg") return std::make_unique<FbgSensor>(s.a);
-  return std::make_unique<IdealSensor>();
+  const SensorKind* kind = nullptr;
+  double p[kMaxSensorParams] = {};
+  int n = 0;
+  if (const std::string err = parseSpec(spec, kind, p, n); !err.empty()) throw std::invalid_argument(err);
+  return kind->make(p, n);
 }
 
 }  // namespace needlelab

@@ -2,10 +2,12 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <span>
 #include <string>
 
 #include "control/plant.h"
 #include "control/random.h"
+#include "control/settings.h"
 
 namespace needlelab {
 
@@ -72,8 +74,37 @@ class FbgSensor final : public Sensor {
 /// The slope error of the position sensors, S over this length (the shaft seen near the tip).
 inline constexpr double kSlopeBaseMm = 20.0;
 
-/// An empty string if `spec` names a sensor: "ideal", "gaussian:S[:K]" (S > 0 mm, K ≥ 0),
-/// "ultrasound:S:D" (S > 0 mm, 0 ≤ D < 1), "fbg:K" (K ≥ 0 per mm); otherwise why not.
+/// A kind of sensor: its spec "id:P1:P2" (numbers after the id), how it is shown and built.
+/// The table (control/sensor.cpp) is the one list the command line, the window, sessions and
+/// the docs read; a new sensor is its class above and one row there.
+struct SensorKind {
+  const char* id;       ///< "gaussian"
+  const char* syntax;   ///< "gaussian:S[:K]"
+  const char* summary;  ///< One line for --help, tooltips and docs.
+  const char* examples;  ///< Specs the window offers, ", "-separated: "gaussian:0.5, gaussian:1".
+  /// The parameters' names, one letter each ("SK"), and how many of them must be given (the
+  /// others are optional).
+  const char* params;
+  int required;
+  /// What is wrong with the parameters (n of them, each a finite number): "S must be > 0 mm",
+  /// or "".
+  std::string (*check)(const double* p, int n);
+  /// The sensor of valid parameters.
+  std::unique_ptr<Sensor> (*make)(const double* p, int n);
+};
+
+/// Every kind of sensor, "ideal" first.
+[[nodiscard]] std::span<const SensorKind> sensorKinds();
+/// "ideal, gaussian:S[:K], ultrasound:S:D, fbg:K" for messages.
+[[nodiscard]] std::string sensorSyntaxList();
+/// Every kind's syntax and summary, for --help: "ideal (the true tip ...), gaussian:S[:K] (...)".
+[[nodiscard]] std::string sensorHelp();
+/// Every kind's examples, for the window's lists (open: other specs can be typed).
+[[nodiscard]] SettingChoices sensorChoices();
+
+/// An empty string if `spec` names a sensor of the table with valid parameters (for
+/// example "ideal", "gaussian:S[:K]" with S > 0 mm, K ≥ 0, "ultrasound:S:D" with S > 0 mm,
+/// 0 ≤ D < 1, "fbg:K" with K ≥ 0 per mm); otherwise why not.
 [[nodiscard]] std::string validateSensorSpec(const std::string& spec);
 /// The sensor of a spec; throws std::invalid_argument with validateSensorSpec's message.
 [[nodiscard]] std::unique_ptr<Sensor> makeSensor(const std::string& spec);

@@ -15,101 +15,115 @@ namespace needlelab {
 namespace {
 
 using S = ControllerSettings;
+using Section = SettingSection;
+
+SettingChoices inputChoices() {
+  return {{{"insert,base,template", "all three inputs"},
+           {"insert,template", "the base held"},
+           {"insert,base", "the template held"},
+           {"base,template", "the insertion held"}},
+          true};
+}
+SettingChoices outputChoices() {
+  return {{{"x,y,slope", "all three outputs"},
+           {"x,y", "the tip's position, not its slope"},
+           {"y,slope", "the lateral position and the slope"},
+           {"x,slope", "the depth and the slope"}},
+          true};
+}
 
 // The table: adding a field to ControllerSettings means adding its row here; files, the
-// command line and the controller panel follow.
+// command line and the controller panel follow (its section says where the panel shows it;
+// a setting only one family reads is listed in that family's row, control/registry.cpp).
 const SettingField kFields[] = {
-    {"kind", "Controller", "", "Which controller (see needlelab study --help)", &S::kind, 0, 0},
-    {"name", "Label", "", "How tables and plots name the run", &S::name, 0, 0},
+    {"kind", "Controller", "", "Which controller (see needlelab study --help)", &S::kind, 0, 0, Section::kKind, nullptr},
+    {"name", "Label", "", "How tables and plots name the run", &S::name, 0, 0, Section::kKind, nullptr},
     {"kp", "Gains Kp (x, y, slope)", "1/step",
      "Proportional gains on the tip error [x, y, slope]: the fraction of the error removed per "
      "step",
-     &S::kp, 0.0, 10.0},
+     &S::kp, 0.0, 10.0, Section::kMain, nullptr},
     {"regulate", "Regulate lateral steps", "",
      "Scale both lateral steps down so that the larger stays within the lateral step bound "
      "(the paper's thresholding of the data-driven controller)",
-     &S::regulate, 0, 0},
+     &S::regulate, 0, 0, Section::kKind, nullptr},
     {"regulation_bound_mm", "Lateral step bound", "mm",
      "Largest |Δy_base| or |Δy_template| per step when regulating", &S::regulation_bound_mm, 1e-6,
-     100.0},
+     100.0, Section::kMain, nullptr},
     {"probe_step_mm", "Exploratory move", "mm",
      "Size of the one move per input from which the data-driven controller estimates J⁽⁰⁾",
-     &S::probe_step_mm, 1e-6, 10.0},
+     &S::probe_step_mm, 1e-6, 10.0, Section::kAdvanced, nullptr},
     {"broyden_min_step_mm", "Broyden minimum step", "mm",
-     "No Broyden update after a move shorter than this", &S::broyden_min_step_mm, 0.0, 1.0},
+     "No Broyden update after a move shorter than this", &S::broyden_min_step_mm, 0.0, 1.0, Section::kAdvanced, nullptr},
     {"model_modulus_scale", "Model modulus scale", "×",
      "The mechanics-based controller's model: every layer's μ = the plant's × this (1.5: +50 %, "
      "0.5: −50 %)",
-     &S::model_modulus_scale, 1e-3, 1e3},
+     &S::model_modulus_scale, 1e-3, 1e3, Section::kMain, nullptr},
     {"fd_epsilon_mm", "Difference step ε", "mm",
      "Step of the model's central differences (and the scale of the exact Jacobian's insertion "
      "derivative)",
-     &S::fd_epsilon_mm, 1e-7, 1.0},
+     &S::fd_epsilon_mm, 1e-7, 1.0, Section::kAdvanced, nullptr},
     {"max_insertion_step_mm", "Insertion step bound", "mm",
      "Largest |Δx_base| per step; the insertion is clipped, the lateral steps are not",
-     &S::max_insertion_step_mm, 1e-3, 20.0},
+     &S::max_insertion_step_mm, 1e-3, 20.0, Section::kMain, nullptr},
     {"lateral_limit_mm", "Lateral workspace ±", "mm",
      "Base and template stay within ±this of the axis (at most the model's lateral range)",
-     &S::lateral_limit_mm, 0.1, kRanges.lateral_mm.max},
+     &S::lateral_limit_mm, 0.1, kRanges.lateral_mm.max, Section::kMain, nullptr},
     {"condition_bound", "Condition bound", "",
-     "Damped least squares when cond(J) exceeds this", &S::condition_bound, 1.0, 1e16},
+     "Damped least squares when cond(J) exceeds this", &S::condition_bound, 1.0, 1e16, Section::kAdvanced, nullptr},
     {"goal_tolerance_mm", "Goal tolerance", "mm",
      "Success when the tip is this close to the target in (x, y)", &S::goal_tolerance_mm, 1e-3,
-     50.0},
+     50.0, Section::kMain, nullptr},
     {"max_steps", "Step limit", "steps", "The run fails after this many steps", &S::max_steps, 1,
-     1e6},
+     1e6, Section::kMain, nullptr},
     {"safety_min_stretch", "Safety stretch", "",
      "Abort when the tissue stretch λ falls below this (over-compression)",
-     &S::safety_min_stretch, 0.0, 1.0},
+     &S::safety_min_stretch, 0.0, 1.0, Section::kAdvanced, nullptr},
     {"max_overshoot_mm", "Overshoot limit", "mm",
      "Abort when the tip passes the target depth by more than this", &S::max_overshoot_mm, 0.0,
-     200.0},
-    {"sensor", "Sensor", "", "How the tip is measured (ideal: the true tip)", &S::sensor, 0, 0},
+     200.0, Section::kAdvanced, nullptr},
+    {"sensor", "Sensor", "", "How the tip is measured (ideal: the true tip)", &S::sensor, 0, 0, Section::kMain, sensorChoices},
     {"seed", "Random seed", "", "Seed of the run's random generator (sensor noise)", &S::seed, 0,
-     0},
+     0, Section::kAdvanced, nullptr},
     {"filter", "Tip filter", "",
-     "none: the controller uses each measurement as it is; kalman: a Kalman filter predicting with "
-     "the controller's Jacobian",
-     &S::filter, 0, 0},
+     "How the controller estimates the tip from the measurements",
+     &S::filter, 0, 0, Section::kMain, tipFilterChoices},
     {"process_noise_mm", "Process noise (x, y)", "mm",
      "Kalman filter: how far the tip may move per step beyond the J·Δx prediction",
-     &S::process_noise_mm, 1e-6, 100.0},
+     &S::process_noise_mm, 1e-6, 100.0, Section::kAdvanced, nullptr},
     {"process_noise_slope", "Process noise (slope)", "",
-     "Kalman filter: the same for the tip slope", &S::process_noise_slope, 1e-8, 1.0},
+     "Kalman filter: the same for the tip slope", &S::process_noise_slope, 1e-8, 1.0, Section::kAdvanced, nullptr},
     {"inputs", "Inputs", "",
      "The inputs the controller moves, any of insert (x_base), base (y_base), template "
      "(y_template); the others stay where they start",
-     &S::inputs, 0, 0},
-    {"outputs", "Outputs", "", "The tip outputs it steers, any of x, y, slope", &S::outputs, 0, 0},
+     &S::inputs, 0, 0, Section::kLaw, inputChoices},
+    {"outputs", "Outputs", "", "The tip outputs it steers, any of x, y, slope", &S::outputs, 0, 0, Section::kLaw, outputChoices},
     {"output_weights", "Output weights (x, y, slope)", "",
      "Weights of the least-squares step when there are fewer inputs than outputs, and of the "
      "constrained step's tracking; 0, 0, 0: the gains Kp",
-     &S::output_weights, 0.0, 1e6},
+     &S::output_weights, 0.0, 1e6, Section::kLaw, nullptr},
     {"redundancy", "Redundancy", "",
-     "More inputs than outputs: min-norm (smallest step), min-effort (pull base and template "
-     "back to their start in the null space), max-stretch (raise the model's minimum tissue "
-     "stretch in the null space; mechanics-based)",
-     &S::redundancy, 0, 0},
+     "More inputs than outputs: what the step does in the null space of J",
+     &S::redundancy, 0, 0, Section::kLaw, redundancyChoices},
     {"nullspace_gain", "Null-space gain", "1/step",
      "min-effort: the fraction of the base and template offsets pulled back per step",
-     &S::nullspace_gain, 0.0, 1.0},
+     &S::nullspace_gain, 0.0, 1.0, Section::kLaw, nullptr},
     {"stretch_ascent_mm", "Stretch ascent", "mm",
      "max-stretch: the null-space move per step along the stretch gradient",
-     &S::stretch_ascent_mm, 0.0, 10.0},
+     &S::stretch_ascent_mm, 0.0, 10.0, Section::kLaw, nullptr},
     {"base_budget_mm", "Base budget ±", "mm",
      "The base never moves further than this from where it started (0: no budget)",
-     &S::base_budget_mm, 0.0, 500.0},
+     &S::base_budget_mm, 0.0, 500.0, Section::kLaw, nullptr},
     {"template_budget_mm", "Template budget ±", "mm",
      "The template never moves further than this from where it started (0: no budget)",
-     &S::template_budget_mm, 0.0, 500.0},
+     &S::template_budget_mm, 0.0, 500.0, Section::kLaw, nullptr},
     {"min_stretch", "Minimum stretch", "",
      "Each step keeps the model's predicted minimum tissue stretch λ at or above this "
      "(mechanics-based controllers; 0: off)",
-     &S::min_stretch, 0.0, 0.999},
+     &S::min_stretch, 0.0, 0.999, Section::kLaw, nullptr},
     {"stretch_trust_region_mm", "Stretch trust region", "mm",
      "With a minimum stretch: the largest base and template move per step, within which the "
      "model's linearised stretch prediction holds",
-     &S::stretch_trust_region_mm, 0.01, 50.0},
+     &S::stretch_trust_region_mm, 0.01, 50.0, Section::kLaw, nullptr},
 };
 
 std::optional<AxisMask> parseSelection(const std::string& text, const char* const names[3],
@@ -154,8 +168,32 @@ std::optional<AxisMask> parseOutputSelection(const std::string& text, std::strin
   return parseSelection(text, names, "x, y, slope", why);
 }
 
+SettingChoices redundancyChoices() {
+  return {{{"min-norm", "the smallest step"},
+           {"min-effort", "pull base and template back to their start in the null space"},
+           {"max-stretch", "raise the model's minimum tissue stretch in the null space (model-based)"}},
+          false};
+}
+
 bool isRedundancyName(const std::string& name) {
-  return name == "min-norm" || name == "min-effort" || name == "max-stretch";
+  for (const SettingChoice& c : redundancyChoices().values) {
+    if (c.value == name) return true;
+  }
+  return false;
+}
+
+std::string choiceHelp(const SettingChoices& choices) {
+  std::string out;
+  for (const SettingChoice& c : choices.values) {
+    out += (out.empty() ? "" : "; ") + c.value + ": " + c.help;
+  }
+  return out;
+}
+
+std::string choiceList(const SettingChoices& choices) {
+  std::string out;
+  for (const SettingChoice& c : choices.values) out += (out.empty() ? "" : ", ") + c.value;
+  return out;
 }
 
 bool hasLawConstraints(const ControllerSettings& s) {
@@ -253,16 +291,18 @@ std::optional<SettingsProblem> checkControllerSettings(const ControllerSettings&
     return SettingsProblem{"sensor", err};
   }
   if (!tipFilterKind(s.filter)) {
-    return SettingsProblem{"filter", "unknown filter '" + s.filter + "' (accepted: none, kalman)"};
+    return SettingsProblem{"filter", "unknown filter '" + s.filter + "' (accepted: " +
+                                         choiceList(tipFilterChoices()) + ")"};
   }
   std::string why;
   if (!parseInputSelection(s.inputs, why)) return SettingsProblem{"inputs", why};
   if (!parseOutputSelection(s.outputs, why)) return SettingsProblem{"outputs", why};
   if (!isRedundancyName(s.redundancy)) {
     return SettingsProblem{"redundancy", "unknown redundancy resolution '" + s.redundancy +
-                                             "' (accepted: min-norm, min-effort, max-stretch)"};
+                                             "' (accepted: " + choiceList(redundancyChoices()) +
+                                             ")"};
   }
-  if (needsStretchSensitivity(s) && !findControllerKind(s.kind)->model_based) {
+  if (needsStretchSensitivity(s) && !familyInfo(findControllerKind(s.kind)->family).has_model) {
     return SettingsProblem{s.min_stretch > 0.0 ? "min_stretch" : "redundancy",
                            "needs a mechanics-based controller (its model predicts the tissue "
                            "stretch); '" + s.kind + "' has none"};

@@ -72,8 +72,26 @@ struct ControllerSettings {
   bool operator==(const ControllerSettings&) const = default;
 };
 
+/// Where the window edits a setting: with the controller's kind (no field of its own: the
+/// kind, its name, and the regulation that tells "data" from "data-raw"), in the main
+/// form, behind "More settings", or with the law's inputs, outputs and constraints.
+enum class SettingSection { kKind, kMain, kAdvanced, kLaw };
+
+/// A value a text setting takes, and what it means.
+struct SettingChoice {
+  std::string value;
+  std::string help;
+};
+/// The values of a text setting: all of them, or (`open`) examples of a syntax in which
+/// others can be typed (the sensor's "gaussian:0.8").
+struct SettingChoices {
+  std::vector<SettingChoice> values;
+  bool open = false;
+};
+
 /// One field of ControllerSettings: its key in files and on the command line, a label and
-/// unit for people, what it does, and its valid range (inclusive; numbers only).
+/// unit for people, what it does, its valid range (inclusive; numbers only), where the
+/// window shows it and (text settings) the values it offers.
 struct SettingField {
   using Member = std::variant<double ControllerSettings::*, int ControllerSettings::*,
                               bool ControllerSettings::*, Eigen::Vector3d ControllerSettings::*,
@@ -86,6 +104,8 @@ struct SettingField {
   Member member;
   double min;
   double max;
+  SettingSection section;
+  SettingChoices (*choices)();  ///< nullptr: not a text setting with a list.
 };
 
 /// Every field of ControllerSettings, in a stable order.
@@ -101,8 +121,14 @@ using AxisMask = std::array<bool, 3>;
 [[nodiscard]] std::optional<AxisMask> parseInputSelection(const std::string& text, std::string& why);
 /// "x,y,slope" likewise.
 [[nodiscard]] std::optional<AxisMask> parseOutputSelection(const std::string& text, std::string& why);
-/// The law's redundancy resolutions, for messages: "min-norm, min-effort, max-stretch".
+/// The law's redundancy resolutions ("min-norm", "min-effort", "max-stretch") with their help.
+[[nodiscard]] SettingChoices redundancyChoices();
+/// Whether `name` is one of them.
 [[nodiscard]] bool isRedundancyName(const std::string& name);
+/// The values of choices, ", "-separated, for messages and --help: "none, kalman".
+[[nodiscard]] std::string choiceList(const SettingChoices& choices);
+/// The values with their help, for --help: "none: the measurement as it is; kalman: ...".
+[[nodiscard]] std::string choiceHelp(const SettingChoices& choices);
 
 /// Any of the law's constraints (budgets, minimum stretch) is set: the step is a QP.
 [[nodiscard]] bool hasLawConstraints(const ControllerSettings& s);

@@ -5,10 +5,31 @@
 
 namespace needlelab {
 
+namespace {
+
+// The filters. A new filter: its Kind, its update below and a row here.
+const TipFilterKindInfo kFilters[] = {
+    {TipFilter::Kind::kNone, "none", "the controller uses each measurement as it is"},
+    {TipFilter::Kind::kKalman, "kalman",
+     "a Kalman filter predicting with the controller's Jacobian (process noise "
+     "process_noise_mm, process_noise_slope)"},
+};
+
+}  // namespace
+
+std::span<const TipFilterKindInfo> tipFilterKinds() { return kFilters; }
+
 std::optional<TipFilter::Kind> tipFilterKind(const std::string& name) {
-  if (name == "none") return TipFilter::Kind::kNone;
-  if (name == "kalman") return TipFilter::Kind::kKalman;
+  for (const TipFilterKindInfo& f : kFilters) {
+    if (name == f.id) return f.kind;
+  }
   return std::nullopt;
+}
+
+SettingChoices tipFilterChoices() {
+  SettingChoices out;
+  for (const TipFilterKindInfo& f : kFilters) out.values.push_back({f.id, f.summary});
+  return out;
 }
 
 void TipFilter::reset(const TipState& y0, const Eigen::Matrix3d& p0) {

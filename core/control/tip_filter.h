@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "control/sensor.h"
@@ -41,7 +42,18 @@ class TipFilter {
   Eigen::Matrix3d k_ = Eigen::Matrix3d::Zero();
 };
 
-/// "none" or "kalman"; nullopt otherwise.
+/// A kind of tip filter: its name and what it does. The table (control/tip_filter.cpp) is
+/// the one list the command line, the window, sessions and the docs read.
+struct TipFilterKindInfo {
+  TipFilter::Kind kind;
+  const char* id;       ///< "none", "kalman"
+  const char* summary;  ///< One line for --help, tooltips and docs.
+};
+/// Every kind, "none" first.
+[[nodiscard]] std::span<const TipFilterKindInfo> tipFilterKinds();
+/// The kind named `name` ("none", "kalman"); nullopt otherwise.
 [[nodiscard]] std::optional<TipFilter::Kind> tipFilterKind(const std::string& name);
+/// Every kind with its summary, for the window's lists.
+[[nodiscard]] SettingChoices tipFilterChoices();
 
 }  // namespace needlelab

@@ -32,6 +32,23 @@ std::vector<int> interiorBoundaries(const Scene& scene) {
   return out;
 }
 
+// The terms. A new term: its Kind, a row here, its draw in sampleScene and its names in
+// variationParameterNames.
+const VariationKind kVariations[] = {
+    {Kind::kMu, "mu", "mu:CV", false, true,
+     "every layer's μ × its own log-normal factor of median 1 and coefficient of variation CV"},
+    {Kind::kMuLayer, "mu", "mu:LAYER:CV", true, true, "one layer's μ likewise"},
+    {Kind::kAlpha, "alpha", "alpha:SD", false, false, "every layer's α + its own normal draw"},
+    {Kind::kBoundary, "boundary", "boundary:SD", false, false,
+     "every interior layer boundary shifted by a normal draw (SD mm), order and 0.1 mm minimum "
+     "thickness kept"},
+    {Kind::kBevel, "bevel", "bevel:SD", false, false, "the bevel offset + a normal draw (SD mm)"},
+    {Kind::kTref, "tref", "tref:CV", false, true, "every layer's t_ref × its own log-normal factor"},
+};
+
+static_assert(std::size(kVariations) == static_cast<std::size_t>(Kind::kTref) + 1,
+              "a row in kVariations for every VariationTerm::Kind, in the enum's order");
+
 double logNormalFactor(double cv, Rng& rng) {
   const double sigma = std::sqrt(std::log(1.0 + cv * cv));
   return std::exp(sigma * standardNormal(rng));
@@ -39,12 +56,26 @@ double logNormalFactor(double cv, Rng& rng) {
 
 }  // namespace
 
+std::span<const VariationKind> variationKinds() { return kVariations; }
+
+std::string variationSyntaxList() {
+  std::string out;
+  for (const VariationKind& k : kVariations) out += std::string(k.syntax) + ", ";
+  return out + "or none";
+}
+
+std::string variationHelp() {
+  std::string out;
+  for (const VariationKind& k : kVariations) {
+    out += (out.empty() ? "" : "; ") + std::string(k.syntax) + ": " + k.summary;
+  }
+  return out;
+}
+
 VariationSpec parseVariation(const std::string& spec, const Scene& scene) {
   VariationSpec out;
   if (spec == "none") return out;
   if (spec.empty()) throw std::invalid_argument("empty variation (give none for no variation)");
-  const std::string accepted =
-      " (accepted: mu:CV, mu:LAYER:CV, alpha:SD, boundary:SD, bevel:SD, tref:CV, or none)";
   std::vector<std::string> seen;
   for (const std::string& item : split(spec, ',')) {
     if (item.empty()) throw std::invalid_argument("empty item in '" + spec + "'");
@@ -53,20 +84,17 @@ VariationSpec parseVariation(const std::string& spec, const Scene& scene) {
     }
     seen.push_back(item);
     const std::vector<std::string> f = split(item, ':');
+    const VariationKind* kind = nullptr;
+    for (const VariationKind& k : kVariations) {
+      if (f[0] == k.id && f.size() == (k.per_layer ? 3u : 2u)) kind = &k;
+    }
+    if (!kind) {
+      throw std::invalid_argument("unknown variation '" + item + "' (accepted: " +
+                                  variationSyntaxList() + ")");
+    }
     VariationTerm t;
-    auto amount = [&](const std::string& text, bool cv) {
-      const std::optional<double> v = parseDecimal(text);
-      if (!v || *v < 0.0) {
-        throw std::invalid_argument("'" + item + "': " + (cv ? "the coefficient of variation" : "the standard deviation") +
-                                    " '" + text + "' must be a finite decimal number >= 0");
-      }
-      return *v;
-    };
-    if (f[0] == "mu" && f.size() == 2) {
-      t.kind = Kind::kMu;
-      t.amount = amount(f[1], true);
-    } else if (f[0] == "mu" && f.size() == 3) {
-      t.kind = Kind::kMuLayer;
+    t.kind = kind->kind;
+    if (kind->per_layer) {
       const std::vector<Layer>& layers = scene.tissue.layers;
       const auto it = std::find_if(layers.begin(), layers.end(), [&](const Layer& l) { return l.name == f[1]; });
       if (it == layers.end()) {
@@ -75,14 +103,15 @@ VariationSpec parseVariation(const std::string& spec, const Scene& scene) {
         throw std::invalid_argument("'" + item + "': no layer named '" + f[1] + "' (layers: " + names + ")");
       }
       t.layer = static_cast<int>(it - layers.begin());
-      t.amount = amount(f[2], true);
-    } else if (f.size() == 2 && (f[0] == "alpha" || f[0] == "boundary" || f[0] == "bevel" || f[0] == "tref")) {
-      t.kind = f[0] == "alpha" ? Kind::kAlpha : f[0] == "boundary" ? Kind::kBoundary
-               : f[0] == "bevel" ? Kind::kBevel : Kind::kTref;
-      t.amount = amount(f[1], t.kind == Kind::kTref);
-    } else {
-      throw std::invalid_argument("unknown variation '" + item + "'" + accepted);
     }
+    const std::string& text = f.back();
+    const std::optional<double> v = parseDecimal(text);
+    if (!v || *v < 0.0) {
+      throw std::invalid_argument("'" + item + "': " +
+                                  (kind->amount_is_cv ? "the coefficient of variation" : "the standard deviation") +
+                                  " '" + text + "' must be a finite decimal number >= 0");
+    }
+    t.amount = *v;
     out.terms.push_back(t);
   }
   return out;

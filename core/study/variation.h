@@ -1,5 +1,6 @@
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,24 @@ struct VariationSpec {
   std::vector<VariationTerm> terms;  ///< Empty: no variation ("none").
   bool operator==(const VariationSpec&) const = default;
 };
+
+/// A kind of variation term: its syntax "id:AMOUNT" or "id:LAYER:AMOUNT" and what it does.
+/// The table (study/variation.cpp) is the one list the command line, the window and the
+/// docs read; a new term is its Kind, a row there and its draw in sampleScene.
+struct VariationKind {
+  VariationTerm::Kind kind;
+  const char* id;        ///< "mu", "alpha", ...
+  const char* syntax;    ///< "mu:CV", "mu:LAYER:CV", "boundary:SD"
+  bool per_layer;        ///< Names a layer: id:LAYER:AMOUNT.
+  bool amount_is_cv;     ///< The amount is a coefficient of variation (else an SD).
+  const char* summary;   ///< One line for --help, tooltips and docs.
+};
+/// Every kind of term, in the order of the enum.
+[[nodiscard]] std::span<const VariationKind> variationKinds();
+/// "mu:CV, mu:LAYER:CV, ..., or none", for messages and tooltips.
+[[nodiscard]] std::string variationSyntaxList();
+/// Every kind's syntax and summary, for --help.
+[[nodiscard]] std::string variationHelp();
 
 /// Parses "mu:CV", "mu:LAYER:CV", "alpha:SD", "boundary:SD", "bevel:SD", "tref:CV",
 /// comma-separated, or "none"; layers by the scene's names. Throws std::invalid_argument

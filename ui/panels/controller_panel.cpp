@@ -26,42 +26,26 @@ namespace {
 
 using S = ControllerSettings;
 
-/// Fields edited elsewhere: the kind has its combo box, the name follows the kind and
-/// parameters, and regulation is what tells "data" from "data-raw".
-bool shownAsField(const SettingField& f) {
-  const std::string k = f.key;
-  return k != "kind" && k != "name" && k != "regulate";
+/// Fields edited with the kind: its combo box sets the kind, the name and the regulation.
+bool shownAsField(const SettingField& f) { return f.section != SettingSection::kKind; }
+
+/// The labels of a section's fields, for its button's tooltip.
+QString sectionLabels(SettingSection section) {
+  QStringList labels;
+  for (const SettingField& f : controllerSettingFields()) {
+    if (f.section == section) labels << f.label;
+  }
+  return labels.join(", ");
 }
 
-/// Settings only one family of controllers reads.
-bool dataOnly(const std::string& k) {
-  return k == "regulation_bound_mm" || k == "probe_step_mm" || k == "broyden_min_step_mm";
-}
-bool modelOnly(const std::string& k) {
-  return k == "model_modulus_scale" || k == "fd_epsilon_mm" || k == "min_stretch" ||
-         k == "stretch_ascent_mm" || k == "stretch_trust_region_mm";
-}
-/// The law's inputs, outputs, redundancy and constraints: a section of their own.
-bool lawOption(const std::string& k) {
-  return k == "inputs" || k == "outputs" || k == "output_weights" || k == "redundancy" ||
-         k == "nullspace_gain" || k == "stretch_ascent_mm" || k == "base_budget_mm" ||
-         k == "template_budget_mm" || k == "min_stretch" || k == "stretch_trust_region_mm";
-}
-/// Settings most users keep: behind "More settings".
-bool advanced(const std::string& k) {
-  return k == "probe_step_mm" || k == "broyden_min_step_mm" || k == "fd_epsilon_mm" ||
-         k == "condition_bound" || k == "safety_min_stretch" || k == "max_overshoot_mm" ||
-         k == "seed" || k == "process_noise_mm" || k == "process_noise_slope";
-}
-
-/// The choices of a text setting (the sensor's can also be typed: "gaussian:0.8").
-QStringList choicesOf(const std::string& key) {
-  if (key == "sensor") return {"ideal", "gaussian:0.5", "gaussian:1", "ultrasound:1.2:0.1", "fbg:0.0005"};
-  if (key == "filter") return {"none", "kalman"};
-  if (key == "inputs") return {"insert,base,template", "insert,template", "insert,base", "base,template"};
-  if (key == "outputs") return {"x,y,slope", "x,y", "y,slope", "x,slope"};
-  if (key == "redundancy") return {"min-norm", "min-effort", "max-stretch"};
-  return {};
+/// A setting's tooltip: its help, unit and range, and the values it offers with theirs.
+QString choicesTooltip(const SettingField& f) {
+  QString text;
+  if (!f.choices) return text;
+  for (const SettingChoice& c : f.choices().values) {
+    text += QString("\n%1: %2").arg(QString::fromStdString(c.value), QString::fromStdString(c.help));
+  }
+  return text;
 }
 
 /// A spin box for a number of modest range, a line edit (strictly parsed) otherwise.
@@ -79,6 +63,7 @@ QWidget* numberEditor(const SettingField& f) {
 }
 
 QString tooltip(const SettingField& f) {
+  if (f.choices) return QString(f.help) + choicesTooltip(f);
   return QString("%1%2\nRange %3 to %4").arg(f.help, *f.unit ? QString(" [%1]").arg(f.unit) : QString())
       .arg(f.min).arg(f.max);
 }
@@ -102,8 +87,11 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
     kind_->addItem(k.display_name, QString(k.id));
     kind_->setItemData(kind_->count() - 1, k.summary, Qt::ToolTipRole);
   }
-  kind_->setToolTip("Which controller steers: data-driven (Broyden) or mechanics-based (a model "
-                    "of the needle), or none (the planned straight insertion)");
+  QStringList families;
+  for (const ControllerFamilyInfo& f : controllerFamilies()) {
+    families << QString("%1: %2").arg(f.display_name, f.summary);
+  }
+  kind_->setToolTip("Which controller steers.\n" + families.join("\n"));
   form->addRow("Controller", kind_);
 
   // The run buttons and what the run is doing, first: they are what a user steps with.
@@ -167,8 +155,7 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   outer->addLayout(settings_form);
   auto* more_button = new QToolButton;
   more_button->setText("More settings");
-  more_button->setToolTip("Exploratory move, Broyden and difference steps, condition bound, "
-                          "safety limits, random seed, Kalman process noise");
+  more_button->setToolTip(sectionLabels(SettingSection::kAdvanced));
   more_button->setCheckable(true);
   more_button->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
   more_button->setArrowType(Qt::RightArrow);
@@ -178,8 +165,7 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   more->setVisible(false);
   auto* law_button = new QToolButton;
   law_button->setText("Inputs, outputs and constraints");
-  law_button->setToolTip("Which inputs and outputs the controller uses, how it resolves "
-                         "redundancy, budgets for base and template, a minimum tissue stretch");
+  law_button->setToolTip(sectionLabels(SettingSection::kLaw));
   law_button->setCheckable(true);
   law_button->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
   law_button->setArrowType(Qt::RightArrow);
@@ -197,7 +183,10 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
     label->setObjectName(QString("label_") + f.key);
     label->setToolTip(tooltip(f));
     editor->setMinimumWidth(60);
-    (lawOption(f.key) ? law_form : advanced(f.key) ? more_form : settings_form)->addRow(label, editor);
+    (f.section == SettingSection::kLaw        ? law_form
+     : f.section == SettingSection::kAdvanced ? more_form
+                                              : settings_form)
+        ->addRow(label, editor);
   }
   speed_ = new QSpinBox;
   speed_->setRange(0, 2000);
@@ -303,8 +292,12 @@ void ControllerPanel::addField(const SettingField& f, QWidget*) {
     editor = spin;
   } else if (std::holds_alternative<std::string S::*>(f.member)) {
     auto* combo = new QComboBox;
-    combo->addItems(choicesOf(key));
-    combo->setEditable(key == "sensor" || key == "inputs" || key == "outputs");
+    const SettingChoices choices = f.choices ? f.choices() : SettingChoices{};
+    for (const SettingChoice& c : choices.values) {
+      combo->addItem(QString::fromStdString(c.value));
+      combo->setItemData(combo->count() - 1, QString::fromStdString(c.help), Qt::ToolTipRole);
+    }
+    combo->setEditable(choices.open);
     if (combo->isEditable()) {
       connect(combo->lineEdit(), &QLineEdit::editingFinished, this, [this, what] { commit(what); });
       connect(combo, &QComboBox::activated, this, [this, what] { commit(what); });
@@ -347,7 +340,7 @@ void ControllerPanel::refresh() {
   for (const SettingField& f : controllerSettingFields()) {
     if (!shownAsField(f)) continue;
     const std::string key = f.key;
-    const bool relevant = !kind || !((dataOnly(key) && kind->model_based) || (modelOnly(key) && !kind->model_based));
+    const bool relevant = !kind || familyReadsSetting(kind->family, key);
     std::visit(
         [&](auto member) {
           const auto& v = s.*member;
@@ -397,8 +390,7 @@ void ControllerPanel::commit(const QString& what) {
     const ControllerSettings old = s;
     s = fresh;
     for (const SettingField& f : controllerSettingFields()) {
-      const std::string key = f.key;
-      if (key == "kind" || key == "name" || key == "regulate") continue;
+      if (!shownAsField(f)) continue;
       std::visit([&](auto member) { s.*member = old.*member; }, f.member);
     }
   } else {

@@ -1,5 +1,7 @@
 #include "panels/robustness_panel.h"
 
+#include <algorithm>
+
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
@@ -16,9 +18,12 @@
 
 #include "background_job.h"
 #include "campaign_plots.h"
+#include "control/registry.h"
+#include "control/tip_filter.h"
 #include "document.h"
 #include "io/numbers.h"
 #include "plot/plot.h"
+#include "study/variation.h"
 
 namespace needlelab::ui {
 
@@ -55,19 +60,33 @@ RobustnessPanel::RobustnessPanel(Document* doc, QWidget* parent)
   tasks_->addItem("path following", "path");
   form->addRow("Tasks", tasks_);
   controllers_ = new QLineEdit("none,data,data-raw,mech+50,mech-50");
-  controllers_->setToolTip("Comma-separated controllers (none: the straight insertion without steering)");
+  QString kinds;
+  for (const ControllerKind& k : controllerKinds()) kinds += QString("\n%1: %2").arg(k.names, k.summary);
+  controllers_->setToolTip("Controllers, comma-separated:" + kinds);
   form->addRow("Controllers", controllers_);
   vary_ = new QLineEdit("mu:0.3");
-  vary_->setToolTip("Tissue variation: mu:CV, mu:LAYER:CV, alpha:SD, boundary:SD (mm), bevel:SD (mm), "
-                    "tref:CV, comma-separated, or none");
+  QString terms;
+  for (const VariationKind& k : variationKinds()) terms += QString("\n%1: %2").arg(k.syntax, k.summary);
+  vary_->setToolTip("Tissue variation, comma-separated, or none:" + terms);
   form->addRow("Tissue variation", vary_);
   sensor_ = new QComboBox;
   sensor_->setEditable(true);
-  sensor_->addItems({"gaussian:0.5", "ideal", "gaussian:1", "ultrasound:1.2:0.1", "fbg:0.0005"});
-  sensor_->setToolTip("ideal, gaussian:S[:K] (EM tracker, S mm), ultrasound:S:D (dropout D), fbg:K");
+  QString sensors;
+  for (const SettingChoice& c : sensorChoices().values) {
+    sensor_->addItem(QString::fromStdString(c.value));
+    sensor_->setItemData(sensor_->count() - 1, QString::fromStdString(c.help), Qt::ToolTipRole);
+  }
+  for (const SensorKind& k : sensorKinds()) sensors += QString("\n%1: %2").arg(k.syntax, k.summary);
+  sensor_->setCurrentIndex(std::max(0, sensor_->findText("gaussian:0.5")));
+  sensor_->setToolTip("How the tip is measured (other parameters can be typed):" + sensors);
   form->addRow("Sensor", sensor_);
   filter_ = new QComboBox;
-  filter_->addItems({"none", "kalman"});
+  QString filters;
+  for (const SettingChoice& c : tipFilterChoices().values) {
+    filter_->addItem(QString::fromStdString(c.value));
+    filters += QString("\n%1: %2").arg(QString::fromStdString(c.value), QString::fromStdString(c.help));
+  }
+  filter_->setToolTip("The tip estimate:" + filters);
   form->addRow("Filter", filter_);
   radius_ = new QDoubleSpinBox;
   radius_->setRange(0.1, 50.0);

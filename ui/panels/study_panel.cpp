@@ -37,10 +37,9 @@ StudyPanel::StudyPanel(Document* doc, QWidget* parent)
   QStringList names;
   for (const std::string& c : defaults.controllers) names << QString::fromStdString(c);
   controllers_ = new QLineEdit(names.join(","));
-  controllers_->setToolTip(QString::fromStdString(
-      "Controllers, comma-separated: " + acceptedControllerNames() +
-      ". mech*S scales the model's tissue moduli by S (mech*0.25); -exact takes the linearised "
-      "Jacobian (mech-50-exact)"));
+  QString kinds;
+  for (const ControllerKind& k : controllerKinds()) kinds += QString("\n%1: %2").arg(k.names, k.summary);
+  controllers_->setToolTip("Controllers, comma-separated:" + kinds);
   choice->addWidget(new QLabel("Targets"));
   choice->addWidget(targets_, 1);
   choice->addWidget(new QLabel("Tasks"));
