@@ -68,6 +68,38 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3> nullSpaceProjecto
   return v_null * v_null.transpose();
 }
 
+/// Regulation of the lateral step ("thresholding"): both lateral components scaled by one
+/// factor so that the larger is at most the bound.
+void regulateLateral(const ControllerSettings& s, Eigen::Vector3d& dx, LawStep& out) {
+  if (!s.regulate) return;
+  const double m = std::max(std::abs(dx[1]), std::abs(dx[2]));
+  if (m > s.regulation_bound_mm) {
+    dx.tail<2>() *= s.regulation_bound_mm / m;
+    out.regulated = true;
+  }
+}
+
+/// The per-axis bounds on the inputs that move: the insertion step, the lateral workspace.
+/// Sets the applied step, the move the inputs make ((u + Δx) − u, as the paper's law).
+void boundStep(const ControllerSettings& s, const AxisMask& moves, const Inputs& u,
+               Eigen::Vector3d dx, LawStep& out) {
+  if (moves[0] && std::abs(dx[0]) > s.max_insertion_step_mm) {
+    dx[0] = std::copysign(s.max_insertion_step_mm, dx[0]);
+    out.insertion_clipped = true;
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (!moves[a]) continue;
+    double target = u[a] + dx[a];
+    if (a > 0) {
+      const double clamped = std::clamp(target, -s.lateral_limit_mm, s.lateral_limit_mm);
+      if (clamped != target) out.lateral_limited = true;
+      target = clamped;
+    }
+    dx[a] = target - u[a];
+  }
+  out.dx_applied = dx;
+}
+
 }  // namespace
 
 ResolvedRateLaw::ResolvedRateLaw(const ControllerSettings& s) : s_(s), general_(usesGeneralLaw(s)) {
@@ -134,33 +166,13 @@ LawStep ResolvedRateLaw::generalStep(const LawInput& in) const {
   for (int k = 0; k < n; ++k) out.dx_raw[cols[k]] = dxs[k];
   Eigen::Vector3d dx = out.dx_raw;
 
-  // Regulation of the lateral step, as in the square law.
-  if (s_.regulate) {
-    const double mx = std::max(std::abs(dx[1]), std::abs(dx[2]));
-    if (mx > s_.regulation_bound_mm) {
-      dx.tail<2>() *= s_.regulation_bound_mm / mx;
-      out.regulated = true;
-    }
-  }
+  regulateLateral(s_, dx, out);
 
   if (!hasLawConstraints(s_)) {
-    // Per-axis bounds on the chosen inputs.
-    if (inputs_[0] && std::abs(dx[0]) > s_.max_insertion_step_mm) {
-      dx[0] = std::copysign(s_.max_insertion_step_mm, dx[0]);
-      out.insertion_clipped = true;
+    boundStep(s_, inputs_, u, dx, out);  // on the chosen inputs only
+    if (in.stretch) {
+      out.predicted_stretch = in.stretch->min_stretch + in.stretch->gradient.dot(out.dx_applied);
     }
-    for (int a = 0; a < 3; ++a) {
-      if (!inputs_[a]) continue;
-      double target = u[a] + dx[a];
-      if (a > 0) {
-        const double clamped = std::clamp(target, -s_.lateral_limit_mm, s_.lateral_limit_mm);
-        if (clamped != target) out.lateral_limited = true;
-        target = clamped;
-      }
-      dx[a] = target - u[a];  // as the square law: the move the inputs make
-    }
-    out.dx_applied = dx;
-    if (in.stretch) out.predicted_stretch = in.stretch->min_stretch + in.stretch->gradient.dot(dx);
     return out;
   }
 
@@ -300,27 +312,8 @@ LawStep ResolvedRateLaw::step(const Eigen::Matrix3d& j, const Eigen::Vector3d& e
   const Eigen::Vector3d v = s_.kp.cwiseProduct(error);
   out.dx_raw = pseudoInverseStep(j, v, s_.condition_bound, out.condition, out.damped);
   Eigen::Vector3d dx = out.dx_raw;
-
-  // Regulation of the lateral step ("thresholding").
-  if (s_.regulate) {
-    const double m = std::max(std::abs(dx[1]), std::abs(dx[2]));
-    if (m > s_.regulation_bound_mm) {
-      dx.tail<2>() *= s_.regulation_bound_mm / m;
-      out.regulated = true;
-    }
-  }
-  // Per-axis bounds: insertion step, lateral workspace.
-  if (std::abs(dx[0]) > s_.max_insertion_step_mm) {
-    dx[0] = std::copysign(s_.max_insertion_step_mm, dx[0]);
-    out.insertion_clipped = true;
-  }
-  Inputs target = u + dx;
-  for (int a = 1; a <= 2; ++a) {
-    const double clamped = std::clamp(target[a], -s_.lateral_limit_mm, s_.lateral_limit_mm);
-    if (clamped != target[a]) out.lateral_limited = true;
-    target[a] = clamped;
-  }
-  out.dx_applied = target - u;
+  regulateLateral(s_, dx, out);
+  boundStep(s_, AxisMask{true, true, true}, u, dx, out);
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <stdexcept>
 #include <span>
 #include <string>
 #include <string_view>
@@ -92,6 +93,18 @@ inline constexpr std::size_t kMaxSamplesCsvBytes = std::size_t{4} << 30;
 /// cannot be read. Never blocks on a FIFO and never reads a device.
 [[nodiscard]] std::string readFile(const std::filesystem::path& file,
                                    std::size_t max_bytes = kMaxDocumentBytes);
+
+/// readFile, its failure thrown as the reader's own error (PhantomError, SessionError, ...)
+/// with the same message.
+template <class Error>
+[[nodiscard]] std::string readFileOr(const std::filesystem::path& file,
+                                     std::size_t max_bytes = kMaxDocumentBytes) {
+  try {
+    return readFile(file, max_bytes);
+  } catch (const std::runtime_error& e) {
+    throw Error(e.what());
+  }
+}
 
 /// The steps of writeFileAtomically, for tests that make one of them fail.
 enum class AtomicWriteStep { kCreate, kWrite, kSync, kRename };

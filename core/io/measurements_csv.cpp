@@ -150,12 +150,7 @@ MeasurementSet parseMeasurements(const std::string& text, const std::string& sou
 }
 
 MeasurementSet loadMeasurements(const std::filesystem::path& file, const Scene& scene) {
-  std::string text;
-  try {
-    text = readFile(file, kMaxCsvBytes);
-  } catch (const std::runtime_error& e) {
-    throw MeasurementError(e.what());
-  }
+  const std::string text = readFileOr<MeasurementError>(file, kMaxCsvBytes);
   return parseMeasurements(text, file.string(), scene);
 }
 

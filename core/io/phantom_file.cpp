@@ -214,12 +214,7 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
 }
 
 Phantom loadPhantom(const std::filesystem::path& file) {
-  std::string text;
-  try {
-    text = readFile(file);
-  } catch (const std::runtime_error& e) {
-    throw PhantomError(e.what());
-  }
+  const std::string text = readFileOr<PhantomError>(file);
   return parsePhantom(text, file.string());
 }
 

@@ -360,12 +360,7 @@ std::size_t invalidUtf8At(const std::string& text) {
 }  // namespace
 
 std::string loadNotes(const std::filesystem::path& file) {
-  std::string text;
-  try {
-    text = readFile(file, kMaxNotesBytes);
-  } catch (const std::runtime_error& e) {
-    throw SessionError(e.what());
-  }
+  std::string text = readFileOr<SessionError>(file, kMaxNotesBytes);
   if (const std::size_t bad = invalidUtf8At(text); bad != std::string::npos) {
     char byte[8];
     std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(text[bad]));
@@ -378,12 +373,7 @@ std::string loadNotes(const std::filesystem::path& file) {
 }
 
 Session loadSession(const std::filesystem::path& file) {
-  std::string text;
-  try {
-    text = readFile(file);
-  } catch (const std::runtime_error& e) {
-    throw SessionError(e.what());
-  }
+  const std::string text = readFileOr<SessionError>(file);
   return parseSession(text, file.string());
 }
 

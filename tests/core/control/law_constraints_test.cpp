@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
 
 #include "control/law.h"
 #include "sim/scene.h"
@@ -27,10 +29,46 @@ const Inputs kStart(-150.0, 0.0, 0.0);
 const Eigen::Vector3d kError(-2.0, 0.4, 0.02);
 
 TEST(GeneralLaw, TheDefaultSettingsTakeThePapersSquarePathBitForBit) {
-  const ControllerSettings s = unbounded();
-  const LawStep a = stepOf(s, kError, kStart, kStart);
-  const LawStep b = ResolvedRateLaw(s).step(wellConditioned(), kError, kStart);
-  EXPECT_TRUE(compareMatrices(a.dx_applied, b.dx_applied, 0.0));
+  // The paper's step in closed form, computed here independently of the law: Δx = −J⁻¹·Kp·e
+  // (J square and regular, well within the condition bound), then regulation, the insertion
+  // bound and the workspace.
+  ControllerSettings s;  // the defaults: all inputs and outputs, no constraints, regulated
+  s.max_insertion_step_mm = 1.0;
+  s.lateral_limit_mm = 40.0;
+  const Inputs u(-150.0, 0.3, -39.8);  // the template near the edge of the workspace
+  const Eigen::Vector3d e(-4.0, 4.0, 0.05);
+  const Eigen::Vector3d raw = -wellConditioned().inverse() * s.kp.cwiseProduct(e);
+  Eigen::Vector3d expected = raw;
+  const double lateral = std::max(std::abs(raw[1]), std::abs(raw[2]));
+  ASSERT_GT(lateral, s.regulation_bound_mm);  // the case regulates, clips and limits
+  expected.tail<2>() *= s.regulation_bound_mm / lateral;
+  ASSERT_GT(std::abs(expected[0]), 1.0);
+  expected[0] = std::copysign(1.0, expected[0]);
+  for (int a = 1; a <= 2; ++a) expected[a] = std::clamp(u[a] + expected[a], -40.0, 40.0) - u[a];
+  ASSERT_NE(expected[2], raw[2] * s.regulation_bound_mm / lateral);  // the workspace acted
+
+  const LawStep square = ResolvedRateLaw(s).step(wellConditioned(), e, u);
+  EXPECT_TRUE(compareMatrices(square.dx_raw, raw, 1e-12));
+  EXPECT_TRUE(compareMatrices(square.dx_applied, expected, 1e-12));
+  EXPECT_TRUE(square.regulated && square.insertion_clipped && square.lateral_limited);
+
+  // The law's entry point with the default settings is that step to the last bit ...
+  const LawStep a = stepOf(s, e, u, u);
+  EXPECT_TRUE(compareMatrices(a.dx_applied, square.dx_applied, 0.0));
+  EXPECT_EQ(a.regulated, square.regulated);
+  EXPECT_EQ(a.insertion_clipped, square.insertion_clipped);
+  EXPECT_EQ(a.lateral_limited, square.lateral_limited);
+  // ... and so is the general path's where no bound of its QP acts (a budget that never
+  // binds sends it there; at the workspace's edge its QP lets the base take over instead).
+  ControllerSettings general = s;
+  general.base_budget_mm = 400.0;
+  ASSERT_TRUE(usesGeneralLaw(general));
+  const Inputs inside(-150.0, 0.3, -2.0);
+  const LawStep g = stepOf(general, e, inside, inside);
+  const LawStep paper = ResolvedRateLaw(s).step(wellConditioned(), e, inside);
+  EXPECT_TRUE(paper.regulated && paper.insertion_clipped && !paper.lateral_limited);
+  EXPECT_TRUE(compareMatrices(g.dx_raw, paper.dx_raw, 0.0));
+  EXPECT_TRUE(compareMatrices(g.dx_applied, paper.dx_applied, 0.0));
 }
 
 TEST(GeneralLaw, ExcludedInputsNeverMove) {
