@@ -86,8 +86,8 @@ if(NEEDLELAB_BUILD_TESTS)
   # The executable's tests: they need the window (the tsan preset builds without it).
   if(NEEDLELAB_BUILD_GUI)
   # GUI tests: real widgets, offscreen, settings kept out of the user's home.
-  add_executable(ui_test ui/main_window_test.cpp)
-  target_link_libraries(ui_test PRIVATE needlelab_ui GTest::gtest Qt6::Test Qt6::Svg)
+  add_executable(ui_test ui/main_window_test.cpp ui/kinds_test.cpp)
+  target_link_libraries(ui_test PRIVATE needlelab_ui needlelab_cli GTest::gtest Qt6::Test Qt6::Svg)
   target_compile_definitions(ui_test PRIVATE NEEDLELAB_PHANTOM_DIR="${NEEDLELAB_PHANTOM_DIR}"
                            NEEDLELAB_VERSION_FOR_TESTS="${PROJECT_VERSION}")
   needlelab_target_options(ui_test)
