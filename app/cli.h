@@ -5,6 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "exit_status.h"
+#include "session/screenshot_request.h"
+
 namespace needlelab {
 struct RunResult;
 struct CalibrationReport;
@@ -16,18 +19,10 @@ struct Phantom;
 
 namespace needlelab::cli {
 
-/// Exit statuses of the command line.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitUsage = 2;         ///< Bad arguments or bad input file.
-inline constexpr int kExitNotConverged = 3;  ///< The solver or a run did not converge.
-
-/// What `needlelab screenshot` asks the window to do.
-struct ScreenshotRequest {
-  std::string phantom, session, out;
-  std::string entry;  ///< "free", "hole", or empty: the file's planning.entry.
-  int steps = 0;
-  int width = 1500, height = 950;
-};
+/// Exit statuses of the command line (exit_status.h).
+using needlelab::kExitNotConverged;
+using needlelab::kExitOk;
+using needlelab::kExitUsage;
 
 /// The parts of the program that need Qt, installed by main() so that the command line
 /// stays Qt-free (and testable without a display). Each returns an exit status or false with

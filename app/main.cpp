@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   hooks.window = [&](const std::string& phantom, const std::string& session) {
     return ui::runGui(argc, argv, phantom, session);
   };
-  hooks.screenshot = [&](const cli::ScreenshotRequest& r) { return ui::runScreenshot(argc, argv, r); };
+  hooks.screenshot = [&](const needlelab::ScreenshotRequest& r) { return ui::runScreenshot(argc, argv, r); };
   hooks.study_plots = &ui::renderStudyPlots;
   hooks.calibration_plot = &ui::renderCalibrationPlot;
   hooks.campaign_plots = &ui::renderCampaignPlots;

@@ -46,8 +46,6 @@ add_library(needlelab_ui
   ${needlelab_rcc}
 )
 target_include_directories(needlelab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# gui_main.h reads the command line's screenshot request (app/cli.h, a plain header).
-target_include_directories(needlelab_ui PUBLIC ${PROJECT_SOURCE_DIR}/app)
 target_link_libraries(needlelab_ui PUBLIC needlelab_core Qt6::Widgets Qt6::Charts Qt6::Svg
                       Qt6::Concurrent)
 target_compile_definitions(needlelab_ui PRIVATE NEEDLELAB_VERSION="${PROJECT_VERSION}")

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "document.h"
+#include "exit_status.h"
 #include "io/atomic_file.h"
 #include "io/study_files.h"
 #include "main_window.h"
@@ -80,7 +81,7 @@ int runGui(int argc, char** argv, const std::string& phantom_file, const std::st
   return QApplication::exec();
 }
 
-int runScreenshot(int argc, char** argv, const cli::ScreenshotRequest& r) {
+int runScreenshot(int argc, char** argv, const ScreenshotRequest& r) {
   const std::string& phantom = r.phantom;
   const std::string& session = r.session;
   const std::string& out = r.out;
@@ -118,7 +119,7 @@ int runScreenshot(int argc, char** argv, const cli::ScreenshotRequest& r) {
   // for: say why and exit 3.
   const auto failed = [&](const QString& why) {
     std::cerr << "needlelab screenshot: " << why.toStdString() << '\n';
-    return cli::kExitNotConverged;
+    return kExitNotConverged;
   };
   if (steps > 0 && w.selectedTarget() < 0) return failed("no target is selected: there is nothing to step");
   waitFor([&] {

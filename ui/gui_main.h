@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "cli.h"
+#include "session/screenshot_request.h"
 #include "study/study.h"
 
 namespace needlelab::ui {
@@ -22,7 +22,7 @@ int runGui(int argc, char** argv, const std::string& phantom_file, const std::st
 
 /// `needlelab screenshot`: renders the main window offscreen to a PNG, after N controller
 /// steps on the selected target; returns the exit status.
-int runScreenshot(int argc, char** argv, const cli::ScreenshotRequest& request);
+int runScreenshot(int argc, char** argv, const ScreenshotRequest& request);
 
 /// Renders every run's tip and input charts to DIR/plots/<stem>_{tip,inputs,error}.{png,svg}
 /// with the window's chart code (offscreen). False with a message on failure.
