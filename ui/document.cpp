@@ -2,10 +2,12 @@
 
 #include <QUndoCommand>
 #include <QUndoStack>
+#include <algorithm>
 #include <functional>
 #include <optional>
 
 #include "control/registry.h"
+#include "phantom/plan_safety.h"
 
 namespace needlelab::ui {
 
@@ -114,6 +116,79 @@ bool Document::editController(Task task, const ControllerSettings& settings, con
   undo_->push(new DocumentCommand(this, Document::ControllerPart{session_.task, session_.controller},
                                   Document::ControllerPart{task, settings}, what));
   return true;
+}
+
+bool Document::addTarget(double x_mm, double y_mm, QString* said) {
+  const auto say = [said](const QString& text) {
+    if (said) *said = text;
+  };
+  if (session_.phantom.scene.tissue.layerAt(x_mm) < 0 || x_mm <= 0.0) {
+    say(QString("no target added: x = %1 mm is outside the tissue (refused)").arg(x_mm, 0, 'f', 1));
+    return false;
+  }
+  Phantom p = session_.phantom;
+  int id = 1;
+  for (const Target& t : p.targets) id = std::max(id, t.id + 1);
+  Target t;
+  t.id = id;
+  t.depth_mm = x_mm;
+  t.y_mm = y_mm;
+  p.targets.push_back(t);
+  // Whether it lies in the organ the targets should lie in (checked before the edit).
+  QString where;
+  if (const Organ* organ = biopsyOrgan(session_.phantom); organ && !insidePolygon(organ->outline_mm, x_mm, y_mm)) {
+    where = " — outside the " + QString::fromStdString(organ->name);
+  }
+  QString err;
+  if (!editPhantom(p, QString("add target %1").arg(id), id, &err)) {
+    say(err);
+    return false;
+  }
+  say(QString("added target %1 at depth %2 mm, y %3 mm%4").arg(id).arg(x_mm, 0, 'f', 1).arg(y_mm, 0, 'f', 1).arg(where));
+  return true;
+}
+
+bool Document::moveTarget(int id, double x_mm, double y_mm, QString* said) {
+  Phantom p = session_.phantom;
+  for (Target& t : p.targets) {
+    if (t.id == id) {
+      t.depth_mm = x_mm;
+      t.y_mm = y_mm;
+      t.has_slope = false;
+    }
+  }
+  if (p.scene.tissue.layerAt(x_mm) < 0) {
+    if (said) *said = QString("target %1 not moved: x = %2 mm is outside the tissue").arg(id).arg(x_mm, 0, 'f', 1);
+    return false;
+  }
+  return editPhantom(p, QString("move target %1").arg(id), kKeepSelection, said);
+}
+
+bool Document::renameTarget(int id, const QString& name, QString* said) {
+  Phantom p = session_.phantom;
+  bool found = false;
+  for (Target& t : p.targets) {
+    if (t.id != id) continue;
+    if (t.name == name.toStdString()) return true;
+    t.name = name.toStdString();
+    found = true;
+  }
+  if (!found) return false;
+  return editPhantom(p, QString("rename target %1").arg(id), kKeepSelection, said);
+}
+
+bool Document::deleteTarget(int id, QString* said) {
+  Phantom p = session_.phantom;
+  const auto it = std::find_if(p.targets.begin(), p.targets.end(), [id](const Target& t) { return t.id == id; });
+  if (it == p.targets.end()) {
+    if (said) *said = "no target selected";
+    return false;
+  }
+  p.targets.erase(it);
+  QString error;
+  const bool ok = editPhantom(p, QString("delete target %1").arg(id), kKeepSelection, &error);
+  if (said) *said = ok ? QString("deleted target %1").arg(id) : error;
+  return ok;
 }
 
 void Document::keepRun(RunTrace run) {

@@ -56,6 +56,16 @@ class Document : public QObject {
   /// Task and controller settings, validated first.
   bool editController(Task task, const ControllerSettings& settings, const QString& what,
                       QString* error = nullptr);
+  // Target edits (each one undoable). `said` tells the user what was done or why not.
+  /// A new target at (x_mm, y_mm), selected; refused outside the tissue. Said: where it went,
+  /// and whether it lies outside the biopsy organ.
+  bool addTarget(double x_mm, double y_mm, QString* said = nullptr);
+  /// Moves a target (its slope is dropped); refused outside the tissue.
+  bool moveTarget(int id, double x_mm, double y_mm, QString* said = nullptr);
+  /// The whole text becomes the target's name; false (nothing said) for no such target.
+  bool renameTarget(int id, const QString& name, QString* said = nullptr);
+  bool deleteTarget(int id, QString* said = nullptr);
+
   /// Adds a run to the kept runs (marks the document modified; not an undoable edit).
   void keepRun(RunTrace run);
   /// Removes every kept run (undoable).

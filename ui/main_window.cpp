@@ -859,56 +859,18 @@ bool MainWindow::offerRecovery() {
 // Edits
 
 bool MainWindow::addTarget(double x_mm, double y_mm) {
-  const Phantom& now = doc_->phantom();
-  if (now.scene.tissue.layerAt(x_mm) < 0 || x_mm <= 0.0) {
-    setMessage(QString("no target added: x = %1 mm is outside the tissue (refused)").arg(x_mm, 0, 'f', 1));
-    return false;
-  }
-  Phantom p = now;
-  int id = 1;
-  for (const Target& t : p.targets) id = std::max(id, t.id + 1);
-  Target t;
-  t.id = id;
-  t.depth_mm = x_mm;
-  t.y_mm = y_mm;
-  p.targets.push_back(t);
-  QString err;
-  if (!doc_->editPhantom(p, QString("add target %1").arg(id), id, &err)) {
-    setMessage(err);
-    return false;
-  }
-  QString where;
-  for (const Organ& o : now.organs) {
-    if (QString::fromStdString(o.name).compare("prostate", Qt::CaseInsensitive) != 0) continue;
-    QPolygonF poly;
-    for (const auto& q : o.outline_mm) poly << QPointF(q[0], q[1]);
-    if (!poly.containsPoint(QPointF(x_mm, y_mm), Qt::OddEvenFill)) where = " — outside the prostate";
-  }
-  setMessage(QString("added target %1 at depth %2 mm, y %3 mm%4").arg(id).arg(x_mm, 0, 'f', 1).arg(y_mm, 0, 'f', 1).arg(where));
-  return true;
+  QString said;
+  const bool ok = doc_->addTarget(x_mm, y_mm, &said);
+  setMessage(said);
+  return ok;
 }
 
 bool MainWindow::moveTarget(int id, double x_mm, double y_mm) {
-  Phantom p = doc_->phantom();
-  for (Target& t : p.targets) {
-    if (t.id == id) {
-      t.depth_mm = x_mm;
-      t.y_mm = y_mm;
-      t.has_slope = false;
-    }
-  }
-  if (p.scene.tissue.layerAt(x_mm) < 0) {
-    setMessage(QString("target %1 not moved: x = %2 mm is outside the tissue").arg(id).arg(x_mm, 0, 'f', 1));
-    view_->setPhantom(doc_->phantom());
-    return false;
-  }
-  QString err;
-  if (!doc_->editPhantom(p, QString("move target %1").arg(id), Document::kKeepSelection, &err)) {
-    setMessage(err);
-    view_->setPhantom(doc_->phantom());
-    return false;
-  }
-  return true;
+  QString why;
+  if (doc_->moveTarget(id, x_mm, y_mm, &why)) return true;
+  setMessage(why);
+  view_->setPhantom(doc_->phantom());  // the dragged target back where it is
+  return false;
 }
 
 bool MainWindow::deleteTarget(int id) { return targets_->deleteTarget(id); }

@@ -254,9 +254,9 @@ void SliceView::rebuildStatic() {
     auto* t = s->addSimpleText(QString::fromStdString(o.name), label_font);
     t->setFlag(QGraphicsItem::ItemIgnoresTransformations);
     const QRectF b = poly.boundingRect();
-    // The prostate's name inside it, high up (the targets run through its middle); the
+    // The biopsy organ's name inside it, high up (the targets run through its middle); the
     // thin organs' names beside them.
-    t->setPos(o.name == "prostate" ? QPointF(b.center().x(), b.top() + 0.15 * b.height()) : b.topRight());
+    t->setPos(o.biopsy ? QPointF(b.center().x(), b.top() + 0.15 * b.height()) : b.topRight());
     t->setBrush(QColor(120, 60, 140));
     t->setZValue(2);
     static_items_.push_back(t);

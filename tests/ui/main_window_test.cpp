@@ -1185,6 +1185,50 @@ TEST_F(MainWindowTest, ATargetOutsideTheProstateIsAddedWithAWarning) {
   EXPECT_FALSE(w_->lastMessage().contains("outside the prostate")) << w_->lastMessage().toStdString();
 }
 
+// The organ check is the phantom's biopsy organ (core's biopsyOrgan()), whatever its name:
+// here the gland is called "gland" and another organ "prostate" (not the biopsy organ).
+TEST(DocumentTargets, AddChecksTheBiopsyOrganByItsFlagAndEveryEditIsUndoable) {
+  Session s;
+  s.phantom = loadPhantom(kPhantom.toStdString());
+  bool renamed = false;
+  for (Organ& o : s.phantom.organs) {
+    if (o.biopsy) {
+      o.name = "gland";
+    } else if (!renamed) {
+      o.name = "prostate";
+      renamed = true;
+    }
+  }
+  ASSERT_TRUE(renamed);
+  Document doc;
+  doc.replace(s, {});
+  const std::size_t before = doc.phantom().targets.size();
+  QString said;
+  ASSERT_TRUE(doc.addTarget(15.0, 0.0, &said));  // soft tissue, in front of the gland
+  EXPECT_TRUE(said.contains("outside the gland")) << said.toStdString();
+  const int id = doc.selectedTarget();
+  EXPECT_EQ(doc.phantom().targets.size(), before + 1);
+  ASSERT_TRUE(doc.addTarget(50.0, 1.0, &said));  // inside it
+  EXPECT_FALSE(said.contains("outside")) << said.toStdString();
+  // Move, rename and delete: each one edit on the undo stack, each refused one none.
+  const int edits = doc.undoStack()->count();
+  EXPECT_FALSE(doc.moveTarget(id, -5.0, 0.0, &said));
+  EXPECT_TRUE(said.contains("outside the tissue")) << said.toStdString();
+  ASSERT_TRUE(doc.moveTarget(id, 48.0, 2.0, &said));
+  ASSERT_TRUE(doc.renameTarget(id, "lesion A", &said));
+  ASSERT_TRUE(doc.deleteTarget(id, &said));
+  EXPECT_EQ(said, QString("deleted target %1").arg(id));
+  EXPECT_EQ(doc.undoStack()->count(), edits + 3);
+  EXPECT_EQ(doc.phantom().findTarget(id), nullptr);
+  doc.undoStack()->undo();
+  ASSERT_NE(doc.phantom().findTarget(id), nullptr);
+  EXPECT_EQ(doc.phantom().findTarget(id)->name, "lesion A");
+  doc.undoStack()->undo();
+  doc.undoStack()->undo();
+  EXPECT_DOUBLE_EQ(doc.phantom().findTarget(id)->depth_mm, 15.0);
+  EXPECT_EQ(doc.phantom().findTarget(id)->name, "");
+}
+
 TEST_F(MainWindowTest, ExportsRenderTheSceneAtTheChosenSizeAndRunsCarryMetadata) {
   step(1);
   step(2);

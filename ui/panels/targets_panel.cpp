@@ -120,18 +120,9 @@ void TargetsPanel::setOrganMargin(double margin_mm) {
 }
 
 bool TargetsPanel::renameTarget(int id, const QString& name) {
-  Phantom p = doc_->phantom();
-  bool found = false;
-  for (Target& t : p.targets) {
-    if (t.id != id) continue;
-    if (t.name == name.toStdString()) return true;
-    t.name = name.toStdString();
-    found = true;
-  }
-  if (!found) return false;
   QString error;
-  const bool ok = doc_->editPhantom(p, QString("rename target %1").arg(id), Document::kKeepSelection, &error);
-  if (!ok) emit message(error);
+  const bool ok = doc_->renameTarget(id, name, &error);
+  if (!ok && !error.isEmpty()) emit message(error);
   return ok;
 }
 
@@ -150,16 +141,9 @@ bool TargetsPanel::setEntry(EntryMode entry) {
 }
 
 bool TargetsPanel::deleteTarget(int id) {
-  Phantom p = doc_->phantom();
-  const auto it = std::find_if(p.targets.begin(), p.targets.end(), [id](const Target& t) { return t.id == id; });
-  if (it == p.targets.end()) {
-    emit message("no target selected");
-    return false;
-  }
-  p.targets.erase(it);
-  QString error;
-  const bool ok = doc_->editPhantom(p, QString("delete target %1").arg(id), Document::kKeepSelection, &error);
-  emit message(ok ? QString("deleted target %1").arg(id) : error);
+  QString said;
+  const bool ok = doc_->deleteTarget(id, &said);
+  emit message(said);
   return ok;
 }
 
