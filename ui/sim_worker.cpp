@@ -28,11 +28,23 @@ void SimWorker::configure(const Phantom& phantom, int target_id, Task task,
   ++generation_;
   run_.reset();
   try {
-    plant_ = std::make_unique<NeedleModel>(phantom.scene);
-    // Entry, hole and warnings of every target from one nominal insertion.
-    phantom_ = phantom;
-    target_checks_ = checkTargets(phantom, *plant_, organ_margin_mm_);
-    checks_pending_ = true;
+    // Only what changed is made again: the model of a new scene, the checks of a new
+    // phantom, the plan of a new phantom or target.
+    const bool same_scene = plant_ && phantom.scene == phantom_.scene;
+    const bool same_phantom = same_scene && phantom == phantom_;
+    if (!same_scene) {
+      plan_.reset();
+      plant_ = std::make_unique<NeedleModel>(phantom.scene);
+      ++model_builds_;
+    }
+    if (!same_phantom) {
+      plan_.reset();
+      // Entry, hole and warnings of every target from one nominal insertion.
+      target_checks_ = checkTargets(phantom, *plant_, organ_margin_mm_);
+      ++target_checks_made_;
+      phantom_ = phantom;
+    }
+    checks_pending_ = true;  // sent with every new configuration (a snapshot may be dropped)
     const Target* target = phantom.findTarget(target_id);
     if (!target) {
       // No target: show the straight needle at the skin.
@@ -48,9 +60,16 @@ void SimWorker::configure(const Phantom& phantom, int target_id, Task task,
       emit snapshot(s);
       return;
     }
-    run_ = std::make_unique<ControlRun>(
-        *plant_, planTarget(*plant_, *target, 1.0, phantom.planning.entry), task, settings);
+    if (!plan_ || planned_target_ != target_id) {
+      plan_ = planTarget(*plant_, *target, 1.0, phantom.planning.entry);
+      planned_target_ = target_id;
+      ++plans_made_;
+    }
+    run_ = std::make_unique<ControlRun>(*plant_, *plan_, task, settings);
   } catch (const std::exception& e) {
+    // Nothing half-made is kept for the next configuration.
+    plant_.reset();
+    plan_.reset();
     emit failed(QString::fromStdString(e.what()));
     return;
   }

@@ -2,8 +2,10 @@
 
 #include <QObject>
 #include <QString>
+#include <atomic>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "control/control_run.h"
 #include "metatypes.h"
@@ -39,13 +41,26 @@ struct SimSnapshot {
 };
 
 /// Owns the plant and the controller of the current plan and advances them on its own
-/// thread. Requests arrive as queued slot calls and are applied between steps.
+/// thread. Requests arrive as queued slot calls and are applied between steps. A new
+/// configuration redoes only what it changes: the model when the scene changed, the targets'
+/// checks when the phantom did, the plan when the phantom or the target did; a controller or
+/// task alone only starts a new run on the plan it has.
 class SimWorker : public QObject {
   Q_OBJECT
 
  public:
   SimWorker();
   ~SimWorker() override;
+
+  /// What the worker has built since it was made (readable from any thread).
+  struct Work {
+    int model_builds = 0;   ///< NeedleModels made (one per new scene).
+    int target_checks = 0;  ///< checkTargets of every target (one per new phantom or margin).
+    int plans = 0;          ///< planTarget of the selected target.
+  };
+  [[nodiscard]] Work workDone() const {
+    return {model_builds_.load(), target_checks_made_.load(), plans_made_.load()};
+  }
 
  public slots:
   /// New phantom, target, task or controller: plans the target and resets the run.
@@ -67,7 +82,9 @@ class SimWorker : public QObject {
   void tick();
   void publish(std::vector<StepRecord> new_steps);
 
-  std::unique_ptr<NeedleModel> plant_;
+  std::unique_ptr<NeedleModel> plant_;  ///< Of phantom_.scene.
+  std::optional<TargetPlan> plan_;      ///< Of planned_target_ in phantom_.
+  int planned_target_ = -1;
   std::unique_ptr<ControlRun> run_;
   std::map<int, TargetCheck> target_checks_;
   bool checks_pending_ = false;  ///< Send target_checks_ with the next snapshot.
@@ -76,6 +93,7 @@ class SimWorker : public QObject {
   QTimer* timer_ = nullptr;
   int generation_ = 0;
   bool running_ = false;
+  std::atomic<int> model_builds_{0}, target_checks_made_{0}, plans_made_{0};
 };
 
 }  // namespace needlelab::ui

@@ -55,6 +55,7 @@
 #include "panels/study_panel.h"
 #include "plot/plot.h"
 #include "panels/targets_panel.h"
+#include "sim_worker.h"
 #include "slice_view.h"
 
 namespace needlelab::ui {
@@ -1183,6 +1184,58 @@ TEST_F(MainWindowTest, ATargetOutsideTheProstateIsAddedWithAWarning) {
   EXPECT_TRUE(w_->lastMessage().contains("outside the prostate")) << w_->lastMessage().toStdString();
   ASSERT_TRUE(w_->addTarget(50.0, 1.0));
   EXPECT_FALSE(w_->lastMessage().contains("outside the prostate")) << w_->lastMessage().toStdString();
+}
+
+// A new configuration makes again only what it changed: a controller alone (a gain) builds
+// no model, checks no target and plans nothing; the plan of another target is made, and a
+// new scene builds the model, checks the targets and plans.
+TEST(SimWorkerWork, AGainChangeRebuildsNoModelAndReplansNothing) {
+  const Phantom phantom = loadPhantom(kPhantom.toStdString());
+  ASSERT_GE(phantom.targets.size(), 2u);
+  const int target = phantom.targets.back().id, other = phantom.targets.front().id;
+  SimWorker worker;
+  std::vector<SimSnapshot> got;
+  QObject::connect(&worker, &SimWorker::snapshot, [&](const SimSnapshot& s) { got.push_back(s); });
+  ControllerSettings settings = controllerByName("mech");
+  worker.configure(phantom, target, Task::kPointStabilization, settings);
+  ASSERT_FALSE(got.empty());
+  ASSERT_TRUE(got.back().has_plan);
+  const TargetPlan plan = got.back().plan;
+  const SimWorker::Work first = worker.workDone();
+  EXPECT_EQ(first.model_builds, 1);
+  EXPECT_EQ(first.target_checks, 1);
+  EXPECT_EQ(first.plans, 1);
+
+  // A gain (and then the task): a new run on the same model and plan.
+  settings.kp[1] *= 2.0;
+  worker.configure(phantom, target, Task::kPointStabilization, settings);
+  worker.configure(phantom, target, Task::kPathFollowing, settings);
+  const SimWorker::Work after_gain = worker.workDone();
+  EXPECT_EQ(after_gain.model_builds, first.model_builds);
+  EXPECT_EQ(after_gain.target_checks, first.target_checks);
+  EXPECT_EQ(after_gain.plans, first.plans);
+  ASSERT_TRUE(got.back().has_plan);
+  EXPECT_EQ(got.back().settings, settings);  // the run is the new controller's
+  EXPECT_EQ(got.back().task, Task::kPathFollowing);
+  EXPECT_EQ(got.back().plan.goal, plan.goal);
+  EXPECT_EQ(got.back().plan.y_entry_mm, plan.y_entry_mm);
+  EXPECT_TRUE(got.back().has_target_checks);  // still sent with every configuration
+  EXPECT_EQ(got.back().total_steps, 0);
+
+  // Another target: planned (the model and the checks stay).
+  worker.configure(phantom, other, Task::kPathFollowing, settings);
+  EXPECT_EQ(worker.workDone().model_builds, first.model_builds);
+  EXPECT_EQ(worker.workDone().target_checks, first.target_checks);
+  EXPECT_EQ(worker.workDone().plans, first.plans + 1);
+  EXPECT_EQ(got.back().plan.target.id, other);
+
+  // A new scene: everything again.
+  Phantom stiffer = phantom;
+  stiffer.scene.needle.youngs_modulus_mpa *= 1.1;
+  worker.configure(stiffer, other, Task::kPathFollowing, settings);
+  EXPECT_EQ(worker.workDone().model_builds, first.model_builds + 1);
+  EXPECT_EQ(worker.workDone().target_checks, first.target_checks + 1);
+  EXPECT_EQ(worker.workDone().plans, first.plans + 2);
 }
 
 // The organ check is the phantom's biopsy organ (core's biopsyOrgan()), whatever its name:
