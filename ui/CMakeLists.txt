@@ -30,8 +30,22 @@ add_library(needlelab_ui
   panels/study_panel.cpp
   panels/robustness_panel.h
   panels/robustness_panel.cpp
+  panels/charts_panel.h
+  panels/charts_panel.cpp
+  panels/panel_factories.h
+  panels/panel_factories.cpp
   main_window.h
   main_window.cpp
+  simulation_presenter.h
+  simulation_presenter.cpp
+  session_controller.h
+  session_controller.cpp
+  export_service.h
+  export_service.cpp
+  slice_image_editor.h
+  slice_image_editor.cpp
+  help.h
+  help.cpp
   calibrate_dialog.h
   calibrate_dialog.cpp
   render_file.h

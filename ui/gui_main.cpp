@@ -14,6 +14,8 @@
 #include "io/atomic_file.h"
 #include "io/study_files.h"
 #include "main_window.h"
+#include "session_controller.h"
+#include "simulation_presenter.h"
 #include "render_file.h"
 #include "run_charts.h"
 #include "slice_view.h"
@@ -52,8 +54,8 @@ bool waitFor(F done, int timeout_ms) {
 
 /// Opens a phantom or, if given, a session file in the window.
 bool openInto(MainWindow& w, const std::string& phantom, const std::string& session, QString* err) {
-  return session.empty() ? w.loadPhantomFile(QString::fromStdString(phantom), err)
-                         : w.openSession(QString::fromStdString(session), err);
+  return session.empty() ? w.sessions().loadPhantomFile(QString::fromStdString(phantom), err)
+                         : w.sessions().openSession(QString::fromStdString(session), err);
 }
 
 }  // namespace
@@ -77,7 +79,7 @@ int runGui(int argc, char** argv, const std::string& phantom_file, const std::st
   }
   w.show();
   w.sliceView()->fitAll();
-  w.offerRecovery();  // the work of a window that crashed or was killed
+  w.sessions().offerRecovery();  // the work of a window that crashed or was killed
   return QApplication::exec();
 }
 
@@ -123,25 +125,25 @@ int runScreenshot(int argc, char** argv, const ScreenshotRequest& r) {
   };
   if (steps > 0 && w.selectedTarget() < 0) return failed("no target is selected: there is nothing to step");
   waitFor([&] {
-    return w.lastSnapshot().has_plan || w.selectedTarget() < 0 || !w.simulationFailure().isEmpty();
+    return w.simulation().lastSnapshot().has_plan || w.selectedTarget() < 0 || !w.simulation().simulationFailure().isEmpty();
   }, 60000);
-  if (!w.simulationFailure().isEmpty()) return failed("cannot plan: " + w.simulationFailure());
-  if (w.selectedTarget() >= 0 && !w.lastSnapshot().has_plan) return failed("planning did not finish in 60 s");
-  for (int i = 0; i < steps; ++i) emit w.stepRequested();
+  if (!w.simulation().simulationFailure().isEmpty()) return failed("cannot plan: " + w.simulation().simulationFailure());
+  if (w.selectedTarget() >= 0 && !w.simulation().lastSnapshot().has_plan) return failed("planning did not finish in 60 s");
+  for (int i = 0; i < steps; ++i) w.simulation().step();
   waitFor([&] {
-    return static_cast<int>(w.liveSteps().size()) >= steps || w.lastSnapshot().stop != StopReason::kRunning ||
-           !w.simulationFailure().isEmpty();
+    return static_cast<int>(w.simulation().liveSteps().size()) >= steps || w.simulation().lastSnapshot().stop != StopReason::kRunning ||
+           !w.simulation().simulationFailure().isEmpty();
   }, 120000);
-  if (!w.simulationFailure().isEmpty()) return failed("cannot step: " + w.simulationFailure());
-  if (static_cast<int>(w.liveSteps().size()) < steps && w.lastSnapshot().stop == StopReason::kRunning) {
-    return failed(QString("only %1 of %2 steps were made in 120 s").arg(w.liveSteps().size()).arg(steps));
+  if (!w.simulation().simulationFailure().isEmpty()) return failed("cannot step: " + w.simulation().simulationFailure());
+  if (static_cast<int>(w.simulation().liveSteps().size()) < steps && w.simulation().lastSnapshot().stop == StopReason::kRunning) {
+    return failed(QString("only %1 of %2 steps were made in 120 s").arg(w.simulation().liveSteps().size()).arg(steps));
   }
   // The picture is made without a slice image that cannot be read: said, as the report says it.
   if (const QString& why = w.sliceView()->backgroundError(); !why.isEmpty()) {
     std::cerr << "needlelab screenshot: warning: the slice image is not shown: "
               << why.toStdString() << '\n';
   }
-  w.renderFrame();
+  w.simulation().renderFrame();
   w.sliceView()->fitAll();
   QApplication::processEvents();
   const QImage image = w.grab().toImage();

@@ -17,6 +17,8 @@
 #include "io/phantom_file.h"
 #include "io/session_file.h"
 #include "main_window.h"
+#include "session_controller.h"
+#include "simulation_presenter.h"
 #include "panels/targets_panel.h"
 
 namespace needlelab::ui {
@@ -38,24 +40,24 @@ void BM_GuiStallDuringLiveRun(benchmark::State& st) {
   for (auto _ : st) {
     MainWindow w;
     QString err;
-    if (!w.loadPhantomFile(NEEDLELAB_PHANTOM_DIR "/prostate.json", &err)) {
+    if (!w.sessions().loadPhantomFile(NEEDLELAB_PHANTOM_DIR "/prostate.json", &err)) {
       st.SkipWithError(err.toStdString().c_str());
       return;
     }
     w.resize(1400, 900);
     w.show();
     w.controllerCombo()->setCurrentIndex(w.controllerCombo()->findData("mech"));
-    waitFor([&] { return w.lastSnapshot().has_plan && w.lastSnapshot().settings.kind == "mech"; }, 20000);
+    waitFor([&] { return w.simulation().lastSnapshot().has_plan && w.simulation().lastSnapshot().settings.kind == "mech"; }, 20000);
     w.startLatencyProbe();
     QTest::mouseClick(w.runButton(), Qt::LeftButton);
-    const bool done = waitFor([&] { return w.lastSnapshot().stop != StopReason::kRunning; }, 60000);
+    const bool done = waitFor([&] { return w.simulation().lastSnapshot().stop != StopReason::kRunning; }, 60000);
     w.stopLatencyProbe();
-    if (!done || w.lastSnapshot().stop != StopReason::kGoalReached) {
+    if (!done || w.simulation().lastSnapshot().stop != StopReason::kGoalReached) {
       st.SkipWithError("the run did not reach target 9");
       return;
     }
     st.counters["max_stall_ms"] = w.maxStallMs();
-    st.counters["steps"] = static_cast<double>(w.liveSteps().size());
+    st.counters["steps"] = static_cast<double>(w.simulation().liveSteps().size());
   }
 }
 BENCHMARK(BM_GuiStallDuringLiveRun)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
@@ -72,7 +74,7 @@ void BM_OpenPhantomWithTargets(benchmark::State& st) {
   for (auto _ : st) {
     MainWindow w;
     QString err;
-    if (!w.loadPhantomFile(file, &err)) {
+    if (!w.sessions().loadPhantomFile(file, &err)) {
       st.SkipWithError(err.toStdString().c_str());
       return;
     }
@@ -99,7 +101,7 @@ void BM_OpenSessionWithRuns(benchmark::State& st) {
   for (auto _ : st) {
     MainWindow w;
     QString err;
-    if (!w.openSession(file, &err)) {
+    if (!w.sessions().openSession(file, &err)) {
       st.SkipWithError(err.toStdString().c_str());
       return;
     }

@@ -48,7 +48,11 @@
 #include "document.h"
 #include "io/phantom_file.h"
 #include "io/session_file.h"
+#include "export_service.h"
+#include "help.h"
 #include "main_window.h"
+#include "session_controller.h"
+#include "simulation_presenter.h"
 #include "panels/controller_panel.h"
 #include "panels/phantom_editor.h"
 #include "panels/robustness_panel.h"
@@ -162,11 +166,11 @@ class MainWindowTest : public ::testing::Test {
     dialogs_ = dialogs.get();
     w_->setDialogs(std::move(dialogs));
     QString err;
-    ASSERT_TRUE(w_->loadPhantomFile(kPhantom, &err)) << err.toStdString();
+    ASSERT_TRUE(w_->sessions().loadPhantomFile(kPhantom, &err)) << err.toStdString();
     w_->resize(1400, 900);
     w_->show();
     shown_.start();
-    ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().has_plan; }));
+    ASSERT_TRUE(waitFor([&] { return w_->simulation().lastSnapshot().has_plan; }));
     w_->sliceView()->fitAll();
     QApplication::processEvents();
   }
@@ -181,14 +185,14 @@ class MainWindowTest : public ::testing::Test {
   /// Waits until the simulation has taken the document's current plan.
   void waitForPlan() {
     ASSERT_TRUE(waitFor([&] {
-      return w_->lastSnapshot().has_plan && w_->lastSnapshot().settings == w_->document().controller() &&
-             w_->lastSnapshot().task == w_->document().task();
+      return w_->simulation().lastSnapshot().has_plan && w_->simulation().lastSnapshot().settings == w_->document().controller() &&
+             w_->simulation().lastSnapshot().task == w_->document().task();
     }));
   }
   /// Presses Step once and waits until the live run has `n_total` steps.
   void step(std::size_t n_total) {
     QTest::mouseClick(w_->stepButton(), Qt::LeftButton);
-    ASSERT_TRUE(waitFor([&] { return w_->liveSteps().size() == n_total; }));
+    ASSERT_TRUE(waitFor([&] { return w_->simulation().liveSteps().size() == n_total; }));
   }
   std::unique_ptr<MainWindow> w_;
   ScriptedDialogs* dialogs_ = nullptr;
@@ -211,10 +215,10 @@ TEST_F(MainWindowTest, ClickOnTheSliceAddsATargetAndUndoRemovesIt) {
 }
 
 TEST_F(MainWindowTest, EveryTargetShowsItsEntryOffsetAndHole) {
-  const auto& checks = w_->targetChecks();
+  const auto& checks = w_->simulation().targetChecks();
   ASSERT_EQ(checks.size(), 12u);
   // Same insertion, stopped at other depths on the way: equal to the solver tolerance.
-  EXPECT_NEAR(checks.at(9).y_entry_mm, w_->lastSnapshot().plan.y_entry_mm, 1e-6);  // target 9 is selected
+  EXPECT_NEAR(checks.at(9).y_entry_mm, w_->simulation().lastSnapshot().plan.y_entry_mm, 1e-6);  // target 9 is selected
   EXPECT_GT(checks.at(1).y_entry_mm, checks.at(9).y_entry_mm);  // deeper targets deflect more
   // The hole as on the device, in the table; no warnings for the paper's targets.
   QTableWidget* t = w_->targetsPanel()->table();
@@ -240,18 +244,18 @@ TEST_F(MainWindowTest, TheEntryThroughTheNearestHoleIsChosenInTheTargetsDockAndU
   }
   ASSERT_GE(row9, 0);
   ASSERT_TRUE(waitFor([&] { return t->item(row9, 4)->text() == "-1.02"; }));
-  const double free_entry = w_->lastSnapshot().plan.y_entry_mm;  // target 9 is selected
+  const double free_entry = w_->simulation().lastSnapshot().plan.y_entry_mm;  // target 9 is selected
   // Through the nearest hole: target 9's entry moves to row 0's centre, y = 0; the straight
   // insertion from there misses by the free entry's offset.
   entry->setCurrentIndex(entry->findText("through the nearest hole"));
   EXPECT_EQ(w_->phantom().planning.entry, EntryMode::kHole);
   ASSERT_TRUE(waitFor([&] {
-    return w_->lastSnapshot().has_plan && w_->lastSnapshot().plan.entry == EntryMode::kHole &&
-           w_->targetChecks().at(9).y_entry_mm == 0.0;
+    return w_->simulation().lastSnapshot().has_plan && w_->simulation().lastSnapshot().plan.entry == EntryMode::kHole &&
+           w_->simulation().targetChecks().at(9).y_entry_mm == 0.0;
   }));
-  EXPECT_EQ(w_->lastSnapshot().plan.y_entry_mm, 0.0);
-  EXPECT_EQ(w_->lastSnapshot().initial_inputs[1], 0.0);
-  EXPECT_NEAR(w_->lastSnapshot().plan.straight_error_mm, free_entry, 1e-12);
+  EXPECT_EQ(w_->simulation().lastSnapshot().plan.y_entry_mm, 0.0);
+  EXPECT_EQ(w_->simulation().lastSnapshot().initial_inputs[1], 0.0);
+  EXPECT_NEAR(w_->simulation().lastSnapshot().plan.straight_error_mm, free_entry, 1e-12);
   EXPECT_EQ(t->item(row9, 4)->text(), "0.00");
   EXPECT_EQ(t->item(row9, 5)->text(), "row 0");
   EXPECT_EQ(t->item(row9, 6)->text(), "-1.02");
@@ -260,10 +264,10 @@ TEST_F(MainWindowTest, TheEntryThroughTheNearestHoleIsChosenInTheTargetsDockAndU
   EXPECT_EQ(w_->phantom().planning.entry, EntryMode::kFree);
   EXPECT_EQ(entry->currentText(), "free");
   ASSERT_TRUE(waitFor([&] {
-    return w_->lastSnapshot().has_plan && w_->lastSnapshot().plan.entry == EntryMode::kFree &&
-           w_->targetChecks().at(9).y_entry_mm != 0.0;
+    return w_->simulation().lastSnapshot().has_plan && w_->simulation().lastSnapshot().plan.entry == EntryMode::kFree &&
+           w_->simulation().targetChecks().at(9).y_entry_mm != 0.0;
   }));
-  EXPECT_EQ(w_->lastSnapshot().plan.y_entry_mm, free_entry);
+  EXPECT_EQ(w_->simulation().lastSnapshot().plan.y_entry_mm, free_entry);
   EXPECT_EQ(t->item(row9, 4)->text(), "-1.02");
   EXPECT_EQ(t->item(row9, 6)->text(), "0.00");
 }
@@ -310,9 +314,9 @@ TEST_F(MainWindowTest, APlanNearAnOrganAtRiskIsWarnedInTheListOnTheSliceAndWhile
   ASSERT_TRUE(w_->document().editPhantom(p, "add target 40", Document::kKeepSelection, &error))
       << error.toStdString();
   w_->document().selectTarget(40);
-  ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().has_plan && w_->lastSnapshot().plan.target.id == 40; }, 20000));
-  ASSERT_TRUE(w_->targetChecks().contains(40));
-  const TargetCheck c = w_->targetChecks().at(40);
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().lastSnapshot().has_plan && w_->simulation().lastSnapshot().plan.target.id == 40; }, 20000));
+  ASSERT_TRUE(w_->simulation().targetChecks().contains(40));
+  const TargetCheck c = w_->simulation().targetChecks().at(40);
   ASSERT_FALSE(c.warnings.empty());
   EXPECT_NE(c.warnings.front().find("urethra"), std::string::npos) << c.warnings.front();
   QTableWidget* t = w_->targetsPanel()->table();
@@ -322,28 +326,28 @@ TEST_F(MainWindowTest, APlanNearAnOrganAtRiskIsWarnedInTheListOnTheSliceAndWhile
   }
   EXPECT_TRUE(listed);
   // The planned path's stretch near the urethra is highlighted on the slice.
-  w_->renderFrame();
-  const MainWindow::NearOrgans near = w_->nearOrgans();
+  w_->simulation().renderFrame();
+  const SimulationPresenter::NearOrgans near = w_->simulation().nearOrgans();
   ASSERT_FALSE(near.planned.empty());
   EXPECT_EQ(near.planned.front().first.organ, "urethra");
   // Steering there: the needle itself comes near it, and the live values say so.
   QTest::mouseClick(w_->runButton(), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().stop != StopReason::kRunning; }, 60000));
-  w_->renderFrame();
-  EXPECT_FALSE(w_->nearOrgans().needle.empty());
-  EXPECT_TRUE(w_->liveValuesText().contains("needle passes") || w_->liveValuesText().contains("needle enters"))
-      << w_->liveValuesText().toStdString();
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().lastSnapshot().stop != StopReason::kRunning; }, 60000));
+  w_->simulation().renderFrame();
+  EXPECT_FALSE(w_->simulation().nearOrgans().needle.empty());
+  EXPECT_TRUE(w_->simulation().liveValuesText().contains("needle passes") || w_->simulation().liveValuesText().contains("needle enters"))
+      << w_->simulation().liveValuesText().toStdString();
   // The margin is a setting: at 20 mm target 9's path (8.5 mm below the urethra) is warned
   // too, at 2 mm again not; the finished run stays as it is.
-  const std::size_t steps = w_->liveSteps().size();
-  ASSERT_TRUE(w_->targetChecks().contains(9));
-  EXPECT_TRUE(w_->targetChecks().at(9).warnings.empty());
+  const std::size_t steps = w_->simulation().liveSteps().size();
+  ASSERT_TRUE(w_->simulation().targetChecks().contains(9));
+  EXPECT_TRUE(w_->simulation().targetChecks().at(9).warnings.empty());
   w_->targetsPanel()->organMarginBox()->setValue(20.0);
-  EXPECT_DOUBLE_EQ(w_->organMarginMm(), 20.0);
-  EXPECT_TRUE(waitFor([&] { return !w_->targetChecks().at(9).warnings.empty(); }, 20000));
+  EXPECT_DOUBLE_EQ(w_->simulation().organMarginMm(), 20.0);
+  EXPECT_TRUE(waitFor([&] { return !w_->simulation().targetChecks().at(9).warnings.empty(); }, 20000));
   w_->targetsPanel()->organMarginBox()->setValue(2.0);
-  EXPECT_TRUE(waitFor([&] { return w_->targetChecks().at(9).warnings.empty(); }, 20000));
-  EXPECT_EQ(w_->liveSteps().size(), steps);
+  EXPECT_TRUE(waitFor([&] { return w_->simulation().targetChecks().at(9).warnings.empty(); }, 20000));
+  EXPECT_EQ(w_->simulation().liveSteps().size(), steps);
 }
 
 TEST_F(MainWindowTest, ATargetOutsideTheTissueIsRefused) {
@@ -369,16 +373,16 @@ TEST_F(MainWindowTest, DraggingATargetMovesIt) {
 }
 
 TEST_F(MainWindowTest, EditingMuInTheLayerTableChangesTheNeedle) {
-  const double deflection = w_->lastSnapshot().plan.deflection_mm;
-  const int gen = w_->lastSnapshot().generation;
+  const double deflection = w_->simulation().lastSnapshot().plan.deflection_mm;
+  const int gen = w_->simulation().lastSnapshot().generation;
   w_->layerTable()->item(4, 3)->setText("1600");  // prostate μ: 3200 → 1600 Pa
   EXPECT_DOUBLE_EQ(w_->phantom().scene.tissue.layers[4].mu_pa, 1600.0);
   // The re-plan arrives after the snapshots already on their way (a slow build, ASan, shows
   // those first): wait for a newer generation whose plan has the softer prostate.
   EXPECT_TRUE(waitFor([&] {
-    return w_->lastSnapshot().generation > gen &&
-           std::abs(w_->lastSnapshot().plan.deflection_mm - deflection) > 0.05;
-  })) << "deflection " << w_->lastSnapshot().plan.deflection_mm << " against " << deflection;
+    return w_->simulation().lastSnapshot().generation > gen &&
+           std::abs(w_->simulation().lastSnapshot().plan.deflection_mm - deflection) > 0.05;
+  })) << "deflection " << w_->simulation().lastSnapshot().plan.deflection_mm << " against " << deflection;
   w_->undoStack()->undo();
   EXPECT_DOUBLE_EQ(w_->phantom().scene.tissue.layers[4].mu_pa, 3200.0);
   // An invalid edit is refused and the table shows the value in force.
@@ -390,25 +394,25 @@ TEST_F(MainWindowTest, EditingMuInTheLayerTableChangesTheNeedle) {
 
 TEST_F(MainWindowTest, StepUpdatesChartsAndLiveValues) {
   for (int i = 0; i < 3; ++i) QTest::mouseClick(w_->stepButton(), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().size() == 3; }));
-  w_->renderFrame();
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().liveSteps().size() == 3; }));
+  w_->simulation().renderFrame();
   EXPECT_EQ(w_->charts().tip().pointCount("tip0"), 4);  // start + 3 steps
   EXPECT_EQ(w_->charts().inputs().pointCount("base0"), 4);
   EXPECT_EQ(w_->charts().error().pointCount("error0"), 3);
-  const QString live = w_->liveValuesText();
+  const QString live = w_->simulation().liveValuesText();
   EXPECT_TRUE(live.contains("step 3")) << live.toStdString();
   // The Jacobians moved out of the compact live values into their own
   // collapsible section.
   EXPECT_FALSE(live.contains("data-driven J (Broyden)"));
-  const QString jac = w_->jacobiansText();
+  const QString jac = w_->simulation().jacobiansText();
   EXPECT_TRUE(jac.contains("data-driven J (Broyden)")) << jac.toStdString();
   EXPECT_TRUE(jac.contains("mechanics J (nominal model)"));
   // Reset: back to the start, and the run is kept for overlaying.
   QTest::mouseClick(w_->resetButton(), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().empty(); }));
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().liveSteps().empty(); }));
   QTest::mouseClick(w_->stepButton(), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().size() == 1; }));
-  w_->renderFrame();
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().liveSteps().size() == 1; }));
+  w_->simulation().renderFrame();
   EXPECT_EQ(w_->charts().tip().pointCount("tip0"), 4);  // the kept run
   EXPECT_EQ(w_->charts().tip().pointCount("tip1"), 2);  // the live one
 }
@@ -442,56 +446,56 @@ TEST_F(MainWindowTest, TheControllerPanelsCollapsedSectionsOpenAndClose) {
 TEST_F(MainWindowTest, MechanicsBasedRunReachesTarget9) {
   w_->controllerCombo()->setCurrentIndex(w_->controllerCombo()->findData("mech"));
   waitForPlan();
-  EXPECT_EQ(w_->lastSnapshot().settings.kind, "mech");
+  EXPECT_EQ(w_->simulation().lastSnapshot().settings.kind, "mech");
   QTest::mouseClick(w_->runButton(), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().stop != StopReason::kRunning; }, 60000));
-  EXPECT_EQ(w_->lastSnapshot().stop, StopReason::kGoalReached);
-  EXPECT_LE(w_->liveSteps().back().err_mm, 0.25);
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().lastSnapshot().stop != StopReason::kRunning; }, 60000));
+  EXPECT_EQ(w_->simulation().lastSnapshot().stop, StopReason::kGoalReached);
+  EXPECT_LE(w_->simulation().liveSteps().back().err_mm, 0.25);
 }
 
 TEST_F(MainWindowTest, SaveAndReopenGiveTheSameSession) {
   clickAtMm(45.0, 8.0);
   QTest::mouseClick(w_->stepButton(), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().size() == 1; }));
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().liveSteps().size() == 1; }));
   QTest::mouseClick(w_->resetButton(), Qt::LeftButton);  // keeps the run in the session
-  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().empty(); }));
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().liveSteps().empty(); }));
   QTemporaryDir dir;
   const QString file = dir.filePath("s.nlsession");
   QString err;
-  ASSERT_TRUE(w_->saveSessionTo(file, &err)) << err.toStdString();
+  ASSERT_TRUE(w_->sessions().saveSessionTo(file, &err)) << err.toStdString();
   EXPECT_FALSE(w_->isWindowModified());
   MainWindow other;
-  ASSERT_TRUE(other.openSession(file, &err)) << err.toStdString();
-  EXPECT_EQ(other.session(), w_->session());
-  EXPECT_EQ(other.session().runs.size(), 1u);
+  ASSERT_TRUE(other.sessions().openSession(file, &err)) << err.toStdString();
+  EXPECT_EQ(other.sessions().session(), w_->sessions().session());
+  EXPECT_EQ(other.sessions().session().runs.size(), 1u);
   // A run in progress is saved too.
   QTest::mouseClick(w_->stepButton(), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().size() == 1; }));
-  EXPECT_EQ(w_->session().runs.size(), 2u);
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().liveSteps().size() == 1; }));
+  EXPECT_EQ(w_->sessions().session().runs.size(), 2u);
   EXPECT_EQ(other.selectedTarget(), w_->selectedTarget());
 }
 
 TEST_F(MainWindowTest, ACorruptSessionIsRefusedAndTheWorkIsKept) {
   clickAtMm(45.0, 8.0);
-  const Session before = w_->session();
+  const Session before = w_->sessions().session();
   QTemporaryDir dir;
   const QString file = dir.filePath("bad.nlsession");
   ASSERT_NO_FATAL_FAILURE(writeBytes(
       file, "{\"format\": \"needlelab-session\", \"version\": 1, \"phantom\": {\"needle\": "));
   QString err;
-  EXPECT_FALSE(w_->openSession(file, &err));
+  EXPECT_FALSE(w_->sessions().openSession(file, &err));
   EXPECT_TRUE(err.contains(file)) << err.toStdString();
   EXPECT_TRUE(err.contains("syntax error")) << err.toStdString();
-  EXPECT_EQ(w_->session(), before);
+  EXPECT_EQ(w_->sessions().session(), before);
   EXPECT_TRUE(w_->isWindowModified());
 }
 
 TEST_F(MainWindowTest, ExportsChartsAndSliceThatReadBack) {
   QTest::mouseClick(w_->stepButton(), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().size() == 1; }));
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().liveSteps().size() == 1; }));
   QTemporaryDir dir;
   QString err;
-  ASSERT_TRUE(w_->exportCharts(dir.path(), "c", {"png", "svg", "pdf"}, &err)) << err.toStdString();
+  ASSERT_TRUE(w_->exports().exportCharts(dir.path(), "c", {"png", "svg", "pdf"}, &err)) << err.toStdString();
   const QImage png(dir.filePath("c_tip.png"));
   ASSERT_FALSE(png.isNull());
   EXPECT_EQ(png.size(), QSize(900, 600));
@@ -503,15 +507,15 @@ TEST_F(MainWindowTest, ExportsChartsAndSliceThatReadBack) {
   QSvgRenderer svg(dir.filePath("c_inputs.svg"));
   EXPECT_TRUE(svg.isValid());
   EXPECT_GT(QFileInfo(dir.filePath("c_error.pdf")).size(), 1000);
-  ASSERT_TRUE(w_->exportSlice(dir.filePath("slice.svg"), &err)) << err.toStdString();
+  ASSERT_TRUE(w_->exports().exportSlice(dir.filePath("slice.svg"), &err)) << err.toStdString();
   EXPECT_TRUE(QSvgRenderer(dir.filePath("slice.svg")).isValid());
-  ASSERT_TRUE(w_->exportSlice(dir.filePath("slice.png"), &err));
+  ASSERT_TRUE(w_->exports().exportSlice(dir.filePath("slice.png"), &err));
   EXPECT_FALSE(QImage(dir.filePath("slice.png")).isNull());
-  ASSERT_TRUE(w_->exportRunCsv(dir.filePath("run.csv"), &err));
+  ASSERT_TRUE(w_->exports().exportRunCsv(dir.filePath("run.csv"), &err));
   QFile csv(dir.filePath("run.csv"));
   ASSERT_TRUE(csv.open(QIODevice::ReadOnly));
   EXPECT_EQ(csv.readAll().count('\n'), 3);  // header, start, one step
-  EXPECT_FALSE(w_->exportCharts(dir.path(), "d", {"bmp"}, &err));
+  EXPECT_FALSE(w_->exports().exportCharts(dir.path(), "d", {"bmp"}, &err));
   EXPECT_TRUE(err.contains("unknown format")) << err.toStdString();
 }
 
@@ -558,10 +562,10 @@ TEST_F(MainWindowTest, CalibrateDialogFitsAndAppliesWithUndo) {
 }
 
 TEST_F(MainWindowTest, TheStudyRunsInTheBackgroundAndFillsTheTable) {
-  w_->startStudy();
-  EXPECT_TRUE(w_->studyRunning());
-  ASSERT_TRUE(waitFor([&] { return !w_->studyRunning() && !w_->studyResults().empty(); }, 120000));
-  EXPECT_EQ(w_->studyResults().size(), 96u);
+  w_->studyPanel()->start();
+  EXPECT_TRUE(w_->studyPanel()->running());
+  ASSERT_TRUE(waitFor([&] { return !w_->studyPanel()->running() && !w_->studyPanel()->results().empty(); }, 120000));
+  EXPECT_EQ(w_->studyPanel()->results().size(), 96u);
   EXPECT_EQ(w_->studyTable()->rowCount(), 12);
   // Columns named for what they hold: the third is the target's y (it said "Deflection").
   EXPECT_EQ(w_->studyTable()->horizontalHeaderItem(2)->text(), "Target y [mm]");
@@ -586,7 +590,7 @@ TEST_F(MainWindowTest, AKeptRunIsSavedUnderItsOwnControllerAndTask) {
   EXPECT_EQ(kept.controller.kind, "data");
   EXPECT_EQ(kept.task, Task::kPointStabilization);
   EXPECT_EQ(kept.steps.size(), 2u);
-  EXPECT_EQ(w_->session().runs.front().controller.kind, "data");
+  EXPECT_EQ(w_->sessions().session().runs.front().controller.kind, "data");
 }
 
 // Bug: changing the task, controller or a setting did not mark the session modified; the
@@ -594,7 +598,7 @@ TEST_F(MainWindowTest, AKeptRunIsSavedUnderItsOwnControllerAndTask) {
 TEST_F(MainWindowTest, ControllerChangesMarkTheSessionModifiedAndSurviveSaving) {
   QTemporaryDir dir;
   QString err;
-  ASSERT_TRUE(w_->saveSessionTo(dir.filePath("a.nlsession"), &err)) << err.toStdString();
+  ASSERT_TRUE(w_->sessions().saveSessionTo(dir.filePath("a.nlsession"), &err)) << err.toStdString();
   EXPECT_FALSE(w_->isWindowModified());
   w_->taskCombo()->setCurrentIndex(w_->taskCombo()->findData("path"));
   EXPECT_TRUE(w_->isWindowModified());
@@ -612,9 +616,9 @@ TEST_F(MainWindowTest, ControllerChangesMarkTheSessionModifiedAndSurviveSaving) 
   EXPECT_TRUE(w_->isWindowModified());
   EXPECT_DOUBLE_EQ(w_->document().controller().model_modulus_scale, 1.25);
   EXPECT_EQ(w_->document().controller().name, "mech*1.25");
-  ASSERT_TRUE(w_->saveSessionTo(dir.filePath("b.nlsession"), &err)) << err.toStdString();
+  ASSERT_TRUE(w_->sessions().saveSessionTo(dir.filePath("b.nlsession"), &err)) << err.toStdString();
   MainWindow other;
-  ASSERT_TRUE(other.openSession(dir.filePath("b.nlsession"), &err)) << err.toStdString();
+  ASSERT_TRUE(other.sessions().openSession(dir.filePath("b.nlsession"), &err)) << err.toStdString();
   EXPECT_EQ(other.document().controller(), w_->document().controller());
   EXPECT_DOUBLE_EQ(other.document().controller().model_modulus_scale, 1.25);
   EXPECT_DOUBLE_EQ(qobject_cast<QDoubleSpinBox*>(other.controllerPanel()->fieldEditor("model_modulus_scale"))->value(), 1.25);
@@ -624,13 +628,13 @@ TEST_F(MainWindowTest, ControllerChangesMarkTheSessionModifiedAndSurviveSaving) 
 TEST_F(MainWindowTest, OpeningOrQuittingOverUnsavedChangesAsksFirst) {
   clickAtMm(45.0, 8.0);
   ASSERT_TRUE(w_->isWindowModified());
-  const Session before = w_->session();
+  const Session before = w_->sessions().session();
   // Cancel: nothing is opened, the work stays.
   dialogs_->save_answers = {Dialogs::Answer::kCancel};
   w_->action("open_session")->trigger();
   EXPECT_EQ(dialogs_->asked_to_save, 1);
   EXPECT_EQ(dialogs_->opened, 0);
-  EXPECT_EQ(w_->session(), before);
+  EXPECT_EQ(w_->sessions().session(), before);
   dialogs_->save_answers = {Dialogs::Answer::kCancel};
   w_->action("open_phantom")->trigger();
   EXPECT_EQ(dialogs_->asked_to_save, 2);
@@ -748,7 +752,7 @@ TEST_F(MainWindowTest, AFullTargetTableStillFitsItsColumnsAndEditsStillWork) {
   QTemporaryDir dir;
   savePhantom(p, dir.filePath("many.json").toStdString());
   QString err;
-  ASSERT_TRUE(w_->loadPhantomFile(dir.filePath("many.json"), &err)) << err.toStdString();
+  ASSERT_TRUE(w_->sessions().loadPhantomFile(dir.filePath("many.json"), &err)) << err.toStdString();
   QTableWidget* table = w_->targetsPanel()->table();
   ASSERT_EQ(table->rowCount(), 900);
   EXPECT_EQ(table->horizontalHeader()->sectionResizeMode(0), QHeaderView::ResizeToContents);
@@ -765,7 +769,7 @@ TEST_F(MainWindowTest, TheTestsKeepToTheirOwnSettings) {
   EXPECT_TRUE(QSettings().fileName().startsWith(own)) << QSettings().fileName().toStdString();
   QTemporaryDir dir;
   QString err;
-  ASSERT_TRUE(w_->saveSessionTo(dir.filePath("recent.nlsession"), &err));
+  ASSERT_TRUE(w_->sessions().saveSessionTo(dir.filePath("recent.nlsession"), &err));
   QSettings in_own(own + "/NeedleLab/NeedleLab.ini", QSettings::IniFormat);
   EXPECT_TRUE(in_own.value("recentFiles").toStringList().contains(QFileInfo(dir.filePath("recent.nlsession")).absoluteFilePath()));
 }
@@ -779,15 +783,15 @@ TEST_F(MainWindowTest, ANoisySensorShowsMeasurementsAndTheEstimate) {
   emit sensor->activated(sensor->currentIndex());
   filter->setCurrentIndex(filter->findText("kalman"));
   waitForPlan();
-  EXPECT_EQ(w_->lastSnapshot().settings.sensor, "gaussian:0.5");
-  EXPECT_EQ(w_->lastSnapshot().settings.filter, "kalman");
+  EXPECT_EQ(w_->simulation().lastSnapshot().settings.sensor, "gaussian:0.5");
+  EXPECT_EQ(w_->simulation().lastSnapshot().settings.filter, "kalman");
   step(1);
   step(2);
   step(3);
-  w_->renderFrame();
+  w_->simulation().renderFrame();
   EXPECT_EQ(w_->charts().tip().pointCount("measured0"), 3);
   EXPECT_EQ(w_->charts().tip().pointCount("estimate0"), 4);
-  const StepRecord& last = w_->liveSteps().back();
+  const StepRecord& last = w_->simulation().liveSteps().back();
   EXPECT_NE(last.y_meas, last.y_after);
   EXPECT_GT(last.filter_covariance(1, 1), 0.0);
   // The ideal sensor shows no such series.
@@ -795,7 +799,7 @@ TEST_F(MainWindowTest, ANoisySensorShowsMeasurementsAndTheEstimate) {
   emit sensor->activated(sensor->currentIndex());
   waitForPlan();
   step(1);
-  w_->renderFrame();
+  w_->simulation().renderFrame();
   EXPECT_EQ(w_->charts().tip().pointCount("measured1"), -1);
 }
 
@@ -857,14 +861,14 @@ TEST_F(MainWindowTest, TheLawsInputsAndBudgetsAreSetInThePanelAndShownLive) {
   bool shown = false;
   for (std::size_t n = 1; n <= 12; ++n) {
     step(n);
-    const StepRecord& r = w_->liveSteps().back();
-    EXPECT_EQ(r.inputs[1], w_->liveSteps().front().inputs[1] - w_->liveSteps().front().dx_applied[1]);
-    EXPECT_LE(std::abs(r.inputs[2] - (w_->liveSteps().front().inputs[2] - w_->liveSteps().front().dx_applied[2])),
+    const StepRecord& r = w_->simulation().liveSteps().back();
+    EXPECT_EQ(r.inputs[1], w_->simulation().liveSteps().front().inputs[1] - w_->simulation().liveSteps().front().dx_applied[1]);
+    EXPECT_LE(std::abs(r.inputs[2] - (w_->simulation().liveSteps().front().inputs[2] - w_->simulation().liveSteps().front().dx_applied[2])),
               0.5 + 1e-9);
-    shown = shown || (w_->liveValuesText().contains("active: ") && w_->liveValuesText().contains("template budget"));
-    if (w_->lastSnapshot().stop != StopReason::kRunning) break;
+    shown = shown || (w_->simulation().liveValuesText().contains("active: ") && w_->simulation().liveValuesText().contains("template budget"));
+    if (w_->simulation().lastSnapshot().stop != StopReason::kRunning) break;
   }
-  EXPECT_TRUE(shown) << w_->liveValuesText().toStdString();
+  EXPECT_TRUE(shown) << w_->simulation().liveValuesText().toStdString();
   // A bad subset typed into the combo is refused with the field named, the settings kept.
   inputs->setCurrentText("insert,elbow");
   emit inputs->activated(inputs->currentIndex());
@@ -875,7 +879,7 @@ TEST_F(MainWindowTest, TheLawsInputsAndBudgetsAreSetInThePanelAndShownLive) {
 // The window for real screens and users (issue 9)
 
 TEST_F(MainWindowTest, EveryExampleOpensShowsItsLessonStepsAndRuns) {
-  const QStringList examples = MainWindow::exampleResources();
+  const QStringList examples = exampleResources();
   // Every file of resources/examples is compiled in.
   const QStringList files = QDir(NEEDLELAB_PHANTOM_DIR "/../resources/examples")
                                 .entryList({"*.nlsession"}, QDir::Files, QDir::Name);
@@ -884,19 +888,19 @@ TEST_F(MainWindowTest, EveryExampleOpensShowsItsLessonStepsAndRuns) {
   for (const QString& e : examples) {
     SCOPED_TRACE(e.toStdString());
     QString err;
-    ASSERT_TRUE(w_->openExample(e, &err)) << err.toStdString();
-    const QString title = MainWindow::exampleTitle(e);
+    ASSERT_TRUE(w_->sessions().openExample(e, &err)) << err.toStdString();
+    const QString title = exampleTitle(e);
     EXPECT_FALSE(title.endsWith(".nlsession"));
     EXPECT_TRUE(w_->findChild<QDockWidget*>("notes")->isVisible());
     EXPECT_TRUE(w_->notesView()->toPlainText().startsWith(title)) << w_->notesView()->toPlainText().toStdString();
-    EXPECT_GE(w_->session().runs.size(), 2u);  // the lesson's runs, kept for comparison
+    EXPECT_GE(w_->sessions().session().runs.size(), 2u);  // the lesson's runs, kept for comparison
     EXPECT_TRUE(w_->windowTitle().contains(title)) << w_->windowTitle().toStdString();
     waitForPlan();
     step(1);
     QTest::mouseClick(w_->runButton(), Qt::LeftButton);
-    ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().stop != StopReason::kRunning; }, 60000));
-    EXPECT_EQ(w_->lastSnapshot().stop, StopReason::kGoalReached);
-    w_->renderFrame();
+    ASSERT_TRUE(waitFor([&] { return w_->simulation().lastSnapshot().stop != StopReason::kRunning; }, 60000));
+    EXPECT_EQ(w_->simulation().lastSnapshot().stop, StopReason::kGoalReached);
+    w_->simulation().renderFrame();
     // The kept runs and the live one are overlaid, named by what tells them apart.
     EXPECT_GE(w_->charts().tip().seriesCount(), 3);
     if (e.contains("path-or-point")) {
@@ -908,16 +912,16 @@ TEST_F(MainWindowTest, EveryExampleOpensShowsItsLessonStepsAndRuns) {
     EXPECT_TRUE(w_->controllerPanel()->stateText().startsWith("finished after"))
         << w_->controllerPanel()->stateText().toStdString();
     // Not the user's file: saving asks where.
-    EXPECT_TRUE(w_->hasUnsavedChanges());
+    EXPECT_TRUE(w_->sessions().hasUnsavedChanges());
     // The over-compression lesson: the live run went below the phantom's warning level.
-    EXPECT_EQ(w_->liveValuesText().contains("below the warning level"), e.contains("over-compression"))
-        << w_->liveValuesText().toStdString();
+    EXPECT_EQ(w_->simulation().liveValuesText().contains("below the warning level"), e.contains("over-compression"))
+        << w_->simulation().liveValuesText().toStdString();
   }
 }
 
 TEST_F(MainWindowTest, TheWindowFitsALaptopScreenAfterSteppingAndRunning) {
   for (std::size_t n = 1; n <= 3; ++n) step(n);
-  w_->renderFrame();
+  w_->simulation().renderFrame();
   QApplication::processEvents();
   // Every dock shown, the Jacobians opened: the window still fits 1280×800 (minus a title bar).
   for (QDockWidget* d : w_->findChildren<QDockWidget*>()) d->show();
@@ -949,30 +953,30 @@ TEST_F(MainWindowTest, DebuggerShortcutsStepRunPauseAndResetAndTheStateSaysSo) {
   EXPECT_TRUE(w_->runButton()->toolTip().contains("F5"));
   EXPECT_TRUE(w_->resetButton()->toolTip().contains("Shift+F5"));
   for (const char* key : {"F10", "F5", "Shift+F5", "Ctrl+0"}) {
-    EXPECT_TRUE(MainWindow::shortcutsText().contains(key)) << key;
+    EXPECT_TRUE(shortcutsText().contains(key)) << key;
   }
   w_->action("step")->trigger();  // F10
-  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().size() == 1; }));
-  w_->renderFrame();
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().liveSteps().size() == 1; }));
+  w_->simulation().renderFrame();
   EXPECT_EQ(w_->controllerPanel()->stateText(), "paused at step 1");
   w_->action("run_pause")->trigger();  // F5: run
-  ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().running; }));
-  w_->renderFrame();
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().lastSnapshot().running; }));
+  w_->simulation().renderFrame();
   EXPECT_TRUE(w_->controllerPanel()->stateText().startsWith("running")) << w_->controllerPanel()->stateText().toStdString();
   w_->action("run_pause")->trigger();  // F5 again: pause
-  ASSERT_TRUE(waitFor([&] { return !w_->lastSnapshot().running; }));
-  w_->renderFrame();
+  ASSERT_TRUE(waitFor([&] { return !w_->simulation().lastSnapshot().running; }));
+  w_->simulation().renderFrame();
   EXPECT_TRUE(w_->controllerPanel()->stateText().startsWith("paused at step") ||
               w_->controllerPanel()->stateText().startsWith("finished"))
       << w_->controllerPanel()->stateText().toStdString();
   w_->action("reset")->trigger();  // Shift+F5
-  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().empty(); }));
-  w_->renderFrame();
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().liveSteps().empty(); }));
+  w_->simulation().renderFrame();
   EXPECT_TRUE(w_->controllerPanel()->stateText().startsWith("idle"));
   // A finished run says why.
   w_->action("run_pause")->trigger();
-  ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().stop != StopReason::kRunning; }, 60000));
-  w_->renderFrame();
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().lastSnapshot().stop != StopReason::kRunning; }, 60000));
+  w_->simulation().renderFrame();
   EXPECT_TRUE(w_->controllerPanel()->stateText().contains("goal")) << w_->controllerPanel()->stateText().toStdString();
 }
 
@@ -980,13 +984,13 @@ TEST_F(MainWindowTest, ATargetIsDeletedFromTheTableTheEditMenuAndTheContextMenu)
   const std::size_t n = w_->phantom().targets.size();
   QTableWidget* table = w_->targetsPanel()->table();
   // The Delete key in the table.
-  w_->selectTarget(9);
+  w_->document().selectTarget(9);
   table->setFocus();
   QTest::keyClick(table, Qt::Key_Delete);
   EXPECT_EQ(w_->phantom().targets.size(), n - 1);
   EXPECT_EQ(w_->phantom().findTarget(9), nullptr);
   // Edit → Delete target.
-  w_->selectTarget(8);
+  w_->document().selectTarget(8);
   w_->action("delete_target")->trigger();
   EXPECT_EQ(w_->phantom().findTarget(8), nullptr);
   // The table's context menu offers it.
@@ -1023,7 +1027,7 @@ TEST_F(MainWindowTest, EverySettingShowsItsUnit) {
 TEST_F(MainWindowTest, TheReadmeNamesTheRecoveryFolderWhereItIs) {
   // The README said ~/.local/share/NeedleLab/recovery; the files are one level deeper.
   const QString data_home = QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation);
-  QString relative = MainWindow::recoveryDirectory();
+  QString relative = SessionController::recoveryDirectory();
   ASSERT_TRUE(relative.startsWith(data_home)) << relative.toStdString();
   relative = relative.mid(data_home.size());  // "/NeedleLab/NeedleLab/recovery"
   const QString readme = QString::fromUtf8(readBytes(NEEDLELAB_PHANTOM_DIR "/../README.md"));
@@ -1034,27 +1038,27 @@ TEST_F(MainWindowTest, TheTemplateIsDrawnWhereItsInputMovesIt) {
   // Example 4's unregulated run moves the template by about 22 mm; the plate and its holes
   // follow (they stayed at 0, and the needle crossed the drawn grid between holes).
   QString err;
-  ASSERT_TRUE(w_->openExample(":/examples/4-over-compression.nlsession", &err)) << err.toStdString();
-  w_->renderFrame();
+  ASSERT_TRUE(w_->sessions().openExample(":/examples/4-over-compression.nlsession", &err)) << err.toStdString();
+  w_->simulation().renderFrame();
   EXPECT_NEAR(w_->sliceView()->drawnTemplateCentreMm(), 0.0, 1e-9);
-  for (int i = 0; i < 44; ++i) emit w_->stepRequested();
+  for (int i = 0; i < 44; ++i) w_->simulation().step();
   ASSERT_TRUE(waitFor([&] {
-    return w_->liveSteps().size() >= 44 || w_->lastSnapshot().stop != StopReason::kRunning;
+    return w_->simulation().liveSteps().size() >= 44 || w_->simulation().lastSnapshot().stop != StopReason::kRunning;
   }, 60000));
-  w_->renderFrame();
-  const StepRecord& last = w_->liveSteps().back();
-  const double shift = last.inputs[2] - w_->lastSnapshot().initial_inputs[2];
+  w_->simulation().renderFrame();
+  const StepRecord& last = w_->simulation().liveSteps().back();
+  const double shift = last.inputs[2] - w_->simulation().lastSnapshot().initial_inputs[2];
   EXPECT_GT(std::abs(shift), 5.0);
   EXPECT_NEAR(w_->sliceView()->drawnTemplateCentreMm(), shift, 1e-6);
   // Exaggerated, it moves by the same true millimetres.
   w_->sliceView()->setLateralExaggeration(5.0);
-  w_->renderFrame();
+  w_->simulation().renderFrame();
   EXPECT_NEAR(w_->sliceView()->drawnTemplateCentreMm(), shift, 1e-6);
 }
 
 TEST_F(MainWindowTest, ChartsNameRunsForPeopleZoomAndHideSeriesFromTheLegend) {
   for (std::size_t n = 1; n <= 5; ++n) step(n);
-  w_->renderFrame();
+  w_->simulation().renderFrame();
   Plot& inputs = w_->charts().inputs();
   EXPECT_TRUE(inputs.title().contains("target 9")) << inputs.title().toStdString();
   // The x axis fits the run (5 steps), not a fixed 100.
@@ -1072,7 +1076,7 @@ TEST_F(MainWindowTest, ChartsNameRunsForPeopleZoomAndHideSeriesFromTheLegend) {
   EXPECT_TRUE(tip.isZoomed());
   EXPECT_NEAR(tip.xRange().y(), 5.0, 1e-9);
   step(6);
-  w_->renderFrame();
+  w_->simulation().renderFrame();
   EXPECT_NEAR(tip.xRange().y(), 5.0, 1e-9);
   tip.resetZoom();
   EXPECT_FALSE(tip.isZoomed());
@@ -1085,19 +1089,19 @@ TEST_F(MainWindowTest, ChartsNameRunsForPeopleZoomAndHideSeriesFromTheLegend) {
   EXPECT_GT(w_->charts().conditioning().yRange().x(), -0.5);
   ASSERT_GT(w_->charts().limits().pointCount("clipped0"), 0);  // the 1 mm insertion bound acts
   EXPECT_EQ(w_->charts().limits().seriesLabel("clipped0"), w_->charts().tip().seriesLabel("tip0") + ": insertion clipped");
-  EXPECT_EQ(MainWindow::runLabel(9, Task::kPointStabilization, controllerByName("mech-50")),
+  EXPECT_EQ(SimulationPresenter::runLabel(9, Task::kPointStabilization, controllerByName("mech-50")),
             "target 9 · point · mechanics −50 %");
   // A reset keeps the run; replayed, the two same names are numbered.
   QTest::mouseClick(w_->resetButton(), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().empty(); }));
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().liveSteps().empty(); }));
   step(1);
-  w_->renderFrame();
+  w_->simulation().renderFrame();
   EXPECT_EQ(w_->charts().tip().seriesLabel("tip0"), "data-driven, regulated");
   EXPECT_EQ(w_->charts().tip().seriesLabel("tip1"), "data-driven, regulated (live)");
   QTest::mouseClick(w_->resetButton(), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().empty(); }));
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().liveSteps().empty(); }));
   step(1);
-  w_->renderFrame();
+  w_->simulation().renderFrame();
   EXPECT_EQ(w_->charts().tip().seriesLabel("tip1"), "data-driven, regulated (2)");
   EXPECT_EQ(w_->charts().tip().seriesLabel("tip2"), "data-driven, regulated (live)");
   EXPECT_EQ(inputs.title(), "Base and template lateral position — target 9 · point stabilisation");
@@ -1108,12 +1112,12 @@ TEST_F(MainWindowTest, TheSliceIsBuiltOncePerPhantomAndUpdatedInPlace) {
   const int builds = v->staticBuilds();
   const int items = v->itemCount();
   for (std::size_t n = 1; n <= 5; ++n) step(n);
-  for (int i = 0; i < 5; ++i) w_->renderFrame();
+  for (int i = 0; i < 5; ++i) w_->simulation().renderFrame();
   EXPECT_EQ(v->staticBuilds(), builds);
   EXPECT_LE(v->itemCount(), items + 64);  // the needle's segments, reused from frame to frame
   const int after_steps = v->itemCount();
   step(6);
-  w_->renderFrame();
+  w_->simulation().renderFrame();
   EXPECT_EQ(v->itemCount(), after_steps);
   // A phantom change rebuilds it once.
   w_->layerTable()->item(4, 3)->setText("1600");
@@ -1140,7 +1144,7 @@ TEST_F(MainWindowTest, TrueScaleByDefaultExaggerationIsAToggle) {
 
 TEST_F(MainWindowTest, TargetLabelsNeverOverlapAndTargetsAtOneSpotShareALabel) {
   w_->sliceView()->fitAll();
-  w_->renderFrame();
+  w_->simulation().renderFrame();
   const std::vector<TargetLabel> labels = w_->sliceView()->targetLabels();
   ASSERT_FALSE(labels.empty());
   bool merged = false;
@@ -1154,7 +1158,7 @@ TEST_F(MainWindowTest, TargetLabelsNeverOverlapAndTargetsAtOneSpotShareALabel) {
   EXPECT_TRUE(merged);  // targets 4 and 12 sit at the same spot
   // Zoomed in, every target still has its label.
   w_->sliceView()->scale(3.0, 3.0);
-  w_->renderFrame();
+  w_->simulation().renderFrame();
   const std::vector<TargetLabel> zoomed = w_->sliceView()->targetLabels();
   for (std::size_t i = 0; i < zoomed.size(); ++i) {
     for (std::size_t j = i + 1; j < zoomed.size(); ++j) {
@@ -1179,11 +1183,12 @@ TEST_F(MainWindowTest, AClickThatOnlyActivatesTheWindowAddsNoTarget) {
 
 TEST_F(MainWindowTest, ATargetOutsideTheProstateIsAddedWithAWarning) {
   const std::size_t before = w_->phantom().targets.size();
-  ASSERT_TRUE(w_->addTarget(15.0, 0.0));  // soft tissue, in front of the gland
+  QString said;
+  ASSERT_TRUE(w_->document().addTarget(15.0, 0.0, &said));  // soft tissue, in front of the gland
   EXPECT_EQ(w_->phantom().targets.size(), before + 1);
-  EXPECT_TRUE(w_->lastMessage().contains("outside the prostate")) << w_->lastMessage().toStdString();
-  ASSERT_TRUE(w_->addTarget(50.0, 1.0));
-  EXPECT_FALSE(w_->lastMessage().contains("outside the prostate")) << w_->lastMessage().toStdString();
+  EXPECT_TRUE(said.contains("outside the prostate")) << said.toStdString();
+  ASSERT_TRUE(w_->document().addTarget(50.0, 1.0, &said));
+  EXPECT_FALSE(said.contains("outside the prostate")) << said.toStdString();
 }
 
 // A new configuration makes again only what it changed: a controller alone (a gain) builds
@@ -1287,19 +1292,19 @@ TEST_F(MainWindowTest, ExportsRenderTheSceneAtTheChosenSizeAndRunsCarryMetadata)
   step(2);
   QTemporaryDir dir;
   QString err;
-  ASSERT_TRUE(w_->exportSlice(dir.filePath("s.png"), &err, QSize(600, 400))) << err.toStdString();
+  ASSERT_TRUE(w_->exports().exportSlice(dir.filePath("s.png"), &err, QSize(600, 400))) << err.toStdString();
   const QImage png(dir.filePath("s.png"));
   EXPECT_EQ(png.size(), QSize(1200, 800));  // two device pixels per pixel
-  ASSERT_TRUE(w_->exportSlice(dir.filePath("s.pdf"), &err, QSize(600, 400)));
+  ASSERT_TRUE(w_->exports().exportSlice(dir.filePath("s.pdf"), &err, QSize(600, 400)));
   QFile pdf(dir.filePath("s.pdf"));
   ASSERT_TRUE(pdf.open(QIODevice::ReadOnly));
   EXPECT_TRUE(pdf.read(5) == "%PDF-");
-  ASSERT_TRUE(w_->exportSlice(dir.filePath("s.svg"), &err, QSize(600, 400)));
+  ASSERT_TRUE(w_->exports().exportSlice(dir.filePath("s.svg"), &err, QSize(600, 400)));
   QSvgRenderer svg(dir.filePath("s.svg"));
   ASSERT_TRUE(svg.isValid());
   EXPECT_EQ(svg.viewBox(), QRect(0, 0, 600, 400));
   // The run's CSV and its sidecar.
-  ASSERT_TRUE(w_->exportRunCsv(dir.filePath("run.csv"), &err)) << err.toStdString();
+  ASSERT_TRUE(w_->exports().exportRunCsv(dir.filePath("run.csv"), &err)) << err.toStdString();
   QFile meta(dir.filePath("run.meta.json"));
   ASSERT_TRUE(meta.open(QIODevice::ReadOnly)) << "no sidecar";
   const nlohmann::json j = nlohmann::json::parse(meta.readAll().toStdString());
@@ -1309,16 +1314,16 @@ TEST_F(MainWindowTest, ExportsRenderTheSceneAtTheChosenSizeAndRunsCarryMetadata)
   EXPECT_EQ(j.at("needlelab_version"), NEEDLELAB_VERSION_FOR_TESTS);
   // Every overlaid run in one table: reset keeps the run, one more live step.
   QTest::mouseClick(w_->resetButton(), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return w_->liveSteps().empty(); }));
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().liveSteps().empty(); }));
   step(1);
-  ASSERT_TRUE(w_->exportOverlaidRunsCsv(dir.filePath("all.csv"), &err)) << err.toStdString();
+  ASSERT_TRUE(w_->exports().exportOverlaidRunsCsv(dir.filePath("all.csv"), &err)) << err.toStdString();
   QFile all(dir.filePath("all.csv"));
   ASSERT_TRUE(all.open(QIODevice::ReadOnly));
   const QList<QByteArray> lines = all.readAll().split('\n');
   EXPECT_TRUE(lines[0].startsWith("run,label,")) << lines[0].toStdString();
   EXPECT_EQ(lines.size(), 1 + 3 + 2 + 1);  // header, 3 rows of the kept run, 2 live, last newline
   // No study yet: said, nothing written.
-  EXPECT_FALSE(w_->exportStudyCsv(dir.filePath("summary.csv"), &err));
+  EXPECT_FALSE(w_->exports().exportStudyCsv(dir.filePath("summary.csv"), &err));
   EXPECT_TRUE(err.contains("no study")) << err.toStdString();
   EXPECT_FALSE(QFile::exists(dir.filePath("summary.csv")));
 }
@@ -1330,36 +1335,36 @@ TEST_F(MainWindowTest, TheStudyDockRunsTheChosenTargetsTasksAndControllers) {
   const StudySpec spec = study->spec();
   EXPECT_EQ(spec.target_ids, std::vector<int>{9});
   EXPECT_EQ(spec.tasks, std::vector<Task>{Task::kPointStabilization});
-  w_->startStudy();
-  ASSERT_TRUE(waitFor([&] { return !w_->studyRunning() && !w_->studyResults().empty(); }, 60000));
-  ASSERT_EQ(w_->studyResults().size(), 2u);
-  EXPECT_EQ(w_->studyResults()[0].controller, "mech*0.25");
-  EXPECT_EQ(w_->studyResults()[1].controller, "mech-50-exact");
+  w_->studyPanel()->start();
+  ASSERT_TRUE(waitFor([&] { return !w_->studyPanel()->running() && !w_->studyPanel()->results().empty(); }, 60000));
+  ASSERT_EQ(w_->studyPanel()->results().size(), 2u);
+  EXPECT_EQ(w_->studyPanel()->results()[0].controller, "mech*0.25");
+  EXPECT_EQ(w_->studyPanel()->results()[1].controller, "mech-50-exact");
   QTemporaryDir dir;
   QString err;
-  ASSERT_TRUE(w_->exportStudyCsv(dir.filePath("summary.csv"), &err)) << err.toStdString();
+  ASSERT_TRUE(w_->exports().exportStudyCsv(dir.filePath("summary.csv"), &err)) << err.toStdString();
   QFile csv(dir.filePath("summary.csv"));
   ASSERT_TRUE(csv.open(QIODevice::ReadOnly));
   EXPECT_EQ(csv.readAll().count('\n'), 3);
   // A bad choice is refused, naming it; the results stay.
   study->setChoice("9,99", true, true, "data");
-  w_->startStudy();
+  w_->studyPanel()->start();
   EXPECT_TRUE(w_->lastMessage().contains("99")) << w_->lastMessage().toStdString();
-  EXPECT_EQ(w_->studyResults().size(), 2u);
+  EXPECT_EQ(w_->studyPanel()->results().size(), 2u);
   study->setChoice("", false, false, "data");
-  w_->startStudy();
+  w_->studyPanel()->start();
   EXPECT_TRUE(w_->lastMessage().contains("Tasks")) << w_->lastMessage().toStdString();
 }
 
 TEST_F(MainWindowTest, IconsHelpAndEveryDockFromTheViewMenu) {
   EXPECT_FALSE(w_->windowIcon().isNull());
-  const QList<QSize> sizes = MainWindow::applicationIcon().availableSizes();
+  const QList<QSize> sizes = applicationIcon().availableSizes();
   for (int s : {16, 32, 48, 64, 128, 256}) EXPECT_TRUE(sizes.contains(QSize(s, s))) << s;
   EXPECT_FALSE(w_->stepButton()->icon().isNull());
   EXPECT_FALSE(w_->runButton()->icon().isNull());
   EXPECT_FALSE(w_->pauseButton()->icon().isNull());
   EXPECT_FALSE(w_->resetButton()->icon().isNull());
-  const QString about = MainWindow::aboutText();
+  const QString about = aboutText();
   EXPECT_TRUE(about.contains(NEEDLELAB_VERSION_FOR_TESTS));
   EXPECT_TRUE(about.contains(QT_VERSION_STR));
   EXPECT_TRUE(about.contains("Eigen"));
@@ -1388,20 +1393,20 @@ TEST_F(MainWindowTest, IconsHelpAndEveryDockFromTheViewMenu) {
 }
 
 TEST_F(MainWindowTest, UnsavedWorkIsAutosavedAndANormalQuitRemovesIt) {
-  EXPECT_GT(MainWindow::autosaveIntervalS(), 0);
+  EXPECT_GT(SessionController::autosaveIntervalS(), 0);
   // No changes: nothing to keep.
-  w_->autosaveNow();
-  EXPECT_FALSE(QFile::exists(w_->recoveryFile()));
+  w_->sessions().autosaveNow();
+  EXPECT_FALSE(QFile::exists(w_->sessions().recoveryFile()));
   clickAtMm(45.0, 8.0);
-  ASSERT_TRUE(w_->hasUnsavedChanges());
-  w_->autosaveNow();
-  ASSERT_TRUE(QFile::exists(w_->recoveryFile()));
-  EXPECT_TRUE(w_->recoveryFile().startsWith(QString::fromLocal8Bit(qgetenv("XDG_DATA_HOME"))));
-  EXPECT_EQ(loadSession(w_->recoveryFile().toStdString()), w_->session());
+  ASSERT_TRUE(w_->sessions().hasUnsavedChanges());
+  w_->sessions().autosaveNow();
+  ASSERT_TRUE(QFile::exists(w_->sessions().recoveryFile()));
+  EXPECT_TRUE(w_->sessions().recoveryFile().startsWith(QString::fromLocal8Bit(qgetenv("XDG_DATA_HOME"))));
+  EXPECT_EQ(loadSession(w_->sessions().recoveryFile().toStdString()), w_->sessions().session());
   // Quitting, the user discards the changes: the recovery file goes too.
   dialogs_->save_answers.push_back(Dialogs::Answer::kDiscard);
   EXPECT_TRUE(w_->close());
-  EXPECT_FALSE(QFile::exists(w_->recoveryFile()));
+  EXPECT_FALSE(QFile::exists(w_->sessions().recoveryFile()));
 }
 
 TEST_F(MainWindowTest, TheWorkOfAWindowThatDiedIsOfferedAtTheNextStart) {
@@ -1410,33 +1415,33 @@ TEST_F(MainWindowTest, TheWorkOfAWindowThatDiedIsOfferedAtTheNextStart) {
   if (dead == 0) _exit(0);
   ASSERT_GT(dead, 0);
   waitpid(dead, nullptr, 0);
-  Session lost = w_->session();
+  Session lost = w_->sessions().session();
   Target t;
   t.id = 77;
   t.depth_mm = 50.0;
   t.y_mm = 3.0;
   lost.phantom.targets.push_back(t);
-  QDir().mkpath(MainWindow::recoveryDirectory());
-  saveSession(lost, MainWindow::recoveryFileOf(dead).toStdString());
+  QDir().mkpath(SessionController::recoveryDirectory());
+  saveSession(lost, SessionController::recoveryFileOf(dead).toStdString());
   // Declined: the file is removed, the work in the window untouched.
   dialogs_->confirmations.push_back(false);
-  EXPECT_FALSE(w_->offerRecovery());
+  EXPECT_FALSE(w_->sessions().offerRecovery());
   EXPECT_EQ(w_->phantom().findTarget(77), nullptr);
-  EXPECT_FALSE(QFile::exists(MainWindow::recoveryFileOf(dead)));
+  EXPECT_FALSE(QFile::exists(SessionController::recoveryFileOf(dead)));
   // Accepted: the lost session is back, marked unsaved.
-  saveSession(lost, MainWindow::recoveryFileOf(dead).toStdString());
+  saveSession(lost, SessionController::recoveryFileOf(dead).toStdString());
   dialogs_->confirmations.push_back(true);
-  EXPECT_TRUE(w_->offerRecovery());
+  EXPECT_TRUE(w_->sessions().offerRecovery());
   ASSERT_NE(w_->phantom().findTarget(77), nullptr);
-  EXPECT_TRUE(w_->hasUnsavedChanges());
-  EXPECT_FALSE(QFile::exists(MainWindow::recoveryFileOf(dead)));
+  EXPECT_TRUE(w_->sessions().hasUnsavedChanges());
+  EXPECT_FALSE(QFile::exists(SessionController::recoveryFileOf(dead)));
   // A file of a process still running (ours) is never offered.
   dialogs_->confirmations.push_back(true);
-  saveSession(lost, w_->recoveryFile().toStdString());
+  saveSession(lost, w_->sessions().recoveryFile().toStdString());
   const int asked = dialogs_->confirmed;
-  EXPECT_FALSE(w_->offerRecovery());
+  EXPECT_FALSE(w_->sessions().offerRecovery());
   EXPECT_EQ(dialogs_->confirmed, asked);
-  QFile::remove(w_->recoveryFile());
+  QFile::remove(w_->sessions().recoveryFile());
 }
 
 // The child half of the next test, run only by it: a real window process whose own timer
@@ -1445,11 +1450,11 @@ TEST(RecoveryChild, DISABLED_AutosavesAndWaitsToBeKilled) {
   QSettings().setValue("autosave/interval_s", 1);
   MainWindow w;
   QString err;
-  ASSERT_TRUE(w.loadPhantomFile(kPhantom, &err)) << err.toStdString();
+  ASSERT_TRUE(w.sessions().loadPhantomFile(kPhantom, &err)) << err.toStdString();
   w.show();
-  ASSERT_TRUE(w.addTarget(47.5, 6.25)) << w.lastMessage().toStdString();
-  ASSERT_TRUE(waitFor([&] { return QFile::exists(w.recoveryFile()); }, 20000));
-  std::cout << "autosaved " << w.recoveryFile().toStdString() << std::endl;
+  ASSERT_TRUE(w.document().addTarget(47.5, 6.25));
+  ASSERT_TRUE(waitFor([&] { return QFile::exists(w.sessions().recoveryFile()); }, 20000));
+  std::cout << "autosaved " << w.sessions().recoveryFile().toStdString() << std::endl;
   QTest::qWait(120000);  // killed long before, or gone by itself if the parent died
   ADD_FAILURE() << "not killed within 120 s";
 }
@@ -1467,7 +1472,7 @@ TEST_F(MainWindowTest, AWindowKilledWithSigkillHasItsWorkOfferedAtTheNextStart) 
     return out.contains("autosaved ") || child.state() == QProcess::NotRunning;
   }, 60000)) << out.toStdString();
   ASSERT_TRUE(out.contains("autosaved ")) << out.toStdString();
-  const QString lost_file = MainWindow::recoveryFileOf(child.processId());
+  const QString lost_file = SessionController::recoveryFileOf(child.processId());
   ASSERT_TRUE(QFile::exists(lost_file));
   ASSERT_EQ(::kill(static_cast<pid_t>(child.processId()), SIGKILL), 0);
   ASSERT_TRUE(child.waitForFinished(10000));
@@ -1485,10 +1490,10 @@ TEST_F(MainWindowTest, AWindowKilledWithSigkillHasItsWorkOfferedAtTheNextStart) 
   // One file per offer; under ctest -j another test's dead window may be offered first.
   for (int offers = 0; offers < 5 && QFile::exists(lost_file); ++offers) {
     dialogs_->confirmations.push_back(true);
-    EXPECT_TRUE(w_->offerRecovery());
+    EXPECT_TRUE(w_->sessions().offerRecovery());
   }
   EXPECT_TRUE(added());
-  EXPECT_TRUE(w_->hasUnsavedChanges());
+  EXPECT_TRUE(w_->sessions().hasUnsavedChanges());
   EXPECT_FALSE(QFile::exists(lost_file));
 }
 
@@ -1497,9 +1502,9 @@ TEST_F(MainWindowTest, ExportPlanReportWritesAPdfAndItsCsv) {
   dialogs_->save_files = {{dir.filePath("plan"), "PDF (*.pdf)"}};
   w_->action("export_report")->trigger();
   // The runs go on a worker: the window keeps its event loop, nothing is written yet.
-  EXPECT_TRUE(w_->reportJob().running());
+  EXPECT_TRUE(w_->exports().reportJob().running());
   EXPECT_FALSE(QFile::exists(dir.filePath("plan.pdf")));
-  ASSERT_TRUE(waitFor([&] { return !w_->reportJob().running(); }, 60000));
+  ASSERT_TRUE(waitFor([&] { return !w_->exports().reportJob().running(); }, 60000));
   EXPECT_EQ(dialogs_->warnings, 0) << dialogs_->last_warning.toStdString();
   QFile pdf(dir.filePath("plan.pdf"));
   ASSERT_TRUE(pdf.open(QIODevice::ReadOnly)) << w_->lastMessage().toStdString();
@@ -1516,22 +1521,22 @@ TEST_F(MainWindowTest, ThePlanReportRunsTheSessionsControllerAsTheWindowDoes) {
   // Example 5: mechanics-based with a minimum stretch of 0.95 on target 8, point
   // stabilisation. The report's row must be the window's run, not the unconstrained one.
   QString err;
-  ASSERT_TRUE(w_->openExample(":/examples/5-minimum-stretch.nlsession", &err)) << err.toStdString();
+  ASSERT_TRUE(w_->sessions().openExample(":/examples/5-minimum-stretch.nlsession", &err)) << err.toStdString();
   ASSERT_EQ(w_->selectedTarget(), 8);
   ASSERT_EQ(w_->document().task(), Task::kPointStabilization);
   ASSERT_EQ(w_->document().controller().min_stretch, 0.95);
   w_->action("run_pause")->trigger();
-  ASSERT_TRUE(waitFor([&] { return w_->lastSnapshot().stop != StopReason::kRunning; }, 60000));
-  ASSERT_TRUE(waitFor([&] { return static_cast<int>(w_->liveSteps().size()) == w_->lastSnapshot().total_steps; }));
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().lastSnapshot().stop != StopReason::kRunning; }, 60000));
+  ASSERT_TRUE(waitFor([&] { return static_cast<int>(w_->simulation().liveSteps().size()) == w_->simulation().lastSnapshot().total_steps; }));
   double window_min = 1.0;
-  for (const StepRecord& r : w_->liveSteps()) window_min = std::min(window_min, r.min_stretch);
-  const int window_steps = static_cast<int>(w_->liveSteps().size());
+  for (const StepRecord& r : w_->simulation().liveSteps()) window_min = std::min(window_min, r.min_stretch);
+  const int window_steps = static_cast<int>(w_->simulation().liveSteps().size());
   EXPECT_GT(window_min, 0.9);  // the constraint acted (the plain run reaches 0.86)
 
   QTemporaryDir dir;
   dialogs_->save_files = {{dir.filePath("plan.pdf"), "PDF (*.pdf)"}};
   w_->action("export_report")->trigger();
-  ASSERT_TRUE(waitFor([&] { return !w_->reportJob().running(); }, 120000));
+  ASSERT_TRUE(waitFor([&] { return !w_->exports().reportJob().running(); }, 120000));
   EXPECT_EQ(dialogs_->warnings, 0) << dialogs_->last_warning.toStdString();
   const QStringList lines = QString::fromUtf8(readBytes(dir.filePath("plan.csv"))).trimmed().split('\n');
   ASSERT_GT(lines.size(), 1);
@@ -1557,17 +1562,17 @@ TEST_F(MainWindowTest, ACancelledPlanReportWritesNothing) {
   QTemporaryDir dir;
   dialogs_->save_files = {{dir.filePath("plan.pdf"), "PDF (*.pdf)"}};
   int done = 0, total = 0;
-  QObject::connect(&w_->reportJob(), &BackgroundJob::progressed, [&](int d, int t) {
+  QObject::connect(&w_->exports().reportJob(), &BackgroundJob::progressed, [&](int d, int t) {
     done = d;
     total = t;
   });
   w_->action("export_report")->trigger();
-  ASSERT_TRUE(w_->reportJob().running());
+  ASSERT_TRUE(w_->exports().reportJob().running());
   EXPECT_FALSE(w_->action("export_report")->isEnabled());  // one report at a time
   auto* progress = w_->findChild<QProgressDialog*>();
   ASSERT_NE(progress, nullptr);
   emit progress->canceled();  // its Cancel button
-  ASSERT_TRUE(waitFor([&] { return !w_->reportJob().running(); }, 60000));
+  ASSERT_TRUE(waitFor([&] { return !w_->exports().reportJob().running(); }, 60000));
   EXPECT_TRUE(w_->action("export_report")->isEnabled());
   // The runs stopped early: the 12 plans and 48 runs did not all finish.
   EXPECT_TRUE(total == 0 || done < total) << done << " of " << total;
@@ -1584,14 +1589,14 @@ TEST_F(MainWindowTest, APlanReportAsksBeforeReplacingTheCsvBesideIt) {
   dialogs_->save_files = {{dir.filePath("plan.pdf"), "PDF (*.pdf)"}};
   dialogs_->confirmations = {false};
   w_->action("export_report")->trigger();
-  EXPECT_FALSE(w_->reportJob().running());
+  EXPECT_FALSE(w_->exports().reportJob().running());
   EXPECT_FALSE(QFile::exists(dir.filePath("plan.pdf")));
   EXPECT_EQ(readBytes(dir.filePath("plan.csv")), QByteArray("someone's table\n"));
   // Accepted: both are written.
   dialogs_->save_files = {{dir.filePath("plan.pdf"), "PDF (*.pdf)"}};
   dialogs_->confirmations = {true};
   w_->action("export_report")->trigger();
-  ASSERT_TRUE(waitFor([&] { return !w_->reportJob().running(); }, 60000));
+  ASSERT_TRUE(waitFor([&] { return !w_->exports().reportJob().running(); }, 60000));
   EXPECT_TRUE(QFile::exists(dir.filePath("plan.pdf")));
   EXPECT_TRUE(readBytes(dir.filePath("plan.csv")).startsWith("target,name,depth_mm"));
 }
