@@ -1,5 +1,7 @@
 #include "background_job.h"
 
+#include <QAbstractButton>
+#include <QProgressBar>
 #include <QtConcurrent/QtConcurrentRun>
 #include <exception>
 
@@ -46,5 +48,16 @@ bool BackgroundJob::start(std::function<void(const JobControl&)> work,
 void BackgroundJob::cancel() { control_.cancel_->store(true); }
 
 void BackgroundJob::wait() { watcher_.waitForFinished(); }
+
+void showJobOn(const BackgroundJob& job, QProgressBar* progress, QAbstractButton* start, QAbstractButton* cancel) {
+  QObject::connect(&job, &BackgroundJob::progressed, progress, [progress](int done, int total, const QString&) {
+    progress->setMaximum(total);
+    progress->setValue(done);
+  });
+  QObject::connect(&job, &BackgroundJob::runningChanged, start, [start, cancel](bool running) {
+    start->setEnabled(!running);
+    cancel->setEnabled(running);
+  });
+}
 
 }  // namespace needlelab::ui

@@ -7,6 +7,9 @@
 #include <functional>
 #include <memory>
 
+class QAbstractButton;
+class QProgressBar;
+
 namespace needlelab::ui {
 
 /// What a job's work sees: whether it was asked to stop, and a way to report progress.
@@ -56,5 +59,9 @@ class BackgroundJob : public QObject {
   std::function<void(const QString&)> done_;
   bool running_ = false;
 };
+
+/// A panel's controls of its job: the bar shows its progress; start is enabled while it is
+/// idle, cancel while it runs.
+void showJobOn(const BackgroundJob& job, QProgressBar* progress, QAbstractButton* start, QAbstractButton* cancel);
 
 }  // namespace needlelab::ui

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "document.h"
+#include "wait_for.h"
 #include "exit_status.h"
 #include "io/atomic_file.h"
 #include "io/study_files.h"
@@ -37,19 +38,6 @@ std::unique_ptr<QApplication> ensureApp(int& argc, char** argv) {
   QApplication::setOrganizationName("NeedleLab");
   QApplication::setApplicationVersion(NEEDLELAB_VERSION);
   return app;
-}
-
-/// Processes events until `done()` or the timeout; true if done.
-template <class F>
-bool waitFor(F done, int timeout_ms) {
-  QElapsedTimer t;
-  t.start();
-  while (!done()) {
-    if (t.elapsed() > timeout_ms) return false;
-    QApplication::processEvents(QEventLoop::AllEvents, 20);
-    QThread::msleep(2);
-  }
-  return true;
 }
 
 /// Opens a phantom or, if given, a session file in the window.

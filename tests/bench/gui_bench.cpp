@@ -17,24 +17,13 @@
 #include "io/phantom_file.h"
 #include "io/session_file.h"
 #include "main_window.h"
+#include "wait_for.h"
 #include "session_controller.h"
 #include "simulation_presenter.h"
 #include "panels/targets_panel.h"
 
 namespace needlelab::ui {
 namespace {
-
-template <class F>
-bool waitFor(F done, int timeout_ms) {
-  QElapsedTimer t;
-  t.start();
-  while (!done()) {
-    if (t.elapsed() > timeout_ms) return false;
-    QApplication::processEvents(QEventLoop::AllEvents, 10);
-    QThread::msleep(1);
-  }
-  return true;
-}
 
 void BM_GuiStallDuringLiveRun(benchmark::State& st) {
   for (auto _ : st) {

@@ -61,24 +61,12 @@
 #include "panels/targets_panel.h"
 #include "sim_worker.h"
 #include "slice_view.h"
+#include "wait_for.h"
 
 namespace needlelab::ui {
 namespace {
 
 const QString kPhantom = NEEDLELAB_PHANTOM_DIR "/prostate.json";
-
-/// Processes events until done() or the timeout.
-template <class F>
-bool waitFor(F done, int timeout_ms = 20000) {
-  QElapsedTimer t;
-  t.start();
-  while (!done()) {
-    if (t.elapsed() > timeout_ms) return false;
-    QApplication::processEvents(QEventLoop::AllEvents, 10);
-    QThread::msleep(1);
-  }
-  return true;
-}
 
 /// Writes a file with these bytes (someone's file that an export must keep or replace).
 void writeBytes(const QString& path, const QByteArray& bytes) {

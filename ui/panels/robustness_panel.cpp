@@ -117,14 +117,7 @@ RobustnessPanel::RobustnessPanel(Document* doc, QWidget* parent)
   connect(cancel_, &QPushButton::clicked, this, &RobustnessPanel::cancel);
   connect(box_quantity_, &QComboBox::currentIndexChanged, this, &RobustnessPanel::showBoxes);
   connect(box_task_, &QComboBox::currentIndexChanged, this, &RobustnessPanel::showBoxes);
-  connect(job_, &BackgroundJob::progressed, this, [this](int done, int total, const QString&) {
-    progress_->setMaximum(total);
-    progress_->setValue(done);
-  });
-  connect(job_, &BackgroundJob::runningChanged, this, [this](bool running) {
-    start_->setEnabled(!running);
-    cancel_->setEnabled(running);
-  });
+  showJobOn(*job_, progress_, start_, cancel_);
 }
 
 RobustnessPanel::~RobustnessPanel() = default;

@@ -78,14 +78,7 @@ StudyPanel::StudyPanel(Document* doc, QWidget* parent)
   connect(cancel_, &QPushButton::clicked, this, &StudyPanel::cancel);
   connect(table_, &QTableWidget::cellClicked, this, [this](int row, int) { showRow(row); });
   connect(task_, &QComboBox::currentIndexChanged, this, &StudyPanel::fill);
-  connect(job_, &BackgroundJob::progressed, this, [this](int done, int total, const QString&) {
-    progress_->setMaximum(total);
-    progress_->setValue(done);
-  });
-  connect(job_, &BackgroundJob::runningChanged, this, [this](bool running) {
-    start_->setEnabled(!running);
-    cancel_->setEnabled(running);
-  });
+  showJobOn(*job_, progress_, start_, cancel_);
 }
 
 StudyPanel::~StudyPanel() = default;
