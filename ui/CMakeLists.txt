@@ -30,10 +30,24 @@ add_library(needlelab_ui
   panels/study_panel.cpp
   panels/robustness_panel.h
   panels/robustness_panel.cpp
+  panels/charts_panel.h
+  panels/charts_panel.cpp
+  panels/panel_factories.h
+  panels/panel_factories.cpp
   main_window.h
   main_window.cpp
   scenario_menu.h
   scenario_menu.cpp
+  simulation_presenter.h
+  simulation_presenter.cpp
+  session_controller.h
+  session_controller.cpp
+  export_service.h
+  export_service.cpp
+  slice_image_editor.h
+  slice_image_editor.cpp
+  help.h
+  help.cpp
   calibrate_dialog.h
   calibrate_dialog.cpp
   render_file.h
@@ -48,8 +62,6 @@ add_library(needlelab_ui
   ${needlelab_rcc}
 )
 target_include_directories(needlelab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# gui_main.h reads the command line's screenshot request (app/cli.h, a plain header).
-target_include_directories(needlelab_ui PUBLIC ${PROJECT_SOURCE_DIR}/app)
 target_link_libraries(needlelab_ui PUBLIC needlelab_core Qt6::Widgets Qt6::Charts Qt6::Svg
                       Qt6::Concurrent)
 target_compile_definitions(needlelab_ui PRIVATE NEEDLELAB_VERSION="${PROJECT_VERSION}")

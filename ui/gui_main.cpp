@@ -10,9 +10,13 @@
 #include <memory>
 
 #include "document.h"
+#include "wait_for.h"
+#include "exit_status.h"
 #include "io/atomic_file.h"
 #include "io/study_files.h"
 #include "main_window.h"
+#include "session_controller.h"
+#include "simulation_presenter.h"
 #include "render_file.h"
 #include "run_charts.h"
 #include "slice_view.h"
@@ -36,23 +40,10 @@ std::unique_ptr<QApplication> ensureApp(int& argc, char** argv) {
   return app;
 }
 
-/// Processes events until `done()` or the timeout; true if done.
-template <class F>
-bool waitFor(F done, int timeout_ms) {
-  QElapsedTimer t;
-  t.start();
-  while (!done()) {
-    if (t.elapsed() > timeout_ms) return false;
-    QApplication::processEvents(QEventLoop::AllEvents, 20);
-    QThread::msleep(2);
-  }
-  return true;
-}
-
 /// Opens a phantom or, if given, a session file in the window.
 bool openInto(MainWindow& w, const std::string& phantom, const std::string& session, QString* err) {
-  return session.empty() ? w.loadPhantomFile(QString::fromStdString(phantom), err)
-                         : w.openSession(QString::fromStdString(session), err);
+  return session.empty() ? w.sessions().loadPhantomFile(QString::fromStdString(phantom), err)
+                         : w.sessions().openSession(QString::fromStdString(session), err);
 }
 
 }  // namespace
@@ -76,11 +67,11 @@ int runGui(int argc, char** argv, const std::string& phantom_file, const std::st
   }
   w.show();
   w.sliceView()->fitAll();
-  w.offerRecovery();  // the work of a window that crashed or was killed
+  w.sessions().offerRecovery();  // the work of a window that crashed or was killed
   return QApplication::exec();
 }
 
-int runScreenshot(int argc, char** argv, const cli::ScreenshotRequest& r) {
+int runScreenshot(int argc, char** argv, const ScreenshotRequest& r) {
   const std::string& phantom = r.phantom;
   const std::string& session = r.session;
   const std::string& out = r.out;
@@ -125,24 +116,24 @@ int runScreenshot(int argc, char** argv, const cli::ScreenshotRequest& r) {
   // for: say why and exit 3.
   const auto failed = [&](const QString& why) {
     std::cerr << "needlelab screenshot: " << why.toStdString() << '\n';
-    return cli::kExitNotConverged;
+    return kExitNotConverged;
   };
   if (steps > 0 && w.selectedTarget() < 0) return failed("no target is selected: there is nothing to step");
   waitFor([&] {
-    return w.lastSnapshot().has_plan || w.selectedTarget() < 0 || !w.simulationFailure().isEmpty();
+    return w.simulation().lastSnapshot().has_plan || w.selectedTarget() < 0 || !w.simulation().simulationFailure().isEmpty();
   }, 60000);
-  if (!w.simulationFailure().isEmpty()) return failed("cannot plan: " + w.simulationFailure());
-  if (w.selectedTarget() >= 0 && !w.lastSnapshot().has_plan) return failed("planning did not finish in 60 s");
-  for (int i = 0; i < steps; ++i) emit w.stepRequested();
+  if (!w.simulation().simulationFailure().isEmpty()) return failed("cannot plan: " + w.simulation().simulationFailure());
+  if (w.selectedTarget() >= 0 && !w.simulation().lastSnapshot().has_plan) return failed("planning did not finish in 60 s");
+  for (int i = 0; i < steps; ++i) w.simulation().step();
   waitFor([&] {
-    return static_cast<int>(w.liveSteps().size()) >= steps || w.lastSnapshot().stop != StopReason::kRunning ||
-           !w.simulationFailure().isEmpty();
+    return static_cast<int>(w.simulation().liveSteps().size()) >= steps || w.simulation().lastSnapshot().stop != StopReason::kRunning ||
+           !w.simulation().simulationFailure().isEmpty();
   }, 120000);
-  if (!w.simulationFailure().isEmpty()) return failed("cannot step: " + w.simulationFailure());
-  if (static_cast<int>(w.liveSteps().size()) < steps && w.lastSnapshot().stop == StopReason::kRunning) {
-    return failed(QString("only %1 of %2 steps were made in 120 s").arg(w.liveSteps().size()).arg(steps));
+  if (!w.simulation().simulationFailure().isEmpty()) return failed("cannot step: " + w.simulation().simulationFailure());
+  if (static_cast<int>(w.simulation().liveSteps().size()) < steps && w.simulation().lastSnapshot().stop == StopReason::kRunning) {
+    return failed(QString("only %1 of %2 steps were made in 120 s").arg(w.simulation().liveSteps().size()).arg(steps));
   }
-  w.renderFrame();
+  w.simulation().renderFrame();
   w.sliceView()->fitAll();
   QApplication::processEvents();
   const QImage image = w.grab().toImage();
