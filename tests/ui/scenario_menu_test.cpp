@@ -5,6 +5,8 @@
 #include <QMenu>
 
 #include "main_window.h"
+#include "phantom/phantom.h"
+#include "session_controller.h"
 #include "scenario_menu.h"
 
 namespace needlelab::ui {
@@ -16,7 +18,7 @@ TEST(ScenarioMenu, ListsTheBundledScenariosWithTheirDescriptionsAndOpensOne) {
   EXPECT_TRUE(scenarioDirectoryFor("/tmp/nowhere/my.json").isEmpty());
   MainWindow w;
   QString err;
-  ASSERT_TRUE(w.loadPhantomFile(NEEDLELAB_PHANTOM_DIR "/prostate.json", &err)) << err.toStdString();
+  ASSERT_TRUE(w.sessions().loadPhantomFile(NEEDLELAB_PHANTOM_DIR "/prostate.json", &err)) << err.toStdString();
   QMenu* menu = w.findChild<QMenu*>("open_scenario");
   ASSERT_NE(menu, nullptr);
   emit menu->aboutToShow();
