@@ -67,6 +67,7 @@ ControlRun::~ControlRun() = default;
 
 void ControlRun::reset() {
   plant_.reset(plan_.y_entry_mm);
+  moved_plan_ = plan_;
   initial_inputs_ = plant_.inputs();
   rng_.seed(settings_.seed);
   history_.clear();
@@ -168,8 +169,23 @@ const StepRecord& ControlRun::step() {
   // The law: resolved rate, regulation, per-axis bounds, workspace.
   const double goal_base_x = (law_->followsPlan() ? plan_.goal[0] : goal()[0]) - plant_.model().lengthMm();
   const StretchSensitivity* stretch = estimator_->stretch();
+  const HorizonPrediction* horizon = estimator_->horizon();
+  if (horizon && plant_.state().motion.active()) {
+    // The goal and the path are material (as desired() and goal() say): the predictive law
+    // plans towards where the tissue has carried them, not where they were planned.
+    moved_horizon_ = *horizon;
+    moved_plan_.goal = goal();
+    for (std::size_t i = 0; i < moved_plan_.waypoints.size(); ++i) {
+      const TipState& w = plan_.waypoints[i];
+      const std::array<double, 2> p = plant_.model().movedPoint(plant_.state(), w[0], w[1]);
+      moved_plan_.waypoints[i] = {p[0], p[1], w[2]};
+    }
+    moved_horizon_.plan = &moved_plan_;
+    moved_horizon_.goal_base_x_mm = moved_plan_.goal[0] - plant_.model().lengthMm();
+    horizon = &moved_horizon_;
+  }
   const LawStep law = law_->step({r.jacobian, r.error, plant_.inputs(), goal_base_x,
-                                  initial_inputs_, stretch, r.step, &r.y, estimator_->horizon()});
+                                  initial_inputs_, stretch, r.step, &r.y, horizon});
   r.dx_raw = law.dx_raw;
   r.dx_applied = law.dx_applied;
   r.condition = law.condition;

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "control/horizon.h"
 #include "control/jacobian_estimator.h"
 #include "control/law.h"
 #include "control/plan.h"
@@ -93,6 +94,11 @@ class ControlRun {
   StepRecord idle_;
   StopReason stop_ = StopReason::kRunning;
   std::string message_;
+  // In a moving tissue, the predictive law's horizon aims at the plan carried by the tissue:
+  // a copy of the estimator's prediction whose plan is moved_plan_ (goal and waypoints where
+  // the tissue has them now). Sized at reset, updated in place each step.
+  TargetPlan moved_plan_;
+  HorizonPrediction moved_horizon_;
 };
 
 }  // namespace needlelab

@@ -44,6 +44,12 @@ Eigen::Vector2d PredictiveEstimator::straightAt(double depth_mm) const {
 }
 
 bool PredictiveEstimator::jacobian(const Plant& plant, Eigen::Matrix3d& j, std::string& why) {
+  // The target's depth now: a tissue pushed deeper carries its target with it, and the
+  // nominal rollout inserts towards where it is (ControlRun gives the law the moved plan).
+  if (h_.plan && plant.state().motion.active()) {
+    const std::array<double, 2> g = plant.model().movedPoint(plant.state(), h_.plan->goal[0], h_.plan->goal[1]);
+    h_.goal_base_x_mm = g[0] - model_.lengthMm();
+  }
   // 1. The model's equilibrium at the plant's configuration, linearised.
   SimState& s = probe_[0];
   s = plant.state();

@@ -28,7 +28,7 @@ TEST(MovingTarget, PointStabilisationAimsAtTheMovedTarget) {
   const TargetPlan plan = planTarget(model, testing::target(9, 60.0, -3.6));
   // The plan is made on the tissue as planned.
   EXPECT_EQ(plan, planTarget(NeedleModel(testing::prostateScene()), testing::target(9, 60.0, -3.6)));
-  for (const char* name : {"mech+50", "data"}) {
+  for (const char* name : {"mech+50", "data", "mpc+50"}) {
     ControlRun run(model, plan, Task::kPointStabilization, controllerByName(name));
     ASSERT_EQ(run.runToEnd(), StopReason::kGoalReached) << name << ": " << run.message();
     // The goal moved with the prostate, fully displaced once the tip is past 45 mm.
