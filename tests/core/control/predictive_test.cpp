@@ -14,6 +14,7 @@
 #include "control/registry.h"
 #include "control/small_qp.h"
 #include "support/law_fixtures.h"
+#include "support/qp_enumeration.h"
 #include "test_targets.h"
 
 namespace needlelab {
@@ -21,43 +22,7 @@ namespace {
 
 // ---- DenseQp ------------------------------------------------------------------------------
 
-/// Every working set of at most n rows, its KKT point kept if feasible with μ ≥ 0; the best.
-Eigen::VectorXd enumerate(const DenseQp& qp) {
-  const int n = qp.variables(), m = qp.rows();
-  double best_objective = std::numeric_limits<double>::infinity();
-  Eigen::VectorXd best;
-  for (int mask = 0; mask < (1 << m); ++mask) {
-    std::vector<int> set;
-    for (int r = 0; r < m; ++r) {
-      if (mask & (1 << r)) set.push_back(r);
-    }
-    const int k = static_cast<int>(set.size());
-    if (k > n) continue;
-    Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(n + k, n + k);
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + k);
-    kkt.topLeftCorner(n, n) = qp.h;
-    rhs.head(n) = -qp.f;
-    for (int i = 0; i < k; ++i) {
-      kkt.block(n + i, 0, 1, n) = qp.a.row(set[i]);
-      kkt.block(0, n + i, n, 1) = qp.a.row(set[i]).transpose();
-      rhs[n + i] = qp.b[set[i]];
-    }
-    const Eigen::FullPivLU<Eigen::MatrixXd> lu(kkt);
-    if (!lu.isInvertible()) continue;
-    const Eigen::VectorXd sol = lu.solve(rhs);
-    const Eigen::VectorXd x = sol.head(n);
-    bool ok = true;
-    for (int r = 0; r < m; ++r) ok = ok && qp.a.row(r).dot(x) <= qp.b[r] + 1e-9;
-    for (int i = 0; i < k; ++i) ok = ok && sol[n + i] >= -1e-9;
-    if (!ok) continue;
-    const double obj = 0.5 * x.dot(qp.h * x) + qp.f.dot(x);
-    if (obj < best_objective) {
-      best_objective = obj;
-      best = x;
-    }
-  }
-  return best;
-}
+// The reference: testing::enumerateActiveSets (support/qp_enumeration.h), as SmallQp's tests.
 
 TEST(DenseQp, AgreesWithEnumerationOfActiveSetsOnRandomProblems) {
   std::mt19937 gen(29);
@@ -75,7 +40,8 @@ TEST(DenseQp, AgreesWithEnumerationOfActiveSetsOnRandomProblems) {
       qp.b[r] = std::abs(normal(gen));  // x = 0 feasible
     }
     ASSERT_TRUE(qp.solve(Eigen::VectorXd::Zero(n))) << trial;
-    const Eigen::VectorXd ref = enumerate(qp);
+    double ref_objective = 0.0;
+    const Eigen::VectorXd ref = testing::enumerateActiveSets(qp, ref_objective);
     ASSERT_EQ(ref.size(), n) << trial;
     EXPECT_LT((qp.x() - ref).norm(), 1e-7 * (1.0 + ref.norm())) << trial;
     for (int r = 0; r < m; ++r) {

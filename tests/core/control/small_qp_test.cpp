@@ -6,49 +6,13 @@
 #include <limits>
 #include <random>
 
+#include "support/qp_enumeration.h"
+
 namespace needlelab {
 namespace {
 
-/// The reference: every working set of at most n constraints, its KKT point, kept if it is
-/// feasible with non-negative multipliers; the best objective of those (for a strictly
-/// convex problem, the one KKT point).
-Eigen::VectorXd bruteForce(const SmallQp& qp, double& best_objective) {
-  const int n = static_cast<int>(qp.h.rows());
-  const int m = static_cast<int>(qp.a.rows());
-  best_objective = std::numeric_limits<double>::infinity();
-  Eigen::VectorXd best;
-  for (int mask = 0; mask < (1 << m); ++mask) {
-    std::vector<int> set;
-    for (int r = 0; r < m; ++r) {
-      if (mask & (1 << r)) set.push_back(r);
-    }
-    const int k = static_cast<int>(set.size());
-    if (k > n) continue;
-    Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(n + k, n + k);
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + k);
-    kkt.topLeftCorner(n, n) = qp.h;
-    rhs.head(n) = -qp.f;
-    for (int i = 0; i < k; ++i) {
-      kkt.block(n + i, 0, 1, n) = qp.a.row(set[i]);
-      kkt.block(0, n + i, n, 1) = qp.a.row(set[i]).transpose();
-      rhs[n + i] = qp.b[set[i]];
-    }
-    const Eigen::FullPivLU<Eigen::MatrixXd> lu(kkt);
-    if (!lu.isInvertible()) continue;
-    const Eigen::VectorXd sol = lu.solve(rhs);
-    const Eigen::VectorXd x = sol.head(n);
-    bool ok = true;
-    for (int r = 0; r < m; ++r) ok = ok && qp.a.row(r).dot(x) <= qp.b[r] + 1e-9;
-    for (int i = 0; i < k; ++i) ok = ok && sol[n + i] >= -1e-9;
-    if (!ok) continue;
-    const double obj = 0.5 * x.dot(qp.h * x) + qp.f.dot(x);
-    if (obj < best_objective) {
-      best_objective = obj;
-      best = x;
-    }
-  }
-  return best;
-}
+// The reference is testing::enumerateActiveSets (support/qp_enumeration.h): every working set
+// of at most n constraints, its KKT point, kept if feasible with non-negative multipliers.
 
 TEST(SmallQp, AgreesWithEnumerationOfActiveSetsOnRandomProblems) {
   std::mt19937 gen(20261214);
@@ -76,7 +40,7 @@ TEST(SmallQp, AgreesWithEnumerationOfActiveSetsOnRandomProblems) {
       qp.b[r] = qp.a.row(r).dot(x0) + (unit(gen) < 0.3 ? 0.0 : unit(gen));
     }
     double expected_obj = 0.0;
-    const Eigen::VectorXd expected = bruteForce(qp, expected_obj);
+    const Eigen::VectorXd expected = testing::enumerateActiveSets(qp, expected_obj);
     ASSERT_EQ(expected.size(), n) << "trial " << trial;
     const SmallQpResult r = solveSmallQp(qp, x0);
     ASSERT_TRUE(r.converged) << "trial " << trial;
