@@ -5,6 +5,7 @@ add_library(needlelab_core
   tissue/rest_path.cpp
   solver/banded_spd.cpp
   sim/scene.cpp
+  sim/bevel_rotation.cpp
   sim/needle_model.cpp
   sim/insertion.cpp
   phantom/phantom.cpp
@@ -52,3 +53,11 @@ needlelab_target_options(needlelab_core)
 # in the executables: the same code and the same answers.
 set_target_properties(needlelab_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(needlelab_core PRIVATE -fno-semantic-interposition)
+
+# GCC 12 takes Eigen's SSE copies of the law's up-to-4-entry vectors (4 inputs with the bevel)
+# for out-of-bounds accesses of a one-object array: a known false positive with Eigen's
+# fixed-capacity dynamic vectors. (Clang has no such warning.)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(control/law.cpp control/small_qp.cpp PROPERTIES
+    COMPILE_OPTIONS "-Wno-array-bounds")
+endif()

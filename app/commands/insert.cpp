@@ -14,9 +14,17 @@ void addInsertOptions(CLI::App& sub, InsertOptions& o) {
                  "range)")
       ->type_name("MM")
       ->default_str("0");
+  sub.add_option("--bevel-flips", o.bevel_flips,
+                 "tip depths (mm, ascending, comma-separated) at which the bevel turns by 180°: "
+                 "contact points placed from there on are offset to the other side (MODEL.md §5)")
+      ->type_name("D1,D2,...");
+  sub.add_option("--bevel-duty", o.bevel_duty,
+                 "fraction in [0, 1] of the contact points placed with the bevel turned, spread "
+                 "evenly by error diffusion (0.5 alternates; default 0)")
+      ->type_name("F");
   sub.add_flag("--json", o.json,
                "print one JSON object: tip.x_mm, tip.y_mm, tip.slope, min_stretch, converged, "
-               "inputs, reactions, solver counts, warnings (where the result leaves the "
+               "inputs, reactions, solver counts, bevel (flips, orientation at the tip), warnings (where the result leaves the "
                "small-deflection model)");
   sub.add_option("--shape-csv", o.shape_csv,
                  "write the needle shape at the nodes: x_mm,y_mm,slope,rest_y_mm,force_n_per_mm,"

@@ -44,6 +44,10 @@ int report(const Phantom& phantom, const std::string& phantom_file, const Needle
                       {"template_force_n", re.template_force_n},
                       {"tissue_force_n", re.tissue_force_n}};
     j["contact_points"] = state.rest_path.size();
+    j["bevel"] = {{"flips", state.bevel.flips},
+                  {"orientation", state.bevel.orientation},
+                  {"flip_x_mm", state.bevel.flip_x_mm},
+                  {"flip_cost", state.bevel.flips * model.scene().bevel.flip_cost}};
     j["solves"] = rep.solves;
     j["newton_iterations"] = rep.newton_iterations;
     j["halvings"] = rep.halvings;
@@ -64,6 +68,8 @@ int report(const Phantom& phantom, const std::string& phantom_file, const Needle
     out << "solver        " << (rep.converged ? "converged" : "NOT CONVERGED") << ", "
         << rep.solves << " solves, " << rep.newton_iterations << " Newton iterations, "
         << rep.halvings << " halvings, " << state.rest_path.size() << " contact points\n";
+    out << "bevel         orientation " << (state.bevel.orientation > 0 ? "+1" : "-1") << ", "
+        << state.bevel.flips << " flips\n";
   }
   for (const std::string& w : warnings) err << "needlelab: warning: " << w << '\n';
   if (!rep.converged) {
@@ -71,6 +77,24 @@ int report(const Phantom& phantom, const std::string& phantom_file, const Needle
     return kExitNotConverged;
   }
   return kExitOk;
+}
+
+/// The bevel's rotation program of --bevel-flips and --bevel-duty.
+BevelRotation bevelOption(const InsertOptions& o) {
+  std::vector<double> flips;
+  if (!o.bevel_flips.empty()) {
+    for (const std::string& item : listOption("--bevel-flips", o.bevel_flips)) {
+      flips.push_back(decimalOption("--bevel-flips", item));
+    }
+  }
+  if (const std::string why = bevelFlipsProblem(flips); !why.empty()) {
+    throw UsageError("--bevel-flips: " + why);
+  }
+  const double duty = o.bevel_duty.empty() ? 0.0 : decimalOption("--bevel-duty", o.bevel_duty);
+  if (const std::string why = bevelDutyProblem(duty); !why.empty()) {
+    throw UsageError("--bevel-duty: " + why);
+  }
+  return bevelProgram(std::move(flips), duty);
 }
 
 }  // namespace
@@ -109,10 +133,11 @@ int runInsertion(const InsertOptions& o, bool lateral, std::ostream& out, std::o
     err << "needlelab: note: depth " << depth << " mm is beyond the last tissue layer ("
         << layers.back().x_end_mm << " mm)\n";
   }
+  const BevelRotation bevel = bevelOption(o);
   const NeedleModel model(phantom.scene);
   Workspace ws = model.makeWorkspace();
-  const Insertion ins = lateral ? insertThenMove(model, depth, y_entry, base_y, template_y, ws)
-                                : insertStraight(model, depth, y_entry, ws);
+  const Insertion ins = lateral ? insertThenMove(model, depth, y_entry, base_y, template_y, ws, bevel)
+                                : insertStraight(model, depth, y_entry, ws, bevel);
   if (!o.shape_csv.empty()) writeFileAtomically(o.shape_csv, shapeCsv(model.shape(ins.state)));
   return report(phantom, file, model, ins.state, ins.report, o.json, out, err);
 }

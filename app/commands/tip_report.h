@@ -13,6 +13,7 @@ struct InsertOptions {
   std::string phantom;
   std::string depth, y_entry = "0", base_y, template_y;
   std::string shape_csv;
+  std::string bevel_flips, bevel_duty;  ///< The bevel's rotation program (empty: none).
   bool json = false;
 };
 

@@ -134,7 +134,20 @@ struct SolveResult {
   bool over_compressed = false;
   int contact_points = 0, solves = 0, newton_iterations = 0, halvings = 0;
   std::vector<std::string> warnings;  ///< Where the result leaves the model's validity.
+  py::dict bevel;  ///< flips, orientation at the tip, flip_x_mm (the CLI's --json bevel).
 };
+
+/// The bevel's rotation program of Model.insert / Model.solve (the CLI's --bevel-flips,
+/// --bevel-duty), checked with Python's names.
+BevelRotation bevelArguments(const std::vector<double>& flips, double duty) {
+  if (const std::string why = bevelFlipsProblem(flips); !why.empty()) {
+    throw py::value_error("bevel_flips: " + why);
+  }
+  if (const std::string why = bevelDutyProblem(duty); !why.empty()) {
+    throw py::value_error("bevel_duty: " + why);
+  }
+  return bevelProgram(flips, duty);
+}
 
 /// A phantom and its needle-in-tissue model.
 class Model {
@@ -144,28 +157,32 @@ class Model {
   [[nodiscard]] const Phantom& phantom() const { return phantom_; }
   [[nodiscard]] const NeedleModel& model() const { return model_; }
 
-  SolveResult insert(double depth_mm, double y_entry_mm) const {
+  SolveResult insert(double depth_mm, double y_entry_mm, const std::vector<double>& bevel_flips,
+                     double bevel_duty) const {
     checkDepth(depth_mm);
     checkLateral("y_entry_mm", y_entry_mm, y_entry_mm);
+    const BevelRotation bevel = bevelArguments(bevel_flips, bevel_duty);
     Workspace ws = model_.makeWorkspace();
     Insertion ins;
     {
       py::gil_scoped_release release;
-      ins = insertStraight(model_, depth_mm, y_entry_mm, ws);
+      ins = insertStraight(model_, depth_mm, y_entry_mm, ws, bevel);
     }
     return result(ins, ws);
   }
 
-  SolveResult solve(double depth_mm, double base_y_mm, double template_y_mm, double y_entry_mm) const {
+  SolveResult solve(double depth_mm, double base_y_mm, double template_y_mm, double y_entry_mm,
+                    const std::vector<double>& bevel_flips, double bevel_duty) const {
     checkDepth(depth_mm);
     checkLateral("y_entry_mm", y_entry_mm, y_entry_mm);
     checkLateral("base_y_mm", base_y_mm, y_entry_mm);
     checkLateral("template_y_mm", template_y_mm, y_entry_mm);
+    const BevelRotation bevel = bevelArguments(bevel_flips, bevel_duty);
     Workspace ws = model_.makeWorkspace();
     Insertion ins;
     {
       py::gil_scoped_release release;
-      ins = insertThenMove(model_, depth_mm, y_entry_mm, base_y_mm, template_y_mm, ws);
+      ins = insertThenMove(model_, depth_mm, y_entry_mm, base_y_mm, template_y_mm, ws, bevel);
     }
     return result(ins, ws);
   }
@@ -195,6 +212,8 @@ class Model {
     r.min_stretch = st.min_stretch;
     r.min_stretch_x_mm = st.x_mm;
     r.over_compressed = st.over_compressed;
+    r.bevel = py::dict("flips"_a = ins.state.bevel.flips, "orientation"_a = ins.state.bevel.orientation,
+                       "flip_x_mm"_a = ins.state.bevel.flip_x_mm);
     const Reactions re = model_.reactions(ins.state, ws);
     r.reactions = py::dict("base_force_n"_a = re.base_force_n, "base_moment_nmm"_a = re.base_moment_nmm,
                            "template_force_n"_a = re.template_force_n,
@@ -476,6 +495,9 @@ PYBIND11_MODULE(_needlelab, m) {
       .def_readonly("solves", &SolveResult::solves)
       .def_readonly("newton_iterations", &SolveResult::newton_iterations)
       .def_readonly("halvings", &SolveResult::halvings)
+      .def_readonly("bevel", &SolveResult::bevel,
+                    "dict flips, orientation (+1 as in the phantom, -1 turned: at the tip), "
+                    "flip_x_mm (tip x at each flip)")
       .def_readonly("warnings", &SolveResult::warnings,
                     "list of str: where the result leaves the small-deflection model (the CLI's "
                     "--json warnings)")
@@ -491,9 +513,13 @@ PYBIND11_MODULE(_needlelab, m) {
       .def_property_readonly("phantom", &Model::phantom, py::return_value_policy::copy,
                              "a copy of the model's phantom (the model does not change)")
       .def("insert", &Model::insert, "depth_mm"_a, "y_entry_mm"_a = 0.0,
-           "Straight insertion from the skin to depth_mm, base and template at y_entry_mm")
+           "bevel_flips"_a = std::vector<double>{}, "bevel_duty"_a = 0.0,
+           "Straight insertion from the skin to depth_mm, base and template at y_entry_mm; the "
+           "bevel turns by 180° at the tip depths bevel_flips, and a fraction bevel_duty of the "
+           "contact points is placed turned")
       .def("solve", &Model::solve, "depth_mm"_a, "base_y_mm"_a, "template_y_mm"_a, "y_entry_mm"_a = 0.0,
-           "The straight insertion, then base and template moved laterally");
+           "bevel_flips"_a = std::vector<double>{}, "bevel_duty"_a = 0.0,
+           "The straight insertion (bevel as in insert), then base and template moved laterally");
 
   py::class_<PyControlRun>(m, "ControlRun", "One controlled insertion toward a target")
       .def(py::init<py::object, py::object, std::string, std::string, py::dict>(), "model"_a, "target"_a,

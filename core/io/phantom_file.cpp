@@ -55,10 +55,11 @@ Phantom phantomFromJson(const nlohmann::json& doc, const std::string& source,
   BevelParams& b = p.scene.bevel;
   if (doc.contains("bevel")) {
     const json& bj = f.object(doc["bevel"], "bevel");
-    f.onlyKeys(bj, "bevel", {"offset_mm", "contact_interval_mm", "smoothing"});
+    f.onlyKeys(bj, "bevel", {"offset_mm", "contact_interval_mm", "smoothing", "flip_cost"});
     b.offset_mm = f.number(bj, "bevel", "offset_mm", b.offset_mm);
     b.contact_interval_mm = f.number(bj, "bevel", "contact_interval_mm", b.contact_interval_mm);
     b.smoothing = f.number(bj, "bevel", "smoothing", b.smoothing);
+    b.flip_cost = f.number(bj, "bevel", "flip_cost", b.flip_cost);
   }
 
   // Tissue-model constants and solver settings (optional).
@@ -252,6 +253,8 @@ nlohmann::json phantomJson(const Phantom& p, const std::filesystem::path& relati
   doc["bevel"] = {{"offset_mm", s.bevel.offset_mm},
                   {"contact_interval_mm", s.bevel.contact_interval_mm},
                   {"smoothing", s.bevel.smoothing}};
+  // Only when set (files written before bevel rotation existed stay as they were).
+  if (s.bevel.flip_cost != BevelParams{}.flip_cost) doc["bevel"]["flip_cost"] = s.bevel.flip_cost;
   doc["tissue_model"] = {{"lambda_min", s.tissue.lambda_min},
                          {"lambda_warn", s.tissue.lambda_warn}};
   const SolverParams& sp = s.solver;

@@ -11,9 +11,10 @@ constexpr double kDepthToleranceMm = 1e-9;
 }  // namespace
 
 InsertionTrace traceStraightInsertion(const NeedleModel& model, const std::vector<double>& depths_mm,
-                                      double y_entry_mm, Workspace& ws) {
+                                      double y_entry_mm, Workspace& ws,
+                                      const BevelRotation& bevel) {
   InsertionTrace out;
-  out.final_state = model.initialState(y_entry_mm);
+  out.final_state = model.initialState(y_entry_mm, 0.0, bevel);
   out.report.converged = true;
   for (double depth : depths_mm) {
     // Equal depths are allowed (two targets at one depth): x_tip = x_base + L may exceed the
@@ -97,8 +98,8 @@ std::vector<std::string> modelValidityWarnings(const NeedleModel& model, const S
 }
 
 Insertion insertStraight(const NeedleModel& model, double depth_mm, double y_entry_mm,
-                         Workspace& ws) {
-  InsertionTrace t = traceStraightInsertion(model, {depth_mm}, y_entry_mm, ws);
+                         Workspace& ws, const BevelRotation& bevel) {
+  InsertionTrace t = traceStraightInsertion(model, {depth_mm}, y_entry_mm, ws, bevel);
   return {std::move(t.final_state), t.report};
 }
 
@@ -109,8 +110,9 @@ SolveReport moveLaterally(const NeedleModel& model, double base_y_mm, double tem
 }
 
 Insertion insertThenMove(const NeedleModel& model, double depth_mm, double y_entry_mm,
-                         double base_y_mm, double template_y_mm, Workspace& ws) {
-  Insertion ins = insertStraight(model, depth_mm, y_entry_mm, ws);
+                         double base_y_mm, double template_y_mm, Workspace& ws,
+                       const BevelRotation& bevel) {
+  Insertion ins = insertStraight(model, depth_mm, y_entry_mm, ws, bevel);
   if (!ins.report.converged) return ins;
   const SolveReport move = moveLaterally(model, base_y_mm, template_y_mm, ins.state, ws);
   ins.report.solves += move.solves;

@@ -36,13 +36,15 @@ struct SteepestSlope {
     const NeedleModel& model, const SimState& state, double max_slope = kSmallDeflectionMaxSlope);
 
 /// Straight insertion (MODEL.md §8, step 1): base and template held at y_entry while the
-/// base advances until the tip is at `depth_mm`. Starts from the initial state (tip at skin).
+/// base advances until the tip is at `depth_mm`. Starts from the initial state (tip at skin),
+/// the bevel rotated as `bevel` programs it (bevelProgram; by default never).
 struct Insertion {
   SimState state;
   SolveReport report;
 };
 [[nodiscard]] Insertion insertStraight(const NeedleModel& model, double depth_mm,
-                                       double y_entry_mm, Workspace& ws);
+                                       double y_entry_mm, Workspace& ws,
+                                       const BevelRotation& bevel = {});
 
 /// The same insertion, sampling the tip state each time the tip reaches one of the
 /// (ascending) depths. Stops early, with report.converged false, if a solve fails.
@@ -53,7 +55,8 @@ struct InsertionTrace {
 };
 [[nodiscard]] InsertionTrace traceStraightInsertion(const NeedleModel& model,
                                                     const std::vector<double>& depths_mm,
-                                                    double y_entry_mm, Workspace& ws);
+                                                    double y_entry_mm, Workspace& ws,
+                                                    const BevelRotation& bevel = {});
 
 /// Moves base and template laterally to (base_y, template_y) at the current depth.
 SolveReport moveLaterally(const NeedleModel& model, double base_y_mm, double template_y_mm,
@@ -64,6 +67,7 @@ SolveReport moveLaterally(const NeedleModel& model, double base_y_mm, double tem
 /// template_y) if the insertion converged. The report counts the work of both; its message
 /// is the first failure's.
 [[nodiscard]] Insertion insertThenMove(const NeedleModel& model, double depth_mm, double y_entry_mm,
-                                       double base_y_mm, double template_y_mm, Workspace& ws);
+                                       double base_y_mm, double template_y_mm, Workspace& ws,
+                                       const BevelRotation& bevel = {});
 
 }  // namespace needlelab

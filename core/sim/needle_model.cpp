@@ -121,7 +121,8 @@ Workspace NeedleModel::makeWorkspace() const {
   return ws;
 }
 
-SimState NeedleModel::initialState(double y_entry_mm, double x_tip_mm) const {
+SimState NeedleModel::initialState(double y_entry_mm, double x_tip_mm,
+                                   const BevelRotation& bevel) const {
   if (!std::isfinite(y_entry_mm) || !std::isfinite(x_tip_mm)) {
     throw std::invalid_argument("initial state: y_entry and x_tip must be finite numbers");
   }
@@ -134,6 +135,7 @@ SimState NeedleModel::initialState(double y_entry_mm, double x_tip_mm) const {
   for (int i = 0; i < nodeCount(); ++i) s.dofs[2 * i] = y_entry_mm;
   s.rest_path.reserve(static_cast<std::size_t>(
       lengthMm() / scene_.bevel.contact_interval_mm + 16));
+  s.bevel = bevel;
   updateContacts(s);  // straight and unloaded: an equilibrium, no tissue has been cut yet
   return s;
 }
@@ -624,6 +626,8 @@ bool NeedleModel::updateContacts(SimState& state) const {
   const TipState y = tip(state);
   RestPath& path = state.rest_path;
   bool changed = false;
+  // The bevel turns where a flip is scheduled (issue 28); points keep the side they had.
+  if (!state.bevel.pending_flips_mm.empty()) applyDueFlips(state.bevel, y[0], tol);
   // Retraction: forget the tissue cut beyond the tip.
   if (!path.empty() && y[0] < path.cutEndMm() - tol) {
     path.truncateBeyond(y[0] + tol);
@@ -632,12 +636,12 @@ bool NeedleModel::updateContacts(SimState& state) const {
   if (path.empty()) {
     // First contact point as the tip reaches the skin.
     if (y[0] >= -tol) {
-      path.append({std::max(0.0, y[0]), y[1] + bevel.offset_mm});
+      path.append({std::max(0.0, y[0]), y[1] + placeWithBevel(state.bevel, bevel.offset_mm, y[0])});
       changed = true;
     }
   } else if (y[0] >= path.last().x_mm + bevel.contact_interval_mm - tol) {
     const double r = bevel.smoothing * y[1] + (1.0 - bevel.smoothing) * path.last().r_mm;
-    path.append({y[0], r + bevel.offset_mm});
+    path.append({y[0], r + placeWithBevel(state.bevel, bevel.offset_mm, y[0])});
     changed = true;
   }
   return changed;

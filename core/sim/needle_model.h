@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/bevel_rotation.h"
 #include "sim/scene.h"
 #include "solver/banded_spd.h"
 #include "tissue/rest_path.h"
@@ -23,6 +24,7 @@ struct SimState {
   Eigen::VectorXd dofs;        ///< [v_0, θ_0, v_1, θ_1, ...], node 0 at the base (mm, 1).
   RestPath rest_path;          ///< Contact points cut so far.
   double template_force_n = 0.0;  ///< Lateral force of the template on the needle (N).
+  BevelRotation bevel;         ///< The bevel's orientation, with which new points are placed.
 };
 
 /// A tissue quadrature point as the assembly needs it: shape functions, weight, rest path
@@ -122,8 +124,10 @@ class NeedleModel {
   [[nodiscard]] double lengthMm() const { return scene_.needle.length_mm; }
 
   /// Straight needle with its tip at x_tip (default: at the skin), base and template at
-  /// y_entry; the first contact point is placed if the tip is in tissue. Solved.
-  [[nodiscard]] SimState initialState(double y_entry_mm, double x_tip_mm = 0.0) const;
+  /// y_entry; the first contact point is placed if the tip is in tissue, with the bevel's
+  /// rotation `bevel` (a flip scheduled at the start depth turns the first point). Solved.
+  [[nodiscard]] SimState initialState(double y_entry_mm, double x_tip_mm = 0.0,
+                                      const BevelRotation& bevel = {}) const;
   [[nodiscard]] Workspace makeWorkspace() const;
 
   /// Moves the inputs to `target` and solves equilibrium at every sub-step (MODEL.md §5):

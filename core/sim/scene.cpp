@@ -87,6 +87,9 @@ std::string validateScene(const Scene& s) {
   if (!finite(b.smoothing) || b.smoothing < 0.0 || b.smoothing > 1.0) {
     return "bevel.smoothing: must lie in [0, 1]";
   }
+  if (!finite(b.flip_cost) || b.flip_cost < 0.0 || b.flip_cost > 100.0) {
+    return "bevel.flip_cost: must lie in [0, 100] (% of the target depth per flip)";
+  }
   const TissueParams& t = s.tissue;
   if (!finite(t.lambda_min) || t.lambda_min <= 0.0 || t.lambda_min >= 1.0) {
     return "tissue.lambda_min: must lie in (0, 1)";

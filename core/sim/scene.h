@@ -27,6 +27,10 @@ struct BevelParams {
   double offset_mm = -0.3;            ///< b; the sign gives the bevel direction (−y by default).
   double contact_interval_mm = 0.5;   ///< Δc; also the largest tip advance per equilibrium solve.
   double smoothing = 0.2;             ///< w, weight of the tip deflection in a new point.
+  /// The cost of one 180° turn of the bevel (issue 28: each twists the tissue), in the unit
+  /// of the effort columns (% of the target depth, as P): a run's bevel effort is
+  /// flips × flip_cost.
+  double flip_cost = 0.1;
 
   bool operator==(const BevelParams&) const = default;
 };

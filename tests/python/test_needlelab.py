@@ -77,6 +77,25 @@ def test_insert_equals_the_cli(model, depth, y_entry):
     assert_like_cli_json(r, j)
 
 
+def test_bevel_rotation_equals_the_cli(model):
+    # The bevel turns at 20 and 45 mm: the CLI's --bevel-flips, and the same answer.
+    j = json.loads(cli("insert", "--phantom", PHANTOM, "--depth", "60", "--bevel-flips", "20,45",
+                       "--json").stdout)
+    r = model.insert(60.0, bevel_flips=[20.0, 45.0])
+    assert_like_cli_json(r, j)
+    assert r.bevel["flips"] == j["bevel"]["flips"] == 2
+    assert r.bevel["orientation"] == j["bevel"]["orientation"] == 1
+    straight = model.insert(60.0)
+    assert straight.bevel["flips"] == 0
+    assert r.tip["y_mm"] > straight.tip["y_mm"] + 0.5  # turned for 25 mm: bent less toward -y
+    d = model.insert(60.0, bevel_duty=0.5)
+    assert d.bevel["flips"] > 100  # alternating: a flip per contact point
+    with pytest.raises(ValueError, match=r"bevel_duty: 1.5 must lie in \[0, 1\]"):
+        model.insert(30.0, bevel_duty=1.5)
+    with pytest.raises(ValueError, match=r"bevel_flips: flip depths must ascend"):
+        model.insert(30.0, bevel_flips=[10.0, 5.0])
+
+
 def test_lateral_inputs_have_the_models_range(model):
     # As the CLI: within 100 mm of the axis, base and template within 0.2 × 170 mm of the entry.
     with pytest.raises(ValueError, match=r"y_entry_mm: 1e\+12 mm is outside \[-100, 100\] mm"):
