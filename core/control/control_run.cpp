@@ -40,6 +40,8 @@ Effort effort(const Inputs& initial, const std::vector<StepRecord>& history, dou
   }
   e.p_base *= 100.0 / x_goal_mm;
   e.p_template *= 100.0 / x_goal_mm;
+  if (!history.empty()) e.flips = history.back().bevel_flips;
+  if (plant) e.p_bevel = e.flips * plant->scene().bevel.flip_cost;
   return e;
 }
 
@@ -48,6 +50,7 @@ ControlRun::ControlRun(const NeedleModel& plant_model, TargetPlan plan, Task tas
     : plan_(std::move(plan)),
       task_(task),
       settings_(validated(std::move(settings))),
+      bevel_input_(selectsBevel(settings_.inputs)),
       plant_(plant_model),
       sensor_(makeSensor(settings_.sensor)),
       estimator_(makeEstimator(settings_, nominal ? *nominal : plant_model.scene())),
@@ -135,6 +138,8 @@ const StepRecord& ControlRun::step() {
   r.y = filter_.estimate();
   r.y_true = plant_.tip();
   r.inputs = plant_.inputs();
+  r.bevel_orientation = plant_.state().bevel.orientation;
+  r.bevel_flips = plant_.state().bevel.flips;
   r.y_desired = desired(r.step);
   // Already there (e.g. a target at the skin): stop without moving.
   if (goalError(r.y) <= settings_.goal_tolerance_mm) {
@@ -156,11 +161,22 @@ const StepRecord& ControlRun::step() {
     return finish(r, StopReason::kSolverFailure, std::move(why));
   }
 
+  // The bevel's column (issue 28): the next step with its new points turned against none.
+  if (bevel_input_ &&
+      !estimator_->bevelColumn(plant_, settings_.max_insertion_step_mm, r.bevel_column, why)) {
+    r.y_after = r.y_true;
+    r.y_est = r.y;
+    r.err_mm = goalError(r.y_true);
+    return finish(r, StopReason::kSolverFailure, std::move(why));
+  }
+
   // The law: resolved rate, regulation, per-axis bounds, workspace.
   const double goal_base_x = plan_.goal[0] - plant_.model().lengthMm();
   const StretchSensitivity* stretch = estimator_->stretch();
-  const LawStep law =
-      law_->step({r.jacobian, r.error, plant_.inputs(), goal_base_x, initial_inputs_, stretch});
+  const LawStep law = law_->step({r.jacobian, r.error, plant_.inputs(), goal_base_x,
+                                  initial_inputs_, stretch,
+                                  bevel_input_ ? &r.bevel_column : nullptr});
+  r.bevel_fraction = law.bevel;
   r.dx_raw = law.dx_raw;
   r.dx_applied = law.dx_applied;
   r.condition = law.condition;
@@ -184,7 +200,10 @@ const StepRecord& ControlRun::step() {
 
   // Apply to the plant.
   const Inputs before = plant_.inputs();
+  if (bevel_input_) plant_.setBevelTurnedFraction(law.bevel);
   const SolveReport rep = plant_.moveTo(before + law.dx_applied);
+  r.bevel_orientation = plant_.state().bevel.orientation;
+  r.bevel_flips = plant_.state().bevel.flips;
   r.newton_iterations = rep.newton_iterations;
   r.inputs = plant_.inputs();
   r.y_after = plant_.tip();
@@ -198,14 +217,22 @@ const StepRecord& ControlRun::step() {
 
   // Predict with J·Δx, correct with the measurement, and let the estimator learn.
   const Eigen::Vector3d dx = plant_.inputs() - before;
-  filter_.predict(r.jacobian, dx);
+  if (bevel_input_) {
+    filter_.predictChange(r.jacobian * dx + r.bevel_column * law.bevel);
+  } else {
+    filter_.predict(r.jacobian, dx);
+  }
   TipMeasurement m;
   r.measured = sensor_->measure(plant_, rng_, m);
   if (r.measured) {
     r.y_meas = m.y;
     filter_.update(m);
     const Eigen::Vector3d dy = filter_.estimate() - r.y;
-    estimator_->update(dx, dy);
+    if (bevel_input_) {
+      estimator_->updateWithBevel(dx, law.bevel, dy);
+    } else {
+      estimator_->update(dx, dy);
+    }
   }
   r.y_est = filter_.estimate();
   r.filter_gain = filter_.gain();

@@ -77,6 +77,7 @@ class ControlRun {
   TargetPlan plan_;
   Task task_;
   ControllerSettings settings_;
+  bool bevel_input_ = false;  ///< The bevel is an input (selectsBevel).
   Plant plant_;
   std::unique_ptr<Sensor> sensor_;
   std::unique_ptr<JacobianEstimator> estimator_;

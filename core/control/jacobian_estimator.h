@@ -35,6 +35,24 @@ class JacobianEstimator {
     (void)dy;
   }
 
+  /// With the bevel input (issue 28): the column ∂y/∂F of the bevel's fraction F, the change
+  /// of the tip over the next step (an insertion of `insertion_mm`) when all its new contact
+  /// points are placed turned rather than none. False with `why` if it cannot be had.
+  virtual bool bevelColumn(const Plant& plant, double insertion_mm, Eigen::Vector3d& column,
+                           std::string& why) {
+    (void)plant;
+    (void)insertion_mm;
+    (void)why;
+    column.setZero();
+    return true;
+  }
+  /// After a step with the bevel input: the move dx, the fraction F it placed turned and the
+  /// measured change dy (instead of update()).
+  virtual void updateWithBevel(const Eigen::Vector3d& dx, double fraction, const Eigen::Vector3d& dy) {
+    (void)fraction;
+    update(dx, dy);
+  }
+
   /// The data-driven estimate, for display; nullptr for model-based estimators.
   [[nodiscard]] virtual const Eigen::Matrix3d* estimate() const { return nullptr; }
 

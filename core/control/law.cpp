@@ -55,9 +55,13 @@ pseudoInverseStep(const Matrix& j, const Vector& v, double condition_bound, doub
 /// change (the constraints hold the tip away from the target).
 constexpr double kStallFraction = 0.01;
 
+/// The column of the bevel input (issue 28) among the law's input indices 0–2 (x_base,
+/// y_base, y_template).
+constexpr int kBevelAxis = 3;
+
 /// The projector onto the null space of J (m × n): V's columns past J's numerical rank
 /// (singular values above σ_max / condition_bound).
-Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3> nullSpaceProjector(
+Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4> nullSpaceProjector(
     const JacobianMxN& j, double condition_bound) {
   const Eigen::JacobiSVD<JacobianMxN> svd(j, Eigen::ComputeFullV);
   const auto& sigma = svd.singularValues();
@@ -70,7 +74,8 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3> nullSpaceProjecto
 
 }  // namespace
 
-ResolvedRateLaw::ResolvedRateLaw(const ControllerSettings& s) : s_(s), general_(usesGeneralLaw(s)) {
+ResolvedRateLaw::ResolvedRateLaw(const ControllerSettings& s)
+    : s_(s), general_(usesGeneralLaw(s)), bevel_(selectsBevel(s.inputs)) {
   std::string why;
   const std::optional<AxisMask> in = parseInputSelection(s.inputs, why);
   if (!in) throw std::invalid_argument("controller.inputs: " + why);
@@ -88,12 +93,15 @@ LawStep ResolvedRateLaw::generalStep(const LawInput& in) const {
   LawStep out;
   const Inputs& u = in.inputs;
   const Inputs& u0 = in.start_inputs;
-  int cols[3], rows[3];
+  int cols[4], rows[3];
   int n = 0, m = 0;
   for (int a = 0; a < 3; ++a) {
     if (inputs_[a]) cols[n++] = a;
     if (outputs_[a]) rows[m++] = a;
   }
+  if (bevel_) cols[n++] = kBevelAxis;
+  const Eigen::Vector3d no_column = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d& bevel_column = in.bevel_column ? *in.bevel_column : no_column;
   // The chosen block of J, the weighted error and the weights.
   const Eigen::Vector3d weights = s_.output_weights.isZero() ? s_.kp : s_.output_weights;
   JacobianMxN js(m, n);
@@ -101,11 +109,13 @@ LawStep ResolvedRateLaw::generalStep(const LawInput& in) const {
   for (int i = 0; i < m; ++i) {
     v[i] = s_.kp[rows[i]] * in.error[rows[i]];
     sqrt_w[i] = std::sqrt(weights[rows[i]]);
-    for (int k = 0; k < n; ++k) js(i, k) = in.jacobian(rows[i], cols[k]);
+    for (int k = 0; k < n; ++k) {
+      js(i, k) = cols[k] == kBevelAxis ? bevel_column[rows[i]] : in.jacobian(rows[i], cols[k]);
+    }
   }
   const JacobianMxN jw = sqrt_w.asDiagonal() * js;
 
-  VectorUpTo3 dxs(n);
+  VectorUpTo4 dxs(n);
   if (n < m) {
     // Weighted least squares: what the inputs cannot do is left in the residual.
     const VectorUpTo3 vw = sqrt_w.cwiseProduct(v);
@@ -119,20 +129,25 @@ LawStep ResolvedRateLaw::generalStep(const LawInput& in) const {
     dxs = pseudoInverseStep(js, v, s_.condition_bound, out.condition, out.damped);
   }
   if (n > m && s_.redundancy != "min-norm") {
-    VectorUpTo3 z = VectorUpTo3::Zero(n);
+    VectorUpTo4 z = VectorUpTo4::Zero(n);
     if (s_.redundancy == "min-effort") {
       for (int k = 0; k < n; ++k) {
-        if (cols[k] > 0) z[k] = -s_.nullspace_gain * (u[cols[k]] - u0[cols[k]]);
+        if (cols[k] == 1 || cols[k] == 2) z[k] = -s_.nullspace_gain * (u[cols[k]] - u0[cols[k]]);
       }
     } else if (in.stretch) {  // max-stretch
-      for (int k = 0; k < n; ++k) z[k] = in.stretch->gradient[cols[k]];
+      for (int k = 0; k < n; ++k) z[k] = cols[k] == kBevelAxis ? 0.0 : in.stretch->gradient[cols[k]];
       const double norm = z.norm();
-      z = norm > 0.0 ? VectorUpTo3(z * (s_.stretch_ascent_mm / norm)) : VectorUpTo3::Zero(n);
+      z = norm > 0.0 ? VectorUpTo4(z * (s_.stretch_ascent_mm / norm)) : VectorUpTo4::Zero(n);
     }
     dxs += nullSpaceProjector(js, s_.condition_bound) * z;
   }
-  for (int k = 0; k < n; ++k) out.dx_raw[cols[k]] = dxs[k];
+  for (int k = 0; k < n; ++k) {
+    (cols[k] == kBevelAxis ? out.bevel_raw : out.dx_raw[cols[k]]) = dxs[k];
+  }
   Eigen::Vector3d dx = out.dx_raw;
+  // The bevel's fraction lies in [0, 1]: the phantom's side (0) to all turned (1).
+  out.bevel = std::clamp(out.bevel_raw, 0.0, 1.0);
+  out.bevel_limited = out.bevel != out.bevel_raw;
 
   // Regulation of the lateral step, as in the square law.
   if (s_.regulate) {
@@ -166,14 +181,21 @@ LawStep ResolvedRateLaw::generalStep(const LawInput& in) const {
 
   // The constrained step: a QP in the chosen inputs. Each input's interval is the
   // intersection of its bounds; which one binds is reported.
-  enum Bound { kStepBound, kWorkspace, kBudget, kTrust };
+  enum Bound { kStepBound, kWorkspace, kBudget, kTrust, kBevelRange };
   SmallQp qp;
   qp.h = jw.transpose() * jw + kQpInputWeight * SmallQp::Matrix::Identity(n, n);
   SmallQp::Vector ref(n), lo(n), hi(n);
-  Bound lo_by[3], hi_by[3];
+  Bound lo_by[4], hi_by[4];
   const bool with_stretch = s_.min_stretch > 0.0;
   for (int k = 0; k < n; ++k) {
     const int a = cols[k];
+    if (a == kBevelAxis) {
+      ref[k] = out.bevel_raw;
+      lo[k] = 0.0;
+      hi[k] = 1.0;
+      lo_by[k] = hi_by[k] = kBevelRange;
+      continue;
+    }
     // The reference is the step the unconstrained law would take: the insertion clipped on
     // its own, so that the tracking does not ask the lateral inputs to make up for it.
     ref[k] = a == 0 ? std::clamp(dx[a], -s_.max_insertion_step_mm, s_.max_insertion_step_mm) : dx[a];
@@ -226,7 +248,7 @@ LawStep ResolvedRateLaw::generalStep(const LawInput& in) const {
     // λ + ∇λ·Δx ≥ λ_req  ⇔  −∇λ·Δx ≤ λ − λ_req, with λ_req = min(L, λ): where the tissue is
     // already past the limit (model error, or the first step into tissue, whose gradient is
     // 0 before any tissue is loaded), the step may not compress it further.
-    for (int k = 0; k < n; ++k) g[k] = in.stretch->gradient[cols[k]];
+    for (int k = 0; k < n; ++k) g[k] = cols[k] == kBevelAxis ? 0.0 : in.stretch->gradient[cols[k]];
     qp.a.row(2 * n) = -g.transpose();
     const double required = std::min(s_.min_stretch, in.stretch->min_stretch);
     const double slack = in.stretch->min_stretch - required;
@@ -264,10 +286,15 @@ LawStep ResolvedRateLaw::generalStep(const LawInput& in) const {
       case kWorkspace: out.lateral_limited = true; break;
       case kBudget: (axis == 1 ? out.base_budget_active : out.template_budget_active) = true; break;
       case kTrust: out.regulated = true; break;
+      case kBevelRange: break;  // bevel_limited says whether the resolved F left [0, 1]
     }
   };
   for (int k = 0; k < n; ++k) {
-    dx[cols[k]] = (u[cols[k]] + sol.x[k]) - u[cols[k]];  // as the square law
+    if (cols[k] == kBevelAxis) {
+      out.bevel = std::clamp(sol.x[k], 0.0, 1.0);
+    } else {
+      dx[cols[k]] = (u[cols[k]] + sol.x[k]) - u[cols[k]];  // as the square law
+    }
     if (sol.active[2 * k] || hi[k] - sol.x[k] <= kActiveTol) report(cols[k], hi_by[k]);
     if (sol.active[2 * k + 1] || sol.x[k] - lo[k] <= kActiveTol) report(cols[k], lo_by[k]);
   }
@@ -288,7 +315,7 @@ LawStep ResolvedRateLaw::generalStep(const LawInput& in) const {
   return out;
 }
 
-VectorUpTo3 ResolvedRateLaw::resolve(const JacobianMxN& j, const VectorUpTo3& v,
+VectorUpTo4 ResolvedRateLaw::resolve(const JacobianMxN& j, const VectorUpTo3& v,
                                      double& condition, bool& damped) const {
   return pseudoInverseStep(j, v, s_.condition_bound, condition, damped);
 }

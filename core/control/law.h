@@ -7,10 +7,12 @@
 
 namespace needlelab {
 
-/// A Jacobian of m outputs × n inputs, m, n ≤ 3, held without heap storage.
-using JacobianMxN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
-/// A vector of up to 3 entries, held without heap storage.
+/// A Jacobian of m ≤ 3 outputs × n ≤ 4 inputs (the bevel a fourth), held without heap storage.
+using JacobianMxN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 4>;
+/// A vector of up to 3 entries (outputs), held without heap storage.
 using VectorUpTo3 = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
+/// A vector of up to 4 entries (inputs), held without heap storage.
+using VectorUpTo4 = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
 
 /// What the law decided for one step.
 struct LawStep {
@@ -27,6 +29,10 @@ struct LawStep {
   /// No step meets the constraints; `infeasible_reason` says which (a static string).
   bool infeasible = false;
   const char* infeasible_reason = "";
+  /// The bevel input (issue 28): the fraction F of the next step's contact points placed
+  /// turned, as resolved (`bevel_raw`) and within [0, 1] (`bevel`, clamped: `bevel_limited`).
+  double bevel_raw = 0.0, bevel = 0.0;
+  bool bevel_limited = false;
 };
 
 /// What a law decides from: the Jacobian, the tip error y − y_d (as the controller sees y),
@@ -39,6 +45,9 @@ struct LawInput {
   double goal_base_x_mm;
   const Inputs& start_inputs;
   const StretchSensitivity* stretch = nullptr;
+  /// With the bevel input: ∂y/∂F, the tip's change over the next step with all its new
+  /// contact points placed turned rather than none (nullptr without it).
+  const Eigen::Vector3d* bevel_column = nullptr;
 };
 
 /// How a controller turns its Jacobian and the tip error into a move of the inputs.
@@ -64,7 +73,9 @@ class Law {
 /// these is reported in the LawStep.
 ///
 /// With the settings' inputs and outputs, J is the m × n block of the chosen rows and
-/// columns; the inputs left out never move. Fewer inputs than outputs (n < m): weighted
+/// columns; the inputs left out never move. The bevel input (issue 28) adds the column
+/// ∂y/∂F; its entry of the step is not an increment but the fraction F ∈ [0, 1] of the next
+/// step's contact points placed turned (clamped into [0, 1]; 0 is the phantom's bevel). Fewer inputs than outputs (n < m): weighted
 /// least squares, Δx = −(W^½J)⁺·W^½·Kp·e with W = diag(output_weights) (the gains when
 /// zero). More (n > m): the minimum-norm step plus, by `redundancy`, a null-space step
 /// (I − J⁺J)·z that leaves the outputs unchanged to first order:
@@ -94,7 +105,7 @@ class ResolvedRateLaw final : public Law {
 
   /// Δx = −J⁺·v for an m × n J and weighted error v = Kp·e (m entries); returns n entries
   /// and sets cond(J) and whether it was damped.
-  [[nodiscard]] VectorUpTo3 resolve(const JacobianMxN& j, const VectorUpTo3& v, double& condition,
+  [[nodiscard]] VectorUpTo4 resolve(const JacobianMxN& j, const VectorUpTo3& v, double& condition,
                                     bool& damped) const;
 
   /// The weight of ‖Δx − Δx_r‖² in the QP's objective, against ‖W^½·J·(Δx − Δx_r)‖²: small,
@@ -107,6 +118,7 @@ class ResolvedRateLaw final : public Law {
 
   ControllerSettings s_;
   bool general_ = false;
+  bool bevel_ = false;  ///< The bevel is an input (issue 28).
   AxisMask inputs_{true, true, true};
   AxisMask outputs_{true, true, true};
 };

@@ -16,6 +16,9 @@ class Plant {
   /// Moves the inputs to u, sub-stepped (NeedleModel::moveTo); on failure the state stays
   /// at the last equilibrium.
   SolveReport moveTo(const Inputs& u) { return model_->moveTo(u, state_, ws_); }
+  /// The fraction of the contact points placed from now on with the bevel turned (issue 28,
+  /// the bevel input; error diffusion spreads them, BevelRotation).
+  void setBevelTurnedFraction(double f) { state_.bevel.turned_fraction = f; }
 
   [[nodiscard]] const NeedleModel& model() const { return *model_; }
   [[nodiscard]] const SimState& state() const { return state_; }

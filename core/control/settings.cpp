@@ -78,7 +78,8 @@ const SettingField kFields[] = {
      "Kalman filter: the same for the tip slope", &S::process_noise_slope, 1e-8, 1.0},
     {"inputs", "Inputs", "",
      "The inputs the controller moves, any of insert (x_base), base (y_base), template "
-     "(y_template); the others stay where they start",
+     "(y_template), bevel (the fraction of the next step's contact points placed with the "
+     "bevel turned by 180°; needs insert); the others stay where they start",
      &S::inputs, 0, 0},
     {"outputs", "Outputs", "", "The tip outputs it steers, any of x, y, slope", &S::outputs, 0, 0},
     {"output_weights", "Output weights (x, y, slope)", "",
@@ -146,7 +147,45 @@ std::optional<AxisMask> parseSelection(const std::string& text, const char* cons
 
 std::optional<AxisMask> parseInputSelection(const std::string& text, std::string& why) {
   static const char* const names[3] = {"insert", "base", "template"};
-  return parseSelection(text, names, "insert, base, template", why);
+  // The bevel (issue 28) is a fourth input outside the mask of the three boundary inputs.
+  std::string rest;
+  int bevels = 0;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', pos), text.size());
+    const std::string item = text.substr(pos, comma - pos);
+    if (item == "bevel") {
+      ++bevels;
+    } else {
+      rest += (rest.empty() ? "" : ",") + item;
+    }
+    pos = comma + 1;
+  }
+  if (bevels > 1) {
+    why = "'bevel' is given twice";
+    return std::nullopt;
+  }
+  if (bevels == 1 && rest.empty()) {
+    why = "bevel steers only as the needle advances: give insert with it";
+    return std::nullopt;
+  }
+  const char* accepted = "insert, base, template, bevel";
+  const std::optional<AxisMask> mask = parseSelection(rest, names, accepted, why);
+  if (mask && bevels == 1 && !(*mask)[0]) {
+    why = "bevel steers only as the needle advances: give insert with it";
+    return std::nullopt;
+  }
+  return mask;
+}
+
+bool selectsBevel(const std::string& inputs) {
+  std::size_t pos = 0;
+  while (pos <= inputs.size()) {
+    const std::size_t comma = std::min(inputs.find(',', pos), inputs.size());
+    if (inputs.compare(pos, comma - pos, "bevel") == 0) return true;
+    pos = comma + 1;
+  }
+  return false;
 }
 
 std::optional<AxisMask> parseOutputSelection(const std::string& text, std::string& why) {

@@ -97,8 +97,13 @@ struct SettingField {
 /// Which of three axes a controller uses: inputs [x_base, y_base, y_template] or outputs
 /// [x_tip, y_tip, slope].
 using AxisMask = std::array<bool, 3>;
-/// "insert,base,template" in any order and any non-empty subset; nullopt with `why`.
+/// "insert,base,template,bevel" in any order and any non-empty subset (bevel only with
+/// insert); nullopt with `why`. The mask holds the three boundary inputs; selectsBevel says
+/// whether the bevel is among them.
 [[nodiscard]] std::optional<AxisMask> parseInputSelection(const std::string& text, std::string& why);
+/// The inputs name the bevel (issue 28): the controller also chooses, per step, the fraction
+/// of the new contact points placed with the bevel turned.
+[[nodiscard]] bool selectsBevel(const std::string& inputs);
 /// "x,y,slope" likewise.
 [[nodiscard]] std::optional<AxisMask> parseOutputSelection(const std::string& text, std::string& why);
 /// The law's redundancy resolutions, for messages: "min-norm, min-effort, max-stretch".

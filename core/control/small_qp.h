@@ -5,13 +5,13 @@
 
 namespace needlelab {
 
-/// A convex quadratic programme in at most 3 variables with at most kMaxRows inequalities:
+/// A convex quadratic programme in at most 4 variables with at most kMaxRows inequalities:
 ///   minimise ½·xᵀ·H·x + fᵀ·x   subject to   A·x ≤ b,
 /// H symmetric positive definite. The size of one resolved-rate step (one variable per
 /// controlled input); every matrix lives on the stack.
 struct SmallQp {
-  static constexpr int kMaxVars = 3;
-  static constexpr int kMaxRows = 8;
+  static constexpr int kMaxVars = 4;   ///< insert, base, template and the bevel.
+  static constexpr int kMaxRows = 10;  ///< Two bounds per variable and the stretch.
   using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVars, kMaxVars>;
   using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
   using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxVars>;

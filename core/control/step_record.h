@@ -34,6 +34,11 @@ struct StepRecord {
   double err_mm = 0.0;                 ///< ‖(x, y) − goal‖ of the true tip after the move.
   double min_stretch = 1.0;            ///< Smallest tissue stretch λ after the move.
   int newton_iterations = 0;
+  // The bevel input (issue 28); defaults when the controller does not turn the bevel.
+  double bevel_fraction = 0.0;  ///< F: share of this step's new contact points placed turned.
+  Eigen::Vector3d bevel_column = Eigen::Vector3d::Zero();  ///< ∂y/∂F used for this step.
+  int bevel_orientation = 1;    ///< The bevel after the move (+1 as the phantom, −1 turned).
+  int bevel_flips = 0;          ///< Flips of the bevel so far, after the move.
   StopReason stop = StopReason::kRunning;
   std::string message;                 ///< Why it stopped, for failures.
 
@@ -47,6 +52,8 @@ struct Effort {
   /// The template held the needle at some step. An input that does nothing has no effort:
   /// where it did not (disabled, or off the needle), p_template is 0 and tables say "n/a".
   bool template_held = true;
+  int flips = 0;         ///< 180° turns of the bevel (issue 28).
+  double p_bevel = 0.0;  ///< flips × bevel.flip_cost of the plant's scene, in % like P.
 };
 /// The effort of a history. With the plant's model, the template's excursion counts only at
 /// the steps where it held the needle (NeedleModel::templateActive): moving a template that

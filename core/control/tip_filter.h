@@ -25,6 +25,12 @@ class TipFilter {
   void reset(const TipState& y0, const Eigen::Matrix3d& p0);
   /// ŷ⁻ = ŷ + J·Δx, P⁻ = P + Q.
   void predict(const Eigen::Matrix3d& j, const Eigen::Vector3d& dx);
+  /// ŷ⁻ = ŷ + Δy, P⁻ = P + Q, for a predicted change that is not J·Δx alone (the bevel's
+  /// column times its fraction added, issue 28).
+  void predictChange(const Eigen::Vector3d& dy) {
+    y_ += dy;
+    p_ += q_;
+  }
   /// Corrects the prediction with a measurement.
   void update(const TipMeasurement& z);
 

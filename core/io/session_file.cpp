@@ -66,6 +66,14 @@ json stepJson(const StepRecord& st) {
             {"newton_iterations", st.newton_iterations},
             {"stop", stopReasonName(st.stop)}};
   if (!st.message.empty()) j["message"] = st.message;
+  // The bevel input (issue 28), only where the bevel was used: older files stay as they were.
+  if (st.bevel_fraction != 0.0 || st.bevel_flips != 0 || st.bevel_orientation != 1 ||
+      !st.bevel_column.isZero()) {
+    j["bevel"] = {{"fraction", st.bevel_fraction},
+                  {"column", vec3(st.bevel_column)},
+                  {"orientation", st.bevel_orientation},
+                  {"flips", st.bevel_flips}};
+  }
   return j;
 }
 
@@ -133,7 +141,7 @@ class SessionReader {
                  "ls_residual", "predicted_stretch", "base_budget_active",
                  "template_budget_active", "stretch_active", "inputs", "y_after", "measured", "y_meas", "y_est", "filter_gain",
                  "filter_covariance", "err_mm", "min_stretch", "newton_iterations", "stop",
-                 "message"});
+                 "message", "bevel"});
     StepRecord st;
     st.step = f_.integer(j, path, "step");
     st.y = vec(j, path, "y");
@@ -167,10 +175,28 @@ class SessionReader {
     st.newton_iterations = f_.integer(j, path, "newton_iterations", 0);
     st.stop = stop(j, path);
     st.message = f_.string(j, path, "message", "");
+    if (j.contains("bevel")) bevel(j["bevel"], Fields::join(path, "bevel"), st);
     return st;
   }
 
  private:
+  /// The step's bevel input (issue 28): fraction in [0, 1], column, orientation ±1, flips ≥ 0.
+  void bevel(const json& b, const std::string& path, StepRecord& st) const {
+    f_.object(b, path);
+    f_.onlyKeys(b, path, {"fraction", "column", "orientation", "flips"});
+    st.bevel_fraction = f_.number(b, path, "fraction");
+    if (!(st.bevel_fraction >= 0.0 && st.bevel_fraction <= 1.0)) {
+      f_.fail(Fields::join(path, "fraction"), "expected a fraction in [0, 1]");
+    }
+    st.bevel_column = vec(b, path, "column");
+    st.bevel_orientation = f_.integer(b, path, "orientation");
+    if (st.bevel_orientation != 1 && st.bevel_orientation != -1) {
+      f_.fail(Fields::join(path, "orientation"), "expected 1 or -1");
+    }
+    st.bevel_flips = f_.integer(b, path, "flips");
+    if (st.bevel_flips < 0) f_.fail(Fields::join(path, "flips"), "expected a count >= 0");
+  }
+
   // Version 1: name, jacobian and 8 numbers; the rest were not saved (defaults).
   ControllerSettings controllerV1(const json& cj, const std::string& path) const {
     f_.object(cj, path);

@@ -31,8 +31,13 @@ std::string runFileStem(const RunResult& r) {
 
 std::string studySummaryCsv(const std::vector<RunResult>& results) {
   std::ostringstream s;
+  // The bevel's effort (issue 28) only for studies that turn it: the paper's keep their format.
+  const bool with_bevel = std::any_of(results.begin(), results.end(), [](const RunResult& r) {
+    return selectsBevel(r.settings.inputs);
+  });
   s << "target,depth_mm,deflection_mm,slope,task,controller,success,steps,final_err_mm,p_base,"
-       "p_template,min_stretch,stop_reason,y_entry_mm,message\n";
+       "p_template,min_stretch,stop_reason,y_entry_mm,message"
+    << (with_bevel ? ",flips,p_bevel" : "") << "\n";
   s << std::setprecision(8);
   for (const RunResult& r : results) {
     std::string msg = r.message;
@@ -41,7 +46,9 @@ std::string studySummaryCsv(const std::vector<RunResult>& results) {
       << r.plan.target.slope << ',' << taskName(r.task) << ',' << r.controller << ','
       << (r.success() ? 1 : 0) << ',' << r.steps << ',' << r.final_err_mm << ','
       << r.effort.p_base << ',' << r.effort.p_template << ',' << r.min_stretch << ','
-      << stopReasonName(r.stop) << ',' << r.plan.y_entry_mm << ",\"" << msg << "\"\n";
+      << stopReasonName(r.stop) << ',' << r.plan.y_entry_mm << ",\"" << msg << '"';
+    if (with_bevel) s << ',' << r.effort.flips << ',' << r.effort.p_bevel;
+    s << '\n';
   }
   return s.str();
 }
@@ -175,6 +182,8 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
   if (with_law) {
     s << "ls_residual,predicted_stretch,base_budget_active,template_budget_active,stretch_active,";
   }
+  const bool with_bevel = selectsBevel(r.settings.inputs);
+  if (with_bevel) s << "bevel_fraction,bevel_orientation,bevel_flips,";
   s << "stop\n";
   // Row 0 is the start configuration; row n + 1 is the state after step n.
   const TipState y0 = r.history.empty() ? TipState::Zero() : r.history.front().y_true;
@@ -185,7 +194,7 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
   }
   s << ",,," << r.initial_inputs[0] << ',' << r.initial_inputs[1] << ',' << r.initial_inputs[2] << ','
     << std::hypot(y0[0] - r.plan.goal[0], y0[1] - r.plan.goal[1]) << ",,,,,,,,,1,"
-    << (with_law ? ",,,,," : "") << "running\n";
+    << (with_law ? ",,,,," : "") << (with_bevel ? ",1,0," : "") << "running\n";
   for (const StepRecord& st : r.history) {
     s << st.step + 1 << ',' << st.y_after[0] << ',' << st.y_after[1] << ',' << st.y_after[2] << ',';
     if (with_estimates) {
@@ -205,6 +214,9 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
     if (with_law) {
       s << st.ls_residual << ',' << st.predicted_stretch << ',' << st.base_budget_active << ','
         << st.template_budget_active << ',' << st.stretch_active << ',';
+    }
+    if (with_bevel) {
+      s << st.bevel_fraction << ',' << st.bevel_orientation << ',' << st.bevel_flips << ',';
     }
     s << stopReasonName(st.stop) << '\n';
   }

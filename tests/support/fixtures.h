@@ -16,7 +16,7 @@ namespace needlelab::testing {
 
 static_assert(fieldCount<NeedleParams>() == 5, "NeedleParams changed: update the fixture and the phantom file");
 static_assert(fieldCount<TemplateParams>() == 5, "TemplateParams changed: update the fixture and the phantom file");
-static_assert(fieldCount<BevelParams>() == 3, "BevelParams changed: update the fixture and the phantom file");
+static_assert(fieldCount<BevelParams>() == 4, "BevelParams changed: update the fixture and the phantom file");
 static_assert(fieldCount<SolverParams>() == 10, "SolverParams changed: update the fixture and the phantom file");
 static_assert(fieldCount<Layer>() == 6, "Layer changed: update the fixture and the phantom file");
 static_assert(fieldCount<TissueParams>() == 3, "TissueParams changed: update the fixture and the phantom file");
@@ -33,7 +33,7 @@ static_assert(fieldCount<TargetPlan>() == 8,
               "Python plan()");
 static_assert(fieldCount<ControllerSettings>() == 31,
               "ControllerSettings changed: add the field to controllerSettingFields() and the fixture");
-static_assert(fieldCount<StepRecord>() == 30, "StepRecord changed: update the fixture and the session file");
+static_assert(fieldCount<StepRecord>() == 34, "StepRecord changed: update the fixture and the session file");
 static_assert(fieldCount<RunTrace>() == 8, "RunTrace changed: update the fixture and the session file");
 static_assert(fieldCount<Session>() == 6, "Session changed: update the fixture and the session file");
 static_assert(fieldCount<Measurement>() == 9, "Measurement changed: update the fixture and the CSV format");
@@ -47,7 +47,7 @@ inline Phantom everyFieldPhantom() {
   Scene& s = p.scene;
   s.needle = {150.0, 1.1, 0.4, 190e3, 0.75};
   s.needle_template = {-25.5, false, 2.5, 4.0, 1.5};
-  s.bevel = {0.35, 0.45, 0.3};
+  s.bevel = {0.35, 0.45, 0.3, 0.5};
   s.tissue.layers = {{"outer", 0.5, 3.0, 150.0, 1.5, 40.0}, {"inner", 3.0, 60.0, 2500.0, -0.5, 45.0}};
   s.tissue.lambda_min = 0.07;
   s.tissue.lambda_warn = 0.6;
@@ -93,7 +93,7 @@ inline ControllerSettings everyFieldSettings() {
   c.filter = "kalman";
   c.process_noise_mm = 0.07;
   c.process_noise_slope = 0.003;
-  c.inputs = "template,insert";
+  c.inputs = "template,bevel,insert";
   c.outputs = "y,x";
   c.output_weights = Eigen::Vector3d(0.25, 2.0, 0.0);
   c.redundancy = "max-stretch";
@@ -132,6 +132,10 @@ inline StepRecord everyFieldStep(int n) {
   r.err_mm = 12.5;
   r.min_stretch = 0.93;
   r.newton_iterations = 9;
+  r.bevel_fraction = 0.375;
+  r.bevel_column = Eigen::Vector3d(0.01, 0.2, 0.004);
+  r.bevel_orientation = -1;
+  r.bevel_flips = 3 + n;
   r.stop = StopReason::kSafetyAbort;
   r.message = "tissue over-compressed";
   return r;

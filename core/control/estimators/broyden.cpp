@@ -47,7 +47,43 @@ bool BroydenEstimator::reset(Plant& plant, const MeasureTip& measure, bool& move
     }
     j_.col(c) = (y1 - y0) / probe_mm_;
   }
+  if (bevel_ && !probeBevel(plant, measure, why)) return false;
   return true;
+}
+
+bool BroydenEstimator::probeBevel(Plant& plant, const MeasureTip& measure, std::string& why) {
+  // j_F⁽⁰⁾: one insertion step with every new point turned, one with none, each undone.
+  j_bevel_.setZero();
+  const Inputs start = plant.inputs();
+  Inputs ahead = start;
+  ahead[0] += bevel_probe_mm_;
+  TipState y[2];
+  for (int side = 0; side < 2; ++side) {
+    plant.setBevelTurnedFraction(side == 0 ? 1.0 : 0.0);
+    const SolveReport there = plant.moveTo(ahead);
+    const bool seen = there.converged && measureAgain(measure, y[side]);
+    const SolveReport back = plant.moveTo(start);
+    if (!there.converged || !back.converged) {
+      why = "exploratory bevel move failed: " + (there.converged ? back.message : there.message);
+      return false;
+    }
+    if (!seen) {
+      why = "exploratory bevel move: the sensor did not see the tip";
+      return false;
+    }
+  }
+  plant.setBevelTurnedFraction(0.0);
+  j_bevel_ = y[0] - y[1];
+  return true;
+}
+
+void BroydenEstimator::updateWithBevel(const Eigen::Vector3d& dx, double fraction,
+                                       const Eigen::Vector3d& dy) {
+  const double n2 = dx.squaredNorm() + fraction * fraction;
+  if (std::sqrt(n2) <= min_step_mm_) return;
+  const Eigen::Vector3d residual = dy - j_ * dx - j_bevel_ * fraction;
+  j_ += residual * dx.transpose() / n2;
+  j_bevel_ += residual * (fraction / n2);
 }
 
 void BroydenEstimator::update(const Eigen::Vector3d& dx, const Eigen::Vector3d& dy) {

@@ -10,6 +10,28 @@ void ModelBasedEstimator::sensedStretch(const Plant& plant) {
   stretch_.x_mm = now.x_mm;
 }
 
+bool ModelBasedEstimator::bevelColumn(const Plant& plant, double insertion_mm,
+                                      Eigen::Vector3d& column, std::string& why) {
+  // The next step predicted twice, the tissue's memory tracked: every new point turned, none.
+  TipState tips[2];
+  for (int side = 0; side < 2; ++side) {
+    SimState& s = probe_[side];
+    s = plant.state();
+    s.bevel.turned_fraction = side == 0 ? 1.0 : 0.0;
+    s.bevel.diffusion_error = 0.0;
+    Inputs up = plant.inputs();
+    up[0] += insertion_mm;
+    const SolveReport r = model_.moveTo(up, s, ws_, ContactUpdate::kTrack);
+    if (!r.converged) {
+      why = "model bevel probe failed: " + r.message;
+      return false;
+    }
+    tips[side] = model_.tip(s);
+  }
+  column = tips[0] - tips[1];
+  return true;
+}
+
 bool CentralDifferenceEstimator::jacobian(const Plant& plant, Eigen::Matrix3d& j,
                                           std::string& why) {
   // Central differences of the model around the plant's state, rest path frozen.

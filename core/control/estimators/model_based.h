@@ -30,6 +30,10 @@ class ModelBasedEstimator : public JacobianEstimator {
     return true;
   }
   [[nodiscard]] const NeedleModel& model() const { return model_; }
+  /// The model moved on by the step twice from the plant's configuration, tissue tracked:
+  /// all new contact points turned, then none; the column is the difference of the tips.
+  bool bevelColumn(const Plant& plant, double insertion_mm, Eigen::Vector3d& column,
+                   std::string& why) override;
   [[nodiscard]] const StretchSensitivity* stretch() const override {
     return want_stretch_ ? &stretch_ : nullptr;
   }
