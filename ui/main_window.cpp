@@ -1020,6 +1020,7 @@ void MainWindow::renderFrame() {
   for (const TipState& d : live_.desired_path) o.desired_path.append({d[0], d[1]});
   o.tip_trace.append({live_.start[0], live_.start[1]});
   for (const StepRecord& r : live_.steps) o.tip_trace.append({r.y_after[0], r.y_after[1]});
+  o.bevel_flips = bevelFlipMarks(live_.steps);
   // Stretches of the planned path and of the needle near an organ at risk (once a frame;
   // the live values read them too).
   near_ = nearOrgans();

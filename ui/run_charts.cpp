@@ -150,6 +150,12 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
       tip_->setSeries("estimate" + id, label + ": estimate", estimate, c.lighter(130), SeriesStyle::kDashed);
       tip_ids << "measured" + id << "estimate" + id;
     }
+    // Where the bevel turned (issue 28), on the tip's path.
+    if (const QVector<QPointF> flips = bevelFlipMarks(r.steps); !flips.isEmpty()) {
+      tip_->setSeries("flips" + id, label + ": bevel turned", flips, QColor(148, 52, 200),
+                      SeriesStyle::kMarkers);
+      tip_ids << "flips" + id;
+    }
     if (!desired.isEmpty()) {
       tip_->setSeries("desired" + id, "planned path", desired, c.lighter(150), SeriesStyle::kDotted);
       tip_ids << "desired" + id;
@@ -204,6 +210,16 @@ bool RunCharts::exportAll(const QString& dir, const QString& stem, const QString
     }
   }
   return true;
+}
+
+QVector<QPointF> bevelFlipMarks(const std::vector<StepRecord>& steps) {
+  QVector<QPointF> out;
+  int flips = 0;
+  for (const StepRecord& s : steps) {
+    if (s.bevel_flips > flips) out.append({s.y_after[0], s.y_after[1]});
+    flips = s.bevel_flips;
+  }
+  return out;
 }
 
 bool renderRunPlots(const ChartRun& run, const QString& dir, const QString& stem,

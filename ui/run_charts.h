@@ -1,6 +1,8 @@
 #pragma once
 
 #include <QColor>
+#include <QPointF>
+#include <QVector>
 #include <QString>
 #include <memory>
 #include <vector>
@@ -65,6 +67,10 @@ class RunCharts {
  private:
   std::unique_ptr<Plot> tip_, inputs_, error_, conditioning_, limits_;
 };
+
+/// The tip after each step in which the bevel turned (its flip count rose, issue 28), x and y
+/// in mm: the slice view's and the tip chart's marks.
+[[nodiscard]] QVector<QPointF> bevelFlipMarks(const std::vector<StepRecord>& steps);
 
 /// Renders one study run's charts offscreen to PNG and SVG (needlelab study --plots).
 bool renderRunPlots(const ChartRun& run, const QString& dir, const QString& stem,

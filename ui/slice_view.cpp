@@ -94,6 +94,10 @@ SliceView::SliceView(QWidget* parent) : QGraphicsView(parent) {
                            static_cast<QGraphicsItem*>(trace_)}) {
     i->setZValue(5);
   }
+  QPen flip_pen(QColor(148, 52, 200), 2.5);
+  flip_pen.setCosmetic(true);
+  bevel_flips_ = scene()->addPath({}, flip_pen);
+  bevel_flips_->setZValue(7);
   QPen warn_pen(QColor(255, 110, 0, 150), 8.0, Qt::SolidLine, Qt::RoundCap);
   warn_pen.setCosmetic(true);
   warn_ = scene()->addPath({}, warn_pen);
@@ -357,6 +361,13 @@ void SliceView::updateDynamic() {
   desired_->setPath(path(overlay_.desired_path));
   desired_->setPos(0, 0);
   trace_->setPath(path(overlay_.tip_trace));
+  // Where the bevel turned: a tick 1.5 mm across the tip (issue 28).
+  QPainterPath flips;
+  for (const QPointF& f : overlay_.bevel_flips) {
+    flips.moveTo(toScene(f.x(), f.y() - 0.75));
+    flips.lineTo(toScene(f.x(), f.y() + 0.75));
+  }
+  bevel_flips_->setPath(flips);
   QPainterPath warn;
   for (const QLineF& l : overlay_.warning_segments) {
     warn.moveTo(toScene(l.x1(), l.y1()));
@@ -636,6 +647,7 @@ void SliceView::drawLegends(QPainter* p) const {
   const Line kLines[] = {{"planned path", desired_->pen()},
                          {"tip trace", trace_->pen()},
                          {"cut rest path", rest_->pen()},
+                         {"bevel turned", bevel_flips_->pen()},
                          {"near an organ at risk", warn_->pen()}};
   for (const Line& l : kLines) w = std::max(w, fm.horizontalAdvance(l.text));
   const int line_h = fm.height() + 1;

@@ -26,6 +26,7 @@ struct SliceOverlay {
   std::vector<ContactPoint> rest_path;
   QVector<QPointF> desired_path;      ///< Planned tip path (mm).
   QVector<QPointF> tip_trace;         ///< Tip positions so far (mm).
+  QVector<QPointF> bevel_flips;       ///< Tip where the bevel turned by 180° (mm; bevelFlipMarks).
   QVector<QLineF> warning_segments;   ///< Planned path or needle near an organ at risk (mm).
   double lambda_warn = 0.5;
   /// How far the template has moved from its start (y_template − y_template⁽⁰⁾, mm): the
@@ -147,6 +148,7 @@ class SliceView : public QGraphicsView {
   QGraphicsPathItem* rest_ = nullptr;
   QGraphicsPathItem* desired_ = nullptr;
   QGraphicsPathItem* trace_ = nullptr;
+  QGraphicsPathItem* bevel_flips_ = nullptr;  ///< A tick across the tip where the bevel turned.
   QGraphicsPathItem* warn_ = nullptr;  ///< Stretches near organs at risk, under the paths.
   std::vector<QGraphicsLineItem*> needle_;
   std::vector<QGraphicsEllipseItem*> dots_;

@@ -58,7 +58,10 @@ bool advanced(const std::string& k) {
 QStringList choicesOf(const std::string& key) {
   if (key == "sensor") return {"ideal", "gaussian:0.5", "gaussian:1", "ultrasound:1.2:0.1", "fbg:0.0005"};
   if (key == "filter") return {"none", "kalman"};
-  if (key == "inputs") return {"insert,base,template", "insert,template", "insert,base", "base,template"};
+  if (key == "inputs") {
+    return {"insert,base,template", "insert,template", "insert,base", "base,template",
+            "insert,bevel", "insert,base,template,bevel"};
+  }
   if (key == "outputs") return {"x,y,slope", "x,y", "y,slope", "x,slope"};
   if (key == "redundancy") return {"min-norm", "min-effort", "max-stretch"};
   return {};
