@@ -1589,5 +1589,29 @@ TEST_F(MainWindowTest, ImportingASliceImageGuessesAScaleAndABadOneKeepsThePlan) 
   EXPECT_EQ(w_->phantom(), before);
 }
 
+TEST(RunChartsBevel, TheTipChartMarksWhereTheBevelTurned) {
+  // Three steps, the bevel turned in the second (twice) and the third: two marks, at the
+  // tips after those steps; a run that never turns has no such series.
+  ChartRun run;
+  run.label = "bevel steering";
+  run.steps.resize(3);
+  const int flips[3] = {0, 2, 3};
+  for (int n = 0; n < 3; ++n) {
+    run.steps[n].step = n;
+    run.steps[n].y_after = TipState(n + 1.0, 0.1 * n, 0.0);
+    run.steps[n].bevel_flips = flips[n];
+  }
+  const QVector<QPointF> marks = bevelFlipMarks(run.steps);
+  ASSERT_EQ(marks.size(), 2);
+  EXPECT_EQ(marks[0], QPointF(2.0, 0.1));
+  EXPECT_EQ(marks[1], QPointF(3.0, 0.2));
+  RunCharts charts;
+  charts.show({run});
+  EXPECT_EQ(charts.tip().pointCount("flips0"), 2);
+  for (StepRecord& r : run.steps) r.bevel_flips = 0;
+  charts.show({run});
+  EXPECT_EQ(charts.tip().pointCount("flips0"), -1);  // no such series
+}
+
 }  // namespace
 }  // namespace needlelab::ui
