@@ -1027,6 +1027,7 @@ void MainWindow::renderFrame() {
   for (const TipState& d : live_.desired_path) o.desired_path.append({d[0], d[1]});
   o.tip_trace.append({live_.start[0], live_.start[1]});
   for (const StepRecord& r : live_.steps) o.tip_trace.append({r.y_after[0], r.y_after[1]});
+  o.bevel_flips = bevelFlipMarks(live_.steps);
   if (!live_.steps.empty() && live_.steps.back().predicted.count > 0) {  // predictive controllers
     const StepRecord& r = live_.steps.back();
     o.predicted_tips.append({r.y[0], r.y[1]});
