@@ -42,12 +42,13 @@ if(NEEDLELAB_BUILD_TESTS)
     needlelab_add_test(tissue_test core/tissue/tissue_test.cpp core/tissue/rest_path_test.cpp)
     needlelab_add_test(solver_test core/solver/banded_spd_test.cpp)
     needlelab_add_test(sim_test core/sim/needle_model_test.cpp core/sim/insertion_test.cpp
-      core/sim/jacobian_test.cpp core/sim/tissue_motion_test.cpp)
+      core/sim/jacobian_test.cpp core/sim/tissue_motion_test.cpp core/sim/bevel_rotation_test.cpp)
     needlelab_add_test(control_test core/control/plan_test.cpp core/control/registry_test.cpp
       core/control/law_test.cpp core/control/law_constraints_test.cpp core/control/small_qp_test.cpp
       core/control/control_run_test.cpp core/control/moving_target_test.cpp
       core/control/estimators/broyden_test.cpp core/control/sensor_test.cpp
-      core/control/tip_filter_test.cpp core/control/predictive_test.cpp)
+      core/control/tip_filter_test.cpp core/control/predictive_test.cpp
+      core/control/bevel_input_test.cpp)
     needlelab_add_test(calibrate_test core/calibrate/calibrate_test.cpp)
     needlelab_add_test(phantom_test core/phantom/plan_safety_test.cpp)
     needlelab_add_test(io_test core/io/phantom_file_test.cpp core/io/motion_json_test.cpp core/io/atomic_file_test.cpp core/io/hostile_input_test.cpp

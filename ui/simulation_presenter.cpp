@@ -11,6 +11,7 @@
 #include "document.h"
 #include "panels/controller_panel.h"
 #include "panels/targets_panel.h"
+#include "run_charts.h"
 #include "slice_view.h"
 
 namespace needlelab::ui {
@@ -218,6 +219,7 @@ void SimulationPresenter::renderFrame() {
   for (const TipState& d : live_.desired_path) o.desired_path.append({d[0], d[1]});
   o.tip_trace.append({live_.start[0], live_.start[1]});
   for (const StepRecord& r : live_.steps) o.tip_trace.append({r.y_after[0], r.y_after[1]});
+  o.bevel_flips = bevelFlipMarks(live_.steps);
   if (!live_.steps.empty() && live_.steps.back().predicted.count > 0) {  // predictive controllers
     const StepRecord& r = live_.steps.back();
     o.predicted_tips.append({r.y[0], r.y[1]});

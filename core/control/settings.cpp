@@ -22,7 +22,9 @@ SettingChoices inputChoices() {
   return {{{"insert,base,template", "all three inputs"},
            {"insert,template", "the base held"},
            {"insert,base", "the template held"},
-           {"base,template", "the insertion held"}},
+           {"base,template", "the insertion held"},
+           {"insert,bevel", "bevel steering: the insertion and the bevel's turns"},
+           {"insert,base,template,bevel", "shape manipulation and bevel steering together"}},
           true};
 }
 SettingChoices outputChoices() {
@@ -95,7 +97,8 @@ const SettingField kFields[] = {
      "Kalman filter: the same for the tip slope", &S::process_noise_slope, 1e-8, 1.0, Section::kAdvanced, nullptr},
     {"inputs", "Inputs", "",
      "The inputs the controller moves, any of insert (x_base), base (y_base), template "
-     "(y_template); the others stay where they start",
+     "(y_template), bevel (the fraction of the next step's contact points placed with the "
+     "bevel turned by 180°; needs insert); the others stay where they start",
      &S::inputs, 0, 0, Section::kLaw, inputChoices},
     {"outputs", "Outputs", "", "The tip outputs it steers, any of x, y, slope", &S::outputs, 0, 0, Section::kLaw, outputChoices},
     {"output_weights", "Output weights (x, y, slope)", "",
@@ -174,7 +177,45 @@ std::optional<AxisMask> parseSelection(const std::string& text, const char* cons
 
 std::optional<AxisMask> parseInputSelection(const std::string& text, std::string& why) {
   static const char* const names[3] = {"insert", "base", "template"};
-  return parseSelection(text, names, "insert, base, template", why);
+  // The bevel (issue 28) is a fourth input outside the mask of the three boundary inputs.
+  std::string rest;
+  int bevels = 0;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', pos), text.size());
+    const std::string item = text.substr(pos, comma - pos);
+    if (item == "bevel") {
+      ++bevels;
+    } else {
+      rest += (rest.empty() ? "" : ",") + item;
+    }
+    pos = comma + 1;
+  }
+  if (bevels > 1) {
+    why = "'bevel' is given twice";
+    return std::nullopt;
+  }
+  if (bevels == 1 && rest.empty()) {
+    why = "bevel steers only as the needle advances: give insert with it";
+    return std::nullopt;
+  }
+  const char* accepted = "insert, base, template, bevel";
+  const std::optional<AxisMask> mask = parseSelection(rest, names, accepted, why);
+  if (mask && bevels == 1 && !(*mask)[0]) {
+    why = "bevel steers only as the needle advances: give insert with it";
+    return std::nullopt;
+  }
+  return mask;
+}
+
+bool selectsBevel(const std::string& inputs) {
+  std::size_t pos = 0;
+  while (pos <= inputs.size()) {
+    const std::size_t comma = std::min(inputs.find(',', pos), inputs.size());
+    if (inputs.compare(pos, comma - pos, "bevel") == 0) return true;
+    pos = comma + 1;
+  }
+  return false;
 }
 
 std::optional<AxisMask> parseOutputSelection(const std::string& text, std::string& why) {
@@ -320,6 +361,14 @@ std::optional<SettingsProblem> checkControllerSettings(const ControllerSettings&
     return SettingsProblem{s.min_stretch > 0.0 ? "min_stretch" : "redundancy",
                            "needs a mechanics-based controller (its model predicts the tissue "
                            "stretch); '" + s.kind + "' has none"};
+  }
+  // The predictive law plans base and template moves over its horizon; it has no model of the
+  // bevel's fraction (issue 28) and would never turn it.
+  if (s.kind == "mpc" && selectsBevel(s.inputs)) {
+    return SettingsProblem{"inputs",
+                           "the predictive controller (mpc) cannot turn the bevel: it plans base "
+                           "and template moves only; drop bevel from the inputs or choose a "
+                           "resolved-rate controller (mech, broyden, data)"};
   }
   if (s.kind == "mpc" && s.max_insertion_step_mm > 0.0 &&
       std::ceil(s.horizon_mm / s.max_insertion_step_mm - 1e-9) > kMaxHorizonSteps) {

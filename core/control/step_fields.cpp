@@ -54,6 +54,15 @@ const StepField kFields[] = {
      C::kLaw, "template_budget_active", false},
     {"stretch_active", "Stretch limit binds", "", "The minimum stretch constrained the step",
      &R::stretch_active, F::kOptional, C::kLaw, "stretch_active", false},
+    // The bevel input (issue 28): written only when set, so sessions without it stay as they were.
+    {"bevel_fraction", "Bevel fraction", "",
+     "F: share of this step's new contact points placed turned, in [0, 1]", &R::bevel_fraction,
+     F::kWhenSet, C::kBevel, "bevel_fraction", false},
+    {"bevel_orientation", "Bevel orientation", "",
+     "The bevel after the move (+1 as the phantom, -1 turned)", &R::bevel_orientation,
+     F::kWhenSet, C::kBevel, "bevel_orientation", true},
+    {"bevel_flips", "Bevel flips", "", "Flips of the bevel so far, after the move",
+     &R::bevel_flips, F::kWhenSet, C::kBevel, "bevel_flips", true},
     {"stop", "Stop", "", "Why the run stopped after this step (running: it goes on)", &R::stop,
      F::kRequired, C::kAlways, "stop", true},
     // Not in the CSV.
@@ -73,6 +82,9 @@ const StepField kFields[] = {
      &R::filter_covariance, F::kOptional, C::kNone, "", false},
     {"newton_iterations", "Newton iterations", "", "The plant's Newton iterations of the move",
      &R::newton_iterations, F::kOptional, C::kNone, "", false},
+    {"bevel_column", "Bevel column", "mm, mm, dy/dx",
+     "dy/dF used for this step: the next step with its new points turned against none",
+     &R::bevel_column, F::kWhenSet, C::kNone, "", false},
     {"message", "Message", "", "Why the run stopped, for failures", &R::message, F::kWhenSet,
      C::kNone, "", false},
 };

@@ -14,6 +14,7 @@ enum class StepColumns {
   kEstimates,  ///< Only in CSVs with estimates (what the sensor and the filter gave).
   kMeasured,   ///< As kEstimates, and blank in a step whose sensor did not see the tip.
   kLaw,        ///< Only for runs of the general law: the paper's runs keep their format.
+  kBevel,      ///< Only for runs whose inputs include the bevel (issue 28).
 };
 
 /// How a session file keeps a field of StepRecord.

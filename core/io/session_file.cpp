@@ -168,6 +168,14 @@ class SessionReader {
     // was the measurement.
     if (!j.contains("measured")) st.measured = true;
     if (!j.contains("y_est")) st.y_est = st.y_meas;
+    // The bevel input (issue 28): the table reads its fields; their ranges are checked here.
+    if (!(st.bevel_fraction >= 0.0 && st.bevel_fraction <= 1.0)) {
+      f_.fail(Fields::join(path, "bevel_fraction"), "expected a fraction in [0, 1]");
+    }
+    if (st.bevel_orientation != 1 && st.bevel_orientation != -1) {
+      f_.fail(Fields::join(path, "bevel_orientation"), "expected 1 or -1");
+    }
+    if (st.bevel_flips < 0) f_.fail(Fields::join(path, "bevel_flips"), "expected a count >= 0");
     if (j.contains("motion")) {  // a moving tissue's displacements
       const json& mj = f_.array(j, path, "motion");
       for (std::size_t k = 0; k < mj.size(); ++k) {
@@ -197,6 +205,7 @@ class SessionReader {
   }
 
  private:
+
   // Version 1: name, jacobian and 8 numbers; the rest were not saved (defaults).
   ControllerSettings controllerV1(const json& cj, const std::string& path) const {
     f_.object(cj, path);

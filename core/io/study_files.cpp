@@ -36,8 +36,13 @@ std::string runFileStem(const RunResult& r) {
 
 std::string studySummaryCsv(const std::vector<RunResult>& results) {
   std::ostringstream s;
+  // The bevel's effort (issue 28) only for studies that turn it: the paper's keep their format.
+  const bool with_bevel = std::any_of(results.begin(), results.end(), [](const RunResult& r) {
+    return selectsBevel(r.settings.inputs);
+  });
   s << "target,depth_mm,deflection_mm,slope,task,controller,success,steps,final_err_mm,p_base,"
-       "p_template,min_stretch,stop_reason,y_entry_mm,message\n";
+       "p_template,min_stretch,stop_reason,y_entry_mm,message"
+    << (with_bevel ? ",flips,p_bevel" : "") << "\n";
   s << std::setprecision(8);
   for (const RunResult& r : results) {
     std::string msg = r.message;
@@ -46,7 +51,9 @@ std::string studySummaryCsv(const std::vector<RunResult>& results) {
       << r.plan.target.slope << ',' << taskName(r.task) << ',' << r.controller << ','
       << (r.success() ? 1 : 0) << ',' << r.steps << ',' << r.final_err_mm << ','
       << r.effort.p_base << ',' << r.effort.p_template << ',' << r.min_stretch << ','
-      << stopReasonName(r.stop) << ',' << r.plan.y_entry_mm << ",\"" << msg << "\"\n";
+      << stopReasonName(r.stop) << ',' << r.plan.y_entry_mm << ",\"" << msg << '"';
+    if (with_bevel) s << ',' << r.effort.flips << ',' << r.effort.p_bevel;
+    s << '\n';
   }
   return s.str();
 }
@@ -169,13 +176,14 @@ std::string studySummaryMarkdown(const std::vector<RunResult>& results) {
 
 namespace {
 
-bool inStepCsv(const StepField& f, bool with_estimates, bool with_law) {
+bool inStepCsv(const StepField& f, bool with_estimates, bool with_law, bool with_bevel) {
   switch (f.columns) {
     case StepColumns::kNone: return false;
     case StepColumns::kAlways: return true;
     case StepColumns::kEstimates:
     case StepColumns::kMeasured: return with_estimates;
     case StepColumns::kLaw: return with_law;
+    case StepColumns::kBevel: return with_bevel;
   }
   return false;
 }
@@ -218,9 +226,11 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
   s << std::setprecision(10);
   // The general law's columns only for runs that use it: the paper's runs keep their format.
   const bool with_law = usesGeneralLaw(r.settings);
+  // The bevel's columns (issue 28) only for runs that turn it.
+  const bool with_bevel = selectsBevel(r.settings.inputs);
   std::vector<const StepField*> fields;
   for (const StepField& f : stepRecordFields()) {
-    if (inStepCsv(f, with_estimates, with_law)) fields.push_back(&f);
+    if (inStepCsv(f, with_estimates, with_law, with_bevel)) fields.push_back(&f);
   }
   // A moving tissue's columns (one pair per moving layer, before the stop column) only when
   // it moves: their number varies from run to run, so they have no row in the table.

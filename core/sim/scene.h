@@ -28,6 +28,10 @@ struct BevelParams {
   double offset_mm = -0.3;            ///< b; the sign gives the bevel direction (−y by default).
   double contact_interval_mm = 0.5;   ///< Δc; also the largest tip advance per equilibrium solve.
   double smoothing = 0.2;             ///< w, weight of the tip deflection in a new point.
+  /// The cost of one 180° turn of the bevel (issue 28: each twists the tissue), in the unit
+  /// of the effort columns (% of the target depth, as P): a run's bevel effort is
+  /// flips × flip_cost.
+  double flip_cost = 0.1;
 
   bool operator==(const BevelParams&) const = default;
 };
@@ -102,6 +106,7 @@ struct SceneRanges {
   ScalarRange contact_interval_mm{
       0.05, 10.0, " mm",
       "a contact point at least every 0.05 mm: finer spacing only multiplies the work"};
+  ScalarRange flip_cost{0.0, 100.0, "", "% of the target depth per flip of the bevel"};
   ScalarRange tissue_depth_mm{0.0, 1000.0, " mm", "layers end within 1 m of the skin"};
   ScalarRange mu_pa{0.0, 1.0e7, " Pa", "soft tissue and gels: 0 to 10 MPa"};
   ScalarRange alpha{-30.0, 30.0, "", "Ogden exponents of soft tissue lie well inside ±30"};

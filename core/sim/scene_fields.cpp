@@ -67,6 +67,10 @@ const RecordField<B> kBevel[] = {
      F::kOptional, &kRanges.contact_interval_mm},
     {"smoothing", "smoothing w", "", "Weight of the tip's deflection in a new contact point (0–1)",
      &B::smoothing, F::kOptional, nullptr},
+    // Written only when set: phantoms written before bevel rotation (issue 28) stay as they were.
+    {"flip_cost", "bevel flip cost", "%",
+     "Effort counted per 180° turn of the bevel, in % of the target depth (as P)", &B::flip_cost,
+     F::kWhenSet, &kRanges.flip_cost},
 };
 
 using M = TissueParams;

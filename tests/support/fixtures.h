@@ -48,7 +48,7 @@ inline Phantom everyFieldPhantom() {
   Scene& s = p.scene;
   s.needle = {150.0, 1.1, 0.4, 190e3, 0.75};
   s.needle_template = {-25.5, false, 2.5, 4.0, 1.5};
-  s.bevel = {0.35, 0.45, 0.3};
+  s.bevel = {0.35, 0.45, 0.3, 0.5};
   s.tissue.layers = {{"outer", 0.5, 3.0, 150.0, 1.5, 40.0}, {"inner", 3.0, 60.0, 2500.0, -0.5, 45.0}};
   s.tissue.lambda_min = 0.07;
   s.tissue.lambda_warn = 0.6;
@@ -95,7 +95,7 @@ inline ControllerSettings everyFieldSettings() {
   c.filter = "kalman";
   c.process_noise_mm = 0.07;
   c.process_noise_slope = 0.003;
-  c.inputs = "template,insert";
+  c.inputs = "template,bevel,insert";
   c.outputs = "y,x";
   c.output_weights = Eigen::Vector3d(0.25, 2.0, 0.0);
   c.redundancy = "max-stretch";
@@ -146,6 +146,9 @@ inline StepRecord everyFieldStep(int n) {
   r.step = n;
   r.condition = n == 1 ? std::numeric_limits<double>::infinity() : r.condition;
   r.measured = n % 2 == 0;  // false is the non-default of a step that saw the tip
+  // The bevel input's values must lie in their ranges (the session reader checks them).
+  r.bevel_fraction = 0.375 + n / 64.0;
+  r.bevel_orientation = -1;
   // The structured fields (kStructuredStepFields) have no row: set by hand.
   r.motion = {{"inner", 0.75, 1.0}};
   r.predicted.count = 2;

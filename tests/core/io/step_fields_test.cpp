@@ -162,6 +162,7 @@ TEST(StepFields, AStepMissingARequiredFieldIsRefusedNamingIt) {
 TEST(StepFields, EveryCsvColumnCarriesItsField) {
   RunResult r;
   r.settings.base_budget_mm = 5.0;  // the general law: its columns are written
+  r.settings.inputs = "insert,base,template,bevel";  // the bevel's columns too (issue 28)
   ASSERT_TRUE(usesGeneralLaw(r.settings));
   r.initial_inputs = Inputs(-150.0, 0.5, 0.25);
   r.history = {testing::everyFieldStep(0), testing::everyFieldStep(1)};
@@ -217,6 +218,22 @@ TEST(StepFields, EveryCsvColumnCarriesItsField) {
     if (f.columns == StepColumns::kNone) continue;
     EXPECT_EQ(plain_columns.count(split(f.csv)[0]), f.columns == StepColumns::kAlways ? 1u : 0u)
         << f.key;
+  }
+}
+
+TEST(StepFields, ABevelFieldOutOfItsRangeIsRefusedNamingIt) {
+  const std::pair<const char*, nlohmann::json> bad[] = {
+      {"bevel_fraction", 1.5}, {"bevel_orientation", 0}, {"bevel_flips", -1}};
+  for (const auto& [key, value] : bad) {
+    nlohmann::json doc = nlohmann::json::parse(sessionToJson(testing::everyFieldSession()));
+    doc["runs"][0]["steps"][1][key] = value;
+    try {
+      (void)parseSession(doc.dump(), "s.json");
+      ADD_FAILURE() << key << " = " << value << " was read";
+    } catch (const SessionError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("runs[0].steps[1].") + key), std::string::npos)
+          << e.what();
+    }
   }
 }
 
