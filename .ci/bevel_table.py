@@ -13,7 +13,8 @@ STEERINGS = [("shape", "shape manipulation (insert, base, template)"),
              ("bevel", "bevel steering (insert, bevel)"),
              ("hybrid", "hybrid (insert, base, template, bevel)")]
 ENTRIES = [("free", "free entry"), ("hole", "through the nearest hole"),
-           ("shifted", "through the nearest hole, rows 1.5 mm lower")]
+           ("shifted", "through the nearest hole, rows 1.5 mm lower"),
+           ("drift", "through the nearest hole, gland drifting 3 mm (grid-drift)")]
 
 
 def rows(entry, steering):
@@ -80,7 +81,7 @@ def per_target(entry):
           + " | ".join(cells) + " |")
 
 
-for entry, entry_label in ENTRIES[1:]:
+for entry, entry_label in ENTRIES[1:3]:
   print()
   print(f"Per target, {entry_label} (point stabilisation, controller mech+50): the "
       "straight insertion's miss e (y_goal − the hole's straight tip; > 0: the target lies "
