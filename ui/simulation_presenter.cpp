@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "control/registry.h"
+#include "control/settings.h"
 #include "document.h"
 #include "panels/controller_panel.h"
 #include "panels/targets_panel.h"
@@ -350,6 +351,12 @@ QString SimulationPresenter::liveValuesText() const {
              .arg(worst - live_.steps.begin() + 1);
     if (worst->min_stretch < warn) t += QString("  below the warning level %1\n").arg(warn);
     if (r.ls_residual > 0.0) t += QString("least-squares residual %1\n").arg(r.ls_residual, 0, 'g', 3);
+    if (selectsBevel(snapshot_.settings.inputs)) {  // bevel steering: its side, fraction, turns
+      t += QString("bevel %1 · F %2 · %3 flips\n")
+               .arg(r.bevel_orientation > 0 ? "as the phantom" : "turned 180°")
+               .arg(r.bevel_fraction, 0, 'f', 2)
+               .arg(r.bevel_flips);
+    }
     // The needle near an organ at risk (one line per organ and stretch).
     std::vector<OrganProximity> seen;
     for (const auto& [p, line] : near_.needle) {

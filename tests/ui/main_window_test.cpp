@@ -383,6 +383,35 @@ TEST_F(MainWindowTest, EditingMuInTheLayerTableChangesTheNeedle) {
   EXPECT_EQ(w_->layerTable()->item(2, 2)->text(), "10");
 }
 
+TEST_F(MainWindowTest, BevelSteeringShowsTheBevelInTheLiveValuesAndNeverMovesTheBase) {
+  auto* inputs = qobject_cast<QComboBox*>(w_->controllerPanel()->fieldEditor("inputs"));
+  ASSERT_NE(inputs, nullptr);
+  ASSERT_GE(inputs->findText("insert,bevel"), 0);  // offered by the dock
+  inputs->setCurrentText("insert,bevel");
+  emit inputs->activated(inputs->currentIndex());
+  waitForPlan();
+  ASSERT_EQ(w_->document().controller().inputs, "insert,bevel");
+  for (std::size_t n = 1; n <= 6; ++n) step(n);
+  const std::vector<StepRecord>& steps = w_->simulation().liveSteps();
+  ASSERT_FALSE(steps.empty());
+  for (const StepRecord& r : steps) {
+    EXPECT_EQ(r.inputs[1], w_->simulation().lastSnapshot().initial_inputs[1]);
+    EXPECT_EQ(r.inputs[2], w_->simulation().lastSnapshot().initial_inputs[2]);
+  }
+  const StepRecord& last = steps.back();
+  const QString want = QString("bevel %1 · F %2 · %3 flips")
+                           .arg(last.bevel_orientation > 0 ? "as the phantom" : "turned 180°")
+                           .arg(last.bevel_fraction, 0, 'f', 2)
+                           .arg(last.bevel_flips);
+  EXPECT_TRUE(w_->simulation().liveValuesText().contains(want)) << w_->simulation().liveValuesText().toStdString();
+  // Without the bevel input there is no bevel line.
+  inputs->setCurrentText("insert,base,template");
+  emit inputs->activated(inputs->currentIndex());
+  waitForPlan();
+  step(1);
+  EXPECT_FALSE(w_->simulation().liveValuesText().contains(" flips")) << w_->simulation().liveValuesText().toStdString();
+}
+
 TEST_F(MainWindowTest, StepUpdatesChartsAndLiveValues) {
   for (int i = 0; i < 3; ++i) QTest::mouseClick(w_->stepButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return w_->simulation().liveSteps().size() == 3; }));
