@@ -106,6 +106,11 @@ if(NEEDLELAB_BUILD_TESTS)
     NEEDLELAB_DEFAULT_PHANTOM="${NEEDLELAB_PHANTOM_DIR}/prostate.json"
     NEEDLELAB_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 
+  # No include runs upwards (core/ alone, app/ and ui/ each on core/ only).
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME resources.include_layers
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/resources/include_layers_test.py
+                   ${PROJECT_SOURCE_DIR})
   # resources/: the bundled examples are current and render; the desktop files validate.
   add_test(NAME resources.examples_current_and_rendered
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resources/examples_test.sh

@@ -59,6 +59,7 @@ add_library(needlelab_ui
   campaign_plots.h
   campaign_plots.cpp
   gui_main.cpp
+  gui_hooks.cpp
   ${needlelab_rcc}
 )
 target_include_directories(needlelab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
