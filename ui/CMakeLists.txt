@@ -11,6 +11,7 @@ add_library(needlelab_ui
   run_charts.cpp
   slice_view.h
   slice_view.cpp
+  slice_view_decorations.cpp
   sim_worker.h
   sim_worker.cpp
   document.h
