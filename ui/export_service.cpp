@@ -212,14 +212,7 @@ bool ExportService::exportOverlaidRunsCsv(const QString& file, QString* error) {
   std::vector<RunResult> runs;
   for (const RunTrace& t : src_.doc->keptRuns()) {
     if (t.target_id != snap.plan.target.id) continue;
-    RunResult r;
-    r.plan = snap.plan;
-    r.task = t.task;
-    r.settings = t.controller;
-    r.controller = t.label;
-    r.initial_inputs = t.initial_inputs;
-    r.history = t.steps;
-    runs.push_back(std::move(r));
+    runs.push_back(resultOf(t, snap.plan, t.label));  // under its label for people
   }
   if (!src_.sim->liveRun().steps.empty()) {
     runs.push_back(src_.sim->liveResult());

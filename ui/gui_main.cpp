@@ -154,13 +154,7 @@ bool renderStudyPlots(const std::vector<RunResult>& results, const std::string& 
     return false;
   }
   for (const RunResult& r : results) {
-    ChartRun c;
-    c.label = QString::fromStdString(r.controller);
-    c.initial_inputs = r.initial_inputs;
-    c.steps = r.history;
-    c.start = r.history.empty() ? TipState::Zero() : r.history.front().y;
-    c.desired_path = r.plan.waypoints;
-    c.desired_path.push_back(r.plan.goal);
+    const ChartRun c = chartRunOf(r, QString::fromStdString(r.controller), true);
     QString err;
     if (!renderRunPlots(c, plots, QString::fromStdString(runFileStem(r)), &err)) {
       if (error) *error = err.toStdString();

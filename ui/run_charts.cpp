@@ -1,5 +1,7 @@
 #include "run_charts.h"
 
+#include "study/study.h"
+
 #include <QDir>
 #include <QStringList>
 #include <QWidget>
@@ -216,6 +218,28 @@ bool RunCharts::exportAll(const QString& dir, const QString& stem, const QString
     }
   }
   return true;
+}
+
+ChartRun chartRunOf(const RunResult& run, QString label, bool with_plan) {
+  ChartRun c;
+  c.label = std::move(label);
+  c.initial_inputs = run.initial_inputs;
+  c.steps = run.history;
+  c.start = run.history.empty() ? TipState::Zero() : run.history.front().y;
+  if (with_plan) {
+    c.desired_path = run.plan.waypoints;
+    c.desired_path.push_back(run.plan.goal);
+  }
+  return c;
+}
+
+ChartRun chartRunOf(const RunTrace& run) {
+  ChartRun c;
+  c.label = QString::fromStdString(run.label);
+  c.initial_inputs = run.initial_inputs;
+  c.steps = run.steps;
+  c.start = run.steps.empty() ? TipState::Zero() : run.steps.front().y;
+  return c;
 }
 
 QVector<QPointF> bevelFlipMarks(const std::vector<StepRecord>& steps) {

@@ -12,6 +12,11 @@
 
 class QWidget;
 
+namespace needlelab {
+struct RunResult;
+struct RunTrace;
+}  // namespace needlelab
+
 namespace needlelab::ui {
 
 /// One run as the charts draw it.
@@ -22,6 +27,11 @@ struct ChartRun {
   std::vector<StepRecord> steps;
   std::vector<TipState> desired_path;    ///< The planned path (waypoints and goal).
 };
+
+/// A run for the charts: a study's result (with its plan's path when `with_plan`) or a
+/// session's kept run (core/study/study.h converts between the two).
+[[nodiscard]] ChartRun chartRunOf(const RunResult& run, QString label, bool with_plan);
+[[nodiscard]] ChartRun chartRunOf(const RunTrace& run);
 
 /// The live charts of a controlled insertion, shared by the window and headless export:
 ///   tip:          tip deflection against depth (the true tip; with a sensor that is not

@@ -129,16 +129,13 @@ std::optional<RunTrace> SimulationPresenter::liveTrace() const {
 }
 
 RunResult SimulationPresenter::liveResult() const {
-  RunResult r;
+  if (std::optional<RunTrace> t = liveTrace()) return resultOf(*t, snapshot_.plan, snapshot_.settings.name);
+  RunResult r;  // no steps yet
   r.plan = snapshot_.plan;
   r.task = snapshot_.task;
   r.settings = snapshot_.settings;
   r.controller = snapshot_.settings.name;
-  r.stop = snapshot_.stop;
   r.initial_inputs = live_.initial_inputs;
-  r.history = live_.steps;
-  r.steps = static_cast<int>(r.history.size());
-  if (!r.history.empty()) r.message = r.history.back().message;
   return r;
 }
 
@@ -153,16 +150,8 @@ void SimulationPresenter::keepLiveRun() {
 void SimulationPresenter::showStudyRuns(const std::vector<RunResult>& runs) {
   std::vector<ChartRun> charts;
   for (const RunResult& r : runs) {
-    ChartRun c;
-    c.label = runLabel(r.plan.target.id, r.task, r.settings);
-    c.initial_inputs = r.initial_inputs;
-    c.steps = r.history;
-    c.start = r.history.empty() ? TipState::Zero() : r.history.front().y;
-    if (charts.empty()) {
-      c.desired_path = r.plan.waypoints;
-      c.desired_path.push_back(r.plan.goal);
-    }
-    charts.push_back(std::move(c));
+    // The plan once: the study's runs share their target's.
+    charts.push_back(chartRunOf(r, runLabel(r.plan.target.id, r.task, r.settings), charts.empty()));
   }
   views_.charts->show(charts, runs.empty() ? QString()
                                            : QString("study, target %1 · %2")
@@ -238,12 +227,7 @@ void SimulationPresenter::renderFrame() {
   const std::vector<RunTrace>& kept = doc_.keptRuns();
   for (auto it = kept.rbegin(); it != kept.rend() && static_cast<int>(runs.size()) < kOverlaidRuns; ++it) {
     if (!snapshot_.has_plan || it->target_id != snapshot_.plan.target.id) continue;
-    ChartRun c;
-    c.label = QString::fromStdString(it->label);
-    c.initial_inputs = it->initial_inputs;
-    c.steps = it->steps;
-    c.start = it->steps.empty() ? TipState::Zero() : it->steps.front().y;
-    runs.insert(runs.begin(), std::move(c));
+    runs.insert(runs.begin(), chartRunOf(*it));
   }
   runs.push_back(live_);
   if (runs.size() > 1) runs.back().label += " (live)";  // beside kept runs of the same name

@@ -111,15 +111,7 @@ int runSessionCommand(const SessionOptions& o, CommandContext& ctx) {
       throw UsageError("--run " + run + ": " + e.what());
     }
     const RunResult r = runStudy(s.phantom, spec).front();
-    RunTrace t;
-    t.label = runDisplayName(r.plan.target.id, r.task, r.settings);
-    t.target_id = r.plan.target.id;
-    t.task = r.task;
-    t.controller = r.settings;
-    t.stop = r.stop;
-    t.message = r.message;
-    t.initial_inputs = r.initial_inputs;
-    t.steps = r.history;
+    RunTrace t = traceOf(r, runDisplayName(r.plan.target.id, r.task, r.settings));
     ctx.out << t.label << ": " << stopReasonName(r.stop) << " after " << r.steps
             << " steps, minimum stretch " << r.min_stretch << '\n';
     s.runs.push_back(std::move(t));

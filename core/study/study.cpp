@@ -24,6 +24,21 @@ std::vector<Target> studyTargets(const Phantom& phantom, const StudySpec& spec) 
   return out;
 }
 
+namespace {
+
+/// The numbers of a result that its steps give (runResultOf and resultOf).
+void summarise(RunResult& r, const NeedleModel* model) {
+  r.steps = static_cast<int>(r.history.size());
+  r.final_err_mm = r.history.empty() ? 0.0 : r.history.back().err_mm;
+  for (const StepRecord& s : r.history) {
+    r.min_stretch = std::min(r.min_stretch, s.min_stretch);
+    r.max_abs_slope = std::max(r.max_abs_slope, std::abs(s.y_after[2]));
+  }
+  r.effort = effort(r.initial_inputs, r.history, r.plan.goal[0], model);
+}
+
+}  // namespace
+
 RunResult runResultOf(const ControlRun& run, std::string controller) {
   RunResult r;
   r.plan = run.plan();
@@ -33,17 +48,40 @@ RunResult runResultOf(const ControlRun& run, std::string controller) {
   r.stop = run.stopReason();
   r.history = run.history();
   r.initial_inputs = run.initialInputs();
-  r.steps = static_cast<int>(r.history.size());
   r.message = run.message();
-  r.final_err_mm = r.history.empty() ? 0.0 : r.history.back().err_mm;
-  for (const StepRecord& s : r.history) r.min_stretch = std::min(r.min_stretch, s.min_stretch);
   // Validity once per run, from what the steps recorded and the final shape.
   r.max_abs_slope =
       steepestSlope(run.plantState(), run.plant().model().elementLengthMm()).abs_slope;
-  for (const StepRecord& s : r.history)
-    r.max_abs_slope = std::max(r.max_abs_slope, std::abs(s.y_after[2]));
-  r.effort = run.effort();
+  summarise(r, &run.plant().model());
   return r;
+}
+
+RunResult resultOf(const RunTrace& trace, const TargetPlan& plan, std::string controller,
+                   const NeedleModel* model) {
+  RunResult r;
+  r.plan = plan;
+  r.task = trace.task;
+  r.controller = std::move(controller);
+  r.settings = trace.controller;
+  r.stop = trace.stop;
+  r.message = trace.message;
+  r.initial_inputs = trace.initial_inputs;
+  r.history = trace.steps;
+  summarise(r, model);
+  return r;
+}
+
+RunTrace traceOf(const RunResult& result, std::string label) {
+  RunTrace t;
+  t.label = std::move(label);
+  t.target_id = result.plan.target.id;
+  t.task = result.task;
+  t.controller = result.settings;
+  t.stop = result.stop;
+  t.message = result.message;
+  t.initial_inputs = result.initial_inputs;
+  t.steps = result.history;
+  return t;
 }
 
 ControllerSettings studyControllerSettings(const StudySpec& spec, const std::string& name) {

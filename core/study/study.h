@@ -8,6 +8,7 @@
 
 #include "control/control_run.h"
 #include "phantom/phantom.h"
+#include "session/session.h"
 
 namespace needlelab {
 
@@ -53,6 +54,19 @@ struct RunResult {
 
 /// The outcome of a finished run, under the given controller label.
 [[nodiscard]] RunResult runResultOf(const ControlRun& run, std::string controller);
+
+/// A run as a session keeps it (RunTrace) and as a study reports it (RunResult) are one run:
+/// these two convert, and every place that needs the other form calls them (the session
+/// command, the window's kept and live runs, the exports). resultOf takes the plan the run
+/// steered toward (a trace names only its target) and the controller label to report (a
+/// study's controller name, or the trace's label for people); its numbers (steps, final error, least stretch, steepest tip slope, effort) come from the
+/// steps as runResultOf's do, with the plant's model when given (the template's effort then
+/// counts only where it held the needle). The final shaft's slope, which runResultOf also
+/// takes, is not in a trace.
+[[nodiscard]] RunResult resultOf(const RunTrace& trace, const TargetPlan& plan,
+                                 std::string controller, const NeedleModel* model = nullptr);
+/// The session's record of a result, under the label people see.
+[[nodiscard]] RunTrace traceOf(const RunResult& result, std::string label);
 
 /// Checks a spec against the phantom (target ids exist, controller names parse); throws
 /// std::invalid_argument with a message naming the bad item.

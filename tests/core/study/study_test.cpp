@@ -12,6 +12,7 @@
 #include "control/registry.h"
 #include "io/phantom_file.h"
 #include "io/plan_report_csv.h"
+#include "sim/needle_model.h"
 #include "study/plan_report.h"
 
 namespace needlelab {
@@ -33,6 +34,40 @@ TEST(Study, ResultsDoNotDependOnTheNumberOfJobs) {
   // Ascending depth: target 1 first, 9 last.
   EXPECT_EQ(one.front().plan.target.id, 1);
   EXPECT_EQ(one.back().plan.target.id, 9);
+}
+
+TEST(Study, ASessionsTraceAndAStudysResultAreOneRun) {
+  // A run kept in a session (RunTrace) and reported by a study (RunResult) convert both ways
+  // without losing a step or changing a number the study computes from its steps.
+  const Phantom p = prostate();
+  const NeedleModel model(p.scene);
+  StudySpec spec;
+  spec.target_ids = {9};
+  spec.controllers = {"mech+50"};
+  spec.settings = {{"template_budget_mm", "0.5"}};  // the template's effort binds: not zero
+  for (const RunResult& r : runStudy(p, spec)) {
+    SCOPED_TRACE(taskName(r.task));
+    ASSERT_GT(r.steps, 2);
+    const RunTrace t = traceOf(r, "target 9 · mech+50");
+    EXPECT_EQ(t.target_id, 9);
+    EXPECT_EQ(t.steps, r.history);
+    EXPECT_EQ(t.controller, r.settings);
+    const RunResult back = resultOf(t, r.plan, r.controller, &model);
+    EXPECT_EQ(back.history, r.history);
+    EXPECT_EQ(back.steps, r.steps);
+    EXPECT_EQ(back.stop, r.stop);
+    EXPECT_EQ(back.message, r.message);
+    EXPECT_EQ(back.final_err_mm, r.final_err_mm);
+    EXPECT_EQ(back.min_stretch, r.min_stretch);
+    EXPECT_GT(back.effort.p_template, 0.0);
+    EXPECT_EQ(back.effort.p_base, r.effort.p_base);
+    EXPECT_EQ(back.effort.p_template, r.effort.p_template);
+    // The final shaft's slope is not in a trace: the tips' slope bounds it from below.
+    EXPECT_LE(back.max_abs_slope, r.max_abs_slope);
+    EXPECT_GT(back.max_abs_slope, 0.0);
+    EXPECT_EQ(runStepsCsv(back), runStepsCsv(r));
+    EXPECT_EQ(traceOf(back, t.label), t);
+  }
 }
 
 TEST(Study, WritesSummaryAndRunFiles) {
