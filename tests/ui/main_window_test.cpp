@@ -12,8 +12,11 @@
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QGraphicsPathItem>
+#include <QGraphicsScene>
 #include <QHeaderView>
 #include <QImage>
+#include <QPainterPath>
 #include <QProcess>
 #include <QProgressDialog>
 #include <QPushButton>
@@ -410,6 +413,48 @@ TEST_F(MainWindowTest, BevelSteeringShowsTheBevelInTheLiveValuesAndNeverMovesThe
   waitForPlan();
   step(1);
   EXPECT_FALSE(w_->simulation().liveValuesText().contains(" flips")) << w_->simulation().liveValuesText().toStdString();
+}
+
+TEST_F(MainWindowTest, APredictiveControllersPlannedTipsAreDottedAheadOfTheTip) {
+  const int mpc = w_->controllerCombo()->findData("mpc");
+  ASSERT_GE(mpc, 0) << "the dock offers the predictive controller";
+  w_->controllerCombo()->setCurrentIndex(mpc);
+  waitForPlan();
+  ASSERT_EQ(w_->document().controller().kind, "mpc");
+  step(1);
+  step(2);
+  w_->simulation().renderFrame();
+  const StepRecord& r = w_->simulation().liveSteps().back();
+  ASSERT_GT(r.predicted.count, 1);
+  // The slice's dotted red path: from the tip the controller sees through each planned tip.
+  const auto isPrediction = [](const QGraphicsPathItem* p) {
+    return p && p->pen().style() == Qt::DotLine && p->pen().color() == QColor(214, 39, 40);
+  };
+  const QGraphicsPathItem* dotted = nullptr;
+  for (QGraphicsItem* item : w_->sliceView()->scene()->items()) {
+    auto* p = dynamic_cast<QGraphicsPathItem*>(item);
+    if (isPrediction(p) && !p->path().isEmpty()) dotted = p;
+  }
+  ASSERT_NE(dotted, nullptr);
+  const QPainterPath& path = dotted->path();
+  ASSERT_EQ(path.elementCount(), 1 + r.predicted.count);
+  const auto near = [](QPointF a, QPointF b) { return QLineF(a, b).length() < 1e-6; };
+  EXPECT_TRUE(near(path.elementAt(0), w_->sliceView()->toScene(r.y[0], r.y[1])));
+  const int last = r.predicted.count - 1;
+  EXPECT_TRUE(near(path.elementAt(1 + last), w_->sliceView()->toScene(r.predicted.tips[last][0], r.predicted.tips[last][1])));
+  // The planned tips go deeper, step by step.
+  for (int k = 1; k < r.predicted.count; ++k) EXPECT_GT(r.predicted.tips[k][0], r.predicted.tips[k - 1][0]);
+  // A resolved-rate controller plans nothing: no dotted path.
+  w_->controllerCombo()->setCurrentIndex(w_->controllerCombo()->findData("mech"));
+  waitForPlan();
+  step(1);
+  w_->simulation().renderFrame();
+  for (QGraphicsItem* item : w_->sliceView()->scene()->items()) {
+    auto* p = dynamic_cast<QGraphicsPathItem*>(item);
+    if (isPrediction(p)) {
+      EXPECT_TRUE(p->path().isEmpty());
+    }
+  }
 }
 
 TEST_F(MainWindowTest, StepUpdatesChartsAndLiveValues) {
