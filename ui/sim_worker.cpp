@@ -105,6 +105,7 @@ void SimWorker::publish(std::vector<StepRecord> new_steps) {
     s.settings = run_->settings();
     s.needle = plant_->shape(run_->plantState());
     s.rest_path = run_->plantState().rest_path.points();
+    s.motion = run_->plantState().motion;
     s.initial_inputs = run_->initialInputs();
     s.start = run_->history().empty() ? plant_->tip(run_->plantState()) : run_->history().front().y;
     s.new_steps = std::move(new_steps);

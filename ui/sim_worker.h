@@ -25,6 +25,7 @@ struct SimSnapshot {
   TargetPlan plan;
   NeedleShape needle;
   std::vector<ContactPoint> rest_path;
+  TissueMotionState motion;  ///< Where moving tissue is now (inactive without motion).
   TipState start = TipState::Zero();
   Inputs initial_inputs = Inputs::Zero();
   std::vector<StepRecord> new_steps;  ///< Steps since the previous snapshot.

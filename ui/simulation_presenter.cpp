@@ -204,6 +204,7 @@ void SimulationPresenter::renderFrame() {
   SliceOverlay o;
   o.needle = snapshot_.needle;
   o.rest_path = snapshot_.rest_path;
+  o.motion = snapshot_.motion;
   o.lambda_warn = doc_.phantom().scene.tissue.lambda_warn;
   if (!live_.steps.empty()) o.template_shift_mm = live_.steps.back().inputs[2] - live_.initial_inputs[2];
   for (const TipState& d : live_.desired_path) o.desired_path.append({d[0], d[1]});

@@ -9,6 +9,7 @@
 #include <QGraphicsLineItem>
 #include <QGraphicsPathItem>
 #include <QGraphicsPolygonItem>
+#include <QGraphicsRectItem>
 #include <QGraphicsScene>
 #include <QGraphicsSimpleTextItem>
 #include <QKeyEvent>
@@ -186,6 +187,8 @@ void SliceView::rebuildStatic() {
   }
   static_items_.clear();
   template_items_.clear();
+  layer_items_.clear();
+  organ_items_.clear();
   const double e = exaggeration_;
   const double band = kBandHalfHeightMm * e;
   QFont label_font;
@@ -231,6 +234,7 @@ void SliceView::rebuildStatic() {
                       .arg(l.alpha));
     r->setZValue(0);
     static_items_.push_back(r);
+    layer_items_.push_back(r);
   }
   // Organ outlines.
   for (const Organ& o : phantom_.organs) {
@@ -238,7 +242,15 @@ void SliceView::rebuildStatic() {
     for (const auto& p : o.outline_mm) poly << toScene(p[0], p[1]);
     auto* item = s->addPolygon(poly, QPen(QColor(120, 60, 140), 0), QColor(180, 120, 200, 40));
     item->setZValue(1);
+    item->setData(1, QString::fromStdString("organ:" + o.name));
     static_items_.push_back(item);
+    // Its planned place, shown only while moving tissue has carried it away.
+    QPen faint(QColor(120, 60, 140, 110), 0, Qt::DashLine);
+    auto* planned = s->addPolygon(poly, faint, Qt::NoBrush);
+    planned->setZValue(1);
+    planned->setVisible(false);
+    planned->setData(1, QString::fromStdString("planned:" + o.name));
+    static_items_.push_back(planned);
     auto* t = s->addSimpleText(QString::fromStdString(o.name), label_font);
     t->setFlag(QGraphicsItem::ItemIgnoresTransformations);
     const QRectF b = poly.boundingRect();
@@ -248,6 +260,7 @@ void SliceView::rebuildStatic() {
     t->setBrush(QColor(120, 60, 140));
     t->setZValue(2);
     static_items_.push_back(t);
+    organ_items_.push_back({item, planned, t, t->pos()});
   }
   // Template with its hole grid.
   const TemplateParams& tp = phantom_.scene.needle_template;
@@ -281,11 +294,13 @@ void SliceView::rebuildStatic() {
 
 void SliceView::rebuildTargets() {
   QGraphicsScene* s = scene();
-  for (QGraphicsEllipseItem* d : dots_) {
-    s->removeItem(d);
-    delete d;
+  for (std::vector<QGraphicsEllipseItem*>* items : {&dots_, &planned_dots_}) {
+    for (QGraphicsEllipseItem* d : *items) {
+      s->removeItem(d);
+      delete d;
+    }
+    items->clear();
   }
-  dots_.clear();
   for (const Target& t : phantom_.targets) {
     auto* dot = s->addEllipse(QRectF(-kTargetRadiusPx, -kTargetRadiusPx, 2 * kTargetRadiusPx,
                                      2 * kTargetRadiusPx));
@@ -305,7 +320,16 @@ void SliceView::rebuildTargets() {
     }
     dot->setToolTip(tip);
     dots_.push_back(dot);
+    // Its planned place, a faint ring shown while moving tissue has carried it away.
+    auto* planned = s->addEllipse(dot->rect(), QPen(QColor(150, 0, 0, 110), 1.0, Qt::DashLine), Qt::NoBrush);
+    planned->setFlag(QGraphicsItem::ItemIgnoresTransformations);
+    planned->setPos(dot->pos());
+    planned->setZValue(9);
+    planned->setVisible(false);
+    planned->setData(1, QString("planned target %1").arg(t.id));
+    planned_dots_.push_back(planned);
   }
+  placeMovingTissue();
   restyleTargets();
 }
 
@@ -323,7 +347,41 @@ void SliceView::restyleTargets() {
   viewport()->update();
 }
 
+void SliceView::placeMovingTissue() {
+  const TissueMotionState& m = overlay_.motion;
+  const std::vector<Layer>& planned = phantom_.scene.tissue.layers;
+  const bool moving = m.active() && m.layers.size() == planned.size();
+  const auto now = [&](double x, double y) {
+    if (!moving) return toScene(x, y);
+    const std::array<double, 2> p = movedPoint(planned, m, x, y);
+    return toScene(p[0], p[1]);
+  };
+  for (std::size_t i = 0; i < layer_items_.size() && i < planned.size(); ++i) {
+    const Layer& l = moving ? m.layers[i] : planned[i];
+    QRectF r = layer_items_[i]->rect();
+    r.setLeft(l.x_start_mm);
+    r.setRight(l.x_end_mm);
+    layer_items_[i]->setRect(r);
+  }
+  for (std::size_t k = 0; k < organ_items_.size() && k < phantom_.organs.size(); ++k) {
+    OrganItems& o = organ_items_[k];
+    QPolygonF poly;
+    for (const auto& p : phantom_.organs[k].outline_mm) poly << now(p[0], p[1]);
+    const QPointF shift = poly.boundingRect().center() - o.planned->polygon().boundingRect().center();
+    o.now->setPolygon(poly);
+    o.label->setPos(o.label_pos + shift);
+    o.planned->setVisible(QLineF(QPointF(), shift).length() > 1e-9);
+  }
+  for (std::size_t j = 0; j < dots_.size() && j < phantom_.targets.size(); ++j) {
+    const Target& t = phantom_.targets[j];
+    const QPointF p = now(t.depth_mm, t.y_mm);
+    dots_[j]->setPos(p);
+    planned_dots_[j]->setVisible(QLineF(p, planned_dots_[j]->pos()).length() > 1e-9);
+  }
+}
+
 void SliceView::updateDynamic() {
+  placeMovingTissue();
   auto path = [&](const QVector<QPointF>& mm) {
     QPainterPath p;
     for (int i = 0; i < mm.size(); ++i) {

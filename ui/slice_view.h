@@ -11,12 +11,16 @@
 #include "phantom/phantom.h"
 #include "slice_image.h"
 #include "sim/needle_model.h"
+#include "tissue/tissue_motion.h"
 
 class QGraphicsEllipseItem;
 class QGraphicsItem;
 class QGraphicsLineItem;
 class QGraphicsPathItem;
 class QGraphicsPixmapItem;
+class QGraphicsPolygonItem;
+class QGraphicsRectItem;
+class QGraphicsSimpleTextItem;
 
 namespace needlelab::ui {
 
@@ -33,6 +37,9 @@ struct SliceOverlay {
   /// How far the template has moved from its start (y_template − y_template⁽⁰⁾, mm): the
   /// template and its holes are drawn where they are, so the needle stays in its hole.
   double template_shift_mm = 0.0;
+  /// Where moving tissue is now (issue 27; inactive without motion): its layers, organs and
+  /// targets are drawn there, with a faint outline at their planned place.
+  TissueMotionState motion;
 };
 
 /// Per-target planning information shown on the slice.
@@ -154,6 +161,18 @@ class SliceView : public QGraphicsView {
   QGraphicsPathItem* warn_ = nullptr;  ///< Stretches near organs at risk, under the paths.
   std::vector<QGraphicsLineItem*> needle_;
   std::vector<QGraphicsEllipseItem*> dots_;
+  // Moving tissue: the layer bands, each organ (where it is, its planned outline, its name
+  // and where that sits as planned) and a ring at each target's planned place.
+  std::vector<QGraphicsRectItem*> layer_items_;
+  struct OrganItems {
+    QGraphicsPolygonItem* now = nullptr;
+    QGraphicsPolygonItem* planned = nullptr;
+    QGraphicsSimpleTextItem* label = nullptr;
+    QPointF label_pos;
+  };
+  std::vector<OrganItems> organ_items_;
+  std::vector<QGraphicsEllipseItem*> planned_dots_;
+  void placeMovingTissue();
   // The background image and the tools.
   LoadedSliceImage background_;
   QString background_file_, background_error_;

@@ -13,6 +13,7 @@
 #include <QElapsedTimer>
 #include <QFile>
 #include <QGraphicsPathItem>
+#include <QGraphicsPolygonItem>
 #include <QGraphicsScene>
 #include <QHeaderView>
 #include <QImage>
@@ -1802,6 +1803,59 @@ TEST_F(MainWindowTest, ImportingASliceImageGuessesAScaleAndABadOneKeepsThePlan) 
   EXPECT_EQ(dialogs_->warnings, 1);
   EXPECT_TRUE(dialogs_->last_warning.contains("bad.dcm")) << dialogs_->last_warning.toStdString();
   EXPECT_EQ(w_->phantom(), before);
+}
+
+TEST(SliceViewMotion, MovingTissueIsDrawnWhereItIsWithItsPlannedPlaceFaint) {
+  // The drifting-gland scenario with the tip past the ramp: the prostate's tissue 3 mm
+  // toward +y. Its outline and the targets in it are drawn there; the planned places faint.
+  const Phantom p = loadPhantom(NEEDLELAB_PHANTOM_DIR "/scenarios/drift-lateral.json");
+  ASSERT_FALSE(p.scene.motion.empty());
+  SliceView view;
+  view.resize(800, 500);
+  view.setPhantom(p);
+  const auto organ = [&](const std::string& key) -> const QGraphicsPolygonItem* {
+    for (QGraphicsItem* item : view.scene()->items()) {
+      if (item->data(1).toString().toStdString() == key) return dynamic_cast<QGraphicsPolygonItem*>(item);
+    }
+    return nullptr;
+  };
+  const auto dotOf = [&](int id, bool planned) -> const QGraphicsItem* {
+    for (QGraphicsItem* item : view.scene()->items()) {
+      const bool is_planned = item->data(1).toString() == QString("planned target %1").arg(id);
+      if ((planned && is_planned) || (!planned && item->data(0).isValid() && item->data(0).toInt() == id)) return item;
+    }
+    return nullptr;
+  };
+  const QGraphicsPolygonItem* prostate = organ("organ:prostate");
+  const QGraphicsPolygonItem* planned = organ("planned:prostate");
+  ASSERT_NE(prostate, nullptr);
+  ASSERT_NE(planned, nullptr);
+  const QPointF at_plan = prostate->polygon().boundingRect().center();
+  EXPECT_FALSE(planned->isVisible());
+  const Target& nine = *p.findTarget(9);
+  ASSERT_TRUE(p.scene.tissue.layers.back().name == "prostate" && nine.depth_mm > 20.5);
+  EXPECT_EQ(dotOf(9, false)->pos(), view.toScene(nine.depth_mm, nine.y_mm));
+
+  SliceOverlay o;
+  o.motion = motionAt(p.scene.tissue.layers, p.scene.motion, 60.0);
+  view.setOverlay(o);
+  const QPointF lateral = view.toScene(0.0, 3.0) - view.toScene(0.0, 0.0);
+  const QPointF moved = prostate->polygon().boundingRect().center() - at_plan;
+  EXPECT_NEAR(moved.x(), lateral.x(), 1e-9);
+  EXPECT_NEAR(moved.y(), lateral.y(), 1e-6);
+  EXPECT_TRUE(planned->isVisible());
+  EXPECT_EQ(planned->polygon().boundingRect().center(), at_plan);
+  const QPointF dot = dotOf(9, false)->pos();
+  EXPECT_NEAR(QLineF(dot, view.toScene(nine.depth_mm, nine.y_mm + 3.0)).length(), 0.0, 1e-6);
+  EXPECT_TRUE(dotOf(9, true)->isVisible());
+  EXPECT_EQ(dotOf(9, true)->pos(), view.toScene(nine.depth_mm, nine.y_mm));
+
+  // Without motion (a new run, a phantom that does not move) everything is back as planned.
+  view.setOverlay(SliceOverlay{});
+  EXPECT_EQ(prostate->polygon().boundingRect().center(), at_plan);
+  EXPECT_FALSE(planned->isVisible());
+  EXPECT_FALSE(dotOf(9, true)->isVisible());
+  EXPECT_EQ(dotOf(9, false)->pos(), view.toScene(nine.depth_mm, nine.y_mm));
 }
 
 TEST(RunChartsBevel, TheTipChartMarksWhereTheBevelTurned) {
