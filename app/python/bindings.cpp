@@ -4,7 +4,9 @@
 //
 // The GIL is released around every solve, control step and command, so that Python threads
 // can run several at once: a Model is immutable once made; a ControlRun serialises the calls
-// of several threads on it with its own mutex.
+// of several threads on it with its own mutex. A ControlRun with a controller written in
+// Python (PythonLaw) takes the GIL back for the controller's step() inside its step; the
+// mutex is recursive so that the controller may read its run (run.state, run.plan, ...).
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -17,6 +19,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -30,8 +33,10 @@
 #include "control/registry.h"
 #include "control/step_fields.h"
 #include "io/phantom_file.h"
+#include "io/study_files.h"
 #include "sim/insertion.h"
 #include "sim/scene_fields.h"
+#include "study/study.h"
 #include "version.h"
 
 namespace py = pybind11;
@@ -138,6 +143,7 @@ struct SolveResult {
   int contact_points = 0, solves = 0, newton_iterations = 0, halvings = 0;
   std::vector<std::string> warnings;  ///< Where the result leaves the model's validity.
   py::list motion;  ///< Each moving layer's displacement (empty without motion).
+  SimState state;   ///< The equilibrium, for Model.tip_jacobian.
 };
 
 /// A moving layer's displacement as Python sees it: {layer, lateral_mm, axial_mm}.
@@ -183,6 +189,55 @@ class Model {
     return result(ins, ws);
   }
 
+  /// J = ∂y/∂u of the tip y = [x_tip, y_tip, slope] with respect to u = [x_base, y_base,
+  /// y_template] at `state`, with the rest path frozen, as the mechanics-based controllers
+  /// compute it on their model (control/estimators/model_based.cpp): "central" differences
+  /// of step ε from `state` (the `mech` controllers), or the "exact" linearisation of the
+  /// equilibrium, its insertion column over ±ε (the `-exact` ones).
+  py::array_t<double> tipJacobian(const SimState& state, const std::string& method, double epsilon_mm) const {
+    finiteArgument("epsilon_mm", epsilon_mm);
+    if (epsilon_mm <= 0.0) throw py::value_error("epsilon_mm: must be positive");
+    if (method != "central" && method != "exact") {
+      throw py::value_error("method: unknown method '" + method + "' (accepted: central, exact)");
+    }
+    if (state.dofs.size() != model_.dofCount()) {
+      throw py::value_error("state: not a state of this model (" + std::to_string(state.dofs.size()) +
+                            " degrees of freedom, the model has " + std::to_string(model_.dofCount()) + ")");
+    }
+    Eigen::Matrix3d j = Eigen::Matrix3d::Zero();
+    std::string why;
+    {
+      py::gil_scoped_release release;
+      Workspace ws = model_.makeWorkspace();
+      SimState probe[2];
+      if (method == "central") {
+        for (int c = 0; c < 3 && why.empty(); ++c) {
+          for (int side = 0; side < 2; ++side) {
+            probe[side] = state;
+            Inputs u = state.inputs;
+            u[c] += side == 0 ? epsilon_mm : -epsilon_mm;
+            const SolveReport r = model_.moveTo(u, probe[side], ws, ContactUpdate::kFreeze);
+            if (!r.converged) {
+              why = "model probe failed: " + r.message;
+              break;
+            }
+          }
+          if (why.empty()) j.col(c) = (model_.tip(probe[0]) - model_.tip(probe[1])) / (2.0 * epsilon_mm);
+        }
+      } else {
+        probe[0] = state;
+        const SolveReport r = model_.solveAt(state.inputs, probe[0], ws);
+        if (!r.converged) {
+          why = "model equilibrium failed: " + r.message;
+        } else if (!model_.tipJacobian(probe[0], ws, j, epsilon_mm)) {
+          why = "model tangent not positive definite";
+        }
+      }
+    }
+    if (!why.empty()) throw std::runtime_error("tip_jacobian: " + why);
+    return toArray(j);
+  }
+
  private:
   void checkDepth(double depth_mm) const {
     finiteArgument("depth_mm", depth_mm);
@@ -223,6 +278,7 @@ class Model {
     r.halvings = ins.report.halvings;
     if (r.converged) r.warnings = modelValidityWarnings(model_, ins.state);
     r.motion = motionList(model_.layerShifts(ins.state));
+    r.state = ins.state;
     return r;
   }
 
@@ -256,11 +312,172 @@ py::dict stepDict(const StepRecord& s) {
   return d;
 }
 
+/// A Python exception as one line for a stop message: "ValueError: boom (ctl.py:12 in step)",
+/// the innermost frame's place in parentheses; the whole traceback in `traceback_text`.
+std::string pythonErrorMessage(const py::error_already_set& e, std::string& traceback_text) {
+  try {
+    const py::module_ tb = py::module_::import("traceback");
+    std::string text;
+    for (const auto& line : py::list(tb.attr("format_exception_only")(e.type(), e.value()))) text += py::str(line);
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    if (e.trace()) {
+      const py::list frames = tb.attr("extract_tb")(e.trace());
+      if (!frames.empty()) {
+        const py::handle f = frames[frames.size() - 1];
+        text += " (" + std::filesystem::path(py::str(f.attr("filename")).cast<std::string>()).filename().string() +
+                ":" + py::str(f.attr("lineno")).cast<std::string>() + " in " +
+                py::str(f.attr("name")).cast<std::string>() + ")";
+      }
+    }
+    traceback_text.clear();
+    for (const auto& line : py::list(tb.attr("format_exception")(e.type(), e.value(), e.trace()))) {
+      traceback_text += py::str(line);
+    }
+    return text;
+  } catch (const py::error_already_set&) {
+    traceback_text = e.what();
+    return e.what();
+  }
+}
+
+/// The move keys a Python controller's step() returns, in the order of Inputs.
+constexpr const char* kMoveKeys[] = {"insert", "base", "template"};
+
+/// A Python controller's answer as the move of the inputs: a dict of some of kMoveKeys (mm,
+/// finite numbers; a missing key is 0). False with `why` naming the bad key or value.
+bool movesFromPython(const py::handle& result, Eigen::Vector3d& dx, std::string& why) {
+  dx.setZero();
+  if (!py::isinstance<py::dict>(result)) {
+    why = "controller.step returned " + std::string(py::repr(result)) +
+          ", not a dict of moves in mm (keys insert, base, template)";
+    return false;
+  }
+  for (const auto& [k, v] : result.cast<py::dict>()) {
+    const std::string key = py::isinstance<py::str>(k) ? k.cast<std::string>() : std::string(py::repr(k));
+    int axis = -1;
+    for (int a = 0; a < 3; ++a) {
+      if (key == kMoveKeys[a]) axis = a;
+    }
+    if (axis < 0) {
+      why = "controller.step returned an unknown key '" + key + "' (accepted: insert, base, template)";
+      return false;
+    }
+    const double d = py::isinstance<py::bool_>(v) ? -1.0 : PyFloat_AsDouble(v.ptr());
+    if (py::isinstance<py::bool_>(v) || (d == -1.0 && PyErr_Occurred())) {
+      PyErr_Clear();
+      why = "controller.step returned '" + key + "': " + std::string(py::repr(v)) + ", not a number (mm)";
+      return false;
+    }
+    if (!std::isfinite(d)) {
+      why = "controller.step returned '" + key + "': " + std::string(py::repr(v)) + ", not a finite number";
+      return false;
+    }
+    dx[axis] = d;
+  }
+  return true;
+}
+
+/// A controller written in Python: an object with step(record) -> dict of moves and,
+/// optionally, reset(run). Its moves are regulated and bounded as the built-in laws' are
+/// (ExternalLaw); an exception it raises, or a bad answer, stops the run with the message.
+class PythonLaw final : public ExternalLaw {
+ public:
+  PythonLaw(const ControllerSettings& s, py::object controller)
+      : ExternalLaw(s), controller_(std::move(controller)), settings_(s) {}
+  ~PythonLaw() override {
+    py::gil_scoped_acquire acquire;  // the controller's reference is dropped with the GIL
+    controller_ = py::object();
+  }
+  PythonLaw(const PythonLaw&) = delete;
+  PythonLaw& operator=(const PythonLaw&) = delete;
+
+  void attach(const ControlRun* run) { run_ = run; }
+  [[nodiscard]] const py::object& controller() const { return controller_; }
+  /// In the controller's step() now (a re-entrant run.step() is refused).
+  [[nodiscard]] bool busy() const { return busy_; }
+  /// The full traceback of the controller's last exception ("" if none).
+  [[nodiscard]] const std::string& traceback() const { return traceback_; }
+
+  /// Calls controller.reset(run) if it has one (with the GIL); an exception stops the run at
+  /// its first step.
+  void resetController(const py::object& run) {
+    failure_.clear();
+    traceback_.clear();
+    if (!py::hasattr(controller_, "reset")) return;
+    try {
+      controller_.attr("reset")(run);
+    } catch (const py::error_already_set& e) {
+      failure_ = "controller.reset: " + pythonErrorMessage(e, traceback_);
+    }
+  }
+
+ protected:
+  bool propose(const LawInput& in, Eigen::Vector3d& dx, std::string& why) const override {
+    py::gil_scoped_acquire acquire;
+    if (!failure_.empty()) {
+      why = failure_;
+      return false;
+    }
+    busy_ = true;
+    struct Idle {
+      bool& b;
+      ~Idle() { b = false; }
+    } idle{busy_};
+    try {
+      const py::object result = controller_.attr("step")(record(in));
+      return movesFromPython(result, dx, why);
+    } catch (const py::error_already_set& e) {
+      why = "controller.step: " + pythonErrorMessage(e, traceback_);
+    } catch (const std::exception& e) {
+      why = std::string("controller.step: ") + e.what();
+    }
+    return false;
+  }
+
+ private:
+  /// What the controller decides from (docs/PYTHON.md): the step's estimate, the latest
+  /// measurement, the desired output and the goal, J, the inputs, the gains and the limits.
+  [[nodiscard]] py::dict record(const LawInput& in) const {
+    const std::vector<StepRecord>& h = run_->history();
+    const StepRecord& now = h.back();  // this step, as far as the run has filled it
+    const StepRecord& last = h.size() >= 2 ? h[h.size() - 2] : run_->startRecord();
+    const ControllerSettings& s = settings_;
+    py::dict limits("regulate"_a = s.regulate, "regulation_bound_mm"_a = s.regulation_bound_mm,
+                    "max_insertion_step_mm"_a = s.max_insertion_step_mm,
+                    "lateral_limit_mm"_a = s.lateral_limit_mm, "base_budget_mm"_a = s.base_budget_mm,
+                    "template_budget_mm"_a = s.template_budget_mm, "condition_bound"_a = s.condition_bound,
+                    "goal_tolerance_mm"_a = s.goal_tolerance_mm, "max_steps"_a = s.max_steps,
+                    "safety_min_stretch"_a = s.safety_min_stretch, "max_overshoot_mm"_a = s.max_overshoot_mm,
+                    "inputs"_a = s.inputs);
+    return py::dict("step"_a = in.step, "task"_a = taskName(run_->task()),
+                    "estimate"_a = toArray(Eigen::Vector3d(in.tip ? *in.tip : now.y)),
+                    "measured"_a = last.measured,
+                    "measurement"_a = last.measured ? py::object(toArray(Eigen::Vector3d(last.y_meas))) : py::none(),
+                    "covariance"_a = toArray(last.filter_covariance),
+                    "desired"_a = toArray(Eigen::Vector3d(now.y_desired)), "error"_a = toArray(in.error),
+                    "goal"_a = toArray(Eigen::Vector3d(run_->goal())), "goal_base_x_mm"_a = in.goal_base_x_mm,
+                    "jacobian"_a = toArray(in.jacobian), "inputs"_a = toArray(Eigen::Vector3d(in.inputs)),
+                    "start_inputs"_a = toArray(Eigen::Vector3d(in.start_inputs)),
+                    "min_stretch"_a = last.min_stretch, "kp"_a = toArray(s.kp), "limits"_a = limits);
+  }
+
+  py::object controller_;
+  ControllerSettings settings_;
+  const ControlRun* run_ = nullptr;
+  std::string failure_;  ///< controller.reset's exception, reported at the first step.
+  mutable std::string traceback_;
+  mutable bool busy_ = false;
+};
+
 /// A control run on a Model (kept alive by the run).
 class PyControlRun {
  public:
+  /// `controller`: a study name, or a Python controller (an object with step(record)), which
+  /// runs with the Jacobian, sensor, filter and limits of the study name `jacobian`, under
+  /// `label` (default: its class's name).
   PyControlRun(py::object model, const py::object& target, const std::string& task,
-               const std::string& controller, const py::dict& settings)
+               const py::object& controller, const py::dict& settings, const std::string& jacobian,
+               const py::object& label)
       : model_ref_(std::move(model)) {
     if (!py::isinstance<Model>(model_ref_)) throw py::type_error("ControlRun: model must be a needlelab.Model");
     const Model& m = model_ref_.cast<const Model&>();
@@ -278,7 +495,22 @@ class PyControlRun {
     }
     const std::optional<Task> k = taskFromName(task);
     if (!k) throw py::value_error("task: unknown task '" + task + "' (accepted: path, point)");
-    ControllerSettings s = controllerByName(controller);
+    const bool own = !py::isinstance<py::str>(controller);
+    if (own) {
+      if (!py::hasattr(controller, "step") || !PyCallable_Check(controller.attr("step").ptr())) {
+        throw py::type_error("controller: " + std::string(py::repr(controller)) +
+                             " is neither a controller name nor an object with step(record)");
+      }
+      label_ = py::str(label.is_none() ? py::type::handle_of(controller).attr("__name__") : label).cast<std::string>();
+      if (label_.empty() || label_.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                     "0123456789_.+-") != std::string::npos) {
+        throw py::value_error("label: '" + label_ + "' is not a name for tables and files (letters, digits, _ . + -)");
+      }
+    } else if (!label.is_none()) {
+      throw py::value_error("label: only for a controller of your own (a built-in one is named by its name)");
+    }
+    ControllerSettings s = controllerByName(own ? jacobian : controller.cast<std::string>());
+    if (own) s.name = label_;
     for (const auto& [key, value] : settings) {
       const std::string name = py::str(key);
       std::string why;
@@ -291,15 +523,48 @@ class PyControlRun {
       py::gil_scoped_release release;
       plan = planTarget(m.model(), t, 1.0, m.phantom().planning.entry);
     }
-    run_ = std::make_unique<ControlRun>(m.model(), std::move(plan), *k, std::move(s));
+    std::unique_ptr<PythonLaw> law;
+    if (own) {
+      if (const std::string err = validateControllerSettings(s); !err.empty()) throw std::invalid_argument(err);
+      law = std::make_unique<PythonLaw>(s, controller);
+      law_ = law.get();
+    }
+    run_ = std::make_unique<ControlRun>(m.model(), std::move(plan), *k, std::move(s), nullptr, std::move(law));
+    if (law_) law_->attach(run_.get());
   }
 
-  py::dict step() { return stepDict(lockedWithoutGil([this] { return run_->step(); })); }
+  py::dict step() {
+    resetControllerIfDue();
+    return stepDict(lockedWithoutGil([this] {
+      refuseFromOwnController("step");
+      return run_->step();
+    }));
+  }
 
-  std::string runToEnd() { return stopReasonName(lockedWithoutGil([this] { return run_->runToEnd(); })); }
+  std::string runToEnd() {
+    resetControllerIfDue();
+    return stopReasonName(lockedWithoutGil([this] {
+      refuseFromOwnController("run_to_end");
+      return run_->runToEnd();
+    }));
+  }
 
   void reset() {
-    locked([this] { run_->reset(); });
+    locked([this] {
+      refuseFromOwnController("reset");
+      run_->reset();
+    });
+    reset_due_ = true;
+  }
+
+  [[nodiscard]] const ControlRun& run() const { return *run_; }
+  [[nodiscard]] std::string label() const { return label_; }
+  [[nodiscard]] SimState state() { return locked([this] { return run_->plantState(); }); }
+  [[nodiscard]] std::string controllerTraceback() {
+    return locked([this] { return law_ ? law_->traceback() : std::string(); });
+  }
+  [[nodiscard]] py::object pythonController() {
+    return locked([this] { return law_ ? law_->controller() : py::object(py::none()); });
   }
   [[nodiscard]] bool finished() { return locked([this] { return run_->finished(); }); }
   [[nodiscard]] std::string stopReason() {
@@ -338,7 +603,9 @@ class PyControlRun {
     return locked([this] { return tipDict(run_->plant().model().tip(run_->plantState())); });
   }
   [[nodiscard]] py::dict plantInputs() { return locked([this] { return inputsDict(run_->plantState().inputs); }); }
-  [[nodiscard]] std::string controller() { return locked([this] { return controllerName(run_->settings()); }); }
+  [[nodiscard]] std::string controller() {
+    return locked([this] { return law_ ? label_ : controllerName(run_->settings()); });
+  }
   [[nodiscard]] std::string task() { return locked([this] { return std::string(taskName(run_->task())); }); }
 
  private:
@@ -360,10 +627,58 @@ class PyControlRun {
     });
   }
 
+  /// A Python controller's reset(run) before the run's first step and after each reset
+  /// (not in the constructor: the run has no Python object yet). With the GIL.
+  void resetControllerIfDue() {
+    if (!law_ || !reset_due_) return;
+    reset_due_ = false;
+    law_->resetController(py::cast(this));
+  }
+  /// The controller's step() may read its run but not step or reset it (under the mutex).
+  void refuseFromOwnController(const char* what) const {
+    if (law_ && law_->busy()) {
+      throw std::logic_error(std::string("ControlRun.") + what + ": called from the run's own controller");
+    }
+  }
+
   py::object model_ref_;
   std::unique_ptr<ControlRun> run_;
-  std::mutex mutex_;
+  PythonLaw* law_ = nullptr;  ///< The run's law when the controller is Python's (owned by run_).
+  std::string label_;
+  bool reset_due_ = true;
+  std::recursive_mutex mutex_;
 };
+
+/// A study of a Python controller: every target (ascending in depth, as the CLI's) × task,
+/// one run at a time (the controller needs the GIL), written to `out` as the CLI's study
+/// writes its files (summary.csv, summary.md, runs/).
+void controllerStudy(const py::object& model, const py::object& controller, const std::vector<int>& target_ids,
+                     const std::vector<std::string>& task_names, const std::string& jacobian,
+                     const py::dict& settings, const py::object& label, const std::string& out) {
+  if (!py::isinstance<Model>(model)) throw py::type_error("study: model must be a needlelab.Model");
+  const Phantom& phantom = model.cast<const Model&>().phantom();
+  StudySpec spec;
+  spec.target_ids = target_ids;
+  spec.tasks.clear();
+  for (const std::string& t : task_names) {
+    const std::optional<Task> k = taskFromName(t);
+    if (!k) throw py::value_error("tasks: unknown task '" + t + "' (accepted: path, point)");
+    spec.tasks.push_back(*k);
+  }
+  spec.controllers = {jacobian};
+  validateStudySpec(phantom, spec);
+  std::vector<RunResult> results;
+  for (const Target& t : studyTargets(phantom, spec)) {
+    for (Task task : spec.tasks) {
+      auto* run = new PyControlRun(model, targetDict(t), taskName(task), controller, settings, jacobian, label);
+      const py::object owner = py::cast(run, py::return_value_policy::take_ownership);
+      run->runToEnd();
+      results.push_back(runResultOf(run->run(), run->label()));
+    }
+  }
+  py::gil_scoped_release release;
+  writeStudy(results, out);
+}
 
 /// Points the bundled data at this module's own install: <prefix>/<python dir>/needlelab/
 /// beside <prefix>/share/needlelab; a module in a build tree uses the source tree's (never
@@ -510,6 +825,7 @@ PYBIND11_MODULE(_needlelab, m) {
       .def_readonly("motion", &SolveResult::motion,
                     "list of dict {layer, lateral_mm, axial_mm}: each moving layer's displacement "
                     "(the phantom's motion entries; empty without motion)")
+      .def_readonly("state", &SolveResult::state, "the equilibrium as a State (for Model.tip_jacobian)")
       .def_readonly("warnings", &SolveResult::warnings,
                     "list of str: where the result leaves the small-deflection model (the CLI's "
                     "--json warnings)")
@@ -520,6 +836,16 @@ PYBIND11_MODULE(_needlelab, m) {
         return s.str();
       });
 
+  py::class_<SimState>(m, "State", "A needle-in-tissue state (inputs, needle, tissue memory), for Model.tip_jacobian")
+      .def_property_readonly("inputs", [](const SimState& s) { return inputsDict(s.inputs); })
+      .def_property_readonly("contact_points", [](const SimState& s) { return static_cast<int>(s.rest_path.size()); })
+      .def("__repr__", [](const SimState& s) {
+        std::ostringstream o;
+        o << "<needlelab.State x_base " << s.inputs[0] << " mm, y_base " << s.inputs[1] << " mm, y_template "
+          << s.inputs[2] << " mm>";
+        return o.str();
+      });
+
   py::class_<Model>(m, "Model", "A phantom's needle-in-tissue model")
       .def(py::init<Phantom>(), "phantom"_a)
       .def_property_readonly("phantom", &Model::phantom, py::return_value_policy::copy,
@@ -527,13 +853,24 @@ PYBIND11_MODULE(_needlelab, m) {
       .def("insert", &Model::insert, "depth_mm"_a, "y_entry_mm"_a = 0.0,
            "Straight insertion from the skin to depth_mm, base and template at y_entry_mm")
       .def("solve", &Model::solve, "depth_mm"_a, "base_y_mm"_a, "template_y_mm"_a, "y_entry_mm"_a = 0.0,
-           "The straight insertion, then base and template moved laterally");
+           "The straight insertion, then base and template moved laterally")
+      .def("tip_jacobian", &Model::tipJacobian, "state"_a, "method"_a = "central", "epsilon_mm"_a = 1e-3,
+           "J = d[x_tip, y_tip, slope]/d[x_base, y_base, y_template] at a State (ControlRun.state, "
+           "SolveResult.state), rest path frozen, as a 3x3 array: method 'central' (differences of step "
+           "epsilon_mm, the mech controllers') or 'exact' (the linearised equilibrium, mech-exact's)");
+
+  m.def("_controller_study", &controllerStudy, "model"_a, "controller"_a, "targets"_a, "tasks"_a, "jacobian"_a,
+        "settings"_a, "label"_a, "out"_a, "study() of a Python controller (use needlelab.study)");
 
   py::class_<PyControlRun>(m, "ControlRun", "One controlled insertion toward a target")
-      .def(py::init<py::object, py::object, std::string, std::string, py::dict>(), "model"_a, "target"_a,
-           "task"_a = "path", "controller"_a = "data", "settings"_a = py::dict(),
+      .def(py::init<py::object, py::object, std::string, py::object, py::dict, std::string, py::object>(),
+           "model"_a, "target"_a, "task"_a = "path", "controller"_a = "data", "settings"_a = py::dict(),
+           "jacobian"_a = "mech", "label"_a = py::none(),
            "target: an id of the model's phantom or a dict (id, depth_mm, y_mm); task: path or point; "
-           "controller: a study name (data, data-raw, mech+50, mpc-50, ...); settings: controller keys as in "
+           "controller: a study name (data, data-raw, mech+50, mpc-50, ...) or a controller of your own, an "
+           "object with step(record) -> {'insert': mm, 'base': mm, 'template': mm} and optionally reset(run) "
+           "(docs/PYTHON.md), which runs with the Jacobian, sensor, filter, limits and stop tests of the study "
+           "name `jacobian` and is named `label` (default: its class's name); settings: controller keys as in "
            "the session file (like the CLI's --set)")
       .def("step", &PyControlRun::step, "One control step; returns its record")
       .def("run_to_end", &PyControlRun::runToEnd, "Steps until finished; returns the stop reason")
@@ -549,6 +886,14 @@ PYBIND11_MODULE(_needlelab, m) {
       .def_property_readonly("estimated_tip", &PyControlRun::estimatedTip)
       .def_property_readonly("tip", &PyControlRun::plantTip, "the plant's true tip")
       .def_property_readonly("inputs", &PyControlRun::plantInputs)
-      .def_property_readonly("controller", &PyControlRun::controller)
+      .def_property_readonly("controller", &PyControlRun::controller,
+                             "the study name, or a Python controller's label")
+      .def_property_readonly("python_controller", &PyControlRun::pythonController,
+                             "the Python controller object (None for a built-in one)")
+      .def_property_readonly("controller_traceback", &PyControlRun::controllerTraceback,
+                             "the full traceback of the Python controller's last exception ('' if none)")
+      .def_property_readonly("state", &PyControlRun::state,
+                             "a copy of the plant's state (for Model.tip_jacobian); in a controller's step(), "
+                             "the state before this step's move")
       .def_property_readonly("task", &PyControlRun::task);
 }

@@ -44,14 +44,15 @@ Effort effort(const Inputs& initial, const std::vector<StepRecord>& history, dou
 }
 
 ControlRun::ControlRun(const NeedleModel& plant_model, TargetPlan plan, Task task,
-                       ControllerSettings settings, const Scene* nominal)
+                       ControllerSettings settings, const Scene* nominal,
+                       std::unique_ptr<Law> law)
     : plan_(std::move(plan)),
       task_(task),
       settings_(validated(std::move(settings))),
       plant_(plant_model),
       sensor_(makeSensor(settings_.sensor)),
       estimator_(makeEstimator(settings_, nominal ? *nominal : plant_model.scene())),
-      law_(makeLaw(settings_)),
+      law_(law ? std::move(law) : makeLaw(settings_)),
       measure_([this](TipState& y) {
         TipMeasurement m;
         const bool seen = sensor_->measure(plant_, rng_, m);
@@ -199,6 +200,14 @@ const StepRecord& ControlRun::step() {
   r.template_budget_active = law.template_budget_active;
   r.stretch_active = law.stretch_active;
   r.predicted = law.predicted;
+  if (!law.failure.empty()) {  // an external law could not decide
+    r.dx_applied.setZero();
+    r.y_after = r.y_true;
+    r.y_est = r.y;
+    r.err_mm = goalError(r.y_true);
+    r.min_stretch = plant_.stretch().min_stretch;
+    return finish(r, StopReason::kControllerError, law.failure);
+  }
   if (law.infeasible) {
     r.dx_applied.setZero();
     r.y_after = r.y_true;

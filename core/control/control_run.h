@@ -32,9 +32,12 @@ class ControlRun {
  public:
   /// `plant_model` (the needle and tissue the run steers) must outlive the run. Mechanics-
   /// based controllers model `nominal` (default: the plant's scene) scaled by their setting.
-  /// Throws std::invalid_argument if the settings are not valid.
+  /// `law` replaces the settings' kind's law (an ExternalLaw: a controller written in
+  /// Python); the kind still gives the Jacobian source, and the settings the sensor, filter,
+  /// limits and stop tests. Throws std::invalid_argument if the settings are not valid.
   ControlRun(const NeedleModel& plant_model, TargetPlan plan, Task task,
-             ControllerSettings settings, const Scene* nominal = nullptr);
+             ControllerSettings settings, const Scene* nominal = nullptr,
+             std::unique_ptr<Law> law = nullptr);
   ~ControlRun();
   ControlRun(const ControlRun&) = delete;
   ControlRun& operator=(const ControlRun&) = delete;
@@ -59,6 +62,9 @@ class ControlRun {
   [[nodiscard]] Task task() const { return task_; }
   [[nodiscard]] const ControllerSettings& settings() const { return settings_; }
   [[nodiscard]] const Inputs& initialInputs() const { return initial_inputs_; }
+  /// The start as a record (step() returns it when the run could not start): the start
+  /// inputs and tip, and the first measurement (measured, y_meas) and estimate (y_est).
+  [[nodiscard]] const StepRecord& startRecord() const { return idle_; }
   /// The tip as the controller estimates it now.
   [[nodiscard]] const TipState& estimatedTip() const { return filter_.estimate(); }
   /// The data-driven estimate, or nullptr for model-based controllers.

@@ -334,4 +334,49 @@ bool StraightInsertionLaw::done(const LawInput& in) const {
   return std::abs(in.goal_base_x_mm - in.inputs[0]) <= 1e-9;
 }
 
+ExternalLaw::ExternalLaw(const ControllerSettings& s) : s_(s) {
+  if (s.min_stretch > 0.0) {
+    throw std::invalid_argument(
+        "min_stretch: the built-in law's constraint; a controller of its own gets the stretch "
+        "in its record and the run's safety stop (safety_min_stretch)");
+  }
+  std::string why;
+  const std::optional<AxisMask> in = parseInputSelection(s.inputs, why);
+  if (!in) throw std::invalid_argument("controller.inputs: " + why);
+  inputs_ = *in;
+}
+
+LawStep ExternalLaw::step(const LawInput& in) const {
+  LawStep out;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(in.jacobian);
+  const Eigen::Vector3d sigma = svd.singularValues();
+  out.condition = sigma[2] > 0.0 ? sigma[0] / sigma[2] : std::numeric_limits<double>::infinity();
+  Eigen::Vector3d dx = Eigen::Vector3d::Zero();
+  if (!propose(in, dx, out.failure)) {
+    if (out.failure.empty()) out.failure = "the controller gave no move";
+    return out;
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (!inputs_[a]) dx[a] = 0.0;
+  }
+  out.dx_raw = dx;
+  regulateLateral(s_, dx, out);
+  // The budgets as a box around the start, before the workspace and insertion bounds.
+  const Inputs& u = in.inputs;
+  for (int a = 1; a < 3; ++a) {
+    const double budget = a == 1 ? s_.base_budget_mm : s_.template_budget_mm;
+    if (budget <= 0.0 || !inputs_[a]) continue;
+    const double lo = in.start_inputs[a] - budget, hi = in.start_inputs[a] + budget;
+    const double target = u[a] + dx[a];
+    const double clamped = std::clamp(target, std::min(lo, u[a]), std::max(hi, u[a]));
+    if (clamped != target) {
+      dx[a] = clamped - u[a];
+      (a == 1 ? out.base_budget_active : out.template_budget_active) = true;
+    }
+  }
+  boundStep(s_, inputs_, u, dx, out);
+  if (in.stretch) out.predicted_stretch = in.stretch->min_stretch + in.stretch->gradient.dot(out.dx_applied);
+  return out;
+}
+
 }  // namespace needlelab

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 
 #include "control/horizon.h"
 #include "control/settings.h"
@@ -30,6 +31,9 @@ struct LawStep {
   const char* infeasible_reason = "";
   /// The predictive law's planned tip trajectory over its horizon (count 0 for the others).
   PredictedTips predicted;
+  /// A law decided outside NeedleLab could not decide (ExternalLaw): why; the run stops
+  /// with StopReason::kControllerError. Empty otherwise.
+  std::string failure;
 };
 
 /// What a law decides from: the Jacobian, the tip error y − y_d (as the controller sees y),
@@ -134,6 +138,32 @@ class StraightInsertionLaw final : public Law {
 
  private:
   double step_mm_;
+};
+
+/// A law whose moves are decided outside NeedleLab (a controller written in Python,
+/// app/python): propose() returns the move of the inputs it wants. The run treats that move
+/// as it treats the resolved-rate law's Δx_raw, so that the same safety limits hold: the
+/// inputs the settings leave out do not move; the lateral step is regulated when the
+/// settings regulate; the insertion step is clipped to its bound; base and template stay
+/// within their budgets (a box: |u_a + Δx_a − u_a⁽⁰⁾| ≤ budget_a) and the lateral
+/// workspace. Each is reported in the LawStep as for the built-in laws. The settings'
+/// minimum stretch (the built-in QP's constraint) is refused: an external law sees the
+/// stretch and the run's safety stop (safety_min_stretch) instead.
+class ExternalLaw : public Law {
+ public:
+  /// Throws std::invalid_argument for a minimum stretch or a bad input selection.
+  explicit ExternalLaw(const ControllerSettings& s);
+
+  [[nodiscard]] LawStep step(const LawInput& in) const final;
+
+ protected:
+  /// The move of [x_base, y_base, y_template] wanted from `in`, in mm; false with `why` if
+  /// the law cannot decide (the run then stops with `why`).
+  virtual bool propose(const LawInput& in, Eigen::Vector3d& dx, std::string& why) const = 0;
+
+ private:
+  ControllerSettings s_;
+  AxisMask inputs_{true, true, true};
 };
 
 }  // namespace needlelab

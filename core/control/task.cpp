@@ -6,7 +6,7 @@ namespace {
 constexpr StopReason kStopReasons[] = {StopReason::kRunning, StopReason::kGoalReached,
                                        StopReason::kStepLimit, StopReason::kSolverFailure,
                                        StopReason::kSafetyAbort, StopReason::kAtDepth,
-                                       StopReason::kInfeasible};
+                                       StopReason::kInfeasible, StopReason::kControllerError};
 }  // namespace
 
 const char* taskName(Task t) { return t == Task::kPathFollowing ? "path" : "point"; }
@@ -26,6 +26,7 @@ const char* stopReasonName(StopReason r) {
     case StopReason::kSafetyAbort: return "safety-abort";
     case StopReason::kAtDepth: return "at-depth";
     case StopReason::kInfeasible: return "infeasible";
+    case StopReason::kControllerError: return "controller-error";
   }
   return "?";
 }

@@ -10,7 +10,8 @@ enum class Task { kPathFollowing, kPointStabilization };
 
 /// Why a run stopped (kRunning while it has not). kAtDepth: an open-loop insertion reached
 /// the target's depth without the tip within the goal tolerance. kInfeasible: the law's
-/// constraints (budgets, minimum stretch) admit no step toward the target.
+/// constraints (budgets, minimum stretch) admit no step toward the target. kControllerError:
+/// a law decided outside NeedleLab (ExternalLaw: a controller written in Python) failed.
 enum class StopReason {
   kRunning,
   kGoalReached,
@@ -18,7 +19,8 @@ enum class StopReason {
   kSolverFailure,
   kSafetyAbort,
   kAtDepth,
-  kInfeasible
+  kInfeasible,
+  kControllerError
 };
 
 [[nodiscard]] const char* taskName(Task t);              ///< "path" or "point"

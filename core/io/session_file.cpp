@@ -119,7 +119,7 @@ class SessionReader {
       f_.fail(Fields::join(path, key),
               "unknown stop reason \"" + s +
                   "\" (expected running, goal, step-limit, solver-failure, safety-abort, "
-                  "at-depth or infeasible)");
+                  "at-depth, infeasible or controller-error)");
     }
     return *r;
   }

@@ -18,6 +18,7 @@ from ._needlelab import (  # noqa: F401  (the public API)
     NeedleLabError,
     Phantom,
     SolveResult,
+    State,
     __version__,
     default_phantom,
     layer_fields,
@@ -28,7 +29,7 @@ from ._needlelab import (  # noqa: F401  (the public API)
 from . import _needlelab
 
 __all__ = [
-    "ControlRun", "Model", "NeedleLabError", "Phantom", "SolveResult", "StudyResult",
+    "ControlRun", "Model", "NeedleLabError", "Phantom", "SolveResult", "State", "StudyResult",
     "default_phantom", "layer_fields", "load_phantom", "save_phantom", "run_cli", "step_fields",
     "study", "__version__",
 ]
@@ -104,12 +105,45 @@ class StudyResult:
         return f"<needlelab.StudyResult: {len(self.summary)} summary rows, {len(self.samples)} samples>"
 
 
-def study(phantom=None, out=None, **options):
+_CONTROLLER_STUDY_OPTIONS = ("targets", "tasks", "set", "jacobian", "label")
+
+
+def _controller_study(phantom, out, controller, options):
+    """study() of a Python controller: every target x task in this thread, one run at a time."""
+    unknown = [k for k in options if k not in _CONTROLLER_STUDY_OPTIONS]
+    if unknown:
+        raise NeedleLabError(f"study(controller=...): option '{unknown[0]}' is not for a Python controller "
+                             f"(accepted: {', '.join(_CONTROLLER_STUDY_OPTIONS)})")
+    if isinstance(phantom, Phantom):
+        model = Model(phantom)
+    else:
+        model = Model(load_phantom(os.fspath(phantom) if phantom is not None else default_phantom()))
+    tasks = options.get("tasks", ["path", "point"])
+    targets = options.get("targets") or []
+    settings = {str(k): str(v) for k, v in dict(options.get("set") or {}).items()}
+    with tempfile.TemporaryDirectory(prefix="needlelab-study-") as scratch:
+        directory = os.fspath(out) if out is not None else os.path.join(scratch, "study")
+        _needlelab._controller_study(model, controller, [int(t) for t in targets], [str(t) for t in tasks],
+                                     str(options.get("jacobian", "mech")), settings, options.get("label"),
+                                     directory)
+        return StudyResult(summary=_read_rows(os.path.join(directory, "summary.csv")), samples=[],
+                           report="", out=directory if out is not None else None)
+
+
+def study(phantom=None, out=None, controller=None, **options):
     """The study, as `needlelab study`: every option of the CLI as a keyword (targets=[9],
     controllers=["data", "mech+50"], samples=1000, vary="mu:0.3", sensor="gaussian:0.5",
     jobs=2, ...). `phantom` is a path or a Phantom (default: the bundled prostate phantom).
     The files are written to `out` if given (else to a directory removed afterwards). The GIL
-    is released while it runs. Raises NeedleLabError with the CLI's message."""
+    is released while it runs. Raises NeedleLabError with the CLI's message.
+
+    With `controller=obj` (a controller of your own, as ControlRun takes it) it runs that
+    controller on every target (or `targets`) x task (`tasks`, default path and point), one
+    run after another in this thread (the controller needs the GIL), with the Jacobian,
+    sensor, filter and limits of the built-in `jacobian` (default "mech") and the settings
+    `set`; the summary rows and files are the CLI's, the controller column its `label`."""
+    if controller is not None:
+        return _controller_study(phantom, out, controller, options)
     with tempfile.TemporaryDirectory(prefix="needlelab-study-") as scratch:
         args = ["study", "--quiet"]
         if isinstance(phantom, Phantom):
