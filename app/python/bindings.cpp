@@ -196,12 +196,12 @@ class Model {
   /// equilibrium, its insertion column over ±ε (the `-exact` ones).
   py::array_t<double> tipJacobian(const SimState& state, const std::string& method, double epsilon_mm) const {
     finiteArgument("epsilon_mm", epsilon_mm);
-    if (epsilon_mm <= 0.0) throw py::value_error("epsilon_mm: must be positive");
+    if (epsilon_mm <= 0.0) throw std::invalid_argument("epsilon_mm: must be positive");
     if (method != "central" && method != "exact") {
-      throw py::value_error("method: unknown method '" + method + "' (accepted: central, exact)");
+      throw std::invalid_argument("method: unknown method '" + method + "' (accepted: central, exact)");
     }
     if (state.dofs.size() != model_.dofCount()) {
-      throw py::value_error("state: not a state of this model (" + std::to_string(state.dofs.size()) +
+      throw std::invalid_argument("state: not a state of this model (" + std::to_string(state.dofs.size()) +
                             " degrees of freedom, the model has " + std::to_string(model_.dofCount()) + ")");
     }
     Eigen::Matrix3d j = Eigen::Matrix3d::Zero();

@@ -207,5 +207,112 @@ TEST(ControlRun, RefusesInvalidSettings) {
                std::invalid_argument);
 }
 
+/// An external law that proposes a fixed move, or the resolved-rate step, or fails.
+class TestExternalLaw final : public ExternalLaw {
+ public:
+  enum Mode { kFixed, kResolvedRate, kFailAtStep2 };
+  TestExternalLaw(const ControllerSettings& s, Mode mode, Eigen::Vector3d fixed = Eigen::Vector3d::Zero())
+      : ExternalLaw(s), mode_(mode), fixed_(std::move(fixed)), resolved_(s) {}
+
+ protected:
+  bool propose(const LawInput& in, Eigen::Vector3d& dx, std::string& why) const override {
+    switch (mode_) {
+      case kFixed: dx = fixed_; return true;
+      case kResolvedRate: dx = resolved_.step(in.jacobian, in.error, in.inputs).dx_raw; return true;
+      case kFailAtStep2:
+        if (in.step == 2) {
+          why = "the law gave up";
+          return false;
+        }
+        dx = Eigen::Vector3d(1.0, 0.0, 0.0);
+        return true;
+    }
+    return false;
+  }
+
+ private:
+  Mode mode_;
+  Eigen::Vector3d fixed_;
+  ResolvedRateLaw resolved_;
+};
+
+TEST(ControlRun, AnExternalLawProposingTheResolvedRateStepIsTheBuiltInRun) {
+  // The run regulates and bounds an external law's move as the built-in law's Δx_raw, so
+  // proposing that Δx_raw replays the built-in run exactly (data: regulated; mech: not).
+  const NeedleModel model(prostateScene());
+  const TargetPlan plan = planTarget(model, target(3, 35.0, -1.2));
+  for (const char* name : {"data", "mech"}) {
+    const ControllerSettings s = controllerByName(name);
+    ControlRun builtin(model, plan, Task::kPointStabilization, s);
+    builtin.runToEnd();
+    ControlRun external(model, plan, Task::kPointStabilization, s, nullptr,
+                        std::make_unique<TestExternalLaw>(s, TestExternalLaw::kResolvedRate));
+    external.runToEnd();
+    ASSERT_EQ(external.history().size(), builtin.history().size()) << name;
+    EXPECT_EQ(external.stopReason(), StopReason::kGoalReached) << name;
+    for (std::size_t i = 0; i < builtin.history().size(); ++i) {
+      const StepRecord& a = builtin.history()[i];
+      const StepRecord& b = external.history()[i];
+      EXPECT_TRUE(testing::compareMatrices(a.inputs, b.inputs, 0.0)) << name << " step " << i;
+      EXPECT_EQ(a.err_mm, b.err_mm) << name << " step " << i;
+      EXPECT_EQ(a.regulated, b.regulated);
+      EXPECT_EQ(a.insertion_clipped, b.insertion_clipped);
+    }
+  }
+}
+
+TEST(ControlRun, AnExternalLawsMovesKeepTheSettingsLimits) {
+  const NeedleModel model(prostateScene());
+  const TargetPlan plan = planTarget(model, target(1, 35.0, -1.0));
+  ControllerSettings s = controllerByName("data");  // regulated to 0.5 mm per step
+  s.base_budget_mm = 0.8;
+  s.lateral_limit_mm = 1.5;
+  ControlRun run(model, plan, Task::kPointStabilization, s, nullptr,
+                 std::make_unique<TestExternalLaw>(s, TestExternalLaw::kFixed, Eigen::Vector3d(5.0, 2.0, -4.0)));
+  const Inputs u0 = run.initialInputs();
+  const StepRecord first = run.step();
+  EXPECT_TRUE(first.insertion_clipped && first.regulated);
+  EXPECT_DOUBLE_EQ(first.dx_applied[0], 1.0);
+  EXPECT_NEAR(first.dx_applied[1], 0.25, 1e-12);  // 2 and −4 scaled by 0.5/4
+  EXPECT_NEAR(first.dx_applied[2], -0.5, 1e-12);
+  EXPECT_TRUE(testing::compareMatrices(first.dx_raw, Eigen::Vector3d(5.0, 2.0, -4.0), 0.0));
+  bool budget = false, workspace = false;
+  while (!run.finished()) {
+    const StepRecord& r = run.step();
+    budget = budget || r.base_budget_active;
+    workspace = workspace || r.lateral_limited;
+    EXPECT_LE(std::abs(r.inputs[1] - u0[1]), 0.8 + 1e-12);
+    EXPECT_LE(std::abs(r.inputs[2]), 1.5 + 1e-12);
+    EXPECT_LE(std::abs(r.dx_applied[0]), 1.0 + 1e-12);
+  }
+  EXPECT_TRUE(budget);
+  EXPECT_TRUE(workspace);
+  // Its stop tests are the run's: the tip went past the goal depth.
+  EXPECT_EQ(run.stopReason(), StopReason::kSafetyAbort) << run.message();
+  // The minimum stretch is the built-in QP's constraint: refused.
+  s.min_stretch = 0.9;
+  EXPECT_THROW(TestExternalLaw(s, TestExternalLaw::kFixed), std::invalid_argument);
+}
+
+TEST(ControlRun, AnExternalLawsFailureStopsTheRunWithItsMessage) {
+  const NeedleModel model(prostateScene());
+  const ControllerSettings s = controllerByName("mech");
+  ControlRun run(model, planTarget(model, target(1, 35.0, -1.0)), Task::kPathFollowing, s, nullptr,
+                 std::make_unique<TestExternalLaw>(s, TestExternalLaw::kFailAtStep2));
+  EXPECT_EQ(run.runToEnd(), StopReason::kControllerError);
+  ASSERT_EQ(run.history().size(), 3u);
+  EXPECT_EQ(run.message(), "the law gave up");
+  const StepRecord& last = run.history().back();
+  EXPECT_EQ(last.stop, StopReason::kControllerError);
+  EXPECT_TRUE(testing::compareMatrices(last.inputs, run.history()[1].inputs, 0.0));  // no move
+  EXPECT_TRUE(testing::compareMatrices(last.dx_applied, Eigen::Vector3d::Zero(), 0.0));
+  EXPECT_STREQ(stopReasonName(StopReason::kControllerError), "controller-error");
+  EXPECT_EQ(stopReasonFromName("controller-error"), StopReason::kControllerError);
+  // Reset starts it again (the law is the run's own).
+  run.reset();
+  EXPECT_FALSE(run.finished());
+  EXPECT_EQ(run.runToEnd(), StopReason::kControllerError);
+}
+
 }  // namespace
 }  // namespace needlelab
