@@ -393,6 +393,9 @@ class PythonLaw final : public ExternalLaw {
 
   void attach(const ControlRun* run) { run_ = run; }
   [[nodiscard]] const py::object& controller() const { return controller_; }
+  /// Lets go of the controller (the garbage collector breaking a run ↔ controller cycle);
+  /// a step after it stops the run.
+  void dropController() { controller_ = py::none(); }
   /// In the controller's step() now (a re-entrant run.step() is refused).
   [[nodiscard]] bool busy() const { return busy_; }
   /// The full traceback of the controller's last exception ("" if none).
@@ -557,6 +560,26 @@ class PyControlRun {
     reset_due_ = true;
   }
 
+  ~PyControlRun() {
+    // The run and its Python controller go first, while this object is whole: dropping the
+    // controller may run Python code, and with it the garbage collector's traverse().
+    law_ = nullptr;
+    run_.reset();
+  }
+  PyControlRun(const PyControlRun&) = delete;
+  PyControlRun& operator=(const PyControlRun&) = delete;
+
+  /// For the garbage collector: the Python objects this run holds. A controller that keeps
+  /// its run (reset(run)) makes a cycle run → controller → run, which clear() breaks.
+  int traverse(visitproc visit, void* arg) const {
+    Py_VISIT(model_ref_.ptr());
+    if (law_) Py_VISIT(law_->controller().ptr());
+    return 0;
+  }
+  void clear() {
+    if (law_) law_->dropController();
+  }
+
   [[nodiscard]] const ControlRun& run() const { return *run_; }
   [[nodiscard]] std::string label() const { return label_; }
   [[nodiscard]] SimState state() { return locked([this] { return run_->plantState(); }); }
@@ -648,6 +671,14 @@ class PyControlRun {
   bool reset_due_ = true;
   std::recursive_mutex mutex_;
 };
+
+/// The run of a Python ControlRun object, or nullptr while it is not (yet, or any more)
+/// constructed (the garbage collector may visit it then).
+PyControlRun* constructedRun(PyObject* self) {
+  auto* inst = reinterpret_cast<py::detail::instance*>(self);
+  const py::detail::value_and_holder vh = inst->get_value_and_holder(nullptr, false);
+  return vh && vh.holder_constructed() ? vh.value_ptr<PyControlRun>() : nullptr;
+}
 
 /// A study of a Python controller: every target (ascending in depth, as the CLI's) × task,
 /// one run at a time (the controller needs the GIL), written to `out` as the CLI's study
@@ -862,7 +893,21 @@ PYBIND11_MODULE(_needlelab, m) {
   m.def("_controller_study", &controllerStudy, "model"_a, "controller"_a, "targets"_a, "tasks"_a, "jacobian"_a,
         "settings"_a, "label"_a, "out"_a, "study() of a Python controller (use needlelab.study)");
 
-  py::class_<PyControlRun>(m, "ControlRun", "One controlled insertion toward a target")
+  py::class_<PyControlRun>(m, "ControlRun", "One controlled insertion toward a target",
+                           py::custom_type_setup([](PyHeapTypeObject* heap_type) {
+                             // Garbage-collected: a Python controller may hold its run.
+                             PyTypeObject* type = &heap_type->ht_type;
+                             type->tp_flags |= Py_TPFLAGS_HAVE_GC;
+                             type->tp_traverse = [](PyObject* self, visitproc visit, void* arg) {
+                               Py_VISIT(Py_TYPE(self));
+                               const PyControlRun* run = constructedRun(self);
+                               return run ? run->traverse(visit, arg) : 0;
+                             };
+                             type->tp_clear = [](PyObject* self) {
+                               if (PyControlRun* run = constructedRun(self)) run->clear();
+                               return 0;
+                             };
+                           }))
       .def(py::init<py::object, py::object, std::string, py::object, py::dict, std::string, py::object>(),
            "model"_a, "target"_a, "task"_a = "path", "controller"_a = "data", "settings"_a = py::dict(),
            "jacobian"_a = "mech", "label"_a = py::none(),

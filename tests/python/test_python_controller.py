@@ -1,6 +1,7 @@
 """Controllers written in Python: ControlRun(controller=obj), study(controller=obj),
 Model.tip_jacobian (run by ctest: python.pytest, with test_needlelab.py's environment)."""
 
+import gc
 import importlib.util
 import math
 import os
@@ -8,6 +9,7 @@ import pathlib
 import subprocess
 import sys
 import threading
+import weakref
 
 import numpy as np
 import pytest
@@ -297,3 +299,18 @@ def test_a_study_of_a_python_controller_equals_the_built_in_one(model, tmp_path)
         needlelab.study(controller=Fixed({}), samples=10)
     with pytest.raises(needlelab.NeedleLabError, match="target 99 is not in phantom"):
         needlelab.study(controller=Fixed({}), targets=[99])
+
+
+def test_a_controller_that_keeps_its_run_is_collected_with_it(model):
+    # run -> controller -> run: a cycle the garbage collector must see through ControlRun.
+    law = PythonMech(model)
+    run = needlelab.ControlRun(model, 1, "path", law)
+    run.run_to_end()
+    assert law.run is run
+    gone = weakref.ref(law)
+    del law, run
+    gc.collect()
+    assert gone() is None
+    for _ in range(20):  # collections while runs are made, stepped and dropped
+        needlelab.ControlRun(model, 1, "path", PythonMech(model)).step()
+        gc.collect()
