@@ -297,6 +297,10 @@ def test_a_study_of_a_python_controller_equals_the_built_in_one(model, tmp_path)
     assert "ValueError: no" in bad.summary[0]["message"]
     with pytest.raises(needlelab.NeedleLabError, match="option 'samples' is not for a Python controller"):
         needlelab.study(controller=Fixed({}), samples=10)
+    one = needlelab.study(controller=Fixed({"insert": 1.0}), targets=9, tasks="point")
+    assert [(r["target"], r["task"], r["controller"]) for r in one.summary] == [(9, "point", "Fixed")]
+    with pytest.raises(needlelab.NeedleLabError, match="built-in controllers are controllers="):
+        needlelab.study(controller="mech")
     with pytest.raises(needlelab.NeedleLabError, match="target 99 is not in phantom"):
         needlelab.study(controller=Fixed({}), targets=[99])
 

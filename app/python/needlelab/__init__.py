@@ -110,6 +110,8 @@ _CONTROLLER_STUDY_OPTIONS = ("targets", "tasks", "set", "jacobian", "label")
 
 def _controller_study(phantom, out, controller, options):
     """study() of a Python controller: every target x task in this thread, one run at a time."""
+    if isinstance(controller, str):
+        raise NeedleLabError(f"controller: '{controller}' is a name; built-in controllers are controllers=[...]")
     unknown = [k for k in options if k not in _CONTROLLER_STUDY_OPTIONS]
     if unknown:
         raise NeedleLabError(f"study(controller=...): option '{unknown[0]}' is not for a Python controller "
@@ -120,6 +122,8 @@ def _controller_study(phantom, out, controller, options):
         model = Model(load_phantom(os.fspath(phantom) if phantom is not None else default_phantom()))
     tasks = options.get("tasks", ["path", "point"])
     targets = options.get("targets") or []
+    targets = [targets] if isinstance(targets, int) else targets
+    tasks = [tasks] if isinstance(tasks, str) else tasks
     settings = {str(k): str(v) for k, v in dict(options.get("set") or {}).items()}
     with tempfile.TemporaryDirectory(prefix="needlelab-study-") as scratch:
         directory = os.fspath(out) if out is not None else os.path.join(scratch, "study")
