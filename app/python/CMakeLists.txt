@@ -2,7 +2,7 @@
 # the compiled _needlelab beside the package's __init__.py. Installed with the rest.
 
 set(NEEDLELAB_PYTHON_DIR "${PROJECT_BINARY_DIR}/python/needlelab")
-pybind11_add_module(_needlelab MODULE bindings.cpp)
+pybind11_add_module(_needlelab MODULE bindings.cpp python_controller.cpp)
 target_link_libraries(_needlelab PRIVATE needlelab_cli)
 needlelab_target_options(_needlelab)
 # The installed module finds share/needlelab from its own directory; a build tree's the source's.
