@@ -4,7 +4,9 @@
 //
 // The GIL is released around every solve, control step and command, so that Python threads
 // can run several at once: a Model is immutable once made; a ControlRun serialises the calls
-// of several threads on it with its own mutex.
+// of several threads on it with its own mutex. A ControlRun with a controller written in
+// Python (PythonLaw) takes the GIL back for the controller's step() inside its step; the
+// mutex is recursive so that the controller may read its run (run.state, run.plan, ...).
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -17,6 +19,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -30,8 +33,12 @@
 #include "control/registry.h"
 #include "control/step_fields.h"
 #include "io/phantom_file.h"
+#include "io/study_files.h"
 #include "sim/insertion.h"
 #include "sim/scene_fields.h"
+#include "study/study.h"
+#include "numpy_arrays.h"
+#include "python_controller.h"
 #include "version.h"
 
 namespace py = pybind11;
@@ -40,21 +47,6 @@ using namespace pybind11::literals;
 namespace needlelab::python {
 
 namespace {
-
-py::array_t<double> toArray(const std::vector<double>& v) {
-  return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
-}
-
-py::array_t<double> toArray(const Eigen::Vector3d& v) { return py::array_t<double>(3, v.data()); }
-
-py::array_t<double> toArray(const Eigen::Matrix3d& m) {
-  py::array_t<double> a({3, 3});
-  auto r = a.mutable_unchecked<2>();
-  for (py::ssize_t i = 0; i < 3; ++i) {
-    for (py::ssize_t j = 0; j < 3; ++j) r(i, j) = m(i, j);
-  }
-  return a;
-}
 
 py::dict tipDict(const TipState& t) { return py::dict("x_mm"_a = t[0], "y_mm"_a = t[1], "slope"_a = t[2]); }
 
@@ -139,6 +131,7 @@ struct SolveResult {
   std::vector<std::string> warnings;  ///< Where the result leaves the model's validity.
   py::dict bevel;  ///< flips, orientation at the tip, flip_x_mm (the CLI's --json bevel).
   py::list motion;  ///< Each moving layer's displacement (empty without motion).
+  SimState state;   ///< The equilibrium, for Model.tip_jacobian.
 };
 
 /// The bevel's rotation program of Model.insert / Model.solve (the CLI's --bevel-flips,
@@ -200,6 +193,55 @@ class Model {
     return result(ins, ws);
   }
 
+  /// J = ∂y/∂u of the tip y = [x_tip, y_tip, slope] with respect to u = [x_base, y_base,
+  /// y_template] at `state`, with the rest path frozen, as the mechanics-based controllers
+  /// compute it on their model (control/estimators/model_based.cpp): "central" differences
+  /// of step ε from `state` (the `mech` controllers), or the "exact" linearisation of the
+  /// equilibrium, its insertion column over ±ε (the `-exact` ones).
+  py::array_t<double> tipJacobian(const SimState& state, const std::string& method, double epsilon_mm) const {
+    finiteArgument("epsilon_mm", epsilon_mm);
+    if (epsilon_mm <= 0.0) throw std::invalid_argument("epsilon_mm: must be positive");
+    if (method != "central" && method != "exact") {
+      throw std::invalid_argument("method: unknown method '" + method + "' (accepted: central, exact)");
+    }
+    if (state.dofs.size() != model_.dofCount()) {
+      throw std::invalid_argument("state: not a state of this model (" + std::to_string(state.dofs.size()) +
+                            " degrees of freedom, the model has " + std::to_string(model_.dofCount()) + ")");
+    }
+    Eigen::Matrix3d j = Eigen::Matrix3d::Zero();
+    std::string why;
+    {
+      py::gil_scoped_release release;
+      Workspace ws = model_.makeWorkspace();
+      SimState probe[2];
+      if (method == "central") {
+        for (int c = 0; c < 3 && why.empty(); ++c) {
+          for (int side = 0; side < 2; ++side) {
+            probe[side] = state;
+            Inputs u = state.inputs;
+            u[c] += side == 0 ? epsilon_mm : -epsilon_mm;
+            const SolveReport r = model_.moveTo(u, probe[side], ws, ContactUpdate::kFreeze);
+            if (!r.converged) {
+              why = "model probe failed: " + r.message;
+              break;
+            }
+          }
+          if (why.empty()) j.col(c) = (model_.tip(probe[0]) - model_.tip(probe[1])) / (2.0 * epsilon_mm);
+        }
+      } else {
+        probe[0] = state;
+        const SolveReport r = model_.solveAt(state.inputs, probe[0], ws);
+        if (!r.converged) {
+          why = "model equilibrium failed: " + r.message;
+        } else if (!model_.tipJacobian(probe[0], ws, j, epsilon_mm)) {
+          why = "model tangent not positive definite";
+        }
+      }
+    }
+    if (!why.empty()) throw std::runtime_error("tip_jacobian: " + why);
+    return toArray(j);
+  }
+
  private:
   void checkDepth(double depth_mm) const {
     finiteArgument("depth_mm", depth_mm);
@@ -242,6 +284,7 @@ class Model {
     r.halvings = ins.report.halvings;
     if (r.converged) r.warnings = modelValidityWarnings(model_, ins.state);
     r.motion = motionList(model_.layerShifts(ins.state));
+    r.state = ins.state;
     return r;
   }
 
@@ -278,8 +321,12 @@ py::dict stepDict(const StepRecord& s) {
 /// A control run on a Model (kept alive by the run).
 class PyControlRun {
  public:
+  /// `controller`: a study name, or a Python controller (an object with step(record)), which
+  /// runs with the Jacobian, sensor, filter and limits of the study name `jacobian`, under
+  /// `label` (default: its class's name).
   PyControlRun(py::object model, const py::object& target, const std::string& task,
-               const std::string& controller, const py::dict& settings)
+               const py::object& controller, const py::dict& settings, const std::string& jacobian,
+               const py::object& label)
       : model_ref_(std::move(model)) {
     if (!py::isinstance<Model>(model_ref_)) throw py::type_error("ControlRun: model must be a needlelab.Model");
     const Model& m = model_ref_.cast<const Model&>();
@@ -297,7 +344,22 @@ class PyControlRun {
     }
     const std::optional<Task> k = taskFromName(task);
     if (!k) throw py::value_error("task: unknown task '" + task + "' (accepted: path, point)");
-    ControllerSettings s = controllerByName(controller);
+    const bool own = !py::isinstance<py::str>(controller);
+    if (own) {
+      if (!py::hasattr(controller, "step") || !PyCallable_Check(controller.attr("step").ptr())) {
+        throw py::type_error("controller: " + std::string(py::repr(controller)) +
+                             " is neither a controller name nor an object with step(record)");
+      }
+      label_ = py::str(label.is_none() ? py::type::handle_of(controller).attr("__name__") : label).cast<std::string>();
+      if (label_.empty() || label_.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                     "0123456789_.+-") != std::string::npos) {
+        throw py::value_error("label: '" + label_ + "' is not a name for tables and files (letters, digits, _ . + -)");
+      }
+    } else if (!label.is_none()) {
+      throw py::value_error("label: only for a controller of your own (a built-in one is named by its name)");
+    }
+    ControllerSettings s = controllerByName(own ? jacobian : controller.cast<std::string>());
+    if (own) s.name = label_;
     for (const auto& [key, value] : settings) {
       const std::string name = py::str(key);
       std::string why;
@@ -310,15 +372,68 @@ class PyControlRun {
       py::gil_scoped_release release;
       plan = planTarget(m.model(), t, 1.0, m.phantom().planning.entry);
     }
-    run_ = std::make_unique<ControlRun>(m.model(), std::move(plan), *k, std::move(s));
+    std::unique_ptr<PythonLaw> law;
+    if (own) {
+      if (const std::string err = validateControllerSettings(s); !err.empty()) throw std::invalid_argument(err);
+      law = std::make_unique<PythonLaw>(s, controller);
+      law_ = law.get();
+    }
+    run_ = std::make_unique<ControlRun>(m.model(), std::move(plan), *k, std::move(s), nullptr, std::move(law));
+    if (law_) law_->attach(run_.get());
   }
 
-  py::dict step() { return stepDict(lockedWithoutGil([this] { return run_->step(); })); }
+  py::dict step() {
+    resetControllerIfDue();
+    return stepDict(lockedWithoutGil([this] {
+      refuseFromOwnController("step");
+      return run_->step();
+    }));
+  }
 
-  std::string runToEnd() { return stopReasonName(lockedWithoutGil([this] { return run_->runToEnd(); })); }
+  std::string runToEnd() {
+    resetControllerIfDue();
+    return stopReasonName(lockedWithoutGil([this] {
+      refuseFromOwnController("run_to_end");
+      return run_->runToEnd();
+    }));
+  }
 
   void reset() {
-    locked([this] { run_->reset(); });
+    locked([this] {
+      refuseFromOwnController("reset");
+      run_->reset();
+    });
+    reset_due_ = true;
+  }
+
+  ~PyControlRun() {
+    // The run and its Python controller go first, while this object is whole: dropping the
+    // controller may run Python code, and with it the garbage collector's traverse().
+    law_ = nullptr;
+    run_.reset();
+  }
+  PyControlRun(const PyControlRun&) = delete;
+  PyControlRun& operator=(const PyControlRun&) = delete;
+
+  /// For the garbage collector: the Python objects this run holds. A controller that keeps
+  /// its run (reset(run)) makes a cycle run → controller → run, which clear() breaks.
+  int traverse(visitproc visit, void* arg) const {
+    Py_VISIT(model_ref_.ptr());
+    if (law_) Py_VISIT(law_->controller().ptr());
+    return 0;
+  }
+  void clear() {
+    if (law_) law_->dropController();
+  }
+
+  [[nodiscard]] const ControlRun& run() const { return *run_; }
+  [[nodiscard]] std::string label() const { return label_; }
+  [[nodiscard]] SimState state() { return locked([this] { return run_->plantState(); }); }
+  [[nodiscard]] std::string controllerTraceback() {
+    return locked([this] { return law_ ? law_->traceback() : std::string(); });
+  }
+  [[nodiscard]] py::object pythonController() {
+    return locked([this] { return law_ ? law_->controller() : py::object(py::none()); });
   }
   [[nodiscard]] bool finished() { return locked([this] { return run_->finished(); }); }
   [[nodiscard]] std::string stopReason() {
@@ -357,7 +472,9 @@ class PyControlRun {
     return locked([this] { return tipDict(run_->plant().model().tip(run_->plantState())); });
   }
   [[nodiscard]] py::dict plantInputs() { return locked([this] { return inputsDict(run_->plantState().inputs); }); }
-  [[nodiscard]] std::string controller() { return locked([this] { return controllerName(run_->settings()); }); }
+  [[nodiscard]] std::string controller() {
+    return locked([this] { return law_ ? label_ : controllerName(run_->settings()); });
+  }
   [[nodiscard]] std::string task() { return locked([this] { return std::string(taskName(run_->task())); }); }
 
  private:
@@ -379,10 +496,66 @@ class PyControlRun {
     });
   }
 
+  /// A Python controller's reset(run) before the run's first step and after each reset
+  /// (not in the constructor: the run has no Python object yet). With the GIL.
+  void resetControllerIfDue() {
+    if (!law_ || !reset_due_) return;
+    reset_due_ = false;
+    law_->resetController(py::cast(this));
+  }
+  /// The controller's step() may read its run but not step or reset it (under the mutex).
+  void refuseFromOwnController(const char* what) const {
+    if (law_ && law_->busy()) {
+      throw std::logic_error(std::string("ControlRun.") + what + ": called from the run's own controller");
+    }
+  }
+
   py::object model_ref_;
   std::unique_ptr<ControlRun> run_;
-  std::mutex mutex_;
+  PythonLaw* law_ = nullptr;  ///< The run's law when the controller is Python's (owned by run_).
+  std::string label_;
+  bool reset_due_ = true;
+  std::recursive_mutex mutex_;
 };
+
+/// The run of a Python ControlRun object, or nullptr while it is not (yet, or any more)
+/// constructed (the garbage collector may visit it then).
+PyControlRun* constructedRun(PyObject* self) {
+  auto* inst = reinterpret_cast<py::detail::instance*>(self);
+  const py::detail::value_and_holder vh = inst->get_value_and_holder(nullptr, false);
+  return vh && vh.holder_constructed() ? vh.value_ptr<PyControlRun>() : nullptr;
+}
+
+/// A study of a Python controller: every target (ascending in depth, as the CLI's) × task,
+/// one run at a time (the controller needs the GIL), written to `out` as the CLI's study
+/// writes its files (summary.csv, summary.md, runs/).
+void controllerStudy(const py::object& model, const py::object& controller, const std::vector<int>& target_ids,
+                     const std::vector<std::string>& task_names, const std::string& jacobian,
+                     const py::dict& settings, const py::object& label, const std::string& out) {
+  if (!py::isinstance<Model>(model)) throw py::type_error("study: model must be a needlelab.Model");
+  const Phantom& phantom = model.cast<const Model&>().phantom();
+  StudySpec spec;
+  spec.target_ids = target_ids;
+  spec.tasks.clear();
+  for (const std::string& t : task_names) {
+    const std::optional<Task> k = taskFromName(t);
+    if (!k) throw py::value_error("tasks: unknown task '" + t + "' (accepted: path, point)");
+    spec.tasks.push_back(*k);
+  }
+  spec.controllers = {jacobian};
+  validateStudySpec(phantom, spec);
+  std::vector<RunResult> results;
+  for (const Target& t : studyTargets(phantom, spec)) {
+    for (Task task : spec.tasks) {
+      auto* run = new PyControlRun(model, targetDict(t), taskName(task), controller, settings, jacobian, label);
+      const py::object owner = py::cast(run, py::return_value_policy::take_ownership);
+      run->runToEnd();
+      results.push_back(runResultOf(run->run(), run->label()));
+    }
+  }
+  py::gil_scoped_release release;
+  writeStudy(results, out);
+}
 
 /// Points the bundled data at this module's own install: <prefix>/<python dir>/needlelab/
 /// beside <prefix>/share/needlelab; a module in a build tree uses the source tree's (never
@@ -532,6 +705,7 @@ PYBIND11_MODULE(_needlelab, m) {
       .def_readonly("motion", &SolveResult::motion,
                     "list of dict {layer, lateral_mm, axial_mm}: each moving layer's displacement "
                     "(the phantom's motion entries; empty without motion)")
+      .def_readonly("state", &SolveResult::state, "the equilibrium as a State (for Model.tip_jacobian)")
       .def_readonly("warnings", &SolveResult::warnings,
                     "list of str: where the result leaves the small-deflection model (the CLI's "
                     "--json warnings)")
@@ -540,6 +714,16 @@ PYBIND11_MODULE(_needlelab, m) {
         s << "<needlelab.SolveResult " << (r.converged ? "converged" : "NOT converged") << ", tip y "
           << py::str(r.tip["y_mm"]).cast<std::string>() << " mm>";
         return s.str();
+      });
+
+  py::class_<SimState>(m, "State", "A needle-in-tissue state (inputs, needle, tissue memory), for Model.tip_jacobian")
+      .def_property_readonly("inputs", [](const SimState& s) { return inputsDict(s.inputs); })
+      .def_property_readonly("contact_points", [](const SimState& s) { return static_cast<int>(s.rest_path.size()); })
+      .def("__repr__", [](const SimState& s) {
+        std::ostringstream o;
+        o << "<needlelab.State x_base " << s.inputs[0] << " mm, y_base " << s.inputs[1] << " mm, y_template "
+          << s.inputs[2] << " mm>";
+        return o.str();
       });
 
   py::class_<Model>(m, "Model", "A phantom's needle-in-tissue model")
@@ -553,13 +737,38 @@ PYBIND11_MODULE(_needlelab, m) {
            "contact points is placed turned")
       .def("solve", &Model::solve, "depth_mm"_a, "base_y_mm"_a, "template_y_mm"_a, "y_entry_mm"_a = 0.0,
            "bevel_flips"_a = std::vector<double>{}, "bevel_duty"_a = 0.0,
-           "The straight insertion (bevel as in insert), then base and template moved laterally");
+           "The straight insertion (bevel as in insert), then base and template moved laterally")
+      .def("tip_jacobian", &Model::tipJacobian, "state"_a, "method"_a = "central", "epsilon_mm"_a = 1e-3,
+           "J = d[x_tip, y_tip, slope]/d[x_base, y_base, y_template] at a State (ControlRun.state, "
+           "SolveResult.state), rest path frozen, as a 3x3 array: method 'central' (differences of step "
+           "epsilon_mm, the mech controllers') or 'exact' (the linearised equilibrium, mech-exact's)");
 
-  py::class_<PyControlRun>(m, "ControlRun", "One controlled insertion toward a target")
-      .def(py::init<py::object, py::object, std::string, std::string, py::dict>(), "model"_a, "target"_a,
-           "task"_a = "path", "controller"_a = "data", "settings"_a = py::dict(),
+  m.def("_controller_study", &controllerStudy, "model"_a, "controller"_a, "targets"_a, "tasks"_a, "jacobian"_a,
+        "settings"_a, "label"_a, "out"_a, "study() of a Python controller (use needlelab.study)");
+
+  py::class_<PyControlRun>(m, "ControlRun", "One controlled insertion toward a target",
+                           py::custom_type_setup([](PyHeapTypeObject* heap_type) {
+                             // Garbage-collected: a Python controller may hold its run.
+                             PyTypeObject* type = &heap_type->ht_type;
+                             type->tp_flags |= Py_TPFLAGS_HAVE_GC;
+                             type->tp_traverse = [](PyObject* self, visitproc visit, void* arg) {
+                               Py_VISIT(Py_TYPE(self));
+                               const PyControlRun* run = constructedRun(self);
+                               return run ? run->traverse(visit, arg) : 0;
+                             };
+                             type->tp_clear = [](PyObject* self) {
+                               if (PyControlRun* run = constructedRun(self)) run->clear();
+                               return 0;
+                             };
+                           }))
+      .def(py::init<py::object, py::object, std::string, py::object, py::dict, std::string, py::object>(),
+           "model"_a, "target"_a, "task"_a = "path", "controller"_a = "data", "settings"_a = py::dict(),
+           "jacobian"_a = "mech", "label"_a = py::none(),
            "target: an id of the model's phantom or a dict (id, depth_mm, y_mm); task: path or point; "
-           "controller: a study name (data, data-raw, mech+50, mpc-50, ...); settings: controller keys as in "
+           "controller: a study name (data, data-raw, mech+50, mpc-50, ...) or a controller of your own, an "
+           "object with step(record) -> {'insert': mm, 'base': mm, 'template': mm} and optionally reset(run) "
+           "(docs/PYTHON.md), which runs with the Jacobian, sensor, filter, limits and stop tests of the study "
+           "name `jacobian` and is named `label` (default: its class's name); settings: controller keys as in "
            "the session file (like the CLI's --set)")
       .def("step", &PyControlRun::step, "One control step; returns its record")
       .def("run_to_end", &PyControlRun::runToEnd, "Steps until finished; returns the stop reason")
@@ -575,6 +784,14 @@ PYBIND11_MODULE(_needlelab, m) {
       .def_property_readonly("estimated_tip", &PyControlRun::estimatedTip)
       .def_property_readonly("tip", &PyControlRun::plantTip, "the plant's true tip")
       .def_property_readonly("inputs", &PyControlRun::plantInputs)
-      .def_property_readonly("controller", &PyControlRun::controller)
+      .def_property_readonly("controller", &PyControlRun::controller,
+                             "the study name, or a Python controller's label")
+      .def_property_readonly("python_controller", &PyControlRun::pythonController,
+                             "the Python controller object (None for a built-in one)")
+      .def_property_readonly("controller_traceback", &PyControlRun::controllerTraceback,
+                             "the full traceback of the Python controller's last exception ('' if none)")
+      .def_property_readonly("state", &PyControlRun::state,
+                             "a copy of the plant's state (for Model.tip_jacobian); in a controller's step(), "
+                             "the state before this step's move")
       .def_property_readonly("task", &PyControlRun::task);
 }
