@@ -26,6 +26,15 @@ endif()
 find_package(CLI11 REQUIRED)
 find_package(Ceres 2.1 REQUIRED)  # SubsetManifold
 find_package(DCMTK REQUIRED CONFIG)
+# OpenIGTLink (Debian's libopenigtlink-dev): `needlelab serve` (core/igtl/, its own target).
+find_package(OpenIGTLink REQUIRED NO_MODULE)  # its config has no version file: checked here
+if(OpenIGTLink_PROTOCOL_VERSION VERSION_LESS 2)
+  message(FATAL_ERROR "OpenIGTLink ${OpenIGTLink_VERSION_MAJOR}.${OpenIGTLink_VERSION_MINOR}: protocol version 2 needed")
+endif()
+find_library(NEEDLELAB_OPENIGTLINK_LIBRARY OpenIGTLink HINTS ${OpenIGTLink_LIBRARY_DIRS} REQUIRED)
+add_library(needlelab_openigtlink INTERFACE IMPORTED)
+target_include_directories(needlelab_openigtlink SYSTEM INTERFACE ${OpenIGTLink_INCLUDE_DIRS})
+target_link_libraries(needlelab_openigtlink INTERFACE ${NEEDLELAB_OPENIGTLINK_LIBRARY})
 if(NEEDLELAB_BUILD_PYTHON)
   find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 2.6 CONFIG REQUIRED)

@@ -13,9 +13,10 @@ add_library(needlelab_cli STATIC
   commands/session.cpp
   commands/screenshot.cpp
   commands/report.cpp
+  commands/serve.cpp
 )
 target_include_directories(needlelab_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(needlelab_cli PUBLIC needlelab_core CLI11::CLI11)
+target_link_libraries(needlelab_cli PUBLIC needlelab_core CLI11::CLI11 PRIVATE needlelab_igtl)
 target_compile_definitions(needlelab_cli PRIVATE
   NEEDLELAB_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}"
   NEEDLELAB_DATA_DIR_FROM_BIN="${NEEDLELAB_DATA_DIR_FROM_BIN}"

@@ -22,6 +22,7 @@ void defineScreenshot(CLI::App& app, CommandContext& ctx);
 void defineMerge(CLI::App& app, CommandContext& ctx);
 void defineSession(CLI::App& app, CommandContext& ctx);
 void defineReport(CLI::App& app, CommandContext& ctx);
+void defineServe(CLI::App& app, CommandContext& ctx);
 
 // The table: a new subcommand is a file in app/commands/ and a row here.
 const CommandEntry kCommands[] = {
@@ -29,6 +30,7 @@ const CommandEntry kCommands[] = {
     {"study", defineStudy},         {"merge", defineMerge},
     {"calibrate", defineCalibrate}, {"session", defineSession},
     {"screenshot", defineScreenshot}, {"report", defineReport},
+    {"serve", defineServe},
 };
 const std::size_t kCommandCount = sizeof kCommands / sizeof kCommands[0];
 

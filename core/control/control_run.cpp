@@ -73,6 +73,7 @@ void ControlRun::reset() {
   history_.clear();
   history_.reserve(static_cast<std::size_t>(std::min(settings_.max_steps, kReservedSteps)) + 1);
   stop_ = StopReason::kRunning;
+  awaiting_ = false;
   message_.clear();
   idle_ = StepRecord{};
   idle_.inputs = initial_inputs_;
@@ -140,6 +141,16 @@ const StepRecord& ControlRun::finish(StepRecord& r, StopReason why, std::string 
 
 const StepRecord& ControlRun::step() {
   if (finished()) return history_.empty() ? idle_ : history_.back();
+  const StepRecord& r = command();
+  if (!awaiting_) return r;
+  TipMeasurement m;
+  const bool seen = sensor_->measure(plant_, rng_, m);
+  return observe(seen ? &m : nullptr);
+}
+
+const StepRecord& ControlRun::command() {
+  if (finished()) return history_.empty() ? idle_ : history_.back();
+  if (awaiting_) return history_.back();
   StepRecord& r = history_.emplace_back();
   r.step = static_cast<int>(history_.size()) - 1;
   r.y = filter_.estimate();
@@ -223,14 +234,27 @@ const StepRecord& ControlRun::step() {
     return finish(r, StopReason::kSolverFailure, "plant: " + rep.message);
   }
 
+  pending_before_ = before;
+  pending_goal_base_x_ = goal_base_x;
+  awaiting_ = true;
+  return r;
+}
+
+const StepRecord& ControlRun::observe(const TipMeasurement* m) {
+  if (!awaiting_) return history_.empty() ? idle_ : history_.back();
+  awaiting_ = false;
+  StepRecord& r = history_.back();
+  const double goal_base_x = pending_goal_base_x_;
+  const StretchSensitivity* stretch = estimator_->stretch();
+  const StretchSummary st = plant_.stretch();
+
   // Predict with J·Δx, correct with the measurement, and let the estimator learn.
-  const Eigen::Vector3d dx = plant_.inputs() - before;
+  const Eigen::Vector3d dx = plant_.inputs() - pending_before_;
   filter_.predict(r.jacobian, dx);
-  TipMeasurement m;
-  r.measured = sensor_->measure(plant_, rng_, m);
+  r.measured = m != nullptr;
   if (r.measured) {
-    r.y_meas = m.y;
-    filter_.update(m);
+    r.y_meas = m->y;
+    filter_.update(*m);
     const Eigen::Vector3d dy = filter_.estimate() - r.y;
     estimator_->update(dx, dy);
   }
@@ -257,6 +281,32 @@ const StepRecord& ControlRun::step() {
            "no success within " + std::to_string(settings_.max_steps) + " steps");
   }
   return r;
+}
+
+void ControlRun::observeStart(const TipMeasurement& m) {
+  if (!history_.empty() || finished()) return;
+  filter_.reset(m.y, m.covariance);
+  idle_.measured = true;
+  idle_.y_meas = m.y;
+  idle_.y = idle_.y_est = filter_.estimate();
+  idle_.filter_covariance = filter_.covariance();
+}
+
+void ControlRun::stopExternally(StopReason why, std::string message) {
+  if (finished()) return;
+  if (history_.empty()) {
+    finish(idle_, why, std::move(message));
+    return;
+  }
+  StepRecord& r = history_.back();
+  if (awaiting_) {
+    // The move was commanded but never measured: the estimate stays the prediction's start.
+    awaiting_ = false;
+    r.measured = false;
+    r.y_est = r.y;
+    r.filter_covariance = filter_.covariance();
+  }
+  finish(r, why, std::move(message));
 }
 
 StopReason ControlRun::runToEnd() {

@@ -48,6 +48,23 @@ class ControlRun {
   /// Steps until finished; returns the stop reason.
   StopReason runToEnd();
 
+  // Hardware in the loop: the needle is outside and the measurement comes from it. step() is
+  // command() and then observe() of the run's sensor; the run's own plant is the
+  // controller's model of the needle, moved to every command.
+  /// The first half of a step: decides the inputs and moves the run's plant to them; the
+  /// record's inputs are the command. If the step finishes the run (at the goal, a failure)
+  /// no measurement is awaited. While one is awaited, returns the same record.
+  const StepRecord& command();
+  /// True between a command() and its observe().
+  [[nodiscard]] bool awaitingMeasurement() const { return awaiting_; }
+  /// The second half: the tip measured after the commanded move (nullptr: not seen).
+  const StepRecord& observe(const TipMeasurement* m);
+  /// The start's measurement from outside, before the first step (replaces the sensor's).
+  void observeStart(const TipMeasurement& m);
+  /// Stops the run from outside (a lost link, a bad measurement): a step awaiting its
+  /// measurement ends without one; the last record (or the idle one) carries `why`.
+  void stopExternally(StopReason why, std::string message);
+
   [[nodiscard]] bool finished() const { return stop_ != StopReason::kRunning; }
   [[nodiscard]] StopReason stopReason() const { return stop_; }
   /// Why the run could not start or stopped (empty while running or on success).
@@ -99,6 +116,10 @@ class ControlRun {
   // the tissue has them now). Sized at reset, updated in place each step.
   TargetPlan moved_plan_;
   HorizonPrediction moved_horizon_;
+  // Between command() and observe(): the inputs before the move and the law's base goal.
+  bool awaiting_ = false;
+  Inputs pending_before_ = Inputs::Zero();
+  double pending_goal_base_x_ = 0.0;
 };
 
 }  // namespace needlelab
