@@ -55,6 +55,16 @@ if(NEEDLELAB_BUILD_TESTS)
       core/io/dicom_image_test.cpp core/io/step_fields_test.cpp
       core/io/scene_fields_test.cpp)
     target_link_libraries(io_test PRIVATE DCMTK::dcmdata DCMTK::dcmimage DCMTK::dcmjpeg DCMTK::dcmjpls)  # the test writes its own DICOM files
+    # OpenIGTLink (core/igtl/): the messages, the strict receiver, hostile clients, and the
+    # loop closed over TCP by the test robot, a process of its own.
+    add_executable(needlelab_test_robot igtl/test_robot.cpp)
+    target_link_libraries(needlelab_test_robot PRIVATE needlelab_igtl)
+    needlelab_target_options(needlelab_test_robot)
+    needlelab_add_test(igtl_test igtl/igtl_link_test.cpp igtl/serve_test.cpp)
+    target_link_libraries(igtl_test PRIVATE needlelab_igtl)
+    target_compile_definitions(igtl_test PRIVATE
+      NEEDLELAB_TEST_ROBOT="$<TARGET_FILE:needlelab_test_robot>")
+    add_dependencies(igtl_test needlelab_test_robot)
   endif()
 
   # The core compiled again with Eigen's allocation guard, for the no-allocation test. Not in
@@ -126,6 +136,22 @@ if(NEEDLELAB_BUILD_TESTS)
     set_tests_properties(python.pytest PROPERTIES TIMEOUT 300 ENVIRONMENT
       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;NEEDLELAB_EXE=$<TARGET_FILE:needlelab>;NEEDLELAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg;${NEEDLELAB_TEST_ENV_LIST}")
   endif()
+  # openigtlink-examples' ReceiveClient, compiled from its shipped source (copied into the
+  # build, not the tree), receives the stream of `needlelab serve --mode stream`.
+  set(_igtl_receive_client /usr/share/doc/openigtlink-examples/examples/Receiver/ReceiveClient.cxx)
+  if(NOT EXISTS ${_igtl_receive_client})
+    message(FATAL_ERROR "${_igtl_receive_client} is missing: install openigtlink-examples (.ci/setup)")
+  endif()
+  configure_file(${_igtl_receive_client} ${CMAKE_CURRENT_BINARY_DIR}/igtl_examples/ReceiveClient.cxx COPYONLY)
+  add_executable(igtl_receive_client ${CMAKE_CURRENT_BINARY_DIR}/igtl_examples/ReceiveClient.cxx)
+  target_link_libraries(igtl_receive_client PRIVATE needlelab_openigtlink)
+  target_compile_options(igtl_receive_client PRIVATE -w)  # their code, their warnings
+  add_test(NAME igtl.receive_client_reads_the_stream
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resources/igtl_receive_client_test.sh
+                   $<TARGET_FILE:needlelab> $<TARGET_FILE:igtl_receive_client>
+                   ${NEEDLELAB_PHANTOM_DIR}/prostate.json ${CMAKE_CURRENT_BINARY_DIR}/igtl_receive_client_test)
+  set_tests_properties(igtl.receive_client_reads_the_stream PROPERTIES
+    ENVIRONMENT "${NEEDLELAB_TEST_ENV_LIST}" TIMEOUT 120)
   add_test(NAME resources.desktop_entry_and_metainfo_validate
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resources/desktop_files_test.sh
                    ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})

@@ -308,6 +308,16 @@ void Connection::close() {
   fd_ = -1;
 }
 
+bool Connection::readable(std::chrono::milliseconds wait) const {
+  if (fd_ < 0) return true;  // receive() says why
+  pollfd p{fd_, POLLIN, 0};
+  return ::poll(&p, 1, static_cast<int>(std::max<long long>(wait.count(), 0))) != 0;
+}
+
+void Connection::setSendBuffer(int bytes) {
+  if (fd_ >= 0) ::setsockopt(fd_, SOL_SOCKET, SO_SNDBUF, &bytes, sizeof bytes);
+}
+
 Received Connection::readExactly(std::uint8_t* data, std::size_t n, Clock::time_point deadline,
                                  std::size_t& got) {
   got = 0;

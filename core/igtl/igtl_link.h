@@ -102,7 +102,12 @@ class Connection {
   /// "127.0.0.1:54321".
   [[nodiscard]] const std::string& peer() const { return peer_; }
   void close();
+  /// Caps the kernel's send buffer (bytes): how much a client that does not read can hold
+  /// before send() waits (and times out).
+  void setSendBuffer(int bytes);
 
+  /// Waits up to `wait` for something to read (or the peer's end); true if there is.
+  [[nodiscard]] bool readable(std::chrono::milliseconds wait) const;
   /// Reads one whole message within `timeout`: the header (version 1, a type of `limits`,
   /// a body no larger than limits.max_body), then the body, whose CRC-64 must match. A bad
   /// message is kMalformed with `why`; the connection is then out of step and should be

@@ -1,5 +1,6 @@
 #include "igtl/serve.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <thread>
@@ -166,7 +167,6 @@ ServeOutcome loopRun(ControlRun& run, Connection& client, const Eigen::Matrix3d&
   }
   bool started = false;
   while (!run.finished()) {
-    if (server) out.refused += server->refuseWaiting(kStatus, "busy: serving " + client.peer());
     // The measurement of the last command; other devices' messages are ignored meanwhile.
     const auto deadline = std::chrono::steady_clock::now() + options.timeout;
     Message msg;
@@ -174,8 +174,13 @@ ServeOutcome loopRun(ControlRun& run, Connection& client, const Eigen::Matrix3d&
     m.covariance = covariance;
     bool have = false;
     while (!have) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+      auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
           deadline - std::chrono::steady_clock::now());
+      // While waiting, other clients are told they are not served (every 50 ms).
+      while (left.count() > 0 && !client.readable(std::min(left, std::chrono::milliseconds(50)))) {
+        if (server) out.refused += server->refuseWaiting(kStatus, "busy: serving " + client.peer());
+        left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      }
       const Received got = client.receive(msg, std::max(left, std::chrono::milliseconds(0)), options.limits, why);
       if (got == Received::kTimeout) {
         return stop("no " + options.measurement_device + " within " + seconds(options.timeout) +
