@@ -152,6 +152,14 @@ if(NEEDLELAB_BUILD_TESTS)
                    ${NEEDLELAB_PHANTOM_DIR}/prostate.json ${CMAKE_CURRENT_BINARY_DIR}/igtl_receive_client_test)
   set_tests_properties(igtl.receive_client_reads_the_stream PROPERTIES
     ENVIRONMENT "${NEEDLELAB_TEST_ENV_LIST}" TIMEOUT 120)
+  if(NOT NEEDLELAB_THREADED_TESTS_ONLY)
+    add_test(NAME igtl.serve_loop_with_the_test_robot
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resources/igtl_serve_loop_test.sh
+                     $<TARGET_FILE:needlelab> $<TARGET_FILE:needlelab_test_robot>
+                     ${NEEDLELAB_PHANTOM_DIR}/prostate.json ${CMAKE_CURRENT_BINARY_DIR}/igtl_serve_loop_test)
+    set_tests_properties(igtl.serve_loop_with_the_test_robot PROPERTIES
+      ENVIRONMENT "${NEEDLELAB_TEST_ENV_LIST}" TIMEOUT 120)
+  endif()
   add_test(NAME resources.desktop_entry_and_metainfo_validate
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resources/desktop_files_test.sh
                    ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
