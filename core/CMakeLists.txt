@@ -62,7 +62,7 @@ target_compile_options(needlelab_core PRIVATE -fno-semantic-interposition)
 # needlelab_igtl: OpenIGTLink messages, a loopback server and a run served over it
 # (`needlelab serve`). Its own target: nothing else in the core depends on it, and no
 # OpenIGTLink header is in its public headers.
-add_library(needlelab_igtl STATIC igtl/igtl_link.cpp igtl/serve.cpp)
+add_library(needlelab_igtl STATIC igtl/igtl_link.cpp igtl/serve.cpp igtl/streamer.cpp)
 target_link_libraries(needlelab_igtl PUBLIC needlelab_core PRIVATE needlelab_openigtlink)
 needlelab_target_options(needlelab_igtl)
 set_target_properties(needlelab_igtl PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -60,7 +60,7 @@ if(NEEDLELAB_BUILD_TESTS)
     add_executable(needlelab_test_robot igtl/test_robot.cpp)
     target_link_libraries(needlelab_test_robot PRIVATE needlelab_igtl)
     needlelab_target_options(needlelab_test_robot)
-    needlelab_add_test(igtl_test igtl/igtl_link_test.cpp igtl/serve_test.cpp)
+    needlelab_add_test(igtl_test igtl/igtl_link_test.cpp igtl/serve_test.cpp igtl/streamer_test.cpp)
     target_link_libraries(igtl_test PRIVATE needlelab_igtl)
     target_compile_definitions(igtl_test PRIVATE
       NEEDLELAB_TEST_ROBOT="$<TARGET_FILE:needlelab_test_robot>")
