@@ -50,6 +50,8 @@ add_library(needlelab_ui
   help.cpp
   calibrate_dialog.h
   calibrate_dialog.cpp
+  igtl_server_dialog.h
+  igtl_server_dialog.cpp
   render_file.h
   render_file.cpp
   plan_report_pdf.h
@@ -62,6 +64,7 @@ add_library(needlelab_ui
   ${needlelab_rcc}
 )
 target_include_directories(needlelab_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(needlelab_ui PRIVATE needlelab_igtl)
 target_link_libraries(needlelab_ui PUBLIC needlelab_core Qt6::Widgets Qt6::Charts Qt6::Svg
                       Qt6::Concurrent)
 target_compile_definitions(needlelab_ui PRIVATE NEEDLELAB_VERSION="${PROJECT_VERSION}")

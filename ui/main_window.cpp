@@ -24,6 +24,7 @@
 
 #include "background_job.h"
 #include "calibrate_dialog.h"
+#include "igtl_server_dialog.h"
 #include "dialogs.h"
 #include "document.h"
 #include "export_service.h"
@@ -308,6 +309,7 @@ void MainWindow::buildMenus() {
 
   QMenu* tools = menuBar()->addMenu("&Tools");
   addAction(tools, "calibrate", "&Calibrate phantom to measurements…", [this] { calibrateDialog()->show(); });
+  addAction(tools, "igtl_server", "&OpenIGTLink server…", [this] { igtlServerDialog()->show(); });
   tools->addSeparator();
   addAction(tools, "image_scale", "Set slice image &scale (two clicks)…", [this] {
     if (!doc_->phantom().background) return setMessage("no slice image: File → Import slice image…");
@@ -410,6 +412,11 @@ void MainWindow::showNotes() {
     resizeDocks({dock, findChild<QDockWidget*>("controller")}, {height() * 30 / 100, height() * 45 / 100},
                 Qt::Vertical);
   }
+}
+
+IgtlServerDialog* MainWindow::igtlServerDialog() {
+  if (!igtl_dialog_) igtl_dialog_ = new IgtlServerDialog(*doc_, *sim_, this);
+  return igtl_dialog_;
 }
 
 CalibrateDialog* MainWindow::calibrateDialog() {

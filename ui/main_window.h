@@ -21,6 +21,7 @@ struct Phantom;
 namespace needlelab::ui {
 
 class CalibrateDialog;
+class IgtlServerDialog;
 class ControllerPanel;
 class Dialogs;
 class Document;
@@ -58,6 +59,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] SliceImageEditor& sliceImage() const { return *image_; }
   /// The Calibrate dialog (created on first use), set to the current phantom.
   CalibrateDialog* calibrateDialog();
+  /// Tools → OpenIGTLink server (created on first use).
+  IgtlServerDialog* igtlServerDialog();
 
   // The widgets, for tests and the screenshot command.
   [[nodiscard]] const Phantom& phantom() const;
@@ -122,6 +125,7 @@ class MainWindow : public QMainWindow {
   QTextBrowser* notes_ = nullptr;
   QAction* exaggerate_ = nullptr;
   CalibrateDialog* calibrate_dialog_ = nullptr;
+  IgtlServerDialog* igtl_dialog_ = nullptr;
   // The parts that do the work (destroyed before the docks they render into).
   std::unique_ptr<SimulationPresenter> sim_;
   std::unique_ptr<SessionController> sessions_;

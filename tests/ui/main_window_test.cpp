@@ -45,6 +45,9 @@
 
 #include "background_job.h"
 #include "calibrate_dialog.h"
+#include "igtl/igtl_link.h"
+#include "igtl_server_dialog.h"
+#include <QSpinBox>
 #include "control/registry.h"
 #include "dialogs.h"
 #include "document.h"
@@ -508,6 +511,39 @@ TEST_F(MainWindowTest, ExportsChartsAndSliceThatReadBack) {
   EXPECT_EQ(csv.readAll().count('\n'), 3);  // header, start, one step
   EXPECT_FALSE(w_->exports().exportCharts(dir.path(), "d", {"bmp"}, &err));
   EXPECT_TRUE(err.contains("unknown format")) << err.toStdString();
+}
+
+TEST_F(MainWindowTest, TheOpenIgtlinkServerStreamsTheLiveRunWithoutBlockingTheWindow) {
+  using namespace std::chrono_literals;
+  IgtlServerDialog* d = w_->igtlServerDialog();
+  d->portBox()->setValue(0);
+  ASSERT_TRUE(d->startServer()) << d->stateText().toStdString();
+  EXPECT_TRUE(d->stateText().startsWith("listening on 127.0.0.1:")) << d->stateText().toStdString();
+  std::string why;
+  std::optional<igtlink::Connection> c = igtlink::connectLoopback(d->listeningPort(), 2s, why);
+  ASSERT_TRUE(c) << why;
+  ASSERT_TRUE(waitFor([&] { return d->stateText().startsWith("streaming to 127.0.0.1:"); }))
+      << d->stateText().toStdString();
+  step(1);
+  // The client reads while the window runs its event loop (the stream is on another thread).
+  bool targets = false, tip_after_step = false;
+  const TipState after = w_->simulation().liveSteps().back().y_after;
+  ASSERT_TRUE(waitFor([&] {
+    while (c->readable(0ms)) {
+      igtlink::Message m;
+      if (c->receive(m, 1s, {1 << 20, {}}, why) != igtlink::Received::kOk) return false;
+      targets = targets || m.device == "Targets";
+      igtlink::Matrix4 t;
+      if (m.device == "NeedleTip" && igtlink::unpackTransform(m, t, why)) {
+        tip_after_step = std::abs(t[0][3] - after[0]) < 1e-3 && std::abs(t[1][3] - after[1]) < 1e-3;
+      }
+    }
+    return targets && tip_after_step;
+  })) << "targets " << targets << ", tip " << tip_after_step;
+  // A client that reads nothing does not hold the window: it still steps.
+  step(2);
+  d->stopServer();
+  EXPECT_EQ(d->stateText(), "stopped");
 }
 
 TEST_F(MainWindowTest, CalibrateDialogFitsAndAppliesWithUndo) {
