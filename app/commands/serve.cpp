@@ -13,6 +13,7 @@
 #include "igtl/serve.h"
 #include "io/numbers.h"
 #include "io/phantom_file.h"
+#include "io/study_files.h"
 #include "io/session_file.h"
 #include "session/session.h"
 #include "study/study.h"
@@ -22,7 +23,7 @@ namespace needlelab::cli {
 namespace {
 
 struct ServeOptions {
-  std::string phantom, session, target, task, controller, mode = "stream", entry;
+  std::string phantom, session, target, task, controller, mode = "stream", entry, steps;
   std::string measurement = igtlink::kTipMeasured;
   std::vector<std::string> set;
   std::string port = std::to_string(igtlink::kDefaultPort), timeout_s = "10", wait_s = "0",
@@ -46,6 +47,10 @@ int runServe(const ServeOptions& o, CommandContext& ctx) {
   if (timeout.count() == 0) throw UsageError("--timeout-s: must be more than 0 s");
   const std::chrono::milliseconds wait = secondsOption("--wait-s", o.wait_s);
   const std::chrono::milliseconds interval = secondsOption("--interval-s", o.interval_s);
+  const std::string input = !o.session.empty() ? o.session : o.phantom.empty() ? defaultPhantom() : o.phantom;
+  if (!o.steps.empty()) {
+    checkOutputFileOption("--steps", o.steps, {".csv"}, {{!o.session.empty() ? "--session" : "--phantom", input}});
+  }
   if (o.measurement.empty() || o.measurement.size() > 20) {
     throw UsageError("--measurement: a device name of 1 to 20 characters");
   }
@@ -139,6 +144,11 @@ int runServe(const ServeOptions& o, CommandContext& ctx) {
   if (!run.message().empty()) ctx.out << " (" << run.message() << ")";
   ctx.out << '\n';
   if (outcome.refused > 0) ctx.out << "refused " << outcome.refused << " other client(s)\n";
+  if (!o.steps.empty()) {
+    // The run as served, a stop by the link included (its reason in the last step's message).
+    writeFileAtomically(o.steps, runStepsCsv(runResultOf(run, !o.controller.empty() ? o.controller : !o.session.empty() ? "session" : "data")));
+    ctx.out << "steps written to " << o.steps << '\n';
+  }
   if (!outcome.link_ok) {
     ctx.err << "serve: " << outcome.reason << '\n';
     return kExitNotConverged;
@@ -176,6 +186,10 @@ void defineServe(CLI::App& app, CommandContext& ctx) {
                   "TipMeasured with BaseCommand, TemplateCommand and Command")
       ->type_name("stream|loop")
       ->default_str("stream");
+  sub->add_option("--steps", o->steps,
+                  "write the run's steps as served (the study's step CSV; a stop by the link is "
+                  "the last step's stop and message)")
+      ->type_name("FILE.csv");
   sub->add_option("--measurement", o->measurement, "loop: the device name of the measured tip")
       ->type_name("NAME")
       ->default_str("TipMeasured");

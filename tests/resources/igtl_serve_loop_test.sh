@@ -23,7 +23,7 @@ start_server() {  # start_server NAME ARGS...: runs serve in the background, set
 }
 
 # The loop closed by the robot.
-start_server loop --mode loop --controller mech --target 2 --task path
+start_server loop --mode loop --controller mech --target 2 --task path --steps "$work/loop-steps.csv"
 timeout 60 "$robot" "$port" "$phantom" >"$work/robot.out"
 status=0; wait $server || status=$?
 cat "$work/loop.out" "$work/robot.out"
@@ -32,6 +32,9 @@ steps=$(sed -n 's/^goal after \([0-9]*\) steps.*/\1/p' "$work/loop.out")
 [ -n "$steps" ] || { echo "the loop did not reach the goal"; fail=1; }
 grep -qx "commands $(( steps + 1 ))" "$work/robot.out" || { echo "robot: not $(( steps + 1 )) commands"; fail=1; }
 grep -q "^status 1 goal " "$work/robot.out" || { echo "robot: no final STATUS goal"; fail=1; }
+# The run as served is recorded: the start and every step, the last one at the goal.
+[ "$(wc -l <"$work/loop-steps.csv")" -eq $(( steps + 2 )) ] || { echo "--steps: not $(( steps + 2 )) lines"; fail=1; }
+tail -n 1 "$work/loop-steps.csv" | grep -q ",goal$" || { echo "--steps: the last step is not at the goal"; fail=1; }
 
 # A client that connects and never measures: stopped after --timeout-s, exit status 3.
 start_server timeout --mode loop --timeout-s 0.3
