@@ -300,6 +300,17 @@ TEST(ServeLoopHostile, OutOfRangeMeasurement) {
   h.expectStoppedFor("out of range");
 }
 
+TEST(ServeLoopHostile, AClientsErrorStatusStopsTheRun) {
+  LoopHarness h;
+  std::string why;
+  // An OK status is only news; a robot's emergency stop ends the run.
+  ASSERT_TRUE(h.client.send(packStatus("Robot", {kStatusOk, "", "moving"}), 1s, why));
+  ASSERT_TRUE(h.client.send(packStatus("Robot", {18, "E_STOP", "emergency stop pressed"}), 1s, why));
+  const Status s = h.finalStatus();
+  EXPECT_EQ(s.code, 18);
+  h.expectStoppedFor("the client reported: E_STOP emergency stop pressed");
+}
+
 TEST(ServeLoopHostile, SecondClientIsRefusedAndTheFirstUnaffected) {
   const Bench s;
   ControlRun local(s.model, s.plan, Task::kPointStabilization, s.settings("data"));
