@@ -67,3 +67,10 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(control/law.cpp control/small_qp.cpp PROPERTIES
     COMPILE_OPTIONS "-Wno-array-bounds")
 endif()
+# needlelab_igtl: OpenIGTLink messages, a loopback server and a run served over it
+# (`needlelab serve`). Its own target: nothing else in the core depends on it, and no
+# OpenIGTLink header is in its public headers.
+add_library(needlelab_igtl STATIC igtl/igtl_link.cpp igtl/serve.cpp igtl/streamer.cpp)
+target_link_libraries(needlelab_igtl PUBLIC needlelab_core PRIVATE needlelab_openigtlink)
+needlelab_target_options(needlelab_igtl)
+set_target_properties(needlelab_igtl PROPERTIES POSITION_INDEPENDENT_CODE ON)
