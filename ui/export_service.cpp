@@ -210,9 +210,10 @@ bool ExportService::exportOverlaidRunsCsv(const QString& file, QString* error) {
     return false;
   }
   std::vector<RunResult> runs;
+  const NeedleModel model(src_.doc->phantom().scene);
   for (const RunTrace& t : src_.doc->keptRuns()) {
     if (t.target_id != snap.plan.target.id) continue;
-    runs.push_back(resultOf(t, snap.plan, t.label));  // under its label for people
+    runs.push_back(resultOf(t, snap.plan, t.label, &model));  // under its label for people
   }
   if (!src_.sim->liveRun().steps.empty()) {
     runs.push_back(src_.sim->liveResult());

@@ -129,7 +129,12 @@ std::optional<RunTrace> SimulationPresenter::liveTrace() const {
 }
 
 RunResult SimulationPresenter::liveResult() const {
-  if (std::optional<RunTrace> t = liveTrace()) return resultOf(*t, snapshot_.plan, snapshot_.settings.name);
+  if (std::optional<RunTrace> t = liveTrace()) {
+    // With the plant's model, as a study's: the template's effort where it held the needle,
+    // the bevel's flips at the phantom's cost.
+    const NeedleModel model(doc_.phantom().scene);
+    return resultOf(*t, snapshot_.plan, snapshot_.settings.name, &model);
+  }
   RunResult r;  // no steps yet
   r.plan = snapshot_.plan;
   r.task = snapshot_.task;

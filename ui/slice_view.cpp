@@ -290,6 +290,7 @@ void SliceView::rebuildStatic() {
     template_items_.emplace_back(t, t->pos());
   }
   s->setSceneRect(QRectF(-260, -band - 40, 420, 2 * band + 80));
+  placeMovingTissue();  // a rebuild mid-run keeps the moved tissue where it is
 }
 
 void SliceView::rebuildTargets() {

@@ -47,7 +47,7 @@ int report(const Phantom& phantom, const std::string& phantom_file, const Needle
     j["bevel"] = {{"flips", state.bevel.flips},
                   {"orientation", state.bevel.orientation},
                   {"flip_x_mm", state.bevel.flip_x_mm},
-                  {"flip_cost", state.bevel.flips * model.scene().bevel.flip_cost}};
+                  {"p_bevel", state.bevel.flips * model.scene().bevel.flip_cost}};  // as the study's, %
     j["solves"] = rep.solves;
     j["newton_iterations"] = rep.newton_iterations;
     j["halvings"] = rep.halvings;

@@ -129,7 +129,7 @@ struct SolveResult {
   bool over_compressed = false;
   int contact_points = 0, solves = 0, newton_iterations = 0, halvings = 0;
   std::vector<std::string> warnings;  ///< Where the result leaves the model's validity.
-  py::dict bevel;  ///< flips, orientation at the tip, flip_x_mm (the CLI's --json bevel).
+  py::dict bevel;  ///< flips, orientation at the tip, flip_x_mm, p_bevel (the CLI's --json bevel).
   py::list motion;  ///< Each moving layer's displacement (empty without motion).
   SimState state;   ///< The equilibrium, for Model.tip_jacobian.
 };
@@ -268,7 +268,8 @@ class Model {
     r.min_stretch_x_mm = st.x_mm;
     r.over_compressed = st.over_compressed;
     r.bevel = py::dict("flips"_a = ins.state.bevel.flips, "orientation"_a = ins.state.bevel.orientation,
-                       "flip_x_mm"_a = ins.state.bevel.flip_x_mm);
+                       "flip_x_mm"_a = ins.state.bevel.flip_x_mm,
+                       "p_bevel"_a = ins.state.bevel.flips * model_.scene().bevel.flip_cost);
     const Reactions re = model_.reactions(ins.state, ws);
     r.reactions = py::dict("base_force_n"_a = re.base_force_n, "base_moment_nmm"_a = re.base_moment_nmm,
                            "template_force_n"_a = re.template_force_n,
@@ -767,7 +768,7 @@ PYBIND11_MODULE(_needlelab, m) {
            "target: an id of the model's phantom or a dict (id, depth_mm, y_mm); task: path or point; "
            "controller: a study name (data, data-raw, mech+50, mpc-50, ...) or a controller of your own, an "
            "object with step(record) -> {'insert': mm, 'base': mm, 'template': mm} and optionally reset(run) "
-           "(docs/PYTHON.md), which runs with the Jacobian, sensor, filter, limits and stop tests of the study "
+           "(docs/USER_GUIDE.md, Controllers in Python), which runs with the Jacobian, sensor, filter, limits and stop tests of the study "
            "name `jacobian` and is named `label` (default: its class's name); settings: controller keys as in "
            "the session file (like the CLI's --set)")
       .def("step", &PyControlRun::step, "One control step; returns its record")

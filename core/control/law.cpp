@@ -367,6 +367,11 @@ ExternalLaw::ExternalLaw(const ControllerSettings& s) : s_(s) {
         "min_stretch: the built-in law's constraint; a controller of its own gets the stretch "
         "in its record and the run's safety stop (safety_min_stretch)");
   }
+  if (selectsBevel(s.inputs)) {
+    throw std::invalid_argument(
+        "controller.inputs: a controller of its own moves insert, base and template; the bevel "
+        "input is the built-in law's (its column and turned fraction are not passed to it)");
+  }
   std::string why;
   const std::optional<AxisMask> in = parseInputSelection(s.inputs, why);
   if (!in) throw std::invalid_argument("controller.inputs: " + why);

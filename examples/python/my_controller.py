@@ -2,8 +2,8 @@
 """A control law of your own in Python: insert toward the target, steer its lateral error away.
 
 The run gives the law each step's record (estimate, measurement, error, Jacobian, limits;
-docs/PYTHON.md) and applies the moves it returns with NeedleLab's plant, sensor, bounds and
-stop tests. Run through the worst-case 5 mm template grid, where the straight insertion
+docs/USER_GUIDE.md, "Controllers in Python") and applies the moves it returns with
+NeedleLab's plant, sensor, bounds and stop tests. Run through the worst-case 5 mm template grid, where the straight insertion
 misses by about 2.5 mm:
 
     PYTHONPATH=build/release/python python3 examples/python/my_controller.py --target 9

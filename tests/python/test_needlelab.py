@@ -85,6 +85,7 @@ def test_bevel_rotation_equals_the_cli(model):
     assert_like_cli_json(r, j)
     assert r.bevel["flips"] == j["bevel"]["flips"] == 2
     assert r.bevel["orientation"] == j["bevel"]["orientation"] == 1
+    assert r.bevel["p_bevel"] == j["bevel"]["p_bevel"] == pytest.approx(2 * 0.1)  # flips × flip_cost
     straight = model.insert(60.0)
     assert straight.bevel["flips"] == 0
     assert r.tip["y_mm"] > straight.tip["y_mm"] + 0.5  # turned for 25 mm: bent less toward -y

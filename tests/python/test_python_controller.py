@@ -209,6 +209,9 @@ def test_the_moves_keep_the_runs_limits(model):
     assert run.stop_reason == "safety-abort"  # its stop tests: the tip passed the goal depth
     with pytest.raises(needlelab.NeedleLabError, match="min_stretch"):
         needlelab.ControlRun(model, 9, "point", Fixed({}), settings={"min_stretch": 0.9})
+    # The bevel input is the built-in law's: refused rather than silently never turned.
+    with pytest.raises(needlelab.NeedleLabError, match="controller.inputs: .*bevel"):
+        needlelab.ControlRun(model, 9, "point", Fixed({}), settings={"inputs": "insert,bevel"})
 
 
 def test_the_record_holds_what_a_law_needs(model):

@@ -15,12 +15,6 @@ INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 
 
 def main(root: pathlib.Path) -> int:
-    # Every header of the three layers, by the paths it can be included as (relative to its
-    # layer's root, which is each layer's include directory, or to the including file).
-    owner = {}
-    for layer in ALLOWED:
-        for h in (root / layer).rglob("*.h"):
-            owner.setdefault(str(h.relative_to(root / layer)), set()).add(layer)
     bad = []
     checked = 0
     for layer, allowed in ALLOWED.items():
@@ -33,12 +27,16 @@ def main(root: pathlib.Path) -> int:
                     continue
                 checked += 1
                 name = m.group(1)
-                if (src.parent / name).is_file() and (src.parent / name).resolve().is_relative_to((root / layer).resolve()):
-                    continue  # beside the including file, in its own layer
-                layers = owner.get(name, set())
-                if layers and not layers & allowed:
+                # As the compiler looks: beside the including file, then in each layer's
+                # include directory; the layer is where the header lands ("../ui/x.h" too).
+                candidates = [src.parent / name] + [root / l / name for l in ALLOWED]
+                found = next((c.resolve() for c in candidates if c.is_file()), None)
+                if found is None:
+                    continue  # a system or library header
+                landed = {l for l in ALLOWED if found.is_relative_to((root / l).resolve())}
+                if landed and not landed & allowed:
                     bad.append(f"{src.relative_to(root)}:{n}: {layer}/ includes \"{name}\" of "
-                               f"{'/'.join(sorted(layers))}/ (allowed: {', '.join(sorted(allowed))})")
+                               f"{'/'.join(sorted(landed))}/ (allowed: {', '.join(sorted(allowed))})")
     for b in bad:
         print(b)
     print(f"{checked} includes checked, {len(bad)} upwards")

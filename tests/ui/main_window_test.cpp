@@ -391,6 +391,12 @@ TEST_F(MainWindowTest, EditingMuInTheLayerTableChangesTheNeedle) {
 }
 
 TEST_F(MainWindowTest, BevelSteeringShowsTheBevelInTheLiveValuesAndNeverMovesTheBase) {
+  // The drifting gland through the grid's holes: target 9 is carried toward +y, against the
+  // bevel, so bevel steering must turn it (3 flips by the CLI's study) to reach it.
+  QString err;
+  ASSERT_TRUE(w_->sessions().loadPhantomFile(NEEDLELAB_PHANTOM_DIR "/scenarios/grid-drift.json", &err))
+      << err.toStdString();
+  w_->document().selectTarget(9);
   auto* inputs = qobject_cast<QComboBox*>(w_->controllerPanel()->fieldEditor("inputs"));
   ASSERT_NE(inputs, nullptr);
   ASSERT_GE(inputs->findText("insert,bevel"), 0);  // offered by the dock
@@ -398,7 +404,10 @@ TEST_F(MainWindowTest, BevelSteeringShowsTheBevelInTheLiveValuesAndNeverMovesThe
   emit inputs->activated(inputs->currentIndex());
   waitForPlan();
   ASSERT_EQ(w_->document().controller().inputs, "insert,bevel");
-  for (std::size_t n = 1; n <= 6; ++n) step(n);
+  ASSERT_EQ(w_->simulation().lastSnapshot().plan.target.id, 9);
+  QTest::mouseClick(w_->runButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().lastSnapshot().stop != StopReason::kRunning; }, 60000));
+  w_->simulation().renderFrame();
   const std::vector<StepRecord>& steps = w_->simulation().liveSteps();
   ASSERT_FALSE(steps.empty());
   for (const StepRecord& r : steps) {
@@ -406,6 +415,8 @@ TEST_F(MainWindowTest, BevelSteeringShowsTheBevelInTheLiveValuesAndNeverMovesThe
     EXPECT_EQ(r.inputs[2], w_->simulation().lastSnapshot().initial_inputs[2]);
   }
   const StepRecord& last = steps.back();
+  EXPECT_EQ(w_->simulation().lastSnapshot().stop, StopReason::kGoalReached);
+  EXPECT_GT(last.bevel_flips, 0);
   const QString want = QString("bevel %1 · F %2 · %3 flips")
                            .arg(last.bevel_orientation > 0 ? "as the phantom" : "turned 180°")
                            .arg(last.bevel_fraction, 0, 'f', 2)
@@ -1870,6 +1881,8 @@ TEST(SliceViewMotion, MovingTissueIsDrawnWhereItIsWithItsPlannedPlaceFaint) {
   EXPECT_FALSE(planned->isVisible());
   const Target& nine = *p.findTarget(9);
   ASSERT_TRUE(p.scene.tissue.layers.back().name == "prostate" && nine.depth_mm > 20.5);
+  ASSERT_NE(dotOf(9, false), nullptr);
+  ASSERT_NE(dotOf(9, true), nullptr);
   EXPECT_EQ(dotOf(9, false)->pos(), view.toScene(nine.depth_mm, nine.y_mm));
 
   SliceOverlay o;
