@@ -29,6 +29,7 @@
 
 #include "cli.h"
 #include "control/control_run.h"
+#include "control/estimators/model_based.h"
 #include "control/plan.h"
 #include "control/registry.h"
 #include "control/step_fields.h"
@@ -215,27 +216,12 @@ class Model {
       Workspace ws = model_.makeWorkspace();
       SimState probe[2];
       if (method == "central") {
+        Eigen::Vector3d column;
         for (int c = 0; c < 3 && why.empty(); ++c) {
-          for (int side = 0; side < 2; ++side) {
-            probe[side] = state;
-            Inputs u = state.inputs;
-            u[c] += side == 0 ? epsilon_mm : -epsilon_mm;
-            const SolveReport r = model_.moveTo(u, probe[side], ws, ContactUpdate::kFreeze);
-            if (!r.converged) {
-              why = "model probe failed: " + r.message;
-              break;
-            }
-          }
-          if (why.empty()) j.col(c) = (model_.tip(probe[0]) - model_.tip(probe[1])) / (2.0 * epsilon_mm);
+          if (centralTipColumn(model_, state, c, epsilon_mm, ws, probe, column, why)) j.col(c) = column;
         }
       } else {
-        probe[0] = state;
-        const SolveReport r = model_.solveAt(state.inputs, probe[0], ws);
-        if (!r.converged) {
-          why = "model equilibrium failed: " + r.message;
-        } else if (!model_.tipJacobian(probe[0], ws, j, epsilon_mm)) {
-          why = "model tangent not positive definite";
-        }
+        (void)exactTipJacobian(model_, state, epsilon_mm, ws, probe[0], j, nullptr, why);
       }
     }
     if (!why.empty()) throw std::runtime_error("tip_jacobian: " + why);

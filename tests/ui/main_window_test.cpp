@@ -422,10 +422,12 @@ TEST_F(MainWindowTest, BevelSteeringShowsTheBevelInTheLiveValuesAndNeverMovesThe
                            .arg(last.bevel_fraction, 0, 'f', 2)
                            .arg(last.bevel_flips);
   EXPECT_TRUE(w_->simulation().liveValuesText().contains(want)) << w_->simulation().liveValuesText().toStdString();
-  // Without the bevel input there is no bevel line.
+  // Without the bevel input there is no bevel line (a new run: Step is enabled again once
+  // the window has drawn it).
   inputs->setCurrentText("insert,base,template");
   emit inputs->activated(inputs->currentIndex());
   waitForPlan();
+  ASSERT_TRUE(waitFor([&] { return w_->stepButton()->isEnabled(); }));
   step(1);
   EXPECT_FALSE(w_->simulation().liveValuesText().contains(" flips")) << w_->simulation().liveValuesText().toStdString();
 }

@@ -2,6 +2,39 @@
 
 namespace needlelab {
 
+bool centralTipColumn(const NeedleModel& model, const SimState& at, int c, double eps_mm,
+                      Workspace& ws, SimState (&probe)[2], Eigen::Vector3d& column, std::string& why) {
+  for (int side = 0; side < 2; ++side) {
+    SimState& s = probe[side];
+    s = at;
+    Inputs up = at.inputs;
+    up[c] += side == 0 ? eps_mm : -eps_mm;
+    const SolveReport r = model.moveTo(up, s, ws, ContactUpdate::kFreeze);
+    if (!r.converged) {
+      why = "model probe failed: " + r.message;
+      return false;
+    }
+  }
+  column = (model.tip(probe[0]) - model.tip(probe[1])) / (2.0 * eps_mm);
+  return true;
+}
+
+bool exactTipJacobian(const NeedleModel& model, const SimState& at, double eps_mm, Workspace& ws,
+                      SimState& probe, Eigen::Matrix3d& j, StretchSensitivity* stretch,
+                      std::string& why) {
+  probe = at;
+  const SolveReport r = model.solveAt(at.inputs, probe, ws);
+  if (!r.converged) {
+    why = "model equilibrium failed: " + r.message;
+    return false;
+  }
+  if (!model.tipJacobian(probe, ws, j, eps_mm, stretch)) {
+    why = "model tangent not positive definite";
+    return false;
+  }
+  return true;
+}
+
 void ModelBasedEstimator::sensedStretch(const Plant& plant) {
   // λ_min is geometric (1 − |v − r|/t_ref): from the needle's shape as the plant has it; the
   // model supplies only its change with the inputs.
@@ -43,20 +76,13 @@ bool CentralDifferenceEstimator::jacobian(const Plant& plant, Eigen::Matrix3d& j
       stretch_.gradient[c] = 0.0;
       continue;
     }
-    for (int side = 0; side < 2; ++side) {
-      SimState& s = probe_[side];
-      s = plant.state();
-      Inputs up = u;
-      up[c] += side == 0 ? eps_mm_ : -eps_mm_;
-      const SolveReport r = model_.moveTo(up, s, ws_, ContactUpdate::kFreeze);
-      if (!r.converged) {
-        why = "model probe failed: " + r.message;
-        return false;
-      }
-      if (want_stretch_) lambda[side] = model_.stretchSummary(s).min_stretch;
+    Eigen::Vector3d column;
+    if (!centralTipColumn(model_, plant.state(), c, eps_mm_, ws_, probe_, column, why)) return false;
+    j.col(c) = column;
+    if (want_stretch_) {
+      for (int side = 0; side < 2; ++side) lambda[side] = model_.stretchSummary(probe_[side]).min_stretch;
+      stretch_.gradient[c] = (lambda[0] - lambda[1]) / (2.0 * eps_mm_);
     }
-    j.col(c) = (model_.tip(probe_[0]) - model_.tip(probe_[1])) / (2.0 * eps_mm_);
-    if (want_stretch_) stretch_.gradient[c] = (lambda[0] - lambda[1]) / (2.0 * eps_mm_);
   }
   if (want_stretch_ && inputs_[0]) {
     // The insertion column over the wide secant of NeedleModel::kStretchSecantMm: λ_min is
@@ -82,15 +108,8 @@ bool CentralDifferenceEstimator::jacobian(const Plant& plant, Eigen::Matrix3d& j
 
 bool ExactJacobianEstimator::jacobian(const Plant& plant, Eigen::Matrix3d& j, std::string& why) {
   // Equilibrium of the controller's model at the plant's configuration, then linearise.
-  SimState& s = probe_[0];
-  s = plant.state();
-  const SolveReport r = model_.solveAt(plant.inputs(), s, ws_);
-  if (!r.converged) {
-    why = "model equilibrium failed: " + r.message;
-    return false;
-  }
-  if (!model_.tipJacobian(s, ws_, j, eps_mm_, want_stretch_ ? &stretch_ : nullptr)) {
-    why = "model tangent not positive definite";
+  if (!exactTipJacobian(model_, plant.state(), eps_mm_, ws_, probe_[0], j,
+                        want_stretch_ ? &stretch_ : nullptr, why)) {
     return false;
   }
   if (want_stretch_) sensedStretch(plant);

@@ -5,6 +5,18 @@
 
 namespace needlelab {
 
+/// The central difference of the tip over ±eps_mm of input c at `at`, rest path frozen (the
+/// mechanics-based controllers' column), into `column`; the two probes' states stay in `probe`
+/// (the stretch gradient reads them). False with `why` if a probe does not converge. Shared by
+/// the estimators and the Python module's Model.tip_jacobian.
+bool centralTipColumn(const NeedleModel& model, const SimState& at, int c, double eps_mm,
+                      Workspace& ws, SimState (&probe)[2], Eigen::Vector3d& column, std::string& why);
+/// The model's equilibrium at `at`'s inputs (into `probe`), then its exact tip Jacobian
+/// (NeedleModel::tipJacobian, with the stretch's when `stretch` is given). False with `why`.
+bool exactTipJacobian(const NeedleModel& model, const SimState& at, double eps_mm, Workspace& ws,
+                      SimState& probe, Eigen::Matrix3d& j, StretchSensitivity* stretch,
+                      std::string& why);
+
 /// The mechanics-based controller's own model of the needle (MODEL.md §7): the nominal
 /// scene with every layer's μ scaled by model_modulus_scale, evaluated at the plant's
 /// current configuration (inputs, needle shape and tissue rest path as tracked), so that its
