@@ -370,17 +370,17 @@ class PyControlRun {
   }
 
   py::dict step() {
-    resetControllerIfDue();
     return stepDict(lockedWithoutGil([this] {
       refuseFromOwnController("step");
+      resetControllerIfDue();
       return run_->step();
     }));
   }
 
   std::string runToEnd() {
-    resetControllerIfDue();
     return stopReasonName(lockedWithoutGil([this] {
       refuseFromOwnController("run_to_end");
+      resetControllerIfDue();
       return run_->runToEnd();
     }));
   }
@@ -389,8 +389,8 @@ class PyControlRun {
     locked([this] {
       refuseFromOwnController("reset");
       run_->reset();
+      reset_due_ = true;
     });
-    reset_due_ = true;
   }
 
   ~PyControlRun() {
@@ -484,10 +484,12 @@ class PyControlRun {
   }
 
   /// A Python controller's reset(run) before the run's first step and after each reset
-  /// (not in the constructor: the run has no Python object yet). With the GIL.
+  /// (not in the constructor: the run has no Python object yet). Under the run's mutex,
+  /// without the GIL (taken here), so that another thread's step waits for the reset.
   void resetControllerIfDue() {
     if (!law_ || !reset_due_) return;
     reset_due_ = false;
+    py::gil_scoped_acquire acquire;
     law_->resetController(py::cast(this));
   }
   /// The controller's step() may read its run but not step or reset it (under the mutex).
