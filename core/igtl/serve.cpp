@@ -50,9 +50,14 @@ bool sendAll(Connection& c, const std::vector<Bytes>& messages, std::chrono::mil
 }
 
 std::vector<Bytes> commandMessages(const ControlRun& run, const Inputs& u) {
-  return {packTransform(kBaseCommand, planarPose(u[0], u[1], 0.0, 0.0)),
-          packTransform(kTemplateCommand, planarPose(templateX(run), u[2], 0.0, 0.0)),
-          packString(kCommand, commandText(u))};
+  std::vector<Bytes> out = {packTransform(kBaseCommand, planarPose(u[0], u[1], 0.0, 0.0)),
+                            packTransform(kTemplateCommand, planarPose(templateX(run), u[2], 0.0, 0.0))};
+  if (selectsBevel(run.settings().inputs)) {  // the bevel's share of the move, before the move
+    const double f = run.history().empty() ? 0.0 : run.history().back().bevel_fraction;
+    out.push_back(packString(kBevelCommand, shortestDecimal(f)));
+  }
+  out.push_back(packString(kCommand, commandText(u)));
+  return out;
 }
 
 std::string seconds(std::chrono::milliseconds t) {
@@ -100,6 +105,19 @@ bool tipFromMessage(const Message& msg, TipState& y, std::string& why) {
 
 std::string commandText(const Inputs& u) {
   return shortestDecimal(u[0]) + " " + shortestDecimal(u[1]) + " " + shortestDecimal(u[2]);
+}
+
+bool bevelFromCommand(const std::string& text, double& fraction, std::string& why) {
+  std::istringstream in(text);
+  std::string a, extra;
+  in >> a >> extra;
+  const std::optional<double> f = parseDecimal(a);
+  if (!f || !extra.empty() || !(*f >= 0.0 && *f <= 1.0)) {
+    why = "BevelCommand '" + text + "' is not a fraction in [0, 1]";
+    return false;
+  }
+  fraction = *f;
+  return true;
 }
 
 bool inputsFromCommand(const std::string& text, Inputs& u, std::string& why) {

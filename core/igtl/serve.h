@@ -26,6 +26,10 @@ inline constexpr const char* kTemplateCommand = "TemplateCommand";
 /// STRING "x_base y_base y_template" in mm, exactly (shortest round-trip decimals): the
 /// insertion and both lateral commands in one message, sent after the two TRANSFORMs.
 inline constexpr const char* kCommand = "Command";
+/// STRING "F": with the bevel input, the fraction of the next move's new contact points to
+/// place with the bevel turned by 180° (a robot spins the needle for that share of the move);
+/// sent before Command, which it applies to.
+inline constexpr const char* kBevelCommand = "BevelCommand";
 inline constexpr const char* kTipMeasured = "TipMeasured";
 
 /// The pose of a tip y = [x, y, slope]: at (x, y, 0), rotated about z by atan(slope).
@@ -37,6 +41,8 @@ bool tipFromMessage(const Message& msg, TipState& y, std::string& why);
 bool inputsFromCommand(const std::string& text, Inputs& u, std::string& why);
 /// The Command text of inputs.
 [[nodiscard]] std::string commandText(const Inputs& u);
+/// The turned fraction F in [0, 1] from a STRING BevelCommand. False with `why`.
+bool bevelFromCommand(const std::string& text, double& fraction, std::string& why);
 
 struct ServeOptions {
   /// Loop: the longest wait for a measurement; stream: for the client to take a step's data.

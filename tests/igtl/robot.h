@@ -17,6 +17,7 @@ namespace needlelab::test {
 
 struct RobotResult {
   int commands = 0;           ///< Commands obeyed (the start's included).
+  int bevel_commands = 0;     ///< BevelCommands received (with the bevel input).
   TipState tip = TipState::Zero();  ///< Its needle's tip at the end.
   igtlink::Status status;     ///< The server's last STATUS.
   bool got_status = false;
@@ -45,8 +46,18 @@ inline RobotResult runRobot(igtlink::Connection& c, const NeedleModel& model, bo
       if (out.status.code == igtlink::kStatusOk && out.status.error_name.empty()) continue;
       return out;
     }
-    if (msg.type != "STRING" || msg.device != igtlink::kCommand) continue;
     std::string text;
+    if (msg.type == "STRING" && msg.device == igtlink::kBevelCommand) {  // for the next move
+      double f = 0.0;
+      if (!igtlink::unpackString(msg, text, why) || !igtlink::bevelFromCommand(text, f, why)) {
+        out.error = why;
+        return out;
+      }
+      plant.setBevelTurnedFraction(f);
+      ++out.bevel_commands;
+      continue;
+    }
+    if (msg.type != "STRING" || msg.device != igtlink::kCommand) continue;
     Inputs u;
     if (!igtlink::unpackString(msg, text, why) || !igtlink::inputsFromCommand(text, u, why)) {
       out.error = why;

@@ -124,12 +124,17 @@ TEST(ControlRunSplit, StoppingFromOutsideEndsTheAwaitedStep) {
 
 /// The loop closed by the robot process, against the same run in process.
 void expectNetworkRunEqualsInProcess(const std::string& controller, Task task, bool transform,
-                                     double tolerance_mm) {
+                                     double tolerance_mm, const std::string& inputs = "",
+                                     double entry_shift_mm = 0.0) {
   const Bench s;
-  ControlRun local(s.model, s.plan, task, s.settings(controller));
+  ControllerSettings settings = s.settings(controller);
+  if (!inputs.empty()) settings.inputs = inputs;
+  TargetPlan plan = s.plan;
+  plan.y_entry_mm += entry_shift_mm;
+  ControlRun local(s.model, plan, task, settings);
   local.runToEnd();
 
-  ControlRun served(s.model, s.plan, task, s.settings(controller));
+  ControlRun served(s.model, plan, task, settings);
   Server server(0);
   std::vector<std::string> args = {NEEDLELAB_TEST_ROBOT, std::to_string(server.port()), kPhantom};
   if (transform) args.push_back("transform");
@@ -154,6 +159,9 @@ void expectNetworkRunEqualsInProcess(const std::string& controller, Task task, b
   const TipState g = local.goal();
   EXPECT_NEAR(std::hypot(tip[0] - g[0], tip[1] - g[1]), last.err_mm, tolerance_mm);
   EXPECT_NE(text.find("commands " + std::to_string(local.history().size() + 1)), std::string::npos) << text;
+  const bool bevel = selectsBevel(settings.inputs);
+  EXPECT_NE(text.find("bevel_commands " + std::to_string(bevel ? local.history().size() + 1 : 0)),
+            std::string::npos) << text;
   if (!transform) {
     for (std::size_t i = 0; i < local.history().size(); ++i) {
       EXPECT_LT((served.history()[i].y_est - local.history()[i].y_est).norm(), 1e-9) << "step " << i;
@@ -166,6 +174,29 @@ TEST(ServeLoop, OverTcpEqualsTheRunInProcessData) {
 }
 TEST(ServeLoop, OverTcpEqualsTheRunInProcessMech) {
   expectNetworkRunEqualsInProcess("mech", Task::kPathFollowing, false, 1e-6);
+}
+TEST(ServeLoop, OverTcpEqualsTheRunInProcessWithTheBevel) {
+  // Entered 0.6 mm low: the target lies toward +y, against the bevel, which must turn.
+  expectNetworkRunEqualsInProcess("mech", Task::kPointStabilization, false, 1e-6, "insert,bevel", -0.6);
+  const Bench s;
+  TargetPlan plan = s.plan;
+  plan.y_entry_mm -= 0.6;
+  ControllerSettings settings = s.settings("mech");
+  settings.inputs = "insert,bevel";
+  ControlRun run(s.model, plan, Task::kPointStabilization, settings);
+  run.runToEnd();
+  EXPECT_EQ(run.stopReason(), StopReason::kGoalReached);
+  EXPECT_GT(run.history().back().bevel_flips, 0);  // the test needs a bevel that turned
+}
+TEST(ServeLoop, ABevelCommandIsAFraction) {
+  double f = -1.0;
+  std::string why;
+  EXPECT_TRUE(bevelFromCommand("0.25", f, why));
+  EXPECT_EQ(f, 0.25);
+  for (const char* bad : {"1.5", "-0.1", "nan", "0.5 1", "x"}) {
+    EXPECT_FALSE(bevelFromCommand(bad, f, why)) << bad;
+    EXPECT_NE(why.find("BevelCommand"), std::string::npos);
+  }
 }
 TEST(ServeLoop, TrackerTransformsInFloat32StillReachTheGoal) {
   expectNetworkRunEqualsInProcess("mech", Task::kPointStabilization, true, 1e-3);

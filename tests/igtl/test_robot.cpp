@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
     }
     const test::RobotResult r = test::runRobot(*c, model, argc == 4 && std::string(argv[3]) == "transform");
     std::cout << "commands " << r.commands << '\n'
+              << "bevel_commands " << r.bevel_commands << '\n'
               << "tip " << shortestDecimal(r.tip[0]) << ' ' << shortestDecimal(r.tip[1]) << ' '
               << shortestDecimal(r.tip[2]) << '\n';
     if (r.got_status) {
