@@ -126,7 +126,7 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
     const QColor c = color(static_cast<int>(i));
     const QString id = QString::number(i);
     QVector<QPointF> tip{{r.start[0], r.start[1]}}, base{{0, r.initial_inputs[1]}},
-        templ{{0, r.initial_inputs[2]}}, err, cond, desired, measured, predicted,
+        templ{{0, r.initial_inputs[2]}}, err, cond, desired, measured, predicted, aim,
         estimate{{r.start[0], r.start[1]}};
     bool sensed = false;  // a sensor that is not the truth: measurements and estimate shown
     QVector<QPointF> flags[std::size(kFlags)];
@@ -144,6 +144,8 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
       estimate.append({s.y_est[0], s.y_est[1]});
       // Predictive controllers: the tip their plan foresaw after this step's move.
       if (s.predicted.count > 0) predicted.append({s.predicted.tips[0][0], s.predicted.tips[0][1]});
+      // A moving tissue carries the path and the target: what the controller aimed at.
+      if (!s.motion.empty()) aim.append({s.y_desired[0], s.y_desired[1]});
       sensed = sensed || !s.measured || s.y_meas != s.y_after || s.y_est != s.y_after;
     }
     for (const TipState& d : r.desired_path) desired.append({d[0], d[1]});
@@ -167,6 +169,11 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
     if (!desired.isEmpty()) {
       tip_->setSeries("desired" + id, "planned path", desired, c.lighter(150), SeriesStyle::kDotted);
       tip_ids << "desired" + id;
+    }
+    if (!aim.isEmpty()) {
+      tip_->setSeries("aim" + id, label + ": aim, moved with the tissue", aim, c.darker(120),
+                      SeriesStyle::kDashed);
+      tip_ids << "aim" + id;
     }
     inputs_->setSeries("base" + id, label + ": base", base, baseColor(static_cast<int>(i)));
     inputs_->setSeries("template" + id, label + ": template", templ, templateColor(static_cast<int>(i)),

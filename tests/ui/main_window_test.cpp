@@ -1909,6 +1909,28 @@ TEST(SliceViewMotion, MovingTissueIsDrawnWhereItIsWithItsPlannedPlaceFaint) {
   EXPECT_EQ(dotOf(9, false)->pos(), view.toScene(nine.depth_mm, nine.y_mm));
 }
 
+TEST(RunChartsMotion, TheTipChartShowsTheAimCarriedByTheTissue) {
+  // Three steps in a moving tissue: the chart draws what the controller aimed at (the
+  // desired tip of each step, moved with its layer) beside the planned path.
+  ChartRun run;
+  run.label = "drifting gland";
+  run.desired_path = {TipState(10.0, 0.0, 0.0), TipState(20.0, 0.0, 0.0)};
+  run.steps.resize(3);
+  for (int n = 0; n < 3; ++n) {
+    run.steps[n].step = n;
+    run.steps[n].y_after = TipState(n + 1.0, 0.0, 0.0);
+    run.steps[n].y_desired = TipState(n + 1.0, 0.5 * n, 0.0);
+    run.steps[n].motion = {{"prostate", 0.5 * n, 0.0}};
+  }
+  RunCharts charts;
+  charts.show({run});
+  EXPECT_EQ(charts.tip().pointCount("aim0"), 3);
+  EXPECT_EQ(charts.tip().pointCount("desired0"), 2);
+  for (StepRecord& r : run.steps) r.motion.clear();  // a still tissue: the plan is the aim
+  charts.show({run});
+  EXPECT_EQ(charts.tip().pointCount("aim0"), -1);  // no such series
+}
+
 TEST(RunChartsBevel, TheTipChartMarksWhereTheBevelTurned) {
   // Three steps, the bevel turned in the second (twice) and the third: two marks, at the
   // tips after those steps; a run that never turns has no such series.
