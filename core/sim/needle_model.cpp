@@ -136,6 +136,9 @@ SimState NeedleModel::initialState(double y_entry_mm, double x_tip_mm,
   s.rest_path.reserve(static_cast<std::size_t>(
       lengthMm() / scene_.bevel.contact_interval_mm + 16));
   s.bevel = bevel;
+  // A flip is recorded at most once per contact point placed (and per scheduled flip): room
+  // for all of them, so that the steps of a run that turns the bevel do not allocate.
+  s.bevel.flip_x_mm.reserve(s.rest_path.capacity() + s.bevel.pending_flips_mm.size());
   if (!scene_.motion.empty()) updateMotion(s);  // (unloaded: moving tissue does not load it)
   updateContacts(s);  // straight and unloaded: an equilibrium, no tissue has been cut yet
   return s;

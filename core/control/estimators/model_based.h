@@ -38,6 +38,7 @@ class ModelBasedEstimator : public JacobianEstimator {
     for (SimState* s : {&probe_[0], &probe_[1]}) {
       s->dofs.resize(model_.dofCount());
       s->rest_path.reserve(capacity);
+      s->bevel.flip_x_mm.reserve(plant.state().bevel.flip_x_mm.capacity());
     }
     return true;
   }

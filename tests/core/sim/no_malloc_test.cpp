@@ -143,5 +143,26 @@ TEST(ConstrainedControlStepsDoNotAllocate, AfterTheFirstStep) {
   }
 }
 
+// Bevel steering (issue 28): entered 1.5 mm low, the target lies against the bevel, which
+// turns; neither the flips nor the model's probes of the turned step allocate.
+TEST(BevelControlStepsDoNotAllocate, AfterTheFirstStep) {
+  const NeedleModel model(testing::prostateScene());
+  for (const char* name : {"data", "mech+50"}) {
+    ControllerSettings s = controllerByName(name);
+    s.inputs = "insert,bevel";
+    TargetPlan plan = planTarget(model, testing::target(9, 69.02, -4.55));
+    plan.y_entry_mm -= 1.5;
+    ControlRun run(model, plan, Task::kPointStabilization, s);
+    run.step();
+    int steps = 0;
+    const long n = allocationsOf([&] {
+      for (; steps < 60 && !run.finished(); ++steps) run.step();
+    });
+    EXPECT_EQ(n, 0) << name;
+    EXPECT_EQ(steps, 60) << name << " stopped: " << run.message();
+    EXPECT_GT(run.history().back().bevel_flips, 0) << name << ": the test needs a bevel that turned";
+  }
+}
+
 }  // namespace
 }  // namespace needlelab
