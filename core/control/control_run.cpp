@@ -143,6 +143,13 @@ const StepRecord& ControlRun::finish(StepRecord& r, StopReason why, std::string 
   return r;
 }
 
+const StepRecord& ControlRun::stopUnmoved(StepRecord& r, StopReason why, std::string message) {
+  r.y_after = r.y_true;
+  r.y_est = r.y;
+  r.err_mm = goalError(r.y_true);
+  return finish(r, why, std::move(message));
+}
+
 const StepRecord& ControlRun::step() {
   if (finished()) return history_.empty() ? idle_ : history_.back();
   const StepRecord& r = command();
@@ -177,19 +184,13 @@ const StepRecord& ControlRun::command() {
   // Jacobian: the data-driven estimate or the controller's model.
   std::string why;
   if (!estimator_->jacobian(plant_, r.jacobian, why)) {
-    r.y_after = r.y_true;
-    r.y_est = r.y;
-    r.err_mm = goalError(r.y_true);
-    return finish(r, StopReason::kSolverFailure, std::move(why));
+    return stopUnmoved(r, StopReason::kSolverFailure, std::move(why));
   }
 
   // The bevel's column (issue 28): the next step with its new points turned against none.
   if (bevel_input_ &&
       !estimator_->bevelColumn(plant_, settings_.max_insertion_step_mm, r.bevel_column, why)) {
-    r.y_after = r.y_true;
-    r.y_est = r.y;
-    r.err_mm = goalError(r.y_true);
-    return finish(r, StopReason::kSolverFailure, std::move(why));
+    return stopUnmoved(r, StopReason::kSolverFailure, std::move(why));
   }
 
   // The law: resolved rate, regulation, per-axis bounds, workspace.
@@ -228,20 +229,14 @@ const StepRecord& ControlRun::command() {
   r.stretch_active = law.stretch_active;
   r.predicted = law.predicted;
   if (!law.failure.empty()) {  // an external law could not decide
-    r.dx_applied.setZero();
-    r.y_after = r.y_true;
-    r.y_est = r.y;
-    r.err_mm = goalError(r.y_true);
+    r.dx_applied.setZero();  // the law's move is not made
     r.min_stretch = plant_.stretch().min_stretch;
-    return finish(r, StopReason::kControllerError, law.failure);
+    return stopUnmoved(r, StopReason::kControllerError, law.failure);
   }
   if (law.infeasible) {
-    r.dx_applied.setZero();
-    r.y_after = r.y_true;
-    r.y_est = r.y;
-    r.err_mm = goalError(r.y_true);
+    r.dx_applied.setZero();  // the law's move is not made
     r.min_stretch = plant_.stretch().min_stretch;
-    return finish(r, StopReason::kInfeasible, law.infeasible_reason);
+    return stopUnmoved(r, StopReason::kInfeasible, law.infeasible_reason);
   }
 
   // Apply to the plant.

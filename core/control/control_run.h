@@ -100,6 +100,8 @@ class ControlRun {
   /// The goal distance ‖(x, y) − (x_goal, y_goal)‖.
   [[nodiscard]] double goalError(const TipState& y) const;
   const StepRecord& finish(StepRecord& r, StopReason why, std::string message = {});
+  /// Stops a step before its move: the tip stays where it is (as the controller saw it).
+  const StepRecord& stopUnmoved(StepRecord& r, StopReason why, std::string message);
 
   TargetPlan plan_;
   Task task_;

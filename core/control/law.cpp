@@ -106,16 +106,23 @@ void boundStep(const ControllerSettings& s, const AxisMask& moves, const Inputs&
 
 }  // namespace
 
-ResolvedRateLaw::ResolvedRateLaw(const ControllerSettings& s)
-    : s_(s), general_(usesGeneralLaw(s)), bevel_(selectsBevel(s.inputs)) {
+AxisMask lawInputs(const ControllerSettings& s) {
   std::string why;
   const std::optional<AxisMask> in = parseInputSelection(s.inputs, why);
   if (!in) throw std::invalid_argument("controller.inputs: " + why);
+  return *in;
+}
+
+AxisMask lawOutputs(const ControllerSettings& s) {
+  std::string why;
   const std::optional<AxisMask> out = parseOutputSelection(s.outputs, why);
   if (!out) throw std::invalid_argument("controller.outputs: " + why);
-  inputs_ = *in;
-  outputs_ = *out;
+  return *out;
 }
+
+ResolvedRateLaw::ResolvedRateLaw(const ControllerSettings& s)
+    : s_(s), general_(usesGeneralLaw(s)), bevel_(selectsBevel(s.inputs)),
+      inputs_(lawInputs(s)), outputs_(lawOutputs(s)) {}
 
 LawStep ResolvedRateLaw::step(const LawInput& in) const {
   return general_ ? generalStep(in) : step(in.jacobian, in.error, in.inputs);
@@ -372,10 +379,7 @@ ExternalLaw::ExternalLaw(const ControllerSettings& s) : s_(s) {
         "controller.inputs: a controller of its own moves insert, base and template; the bevel "
         "input is the built-in law's (its column and turned fraction are not passed to it)");
   }
-  std::string why;
-  const std::optional<AxisMask> in = parseInputSelection(s.inputs, why);
-  if (!in) throw std::invalid_argument("controller.inputs: " + why);
-  inputs_ = *in;
+  inputs_ = lawInputs(s);
 }
 
 LawStep ExternalLaw::step(const LawInput& in) const {

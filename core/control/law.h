@@ -62,6 +62,11 @@ struct LawInput {
   const Eigen::Vector3d* bevel_column = nullptr;
 };
 
+/// The inputs and the outputs a law steers (the settings' selections); throw
+/// std::invalid_argument naming the setting if it does not parse.
+[[nodiscard]] AxisMask lawInputs(const ControllerSettings& s);
+[[nodiscard]] AxisMask lawOutputs(const ControllerSettings& s);
+
 /// How a controller turns its Jacobian and the tip error into a move of the inputs.
 class Law {
  public:

@@ -37,13 +37,8 @@ int rowCount(const ControllerSettings& s, const AxisMask& inputs, int steps) {
 
 PredictiveLaw::PredictiveLaw(const ControllerSettings& s)
     : s_(s), steps_(PredictiveEstimator::horizonSteps(s)) {
-  std::string why;
-  const std::optional<AxisMask> in = parseInputSelection(s.inputs, why);
-  if (!in) throw std::invalid_argument("controller.inputs: " + why);
-  const std::optional<AxisMask> out = parseOutputSelection(s.outputs, why);
-  if (!out) throw std::invalid_argument("controller.outputs: " + why);
-  inputs_ = *in;
-  outputs_ = *out;
+  inputs_ = lawInputs(s);
+  outputs_ = lawOutputs(s);
   n_in_ = 0;
   for (int a = 0; a < 3; ++a) {
     if (inputs_[a]) cols_[n_in_++] = a;

@@ -16,6 +16,25 @@ bool measureAgain(const MeasureTip& measure, TipState& y) {
   return false;
 }
 
+/// Moves the plant to `to`, measures the tip there into `y`, and moves it back to where it
+/// was; false with `why` (named by `what`) if a move fails or the sensor never sees the tip.
+bool exploratoryMove(Plant& plant, const Inputs& to, const MeasureTip& measure, const char* what,
+                     TipState& y, std::string& why) {
+  const Inputs start = plant.inputs();
+  const SolveReport there = plant.moveTo(to);
+  const bool seen = there.converged && measureAgain(measure, y);
+  const SolveReport back = plant.moveTo(start);
+  if (!there.converged || !back.converged) {
+    why = std::string(what) + " failed: " + (there.converged ? back.message : there.message);
+    return false;
+  }
+  if (!seen) {
+    why = std::string(what) + ": the sensor did not see the tip";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool BroydenEstimator::reset(Plant& plant, const MeasureTip& measure, bool& moved,
@@ -33,18 +52,8 @@ bool BroydenEstimator::reset(Plant& plant, const MeasureTip& measure, bool& move
     if (!inputs_[c]) continue;
     Inputs u = start;
     u[c] += probe_mm_;
-    const SolveReport there = plant.moveTo(u);
     TipState y1;
-    const bool seen = there.converged && measureAgain(measure, y1);
-    const SolveReport back = plant.moveTo(start);
-    if (!there.converged || !back.converged) {
-      why = "exploratory move failed: " + (there.converged ? back.message : there.message);
-      return false;
-    }
-    if (!seen) {
-      why = "exploratory move: the sensor did not see the tip";
-      return false;
-    }
+    if (!exploratoryMove(plant, u, measure, "exploratory move", y1, why)) return false;
     j_.col(c) = (y1 - y0) / probe_mm_;
   }
   if (bevel_ && !probeBevel(plant, measure, why)) return false;
@@ -60,17 +69,7 @@ bool BroydenEstimator::probeBevel(Plant& plant, const MeasureTip& measure, std::
   TipState y[2];
   for (int side = 0; side < 2; ++side) {
     plant.setBevelTurnedFraction(side == 0 ? 1.0 : 0.0);
-    const SolveReport there = plant.moveTo(ahead);
-    const bool seen = there.converged && measureAgain(measure, y[side]);
-    const SolveReport back = plant.moveTo(start);
-    if (!there.converged || !back.converged) {
-      why = "exploratory bevel move failed: " + (there.converged ? back.message : there.message);
-      return false;
-    }
-    if (!seen) {
-      why = "exploratory bevel move: the sensor did not see the tip";
-      return false;
-    }
+    if (!exploratoryMove(plant, ahead, measure, "exploratory bevel move", y[side], why)) return false;
   }
   plant.setBevelTurnedFraction(0.0);
   j_bevel_ = y[0] - y[1];
