@@ -27,8 +27,14 @@ constexpr double kPointMinRateWeight = 1e-6;
 /// A bound of the predictive plan is reported as binding when the plan is within this of it.
 constexpr double kActiveTol = 1e-9;
 
-int rowCount(const ControllerSettings& s, const AxisMask& inputs, int steps) {
-  int rows = 0;
+/// The weight of each move's bevel fraction F_k² (issue 28): F costs no tissue compression,
+/// but without a weight the split of the turns over the horizon is undetermined where only
+/// the terminal tip counts; as small as the point task's least rate weight, so that the plan
+/// turns no more than the tip needs and nothing else.
+constexpr double kBevelWeight = kPointMinRateWeight;
+
+int rowCount(const ControllerSettings& s, const AxisMask& inputs, bool bevel, int steps) {
+  int rows = bevel ? 2 * steps : 0;
   for (int a = 0; a < 3; ++a) rows += inputs[a] ? 2 * steps : 0;
   return rows + (s.min_stretch > 0.0 ? steps : 0);
 }
@@ -36,15 +42,16 @@ int rowCount(const ControllerSettings& s, const AxisMask& inputs, int steps) {
 }  // namespace
 
 PredictiveLaw::PredictiveLaw(const ControllerSettings& s)
-    : s_(s), steps_(PredictiveEstimator::horizonSteps(s)) {
+    : s_(s), steps_(PredictiveEstimator::horizonSteps(s)), bevel_(selectsBevel(s.inputs)) {
   inputs_ = lawInputs(s);
   outputs_ = lawOutputs(s);
   n_in_ = 0;
   for (int a = 0; a < 3; ++a) {
     if (inputs_[a]) cols_[n_in_++] = a;
   }
-  const int n = steps_ * n_in_;
-  qp_ = DenseQp(n, rowCount(s, inputs_, steps_));
+  n_var_ = n_in_ + (bevel_ ? 1 : 0);
+  const int n = steps_ * n_var_;
+  qp_ = DenseQp(n, rowCount(s, inputs_, bevel_, steps_));
   phi_ = Eigen::MatrixXd::Zero(3, n);
   row_ = Eigen::VectorXd::Zero(n);
   z0_ = Eigen::VectorXd::Zero(n);
@@ -57,12 +64,20 @@ LawStep PredictiveLaw::step(const LawInput& in) const {
     out.infeasible_reason = "the predictive law needs its model's horizon";
     return out;
   }
+  if (bevel_ && !in.bevel_column) {
+    out.infeasible = true;
+    out.infeasible_reason = "the predictive law needs the bevel's column";
+    return out;
+  }
   const HorizonPrediction& hp = *in.horizon;
   const TargetPlan& plan = *hp.plan;
   const TipState& y0 = *in.tip;
   const Inputs& u = in.inputs;
   const Inputs& u0 = in.start_inputs;
-  const int steps = steps_, n = n_in_, vars = steps * n_in_;
+  const int steps = steps_, n = n_var_, vars = steps * n_var_;
+  const int nb = n_in_;  // the bevel's decision within a move (with bevel_)
+  const Eigen::Vector3d no_column = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d& b = bevel_ ? *in.bevel_column : no_column;
   const bool path = hp.task == Task::kPathFollowing;
   const Eigen::Vector3d w = s_.output_weights.isZero() ? s_.kp : s_.output_weights;
   const Eigen::Vector3d keep = Eigen::Vector3d::Ones() - s_.kp;  // (I − Kp) per step
@@ -81,7 +96,15 @@ LawStep PredictiveLaw::step(const LawInput& in) const {
   for (int k = 0; k < steps; ++k) {
     const std::size_t ks = static_cast<std::size_t>(k);
     // Move k's deviation acts through J_k on every tip from k + 1 on.
-    for (int c = 0; c < n; ++c) phi_.col(k * n + c) = hp.jacobian[ks].col(cols_[c]);
+    for (int c = 0; c < n_in_; ++c) phi_.col(k * n + c) = hp.jacobian[ks].col(cols_[c]);
+    if (bevel_) {
+      // A turned move k bends the tip by b, which then goes on along the slope it changed.
+      phi_.col(k * n + nb) = b;
+      for (int i = 0; i < k; ++i) {
+        const double along = hp.tip[ks + 1][0] - hp.tip[static_cast<std::size_t>(i) + 1][0];
+        phi_(1, i * n + nb) = b[1] + b[2] * along;
+      }
+    }
     decay = decay.cwiseProduct(keep);
     const TipState base = y0 + (hp.tip[ks + 1] - hp.tip[0]);
     if (path) {
@@ -109,8 +132,9 @@ LawStep PredictiveLaw::step(const LawInput& in) const {
         }
       }
     }
+    if (bevel_) qp.h(k * n + nb, k * n + nb) += kBevelWeight;
     // Base and template: the offset from the start after the move, and the move itself.
-    for (int c = 0; c < n; ++c) {
+    for (int c = 0; c < n_in_; ++c) {
       const int a = cols_[c];
       if (a == 0) continue;
       qp.h(k * n + c, k * n + c) += path ? s_.mpc_rate_weight : std::max(s_.mpc_rate_weight, kPointMinRateWeight);
@@ -131,7 +155,7 @@ LawStep PredictiveLaw::step(const LawInput& in) const {
   int r = 0;
   bool budget_bound[3][2] = {{false, false}, {false, false}, {false, false}};  // [axis][hi, lo]
   int first_row[3] = {0, 0, 0};
-  for (int c = 0; c < n; ++c) {
+  for (int c = 0; c < n_in_; ++c) {
     const int a = cols_[c];
     first_row[c] = r;
     if (a == 0) {
@@ -173,6 +197,16 @@ LawStep PredictiveLaw::step(const LawInput& in) const {
       qp.b[r++] = std::max(-z0_[c], u[a] - lo);
     }
   }
+  // The bevel's fraction of each move lies in [0, 1]; the nominal plan turns nothing.
+  const int bevel_row = r;
+  if (bevel_) {
+    for (int k = 0; k < steps; ++k) {
+      qp.a(r, k * n + nb) = 1.0;
+      qp.b[r++] = 1.0;
+      qp.a(r, k * n + nb) = -1.0;
+      qp.b[r++] = 0.0;
+    }
+  }
   const int stretch_row = r;
   const bool with_stretch = s_.min_stretch > 0.0;
   if (with_stretch) {
@@ -181,7 +215,7 @@ LawStep PredictiveLaw::step(const LawInput& in) const {
     for (int k = 1; k <= steps; ++k) {
       const StretchSensitivity& st = hp.stretch[static_cast<std::size_t>(k)];
       for (int j = 0; j < k; ++j) {
-        for (int c = 0; c < n; ++c) qp.a(r, j * n + c) = -st.gradient[cols_[c]];
+        for (int c = 0; c < n_in_; ++c) qp.a(r, j * n + c) = -st.gradient[cols_[c]];
       }
       // The start (nominal, or inputs brought back into their intervals) is feasible:
       // where it compresses further, it is the limit.
@@ -198,7 +232,12 @@ LawStep PredictiveLaw::step(const LawInput& in) const {
   const Eigen::VectorXd& z = qp.x();
 
   // The first move, and what bound the plan.
-  for (int c = 0; c < n; ++c) {
+  if (bevel_) {
+    out.bevel_raw = z[nb];
+    out.bevel = std::clamp(z[nb], 0.0, 1.0);  // the solver's rounding at the bounds
+    out.bevel_limited = qp.active(bevel_row) || qp.active(bevel_row + 1);
+  }
+  for (int c = 0; c < n_in_; ++c) {
     const int a = cols_[c];
     const double nominal = a == 0 ? hp.insertion[0] : 0.0;
     out.dx_applied[a] = (u[a] + (nominal + z[c])) - u[a];  // the move the inputs make
@@ -223,22 +262,31 @@ LawStep PredictiveLaw::step(const LawInput& in) const {
     for (int k = 0; k < steps; ++k) out.stretch_active = out.stretch_active || qp.active(stretch_row + k);
     const StretchSensitivity& st = hp.stretch[1];
     out.predicted_stretch = st.min_stretch;
-    for (int c = 0; c < n; ++c) out.predicted_stretch += st.gradient[cols_[c]] * z[c];
+    for (int c = 0; c < n_in_; ++c) out.predicted_stretch += st.gradient[cols_[c]] * z[c];
   }
   JacobianMxN js(3, n);
-  for (int c = 0; c < n; ++c) js.col(c) = hp.jacobian[0].col(cols_[c]);
+  for (int c = 0; c < n_in_; ++c) js.col(c) = hp.jacobian[0].col(cols_[c]);
+  if (bevel_) js.col(nb) = b;
   const Eigen::JacobiSVD<JacobianMxN> svd(js);
   const auto& sigma = svd.singularValues();
   out.condition = sigma[sigma.size() - 1] > 0.0 ? sigma[0] / sigma[sigma.size() - 1]
                                                 : std::numeric_limits<double>::infinity();
 
-  // The planned tip trajectory.
+  // The planned tip trajectory: φ holds, after the loop, every move's effect on the last tip;
+  // the bevel's part grows along the horizon and is summed tip by tip.
   out.predicted.count = steps;
   TipState dev = TipState::Zero();
   for (int k = 0; k < steps; ++k) {
     const std::size_t ks = static_cast<std::size_t>(k);
-    for (int c = 0; c < n; ++c) dev += hp.jacobian[ks].col(cols_[c]) * z[k * n + c];
-    out.predicted.tips[ks] = y0 + (hp.tip[ks + 1] - hp.tip[0]) + dev;
+    for (int c = 0; c < n_in_; ++c) dev += hp.jacobian[ks].col(cols_[c]) * z[k * n + c];
+    TipState turned = TipState::Zero();
+    if (bevel_) {
+      for (int i = 0; i <= k; ++i) {
+        const double along = hp.tip[ks + 1][0] - hp.tip[static_cast<std::size_t>(i) + 1][0];
+        turned += z[i * n + nb] * TipState(b[0], b[1] + b[2] * along, b[2]);
+      }
+    }
+    out.predicted.tips[ks] = y0 + (hp.tip[ks + 1] - hp.tip[0]) + dev + turned;
   }
   return out;
 }

@@ -27,6 +27,16 @@ namespace needlelab {
 /// first move), which is feasible: a plan is found whenever the intervals are not empty.
 /// Only the first move is applied.
 ///
+/// With the bevel among the inputs (issue 28) each move has one more decision, the fraction
+/// F_k ∈ [0, 1] of its new contact points placed turned (the nominal rollout turns none). Its
+/// effect is the bevel column b of the step (∂y/∂F at the plant, LawInput::bevel_column) on
+/// the tip after that move, and on every later tip the same plus the tip continuing along the
+/// slope it changed: Δy_j = b_y + b_k·(x̄_j − x̄_{k+1}), Δk_j = b_k (x̄ the nominal tips'
+/// depths). One column for the whole horizon (the bevel's effect per step changes slowly with
+/// depth; it is re-linearised every step). F costs nothing but kBevelWeight·F_k², which keeps
+/// the QP strictly convex and turns no more than the tip needs; it does not enter the
+/// stretch constraint (a turned cut bends the needle, it does not push base or template).
+///
 /// With H = 1, zero weights on moves and rates and a drift-free prediction it is the
 /// resolved-rate step (J·Δx = −Kp·e); with the model's drift it is that step less the drift.
 class PredictiveLaw final : public Law {
@@ -34,9 +44,10 @@ class PredictiveLaw final : public Law {
   explicit PredictiveLaw(const ControllerSettings& s);
   [[nodiscard]] LawStep step(const LawInput& in) const override;
   /// The last step's plan: the deviations z_k of each move from the nominal one, move by move
-  /// ([k·n + c] for the c-th chosen input), and the inputs after each move.
+  /// ([k·n + c] for the c-th chosen input, n = decisionsPerMove(); the bevel's F last).
   [[nodiscard]] const Eigen::VectorXd& plannedDeviations() const { return qp_.x(); }
   [[nodiscard]] int horizonSteps() const { return steps_; }
+  [[nodiscard]] int decisionsPerMove() const { return n_var_; }
 
  private:
   ControllerSettings s_;
@@ -44,7 +55,9 @@ class PredictiveLaw final : public Law {
   AxisMask outputs_{true, true, true};
   int steps_ = 1;
   int cols_[3] = {0, 1, 2};
-  int n_in_ = 3;
+  int n_in_ = 3;  ///< Boundary inputs chosen (insert, base, template).
+  bool bevel_ = false;
+  int n_var_ = 3;  ///< Decisions per move: n_in_, and the bevel's fraction last.
   /// Scratch of the step, sized once (step() is const for the run, not for its scratch).
   mutable DenseQp qp_;
   mutable Eigen::MatrixXd phi_;  ///< 3 × N: the predicted tip's sensitivity to z.

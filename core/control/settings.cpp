@@ -362,14 +362,6 @@ std::optional<SettingsProblem> checkControllerSettings(const ControllerSettings&
                            "needs a mechanics-based controller (its model predicts the tissue "
                            "stretch); '" + s.kind + "' has none"};
   }
-  // The predictive law plans base and template moves over its horizon; it has no model of the
-  // bevel's fraction (issue 28) and would never turn it.
-  if (s.kind == "mpc" && selectsBevel(s.inputs)) {
-    return SettingsProblem{"inputs",
-                           "the predictive controller (mpc) cannot turn the bevel: it plans base "
-                           "and template moves only; drop bevel from the inputs or choose a "
-                           "resolved-rate controller (mech, broyden, data)"};
-  }
   if (s.kind == "mpc" && s.max_insertion_step_mm > 0.0 &&
       std::ceil(s.horizon_mm / s.max_insertion_step_mm - 1e-9) > kMaxHorizonSteps) {
     return SettingsProblem{"horizon_mm",

@@ -20,10 +20,11 @@ const Phantom& prostatePhantom() {
 // law's QP with a minimum stretch of 0.95 and budgets of 10 mm (template) and 25 mm (base),
 // the model's stretch sensitivity computed at every step.
 void mechanicsStep(benchmark::State& st, const char* controller, Task task = Task::kPathFollowing,
-                   bool constrained = false) {
+                   bool constrained = false, const char* inputs = nullptr) {
   const NeedleModel plant(prostatePhantom().scene);
   const TargetPlan plan = planTarget(plant, *prostatePhantom().findTarget(9));
   ControllerSettings s = controllerByName(controller);
+  if (inputs) s.inputs = inputs;
   if (constrained) {
     s.min_stretch = 0.95;
     s.template_budget_mm = 10.0;
@@ -66,6 +67,12 @@ void BM_MpcStep(benchmark::State& st) { mechanicsStep(st, "mpc+50"); }
 void BM_MpcStepPoint(benchmark::State& st) { mechanicsStep(st, "mpc+50", Task::kPointStabilization); }
 BENCHMARK(BM_MpcStep)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MpcStepPoint)->Unit(benchmark::kMicrosecond);
+// With the bevel among its inputs (hybrid): one more decision per move and the bevel's column,
+// two more model solves of the next step.
+void BM_MpcStepHybrid(benchmark::State& st) {
+  mechanicsStep(st, "mpc+50", Task::kPathFollowing, false, "insert,base,template,bevel");
+}
+BENCHMARK(BM_MpcStepHybrid)->Unit(benchmark::kMicrosecond);
 
 // The Jacobian alone, at target 9's depth.
 void BM_ModelJacobianAt69mm(benchmark::State& st, const char* controller) {

@@ -15,7 +15,10 @@ int PredictiveEstimator::horizonSteps(const ControllerSettings& s) {
 }
 
 PredictiveEstimator::PredictiveEstimator(const ControllerSettings& s, const Scene& nominal)
-    : ModelBasedEstimator(s, nominal), steps_(horizonSteps(s)), step_mm_(s.max_insertion_step_mm) {
+    : ModelBasedEstimator(s, nominal),
+      steps_(horizonSteps(s)),
+      step_mm_(s.max_insertion_step_mm),
+      bevel_input_(selectsBevel(s.inputs)) {
   h_.steps = steps_;
 }
 
@@ -72,7 +75,13 @@ bool PredictiveEstimator::jacobian(const Plant& plant, Eigen::Matrix3d& j, std::
   }
   h_.tip[0] = model_.tip(s);
 
-  // 2–3. The nominal rollout, tissue memory tracked, linearised at every step.
+  // 2–3. The nominal rollout, tissue memory tracked, linearised at every step. With the bevel
+  // as an input the nominal plan turns nothing (F = 0): the law's bevel column is the
+  // difference a turned step makes against that.
+  if (bevel_input_) {
+    s.bevel.turned_fraction = 0.0;
+    s.bevel.diffusion_error = 0.0;
+  }
   h_.terminal = steps_;
   bool terminal_found = false;
   for (int k = 0; k < steps_; ++k) {

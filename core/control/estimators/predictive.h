@@ -14,7 +14,8 @@ namespace needlelab {
 ///      linearises it there (J_0, NeedleModel::tipJacobian, as ExactJacobianEstimator);
 ///   2. rolls the model forward H insertion steps with the lateral inputs held and the base
 ///      advanced toward the target's depth by at most the insertion step bound, with the
-///      tissue memory tracked (contact points cut as the plant would: the bevel's drift);
+///      tissue memory tracked (contact points cut as the plant would: the bevel's drift; with
+///      the bevel among the inputs, every new point on the phantom's side, F = 0);
 ///   3. linearises the model's equilibrium at every predicted step (J_k, and the stretch's
 ///      sensitivity when the minimum stretch is asked for), rest path frozen.
 /// The exact linearisation rather than central differences: one factorisation for all three
@@ -37,6 +38,9 @@ class PredictiveEstimator final : public ModelBasedEstimator {
 
   int steps_;
   double step_mm_;
+  /// The bevel is an input (issue 28): the nominal rollout places its new points unturned
+  /// (F = 0), the law adds each move's fraction times the bevel's column.
+  bool bevel_input_ = false;
   HorizonPrediction h_;
   Eigen::Matrix3d probe_jacobian_ = Eigen::Matrix3d::Zero();  ///< J past the last step (unused).
   /// The model's own straight insertion from y = 0, every kProfileSpacingMm of depth from

@@ -32,20 +32,14 @@ TEST(BevelInput, TheSelectionNamesItWithInsert) {
   EXPECT_NE(why.find("twice"), std::string::npos) << why;
 }
 
-TEST(BevelInput, ThePredictiveControllerRefusesTheBevelInput) {
-  // mpc plans base and template moves only: with bevel among its inputs it is refused by
-  // name, with the others it is accepted, and mech takes the bevel.
-  ControllerSettings s = controllerByName("mpc");
-  s.inputs = "insert,base,template,bevel";
-  const auto problem = checkControllerSettings(s);
-  ASSERT_TRUE(problem.has_value());
-  EXPECT_EQ(problem->key, "inputs");
-  EXPECT_NE(problem->what.find("cannot turn the bevel"), std::string::npos) << problem->what;
-  s.inputs = "insert,base,template";
-  EXPECT_FALSE(checkControllerSettings(s).has_value());
-  ControllerSettings m = controllerByName("mech");
-  m.inputs = "insert,bevel";
-  EXPECT_FALSE(checkControllerSettings(m).has_value());
+TEST(BevelInput, EveryControllerWithAModelOrDataTakesTheBevelInput) {
+  for (const char* name : {"mpc", "mech", "data"}) {
+    ControllerSettings s = controllerByName(name);
+    s.inputs = "insert,base,template,bevel";
+    EXPECT_FALSE(checkControllerSettings(s).has_value()) << name;
+    s.inputs = "insert,bevel";
+    EXPECT_FALSE(checkControllerSettings(s).has_value()) << name;
+  }
 }
 
 TEST(BevelInput, TheLawResolvesTheFractionWithinZeroAndOne) {
@@ -124,7 +118,7 @@ TEST_P(BevelSteering, ReachesWithoutMovingBaseOrTemplate) {
 
 INSTANTIATE_TEST_SUITE_P(
     Controllers, BevelSteering,
-    ::testing::Combine(::testing::Values("data", "mech+50", "mech-50"),
+    ::testing::Combine(::testing::Values("data", "mech+50", "mech-50", "mpc+50", "mpc-50"),
                        ::testing::Values(Task::kPathFollowing, Task::kPointStabilization)));
 
 TEST(BevelSteering, ThePlantWithoutTheBevelInputNeverTurns) {
@@ -143,17 +137,19 @@ TEST(BevelSteering, ThePlantWithoutTheBevelInputNeverTurns) {
 
 TEST(BevelSteering, HybridUsesEveryInput) {
   const NeedleModel model(prostateScene());
-  ControllerSettings s = controllerByName("mech+50");
-  s.inputs = "insert,base,template,bevel";
-  ControlRun run(model, aboveTheHolesInsertion(model), Task::kPathFollowing, s);
-  EXPECT_EQ(run.runToEnd(), StopReason::kGoalReached) << run.history().back().message;
-  bool base_moved = false, turned = false;
-  for (const StepRecord& r : run.history()) {
-    base_moved = base_moved || r.inputs[1] != run.initialInputs()[1];
-    turned = turned || r.bevel_fraction > 0.0;
+  for (const char* name : {"mech+50", "mpc+50"}) {
+    ControllerSettings s = controllerByName(name);
+    s.inputs = "insert,base,template,bevel";
+    ControlRun run(model, aboveTheHolesInsertion(model), Task::kPathFollowing, s);
+    EXPECT_EQ(run.runToEnd(), StopReason::kGoalReached) << name << ": " << run.history().back().message;
+    bool base_moved = false, turned = false;
+    for (const StepRecord& r : run.history()) {
+      base_moved = base_moved || r.inputs[1] != run.initialInputs()[1];
+      turned = turned || r.bevel_fraction > 0.0;
+    }
+    EXPECT_TRUE(base_moved) << name;
+    EXPECT_TRUE(turned) << name;
   }
-  EXPECT_TRUE(base_moved);
-  EXPECT_TRUE(turned);
 }
 
 }  // namespace

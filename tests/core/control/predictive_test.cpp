@@ -133,6 +133,87 @@ TEST(PredictiveLaw, OneStepHorizonWithoutRateWeightsIsTheResolvedRateStep) {
   }
 }
 
+TEST(PredictiveLaw, OneStepHorizonWithTheBevelIsTheResolvedRateStep) {
+  // Insertion and the bevel, outputs x and y: two decisions, two outputs, so both laws solve
+  // J·Δx + b·F = −Kp·e exactly while F stays within [0, 1].
+  ControllerSettings s = oneStep();
+  s.inputs = "insert,bevel";
+  s.outputs = "x,y";
+  const PredictiveLaw mpc(s);
+  ASSERT_EQ(mpc.decisionsPerMove(), 2);
+  const ResolvedRateLaw rr(s);
+  const TargetPlan plan = syntheticPlan();
+  const Eigen::Matrix3d j = testing::wellConditioned();
+  const Eigen::Vector3d column(0.0, 0.2, 0.004);
+  const Inputs u(-150.0, 1.0, 0.5), u0(-160.0, 0.0, 0.0);
+  int inside = 0;
+  for (double dy : {-0.05, -0.12, -0.5, 0.3}) {
+    const int n = 7;
+    const TipState y = plan.waypoints[n] + TipState(-0.6, dy, 0.0);
+    const Eigen::Vector3d e = y - desiredTip(plan, true, n);
+    const HorizonPrediction h = driftFree(plan, 1, j, y, 0.0);
+    const LawStep a = mpc.step({j, e, u, 0.0, u0, nullptr, n, &y, &h, &column});
+    const LawStep b = rr.step({j, e, u, 0.0, u0, nullptr, 0, nullptr, nullptr, &column});
+    ASSERT_FALSE(a.infeasible) << a.infeasible_reason;
+    EXPECT_EQ(a.dx_applied[1], 0.0);
+    EXPECT_EQ(a.dx_applied[2], 0.0);
+    EXPECT_GE(a.bevel, 0.0);
+    EXPECT_LE(a.bevel, 1.0);
+    if (b.bevel_limited) {  // the resolved-rate law clamps where the QP's bound binds
+      EXPECT_TRUE(a.bevel_limited) << dy;
+      EXPECT_NEAR(a.bevel, b.bevel, 1e-9) << dy;
+      continue;
+    }
+    ++inside;
+    // kBevelWeight·F² shifts F by about 1e-6 / (w_y·b_y²) relative: 1e-4 here.
+    EXPECT_NEAR(a.bevel, b.bevel, 1e-4) << dy;
+    EXPECT_NEAR(a.dx_applied[0], b.dx_applied[0], 1e-6) << dy;
+    // The predicted tip is what the step asks for, its fraction's column included.
+    EXPECT_NEAR(a.predicted.tips[0][1], y[1] - s.kp[1] * e[1], 1e-5) << dy;
+  }
+  EXPECT_EQ(inside, 2) << "the fractions of the first two lie inside [0, 1]";
+  // Without the column it refuses rather than never turning.
+  const HorizonPrediction h = driftFree(plan, 1, j, plan.waypoints[7], 0.0);
+  const TipState y = plan.waypoints[7];
+  EXPECT_TRUE(mpc.step({j, Eigen::Vector3d::Zero(), u, 0.0, u0, nullptr, 7, &y, &h}).infeasible);
+}
+
+TEST(PredictiveLaw, ATurnEarlyInTheHorizonIsWorthMoreThanALateOne) {
+  // Point stabilisation over five steps: a turn at move 0 bends the terminal tip by b plus
+  // its slope change continued over the four steps after, so the plan turns early.
+  ControllerSettings s = oneStep();
+  s.inputs = "insert,bevel";
+  s.outputs = "x,y";
+  s.horizon_mm = 5 * s.max_insertion_step_mm;
+  const PredictiveLaw mpc(s);
+  ASSERT_EQ(mpc.horizonSteps(), 5);
+  const TargetPlan plan = syntheticPlan();
+  const Eigen::Matrix3d j = testing::wellConditioned();
+  const Eigen::Vector3d column(0.0, 0.01, 0.02);
+  const Inputs u(-150.0, 0.0, 0.0);
+  const TipState y = plan.waypoints[30];
+  HorizonPrediction h = driftFree(plan, 5, j, y, 1.0);
+  h.task = Task::kPointStabilization;
+  const double miss = -0.08;  // the terminal tip 0.08 mm below the goal's y
+  h.tail_bend_mm = plan.goal[1] - (y[1] + h.tip[5][1] - h.tip[0][1]) + miss;
+  const LawStep a = mpc.step({j, y - plan.goal, u, 0.0, u, nullptr, 30, &y, &h, &column});
+  ASSERT_FALSE(a.infeasible) << a.infeasible_reason;
+  const Eigen::VectorXd& z = mpc.plannedDeviations();
+  ASSERT_EQ(z.size(), 10);
+  EXPECT_GT(z[1], 0.0);
+  for (int k = 1; k < 5; ++k) EXPECT_GE(z[1] + 1e-9, z[2 * k + 1]) << "move " << k;
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_GE(z[2 * k + 1], -1e-9);
+    EXPECT_LE(z[2 * k + 1], 1.0 + 1e-9);
+  }
+  // The planned terminal tip, continued by the tail, is at the goal's y: the turns make up
+  // the miss (and what the insertion's deviations toward x_goal add to it through J).
+  EXPECT_NEAR(a.predicted.tips[4][1] + h.tail_bend_mm, plan.goal[1], 1e-3);
+  double bent = 0.0;
+  for (int k = 0; k < 5; ++k) bent += z[2 * k + 1] * (column[1] + column[2] * (h.tip[5][0] - h.tip[k + 1][0]));
+  EXPECT_GT(bent, -miss * 0.5);
+}
+
 TEST(PredictiveLaw, ModelDriftIsAnticipatedAndWeightsSmoothTheMoves) {
   ControllerSettings s = oneStep();
   const PredictiveLaw mpc(s);
