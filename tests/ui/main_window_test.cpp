@@ -1229,15 +1229,20 @@ TEST_F(MainWindowTest, TheSliceIsBuiltOncePerPhantomAndUpdatedInPlace) {
   const int items = v->itemCount();
   for (std::size_t n = 1; n <= 5; ++n) step(n);
   for (int i = 0; i < 5; ++i) w_->simulation().renderFrame();
-  EXPECT_EQ(v->staticBuilds(), builds);
+  EXPECT_EQ(v->staticBuilds(), builds) << "steps rebuilt the phantom's items";
   EXPECT_LE(v->itemCount(), items + 64);  // the needle's segments, reused from frame to frame
-  const int after_steps = v->itemCount();
+  // Frames of one state add nothing, whenever the frame timer drew in between.
   step(6);
   w_->simulation().renderFrame();
-  EXPECT_EQ(v->itemCount(), after_steps);
-  // A phantom change rebuilds it once.
+  const int drawn = v->itemCount();
+  for (int i = 0; i < 3; ++i) w_->simulation().renderFrame();
+  EXPECT_EQ(v->itemCount(), drawn) << "a frame of the same state added items";
+  EXPECT_LE(drawn, items + 64);
+  EXPECT_EQ(v->staticBuilds(), builds) << "a step rebuilt the phantom's items";
+  // A phantom change rebuilds it once (and the replanning after it does not again).
   w_->layerTable()->item(4, 3)->setText("1600");
   ASSERT_TRUE(waitFor([&] { return v->staticBuilds() > builds; }));
+  waitForPlan();
   EXPECT_EQ(v->staticBuilds(), builds + 1);
 }
 
