@@ -77,4 +77,8 @@ CLI::Option* addEntryOption(CLI::App& app, std::string& entry);
 /// throws UsageError naming --entry for another word.
 void applyEntryOption(const std::string& text, Phantom& phantom);
 
+/// Says on `err` what the phantom read from `file` accepts but makes no physical sense
+/// (sceneWarnings: "needlelab: warning: FILE: prostate: μ = 0 Pa, …"); the command goes on.
+void warnAboutPhantom(const Phantom& phantom, const std::filesystem::path& file, std::ostream& err);
+
 }  // namespace needlelab::cli

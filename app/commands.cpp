@@ -4,6 +4,7 @@
 
 #include "command.h"
 #include "io/numbers.h"
+#include "phantom/scene_diff.h"
 
 #ifndef NEEDLELAB_SOURCE_DATA_DIR
 #define NEEDLELAB_SOURCE_DATA_DIR "."
@@ -145,6 +146,12 @@ CLI::Option* addEntryOption(CLI::App& app, std::string& entry) {
                   "centre of the template hole nearest to it (steering corrects the rest)")
       ->type_name("free|hole")
       ->default_str("the phantom's planning.entry (free if absent)");
+}
+
+void warnAboutPhantom(const Phantom& phantom, const std::filesystem::path& file, std::ostream& err) {
+  for (const std::string& w : sceneWarnings(phantom.scene)) {
+    err << "needlelab: warning: " << file.string() << ": " << w << "\n";
+  }
 }
 
 void applyEntryOption(const std::string& text, Phantom& phantom) {

@@ -11,7 +11,7 @@ add_library(needlelab_core
   sim/needle_model.cpp
   sim/insertion.cpp
   phantom/phantom.cpp
-  phantom/plan_safety.cpp
+  phantom/plan_safety.cpp phantom/scene_diff.cpp
   control/task.cpp
   control/settings.cpp
   control/step_fields.cpp

@@ -50,7 +50,7 @@ if(NEEDLELAB_BUILD_TESTS)
       core/control/tip_filter_test.cpp core/control/predictive_test.cpp
       core/control/bevel_input_test.cpp)
     needlelab_add_test(calibrate_test core/calibrate/calibrate_test.cpp)
-    needlelab_add_test(phantom_test core/phantom/plan_safety_test.cpp)
+    needlelab_add_test(phantom_test core/phantom/plan_safety_test.cpp core/phantom/scene_diff_test.cpp)
     needlelab_add_test(io_test core/io/phantom_file_test.cpp core/io/motion_json_test.cpp core/io/atomic_file_test.cpp core/io/hostile_input_test.cpp
       core/io/session_file_test.cpp core/io/measurements_csv_test.cpp core/io/numbers_test.cpp
       core/io/dicom_image_test.cpp core/io/step_fields_test.cpp

@@ -203,6 +203,11 @@ void Document::clearKeptRuns() {
 }
 
 void Document::applyPart(const PhantomPart& part) {
+  // The kept runs remember the scene they were made with once it is not the phantom's.
+  for (RunTrace& r : session_.runs) {
+    if (!r.scene && part.phantom.scene != session_.phantom.scene) r.scene = session_.phantom.scene;
+    if (r.scene && *r.scene == part.phantom.scene) r.scene.reset();
+  }
   session_.phantom = part.phantom;
   const bool selection = session_.selected_target != part.selected;
   session_.selected_target = part.selected;

@@ -95,6 +95,7 @@ MainWindow::MainWindow(QWidget* parent)
   buildStatusBar();
 
   // The panels ask the simulation; the study shows its runs on the charts.
+  connect(sim_.get(), &SimulationPresenter::keptRunsNote, findChild<ChartsPanel*>(), &ChartsPanel::setNote);
   connect(targets_, &TargetsPanel::organMarginChanged, sim_.get(), &SimulationPresenter::setOrganMarginMm);
   connect(controller_, &ControllerPanel::stepRequested, sim_.get(), &SimulationPresenter::step);
   connect(controller_, &ControllerPanel::runRequested, sim_.get(), &SimulationPresenter::run);

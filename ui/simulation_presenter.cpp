@@ -10,6 +10,7 @@
 #include "control/registry.h"
 #include "control/settings.h"
 #include "document.h"
+#include "phantom/scene_diff.h"
 #include "panels/controller_panel.h"
 #include "panels/targets_panel.h"
 #include "run_charts.h"
@@ -231,9 +232,28 @@ void SimulationPresenter::renderFrame() {
   // Charts: the newest kept runs of the same target, then the live one.
   std::vector<ChartRun> runs;
   const std::vector<RunTrace>& kept = doc_.keptRuns();
+  QStringList other_phantom;  // a kept run made with another scene: its label and how
   for (auto it = kept.rbegin(); it != kept.rend() && static_cast<int>(runs.size()) < kOverlaidRuns; ++it) {
     if (!snapshot_.has_plan || it->target_id != snapshot_.plan.target.id) continue;
-    runs.insert(runs.begin(), chartRunOf(*it));
+    ChartRun c = chartRunOf(*it);
+    if (it->scene) {
+      c.label += QString::fromUtf8(" · other phantom");
+      QStringList how;
+      for (const std::string& d : sceneDifferences(*it->scene, doc_.phantom().scene)) how << QString::fromStdString(d);
+      other_phantom.prepend(QString::fromStdString(it->label) + ": " + how.join("; "));
+    }
+    runs.insert(runs.begin(), std::move(c));
+  }
+  const QString note = other_phantom.isEmpty() ? QString()
+                       : other_phantom.size() == 1
+                           ? QString::fromUtf8("⚠ 1 kept run: other phantom")
+                           : QString::fromUtf8("⚠ %1 kept runs: other phantom").arg(other_phantom.size());
+  const QString details = other_phantom.isEmpty() ? QString()
+                          : "Made with another phantom than the one shown:\n" + other_phantom.join("\n");
+  if (note != kept_note_ || details != kept_details_) {
+    kept_note_ = note;
+    kept_details_ = details;
+    emit keptRunsNote(note, details);
   }
   runs.push_back(live_);
   if (runs.size() > 1) runs.back().label += " (live)";  // beside kept runs of the same name

@@ -90,6 +90,9 @@ class SimulationPresenter : public QObject {
 
  signals:
   void message(const QString& text);
+  /// Which overlaid kept runs were made with another phantom (`text`, short) and how it
+  /// differed (`details`, a line per run and difference); both empty when none was.
+  void keptRunsNote(const QString& text, const QString& details);
   /// The live run changed (its unsaved steps, for the window's title).
   void liveRunChanged();
   // To the worker.
@@ -121,6 +124,7 @@ class SimulationPresenter : public QObject {
   double organ_margin_mm_ = kDefaultOrganMarginMm;
   std::map<int, TargetCheck> target_checks_;
   NearOrgans near_;  ///< Of the last frame.
+  QString kept_note_, kept_details_;  ///< The last keptRunsNote.
 };
 
 }  // namespace needlelab::ui

@@ -210,6 +210,7 @@ int runStudyCommand(const StudyOptions& o, CommandContext& ctx) {
   }
   if (!o.jobs.empty()) spec.jobs = integerOption("--jobs", o.jobs, 1);
   Phantom phantom = loadPhantom(file);
+  warnAboutPhantom(phantom, file, ctx.err);
   applyEntryOption(o.entry, phantom);
   try {
     validateStudySpec(phantom, spec);

@@ -128,6 +128,7 @@ int runInsertion(const InsertOptions& o, bool lateral, std::ostream& out, std::o
     checkPosition("--template-y", template_y);
   }
   const Phantom phantom = loadPhantom(file);
+  warnAboutPhantom(phantom, file, err);
   if (lateral) {
     for (const auto& [option, y] :
          {std::pair{"--base-y", base_y}, std::pair{"--template-y", template_y}}) {

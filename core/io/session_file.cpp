@@ -289,6 +289,12 @@ std::string sessionToJson(const Session& s, const std::filesystem::path& relativ
                {"initial_inputs", vec3(r.initial_inputs)},
                {"steps", steps}};
     if (!r.message.empty()) rj["message"] = r.message;
+    if (r.scene) {  // made with another needle, template or tissue than the phantom's
+      Phantom made_with;
+      made_with.name = s.phantom.name;
+      made_with.scene = *r.scene;
+      rj["scene"] = phantomJson(made_with, relative_to);
+    }
     runs.push_back(std::move(rj));
   }
   doc["runs"] = runs;
@@ -325,7 +331,7 @@ Session parseSession(const std::string& text, const std::string& source) {
     const json& rj = f.object(runs[i], at);
     if (version >= 2) {
       f.onlyKeys(rj, at, {"label", "target", "task", "controller", "stop", "message",
-                          "initial_inputs", "steps"});
+                          "initial_inputs", "steps", "scene"});
     }
     RunTrace r;
     r.label = f.string(rj, at, "label");
@@ -345,6 +351,13 @@ Session parseSession(const std::string& text, const std::string& source) {
     r.stop = read.stop(rj, at);
     r.message = f.string(rj, at, "message", "");
     r.initial_inputs = read.vec(rj, at, "initial_inputs");
+    if (version >= 2 && rj.contains("scene")) {
+      try {
+        r.scene = phantomFromJson(rj["scene"], source, at + ".scene.").scene;
+      } catch (const PhantomError& e) {
+        throw SessionError(e.what());
+      }
+    }
     const json& steps = f.array(rj, at, "steps");
     r.steps.reserve(steps.size());
     for (std::size_t k = 0; k < steps.size(); ++k) {

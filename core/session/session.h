@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,11 @@ struct RunTrace {
   std::string message;  ///< Why it stopped, for failures.
   Inputs initial_inputs = Inputs::Zero();
   std::vector<StepRecord> steps;
+  /// The needle, template and tissue the run was made with when they are not the session's
+  /// phantom's (nullopt: the phantom's). Set when the phantom is edited after the run was
+  /// kept, cleared when an edit (or its undo) makes them equal again; in the session file
+  /// only when set.
+  std::optional<Scene> scene;
 
   bool operator==(const RunTrace&) const = default;
 };

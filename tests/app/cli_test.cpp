@@ -115,6 +115,24 @@ TEST(Cli, SolveMovesBaseAndTemplate) {
   EXPECT_GT(j["tip"]["y_mm"].get<double>(), straight["tip"]["y_mm"].get<double>() + 0.5);
 }
 
+TEST(Cli, APhantomLayerWithoutLoadIsWarnedAndTheCommandGoesOn) {
+  // Issue 23, item 3: μ = 0 is in range but carries no load; the command says so on stderr.
+  EXPECT_EQ(cli({"insert", "--depth", "40", "--json"}).err, "");
+  nlohmann::json p = nlohmann::json::parse(std::ifstream(std::string(NEEDLELAB_PHANTOM_DIR) + "/prostate.json"));
+  for (auto& l : p["layers"]) {
+    if (l["name"] == "prostate") l["mu_pa"] = 0.0;
+  }
+  const std::string file = (std::filesystem::temp_directory_path() /
+                            ("needlelab_mu0_" + std::to_string(::getpid()) + ".json")).string();
+  { std::ofstream(file) << p.dump(1); }
+  const CliRun r = cli({"insert", "--phantom", file, "--depth", "60", "--json"});
+  std::filesystem::remove(file);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("needlelab: warning: " + file + ": prostate: μ = 0 Pa, the layer carries no load"),
+            std::string::npos) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["converged"].get<bool>());
+}
+
 TEST(Cli, InsertAndSolveReportAMovingTissuesDisplacement) {
   // Without motion nothing is added; drift-push ramps the prostate by (5, 3) mm over tip depths
   // 20.5–40 mm: half-way at 30.25 mm, fully at 50 mm.

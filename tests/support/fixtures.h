@@ -35,7 +35,7 @@ static_assert(fieldCount<TargetPlan>() == 8,
               "Python plan()");
 static_assert(fieldCount<ControllerSettings>() == 34,
               "ControllerSettings changed: add the field to controllerSettingFields() and the fixture");
-static_assert(fieldCount<RunTrace>() == 8, "RunTrace changed: update the fixture and the session file");
+static_assert(fieldCount<RunTrace>() == 9, "RunTrace changed: update the fixture and the session file");
 static_assert(fieldCount<Session>() == 6, "Session changed: update the fixture and the session file");
 static_assert(fieldCount<Measurement>() == 9, "Measurement changed: update the fixture and the CSV format");
 static_assert(fieldCount<MeasurementSet>() == 2, "MeasurementSet changed: update the fixture and the CSV format");
@@ -174,6 +174,8 @@ inline Session everyFieldSession() {
   t.message = "no success within 3 steps";
   t.initial_inputs = Inputs(-150.0, 0.2, 0.3);
   t.steps = {everyFieldStep(0), everyFieldStep(1), everyFieldStep(2)};
+  t.scene = s.phantom.scene;  // made before an edit of the inner layer's μ
+  t.scene->tissue.layers[1].mu_pa = 1234.5;
   s.runs = {t};
   s.notes = "Two paragraphs of notes, with \"quotes\" and a unicode λ.\n\nThe second one.";
   return s;

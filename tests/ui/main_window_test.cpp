@@ -39,6 +39,7 @@
 #include <nlohmann/json.hpp>
 #include <QGraphicsPixmapItem>
 #include <QLabel>
+#include <QLabel>
 #include <QLineEdit>
 #include <QSlider>
 #include <QSettings>
@@ -62,6 +63,7 @@
 #include "main_window.h"
 #include "session_controller.h"
 #include "simulation_presenter.h"
+#include "panels/charts_panel.h"
 #include "panels/controller_panel.h"
 #include "panels/phantom_editor.h"
 #include "panels/robustness_panel.h"
@@ -706,6 +708,53 @@ TEST_F(MainWindowTest, AKeptRunIsSavedUnderItsOwnControllerAndTask) {
   EXPECT_EQ(kept.task, Task::kPointStabilization);
   EXPECT_EQ(kept.steps.size(), 2u);
   EXPECT_EQ(w_->sessions().session().runs.front().controller.kind, "data");
+}
+
+// Issue 23, item 3: a prostate of μ = 0 was accepted silently and the runs made before it
+// stayed overlaid with nothing to say they used another phantom. Now the layer's warning
+// stands under the layers (and its cell is marked) until fixed; the kept run is marked in
+// the legend and beside the charts, with how the phantom differed; undo clears both.
+TEST_F(MainWindowTest, ALayerWithoutLoadIsWarnedAndRunsOfAnotherPhantomAreMarked) {
+  step(1);
+  step(2);
+  w_->controllerCombo()->setCurrentIndex(w_->controllerCombo()->findData("mech"));
+  waitForPlan();
+  ASSERT_EQ(w_->document().keptRuns().size(), 1u);
+  EXPECT_FALSE(w_->document().keptRuns().front().scene.has_value());
+  auto* charts = w_->findChild<ChartsPanel*>();
+  ASSERT_NE(charts, nullptr);
+  EXPECT_TRUE(charts->note().isEmpty());
+  EXPECT_TRUE(w_->phantomEditor()->warningText().isEmpty());
+  ASSERT_EQ(w_->layerTable()->item(4, 0)->text(), "prostate");
+  const QString mu_before = w_->layerTable()->item(4, 3)->text();
+  w_->layerTable()->item(4, 3)->setText("0");  // prostate μ → 0 Pa
+  waitForPlan();
+  EXPECT_TRUE(w_->phantomEditor()->warningText().contains("prostate: μ = 0 Pa, the layer carries no load"))
+      << w_->phantomEditor()->warningText().toStdString();
+  EXPECT_TRUE(w_->findChild<QLabel*>("phantom_warnings")->isVisibleTo(w_.get()));
+  ASSERT_TRUE(w_->document().keptRuns().front().scene.has_value());
+  ASSERT_TRUE(waitFor([&] { return !charts->note().isEmpty(); }));
+  EXPECT_TRUE(charts->note().contains("other phantom")) << charts->note().toStdString();
+  EXPECT_TRUE(charts->noteDetails().contains("prostate: μ " + mu_before + " Pa (now 0 Pa)"))
+      << charts->noteDetails().toStdString();
+  // The kept run is the first series, the live one the second.
+  EXPECT_TRUE(w_->charts().tip().seriesLabel("tip0").contains("other phantom"))
+      << w_->charts().tip().seriesLabel("tip0").toStdString();
+  EXPECT_FALSE(w_->charts().tip().seriesLabel("tip1").contains("other phantom"));
+  // Saved and reopened, the run still knows its phantom.
+  QTemporaryDir dir;
+  QString err;
+  ASSERT_TRUE(w_->sessions().saveSessionTo(dir.filePath("a.nlsession"), &err)) << err.toStdString();
+  ASSERT_TRUE(w_->sessions().openSession(dir.filePath("a.nlsession"), &err)) << err.toStdString();
+  ASSERT_EQ(w_->document().keptRuns().size(), 1u);
+  ASSERT_TRUE(w_->document().keptRuns().front().scene.has_value());
+  EXPECT_FALSE(w_->document().keptRuns().front().scene == w_->document().phantom().scene);
+  // Fixed, both go.
+  w_->layerTable()->item(4, 3)->setText(mu_before);
+  waitForPlan();
+  EXPECT_TRUE(w_->phantomEditor()->warningText().isEmpty());
+  EXPECT_FALSE(w_->document().keptRuns().front().scene.has_value());
+  EXPECT_TRUE(waitFor([&] { return charts->note().isEmpty(); }));
 }
 
 // Bug: changing the task, controller or a setting did not mark the session modified; the

@@ -1,5 +1,7 @@
 #include "panels/charts_panel.h"
 
+#include <QLabel>
+
 namespace needlelab::ui {
 
 ChartsPanel::ChartsPanel(QWidget* parent) : QTabWidget(parent), charts_(std::make_unique<RunCharts>(this)) {
@@ -16,7 +18,21 @@ ChartsPanel::ChartsPanel(QWidget* parent) : QTabWidget(parent), charts_(std::mak
   setTabToolTip(3, "log₁₀ cond(J) per step");
   setTabToolTip(4, "The steps in which a limit acted: a row per run and limit");
   setMinimumHeight(200);
+  note_ = new QLabel(this);
+  note_->setObjectName("charts_note");
+  note_->setStyleSheet("QLabel { color: #a05a00; padding: 0 6px; }");
+  note_->setVisible(false);
+  setCornerWidget(note_, Qt::TopRightCorner);
 }
+
+void ChartsPanel::setNote(const QString& text, const QString& details) {
+  note_->setText(text);
+  note_->setToolTip(details);
+  note_->setVisible(!text.isEmpty());
+}
+
+QString ChartsPanel::note() const { return note_->text(); }
+QString ChartsPanel::noteDetails() const { return note_->toolTip(); }
 
 ChartsPanel::~ChartsPanel() = default;
 

@@ -3,6 +3,8 @@
 #include <QTabWidget>
 #include <memory>
 
+class QLabel;
+
 #include "run_charts.h"
 
 namespace needlelab::ui {
@@ -16,9 +18,15 @@ class ChartsPanel : public QTabWidget {
   ~ChartsPanel() override;
 
   [[nodiscard]] RunCharts& charts() const { return *charts_; }
+  /// A note beside the tabs (`text`, with `details` as its tooltip); hidden when empty. The
+  /// window says here which overlaid kept runs were made with another phantom, and how.
+  void setNote(const QString& text, const QString& details);
+  [[nodiscard]] QString note() const;
+  [[nodiscard]] QString noteDetails() const;
 
  private:
   std::unique_ptr<RunCharts> charts_;
+  QLabel* note_ = nullptr;
 };
 
 }  // namespace needlelab::ui

@@ -1,6 +1,7 @@
 #include "panels/phantom_editor.h"
 
 #include <QHeaderView>
+#include <QColor>
 #include <QLabel>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -11,6 +12,7 @@
 #include "document.h"
 #include "io/numbers.h"
 #include "panels/table_refill.h"
+#include "phantom/scene_diff.h"
 #include "sim/scene_fields.h"
 
 namespace needlelab::ui {
@@ -85,6 +87,12 @@ PhantomEditor::PhantomEditor(Document* doc, QWidget* parent) : QWidget(parent), 
   layers_->verticalHeader()->setVisible(false);
   layout->addWidget(new QLabel("Tissue layers"));
   layout->addWidget(layers_);
+  warnings_ = new QLabel;
+  warnings_->setObjectName("phantom_warnings");
+  warnings_->setWordWrap(true);
+  warnings_->setStyleSheet("QLabel { color: #a05a00; }");
+  warnings_->setVisible(false);
+  layout->addWidget(warnings_);
 
   const std::vector<PhantomField>& fields = phantomFields();
   params_ = new QTableWidget(static_cast<int>(fields.size()), 1);
@@ -117,6 +125,25 @@ void PhantomEditor::refresh() {
       const auto columns = layerFields();
       for (int c = 0; c < static_cast<int>(columns.size()); ++c) {
         layers_->setItem(r, c, new QTableWidgetItem(cellText(layers[r], columns[c])));
+      }
+    }
+  }
+  // Accepted values that make no sense: said under the table until fixed, the cells marked.
+  QStringList warned;
+  for (const std::string& w : sceneWarnings(doc_->phantom().scene)) warned << "⚠ " + QString::fromStdString(w);
+  warnings_->setText(warned.join("\n"));
+  warnings_->setVisible(!warned.isEmpty());
+  {
+    const QSignalBlocker block_layers(layers_);
+    const auto columns = layerFields();
+    const std::vector<Layer>& layers = doc_->phantom().scene.tissue.layers;
+    for (int r = 0; r < static_cast<int>(layers.size()); ++r) {
+      for (int c = 0; c < static_cast<int>(columns.size()); ++c) {
+        if (std::holds_alternative<double Layer::*>(columns[c].member) &&
+            std::get<double Layer::*>(columns[c].member) == &Layer::mu_pa && layers[r].mu_pa == 0.0) {
+          layers_->item(r, c)->setBackground(QColor(255, 228, 190));
+          layers_->item(r, c)->setToolTip("μ = 0 Pa: this layer carries no load");
+        }
       }
     }
   }
@@ -177,5 +204,7 @@ void PhantomEditor::parameterEdited(int row) {
   f.set(p.scene, *v);
   commit(p, QString("edit %1").arg(f.label));
 }
+
+QString PhantomEditor::warningText() const { return warnings_->text(); }
 
 }  // namespace needlelab::ui

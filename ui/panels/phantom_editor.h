@@ -6,6 +6,7 @@
 
 #include "phantom/phantom.h"
 
+class QLabel;
 class QTableWidget;
 
 namespace needlelab::ui {
@@ -36,6 +37,9 @@ class PhantomEditor : public QWidget {
   explicit PhantomEditor(Document* doc, QWidget* parent = nullptr);
   [[nodiscard]] QTableWidget* layerTable() const { return layers_; }
   [[nodiscard]] QTableWidget* parameterTable() const { return params_; }
+  /// Accepted values that make no physical sense (sceneWarnings), under the layers; empty
+  /// and hidden when there are none.
+  [[nodiscard]] QString warningText() const;
 
  signals:
   void message(const QString& text);
@@ -49,6 +53,7 @@ class PhantomEditor : public QWidget {
   Document* doc_;
   QTableWidget* layers_ = nullptr;
   QTableWidget* params_ = nullptr;
+  QLabel* warnings_ = nullptr;
 };
 
 }  // namespace needlelab::ui
