@@ -42,7 +42,8 @@ if(NEEDLELAB_BUILD_TESTS)
     needlelab_add_test(tissue_test core/tissue/tissue_test.cpp core/tissue/rest_path_test.cpp)
     needlelab_add_test(solver_test core/solver/banded_spd_test.cpp)
     needlelab_add_test(sim_test core/sim/needle_model_test.cpp core/sim/insertion_test.cpp
-      core/sim/jacobian_test.cpp core/sim/tissue_motion_test.cpp core/sim/bevel_rotation_test.cpp)
+      core/sim/jacobian_test.cpp core/sim/tissue_motion_test.cpp core/sim/bevel_rotation_test.cpp
+      core/sim/tissue_support_test.cpp)
     needlelab_add_test(control_test core/control/plan_test.cpp core/control/registry_test.cpp
       core/control/law_test.cpp core/control/law_constraints_test.cpp core/control/small_qp_test.cpp
       core/control/control_run_test.cpp core/control/moving_target_test.cpp

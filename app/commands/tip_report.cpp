@@ -56,7 +56,9 @@ int report(const Phantom& phantom, const std::string& phantom_file, const Needle
     if (!model.scene().motion.empty()) {
       nlohmann::json motion = nlohmann::json::array();
       for (const LayerShift& m : model.layerShifts(state)) {
-        motion.push_back({{"layer", m.layer}, {"lateral_mm", m.lateral_mm}, {"axial_mm", m.axial_mm}});
+        nlohmann::json e = {{"layer", m.layer}, {"lateral_mm", m.lateral_mm}, {"axial_mm", m.axial_mm}};
+        if (m.force_n) e["force_n"] = *m.force_n;  // a supported layer: the needle's force on it
+        motion.push_back(std::move(e));
       }
       j["motion"] = motion;
     }
@@ -79,7 +81,9 @@ int report(const Phantom& phantom, const std::string& phantom_file, const Needle
     out << "bevel         orientation " << (state.bevel.orientation > 0 ? "+1" : "-1") << ", "
         << state.bevel.flips << " flips\n";
     for (const LayerShift& m : model.layerShifts(state)) {
-      out << "motion        " << m.layer << ": lateral " << m.lateral_mm << " mm, axial " << m.axial_mm << " mm\n";
+      out << "motion        " << m.layer << ": lateral " << m.lateral_mm << " mm, axial " << m.axial_mm << " mm";
+      if (m.force_n) out << ", support force " << *m.force_n << " N";
+      out << '\n';
     }
   }
   for (const std::string& w : warnings) err << "needlelab: warning: " << w << '\n';

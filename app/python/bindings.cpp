@@ -147,11 +147,14 @@ BevelRotation bevelArguments(const std::vector<double>& flips, double duty) {
   return bevelProgram(flips, duty);
 }
 
-/// A moving layer's displacement as Python sees it: {layer, lateral_mm, axial_mm}.
+/// A moving layer's displacement as Python sees it: {layer, lateral_mm, axial_mm, force_n}
+/// (force_n: a supported layer's force in N, None for prescribed motion).
 py::list motionList(const std::vector<LayerShift>& shifts) {
   py::list out;
   for (const LayerShift& m : shifts) {
-    out.append(py::dict("layer"_a = m.layer, "lateral_mm"_a = m.lateral_mm, "axial_mm"_a = m.axial_mm));
+    py::object force = m.force_n ? py::object(py::float_(*m.force_n)) : py::object(py::none());
+    out.append(py::dict("layer"_a = m.layer, "lateral_mm"_a = m.lateral_mm, "axial_mm"_a = m.axial_mm,
+                        "force_n"_a = force));
   }
   return out;
 }
@@ -692,8 +695,10 @@ PYBIND11_MODULE(_needlelab, m) {
                     "dict flips, orientation (+1 as in the phantom, -1 turned: at the tip), "
                     "flip_x_mm (tip x at each flip)")
       .def_readonly("motion", &SolveResult::motion,
-                    "list of dict {layer, lateral_mm, axial_mm}: each moving layer's displacement "
-                    "(the phantom's motion entries; empty without motion)")
+                    "list of dict {layer, lateral_mm, axial_mm, force_n}: each moving layer's "
+                    "displacement and, for a supported layer (support_n_per_mm), the needle's "
+                    "force on it in N (None for prescribed motion); the phantom's motion "
+                    "entries, empty without motion")
       .def_readonly("state", &SolveResult::state, "the equilibrium as a State (for Model.tip_jacobian)")
       .def_readonly("warnings", &SolveResult::warnings,
                     "list of str: where the result leaves the small-deflection model (the CLI's "

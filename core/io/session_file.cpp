@@ -65,7 +65,9 @@ json stepJson(const StepRecord& st) {
   // The structured fields (kStructuredStepFields), only when set: other sessions stay as they
   // were. A moving tissue's displacements:
   for (const LayerShift& m : st.motion) {
-    j["motion"].push_back({{"layer", m.layer}, {"lateral_mm", m.lateral_mm}, {"axial_mm", m.axial_mm}});
+    json e = {{"layer", m.layer}, {"lateral_mm", m.lateral_mm}, {"axial_mm", m.axial_mm}};
+    if (m.force_n) e["force_n"] = *m.force_n;  // a supported layer's
+    j["motion"].push_back(std::move(e));
   }
   if (st.predicted.count > 0) {  // a predictive controller's planned tips
     json& p = j["predicted"] = json::array();
@@ -181,9 +183,11 @@ class SessionReader {
       for (std::size_t k = 0; k < mj.size(); ++k) {
         const std::string at = Fields::index(Fields::join(path, "motion"), k);
         f_.object(mj[k], at);
-        f_.onlyKeys(mj[k], at, {"layer", "lateral_mm", "axial_mm"});
-        st.motion.push_back({f_.string(mj[k], at, "layer"), f_.number(mj[k], at, "lateral_mm"),
-                             f_.number(mj[k], at, "axial_mm")});
+        f_.onlyKeys(mj[k], at, {"layer", "lateral_mm", "axial_mm", "force_n"});
+        LayerShift shift{f_.string(mj[k], at, "layer"), f_.number(mj[k], at, "lateral_mm"),
+                         f_.number(mj[k], at, "axial_mm"), std::nullopt};
+        if (mj[k].contains("force_n")) shift.force_n = f_.number(mj[k], at, "force_n");
+        st.motion.push_back(std::move(shift));
       }
     }
     if (j.contains("predicted")) {  // a predictive controller's planned tips

@@ -232,11 +232,14 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
   for (const StepField& f : stepRecordFields()) {
     if (inStepCsv(f, with_estimates, with_law, with_bevel)) fields.push_back(&f);
   }
-  // A moving tissue's columns (one pair per moving layer, before the stop column) only when
+  // A moving tissue's columns (a pair per moving layer, and its force_n for a supported one,
+  // before the stop column) only when
   // it moves: their number varies from run to run, so they have no row in the table.
   const std::vector<LayerShift> no_motion;
   const std::vector<LayerShift>& moving = r.history.empty() ? no_motion : r.history.front().motion;
   const auto isStop = [](const StepField* f) { return std::string_view(f->key) == "stop"; };
+  std::size_t motionColumns = 0;  // two per moving layer, three for a supported one
+  for (const LayerShift& m : moving) motionColumns += m.force_n ? 3 : 2;
   // One line: the row number, then each field's cells (the last one's comma dropped).
   const auto line = [&](auto&& cells) {
     std::ostringstream row;
@@ -250,7 +253,10 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
     o << "step,";
     for (const StepField* f : fields) {
       if (isStop(f)) {
-        for (const LayerShift& m : moving) o << m.layer << "_lateral_mm," << m.layer << "_axial_mm,";
+        for (const LayerShift& m : moving) {
+          o << m.layer << "_lateral_mm," << m.layer << "_axial_mm,";
+          if (m.force_n) o << m.layer << "_force_n,";  // a supported layer's
+        }
       }
       o << f->csv << ',';
     }
@@ -264,7 +270,7 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
   line([&](std::ostream& o) {
     o << 0 << ',';
     for (const StepField* f : fields) {
-      if (isStop(f)) o << std::string(2 * moving.size(), ',');
+      if (isStop(f)) o << std::string(motionColumns, ',');
       if (f->at_start) {
         stepCells(o, start, *f);
       } else {
@@ -281,6 +287,10 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
             if (m < st.motion.size()) o << st.motion[m].lateral_mm << ',' << st.motion[m].axial_mm;
             else o << ',';
             o << ',';
+            if (moving[m].force_n) {
+              if (m < st.motion.size() && st.motion[m].force_n) o << *st.motion[m].force_n;
+              o << ',';
+            }
           }
         }
         if (f->columns == StepColumns::kMeasured && !st.measured) {

@@ -99,6 +99,16 @@ NeedleModel::NeedleModel(Scene scene) : scene_(std::move(scene)) {
   layer_mu_.clear();
   for (const Layer& l : scene_.tissue.layers) layer_mu_.push_back(l.mu_pa * kPascalToNPerMm2);
   gaussLegendre01(scene_.solver.gauss_points, gauss_xi_, gauss_w_);
+  // The supported layers: one more unknown each in Newton.
+  layer_support_.assign(scene_.tissue.layers.size(), -1);
+  for (const LayerMotion& m : scene_.motion) {
+    if (!m.supported()) continue;
+    for (std::size_t i = 0; i < scene_.tissue.layers.size(); ++i) {
+      if (scene_.tissue.layers[i].name != m.layer) continue;
+      layer_support_[i] = static_cast<int>(supports_.size());
+      supports_.push_back(Support{static_cast<int>(i), *m.support_n_per_mm});
+    }
+  }
 }
 
 Workspace NeedleModel::makeWorkspace() const {
@@ -118,6 +128,17 @@ Workspace NeedleModel::makeWorkspace() const {
   ws.point_load.reserve(segments * gauss_xi_.size());
   ws.point_tangent.reserve(segments * gauss_xi_.size());
   ws.points_path.reserve(static_cast<std::size_t>(lengthMm() / scene_.bevel.contact_interval_mm + 16));
+  if (const int m = supportCount(); m > 0) {
+    ws.point_support.reserve(segments * gauss_xi_.size());
+    ws.contact_support.reserve(ws.points_path.capacity());
+    for (Eigen::VectorXd* v : {&ws.support_u, &ws.support_u0, &ws.support_force, &ws.support_residual,
+                               &ws.support_rhs, &ws.support_constraint}) {
+      v->setZero(m);
+    }
+    ws.support_coupling.setZero(dofCount(), m);
+    ws.support_solved.setZero(dofCount(), m);
+    ws.support_schur.setZero(m, m);
+  }
   return ws;
 }
 
@@ -368,6 +389,18 @@ void NeedleModel::residualCached(const SimState& state, Workspace& ws) const {
     const TissuePoint& p = points[i];
     load[i] = p.n.dot(state.dofs.segment<4>(2 * p.element)) - p.r;  // the compression c
   }
+  // Supported tissue: the rest path moves with the iterate's u (from the u0 it was found at).
+  const bool supported = !supports_.empty();
+  if (supported) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const PointSupport& ps = ws.point_support[i];
+      for (int k = 0; k < 2; ++k) {
+        if (ps.support[k] >= 0) {
+          load[i] -= ps.weight[k] * (ws.support_u[ps.support[k]] - ws.support_u0[ps.support[k]]);
+        }
+      }
+    }
+  }
   const double lambda_min = scene_.tissue.lambda_min;
   const std::vector<Layer>& layers = scene_.tissue.layers;
   for (std::size_t i = 0; i < n;) {
@@ -401,6 +434,225 @@ void NeedleModel::residualCached(const SimState& state, Workspace& ws) const {
   }
   if (element >= 0) ws.residual.segment<4>(2 * element) = r_e;
   subtractTemplateForce(state, ws.residual);
+  if (supported) {
+    // The needle's force on each supported layer, F_j = Σ w·g·∂r/∂u_j (load = w·q = −w·g),
+    // and the springs' residual R_u = K·u − F.
+    ws.support_force.setZero();
+    for (std::size_t i = 0; i < n; ++i) {
+      const PointSupport& ps = ws.point_support[i];
+      for (int k = 0; k < 2; ++k) {
+        if (ps.support[k] >= 0) ws.support_force[ps.support[k]] -= ps.weight[k] * load[i];
+      }
+    }
+    for (std::size_t j = 0; j < supports_.size(); ++j) {
+      ws.support_residual[j] = supports_[j].k_n_per_mm * ws.support_u[j] - ws.support_force[j];
+    }
+  }
+}
+
+void NeedleModel::supportTangentCached(Workspace& ws) const {
+  // B_j = Σ w·g'·∂r/∂u_j·N and C = diag(K) + Σ w·g'·(∂r/∂u)(∂r/∂u)ᵀ, from the tangents of
+  // the last residualCached (point_tangent = w·g').
+  ws.support_coupling.setZero();
+  ws.support_schur.setZero();
+  for (std::size_t i = 0; i < ws.points.size(); ++i) {
+    const TissuePoint& p = ws.points[i];
+    const PointSupport& ps = ws.point_support[i];
+    const double t = ws.point_tangent[i];
+    for (int a = 0; a < 2; ++a) {
+      const int ja = ps.support[a];
+      if (ja < 0) continue;
+      ws.support_coupling.col(ja).segment<4>(2 * p.element) += (t * ps.weight[a]) * p.n;
+      for (int b = 0; b < 2; ++b) {
+        if (ps.support[b] >= 0) ws.support_schur(ja, ps.support[b]) += t * ps.weight[a] * ps.weight[b];
+      }
+    }
+  }
+  for (std::size_t j = 0; j < supports_.size(); ++j) ws.support_schur(j, j) += supports_[j].k_n_per_mm;
+}
+
+bool NeedleModel::factorizeSupports(Workspace& ws) const {
+  // X = K⁻¹B, column by column, and the Schur complement S = C − BᵀX (symmetric positive
+  // definite with the whole system), factorised S = L·Lᵀ in place (its lower triangle).
+  const int m = supportCount();
+  ws.support_solved = ws.support_coupling;  // same size: no allocation
+  for (int j = 0; j < m; ++j) ws.tangent.solveInPlace(ws.support_solved.col(j));
+  Eigen::MatrixXd& s = ws.support_schur;
+  for (int i = 0; i < m; ++i) {
+    for (int j = 0; j <= i; ++j) {
+      s(i, j) -= ws.support_coupling.col(i).dot(ws.support_solved.col(j));
+    }
+  }
+  for (int j = 0; j < m; ++j) {
+    double d = s(j, j);
+    for (int k = 0; k < j; ++k) d -= s(j, k) * s(j, k);
+    if (!(d > 0.0)) return false;
+    s(j, j) = std::sqrt(d);
+    for (int i = j + 1; i < m; ++i) {
+      double v = s(i, j);
+      for (int k = 0; k < j; ++k) v -= s(i, k) * s(j, k);
+      s(i, j) = v / s(j, j);
+    }
+  }
+  return true;
+}
+
+void NeedleModel::solveBordered(const Workspace& ws, Eigen::Ref<Eigen::VectorXd> rd,
+                                Eigen::Ref<Eigen::VectorXd> ru) const {
+  // [K −B; −Bᵀ C]·[x; y] = [rd; ru]:  x0 = K⁻¹rd,  y = S⁻¹(ru + Bᵀx0),  x = x0 + K⁻¹B·y.
+  const int m = supportCount();
+  const Eigen::MatrixXd& l = ws.support_schur;
+  ws.tangent.solveInPlace(rd);
+  for (int j = 0; j < m; ++j) ru[j] += ws.support_coupling.col(j).dot(rd);
+  for (int i = 0; i < m; ++i) {  // L·z = y
+    for (int k = 0; k < i; ++k) ru[i] -= l(i, k) * ru[k];
+    ru[i] /= l(i, i);
+  }
+  for (int i = m - 1; i >= 0; --i) {  // Lᵀ·y = z
+    for (int k = i + 1; k < m; ++k) ru[i] -= l(k, i) * ru[k];
+    ru[i] /= l(i, i);
+  }
+  for (int j = 0; j < m; ++j) rd += ru[j] * ws.support_solved.col(j);
+}
+
+void NeedleModel::findContactSupports(const SimState& state, Workspace& ws) const {
+  const std::vector<ContactPoint>& pts = state.rest_path.points();
+  const std::vector<Layer>& layers = layersOf(state);
+  ws.contact_support.resize(pts.size());  // within the reserved capacity
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const int li = layerHoldingMm(layers, pts[i].x_mm);
+    ws.contact_support[i] = li >= 0 ? layer_support_[li] : -1;
+  }
+}
+
+PointSupport NeedleModel::pointSupportAt(const RestPath& path, const std::vector<int>& contact_support,
+                                         double x_mm) const {
+  // r(x) as forEachTissuePoint interpolates it: between the first point beyond x and the one
+  // before, constant beyond the path's ends.
+  PointSupport out;
+  const std::vector<ContactPoint>& pts = path.points();
+  if (pts.empty()) return out;
+  const auto it = std::upper_bound(pts.begin(), pts.end(), x_mm,
+                                   [](double x, const ContactPoint& p) { return x < p.x_mm; });
+  const std::size_t ci = static_cast<std::size_t>(it - pts.begin());
+  int sa = -1, sb = -1;
+  double wa = 0.0, wb = 0.0;
+  if (ci == 0 || ci == pts.size()) {
+    sa = contact_support[ci == 0 ? 0 : pts.size() - 1];
+    wa = 1.0;
+  } else {
+    const ContactPoint& pa = pts[ci - 1];
+    const ContactPoint& pb = pts[ci];
+    wb = (x_mm - pa.x_mm) / (pb.x_mm - pa.x_mm);
+    wa = 1.0 - wb;
+    sa = contact_support[ci - 1];
+    sb = contact_support[ci];
+    if (sa == sb) {
+      wa = 1.0;
+      sb = -1;
+    }
+  }
+  int k = 0;
+  if (sa >= 0) {
+    out.support[k] = sa;
+    out.weight[k++] = wa;
+  }
+  if (sb >= 0) {
+    out.support[k] = sb;
+    out.weight[k] = wb;
+  }
+  return out;
+}
+
+void NeedleModel::supportForcesAt(const SimState& state, double x_base, Workspace& ws,
+                                  Eigen::Ref<Eigen::VectorXd> out) const {
+  out.setZero();
+  const TissueParams& tissue = scene_.tissue;
+  forEachTissuePoint(state, x_base, [&](int e, double xi, double w, double x, double r, int li) {
+    const double c = hermiteShape(xi, h_).dot(state.dofs.segment<4>(2 * e)) - r;
+    const Layer& l = tissue.layers[li];
+    const double g = -tissueResponse(layer_mu_[li], l.alpha, l.t_ref_mm, tissue.lambda_min, c).force_n_per_mm;
+    const PointSupport ps = pointSupportAt(state.rest_path, ws.contact_support, x);
+    for (int k = 0; k < 2; ++k) {
+      if (ps.support[k] >= 0) out[ps.support[k]] += w * g * ps.weight[k];
+    }
+  });
+}
+
+void NeedleModel::commitSupports(SimState& state, Workspace& ws) const {
+  // The supported tissue moves to the solved u, its contact points with it (so that the rest
+  // path is what the converged iterate assumed), and keeps the force that holds it there.
+  TissueMotionState& motion = state.motion;
+  bool moved = false;
+  for (std::size_t j = 0; j < supports_.size(); ++j) {
+    const int li = supports_[j].layer;
+    motion.force_n[li] = ws.support_force[j];
+    const double du = ws.support_u[j] - ws.support_u0[j];
+    if (du == 0.0) continue;
+    moved = true;
+    motion.lateral_mm[li] = ws.support_u[j];
+    for (std::size_t i = 0; i < ws.contact_support.size(); ++i) {
+      if (ws.contact_support[i] == static_cast<int>(j)) state.rest_path.shiftLateral(i, du);
+    }
+  }
+  if (moved) motion.serial = nextMotionSerial();
+}
+
+void NeedleModel::findPoints(const SimState& state, Workspace& ws) const {
+  // The tissue's quadrature points, fixed for this solve: found again only if the model, the
+  // base x or the cut path differ from the last solve's (compared bit for bit, so that the
+  // points kept are exactly those that would be found).
+  const double x_base = state.inputs[0];
+  const std::vector<ContactPoint>& path = state.rest_path.points();
+  const bool same_points =
+      ws.points_model == id_ && std::bit_cast<std::uint64_t>(ws.points_x_base) == std::bit_cast<std::uint64_t>(x_base) &&
+      ws.points_motion == state.motion.serial &&
+      ws.points_path.size() == path.size() &&
+      (path.empty() || std::memcmp(ws.points_path.data(), path.data(), path.size() * sizeof(ContactPoint)) == 0);
+  if (same_points) return;
+  ws.points.clear();
+  const bool supported = !supports_.empty();
+  if (supported) {
+    findContactSupports(state, ws);
+    ws.point_support.clear();
+  }
+  forEachTissuePoint(state, x_base, [&](int e, double xi, double w, double x, double r, int li) {
+    ws.points.push_back(TissuePoint{hermiteShape(xi, h_), w, r, e, li});
+    if (supported) ws.point_support.push_back(pointSupportAt(state.rest_path, ws.contact_support, x));
+  });
+  ws.points_model = id_;
+  ws.points_x_base = x_base;
+  ws.points_motion = state.motion.serial;
+  ws.points_path.assign(path.begin(), path.end());  // within the reserved capacity
+}
+
+void NeedleModel::borderedResidualAndTangent(const SimState& state,
+                                             const Eigen::Ref<const Eigen::VectorXd>& support_u,
+                                             Workspace& ws, Eigen::VectorXd& residual,
+                                             Eigen::MatrixXd* tangent) const {
+  const int n = dofCount();
+  const int m = supportCount();
+  if (support_u.size() != m) throw std::invalid_argument("borderedResidualAndTangent: one u per support");
+  findPoints(state, ws);
+  for (int j = 0; j < m; ++j) ws.support_u0[j] = state.motion.lateral_mm[supports_[j].layer];
+  ws.support_u = support_u;
+  residualCached(state, ws);
+  residual.resize(n + m);
+  residual.head(n) = ws.residual;
+  residual.head<2>().setZero();
+  if (m > 0) residual.tail(m) = ws.support_residual;
+  if (!tangent) return;
+  tangentCached(ws);
+  ws.tangent.setIdentityRowCol(0);
+  ws.tangent.setIdentityRowCol(1);
+  tangent->setZero(n + m, n + m);
+  tangent->topLeftCorner(n, n) = ws.tangent.toDense();
+  if (m == 0) return;
+  supportTangentCached(ws);
+  ws.support_coupling.topRows<2>().setZero();
+  tangent->topRightCorner(n, m) = -ws.support_coupling;
+  tangent->bottomLeftCorner(m, n) = -ws.support_coupling.transpose();
+  tangent->bottomRightCorner(m, m) = ws.support_schur;
 }
 
 void NeedleModel::tangentCached(Workspace& ws) const {
@@ -482,25 +734,17 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
   Eigen::Vector4d g_free = g;
   if (et == 0) g_free.head<2>().setZero();  // the base dofs are prescribed
 
-  // The tissue's quadrature points, fixed for this solve: found again only if the model, the
-  // base x or the cut path differ from the last solve's (compared bit for bit, so that the
-  // points kept are exactly those that would be found).
-  const std::vector<ContactPoint>& path = state.rest_path.points();
-  const bool same_points =
-      ws.points_model == id_ && std::bit_cast<std::uint64_t>(ws.points_x_base) == std::bit_cast<std::uint64_t>(u[0]) &&
-      ws.points_motion == state.motion.serial &&
-      ws.points_path.size() == path.size() &&
-      (path.empty() || std::memcmp(ws.points_path.data(), path.data(), path.size() * sizeof(ContactPoint)) == 0);
-  if (!same_points) {
-    ws.points.clear();
-    forEachTissuePoint(state, u[0], [&](int e, double xi, double w, double, double r, int li) {
-      ws.points.push_back(TissuePoint{hermiteShape(xi, h_), w, r, e, li});
-    });
-    ws.points_model = id_;
-    ws.points_x_base = u[0];
-    ws.points_motion = state.motion.serial;
-    ws.points_path.assign(path.begin(), path.end());  // within the reserved capacity
+  findPoints(state, ws);
+  // Supported layers: their lateral displacements u are unknowns too, from the state's.
+  const bool supported = !supports_.empty();
+  if (supported) {
+    for (std::size_t j = 0; j < supports_.size(); ++j) ws.support_u0[j] = state.motion.lateral_mm[supports_[j].layer];
+    ws.support_u = ws.support_u0;
   }
+  auto converged = [&] {
+    if (supported) commitSupports(state, ws);
+    return true;
+  };
   // The last two Newton corrections, ‖Δd‖∞ (mm and slope): what a residual at its rounding
   // floor still hides. None yet: a start below the floor passes only if the floor is small
   // against the load, otherwise it takes a step.
@@ -511,7 +755,8 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
     residualCached(state, ws);
     ws.residual[0] = 0.0;
     ws.residual[1] = 0.0;
-    const double norm = ws.residual.lpNorm<Eigen::Infinity>();
+    double norm = ws.residual.lpNorm<Eigen::Infinity>();
+    if (supported) norm = std::max(norm, ws.support_residual.lpNorm<Eigen::Infinity>());
     const double constraint_err =
         constrained ? u[2] - g.dot(state.dofs.segment<4>(2 * et)) : 0.0;
     report.residual = norm;
@@ -524,7 +769,7 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
       return false;
     }
     if (std::abs(constraint_err) <= sp.constraint_tol_mm) {
-      if (norm <= sp.residual_tol) return true;
+      if (norm <= sp.residual_tol) return converged();
       // Below the floor only: converged when the floor is small against the load the needle
       // carries (‖K·d‖∞ on the free dofs), or once a Newton correction was negligible, or no
       // longer shrinking (rounding noise: Newton's corrections shrink quadratically until
@@ -533,12 +778,12 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
       if (norm <= floor) {
         if (last_step <= sp.rounding_step_tol_mm || (std::isfinite(previous_step) && last_step >= 0.5 * previous_step) ||
             (iter > 0 && ws.points.empty())) {
-          return true;
+          return converged();
         }
         beam_stiffness_.multiply(state.dofs, ws.rhs);
         ws.rhs[0] = 0.0;
         ws.rhs[1] = 0.0;
-        if (floor <= sp.rounding_floor_load_fraction * ws.rhs.lpNorm<Eigen::Infinity>()) return true;
+        if (floor <= sp.rounding_floor_load_fraction * ws.rhs.lpNorm<Eigen::Infinity>()) return converged();
       }
     }
     if (iter >= sp.max_newton_iterations) {
@@ -568,6 +813,22 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
     if (constrained) {
       ws.constraint_solve.setZero();
       ws.constraint_solve.segment<4>(2 * et) = g_free;
+    }
+    if (supported) {
+      // The bordered system with the supports' unknowns (newton's equations, needle_model.h): factorised K, a Schur complement for u.
+      supportTangentCached(ws);
+      ws.support_coupling.topRows<2>().setZero();  // the base dofs are prescribed
+      if (!factorizeSupports(ws)) {
+        report.message = "tangent stiffness with the tissue supports is not positive definite";
+        return false;
+      }
+      ws.support_rhs = -ws.support_residual;
+      solveBordered(ws, ws.rhs, ws.support_rhs);
+      if (constrained) {
+        ws.support_constraint.setZero();
+        solveBordered(ws, ws.constraint_solve, ws.support_constraint);
+      }
+    } else if (constrained) {
       ws.tangent.solveInPlace(ws.rhs, ws.constraint_solve);
     } else {
       ws.tangent.solveInPlace(ws.rhs);
@@ -576,11 +837,16 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
       const double gb = g_free.dot(ws.constraint_solve.segment<4>(2 * et));
       const double force = (constraint_err - g_free.dot(ws.rhs.segment<4>(2 * et))) / gb;
       ws.rhs += force * ws.constraint_solve;
+      if (supported) ws.support_rhs += force * ws.support_constraint;
       state.template_force_n = force;
     }
     state.dofs += ws.rhs;
     previous_step = last_step;
     last_step = ws.rhs.lpNorm<Eigen::Infinity>();
+    if (supported) {
+      ws.support_u += ws.support_rhs;
+      last_step = std::max(last_step, ws.support_rhs.lpNorm<Eigen::Infinity>());
+    }
     ++report.newton_iterations;
     if (!state.dofs.allFinite()) {
       report.message = "Newton produced a non-finite configuration";
@@ -832,12 +1098,39 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matri
   }
   // Tangent at the current equilibrium, base dofs eliminated; column 0 of K (the coupling
   // of v_0 to the free dofs) is kept for the y_base column.
-  residualAndTangent(state, ws.residual, &ws.tangent);
+  // With supports, the bordered tangent (the supported layers' u follow): the same K from
+  // the kept quadrature points, and B, C beside it.
+  const bool supported = !supports_.empty();
+  if (supported) {
+    findPoints(state, ws);
+    for (std::size_t j = 0; j < supports_.size(); ++j) ws.support_u0[j] = state.motion.lateral_mm[supports_[j].layer];
+    ws.support_u = ws.support_u0;
+    residualCached(state, ws);
+    tangentCached(ws);
+    supportTangentCached(ws);
+  } else {
+    residualAndTangent(state, ws.residual, &ws.tangent);
+  }
   double k_base_col[4] = {0.0, 0.0, 0.0, 0.0};
   for (int i = 1; i <= 3 && i < n; ++i) k_base_col[i] = ws.tangent.coeff(i, 0);
   ws.tangent.setIdentityRowCol(0);
   ws.tangent.setIdentityRowCol(1);
   if (!ws.tangent.factorize()) return false;
+  if (supported) {
+    // −∂R_u/∂v_0 = B's row 0, kept for the y_base column before the base rows are dropped.
+    ws.support_constraint = ws.support_coupling.row(0).transpose();
+    ws.support_rhs = ws.support_constraint;  // (support_constraint is b's u part below)
+    ws.support_coupling.topRows<2>().setZero();
+    if (!factorizeSupports(ws)) return false;
+  }
+  // Solves the needle's (or the bordered) system in place; ru is the supports' part.
+  auto solve = [&](Eigen::VectorXd& rd, Eigen::VectorXd& ru) {
+    if (supported) {
+      solveBordered(ws, rd, ru);
+    } else {
+      ws.tangent.solveInPlace(rd);
+    }
+  };
 
   double s_t = 0.0;
   const bool constrained = templateActive(state.inputs, &s_t);
@@ -851,10 +1144,14 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matri
   Eigen::Vector4d g_free = g;
   if (et == 0) g_free.head<2>().setZero();
   Eigen::VectorXd& b = ws.constraint_solve;  // K⁻¹g
+  if (supported) {
+    ws.support_residual = ws.support_rhs;  // the y_base column's u part, kept
+  }
   if (constrained) {
     b.setZero();
     b.segment<4>(2 * et) = g_free;
-    ws.tangent.solveInPlace(b);
+    if (supported) ws.support_constraint.setZero();
+    solve(b, ws.support_constraint);
   }
   const double gb = constrained ? g_free.dot(b.segment<4>(2 * et)) : 1.0;
 
@@ -866,7 +1163,7 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matri
   auto column = [&](double e_c, double base_dv, int col) {
     ws.rhs[0] = 0.0;
     ws.rhs[1] = 0.0;
-    ws.tangent.solveInPlace(ws.rhs);
+    solve(ws.rhs, ws.support_rhs);
     if (constrained) {
       const double df = (e_c - g_free.dot(ws.rhs.segment<4>(2 * et))) / gb;
       ws.rhs += df * b;
@@ -883,9 +1180,11 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matri
   // y_base: the base dof v_0 moves by 1; its coupling goes to the right-hand side.
   ws.rhs.setZero();
   for (int i = 1; i <= 3 && i < n; ++i) ws.rhs[i] = -k_base_col[i];
+  if (supported) ws.support_rhs = ws.support_residual;  // −∂R_u/∂v_0
   const double dlambda_base = column(constrained ? -g[0] * (et == 0) : 0.0, 1.0, 1);
   // y_template: only the constraint's right-hand side changes.
   ws.rhs.setZero();
+  if (supported) ws.support_rhs.setZero();
   const double dlambda_template = column(constrained ? 1.0 : 0.0, 0.0, 2);
 
   // x_base: the tissue's ∂R/∂x_base (rest path frozen), then the template's terms; the
@@ -903,6 +1202,14 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matri
     } else {
       addTissueInsertionDerivative(state, ws.rhs);
       ws.rhs = -ws.rhs;
+    }
+    if (supported) {
+      // −∂R_u/∂x_base = ∂F/∂x_base, as the secant over ±scale (kSupportSecantMm for 0).
+      const double h = scale > 0.0 ? scale : kSupportSecantMm;
+      supportForcesAt(state, x_base + h, ws, ws.support_rhs);
+      supportForcesAt(state, x_base - h, ws, ws.support_residual);
+      ws.support_rhs -= ws.support_residual;
+      ws.support_rhs *= 0.5 / h;
     }
     double e_c = 0.0;
     if (constrained) {

@@ -41,6 +41,15 @@ struct TissuePoint {
   int layer = 0;
 };
 
+/// How the rest path at a tissue quadrature point follows the supported layers' lateral
+/// displacements: r(x) interpolates two contact points, each carried by the layer holding it,
+/// so ∂r/∂u_j is the interpolation weight of the points held by supported layer j (1 inside
+/// the layer, blending to 0 over the contact interval at its ends). At most two supports.
+struct PointSupport {
+  int support[2] = {-1, -1};  ///< Index into the model's supports (−1: none).
+  double weight[2] = {0.0, 0.0};
+};
+
 /// Scratch buffers of the solver, sized once per model; not part of the state.
 struct Workspace {
   BandedSpdMatrix tangent;
@@ -60,6 +69,20 @@ struct Workspace {
   /// w·(−dq/dc) at each of `points` for the current iterate: its tangent, assembled only when
   /// Newton takes a step (not at the iterate that converges).
   std::vector<double> point_tangent;
+
+  /// Supported layers (NeedleModel::supportCount(), m; all empty without): the bordered
+  /// Newton system's extra unknowns and blocks, sized once.
+  std::vector<PointSupport> point_support;  ///< Beside `points`.
+  std::vector<int> contact_support;         ///< Per contact point, the support holding it.
+  Eigen::VectorXd support_u;         ///< The iterate's lateral displacements u (mm).
+  Eigen::VectorXd support_u0;        ///< The displacements the state's rest path has.
+  Eigen::VectorXd support_force;     ///< F_j = Σ w·g·∂r/∂u_j, the needle's force on each (N).
+  Eigen::VectorXd support_residual;  ///< R_u = K·u − F (N).
+  Eigen::VectorXd support_rhs;       ///< The u part of a bordered solve's right-hand side.
+  Eigen::VectorXd support_constraint;  ///< The u part of the template's bordered solve.
+  Eigen::MatrixXd support_coupling;  ///< n × m: B, B_j = Σ w·g'·∂r/∂u_j·N (−∂R_d/∂u_j).
+  Eigen::MatrixXd support_solved;    ///< n × m: K⁻¹B.
+  Eigen::MatrixXd support_schur;     ///< m × m: C − BᵀK⁻¹B, then its Cholesky factor.
 };
 
 /// Result of one equilibrium solve or one sub-stepped move.
@@ -116,6 +139,20 @@ struct NeedleShape {
 ///   R(d) = K_beam·d + ∫ N(x)ᵀ k(λ)·c(x) dx = f_supports,   c = v − r,
 /// with the base clamp (v_0 = y_base, θ_0 = 0) eliminated and the template roller
 /// gᵀd = y_template imposed through a multiplier (the template force).
+///
+/// Supported layers (a motion entry's support_n_per_mm = K_j): the layer's tissue, its contact
+/// points with it, is displaced laterally by an unknown u_j, so the rest path at a quadrature
+/// point is r = r₀ + Σ_j s_j·(u_j − u₀_j), s_j = ∂r/∂u_j (PointSupport), and the energy
+///   Π(d, u) = ½dᵀK_beam·d + Σ_p w_p·W(v_p − r_p) + Σ_j ½K_j·u_j²   (W' = g = k(λ)c = −q)
+/// is stationary in (d, u):
+///   R_d = K_beam·d + Σ_p w_p·g_p·N_pᵀ − g·F_T = 0,
+///   R_u,j = K_j·u_j − F_j = 0,   F_j = Σ_p w_p·g_p·s_pj  (the needle's force on layer j),
+/// with the symmetric tangent [K −B; −Bᵀ C], K the needle's, B_j = Σ w·g'·s_j·N,
+/// C = diag(K_j) + Σ w·g'·s·sᵀ (g' = −dq/dc). Newton solves it bordered: the banded LDLᵀ of
+/// K, X = K⁻¹B (m solves) and the m × m Schur complement S = C − BᵀX (Cholesky):
+///   x = K⁻¹r_d + X·y,   y = S⁻¹(r_u + BᵀK⁻¹r_d);
+/// the template's multiplier is then eliminated as without supports. After convergence the
+/// supported tissue is moved to u (SimState::motion, its contact points with it).
 class NeedleModel {
  public:
   /// Throws std::invalid_argument if validateScene() rejects the scene.
@@ -202,6 +239,9 @@ class NeedleModel {
                    double insertion_scale_mm = 0.0, StretchSensitivity* stretch = nullptr) const;
   /// The half-width of the stretch's sliding secant: half the default insertion step.
   static constexpr double kStretchSecantMm = 0.5;
+  /// With supports and insertion_scale_mm = 0, the half-width of the secant that gives the
+  /// supports' force derivative ∂F/∂x_base (the needle's part keeps its point derivative).
+  static constexpr double kSupportSecantMm = 1e-4;
 
   /// The layers where they are in `state` (moved by the tissue motion) or as planned.
   [[nodiscard]] const std::vector<Layer>& layersOf(const SimState& state) const {
@@ -216,12 +256,45 @@ class NeedleModel {
     return needlelab::layerShifts(scene_.tissue.layers, scene_.motion, state.motion);
   }
 
+  /// Supported layers (scene.motion entries with support_n_per_mm), in the order of the
+  /// motion entries: their lateral displacements are unknowns of the equilibrium.
+  [[nodiscard]] int supportCount() const { return static_cast<int>(supports_.size()); }
+
+  /// The bordered system of a scene with supports at `state` with the supported layers'
+  /// lateral displacements `support_u` (the state's own: state.motion.lateral_mm), for tests
+  /// of the tangent: `residual` (n + m) = [R_d; R_u] with the base rows zero, `tangent`
+  /// (n + m square, dense; base rows and columns those of the identity) its derivative, the
+  /// very blocks Newton factorises. See newton() for the equations.
+  void borderedResidualAndTangent(const SimState& state, const Eigen::Ref<const Eigen::VectorXd>& support_u,
+                                  Workspace& ws, Eigen::VectorXd& residual, Eigen::MatrixXd* tangent) const;
+
   /// Is the template constraint active in this configuration, and where on the needle.
   [[nodiscard]] bool templateActive(const Inputs& inputs, double* s_mm = nullptr) const;
 
  private:
   /// Newton iterations at fixed inputs from the state's dofs as the initial guess.
   bool newton(SimState& state, Workspace& ws, SolveReport& report) const;
+  /// Finds the tissue quadrature points of `state` into ws.points (and their supports), unless
+  /// those kept are for the same model, base x, motion and cut path.
+  void findPoints(const SimState& state, Workspace& ws) const;
+  /// The supports' weights ∂r/∂u at x (PointSupport), from ws.contact_support.
+  [[nodiscard]] PointSupport pointSupportAt(const RestPath& path, const std::vector<int>& contact_support,
+                                            double x_mm) const;
+  /// Fills ws.contact_support for the state's rest path (each point's supported layer).
+  void findContactSupports(const SimState& state, Workspace& ws) const;
+  /// B and C (support_coupling, support_schur) at the iterate of the last residualCached.
+  void supportTangentCached(Workspace& ws) const;
+  /// With ws.tangent factorised and B, C assembled (base rows of B zero): K⁻¹B and the
+  /// Cholesky factor of the Schur complement C − BᵀK⁻¹B. False if that is not positive definite.
+  bool factorizeSupports(Workspace& ws) const;
+  /// Solves [K −B; −Bᵀ C]·[x; y] = [rd; ru] in place (after factorizeSupports).
+  void solveBordered(const Workspace& ws, Eigen::Ref<Eigen::VectorXd> rd, Eigen::Ref<Eigen::VectorXd> ru) const;
+  /// F_j(x_base): the needle's force on each supported layer with the base at x_base, the dofs
+  /// and rest path as in `state` (the insertion column of the Jacobian).
+  void supportForcesAt(const SimState& state, double x_base, Workspace& ws, Eigen::Ref<Eigen::VectorXd> out) const;
+  /// Moves the state's supported tissue to ws.support_u (its contact points with it) and
+  /// records the forces: after a converged Newton solve.
+  void commitSupports(SimState& state, Workspace& ws) const;
   /// Moves the tissue to the motion at the state's tip depth; true if it moved.
   bool updateMotion(SimState& state) const;
   /// Adds or removes contact points as the tip position requires; true if the path changed.
@@ -277,6 +350,12 @@ class NeedleModel {
   BandedSpdMatrix beam_stiffness_;     // K_beam, full dof set, unconstrained
   std::vector<double> layer_mu_;       // per layer, N/mm²
   std::vector<double> gauss_xi_, gauss_w_;  // on [0, 1]
+  struct Support {
+    int layer = 0;
+    double k_n_per_mm = 0.0;
+  };
+  std::vector<Support> supports_;  // the supported layers, in motion order
+  std::vector<int> layer_support_;  // per layer, its support index or −1
 };
 
 /// Hermite-cubic shape functions of an element of length h at ξ ∈ [0, 1]:

@@ -44,6 +44,8 @@ class RestPath {
 
   /// Removes every point with x > x_mm (retraction).
   void truncateBeyond(double x_mm);
+  /// Moves contact point i laterally by dr (the tissue that holds it moved); allocates nothing.
+  void shiftLateral(std::size_t i, double dr_mm) { points_[i].r_mm += dr_mm; }
 
   void clear() { points_.clear(); }
   void reserve(std::size_t n) { points_.reserve(n); }

@@ -7,12 +7,14 @@
 
 namespace needlelab {
 
-namespace {
-
-std::uint64_t nextSerial() {
+std::uint64_t nextMotionSerial() {
   static std::atomic<std::uint64_t> serial{0};
   return ++serial;
 }
+
+namespace {
+
+std::uint64_t nextSerial() { return nextMotionSerial(); }
 
 int layerIndex(const std::vector<Layer>& layers, const std::string& name) {
   for (std::size_t i = 0; i < layers.size(); ++i) {
@@ -21,8 +23,9 @@ int layerIndex(const std::vector<Layer>& layers, const std::string& name) {
   return -1;
 }
 
-/// The layer holding x: [start, end), or its end if no later layer starts there.
-int layerHolding(const std::vector<Layer>& layers, double x) {
+}  // namespace
+
+int layerHoldingMm(const std::vector<Layer>& layers, double x) {
   for (std::size_t i = 0; i < layers.size(); ++i) {
     const Layer& l = layers[i];
     if (x < l.x_start_mm) continue;
@@ -33,6 +36,8 @@ int layerHolding(const std::vector<Layer>& layers, double x) {
   }
   return -1;
 }
+
+namespace {
 
 /// x in [a, b] mapped affinely onto [a2, b2] (a translation when the lengths are equal).
 double mapInto(double x, double a, double b, double a2, double b2) {
@@ -54,6 +59,7 @@ TissueMotionState motionAt(const std::vector<Layer>& planned, const std::vector<
   TissueMotionState out;
   out.layers = planned;
   out.lateral_mm.assign(planned.size(), 0.0);
+  out.force_n.assign(planned.size(), 0.0);
   const std::size_t n = planned.size();
   for (const LayerMotion& m : motion) {
     const int i = layerIndex(planned, m.layer);
@@ -79,9 +85,22 @@ bool advanceMotion(const std::vector<Layer>& planned, const std::vector<LayerMot
   if (!state.active()) {
     state.layers = planned;
     state.lateral_mm.assign(planned.size(), 0.0);
+    state.force_n.assign(planned.size(), 0.0);
     state.serial = nextSerial();
   }
+  // Supports only: nothing is prescribed, the equilibrium moves the tissue.
+  const bool prescribed = std::any_of(motion.begin(), motion.end(), [](const LayerMotion& m) {
+    return m.lateral_mm != 0.0 || m.axial_mm != 0.0;
+  });
+  if (!prescribed) return false;
   TissueMotionState next = motionAt(planned, motion, x_tip_mm);
+  // A supported layer stays where the last equilibrium put it laterally.
+  next.force_n = state.force_n;
+  for (const LayerMotion& m : motion) {
+    if (!m.supported()) continue;
+    const int i = layerIndex(planned, m.layer);
+    if (i >= 0) next.lateral_mm[i] = state.lateral_mm[i];
+  }
   std::vector<char> moved(planned.size(), 0);
   bool any = false;
   for (std::size_t i = 0; i < planned.size(); ++i) {
@@ -94,7 +113,7 @@ bool advanceMotion(const std::vector<Layer>& planned, const std::vector<LayerMot
   if (!path.empty()) {
     std::vector<ContactPoint> points = path.points();
     for (ContactPoint& p : points) {
-      const int i = layerHolding(state.layers, p.x_mm);
+      const int i = layerHoldingMm(state.layers, p.x_mm);
       if (i < 0 || !moved[i]) continue;
       const Layer& a = state.layers[i];
       const Layer& b = next.layers[i];
@@ -112,7 +131,7 @@ bool advanceMotion(const std::vector<Layer>& planned, const std::vector<LayerMot
 std::array<double, 2> movedPoint(const std::vector<Layer>& planned, const TissueMotionState& state,
                                  double x_mm, double y_mm) {
   if (!state.active()) return {x_mm, y_mm};
-  const int i = layerHolding(planned, x_mm);
+  const int i = layerHoldingMm(planned, x_mm);
   if (i < 0) return {x_mm, y_mm};
   const Layer& a = planned[i];
   const Layer& b = state.layers[i];
@@ -131,6 +150,9 @@ std::vector<LayerShift> layerShifts(const std::vector<Layer>& planned,
     if (i >= 0 && state.active()) {
       s.lateral_mm = state.lateral_mm[i];
       s.axial_mm = state.layers[i].x_start_mm - planned[i].x_start_mm;
+      if (m.supported()) s.force_n = static_cast<std::size_t>(i) < state.force_n.size() ? state.force_n[i] : 0.0;
+    } else if (m.supported()) {
+      s.force_n = 0.0;
     }
     out.push_back(s);
   }
@@ -163,6 +185,20 @@ std::string validateMotion(const std::vector<Layer>& layers, const std::vector<L
                                                      {"to_depth_mm", m.to_depth_mm}};
     for (const auto& [field, v] : values) {
       if (!std::isfinite(v)) return at + "." + field + ": must be a finite number";
+    }
+    if (m.supported()) {
+      const double stiffness = *m.support_n_per_mm;
+      const std::string f = at + ".support_n_per_mm: ";
+      if (!std::isfinite(stiffness)) return f + "must be a finite number";
+      if (!(stiffness > 0.0) || stiffness > kMaxSupportNPerMm) {
+        err << f << stiffness << " N/mm is outside (0, " << kMaxSupportNPerMm
+            << "] (a lateral support's stiffness is positive)";
+        return err.str();
+      }
+      if (m.lateral_mm != 0.0) {
+        return f + "a supported layer's lateral displacement is solved from the needle's force: "
+                   "give lateral_mm or support_n_per_mm, not both";
+      }
     }
     for (const auto& [field, v] : {values[0], values[1]}) {
       if (std::abs(v) > kMaxMotionMm) {

@@ -21,8 +21,8 @@ namespace needlelab::testing {
 // The records with field tables (StepRecord, the layer, needle, template, bevel, tissue model
 // and solver) are counted against their tables instead (step_fields_test, scene_fields_test).
 static_assert(fieldCount<Scene>() == 6, "Scene changed: update the fixture and the phantom file");
-static_assert(fieldCount<LayerMotion>() == 5, "LayerMotion changed: update the fixture and the phantom file");
-static_assert(fieldCount<LayerShift>() == 3, "LayerShift changed: update the fixture and the session file");
+static_assert(fieldCount<LayerMotion>() == 6, "LayerMotion changed: update the fixture and the phantom file");
+static_assert(fieldCount<LayerShift>() == 4, "LayerShift changed: update the fixture and the session file");
 static_assert(fieldCount<Target>() == 6, "Target changed: update the fixture and the phantom file");
 static_assert(fieldCount<Organ>() == 4, "Organ changed: update the fixture and the phantom file");
 static_assert(fieldCount<BackgroundImage>() == 6, "BackgroundImage changed: update the fixture and the phantom file");
@@ -62,7 +62,7 @@ inline Phantom everyFieldPhantom() {
   s.solver.gauss_points = 4;
   s.solver.split_at_contact_points = true;
   s.solver.contact_tolerance_mm = 2e-9;
-  s.motion = {{"inner", 1.5, 2.0, 10.0, 30.0}};
+  s.motion = {{"inner", 1.5, 2.0, 10.0, 30.0, std::nullopt}, {"outer", 0.0, 0.0, 0.0, 0.0, 12.5}};
   p.targets = {{3, "apex", 40.0, -1.25, -0.031, true}, {7, "", 20.5, 0.5, 0.0, false}};
   p.organs = {{"gland", {{{10.0, -5.0}}, {{50.0, -5.0}}, {{30.0, 8.0}}}, false, true},
               {"duct", {{{10.0, 9.0}}, {{50.0, 9.0}}, {{30.0, 12.0}}}, true, false}};
@@ -150,7 +150,7 @@ inline StepRecord everyFieldStep(int n) {
   r.bevel_fraction = 0.375 + n / 64.0;
   r.bevel_orientation = -1;
   // The structured fields (kStructuredStepFields) have no row: set by hand.
-  r.motion = {{"inner", 0.75, 1.0}};
+  r.motion = {{"inner", 0.75, 1.0, std::nullopt}, {"outer", -0.25, 0.0, -3.125}};
   r.predicted.count = 2;
   r.predicted.tips[0] = TipState(3.0 + n, -0.32, -0.022);
   r.predicted.tips[1] = TipState(4.0 + n, -0.35, -0.024);
