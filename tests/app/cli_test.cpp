@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include "io/phantom_file.h"
 #include "io/session_file.h"
 #include "support/small_disk.h"
 #include <algorithm>
@@ -22,6 +23,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "io/phantom_file.h"
 #include "io/session_file.h"
 
 namespace needlelab {
@@ -134,6 +136,25 @@ TEST(Cli, InsertAndSolveReportAMovingTissuesDisplacement) {
   EXPECT_DOUBLE_EQ(f["axial_mm"].get<double>(), 5.0);
   const CliRun text = cli({"insert", "--phantom", file, "--depth", "50"});
   EXPECT_NE(text.out.find("motion        prostate: lateral 3.0000 mm, axial 5.0000 mm"), std::string::npos) << text.out;
+}
+
+TEST(Cli, SolveReportsASupportedLayersDisplacementAndForce) {
+  // elastic-gland: the prostate on a lateral spring; K·u = force_n, and a prescribed
+  // motion's entry has no force_n.
+  const std::string file = std::string(NEEDLELAB_PHANTOM_DIR) + "/scenarios/elastic-gland.json";
+  const CliRun r = cli({"solve", "--phantom", file, "--depth", "60", "--base-y", "1.5", "--template-y", "-1", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto m = nlohmann::json::parse(r.out)["motion"];
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0]["layer"], "prostate");
+  const double k = loadPhantom(file).scene.motion.at(0).support_n_per_mm.value();
+  EXPECT_GT(std::abs(m[0]["lateral_mm"].get<double>()), 0.1);
+  EXPECT_NEAR(k * m[0]["lateral_mm"].get<double>(), m[0]["force_n"].get<double>(), 1e-8);
+  const CliRun text = cli({"solve", "--phantom", file, "--depth", "60", "--base-y", "1.5", "--template-y", "-1"});
+  EXPECT_NE(text.out.find("support force"), std::string::npos) << text.out;
+  const std::string drift = std::string(NEEDLELAB_PHANTOM_DIR) + "/scenarios/drift-push.json";
+  EXPECT_FALSE(nlohmann::json::parse(cli({"insert", "--phantom", drift, "--depth", "50", "--json"}).out)["motion"][0]
+                   .contains("force_n"));
 }
 
 TEST(Cli, LateralInputsHaveTheModelsRange) {

@@ -129,6 +129,23 @@ def test_solve_equals_the_cli_and_its_shape_csv(model, tmp_path):
     assert_close(r.shape["y_mm"][-1], r.tip["y_mm"])
 
 
+def test_a_supported_layer_reports_its_displacement_and_force_as_the_cli():
+    # elastic-gland: the prostate on a lateral spring K; K·u = force_n, the same as the CLI.
+    scenario = str(SOURCE / "phantoms" / "scenarios" / "elastic-gland.json")
+    k = json.load(open(scenario))["motion"][0]["support_n_per_mm"]
+    j = json.loads(cli("solve", "--phantom", scenario, "--depth", 60, "--base-y", 1.5, "--template-y", -1,
+                       "--json").stdout)
+    r = needlelab.Model(needlelab.load_phantom(scenario)).solve(60.0, base_y_mm=1.5, template_y_mm=-1.0)
+    assert [m["layer"] for m in r.motion] == ["prostate"]
+    m = r.motion[0]
+    assert abs(m["lateral_mm"]) > 0.1
+    assert_close(k * m["lateral_mm"], m["force_n"], 1e-8)
+    assert_close(m["lateral_mm"], j["motion"][0]["lateral_mm"], 1e-12)
+    assert_close(m["force_n"], j["motion"][0]["force_n"], 1e-12)
+    drift = needlelab.Model(needlelab.load_phantom(str(SOURCE / "phantoms" / "scenarios" / "drift-lateral.json")))
+    assert drift.insert(50.0).motion[0]["force_n"] is None
+
+
 def test_a_study_from_python_writes_what_the_cli_writes(tmp_path):
     options = ["--targets", "1,9", "--controllers", "data,mech-50", "--jobs", "2"]
     cli("study", "--phantom", PHANTOM, "--out", tmp_path / "cli", "--quiet", *options)

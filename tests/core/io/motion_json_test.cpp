@@ -46,6 +46,49 @@ TEST(MotionFile, EveryFieldRoundTrips) {
   EXPECT_EQ(parsePhantom(phantomToJson(p), "again.json"), p);
 }
 
+TEST(MotionFile, ASupportRoundTripsInsteadOfLateral) {
+  nlohmann::json j = bundled();
+  j["motion"] = {{{"layer", "prostate"}, {"support_n_per_mm", 0.125}, {"axial_mm", 2.0},
+                  {"from_depth_mm", 30.0}, {"to_depth_mm", 50.0}},
+                 {{"layer", "fat"}, {"lateral_mm", -0.75}}};
+  const Phantom p = parsePhantom(j.dump(), "elastic.json");
+  ASSERT_EQ(p.scene.motion.size(), 2u);
+  ASSERT_TRUE(p.scene.motion[0].supported());
+  EXPECT_EQ(*p.scene.motion[0].support_n_per_mm, 0.125);
+  EXPECT_EQ(p.scene.motion[0].axial_mm, 2.0);
+  EXPECT_FALSE(p.scene.motion[1].supported());
+  const nlohmann::json written = nlohmann::json::parse(phantomToJson(p));
+  EXPECT_FALSE(written["motion"][0].contains("lateral_mm"));  // the support replaces it
+  EXPECT_EQ(written["motion"][0]["support_n_per_mm"], 0.125);
+  EXPECT_FALSE(written["motion"][1].contains("support_n_per_mm"));
+  EXPECT_EQ(parsePhantom(phantomToJson(p), "again.json"), p);
+}
+
+TEST(MotionFile, BadSupportsAreRefusedByName) {
+  auto with = [](nlohmann::json entry) {
+    nlohmann::json j = bundled();
+    j["motion"] = {std::move(entry)};
+    return errorOf(j);
+  };
+  EXPECT_NE(with({{"layer", "prostate"}, {"support_n_per_mm", 1.0}, {"lateral_mm", 0.0}})
+                .find("moving.json: motion[0].support_n_per_mm: a supported layer's lateral displacement is "
+                      "solved from the needle's force: give lateral_mm or support_n_per_mm, not both"),
+            std::string::npos);
+  EXPECT_NE(with({{"layer", "prostate"}, {"support_n_per_mm", 0.0}})
+                .find("motion[0].support_n_per_mm: 0 N/mm is outside (0, "),
+            std::string::npos);
+  EXPECT_NE(with({{"layer", "prostate"}, {"support_n_per_mm", -2.0}})
+                .find("motion[0].support_n_per_mm: -2 N/mm is outside (0, "),
+            std::string::npos);
+  EXPECT_NE(with({{"layer", "prostate"}, {"support_n_per_mm", "stiff"}}).find("motion[0].support_n_per_mm: expected a number"),
+            std::string::npos);
+  EXPECT_NE(with({{"layer", "gland"}, {"support_n_per_mm", 1.0}}).find("motion[0].layer: no layer named 'gland'"),
+            std::string::npos);
+  nlohmann::json j = bundled();
+  j["motion"] = {{{"layer", "prostate"}, {"support_n_per_mm", 1.0}}, {{"layer", "prostate"}, {"support_n_per_mm", 2.0}}};
+  EXPECT_NE(errorOf(j).find("motion[1].layer: layer 'prostate' is already moved by motion[0]"), std::string::npos);
+}
+
 TEST(MotionFile, BadEntriesAreRefusedByName) {
   auto with = [](nlohmann::json motion) {
     nlohmann::json j = bundled();

@@ -92,6 +92,37 @@ TEST(NoMalloc, WarmSolvesAndInsertionStepsDoNotAllocate) {
   EXPECT_NEAR(model.tip(ins.state)[0], 51.0, 1e-9);
 }
 
+// A supported layer (motion driven by the needle, issue 27): the bordered Newton solves, the
+// tissue moved after each, and the bordered Jacobian allocate nothing once warm.
+TEST(NoMalloc, SupportedTissueSolvesAndInsertionStepsDoNotAllocate) {
+  Scene scene = testing::prostateScene();
+  LayerMotion m;
+  m.layer = "prostate";
+  m.support_n_per_mm = 0.05;
+  scene.motion = {m};
+  const NeedleModel model(scene);
+  Workspace ws = model.makeWorkspace();
+  Insertion ins = insertStraight(model, 50.0, 0.0, ws);
+  ASSERT_TRUE(ins.report.converged);
+  Inputs u = ins.state.inputs;
+  bool lateral = false, advance = false, jacobian = false;
+  Eigen::Matrix3d j;
+  const double before = ins.state.motion.lateral_mm[4];
+  EXPECT_EQ(allocationsOf([&] {
+              u[1] += 1.0;
+              u[2] -= 0.5;
+              lateral = model.solveAt(u, ins.state, ws).converged;
+              u[0] += 1.0;
+              advance = model.moveTo(u, ins.state, ws).converged;
+              jacobian = model.tipJacobian(ins.state, ws, j) && model.tipJacobian(ins.state, ws, j, 1e-3);
+            }),
+            0);
+  EXPECT_TRUE(lateral);
+  EXPECT_TRUE(advance);
+  EXPECT_TRUE(jacobian);
+  EXPECT_NE(ins.state.motion.lateral_mm[4], before);  // the gland did move
+}
+
 class ControlStepsDoNotAllocate : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ControlStepsDoNotAllocate, AfterTheFirstStep) {

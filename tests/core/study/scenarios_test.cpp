@@ -25,7 +25,7 @@ std::vector<std::filesystem::path> scenarioFiles() {
 TEST(Scenarios, AtLeastTheSixOfTheIssueAreThere) {
   std::set<std::string> names;
   for (const auto& f : scenarioFiles()) names.insert(f.stem().string());
-  for (const char* n : {"paper", "grid", "grid-worst", "drift-lateral", "push-axial"}) {
+  for (const char* n : {"paper", "grid", "grid-worst", "drift-lateral", "push-axial", "elastic-gland"}) {
     EXPECT_TRUE(names.count(n)) << n;
   }
   EXPECT_GE(names.size(), 6u);
