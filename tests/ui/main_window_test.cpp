@@ -1920,7 +1920,7 @@ TEST(RunChartsMotion, TheTipChartShowsTheAimCarriedByTheTissue) {
     run.steps[n].step = n;
     run.steps[n].y_after = TipState(n + 1.0, 0.0, 0.0);
     run.steps[n].y_desired = TipState(n + 1.0, 0.5 * n, 0.0);
-    run.steps[n].motion = {{"prostate", 0.5 * n, 0.0}};
+    run.steps[n].motion = {{"prostate", 0.5 * n, 0.0, std::nullopt}};
   }
   RunCharts charts;
   charts.show({run});

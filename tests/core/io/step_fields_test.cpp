@@ -182,7 +182,8 @@ TEST(StepFields, EveryCsvColumnCarriesItsField) {
   for (const StepField& f : stepRecordFields()) {
     if (f.columns == StepColumns::kNone) continue;
     if (std::string(f.key) == "stop") {
-      // A moving tissue's column pairs (a structured field) come just before the stop column.
+      // A moving tissue's column pairs (a structured field) come just before the stop column,
+      // a supported layer's force_n after its pair.
       for (const LayerShift& m : r.history[0].motion) {
         ASSERT_LT(col + 1, header.size());
         EXPECT_EQ(header[col], m.layer + "_lateral_mm");
@@ -191,6 +192,12 @@ TEST(StepFields, EveryCsvColumnCarriesItsField) {
         EXPECT_EQ(std::stod(seen[col + 1]), m.axial_mm);
         EXPECT_EQ(start[col], "");
         col += 2;
+        if (m.force_n) {  // a supported layer's force, after its pair
+          EXPECT_EQ(header[col], m.layer + "_force_n");
+          EXPECT_EQ(std::stod(seen[col]), *m.force_n);
+          EXPECT_EQ(start[col], "");
+          col += 1;
+        }
       }
     }
     const std::vector<std::string> names = split(f.csv);

@@ -2,6 +2,7 @@
 // and a (small) Monte-Carlo campaign, with the moving tissue reported in its run files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 
@@ -43,9 +44,19 @@ TEST(Scenarios, EveryOneLoadsAndRunsTheDeepestTargetWithAndWithoutSteering) {
     spec.jobs = 2;
     const std::vector<RunResult> runs = runStudy(p, spec);
     ASSERT_EQ(runs.size(), 4u);
+    // A gland that gives way (a supported layer) retreats as point stabilisation pushes toward
+    // its target: that run may end at the step limit, but close to the moved target
+    // (docs/scenarios_discussion.md).
+    const bool gives_way = std::any_of(p.scene.motion.begin(), p.scene.motion.end(),
+                                       [](const LayerMotion& m) { return m.supported(); });
     for (const RunResult& r : runs) {
-      EXPECT_TRUE(r.stop == StopReason::kGoalReached || r.stop == StopReason::kAtDepth)
+      const bool chases = gives_way && r.task == Task::kPointStabilization && r.controller != "none";
+      EXPECT_TRUE(r.stop == StopReason::kGoalReached || r.stop == StopReason::kAtDepth ||
+                  (chases && r.stop == StopReason::kStepLimit))
           << r.controller << " " << taskName(r.task) << ": " << r.message;
+      if (chases) {
+        EXPECT_LT(r.final_err_mm, 0.5) << r.message;
+      }
       // The moving layers' columns are in the run file exactly when the tissue moves.
       const std::string csv = runStepsCsv(r);
       EXPECT_EQ(csv.find("prostate_lateral_mm,prostate_axial_mm") != std::string::npos, !p.scene.motion.empty());
