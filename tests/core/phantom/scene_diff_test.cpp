@@ -39,7 +39,12 @@ TEST(SceneDifferences, NamesEachChangedFieldWithBothValues) {
   EXPECT_TRUE(has(e, "layer 'cyst' (not now)"));
   EXPECT_TRUE(has(e, "no layer '" + now.tissue.layers.back().name + "' (now one)"));
   Scene moving = now;
-  moving.motion.push_back({"prostate", 3.0, 0.0, 40.0, 60.0});
+  LayerMotion drift;
+  drift.layer = "prostate";
+  drift.lateral_mm = 3.0;
+  drift.from_depth_mm = 40.0;
+  drift.to_depth_mm = 60.0;
+  moving.motion.push_back(drift);
   EXPECT_TRUE(has(sceneDifferences(moving, now), "tissue motion differs"));
 }
 
