@@ -18,6 +18,7 @@ add_library(needlelab_core
   control/plan.cpp
   control/sensor.cpp
   control/tip_filter.cpp
+  control/target_sensor.cpp
   control/law.cpp
   control/small_qp.cpp
   control/estimators/broyden.cpp

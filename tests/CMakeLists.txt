@@ -47,7 +47,7 @@ if(NEEDLELAB_BUILD_TESTS)
       core/control/law_test.cpp core/control/law_constraints_test.cpp core/control/small_qp_test.cpp
       core/control/control_run_test.cpp core/control/moving_target_test.cpp
       core/control/estimators/broyden_test.cpp core/control/sensor_test.cpp
-      core/control/tip_filter_test.cpp core/control/predictive_test.cpp
+      core/control/tip_filter_test.cpp core/control/filter_runs_test.cpp core/control/predictive_test.cpp
       core/control/bevel_input_test.cpp)
     needlelab_add_test(calibrate_test core/calibrate/calibrate_test.cpp)
     needlelab_add_test(phantom_test core/phantom/plan_safety_test.cpp)

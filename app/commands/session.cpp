@@ -9,6 +9,7 @@
 #include "command.h"
 #include "io/atomic_file.h"
 #include "control/registry.h"
+#include "control/target_sensor.h"
 #include "io/phantom_file.h"
 #include "io/session_file.h"
 #include "session/session.h"
@@ -19,7 +20,8 @@ namespace needlelab::cli {
 namespace {
 
 struct SessionOptions {
-  std::string phantom, out, target, task = "point", controller = "data", notes, entry;
+  std::string phantom, out, target, task = "point", controller = "data", notes, entry,
+      target_sensor;
   std::vector<std::string> add_targets;  // DEPTH,Y[,ID]
   std::vector<std::string> runs;         // TASK:CONTROLLER[;KEY=VALUE...]
   std::vector<std::string> set;          // KEY=VALUE
@@ -79,6 +81,12 @@ int runSessionCommand(const SessionOptions& o, CommandContext& ctx) {
   }
   s.task = taskOption("--task", o.task);
   std::vector<std::pair<std::string, std::string>> set;
+  if (!o.target_sensor.empty()) {
+    if (const std::string why = validateTargetSensorSpec(o.target_sensor); !why.empty()) {
+      throw UsageError("--target-sensor: " + why);
+    }
+    set.emplace_back("target_sensor", o.target_sensor);
+  }
   for (const std::string& kv : o.set) set.push_back(settingOption("--set", kv));
   s.controller = controllerOption("--controller", o.controller, set);
   if (!o.notes.empty()) {
@@ -141,6 +149,12 @@ void defineSession(CLI::App& app, CommandContext& ctx) {
   sub->add_option("--controller", o->controller, "the panel's controller (" + acceptedControllerNames() + ")")
       ->type_name("NAME")
       ->default_str("data");
+  sub->add_option("--target-sensor", o->target_sensor,
+                  "how the controller sees the target, for the panel and every run: ideal "
+                  "(where it is) or ultrasound:S (observed with S mm of noise each step; it aims "
+                  "at the running estimate)")
+      ->type_name("SPEC")
+      ->default_str("ideal");
   sub->add_option("--set", o->set, "a controller setting KEY=VALUE, for the panel and every run; repeatable")
       ->type_name("KEY=VALUE");
   sub->add_option("--run", o->runs,

@@ -58,6 +58,10 @@ constexpr LawOption kLawOptions[] = {
     {"--min-stretch", "min_stretch", "L",
      "each step keeps the model's predicted minimum tissue stretch ≥ L (mechanics-based "
      "controllers; a QP per step; the run stops as infeasible when no step can)"},
+    {"--target-sensor", "target_sensor", "SPEC",
+     "how the controllers see the target: ideal (default: where it is, moved with its tissue) "
+     "or ultrasound:S (observed with S mm of noise each step; they aim at the running "
+     "estimate)"},
 };
 
 /// "K/N" of --shard.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "control/estimators/broyden.h"
 #include "control/registry.h"
 
 namespace needlelab {
@@ -20,6 +21,23 @@ ControllerSettings validated(ControllerSettings s) {
   }
   return s;
 }
+
+/// The exploratory move: the setting, or with 0 the one the sensor's lateral noise at the
+/// start configuration gives (exploratoryMoveMm).
+double resolvedExploratoryMove(const ControllerSettings& s, const Sensor& sensor, Plant& plant,
+                               double y_entry_mm) {
+  if (s.probe_step_mm > 0.0) return s.probe_step_mm;
+  plant.reset(y_entry_mm);
+  return exploratoryMoveMm(0.0, sensor.lateralSigmaMm(plant));
+}
+
+ControllerSettings withProbe(ControllerSettings s, double probe_mm) {
+  s.probe_step_mm = probe_mm;
+  return s;
+}
+
+/// The target sensor's stream: the run's seed, spread apart from the tip sensor's.
+std::uint64_t targetSeed(std::uint64_t seed) { return splitMix64(seed ^ 0x7461726765745F73ull); }
 
 TipFilter makeFilter(const ControllerSettings& s) {
   return TipFilter(*tipFilterKind(s.filter),
@@ -54,7 +72,9 @@ ControlRun::ControlRun(const NeedleModel& plant_model, TargetPlan plan, Task tas
       bevel_input_(selectsBevel(settings_.inputs)),
       plant_(plant_model),
       sensor_(makeSensor(settings_.sensor)),
-      estimator_(makeEstimator(settings_, nominal ? *nominal : plant_model.scene())),
+      exploratory_move_mm_(resolvedExploratoryMove(settings_, *sensor_, plant_, plan_.y_entry_mm)),
+      estimator_(makeEstimator(withProbe(settings_, exploratory_move_mm_),
+                               nominal ? *nominal : plant_model.scene())),
       law_(law ? std::move(law) : makeLaw(settings_)),
       measure_([this](TipState& y) {
         TipMeasurement m;
@@ -62,7 +82,9 @@ ControlRun::ControlRun(const NeedleModel& plant_model, TargetPlan plan, Task tas
         y = m.y;
         return seen;
       }),
-      filter_(makeFilter(settings_)) {
+      filter_(makeFilter(settings_)),
+      target_noise_mm_(targetSensorNoiseMm(settings_.target_sensor)),
+      target_(target_noise_mm_) {
   estimator_->setPlan(plan_, task_);
   reset();
 }
@@ -74,6 +96,7 @@ void ControlRun::reset() {
   moved_plan_ = plan_;
   initial_inputs_ = plant_.inputs();
   rng_.seed(settings_.seed);
+  target_rng_.seed(targetSeed(settings_.seed));
   history_.clear();
   history_.reserve(static_cast<std::size_t>(std::min(settings_.max_steps, kReservedSteps)) + 1);
   stop_ = StopReason::kRunning;
@@ -103,14 +126,48 @@ void ControlRun::reset() {
   }
   idle_.y = idle_.y_est = filter_.estimate();
   idle_.filter_covariance = filter_.covariance();
+  observeTarget(true);
+}
+
+void ControlRun::observeTarget(bool first) {
+  if (target_noise_mm_ <= 0.0) return;
+  const TipState g = goal();
+  Eigen::Vector2d z(g[0], g[1]);
+  for (int i = 0; i < 2; ++i) z[i] += target_noise_mm_ * standardNormal(target_rng_);
+  if (first) {
+    target_.reset(z);
+  } else {
+    target_.observe(z);
+  }
 }
 
 TipState ControlRun::desired(int n) const {
   const TipState planned = desiredTip(plan_, task_ == Task::kPathFollowing, n);
-  if (!plant_.state().motion.active()) return planned;
-  // Path following's path and the goal are material: they move with the tissue they lie in.
-  const std::array<double, 2> p = plant_.model().movedPoint(plant_.state(), planned[0], planned[1]);
-  return {p[0], p[1], planned[2]};
+  TipState out = planned;
+  if (plant_.state().motion.active()) {
+    // Path following's path and the goal are material: they move with the tissue they lie in.
+    const std::array<double, 2> p = plant_.model().movedPoint(plant_.state(), planned[0], planned[1]);
+    out = {p[0], p[1], planned[2]};
+  }
+  if (target_noise_mm_ > 0.0) {
+    // A target seen through a sensor: the path is carried by the estimate's offset from the
+    // target, so that it ends where the controller believes the target is.
+    const TipState offset = aimedGoal() - goal();
+    out[0] += offset[0];
+    out[1] += offset[1];
+  }
+  return out;
+}
+
+TipState ControlRun::aimedGoal() const {
+  if (target_noise_mm_ <= 0.0) return goal();
+  return {target_.estimate()[0], target_.estimate()[1], plan_.goal[2]};
+}
+
+double ControlRun::aimedGoalError(const TipState& y) const {
+  if (target_noise_mm_ <= 0.0) return goalError(y);
+  const TipState g = aimedGoal();
+  return std::hypot(y[0] - g[0], y[1] - g[1]);
 }
 
 TipState ControlRun::goal() const {
@@ -170,8 +227,9 @@ const StepRecord& ControlRun::command() {
   r.bevel_orientation = plant_.state().bevel.orientation;
   r.bevel_flips = plant_.state().bevel.flips;
   r.y_desired = desired(r.step);
+  if (target_noise_mm_ > 0.0) r.target_est = aimedGoal();
   // Already there (e.g. a target at the skin): stop without moving.
-  if (goalError(r.y) <= settings_.goal_tolerance_mm) {
+  if (aimedGoalError(r.y) <= settings_.goal_tolerance_mm) {
     r.y_after = r.y_true;
     r.measured = true;
     r.y_meas = r.y_est = r.y;
@@ -194,18 +252,20 @@ const StepRecord& ControlRun::command() {
   }
 
   // The law: resolved rate, regulation, per-axis bounds, workspace.
-  const double goal_base_x = (law_->followsPlan() ? plan_.goal[0] : goal()[0]) - plant_.model().lengthMm();
+  const double goal_base_x = (law_->followsPlan() ? plan_.goal[0] : aimedGoal()[0]) - plant_.model().lengthMm();
   const StretchSensitivity* stretch = estimator_->stretch();
   const HorizonPrediction* horizon = estimator_->horizon();
-  if (horizon && plant_.state().motion.active()) {
+  if (horizon && (plant_.state().motion.active() || target_noise_mm_ > 0.0)) {
     // The goal and the path are material (as desired() and goal() say): the predictive law
-    // plans towards where the tissue has carried them, not where they were planned.
+    // plans towards where the tissue has carried them, not where they were planned, and with
+    // a target sensor towards where the controller believes the target is.
     moved_horizon_ = *horizon;
-    moved_plan_.goal = goal();
+    moved_plan_.goal = aimedGoal();
+    const TipState offset = moved_plan_.goal - goal();
     for (std::size_t i = 0; i < moved_plan_.waypoints.size(); ++i) {
       const TipState& w = plan_.waypoints[i];
       const std::array<double, 2> p = plant_.model().movedPoint(plant_.state(), w[0], w[1]);
-      moved_plan_.waypoints[i] = {p[0], p[1], w[2]};
+      moved_plan_.waypoints[i] = {p[0] + offset[0], p[1] + offset[1], w[2]};
     }
     moved_horizon_.plan = &moved_plan_;
     moved_horizon_.goal_base_x_mm = moved_plan_.goal[0] - plant_.model().lengthMm();
@@ -271,13 +331,12 @@ const StepRecord& ControlRun::observe(const TipMeasurement* m) {
   const StretchSensitivity* stretch = estimator_->stretch();
   const StretchSummary st = plant_.stretch();
 
-  // Predict with J·Δx, correct with the measurement, and let the estimator learn.
+  // Predict (the insertion kinematics and the lateral inputs' predicted effect, TipFilter),
+  // correct with the measurement, and let the estimator learn.
   const Eigen::Vector3d dx = plant_.inputs() - pending_before_;
-  if (bevel_input_) {
-    filter_.predictChange(r.jacobian * dx + r.bevel_column * r.bevel_fraction);
-  } else {
-    filter_.predict(r.jacobian, dx);
-  }
+  Eigen::Vector3d effect = r.jacobian.rightCols<2>() * dx.tail<2>();
+  if (bevel_input_) effect += r.bevel_column * r.bevel_fraction;
+  filter_.predict(dx, effect);
   r.measured = m != nullptr;
   if (r.measured) {
     r.y_meas = m->y;
@@ -292,11 +351,15 @@ const StepRecord& ControlRun::observe(const TipMeasurement* m) {
   r.y_est = filter_.estimate();
   r.filter_gain = filter_.gain();
   r.filter_covariance = filter_.covariance();
+  r.filter_nis = r.measured ? filter_.nis() : 0.0;
+
+  // The target seen again after the move (a target sensor).
+  observeTarget(false);
 
   // Stopping: goal (as estimated), safety, step limit, an open-loop law at its depth.
   const bool law_done =
       law_->done({r.jacobian, r.error, plant_.inputs(), goal_base_x, initial_inputs_, stretch});
-  if (goalError(r.y_est) <= settings_.goal_tolerance_mm) {
+  if (aimedGoalError(r.y_est) <= settings_.goal_tolerance_mm) {
     finish(r, StopReason::kGoalReached);
   } else if (st.min_stretch < settings_.safety_min_stretch) {
     finish(r, StopReason::kSafetyAbort,

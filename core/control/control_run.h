@@ -12,6 +12,7 @@
 #include "control/sensor.h"
 #include "control/settings.h"
 #include "control/step_record.h"
+#include "control/target_sensor.h"
 #include "control/tip_filter.h"
 
 namespace needlelab {
@@ -94,11 +95,22 @@ class ControlRun {
   /// The target where it is now: the plan's goal moved with its layer's tissue (the plan's
   /// goal without motion). Its slope is the plan's.
   [[nodiscard]] TipState goal() const;
+  /// The target as the controller sees it and aims at: goal() with the ideal target sensor,
+  /// otherwise the running estimate from its noisy observations (TargetEstimate), with the
+  /// plan's slope.
+  [[nodiscard]] TipState aimedGoal() const;
+  /// The exploratory move of a data-driven controller: the setting, or with 0 the one its
+  /// sensor's noise gives (exploratoryMoveMm).
+  [[nodiscard]] double exploratoryMove() const { return exploratory_move_mm_; }
   [[nodiscard]] Effort effort() const;
 
  private:
-  /// The goal distance ‖(x, y) − (x_goal, y_goal)‖.
+  /// The goal distance ‖(x, y) − (x_goal, y_goal)‖ to the true target (the metric).
   [[nodiscard]] double goalError(const TipState& y) const;
+  /// The same to the target the controller aims at (its stop test).
+  [[nodiscard]] double aimedGoalError(const TipState& y) const;
+  /// The target sensor's observation of the target where it is now, into its estimate.
+  void observeTarget(bool first);
   const StepRecord& finish(StepRecord& r, StopReason why, std::string message = {});
   /// Stops a step before its move: the tip stays where it is (as the controller saw it).
   const StepRecord& stopUnmoved(StepRecord& r, StopReason why, std::string message);
@@ -109,12 +121,18 @@ class ControlRun {
   bool bevel_input_ = false;  ///< The bevel is an input (selectsBevel).
   Plant plant_;
   std::unique_ptr<Sensor> sensor_;
+  double exploratory_move_mm_ = 0.0;
   std::unique_ptr<JacobianEstimator> estimator_;
   std::unique_ptr<Law> law_;
   MeasureTip measure_;
   // The run's state besides the plant's and the estimator's.
   Rng rng_;
   TipFilter filter_;
+  // The target sensor (issue 27): its noise (0: ideal), its own random stream (so that the tip
+  // sensor's draws do not depend on it) and the controller's estimate of the target.
+  double target_noise_mm_ = 0.0;
+  Rng target_rng_;
+  TargetEstimate target_{0.0};
   Inputs initial_inputs_ = Inputs::Zero();
   std::vector<StepRecord> history_;
   StepRecord idle_;

@@ -184,6 +184,13 @@ bool FbgSensor::measure(const Plant& plant, Rng& rng, TipMeasurement& m) const {
   return true;
 }
 
+double FbgSensor::lateralSigmaMm(const Plant& plant) const {
+  Rng scratch(0);
+  TipMeasurement m;
+  measure(plant, scratch, m);
+  return std::sqrt(m.covariance(1, 1));
+}
+
 std::span<const SensorKind> sensorKinds() { return kSensors; }
 
 std::string sensorSyntaxList() {

@@ -24,12 +24,16 @@ class Sensor {
   virtual ~Sensor() = default;
   /// Measures the tip; false when the tip was not detected this time.
   virtual bool measure(const Plant& plant, Rng& rng, TipMeasurement& m) const = 0;
+  /// The standard deviation of the lateral position's error, mm, at the plant's state (0:
+  /// exact); what the data-driven controllers' default exploratory move follows.
+  [[nodiscard]] virtual double lateralSigmaMm(const Plant& plant) const = 0;
 };
 
 /// Perfect sensing: the true tip (the paper's experiment).
 class IdealSensor final : public Sensor {
  public:
   bool measure(const Plant& plant, Rng&, TipMeasurement& m) const override;
+  [[nodiscard]] double lateralSigmaMm(const Plant&) const override { return 0.0; }
 };
 
 /// `gaussian:S[:K]`: an electromagnetic tracker at the tip: independent zero-mean normal
@@ -38,6 +42,7 @@ class GaussianSensor final : public Sensor {
  public:
   GaussianSensor(double sigma_mm, double slope_sigma) : s_(sigma_mm), k_(slope_sigma) {}
   bool measure(const Plant& plant, Rng& rng, TipMeasurement& m) const override;
+  [[nodiscard]] double lateralSigmaMm(const Plant&) const override { return s_; }
 
  private:
   double s_, k_;
@@ -49,6 +54,7 @@ class UltrasoundSensor final : public Sensor {
  public:
   UltrasoundSensor(double sigma_mm, double dropout) : s_(sigma_mm), d_(dropout) {}
   bool measure(const Plant& plant, Rng& rng, TipMeasurement& m) const override;
+  [[nodiscard]] double lateralSigmaMm(const Plant&) const override { return s_; }
 
  private:
   double s_, d_;
@@ -66,6 +72,9 @@ class FbgSensor final : public Sensor {
   static constexpr double kSpacingMm = 0.5;
   explicit FbgSensor(double curvature_sigma_per_mm) : k_(curvature_sigma_per_mm) {}
   bool measure(const Plant& plant, Rng& rng, TipMeasurement& m) const override;
+  /// The integrated curvature noise's effect on the tip's lateral position (measure()'s
+  /// covariance, which does not depend on the draws).
+  [[nodiscard]] double lateralSigmaMm(const Plant& plant) const override;
 
  private:
   double k_;

@@ -7,6 +7,7 @@
 #include "control/horizon.h"
 #include "control/registry.h"
 #include "control/sensor.h"
+#include "control/target_sensor.h"
 #include "control/tip_filter.h"
 #include "io/numbers.h"
 #include "sim/scene.h"
@@ -53,8 +54,10 @@ const SettingField kFields[] = {
      "Largest |Δy_base| or |Δy_template| per step when regulating", &S::regulation_bound_mm, 1e-6,
      100.0, Section::kMain, nullptr},
     {"probe_step_mm", "Exploratory move", "mm",
-     "Size of the one move per input from which the data-driven controller estimates J⁽⁰⁾",
-     &S::probe_step_mm, 1e-6, 10.0, Section::kAdvanced, nullptr},
+     "Size of the one move per input from which the data-driven controller estimates J⁽⁰⁾; 0: "
+     "it follows the sensor's lateral noise σ, 4σ within [0.1, 2] mm (0.1 mm with the ideal "
+     "sensor, 2 mm with a 0.5 mm tracker)",
+     &S::probe_step_mm, 0.0, 10.0, Section::kAdvanced, nullptr},
     {"broyden_min_step_mm", "Broyden minimum step", "mm",
      "No Broyden update after a move shorter than this", &S::broyden_min_step_mm, 0.0, 1.0, Section::kAdvanced, nullptr},
     {"model_modulus_scale", "Model modulus scale", "×",
@@ -91,10 +94,15 @@ const SettingField kFields[] = {
      "How the controller estimates the tip from the measurements",
      &S::filter, 0, 0, Section::kMain, tipFilterChoices},
     {"process_noise_mm", "Process noise (x, y)", "mm",
-     "Kalman filter: how far the tip may move per step beyond the J·Δx prediction",
+     "Kalman filter: how far the tip may move per step beyond its prediction (the insertion "
+     "kinematics and the lateral inputs' predicted effect)",
      &S::process_noise_mm, 1e-6, 100.0, Section::kAdvanced, nullptr},
     {"process_noise_slope", "Process noise (slope)", "",
      "Kalman filter: the same for the tip slope", &S::process_noise_slope, 1e-8, 1.0, Section::kAdvanced, nullptr},
+    {"target_sensor", "Target sensor", "",
+     "How the target is seen: ideal (where it is, moved with its tissue) or ultrasound:S (a "
+     "noisy observation of S mm each step; the controller aims at its running estimate)",
+     &S::target_sensor, 0, 0, Section::kMain, targetSensorChoices},
     {"inputs", "Inputs", "",
      "The inputs the controller moves, any of insert (x_base), base (y_base), template "
      "(y_template), bevel (the fraction of the next step's contact points placed with the "
@@ -344,6 +352,9 @@ std::optional<SettingsProblem> checkControllerSettings(const ControllerSettings&
   }
   if (const std::string err = validateSensorSpec(s.sensor); !err.empty()) {
     return SettingsProblem{"sensor", err};
+  }
+  if (const std::string err = validateTargetSensorSpec(s.target_sensor); !err.empty()) {
+    return SettingsProblem{"target_sensor", err};
   }
   if (!tipFilterKind(s.filter)) {
     return SettingsProblem{"filter", "unknown filter '" + s.filter + "' (accepted: " +

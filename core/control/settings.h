@@ -24,7 +24,9 @@ struct ControllerSettings {
   // Data-driven.
   bool regulate = true;               ///< Scale lateral steps down to regulation_bound_mm.
   double regulation_bound_mm = 0.5;   ///< Per-step bound of max(|Δy_base|, |Δy_template|).
-  double probe_step_mm = 0.1;         ///< Exploratory move per input for J⁽⁰⁾.
+  /// Exploratory move per input for J⁽⁰⁾; 0 (the default): it follows the sensor,
+  /// exploratoryMoveMm (0.1 mm with the ideal sensor).
+  double probe_step_mm = 0.0;
   double broyden_min_step_mm = 1e-9;  ///< No update when ‖Δx‖ is below this.
 
   // Mechanics-based.
@@ -48,6 +50,9 @@ struct ControllerSettings {
   std::string filter = "none";   ///< Tip estimate: "none" (the measurement) or "kalman".
   double process_noise_mm = 0.1;     ///< Kalman Q: error of the J·Δx prediction per step (x, y).
   double process_noise_slope = 0.005;  ///< ... and of the slope.
+  /// How the controller sees the target (control/target_sensor.h): "ideal" (where it is) or
+  /// "ultrasound:S" (a noisy observation each step; the controller aims at its estimate).
+  std::string target_sensor = "ideal";
 
   // Inputs and outputs of the controller's choosing (parseInputSelection / parseOutputSelection).
   std::string inputs = "insert,base,template";  ///< The inputs it moves; the others stay put.

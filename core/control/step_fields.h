@@ -15,6 +15,8 @@ enum class StepColumns {
   kMeasured,   ///< As kEstimates, and blank in a step whose sensor did not see the tip.
   kLaw,        ///< Only for runs of the general law: the paper's runs keep their format.
   kBevel,      ///< Only for runs whose inputs include the bevel (issue 28).
+  kFilter,     ///< Only for runs with the Kalman filter (issue 27).
+  kTarget,     ///< Only for runs whose target is seen through a sensor (issue 27).
 };
 
 /// How a session file keeps a field of StepRecord.

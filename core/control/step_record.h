@@ -32,7 +32,13 @@ struct StepRecord {
   TipState y_est = TipState::Zero();   ///< The controller's estimate after the move.
   Eigen::Matrix3d filter_gain = Eigen::Matrix3d::Zero();        ///< Kalman gain of the update.
   Eigen::Matrix3d filter_covariance = Eigen::Matrix3d::Zero();  ///< Covariance of y_est.
+  /// The Kalman filter's normalised innovation squared νᵀS⁻¹ν of the update (0: none; mean 3
+  /// when the filter is consistent).
+  double filter_nis = 0.0;
   double err_mm = 0.0;                 ///< ‖(x, y) − goal‖ of the true tip after the move.
+  /// The target the step aimed at, as the controller estimated it through its target sensor
+  /// (zero with the ideal target sensor, which aims at the target where it is).
+  Eigen::Vector3d target_est = Eigen::Vector3d::Zero();
   double min_stretch = 1.0;            ///< Smallest tissue stretch λ after the move.
   int newton_iterations = 0;
   // The bevel input (issue 28); defaults when the controller does not turn the bevel.

@@ -176,7 +176,8 @@ std::string studySummaryMarkdown(const std::vector<RunResult>& results) {
 
 namespace {
 
-bool inStepCsv(const StepField& f, bool with_estimates, bool with_law, bool with_bevel) {
+bool inStepCsv(const StepField& f, bool with_estimates, bool with_law, bool with_bevel,
+               bool with_filter, bool with_target) {
   switch (f.columns) {
     case StepColumns::kNone: return false;
     case StepColumns::kAlways: return true;
@@ -184,6 +185,8 @@ bool inStepCsv(const StepField& f, bool with_estimates, bool with_law, bool with
     case StepColumns::kMeasured: return with_estimates;
     case StepColumns::kLaw: return with_law;
     case StepColumns::kBevel: return with_bevel;
+    case StepColumns::kFilter: return with_filter;
+    case StepColumns::kTarget: return with_target;
   }
   return false;
 }
@@ -228,9 +231,12 @@ std::string runStepsCsv(const RunResult& r, bool with_estimates) {
   const bool with_law = usesGeneralLaw(r.settings);
   // The bevel's columns (issue 28) only for runs that turn it.
   const bool with_bevel = selectsBevel(r.settings.inputs);
+  // The filter's and the target sensor's columns (issue 27) only for runs that have them.
+  const bool with_filter = r.settings.filter != "none";
+  const bool with_target = r.settings.target_sensor != "ideal";
   std::vector<const StepField*> fields;
   for (const StepField& f : stepRecordFields()) {
-    if (inStepCsv(f, with_estimates, with_law, with_bevel)) fields.push_back(&f);
+    if (inStepCsv(f, with_estimates, with_law, with_bevel, with_filter, with_target)) fields.push_back(&f);
   }
   // A moving tissue's columns (one pair per moving layer, before the stop column) only when
   // it moves: their number varies from run to run, so they have no row in the table.

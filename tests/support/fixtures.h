@@ -95,6 +95,7 @@ inline ControllerSettings everyFieldSettings() {
   c.filter = "kalman";
   c.process_noise_mm = 0.07;
   c.process_noise_slope = 0.003;
+  c.target_sensor = "ultrasound:0.7";
   c.inputs = "template,bevel,insert";
   c.outputs = "y,x";
   c.output_weights = Eigen::Vector3d(0.25, 2.0, 0.0);

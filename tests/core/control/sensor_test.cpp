@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "../sim/test_scenes.h"
@@ -142,8 +143,16 @@ TEST(Sensors, DropoutsStopBroydensUpdatesAndTheEstimatePredicts) {
     if (!r.measured && r.stop == StopReason::kRunning) {
       ++missed;
       EXPECT_EQ(*run.estimatedJacobian(), before) << "step " << i;
-      // No measurement: the estimate is the prediction ŷ + J·Δx.
-      EXPECT_TRUE((r.y_est - (r.y + r.jacobian * r.dx_applied)).norm() < 1e-9) << "step " << i;
+      // No measurement: the estimate is the prediction (TipFilter): x by the insertion, y
+      // along the heading plus the lateral inputs' predicted effect, bounded.
+      const Eigen::Vector3d& dx = r.dx_applied;
+      const Eigen::Vector3d e = r.jacobian.rightCols<2>() * dx.tail<2>();
+      const double lateral = std::hypot(dx[1], dx[2]);
+      const double ey = std::clamp(e[1], -TipFilter::kMaxLateralGain * lateral, TipFilter::kMaxLateralGain * lateral);
+      const double ek = std::clamp(e[2], -TipFilter::kMaxSlopeGainPerMm * lateral,
+                                   TipFilter::kMaxSlopeGainPerMm * lateral);
+      const TipState predicted(r.y[0] + dx[0], r.y[1] + r.y[2] * dx[0] + ey, r.y[2] + ek);
+      EXPECT_TRUE((r.y_est - predicted).norm() < 1e-9) << "step " << i;
     }
   }
   EXPECT_GT(missed, 5);

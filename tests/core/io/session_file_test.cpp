@@ -138,6 +138,13 @@ TEST(SessionFile, DamagedFilesNameTheField) {
   EXPECT_NE(withChange([](auto& j) { j["runs"][0]["controller"]["goal_tolerance_mm"] = -1; })
                 .find("runs[0].controller.goal_tolerance_mm"),
             std::string::npos);
+  // The target sensor (issue 27) by name.
+  const std::string target = withChange([](auto& j) { j["controller"]["target_sensor"] = "sonar:1"; });
+  EXPECT_NE(target.find("controller.target_sensor: unknown target sensor 'sonar:1'"), std::string::npos)
+      << target;
+  EXPECT_NE(withChange([](auto& j) { j["runs"][0]["controller"]["target_sensor"] = "ultrasound:-1"; })
+                .find("runs[0].controller.target_sensor: target sensor 'ultrasound:-1': S must be > 0 mm"),
+            std::string::npos);
   EXPECT_NE(withChange([](auto& j) { j["typo"] = 1; }).find("s.json: typo: unknown field"),
             std::string::npos);
 }
