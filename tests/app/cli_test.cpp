@@ -706,6 +706,8 @@ TEST(Cli, LawOptionsAreCheckedAndNamed) {
            {{"--base-budget", "wide"}, "--base-budget: 'wide' is not a decimal number"},
            {{"--min-stretch", "0.95"}, "--min-stretch: controller data: min_stretch: needs a mechanics-based"},
            {{"--min-stretch", "1.5", "--controllers", "mech"}, "--min-stretch: controller mech: min_stretch: 1.5 is outside"},
+           {{"--target-sensor", "sonar"}, "--target-sensor: unknown target sensor 'sonar' (accepted: ideal, ultrasound:S"},
+           {{"--target-sensor", "ultrasound:0"}, "--target-sensor: target sensor 'ultrasound:0': S must be > 0 mm"},
            {{"--set", "no_such=1"}, "--set no_such: unknown controller setting"},
            {{"--set", "nullspace_gain"}, "--set: 'nullspace_gain' is not KEY=VALUE"}}) {
     std::vector<std::string> full = {"study", "--out", "/tmp/needlelab_never_law"};
@@ -815,11 +817,13 @@ TEST(Cli, SessionWritesWhatTheWindowOpensWithItsRunsAndNotes) {
   EXPECT_GT(s.runs[0].steps.size(), 10u);
   EXPECT_DOUBLE_EQ(s.runs[1].controller.min_stretch, 0.9);  // the run's own setting
   EXPECT_DOUBLE_EQ(s.controller.min_stretch, 0.0);          // not the panel's
+  EXPECT_EQ(s.controller.target_sensor, "ideal");
   // Bad input names the option and writes nothing.
   std::filesystem::remove(file);
   for (const std::vector<std::string>& bad :
        {std::vector<std::string>{"--target", "99"}, {"--run", "path"}, {"--run", "sideways:data"},
-        {"--run", "point:data;min_stretch=0.9"}, {"--add-target", "500,0"}, {"--set", "kp"}}) {
+        {"--run", "point:data;min_stretch=0.9"}, {"--add-target", "500,0"}, {"--set", "kp"},
+        {"--target-sensor", "ultrasound:x"}}) {
     std::vector<std::string> args = {"session", "--out", file};
     args.insert(args.end(), bad.begin(), bad.end());
     const CliRun b = cli(args);
@@ -828,6 +832,29 @@ TEST(Cli, SessionWritesWhatTheWindowOpensWithItsRunsAndNotes) {
     EXPECT_FALSE(std::filesystem::exists(file)) << bad[1];
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, TheTargetSensorReachesTheSessionAndTheStudysRuns) {
+  ScratchDir dir("needlelab_cli_target_sensor");
+  const std::string file = dir / "s.nlsession";
+  const CliRun r = cli({"session", "--out", file, "--target", "9", "--target-sensor", "ultrasound:0.8",
+                        "--run", "point:mech-50"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Session s = loadSession(file);
+  EXPECT_EQ(s.controller.target_sensor, "ultrasound:0.8");
+  ASSERT_EQ(s.runs.size(), 1u);
+  EXPECT_EQ(s.runs[0].controller.target_sensor, "ultrasound:0.8");
+  EXPECT_NE(s.runs[0].steps.back().target_est, Eigen::Vector3d::Zero());  // aimed at an estimate
+  // The study: every run sees the target through it, and its step files say where it aimed.
+  const std::string out = dir / "study";
+  ASSERT_EQ(cli({"study", "--out", out, "--targets", "9", "--tasks", "point", "--controllers",
+                 "mech-50", "--target-sensor", "ultrasound:0.8", "--quiet"})
+                .status,
+            0);
+  std::ifstream csv(out + "/runs/9_point_mech-50.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_NE(header.find("x_target_est_mm,y_target_est_mm"), std::string::npos) << header;
 }
 
 TEST(Cli, AScreenshotOfStepsThatCannotBeMadeFailsWithItsReason) {

@@ -33,7 +33,7 @@ static_assert(fieldCount<Phantom>() == 7,
 static_assert(fieldCount<TargetPlan>() == 8,
               "TargetPlan changed: update the targets table, the plan report, plan.csv and the "
               "Python plan()");
-static_assert(fieldCount<ControllerSettings>() == 34,
+static_assert(fieldCount<ControllerSettings>() == 35,
               "ControllerSettings changed: add the field to controllerSettingFields() and the fixture");
 static_assert(fieldCount<RunTrace>() == 8, "RunTrace changed: update the fixture and the session file");
 static_assert(fieldCount<Session>() == 6, "Session changed: update the fixture and the session file");

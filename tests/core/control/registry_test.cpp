@@ -70,7 +70,7 @@ TEST(Registry, EveryKindParsesItsOwnNameAndBuildsAnEstimator) {
 TEST(Settings, EveryFieldIsListedOnceAndRangesAreChecked) {
   std::set<std::string> keys;
   for (const SettingField& f : controllerSettingFields()) EXPECT_TRUE(keys.insert(f.key).second) << f.key;
-  EXPECT_EQ(keys.size(), 34u);
+  EXPECT_EQ(keys.size(), 35u);
   EXPECT_EQ(validateControllerSettings(ControllerSettings{}), "");
   ControllerSettings s;
   s.goal_tolerance_mm = 0.0;

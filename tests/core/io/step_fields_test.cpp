@@ -163,6 +163,8 @@ TEST(StepFields, EveryCsvColumnCarriesItsField) {
   RunResult r;
   r.settings.base_budget_mm = 5.0;  // the general law: its columns are written
   r.settings.inputs = "insert,base,template,bevel";  // the bevel's columns too (issue 28)
+  r.settings.filter = "kalman";                     // the filter's (issue 27)
+  r.settings.target_sensor = "ultrasound:1";         // and the target sensor's
   ASSERT_TRUE(usesGeneralLaw(r.settings));
   r.initial_inputs = Inputs(-150.0, 0.5, 0.25);
   r.history = {testing::everyFieldStep(0), testing::everyFieldStep(1)};
