@@ -198,6 +198,31 @@ TEST(TargetSensor, TheRunAimsAtTheEstimateAndStillReachesAStillTarget) {
   }
 }
 
+TEST(TargetSensor, TheEstimateFollowsATargetTheTissueMoves) {
+  // The prostate carries the target 2 mm laterally and 3 mm deeper while the tip crosses
+  // 25–45 mm: the target sensor sees it where it is now, and the estimate follows.
+  Scene scene = prostateScene();
+  LayerMotion m;
+  m.layer = "prostate";
+  m.lateral_mm = 2.0;
+  m.axial_mm = 3.0;
+  m.from_depth_mm = 25.0;
+  m.to_depth_mm = 45.0;
+  scene.motion = {m};
+  const NeedleModel model(scene);
+  const TargetPlan plan = planTarget(model, testing::target(9, 60.0, -3.6));
+  for (const char* name : {"mech+50", "mpc+50"}) {
+    ControllerSettings s = controllerByName(name);
+    s.target_sensor = "ultrasound:0.5";
+    ControlRun run(model, plan, Task::kPointStabilization, s);
+    ASSERT_EQ(run.runToEnd(), StopReason::kGoalReached) << name << ": " << run.message();
+    const TipState aimed = run.aimedGoal();
+    EXPECT_LT(std::hypot(aimed[0] - 63.0, aimed[1] + 1.6), 1.5) << name;  // the moved target
+    EXPECT_GT(std::hypot(aimed[0] - 60.0, aimed[1] + 3.6), 2.0) << name;  // not the planned one
+    EXPECT_LT(run.history().back().err_mm, 1.5) << name;
+  }
+}
+
 TEST(TargetSensor, TheTipSensorsNoiseDoesNotDependOnTheTargetSensor) {
   // The target has its own random stream: the tip's first measurement is the same.
   const NeedleModel model(prostateScene());
