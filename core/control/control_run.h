@@ -26,9 +26,11 @@ namespace needlelab {
 ///
 /// One step (MODEL.md §7): take the tip as the controller estimates it; stop if it is at the
 /// goal; get J from the estimator; compute, regulate and bound Δx with the law; move the
-/// plant; predict the tip with J·Δx and correct it with the measurement (TipFilter); let the
-/// estimator learn from (Δx, Δŷ) when there was a measurement; stop at the goal, on a safety
-/// limit, at the step limit or when an open-loop law is done.
+/// plant; predict the tip (the insertion kinematics and J's lateral effect, bounded:
+/// TipFilter) and correct it with the measurement; let the estimator learn from (Δx, Δŷ)
+/// when there was a measurement; observe the target (a target sensor); stop at the goal (as
+/// the controller sees tip and target), on a safety limit, at the step limit or when an
+/// open-loop law is done.
 class ControlRun {
  public:
   /// `plant_model` (the needle and tissue the run steers) must outlive the run. Mechanics-

@@ -48,7 +48,7 @@ struct ControllerSettings {
   std::string sensor = "ideal";  ///< Sensor spec (control/sensor.h).
   std::uint64_t seed = 1;        ///< Seed of the run's random generator (sensor noise).
   std::string filter = "none";   ///< Tip estimate: "none" (the measurement) or "kalman".
-  double process_noise_mm = 0.1;     ///< Kalman Q: error of the J·Δx prediction per step (x, y).
+  double process_noise_mm = 0.1;     ///< Kalman Q: error of the prediction per step (x, y), TipFilter.
   double process_noise_slope = 0.005;  ///< ... and of the slope.
   /// How the controller sees the target (control/target_sensor.h): "ideal" (where it is) or
   /// "ultrasound:S" (a noisy observation each step; the controller aims at its estimate).
