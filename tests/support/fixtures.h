@@ -33,7 +33,7 @@ static_assert(fieldCount<Phantom>() == 7,
 static_assert(fieldCount<TargetPlan>() == 8,
               "TargetPlan changed: update the targets table, the plan report, plan.csv and the "
               "Python plan()");
-static_assert(fieldCount<ControllerSettings>() == 34,
+static_assert(fieldCount<ControllerSettings>() == 35,
               "ControllerSettings changed: add the field to controllerSettingFields() and the fixture");
 static_assert(fieldCount<RunTrace>() == 9, "RunTrace changed: update the fixture and the session file");
 static_assert(fieldCount<Session>() == 6, "Session changed: update the fixture and the session file");
@@ -95,6 +95,7 @@ inline ControllerSettings everyFieldSettings() {
   c.filter = "kalman";
   c.process_noise_mm = 0.07;
   c.process_noise_slope = 0.003;
+  c.target_sensor = "ultrasound:0.7";
   c.inputs = "template,bevel,insert";
   c.outputs = "y,x";
   c.output_weights = Eigen::Vector3d(0.25, 2.0, 0.0);
