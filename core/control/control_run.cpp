@@ -111,6 +111,7 @@ void ControlRun::reset() {
   if (!estimator_->reset(plant_, measure_, moved, why)) {
     stop_ = idle_.stop = StopReason::kSolverFailure;
     message_ = idle_.message = why;
+    observeTarget(true);  // no estimate of the run before stays
     return;
   }
   if (moved) plant_.reset(plan_.y_entry_mm);  // exactly the start configuration
@@ -334,9 +335,10 @@ const StepRecord& ControlRun::observe(const TipMeasurement* m) {
   // Predict (the insertion kinematics and the lateral inputs' predicted effect, TipFilter),
   // correct with the measurement, and let the estimator learn.
   const Eigen::Vector3d dx = plant_.inputs() - pending_before_;
-  Eigen::Vector3d effect = r.jacobian.rightCols<2>() * dx.tail<2>();
-  if (bevel_input_) effect += r.bevel_column * r.bevel_fraction;
-  filter_.predict(dx, effect);
+  const Eigen::Vector3d effect = r.jacobian.rightCols<2>() * dx.tail<2>();
+  const Eigen::Vector3d turn =
+      bevel_input_ ? Eigen::Vector3d(r.bevel_column * r.bevel_fraction) : Eigen::Vector3d::Zero();
+  filter_.predict(dx, effect, turn);
   r.measured = m != nullptr;
   if (r.measured) {
     r.y_meas = m->y;

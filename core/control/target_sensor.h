@@ -26,8 +26,9 @@ namespace needlelab {
 /// Kalman filter of a random walk,
 ///   prior  P⁻ = P + q²,  q = kDriftMmPerStep (the target may move with its tissue),
 ///   update K = P⁻ / (P⁻ + S²),  t̂ = t̂ + K(z − t̂),  P = (1 − K)P⁻,
-/// started from the first observation (P = S²). On a still target the estimate's error
-/// settles at a standard deviation of about √(qS) (0.32 mm for S = 1 mm, against S for one
+/// started from the first observation (P = S²). The filter's own σ settles near √(qS)
+/// (0.31 mm for S = 1 mm); on a still target the estimate's actual error is smaller,
+/// √(K/(2 − K))·S with the steady gain K ≈ q/S (≈ 0.22 mm for S = 1 mm, against S for one
 /// observation); a target drifting v mm per step is followed with a lag of about v/K.
 class TargetEstimate {
  public:

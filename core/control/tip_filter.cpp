@@ -46,7 +46,8 @@ void TipFilter::reset(const TipState& y0, const Eigen::Matrix3d& p0) {
   adapt_started_ = false;
 }
 
-void TipFilter::predict(const Eigen::Vector3d& dx, const Eigen::Vector3d& effect) {
+void TipFilter::predict(const Eigen::Vector3d& dx, const Eigen::Vector3d& effect,
+                        const Eigen::Vector3d& turn) {
   // ŷ⁻ = Fŷ + e, F = I + Δx_base·E₁₂ (the tip advances along its heading).
   const double insert = dx[0];
   const double lateral = std::hypot(dx[1], dx[2]);
@@ -54,14 +55,14 @@ void TipFilter::predict(const Eigen::Vector3d& dx, const Eigen::Vector3d& effect
   const double ey = std::clamp(effect[1], -kMaxLateralGain * lateral, kMaxLateralGain * lateral);
   const double ek = std::clamp(effect[2], -kMaxSlopeGainPerMm * lateral, kMaxSlopeGainPerMm * lateral);
   y_[0] += insert;
-  y_[1] += y_[2] * insert + ey;
-  y_[2] += ek;
+  y_[1] += y_[2] * insert + ey + turn[1];
+  y_[2] += ek + turn[2];
   // F P Fᵀ: row and column 1 gain Δx_base times row and column 2.
   p_.row(1) += insert * p_.row(2);
   p_.col(1) += insert * p_.col(2);
   p_ += q_;
-  const double sy = 0.5 * std::abs(ey) + kLateralEffectMmPerMm * lateral;
-  const double sk = 0.5 * std::abs(ek) + kLateralEffectSlopePerMm * lateral;
+  const double sy = 0.5 * (std::abs(ey) + std::abs(turn[1])) + kLateralEffectMmPerMm * lateral;
+  const double sk = 0.5 * (std::abs(ek) + std::abs(turn[2])) + kLateralEffectSlopePerMm * lateral;
   p_(1, 1) += sy * sy;
   p_(2, 2) += sk * sk;
 }

@@ -62,8 +62,11 @@ class TipFilter {
   /// Starts from a first estimate with its covariance.
   void reset(const TipState& y0, const Eigen::Matrix3d& p0);
   /// The prediction over a move dx with the controller's predicted effect of its lateral
-  /// inputs (and the bevel), `effect` (its x component is not used: x follows the insertion).
-  void predict(const Eigen::Vector3d& dx, const Eigen::Vector3d& effect);
+  /// inputs, `effect` (its x component is not used: x follows the insertion), bounded by the
+  /// lateral move; and the bevel's predicted turn (issue 28: column × fraction), `turn`,
+  /// which needs no lateral move: added unbounded, with an uncertainty of half its size.
+  void predict(const Eigen::Vector3d& dx, const Eigen::Vector3d& effect,
+               const Eigen::Vector3d& turn = Eigen::Vector3d::Zero());
   /// Corrects the prediction with a measurement.
   void update(const TipMeasurement& z);
 

@@ -152,8 +152,8 @@ TEST(TargetSensor, TheEstimateOfAStillTargetSettlesNearSqrtQS) {
   const double q = TargetEstimate::kDriftMmPerStep;
   const double prior = (q * q + std::sqrt(q * q * q * q + 4.0 * q * q * noise * noise)) / 2.0;
   EXPECT_NEAR(t.stdMm(), std::sqrt(prior * noise * noise / (prior + noise * noise)), 1e-9);
-  // A random walk model on a still target: its errors are correlated, but their RMS is of
-  // the steady-state covariance's size (between its posterior and prior), far below S.
+  // A random walk model on a still target: its errors are correlated; their RMS,
+  // √(K/(2 − K))·S, is of the steady-state σ's size (below it), far below S.
   EXPECT_GT(std::sqrt(se / n), 0.5 * t.stdMm());
   EXPECT_LT(std::sqrt(se / n), 1.5 * t.stdMm());
   EXPECT_LT(std::sqrt(se / n), 0.5 * noise);
@@ -186,7 +186,6 @@ TEST(TargetSensor, TheRunAimsAtTheEstimateAndStillReachesAStillTarget) {
         // Aimed at the estimate: not the true target, but within a few S of it.
         EXPECT_GT(off, 1e-6);
         EXPECT_LT(off, 3.0 * noise) << controller;
-        EXPECT_EQ(last.target_est[0], last.target_est[0]);  // recorded
         EXPECT_NE(last.target_est, Eigen::Vector3d::Zero());
         // With the ideal tip sensor the tip ends within the tolerance of the aimed target, and
         // so within the tolerance plus the estimate's error of the true one.

@@ -53,6 +53,23 @@ TEST(TipFilter, PredictsWithTheInsertionKinematicsAndTheInputsEffect) {
   EXPECT_NEAR(f.covariance()(0, 0), 0.01, 1e-15);
 }
 
+TEST(TipFilter, TheBevelsTurnIsPredictedWithoutALateralMove) {
+  // Bevel steering moves neither base nor template: the turn (column × fraction) is not
+  // bounded by a lateral move, and its uncertainty is half its size.
+  TipFilter f(TipFilter::Kind::kKalman, Eigen::Vector3d(0.1, 0.1, 0.01));
+  f.reset(TipState(10, 1, 0.05), Eigen::Matrix3d::Zero());
+  f.predict(Eigen::Vector3d(1.0, 0.0, 0.0), Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, 0.2, 0.004));
+  EXPECT_DOUBLE_EQ(f.estimate()[1], 1.0 + 0.05 + 0.2);
+  EXPECT_DOUBLE_EQ(f.estimate()[2], 0.054);
+  EXPECT_NEAR(f.covariance()(1, 1), 0.01 + 0.1 * 0.1, 1e-15);
+  EXPECT_NEAR(f.covariance()(2, 2), 1e-4 + 0.002 * 0.002, 1e-15);
+  // Passed as a lateral inputs' effect instead, the bound of a zero lateral move drops it.
+  TipFilter g(TipFilter::Kind::kKalman, Eigen::Vector3d(0.1, 0.1, 0.01));
+  g.reset(TipState(10, 1, 0.05), Eigen::Matrix3d::Zero());
+  g.predict(Eigen::Vector3d(1.0, 0.0, 0.0), Eigen::Vector3d(0.0, 0.2, 0.004));
+  EXPECT_DOUBLE_EQ(g.estimate()[1], 1.0 + 0.05);
+}
+
 /// A needle-like truth: the tip advances along its heading, lateral inputs move it by
 /// G·Δu (and `drift` mm a step that no model explains); the filter is told `told`·G·Δu.
 /// Returns the RMS of the filtered and the measured
