@@ -16,6 +16,7 @@
 
 #include "sim/needle_model.h"
 #include "support/compare.h"
+#include "central_differences.h"
 #include "test_scenes.h"
 
 namespace needlelab {
@@ -48,21 +49,7 @@ Scene tightlySolved(Scene s) {
   return s;
 }
 
-/// Central differences of the tip with the rest path frozen, as the controllers take them.
-Eigen::Matrix3d centralDifferences(const NeedleModel& model, const SimState& s, Workspace& ws,
-                                   double eps) {
-  Eigen::Matrix3d j;
-  for (int c = 0; c < 3; ++c) {
-    SimState p = s, m = s;
-    Inputs up = s.inputs, um = s.inputs;
-    up[c] += eps;
-    um[c] -= eps;
-    EXPECT_TRUE(model.moveTo(up, p, ws, ContactUpdate::kFreeze).converged);
-    EXPECT_TRUE(model.moveTo(um, m, ws, ContactUpdate::kFreeze).converged);
-    j.col(c) = (model.tip(p) - model.tip(m)) / (2.0 * eps);
-  }
-  return j;
-}
+using testing::centralDifferences;
 
 /// An insertion of the plant: the inputs after every step, and a label.
 struct Schedule {

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "sim/insertion.h"
+#include "central_differences.h"
 #include "test_scenes.h"
 #include "tissue/tissue_motion.h"
 
@@ -124,20 +125,7 @@ TEST(TissueSupport, NewtonConvergesQuadraticallyWithTheSupports) {
   EXPECT_EQ(r.halvings, 0);
 }
 
-/// Central differences of the tip with the rest path frozen (the supports free).
-Eigen::Matrix3d centralDifferences(const NeedleModel& model, const SimState& s, Workspace& ws, double eps) {
-  Eigen::Matrix3d j;
-  for (int c = 0; c < 3; ++c) {
-    SimState p = s, q = s;
-    Inputs up = s.inputs, um = s.inputs;
-    up[c] += eps;
-    um[c] -= eps;
-    EXPECT_TRUE(model.moveTo(up, p, ws, ContactUpdate::kFreeze).converged);
-    EXPECT_TRUE(model.moveTo(um, q, ws, ContactUpdate::kFreeze).converged);
-    j.col(c) = (model.tip(p) - model.tip(q)) / (2.0 * eps);
-  }
-  return j;
-}
+using testing::centralDifferences;
 
 TEST(TissueSupport, TheExactJacobianFollowsTheSupportedTissue) {
   Scene scene = supported(0.05);
