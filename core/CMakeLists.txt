@@ -40,6 +40,7 @@ add_library(needlelab_core
   io/motion_json.cpp
   io/session_file.cpp
   io/measurements_csv.cpp
+  io/run_csv.cpp
   io/study_files.cpp
   io/shape_csv.cpp
   io/calibration_report.cpp

@@ -55,7 +55,7 @@ if(NEEDLELAB_BUILD_TESTS)
     needlelab_add_test(io_test core/io/phantom_file_test.cpp core/io/motion_json_test.cpp core/io/atomic_file_test.cpp core/io/hostile_input_test.cpp
       core/io/session_file_test.cpp core/io/measurements_csv_test.cpp core/io/numbers_test.cpp
       core/io/dicom_image_test.cpp core/io/step_fields_test.cpp
-      core/io/scene_fields_test.cpp)
+      core/io/scene_fields_test.cpp core/io/run_csv_test.cpp)
     target_link_libraries(io_test PRIVATE DCMTK::dcmdata DCMTK::dcmimage DCMTK::dcmjpeg DCMTK::dcmjpls)  # the test writes its own DICOM files
     # OpenIGTLink (core/igtl/): the messages, the strict receiver, hostile clients, and the
     # loop closed over TCP by the test robot, a process of its own.
