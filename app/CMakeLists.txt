@@ -12,6 +12,7 @@ add_library(needlelab_cli STATIC
   commands/calibrate.cpp
   commands/session.cpp
   commands/screenshot.cpp
+  commands/plot.cpp
   commands/report.cpp
   commands/serve.cpp
 )

@@ -24,6 +24,7 @@ void defineMerge(CLI::App& app, CommandContext& ctx);
 void defineSession(CLI::App& app, CommandContext& ctx);
 void defineReport(CLI::App& app, CommandContext& ctx);
 void defineServe(CLI::App& app, CommandContext& ctx);
+void definePlot(CLI::App& app, CommandContext& ctx);
 
 // The table: a new subcommand is a file in app/commands/ and a row here.
 const CommandEntry kCommands[] = {
@@ -31,7 +32,7 @@ const CommandEntry kCommands[] = {
     {"study", defineStudy},         {"merge", defineMerge},
     {"calibrate", defineCalibrate}, {"session", defineSession},
     {"screenshot", defineScreenshot}, {"report", defineReport},
-    {"serve", defineServe},
+    {"plot", definePlot},           {"serve", defineServe},
 };
 const std::size_t kCommandCount = sizeof kCommands / sizeof kCommands[0];
 

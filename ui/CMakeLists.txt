@@ -8,6 +8,9 @@ add_library(needlelab_ui
   metatypes.h
   plot/plot.h
   plot/qtcharts_plot.cpp
+  plot/legend.h
+  plot/legend.cpp
+  plot/figure_options.cpp
   run_charts.cpp
   slice_view.h
   slice_view.cpp

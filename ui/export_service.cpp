@@ -31,7 +31,7 @@ ExportService::~ExportService() { report_job_->cancel(); }
 // Charts and the slice view
 
 bool ExportService::exportCharts(const QString& directory, const QString& stem, const QStringList& formats,
-                                 QString* error, bool replace) {
+                                 QString* error, bool replace, const FigureOptions& figure) {
   src_.sim->renderFrame();
   if (!replace) {
     QStringList existing;
@@ -43,7 +43,7 @@ bool ExportService::exportCharts(const QString& directory, const QString& stem, 
       return false;
     }
   }
-  return src_.charts->exportAll(directory, stem, formats, error);
+  return src_.charts->exportFigures(directory, stem, formats, figure, error);
 }
 
 void ExportService::exportChartsInteractive() {
@@ -63,11 +63,14 @@ void ExportService::exportChartsInteractive() {
   QString stem = info.completeBaseName();
   if (stem.endsWith("_tip")) stem.chop(4);
   const QStringList formats = {info.suffix().toLower()};
+  FigureOptions figure = chart_figure_;
+  if (!dialogs_->chooseFigure(window_, "Export charts: the figure", &figure)) return;
+  chart_figure_ = figure;
   QString err;
-  bool ok = exportCharts(dir, stem, formats, &err);
+  bool ok = exportCharts(dir, stem, formats, &err, false, figure);
   if (!ok && err.startsWith("not replaced") &&
       dialogs_->confirm(window_, "Export charts", err.mid(QString("not replaced: ").size()) + ". Replace them?")) {
-    ok = exportCharts(dir, stem, formats, &err, true);
+    ok = exportCharts(dir, stem, formats, &err, true, figure);
   }
   last_export_dir_ = dir;
   if (ok) {

@@ -7,6 +7,8 @@
 #include <functional>
 #include <memory>
 
+#include "plot/plot.h"
+
 class QProgressDialog;
 class QWidget;
 
@@ -40,10 +42,13 @@ class ExportService : public QObject {
   /// A plan report still simulating is dropped (its files are not written).
   ~ExportService() override;
 
-  /// Chart files are <stem>_{tip,inputs,error,conditioning,limits}.<format>; existing ones
-  /// are replaced only with `replace`.
+  /// Chart files are <stem>_{tip,inputs,error,conditioning,limits}.<format>, laid out as
+  /// `figure` says; existing ones are replaced only with `replace`.
   bool exportCharts(const QString& directory, const QString& stem, const QStringList& formats,
-                    QString* error, bool replace = false);
+                    QString* error, bool replace = false, const FigureOptions& figure = {});
+  /// The figure File → Export charts suggests: the last one chosen, at first 180 × 120 mm
+  /// (a two-column figure) at 300 DPI with 8 pt type.
+  [[nodiscard]] const FigureOptions& chartFigure() const { return chart_figure_; }
   /// The slice scene rendered at `size` (PNG at two device pixels per pixel, SVG, PDF).
   bool exportSlice(const QString& file, QString* error, QSize size = kSliceExportSize);
   static constexpr QSize kSliceExportSize{1200, 700};
@@ -83,6 +88,14 @@ class ExportService : public QObject {
   BackgroundJob* report_job_ = nullptr;
   QProgressDialog* report_progress_ = nullptr;  ///< Shown while reportJob() runs (made once).
   QString last_export_dir_;
+  FigureOptions chart_figure_ = [] {
+    FigureOptions f;
+    f.unit = FigureOptions::Unit::kMillimetres;
+    f.size = {180.0, 120.0};
+    f.dpi = 300.0;
+    f.font_pt = 8.0;
+    return f;
+  }();
 };
 
 }  // namespace needlelab::ui

@@ -14,6 +14,7 @@ GuiHooks windowHooks(int argc, char** argv) {
     return ui::runGui(argc, argv, phantom, session);
   };
   hooks.screenshot = [argc, argv](const ScreenshotRequest& r) { return ui::runScreenshot(argc, argv, r); };
+  hooks.run_plot = [argc, argv](const PlotRequest& r) { return ui::runPlot(argc, argv, r); };
   hooks.study_plots = &ui::renderStudyPlots;
   hooks.calibration_plot = &ui::renderCalibrationPlot;
   hooks.campaign_plots = &ui::renderCampaignPlots;

@@ -3,6 +3,7 @@
 #include <QApplication>
 #include <QDir>
 #include <QElapsedTimer>
+#include <QFileInfo>
 #include <QImage>
 #include <QThread>
 #include <cstdlib>
@@ -144,6 +145,57 @@ int runScreenshot(int argc, char** argv, const ScreenshotRequest& r) {
   }
   std::cout << "screenshot written to " << out << " (" << image.width() << "x" << image.height() << ")\n";
   return 0;
+}
+
+int runPlot(int argc, char** argv, const PlotRequest& r) {
+  auto app = ensureApp(argc, argv);
+  const auto refuse = [](const QString& why) {
+    std::cerr << "needlelab plot: " << why.toStdString() << '\n';
+    return kExitUsage;
+  };
+  FigureOptions figure;
+  QString err;
+  if (!parseFigureSize(QString::fromStdString(r.size), &figure, &err)) return refuse("--size: " + err);
+  figure.dpi = r.dpi;
+  figure.font_pt = r.font_pt;
+  figure.legend = r.legend;
+  figure.background = r.background;
+  if (const QString why = figure.problem(); !why.isEmpty()) return refuse(why);
+  RunCharts charts;
+  if (!charts.chart(QString::fromStdString(r.chart))) {
+    return refuse(QString("--chart: unknown chart '%1' (accepted: %2, cond)")
+                      .arg(QString::fromStdString(r.chart), RunCharts::chartNames().join(", ")));
+  }
+  // The runs as the window overlays them; what their names share goes into the title.
+  std::vector<ChartRun> runs;
+  for (const RunTrace& t : r.runs) {
+    ChartRun c = chartRunOf(t);
+    for (const StepRecord& s : t.steps) {  // the desired tip of each step: the plan as it was followed
+      if (c.desired_path.empty() || c.desired_path.back() != s.y_desired) c.desired_path.push_back(s.y_desired);
+    }
+    runs.push_back(std::move(c));
+  }
+  QStringList shared = runs.empty() ? QStringList() : runs.front().label.split(" · ");
+  for (const ChartRun& c : runs) {
+    const QStringList parts = c.label.split(" · ");
+    int k = 0;
+    while (k < shared.size() && k < parts.size() && parts[k] == shared[k]) ++k;
+    shared = shared.mid(0, k);
+  }
+  if (runs.size() > 1 && !shared.isEmpty()) {
+    charts.show(runs, shared.join(" · "));
+  } else {
+    charts.show(runs, runs.size() == 1 ? runs.front().label : QString());
+  }
+  const QString out = QString::fromStdString(r.out);
+  if (!charts.chart(QString::fromStdString(r.chart))->exportFigure(out, figure, &err)) return refuse(err);
+  const QSizeF mm = figure.inches() * 25.4;
+  const QString format = QFileInfo(out).suffix().toLower();
+  std::cout << "plot written to " << r.out << " (" << QString::number(mm.width(), 'f', 0).toStdString() << " x "
+            << QString::number(mm.height(), 'f', 0).toStdString() << " mm";
+  if (format == "png") std::cout << ", " << figure.pngPixels().width() << "x" << figure.pngPixels().height() << " px";
+  std::cout << ")\n";
+  return kExitOk;
 }
 
 bool renderStudyPlots(const std::vector<RunResult>& results, const std::string& dir, std::string* error) {

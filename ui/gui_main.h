@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "session/plot_request.h"
 #include "session/screenshot_request.h"
 #include "study/study.h"
 
@@ -23,6 +24,11 @@ int runGui(int argc, char** argv, const std::string& phantom_file, const std::st
 /// `needlelab screenshot`: renders the main window offscreen to a PNG, after N controller
 /// steps on the selected target; returns the exit status.
 int runScreenshot(int argc, char** argv, const ScreenshotRequest& request);
+
+/// `needlelab plot`: one of the window's charts of the request's runs into a figure (PNG,
+/// SVG or PDF by its suffix) at the size, DPI and type size asked for; the exit status
+/// (2 with the reason on stderr for options it cannot use or a file it cannot write).
+int runPlot(int argc, char** argv, const PlotRequest& request);
 
 /// Renders every run's tip and input charts to DIR/plots/<stem>_{tip,inputs,error}.{png,svg}
 /// with the window's chart code (offscreen). False with a message on failure.

@@ -7,6 +7,7 @@
 #include <QPainter>
 #include <QPdfWriter>
 #include <QSvgGenerator>
+#include <cmath>
 #include <exception>
 #include <memory>
 
@@ -40,13 +41,18 @@ bool renderToFile(const QString& file, QSize size, const std::function<void(QPai
   QByteArray bytes;
   bool painted = false;
   if (suffix == "png") {
-    QImage image(size * options.png_pixel_ratio, QImage::Format_ARGB32);
+    QImage image((QSizeF(size) * options.png_pixel_ratio).toSize(), QImage::Format_ARGB32);
     image.setDevicePixelRatio(options.png_pixel_ratio);
-    image.fill(Qt::white);
+    image.fill(options.png_background ? Qt::white : Qt::transparent);
     QPainter p(&image);
     p.setRenderHint(QPainter::Antialiasing);
     paint(p);
     p.end();
+    if (options.png_dpi > 0.0) {
+      const int per_metre = static_cast<int>(std::lround(options.png_dpi / 0.0254));
+      image.setDotsPerMeterX(per_metre);
+      image.setDotsPerMeterY(per_metre);
+    }
     bytes = pngBytes(image);
     painted = !bytes.isEmpty();
   } else if (suffix == "svg" || suffix == "pdf") {
@@ -63,8 +69,8 @@ bool renderToFile(const QString& file, QSize size, const std::function<void(QPai
       device = std::move(svg);
     } else {
       auto pdf = std::make_unique<QPdfWriter>(&buffer);
-      pdf->setPageSize(QPageSize(QSizeF(size), QPageSize::Point));
-      pdf->setResolution(72);
+      pdf->setPageSize(QPageSize(QSizeF(size) * (72.0 / options.pdf_resolution), QPageSize::Point));
+      pdf->setResolution(static_cast<int>(options.pdf_resolution));
       pdf->setPageMargins(QMarginsF(0, 0, 0, 0));
       device = std::move(pdf);
     }

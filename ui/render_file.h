@@ -26,6 +26,9 @@ struct RenderOptions {
   double png_pixel_ratio = 1.0;  ///< Device pixels per logical pixel of a PNG.
   int svg_resolution = 0;        ///< DPI of an SVG (0: QSvgGenerator's default).
   QString title;                 ///< SVG title.
+  double pdf_resolution = 72.0;  ///< Logical pixels per inch of a PDF page (72: a pixel is a point).
+  double png_dpi = 0.0;          ///< The PNG's resolution in its header (0: Qt's default).
+  bool png_background = true;    ///< A white PNG under the picture; false: transparent.
 };
 
 /// Paints a picture of `size` with `paint` into PNG, SVG or PDF bytes, chosen by the file's

@@ -166,8 +166,15 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
       tip_->setSeries("predicted" + id, label + ": predicted", predicted, c.darker(150), SeriesStyle::kMarkers);
       tip_ids << "predicted" + id;
     }
-    if (!desired.isEmpty()) {
-      tip_->setSeries("desired" + id, "planned path", desired, c.lighter(150), SeriesStyle::kDotted);
+    // The planned path in the slice view's colour, once for the runs that share it.
+    bool drawn_before = false;
+    for (std::size_t j = 0; j < i && !drawn_before; ++j) drawn_before = runs[j].desired_path == r.desired_path;
+    if (!desired.isEmpty() && !drawn_before) {
+      bool shared = true;
+      for (const ChartRun& other : runs) shared = shared && other.desired_path == r.desired_path;
+      const QString name = desired.size() == 1 ? "goal" : "planned path";
+      tip_->setSeries("desired" + id, shared ? name : label + ": " + name, desired, kPlannedPathColor,
+                      desired.size() == 1 ? SeriesStyle::kMarkers : SeriesStyle::kDotted);
       tip_ids << "desired" + id;
     }
     if (!aim.isEmpty()) {
@@ -203,9 +210,20 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
   limits_->finishFrame(limit_ids);
 }
 
+QStringList RunCharts::chartNames() { return {"tip", "inputs", "error", "conditioning", "limits"}; }
+
+Plot* RunCharts::chart(const QString& name) {
+  if (name == "tip") return tip_.get();
+  if (name == "inputs") return inputs_.get();
+  if (name == "error") return error_.get();
+  if (name == "conditioning" || name == "cond") return conditioning_.get();
+  if (name == "limits") return limits_.get();
+  return nullptr;
+}
+
 QStringList RunCharts::exportNames(const QString& stem, const QStringList& formats) {
   QStringList names;
-  for (const char* chart : {"tip", "inputs", "error", "conditioning", "limits"}) {
+  for (const QString& chart : chartNames()) {
     for (const QString& f : formats) names << stem + "_" + chart + "." + f;
   }
   return names;
@@ -213,15 +231,21 @@ QStringList RunCharts::exportNames(const QString& stem, const QStringList& forma
 
 bool RunCharts::exportAll(const QString& dir, const QString& stem, const QStringList& formats,
                           QString* error, QSize size) {
-  const std::pair<const char*, Plot*> plots[] = {{"tip", tip_.get()},
-                                                 {"inputs", inputs_.get()},
-                                                 {"error", error_.get()},
-                                                 {"conditioning", conditioning_.get()},
-                                                 {"limits", limits_.get()}};
-  for (const auto& [name, plot] : plots) {
+  for (const QString& name : chartNames()) {
     for (const QString& f : formats) {
       const QString file = QDir(dir).filePath(stem + "_" + name + "." + f);
-      if (!plot->exportTo(file, size, error)) return false;
+      if (!chart(name)->exportTo(file, size, error)) return false;
+    }
+  }
+  return true;
+}
+
+bool RunCharts::exportFigures(const QString& dir, const QString& stem, const QStringList& formats,
+                              const FigureOptions& options, QString* error) {
+  for (const QString& name : chartNames()) {
+    for (const QString& f : formats) {
+      const QString file = QDir(dir).filePath(stem + "_" + name + "." + f);
+      if (!chart(name)->exportFigure(file, options, error)) return false;
     }
   }
   return true;

@@ -63,10 +63,21 @@ class RunCharts {
   /// ("png", "svg", "pdf") at `size` pixels.
   bool exportAll(const QString& dir, const QString& stem, const QStringList& formats,
                  QString* error, QSize size = kDefaultExportSize);
+  /// Writes the same five charts as figures laid out as `options` say (size on paper, DPI,
+  /// type size, legend, background).
+  bool exportFigures(const QString& dir, const QString& stem, const QStringList& formats,
+                     const FigureOptions& options, QString* error);
+  /// The charts' names in files and on the command line: tip, inputs, error, conditioning,
+  /// limits.
+  [[nodiscard]] static QStringList chartNames();
+  /// The chart of that name ("cond" is conditioning), or nullptr.
+  [[nodiscard]] Plot* chart(const QString& name);
   /// The file names exportAll writes.
   [[nodiscard]] static QStringList exportNames(const QString& stem, const QStringList& formats);
   static constexpr QSize kDefaultExportSize{900, 600};
 
+  /// The planned path's colour, the slice view's (one colour everywhere).
+  static inline const QColor kPlannedPathColor{30, 90, 200};
   /// The colour of run i on the tip, error and conditioning charts.
   [[nodiscard]] static QColor color(int i);
   /// The base's and the template's colours for run i on the inputs chart: two families

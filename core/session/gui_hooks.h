@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "session/plot_request.h"
 #include "session/screenshot_request.h"
 
 namespace needlelab {
@@ -23,6 +24,8 @@ struct GuiHooks {
   /// The window on a phantom or a session file (one of them empty).
   std::function<int(const std::string& phantom, const std::string& session)> window;
   std::function<int(const ScreenshotRequest&)> screenshot;
+  /// `plot`: one of the window's charts of run files, as a figure; an exit status.
+  std::function<int(const PlotRequest&)> run_plot;
   /// `study --plots`: each run's charts into DIR/plots.
   std::function<bool(const std::vector<RunResult>&, const std::string& dir, std::string* error)>
       study_plots;

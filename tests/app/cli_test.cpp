@@ -1084,3 +1084,75 @@ TEST(Cli, AScreenshotOfAMegabyteOfUnbrokenNotesFinishes) {
 
 }  // namespace
 }  // namespace needlelab
+
+namespace needlelab {
+namespace {
+
+/// A PNG's width and height (IHDR) and its pixels per metre (pHYs, 0 without one).
+struct PngHeader {
+  unsigned width = 0, height = 0, per_metre = 0;
+};
+PngHeader pngHeader(const std::string& bytes) {
+  PngHeader h;
+  const auto be32 = [&](std::size_t at) {
+    return (unsigned(static_cast<unsigned char>(bytes[at])) << 24) | (unsigned(static_cast<unsigned char>(bytes[at + 1])) << 16) |
+           (unsigned(static_cast<unsigned char>(bytes[at + 2])) << 8) | unsigned(static_cast<unsigned char>(bytes[at + 3]));
+  };
+  if (bytes.size() < 24 || bytes.compare(1, 3, "PNG") != 0) return h;
+  h.width = be32(16);
+  h.height = be32(20);
+  if (const std::size_t p = bytes.find("pHYs"); p != std::string::npos) h.per_metre = be32(p + 4);
+  return h;
+}
+
+// `needlelab plot`: the window's charts of a study's run files, as figures sized on paper.
+TEST(CliPlot, DrawsAStudysRunsAsAFigureOfTheSizeAskedFor) {
+  ScratchDir dir("needlelab_cli_plot");
+  ASSERT_EQ(exe("study --quiet --targets 9 --tasks point --controllers data,mech+50 --out " + dir / "s").status, 0);
+  const std::string a = dir / "s/runs/9_point_data.csv", b = dir / "s/runs/9_point_mech+50.csv";
+  // 180 × 120 mm at 300 DPI: 2126 × 1417 pixels (to the figure's half-point grid), 11811 px/m.
+  CliRun r = exeWithErr("plot " + a + " " + b + " --size 180x120mm --dpi 300 --font-pt 8 --out " + dir / "tip.png");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("plot written to " + dir / "tip.png" + " (180 x 120 mm, "), std::string::npos) << r.out;
+  const PngHeader png = pngHeader(bytesOf(dir / "tip.png"));
+  EXPECT_NEAR(png.width, 180 / 25.4 * 300, 2.0);
+  EXPECT_NEAR(png.height, 120 / 25.4 * 300, 2.0);
+  EXPECT_NEAR(png.per_metre, 300 / 0.0254, 1.0);
+  // An SVG carries the size on paper, transparent when asked, with no stroke that depends on
+  // the viewer's support of non-scaling strokes.
+  r = exeWithErr("plot " + a + " " + b + " --chart inputs --size 180x120mm --transparent --out " + dir / "in.svg");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string svg = bytesOf(dir / "in.svg");
+  EXPECT_NE(svg.find("width=\"179.9"), std::string::npos) << svg.substr(0, 300);
+  EXPECT_EQ(svg.find("non-scaling-stroke"), std::string::npos);
+  EXPECT_EQ(svg.find("fill=\"#efefef\""), std::string::npos);  // the window's grey
+  EXPECT_EQ(svg.find("fill=\"#ffffff\""), std::string::npos);  // no white background
+  EXPECT_NE(svg.find("mechanics +50 %: template"), std::string::npos);  // the legend, whole
+  // A PDF page of the figure's size (510 × 340 pt).
+  ASSERT_EQ(exe("plot " + a + " --chart cond --size 180x120mm --out " + dir / "c.pdf").status, 0);
+  const std::string pdf = bytesOf(dir / "c.pdf");
+  EXPECT_NE(pdf.find("/MediaBox [0 0 510.000000 340.000000]"), std::string::npos) << pdf.substr(0, 400);
+}
+
+TEST(CliPlot, RefusesWhatItCannotDrawNamingTheOptionOrFile) {
+  ScratchDir dir("needlelab_cli_plot_refusals");
+  ASSERT_EQ(exe("study --quiet --targets 9 --tasks point --controllers data --out " + dir / "s").status, 0);
+  const std::string a = dir / "s/runs/9_point_data.csv";
+  const auto refused = [&](const std::string& args, const std::string& words) {
+    const CliRun r = exeWithErr("plot " + args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_NE(r.err.find(words), std::string::npos) << args << ": " << r.err;
+  };
+  refused(a + " --out " + dir / "x.png --size '180 by 120'", "--size: size '180 by 120'");
+  refused(a + " --out " + dir / "x.png --chart pie", "--chart: unknown chart 'pie' (accepted: tip, inputs, error, conditioning, limits, cond)");
+  refused(a + " --out " + dir / "x.png --font-pt 60", "font size 60 pt: must be in 4–36");
+  refused(a + " --out " + dir / "x.png --dpi 5", "resolution 5 DPI: must be in 36–1200");
+  refused(a + " --out " + dir / "x.bmp", "--out");
+  refused(a + " --out " + a, "--out");  // never over its input
+  std::ofstream(dir / "bad.csv") << "step,x_tip_mm\n0,1\n";
+  refused(dir / "bad.csv --out " + dir / "x.png", dir / "bad.csv" + ":1: no column 'y_tip_mm'");
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
+}  // namespace
+}  // namespace needlelab

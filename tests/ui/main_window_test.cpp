@@ -68,7 +68,9 @@
 #include "panels/phantom_editor.h"
 #include "panels/robustness_panel.h"
 #include "panels/study_panel.h"
+#include "plot/legend.h"
 #include "plot/plot.h"
+#include "run_charts.h"
 #include "panels/targets_panel.h"
 #include "sim_worker.h"
 #include "slice_view.h"
@@ -137,6 +139,15 @@ class ScriptedDialogs : public Dialogs {
     if (numbers.empty()) return false;
     *value = numbers.front();
     numbers.pop_front();
+    return true;
+  }
+  std::deque<FigureOptions> figures;  // chooseFigure answers; the suggestion when empty
+  int figures_asked = 0;
+  bool chooseFigure(QWidget*, const QString&, FigureOptions* options) override {
+    ++figures_asked;
+    if (figures.empty()) return true;
+    *options = figures.front();
+    figures.pop_front();
     return true;
   }
   std::deque<QSize> sizes;  // chooseSize answers; the suggestion when empty
@@ -889,6 +900,119 @@ TEST_F(MainWindowTest, ChartExportAsksBeforeReplacingFiles) {
   w_->action("export_charts")->trigger();
   EXPECT_EQ(dialogs_->confirmed, 2);
   EXPECT_NE(readAll("first_tip.svg"), old);
+}
+
+// Bug (issue 23): Qt's legend put every entry on one row and elided the names to fit
+// ("mechanics, true mo…" eight times, even from a 1600-px window), so two runs could read the
+// same. Our legend flows the entries into rows, every name whole, in the window and in figures.
+TEST(Legend, EveryNameIsWholeOnRowsThatFitTheWidth) {
+  QVector<LegendEntry> entries;
+  for (int i = 0; i < 8; ++i) {
+    entries.append({QString::number(i), QString("mechanics, true model %1 %: template (kept run %2)").arg(10 * i).arg(i),
+                    RunCharts::color(i), i % 2 ? SeriesStyle::kDashed : SeriesStyle::kSolid, false});
+  }
+  entries.append({"long", QString("a name longer than any row: ").repeated(8), Qt::black, SeriesStyle::kMarkers, false});
+  QFont font;
+  font.setPixelSize(16);
+  const QFontMetricsF fm(font);
+  for (const double width : {300.0, 700.0, 1400.0}) {
+    const LegendLayout layout = layoutLegend(entries, font, width);
+    ASSERT_EQ(layout.boxes.size(), entries.size());
+    double bottom = 0.0;
+    for (int i = 0; i < layout.boxes.size(); ++i) {
+      const QRectF& box = layout.boxes[i];
+      EXPECT_GE(box.left(), -1e-9) << i << " at " << width;
+      EXPECT_LE(box.right(), width + 1e-9) << i << " at " << width;
+      for (int j = 0; j < i; ++j) EXPECT_FALSE(box.intersects(layout.boxes[j])) << i << " and " << j << " at " << width;
+      // The whole name fits its box: on one line, or wrapped at spaces within it.
+      const QRectF text_room(0, 0, box.width() - 2.15 * fm.height() + 1.0, 1e6);
+      const QRectF text = fm.boundingRect(text_room, Qt::TextWordWrap, entries[i].label);
+      EXPECT_LE(text.height(), box.height() + 1e-6) << i << " at " << width;
+      bottom = std::max(bottom, box.bottom());
+    }
+    EXPECT_NEAR(layout.height, bottom, 1e-9);
+    // Rows in a wide legend: the eight run entries (about 390 px each) never share a row
+    // with more than what fits.
+    if (width == 1400.0) {
+      EXPECT_GE(layout.boxes[3].top(), layout.boxes[0].bottom());
+    }
+  }
+}
+
+TEST_F(MainWindowTest, TheLiveLegendShowsEveryNameWholeAt1280x800) {
+  w_->resize(1280, 800);
+  step(1);
+  QTest::mouseClick(w_->resetButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().liveSteps().empty(); }));
+  step(1);
+  w_->simulation().renderFrame();
+  QApplication::processEvents();
+  Plot& inputs = w_->charts().inputs();
+  const QStringList labels = inputs.legendLabels();
+  ASSERT_EQ(labels.size(), 4);  // base and template of the kept run and the live one
+  EXPECT_EQ(labels.size(), QSet<QString>(labels.begin(), labels.end()).size()) << labels.join(" | ").toStdString();
+  EXPECT_EQ(labels[0], inputs.seriesLabel("base0"));
+  auto* legend = inputs.widget()->findChild<LegendWidget*>();
+  ASSERT_NE(legend, nullptr);
+  EXPECT_TRUE(legend->isVisibleTo(inputs.widget()));
+  for (const QString& l : labels) EXPECT_FALSE(l.contains(QChar(0x2026))) << l.toStdString();  // no "…"
+  const LegendLayout layout = layoutLegend(legend->entries(), legend->font(), legend->width() - 4.0);
+  for (const QRectF& box : layout.boxes) EXPECT_LE(box.right(), legend->width()) << box.right();
+  // A click on an entry hides its series, as Qt's legend did.
+  const QPointF first = layout.boxes[0].center() + QPointF(2, 2);
+  QTest::mouseClick(legend, Qt::LeftButton, {}, first.toPoint());
+  EXPECT_FALSE(inputs.seriesVisible("base0"));
+  QTest::mouseClick(legend, Qt::LeftButton, {}, first.toPoint());
+  EXPECT_TRUE(inputs.seriesVisible("base0"));
+}
+
+// Bug (issue 23): exported charts were always 900 × 600 pixels with the window's fonts, and a
+// typed extension lost to the filter ("chartsP.pdf" made four PNGs named chartsP.pdf_*.png).
+TEST_F(MainWindowTest, ChartsExportAsAFigureOfTheSizeDpiAndTypeAskedFor) {
+  step(1);
+  step(2);
+  QTemporaryDir dir;
+  FigureOptions figure;
+  figure.unit = FigureOptions::Unit::kMillimetres;
+  figure.size = {180.0, 120.0};
+  figure.dpi = 300.0;
+  figure.font_pt = 8.0;
+  dialogs_->figures = {figure};
+  dialogs_->save_files = {{dir.filePath("paper.png"), "PNG (*.png)"}};
+  w_->action("export_charts")->trigger();
+  EXPECT_EQ(dialogs_->figures_asked, 1);
+  const QImage png(dir.filePath("paper_tip.png"));
+  ASSERT_FALSE(png.isNull()) << w_->lastMessage().toStdString();
+  EXPECT_NEAR(png.width(), 180 / 25.4 * 300, 2.0);
+  EXPECT_NEAR(png.height(), 120 / 25.4 * 300, 2.0);
+  EXPECT_NEAR(png.dotsPerMeterX(), 300 / 0.0254, 1.0);
+  // The next export suggests the figure chosen last.
+  EXPECT_EQ(w_->exports().chartFigure().dpi, 300.0);
+  // A typed .pdf with the PNG filter chosen: PDFs, and no PNG named paperP.pdf_*.png.
+  dialogs_->save_files = {{dir.filePath("paperP.pdf"), "PNG (*.png)"}};
+  w_->action("export_charts")->trigger();
+  EXPECT_TRUE(QFileInfo::exists(dir.filePath("paperP_tip.pdf"))) << w_->lastMessage().toStdString();
+  EXPECT_FALSE(QFileInfo::exists(dir.filePath("paperP.pdf_tip.png")));
+  EXPECT_EQ(withFilterSuffix("c.pdf", "PNG (*.png)", "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)"), "c.pdf");
+  EXPECT_EQ(withFilterSuffix("c.tar", "PNG (*.png)", "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)"), "c.tar.png");
+  // A legend that would leave the chart no room is refused with what to change.
+  FigureOptions tiny = figure;
+  tiny.size = {40.0, 25.0};
+  tiny.font_pt = 14.0;
+  QString err;
+  EXPECT_FALSE(w_->charts().tip().exportFigure(dir.filePath("tiny.png"), tiny, &err));
+  EXPECT_TRUE(err.contains("make the figure taller")) << err.toStdString();
+  EXPECT_FALSE(QFileInfo::exists(dir.filePath("tiny.png")));
+  // Sizes as typed.
+  FigureOptions parsed;
+  ASSERT_TRUE(parseFigureSize("7x5in", &parsed, &err));
+  EXPECT_EQ(parsed.unit, FigureOptions::Unit::kMillimetres);
+  EXPECT_NEAR(parsed.size.width(), 177.8, 1e-9);
+  ASSERT_TRUE(parseFigureSize("900 x 600", &parsed, &err));
+  EXPECT_EQ(parsed.unit, FigureOptions::Unit::kPixels);
+  EXPECT_FALSE(parseFigureSize("900", &parsed, &err));
+  parsed.dpi = 96;
+  EXPECT_EQ(parsed.pngPixels(), QSize(900, 600));
 }
 
 // Bug: renaming a target kept only the words between "Target N" and the colon.

@@ -16,6 +16,37 @@ namespace needlelab::ui {
 /// How a series is drawn (the legend entry shows the same line or marker).
 enum class SeriesStyle { kSolid, kDashed, kDotted, kMarkers };
 
+/// A figure for a paper or a slide: its size on paper (mm) or in pixels, its resolution, its
+/// type size, with or without the legend and the white background. A figure is laid out in
+/// units of 1/kFigureUnitsPerInch inch, so that a size in mm, a type size in points and a
+/// line width keep their physical size whatever the DPI: the DPI only sets how many pixels a
+/// PNG has (an SVG and a PDF carry the physical size).
+struct FigureOptions {
+  enum class Unit { kPixels, kMillimetres };
+  QSizeF size{900, 600};            ///< In `unit`.
+  Unit unit = Unit::kPixels;
+  double dpi = 96.0;                ///< Pixels per inch: of a PNG, and of a size given in pixels.
+  double font_pt = 8.0;             ///< Axis labels, axis titles and legend; the title is 1.1×, bold.
+  bool legend = true;               ///< Every entry whole, under the chart, on as many rows as needed.
+  bool background = true;           ///< White behind the chart; false: transparent (PNG, SVG).
+  static constexpr double kFigureUnitsPerInch = 144.0;  ///< Half points: series lines (2 units) 1 pt.
+  static constexpr double kMinFontPt = 4.0, kMaxFontPt = 36.0;
+  static constexpr double kMinDpi = 36.0, kMaxDpi = 1200.0;
+  static constexpr double kMaxSideMm = 1000.0;
+  /// The figure's width and height in inches.
+  [[nodiscard]] QSizeF inches() const;
+  /// The figure's layout size in figure units (1/kFigureUnitsPerInch inch).
+  [[nodiscard]] QSize units() const;
+  /// The pixels of a PNG of this figure.
+  [[nodiscard]] QSize pngPixels() const;
+  /// "" when the options can make a figure, else why not ("font size 50 pt: must be in 4–36").
+  [[nodiscard]] QString problem() const;
+};
+
+/// Parses a size "180x120mm", "7x5in" or "900x600" (pixels, "px" optional) into `options`;
+/// false with the reason in `error`.
+bool parseFigureSize(const QString& text, FigureOptions* options, QString* error);
+
 /// Our plotting interface: the rest of the UI talks to this, never to Qt Charts, so that
 /// Qt Graphs or another backend can replace it. Series are replaced whole (one call per
 /// series per frame), never appended point by point.
@@ -39,6 +70,11 @@ class Plot {
   /// Writes PNG, SVG or PDF (by the file's suffix) at `size` pixels; false and a message
   /// naming the file on failure.
   virtual bool exportTo(const QString& file, QSize size, QString* error) = 0;
+  /// Writes the chart as a figure (by the file's suffix: PNG, SVG or PDF) laid out as
+  /// `options` say; the window's chart is left as it was. False with the reason on failure.
+  virtual bool exportFigure(const QString& file, const FigureOptions& options, QString* error) = 0;
+  /// The legend's entries, in order, with their names whole (the window draws them so).
+  [[nodiscard]] virtual QStringList legendLabels() const = 0;
 
   // Interaction: a rubber band zooms into the data (the axes then stop following it), a
   // right click or resetZoom() returns to the whole data; a click on a legend entry hides or

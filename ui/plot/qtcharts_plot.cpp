@@ -19,6 +19,11 @@
 #include <filesystem>
 #include <limits>
 
+#include <QPointer>
+#include <QScrollArea>
+#include <QVBoxLayout>
+
+#include "plot/legend.h"
 #include "plot/plot.h"
 #include "render_file.h"
 
@@ -47,6 +52,50 @@ class ChartView final : public QChartView {
   }
 };
 
+/// The chart with its legend beneath: the legend takes the rows its names need, up to
+/// kMaxLegendShare of the height (then it scrolls), so that the chart keeps the room.
+class PlotBox final : public QWidget {
+ public:
+  static constexpr double kMaxLegendShare = 0.4;
+  PlotBox(QWidget* view, LegendWidget* legend, QWidget* parent) : QWidget(parent), legend_(legend) {
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->setSpacing(0);
+    layout->addWidget(view, 1);
+    scroll_ = new QScrollArea(this);
+    scroll_->setFrameShape(QFrame::NoFrame);
+    scroll_->setWidgetResizable(true);
+    scroll_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    scroll_->setWidget(legend);
+    layout->addWidget(scroll_, 0);
+    fitLegend();
+  }
+  /// Gives the legend the height of its rows (at most kMaxLegendShare of the box).
+  void fitLegend() {
+    const int width = std::max(1, this->width());
+    const int wanted = legend_->heightForWidth(width);
+    const int cap = std::max(legend_->fontMetrics().height() * 2, static_cast<int>(kMaxLegendShare * height()));
+    scroll_->setFixedHeight(std::min(wanted, cap));  // beyond the cap the legend scrolls
+    scroll_->setVisible(wanted > 0 && legend_shown_);
+  }
+  /// Shows or hides the legend (an exported figure paints its own).
+  void setLegendShown(bool shown) {
+    legend_shown_ = shown;
+    fitLegend();
+  }
+
+ protected:
+  void resizeEvent(QResizeEvent* e) override {
+    QWidget::resizeEvent(e);
+    fitLegend();
+  }
+
+ private:
+  LegendWidget* legend_;
+  QScrollArea* scroll_;
+  bool legend_shown_ = true;
+};
+
 /// A tick step of 1, 2, 2.5 or 5 × 10^k near `raw`.
 double niceStep(double raw) {
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
@@ -58,14 +107,19 @@ double niceStep(double raw) {
 
 class QtChartsPlot final : public Plot {
  public:
-  explicit QtChartsPlot(QWidget* parent) : chart_(new QChart), view_(new ChartView(chart_, parent)) {
+  ~QtChartsPlot() override {
+    if (box_ && !box_->parent()) delete box_;
+  }
+  explicit QtChartsPlot(QWidget* parent)
+      : chart_(new QChart), view_(new ChartView(chart_, nullptr)), legend_(new LegendWidget) {
+    box_ = new PlotBox(view_, legend_, parent);
     view_->setRenderHint(QPainter::Antialiasing);
     view_->on_reset = [this] { resetZoom(); };
     chart_->addAxis(x_, Qt::AlignBottom);
     chart_->addAxis(y_, Qt::AlignLeft);
-    chart_->legend()->setAlignment(Qt::AlignBottom);
-    // Legend entries drawn like their series: a dashed line looks dashed there too.
-    chart_->legend()->setMarkerShape(QLegend::MarkerShapeFromSeries);
+    // Our legend (plot/legend.h) under the chart, not Qt's, which elides names to one row.
+    chart_->legend()->hide();
+    legend_->on_click = [this](const QString& id) { clickLegend(id); };
     // Docked charts are short: small margins and fonts leave the room to the data.
     chart_->setMargins(QMargins(2, 2, 2, 2));
     chart_->layout()->setContentsMargins(0, 0, 0, 0);
@@ -76,7 +130,6 @@ class QtChartsPlot final : public Plot {
     chart_->setTitleFont(title_font);
     QFont small = chart_->legend()->font();
     small.setPointSizeF(8.0);
-    chart_->legend()->setFont(small);
     for (QValueAxis* axis : {x_, y_}) {
       axis->setLabelsFont(small);
       axis->setTitleFont(small);
@@ -87,7 +140,7 @@ class QtChartsPlot final : public Plot {
     }
   }
 
-  QWidget* widget() override { return view_; }
+  QWidget* widget() override { return box_; }
   void setTitle(const QString& title) override {
     if (chart_->title() != title) chart_->setTitle(title);
   }
@@ -113,9 +166,7 @@ class QtChartsPlot final : public Plot {
       s->attachAxis(y_);
       rescaling_ = false;
       series_.insert(id, s);
-      for (QLegendMarker* m : chart_->legend()->markers(s)) {
-        QObject::connect(m, &QLegendMarker::clicked, view_, [this, id] { clickLegend(id); });
-      }
+      order_ << id;
     }
     if (s->name() != label) s->setName(label);
     QPen pen(color);
@@ -128,21 +179,11 @@ class QtChartsPlot final : public Plot {
       s->setMarkerSize(7.0);
       s->setBrush(color);
       s->setColor(color);
-      // The legend draws marks as a dot (a line with no pen would be invisible).
-      for (QLegendMarker* m : chart_->legend()->markers(s)) m->setShape(QLegend::MarkerShapeCircle);
     }
     if (s->pen() != pen) s->setPen(pen);
     s->replace(points);
     const bool hidden = hidden_.contains(id);
     if (s->isVisible() == hidden) s->setVisible(!hidden);
-    // An unnamed series (a whisker, a box's median) stays out of the legend; a hidden one
-    // keeps its entry, dimmed, so that a click can bring it back.
-    for (QLegendMarker* m : chart_->legend()->markers(s)) {
-      m->setVisible(!label.isEmpty());
-      QColor text = chart_->legend()->labelColor();
-      text.setAlphaF(hidden ? 0.35 : 1.0);
-      m->setLabelBrush(text);
-    }
   }
 
   void finishFrame(const QStringList& keep) override {
@@ -151,9 +192,11 @@ class QtChartsPlot final : public Plot {
         QLineSeries* s = series_.take(id);
         chart_->removeSeries(s);
         delete s;
+        order_.removeAll(id);
       }
     }
     rescale(false);
+    refreshLegend();
   }
 
   int seriesCount() const override { return static_cast<int>(series_.size()); }
@@ -162,7 +205,21 @@ class QtChartsPlot final : public Plot {
     return s ? static_cast<int>(s->count()) : -1;
   }
   bool exportTo(const QString& file, QSize size, QString* error) override {
-    return exportWidget(view_, file, size, error);
+    // The chart and its legend as the window lays them out, at `size`.
+    const QSize old = box_->size();
+    box_->resize(size);
+    box_->layout()->activate();
+    RenderOptions options;
+    options.title = QFileInfo(file).completeBaseName();
+    const bool ok = renderToFile(file, size, [&](QPainter& p) { box_->render(&p); }, error, options);
+    box_->resize(old);
+    return ok;
+  }
+  bool exportFigure(const QString& file, const FigureOptions& options, QString* error) override;
+  QStringList legendLabels() const override {
+    QStringList out;
+    for (const LegendEntry& e : legend_->entries()) out << e.label;
+    return out;
   }
 
   void zoomTo(const QRectF& r) override {
@@ -183,9 +240,9 @@ class QtChartsPlot final : public Plot {
     } else {
       hidden_.insert(id);
     }
-    setSeries(id, s->name(), s->points(), s->pen().style() == Qt::NoPen ? s->color() : s->pen().color(),
-              styleOf(s));
+    setSeries(id, s->name(), s->points(), colorOf(s), styleOf(s));
     rescale(true);
+    refreshLegend();
   }
   bool seriesVisible(const QString& id) const override {
     const QLineSeries* s = series_.value(id, nullptr);
@@ -195,6 +252,7 @@ class QtChartsPlot final : public Plot {
   QPointF yRange() const override { return {y_->min(), y_->max()}; }
 
  private:
+  static QColor colorOf(const QLineSeries* s) { return s->pen().style() == Qt::NoPen ? s->color() : s->pen().color(); }
   static SeriesStyle styleOf(const QLineSeries* s) {
     if (s->pen().style() == Qt::NoPen) return SeriesStyle::kMarkers;
     if (s->pen().style() == Qt::DashLine) return SeriesStyle::kDashed;
@@ -243,8 +301,26 @@ class QtChartsPlot final : public Plot {
     axis->setTickCount(std::clamp(static_cast<int>(std::lround((b - a) / step)) + 1, 2, 12));
   }
 
+  /// The named series, in the order they were added, as legend entries.
+  QVector<LegendEntry> entries() const {
+    QVector<LegendEntry> out;
+    for (const QString& id : order_) {
+      const QLineSeries* s = series_.value(id, nullptr);
+      if (!s || s->name().isEmpty()) continue;  // a whisker, a box's median: no entry
+      out.append({id, s->name(), colorOf(s), styleOf(s), hidden_.contains(id)});
+    }
+    return out;
+  }
+  void refreshLegend() {
+    legend_->setEntries(entries());
+    box_->fitLegend();
+  }
+
   QChart* chart_;
   ChartView* view_;
+  LegendWidget* legend_;
+  QPointer<PlotBox> box_;  ///< Owned by the window's layout once placed there, else by us.
+  QStringList order_;
   QValueAxis* x_ = new QValueAxis;
   QValueAxis* y_ = new QValueAxis;
   QMap<QString, QLineSeries*> series_;
@@ -252,6 +328,85 @@ class QtChartsPlot final : public Plot {
   bool zoomed_ = false;
   bool rescaling_ = false;
 };
+
+bool QtChartsPlot::exportFigure(const QString& file, const FigureOptions& options, QString* error) {
+  if (const QString why = options.problem(); !why.isEmpty()) {
+    if (error) *error = file + ": " + why;
+    return false;
+  }
+  const QSize canvas = options.units();
+  const double unit_per_pt = FigureOptions::kFigureUnitsPerInch / 72.0;
+  // Type in figure units (pixel sizes: the chart lays out and paints with the same sizes on
+  // every device).
+  QFont text = chart_->titleFont();
+  text.setBold(false);
+  text.setPixelSize(std::max(1, static_cast<int>(std::lround(options.font_pt * unit_per_pt))));
+  QFont title = text;
+  title.setBold(true);
+  title.setPixelSize(std::max(1, static_cast<int>(std::lround(1.1 * options.font_pt * unit_per_pt))));
+  // The legend under the chart: its rows, each name whole.
+  const QVector<LegendEntry> legend = options.legend ? entries() : QVector<LegendEntry>{};
+  const double margin = 0.5 * text.pixelSize();
+  const LegendLayout layout = layoutLegend(legend, text, canvas.width() - 2.0 * margin);
+  const int legend_height = legend.isEmpty() ? 0 : static_cast<int>(std::ceil(layout.height + 2.0 * margin));
+  const QSize chart_size(canvas.width(), canvas.height() - legend_height);
+  if (chart_size.height() < canvas.height() / 3) {
+    if (error) {
+      *error = file + QString(": the legend's %1 entries need %2 of the figure's %3 mm height; make the figure "
+                              "taller, the type smaller, or leave the legend out")
+                          .arg(legend.size())
+                          .arg(QString::number(legend_height / FigureOptions::kFigureUnitsPerInch * 25.4, 'f', 0))
+                          .arg(QString::number(canvas.height() / FigureOptions::kFigureUnitsPerInch * 25.4, 'f', 0));
+    }
+    return false;
+  }
+  // The chart as the figure wants it; everything restored afterwards.
+  const QFont old_title = chart_->titleFont(), old_labels = x_->labelsFont(), old_axis_titles = x_->titleFont();
+  const QMargins old_margins = chart_->margins();
+  const bool old_background = chart_->isBackgroundVisible();
+  const QSize old_box = box_->size();
+  chart_->setTitleFont(title);
+  for (QValueAxis* axis : {x_, y_}) {
+    axis->setLabelsFont(text);
+    axis->setTitleFont(text);
+  }
+  chart_->setMargins(QMargins(4, 4, 8, 4));
+  chart_->setBackgroundVisible(options.background);
+  const bool old_fill = view_->viewport()->autoFillBackground();
+  view_->viewport()->setAutoFillBackground(false);  // the window's grey stays out of the figure
+  // The box, its legend hidden, gives the view the chart's size.
+  box_->setLegendShown(false);
+  box_->resize(chart_size);
+  box_->layout()->activate();
+  RenderOptions render;
+  render.png_pixel_ratio = options.dpi / FigureOptions::kFigureUnitsPerInch;
+  render.png_dpi = options.dpi;
+  render.png_background = options.background;
+  render.svg_resolution = static_cast<int>(FigureOptions::kFigureUnitsPerInch);
+  render.pdf_resolution = FigureOptions::kFigureUnitsPerInch;
+  render.title = QFileInfo(file).completeBaseName();
+  const bool ok = renderToFile(
+      file, canvas,
+      [&](QPainter& p) {
+        if (options.background) p.fillRect(QRect(QPoint(0, 0), canvas), Qt::white);
+        // The chart's scene only: the widgets' grey backgrounds stay out of the figure.
+        static_cast<QWidget*>(view_)->render(&p, QPoint(), QRegion(), QWidget::DrawChildren);
+        paintLegend(p, QPointF(margin, chart_size.height() + margin), legend, layout, text, Qt::black);
+      },
+      error, render);
+  chart_->setTitleFont(old_title);
+  for (QValueAxis* axis : {x_, y_}) {
+    axis->setLabelsFont(old_labels);
+    axis->setTitleFont(old_axis_titles);
+  }
+  chart_->setMargins(old_margins);
+  chart_->setBackgroundVisible(old_background);
+  view_->viewport()->setAutoFillBackground(old_fill);
+  box_->setLegendShown(true);
+  box_->resize(old_box);
+  box_->layout()->activate();
+  return ok;
+}
 
 }  // namespace
 
