@@ -87,6 +87,7 @@ MainWindow::MainWindow(QWidget* parent)
   exports_ = std::make_unique<ExportService>(
       ExportService::Sources{doc_, sim_.get(), &charts(), view_, study_}, this, dialogs_);
   image_ = std::make_unique<SliceImageEditor>(*doc_, *view_, this, dialogs_);
+  robustness_->setDialogs(dialogs_);
   for (QObject* part : {static_cast<QObject*>(sim_.get()), static_cast<QObject*>(sessions_.get()),
                         static_cast<QObject*>(exports_.get()), static_cast<QObject*>(image_.get())}) {
     connect(part, SIGNAL(message(QString)), this, SLOT(setMessage(QString)));

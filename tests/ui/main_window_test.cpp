@@ -8,6 +8,10 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QChartView>
+#include <QFormLayout>
+#include <QScrollArea>
+#include <QLineSeries>
 #include <QComboBox>
 #include <QDir>
 #include <QElapsedTimer>
@@ -985,6 +989,121 @@ TEST_F(MainWindowTest, TheRobustnessTabRunsACampaignInTheBackground) {
   lab->variationField()->setText("mu:liver:0.3");
   EXPECT_FALSE(lab->start());
   EXPECT_TRUE(w_->lastMessage().contains("no layer named 'liver'")) << w_->lastMessage().toStdString();
+}
+
+// Issue 23: the Robustness tab shows a target's pass-distance histogram as well as the box
+// plots, and exports the plot shown, once there is a campaign to show.
+TEST_F(MainWindowTest, TheRobustnessTabShowsHistogramsAndExportsThePlotShown) {
+  RobustnessPanel* lab = w_->robustnessPanel();
+  QTemporaryDir dir;
+  // Nothing to export before a campaign: the button is off and asks nothing.
+  EXPECT_FALSE(lab->exportButton()->isEnabled());
+  dialogs_->save_files.push_back({dir.filePath("early.png"), "PNG (*.png)"});
+  EXPECT_FALSE(lab->exportPlot());
+  EXPECT_EQ(dialogs_->save_files.size(), 1u);
+  dialogs_->save_files.clear();
+
+  const int samples = 4;
+  lab->samplesField()->setValue(samples);
+  lab->targetsField()->setText("9");
+  lab->tasksField()->setCurrentIndex(lab->tasksField()->findData("point"));
+  lab->controllersField()->setText("none,mech-50");
+  ASSERT_TRUE(lab->start());
+  EXPECT_FALSE(lab->exportButton()->isEnabled());
+  ASSERT_TRUE(waitFor([&] { return !lab->running() && !lab->result().rows.empty(); }, 120000));
+  ASSERT_EQ(lab->result().rows.size(), 2u * samples);
+  EXPECT_TRUE(lab->exportButton()->isEnabled());
+  // The plot offers the campaign's task and targets only.
+  ASSERT_EQ(lab->taskField()->count(), 1);
+  EXPECT_EQ(lab->taskField()->currentData().toString(), "point");
+  ASSERT_EQ(lab->histogramTargetField()->count(), 1);
+  EXPECT_EQ(lab->histogramTargetField()->currentData().toInt(), 9);
+
+  // The histogram: one series per controller, each counting that controller's sample runs
+  // (a step line: every bin's count twice, zeros at the ends).
+  lab->viewField()->setCurrentIndex(lab->viewField()->findData(static_cast<int>(RobustnessPanel::View::kHistogram)));
+  EXPECT_TRUE(lab->histogramTargetField()->isVisibleTo(lab));
+  EXPECT_TRUE(lab->plot().title().contains("target 9")) << lab->plot().title().toStdString();
+  EXPECT_EQ(lab->plot().seriesCount(), 2);
+  auto* view = qobject_cast<QChartView*>(lab->plot().widget());
+  ASSERT_NE(view, nullptr);
+  QMap<QString, double> counted;
+  for (QAbstractSeries* a : view->chart()->series()) {
+    auto* s = qobject_cast<QXYSeries*>(a);
+    ASSERT_NE(s, nullptr);
+    for (const QPointF& p : s->points()) counted[s->name()] += p.y() / 2.0;
+  }
+  EXPECT_EQ(counted.keys(), QStringList({"mech-50", "none"}));
+  EXPECT_DOUBLE_EQ(counted.value("none"), samples);
+  EXPECT_DOUBLE_EQ(counted.value("mech-50"), samples);
+
+  // Export: the button asks for a file; PNG at 900×600 and an SVG that parses.
+  dialogs_->save_files.push_back({dir.filePath("hist.png"), "PNG (*.png)"});
+  QTest::mouseClick(lab->exportButton(), Qt::LeftButton);
+  const QImage png(dir.filePath("hist.png"));
+  ASSERT_FALSE(png.isNull());
+  EXPECT_EQ(png.size(), QSize(900, 600));
+  bool varied = false;
+  for (int y = 0; y < png.height() && !varied; y += 7) {
+    for (int x = 0; x < png.width() && !varied; x += 7) varied = png.pixel(x, y) != png.pixel(0, 0);
+  }
+  EXPECT_TRUE(varied);  // not a blank image
+  EXPECT_TRUE(w_->lastMessage().contains("hist.png")) << w_->lastMessage().toStdString();
+  dialogs_->save_files.push_back({dir.filePath("hist.svg"), "SVG (*.svg)"});
+  ASSERT_TRUE(lab->exportPlot());
+  EXPECT_TRUE(QSvgRenderer(dir.filePath("hist.svg")).isValid());
+  EXPECT_TRUE(readBytes(dir.filePath("hist.svg")).contains("Pass distance, target 9"));
+  // The box plots again, exported as PDF.
+  lab->viewField()->setCurrentIndex(lab->viewField()->findData(static_cast<int>(RobustnessPanel::View::kBoxes)));
+  EXPECT_EQ(lab->plot().seriesCount(), 2 * 4);
+  dialogs_->save_files.push_back({dir.filePath("boxes.pdf"), "PDF (*.pdf)"});
+  ASSERT_TRUE(lab->exportPlot());
+  EXPECT_TRUE(readBytes(dir.filePath("boxes.pdf")).startsWith("%PDF"));
+  // A file that cannot be written is a warning naming it.
+  dialogs_->save_files.push_back({dir.filePath("no/such/dir/x.png"), "PNG (*.png)"});
+  EXPECT_FALSE(lab->exportPlot());
+  EXPECT_EQ(dialogs_->warnings, 1);
+  EXPECT_TRUE(dialogs_->last_warning.contains("x.png")) << dialogs_->last_warning.toStdString();
+}
+
+// Issue 23: at 1280×800 the Study dock is about 265 px high (seen under Xvfb); the Robustness
+// tab's Run button and every field show in it without scrolling.
+TEST_F(MainWindowTest, TheRobustnessTabsControlsShowInAShortDock) {
+  RobustnessPanel* lab = w_->robustnessPanel();
+  auto* dock = w_->findChild<QDockWidget*>("study");
+  ASSERT_NE(dock, nullptr);
+  dock->show();
+  dock->raise();
+  auto* tabs = dock->findChild<QTabWidget*>();
+  ASSERT_NE(tabs, nullptr);
+  tabs->setCurrentWidget(lab);
+  w_->resize(1280, 760);
+  w_->resizeDocks({dock}, {265}, Qt::Vertical);
+  QApplication::processEvents();
+  auto* area = qobject_cast<QScrollArea*>(dock->widget());
+  ASSERT_NE(area, nullptr);
+  QWidget* viewport = area->viewport();
+  ASSERT_LE(dock->height(), 280);
+  QList<QWidget*> controls;
+  for (QPushButton* b : lab->findChildren<QPushButton*>()) {
+    if (b->text() == "Run campaign" || b->text() == "Cancel") controls << b;
+  }
+  ASSERT_EQ(controls.size(), 2);
+  for (QLabel* l : lab->findChildren<QLabel*>()) {
+    if (l->buddy()) controls << l << l->buddy();
+  }
+  for (QFormLayout* f : lab->findChildren<QFormLayout*>()) {  // a form's rows, where there is one
+    for (int r = 0; r < f->rowCount(); ++r) {
+      if (QLayoutItem* i = f->itemAt(r, QFormLayout::FieldRole); i && i->widget()) controls << i->widget();
+    }
+  }
+  EXPECT_GE(controls.size(), 2 + 2 * 10);  // the buttons, ten fields and their labels
+  for (QWidget* c : controls) {
+    const QRect r(c->mapTo(viewport, QPoint(0, 0)), c->size());
+    EXPECT_TRUE(viewport->rect().contains(r))
+        << c->metaObject()->className() << " " << c->objectName().toStdString() << " at y " << r.top()
+        << "–" << r.bottom() << ", viewport height " << viewport->height();
+  }
 }
 
 }  // namespace

@@ -3,13 +3,16 @@
 #include <algorithm>
 
 #include <QComboBox>
+#include <QDir>
 #include <QDoubleSpinBox>
-#include <QFormLayout>
+#include <QFileInfo>
+#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
 #include <QProgressBar>
+#include <QSignalBlocker>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QSplitter>
@@ -20,6 +23,7 @@
 #include "campaign_plots.h"
 #include "control/registry.h"
 #include "control/tip_filter.h"
+#include "dialogs.h"
 #include "document.h"
 #include "io/numbers.h"
 #include "plot/plot.h"
@@ -35,40 +39,83 @@ QStringList splitList(const QString& text) {
   return out;
 }
 
+/// The file stem of a box plot, as `study --plots` names it.
+QString boxStem(CampaignQuantity q) {
+  switch (q) {
+    case CampaignQuantity::kPassDistance: return "pass_distance";
+    case CampaignQuantity::kBaseEffort: return "p_base";
+    case CampaignQuantity::kTemplateEffort: return "p_template";
+  }
+  return "campaign";
+}
+
+/// Fills a combo box with (text, data) items, keeping the current data if it is among them,
+/// without signalling the change.
+void refill(QComboBox* box, const QList<std::pair<QString, QVariant>>& items) {
+  const QVariant current = box->currentData();
+  const QSignalBlocker block(box);
+  box->clear();
+  for (const auto& [text, data] : items) box->addItem(text, data);
+  box->setCurrentIndex(std::max(0, box->findData(current)));
+}
+
 }  // namespace
 
 RobustnessPanel::RobustnessPanel(Document* doc, QWidget* parent)
-    : QWidget(parent), doc_(doc), job_(new BackgroundJob(this)), plot_(makePlot()) {
+    : QWidget(parent), doc_(doc), job_(new BackgroundJob(this)), plot_(makePlot()),
+      own_dialogs_(std::make_unique<Dialogs>()) {
+  // Close rows and narrow margins: at 1280×800 the dock is about 265 px high.
   auto* layout = new QHBoxLayout(this);
+  layout->setContentsMargins(6, 6, 6, 6);
   auto* left = new QWidget;
-  auto* form = new QFormLayout(left);
+  auto* ll = new QVBoxLayout(left);
+  ll->setContentsMargins(0, 0, 0, 0);
+  ll->setSpacing(4);
+
+  // Run and cancel first, so that they show however short the dock is.
+  auto* buttons = new QHBoxLayout;
+  start_ = new QPushButton("Run campaign");
+  cancel_ = new QPushButton("Cancel");
+  cancel_->setEnabled(false);
+  progress_ = new QProgressBar;
+  buttons->addWidget(start_);
+  buttons->addWidget(cancel_);
+  buttons->addWidget(progress_, 1);
+  ll->addLayout(buttons);
+
+  // The campaign's fields, two to a row (the dock is wide and short); the controllers' list
+  // gets a row of its own.
+  auto* grid = new QGridLayout;
+  grid->setVerticalSpacing(3);
+  grid->setColumnStretch(1, 1);
+  grid->setColumnStretch(3, 1);
   samples_ = new QSpinBox;
   samples_->setRange(1, 1000000);
   samples_->setValue(50);
   samples_->setToolTip("Samples of the tissue and the sensor noise per target × task × controller");
-  form->addRow("Samples", samples_);
+  addField(grid, 0, 0, "Samples", samples_);
   seed_ = new QLineEdit("1");
   seed_->setToolTip("Campaign seed: the same seed gives the same samples");
-  form->addRow("Seed", seed_);
+  addField(grid, 0, 1, "Seed", seed_);
   targets_ = new QLineEdit;
   targets_->setPlaceholderText("all targets");
   targets_->setToolTip("Comma-separated target ids, or empty for all");
-  form->addRow("Targets", targets_);
+  addField(grid, 1, 0, "Targets", targets_);
   tasks_ = new QComboBox;
   tasks_->addItem("both tasks", "path,point");
   tasks_->addItem("point stabilisation", "point");
   tasks_->addItem("path following", "path");
-  form->addRow("Tasks", tasks_);
+  addField(grid, 1, 1, "Tasks", tasks_);
   controllers_ = new QLineEdit("none,data,data-raw,mech+50,mech-50");
   QString kinds;
   for (const ControllerKind& k : controllerKinds()) kinds += QString("\n%1: %2").arg(k.names, k.summary);
   controllers_->setToolTip("Controllers, comma-separated:" + kinds);
-  form->addRow("Controllers", controllers_);
+  addField(grid, 2, 0, "Controllers", controllers_, 3);
   vary_ = new QLineEdit("mu:0.3");
   QString terms;
   for (const VariationKind& k : variationKinds()) terms += QString("\n%1: %2").arg(k.syntax, k.summary);
   vary_->setToolTip("Tissue variation, comma-separated, or none:" + terms);
-  form->addRow("Tissue variation", vary_);
+  addField(grid, 3, 0, "Tissue variation", vary_);
   sensor_ = new QComboBox;
   sensor_->setEditable(true);
   QString sensors;
@@ -79,7 +126,7 @@ RobustnessPanel::RobustnessPanel(Document* doc, QWidget* parent)
   for (const SensorKind& k : sensorKinds()) sensors += QString("\n%1: %2").arg(k.syntax, k.summary);
   sensor_->setCurrentIndex(std::max(0, sensor_->findText("gaussian:0.5")));
   sensor_->setToolTip("How the tip is measured (other parameters can be typed):" + sensors);
-  form->addRow("Sensor", sensor_);
+  addField(grid, 3, 1, "Sensor", sensor_);
   filter_ = new QComboBox;
   QString filters;
   for (const SettingChoice& c : tipFilterChoices().values) {
@@ -87,56 +134,87 @@ RobustnessPanel::RobustnessPanel(Document* doc, QWidget* parent)
     filters += QString("\n%1: %2").arg(QString::fromStdString(c.value), QString::fromStdString(c.help));
   }
   filter_->setToolTip("The tip estimate:" + filters);
-  form->addRow("Filter", filter_);
+  addField(grid, 4, 0, "Filter", filter_);
   radius_ = new QDoubleSpinBox;
   radius_->setRange(0.1, 50.0);
   radius_->setValue(5.0);
   radius_->setSuffix(" mm");
   radius_->setToolTip("A hit: the biopsy core passes within this of the target (5 mm: a 0.5 cm³ lesion)");
-  form->addRow("Lesion radius", radius_);
+  addField(grid, 4, 1, "Lesion radius", radius_);
   core_ = new QDoubleSpinBox;
   core_->setRange(0.0, 100.0);
   core_->setValue(20.0);
   core_->setSuffix(" mm");
   core_->setToolTip("Length of the biopsy core, centred on the final tip");
-  form->addRow("Core length", core_);
-  auto* buttons = new QHBoxLayout;
-  start_ = new QPushButton("Run campaign");
-  cancel_ = new QPushButton("Cancel");
-  cancel_->setEnabled(false);
-  buttons->addWidget(start_);
-  buttons->addWidget(cancel_);
-  form->addRow(buttons);
-  progress_ = new QProgressBar;
-  form->addRow(progress_);
+  addField(grid, 5, 0, "Core length", core_);
+  ll->addLayout(grid);
+  ll->addStretch(1);
   layout->addWidget(left);
 
+  // The result: the summary table beside one plot of it, chosen above the plot.
   auto* split = new QSplitter(Qt::Horizontal);
   table_ = new QTableWidget(0, 0);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   split->addWidget(table_);
   auto* right = new QWidget;
   auto* rl = new QVBoxLayout(right);
+  rl->setContentsMargins(0, 0, 0, 0);
   auto* choose = new QHBoxLayout;
-  box_quantity_ = new QComboBox;
+  // Combo boxes that may shrink below their longest entry (the pane is narrow).
+  auto shrinking = [](QComboBox* c, const QString& tip) {
+    c->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    c->setMinimumContentsLength(6);
+    c->setToolTip(tip);
+    return c;
+  };
+  view_ = shrinking(new QComboBox, "Box plots over all targets, or the histogram of one target");
+  view_->addItem("box plots", static_cast<int>(View::kBoxes));
+  view_->addItem("histogram", static_cast<int>(View::kHistogram));
+  box_quantity_ = shrinking(new QComboBox, "What the box plots show");
   box_quantity_->addItem("pass distance", static_cast<int>(CampaignQuantity::kPassDistance));
   box_quantity_->addItem("base effort P", static_cast<int>(CampaignQuantity::kBaseEffort));
   box_quantity_->addItem("template effort P", static_cast<int>(CampaignQuantity::kTemplateEffort));
-  box_task_ = new QComboBox;
-  box_task_->addItem("point stabilisation", "point");
-  box_task_->addItem("path following", "path");
+  hist_target_ = shrinking(new QComboBox, "The target whose pass distances the histogram counts");
+  hist_target_->hide();
+  show_task_ = shrinking(new QComboBox, "The task shown");
+  show_task_->addItem("point stabilisation", "point");
+  show_task_->addItem("path following", "path");
+  export_ = new QPushButton("Export plot…");
+  export_->setToolTip("Writes the plot shown as PNG, SVG or PDF (by the file's suffix), 900×600 px");
+  export_->setEnabled(false);
+  choose->addWidget(view_);
   choose->addWidget(box_quantity_);
-  choose->addWidget(box_task_);
+  choose->addWidget(hist_target_);
+  choose->addWidget(show_task_);
+  choose->addWidget(export_);
   rl->addLayout(choose);
-  rl->addWidget(plot_->widget());
+  rl->addWidget(plot_->widget(), 1);
   split->addWidget(right);
+  split->setStretchFactor(0, 2);
+  split->setStretchFactor(1, 3);
   layout->addWidget(split, 1);
 
   connect(start_, &QPushButton::clicked, this, [this] { start(); });
   connect(cancel_, &QPushButton::clicked, this, &RobustnessPanel::cancel);
-  connect(box_quantity_, &QComboBox::currentIndexChanged, this, &RobustnessPanel::showBoxes);
-  connect(box_task_, &QComboBox::currentIndexChanged, this, &RobustnessPanel::showBoxes);
+  connect(export_, &QPushButton::clicked, this, [this] { exportPlot(); });
+  connect(view_, &QComboBox::currentIndexChanged, this, [this] {
+    const bool boxes = static_cast<View>(view_->currentData().toInt()) == View::kBoxes;
+    box_quantity_->setVisible(boxes);
+    hist_target_->setVisible(!boxes);
+    showPlot();
+  });
+  for (QComboBox* c : {box_quantity_, hist_target_, show_task_}) {
+    connect(c, &QComboBox::currentIndexChanged, this, &RobustnessPanel::showPlot);
+  }
   showJobOn(*job_, progress_, start_, cancel_);
+}
+
+void RobustnessPanel::addField(QGridLayout* grid, int row, int pair, const QString& label, QWidget* field,
+                               int columns) {
+  auto* l = new QLabel(label);
+  l->setBuddy(field);
+  grid->addWidget(l, row, 2 * pair);
+  grid->addWidget(field, row, 2 * pair + 1, 1, columns);
 }
 
 RobustnessPanel::~RobustnessPanel() = default;
@@ -237,13 +315,50 @@ void RobustnessPanel::showResult() {
     for (int c = 0; c < cells.size(); ++c) table_->setItem(r, c, new QTableWidgetItem(cells[c]));
   }
   table_->resizeColumnsToContents();
-  showBoxes();
+
+  // The plot's choices: the campaign's tasks (point stabilisation first) and targets.
+  QList<std::pair<QString, QVariant>> tasks;
+  for (Task t : {Task::kPointStabilization, Task::kPathFollowing}) {
+    if (std::find(spec_.study.tasks.begin(), spec_.study.tasks.end(), t) == spec_.study.tasks.end()) continue;
+    tasks.append({QString(t == Task::kPathFollowing ? "path following" : "point stabilisation"), QVariant(taskName(t))});
+  }
+  refill(show_task_, tasks);
+  QList<std::pair<QString, QVariant>> targets;
+  for (const TargetPlan& p : result_.plans) targets.append({QString("target %1").arg(p.target.id), QVariant(p.target.id)});
+  refill(hist_target_, targets);
+  export_->setEnabled(!result_.rows.empty());
+  showPlot();
 }
 
-void RobustnessPanel::showBoxes() {
+void RobustnessPanel::showPlot() {
   if (result_.rows.empty()) return;
-  const Task task = box_task_->currentData().toString() == "path" ? Task::kPathFollowing : Task::kPointStabilization;
-  showCampaignBoxes(*plot_, result_, task, static_cast<CampaignQuantity>(box_quantity_->currentData().toInt()));
+  const Task task = show_task_->currentData().toString() == "path" ? Task::kPathFollowing : Task::kPointStabilization;
+  if (static_cast<View>(view_->currentData().toInt()) == View::kHistogram) {
+    showPassDistanceHistogram(*plot_, result_, hist_target_->currentData().toInt(), task);
+  } else {
+    showCampaignBoxes(*plot_, result_, task, static_cast<CampaignQuantity>(box_quantity_->currentData().toInt()));
+  }
+}
+
+bool RobustnessPanel::exportPlot() {
+  if (result_.rows.empty()) return false;
+  // Named as `study --plots` names it.
+  const QString task = show_task_->currentData().toString();
+  QString suggested = static_cast<View>(view_->currentData().toInt()) == View::kHistogram
+                          ? QString("pass_distance_hist_%1_%2.png").arg(hist_target_->currentData().toInt()).arg(task)
+                          : QString("%1_%2.png").arg(boxStem(static_cast<CampaignQuantity>(box_quantity_->currentData().toInt())), task);
+  if (!last_export_dir_.isEmpty()) suggested = QDir(last_export_dir_).filePath(suggested);
+  Dialogs& dialogs = **dialogs_;
+  const QString f = dialogs.saveFile(this, "Export plot", suggested, "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)");
+  if (f.isEmpty()) return false;
+  last_export_dir_ = QFileInfo(f).absolutePath();
+  QString err;
+  if (!plot_->exportTo(f, QSize(900, 600), &err)) {
+    dialogs.warn(this, "Export plot", err);
+    return false;
+  }
+  emit message("plot written to " + f);
+  return true;
 }
 
 }  // namespace needlelab::ui
