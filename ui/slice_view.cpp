@@ -87,6 +87,11 @@ SliceView::SliceView(QWidget* parent) : QGraphicsView(parent) {
   warn_->setZValue(4);
 }
 
+void setPathOrHide(QGraphicsPathItem* item, const QPainterPath& path) {
+  item->setPath(path);
+  item->setVisible(!path.isEmpty());
+}
+
 QPointF SliceView::toScene(double x_mm, double y_mm) const {
   return {x_mm, -y_mm * exaggeration_};
 }
@@ -400,24 +405,24 @@ void SliceView::updateDynamic() {
   for (const auto& [item, base] : template_items_) item->setPos(base + QPointF(0.0, template_dy));
   QVector<QPointF> rest;
   for (const ContactPoint& c : overlay_.rest_path) rest.append({c.x_mm, c.r_mm});
-  rest_->setPath(path(rest));
-  desired_->setPath(path(overlay_.desired_path));
+  setPathOrHide(rest_, path(rest));
+  setPathOrHide(desired_, path(overlay_.desired_path));
   desired_->setPos(0, 0);
-  trace_->setPath(path(overlay_.tip_trace));
+  setPathOrHide(trace_, path(overlay_.tip_trace));
   // Where the bevel turned: a tick 1.5 mm across the tip (issue 28).
   QPainterPath flips;
   for (const QPointF& f : overlay_.bevel_flips) {
     flips.moveTo(toScene(f.x(), f.y() - 0.75));
     flips.lineTo(toScene(f.x(), f.y() + 0.75));
   }
-  bevel_flips_->setPath(flips);
-  predicted_->setPath(path(overlay_.predicted_tips));
+  setPathOrHide(bevel_flips_, flips);
+  setPathOrHide(predicted_, path(overlay_.predicted_tips));
   QPainterPath warn;
   for (const QLineF& l : overlay_.warning_segments) {
     warn.moveTo(toScene(l.x1(), l.y1()));
     warn.lineTo(toScene(l.x2(), l.y2()));
   }
-  warn_->setPath(warn);
+  setPathOrHide(warn_, warn);
   // The needle: one segment per element, coloured by compression; over-compressed
   // stretches drawn thicker. The items are reused from frame to frame.
   const NeedleShape& n = overlay_.needle;

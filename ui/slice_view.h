@@ -24,6 +24,13 @@ class QGraphicsSimpleTextItem;
 
 namespace needlelab::ui {
 
+/// Gives a path item its path, and hides the item while the path draws nothing (no element,
+/// or a lone moveTo). Painted, an empty path is no picture but not nothing: Qt's PDF engine
+/// strokes a pen it cannot write as a PDF stroke (one with alpha, as the organ-at-risk
+/// warnings') as a filled outline and ends it with "h f" whether or not the outline has a
+/// point, and poppler reports that closepath as "No current point in closepath".
+void setPathOrHide(QGraphicsPathItem* item, const QPainterPath& path);
+
 /// What the slice view draws besides the phantom: the needle and the paths.
 struct SliceOverlay {
   NeedleShape needle;                 ///< Deformed shape with stretch per node.

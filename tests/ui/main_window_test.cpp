@@ -19,6 +19,7 @@
 #include <QGraphicsPathItem>
 #include <QGraphicsPolygonItem>
 #include <QGraphicsScene>
+#include <QRegularExpression>
 #include <QHeaderView>
 #include <QImage>
 #include <QPainterPath>
@@ -1104,6 +1105,94 @@ TEST_F(MainWindowTest, TheRobustnessTabsControlsShowInAShortDock) {
         << c->metaObject()->className() << " " << c->objectName().toStdString() << " at y " << r.top()
         << "–" << r.bottom() << ", viewport height " << viewport->height();
   }
+}
+
+/// The page content streams of a PDF that QPdfWriter wrote (Flate-compressed), decoded;
+/// empty if one cannot be found or decoded.
+QList<QByteArray> pdfPageContents(const QByteArray& pdf) {
+  QList<QByteArray> out;
+  const QRegularExpression contents(R"(/Contents (\d+) 0 R)");
+  for (auto it = contents.globalMatch(QString::fromLatin1(pdf)); it.hasNext();) {
+    const QByteArray head = "\n" + it.next().captured(1).toLatin1() + " 0 obj";
+    const qsizetype at = pdf.indexOf(head);
+    const qsizetype begin = at < 0 ? -1 : pdf.indexOf("stream\n", at);
+    const qsizetype end = begin < 0 ? -1 : pdf.indexOf("\nendstream", begin);
+    if (end < 0 || !pdf.mid(at, begin - at).contains("/FlateDecode")) return {};
+    // qUncompress wants the size ahead of the zlib data (a hint: it grows its buffer).
+    const QByteArray data = pdf.mid(begin + 7, end - begin - 7);
+    const quint32 hint = static_cast<quint32>(data.size()) * 8;
+    QByteArray z(4, '\0');
+    for (int k = 0; k < 4; ++k) z[k] = static_cast<char>((hint >> (24 - 8 * k)) & 0xff);
+    z += data;
+    const QByteArray page = qUncompress(z);
+    if (page.isEmpty()) return {};
+    out << page;
+  }
+  return out;
+}
+
+/// The closepath operators ("h") of a content stream that come when there is no current
+/// point (no "m" or "re" since the last painting operator): poppler's "No current point in
+/// closepath". Strings are skipped (a glyph's code could read "h").
+int closepathsWithoutPoint(const QByteArray& content) {
+  QString text = QString::fromLatin1(content);
+  text.replace(QRegularExpression(R"(\((?:\\.|[^\\)])*\))"), " ");   // literal strings
+  text.replace(QRegularExpression(R"(<(?!<)[0-9A-Fa-f\s]*>)"), " ");  // hex strings
+  bool point = false;
+  int bad = 0;
+  for (const QString& tok : text.split(QRegularExpression(R"([\s\[\]]+)"), Qt::SkipEmptyParts)) {
+    if (tok == "m" || tok == "re") {
+      point = true;
+    } else if (QStringList{"S", "s", "f", "F", "f*", "B", "B*", "b", "b*", "n"}.contains(tok)) {
+      point = false;
+    } else if (tok == "h" && !point) {
+      ++bad;
+    }
+  }
+  return bad;
+}
+
+// A path item shows only while its path draws something.
+TEST(SetPathOrHide, HidesAnItemWhosePathDrawsNothing) {
+  QGraphicsScene scene;
+  QGraphicsPathItem* item = scene.addPath(QPainterPath());
+  QPainterPath line;
+  line.moveTo(0, 0);
+  line.lineTo(1, 1);
+  setPathOrHide(item, line);
+  EXPECT_TRUE(item->isVisible());
+  EXPECT_EQ(item->path(), line);
+  setPathOrHide(item, QPainterPath());
+  EXPECT_FALSE(item->isVisible());
+  QPainterPath lone;
+  lone.moveTo(2, 3);  // one point, as a trace of one tip
+  setPathOrHide(item, lone);
+  EXPECT_FALSE(item->isVisible());
+  setPathOrHide(item, line);
+  EXPECT_TRUE(item->isVisible());
+}
+
+// Issue 23: the slice as PDF has no closepath without a current point (poppler warned
+// "No current point in closepath" on every export: the empty organ-at-risk warning path).
+TEST_F(MainWindowTest, TheSlicePdfClosesNoPathWithoutAPoint) {
+  QTemporaryDir dir;
+  QString err;
+  const auto check = [&](const QString& name) {
+    const QString file = dir.filePath(name);
+    ASSERT_TRUE(w_->exports().exportSlice(file, &err)) << err.toStdString();
+    const QList<QByteArray> pages = pdfPageContents(readBytes(file));
+    ASSERT_EQ(pages.size(), 1) << name.toStdString();
+    EXPECT_GT(pages[0].count(" m\n"), 10);  // the stream is read: the slice's paths are in it
+    EXPECT_EQ(closepathsWithoutPoint(pages[0]), 0) << name.toStdString();
+  };
+  // Before a run (nothing near an organ at risk, no trace) and after a few steps.
+  check("before.pdf");
+  for (std::size_t n = 1; n <= 3; ++n) step(n);
+  w_->simulation().renderFrame();
+  check("stepped.pdf");
+  // The checker finds what poppler complains of.
+  EXPECT_EQ(closepathsWithoutPoint("q 1 0 0 scn h f Q"), 1);
+  EXPECT_EQ(closepathsWithoutPoint("1 2 m 3 4 l h f <0068> Tj (h) Tj"), 0);
 }
 
 }  // namespace
