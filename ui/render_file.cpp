@@ -42,10 +42,11 @@ bool renderToFile(const QString& file, QSize size, const std::function<void(QPai
   bool painted = false;
   if (suffix == "png") {
     QImage image((QSizeF(size) * options.png_pixel_ratio).toSize(), QImage::Format_ARGB32);
-    image.setDevicePixelRatio(options.png_pixel_ratio);
     image.fill(options.png_background ? Qt::white : Qt::transparent);
     QPainter p(&image);
     p.setRenderHint(QPainter::Antialiasing);
+    // An explicit scale, not the image's device pixel ratio: Qt ignores a ratio below 1.
+    p.scale(options.png_pixel_ratio, options.png_pixel_ratio);
     paint(p);
     p.end();
     if (options.png_dpi > 0.0) {

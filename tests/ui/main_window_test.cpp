@@ -991,6 +991,41 @@ TEST_F(MainWindowTest, ChartsExportAsAFigureOfTheSizeDpiAndTypeAskedFor) {
   EXPECT_NEAR(png.width(), 180 / 25.4 * 300, 2.0);
   EXPECT_NEAR(png.height(), 120 / 25.4 * 300, 2.0);
   EXPECT_NEAR(png.dotsPerMeterX(), 300 / 0.0254, 1.0);
+  // The chart fills the figure (it was once drawn in the window's size in the top left):
+  // ink in the right and lower parts too, and the legend's row at the bottom.
+  const auto inked = [](const QImage& image, QRectF share) {
+    const QRect r(int(share.left() * image.width()), int(share.top() * image.height()),
+                  int(share.width() * image.width()), int(share.height() * image.height()));
+    int dark = 0;
+    for (int y = r.top(); y < r.bottom(); y += 2) {
+      for (int x = r.left(); x < r.right(); x += 2) dark += qGray(image.pixel(x, y)) < 160;
+    }
+    return dark;
+  };
+  EXPECT_GT(inked(png, QRectF(0.6, 0.3, 0.4, 0.4)), 20);   // the plot area's right part
+  EXPECT_GT(inked(png, QRectF(0.1, 0.93, 0.8, 0.07)), 20);  // the legend under it
+  // A figure of fewer pixels than units (96 DPI): drawn scaled down, not cut.
+  FigureOptions screen;
+  screen.dpi = 96.0;
+  QString export_error;
+  ASSERT_TRUE(w_->charts().inputs().exportFigure(dir.filePath("screen.png"), screen, &export_error))
+      << export_error.toStdString();
+  const QImage small(dir.filePath("screen.png"));
+  EXPECT_EQ(small.size(), QSize(900, 600));
+  EXPECT_GT(inked(small, QRectF(0.6, 0.3, 0.4, 0.4)), 5);
+  EXPECT_GT(inked(small, QRectF(0.1, 0.93, 0.8, 0.07)), 5);
+  // Its title is centred over the figure (drawn at full scale, the centre was at 3/4).
+  const auto titleCentre = [](const QImage& image) {
+    int lo = image.width(), hi = -1;
+    for (int y = 0; y < image.height() / 25; ++y) {  // the title's row, right of the top tick label
+      for (int x = image.width() / 10; x < image.width(); ++x) {
+        if (qGray(image.pixel(x, y)) < 160) lo = std::min(lo, x), hi = std::max(hi, x);
+      }
+    }
+    return hi < 0 ? -1.0 : 0.5 * (lo + hi) / image.width();
+  };
+  EXPECT_NEAR(titleCentre(small), 0.5, 0.08);
+  EXPECT_NEAR(titleCentre(png), 0.5, 0.08);
   // The next export suggests the figure chosen last.
   EXPECT_EQ(w_->exports().chartFigure().dpi, 300.0);
   // A typed .pdf with the PNG filter chosen: PDFs, and no PNG named paperP.pdf_*.png.
@@ -1150,7 +1185,7 @@ TEST_F(MainWindowTest, TheRobustnessTabShowsHistogramsAndExportsThePlotShown) {
   EXPECT_TRUE(lab->histogramTargetField()->isVisibleTo(lab));
   EXPECT_TRUE(lab->plot().title().contains("target 9")) << lab->plot().title().toStdString();
   EXPECT_EQ(lab->plot().seriesCount(), 2);
-  auto* view = qobject_cast<QChartView*>(lab->plot().widget());
+  auto* view = lab->plot().widget()->findChild<QChartView*>();
   ASSERT_NE(view, nullptr);
   QMap<QString, double> counted;
   for (QAbstractSeries* a : view->chart()->series()) {
@@ -1163,6 +1198,8 @@ TEST_F(MainWindowTest, TheRobustnessTabShowsHistogramsAndExportsThePlotShown) {
   EXPECT_DOUBLE_EQ(counted.value("mech-50"), samples);
 
   // Export: the button asks for a file; PNG at 900×600 and an SVG that parses.
+  FigureOptions screen_sized;  // 900 × 600 px at 96 DPI
+  dialogs_->figures = {screen_sized};
   dialogs_->save_files.push_back({dir.filePath("hist.png"), "PNG (*.png)"});
   QTest::mouseClick(lab->exportButton(), Qt::LeftButton);
   const QImage png(dir.filePath("hist.png"));

@@ -352,8 +352,11 @@ bool RobustnessPanel::exportPlot() {
   const QString f = dialogs.saveFile(this, "Export plot", suggested, "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)");
   if (f.isEmpty()) return false;
   last_export_dir_ = QFileInfo(f).absolutePath();
+  FigureOptions figure = figure_;
+  if (!dialogs.chooseFigure(this, "Export plot: the figure", &figure)) return false;
+  figure_ = figure;
   QString err;
-  if (!plot_->exportTo(f, QSize(900, 600), &err)) {
+  if (!plot_->exportFigure(f, figure, &err)) {
     dialogs.warn(this, "Export plot", err);
     return false;
   }

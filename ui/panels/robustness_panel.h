@@ -1,5 +1,7 @@
 #pragma once
 
+#include "plot/plot.h"
+
 #include <QWidget>
 #include <memory>
 
@@ -90,6 +92,14 @@ class RobustnessPanel : public QWidget {
   std::unique_ptr<Dialogs> own_dialogs_;
   const std::unique_ptr<Dialogs>* dialogs_ = &own_dialogs_;
   QString last_export_dir_;
+  /// The figure Export plot… suggests: the last one chosen, at first 180 × 120 mm at 300 DPI.
+  FigureOptions figure_ = [] {
+    FigureOptions f;
+    f.unit = FigureOptions::Unit::kMillimetres;
+    f.size = {180.0, 120.0};
+    f.dpi = 300.0;
+    return f;
+  }();
   MonteCarloResult result_;
   MonteCarloSpec spec_;
 };

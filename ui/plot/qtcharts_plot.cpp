@@ -1,5 +1,7 @@
 #include <QChart>
 #include <QChartView>
+#include <QFontMetricsF>
+#include <QGraphicsScene>
 #include <QFileInfo>
 #include <QLegend>
 #include <QLegendMarker>
@@ -76,12 +78,7 @@ class PlotBox final : public QWidget {
     const int wanted = legend_->heightForWidth(width);
     const int cap = std::max(legend_->fontMetrics().height() * 2, static_cast<int>(kMaxLegendShare * height()));
     scroll_->setFixedHeight(std::min(wanted, cap));  // beyond the cap the legend scrolls
-    scroll_->setVisible(wanted > 0 && legend_shown_);
-  }
-  /// Shows or hides the legend (an exported figure paints its own).
-  void setLegendShown(bool shown) {
-    legend_shown_ = shown;
-    fitLegend();
+    scroll_->setVisible(wanted > 0);
   }
 
  protected:
@@ -93,7 +90,6 @@ class PlotBox final : public QWidget {
  private:
   LegendWidget* legend_;
   QScrollArea* scroll_;
-  bool legend_shown_ = true;
 };
 
 /// A tick step of 1, 2, 2.5 or 5 × 10^k near `raw`.
@@ -205,15 +201,10 @@ class QtChartsPlot final : public Plot {
     return s ? static_cast<int>(s->count()) : -1;
   }
   bool exportTo(const QString& file, QSize size, QString* error) override {
-    // The chart and its legend as the window lays them out, at `size`.
-    const QSize old = box_->size();
-    box_->resize(size);
-    box_->layout()->activate();
+    // The chart and its legend as the window draws them (its fonts), at `size` pixels.
     RenderOptions options;
     options.title = QFileInfo(file).completeBaseName();
-    const bool ok = renderToFile(file, size, [&](QPainter& p) { box_->render(&p); }, error, options);
-    box_->resize(old);
-    return ok;
+    return paintFile(file, size, entries(), legend_->font(), true, options, error);
   }
   bool exportFigure(const QString& file, const FigureOptions& options, QString* error) override;
   QStringList legendLabels() const override {
@@ -301,6 +292,12 @@ class QtChartsPlot final : public Plot {
     axis->setTickCount(std::clamp(static_cast<int>(std::lround((b - a) / step)) + 1, 2, 12));
   }
 
+  /// Paints the chart at the top of `canvas` and its legend's rows (`legend`, in `font`)
+  /// beneath it, into `file`. The chart's scene is rendered directly, at the chart's own
+  /// geometry set for the figure (synchronously laid out, unlike a hidden view in a layout,
+  /// which keeps its size until shown), and put back as it was afterwards.
+  bool paintFile(const QString& file, QSize canvas, const QVector<LegendEntry>& legend, const QFont& font,
+                 bool background, const RenderOptions& options, QString* error);
   /// The named series, in the order they were added, as legend entries.
   QVector<LegendEntry> entries() const {
     QVector<LegendEntry> out;
@@ -344,13 +341,12 @@ bool QtChartsPlot::exportFigure(const QString& file, const FigureOptions& option
   QFont title = text;
   title.setBold(true);
   title.setPixelSize(std::max(1, static_cast<int>(std::lround(1.1 * options.font_pt * unit_per_pt))));
-  // The legend under the chart: its rows, each name whole.
+  // The legend under the chart: its rows, each name whole; the chart keeps 2/3 at least.
   const QVector<LegendEntry> legend = options.legend ? entries() : QVector<LegendEntry>{};
-  const double margin = 0.5 * text.pixelSize();
+  const double margin = 0.5 * QFontMetricsF(text).height();
   const LegendLayout layout = layoutLegend(legend, text, canvas.width() - 2.0 * margin);
   const int legend_height = legend.isEmpty() ? 0 : static_cast<int>(std::ceil(layout.height + 2.0 * margin));
-  const QSize chart_size(canvas.width(), canvas.height() - legend_height);
-  if (chart_size.height() < canvas.height() / 3) {
+  if (canvas.height() - legend_height < 2 * canvas.height() / 3) {
     if (error) {
       *error = file + QString(": the legend's %1 entries need %2 of the figure's %3 mm height; make the figure "
                               "taller, the type smaller, or leave the legend out")
@@ -364,7 +360,6 @@ bool QtChartsPlot::exportFigure(const QString& file, const FigureOptions& option
   const QFont old_title = chart_->titleFont(), old_labels = x_->labelsFont(), old_axis_titles = x_->titleFont();
   const QMargins old_margins = chart_->margins();
   const bool old_background = chart_->isBackgroundVisible();
-  const QSize old_box = box_->size();
   chart_->setTitleFont(title);
   for (QValueAxis* axis : {x_, y_}) {
     axis->setLabelsFont(text);
@@ -372,12 +367,6 @@ bool QtChartsPlot::exportFigure(const QString& file, const FigureOptions& option
   }
   chart_->setMargins(QMargins(4, 4, 8, 4));
   chart_->setBackgroundVisible(options.background);
-  const bool old_fill = view_->viewport()->autoFillBackground();
-  view_->viewport()->setAutoFillBackground(false);  // the window's grey stays out of the figure
-  // The box, its legend hidden, gives the view the chart's size.
-  box_->setLegendShown(false);
-  box_->resize(chart_size);
-  box_->layout()->activate();
   RenderOptions render;
   render.png_pixel_ratio = options.dpi / FigureOptions::kFigureUnitsPerInch;
   render.png_dpi = options.dpi;
@@ -385,15 +374,7 @@ bool QtChartsPlot::exportFigure(const QString& file, const FigureOptions& option
   render.svg_resolution = static_cast<int>(FigureOptions::kFigureUnitsPerInch);
   render.pdf_resolution = FigureOptions::kFigureUnitsPerInch;
   render.title = QFileInfo(file).completeBaseName();
-  const bool ok = renderToFile(
-      file, canvas,
-      [&](QPainter& p) {
-        if (options.background) p.fillRect(QRect(QPoint(0, 0), canvas), Qt::white);
-        // The chart's scene only: the widgets' grey backgrounds stay out of the figure.
-        static_cast<QWidget*>(view_)->render(&p, QPoint(), QRegion(), QWidget::DrawChildren);
-        paintLegend(p, QPointF(margin, chart_size.height() + margin), legend, layout, text, Qt::black);
-      },
-      error, render);
+  const bool ok = paintFile(file, canvas, legend, text, options.background, render, error);
   chart_->setTitleFont(old_title);
   for (QValueAxis* axis : {x_, y_}) {
     axis->setLabelsFont(old_labels);
@@ -401,10 +382,35 @@ bool QtChartsPlot::exportFigure(const QString& file, const FigureOptions& option
   }
   chart_->setMargins(old_margins);
   chart_->setBackgroundVisible(old_background);
-  view_->viewport()->setAutoFillBackground(old_fill);
-  box_->setLegendShown(true);
-  box_->resize(old_box);
-  box_->layout()->activate();
+  return ok;
+}
+
+bool QtChartsPlot::paintFile(const QString& file, QSize canvas, const QVector<LegendEntry>& legend,
+                             const QFont& font, bool background, const RenderOptions& options, QString* error) {
+  const double margin = 0.5 * QFontMetricsF(font).height();
+  const LegendLayout layout = layoutLegend(legend, font, canvas.width() - 2.0 * margin);
+  const int legend_height = legend.isEmpty() ? 0 : static_cast<int>(std::ceil(layout.height + 2.0 * margin));
+  const QRectF chart_rect(0, 0, canvas.width(), canvas.height() - legend_height);
+  const QRectF old_geometry = chart_->geometry();
+  chart_->setGeometry(chart_rect);  // lays the chart out now: title, axes, plot area
+  // A second pass: the axes' titles are elided against the plot area of the pass before.
+  if (QGraphicsLayout* l = chart_->layout()) {
+    l->invalidate();
+    l->activate();
+  }
+  const bool ok = renderToFile(
+      file, canvas,
+      [&](QPainter& p) {
+        if (background) p.fillRect(QRect(QPoint(0, 0), canvas), Qt::white);
+        chart_->scene()->render(&p, chart_rect, chart_rect);
+        paintLegend(p, QPointF(margin, chart_rect.height() + margin), legend, layout, font, Qt::black);
+      },
+      error, options);
+  chart_->setGeometry(old_geometry);
+  if (QGraphicsLayout* l = chart_->layout()) {
+    l->invalidate();
+    l->activate();
+  }
   return ok;
 }
 
