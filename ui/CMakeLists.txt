@@ -16,6 +16,8 @@ add_library(needlelab_ui
   sim_worker.cpp
   document.h
   document.cpp
+  field_words.h
+  field_words.cpp
   background_job.h
   background_job.cpp
   dialogs.h

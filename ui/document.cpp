@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "control/registry.h"
+#include "field_words.h"
 #include "phantom/plan_safety.h"
 
 namespace needlelab::ui {
@@ -19,12 +20,22 @@ class DocumentCommand : public QUndoCommand {
       : QUndoCommand(text) {
     apply_before_ = [doc, p = std::move(before)] { doc->applyPart(p); };
     apply_after_ = [doc, p = std::move(after)] { doc->applyPart(p); };
+    doc_ = doc;
   }
-  void undo() override { apply_before_(); }
-  void redo() override { apply_after_(); }
+  void undo() override {
+    apply_before_();
+    emit doc_->historyMoved();
+  }
+  void redo() override {
+    apply_after_();
+    if (pushed_) emit doc_->historyMoved();  // the first redo is the edit itself (push)
+    pushed_ = true;
+  }
 
  private:
+  Document* doc_ = nullptr;
   std::function<void()> apply_before_, apply_after_;
+  bool pushed_ = false;
 };
 
 /// Removes every kept run; undo restores them.
@@ -78,6 +89,7 @@ void Document::replace(Session session, const QString& file_path) {
   emit controllerChanged();
   emit runsChanged();
   emit modifiedChanged(false);
+  emit historyMoved();
 }
 
 void Document::markModified() { setRunsDirty(true); }
@@ -90,13 +102,17 @@ void Document::markSaved(const QString& file_path) {
   emit modifiedChanged(false);
 }
 
-bool Document::editPhantom(const Phantom& edited, const QString& what, int select_after,
-                           QString* error) {
+std::string Document::phantomProblem(const Phantom& edited) {
   std::string err = validateScene(edited.scene);
   if (err.empty()) err = validateTargets(edited.scene, edited.targets);
   if (err.empty() && edited.background) err = validateBackground(*edited.background);
-  if (!err.empty()) {
-    if (error) *error = what + " refused: " + QString::fromStdString(err);
+  return err;
+}
+
+bool Document::editPhantom(const Phantom& edited, const QString& what, int select_after,
+                           QString* error) {
+  if (const std::string err = phantomProblem(edited); !err.empty()) {
+    if (error) *error = what + " refused: " + refusalInWords(err, &edited);
     return false;
   }
   int sel = select_after == kKeepSelection ? session_.selected_target : select_after;
@@ -109,7 +125,7 @@ bool Document::editPhantom(const Phantom& edited, const QString& what, int selec
 bool Document::editController(Task task, const ControllerSettings& settings, const QString& what,
                               QString* error) {
   if (const std::string err = validateControllerSettings(settings); !err.empty()) {
-    if (error) *error = what + " refused: " + QString::fromStdString(err);
+    if (error) *error = what + " refused: " + refusalInWords(err);
     return false;
   }
   if (task == session_.task && settings == session_.controller) return true;  // nothing to do

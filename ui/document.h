@@ -48,7 +48,11 @@ class Document : public QObject {
   /// Unsaved changes that no edit made (work recovered after a crash).
   void markModified();
 
-  // Edits. Each is one undoable command; a refused one changes nothing and says why.
+  // Edits. Each is one undoable command; a refused one changes nothing and says why, in
+  // words (refusalInWords: "edit layer prostate refused: prostate: μ must be ≤ 1e7 Pa ...").
+  /// What editPhantom would refuse a phantom for, as validation says it (the field's path in
+  /// files and why: "layers[4].mu_pa: ..."); empty when it would take it.
+  [[nodiscard]] static std::string phantomProblem(const Phantom& edited);
   /// The phantom (targets, layers, parameters), validated first; then selects
   /// `select_after` (a target id) or keeps the selection.
   bool editPhantom(const Phantom& edited, const QString& what, int select_after = kKeepSelection,
@@ -82,6 +86,10 @@ class Document : public QObject {
   void runsChanged();
   void modifiedChanged(bool modified);
   void filePathChanged(const QString& path);
+  /// The document is now in another state than the last edit left it: an undo, a redo or a
+  /// replaced document (emitted after the parts' own signals). What panels say about earlier
+  /// edits (a refused value) is history from here.
+  void historyMoved();
 
  private:
   friend class DocumentCommand;

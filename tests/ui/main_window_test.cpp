@@ -59,6 +59,8 @@
 #include "io/phantom_file.h"
 #include "io/session_file.h"
 #include "export_service.h"
+#include "field_words.h"
+#include "io/numbers.h"
 #include "help.h"
 #include "main_window.h"
 #include "session_controller.h"
@@ -302,7 +304,7 @@ TEST_F(MainWindowTest, TheTemplatesHolePitchAndReferenceRowAreEditedInThePhantom
   // Out of range: refused by name, the value in force shown again.
   params->item(pitch, 0)->setText("0.5");
   EXPECT_DOUBLE_EQ(w_->phantom().scene.needle_template.hole_pitch_mm, 4.0);
-  EXPECT_TRUE(w_->lastMessage().contains("hole_pitch_mm")) << w_->lastMessage().toStdString();
+  EXPECT_TRUE(w_->lastMessage().contains("template hole pitch must be ≥ 1 mm")) << w_->lastMessage().toStdString();
   EXPECT_EQ(params->item(pitch, 0)->text(), "4");
 }
 
@@ -388,8 +390,261 @@ TEST_F(MainWindowTest, EditingMuInTheLayerTableChangesTheNeedle) {
   // An invalid edit is refused and the table shows the value in force.
   w_->layerTable()->item(2, 2)->setText("4");  // muscle end before its start
   EXPECT_DOUBLE_EQ(w_->phantom().scene.tissue.layers[2].x_end_mm, 10.0);
-  EXPECT_TRUE(w_->lastMessage().contains("layers[2].x_end_mm")) << w_->lastMessage().toStdString();
+  EXPECT_TRUE(w_->lastMessage().contains("muscle: end must be greater than start")) << w_->lastMessage().toStdString();
   EXPECT_EQ(w_->layerTable()->item(2, 2)->text(), "10");
+}
+
+/// The layer table's column of a field of layerFields().
+int layerColumn(const char* key) {
+  for (int c = 0; c < static_cast<int>(layerFields().size()); ++c) {
+    if (std::string(layerFields()[c].key) == key) return c;
+  }
+  return -1;
+}
+
+// Issue 23: a refused value was said only in the status bar (cut, painted over by the
+// coordinates, as a file path "layers[4].mu_pa") and stayed after a later valid edit.
+TEST_F(MainWindowTest, ARefusedLayerValueIsSaidInWordsUnderTheTableUntilItsCellIsFixed) {
+  w_->resize(1280, 800);
+  auto* dock = w_->findChild<QDockWidget*>("phantom");
+  ASSERT_NE(dock, nullptr);
+  dock->raise();
+  QApplication::processEvents();
+  PhantomEditor* editor = w_->phantomEditor();
+  QTableWidget* layers = w_->layerTable();
+  auto* said = w_->findChild<QLabel*>("layer_refusals");
+  ASSERT_NE(said, nullptr);
+  const int mu = layerColumn("mu_pa"), alpha = layerColumn("alpha");
+  ASSERT_GE(mu, 0);
+  ASSERT_GE(alpha, 0);
+  ASSERT_EQ(layers->item(4, 0)->text(), "prostate");
+  ASSERT_EQ(layers->item(2, 0)->text(), "muscle");
+  EXPECT_FALSE(said->isVisibleTo(w_.get()));
+  const QBrush plain = layers->item(4, mu)->background();
+
+  // Out of range: refused, the value in force shown, why said in words under the table.
+  layers->item(4, mu)->setText("2e7");
+  EXPECT_DOUBLE_EQ(w_->phantom().scene.tissue.layers[4].mu_pa, 3200.0);
+  EXPECT_EQ(layers->item(4, mu)->text(), "3200");
+  const QString text = editor->layerRefusalText();
+  EXPECT_TRUE(text.contains("prostate: μ must be ≤ 1e7 Pa (got 2e7 Pa")) << text.toStdString();
+  EXPECT_FALSE(text.contains("layers[") || text.contains("mu_pa")) << text.toStdString();
+  EXPECT_EQ(said->text(), text);
+  // Whole and in the window at 1280×800, beside the table; the cell marked with the reason.
+  QApplication::processEvents();
+  EXPECT_TRUE(said->isVisibleTo(w_.get()));
+  EXPECT_TRUE(w_->rect().contains(QRect(said->mapTo(w_.get(), QPoint(0, 0)), said->size())))
+      << said->mapTo(w_.get(), QPoint(0, 0)).y() << " + " << said->height();
+  EXPECT_GE(said->height(), said->heightForWidth(said->width()));
+  EXPECT_NE(layers->item(4, mu)->background(), plain);
+  EXPECT_TRUE(layers->item(4, mu)->toolTip().contains("prostate: μ must be ≤ 1e7 Pa"));
+  // The status bar says it in the same words.
+  EXPECT_TRUE(w_->lastMessage().contains("prostate: μ must be ≤ 1e7 Pa")) << w_->lastMessage().toStdString();
+  EXPECT_FALSE(w_->lastMessage().contains("layers[")) << w_->lastMessage().toStdString();
+
+  // Not a number in another cell: a message of its own; the first stays.
+  layers->item(2, alpha)->setText("abc");
+  EXPECT_DOUBLE_EQ(w_->phantom().scene.tissue.layers[2].alpha, -1.0);
+  EXPECT_TRUE(editor->layerRefusalText().contains("muscle: α must be a number (got 'abc')"))
+      << editor->layerRefusalText().toStdString();
+  EXPECT_TRUE(editor->layerRefusalText().contains("prostate: μ must be ≤ 1e7 Pa"));
+  EXPECT_NE(layers->item(2, alpha)->background(), plain);
+
+  // A valid edit of a third cell: taken, unmarked, and both refusals still stand.
+  layers->item(1, mu)->setText("20");
+  EXPECT_DOUBLE_EQ(w_->phantom().scene.tissue.layers[1].mu_pa, 20.0);
+  EXPECT_EQ(layers->item(1, mu)->background(), plain);
+  EXPECT_TRUE(editor->layerRefusalText().contains("prostate: μ must be ≤ 1e7 Pa"));
+  EXPECT_TRUE(editor->layerRefusalText().contains("muscle: α must be a number"));
+  EXPECT_NE(layers->item(4, mu)->background(), plain);
+
+  // The prostate's μ fixed: its message and mark go, the muscle's stay.
+  layers->item(4, mu)->setText("4000");
+  EXPECT_DOUBLE_EQ(w_->phantom().scene.tissue.layers[4].mu_pa, 4000.0);
+  EXPECT_FALSE(editor->layerRefusalText().contains("prostate")) << editor->layerRefusalText().toStdString();
+  EXPECT_TRUE(editor->layerRefusalText().contains("muscle: α must be a number"));
+  EXPECT_EQ(layers->item(4, mu)->background(), plain);
+  EXPECT_TRUE(layers->item(4, mu)->toolTip().isEmpty());
+  EXPECT_NE(layers->item(2, alpha)->background(), plain);
+  layers->item(2, alpha)->setText("2");
+  EXPECT_DOUBLE_EQ(w_->phantom().scene.tissue.layers[2].alpha, 2.0);
+  EXPECT_TRUE(editor->layerRefusalText().isEmpty()) << editor->layerRefusalText().toStdString();
+  EXPECT_FALSE(said->isVisibleTo(w_.get()));
+  EXPECT_EQ(layers->item(2, alpha)->background(), plain);
+}
+
+TEST_F(MainWindowTest, ARefusalGoesWhenOtherEditsMakeItUntrueOnUndoAndWithAnotherDocument) {
+  PhantomEditor* editor = w_->phantomEditor();
+  QTableWidget* layers = w_->layerTable();
+  const int start = layerColumn("x_start_mm"), end = layerColumn("x_end_mm"), mu = layerColumn("mu_pa");
+  // The muscle (5 to 10 mm) ending at 4 mm: refused, said by its names.
+  layers->item(2, end)->setText("4");
+  EXPECT_DOUBLE_EQ(w_->phantom().scene.tissue.layers[2].x_end_mm, 10.0);
+  EXPECT_TRUE(editor->layerRefusalText().contains("muscle: end must be greater than start"))
+      << editor->layerRefusalText().toStdString();
+  // The fat ends at 3 mm: taken, and 4 mm is still no end for the muscle.
+  layers->item(1, end)->setText("3");
+  EXPECT_DOUBLE_EQ(w_->phantom().scene.tissue.layers[1].x_end_mm, 3.0);
+  EXPECT_TRUE(editor->layerRefusalText().contains("muscle: end must be greater than start"));
+  // The muscle starts at 3 mm: now 4 mm would be taken, the message no longer holds.
+  layers->item(2, start)->setText("3");
+  EXPECT_DOUBLE_EQ(w_->phantom().scene.tissue.layers[2].x_start_mm, 3.0);
+  EXPECT_TRUE(editor->layerRefusalText().isEmpty()) << editor->layerRefusalText().toStdString();
+
+  // The parameter table likewise, under it.
+  QTableWidget* params = editor->parameterTable();
+  int pitch = -1;
+  for (int r = 0; r < params->rowCount(); ++r) {
+    if (params->verticalHeaderItem(r)->text().startsWith("template hole pitch")) pitch = r;
+  }
+  ASSERT_GE(pitch, 0);
+  const QBrush plain = params->item(pitch, 0)->background();
+  params->item(pitch, 0)->setText("0.5");
+  EXPECT_TRUE(editor->parameterRefusalText().contains("template hole pitch must be ≥ 1 mm (got 0.5 mm"))
+      << editor->parameterRefusalText().toStdString();
+  EXPECT_FALSE(editor->parameterRefusalText().contains("hole_pitch_mm"));
+  EXPECT_TRUE(editor->layerRefusalText().isEmpty());
+  EXPECT_NE(params->item(pitch, 0)->background(), plain);
+  EXPECT_TRUE(w_->findChild<QLabel*>("parameter_refusals")->isVisibleTo(w_.get()));
+
+  // Undo (of the muscle's start): what was refused before is history.
+  layers->item(4, mu)->setText("-1");
+  EXPECT_TRUE(editor->layerRefusalText().contains("prostate: μ must be ≥ 0")) << editor->layerRefusalText().toStdString();
+  w_->undoStack()->undo();
+  EXPECT_DOUBLE_EQ(w_->phantom().scene.tissue.layers[2].x_start_mm, 5.0);
+  EXPECT_TRUE(editor->layerRefusalText().isEmpty()) << editor->layerRefusalText().toStdString();
+  EXPECT_TRUE(editor->parameterRefusalText().isEmpty());
+  EXPECT_EQ(params->item(pitch, 0)->background(), plain);
+  // Another document likewise.
+  layers->item(4, mu)->setText("x");
+  EXPECT_FALSE(editor->layerRefusalText().isEmpty());
+  QString err;
+  ASSERT_TRUE(w_->sessions().loadPhantomFile(kPhantom, &err)) << err.toStdString();
+  EXPECT_TRUE(editor->layerRefusalText().isEmpty()) << editor->layerRefusalText().toStdString();
+}
+
+// Every ranged field of the scene's tables and every numeric controller setting: a value
+// above its range is refused in the words of its editor, never by its path in files.
+TEST(FieldWords, EveryRangedFieldIsRefusedByItsLabelAndUnit) {
+  const Phantom prostate = loadPhantom(kPhantom.toStdString());
+  int checked = 0;
+  const auto check = [&](const std::string& path, const std::string& refusal, const QString& head,
+                         const char* unit, const Phantom* phantom) {
+    ASSERT_EQ(refusal.rfind(path + ": ", 0), 0u) << refusal;
+    const QString words = refusalInWords(refusal, phantom);
+    EXPECT_TRUE(words.startsWith(head + " must be ≤ ")) << path << ": " << words.toStdString();
+    if (*unit) {
+      EXPECT_TRUE(words.contains(QString(" %1 (got ").arg(unit))) << path << ": " << words.toStdString();
+    }
+    EXPECT_FALSE(words.contains(QString::fromStdString(path))) << words.toStdString();
+    ++checked;
+  };
+  // Each field with a range, `record_of` the record it is a field of.
+  const auto ranged = [&](const char* record, const auto& fields, auto record_of, const QString& subject) {
+    for (const auto& f : fields) {
+      if (!f.range) continue;
+      Phantom p = prostate;
+      auto& r = record_of(p);
+      std::visit(
+          [&](auto m) {
+            using V = std::remove_cvref_t<decltype(r.*m)>;
+            if constexpr (!std::is_same_v<V, std::string> && !std::is_same_v<V, bool>) {
+              r.*m = static_cast<V>(f.range->max * 2 + 1);
+            }
+          },
+          f.member);
+      check(record + std::string(f.key), validateScene(p.scene), subject + f.label, f.unit, &p);
+    }
+  };
+  ranged("layers[4].", layerFields(), [](Phantom& p) -> Layer& { return p.scene.tissue.layers[4]; }, "prostate: ");
+  ranged("needle.", needleFields(), [](Phantom& p) -> NeedleParams& { return p.scene.needle; }, "");
+  ranged("template.", templateFields(), [](Phantom& p) -> TemplateParams& { return p.scene.needle_template; }, "");
+  ranged("bevel.", bevelFields(), [](Phantom& p) -> BevelParams& { return p.scene.bevel; }, "");
+  ranged("solver.", solverFields(), [](Phantom& p) -> SolverParams& { return p.scene.solver; }, "");
+  for (const SettingField& f : controllerSettingFields()) {
+    if (f.min >= f.max) continue;  // no range (text, switches, the seed)
+    ControllerSettings s;
+    s.kind = "mech";  // a model: the minimum stretch is checked against its range
+    std::string why;
+    const std::string text = std::holds_alternative<Eigen::Vector3d ControllerSettings::*>(f.member)
+                                 ? "0,0," + shortestDecimal(f.max * 2 + 1)
+                                 : shortestDecimal(std::floor(f.max * 2 + 1));
+    ASSERT_TRUE(setControllerField(s, f.key, text, why)) << f.key << ": " << why;
+    check(std::string("controller.") + f.key, validateControllerSettings(s), f.label, f.unit, nullptr);
+  }
+  EXPECT_GE(checked, 30);
+}
+
+TEST_F(MainWindowTest, ARefusedSettingIsSaidInWordsUnderTheSettingsUntilItIsFixed) {
+  ControllerPanel* panel = w_->controllerPanel();
+  auto* said = w_->findChild<QLabel*>("settings_refusals");
+  ASSERT_NE(said, nullptr);
+  auto* bound = qobject_cast<QLineEdit*>(panel->fieldEditor("regulation_bound_mm"));
+  auto* overshoot = qobject_cast<QLineEdit*>(panel->fieldEditor("max_overshoot_mm"));
+  auto* goal = qobject_cast<QDoubleSpinBox*>(panel->fieldEditor("goal_tolerance_mm"));
+  auto* min_stretch = qobject_cast<QLineEdit*>(panel->fieldEditor("min_stretch"));
+  ASSERT_TRUE(bound && overshoot && goal && min_stretch);
+  const QString bound_tip = bound->toolTip();
+  EXPECT_FALSE(said->isVisibleTo(w_.get()));
+
+  // Out of range: refused, the value in force shown, said in words, the field marked.
+  bound->setText("200");
+  emit bound->editingFinished();
+  EXPECT_DOUBLE_EQ(w_->document().controller().regulation_bound_mm, 0.5);
+  EXPECT_EQ(bound->text(), "0.5");
+  EXPECT_TRUE(panel->refusalText().contains("Lateral step bound must be ≤ 100 mm (got 200 mm)"))
+      << panel->refusalText().toStdString();
+  EXPECT_FALSE(panel->refusalText().contains("controller.") || panel->refusalText().contains("regulation_bound"));
+  EXPECT_TRUE(said->isVisibleTo(w_.get()));
+  EXPECT_FALSE(bound->styleSheet().isEmpty());
+  EXPECT_TRUE(bound->toolTip().contains("Lateral step bound must be ≤ 100 mm"));
+  EXPECT_TRUE(w_->lastMessage().contains("Lateral step bound must be ≤ 100 mm")) << w_->lastMessage().toStdString();
+
+  // Not a number in another: its own message; the first stays.
+  overshoot->setText("ten");
+  emit overshoot->editingFinished();
+  EXPECT_TRUE(panel->refusalText().contains("Overshoot limit must be a number (got 'ten')"))
+      << panel->refusalText().toStdString();
+  EXPECT_TRUE(panel->refusalText().contains("Lateral step bound"));
+
+  // A valid edit of a third setting: taken; both refusals still stand.
+  goal->setValue(0.3);
+  EXPECT_DOUBLE_EQ(w_->document().controller().goal_tolerance_mm, 0.3);
+  EXPECT_TRUE(goal->styleSheet().isEmpty());
+  EXPECT_TRUE(panel->refusalText().contains("Lateral step bound"));
+  EXPECT_TRUE(panel->refusalText().contains("Overshoot limit"));
+
+  // The bound fixed: its message and mark go, the other stays.
+  bound->setText("0.8");
+  emit bound->editingFinished();
+  EXPECT_DOUBLE_EQ(w_->document().controller().regulation_bound_mm, 0.8);
+  EXPECT_FALSE(panel->refusalText().contains("Lateral step bound")) << panel->refusalText().toStdString();
+  EXPECT_TRUE(panel->refusalText().contains("Overshoot limit"));
+  EXPECT_TRUE(bound->styleSheet().isEmpty());
+  EXPECT_EQ(bound->toolTip(), bound_tip);
+  EXPECT_FALSE(overshoot->styleSheet().isEmpty());
+  overshoot->setText("12");
+  emit overshoot->editingFinished();
+  EXPECT_TRUE(panel->refusalText().isEmpty()) << panel->refusalText().toStdString();
+  EXPECT_FALSE(said->isVisibleTo(w_.get()));
+
+  // A minimum stretch needs a model: refused for the data-driven controller, said by label ...
+  ASSERT_EQ(w_->document().controller().kind, "data");
+  min_stretch->setText("0.9");
+  emit min_stretch->editingFinished();
+  EXPECT_DOUBLE_EQ(w_->document().controller().min_stretch, 0.0);
+  EXPECT_TRUE(panel->refusalText().contains("Minimum stretch needs a mechanics-based controller"))
+      << panel->refusalText().toStdString();
+  // ... and no longer so once the controller is mechanics-based: the message goes.
+  w_->controllerCombo()->setCurrentIndex(w_->controllerCombo()->findData("mech"));
+  EXPECT_EQ(w_->document().controller().kind, "mech");
+  EXPECT_TRUE(panel->refusalText().isEmpty()) << panel->refusalText().toStdString();
+  // Undo clears what was refused before.
+  bound->setText("-1");
+  emit bound->editingFinished();
+  EXPECT_TRUE(panel->refusalText().contains("Lateral step bound must be ≥ 1e-6 mm")) << panel->refusalText().toStdString();
+  w_->undoStack()->undo();
+  EXPECT_TRUE(panel->refusalText().isEmpty()) << panel->refusalText().toStdString();
 }
 
 TEST_F(MainWindowTest, BevelSteeringShowsTheBevelInTheLiveValuesAndNeverMovesTheBase) {

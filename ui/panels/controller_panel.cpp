@@ -18,6 +18,7 @@
 
 #include "control/registry.h"
 #include "document.h"
+#include "field_words.h"
 #include "io/numbers.h"
 
 namespace needlelab::ui {
@@ -61,6 +62,24 @@ QWidget* numberEditor(const SettingField& f) {
   }
   return new QLineEdit;
 }
+
+/// `s` with another kind: the kind's defaults, the limits, gains and stopping rules carried
+/// over (the fields the panel shows). `s` itself for an unknown kind.
+ControllerSettings withKind(const ControllerSettings& s, const std::string& kind) {
+  const ControllerKind* k = findControllerKind(kind);
+  if (!k || kind == s.kind) return s;
+  ControllerSettings fresh;
+  fresh.kind = kind;
+  fresh = *k->parse(k->name_of(fresh));
+  for (const SettingField& f : controllerSettingFields()) {
+    if (!shownAsField(f)) continue;
+    std::visit([&](auto member) { fresh.*member = s.*member; }, f.member);
+  }
+  return fresh;
+}
+
+/// The background of an editor whose setting was refused.
+constexpr const char* kRefusedStyle = "background-color: #ffcdcd;";
 
 QString tooltip(const SettingField& f) {
   if (f.choices) return QString(f.help) + choicesTooltip(f);
@@ -194,6 +213,14 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   speed_->setSuffix(" ms/step");
   speed_->setToolTip("Pause between steps while running (0: as fast as the simulation goes)");
   settings_form->addRow("Run speed", speed_);
+  // Under the settings: the refused ones, in words (their editors are marked too).
+  refusal_label_ = new QLabel;
+  refusal_label_->setObjectName("settings_refusals");
+  refusal_label_->setWordWrap(true);
+  refusal_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  refusal_label_->setStyleSheet("QLabel { color: #b00020; }");
+  refusal_label_->setVisible(false);
+  outer->addWidget(refusal_label_);
   auto* sections = new QFormLayout;
   sections->addRow(more_button);
   outer->addLayout(sections);
@@ -221,9 +248,14 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   connect(pause_, &QPushButton::clicked, this, [this] { emit pauseRequested(); });
   connect(reset_, &QPushButton::clicked, this, [this] { emit resetRequested(); });
   connect(clear_, &QPushButton::clicked, this, [this] { doc_->clearKeptRuns(); });
-  connect(task_, &QComboBox::currentIndexChanged, this, [this] { commit("set task"); });
-  connect(kind_, &QComboBox::currentIndexChanged, this, [this] { commit("set controller"); });
+  connect(task_, &QComboBox::currentIndexChanged, this, [this] { commit("set task", "task"); });
+  connect(kind_, &QComboBox::currentIndexChanged, this, [this] { commit("set controller", "kind"); });
   connect(doc_, &Document::controllerChanged, this, &ControllerPanel::refresh);
+  // Undo, redo, another document: what was refused before is history.
+  connect(doc_, &Document::historyMoved, this, [this] {
+    refusals_.clear();
+    refresh();
+  });
   setRunState(false, false, 0, {});
   refresh();
   // Wide enough for the collapsed sections too (hidden widgets do not count in the hint):
@@ -274,21 +306,21 @@ void ControllerPanel::addField(const SettingField& f, QWidget*) {
       spin->setToolTip(QString("%1, the tip's %2\n%3").arg(f.label, names[i], f.help));
       h->addWidget(spin);
       editors_[key + "[" + std::to_string(i) + "]"] = spin;
-      connect(spin, &QDoubleSpinBox::valueChanged, this, [this, what] { commit(what); });
+      connect(spin, &QDoubleSpinBox::valueChanged, this, [this, what, key] { commit(what, key); });
     }
     return;
   }
   QWidget* editor = nullptr;
   if (std::holds_alternative<bool S::*>(f.member)) {
     auto* box = new QCheckBox;
-    connect(box, &QCheckBox::toggled, this, [this, what] { commit(what); });
+    connect(box, &QCheckBox::toggled, this, [this, what, key] { commit(what, key); });
     editor = box;
   } else if (std::holds_alternative<int S::*>(f.member)) {
     auto* spin = new QSpinBox;
     spin->setRange(static_cast<int>(f.min), static_cast<int>(f.max));
     if (*f.unit) spin->setSuffix(QString(" ") + f.unit);
     spin->setKeyboardTracking(false);
-    connect(spin, &QSpinBox::valueChanged, this, [this, what] { commit(what); });
+    connect(spin, &QSpinBox::valueChanged, this, [this, what, key] { commit(what, key); });
     editor = spin;
   } else if (std::holds_alternative<std::string S::*>(f.member)) {
     auto* combo = new QComboBox;
@@ -299,23 +331,23 @@ void ControllerPanel::addField(const SettingField& f, QWidget*) {
     }
     combo->setEditable(choices.open);
     if (combo->isEditable()) {
-      connect(combo->lineEdit(), &QLineEdit::editingFinished, this, [this, what] { commit(what); });
-      connect(combo, &QComboBox::activated, this, [this, what] { commit(what); });
+      connect(combo->lineEdit(), &QLineEdit::editingFinished, this, [this, what, key] { commit(what, key); });
+      connect(combo, &QComboBox::activated, this, [this, what, key] { commit(what, key); });
     } else {
-      connect(combo, &QComboBox::currentIndexChanged, this, [this, what] { commit(what); });
+      connect(combo, &QComboBox::currentIndexChanged, this, [this, what, key] { commit(what, key); });
     }
     editor = combo;
   } else if (std::holds_alternative<double S::*>(f.member)) {
     editor = numberEditor(f);
     if (auto* spin = qobject_cast<QDoubleSpinBox*>(editor)) {
-      connect(spin, &QDoubleSpinBox::valueChanged, this, [this, what] { commit(what); });
+      connect(spin, &QDoubleSpinBox::valueChanged, this, [this, what, key] { commit(what, key); });
     } else {
       connect(static_cast<QLineEdit*>(editor), &QLineEdit::editingFinished, this,
-              [this, what] { commit(what); });
+              [this, what, key] { commit(what, key); });
     }
   } else {
     auto* line = new QLineEdit;  // the seed
-    connect(line, &QLineEdit::editingFinished, this, [this, what] { commit(what); });
+    connect(line, &QLineEdit::editingFinished, this, [this, what, key] { commit(what, key); });
     editor = line;
   }
   editor->setToolTip(tooltip(f));
@@ -374,29 +406,22 @@ void ControllerPanel::refresh() {
     if (QWidget* e = fieldEditor(key + "[0]")) e->parentWidget()->setEnabled(relevant);
   }
   refreshing_ = false;
+  judgeRefusals();
+  showRefusals();
 }
 
-void ControllerPanel::commit(const QString& what) {
+void ControllerPanel::commit(const QString& what, const std::string& key) {
   if (refreshing_) return;
   ControllerSettings s = doc_->controller();
   const Task task = task_->currentData().toString() == "path" ? Task::kPathFollowing : Task::kPointStabilization;
   const std::string kind = kind_->currentData().toString().toStdString();
   if (kind != s.kind) {
     // A new kind starts from its defaults; the limits, gains and stopping rules carry over.
-    const ControllerKind* k = findControllerKind(kind);
-    ControllerSettings fresh;
-    fresh.kind = kind;
-    fresh = *k->parse(k->name_of(fresh));
-    const ControllerSettings old = s;
-    s = fresh;
-    for (const SettingField& f : controllerSettingFields()) {
-      if (!shownAsField(f)) continue;
-      std::visit([&](auto member) { s.*member = old.*member; }, f.member);
-    }
+    s = withKind(s, kind);
   } else {
     for (const SettingField& f : controllerSettingFields()) {
       if (!shownAsField(f)) continue;
-      const std::string key = f.key;
+      const std::string field = f.key;
       bool bad = false;
       std::visit(
           [&](auto member) {
@@ -404,14 +429,14 @@ void ControllerPanel::commit(const QString& what) {
             using T = std::decay_t<decltype(v)>;
             if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
               for (int i = 0; i < 3; ++i) {
-                v[i] = static_cast<QDoubleSpinBox*>(editors_.at(key + "[" + std::to_string(i) + "]"))->value();
+                v[i] = static_cast<QDoubleSpinBox*>(editors_.at(field + "[" + std::to_string(i) + "]"))->value();
               }
             } else if constexpr (std::is_same_v<T, bool>) {
-              v = static_cast<QCheckBox*>(editors_.at(key))->isChecked();
+              v = static_cast<QCheckBox*>(editors_.at(field))->isChecked();
             } else if constexpr (std::is_same_v<T, int>) {
-              v = static_cast<QSpinBox*>(editors_.at(key))->value();
+              v = static_cast<QSpinBox*>(editors_.at(field))->value();
             } else if constexpr (std::is_same_v<T, double>) {
-              QWidget* e = editors_.at(key);
+              QWidget* e = editors_.at(field);
               if (auto* spin = qobject_cast<QDoubleSpinBox*>(e)) {
                 v = spin->value();
               } else if (const auto d = parseDecimal(static_cast<QLineEdit*>(e)->text().trimmed().toStdString())) {
@@ -420,10 +445,10 @@ void ControllerPanel::commit(const QString& what) {
                 bad = true;
               }
             } else if constexpr (std::is_same_v<T, std::string>) {
-              v = static_cast<QComboBox*>(editors_.at(key))->currentText().trimmed().toStdString();
+              v = static_cast<QComboBox*>(editors_.at(field))->currentText().trimmed().toStdString();
             } else {
               bool ok = false;
-              const qulonglong seed = static_cast<QLineEdit*>(editors_.at(key))->text().trimmed().toULongLong(&ok);
+              const qulonglong seed = static_cast<QLineEdit*>(editors_.at(field))->text().trimmed().toULongLong(&ok);
               if (ok) {
                 v = seed;
               } else {
@@ -433,18 +458,83 @@ void ControllerPanel::commit(const QString& what) {
           },
           f.member);
       if (bad) {
-        emit message(QString("%1: not a number").arg(f.label));
+        // Kept as typed: it stays refused until the field gets a number.
+        const QString typed = static_cast<QLineEdit*>(editors_.at(field))->text().trimmed();
+        refusals_[field] = {typed.toStdString(), notANumberInWords("controller." + field, typed)};
+        emit message(refusals_[field].why);
         refresh();
         return;
       }
     }
   }
   s.name = controllerName(s);
+  // The setting's earlier refusal goes with this edit; a taken edit refreshes without it.
+  refusals_.erase(key);
   QString error;
   if (!doc_->editController(task, s, what, &error)) {
+    const SettingField* f = controllerSettingField(key);
+    refusals_[key] = {key == "kind" ? s.kind : f ? controllerFieldText(s, *f) : std::string(),
+                      refusalInWords(validateControllerSettings(s))};
     emit message(error);
     refresh();
+    return;
+  }
+  showRefusals();  // also when the edit changed nothing (no refresh then)
+}
+
+void ControllerPanel::judgeRefusals() {
+  for (auto it = refusals_.begin(); it != refusals_.end();) {
+    ControllerSettings tried = doc_->controller();
+    std::string why;
+    if (it->first == "kind") {
+      tried = withKind(tried, it->second.typed);
+    } else if (it->first == "task" || !setControllerField(tried, it->first, it->second.typed, why)) {
+      ++it;  // not a number (or nothing to try): refused whatever else is set
+      continue;
+    }
+    const std::string problem = validateControllerSettings(tried);
+    if (problem.empty()) {
+      it = refusals_.erase(it);  // it would be taken now: the message no longer holds
+      continue;
+    }
+    it->second.why = refusalInWords(problem);
+    ++it;
   }
 }
+
+QWidget* ControllerPanel::editorOf(const std::string& key) const {
+  if (key == "kind") return kind_;
+  if (key == "task") return task_;
+  if (QWidget* e = fieldEditor(key)) return e;
+  QWidget* first = fieldEditor(key + "[0]");
+  return first ? first->parentWidget() : nullptr;
+}
+
+void ControllerPanel::showRefusals() {
+  QStringList lines;
+  for (const auto& [key, refusal] : refusals_) lines << "✖ " + refusal.why;
+  refusal_label_->setText(lines.join("\n"));
+  refusal_label_->setVisible(!lines.isEmpty());
+  // Each editor marked while its setting is refused: tinted, the reason in its tooltip.
+  std::vector<std::string> keys = {"kind", "task"};
+  for (const SettingField& f : controllerSettingFields()) {
+    if (shownAsField(f)) keys.push_back(f.key);
+  }
+  for (const std::string& key : keys) {
+    QWidget* e = editorOf(key);
+    if (!e) continue;
+    const auto it = refusals_.find(key);
+    const bool refused = it != refusals_.end();
+    if (!e->property("plain_tooltip").isValid()) e->setProperty("plain_tooltip", e->toolTip());
+    const QString plain = e->property("plain_tooltip").toString();
+    if (e->property("refused").toBool() != refused) {
+      e->setStyleSheet(refused ? kRefusedStyle : "");
+      e->setProperty("refused", refused);
+    }
+    e->setToolTip(refused ? plain + "\n\n✖ " + it->second.why : plain);
+  }
+}
+
+QString ControllerPanel::refusalText() const { return refusal_label_->text(); }
 
 }  // namespace needlelab::ui

@@ -18,7 +18,11 @@ class Document;
 
 /// The controller: task, controller kind (from the registry), every setting of
 /// controllerSettingFields() with its unit and what it does, the run buttons and the live
-/// read-out. A changed setting is an undoable edit of the document.
+/// read-out. A changed setting is an undoable edit of the document; a refused one shows the
+/// settings in force again and says why under the settings, in words ("Prediction horizon
+/// must be ≤ 200 mm (got 300 mm)"), its editor marked. One such message per setting: it goes
+/// when the setting's next edit is taken, when what was set would be taken now (another
+/// setting changed), or on undo, redo and another document.
 class ControllerPanel : public QWidget {
   Q_OBJECT
 
@@ -45,6 +49,8 @@ class ControllerPanel : public QWidget {
   /// buttons follow (Run and Step off while running or finished, Pause only while running).
   void setRunState(bool running, bool finished, int steps, const QString& reason);
   [[nodiscard]] QString stateText() const;
+  /// The refused settings, one line each, under the settings; empty and hidden when none is.
+  [[nodiscard]] QString refusalText() const;
 
  signals:
   void stepRequested();
@@ -55,10 +61,23 @@ class ControllerPanel : public QWidget {
 
  private:
   void refresh();
-  /// The settings as the widgets show them (kind defaults for a changed kind).
-  void commit(const QString& what);
+  /// The settings as the widgets show them (kind defaults for a changed kind), after the
+  /// setting `key` ("kind" for the controller, "task") was changed.
+  void commit(const QString& what, const std::string& key);
   void addField(const SettingField& f, QWidget* container);
+  /// Keeps the refusals that what was set would still meet now, in today's words.
+  void judgeRefusals();
+  void showRefusals();
+  /// The editor that shows a setting (for Kp the row of its three spin boxes).
+  [[nodiscard]] QWidget* editorOf(const std::string& key) const;
 
+  /// A refused setting: its text as setControllerField reads it, and why, in words.
+  struct Refusal {
+    std::string typed;
+    QString why;
+  };
+  std::map<std::string, Refusal> refusals_;
+  QLabel* refusal_label_ = nullptr;
   Document* doc_;
   QComboBox* task_ = nullptr;
   QComboBox* kind_ = nullptr;

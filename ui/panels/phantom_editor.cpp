@@ -10,6 +10,7 @@
 #include <variant>
 
 #include "document.h"
+#include "field_words.h"
 #include "io/numbers.h"
 #include "panels/table_refill.h"
 #include "phantom/scene_diff.h"
@@ -21,7 +22,7 @@ namespace {
 
 template <class R>
 void addRows(std::vector<PhantomField>& rows, std::span<const RecordField<R>> fields,
-             R Scene::*record) {
+             R Scene::*record, const char* path) {
   for (const RecordField<R>& f : fields) {
     std::visit(
         [&](auto m) {
@@ -35,7 +36,8 @@ void addRows(std::vector<PhantomField>& rows, std::span<const RecordField<R>> fi
                               } else {
                                 (s.*record).*m = static_cast<V>(v);
                               }
-                            }});
+                            },
+                            std::string(path) + f.key});
           }
         },
         f.member);
@@ -59,15 +61,29 @@ QString withUnit(const char* label, const char* unit) {
   return *unit ? QString("%1 [%2]").arg(label, unit) : QString(label);
 }
 
+/// A label that says what was refused or is amiss, under a table: word-wrapped, in `colour`.
+QLabel* noteLabel(const char* name, const char* colour) {
+  auto* label = new QLabel;
+  label->setObjectName(name);
+  label->setWordWrap(true);
+  label->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  label->setStyleSheet(QString("QLabel { color: %1; }").arg(colour));
+  label->setVisible(false);
+  return label;
+}
+
+/// The background of a cell whose edit was refused (the scene warnings' is amber).
+const QColor kRefusedCell(255, 205, 205);
+
 }  // namespace
 
 const std::vector<PhantomField>& phantomFields() {
   static const std::vector<PhantomField> rows = [] {
     std::vector<PhantomField> r;
-    addRows(r, needleFields(), &Scene::needle);
-    addRows(r, templateFields(), &Scene::needle_template);
-    addRows(r, bevelFields(), &Scene::bevel);
-    addRows(r, tissueModelFields(), &Scene::tissue);
+    addRows(r, needleFields(), &Scene::needle, "needle.");
+    addRows(r, templateFields(), &Scene::needle_template, "template.");
+    addRows(r, bevelFields(), &Scene::bevel, "bevel.");
+    addRows(r, tissueModelFields(), &Scene::tissue, "tissue_model.");
     return r;
   }();
   return rows;
@@ -87,11 +103,10 @@ PhantomEditor::PhantomEditor(Document* doc, QWidget* parent) : QWidget(parent), 
   layers_->verticalHeader()->setVisible(false);
   layout->addWidget(new QLabel("Tissue layers"));
   layout->addWidget(layers_);
-  warnings_ = new QLabel;
-  warnings_->setObjectName("phantom_warnings");
-  warnings_->setWordWrap(true);
-  warnings_->setStyleSheet("QLabel { color: #a05a00; }");
-  warnings_->setVisible(false);
+  // Under the table: its refused edits, then the accepted values that make no sense.
+  layer_refusals_ = noteLabel("layer_refusals", "#b00020");
+  layout->addWidget(layer_refusals_);
+  warnings_ = noteLabel("phantom_warnings", "#a05a00");
   layout->addWidget(warnings_);
 
   const std::vector<PhantomField>& fields = phantomFields();
@@ -109,14 +124,22 @@ PhantomEditor::PhantomEditor(Document* doc, QWidget* parent) : QWidget(parent), 
   }
   layout->addWidget(new QLabel("Needle, template, bevel and tissue model"));
   layout->addWidget(params_);
+  parameter_refusals_ = noteLabel("parameter_refusals", "#b00020");
+  layout->addWidget(parameter_refusals_);
 
-  connect(layers_, &QTableWidget::cellChanged, this, &PhantomEditor::layerEdited);
-  connect(params_, &QTableWidget::cellChanged, this, [this](int row, int) { parameterEdited(row); });
+  connect(layers_, &QTableWidget::cellChanged, this, [this](int row, int col) { cellEdited({true, row, col}); });
+  connect(params_, &QTableWidget::cellChanged, this, [this](int row, int) { cellEdited({false, row, 0}); });
   connect(doc_, &Document::phantomChanged, this, &PhantomEditor::refresh);
+  // Undo, redo, another document: what was refused before is history.
+  connect(doc_, &Document::historyMoved, this, [this] {
+    refusals_.clear();
+    refresh();
+  });
   refresh();
 }
 
 void PhantomEditor::refresh() {
+  judgeRefusals();
   {
     const TableRefill refill(layers_);
     const std::vector<Layer>& layers = doc_->phantom().scene.tissue.layers;
@@ -147,64 +170,113 @@ void PhantomEditor::refresh() {
       }
     }
   }
-  const QSignalBlocker block(params_);
-  const std::vector<PhantomField>& fields = phantomFields();
-  for (int r = 0; r < static_cast<int>(fields.size()); ++r) {
-    params_->setItem(r, 0, new QTableWidgetItem(QString::number(fields[r].get(doc_->phantom().scene))));
+  {
+    const QSignalBlocker block(params_);
+    const std::vector<PhantomField>& fields = phantomFields();
+    for (int r = 0; r < static_cast<int>(fields.size()); ++r) {
+      params_->setItem(r, 0, new QTableWidgetItem(QString::number(fields[r].get(doc_->phantom().scene))));
+    }
   }
+  showRefusals();
 }
 
-void PhantomEditor::commit(const Phantom& edited, const QString& what) {
-  QString error;
-  if (!doc_->editPhantom(edited, what, Document::kKeepSelection, &error)) {
-    emit message(error);
-    refresh();  // show the values actually in force
+std::optional<Phantom> PhantomEditor::withText(const Phantom& phantom, Cell cell, const QString& text,
+                                               QString* why) const {
+  Phantom p = phantom;
+  if (!cell.layer) {
+    const PhantomField& f = phantomFields()[cell.row];
+    const std::optional<double> v = parseDecimal(text.toStdString());
+    if (!v) {
+      *why = notANumberInWords(f.path, text, &p);
+      return std::nullopt;
+    }
+    f.set(p.scene, *v);
+    return p;
   }
-}
-
-void PhantomEditor::layerEdited(int row, int col) {
-  Phantom p = doc_->phantom();
-  Layer& l = p.scene.tissue.layers[row];
-  const QString text = layers_->item(row, col)->text().trimmed();
-  const RecordField<Layer>& f = layerFields()[col];
-  const bool refused = std::visit(
+  Layer& l = p.scene.tissue.layers[cell.row];
+  const RecordField<Layer>& f = layerFields()[cell.col];
+  const bool parsed = std::visit(
       [&](auto m) {
         using V = std::remove_cvref_t<decltype(l.*m)>;
         if constexpr (std::is_same_v<V, std::string>) {
           l.*m = text.toStdString();
         } else {
           const std::optional<double> v = parseDecimal(text.toStdString());
-          if (!v) {
-            emit message(QString("layer '%1', %2: '%3' is not a number")
-                             .arg(QString::fromStdString(l.name), f.label, text));
-            return true;
-          }
+          if (!v) return false;
           l.*m = static_cast<V>(*v);
         }
-        return false;
+        return true;
       },
       f.member);
-  if (refused) {
-    refresh();
-    return;
+  if (!parsed) {
+    *why = notANumberInWords("layers[" + std::to_string(cell.row) + "]." + f.key, text, &p);
+    return std::nullopt;
   }
-  commit(p, QString("edit layer %1").arg(QString::fromStdString(l.name)));
+  return p;
 }
 
-void PhantomEditor::parameterEdited(int row) {
-  const PhantomField& f = phantomFields()[row];
-  const QString text = params_->item(row, 0)->text().trimmed();
-  const std::optional<double> v = parseDecimal(text.toStdString());
-  if (!v) {
-    emit message(QString("%1: '%2' is not a number").arg(f.label, text));
-    refresh();
-    return;
+void PhantomEditor::judgeRefusals() {
+  const Phantom& now = doc_->phantom();
+  for (auto it = refusals_.begin(); it != refusals_.end();) {
+    const Cell cell = it->first;
+    // A layer that is gone takes its refusals with it.
+    if (cell.layer && cell.row >= static_cast<int>(now.scene.tissue.layers.size())) {
+      it = refusals_.erase(it);
+      continue;
+    }
+    QString why;
+    const std::optional<Phantom> tried = withText(now, cell, it->second.typed, &why);
+    const std::string problem = tried ? Document::phantomProblem(*tried) : std::string();
+    if (tried && problem.empty()) {
+      it = refusals_.erase(it);  // it would be taken now: the message no longer holds
+      continue;
+    }
+    it->second.why = tried ? refusalInWords(problem, &*tried) : why;
+    ++it;
   }
-  Phantom p = doc_->phantom();
-  f.set(p.scene, *v);
-  commit(p, QString("edit %1").arg(f.label));
+}
+
+void PhantomEditor::showRefusals() {
+  QStringList layer_lines, parameter_lines;
+  const QSignalBlocker block_layers(layers_);
+  const QSignalBlocker block_params(params_);
+  for (const auto& [cell, refusal] : refusals_) {
+    (cell.layer ? layer_lines : parameter_lines) << "✖ " + refusal.why;
+    QTableWidgetItem* item = (cell.layer ? layers_ : params_)->item(cell.row, cell.col);
+    if (!item) continue;
+    item->setBackground(kRefusedCell);
+    item->setToolTip(refusal.why);
+  }
+  layer_refusals_->setText(layer_lines.join("\n"));
+  layer_refusals_->setVisible(!layer_lines.isEmpty());
+  parameter_refusals_->setText(parameter_lines.join("\n"));
+  parameter_refusals_->setVisible(!parameter_lines.isEmpty());
+}
+
+void PhantomEditor::cellEdited(Cell cell) {
+  const QString text = (cell.layer ? layers_ : params_)->item(cell.row, cell.col)->text().trimmed();
+  const Phantom& now = doc_->phantom();
+  const QString what = cell.layer
+                           ? QString("edit layer %1").arg(QString::fromStdString(now.scene.tissue.layers[cell.row].name))
+                           : QString("edit %1").arg(phantomFields()[cell.row].label);
+  // The cell's earlier refusal goes with this edit; a taken edit refreshes without it.
+  refusals_.erase(cell);
+  QString why;
+  const std::optional<Phantom> edited = withText(now, cell, text, &why);
+  if (edited) {
+    QString error;
+    if (doc_->editPhantom(*edited, what, Document::kKeepSelection, &error)) return;
+    why = refusalInWords(Document::phantomProblem(*edited), &*edited);
+    emit message(error);
+  } else {
+    emit message(why);
+  }
+  refusals_[cell] = {text, why};
+  refresh();  // the values in force, the refusal beside them
 }
 
 QString PhantomEditor::warningText() const { return warnings_->text(); }
+QString PhantomEditor::layerRefusalText() const { return layer_refusals_->text(); }
+QString PhantomEditor::parameterRefusalText() const { return parameter_refusals_->text(); }
 
 }  // namespace needlelab::ui

@@ -2,6 +2,8 @@
 
 #include <QWidget>
 #include <functional>
+#include <map>
+#include <optional>
 #include <vector>
 
 #include "phantom/phantom.h"
@@ -24,12 +26,16 @@ struct PhantomField {
   const char* help;
   std::function<double(const Scene&)> get;
   std::function<void(Scene&, double)> set;
+  std::string path;  ///< As validation names it: "needle.length_mm", "tissue_model.lambda_min".
 };
 [[nodiscard]] const std::vector<PhantomField>& phantomFields();
 
 /// The tissue layers and the needle, template, bevel and tissue-model parameters as two
 /// tables. An edited cell is validated like a phantom file and applied as an undoable edit;
-/// a refused one shows the values in force again and says why.
+/// a refused one shows the values in force again and says why next to its table, in words
+/// ("prostate: μ must be ≤ 1e7 Pa (got 2e7 Pa)"), the cell marked. One such message per
+/// cell: it goes when the cell's next edit is taken, when what was typed would be taken now
+/// (another field changed), or on undo, redo and another document.
 class PhantomEditor : public QWidget {
   Q_OBJECT
 
@@ -40,20 +46,43 @@ class PhantomEditor : public QWidget {
   /// Accepted values that make no physical sense (sceneWarnings), under the layers; empty
   /// and hidden when there are none.
   [[nodiscard]] QString warningText() const;
+  /// The refused edits of the layer table, one line each, under it; empty and hidden when
+  /// there are none.
+  [[nodiscard]] QString layerRefusalText() const;
+  /// The same for the needle, template, bevel and tissue-model table, under it.
+  [[nodiscard]] QString parameterRefusalText() const;
 
  signals:
   void message(const QString& text);
 
  private:
+  /// A cell of the layer table (`layer`) or of the parameter table (column 0).
+  struct Cell {
+    bool layer;
+    int row, col;
+    auto operator<=>(const Cell&) const = default;
+  };
+  /// A refused edit of a cell: what was typed there and why it was refused, in words.
+  struct Refusal {
+    QString typed;
+    QString why;
+  };
   void refresh();
-  void layerEdited(int row, int col);
-  void parameterEdited(int row);
-  void commit(const Phantom& edited, const QString& what);
+  void cellEdited(Cell cell);
+  /// `phantom` with `text` in the cell; nullopt and `why` (in words) when it is not a number.
+  [[nodiscard]] std::optional<Phantom> withText(const Phantom& phantom, Cell cell, const QString& text,
+                                                QString* why) const;
+  /// Keeps the refusals that what was typed would still meet now, in today's words.
+  void judgeRefusals();
+  void showRefusals();
 
   Document* doc_;
   QTableWidget* layers_ = nullptr;
   QTableWidget* params_ = nullptr;
   QLabel* warnings_ = nullptr;
+  QLabel* layer_refusals_ = nullptr;
+  QLabel* parameter_refusals_ = nullptr;
+  std::map<Cell, Refusal> refusals_;
 };
 
 }  // namespace needlelab::ui

@@ -1,0 +1,236 @@
+#include "field_words.h"
+
+#include <QRegularExpression>
+#include <QStringList>
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include "control/settings.h"
+#include "phantom/phantom.h"
+#include "sim/scene_fields.h"
+
+namespace needlelab::ui {
+
+namespace {
+
+/// A field as people read it: the label its editor shows and its unit ("" when none).
+struct FieldLabel {
+  std::string path;  ///< As validation names it, a layer's or target's index as "[]".
+  QString label;
+  QString unit;
+};
+
+template <class R>
+void addRecord(std::vector<FieldLabel>& out, const char* record, std::span<const RecordField<R>> fields) {
+  for (const RecordField<R>& f : fields) {
+    out.push_back({std::string(record) + f.key, QString::fromUtf8(f.label), QString::fromUtf8(f.unit)});
+  }
+}
+
+/// The table: every path validation names, with its editor's label. The scene's records and
+/// the controller settings come from their field tables (the labels the phantom editor and
+/// the controller panel show), the targets as the targets table heads its columns.
+const std::vector<FieldLabel>& fieldLabels() {
+  static const std::vector<FieldLabel> table = [] {
+    std::vector<FieldLabel> t;
+    addRecord(t, "layers[].", layerFields());
+    addRecord(t, "needle.", needleFields());
+    addRecord(t, "template.", templateFields());
+    addRecord(t, "bevel.", bevelFields());
+    addRecord(t, "tissue_model.", tissueModelFields());
+    addRecord(t, "solver.", solverFields());
+    for (const SettingField& f : controllerSettingFields()) {
+      t.push_back({std::string("controller.") + f.key, QString::fromUtf8(f.label), QString::fromUtf8(f.unit)});
+    }
+    t.push_back({"targets[]", "", ""});
+    t.push_back({"targets[].id", "id", ""});
+    t.push_back({"targets[].depth_mm", "x", "mm"});
+    t.push_back({"targets[].y_mm", "y", "mm"});
+    t.push_back({"background.file", "slice image file", ""});
+    t.push_back({"background.pixel_spacing_mm[0]", "slice image pixel spacing (x)", "mm"});
+    t.push_back({"background.pixel_spacing_mm[1]", "slice image pixel spacing (y)", "mm"});
+    t.push_back({"background.origin_mm[0]", "slice image origin (x)", "mm"});
+    t.push_back({"background.origin_mm[1]", "slice image origin (y)", "mm"});
+    return t;
+  }();
+  return table;
+}
+
+/// A path split into what the table is looked up by and the layer or target it names.
+struct Path {
+  std::string generic;  ///< "layers[].mu_pa"
+  std::string record;   ///< "layers[]." (keys in the reason are looked up in it too)
+  enum class Of { kNone, kLayer, kTarget } of = Of::kNone;
+  int index = -1;
+};
+
+Path parsePath(std::string p) {
+  Path out;
+  // validateScene names the tissue model's stretch clamps "tissue.", files "tissue_model.".
+  if (p.rfind("tissue.", 0) == 0) p = "tissue_model." + p.substr(7);
+  static const QRegularExpression indexed(R"(^(layers|targets)\[(\d+)\](.*)$)");
+  const QRegularExpressionMatch m = indexed.match(QString::fromStdString(p));
+  if (m.hasMatch()) {
+    out.of = m.captured(1) == "layers" ? Path::Of::kLayer : Path::Of::kTarget;
+    out.index = m.captured(2).toInt();
+    p = (m.captured(1) + "[]" + m.captured(3)).toStdString();
+  }
+  out.generic = p;
+  const std::size_t dot = p.rfind('.');
+  out.record = dot == std::string::npos ? p + "." : p.substr(0, dot + 1);
+  return out;
+}
+
+const FieldLabel* findLabel(const std::string& generic) {
+  for (const FieldLabel& f : fieldLabels()) {
+    if (f.path == generic) return &f;
+  }
+  return nullptr;
+}
+
+/// The layer or target the path is about, by name: "prostate", "target 9".
+QString subjectOf(const Path& p, const Phantom* phantom) {
+  if (p.of == Path::Of::kLayer) {
+    if (phantom && p.index < static_cast<int>(phantom->scene.tissue.layers.size()) &&
+        !phantom->scene.tissue.layers[p.index].name.empty()) {
+      return QString::fromStdString(phantom->scene.tissue.layers[p.index].name);
+    }
+    return QString("layer %1").arg(p.index + 1);
+  }
+  if (p.of == Path::Of::kTarget) {
+    if (phantom && p.index < static_cast<int>(phantom->targets.size())) {
+      return QString("target %1").arg(phantom->targets[p.index].id);
+    }
+    return QString("target %1").arg(p.index + 1);
+  }
+  return {};
+}
+
+/// "prostate: μ", "template hole pitch", "target 9: y"; empty when the path has no words.
+QString headOf(const Path& p, const Phantom* phantom) {
+  const FieldLabel* f = findLabel(p.generic);
+  if (!f) return {};
+  const QString subject = subjectOf(p, phantom);
+  if (subject.isEmpty()) return f->label;
+  return f->label.isEmpty() ? subject : subject + ": " + f->label;
+}
+
+/// The shortest text of a number that reads back as it, large and small ones with an
+/// exponent: "1e7", "0.25", "1e-6".
+QString compact(double v) {
+  if (!std::isfinite(v)) return QString::number(v);
+  QString s;
+  const double a = std::abs(v);
+  if (a == 0.0 || (a >= 1e-4 && a < 1e6)) {
+    s = QString::number(v, 'g', 15);
+  } else {
+    for (int digits = 1; digits <= 17; ++digits) {
+      s = QString::number(v, 'g', digits);
+      if (s.toDouble() == v) break;
+    }
+  }
+  static const QRegularExpression exponent(R"(e\+?(-?)0*(\d))");
+  return s.replace(exponent, "e\\1\\2");
+}
+
+/// Every number in a text the way compact() writes it ("75.500000 mm" → "75.5 mm").
+QString tidyNumbers(const QString& text) {
+  static const QRegularExpression number(R"((?<![\w.])-?\d+(?:\.\d+)?(?:e[+-]?\d+)?(?![\w.]))");
+  QString out;
+  qsizetype from = 0;
+  for (QRegularExpressionMatchIterator it = number.globalMatch(text); it.hasNext();) {
+    const QRegularExpressionMatch m = it.next();
+    out += text.mid(from, m.capturedStart() - from);
+    bool ok = false;
+    const double v = m.captured().toDouble(&ok);
+    out += ok ? compact(v) : m.captured();
+    from = m.capturedEnd();
+  }
+  return out + text.mid(from);
+}
+
+/// Field keys in the reason by their labels: "smaller than outer_diameter_mm" → "smaller
+/// than outer diameter", "set template.enabled" → "set template enabled".
+QString keysToLabels(const QString& text, const Path& path) {
+  static const QRegularExpression key(R"(\b[a-z][a-z0-9_]*(?:\.[a-z][a-z0-9_]*)*\b)");
+  QString out;
+  qsizetype from = 0;
+  for (QRegularExpressionMatchIterator it = key.globalMatch(text); it.hasNext();) {
+    const QRegularExpressionMatch m = it.next();
+    const QString word = m.captured();
+    if (!word.contains('_') && !word.contains('.')) continue;
+    const FieldLabel* f = findLabel(parsePath(word.toStdString()).generic);
+    if (!f) f = findLabel(path.record + word.toStdString());
+    if (!f || f->label.isEmpty()) continue;
+    out += text.mid(from, m.capturedStart() - from) + f->label;
+    from = m.capturedEnd();
+  }
+  return out + text.mid(from);
+}
+
+/// "2e+07 is outside [0, 10000000] Pa (why)" → "must be ≤ 1e7 Pa (got 2e7 Pa; why)";
+/// empty when the reason is not a range's. `field_unit`: the unit when the range has none.
+QString rangeInWords(const QString& reason, const QString& field_unit) {
+  static const QRegularExpression range(
+      R"(^(\S+)(?: [^\s\[]+)? is outside \[([^,\]]+), ([^\]]+)\] ?([^\s(]*) ?(?:\((.*)\))?$)");
+  const QRegularExpressionMatch m = range.match(reason);
+  if (!m.hasMatch()) return {};
+  bool value_ok = false, lo_ok = false, hi_ok = false;
+  const double v = m.captured(1).toDouble(&value_ok);
+  const double lo = m.captured(2).toDouble(&lo_ok);
+  const double hi = m.captured(3).toDouble(&hi_ok);
+  if (!lo_ok || !hi_ok) return {};
+  const QString named = m.captured(4).isEmpty() ? field_unit : m.captured(4);
+  const QString unit = named.isEmpty() ? QString() : " " + named;
+  QString must;
+  if (value_ok && v > hi) {
+    must = "must be ≤ " + compact(hi) + unit;
+  } else if (value_ok && v < lo) {
+    must = "must be ≥ " + compact(lo) + unit;
+  } else {
+    must = "must lie in " + compact(lo) + " … " + compact(hi) + unit;
+  }
+  QString said = "got " + (value_ok ? compact(v) : m.captured(1)) + unit;
+  if (!m.captured(5).isEmpty()) said += "; " + m.captured(5);
+  return must + " (" + said + ")";
+}
+
+}  // namespace
+
+QString refusalInWords(const std::string& refusal, const Phantom* phantom) {
+  const std::size_t colon = refusal.find(": ");
+  if (colon == std::string::npos) return QString::fromStdString(refusal);
+  const Path path = parsePath(refusal.substr(0, colon));
+  const QString head = headOf(path, phantom);
+  if (head.isEmpty()) return QString::fromStdString(refusal);
+  QString reason = QString::fromStdString(refusal.substr(colon + 2));
+
+  // The subject is named first: the layer's and the target's names inside the reason go.
+  if (path.of == Path::Of::kLayer) {
+    static const QRegularExpression named(R"( \(layer '[^']*'\)$)");
+    reason.remove(named);
+  } else if (path.of == Path::Of::kTarget) {
+    static const QRegularExpression named(R"(^target -?\d+ (?:at )?)");
+    reason.remove(named);
+  }
+  if (const QString r = rangeInWords(reason, findLabel(path.generic)->unit); !r.isEmpty()) {
+    return head + " " + r;
+  }
+  reason = tidyNumbers(keysToLabels(reason, path));
+  reason.replace(">=", "≥").replace("<=", "≤");
+  if (reason.startsWith("at most ")) reason = "must be " + reason;
+  // A sentence about the field follows its name ("μ must be ...", "x 120 mm lies outside
+  // ..."); anything else is said after a colon.
+  static const QRegularExpression sentence(R"(^(?:must |needs |overlaps |-?\d))");
+  return head + (sentence.match(reason).hasMatch() ? " " : ": ") + reason;
+}
+
+QString notANumberInWords(const std::string& path, const QString& typed, const Phantom* phantom) {
+  const Path p = parsePath(path);
+  QString head = headOf(p, phantom);
+  if (head.isEmpty()) head = QString::fromStdString(path);
+  return head + " must be a number (got '" + typed + "')";
+}
+
+}  // namespace needlelab::ui

@@ -1,0 +1,33 @@
+#pragma once
+
+#include <QString>
+#include <string>
+
+namespace needlelab {
+struct Phantom;
+}
+
+namespace needlelab::ui {
+
+/// Validation's message about a refused value, in the words the editors show: the field by
+/// its label and unit instead of its path in files, a layer and a target by their names.
+///
+///   "layers[4].mu_pa: 2e+07 is outside [0, 10000000] Pa (soft tissue and gels: 0 to 10 MPa)
+///    (layer 'prostate')"
+///   → "prostate: μ must be ≤ 1e7 Pa (got 2e7 Pa; soft tissue and gels: 0 to 10 MPa)"
+///   "controller.horizon_mm: 300 is outside [0.001, 200] mm"
+///   → "Prediction horizon must be ≤ 200 mm (got 300 mm)"
+///
+/// `refusal` is what validateScene, validateTargets, validateBackground or
+/// validateControllerSettings said; `phantom` names the layers and targets (nullptr: "layer 5",
+/// "target 3" by position). Field keys inside the reason ("smaller than outer_diameter_mm")
+/// become labels too. A path that has no words (a field without a row in the tables) stays
+/// as it is.
+[[nodiscard]] QString refusalInWords(const std::string& refusal, const Phantom* phantom = nullptr);
+
+/// What was typed into the field at `path` ("layers[4].alpha", "controller.seed") is not a
+/// number: "prostate: α must be a number (got 'abc')".
+[[nodiscard]] QString notANumberInWords(const std::string& path, const QString& typed,
+                                        const Phantom* phantom = nullptr);
+
+}  // namespace needlelab::ui
