@@ -457,6 +457,7 @@ TEST_F(MainWindowTest, ARefusedLayerValueIsSaidInWordsUnderTheTableUntilItsCellI
   EXPECT_TRUE(editor->layerRefusalText().contains("prostate: μ must be ≤ 1e7 Pa"));
   EXPECT_TRUE(editor->layerRefusalText().contains("muscle: α must be a number"));
   EXPECT_NE(layers->item(4, mu)->background(), plain);
+  EXPECT_TRUE(w_->lastMessage().isEmpty()) << w_->lastMessage().toStdString();  // no stale refusal there
 
   // The prostate's μ fixed: its message and mark go, the muscle's stay.
   layers->item(4, mu)->setText("4000");
@@ -576,8 +577,10 @@ TEST(FieldWords, EveryRangedFieldIsRefusedByItsLabelAndUnit) {
 }
 
 TEST_F(MainWindowTest, ARefusedSettingIsSaidInWordsUnderTheSettingsUntilItIsFixed) {
+  w_->resize(1280, 800);
+  QApplication::processEvents();
   ControllerPanel* panel = w_->controllerPanel();
-  auto* said = w_->findChild<QLabel*>("settings_refusals");
+  QLabel* said = panel->refusalLabel("regulation_bound_mm");
   ASSERT_NE(said, nullptr);
   auto* bound = qobject_cast<QLineEdit*>(panel->fieldEditor("regulation_bound_mm"));
   auto* overshoot = qobject_cast<QLineEdit*>(panel->fieldEditor("max_overshoot_mm"));
@@ -595,7 +598,15 @@ TEST_F(MainWindowTest, ARefusedSettingIsSaidInWordsUnderTheSettingsUntilItIsFixe
   EXPECT_TRUE(panel->refusalText().contains("Lateral step bound must be ≤ 100 mm (got 200 mm)"))
       << panel->refusalText().toStdString();
   EXPECT_FALSE(panel->refusalText().contains("controller.") || panel->refusalText().contains("regulation_bound"));
+  // Right under the field, whole, where the field is seen (the dock scrolls).
   EXPECT_TRUE(said->isVisibleTo(w_.get()));
+  EXPECT_TRUE(said->text().contains("Lateral step bound must be ≤ 100 mm")) << said->text().toStdString();
+  QApplication::processEvents();
+  const int below = said->mapTo(panel, QPoint(0, 0)).y() - bound->mapTo(panel, QPoint(0, bound->height())).y();
+  EXPECT_GE(below, 0);
+  EXPECT_LT(below, 12);
+  EXPECT_GE(said->height(), said->heightForWidth(said->width()));
+  EXPECT_LE(said->mapTo(panel, QPoint(said->width(), 0)).x(), panel->width());
   EXPECT_FALSE(bound->styleSheet().isEmpty());
   EXPECT_TRUE(bound->toolTip().contains("Lateral step bound must be ≤ 100 mm"));
   EXPECT_TRUE(w_->lastMessage().contains("Lateral step bound must be ≤ 100 mm")) << w_->lastMessage().toStdString();
@@ -605,6 +616,7 @@ TEST_F(MainWindowTest, ARefusedSettingIsSaidInWordsUnderTheSettingsUntilItIsFixe
   emit overshoot->editingFinished();
   EXPECT_TRUE(panel->refusalText().contains("Overshoot limit must be a number (got 'ten')"))
       << panel->refusalText().toStdString();
+  EXPECT_TRUE(panel->refusalLabel("max_overshoot_mm")->text().contains("Overshoot limit must be a number"));
   EXPECT_TRUE(panel->refusalText().contains("Lateral step bound"));
 
   // A valid edit of a third setting: taken; both refusals still stand.
@@ -613,6 +625,7 @@ TEST_F(MainWindowTest, ARefusedSettingIsSaidInWordsUnderTheSettingsUntilItIsFixe
   EXPECT_TRUE(goal->styleSheet().isEmpty());
   EXPECT_TRUE(panel->refusalText().contains("Lateral step bound"));
   EXPECT_TRUE(panel->refusalText().contains("Overshoot limit"));
+  EXPECT_TRUE(w_->lastMessage().isEmpty()) << w_->lastMessage().toStdString();
 
   // The bound fixed: its message and mark go, the other stays.
   bound->setText("0.8");
@@ -623,10 +636,11 @@ TEST_F(MainWindowTest, ARefusedSettingIsSaidInWordsUnderTheSettingsUntilItIsFixe
   EXPECT_TRUE(bound->styleSheet().isEmpty());
   EXPECT_EQ(bound->toolTip(), bound_tip);
   EXPECT_FALSE(overshoot->styleSheet().isEmpty());
+  EXPECT_FALSE(said->isVisibleTo(w_.get()));
   overshoot->setText("12");
   emit overshoot->editingFinished();
   EXPECT_TRUE(panel->refusalText().isEmpty()) << panel->refusalText().toStdString();
-  EXPECT_FALSE(said->isVisibleTo(w_.get()));
+  EXPECT_FALSE(panel->refusalLabel("max_overshoot_mm")->isVisibleTo(w_.get()));
 
   // A minimum stretch needs a model: refused for the data-driven controller, said by label ...
   ASSERT_EQ(w_->document().controller().kind, "data");

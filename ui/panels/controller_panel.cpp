@@ -78,6 +78,29 @@ ControllerSettings withKind(const ControllerSettings& s, const std::string& kind
   return fresh;
 }
 
+/// A word-wrapped line under a form row that takes the height its text needs at its width: in
+/// the scrolling dock the form gives a wrapped label one line, and cuts the rest.
+class WrappedNote : public QLabel {
+ public:
+  void say(const QString& text) {
+    setText(text);
+    fitHeight();
+  }
+
+ protected:
+  void resizeEvent(QResizeEvent* e) override {
+    QLabel::resizeEvent(e);
+    fitHeight();
+  }
+
+ private:
+  void fitHeight() {
+    if (width() <= 0) return;
+    const int h = heightForWidth(width());
+    if (h > 0 && h != minimumHeight()) setMinimumHeight(h);
+  }
+};
+
 /// The background of an editor whose setting was refused.
 constexpr const char* kRefusedStyle = "background-color: #ffcdcd;";
 
@@ -112,6 +135,7 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   }
   kind_->setToolTip("Which controller steers.\n" + families.join("\n"));
   form->addRow("Controller", kind_);
+  form->addRow(refusalNote("kind"));
 
   // The run buttons and what the run is doing, first: they are what a user steps with.
   auto* buttons = new QHBoxLayout;
@@ -202,10 +226,11 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
     label->setObjectName(QString("label_") + f.key);
     label->setToolTip(tooltip(f));
     editor->setMinimumWidth(60);
-    (f.section == SettingSection::kLaw        ? law_form
-     : f.section == SettingSection::kAdvanced ? more_form
-                                              : settings_form)
-        ->addRow(label, editor);
+    QFormLayout* section_form = f.section == SettingSection::kLaw        ? law_form
+                                : f.section == SettingSection::kAdvanced ? more_form
+                                                                         : settings_form;
+    section_form->addRow(label, editor);
+    section_form->addRow(refusalNote(f.key));  // why the setting was refused, right under it
   }
   speed_ = new QSpinBox;
   speed_->setRange(0, 2000);
@@ -213,14 +238,6 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   speed_->setSuffix(" ms/step");
   speed_->setToolTip("Pause between steps while running (0: as fast as the simulation goes)");
   settings_form->addRow("Run speed", speed_);
-  // Under the settings: the refused ones, in words (their editors are marked too).
-  refusal_label_ = new QLabel;
-  refusal_label_->setObjectName("settings_refusals");
-  refusal_label_->setWordWrap(true);
-  refusal_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  refusal_label_->setStyleSheet("QLabel { color: #b00020; }");
-  refusal_label_->setVisible(false);
-  outer->addWidget(refusal_label_);
   auto* sections = new QFormLayout;
   sections->addRow(more_button);
   outer->addLayout(sections);
@@ -263,6 +280,17 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   const QMargins m = outer->contentsMargins();
   setMinimumWidth(std::max({minimumSizeHint().width(), more->minimumSizeHint().width() + m.left() + m.right(),
                             law->minimumSizeHint().width() + m.left() + m.right()}));
+}
+
+QLabel* ControllerPanel::refusalNote(const std::string& key) {
+  auto* note = new WrappedNote;
+  note->setObjectName(QString::fromStdString("refusal_" + key));
+  note->setWordWrap(true);
+  note->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  note->setStyleSheet("QLabel { color: #b00020; }");
+  note->setVisible(false);
+  notes_[key] = note;
+  return note;
 }
 
 void ControllerPanel::setRunState(bool running, bool finished, int steps, const QString& reason) {
@@ -462,6 +490,7 @@ void ControllerPanel::commit(const QString& what, const std::string& key) {
         const QString typed = static_cast<QLineEdit*>(editors_.at(field))->text().trimmed();
         refusals_[field] = {typed.toStdString(), notANumberInWords("controller." + field, typed)};
         emit message(refusals_[field].why);
+        said_refusal_ = true;
         refresh();
         return;
       }
@@ -476,9 +505,12 @@ void ControllerPanel::commit(const QString& what, const std::string& key) {
     refusals_[key] = {key == "kind" ? s.kind : f ? controllerFieldText(s, *f) : std::string(),
                       refusalInWords(validateControllerSettings(s))};
     emit message(error);
+    said_refusal_ = true;
     refresh();
     return;
   }
+  if (said_refusal_) emit message(QString());  // the status bar's refusal is history
+  said_refusal_ = false;
   showRefusals();  // also when the edit changed nothing (no refresh then)
 }
 
@@ -511,10 +543,12 @@ QWidget* ControllerPanel::editorOf(const std::string& key) const {
 }
 
 void ControllerPanel::showRefusals() {
-  QStringList lines;
-  for (const auto& [key, refusal] : refusals_) lines << "✖ " + refusal.why;
-  refusal_label_->setText(lines.join("\n"));
-  refusal_label_->setVisible(!lines.isEmpty());
+  // Each refusal under its setting's row.
+  for (const auto& [key, note] : notes_) {
+    const auto it = refusals_.find(key);
+    note->setVisible(it != refusals_.end());
+    static_cast<WrappedNote*>(note)->say(it == refusals_.end() ? QString() : "✖ " + it->second.why);
+  }
   // Each editor marked while its setting is refused: tinted, the reason in its tooltip.
   std::vector<std::string> keys = {"kind", "task"};
   for (const SettingField& f : controllerSettingFields()) {
@@ -535,6 +569,15 @@ void ControllerPanel::showRefusals() {
   }
 }
 
-QString ControllerPanel::refusalText() const { return refusal_label_->text(); }
+QString ControllerPanel::refusalText() const {
+  QStringList lines;
+  for (const auto& [key, refusal] : refusals_) lines << "✖ " + refusal.why;
+  return lines.join("\n");
+}
+
+QLabel* ControllerPanel::refusalLabel(const std::string& key) const {
+  const auto it = notes_.find(key);
+  return it == notes_.end() ? nullptr : it->second;
+}
 
 }  // namespace needlelab::ui

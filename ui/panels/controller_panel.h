@@ -19,7 +19,7 @@ class Document;
 /// The controller: task, controller kind (from the registry), every setting of
 /// controllerSettingFields() with its unit and what it does, the run buttons and the live
 /// read-out. A changed setting is an undoable edit of the document; a refused one shows the
-/// settings in force again and says why under the settings, in words ("Prediction horizon
+/// settings in force again and says why right under the setting, in words ("Prediction horizon
 /// must be ≤ 200 mm (got 300 mm)"), its editor marked. One such message per setting: it goes
 /// when the setting's next edit is taken, when what was set would be taken now (another
 /// setting changed), or on undo, redo and another document.
@@ -49,8 +49,11 @@ class ControllerPanel : public QWidget {
   /// buttons follow (Run and Step off while running or finished, Pause only while running).
   void setRunState(bool running, bool finished, int steps, const QString& reason);
   [[nodiscard]] QString stateText() const;
-  /// The refused settings, one line each, under the settings; empty and hidden when none is.
+  /// The refused settings, one line each; empty when none is.
   [[nodiscard]] QString refusalText() const;
+  /// The line under a setting's row (key as fieldEditor's, or "kind") that says why it was
+  /// refused; hidden while it is not.
+  [[nodiscard]] QLabel* refusalLabel(const std::string& key) const;
 
  signals:
   void stepRequested();
@@ -76,8 +79,11 @@ class ControllerPanel : public QWidget {
     std::string typed;
     QString why;
   };
+  /// A hidden line for the refusal of `key`, to go right under its row.
+  QLabel* refusalNote(const std::string& key);
   std::map<std::string, Refusal> refusals_;
-  QLabel* refusal_label_ = nullptr;
+  std::map<std::string, QLabel*> notes_;
+  bool said_refusal_ = false;  // the last message sent to the status bar was a refusal
   Document* doc_;
   QComboBox* task_ = nullptr;
   QComboBox* kind_ = nullptr;

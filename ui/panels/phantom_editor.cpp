@@ -265,12 +265,17 @@ void PhantomEditor::cellEdited(Cell cell) {
   const std::optional<Phantom> edited = withText(now, cell, text, &why);
   if (edited) {
     QString error;
-    if (doc_->editPhantom(*edited, what, Document::kKeepSelection, &error)) return;
+    if (doc_->editPhantom(*edited, what, Document::kKeepSelection, &error)) {
+      if (said_refusal_) emit message(QString());  // the status bar's refusal is history
+      said_refusal_ = false;
+      return;
+    }
     why = refusalInWords(Document::phantomProblem(*edited), &*edited);
     emit message(error);
   } else {
     emit message(why);
   }
+  said_refusal_ = true;
   refusals_[cell] = {text, why};
   refresh();  // the values in force, the refusal beside them
 }

@@ -83,6 +83,7 @@ class PhantomEditor : public QWidget {
   QLabel* layer_refusals_ = nullptr;
   QLabel* parameter_refusals_ = nullptr;
   std::map<Cell, Refusal> refusals_;
+  bool said_refusal_ = false;  // the last message sent to the status bar was a refusal
 };
 
 }  // namespace needlelab::ui
