@@ -22,9 +22,11 @@ struct FieldLabel {
 };
 
 template <class R>
-void addRecord(std::vector<FieldLabel>& out, const char* record, std::span<const RecordField<R>> fields) {
+void addRecord(std::vector<FieldLabel>& out, const char* record,
+               std::span<const RecordField<R>> fields) {
   for (const RecordField<R>& f : fields) {
-    out.push_back({std::string(record) + f.key, QString::fromUtf8(f.label), QString::fromUtf8(f.unit)});
+    out.push_back(
+        {std::string(record) + f.key, QString::fromUtf8(f.label), QString::fromUtf8(f.unit)});
   }
 }
 
@@ -41,7 +43,8 @@ const std::vector<FieldLabel>& fieldLabels() {
     addRecord(t, "tissue_model.", tissueModelFields());
     addRecord(t, "solver.", solverFields());
     for (const SettingField& f : controllerSettingFields()) {
-      t.push_back({std::string("controller.") + f.key, QString::fromUtf8(f.label), QString::fromUtf8(f.unit)});
+      t.push_back({std::string("controller.") + f.key, QString::fromUtf8(f.label),
+                   QString::fromUtf8(f.unit)});
     }
     t.push_back({"targets[]", "", ""});
     t.push_back({"targets[].id", "id", ""});
