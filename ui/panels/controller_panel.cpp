@@ -18,6 +18,7 @@
 
 #include "control/registry.h"
 #include "document.h"
+#include "field_words.h"
 #include "io/numbers.h"
 
 namespace needlelab::ui {
@@ -62,6 +63,47 @@ QWidget* numberEditor(const SettingField& f) {
   return new QLineEdit;
 }
 
+/// `s` with another kind: the kind's defaults, the limits, gains and stopping rules carried
+/// over (the fields the panel shows). `s` itself for an unknown kind.
+ControllerSettings withKind(const ControllerSettings& s, const std::string& kind) {
+  const ControllerKind* k = findControllerKind(kind);
+  if (!k || kind == s.kind) return s;
+  ControllerSettings fresh;
+  fresh.kind = kind;
+  fresh = *k->parse(k->name_of(fresh));
+  for (const SettingField& f : controllerSettingFields()) {
+    if (!shownAsField(f)) continue;
+    std::visit([&](auto member) { fresh.*member = s.*member; }, f.member);
+  }
+  return fresh;
+}
+
+/// A word-wrapped line under a form row that takes the height its text needs at its width: in
+/// the scrolling dock the form gives a wrapped label one line, and cuts the rest.
+class WrappedNote : public QLabel {
+ public:
+  void say(const QString& text) {
+    setText(text);
+    fitHeight();
+  }
+
+ protected:
+  void resizeEvent(QResizeEvent* e) override {
+    QLabel::resizeEvent(e);
+    fitHeight();
+  }
+
+ private:
+  void fitHeight() {
+    if (width() <= 0) return;
+    const int h = heightForWidth(width());
+    if (h > 0 && h != minimumHeight()) setMinimumHeight(h);
+  }
+};
+
+/// The background of an editor whose setting was refused.
+constexpr const char* kRefusedStyle = "background-color: #ffcdcd;";
+
 QString tooltip(const SettingField& f) {
   if (f.choices) return QString(f.help) + choicesTooltip(f);
   return QString("%1%2\nRange %3 to %4").arg(f.help, *f.unit ? QString(" [%1]").arg(f.unit) : QString())
@@ -93,6 +135,7 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   }
   kind_->setToolTip("Which controller steers.\n" + families.join("\n"));
   form->addRow("Controller", kind_);
+  form->addRow(refusalNote("kind"));
 
   // The run buttons and what the run is doing, first: they are what a user steps with.
   auto* buttons = new QHBoxLayout;
@@ -183,10 +226,11 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
     label->setObjectName(QString("label_") + f.key);
     label->setToolTip(tooltip(f));
     editor->setMinimumWidth(60);
-    (f.section == SettingSection::kLaw        ? law_form
-     : f.section == SettingSection::kAdvanced ? more_form
-                                              : settings_form)
-        ->addRow(label, editor);
+    QFormLayout* section_form = f.section == SettingSection::kLaw        ? law_form
+                                : f.section == SettingSection::kAdvanced ? more_form
+                                                                         : settings_form;
+    section_form->addRow(label, editor);
+    section_form->addRow(refusalNote(f.key));  // why the setting was refused, right under it
   }
   speed_ = new QSpinBox;
   speed_->setRange(0, 2000);
@@ -221,9 +265,14 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   connect(pause_, &QPushButton::clicked, this, [this] { emit pauseRequested(); });
   connect(reset_, &QPushButton::clicked, this, [this] { emit resetRequested(); });
   connect(clear_, &QPushButton::clicked, this, [this] { doc_->clearKeptRuns(); });
-  connect(task_, &QComboBox::currentIndexChanged, this, [this] { commit("set task"); });
-  connect(kind_, &QComboBox::currentIndexChanged, this, [this] { commit("set controller"); });
+  connect(task_, &QComboBox::currentIndexChanged, this, [this] { commit("set task", "task"); });
+  connect(kind_, &QComboBox::currentIndexChanged, this, [this] { commit("set controller", "kind"); });
   connect(doc_, &Document::controllerChanged, this, &ControllerPanel::refresh);
+  // Undo, redo, another document: what was refused before is history.
+  connect(doc_, &Document::historyMoved, this, [this] {
+    refusals_.clear();
+    refresh();
+  });
   setRunState(false, false, 0, {});
   refresh();
   // Wide enough for the collapsed sections too (hidden widgets do not count in the hint):
@@ -231,6 +280,17 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   const QMargins m = outer->contentsMargins();
   setMinimumWidth(std::max({minimumSizeHint().width(), more->minimumSizeHint().width() + m.left() + m.right(),
                             law->minimumSizeHint().width() + m.left() + m.right()}));
+}
+
+QLabel* ControllerPanel::refusalNote(const std::string& key) {
+  auto* note = new WrappedNote;
+  note->setObjectName(QString::fromStdString("refusal_" + key));
+  note->setWordWrap(true);
+  note->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  note->setStyleSheet("QLabel { color: #b00020; }");
+  note->setVisible(false);
+  notes_[key] = note;
+  return note;
 }
 
 void ControllerPanel::setRunState(bool running, bool finished, int steps, const QString& reason) {
@@ -274,21 +334,21 @@ void ControllerPanel::addField(const SettingField& f, QWidget*) {
       spin->setToolTip(QString("%1, the tip's %2\n%3").arg(f.label, names[i], f.help));
       h->addWidget(spin);
       editors_[key + "[" + std::to_string(i) + "]"] = spin;
-      connect(spin, &QDoubleSpinBox::valueChanged, this, [this, what] { commit(what); });
+      connect(spin, &QDoubleSpinBox::valueChanged, this, [this, what, key] { commit(what, key); });
     }
     return;
   }
   QWidget* editor = nullptr;
   if (std::holds_alternative<bool S::*>(f.member)) {
     auto* box = new QCheckBox;
-    connect(box, &QCheckBox::toggled, this, [this, what] { commit(what); });
+    connect(box, &QCheckBox::toggled, this, [this, what, key] { commit(what, key); });
     editor = box;
   } else if (std::holds_alternative<int S::*>(f.member)) {
     auto* spin = new QSpinBox;
     spin->setRange(static_cast<int>(f.min), static_cast<int>(f.max));
     if (*f.unit) spin->setSuffix(QString(" ") + f.unit);
     spin->setKeyboardTracking(false);
-    connect(spin, &QSpinBox::valueChanged, this, [this, what] { commit(what); });
+    connect(spin, &QSpinBox::valueChanged, this, [this, what, key] { commit(what, key); });
     editor = spin;
   } else if (std::holds_alternative<std::string S::*>(f.member)) {
     auto* combo = new QComboBox;
@@ -299,23 +359,23 @@ void ControllerPanel::addField(const SettingField& f, QWidget*) {
     }
     combo->setEditable(choices.open);
     if (combo->isEditable()) {
-      connect(combo->lineEdit(), &QLineEdit::editingFinished, this, [this, what] { commit(what); });
-      connect(combo, &QComboBox::activated, this, [this, what] { commit(what); });
+      connect(combo->lineEdit(), &QLineEdit::editingFinished, this, [this, what, key] { commit(what, key); });
+      connect(combo, &QComboBox::activated, this, [this, what, key] { commit(what, key); });
     } else {
-      connect(combo, &QComboBox::currentIndexChanged, this, [this, what] { commit(what); });
+      connect(combo, &QComboBox::currentIndexChanged, this, [this, what, key] { commit(what, key); });
     }
     editor = combo;
   } else if (std::holds_alternative<double S::*>(f.member)) {
     editor = numberEditor(f);
     if (auto* spin = qobject_cast<QDoubleSpinBox*>(editor)) {
-      connect(spin, &QDoubleSpinBox::valueChanged, this, [this, what] { commit(what); });
+      connect(spin, &QDoubleSpinBox::valueChanged, this, [this, what, key] { commit(what, key); });
     } else {
       connect(static_cast<QLineEdit*>(editor), &QLineEdit::editingFinished, this,
-              [this, what] { commit(what); });
+              [this, what, key] { commit(what, key); });
     }
   } else {
     auto* line = new QLineEdit;  // the seed
-    connect(line, &QLineEdit::editingFinished, this, [this, what] { commit(what); });
+    connect(line, &QLineEdit::editingFinished, this, [this, what, key] { commit(what, key); });
     editor = line;
   }
   editor->setToolTip(tooltip(f));
@@ -374,29 +434,22 @@ void ControllerPanel::refresh() {
     if (QWidget* e = fieldEditor(key + "[0]")) e->parentWidget()->setEnabled(relevant);
   }
   refreshing_ = false;
+  judgeRefusals();
+  showRefusals();
 }
 
-void ControllerPanel::commit(const QString& what) {
+void ControllerPanel::commit(const QString& what, const std::string& key) {
   if (refreshing_) return;
   ControllerSettings s = doc_->controller();
   const Task task = task_->currentData().toString() == "path" ? Task::kPathFollowing : Task::kPointStabilization;
   const std::string kind = kind_->currentData().toString().toStdString();
   if (kind != s.kind) {
     // A new kind starts from its defaults; the limits, gains and stopping rules carry over.
-    const ControllerKind* k = findControllerKind(kind);
-    ControllerSettings fresh;
-    fresh.kind = kind;
-    fresh = *k->parse(k->name_of(fresh));
-    const ControllerSettings old = s;
-    s = fresh;
-    for (const SettingField& f : controllerSettingFields()) {
-      if (!shownAsField(f)) continue;
-      std::visit([&](auto member) { s.*member = old.*member; }, f.member);
-    }
+    s = withKind(s, kind);
   } else {
     for (const SettingField& f : controllerSettingFields()) {
       if (!shownAsField(f)) continue;
-      const std::string key = f.key;
+      const std::string field = f.key;
       bool bad = false;
       std::visit(
           [&](auto member) {
@@ -404,14 +457,14 @@ void ControllerPanel::commit(const QString& what) {
             using T = std::decay_t<decltype(v)>;
             if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
               for (int i = 0; i < 3; ++i) {
-                v[i] = static_cast<QDoubleSpinBox*>(editors_.at(key + "[" + std::to_string(i) + "]"))->value();
+                v[i] = static_cast<QDoubleSpinBox*>(editors_.at(field + "[" + std::to_string(i) + "]"))->value();
               }
             } else if constexpr (std::is_same_v<T, bool>) {
-              v = static_cast<QCheckBox*>(editors_.at(key))->isChecked();
+              v = static_cast<QCheckBox*>(editors_.at(field))->isChecked();
             } else if constexpr (std::is_same_v<T, int>) {
-              v = static_cast<QSpinBox*>(editors_.at(key))->value();
+              v = static_cast<QSpinBox*>(editors_.at(field))->value();
             } else if constexpr (std::is_same_v<T, double>) {
-              QWidget* e = editors_.at(key);
+              QWidget* e = editors_.at(field);
               if (auto* spin = qobject_cast<QDoubleSpinBox*>(e)) {
                 v = spin->value();
               } else if (const auto d = parseDecimal(static_cast<QLineEdit*>(e)->text().trimmed().toStdString())) {
@@ -420,10 +473,10 @@ void ControllerPanel::commit(const QString& what) {
                 bad = true;
               }
             } else if constexpr (std::is_same_v<T, std::string>) {
-              v = static_cast<QComboBox*>(editors_.at(key))->currentText().trimmed().toStdString();
+              v = static_cast<QComboBox*>(editors_.at(field))->currentText().trimmed().toStdString();
             } else {
               bool ok = false;
-              const qulonglong seed = static_cast<QLineEdit*>(editors_.at(key))->text().trimmed().toULongLong(&ok);
+              const qulonglong seed = static_cast<QLineEdit*>(editors_.at(field))->text().trimmed().toULongLong(&ok);
               if (ok) {
                 v = seed;
               } else {
@@ -433,18 +486,98 @@ void ControllerPanel::commit(const QString& what) {
           },
           f.member);
       if (bad) {
-        emit message(QString("%1: not a number").arg(f.label));
+        // Kept as typed: it stays refused until the field gets a number.
+        const QString typed = static_cast<QLineEdit*>(editors_.at(field))->text().trimmed();
+        refusals_[field] = {typed.toStdString(), notANumberInWords("controller." + field, typed)};
+        emit message(refusals_[field].why);
+        said_refusal_ = true;
         refresh();
         return;
       }
     }
   }
   s.name = controllerName(s);
+  // The setting's earlier refusal goes with this edit; a taken edit refreshes without it.
+  refusals_.erase(key);
   QString error;
   if (!doc_->editController(task, s, what, &error)) {
+    const SettingField* f = controllerSettingField(key);
+    refusals_[key] = {key == "kind" ? s.kind : f ? controllerFieldText(s, *f) : std::string(),
+                      refusalInWords(validateControllerSettings(s))};
     emit message(error);
+    said_refusal_ = true;
     refresh();
+    return;
   }
+  if (said_refusal_) emit message(QString());  // the status bar's refusal is history
+  said_refusal_ = false;
+  showRefusals();  // also when the edit changed nothing (no refresh then)
+}
+
+void ControllerPanel::judgeRefusals() {
+  for (auto it = refusals_.begin(); it != refusals_.end();) {
+    ControllerSettings tried = doc_->controller();
+    std::string why;
+    if (it->first == "kind") {
+      tried = withKind(tried, it->second.typed);
+    } else if (it->first == "task" || !setControllerField(tried, it->first, it->second.typed, why)) {
+      ++it;  // not a number (or nothing to try): refused whatever else is set
+      continue;
+    }
+    const std::string problem = validateControllerSettings(tried);
+    if (problem.empty()) {
+      it = refusals_.erase(it);  // it would be taken now: the message no longer holds
+      continue;
+    }
+    it->second.why = refusalInWords(problem);
+    ++it;
+  }
+}
+
+QWidget* ControllerPanel::editorOf(const std::string& key) const {
+  if (key == "kind") return kind_;
+  if (key == "task") return task_;
+  if (QWidget* e = fieldEditor(key)) return e;
+  QWidget* first = fieldEditor(key + "[0]");
+  return first ? first->parentWidget() : nullptr;
+}
+
+void ControllerPanel::showRefusals() {
+  // Each refusal under its setting's row.
+  for (const auto& [key, note] : notes_) {
+    const auto it = refusals_.find(key);
+    note->setVisible(it != refusals_.end());
+    static_cast<WrappedNote*>(note)->say(it == refusals_.end() ? QString() : "✖ " + it->second.why);
+  }
+  // Each editor marked while its setting is refused: tinted, the reason in its tooltip.
+  std::vector<std::string> keys = {"kind", "task"};
+  for (const SettingField& f : controllerSettingFields()) {
+    if (shownAsField(f)) keys.push_back(f.key);
+  }
+  for (const std::string& key : keys) {
+    QWidget* e = editorOf(key);
+    if (!e) continue;
+    const auto it = refusals_.find(key);
+    const bool refused = it != refusals_.end();
+    if (!e->property("plain_tooltip").isValid()) e->setProperty("plain_tooltip", e->toolTip());
+    const QString plain = e->property("plain_tooltip").toString();
+    if (e->property("refused").toBool() != refused) {
+      e->setStyleSheet(refused ? kRefusedStyle : "");
+      e->setProperty("refused", refused);
+    }
+    e->setToolTip(refused ? plain + "\n\n✖ " + it->second.why : plain);
+  }
+}
+
+QString ControllerPanel::refusalText() const {
+  QStringList lines;
+  for (const auto& [key, refusal] : refusals_) lines << "✖ " + refusal.why;
+  return lines.join("\n");
+}
+
+QLabel* ControllerPanel::refusalLabel(const std::string& key) const {
+  const auto it = notes_.find(key);
+  return it == notes_.end() ? nullptr : it->second;
 }
 
 }  // namespace needlelab::ui
