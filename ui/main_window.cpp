@@ -277,8 +277,11 @@ void MainWindow::buildMenus() {
   QMenu* view = menuBar()->addMenu("&View");
   addAction(view, "fit", "&Fit the whole scene", [this] { view_->fitAll(); })
       ->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_0));
-  view->addAction("Zoom &in", QKeySequence::ZoomIn, this, [this] { view_->scale(1.25, 1.25); });
-  view->addAction("Zoom &out", QKeySequence::ZoomOut, this, [this] { view_->scale(0.8, 0.8); });
+  // At the cursor when it is over the slice, else at its centre.
+  addAction(view, "zoom_in", "Zoom &in", [this] { view_->zoomAtCursor(1.25); })->setShortcut(QKeySequence::ZoomIn);
+  addAction(view, "zoom_out", "Zoom &out", [this] { view_->zoomAtCursor(0.8); })->setShortcut(QKeySequence::ZoomOut);
+  view->addAction(view_->legendsAction());
+  view->addAction(view_->measureAction());
   exaggerate_ = new QAction("&Exaggerate lateral distances", this);
   exaggerate_->setObjectName("exaggerate");
   exaggerate_->setCheckable(true);

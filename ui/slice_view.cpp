@@ -3,7 +3,9 @@
 
 #include <limits>
 
+#include <QAction>
 #include <QApplication>
+#include <QCursor>
 #include <QDateTime>
 #include <QGraphicsEllipseItem>
 #include <QGraphicsLineItem>
@@ -13,23 +15,25 @@
 #include <QGraphicsScene>
 #include <QGraphicsSimpleTextItem>
 #include <QKeyEvent>
+#include <QMenu>
 #include <QMouseEvent>
 #include <QGraphicsPixmapItem>
 #include <QPainterPath>
 #include <QScrollBar>
+#include <QSignalBlocker>
 #include <QWheelEvent>
 #include <cmath>
 
 namespace needlelab::ui {
 
 using slice_style::compressionColor;
+using slice_style::kTargetRadiusPx;
 using slice_style::layerColor;
 
 namespace {
 
 constexpr double kBandHalfHeightMm = 40.0;  // lateral extent drawn for the layer bands
 constexpr double kTemplateHalfHeightMm = 30.0;
-constexpr double kTargetRadiusPx = 6.0;
 constexpr qint64 kActivationClickMs = 300;  // a press this soon after activation only activates
 
 /// When did the window last become active (ms since epoch), by window.
@@ -56,7 +60,7 @@ SliceView::SliceView(QWidget* parent) : QGraphicsView(parent) {
   setScene(new QGraphicsScene(this));
   setRenderHint(QPainter::Antialiasing);
   setMouseTracking(true);
-  setTransformationAnchor(QGraphicsView::AnchorUnderMouse);
+  setTransformationAnchor(QGraphicsView::AnchorViewCenter);  // zoomAt() anchors at the cursor
   setViewportUpdateMode(QGraphicsView::FullViewportUpdate);  // overlays are in viewport pixels
   setBackgroundBrush(QColor(250, 250, 250));
   setMinimumSize(300, 220);
@@ -85,6 +89,24 @@ SliceView::SliceView(QWidget* parent) : QGraphicsView(parent) {
   warn_pen.setCosmetic(true);
   warn_ = scene()->addPath({}, warn_pen);
   warn_->setZValue(4);
+  // The legends' and the distance tool's toggles (the window's View menu shows them too).
+  legends_action_ = new QAction("Show slice &legends", this);
+  legends_action_->setObjectName("slice_legends");
+  legends_action_->setCheckable(true);
+  legends_action_->setChecked(true);
+  legends_action_->setToolTip("The layer and line legend and the compression bar (they move out of the targets' way)");
+  connect(legends_action_, &QAction::toggled, this, [this] { viewport()->update(); });
+  measure_action_ = new QAction("&Measure distance (Shift+drag)", this);
+  measure_action_->setObjectName("measure");
+  measure_action_->setCheckable(true);
+  measure_action_->setToolTip("Drag on the slice to measure a distance in mm (also Shift+drag); Escape or a click clears it");
+  connect(measure_action_, &QAction::toggled, this, [this](bool on) {
+    setTool(on ? Tool::kMeasure : Tool::kTargets);
+  });
+}
+
+QPointF SliceView::sceneAt(const QPointF& viewport_pos) const {
+  return viewportTransform().inverted().map(viewport_pos);
 }
 
 QPointF SliceView::toScene(double x_mm, double y_mm) const {
@@ -175,6 +197,8 @@ void SliceView::fitAll() {
   }
   // Room for the rulers and legends drawn over the edges.
   const double mx = 0.04 * r.width(), my = 0.08 * r.height();
+  scene_rect_grown_ = false;
+  setSceneRect(QRectF());  // the scene's own rect again
   fitInView(r.adjusted(-mx - 8, -my - 6, mx, my), Qt::KeepAspectRatio);
 }
 
@@ -254,8 +278,9 @@ void SliceView::rebuildStatic() {
     auto* t = s->addSimpleText(QString::fromStdString(o.name), label_font);
     t->setFlag(QGraphicsItem::ItemIgnoresTransformations);
     const QRectF b = poly.boundingRect();
-    // The biopsy organ's name inside it, high up (the targets run through its middle); the
-    // thin organs' names beside them.
+    // The biopsy organ's name inside it, high up and centred in pixels (the targets run
+    // through its middle); the thin organs' names beside them.
+    if (o.biopsy) t->setTransform(QTransform::fromTranslate(-0.5 * t->boundingRect().width(), 0.0));
     t->setPos(o.biopsy ? QPointF(b.center().x(), b.top() + 0.15 * b.height()) : b.topRight());
     t->setBrush(QColor(120, 60, 140));
     t->setZValue(2);
@@ -285,11 +310,16 @@ void SliceView::rebuildStatic() {
     }
     auto* t = s->addSimpleText("template", label_font);
     t->setFlag(QGraphicsItem::ItemIgnoresTransformations);
-    t->setPos(toScene(tp.x_mm - 4.0, kTemplateHalfHeightMm) + QPointF(0, -2));
+    // Anchored at the plate's top centre, the text 3 px above it, offset in pixels (not in
+    // mm) so that it stays there at every zoom.
+    const QRectF tb = t->boundingRect();
+    t->setTransform(QTransform::fromTranslate(-0.5 * tb.width(), -tb.height() - 3.0));
+    t->setPos(toScene(tp.x_mm, kTemplateHalfHeightMm));
     static_items_.push_back(t);
     template_items_.emplace_back(t, t->pos());
   }
   s->setSceneRect(QRectF(-260, -band - 40, 420, 2 * band + 80));
+  if (scene_rect_grown_) setSceneRect(sceneRect() | s->sceneRect());  // keep the zoom's room
   placeMovingTissue();  // a rebuild mid-run keeps the moved tissue where it is
 }
 
@@ -457,14 +487,82 @@ QRectF SliceView::visibleMm() const {
 }
 
 void SliceView::wheelEvent(QWheelEvent* e) {
-  const double f = std::pow(1.0015, e->angleDelta().y());
+  zoomAt(std::pow(1.0015, e->angleDelta().y()), e->position());
+  e->accept();
+}
+
+void SliceView::zoomAt(double factor, const QPointF& at) {
+  const double now = transform().m11();
+  const double f = std::clamp(now * factor, kMinPxPerMm, kMaxPxPerMm) / now;
+  if (!(f > 0.0) || f == 1.0) return;
+  const QPointF anchor = sceneAt(at);
+  const ViewportAnchor kept = transformationAnchor();
+  setTransformationAnchor(NoAnchor);
   scale(f, f);
+  setTransformationAnchor(kept);
+  // The anchor back under `at`: the view may need to show beyond the scene's rect for that
+  // (zoomed out, or at its edge), so the rect grows to what is needed, with some room.
+  const double sx = transform().m11(), sy = transform().m22();
+  const QRectF needed(anchor.x() - at.x() / sx, anchor.y() - at.y() / sy, viewport()->width() / sx,
+                      viewport()->height() / sy);
+  if (!sceneRect().contains(needed)) {
+    const double mx = 0.25 * needed.width(), my = 0.25 * needed.height();
+    setSceneRect(sceneRect() | needed.adjusted(-mx, -my, mx, my));
+    scene_rect_grown_ = true;
+  }
+  // Scroll by whole pixels until the anchor sits under `at` (twice: the scroll bars may
+  // have appeared and changed the viewport).
+  for (int pass = 0; pass < 2; ++pass) {
+    const QPointF off = viewportTransform().map(anchor) - at;
+    horizontalScrollBar()->setValue(horizontalScrollBar()->value() + qRound(off.x()));
+    verticalScrollBar()->setValue(verticalScrollBar()->value() + qRound(off.y()));
+  }
+  viewport()->update();
+}
+
+void SliceView::zoomAtCursor(double factor) {
+  const QPoint c = viewport()->mapFromGlobal(QCursor::pos());
+  zoomAt(factor, viewport()->rect().contains(c) ? QPointF(c) : QRectF(viewport()->rect()).center());
+}
+
+SliceView::Measurement SliceView::measurement() const {
+  Measurement m;
+  m.shown = measure_shown_;
+  m.from_mm = measure_from_mm_;
+  m.to_mm = measure_to_mm_;
+  m.dx_mm = m.to_mm.x() - m.from_mm.x();
+  m.dy_mm = m.to_mm.y() - m.from_mm.y();
+  m.length_mm = std::hypot(m.dx_mm, m.dy_mm);
+  m.text = QString("%1 mm (\u0394x %2, \u0394y %3)")
+               .arg(m.length_mm, 0, 'f', 1)
+               .arg(m.dx_mm, 0, 'f', 1)
+               .arg(m.dy_mm, 0, 'f', 1);
+  return m;
+}
+
+void SliceView::clearMeasurement() {
+  measuring_ = false;
+  measure_shown_ = false;
+  viewport()->update();
+}
+
+void SliceView::showContextMenu(const QPoint& viewport_pos) {
+  auto* menu = new QMenu(this);
+  menu->setAttribute(Qt::WA_DeleteOnClose);
+  menu->addAction(legends_action_);
+  menu->addAction(measure_action_);
+  menu->addAction("&Clear measurement", this, &SliceView::clearMeasurement)->setEnabled(measure_shown_);
+  menu->popup(viewport()->mapToGlobal(viewport_pos));
 }
 
 void SliceView::setTool(Tool tool) {
   tool_ = tool;
   picked_mm_.clear();
   moving_image_ = false;
+  if (measure_action_->isChecked() != (tool == Tool::kMeasure)) {
+    const QSignalBlocker quiet(measure_action_);
+    measure_action_->setChecked(tool == Tool::kMeasure);
+  }
   if (tool == Tool::kTargets) {
     unsetCursor();
   } else {
@@ -474,6 +572,17 @@ void SliceView::setTool(Tool tool) {
 
 void SliceView::mousePressEvent(QMouseEvent* e) {
   press_pos_ = last_pos_ = e->pos();
+  // The distance tool: Shift + left drag, or any left drag with Tool::kMeasure.
+  if (e->button() == Qt::LeftButton && (tool_ == Tool::kMeasure || (e->modifiers() & Qt::ShiftModifier))) {
+    measuring_ = true;
+    measure_shown_ = false;
+    measure_from_mm_ = measure_to_mm_ = toMm(sceneAt(e->position()));
+    viewport()->update();
+    return;
+  }
+  // Another left click clears a measurement (and does nothing else unless it takes a target).
+  const bool cleared = e->button() == Qt::LeftButton && measure_shown_;
+  if (cleared) clearMeasurement();
   if (e->button() == Qt::LeftButton && tool_ == Tool::kMoveImage) {
     moving_image_ = background_item_ != nullptr && phantom_.background.has_value();
     drag_start_scene_ = mapToScene(e->pos());
@@ -487,7 +596,7 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
   window()->removeEventFilter(watcher);
   window()->installEventFilter(watcher);
   const qint64 since = QDateTime::currentMSecsSinceEpoch() - activations().value(window(), 0);
-  activating_click_ = since >= 0 && since < kActivationClickMs;
+  activating_click_ = (since >= 0 && since < kActivationClickMs) || cleared;
   if (e->button() == Qt::RightButton || e->button() == Qt::MiddleButton) {
     panning_ = true;
     setCursor(Qt::ClosedHandCursor);
@@ -507,7 +616,11 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
 void SliceView::mouseMoveEvent(QMouseEvent* e) {
   const QPointF mm = toMm(mapToScene(e->pos()));
   emit mouseMovedMm(mm.x(), mm.y());
-  if (moving_image_ && background_item_ && phantom_.background) {
+  if (measuring_) {
+    measure_to_mm_ = toMm(sceneAt(e->position()));
+    measure_shown_ = (e->pos() - press_pos_).manhattanLength() > 3;
+    viewport()->update();
+  } else if (moving_image_ && background_item_ && phantom_.background) {
     const QPointF here = mapToScene(e->pos());
     const BackgroundImage& b = *phantom_.background;
     const std::array<double, 2> sp = effectiveSpacing(b, background_);
@@ -534,6 +647,13 @@ void SliceView::mouseMoveEvent(QMouseEvent* e) {
 void SliceView::mouseReleaseEvent(QMouseEvent* e) {
   const QPointF mm = toMm(mapToScene(e->pos()));
   const bool moved = (e->pos() - press_pos_).manhattanLength() > 3;
+  if (measuring_ && e->button() == Qt::LeftButton) {
+    measuring_ = false;
+    measure_to_mm_ = toMm(sceneAt(e->position()));
+    measure_shown_ = moved;  // a click without a drag clears
+    viewport()->update();
+    return;
+  }
   if (tool_ == Tool::kMoveImage && e->button() == Qt::LeftButton) {
     if (!moving_image_) return;
     moving_image_ = false;
@@ -556,7 +676,12 @@ void SliceView::mouseReleaseEvent(QMouseEvent* e) {
   }
   if (panning_) {
     panning_ = false;
-    unsetCursor();
+    if (tool_ == Tool::kTargets) {
+      unsetCursor();
+    } else {
+      setCursor(tool_ == Tool::kMoveImage ? Qt::SizeAllCursor : Qt::CrossCursor);
+    }
+    if (e->button() == Qt::RightButton && !moved) showContextMenu(e->pos());
   } else if (dragging_ >= 0) {
     const int id = dragging_;
     dragging_ = -1;
@@ -570,6 +695,10 @@ void SliceView::mouseReleaseEvent(QMouseEvent* e) {
 void SliceView::keyPressEvent(QKeyEvent* e) {
   if ((e->key() == Qt::Key_Delete || e->key() == Qt::Key_Backspace) && selected_ >= 0) {
     emit deleteTargetRequested(selected_);
+    return;
+  }
+  if (e->key() == Qt::Key_Escape && (measure_shown_ || measuring_)) {
+    clearMeasurement();
     return;
   }
   QGraphicsView::keyPressEvent(e);
@@ -644,6 +773,7 @@ void SliceView::drawForeground(QPainter* p, const QRectF&) {
     p->setPen(sel ? Qt::black : QColor(120, 0, 0));
     p->drawText(l.rect, Qt::AlignCenter, l.text);
   }
+  drawMeasurement(p);
   drawRulers(p);
   drawLegends(p);
   p->restore();
@@ -658,6 +788,7 @@ void SliceView::renderScene(QPainter* painter, QSize out_size) {
   twin.setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   twin.setFrameShape(QFrame::NoFrame);
   twin.setLateralExaggeration(exaggeration_);
+  twin.legendsAction()->setChecked(legends_action_->isChecked());  // as the window shows them
   twin.setPhantom(phantom_);
   twin.setTargetInfo(info_);
   twin.setSelectedTarget(selected_);

@@ -6,6 +6,7 @@
 #include <QLineF>
 #include <QStringList>
 #include <QVector>
+#include <utility>
 #include <vector>
 
 #include "phantom/phantom.h"
@@ -13,6 +14,7 @@
 #include "sim/needle_model.h"
 #include "tissue/tissue_motion.h"
 
+class QAction;
 class QGraphicsEllipseItem;
 class QGraphicsItem;
 class QGraphicsLineItem;
@@ -64,9 +66,13 @@ struct TargetLabel {
 /// The static scene (bands, organs, template) is built once per phantom or exaggeration
 /// change; the needle, paths and targets are items updated in place.
 ///
-/// Wheel zooms, right or middle drag pans, a left click on tissue asks for a new target (a
-/// click that only activates the window does not), dragging a target asks to move it
-/// (its label and planned path follow), Delete asks to remove the selected one.
+/// Wheel zooms about the cursor (the scene point under it stays there), right or middle drag
+/// pans, a right click opens a menu (legends, measuring), a left click on tissue asks for a
+/// new target (a click that only activates the window does not), dragging a target asks to
+/// move it (its label and planned path follow), Delete asks to remove the selected one.
+/// Shift + left drag (or any left drag with Tool::kMeasure) measures a distance in mm;
+/// Escape or a click clears it. The legend boxes go to a corner (or along an edge) where
+/// they cover no target, and can be hidden.
 class SliceView : public QGraphicsView {
   Q_OBJECT
 
@@ -83,10 +89,35 @@ class SliceView : public QGraphicsView {
   [[nodiscard]] bool isExaggerated() const { return exaggeration_ != 1.0; }
   /// Fits the whole scene: needle base, template, tissue, organs.
   void fitAll();
+  /// Zooms by `factor` (> 1 in) keeping the scene point under `viewport_pos` (viewport
+  /// pixels) where it is, to within a pixel's rounding; the view's scale stays within
+  /// [kMinPxPerMm, kMaxPxPerMm].
+  void zoomAt(double factor, const QPointF& viewport_pos);
+  /// Zooms about the cursor when it is over the view, else about the view's centre (Ctrl++).
+  void zoomAtCursor(double factor);
+  static constexpr double kMinPxPerMm = 0.2, kMaxPxPerMm = 400.0;
+
+  /// "Show legends" (checkable, on by default): the layer/line legend and the compression bar.
+  [[nodiscard]] QAction* legendsAction() const { return legends_action_; }
+  /// "Measure distance" (checkable): a left drag measures instead of editing targets.
+  [[nodiscard]] QAction* measureAction() const { return measure_action_; }
+  /// The legend boxes as laid out now (viewport pixels); empty when hidden. A box that fits
+  /// nowhere without covering a target is left out.
+  [[nodiscard]] std::vector<QRect> legendRects() const;
+
+  /// The distance tool's line (true mm, whatever the lateral exaggeration).
+  struct Measurement {
+    bool shown = false;
+    QPointF from_mm, to_mm;
+    double length_mm = 0.0, dx_mm = 0.0, dy_mm = 0.0;
+    QString text;  ///< As drawn beside the line: "10.0 mm (Δx 6.0, Δy 8.0)".
+  };
+  [[nodiscard]] Measurement measurement() const;
+  void clearMeasurement();
 
   /// What a left click or drag does: targets (add, select, move), pick the two points of the
   /// image's scale, or move the background image.
-  enum class Tool { kTargets, kPickScalePoints, kMoveImage };
+  enum class Tool { kTargets, kPickScalePoints, kMoveImage, kMeasure };
   void setTool(Tool tool);
   [[nodiscard]] Tool tool() const { return tool_; }
   /// The background image as drawn (nullptr when there is none or it could not be read),
@@ -142,6 +173,17 @@ class SliceView : public QGraphicsView {
   [[nodiscard]] std::vector<TargetLabel> layoutLabels() const;
   void drawRulers(QPainter* p) const;
   void drawLegends(QPainter* p) const;
+  void drawMeasurement(QPainter* p) const;
+  /// Width of the left ruler (px), the legends keep clear of it.
+  [[nodiscard]] int leftRulerPx() const;
+  /// The legend boxes' sizes (layers and lines, compression bar) in their fonts.
+  [[nodiscard]] QSize layersLegendSize() const;
+  [[nodiscard]] QSize compressionLegendSize() const;
+  /// Where the layer legend and the compression bar go (null where one fits nowhere).
+  [[nodiscard]] std::pair<QRect, QRect> layoutLegends() const;
+  /// The scene point at a viewport position, unrounded.
+  [[nodiscard]] QPointF sceneAt(const QPointF& viewport_pos) const;
+  void showContextMenu(const QPoint& viewport_pos);
 
   Phantom phantom_;
   SliceOverlay overlay_;
@@ -187,6 +229,13 @@ class SliceView : public QGraphicsView {
   bool panning_ = false;
   bool activating_click_ = false;
   QPoint press_pos_, last_pos_;
+  // Legends and the distance tool.
+  QAction* legends_action_ = nullptr;
+  QAction* measure_action_ = nullptr;
+  bool measuring_ = false;  ///< A measuring drag is under way.
+  bool measure_shown_ = false;
+  bool scene_rect_grown_ = false;  ///< zoomAt() gave the view more room than the scene's rect.
+  QPointF measure_from_mm_, measure_to_mm_;
 };
 
 }  // namespace needlelab::ui

@@ -10,6 +10,7 @@
 namespace needlelab::ui::slice_style {
 
 constexpr int kRulerPx = 18;  // height of the top ruler, width of the left one is 2×
+constexpr double kTargetRadiusPx = 6.0;  // a target's dot, in view pixels at every zoom
 
 /// Green (λ = 1) through yellow to red (λ <= λ_warn): tissue compression along the shaft.
 inline QColor compressionColor(double lambda, double lambda_warn) {

@@ -9,6 +9,11 @@
 
 #include <QApplication>
 #include <QComboBox>
+#include <QCursor>
+#include <QGraphicsRectItem>
+#include <QGraphicsSimpleTextItem>
+#include <QScrollBar>
+#include <QWheelEvent>
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFile>
@@ -1359,6 +1364,216 @@ TEST_F(MainWindowTest, ATargetOutsideTheProstateIsAddedWithAWarning) {
   EXPECT_TRUE(said.contains("outside the prostate")) << said.toStdString();
   ASSERT_TRUE(w_->document().addTarget(50.0, 1.0, &said));
   EXPECT_FALSE(said.contains("outside the prostate")) << said.toStdString();
+}
+
+/// The scene point at a viewport position, unrounded.
+QPointF sceneAtPx(const SliceView* v, const QPointF& p) { return v->viewportTransform().inverted().map(p); }
+
+/// Distance (px) from a point to a rectangle (0 inside it).
+double distancePx(const QRect& r, const QPoint& p) {
+  const int dx = std::max({r.left() - p.x(), 0, p.x() - r.right()});
+  const int dy = std::max({r.top() - p.y(), 0, p.y() - r.bottom()});
+  return std::hypot(dx, dy);
+}
+
+/// Turns the wheel over the slice's viewport at `at` by `notches` (positive: towards the user's zoom in).
+void wheelAt(SliceView* v, const QPoint& at, int notches) {
+  QWheelEvent wheel(QPointF(at), v->viewport()->mapToGlobal(QPointF(at)), QPoint(), QPoint(0, 120 * notches),
+                    Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+  QApplication::sendEvent(v->viewport(), &wheel);
+}
+
+TEST_F(MainWindowTest, TheWheelAndCtrlPlusZoomAboutTheCursor) {
+  SliceView* v = w_->sliceView();
+  const QPoint at = v->mapFromScene(v->toScene(60.0, -3.0));
+  ASSERT_TRUE(v->viewport()->rect().contains(at));
+  ASSERT_GT((at - v->viewport()->rect().center()).manhattanLength(), 40) << "the point must be off the centre";
+  // In, in, out to the fit, out beyond it: the scene point under the cursor stays there
+  // (to within a pixel's worth of mm).
+  for (int notches : {3, 3, -6, -4}) {
+    const QPointF before = sceneAtPx(v, at);
+    const double px_before = v->transform().m11();
+    wheelAt(v, at, notches);
+    const double px = v->transform().m11();
+    EXPECT_NE(px, px_before);
+    EXPECT_EQ(px > px_before, notches > 0);
+    EXPECT_LT(QLineF(before, sceneAtPx(v, at)).length(), 1.0 / px) << notches << " notches at " << px << " px/mm";
+  }
+  // View → Zoom in / out (Ctrl++ / Ctrl+−) at the cursor when it is over the view ...
+  wheelAt(v, at, 8);
+  QCursor::setPos(v->viewport()->mapToGlobal(at));
+  for (const char* name : {"zoom_in", "zoom_in", "zoom_out"}) {
+    const QPointF before = sceneAtPx(v, at);
+    const double px_before = v->transform().m11();
+    w_->action(name)->trigger();
+    EXPECT_NE(v->transform().m11(), px_before) << name;
+    EXPECT_LT(QLineF(before, sceneAtPx(v, at)).length(), 1.0 / v->transform().m11()) << name;
+  }
+  // ... else at its centre.
+  QCursor::setPos(v->viewport()->mapToGlobal(QPoint(-40, -40)));
+  const QPointF centre = QRectF(v->viewport()->rect()).center();
+  const QPointF before = sceneAtPx(v, centre);
+  w_->action("zoom_in")->trigger();
+  EXPECT_LT(QLineF(before, sceneAtPx(v, centre)).length(), 1.0 / v->transform().m11());
+}
+
+TEST_F(MainWindowTest, LabelsStayBesideTheirMarkersAtEveryZoom) {
+  SliceView* v = w_->sliceView();
+  v->fitAll();
+  const double fit = v->transform().m11();
+  QGraphicsRectItem* plate = nullptr;
+  QGraphicsSimpleTextItem* name = nullptr;
+  for (QGraphicsItem* i : v->scene()->items()) {
+    if (auto* r = qgraphicsitem_cast<QGraphicsRectItem*>(i); r && r->toolTip().startsWith("Template")) plate = r;
+    if (auto* t = qgraphicsitem_cast<QGraphicsSimpleTextItem*>(i); t && t->text() == "template") name = t;
+  }
+  ASSERT_TRUE(plate && name);
+  const QPointF centre = QRectF(v->viewport()->rect()).center();
+  for (double zoom : {0.5, 1.0, 8.0}) {
+    v->zoomAt(zoom * fit / v->transform().m11(), centre);
+    ASSERT_NEAR(v->transform().m11(), zoom * fit, 1e-9);
+    // The template's name just above its plate, in view pixels, whatever the zoom.
+    const QRectF plate_rect = plate->sceneBoundingRect();
+    v->centerOn(plate_rect.center().x(), plate_rect.top());
+    const QPoint top = v->mapFromScene(QPointF(plate_rect.center().x(), plate_rect.top()));
+    const QRect text = name->deviceTransform(v->viewportTransform()).mapRect(name->boundingRect()).toAlignedRect();
+    EXPECT_LE(distancePx(text, top), 8.0) << "at " << zoom << "×: the template's name is "
+                                          << distancePx(text, top) << " px from its plate";
+    EXPECT_LE(text.bottom(), top.y()) << "at " << zoom << "×: the template's name covers its plate";
+    // Each target's label beside its dot.
+    v->centerOn(v->toScene(50.0, -2.5));
+    const std::vector<TargetLabel> labels = v->targetLabels();
+    ASSERT_FALSE(labels.empty());
+    for (const TargetLabel& l : labels) {
+      const Target* t = w_->phantom().findTarget(l.text.split(", ").front().toInt());
+      ASSERT_NE(t, nullptr) << l.text.toStdString();
+      const QPoint dot = v->mapFromScene(v->toScene(t->depth_mm, t->y_mm));
+      EXPECT_LE(distancePx(l.rect, dot), 3.0 * l.rect.height())
+          << "at " << zoom << "×: label " << l.text.toStdString() << " is " << distancePx(l.rect, dot) << " px from its target";
+    }
+  }
+}
+
+TEST_F(MainWindowTest, TheSliceLegendsCoverNoTargetAndCanBeHidden) {
+  SliceView* v = w_->sliceView();
+  const QRect vp = v->viewport()->rect();
+  std::vector<QRect> where_it_was;  // the legend's default place (top right), at the fit
+  const auto covered = [&](const QRect& box) {
+    for (const Target& t : w_->phantom().targets) {
+      const QPoint c = v->mapFromScene(v->toScene(t.depth_mm, t.y_mm));
+      if (box.intersects(QRect(c - QPoint(6, 6), QSize(13, 13)))) return t.id;
+    }
+    return -1;
+  };
+  const std::vector<QRect> at_fit = v->legendRects();
+  ASSERT_EQ(at_fit.size(), 2u);
+  const QRect top_right(QPoint(vp.right() - 8 - at_fit[0].width() + 1, at_fit[0].top()), at_fit[0].size());
+  // Panned over the whole scene at 2× and 4× the fit: no legend box ever covers a target.
+  int would_have_covered = 0;
+  for (double zoom : {2.0, 2.0}) {
+    v->zoomAt(zoom, QRectF(vp).center());
+    QScrollBar* h = v->horizontalScrollBar();
+    QScrollBar* s = v->verticalScrollBar();
+    for (int i = 0; i <= 20; ++i) {
+      for (int j = 0; j <= 20; ++j) {
+        h->setValue(h->minimum() + (h->maximum() - h->minimum()) * i / 20);
+        s->setValue(s->minimum() + (s->maximum() - s->minimum()) * j / 20);
+        for (const QRect& box : v->legendRects()) {
+          EXPECT_EQ(covered(box), -1) << "a legend box covers target " << covered(box) << " at " << i << ", " << j;
+          EXPECT_TRUE(vp.contains(box));
+        }
+        if (covered(top_right) >= 0) ++would_have_covered;
+      }
+    }
+  }
+  EXPECT_GT(would_have_covered, 0) << "the sweep never put a target where the legend used to be";
+  // Hidden from the View menu (and the slice's context menu): nothing drawn there.
+  v->fitAll();
+  QApplication::processEvents();
+  const QImage shown = v->viewport()->grab().toImage();
+  w_->action("slice_legends")->trigger();
+  EXPECT_TRUE(v->legendRects().empty());
+  const QImage hidden = v->viewport()->grab().toImage();
+  const QRect box = at_fit[0].adjusted(3, 3, -3, -3);
+  int differ = 0;
+  for (int y = box.top(); y <= box.bottom(); y += 2) {
+    for (int x = box.left(); x <= box.right(); x += 2) differ += shown.pixel(x, y) != hidden.pixel(x, y);
+  }
+  EXPECT_GT(differ, box.width() * box.height() / 40) << "hiding the legend changed nothing where it was";
+  while (shown_.elapsed() < 320) QTest::qWait(10);
+  QTest::mouseClick(v->viewport(), Qt::RightButton, {}, QRect(vp).center());
+  QMenu* menu = nullptr;
+  for (QMenu* m : v->findChildren<QMenu*>()) {
+    if (m->isVisible()) menu = m;
+  }
+  ASSERT_NE(menu, nullptr) << "a right click opens no menu";
+  EXPECT_TRUE(menu->actions().contains(v->legendsAction()));
+  EXPECT_TRUE(menu->actions().contains(v->measureAction()));
+  menu->close();
+  v->legendsAction()->trigger();
+  EXPECT_EQ(v->legendRects().size(), 2u);
+}
+
+TEST_F(MainWindowTest, TheDistanceToolMeasuresInMillimetres) {
+  SliceView* v = w_->sliceView();
+  const std::vector<Target> targets = w_->phantom().targets;
+  // 10 px per mm: whole millimetres fall on whole pixels.
+  v->setTransform(QTransform::fromScale(10.0, 10.0));
+  v->centerOn(v->toScene(47.0, 1.0));
+  const auto drag = [&](QPointF from_mm, QPointF to_mm, Qt::KeyboardModifiers mods) {
+    const QPoint a = v->mapFromScene(v->toScene(from_mm.x(), from_mm.y()));
+    const QPoint b = v->mapFromScene(v->toScene(to_mm.x(), to_mm.y()));
+    ASSERT_TRUE(v->viewport()->rect().contains(a) && v->viewport()->rect().contains(b));
+    QTest::mousePress(v->viewport(), Qt::LeftButton, mods, a);
+    QMouseEvent move(QEvent::MouseMove, QPointF(b), v->viewport()->mapToGlobal(QPointF(b)), Qt::NoButton,
+                     Qt::LeftButton, mods);
+    QApplication::sendEvent(v->viewport(), &move);
+    QTest::mouseRelease(v->viewport(), Qt::LeftButton, mods, b);
+  };
+  while (shown_.elapsed() < 320) QTest::qWait(10);
+  // Shift + drag between two points 10 mm apart (a 6-8-10 triangle).
+  const QImage before = v->viewport()->grab().toImage();
+  drag({44.0, -3.0}, {50.0, 5.0}, Qt::ShiftModifier);
+  SliceView::Measurement m = v->measurement();
+  ASSERT_TRUE(m.shown);
+  EXPECT_NEAR(m.length_mm, 10.0, 1e-9);
+  EXPECT_NEAR(m.dx_mm, 6.0, 1e-9);
+  EXPECT_NEAR(m.dy_mm, 8.0, 1e-9);
+  EXPECT_EQ(m.text, QString("10.0 mm (\u0394x 6.0, \u0394y 8.0)"));
+  EXPECT_EQ(w_->phantom().targets, targets) << "measuring edited the targets";
+  // It is drawn beside the line's middle.
+  const QImage drawn = v->viewport()->grab().toImage();
+  const QPoint mid = v->mapFromScene(v->toScene(47.0, 1.0));
+  int differ = 0;
+  for (int y = mid.y() - 40; y <= mid.y() + 40; ++y) {
+    for (int x = mid.x() - 60; x <= mid.x() + 60; ++x) differ += before.pixel(x, y) != drawn.pixel(x, y);
+  }
+  EXPECT_GT(differ, 200);
+  // Escape clears it.
+  v->setFocus();
+  QTest::keyClick(v, Qt::Key_Escape);
+  EXPECT_FALSE(v->measurement().shown);
+  // A click clears it too, and adds no target.
+  drag({44.0, -3.0}, {50.0, 5.0}, Qt::ShiftModifier);
+  ASSERT_TRUE(v->measurement().shown);
+  QTest::mouseClick(v->viewport(), Qt::LeftButton, {}, v->mapFromScene(v->toScene(45.0, 2.0)));
+  EXPECT_FALSE(v->measurement().shown);
+  EXPECT_EQ(w_->phantom().targets, targets);
+  // View → Measure distance: a plain drag measures, in true mm with the lateral exaggeration.
+  w_->action("measure")->trigger();
+  EXPECT_EQ(v->tool(), SliceView::Tool::kMeasure);
+  w_->action("exaggerate")->trigger();
+  ASSERT_TRUE(v->isExaggerated());
+  v->setTransform(QTransform::fromScale(10.0, 10.0));
+  v->centerOn(v->toScene(47.0, 1.0));
+  drag({44.0, 0.0}, {44.0, 2.0}, {});
+  m = v->measurement();
+  ASSERT_TRUE(m.shown);
+  EXPECT_NEAR(m.length_mm, 2.0, 1e-9);
+  EXPECT_EQ(m.text, QString("2.0 mm (\u0394x 0.0, \u0394y 2.0)"));
+  EXPECT_EQ(w_->phantom().targets, targets);
+  w_->action("measure")->trigger();
+  EXPECT_EQ(v->tool(), SliceView::Tool::kTargets);
 }
 
 // A new configuration makes again only what it changed: a controller alone (a gain) builds
