@@ -95,7 +95,7 @@ class SliceView : public QGraphicsView {
   void zoomAt(double factor, const QPointF& viewport_pos);
   /// Zooms about the cursor when it is over the view, else about the view's centre (Ctrl++).
   void zoomAtCursor(double factor);
-  static constexpr double kMinPxPerMm = 0.2, kMaxPxPerMm = 400.0;
+  static constexpr double kMinPxPerMm = 0.3, kMaxPxPerMm = 400.0;
 
   /// "Show legends" (checkable, on by default): the layer/line legend and the compression bar.
   [[nodiscard]] QAction* legendsAction() const { return legends_action_; }
