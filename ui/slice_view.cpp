@@ -552,6 +552,10 @@ void SliceView::showContextMenu(const QPoint& viewport_pos) {
   menu->addAction(legends_action_);
   menu->addAction(measure_action_);
   menu->addAction("&Clear measurement", this, &SliceView::clearMeasurement)->setEnabled(measure_shown_);
+  menu->addAction("Legends back to their &corners", this, [this] {
+    legend_drop_[0] = legend_drop_[1] = QPoint();
+    viewport()->update();
+  })->setEnabled(!legend_drop_[0].isNull() || !legend_drop_[1].isNull());
   menu->popup(viewport()->mapToGlobal(viewport_pos));
 }
 
@@ -579,6 +583,16 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
     measure_from_mm_ = measure_to_mm_ = toMm(sceneAt(e->position()));
     viewport()->update();
     return;
+  }
+  // A legend box is dragged where the user wants it (no target is under one).
+  if (e->button() == Qt::LeftButton && tool_ == Tool::kTargets) {
+    const auto [layers, bar] = layoutLegends();
+    legend_drag_ = layers.contains(e->pos()) ? 0 : bar.contains(e->pos()) ? 1 : -1;
+    if (legend_drag_ >= 0) {
+      legend_grab_ = e->pos() - (legend_drag_ == 0 ? layers : bar).topLeft();
+      setCursor(Qt::ClosedHandCursor);
+      return;
+    }
   }
   // Another left click clears a measurement (and does nothing else unless it takes a target).
   const bool cleared = e->button() == Qt::LeftButton && measure_shown_;
@@ -616,7 +630,10 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
 void SliceView::mouseMoveEvent(QMouseEvent* e) {
   const QPointF mm = toMm(mapToScene(e->pos()));
   emit mouseMovedMm(mm.x(), mm.y());
-  if (measuring_) {
+  if (legend_drag_ >= 0) {
+    legend_drop_[legend_drag_] = e->pos() - legend_grab_;
+    viewport()->update();
+  } else if (measuring_) {
     measure_to_mm_ = toMm(sceneAt(e->position()));
     measure_shown_ = (e->pos() - press_pos_).manhattanLength() > 3;
     viewport()->update();
@@ -647,6 +664,13 @@ void SliceView::mouseMoveEvent(QMouseEvent* e) {
 void SliceView::mouseReleaseEvent(QMouseEvent* e) {
   const QPointF mm = toMm(mapToScene(e->pos()));
   const bool moved = (e->pos() - press_pos_).manhattanLength() > 3;
+  if (legend_drag_ >= 0 && e->button() == Qt::LeftButton) {
+    if (moved) legend_drop_[legend_drag_] = e->pos() - legend_grab_;
+    legend_drag_ = -1;
+    unsetCursor();
+    viewport()->update();
+    return;
+  }
   if (measuring_ && e->button() == Qt::LeftButton) {
     measuring_ = false;
     measure_to_mm_ = toMm(sceneAt(e->position()));

@@ -102,7 +102,8 @@ class SliceView : public QGraphicsView {
   /// "Measure distance" (checkable): a left drag measures instead of editing targets.
   [[nodiscard]] QAction* measureAction() const { return measure_action_; }
   /// The legend boxes as laid out now (viewport pixels); empty when hidden. A box that fits
-  /// nowhere without covering a target is left out.
+  /// nowhere without covering a target is left out. A left drag moves a box: it then goes
+  /// where it was dropped, or the nearest place that covers no target.
   [[nodiscard]] std::vector<QRect> legendRects() const;
 
   /// The distance tool's line (true mm, whatever the lateral exaggeration).
@@ -234,6 +235,9 @@ class SliceView : public QGraphicsView {
   QAction* measure_action_ = nullptr;
   bool measuring_ = false;  ///< A measuring drag is under way.
   bool measure_shown_ = false;
+  QPoint legend_drop_[2];     ///< Where the user dropped each legend box (top left; null: its corner).
+  int legend_drag_ = -1;      ///< The legend box being dragged (0 layers, 1 compression bar).
+  QPoint legend_grab_;        ///< Where in the box it was grabbed.
   bool scene_rect_grown_ = false;  ///< zoomAt() gave the view more room than the scene's rect.
   QPointF measure_from_mm_, measure_to_mm_;
 };

@@ -158,7 +158,7 @@ std::pair<QRect, QRect> SliceView::layoutLegends() const {
   for (const TargetLabel& l : layoutLabels()) soft.push_back(l.rect);
   // Corners in the order a box prefers them, then along the edges every 12 px.
   enum Corner { kTopRight, kTopLeft, kBottomRight, kBottomLeft };
-  const auto place = [&](QSize size, std::initializer_list<Corner> order) -> QRect {
+  const auto place = [&](QSize size, std::initializer_list<Corner> order, QPoint dropped) -> QRect {
     const int x0 = area.left(), x1 = area.right() + 1 - size.width();
     const int y0 = area.top(), y1 = area.bottom() + 1 - size.height();
     if (x1 < x0 || y1 < y0) return {};  // the view is too small for it
@@ -173,6 +173,17 @@ std::pair<QRect, QRect> SliceView::layoutLegends() const {
       candidates.push_back(QRect(QPoint(x1, y), size));
       candidates.push_back(QRect(QPoint(x0, y), size));
     }
+    // Dropped by the user: there, else the free place nearest to it.
+    if (!dropped.isNull()) {
+      const QPoint at(std::clamp(dropped.x(), x0, x1), std::clamp(dropped.y(), y0, y1));
+      for (int x = x0; x <= x1; x += 12) {
+        for (int y = y0; y <= y1; y += 12) candidates.push_back(QRect(QPoint(x, y), size));
+      }
+      std::stable_sort(candidates.begin(), candidates.end(), [&](const QRect& a, const QRect& b) {
+        return (a.topLeft() - at).manhattanLength() < (b.topLeft() - at).manhattanLength();
+      });
+      candidates.insert(candidates.begin(), QRect(at, size));
+    }
     const auto clear_of = [](const QRect& box, const std::vector<QRect>& others) {
       return std::none_of(others.begin(), others.end(), [&](const QRect& o) { return o.intersects(box); });
     };
@@ -183,9 +194,9 @@ std::pair<QRect, QRect> SliceView::layoutLegends() const {
     }
     return {};  // it would cover a target wherever it went: left out
   };
-  const QRect layers = place(layersLegendSize(), {kTopRight, kTopLeft, kBottomRight, kBottomLeft});
+  const QRect layers = place(layersLegendSize(), {kTopRight, kTopLeft, kBottomRight, kBottomLeft}, legend_drop_[0]);
   if (!layers.isNull()) hard.push_back(layers.adjusted(-4, -4, 4, 4));
-  const QRect bar = place(compressionLegendSize(), {kBottomLeft, kBottomRight, kTopLeft, kTopRight});
+  const QRect bar = place(compressionLegendSize(), {kBottomLeft, kBottomRight, kTopLeft, kTopRight}, legend_drop_[1]);
   return {layers, bar};
 }
 

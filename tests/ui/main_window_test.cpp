@@ -1511,7 +1511,27 @@ TEST_F(MainWindowTest, TheSliceLegendsCoverNoTargetAndCanBeHidden) {
   EXPECT_TRUE(menu->actions().contains(v->measureAction()));
   menu->close();
   v->legendsAction()->trigger();
-  EXPECT_EQ(v->legendRects().size(), 2u);
+  ASSERT_EQ(v->legendRects().size(), 2u);
+  // Dragged, a box goes where it is dropped; dropped over a target, it keeps clear of it.
+  const std::vector<Target> targets = w_->phantom().targets;
+  const auto dragBox = [&](const QRect& from, const QPoint& to_top_left) {
+    const QPoint grab = from.center(), to = to_top_left + (grab - from.topLeft());
+    QTest::mousePress(v->viewport(), Qt::LeftButton, {}, grab);
+    QMouseEvent move(QEvent::MouseMove, QPointF(to), v->viewport()->mapToGlobal(QPointF(to)), Qt::NoButton,
+                     Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(v->viewport(), &move);
+    QTest::mouseRelease(v->viewport(), Qt::LeftButton, {}, to);
+  };
+  const QRect layers = v->legendRects()[0];
+  const QPoint free_spot(QRect(vp).center().x() - layers.width() / 2, vp.bottom() - 8 - layers.height() - 20);
+  ASSERT_EQ(covered(QRect(free_spot, layers.size()).adjusted(-4, -4, 4, 4)), -1) << "the test's drop covers a target";
+  dragBox(layers, free_spot);
+  EXPECT_EQ(v->legendRects()[0].topLeft(), free_spot);
+  const Target* t9 = w_->phantom().findTarget(9);
+  dragBox(v->legendRects()[0], v->mapFromScene(v->toScene(t9->depth_mm, t9->y_mm)) - QPoint(20, 10));
+  ASSERT_EQ(v->legendRects().size(), 2u);
+  for (const QRect& r : v->legendRects()) EXPECT_EQ(covered(r), -1) << "a dropped legend covers target " << covered(r);
+  EXPECT_EQ(w_->phantom().targets, targets) << "dragging a legend edited the targets";
 }
 
 TEST_F(MainWindowTest, TheDistanceToolMeasuresInMillimetres) {
