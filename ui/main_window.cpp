@@ -325,6 +325,7 @@ void MainWindow::buildMenus() {
     if (action("image_move")->isChecked()) setMessage("drag the image to align it; uncheck Tools → Move slice image to edit targets");
   });
   move->setCheckable(true);
+  connect(view_->measureAction(), &QAction::toggled, move, [move](bool on) { move->setChecked(move->isChecked() && !on); });
   addAction(tools, "image_remove", "&Remove slice image", [this] { image_->removeImage(); });
 
   QMenu* help = menuBar()->addMenu("&Help");

@@ -278,10 +278,10 @@ void SliceView::rebuildStatic() {
     auto* t = s->addSimpleText(QString::fromStdString(o.name), label_font);
     t->setFlag(QGraphicsItem::ItemIgnoresTransformations);
     const QRectF b = poly.boundingRect();
-    // The biopsy organ's name inside it, high up and centred in pixels (the targets run
-    // through its middle); the thin organs' names beside them.
-    if (o.biopsy) t->setTransform(QTransform::fromTranslate(-0.5 * t->boundingRect().width(), 0.0));
-    t->setPos(o.biopsy ? QPointF(b.center().x(), b.top() + 0.15 * b.height()) : b.topRight());
+    // The biopsy organ's name inside it, just under its top and centred, in pixels (the
+    // targets run through its middle); the thin organs' names beside them.
+    if (o.biopsy) t->setTransform(QTransform::fromTranslate(-0.5 * t->boundingRect().width(), 2.0));
+    t->setPos(o.biopsy ? QPointF(b.center().x(), b.top()) : b.topRight());
     t->setBrush(QColor(120, 60, 140));
     t->setZValue(2);
     static_items_.push_back(t);
@@ -753,6 +753,11 @@ std::vector<TargetLabel> SliceView::layoutLabels() const {
   std::vector<QRect> taken;
   const int r = static_cast<int>(kTargetRadiusPx) + 1;
   for (const Group& g : groups) taken.push_back(QRect(g.at - QPoint(r, r), QSize(2 * r, 2 * r)));
+  // ... and the organs' names.
+  for (const OrganItems& o : organ_items_) {
+    const QGraphicsSimpleTextItem* t = o.label;
+    taken.push_back(t->deviceTransform(viewportTransform()).mapRect(t->boundingRect()).toAlignedRect());
+  }
   std::vector<TargetLabel> out;
   for (const Group& g : groups) {
     const QString text = g.ids.join(", ");

@@ -58,7 +58,8 @@ void SliceView::drawRulers(QPainter* p) const {
     p->drawLine(px, kRulerPx - 5, px, kRulerPx);
     p->drawText(px + 2, kRulerPx - 6, tickText(x, x_step));
   }
-  p->drawText(left + 4, kRulerPx - 6 + fm.height() + 2 + kRulerPx, "x [mm]");
+  // The axis' name in the rulers' corner, on the x ruler's row (never over the scene).
+  p->drawText(QRect(0, 0, left, kRulerPx), Qt::AlignCenter, "x [mm]");
   // y: true millimetres whatever the exaggeration.
   const double y_step = niceStep(45.0 * mm.height() / std::max(1, vp.height()));
   for (double y = std::ceil(mm.top() / y_step) * y_step; y <= mm.bottom(); y += y_step) {

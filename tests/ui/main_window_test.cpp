@@ -1450,6 +1450,17 @@ TEST_F(MainWindowTest, LabelsStayBesideTheirMarkersAtEveryZoom) {
       const QPoint dot = v->mapFromScene(v->toScene(t->depth_mm, t->y_mm));
       EXPECT_LE(distancePx(l.rect, dot), 3.0 * l.rect.height())
           << "at " << zoom << "×: label " << l.text.toStdString() << " is " << distancePx(l.rect, dot) << " px from its target";
+      // ... and clear of the organs' names.
+      for (const Organ& o : w_->phantom().organs) {
+        for (QGraphicsItem* i : v->scene()->items()) {
+          auto* text_item = qgraphicsitem_cast<QGraphicsSimpleTextItem*>(i);
+          if (!text_item || text_item->text() != QString::fromStdString(o.name)) continue;
+          const QRect organ_name =
+              text_item->deviceTransform(v->viewportTransform()).mapRect(text_item->boundingRect()).toAlignedRect();
+          EXPECT_FALSE(organ_name.intersects(l.rect)) << "at " << zoom << "×: label " << l.text.toStdString()
+                                                      << " covers the name " << o.name;
+        }
+      }
     }
   }
 }
