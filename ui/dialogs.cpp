@@ -87,7 +87,7 @@ bool Dialogs::chooseFigure(QWidget* parent, const QString& title, FigureOptions*
   background->setChecked(options->background);
   form->addRow(background);
   auto* pixels = new QLabel;
-  form->addRow("PNG", pixels);
+  form->addRow("Figure", pixels);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
   // What the figure will be, and why not when it cannot: said under the fields as they change.
   FigureOptions chosen = *options;
@@ -100,7 +100,13 @@ bool Dialogs::chooseFigure(QWidget* parent, const QString& title, FigureOptions*
     chosen.background = background->isChecked();
     const QString why = chosen.problem();
     const QSize px = chosen.pngPixels();
-    pixels->setText(why.isEmpty() ? QString("%1 × %2 pixels").arg(px.width()).arg(px.height()) : "⚠ " + why);
+    const QSizeF mm = chosen.inches() * 25.4;
+    pixels->setText(why.isEmpty() ? QString("PNG %1 × %2 pixels; SVG and PDF %3 × %4 mm")
+                                        .arg(px.width())
+                                        .arg(px.height())
+                                        .arg(mm.width(), 0, 'f', 0)
+                                        .arg(mm.height(), 0, 'f', 0)
+                                  : "⚠ " + why);
     buttons->button(QDialogButtonBox::Ok)->setEnabled(why.isEmpty());
   };
   for (QDoubleSpinBox* b : {w, h, dpi, font}) QObject::connect(b, &QDoubleSpinBox::valueChanged, &d, update);

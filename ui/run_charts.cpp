@@ -171,7 +171,9 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
     for (std::size_t j = 0; j < i && !drawn_before; ++j) drawn_before = runs[j].desired_path == r.desired_path;
     if (!desired.isEmpty() && !drawn_before) {
       bool shared = true;
-      for (const ChartRun& other : runs) shared = shared && other.desired_path == r.desired_path;
+      for (const ChartRun& other : runs) {
+        shared = shared && (other.desired_path.empty() || other.desired_path == r.desired_path);
+      }
       const QString name = desired.size() == 1 ? "goal" : "planned path";
       tip_->setSeries("desired" + id, shared ? name : label + ": " + name, desired, kPlannedPathColor,
                       desired.size() == 1 ? SeriesStyle::kMarkers : SeriesStyle::kDotted);
