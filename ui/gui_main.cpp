@@ -160,7 +160,11 @@ int runPlot(int argc, char** argv, const PlotRequest& r) {
   figure.font_pt = r.font_pt;
   figure.legend = r.legend;
   figure.background = r.background;
-  if (const QString why = figure.problem(); !why.isEmpty()) return refuse(why);
+  if (const QString why = figure.problem(); !why.isEmpty()) {
+    // Named by the option that set it.
+    const QString option = why.startsWith("resolution") ? "--dpi" : why.startsWith("font size") ? "--font-pt" : "--size";
+    return refuse(option + ": " + why);
+  }
   RunCharts charts;
   if (!charts.chart(QString::fromStdString(r.chart))) {
     return refuse(QString("--chart: unknown chart '%1' (accepted: %2, cond)")
@@ -189,10 +193,11 @@ int runPlot(int argc, char** argv, const PlotRequest& r) {
   }
   const QString out = QString::fromStdString(r.out);
   if (!charts.chart(QString::fromStdString(r.chart))->exportFigure(out, figure, &err)) return refuse(err);
-  const QSizeF mm = figure.inches() * 25.4;
+  // The size written: the figure's layout grid (1/144 in) rounds it by up to 0.1 mm.
+  const QSizeF mm = QSizeF(figure.units()) / FigureOptions::kFigureUnitsPerInch * 25.4;
   const QString format = QFileInfo(out).suffix().toLower();
-  std::cout << "plot written to " << r.out << " (" << QString::number(mm.width(), 'f', 0).toStdString() << " x "
-            << QString::number(mm.height(), 'f', 0).toStdString() << " mm";
+  std::cout << "plot written to " << r.out << " (" << QString::number(mm.width(), 'f', 1).toStdString() << " x "
+            << QString::number(mm.height(), 'f', 1).toStdString() << " mm";
   if (format == "png") std::cout << ", " << figure.pngPixels().width() << "x" << figure.pngPixels().height() << " px";
   std::cout << ")\n";
   return kExitOk;

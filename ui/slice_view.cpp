@@ -1,5 +1,6 @@
 #include "slice_view.h"
 #include "slice_view_style.h"
+#include "run_charts.h"
 
 #include <limits>
 
@@ -68,7 +69,7 @@ SliceView::SliceView(QWidget* parent) : QGraphicsView(parent) {
   // The dynamic items, made once and updated in place.
   QPen rest_pen(QColor(120, 120, 120), 0, Qt::DashLine);
   rest_ = scene()->addPath({}, rest_pen);
-  QPen desired_pen(QColor(30, 90, 200), 1.5, Qt::DotLine);
+  QPen desired_pen(RunCharts::kPlannedPathColor, 1.5, Qt::DotLine);  // the charts' colour too
   desired_pen.setCosmetic(true);
   desired_ = scene()->addPath({}, desired_pen);
   QPen trace_pen(QColor(255, 127, 14), 1.5);

@@ -1113,7 +1113,7 @@ TEST(CliPlot, DrawsAStudysRunsAsAFigureOfTheSizeAskedFor) {
   // 180 × 120 mm at 300 DPI: 2126 × 1417 pixels (to the figure's half-point grid), 11811 px/m.
   CliRun r = exeWithErr("plot " + a + " " + b + " --size 180x120mm --dpi 300 --font-pt 8 --out " + dir / "tip.png");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("plot written to " + dir / "tip.png" + " (180 x 120 mm, "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("plot written to " + dir / "tip.png" + " (179.9 x 119.9 mm, "), std::string::npos) << r.out;
   const PngHeader png = pngHeader(bytesOf(dir / "tip.png"));
   EXPECT_NEAR(png.width, 180 / 25.4 * 300, 2.0);
   EXPECT_NEAR(png.height, 120 / 25.4 * 300, 2.0);
@@ -1145,8 +1145,9 @@ TEST(CliPlot, RefusesWhatItCannotDrawNamingTheOptionOrFile) {
   };
   refused(a + " --out " + dir / "x.png --size '180 by 120'", "--size: size '180 by 120'");
   refused(a + " --out " + dir / "x.png --chart pie", "--chart: unknown chart 'pie' (accepted: tip, inputs, error, conditioning, limits, cond)");
-  refused(a + " --out " + dir / "x.png --font-pt 60", "font size 60 pt: must be in 4–36");
-  refused(a + " --out " + dir / "x.png --dpi 5", "resolution 5 DPI: must be in 36–1200");
+  refused(a + " --out " + dir / "x.png --font-pt 60", "--font-pt: font size 60 pt: must be in 4–36");
+  refused(a + " --out " + dir / "x.png --dpi 5", "--dpi: resolution 5 DPI: must be in 36–1200");
+  refused(a + " --out " + dir / "x.png --size 1000x1000mm --dpi 1200", "pixels: too large for one image (at most 16384 a side");
   refused(a + " --out " + dir / "x.bmp", "--out");
   refused(a + " --out " + a, "--out");  // never over its input
   std::ofstream(dir / "bad.csv") << "step,x_tip_mm\n0,1\n";

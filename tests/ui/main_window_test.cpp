@@ -1237,6 +1237,11 @@ TEST_F(MainWindowTest, TheLiveLegendShowsEveryNameWholeAt1280x800) {
   for (const QString& l : labels) EXPECT_FALSE(l.contains(QChar(0x2026))) << l.toStdString();  // no "…"
   const LegendLayout layout = layoutLegend(legend->entries(), legend->font(), legend->width() - 4.0);
   for (const QRectF& box : layout.boxes) EXPECT_LE(box.right(), legend->width()) << box.right();
+  // The planned path: one entry, in the slice view's colour, whatever the run's colour.
+  Plot& tip = w_->charts().tip();
+  const QStringList tip_labels = tip.legendLabels();
+  EXPECT_EQ(tip_labels.count("planned path"), 1) << tip_labels.join(" | ").toStdString();
+  EXPECT_EQ(tip.seriesColor("desired1"), RunCharts::kPlannedPathColor);
   // A click on an entry hides its series, as Qt's legend did.
   const QPointF first = layout.boxes[0].center() + QPointF(2, 2);
   QTest::mouseClick(legend, Qt::LeftButton, {}, first.toPoint());
@@ -1257,6 +1262,9 @@ TEST_F(MainWindowTest, ChartsExportAsAFigureOfTheSizeDpiAndTypeAskedFor) {
   figure.dpi = 300.0;
   figure.font_pt = 8.0;
   dialogs_->figures = {figure};
+  // The window's chart as it was before the export, to compare after it.
+  w_->simulation().renderFrame();
+  const QImage window_before = w_->charts().tip().widget()->grab().toImage();
   dialogs_->save_files = {{dir.filePath("paper.png"), "PNG (*.png)"}};
   w_->action("export_charts")->trigger();
   EXPECT_EQ(dialogs_->figures_asked, 1);
@@ -1300,8 +1308,23 @@ TEST_F(MainWindowTest, ChartsExportAsAFigureOfTheSizeDpiAndTypeAskedFor) {
   };
   EXPECT_NEAR(titleCentre(small), 0.5, 0.08);
   EXPECT_NEAR(titleCentre(png), 0.5, 0.08);
+  // The window's chart is as it was (fonts, margins, geometry, background put back), and a
+  // hidden series is left out of a figure's legend.
+  const QImage window_after = w_->charts().tip().widget()->grab().toImage();
+  EXPECT_EQ(window_after, window_before);
+  Plot& inputs = w_->charts().inputs();
+  inputs.clickLegend("template0");
+  ASSERT_TRUE(inputs.exportFigure(dir.filePath("hidden.svg"), figure, &export_error)) << export_error.toStdString();
+  EXPECT_FALSE(readBytes(dir.filePath("hidden.svg")).contains(inputs.seriesLabel("template0").toUtf8()));
+  EXPECT_TRUE(readBytes(dir.filePath("hidden.svg")).contains(inputs.seriesLabel("base0").toUtf8()));
+  inputs.clickLegend("template0");
   // The next export suggests the figure chosen last.
-  EXPECT_EQ(w_->exports().chartFigure().dpi, 300.0);
+  FigureOptions other = figure;
+  other.dpi = 600.0;
+  dialogs_->figures = {other};
+  dialogs_->save_files = {{dir.filePath("again.svg"), "SVG (*.svg)"}};
+  w_->action("export_charts")->trigger();
+  EXPECT_EQ(w_->exports().chartFigure().dpi, 600.0);
   // A typed .pdf with the PNG filter chosen: PDFs, and no PNG named paperP.pdf_*.png.
   dialogs_->save_files = {{dir.filePath("paperP.pdf"), "PNG (*.png)"}};
   w_->action("export_charts")->trigger();

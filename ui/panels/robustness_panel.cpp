@@ -180,7 +180,7 @@ RobustnessPanel::RobustnessPanel(Document* doc, QWidget* parent)
   show_task_->addItem("point stabilisation", "point");
   show_task_->addItem("path following", "path");
   export_ = new QPushButton("Export plot…");
-  export_->setToolTip("Writes the plot shown as PNG, SVG or PDF (by the file's suffix), 900×600 px");
+  export_->setToolTip("Writes the plot shown as a figure: PNG, SVG or PDF (by the file's suffix), at the size, DPI and type size asked");
   export_->setEnabled(false);
   choose->addWidget(view_);
   choose->addWidget(box_quantity_);

@@ -34,9 +34,15 @@ QString FigureOptions::problem() const {
     return QString("size %1 × %2 mm: each side must be in 20–%3 mm")
         .arg(number(in.width() * kMmPerInch), number(in.height() * kMmPerInch), number(kMaxSideMm));
   }
+  // Qt paints at most 32767 pixels a side; an ARGB image of 1.5e8 pixels is 600 MB already.
   const QSize px = pngPixels();
-  if (static_cast<double>(px.width()) * px.height() > 20000.0 * 20000.0) {
-    return QString("%1 × %2 pixels: too large for one image (lower the DPI)").arg(px.width()).arg(px.height());
+  if (px.width() > kMaxPngSidePx || px.height() > kMaxPngSidePx ||
+      static_cast<double>(px.width()) * px.height() > kMaxPngPixels) {
+    return QString("%1 × %2 pixels: too large for one image (at most %3 a side and %4 million; lower the DPI)")
+        .arg(px.width())
+        .arg(px.height())
+        .arg(kMaxPngSidePx)
+        .arg(kMaxPngPixels / 1e6, 0, 'f', 0);
   }
   return {};
 }

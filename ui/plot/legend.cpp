@@ -157,7 +157,10 @@ void LegendWidget::paintEvent(QPaintEvent*) {
 
 void LegendWidget::mouseReleaseEvent(QMouseEvent* event) {
   const int i = entryAt(event->position());
-  if (i >= 0 && event->button() == Qt::LeftButton && on_click) on_click(entries_[i].id);
+  if (i >= 0 && event->button() == Qt::LeftButton && on_click) {
+    const QString id = entries_[i].id;  // a copy: the click replaces the entries
+    on_click(id);
+  }
   event->accept();
 }
 

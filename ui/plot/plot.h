@@ -33,6 +33,8 @@ struct FigureOptions {
   static constexpr double kMinFontPt = 4.0, kMaxFontPt = 36.0;
   static constexpr double kMinDpi = 36.0, kMaxDpi = 1200.0;
   static constexpr double kMaxSideMm = 1000.0;
+  static constexpr int kMaxPngSidePx = 16384;
+  static constexpr double kMaxPngPixels = 1.5e8;
   /// The figure's width and height in inches.
   [[nodiscard]] QSizeF inches() const;
   /// The figure's layout size in figure units (1/kFigureUnitsPerInch inch).
@@ -90,6 +92,8 @@ class Plot {
   [[nodiscard]] virtual QPointF xRange() const = 0;
   [[nodiscard]] virtual QPointF yRange() const = 0;
   [[nodiscard]] virtual QString title() const = 0;
+  /// The colour series `id` is drawn in (invalid when there is no such series).
+  [[nodiscard]] virtual QColor seriesColor(const QString& id) const = 0;
   /// The legend name of series `id` ("" when it has none or does not exist).
   [[nodiscard]] virtual QString seriesLabel(const QString& id) const = 0;
 };

@@ -141,6 +141,10 @@ class QtChartsPlot final : public Plot {
     if (chart_->title() != title) chart_->setTitle(title);
   }
   QString title() const override { return chart_->title(); }
+  QColor seriesColor(const QString& id) const override {
+    const QLineSeries* s = series_.value(id, nullptr);
+    return s ? colorOf(s) : QColor();
+  }
   QString seriesLabel(const QString& id) const override {
     const QLineSeries* s = series_.value(id, nullptr);
     return s ? s->name() : QString();
@@ -204,7 +208,10 @@ class QtChartsPlot final : public Plot {
     // The chart and its legend as the window draws them (its fonts), at `size` pixels.
     RenderOptions options;
     options.title = QFileInfo(file).completeBaseName();
-    return paintFile(file, size, entries(), legend_->font(), true, options, error);
+    const QRectF old_geometry = chart_->geometry();
+    const bool ok = paintFile(file, size, visibleEntries(), legend_->font(), true, options, error);
+    layOut(old_geometry);
+    return ok;
   }
   bool exportFigure(const QString& file, const FigureOptions& options, QString* error) override;
   QStringList legendLabels() const override {
@@ -295,7 +302,7 @@ class QtChartsPlot final : public Plot {
   /// Paints the chart at the top of `canvas` and its legend's rows (`legend`, in `font`)
   /// beneath it, into `file`. The chart's scene is rendered directly, at the chart's own
   /// geometry set for the figure (synchronously laid out, unlike a hidden view in a layout,
-  /// which keeps its size until shown), and put back as it was afterwards.
+  /// which keeps its size until shown); the caller puts it back with layOut().
   bool paintFile(const QString& file, QSize canvas, const QVector<LegendEntry>& legend, const QFont& font,
                  bool background, const RenderOptions& options, QString* error);
   /// The named series, in the order they were added, as legend entries.
@@ -305,6 +312,23 @@ class QtChartsPlot final : public Plot {
       const QLineSeries* s = series_.value(id, nullptr);
       if (!s || s->name().isEmpty()) continue;  // a whisker, a box's median: no entry
       out.append({id, s->name(), colorOf(s), styleOf(s), hidden_.contains(id)});
+    }
+    return out;
+  }
+  /// Sets the chart's geometry and lays it out now, twice: the axes' titles are elided
+  /// against the plot area of the pass before.
+  void layOut(const QRectF& geometry) {
+    chart_->setGeometry(geometry);
+    if (QGraphicsLayout* l = chart_->layout()) {
+      l->invalidate();
+      l->activate();
+    }
+  }
+  /// The entries of the series drawn: a file's legend names no curve it does not show.
+  QVector<LegendEntry> visibleEntries() const {
+    QVector<LegendEntry> out;
+    for (const LegendEntry& e : entries()) {
+      if (!e.hidden) out.append(e);
     }
     return out;
   }
@@ -342,7 +366,7 @@ bool QtChartsPlot::exportFigure(const QString& file, const FigureOptions& option
   title.setBold(true);
   title.setPixelSize(std::max(1, static_cast<int>(std::lround(1.1 * options.font_pt * unit_per_pt))));
   // The legend under the chart: its rows, each name whole; the chart keeps 2/3 at least.
-  const QVector<LegendEntry> legend = options.legend ? entries() : QVector<LegendEntry>{};
+  const QVector<LegendEntry> legend = options.legend ? visibleEntries() : QVector<LegendEntry>{};
   const double margin = 0.5 * QFontMetricsF(text).height();
   const LegendLayout layout = layoutLegend(legend, text, canvas.width() - 2.0 * margin);
   const int legend_height = legend.isEmpty() ? 0 : static_cast<int>(std::ceil(layout.height + 2.0 * margin));
@@ -374,6 +398,7 @@ bool QtChartsPlot::exportFigure(const QString& file, const FigureOptions& option
   render.svg_resolution = static_cast<int>(FigureOptions::kFigureUnitsPerInch);
   render.pdf_resolution = FigureOptions::kFigureUnitsPerInch;
   render.title = QFileInfo(file).completeBaseName();
+  const QRectF old_geometry = chart_->geometry();
   const bool ok = paintFile(file, canvas, legend, text, options.background, render, error);
   chart_->setTitleFont(old_title);
   for (QValueAxis* axis : {x_, y_}) {
@@ -382,6 +407,7 @@ bool QtChartsPlot::exportFigure(const QString& file, const FigureOptions& option
   }
   chart_->setMargins(old_margins);
   chart_->setBackgroundVisible(old_background);
+  layOut(old_geometry);  // after the fonts and margins: laid out as the window had it
   return ok;
 }
 
@@ -391,13 +417,7 @@ bool QtChartsPlot::paintFile(const QString& file, QSize canvas, const QVector<Le
   const LegendLayout layout = layoutLegend(legend, font, canvas.width() - 2.0 * margin);
   const int legend_height = legend.isEmpty() ? 0 : static_cast<int>(std::ceil(layout.height + 2.0 * margin));
   const QRectF chart_rect(0, 0, canvas.width(), canvas.height() - legend_height);
-  const QRectF old_geometry = chart_->geometry();
-  chart_->setGeometry(chart_rect);  // lays the chart out now: title, axes, plot area
-  // A second pass: the axes' titles are elided against the plot area of the pass before.
-  if (QGraphicsLayout* l = chart_->layout()) {
-    l->invalidate();
-    l->activate();
-  }
+  layOut(chart_rect);
   const bool ok = renderToFile(
       file, canvas,
       [&](QPainter& p) {
@@ -406,11 +426,6 @@ bool QtChartsPlot::paintFile(const QString& file, QSize canvas, const QVector<Le
         paintLegend(p, QPointF(margin, chart_rect.height() + margin), legend, layout, font, Qt::black);
       },
       error, options);
-  chart_->setGeometry(old_geometry);
-  if (QGraphicsLayout* l = chart_->layout()) {
-    l->invalidate();
-    l->activate();
-  }
   return ok;
 }
 
