@@ -2,13 +2,18 @@
 
 #include <QFileDialog>
 #include <QFormLayout>
+#include <QGuiApplication>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPlainTextEdit>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScreen>
+#include <QScrollArea>
 #include <QVBoxLayout>
+
+#include <algorithm>
 
 #include "background_job.h"
 #include "gui_main.h"
@@ -20,7 +25,17 @@ namespace needlelab::ui {
 CalibrateDialog::CalibrateDialog(QWidget* parent)
     : QDialog(parent), plot_(makePlot(this)), job_(new BackgroundJob(this)) {
   setWindowTitle("Calibrate phantom to measurements");
-  auto* layout = new QVBoxLayout(this);
+  // The content scrolls inside the dialog, so that the dialog fits a laptop's screen.
+  auto* outer = new QVBoxLayout(this);
+  outer->setContentsMargins(0, 0, 0, 0);
+  auto* scroll = new QScrollArea;
+  scroll->setObjectName("calibrate_scroll");
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  auto* content = new QWidget;
+  scroll->setWidget(content);
+  outer->addWidget(scroll);
+  auto* layout = new QVBoxLayout(content);
   auto* form = new QFormLayout;
   auto* data_row = new QHBoxLayout;
   data_edit_ = new QLineEdit;
@@ -58,7 +73,10 @@ CalibrateDialog::CalibrateDialog(QWidget* parent)
   mono.setStyleHint(QFont::Monospace);
   text_->setFont(mono);
   layout->addWidget(text_);
-  resize(900, 800);
+  // At most 85 % of the screen's available height (its title bar and the task bar stay clear).
+  const QScreen* screen = parent ? parent->screen() : QGuiApplication::primaryScreen();
+  const QRect available = screen ? screen->availableGeometry() : QRect(0, 0, 1280, 800);
+  resize(std::min(900, available.width() * 9 / 10), std::min(800, available.height() * 85 / 100));
 
   connect(browse, &QPushButton::clicked, this, [this] {
     const QString f = QFileDialog::getOpenFileName(this, "Measurements", {}, "CSV (*.csv)");

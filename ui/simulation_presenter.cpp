@@ -23,20 +23,16 @@ namespace {
 constexpr int kFrameMs = 30;      // chart and view refresh: coalesced, one replace per series
 constexpr int kOverlaidRuns = 6;  // kept runs of the target shown beside the live one
 
-/// Three matrices side by side, four decimals, labelled.
+/// Matrices one under another (a dock is narrow), four decimals, each under its name.
 QString matricesText(const std::vector<std::pair<QString, Eigen::Matrix3d>>& ms) {
-  QString head, rows[3];
+  QStringList lines;
   for (const auto& [name, m] : ms) {
-    head += name.leftJustified(28);
+    lines << name;
     for (int r = 0; r < 3; ++r) {
-      rows[r] += QString("[%1 %2 %3]  ")
-                     .arg(m(r, 0), 7, 'f', 4)
-                     .arg(m(r, 1), 7, 'f', 4)
-                     .arg(m(r, 2), 7, 'f', 4)
-                     .leftJustified(28);
+      lines << QString("[%1 %2 %3]").arg(m(r, 0), 7, 'f', 4).arg(m(r, 1), 7, 'f', 4).arg(m(r, 2), 7, 'f', 4);
     }
   }
-  return head.trimmed() + "\n" + rows[0] + "\n" + rows[1] + "\n" + rows[2];
+  return lines.join("\n");
 }
 
 QString vecText(const Eigen::Vector3d& v) {
@@ -292,7 +288,7 @@ QString SimulationPresenter::jacobiansText() const {
   if (!live_.steps.empty()) ms.push_back({"J used (this step)", live_.steps.back().jacobian});
   if (snapshot_.broyden.cwiseAbs().maxCoeff() > 0.0) ms.push_back({"data-driven J (Broyden)", snapshot_.broyden});
   ms.push_back({"mechanics J (nominal model)", snapshot_.model_j});
-  return "rows x, y, slope; columns x_base, y_base, y_template\n" + matricesText(ms);
+  return "rows x, y, slope;\ncolumns x_base, y_base, y_template\n" + matricesText(ms);
 }
 
 SimulationPresenter::NearOrgans SimulationPresenter::nearOrgans() const {

@@ -29,6 +29,7 @@
 #include <QImage>
 #include <QPainterPath>
 #include <QProcess>
+#include <QPlainTextEdit>
 #include <QProgressDialog>
 #include <QPushButton>
 #include <QSvgRenderer>
@@ -2940,6 +2941,111 @@ TEST_F(MainWindowTest, ThePhantomEditorEditsEveryRowOfTheFieldTables) {
     EXPECT_EQ(w_->phantom().scene.tissue.layers[1], want.scene.tissue.layers[1])
         << f.key << ": " << w_->lastMessage().toStdString();
   }
+}
+
+
+// ---------------------------------------------------------------------------------------
+// Docks readable at 1280×800 (issue 23)
+
+namespace {
+/// The window at a laptop's size, its left docks at their minimum width, `dock` raised.
+void showAtLaptopSize(MainWindow* w, const char* dock) {
+  w->resize(1280, 800);
+  auto* d = w->findChild<QDockWidget*>(dock);
+  ASSERT_NE(d, nullptr);
+  d->show();
+  d->raise();
+  w->resizeDocks({d}, {280}, Qt::Horizontal);
+  for (int i = 0; i < 5; ++i) QApplication::processEvents();
+}
+}  // namespace
+
+TEST_F(MainWindowTest, AtLaptopSizeTheLayersTableShowsItsRowsAndKeepsTheNamesWhenScrolled) {
+  showAtLaptopSize(w_.get(), "phantom");
+  QTableWidget* layers = w_->phantomEditor()->layerTable();
+  ASSERT_GE(layers->rowCount(), 5);
+  // Every one of the prostate's five layers in view without scrolling.
+  for (int r = 0; r < 5; ++r) {
+    const QRect cell = layers->visualRect(layers->model()->index(r, 1));
+    EXPECT_TRUE(layers->viewport()->rect().contains(cell)) << "row " << r << " at y " << cell.y()
+                                                           << ", viewport height " << layers->viewport()->height();
+  }
+  // The dock is narrower than the columns: scrolled to the last one, the names are still there.
+  ASSERT_GT(layers->horizontalHeader()->length(), layers->viewport()->width());
+  layers->scrollTo(layers->model()->index(0, layers->columnCount() - 1));
+  QApplication::processEvents();
+  ASSERT_GT(layers->horizontalScrollBar()->value(), 0);
+  for (int r = 0; r < 5; ++r) {
+    const int y = layers->visualRect(layers->model()->index(r, 1)).center().y();
+    const QPoint at = layers->viewport()->mapTo(w_.get(), QPoint(8, y));
+    QWidget* under = w_->childAt(at);
+    ASSERT_NE(under, nullptr);
+    auto* view = qobject_cast<QTableView*>(under->parentWidget());
+    ASSERT_NE(view, nullptr) << under->metaObject()->className();
+    const QModelIndex shown = view->indexAt(under->mapFrom(w_.get(), at));
+    EXPECT_EQ(shown.column(), 0) << "row " << r;
+    EXPECT_EQ(shown.data().toString().toStdString(), w_->phantom().scene.tissue.layers[r].name);
+  }
+  // The frozen names edit the same document: a rename there is a rename.
+  layers->item(0, 0)->setText("epidermis");
+  EXPECT_EQ(w_->phantom().scene.tissue.layers[0].name, "epidermis");
+}
+
+TEST_F(MainWindowTest, AtLaptopSizeTheSelectedTargetsWarningsAreShownInFullUnderTheTable) {
+  showAtLaptopSize(w_.get(), "targets");
+  waitForPlan();
+  auto* label = w_->targetsPanel()->findChild<QLabel*>("target_warnings");
+  ASSERT_NE(label, nullptr);
+  EXPECT_FALSE(label->isVisible());  // target 9 has none at the default margin
+  w_->targetsPanel()->organMarginBox()->setValue(20.0);
+  ASSERT_TRUE(waitFor([&] { return !w_->simulation().targetChecks().at(9).warnings.empty(); }, 20000));
+  ASSERT_TRUE(waitFor([&] { return label->isVisible(); }, 5000));
+  const std::string warning = w_->simulation().targetChecks().at(9).warnings.front();
+  EXPECT_TRUE(label->text().contains(QString::fromStdString(warning))) << label->text().toStdString();
+  // Wrapped within the dock's width, not cut like the table's last column.
+  QApplication::processEvents();
+  const QRect in_panel(label->mapTo(w_->targetsPanel(), QPoint(0, 0)), label->size());
+  EXPECT_TRUE(w_->targetsPanel()->rect().contains(in_panel));
+  EXPECT_GE(label->height(), label->heightForWidth(label->width()));
+  // And the row is marked where it shows: the warning icon on its number, the text its tooltip.
+  QTableWidget* t = w_->targetsPanel()->table();
+  for (int r = 0; r < t->rowCount(); ++r) {
+    if (t->item(r, 0)->data(Qt::UserRole).toInt() != 9) continue;
+    EXPECT_FALSE(t->item(r, 0)->icon().isNull());
+    EXPECT_TRUE(t->item(r, 0)->toolTip().contains(QString::fromStdString(warning)));
+  }
+}
+
+TEST_F(MainWindowTest, AtLaptopSizeTheJacobiansFitTheControllerDocksWidth) {
+  showAtLaptopSize(w_.get(), "controller");
+  step(1);
+  w_->simulation().renderFrame();
+  w_->controllerPanel()->findChild<QToolButton*>("jacobians_toggle")->setChecked(true);
+  QApplication::processEvents();
+  QLabel* jac = nullptr;
+  for (QLabel* l : w_->controllerPanel()->findChildren<QLabel*>()) {
+    if (l->text().startsWith("rows x, y, slope")) jac = l;
+  }
+  ASSERT_NE(jac, nullptr);
+  ASSERT_TRUE(jac->isVisible());
+  // The dock scrolls up and down only: all of the text within its viewport's width.
+  auto* scroll = qobject_cast<QScrollArea*>(w_->findChild<QDockWidget*>("controller")->widget());
+  ASSERT_NE(scroll, nullptr);
+  EXPECT_LE(jac->mapTo(scroll->viewport(), QPoint(0, 0)).x() + jac->sizeHint().width(), scroll->viewport()->width())
+      << jac->text().toStdString();
+}
+
+TEST_F(MainWindowTest, TheCalibrateDialogFitsTheScreenAndScrollsInside) {
+  CalibrateDialog* d = w_->calibrateDialog();
+  d->show();
+  QApplication::processEvents();
+  const QRect available = d->screen()->availableGeometry();
+  EXPECT_LE(d->height(), 0.85 * available.height()) << d->height() << " of " << available.height();
+  EXPECT_LE(d->width(), available.width());
+  auto* scroll = d->findChild<QScrollArea*>("calibrate_scroll");
+  ASSERT_NE(scroll, nullptr);
+  EXPECT_TRUE(scroll->widget()->isAncestorOf(d->findChild<QPlainTextEdit*>()));
+  d->close();
 }
 
 }  // namespace

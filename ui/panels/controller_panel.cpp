@@ -175,7 +175,7 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   jac_button->setObjectName("jacobians_toggle");
   jac_button->setText("Jacobians");
   jac_button->setToolTip("The J the controller used, its data-driven estimate and the nominal "
-                         "model's J, side by side");
+                         "model's J, one under another");
   jac_button->setCheckable(true);
   jac_button->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
   jac_button->setArrowType(Qt::RightArrow);

@@ -2,10 +2,13 @@
 
 #include <QHeaderView>
 #include <QColor>
+#include <QEvent>
 #include <QLabel>
+#include <QScrollBar>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <type_traits>
 #include <variant>
 
@@ -72,6 +75,65 @@ QLabel* noteLabel(const char* name, const char* colour) {
   return label;
 }
 
+/// Keeps `table`'s first column in view when it scrolls sideways: a view of the same model
+/// showing only that column, laid over the table's left edge and scrolled with it (Qt's
+/// frozen-column pattern). It edits and selects the same cells.
+class FrozenFirstColumn : public QObject {
+ public:
+  explicit FrozenFirstColumn(QTableView* table) : QObject(table), table_(table), frozen_(new QTableView(table)) {
+    frozen_->setObjectName("layer_names_frozen");
+    frozen_->setModel(table->model());
+    frozen_->setSelectionModel(table->selectionModel());
+    frozen_->setFocusPolicy(Qt::NoFocus);
+    frozen_->verticalHeader()->hide();
+    frozen_->verticalHeader()->setMinimumSectionSize(table->verticalHeader()->minimumSectionSize());
+    frozen_->verticalHeader()->setDefaultSectionSize(table->verticalHeader()->defaultSectionSize());
+    frozen_->horizontalHeader()->setSectionResizeMode(QHeaderView::Fixed);
+    frozen_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    frozen_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    frozen_->setVerticalScrollMode(table->verticalScrollMode());
+    frozen_->setEditTriggers(table->editTriggers());
+    frozen_->setStyleSheet("QTableView { border: none; border-right: 1px solid palette(mid); }");
+    table->setHorizontalScrollMode(QAbstractItemView::ScrollPerPixel);
+    table->viewport()->stackUnder(frozen_);
+    connect(table->horizontalHeader(), &QHeaderView::sectionResized, this, [this](int section, int, int size) {
+      if (section == 0) frozen_->setColumnWidth(0, size);
+      place();
+    });
+    connect(table->verticalHeader(), &QHeaderView::sectionResized, this,
+            [this](int section, int, int size) { frozen_->setRowHeight(section, size); });
+    connect(table->model(), &QAbstractItemModel::columnsInserted, this, [this] { hideOthers(); });
+    connect(table->model(), &QAbstractItemModel::modelReset, this, [this] { hideOthers(); });
+    connect(frozen_->verticalScrollBar(), &QAbstractSlider::valueChanged, table->verticalScrollBar(),
+            &QAbstractSlider::setValue);
+    connect(table->verticalScrollBar(), &QAbstractSlider::valueChanged, frozen_->verticalScrollBar(),
+            &QAbstractSlider::setValue);
+    table->installEventFilter(this);
+    hideOthers();
+    place();
+    frozen_->show();
+  }
+
+  bool eventFilter(QObject* watched, QEvent* event) override {
+    if (watched == table_ && (event->type() == QEvent::Resize || event->type() == QEvent::LayoutRequest)) place();
+    return false;
+  }
+
+ private:
+  void hideOthers() {
+    for (int c = 1; c < table_->model()->columnCount(); ++c) frozen_->setColumnHidden(c, true);
+    frozen_->setColumnWidth(0, table_->columnWidth(0));
+  }
+  void place() {
+    const int left = table_->verticalHeader()->isVisible() ? table_->verticalHeader()->width() : 0;
+    frozen_->setGeometry(table_->frameWidth() + left, table_->frameWidth(), table_->columnWidth(0),
+                         table_->viewport()->height() + table_->horizontalHeader()->height());
+  }
+
+  QTableView* table_;
+  QTableView* frozen_;
+};
+
 /// The background of a cell whose edit was refused (the scene warnings' is amber).
 const QColor kRefusedCell(255, 205, 205);
 
@@ -101,6 +163,11 @@ PhantomEditor::PhantomEditor(Document* doc, QWidget* parent) : QWidget(parent), 
   }
   layers_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   layers_->verticalHeader()->setVisible(false);
+  // Compact rows, so that a typical phantom's layers (five, six) show without scrolling.
+  layers_->verticalHeader()->setDefaultSectionSize(
+      std::max(layers_->verticalHeader()->minimumSectionSize(), layers_->fontMetrics().height() + 8));
+  // The layers' names stay in view when the table scrolls sideways in a narrow dock.
+  new FrozenFirstColumn(layers_);
   layout->addWidget(new QLabel("Tissue layers"));
   layout->addWidget(layers_);
   // Under the table: its refused edits, then the accepted values that make no sense.
@@ -144,6 +211,11 @@ void PhantomEditor::refresh() {
     const TableRefill refill(layers_);
     const std::vector<Layer>& layers = doc_->phantom().scene.tissue.layers;
     layers_->setRowCount(static_cast<int>(layers.size()));
+    // Tall enough for up to six rows (more scroll), whatever height the dock gives the tables.
+    const int shown = std::clamp(static_cast<int>(layers.size()), 1, 6);
+    layers_->setMinimumHeight(2 * layers_->frameWidth() + layers_->horizontalHeader()->sizeHint().height() +
+                              shown * layers_->verticalHeader()->defaultSectionSize() +
+                              layers_->horizontalScrollBar()->sizeHint().height());
     for (int r = 0; r < static_cast<int>(layers.size()); ++r) {
       const auto columns = layerFields();
       for (int c = 0; c < static_cast<int>(columns.size()); ++c) {

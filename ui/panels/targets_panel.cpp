@@ -7,7 +7,9 @@
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QApplication>
 #include <QLabel>
+#include <QStyle>
 #include <QPushButton>
 #include <QSignalBlocker>
 #include <QTableWidget>
@@ -53,6 +55,13 @@ TargetsPanel::TargetsPanel(Document* doc, QWidget* parent) : QWidget(parent), do
   table_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
   table_->setToolTip("Click the slice to add a target, drag it to move; double-click a name to rename");
   layout->addWidget(table_);
+  warnings_ = new QLabel;
+  warnings_->setObjectName("target_warnings");
+  warnings_->setWordWrap(true);
+  warnings_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  warnings_->setStyleSheet("QLabel { color: #b43c00; }");
+  warnings_->setVisible(false);
+  layout->addWidget(warnings_);
   auto* entry_row = new QHBoxLayout;
   auto* entry_label = new QLabel("Entry");
   entry_ = new QComboBox;
@@ -161,6 +170,7 @@ void TargetsPanel::refresh() {
     return item;
   };
   int selected_row = -1;
+  QStringList selected_warnings;
   for (int r = 0; r < static_cast<int>(targets.size()); ++r) {
     const Target& t = targets[r];
     QTableWidgetItem* id = cell(QString::number(t.id));
@@ -181,7 +191,11 @@ void TargetsPanel::refresh() {
       if (!warnings.isEmpty()) {
         w->setForeground(QColor(180, 60, 0));
         w->setToolTip(warnings.join("\n"));
+        // Marked where the eye is too: the warnings column is off to the right in a narrow dock.
+        id->setIcon(QApplication::style()->standardIcon(QStyle::SP_MessageBoxWarning));
+        id->setToolTip(warnings.join("\n"));
       }
+      if (t.id == doc_->selectedTarget()) selected_warnings = warnings;
       table_->setItem(r, kWarnings, w);
     } else {
       table_->setItem(r, kEntry, cell("–"));
@@ -192,6 +206,10 @@ void TargetsPanel::refresh() {
     if (t.id == doc_->selectedTarget()) selected_row = r;
   }
   if (selected_row >= 0) table_->selectRow(selected_row);
+  warnings_->setText(selected_warnings.isEmpty()
+                         ? QString()
+                         : QString("\u26a0 Target %1: %2").arg(doc_->selectedTarget()).arg(selected_warnings.join("; ")));
+  warnings_->setVisible(!selected_warnings.isEmpty());
 }
 
 }  // namespace needlelab::ui

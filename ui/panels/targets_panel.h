@@ -7,6 +7,7 @@
 
 class QComboBox;
 class QDoubleSpinBox;
+class QLabel;
 class QTableWidget;
 
 namespace needlelab::ui {
@@ -49,6 +50,8 @@ class TargetsPanel : public QWidget {
 
   Document* doc_;
   QTableWidget* table_ = nullptr;
+  /// The selected target's warnings in full, under the table (its column is off to the right).
+  QLabel* warnings_ = nullptr;
   std::map<int, TargetCheck> checks_;
   QDoubleSpinBox* margin_ = nullptr;
   QComboBox* entry_ = nullptr;
