@@ -226,6 +226,7 @@ void MainWindow::buildMenus() {
   SessionController* s = sessions_.get();
   ExportService* x = exports_.get();
   QMenu* file = menuBar()->addMenu("&File");
+  addAction(file, "new_session", "&New session", [s] { s->newSessionInteractive(); })->setShortcut(QKeySequence::New);
   addAction(file, "open_phantom", "Open &phantom…", [s] { s->openPhantomInteractive(); });
   // File → Open scenario: the scenario phantoms beside the last phantom opened (scenario_menu.h).
   connect(s, &SessionController::phantomOpened, this, [this](const QString& f) {

@@ -110,6 +110,29 @@ bool SessionController::openSession(const QString& file, QString* error) {
   return true;
 }
 
+bool SessionController::newSession(QString* error) {
+  const QString resource = ":/phantoms/prostate.json";
+  QFile f(resource);
+  if (!f.open(QIODevice::ReadOnly)) {
+    if (error) *error = resource + ": cannot be read";
+    return false;
+  }
+  Session s;
+  try {
+    s.phantom = parsePhantom(f.readAll().toStdString(), "prostate.json");
+  } catch (const std::exception& e) {
+    if (error) *error = e.what();
+    return false;
+  }
+  s.selected_target = s.phantom.targets.empty() ? -1 : s.phantom.targets.back().id;
+  replaceDocument(std::move(s), {});
+  example_title_.clear();
+  emit opened();
+  emit titleChanged();
+  emit message("new session on the bundled prostate phantom");
+  return true;
+}
+
 bool SessionController::openExample(const QString& resource, QString* error) {
   QFile f(resource);
   if (!f.open(QIODevice::ReadOnly)) {
@@ -147,6 +170,12 @@ bool SessionController::saveSessionTo(const QString& file, QString* error) {
   emit titleChanged();
   emit message("session saved to " + file);
   return true;
+}
+
+void SessionController::newSessionInteractive() {
+  if (!maybeSave("New session")) return;
+  QString err;
+  if (!newSession(&err)) dialogs_->warn(window_, "New session", err);
 }
 
 void SessionController::openPhantomInteractive() {

@@ -37,6 +37,9 @@ class SessionController : public QObject {
   /// Opens a bundled example (not as a file of the user's: Save asks where).
   bool openExample(const QString& resource, QString* error);
   bool saveSessionTo(const QString& file, QString* error);
+  /// A new session, not yet saved anywhere: the bundled prostate phantom (compiled in as
+  /// ":/phantoms/prostate.json") with the default task and controller, no runs.
+  bool newSession(QString* error);
   /// The document as saved, with the run in progress.
   [[nodiscard]] Session session() const;
   /// Unsaved changes: edits, kept runs or steps of the live run since the last save.
@@ -45,6 +48,7 @@ class SessionController : public QObject {
   [[nodiscard]] QString documentName() const;
 
   // The menu actions: through the dialogs, asking to save unsaved changes first.
+  void newSessionInteractive();
   void openPhantomInteractive();
   void openSessionInteractive();
   void openExampleInteractive(const QString& resource);

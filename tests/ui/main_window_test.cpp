@@ -3048,5 +3048,35 @@ TEST_F(MainWindowTest, TheCalibrateDialogFitsTheScreenAndScrollsInside) {
   d->close();
 }
 
+TEST_F(MainWindowTest, NewSessionAsksFirstThenOpensAnUnsavedProstateSession) {
+  ASSERT_NE(w_->action("new_session"), nullptr);
+  EXPECT_EQ(w_->action("new_session")->shortcut(), QKeySequence(QKeySequence::New));
+  // Some work: a session of the user's, a target added and a setting changed.
+  QTemporaryDir dir;
+  ASSERT_TRUE(w_->sessions().saveSessionTo(dir.filePath("mine.nlsession"), nullptr));
+  clickAtMm(45.0, 8.0);
+  ASSERT_TRUE(w_->isWindowModified());
+  const Session before = w_->sessions().session();
+  ASSERT_EQ(before.phantom.targets.size(), 13u);
+  // Cancel: the work stays as it is.
+  dialogs_->save_answers = {Dialogs::Answer::kCancel};
+  w_->action("new_session")->trigger();
+  EXPECT_EQ(dialogs_->asked_to_save, 1);
+  EXPECT_EQ(w_->sessions().session(), before);
+  EXPECT_EQ(w_->document().filePath(), dir.filePath("mine.nlsession"));
+  // Discard: a new session on the bundled prostate phantom, no file, nothing unsaved.
+  dialogs_->save_answers = {Dialogs::Answer::kDiscard};
+  w_->action("new_session")->trigger();
+  EXPECT_EQ(dialogs_->asked_to_save, 2);
+  EXPECT_EQ(w_->phantom(), loadPhantom(kPhantom.toStdString()));
+  EXPECT_TRUE(w_->document().filePath().isEmpty());
+  EXPECT_TRUE(w_->sessions().session().runs.empty());
+  EXPECT_FALSE(w_->isWindowModified());
+  EXPECT_FALSE(w_->windowTitle().contains("mine.nlsession")) << w_->windowTitle().toStdString();
+  // Nothing unsaved now: no question the next time.
+  w_->action("new_session")->trigger();
+  EXPECT_EQ(dialogs_->asked_to_save, 2);
+}
+
 }  // namespace
 }  // namespace needlelab::ui
