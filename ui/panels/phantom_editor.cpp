@@ -167,7 +167,7 @@ PhantomEditor::PhantomEditor(Document* doc, QWidget* parent) : QWidget(parent), 
   layers_->verticalHeader()->setDefaultSectionSize(
       std::max(layers_->verticalHeader()->minimumSectionSize(), layers_->fontMetrics().height() + 8));
   // The layers' names stay in view when the table scrolls sideways in a narrow dock.
-  new FrozenFirstColumn(layers_);
+  frozen_names_ = new FrozenFirstColumn(layers_);
   layout->addWidget(new QLabel("Tissue layers"));
   layout->addWidget(layers_);
   // Under the table: its refused edits, then the accepted values that make no sense.
@@ -204,6 +204,8 @@ PhantomEditor::PhantomEditor(Document* doc, QWidget* parent) : QWidget(parent), 
   });
   refresh();
 }
+
+PhantomEditor::~PhantomEditor() { delete frozen_names_; }
 
 void PhantomEditor::refresh() {
   judgeRefusals();

@@ -41,6 +41,9 @@ class PhantomEditor : public QWidget {
 
  public:
   explicit PhantomEditor(Document* doc, QWidget* parent = nullptr);
+  /// Ends the layer table's frozen name column before the table goes: the table's model
+  /// signals and events while it is destroyed must not reach it (UBSan saw the call).
+  ~PhantomEditor() override;
   [[nodiscard]] QTableWidget* layerTable() const { return layers_; }
   [[nodiscard]] QTableWidget* parameterTable() const { return params_; }
   /// Accepted values that make no physical sense (sceneWarnings), under the layers; empty
@@ -78,6 +81,7 @@ class PhantomEditor : public QWidget {
 
   Document* doc_;
   QTableWidget* layers_ = nullptr;
+  QObject* frozen_names_ = nullptr;  ///< The layer table's frozen name column (its helper).
   QTableWidget* params_ = nullptr;
   QLabel* warnings_ = nullptr;
   QLabel* layer_refusals_ = nullptr;
