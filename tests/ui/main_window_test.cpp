@@ -1946,14 +1946,19 @@ TEST_F(MainWindowTest, TheSliceIsBuiltOncePerPhantomAndUpdatedInPlace) {
   for (std::size_t n = 1; n <= 5; ++n) step(n);
   for (int i = 0; i < 5; ++i) w_->simulation().renderFrame();
   EXPECT_EQ(v->staticBuilds(), builds) << "steps rebuilt the phantom's items";
-  EXPECT_LE(v->itemCount(), items + 64);  // the needle's segments, reused from frame to frame
+  EXPECT_LE(v->itemCount(), items + 64)  // the needle's segments, reused from frame to frame
+      << v->itemCount() << " items after 5 steps, " << items << " before them";
   // Frames of one state add nothing, whenever the frame timer drew in between.
   step(6);
+  // The snapshot of step 6 taken (under load it can trail the step count), then drawn.
+  ASSERT_TRUE(waitFor([&] { return w_->simulation().lastSnapshot().total_steps == 6; }));
+  QTest::qWait(20);
   w_->simulation().renderFrame();
   const int drawn = v->itemCount();
   for (int i = 0; i < 3; ++i) w_->simulation().renderFrame();
-  EXPECT_EQ(v->itemCount(), drawn) << "a frame of the same state added items";
-  EXPECT_LE(drawn, items + 64);
+  EXPECT_EQ(v->itemCount(), drawn) << "a frame of the same state added items (" << drawn << " then "
+                                   << v->itemCount() << ", " << items << " before the steps)";
+  EXPECT_LE(drawn, items + 64) << drawn << " items after 6 steps, " << items << " before them";
   EXPECT_EQ(v->staticBuilds(), builds) << "a step rebuilt the phantom's items";
   // A phantom change rebuilds it once (and the replanning after it does not again).
   w_->layerTable()->item(4, 3)->setText("1600");
