@@ -88,14 +88,7 @@ class ExportService : public QObject {
   BackgroundJob* report_job_ = nullptr;
   QProgressDialog* report_progress_ = nullptr;  ///< Shown while reportJob() runs (made once).
   QString last_export_dir_;
-  FigureOptions chart_figure_ = [] {
-    FigureOptions f;
-    f.unit = FigureOptions::Unit::kMillimetres;
-    f.size = {180.0, 120.0};
-    f.dpi = 300.0;
-    f.font_pt = 8.0;
-    return f;
-  }();
+  FigureOptions chart_figure_ = FigureOptions::paperFigure();
 };
 
 }  // namespace needlelab::ui

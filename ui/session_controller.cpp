@@ -1,5 +1,7 @@
 #include "session_controller.h"
 
+#include <functional>
+
 #include <QCoreApplication>
 #include <QDateTime>
 #include <QDir>
@@ -110,18 +112,30 @@ bool SessionController::openSession(const QString& file, QString* error) {
   return true;
 }
 
-bool SessionController::newSession(QString* error) {
-  const QString resource = ":/phantoms/prostate.json";
+namespace {
+/// Reads a compiled-in resource and hands its text and file name to `parse`; false with the
+/// reason (the resource, or the parser's message naming the field) in `error`.
+bool parseResource(const QString& resource, QString* error,
+                   const std::function<void(const std::string& text, const std::string& name)>& parse) {
   QFile f(resource);
   if (!f.open(QIODevice::ReadOnly)) {
     if (error) *error = resource + ": cannot be read";
     return false;
   }
-  Session s;
   try {
-    s.phantom = parsePhantom(f.readAll().toStdString(), "prostate.json");
+    parse(f.readAll().toStdString(), QFileInfo(resource).fileName().toStdString());
   } catch (const std::exception& e) {
     if (error) *error = e.what();
+    return false;
+  }
+  return true;
+}
+}  // namespace
+
+bool SessionController::newSession(QString* error) {
+  Session s;
+  if (!parseResource(":/phantoms/prostate.json", error,
+                     [&](const std::string& text, const std::string& name) { s.phantom = parsePhantom(text, name); })) {
     return false;
   }
   s.selected_target = s.phantom.targets.empty() ? -1 : s.phantom.targets.back().id;
@@ -134,16 +148,9 @@ bool SessionController::newSession(QString* error) {
 }
 
 bool SessionController::openExample(const QString& resource, QString* error) {
-  QFile f(resource);
-  if (!f.open(QIODevice::ReadOnly)) {
-    if (error) *error = resource + ": cannot be read";
-    return false;
-  }
   Session s;
-  try {
-    s = parseSession(f.readAll().toStdString(), QFileInfo(resource).fileName().toStdString());
-  } catch (const std::exception& e) {
-    if (error) *error = e.what();
+  if (!parseResource(resource, error,
+                     [&](const std::string& text, const std::string& name) { s = parseSession(text, name); })) {
     return false;
   }
   // Not a file of the user's: Save asks where to keep it.

@@ -93,13 +93,7 @@ class RobustnessPanel : public QWidget {
   const std::unique_ptr<Dialogs>* dialogs_ = &own_dialogs_;
   QString last_export_dir_;
   /// The figure Export plot… suggests: the last one chosen, at first 180 × 120 mm at 300 DPI.
-  FigureOptions figure_ = [] {
-    FigureOptions f;
-    f.unit = FigureOptions::Unit::kMillimetres;
-    f.size = {180.0, 120.0};
-    f.dpi = 300.0;
-    return f;
-  }();
+  FigureOptions figure_ = FigureOptions::paperFigure();
   MonteCarloResult result_;
   MonteCarloSpec spec_;
 };

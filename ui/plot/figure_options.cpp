@@ -10,6 +10,15 @@ constexpr double kMmPerInch = 25.4;
 QString number(double v) { return QString::number(v, 'g', 6); }
 }  // namespace
 
+FigureOptions FigureOptions::paperFigure() {
+  FigureOptions f;
+  f.unit = Unit::kMillimetres;
+  f.size = {180.0, 120.0};
+  f.dpi = 300.0;
+  f.font_pt = 8.0;
+  return f;
+}
+
 QSizeF FigureOptions::inches() const {
   if (unit == Unit::kMillimetres) return size / kMmPerInch;
   return size / dpi;

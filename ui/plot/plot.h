@@ -35,6 +35,9 @@ struct FigureOptions {
   static constexpr double kMaxSideMm = 1000.0;
   static constexpr int kMaxPngSidePx = 16384;
   static constexpr double kMaxPngPixels = 1.5e8;
+  /// The figure the export dialogs suggest first: 180 × 120 mm (a two-column figure) at
+  /// 300 DPI with 8 pt type.
+  [[nodiscard]] static FigureOptions paperFigure();
   /// The figure's width and height in inches.
   [[nodiscard]] QSizeF inches() const;
   /// The figure's layout size in figure units (1/kFigureUnitsPerInch inch).
