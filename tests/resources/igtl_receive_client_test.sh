@@ -5,6 +5,8 @@
 set -euo pipefail
 exe=$1 client=$2 phantom=$3 work=$4
 rm -rf "$work" && mkdir -p "$work"
+# The files exist before the job starts: sed must not race the job's redirections.
+: >"$work/serve.out"; : >"$work/serve.err"
 "$exe" serve --phantom "$phantom" --port 0 --wait-s 60 --controller mech --target 1 \
   >"$work/serve.out" 2>"$work/serve.err" &
 server=$!

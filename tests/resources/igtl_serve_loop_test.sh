@@ -11,6 +11,8 @@ fail=0
 
 start_server() {  # start_server NAME ARGS...: runs serve in the background, sets $port and $server
   local name=$1; shift
+  # The files exist before the job starts: sed must not race the job's redirections.
+  : >"$work/$name.out"; : >"$work/$name.err"
   "$exe" serve --phantom "$phantom" --port 0 --wait-s 60 "$@" >"$work/$name.out" 2>"$work/$name.err" &
   server=$!
   port=
