@@ -946,6 +946,7 @@ SolveReport NeedleModel::moveTo(const Inputs& target, SimState& state, Workspace
   const double x_tip_from = from[0] + lengthMm();
   const double x_tip_goal = target[0] + lengthMm();
   double done = 0.0;  // fraction of the move solved so far
+  bool path_changed = false;  // the rest path changed after the last converged solve
   do {
     // Next stop of the tip: at most Δc on, and forward exactly where a contact point is due,
     // so that points land every Δc whatever the move's length.
@@ -971,9 +972,24 @@ SolveReport NeedleModel::moveTo(const Inputs& target, SimState& state, Workspace
       state.inputs = at;
     }
     accumulate(solveAt(u, state, ws));
-    if (!total.converged) return total;
-    // A due contact point (or a retraction) changes the tissue: solve again with it.
-    if (track && updateContacts(state)) {
+    if (!total.converged) {
+      // solveAt left the state at the previous sub-step's inputs, not yet solved with the
+      // point added there: solve it with the point, so that it is the last converged
+      // sub-step as promised, and report the failure that stopped the move.
+      if (path_changed && !scene_.solver.solve_each_new_point) {
+        const SolveReport failed = total;
+        accumulate(solveAt(state.inputs, state, ws));
+        total.converged = false;
+        total.message = failed.message;
+      }
+      return total;
+    }
+    // A due contact point (or a retraction) changes the tissue. Within the move the next
+    // sub-step's solve takes it in (its start is this sub-step's equilibrium without it); at
+    // the move's end, or with solver.solve_each_new_point at every sub-step, the state is
+    // solved again with it.
+    path_changed = track && updateContacts(state);
+    if (path_changed && (frac >= 1.0 || scene_.solver.solve_each_new_point)) {
       accumulate(solveAt(u, state, ws));
       if (!total.converged) return total;
     }

@@ -174,8 +174,10 @@ class NeedleModel {
 
   /// Moves the inputs to `target` and solves equilibrium at every sub-step (MODEL.md §5):
   /// the tip advances at most Δc per solve; lateral inputs are interpolated alike; after
-  /// each solve a due contact point is added and the state solved again. On failure the
-  /// state is left at the last converged sub-step and the report says why.
+  /// each solve a due contact point is added, which the next sub-step's solve takes in; the
+  /// move's end is solved again with its point (every sub-step is, with
+  /// solver.solve_each_new_point). On failure the state is left at the last converged
+  /// sub-step, solved with its points, and the report says why.
   SolveReport moveTo(const Inputs& target, SimState& state, Workspace& ws,
                      ContactUpdate contacts = ContactUpdate::kTrack) const;
 

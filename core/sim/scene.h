@@ -58,6 +58,12 @@ struct SolverParams {
   /// work for a tip deflection that differs by about 1e-4 mm (see the mesh test).
   bool split_at_contact_points = false;
   double contact_tolerance_mm = 1e-9;  ///< Slack when comparing x_tip with x_last + Δc.
+  /// MODEL.md §5's sub-stepping, solved again after every new contact point. Off: a point
+  /// added within a move is taken in by the next sub-step's solve and only the move's end is
+  /// solved again (three solves per 1 mm in tissue instead of four): every state a move ends
+  /// in is the same equilibrium, with every point, within the solver's tolerance; the Newton
+  /// path differs, and with it the answers' last digits (tests/golden/README.md).
+  bool solve_each_new_point = false;
 
   bool operator==(const SolverParams&) const = default;
 };

@@ -110,6 +110,10 @@ const RecordField<S> kSolver[] = {
     {"contact_tolerance_mm", "contact tolerance", "mm",
      "Slack when comparing x_tip with x_last + Δc", &S::contact_tolerance_mm, F::kOptional,
      &kRanges.contact_tolerance_mm},
+    {"solve_each_new_point", "solve each new point", "",
+     "Solve every sub-step again after its new contact point (MODEL.md §5; ~25 % slower, the "
+     "same equilibria within the tolerance)",
+     &S::solve_each_new_point, F::kWhenSet, nullptr},
 };
 
 }  // namespace

@@ -21,11 +21,13 @@ TEST(Plan, EntryOffsetMakesTheStraightInsertionHitTheTarget) {
   const TargetPlan plan = planTarget(model, target(1, 40.0, -2.0));
   Workspace ws = model.makeWorkspace();
   const Insertion ins = insertStraight(model, 40.0, plan.y_entry_mm, ws);
-  EXPECT_NEAR(model.tip(ins.state)[1], -2.0, 1e-9);
+  // The plan's insertion stops at every waypoint, this one does not: two sub-step schedules,
+  // each solved to ‖R‖∞ ≤ 1e-8 N, agree to the tip's freedom (~1e-7 mm).
+  EXPECT_NEAR(model.tip(ins.state)[1], -2.0, 1e-6);
   ASSERT_EQ(plan.waypoints.size(), 39u);  // 1, 2, ..., 39 mm
   EXPECT_NEAR(plan.waypoints.front()[0], 1.0, 1e-9);
   EXPECT_NEAR(plan.waypoints.back()[0], 39.0, 1e-9);
-  EXPECT_NEAR(plan.goal[2], model.tip(ins.state)[2], 1e-10);
+  EXPECT_NEAR(plan.goal[2], model.tip(ins.state)[2], 1e-8);
 }
 
 TEST(Plan, AFreeEntryNeedsNoCorrection) {
@@ -89,7 +91,7 @@ TEST(Plan, TheStraightInsertionFromTheHoleMissesTheTargetByTheReportedError) {
   EXPECT_NEAR(plan.straight_error_mm, -1.025, 0.01);
   Workspace ws = model.makeWorkspace();
   const Insertion ins = insertStraight(model, 69.02, plan.y_entry_mm, ws);
-  EXPECT_NEAR(-4.55 - model.tip(ins.state)[1], plan.straight_error_mm, 1e-9);
+  EXPECT_NEAR(-4.55 - model.tip(ins.state)[1], plan.straight_error_mm, 1e-6);  // as above
 }
 
 TEST(Plan, ThroughAHoleTheDesiredPathStartsOnTheHolesInsertionAndEndsOnTheFreePlans) {

@@ -16,7 +16,9 @@ TEST(Insertion, TraceSamplesEachDepthAndMatchesSingleInsertions) {
   ASSERT_TRUE(trace.report.converged);
   ASSERT_EQ(trace.tips.size(), 3u);
   const Insertion single = insertStraight(model, 40.0, 0.0, ws);
-  EXPECT_NEAR(trace.tips[1][1], model.tip(single.state)[1], 1e-9);
+  // Two sub-step schedules (the trace solves its stop at 20 mm again with the point there),
+  // each solved to ‖R‖∞ ≤ 1e-8 N: the same equilibrium to the tip's freedom (~1e-7 mm).
+  EXPECT_NEAR(trace.tips[1][1], model.tip(single.state)[1], 1e-6);
   // Deflection grows with depth toward the bevel (−y).
   EXPECT_LT(trace.tips[0][1], 0.0);
   EXPECT_LT(trace.tips[1][1], trace.tips[0][1]);

@@ -327,6 +327,64 @@ TEST(NeedleModel, HalvingRescuesALargeIncrement) {
   EXPECT_DOUBLE_EQ(ins.state.inputs[2], 25.0);
 }
 
+/// ‖R‖∞ over the free dofs (the base rows hold its reaction).
+double freeResidual(const NeedleModel& model, const SimState& state) {
+  Eigen::VectorXd r(model.dofCount());
+  model.residualAndTangent(state, r, nullptr);
+  return r.tail(r.size() - 2).lpNorm<Eigen::Infinity>();
+}
+
+// A move solves each sub-step once, taking in the contact point added after the sub-step
+// before, and solves its end again with the point added there: 1 mm in tissue is two
+// sub-steps, two points, three solves (not four), and the state it ends in is an equilibrium
+// with every point, the one that one-sub-step moves (each solved again at its end) reach.
+TEST(NeedleModel, AMoveSolvesEachSubStepOnceAndItsEndWithTheNewPoint) {
+  const NeedleModel model(prostateScene());
+  Workspace ws = model.makeWorkspace();
+  const Insertion ins = insertStraight(model, 50.0, 0.0, ws);
+  const Inputs goal = ins.state.inputs + Inputs(1.0, 0.4, -0.3);
+  SimState once = ins.state;
+  const SolveReport r = model.moveTo(goal, once, ws);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_EQ(r.solves, 3);
+  EXPECT_EQ(once.rest_path.size(), ins.state.rest_path.size() + 2);
+  EXPECT_LE(freeResidual(model, once), model.scene().solver.residual_tol);
+  SimState halves = ins.state;
+  ASSERT_TRUE(model.moveTo(ins.state.inputs + 0.5 * (goal - ins.state.inputs), halves, ws).converged);
+  ASSERT_TRUE(model.moveTo(goal, halves, ws).converged);
+  ASSERT_EQ(halves.rest_path.size(), once.rest_path.size());
+  for (std::size_t i = 0; i < once.rest_path.size(); ++i) {
+    EXPECT_NEAR(once.rest_path.points()[i].r_mm, halves.rest_path.points()[i].r_mm, 1e-6);
+  }
+  // Both within the solver's tolerance of one equilibrium: the tip agrees to its freedom.
+  EXPECT_TRUE(testing::compareMatrices(model.tip(once), model.tip(halves), 1e-6));
+}
+
+// A sub-step that fails after the one before added a contact point leaves the state at that
+// sub-step, solved with its point: an equilibrium, as moveTo promises.
+TEST(NeedleModel, AFailedSubStepLeavesTheLastOneSolvedWithItsPoint) {
+  Scene scene = prostateScene();
+  scene.solver.max_newton_iterations = 2;
+  scene.solver.max_halvings = 0;
+  const NeedleModel weak(scene);
+  const NeedleModel good(prostateScene());
+  Workspace ws = good.makeWorkspace();
+  // The tip 0.4 mm past its last point: the first sub-step is 0.1 mm (a tenth of the lateral
+  // move), the second 0.5 mm.
+  const Insertion ins = insertStraight(good, 50.4, 0.0, ws);
+  bool seen = false;
+  for (double dy = 0.5; dy <= 30.0 && !seen; dy += 0.5) {
+    SimState s = ins.state;
+    const SolveReport r = weak.moveTo(ins.state.inputs + Inputs(1.0, 0.0, dy), s, ws);
+    if (r.converged || s.rest_path.size() != ins.state.rest_path.size() + 1) continue;
+    seen = true;
+    EXPECT_FALSE(r.message.empty());
+    EXPECT_NEAR(s.inputs[0], ins.state.inputs[0] + 0.1, 1e-9) << "not at the first sub-step";
+    EXPECT_LE(freeResidual(weak, s), scene.solver.residual_tol) << "dy " << dy;
+  }
+  EXPECT_TRUE(seen) << "no move failed in its second sub-step";
+}
+
 TEST(NeedleModel, TemplateIsInactiveOffTheNeedle) {
   const NeedleModel model(prostateScene());
   EXPECT_FALSE(model.templateActive(Inputs(-22.0 - 171.0, 0, 0)));  // tip before the template
