@@ -120,6 +120,8 @@ set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS OFF)
 set(_needlelab_depends "")
 if(NEEDLELAB_BUILD_GUI)
   list(APPEND _needlelab_depends "qt6-qpa-plugins")
+  # Qt's own words (file dialogs, Cancel) in the window's language; its own are compiled in.
+  set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "qt6-translations-l10n")
 endif()
 if(NEEDLELAB_BUILD_PYTHON)
   list(APPEND _needlelab_depends

@@ -1,6 +1,6 @@
 # needlelab_ui: the Qt 6 Widgets application (slice view, charts, panels, study).
 set(CMAKE_AUTOMOC ON)
-find_package(Qt6 REQUIRED COMPONENTS Concurrent)
+find_package(Qt6 REQUIRED COMPONENTS Concurrent LinguistTools)  # LinguistTools: qt6-tools-dev, qt6-l10n-tools
 # The icons and the bundled example sessions (resources/needlelab.qrc), compiled in; the
 # library is static, so the window calls Q_INIT_RESOURCE(needlelab) once.
 qt_add_resources(needlelab_rcc ${PROJECT_SOURCE_DIR}/resources/needlelab.qrc)
@@ -76,3 +76,11 @@ target_link_libraries(needlelab_ui PUBLIC needlelab_core Qt6::Widgets Qt6::Chart
                       Qt6::Concurrent)
 target_compile_definitions(needlelab_ui PRIVATE NEEDLELAB_VERSION="${PROJECT_VERSION}")
 needlelab_target_options(needlelab_ui)
+
+# The window's translations (resources/translations/needlelab_<lang>.ts), compiled to .qm and
+# embedded under :/i18n. `cmake --build --preset dev --target update_translations` runs
+# lupdate over the library's sources and refreshes the .ts files (docs/USER_GUIDE.md).
+qt_add_translations(needlelab_ui
+  TS_FILES ${PROJECT_SOURCE_DIR}/resources/translations/needlelab_de.ts
+  RESOURCE_PREFIX /i18n
+  LUPDATE_OPTIONS -locations none -no-obsolete)

@@ -5,6 +5,9 @@
 #include <QElapsedTimer>
 #include <QFileInfo>
 #include <QImage>
+#include <QLibraryInfo>
+#include <QLocale>
+#include <QTranslator>
 #include <QThread>
 #include <cstdlib>
 #include <iostream>
@@ -47,7 +50,41 @@ bool openInto(MainWindow& w, const std::string& phantom, const std::string& sess
                          : w.sessions().openSession(QString::fromStdString(session), err);
 }
 
+/// The translators installed by installTranslations (NeedleLab's, Qt's), owned by the application.
+QList<QTranslator*>& installedTranslators() {
+  static QList<QTranslator*> list;
+  return list;
+}
+
 }  // namespace
+
+QString installTranslations(const QString& lang) {
+  QString name = lang;
+  if (name.isEmpty()) name = qEnvironmentVariable("NEEDLELAB_LANG");
+  QLocale locale = name.isEmpty() ? QLocale::system() : QLocale(name);
+  // Numbers as the locale writes them, without group separators (a depth of 1234.5 mm, not
+  // 1.234,5 mm, reads as one number in a narrow cell).
+  locale.setNumberOptions(QLocale::OmitGroupSeparator);
+  QLocale::setDefault(locale);
+  for (QTranslator* t : installedTranslators()) {
+    QCoreApplication::removeTranslator(t);
+    delete t;
+  }
+  installedTranslators().clear();
+  if (locale.language() == QLocale::C || locale.language() == QLocale::English) return locale.name();
+  const auto install = [&locale](const QString& file, const QString& dir) {
+    auto* t = new QTranslator(QCoreApplication::instance());
+    if (t->load(locale, file, "_", dir)) {
+      QCoreApplication::installTranslator(t);
+      installedTranslators().append(t);
+    } else {
+      delete t;
+    }
+  };
+  install("qtbase", QLibraryInfo::path(QLibraryInfo::TranslationsPath));
+  install("needlelab", ":/i18n");
+  return locale.name();
+}
 
 std::unique_ptr<QApplication> headlessApplication() { return ensureApp(g_argc, g_argv); }
 
@@ -60,6 +97,9 @@ void selectPlatformForHeadless() {
 
 int runGui(int argc, char** argv, const std::string& phantom_file, const std::string& session_file) {
   auto app = ensureApp(argc, argv);
+  // The window in the user's language (the command line's renders stay in English: the
+  // pictures and files they write do not depend on who made them).
+  installTranslations();
   MainWindow w;
   QString err;
   if (!openInto(w, phantom_file, session_file, &err)) {

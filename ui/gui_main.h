@@ -18,6 +18,13 @@ void selectPlatformForHeadless();
 /// already; keep it alive while rendering.
 [[nodiscard]] std::unique_ptr<QApplication> headlessApplication();
 
+/// The language the window speaks: `lang` ("de", "de_DE", "en"; empty: $NEEDLELAB_LANG, else
+/// the system locale). Installs NeedleLab's translation (:/i18n/needlelab_<lang>.qm) and Qt's
+/// own (qtbase_<lang>.qm) where there are, replacing those installed before, and makes that
+/// locale the default for the numbers the window shows (never for files). English, C or a
+/// language without a translation: the source strings. Returns the locale's name.
+QString installTranslations(const QString& lang = {});
+
 /// Opens the window on a phantom or a session file; returns the application's exit status.
 int runGui(int argc, char** argv, const std::string& phantom_file, const std::string& session_file);
 
