@@ -6,6 +6,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QLocale>
 #include <QPlainTextEdit>
 #include <QProgressBar>
 #include <QPushButton>
@@ -24,7 +25,7 @@ namespace needlelab::ui {
 
 CalibrateDialog::CalibrateDialog(QWidget* parent)
     : QDialog(parent), plot_(makePlot(this)), job_(new BackgroundJob(this)) {
-  setWindowTitle("Calibrate phantom to measurements");
+  setWindowTitle(tr("Calibrate phantom to measurements"));
   // The content scrolls inside the dialog, so that the dialog fits a laptop's screen.
   auto* outer = new QVBoxLayout(this);
   outer->setContentsMargins(0, 0, 0, 0);
@@ -39,23 +40,23 @@ CalibrateDialog::CalibrateDialog(QWidget* parent)
   auto* form = new QFormLayout;
   auto* data_row = new QHBoxLayout;
   data_edit_ = new QLineEdit;
-  auto* browse = new QPushButton("Browse…");
+  auto* browse = new QPushButton(tr("Browse…"));
   data_row->addWidget(data_edit_);
   data_row->addWidget(browse);
-  form->addRow("Measurements (CSV)", data_row);
+  form->addRow(tr("Measurements (CSV)"), data_row);
   fit_edit_ = new QLineEdit("bevel,mu-scale");
-  fit_edit_->setToolTip("bevel, mu-scale, mu:LAYER, alpha:LAYER");
-  form->addRow("Fit", fit_edit_);
+  fit_edit_->setToolTip(tr("bevel, mu-scale, mu:LAYER, alpha:LAYER"));
+  form->addRow(tr("Fit"), fit_edit_);
   loss_edit_ = new QLineEdit("squared");
   loss_edit_->setObjectName("calibrate_loss");
-  loss_edit_->setToolTip("squared (least squares), huber:S or cauchy:S with S in mm: measurements "
-                         "off by more than S count less, so that an outlier does not pull the fit");
-  form->addRow("Loss", loss_edit_);
+  loss_edit_->setToolTip(tr("squared (least squares), huber:S or cauchy:S with S in mm: measurements "
+                         "off by more than S count less, so that an outlier does not pull the fit"));
+  form->addRow(tr("Loss"), loss_edit_);
   layout->addLayout(form);
   auto* buttons = new QHBoxLayout;
-  run_button_ = new QPushButton("Fit");
-  cancel_button_ = new QPushButton("Cancel");
-  apply_button_ = new QPushButton("Apply to phantom");
+  run_button_ = new QPushButton(tr("Fit"));
+  cancel_button_ = new QPushButton(tr("Cancel"));
+  apply_button_ = new QPushButton(tr("Apply to phantom"));
   cancel_button_->setEnabled(false);
   apply_button_->setEnabled(false);
   progress_ = new QProgressBar;
@@ -79,7 +80,7 @@ CalibrateDialog::CalibrateDialog(QWidget* parent)
   resize(std::min(900, available.width() * 9 / 10), std::min(800, available.height() * 85 / 100));
 
   connect(browse, &QPushButton::clicked, this, [this] {
-    const QString f = QFileDialog::getOpenFileName(this, "Measurements", {}, "CSV (*.csv)");
+    const QString f = QFileDialog::getOpenFileName(this, tr("Measurements"), {}, "CSV (*.csv)");
     if (!f.isEmpty()) data_edit_->setText(f);
   });
   connect(run_button_, &QPushButton::clicked, this, [this] { start(); });
@@ -94,7 +95,7 @@ CalibrateDialog::CalibrateDialog(QWidget* parent)
     for (const ParameterEstimate& p : report_->parameters) {
       summary += QString("%1 = %2 ").arg(QString::fromStdString(p.name)).arg(p.value, 0, 'g', 4);
     }
-    emit applyRequested(report_->calibrated, "calibrate: " + summary.trimmed());
+    emit applyRequested(report_->calibrated, tr("calibrate: %1").arg(summary.trimmed()));
   });
 }
 
@@ -118,7 +119,7 @@ bool CalibrateDialog::start() {
     fit = parseFitList(fit_edit_->text().toStdString(), phantom_.scene);
     loss = parseCalibrationLoss(loss_edit_->text().trimmed().toStdString());
   } catch (const std::exception& e) {
-    status_->setText(QString("cannot fit: ") + e.what());
+    status_->setText(tr("cannot fit: %1").arg(QString::fromUtf8(e.what())));
     return false;
   }
   report_.reset();
@@ -126,7 +127,7 @@ bool CalibrateDialog::start() {
   run_button_->setEnabled(false);
   cancel_button_->setEnabled(true);
   progress_->setValue(0);
-  status_->setText("fitting…");
+  status_->setText(tr("fitting…"));
   auto result = std::make_shared<std::optional<CalibrationReport>>();
   const Phantom phantom = phantom_;
   return job_->start(
@@ -135,7 +136,7 @@ bool CalibrateDialog::start() {
         options.loss = loss;
         options.progress = [&control](int iteration, double rms) {
           control.progress(iteration, 0,
-                           QString("iteration %1, residual RMS %2 mm").arg(iteration).arg(rms, 0, 'f', 4));
+                           tr("iteration %1, residual RMS %2 mm").arg(iteration).arg(QLocale().toString(rms, 'f', 4)));
           return !control.cancelled();
         };
         *result = calibrate(phantom, measurements, fit, options);
@@ -147,7 +148,7 @@ void CalibrateDialog::finished(std::optional<CalibrationReport> report, const QS
   run_button_->setEnabled(true);
   cancel_button_->setEnabled(false);
   if (!report) {
-    status_->setText("fit failed: " + error);
+    status_->setText(tr("fit failed: %1").arg(error));
     return;
   }
   report_ = std::move(report);
@@ -155,7 +156,7 @@ void CalibrateDialog::finished(std::optional<CalibrationReport> report, const QS
   showCalibration(*plot_, *report_);
   text_->setPlainText(QString::fromStdString(calibrationReportText(*report_)));
   status_->setText(QString::fromStdString(report_->stop_reason) +
-                   QString(": residual RMS %1 → %2 mm").arg(report_->rms_before_mm, 0, 'f', 4).arg(report_->rms_after_mm, 0, 'f', 4));
+                   tr(": residual RMS %1 → %2 mm").arg(QLocale().toString(report_->rms_before_mm, 'f', 4), QLocale().toString(report_->rms_after_mm, 'f', 4)));
   apply_button_->setEnabled(!report_->cancelled && !report_->failed);
 }
 

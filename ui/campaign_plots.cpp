@@ -1,5 +1,6 @@
 #include "campaign_plots.h"
 
+#include <QCoreApplication>
 #include <QDir>
 #include <algorithm>
 #include <cmath>
@@ -11,6 +12,11 @@
 namespace needlelab::ui {
 
 namespace {
+
+/// The campaign charts' words, translated as the window speaks.
+struct CampaignPlotsText {
+  Q_DECLARE_TR_FUNCTIONS(CampaignPlots)
+};
 
 double valueOf(const SampleRow& r, CampaignQuantity q) {
   switch (q) {
@@ -34,14 +40,14 @@ QStringList controllersOf(const MonteCarloResult& result) {
 }  // namespace
 
 void showCampaignBoxes(Plot& plot, const MonteCarloResult& result, Task task, CampaignQuantity q) {
-  const char* what = q == CampaignQuantity::kPassDistance ? "pass distance [mm]"
-                     : q == CampaignQuantity::kBaseEffort ? "base effort P [% of depth]"
-                                                          : "template effort P [% of depth]";
-  plot.setTitle(QString("%1 per controller, %2 (all targets, %3 sample runs)")
-                    .arg(QString(what).section(" [", 0, 0), taskName(task))
+  const QString what = q == CampaignQuantity::kPassDistance ? CampaignPlotsText::tr("pass distance [mm]")
+                        : q == CampaignQuantity::kBaseEffort ? CampaignPlotsText::tr("base effort P [% of depth]")
+                                                             : CampaignPlotsText::tr("template effort P [% of depth]");
+  plot.setTitle(CampaignPlotsText::tr("%1 per controller, %2 (all targets, %3 sample runs)")
+                    .arg(what.section(" [", 0, 0), taskName(task))
                     .arg(std::count_if(result.rows.begin(), result.rows.end(),
                                        [task](const SampleRow& r) { return r.task == task; })));
-  plot.setAxisTitles("controller (1, 2, … as in the legend)", what);
+  plot.setAxisTitles(CampaignPlotsText::tr("controller (1, 2, … as in the legend)"), what);
   QStringList keep;
   const QStringList controllers = controllersOf(result);
   for (int i = 0; i < controllers.size(); ++i) {
@@ -66,8 +72,8 @@ void showCampaignBoxes(Plot& plot, const MonteCarloResult& result, Task task, Ca
 }
 
 void showPassDistanceHistogram(Plot& plot, const MonteCarloResult& result, int target, Task task) {
-  plot.setTitle(QString("Pass distance, target %1, %2").arg(target).arg(taskName(task)));
-  plot.setAxisTitles("pass distance to the target [mm]", "sample runs");
+  plot.setTitle(CampaignPlotsText::tr("Pass distance, target %1, %2").arg(target).arg(taskName(task)));
+  plot.setAxisTitles(CampaignPlotsText::tr("pass distance to the target [mm]"), CampaignPlotsText::tr("sample runs"));
   const QStringList controllers = controllersOf(result);
   double top = 0.0;
   for (const SampleRow& r : result.rows) {

@@ -2,10 +2,12 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QCoreApplication>
 #include <QDialog>
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QLocale>
 #include <QPushButton>
 #include <QDialogButtonBox>
 #include <QFileDialog>
@@ -19,6 +21,13 @@
 #include "plot/plot.h"
 
 namespace needlelab::ui {
+
+namespace {
+/// The dialogs' words, translated as the window speaks.
+struct DialogsText {
+  Q_DECLARE_TR_FUNCTIONS(Dialogs)
+};
+}  // namespace
 
 namespace {
 /// The suffixes of filters: "PNG image (*.png *.PNG)" → png, PNG.
@@ -49,8 +58,8 @@ bool Dialogs::chooseFigure(QWidget* parent, const QString& title, FigureOptions*
   d.setWindowTitle(title);
   auto* form = new QFormLayout(&d);
   auto* unit = new QComboBox;
-  unit->addItem("mm", static_cast<int>(FigureOptions::Unit::kMillimetres));
-  unit->addItem("px", static_cast<int>(FigureOptions::Unit::kPixels));
+  unit->addItem(DialogsText::tr("mm"), static_cast<int>(FigureOptions::Unit::kMillimetres));
+  unit->addItem(DialogsText::tr("px"), static_cast<int>(FigureOptions::Unit::kPixels));
   unit->setCurrentIndex(options->unit == FigureOptions::Unit::kMillimetres ? 0 : 1);
   auto* w = new QDoubleSpinBox;
   auto* h = new QDoubleSpinBox;
@@ -62,32 +71,32 @@ bool Dialogs::chooseFigure(QWidget* parent, const QString& title, FigureOptions*
   h->setValue(options->size.height());
   auto* size_row = new QHBoxLayout;
   size_row->addWidget(w);
-  size_row->addWidget(new QLabel("×"));
+  size_row->addWidget(new QLabel(DialogsText::tr("×")));
   size_row->addWidget(h);
   size_row->addWidget(unit);
-  form->addRow("Size", size_row);
+  form->addRow(DialogsText::tr("Size"), size_row);
   auto* dpi = new QDoubleSpinBox;
   dpi->setDecimals(0);
   dpi->setRange(FigureOptions::kMinDpi, FigureOptions::kMaxDpi);
   dpi->setValue(options->dpi);
   dpi->setSuffix(" DPI");
-  dpi->setToolTip("Pixels per inch of a PNG (and of a size given in px); SVG and PDF carry the size itself");
-  form->addRow("Resolution", dpi);
+  dpi->setToolTip(DialogsText::tr("Pixels per inch of a PNG (and of a size given in px); SVG and PDF carry the size itself"));
+  form->addRow(DialogsText::tr("Resolution"), dpi);
   auto* font = new QDoubleSpinBox;
   font->setDecimals(1);
   font->setSingleStep(0.5);
   font->setRange(FigureOptions::kMinFontPt, FigureOptions::kMaxFontPt);
   font->setValue(options->font_pt);
   font->setSuffix(" pt");
-  form->addRow("Type size", font);
-  auto* legend = new QCheckBox("Legend under the chart (every name whole)");
+  form->addRow(DialogsText::tr("Type size"), font);
+  auto* legend = new QCheckBox(DialogsText::tr("Legend under the chart (every name whole)"));
   legend->setChecked(options->legend);
   form->addRow(legend);
-  auto* background = new QCheckBox("White background (off: transparent PNG and SVG)");
+  auto* background = new QCheckBox(DialogsText::tr("White background (off: transparent PNG and SVG)"));
   background->setChecked(options->background);
   form->addRow(background);
   auto* pixels = new QLabel;
-  form->addRow("Figure", pixels);
+  form->addRow(DialogsText::tr("Figure"), pixels);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
   // What the figure will be, and why not when it cannot: said under the fields as they change.
   FigureOptions chosen = *options;
@@ -101,11 +110,11 @@ bool Dialogs::chooseFigure(QWidget* parent, const QString& title, FigureOptions*
     const QString why = chosen.problem();
     const QSize px = chosen.pngPixels();
     const QSizeF mm = chosen.inches() * 25.4;
-    pixels->setText(why.isEmpty() ? QString("PNG %1 × %2 pixels; SVG and PDF %3 × %4 mm")
+    pixels->setText(why.isEmpty() ? DialogsText::tr("PNG %1 × %2 pixels; SVG and PDF %3 × %4 mm")
                                         .arg(px.width())
                                         .arg(px.height())
-                                        .arg(mm.width(), 0, 'f', 0)
-                                        .arg(mm.height(), 0, 'f', 0)
+                                        .arg(QLocale().toString(mm.width(), 'f', 0),
+                                             QLocale().toString(mm.height(), 'f', 0))
                                   : "⚠ " + why);
     buttons->button(QDialogButtonBox::Ok)->setEnabled(why.isEmpty());
   };
@@ -182,9 +191,9 @@ QSize Dialogs::chooseSize(QWidget* parent, const QString& title, QSize suggested
   }
   w->setValue(suggested.width());
   h->setValue(suggested.height());
-  w->setToolTip("Width of the image (PNG is written at twice this many pixels for sharp print)");
-  form->addRow("Width", w);
-  form->addRow("Height", h);
+  w->setToolTip(DialogsText::tr("Width of the image (PNG is written at twice this many pixels for sharp print)"));
+  form->addRow(DialogsText::tr("Width"), w);
+  form->addRow(DialogsText::tr("Height"), h);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
   QObject::connect(buttons, &QDialogButtonBox::accepted, &d, &QDialog::accept);
   QObject::connect(buttons, &QDialogButtonBox::rejected, &d, &QDialog::reject);
@@ -199,7 +208,7 @@ QString Dialogs::saveFile(QWidget* parent, const QString& title, const QString& 
   const QString named = withFilterSuffix(file, selected, filters);
   // The file dialog asked about the name typed; with the suffix added it names another file.
   if (named != file && QFileInfo::exists(named) &&
-      !confirm(parent, title, QFileInfo(named).fileName() + " already exists. Replace it?")) {
+      !confirm(parent, title, DialogsText::tr("%1 already exists. Replace it?").arg(QFileInfo(named).fileName()))) {
     return {};
   }
   return named;

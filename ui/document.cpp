@@ -1,5 +1,7 @@
 #include "document.h"
 
+#include <QLocale>
+
 #include <QUndoCommand>
 #include <QUndoStack>
 #include <algorithm>
@@ -41,7 +43,7 @@ class DocumentCommand : public QUndoCommand {
 /// Removes every kept run; undo restores them.
 class ClearRunsCommand : public QUndoCommand {
  public:
-  explicit ClearRunsCommand(Document* doc) : QUndoCommand("clear kept runs"), doc_(doc) {}
+  explicit ClearRunsCommand(Document* doc) : QUndoCommand(Document::tr("clear kept runs")), doc_(doc) {}
   void redo() override {
     removed_ = std::move(doc_->session_.runs);
     doc_->session_.runs.clear();
@@ -112,7 +114,7 @@ std::string Document::phantomProblem(const Phantom& edited) {
 bool Document::editPhantom(const Phantom& edited, const QString& what, int select_after,
                            QString* error) {
   if (const std::string err = phantomProblem(edited); !err.empty()) {
-    if (error) *error = what + " refused: " + refusalInWords(err, &edited);
+    if (error) *error = tr("%1 refused: %2").arg(what, refusalInWords(err, &edited));
     return false;
   }
   int sel = select_after == kKeepSelection ? session_.selected_target : select_after;
@@ -125,7 +127,7 @@ bool Document::editPhantom(const Phantom& edited, const QString& what, int selec
 bool Document::editController(Task task, const ControllerSettings& settings, const QString& what,
                               QString* error) {
   if (const std::string err = validateControllerSettings(settings); !err.empty()) {
-    if (error) *error = what + " refused: " + refusalInWords(err);
+    if (error) *error = tr("%1 refused: %2").arg(what, refusalInWords(err));
     return false;
   }
   if (task == session_.task && settings == session_.controller) return true;  // nothing to do
@@ -139,7 +141,7 @@ bool Document::addTarget(double x_mm, double y_mm, QString* said) {
     if (said) *said = text;
   };
   if (session_.phantom.scene.tissue.layerAt(x_mm) < 0 || x_mm <= 0.0) {
-    say(QString("no target added: x = %1 mm is outside the tissue (refused)").arg(x_mm, 0, 'f', 1));
+    say(tr("no target added: x = %1 mm is outside the tissue (refused)").arg(QLocale().toString(x_mm, 'f', 1)));
     return false;
   }
   Phantom p = session_.phantom;
@@ -153,14 +155,16 @@ bool Document::addTarget(double x_mm, double y_mm, QString* said) {
   // Whether it lies in the organ the targets should lie in (checked before the edit).
   QString where;
   if (const Organ* organ = biopsyOrgan(session_.phantom); organ && !insidePolygon(organ->outline_mm, x_mm, y_mm)) {
-    where = " — outside the " + QString::fromStdString(organ->name);
+    where = tr(" — outside the %1").arg(QString::fromStdString(organ->name));
   }
   QString err;
-  if (!editPhantom(p, QString("add target %1").arg(id), id, &err)) {
+  if (!editPhantom(p, tr("add target %1").arg(id), id, &err)) {
     say(err);
     return false;
   }
-  say(QString("added target %1 at depth %2 mm, y %3 mm%4").arg(id).arg(x_mm, 0, 'f', 1).arg(y_mm, 0, 'f', 1).arg(where));
+  const QLocale shown;
+  say(tr("added target %1 at depth %2 mm, y %3 mm%4")
+          .arg(QString::number(id), shown.toString(x_mm, 'f', 1), shown.toString(y_mm, 'f', 1), where));
   return true;
 }
 
@@ -174,10 +178,10 @@ bool Document::moveTarget(int id, double x_mm, double y_mm, QString* said) {
     }
   }
   if (p.scene.tissue.layerAt(x_mm) < 0) {
-    if (said) *said = QString("target %1 not moved: x = %2 mm is outside the tissue").arg(id).arg(x_mm, 0, 'f', 1);
+    if (said) *said = tr("target %1 not moved: x = %2 mm is outside the tissue").arg(id).arg(QLocale().toString(x_mm, 'f', 1));
     return false;
   }
-  return editPhantom(p, QString("move target %1").arg(id), kKeepSelection, said);
+  return editPhantom(p, tr("move target %1").arg(id), kKeepSelection, said);
 }
 
 bool Document::renameTarget(int id, const QString& name, QString* said) {
@@ -190,20 +194,20 @@ bool Document::renameTarget(int id, const QString& name, QString* said) {
     found = true;
   }
   if (!found) return false;
-  return editPhantom(p, QString("rename target %1").arg(id), kKeepSelection, said);
+  return editPhantom(p, tr("rename target %1").arg(id), kKeepSelection, said);
 }
 
 bool Document::deleteTarget(int id, QString* said) {
   Phantom p = session_.phantom;
   const auto it = std::find_if(p.targets.begin(), p.targets.end(), [id](const Target& t) { return t.id == id; });
   if (it == p.targets.end()) {
-    if (said) *said = "no target selected";
+    if (said) *said = tr("no target selected");
     return false;
   }
   p.targets.erase(it);
   QString error;
-  const bool ok = editPhantom(p, QString("delete target %1").arg(id), kKeepSelection, &error);
-  if (said) *said = ok ? QString("deleted target %1").arg(id) : error;
+  const bool ok = editPhantom(p, tr("delete target %1").arg(id), kKeepSelection, &error);
+  if (said) *said = ok ? tr("deleted target %1").arg(id) : error;
   return ok;
 }
 

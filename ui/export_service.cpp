@@ -55,7 +55,7 @@ void ExportService::exportChartsInteractive() {
                                           .arg(QString::fromStdString(snap.settings.name))
                                     : QString("charts");
   if (!last_export_dir_.isEmpty()) suggested = QDir(last_export_dir_).filePath(suggested);
-  const QString f = dialogs_->saveFile(window_, "Export charts (the name of the tip chart; the others follow)",
+  const QString f = dialogs_->saveFile(window_, tr("Export charts (the name of the tip chart; the others follow)"),
                                        suggested, "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)");
   if (f.isEmpty()) return;
   const QFileInfo info(f);
@@ -64,19 +64,19 @@ void ExportService::exportChartsInteractive() {
   if (stem.endsWith("_tip")) stem.chop(4);
   const QStringList formats = {info.suffix().toLower()};
   FigureOptions figure = chart_figure_;
-  if (!dialogs_->chooseFigure(window_, "Export charts: the figure", &figure)) return;
+  if (!dialogs_->chooseFigure(window_, tr("Export charts: the figure"), &figure)) return;
   chart_figure_ = figure;
   QString err;
   bool ok = exportCharts(dir, stem, formats, &err, false, figure);
   if (!ok && err.startsWith("not replaced") &&
-      dialogs_->confirm(window_, "Export charts", err.mid(QString("not replaced: ").size()) + ". Replace them?")) {
+      dialogs_->confirm(window_, tr("Export charts"), tr("%1. Replace them?").arg(err.mid(QString("not replaced: ").size())))) {
     ok = exportCharts(dir, stem, formats, &err, true, figure);
   }
   last_export_dir_ = dir;
   if (ok) {
-    emit message("charts written to " + RunCharts::exportNames(stem, formats).join(", ") + " in " + dir);
+    emit message(tr("charts written to %1 in %2").arg(RunCharts::exportNames(stem, formats).join(", "), dir));
   } else {
-    emit message("charts not exported: " + err);
+    emit message(tr("charts not exported: %1").arg(err));
   }
 }
 
@@ -96,7 +96,7 @@ bool ExportService::exportSlice(const QString& file, QString* error, QSize size)
 
 bool ExportService::startPlanReport(const QString& file, QString* error) {
   if (report_job_->running()) {
-    if (error) *error = "a plan report is being made: wait for it or cancel it";
+    if (error) *error = tr("a plan report is being made: wait for it or cancel it");
     return false;
   }
   QString pdf = file;
@@ -104,9 +104,9 @@ bool ExportService::startPlanReport(const QString& file, QString* error) {
   const QString csv = QFileInfo(pdf).path() + "/" + QFileInfo(pdf).completeBaseName() + ".csv";
   // The file dialog asked about the PDF; the CSV beside it is this action's own choice.
   if (QFileInfo::exists(csv) &&
-      !dialogs_->confirm(window_, "Export plan report",
-                         QFileInfo(csv).fileName() + " already exists beside the report. Replace it?")) {
-    emit message("plan report not written: " + csv + " kept");
+      !dialogs_->confirm(window_, tr("Export plan report"),
+                         tr("%1 already exists beside the report. Replace it?").arg(QFileInfo(csv).fileName()))) {
+    emit message(tr("plan report not written: %1 kept").arg(csv));
     return true;
   }
   // The plan as it is now: the document's phantom and controller, the window's margin.
@@ -120,8 +120,8 @@ bool ExportService::startPlanReport(const QString& file, QString* error) {
   // setValue (ASan saw it). Progress that arrives after the job ended is dropped.
   if (!report_progress_) {
     report_progress_ = new QProgressDialog(window_);
-    report_progress_->setWindowTitle("Export plan report");
-    report_progress_->setCancelButtonText("Cancel");
+    report_progress_->setWindowTitle(tr("Export plan report"));
+    report_progress_->setCancelButtonText(tr("Cancel"));
     report_progress_->setWindowModality(Qt::WindowModal);
     report_progress_->reset();  // not shown until a report starts
     connect(report_progress_, &QProgressDialog::canceled, report_job_, &BackgroundJob::cancel);
@@ -129,12 +129,12 @@ bool ExportService::startPlanReport(const QString& file, QString* error) {
       if (!report_job_->running()) return;
       report_progress_->setMaximum(total);
       report_progress_->setLabelText(
-          QString("Simulating the plan report: %1 of %2 plans and runs").arg(done).arg(total));
+          tr("Simulating the plan report: %1 of %2 plans and runs").arg(done).arg(total));
       report_progress_->setValue(done);
     });
   }
   report_progress_->setRange(0, 0);
-  report_progress_->setLabelText("Simulating the plan report…");
+  report_progress_->setLabelText(tr("Simulating the plan report…"));
   report_progress_->setMinimumDuration(500);
   report_progress_->setValue(0);  // from now: shown if the report takes longer than that
   report_job_->start(
@@ -149,10 +149,10 @@ bool ExportService::startPlanReport(const QString& file, QString* error) {
         report_progress_->reset();
         report_progress_->hide();
         if (report_job_->cancelled()) {
-          emit message("plan report cancelled: nothing written");
+          emit message(tr("plan report cancelled: nothing written"));
           return;
         }
-        QString why = failure.isEmpty() ? QString() : "plan report: " + failure;
+        QString why = failure.isEmpty() ? QString() : tr("plan report: %1").arg(failure);
         // The PDF and its CSV together: both replaced, or neither.
         QByteArray bytes;
         if (why.isEmpty() && planReportPdf(*report, *phantom, source, &bytes, &why)) {
@@ -161,14 +161,14 @@ bool ExportService::startPlanReport(const QString& file, QString* error) {
             const FileContent files[] = {{pdf.toStdString(), std::string_view(bytes.constData(), bytes.size())},
                                          {csv.toStdString(), table}};
             writeFilesAtomically(files);
-            emit message("plan report written to " + pdf + " and " + csv);
+            emit message(tr("plan report written to %1 and %2").arg(pdf, csv));
             return;
           } catch (const std::exception& e) {
-            why = QString("plan report: ") + e.what();
+            why = tr("plan report: %1").arg(QString::fromUtf8(e.what()));
           }
         }
         emit message(why);
-        dialogs_->warn(window_, "Export plan report", why);
+        dialogs_->warn(window_, tr("Export plan report"), why);
       });
   return true;
 }
@@ -178,7 +178,7 @@ bool ExportService::startPlanReport(const QString& file, QString* error) {
 
 bool ExportService::exportRunCsv(const QString& file, QString* error) {
   if (!src_.sim->lastSnapshot().has_plan) {
-    if (error) *error = "no run to export: select a target first";
+    if (error) *error = tr("no run to export: select a target first");
     return false;
   }
   try {
@@ -192,7 +192,7 @@ bool ExportService::exportRunCsv(const QString& file, QString* error) {
 
 bool ExportService::exportStudyCsv(const QString& file, QString* error) {
   if (src_.study->results().empty()) {
-    if (error) *error = "no study to export: run it first (Run ▸ Run the biopsy-target study)";
+    if (error) *error = tr("no study to export: run it first (Run ▸ Run the biopsy-target study)");
     return false;
   }
   try {
@@ -209,7 +209,7 @@ bool ExportService::exportOverlaidRunsCsv(const QString& file, QString* error) {
   // long table with the run's label in the first column.
   const SimSnapshot& snap = src_.sim->lastSnapshot();
   if (!snap.has_plan) {
-    if (error) *error = "no runs to export: select a target first";
+    if (error) *error = tr("no runs to export: select a target first");
     return false;
   }
   std::vector<RunResult> runs;
@@ -223,7 +223,7 @@ bool ExportService::exportOverlaidRunsCsv(const QString& file, QString* error) {
     runs.back().controller = src_.sim->liveRun().label.toStdString();
   }
   if (runs.empty()) {
-    if (error) *error = "no runs to export: step or run a controller first";
+    if (error) *error = tr("no runs to export: step or run a controller first");
     return false;
   }
   std::string out;
@@ -257,24 +257,24 @@ bool ExportService::exportOverlaidRunsCsv(const QString& file, QString* error) {
 // The File menu's actions
 
 void ExportService::exportSliceInteractive() {
-  const QString f = dialogs_->saveFile(window_, "Export slice", last_export_dir_,
+  const QString f = dialogs_->saveFile(window_, tr("Export slice"), last_export_dir_,
                                        "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)");
   if (f.isEmpty()) return;
-  const QSize size = dialogs_->chooseSize(window_, "Slice image size", kSliceExportSize);
+  const QSize size = dialogs_->chooseSize(window_, tr("Slice image size"), kSliceExportSize);
   if (size.isEmpty()) return;
   QString err;
   if (!exportSlice(f, &err, size)) {
-    dialogs_->warn(window_, "Export", err);
+    dialogs_->warn(window_, tr("Export"), err);
   } else {
-    emit message("slice written to " + f);
+    emit message(tr("slice written to %1").arg(f));
   }
 }
 
 void ExportService::exportReportInteractive() {
-  const QString f = dialogs_->saveFile(window_, "Export plan report", last_export_dir_, "PDF (*.pdf)");
+  const QString f = dialogs_->saveFile(window_, tr("Export plan report"), last_export_dir_, "PDF (*.pdf)");
   if (f.isEmpty()) return;
   QString err;
-  if (!startPlanReport(f, &err)) dialogs_->warn(window_, "Export", err);
+  if (!startPlanReport(f, &err)) dialogs_->warn(window_, tr("Export"), err);
 }
 
 void ExportService::exportCsvInteractive(const QString& title, const QString& what,
@@ -283,23 +283,23 @@ void ExportService::exportCsvInteractive(const QString& title, const QString& wh
   QString err;
   if (f.isEmpty()) return;
   if (!write(f, &err)) {
-    dialogs_->warn(window_, "Export", err);
+    dialogs_->warn(window_, tr("Export"), err);
   } else {
-    emit message(what + " written to " + f);
+    emit message(tr("%1 written to %2").arg(what, f));
   }
 }
 
 void ExportService::exportRunInteractive() {
-  exportCsvInteractive("Export run", "run data", [this](const QString& f, QString* e) { return exportRunCsv(f, e); });
+  exportCsvInteractive(tr("Export run"), tr("run data"), [this](const QString& f, QString* e) { return exportRunCsv(f, e); });
 }
 
 void ExportService::exportStudyInteractive() {
-  exportCsvInteractive("Export study table", "study table",
+  exportCsvInteractive(tr("Export study table"), tr("study table"),
                        [this](const QString& f, QString* e) { return exportStudyCsv(f, e); });
 }
 
 void ExportService::exportOverlaidInteractive() {
-  exportCsvInteractive("Export overlaid runs", "overlaid runs",
+  exportCsvInteractive(tr("Export overlaid runs"), tr("overlaid runs"),
                        [this](const QString& f, QString* e) { return exportOverlaidRunsCsv(f, e); });
 }
 

@@ -1,5 +1,6 @@
 #include "help.h"
 
+#include <QCoreApplication>
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
@@ -18,6 +19,11 @@ static void initNeedlelabResources() { Q_INIT_RESOURCE(needlelab); }
 namespace needlelab::ui {
 
 namespace {
+
+/// The help texts' words, translated as the window speaks.
+struct HelpText {
+  Q_DECLARE_TR_FUNCTIONS(Help)
+};
 
 constexpr int kMaxShownNotesChars =
     20000;                                ///< Notes the dock lays out; the session keeps them all.
@@ -62,7 +68,7 @@ QString notesHtml(const QString& notes) {
   }
   if (hidden > 0) {
     html +=
-        QString("<p><i>%1 (%2 more characters are not shown here; the session keeps them)</i></p>")
+        HelpText::tr("<p><i>%1 (%2 more characters are not shown here; the session keeps them)</i></p>")
             .arg(QChar(0x2026))
             .arg(hidden);
   }
@@ -101,7 +107,7 @@ QString exampleTitle(const QString& resource) {
 }
 
 QString shortcutsText() {
-  return "<table cellpadding='3'>"
+  return HelpText::tr("<table cellpadding='3'>"
          "<tr><td><b>F10</b></td><td>Step: one control step</td></tr>"
          "<tr><td><b>F5</b></td><td>Run / Pause (toggles)</td></tr>"
          "<tr><td><b>Shift+F5</b></td><td>Reset the run (it stays on the charts)</td></tr>"
@@ -116,11 +122,11 @@ QString shortcutsText() {
          "<tr><td><b>Ctrl+O / Ctrl+S / Ctrl+Shift+S</b></td><td>Open, save, save session as</td></tr>"
          "<tr><td><b>Ctrl+Q</b></td><td>Quit (asks to save first)</td></tr>"
          "</table><p>Charts: drag a rectangle to zoom, right-click to see all the data, click a "
-         "legend entry to hide or show its series.</p>";
+         "legend entry to hide or show its series.</p>");
 }
 
 QString aboutText() {
-  return QString("<h3>NeedleLab %1</h3>"
+  return HelpText::tr("<h3>NeedleLab %1</h3>"
                  "<p>Simulation and steering of bevel-tip biopsy needles through a movable "
                  "template into layered tissue.</p>"
                  "<p>The model and controllers follow Y. Wang, L. Al-Zogbi, J. Liu, L. Shepard, "

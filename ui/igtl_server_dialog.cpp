@@ -21,22 +21,22 @@ namespace needlelab::ui {
 
 IgtlServerDialog::IgtlServerDialog(const Document& doc, const SimulationPresenter& sim, QWidget* parent)
     : QDialog(parent), doc_(doc), sim_(sim), streamer_(std::make_unique<igtlink::FrameStreamer>()) {
-  setWindowTitle("OpenIGTLink server");
+  setWindowTitle(tr("OpenIGTLink server"));
   setObjectName("igtl_server_dialog");
   auto* form = new QFormLayout;
   port_ = new QSpinBox;
   port_->setObjectName("igtl_port");
   port_->setRange(0, 65535);
   port_->setValue(igtlink::kDefaultPort);
-  port_->setToolTip("TCP port on 127.0.0.1 (18944 is 3D Slicer's default; 0: any free port)");
-  form->addRow("Port", port_);
+  port_->setToolTip(tr("TCP port on 127.0.0.1 (18944 is 3D Slicer's default; 0: any free port)"));
+  form->addRow(tr("Port"), port_);
   mode_ = new QComboBox;
   mode_->setObjectName("igtl_mode");
-  mode_->addItem("stream what the window shows");
-  mode_->addItem("hardware in the loop (needlelab serve --mode loop)");
+  mode_->addItem(tr("stream what the window shows"));
+  mode_->addItem(tr("hardware in the loop (needlelab serve --mode loop)"));
   mode_->setItemData(1, 0, Qt::UserRole - 1);  // disabled: the command line's
-  mode_->setToolTip("Hardware in the loop runs from the command line: needlelab serve --mode loop");
-  form->addRow("Mode", mode_);
+  mode_->setToolTip(tr("Hardware in the loop runs from the command line: needlelab serve --mode loop"));
+  form->addRow(tr("Mode"), mode_);
   auto* status = new QHBoxLayout;
   light_ = new QLabel;
   light_->setObjectName("igtl_light");
@@ -46,8 +46,8 @@ IgtlServerDialog::IgtlServerDialog(const Document& doc, const SimulationPresente
   state_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   status->addWidget(light_);
   status->addWidget(state_, 1);
-  form->addRow("Status", status);
-  start_ = new QPushButton("Start");
+  form->addRow(tr("Status"), status);
+  start_ = new QPushButton(tr("Start"));
   start_->setObjectName("igtl_start");
   connect(start_, &QPushButton::clicked, this, [this] {
     if (serving()) {
@@ -56,10 +56,9 @@ IgtlServerDialog::IgtlServerDialog(const Document& doc, const SimulationPresente
       startServer();
     }
   });
-  auto* help = new QLabel(
-      "3D Slicer: OpenIGTLinkIF → add a Client connector to localhost and this port, Active. "
+  auto* help = new QLabel(tr("3D Slicer: OpenIGTLinkIF → add a Client connector to localhost and this port, Active. "
       "Devices: NeedleTip, NeedleBase, Template, NeedleShape, Targets, Status "
-      "(docs/OPENIGTLINK.md).");
+      "(docs/OPENIGTLINK.md)."));
   help->setWordWrap(true);
   auto* layout = new QVBoxLayout(this);
   layout->addLayout(form);
@@ -80,7 +79,7 @@ bool IgtlServerDialog::startServer() {
   try {
     streamer_->start(port_->value());
   } catch (const std::runtime_error& e) {
-    state_->setText(QString("cannot listen: %1").arg(e.what()));
+    state_->setText(tr("cannot listen: %1").arg(QString::fromUtf8(e.what())));
     light_->setStyleSheet("background: #c62828; border-radius: 7px;");
     return false;
   }
@@ -109,19 +108,19 @@ QString IgtlServerDialog::stateText() const { return state_->text(); }
 
 void IgtlServerDialog::refresh() {
   const igtlink::FrameStreamer::State s = streamer_->state();
-  QString color = "#9e9e9e", text = "stopped";
+  QString color = "#9e9e9e", text = tr("stopped");
   if (s.listening && !s.client.empty()) {
     color = "#2e7d32";
-    text = QString("streaming to %1 (%2 frames)").arg(QString::fromStdString(s.client)).arg(s.frames_sent);
+    text = tr("streaming to %1 (%2 frames)").arg(QString::fromStdString(s.client)).arg(s.frames_sent);
   } else if (s.listening) {
     color = "#f9a825";
-    text = QString("listening on 127.0.0.1:%1, no client").arg(s.port);
-    if (!s.error.empty()) text += QString(" (last: %1)").arg(QString::fromStdString(s.error));
+    text = tr("listening on 127.0.0.1:%1, no client").arg(s.port);
+    if (!s.error.empty()) text += tr(" (last: %1)").arg(QString::fromStdString(s.error));
   }
   light_->setStyleSheet(QString("background: %1; border-radius: 7px;").arg(color));
   light_->setToolTip(text);
   state_->setText(text);
-  start_->setText(s.listening ? "Stop" : "Start");
+  start_->setText(s.listening ? tr("Stop") : tr("Start"));
   port_->setEnabled(!s.listening);
 }
 

@@ -3,10 +3,12 @@
 
 #include <QAction>
 #include <QCloseEvent>
+#include <QCoreApplication>
 #include <QDateTime>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QLocale>
 #include <QMap>
 #include <QMenuBar>
 #include <QPushButton>
@@ -51,9 +53,9 @@ constexpr int kDockLayoutVersion = 2;
 
 /// The dock of a registered panel, made as its factory says.
 QDockWidget* makeDock(QMainWindow* w, const PanelFactory& f, QWidget* panel) {
-  auto* d = new QDockWidget(f.title, w);
+  auto* d = new QDockWidget(QCoreApplication::translate("PanelFactory", f.title), w);
   d->setObjectName(f.id);
-  if (!f.tooltip.isEmpty()) d->setToolTip(f.tooltip);
+  if (*f.tooltip != '\0') d->setToolTip(QCoreApplication::translate("PanelFactory", f.tooltip));
   if (f.scrolling == PanelFactory::Scrolling::kNone) {
     d->setWidget(panel);
   } else {
@@ -225,81 +227,81 @@ QAction* MainWindow::action(const QString& name) const { return findChild<QActio
 void MainWindow::buildMenus() {
   SessionController* s = sessions_.get();
   ExportService* x = exports_.get();
-  QMenu* file = menuBar()->addMenu("&File");
-  addAction(file, "new_session", "&New session", [s] { s->newSessionInteractive(); })->setShortcut(QKeySequence::New);
-  addAction(file, "open_phantom", "Open &phantom…", [s] { s->openPhantomInteractive(); });
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  addAction(file, "new_session", tr("&New session"), [s] { s->newSessionInteractive(); })->setShortcut(QKeySequence::New);
+  addAction(file, "open_phantom", tr("Open &phantom…"), [s] { s->openPhantomInteractive(); });
   // File → Open scenario: the scenario phantoms beside the last phantom opened (scenario_menu.h).
   connect(s, &SessionController::phantomOpened, this, [this](const QString& f) {
     if (const QString d = scenarioDirectoryFor(f); !d.isEmpty()) scenario_dir_ = d;
   });
   addScenarioMenu(file, [this] { return scenario_dir_; }, [this, s](const QString& f) {
-    if (!s->maybeSave("Open a scenario")) return;
+    if (!s->maybeSave(tr("Open a scenario"))) return;
     QString err;
-    if (!s->loadPhantomFile(f, &err)) dialogs_->warn(this, "Open scenario", err);
+    if (!s->loadPhantomFile(f, &err)) dialogs_->warn(this, tr("Open scenario"), err);
   });
-  addAction(file, "open_session", "&Open session…", [s] { s->openSessionInteractive(); })
+  addAction(file, "open_session", tr("&Open session…"), [s] { s->openSessionInteractive(); })
       ->setShortcut(QKeySequence::Open);
-  s->setRecentMenu(file->addMenu("Open &recent"));
-  addAction(file, "save_session", "&Save session", [s] { s->save(); })->setShortcut(QKeySequence::Save);
-  addAction(file, "save_session_as", "Save session &as…", [s] { s->saveAs(); })
+  s->setRecentMenu(file->addMenu(tr("Open &recent")));
+  addAction(file, "save_session", tr("&Save session"), [s] { s->save(); })->setShortcut(QKeySequence::Save);
+  addAction(file, "save_session_as", tr("Save session &as…"), [s] { s->saveAs(); })
       ->setShortcut(QKeySequence::SaveAs);
   file->addSeparator();
-  addAction(file, "export_charts", "Export &charts (PNG, SVG, PDF)…", [x] { x->exportChartsInteractive(); });
-  addAction(file, "export_run", "Export run &data (CSV)…", [x] { x->exportRunInteractive(); });
-  addAction(file, "import_image", "&Import slice image (PNG, JPEG, DICOM)…", [this] { image_->importInteractive(); });
+  addAction(file, "export_charts", tr("Export &charts (PNG, SVG, PDF)…"), [x] { x->exportChartsInteractive(); });
+  addAction(file, "export_run", tr("Export run &data (CSV)…"), [x] { x->exportRunInteractive(); });
+  addAction(file, "import_image", tr("&Import slice image (PNG, JPEG, DICOM)…"), [this] { image_->importInteractive(); });
   QAction* export_report =
-      addAction(file, "export_report", "Export plan &report (PDF, CSV)…", [x] { x->exportReportInteractive(); });
+      addAction(file, "export_report", tr("Export plan &report (PDF, CSV)…"), [x] { x->exportReportInteractive(); });
   connect(&x->reportJob(), &BackgroundJob::runningChanged, export_report,
           [export_report](bool running) { export_report->setEnabled(!running); });
-  addAction(file, "export_slice", "Export s&lice view (PNG, SVG, PDF)…", [x] { x->exportSliceInteractive(); });
-  addAction(file, "export_study", "Export the s&tudy table (CSV)…", [x] { x->exportStudyInteractive(); });
-  addAction(file, "export_overlaid", "Export the &overlaid runs (CSV)…", [x] { x->exportOverlaidInteractive(); });
+  addAction(file, "export_slice", tr("Export s&lice view (PNG, SVG, PDF)…"), [x] { x->exportSliceInteractive(); });
+  addAction(file, "export_study", tr("Export the s&tudy table (CSV)…"), [x] { x->exportStudyInteractive(); });
+  addAction(file, "export_overlaid", tr("Export the &overlaid runs (CSV)…"), [x] { x->exportOverlaidInteractive(); });
   file->addSeparator();
-  addAction(file, "quit", "&Quit", [this] { close(); })->setShortcut(QKeySequence::Quit);
+  addAction(file, "quit", tr("&Quit"), [this] { close(); })->setShortcut(QKeySequence::Quit);
 
-  QMenu* edit = menuBar()->addMenu("&Edit");
-  QAction* undo = doc_->undoStack()->createUndoAction(this, "&Undo");
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  QAction* undo = doc_->undoStack()->createUndoAction(this, tr("&Undo"));
   undo->setShortcut(QKeySequence::Undo);
-  QAction* redo = doc_->undoStack()->createRedoAction(this, "&Redo");
+  QAction* redo = doc_->undoStack()->createRedoAction(this, tr("&Redo"));
   redo->setShortcut(QKeySequence::Redo);
   edit->addAction(undo);
   edit->addAction(redo);
   edit->addSeparator();
   // Delete the selected target (also the Delete key on the slice and in the targets table).
-  addAction(edit, "delete_target", "&Delete target", [this] {
+  addAction(edit, "delete_target", tr("&Delete target"), [this] {
     if (doc_->selectedTarget() < 0) {
-      setMessage("no target is selected: nothing to delete");
+      setMessage(tr("no target is selected: nothing to delete"));
       return;
     }
     targets_->deleteTarget(doc_->selectedTarget());
   });
-  connect(undo, &QAction::triggered, this, [this] { setMessage("undone: " + doc_->undoStack()->redoText()); });
-  connect(redo, &QAction::triggered, this, [this] { setMessage("redone: " + doc_->undoStack()->undoText()); });
+  connect(undo, &QAction::triggered, this, [this] { setMessage(tr("undone: %1").arg(doc_->undoStack()->redoText())); });
+  connect(redo, &QAction::triggered, this, [this] { setMessage(tr("redone: %1").arg(doc_->undoStack()->undoText())); });
 
-  QMenu* view = menuBar()->addMenu("&View");
-  addAction(view, "fit", "&Fit the whole scene", [this] { view_->fitAll(); })
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  addAction(view, "fit", tr("&Fit the whole scene"), [this] { view_->fitAll(); })
       ->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_0));
   // At the cursor when it is over the slice, else at its centre.
-  addAction(view, "zoom_in", "Zoom &in", [this] { view_->zoomAtCursor(1.25); })->setShortcut(QKeySequence::ZoomIn);
-  addAction(view, "zoom_out", "Zoom &out", [this] { view_->zoomAtCursor(0.8); })->setShortcut(QKeySequence::ZoomOut);
+  addAction(view, "zoom_in", tr("Zoom &in"), [this] { view_->zoomAtCursor(1.25); })->setShortcut(QKeySequence::ZoomIn);
+  addAction(view, "zoom_out", tr("Zoom &out"), [this] { view_->zoomAtCursor(0.8); })->setShortcut(QKeySequence::ZoomOut);
   view->addAction(view_->legendsAction());
   view->addAction(view_->measureAction());
-  exaggerate_ = new QAction("&Exaggerate lateral distances", this);
+  exaggerate_ = new QAction(tr("&Exaggerate lateral distances"), this);
   exaggerate_->setObjectName("exaggerate");
   exaggerate_->setCheckable(true);
   exaggerate_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
-  exaggerate_->setToolTip("Draw lateral distances larger than depths (not to scale; the y ruler "
-                          "stays in true millimetres) (Ctrl+E)");
+  exaggerate_->setToolTip(tr("Draw lateral distances larger than depths (not to scale; the y ruler "
+                             "stays in true millimetres) (Ctrl+E)"));
   view->addAction(exaggerate_);
   view->addSeparator();
-  QMenu* panels = view->addMenu("&Panels");
+  QMenu* panels = view->addMenu(tr("&Panels"));
   for (QDockWidget* d : findChildren<QDockWidget*>()) panels->addAction(d->toggleViewAction());
 
-  QMenu* run = menuBar()->addMenu("&Run");
-  addAction(run, "step", "&Step", [this] { controller_->stepButton()->click(); })
+  QMenu* run = menuBar()->addMenu(tr("&Run"));
+  addAction(run, "step", tr("&Step"), [this] { controller_->stepButton()->click(); })
       ->setShortcut(QKeySequence(Qt::Key_F10));
   run->actions().back()->setIcon(QIcon(":/icons/step.svg"));
-  addAction(run, "run_pause", "&Run / Pause", [this] {
+  addAction(run, "run_pause", tr("&Run / Pause"), [this] {
     if (sim_->lastSnapshot().running) {
       sim_->pause();
     } else if (sim_->lastSnapshot().stop == StopReason::kRunning) {
@@ -307,47 +309,50 @@ void MainWindow::buildMenus() {
     }
   })->setShortcut(QKeySequence(Qt::Key_F5));
   run->actions().back()->setIcon(QIcon(":/icons/run.svg"));
-  addAction(run, "reset", "R&eset", [this] { sim_->reset(); })->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_F5));
+  addAction(run, "reset", tr("R&eset"), [this] { sim_->reset(); })->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_F5));
   run->actions().back()->setIcon(QIcon(":/icons/reset.svg"));
   run->addSeparator();
-  addAction(run, "run_study", "Run the biopsy-target &study", [this] { study_->start(); });
+  addAction(run, "run_study", tr("Run the biopsy-target &study"), [this] { study_->start(); });
   for (QAction* a : run->actions()) a->setShortcutContext(Qt::ApplicationShortcut);
 
-  QMenu* tools = menuBar()->addMenu("&Tools");
-  addAction(tools, "calibrate", "&Calibrate phantom to measurements…", [this] { calibrateDialog()->show(); });
-  addAction(tools, "igtl_server", "&OpenIGTLink server…", [this] { igtlServerDialog()->show(); });
+  QMenu* tools = menuBar()->addMenu(tr("&Tools"));
+  addAction(tools, "calibrate", tr("&Calibrate phantom to measurements…"), [this] { calibrateDialog()->show(); });
+  addAction(tools, "igtl_server", tr("&OpenIGTLink server…"), [this] { igtlServerDialog()->show(); });
   tools->addSeparator();
-  addAction(tools, "image_scale", "Set slice image &scale (two clicks)…", [this] {
-    if (!doc_->phantom().background) return setMessage("no slice image: File → Import slice image…");
+  addAction(tools, "image_scale", tr("Set slice image &scale (two clicks)…"), [this] {
+    if (!doc_->phantom().background) return setMessage(tr("no slice image: File → Import slice image…"));
     view_->setTool(SliceView::Tool::kPickScalePoints);
-    setMessage("click two points of known distance on the image");
+    setMessage(tr("click two points of known distance on the image"));
   });
-  QAction* move = addAction(tools, "image_move", "&Move slice image (drag)", [this] {
+  QAction* move = addAction(tools, "image_move", tr("&Move slice image (drag)"), [this] {
     view_->setTool(action("image_move")->isChecked() ? SliceView::Tool::kMoveImage : SliceView::Tool::kTargets);
-    if (action("image_move")->isChecked()) setMessage("drag the image to align it; uncheck Tools → Move slice image to edit targets");
+    if (action("image_move")->isChecked()) setMessage(tr("drag the image to align it; uncheck Tools → Move slice image to edit targets"));
   });
   move->setCheckable(true);
   connect(view_->measureAction(), &QAction::toggled, move, [move](bool on) { move->setChecked(move->isChecked() && !on); });
-  addAction(tools, "image_remove", "&Remove slice image", [this] { image_->removeImage(); });
+  addAction(tools, "image_remove", tr("&Remove slice image"), [this] { image_->removeImage(); });
 
-  QMenu* help = menuBar()->addMenu("&Help");
-  QMenu* examples = help->addMenu("&Examples");
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  QMenu* examples = help->addMenu(tr("&Examples"));
   examples->setObjectName("examples_menu");
   for (const QString& e : exampleResources()) {
     examples->addAction(exampleTitle(e), this, [s, e] { s->openExampleInteractive(e); });
   }
-  addAction(help, "shortcuts", "&Keyboard shortcuts", [this] {
-    dialogs_->inform(this, "Keyboard shortcuts", shortcutsText());
+  addAction(help, "shortcuts", tr("&Keyboard shortcuts"), [this] {
+    dialogs_->inform(this, tr("Keyboard shortcuts"), shortcutsText());
   });
-  addAction(help, "about", "&About NeedleLab", [this] { dialogs_->inform(this, "About NeedleLab", aboutText()); });
+  addAction(help, "about", tr("&About NeedleLab"), [this] { dialogs_->inform(this, tr("About NeedleLab"), aboutText()); });
 }
 
 void MainWindow::buildStatusBar() {
   // Where the mouse is on the slice.
-  auto* mouse = new QLabel("x — mm, y — mm", this);
+  auto* mouse = new QLabel(tr("x — mm, y — mm"), this);
+  mouse->setObjectName("mouse_position");
   statusBar()->addPermanentWidget(mouse);
   connect(view_, &SliceView::mouseMovedMm, mouse, [mouse](double x, double y) {
-    mouse->setText(QString("x %1 mm, y %2 mm").arg(x, 0, 'f', 2).arg(y, 0, 'f', 2));
+    // Numbers as the window's locale writes them (a decimal comma in German).
+    const QLocale shown;
+    mouse->setText(tr("x %1 mm, y %2 mm").arg(shown.toString(x, 'f', 2), shown.toString(y, 'f', 2)));
   });
   // Lateral exaggeration: off (true scale) by default; a toggle in the View menu and here.
   auto* factor = new QDoubleSpinBox;
@@ -355,7 +360,7 @@ void MainWindow::buildStatusBar() {
   factor->setRange(1.5, 20.0);
   factor->setValue(5.0);
   factor->setPrefix("×");
-  factor->setToolTip("How many times larger lateral distances are drawn when exaggerating");
+  factor->setToolTip(tr("How many times larger lateral distances are drawn when exaggerating"));
   auto* toggle = new QToolButton;
   toggle->setDefaultAction(exaggerate_);
   toggle->setToolButtonStyle(Qt::ToolButtonTextOnly);
@@ -370,7 +375,7 @@ void MainWindow::buildStatusBar() {
     if (exaggerate_->isChecked()) apply();
   });
   // The slice image's opacity (enabled when there is one).
-  statusBar()->addPermanentWidget(new QLabel("image"));
+  statusBar()->addPermanentWidget(new QLabel(tr("image")));
   statusBar()->addPermanentWidget(image_->makeOpacitySlider());
 }
 
@@ -387,7 +392,7 @@ void MainWindow::updateTitle() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
-  if (!sessions_->maybeSave("Quit")) {
+  if (!sessions_->maybeSave(tr("Quit"))) {
     e->ignore();
     return;
   }

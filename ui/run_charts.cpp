@@ -2,6 +2,7 @@
 
 #include "study/study.h"
 
+#include <QCoreApplication>
 #include <QDir>
 #include <QStringList>
 #include <QWidget>
@@ -10,6 +11,11 @@
 namespace needlelab::ui {
 
 namespace {
+
+/// The charts' words (titles, axes, legend names), translated as the window speaks.
+struct RunChartsText {
+  Q_DECLARE_TR_FUNCTIONS(RunCharts)
+};
 
 /// The limits reported per step, in the limits strip's rows (top to bottom within a run).
 struct Flag {
@@ -20,13 +26,13 @@ struct Flag {
 };
 const Flag kFlags[] = {
     // Colours apart from the runs' (RunCharts::color): greys, black, pinks, gold.
-    {"regulated", "lateral step regulated", &StepRecord::regulated, QColor(127, 127, 127)},
-    {"clipped", "insertion clipped", &StepRecord::insertion_clipped, QColor(0, 0, 0)},
-    {"workspace", "workspace limit", &StepRecord::lateral_limited, QColor(227, 119, 194)},
-    {"damped", "damped (cond bound)", &StepRecord::damped, QColor(120, 60, 120)},
-    {"base_budget", "base budget", &StepRecord::base_budget_active, QColor(200, 160, 0)},
-    {"template_budget", "template budget", &StepRecord::template_budget_active, QColor(160, 100, 40)},
-    {"stretch", "stretch limit", &StepRecord::stretch_active, QColor(255, 80, 80)},
+    {"regulated", QT_TRANSLATE_NOOP("RunCharts", "lateral step regulated"), &StepRecord::regulated, QColor(127, 127, 127)},
+    {"clipped", QT_TRANSLATE_NOOP("RunCharts", "insertion clipped"), &StepRecord::insertion_clipped, QColor(0, 0, 0)},
+    {"workspace", QT_TRANSLATE_NOOP("RunCharts", "workspace limit"), &StepRecord::lateral_limited, QColor(227, 119, 194)},
+    {"damped", QT_TRANSLATE_NOOP("RunCharts", "damped (cond bound)"), &StepRecord::damped, QColor(120, 60, 120)},
+    {"base_budget", QT_TRANSLATE_NOOP("RunCharts", "base budget"), &StepRecord::base_budget_active, QColor(200, 160, 0)},
+    {"template_budget", QT_TRANSLATE_NOOP("RunCharts", "template budget"), &StepRecord::template_budget_active, QColor(160, 100, 40)},
+    {"stretch", QT_TRANSLATE_NOOP("RunCharts", "stretch limit"), &StepRecord::stretch_active, QColor(255, 80, 80)},
 };
 
 QString titled(const QString& what, const QString& context) {
@@ -73,11 +79,11 @@ RunCharts::RunCharts(QWidget* parent)
       error_(makePlot(parent)),
       conditioning_(makePlot(parent)),
       limits_(makePlot(parent)) {
-  tip_->setAxisTitles("depth x [mm]", "tip y [mm]");
-  inputs_->setAxisTitles("step", "lateral y [mm]");
-  error_->setAxisTitles("depth x [mm]", "y − y_d [mm]");
-  conditioning_->setAxisTitles("step", "log₁₀ cond(J)");
-  limits_->setAxisTitles("step", "row: run · limit");
+  tip_->setAxisTitles(RunChartsText::tr("depth x [mm]"), RunChartsText::tr("tip y [mm]"));
+  inputs_->setAxisTitles(RunChartsText::tr("step"), RunChartsText::tr("lateral y [mm]"));
+  error_->setAxisTitles(RunChartsText::tr("depth x [mm]"), RunChartsText::tr("y − y_d [mm]"));
+  conditioning_->setAxisTitles(RunChartsText::tr("step"), RunChartsText::tr("log₁₀ cond(J)"));
+  limits_->setAxisTitles(RunChartsText::tr("step"), RunChartsText::tr("row: run · limit"));
   show({});
 }
 
@@ -106,11 +112,11 @@ QColor RunCharts::templateColor(int i) {
 }
 
 void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) {
-  tip_->setTitle(titled("Tip deflection against depth", context));
-  inputs_->setTitle(titled("Base and template lateral position", context));
-  error_->setTitle(titled("Lateral error against depth", context));
-  conditioning_->setTitle(titled("Conditioning of J", context));
-  limits_->setTitle(titled("Limits that acted (a mark per step)", context));
+  tip_->setTitle(titled(RunChartsText::tr("Tip deflection against depth"), context));
+  inputs_->setTitle(titled(RunChartsText::tr("Base and template lateral position"), context));
+  error_->setTitle(titled(RunChartsText::tr("Lateral error against depth"), context));
+  conditioning_->setTitle(titled(RunChartsText::tr("Conditioning of J"), context));
+  limits_->setTitle(titled(RunChartsText::tr("Limits that acted (a mark per step)"), context));
   QStringList tip_ids, input_ids, error_ids, cond_ids, limit_ids;
   // The limits strip: one row per run and limit that acted, the first run's rows on top.
   struct LimitRow {
@@ -152,18 +158,18 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
     tip_->setSeries("tip" + id, label, tip, c);
     tip_ids << "tip" + id;
     if (sensed) {
-      tip_->setSeries("measured" + id, label + ": measured", measured, c.darker(130), SeriesStyle::kMarkers);
-      tip_->setSeries("estimate" + id, label + ": estimate", estimate, c.lighter(130), SeriesStyle::kDashed);
+      tip_->setSeries("measured" + id, label + ": " + RunChartsText::tr("measured"), measured, c.darker(130), SeriesStyle::kMarkers);
+      tip_->setSeries("estimate" + id, label + ": " + RunChartsText::tr("estimate"), estimate, c.lighter(130), SeriesStyle::kDashed);
       tip_ids << "measured" + id << "estimate" + id;
     }
     // Where the bevel turned (issue 28), on the tip's path.
     if (const QVector<QPointF> flips = bevelFlipMarks(r.steps); !flips.isEmpty()) {
-      tip_->setSeries("flips" + id, label + ": bevel turned", flips, QColor(148, 52, 200),
+      tip_->setSeries("flips" + id, label + ": " + RunChartsText::tr("bevel turned"), flips, QColor(148, 52, 200),
                       SeriesStyle::kMarkers);
       tip_ids << "flips" + id;
     }
     if (!predicted.isEmpty()) {
-      tip_->setSeries("predicted" + id, label + ": predicted", predicted, c.darker(150), SeriesStyle::kMarkers);
+      tip_->setSeries("predicted" + id, label + ": " + RunChartsText::tr("predicted"), predicted, c.darker(150), SeriesStyle::kMarkers);
       tip_ids << "predicted" + id;
     }
     // The planned path in the slice view's colour, once for the runs that share it.
@@ -174,27 +180,27 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
       for (const ChartRun& other : runs) {
         shared = shared && (other.desired_path.empty() || other.desired_path == r.desired_path);
       }
-      const QString name = desired.size() == 1 ? "goal" : "planned path";
+      const QString name = desired.size() == 1 ? RunChartsText::tr("goal") : RunChartsText::tr("planned path");
       tip_->setSeries("desired" + id, shared ? name : label + ": " + name, desired, kPlannedPathColor,
                       desired.size() == 1 ? SeriesStyle::kMarkers : SeriesStyle::kDotted);
       tip_ids << "desired" + id;
     }
     if (!aim.isEmpty()) {
-      tip_->setSeries("aim" + id, label + ": aim, moved with the tissue", aim, c.darker(120),
+      tip_->setSeries("aim" + id, label + ": " + RunChartsText::tr("aim, moved with the tissue"), aim, c.darker(120),
                       SeriesStyle::kDashed);
       tip_ids << "aim" + id;
     }
-    inputs_->setSeries("base" + id, label + ": base", base, baseColor(static_cast<int>(i)));
-    inputs_->setSeries("template" + id, label + ": template", templ, templateColor(static_cast<int>(i)),
+    inputs_->setSeries("base" + id, label + ": " + RunChartsText::tr("base"), base, baseColor(static_cast<int>(i)));
+    inputs_->setSeries("template" + id, label + ": " + RunChartsText::tr("template"), templ, templateColor(static_cast<int>(i)),
                        SeriesStyle::kDashed);
     input_ids << "base" + id << "template" + id;
     error_->setSeries("error" + id, label, err, c);
     error_ids << "error" + id;
-    conditioning_->setSeries("cond" + id, label + ": cond(J)", cond, c);
+    conditioning_->setSeries("cond" + id, label + ": " + RunChartsText::tr("cond(J)"), cond, c);
     cond_ids << "cond" + id;
     for (std::size_t f = 0; f < std::size(kFlags); ++f) {
       if (flags[f].isEmpty()) continue;
-      limit_rows.push_back({QString(kFlags[f].id) + id, label + ": " + kFlags[f].label, kFlags[f].color, flags[f]});
+      limit_rows.push_back({QString(kFlags[f].id) + id, label + ": " + RunChartsText::tr(kFlags[f].label), kFlags[f].color, flags[f]});
     }
   }
   // Rows from the top: the first run's first limit at the largest y.

@@ -1,6 +1,7 @@
 #include "scenario_menu.h"
 
 #include <QAction>
+#include <QCoreApplication>
 #include <QDir>
 #include <QFileInfo>
 #include <QMenu>
@@ -33,7 +34,7 @@ QString scenarioDirectoryFor(const QString& phantom_file) {
 
 QMenu* addScenarioMenu(QMenu* file, std::function<QString()> directory,
                        std::function<void(const QString&)> open) {
-  QMenu* menu = file->addMenu("Open &scenario");
+  QMenu* menu = file->addMenu(QCoreApplication::translate("ScenarioMenu", "Open &scenario"));
   menu->setObjectName("open_scenario");
   menu->setToolTipsVisible(true);
   auto fill = [menu, directory, open] {
@@ -48,7 +49,7 @@ QMenu* addScenarioMenu(QMenu* file, std::function<QString()> directory,
       const QString f = s.file;
       QObject::connect(a, &QAction::triggered, menu, [open, f] { open(f); });
     }
-    if (scenarios.empty()) menu->addAction("(no scenarios found)")->setEnabled(false);
+    if (scenarios.empty()) menu->addAction(QCoreApplication::translate("ScenarioMenu", "(no scenarios found)"))->setEnabled(false);
   };
   QObject::connect(menu, &QMenu::aboutToShow, menu, fill);
   fill();

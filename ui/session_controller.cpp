@@ -28,9 +28,9 @@ namespace {
 
 constexpr int kAutosaveDefaultS = 60;  ///< Autosave of unsaved work, seconds (setting autosave/interval_s).
 constexpr int kMaxRecentFiles = 8;
-constexpr const char* kSessionFilter = "NeedleLab session (*.nlsession)";
-constexpr const char* kOpenSessionFilter = "NeedleLab session (*.nlsession *.json)";
-constexpr const char* kPhantomFilter = "Phantom (*.json)";
+constexpr const char* kSessionFilter = QT_TRANSLATE_NOOP("needlelab::ui::SessionController", "NeedleLab session (*.nlsession)");
+constexpr const char* kOpenSessionFilter = QT_TRANSLATE_NOOP("needlelab::ui::SessionController", "NeedleLab session (*.nlsession *.json)");
+constexpr const char* kPhantomFilter = QT_TRANSLATE_NOOP("needlelab::ui::SessionController", "Phantom (*.json)");
 
 }  // namespace
 
@@ -54,7 +54,7 @@ bool SessionController::hasUnsavedChanges() const { return doc_.isModified() || 
 
 QString SessionController::documentName() const {
   return !doc_.filePath().isEmpty() ? QFileInfo(doc_.filePath()).fileName()
-         : !example_title_.isEmpty() ? "example: " + example_title_
+         : !example_title_.isEmpty() ? tr("example: %1").arg(example_title_)
                                      : QString::fromStdString(doc_.phantom().name);
 }
 
@@ -85,7 +85,7 @@ bool SessionController::loadPhantomFile(const QString& file, QString* error) {
     emit opened();
     emit phantomOpened(file);
     addRecentFile(file);
-    emit message("opened phantom " + file);
+    emit message(tr("opened phantom %1").arg(file));
     return true;
   } catch (const std::exception& e) {
     if (error) *error = e.what();
@@ -101,14 +101,14 @@ bool SessionController::openSession(const QString& file, QString* error) {
   } catch (const std::exception& e) {
     // The current work stays as it is.
     if (error) *error = e.what();
-    emit message(QString("could not open session: ") + e.what());
+    emit message(tr("could not open session: %1").arg(QString::fromUtf8(e.what())));
     return false;
   }
   replaceDocument(std::move(s), file);
   example_title_.clear();
   emit opened();
   addRecentFile(file);
-  emit message("opened session " + file);
+  emit message(tr("opened session %1").arg(file));
   return true;
 }
 
@@ -119,7 +119,7 @@ bool parseResource(const QString& resource, QString* error,
                    const std::function<void(const std::string& text, const std::string& name)>& parse) {
   QFile f(resource);
   if (!f.open(QIODevice::ReadOnly)) {
-    if (error) *error = resource + ": cannot be read";
+    if (error) *error = SessionController::tr("%1: cannot be read").arg(resource);
     return false;
   }
   try {
@@ -143,7 +143,7 @@ bool SessionController::newSession(QString* error) {
   example_title_.clear();
   emit opened();
   emit titleChanged();
-  emit message("new session on the bundled prostate phantom");
+  emit message(tr("new session on the bundled prostate phantom"));
   return true;
 }
 
@@ -158,7 +158,7 @@ bool SessionController::openExample(const QString& resource, QString* error) {
   example_title_ = exampleTitle(resource);
   emit opened();
   emit titleChanged();
-  emit message("opened example: " + example_title_);
+  emit message(tr("opened example: %1").arg(example_title_));
   return true;
 }
 
@@ -175,34 +175,34 @@ bool SessionController::saveSessionTo(const QString& file, QString* error) {
   removeRecoveryFile();  // saved: nothing to recover
   addRecentFile(file);
   emit titleChanged();
-  emit message("session saved to " + file);
+  emit message(tr("session saved to %1").arg(file));
   return true;
 }
 
 void SessionController::newSessionInteractive() {
-  if (!maybeSave("New session")) return;
+  if (!maybeSave(tr("New session"))) return;
   QString err;
-  if (!newSession(&err)) dialogs_->warn(window_, "New session", err);
+  if (!newSession(&err)) dialogs_->warn(window_, tr("New session"), err);
 }
 
 void SessionController::openPhantomInteractive() {
-  if (!maybeSave("Open a phantom")) return;
-  const QString f = dialogs_->openFile(window_, "Open phantom", kPhantomFilter);
+  if (!maybeSave(tr("Open a phantom"))) return;
+  const QString f = dialogs_->openFile(window_, tr("Open phantom"), tr(kPhantomFilter));
   QString err;
-  if (!f.isEmpty() && !loadPhantomFile(f, &err)) dialogs_->warn(window_, "Open phantom", err);
+  if (!f.isEmpty() && !loadPhantomFile(f, &err)) dialogs_->warn(window_, tr("Open phantom"), err);
 }
 
 void SessionController::openSessionInteractive() {
-  if (!maybeSave("Open a session")) return;
-  const QString f = dialogs_->openFile(window_, "Open session", kOpenSessionFilter);
+  if (!maybeSave(tr("Open a session"))) return;
+  const QString f = dialogs_->openFile(window_, tr("Open session"), tr(kOpenSessionFilter));
   QString err;
-  if (!f.isEmpty() && !openSession(f, &err)) dialogs_->warn(window_, "Open session", err);
+  if (!f.isEmpty() && !openSession(f, &err)) dialogs_->warn(window_, tr("Open session"), err);
 }
 
 void SessionController::openExampleInteractive(const QString& resource) {
-  if (!maybeSave("Open an example")) return;
+  if (!maybeSave(tr("Open an example"))) return;
   QString err;
-  if (!openExample(resource, &err)) dialogs_->warn(window_, "Open example", err);
+  if (!openExample(resource, &err)) dialogs_->warn(window_, tr("Open example"), err);
 }
 
 void SessionController::save() {
@@ -210,16 +210,16 @@ void SessionController::save() {
   if (doc_.filePath().isEmpty()) {
     saveAs();
   } else if (!saveSessionTo(doc_.filePath(), &err)) {
-    dialogs_->warn(window_, "Save session", err);
+    dialogs_->warn(window_, tr("Save session"), err);
   }
 }
 
 bool SessionController::saveAs() {
-  const QString f = dialogs_->saveFile(window_, "Save session", doc_.filePath(), kSessionFilter);
+  const QString f = dialogs_->saveFile(window_, tr("Save session"), doc_.filePath(), tr(kSessionFilter));
   if (f.isEmpty()) return false;
   QString err;
   if (!saveSessionTo(f, &err)) {
-    dialogs_->warn(window_, "Save session", err);
+    dialogs_->warn(window_, tr("Save session"), err);
     return false;
   }
   return true;
@@ -227,14 +227,14 @@ bool SessionController::saveAs() {
 
 bool SessionController::maybeSave(const QString& why) {
   if (!hasUnsavedChanges()) return true;
-  switch (dialogs_->askToSave(window_, why + ": save the changes to the current session first?")) {
+  switch (dialogs_->askToSave(window_, tr("%1: save the changes to the current session first?").arg(why))) {
     case Dialogs::Answer::kCancel: return false;
     case Dialogs::Answer::kDiscard: return true;
     case Dialogs::Answer::kSave: {
       QString err;
       if (!doc_.filePath().isEmpty()) {
         if (saveSessionTo(doc_.filePath(), &err)) return true;
-        dialogs_->warn(window_, "Save session", err);
+        dialogs_->warn(window_, tr("Save session"), err);
         return false;
       }
       return saveAs();
@@ -257,10 +257,10 @@ void SessionController::rebuildRecentMenu() {
   const QStringList files = QSettings().value("recentFiles").toStringList();
   for (const QString& f : files) {
     recent_menu_->addAction(f, this, [this, f] {
-      if (!maybeSave("Open " + QFileInfo(f).fileName())) return;
+      if (!maybeSave(tr("Open %1").arg(QFileInfo(f).fileName()))) return;
       QString err;
       const bool ok = f.endsWith(".nlsession") ? openSession(f, &err) : loadPhantomFile(f, &err);
-      if (!ok) dialogs_->warn(window_, "Open", err);
+      if (!ok) dialogs_->warn(window_, tr("Open"), err);
     });
   }
   recent_menu_->setEnabled(!files.isEmpty());
@@ -310,7 +310,7 @@ void SessionController::autosaveNow() {
     writeFileAtomically(recoveryFile().toStdString(), sessionToJson(session()));
     writeFileAtomically((recoveryFile() + ".origin").toStdString(), doc_.filePath().toStdString());
   } catch (const std::exception& e) {
-    emit message(QString("autosave failed: ") + e.what());
+    emit message(tr("autosave failed: %1").arg(QString::fromUtf8(e.what())));
   }
 }
 
@@ -330,10 +330,10 @@ bool SessionController::offerRecovery() {
     QFile origin_file(f.filePath() + ".origin");
     QString origin;
     if (origin_file.open(QIODevice::ReadOnly)) origin = QString::fromUtf8(origin_file.readAll());
-    const QString what = origin.isEmpty() ? QString("an unsaved session") : origin;
-    if (dialogs_->confirm(window_, "Recover unsaved work",
-                          QString("NeedleLab did not close normally. Recover the work on %1 "
-                                  "autosaved at %2?")
+    const QString what = origin.isEmpty() ? tr("an unsaved session") : origin;
+    if (dialogs_->confirm(window_, tr("Recover unsaved work"),
+                          tr("NeedleLab did not close normally. Recover the work on %1 "
+                             "autosaved at %2?")
                               .arg(what, f.lastModified().toString("yyyy-MM-dd hh:mm:ss")))) {
       try {
         Session s = loadSession(f.filePath().toStdString());
@@ -342,10 +342,10 @@ bool SessionController::offerRecovery() {
         emit opened();
         recovered = true;
         autosaveNow();  // under this window's own name before the old file goes
-        emit message("recovered the work autosaved at " + f.lastModified().toString("hh:mm:ss") +
-                     ": save it to keep it");
+        emit message(tr("recovered the work autosaved at %1: save it to keep it")
+                         .arg(f.lastModified().toString("hh:mm:ss")));
       } catch (const std::exception& e) {
-        emit message(QString("could not recover: ") + e.what());
+        emit message(tr("could not recover: %1").arg(QString::fromUtf8(e.what())));
         continue;  // keep the file for another try
       }
     }

@@ -112,9 +112,9 @@ void SimWorker::publish(std::vector<StepRecord> new_steps) {
     s.total_steps = static_cast<int>(run_->history().size());
     s.stop = run_->stopReason();
     if (run_->finished()) {
-      s.message = QString("run finished after %1 steps: %2")
+      s.message = tr("run finished after %1 steps: %2")
                       .arg(s.total_steps)
-                      .arg(s.stop == StopReason::kGoalReached ? QString("goal reached")
+                      .arg(s.stop == StopReason::kGoalReached ? tr("goal reached")
                                                               : QString(stopReasonName(s.stop))) +
                   (run_->message().empty() ? QString() : ": " + QString::fromStdString(run_->message()));
     }

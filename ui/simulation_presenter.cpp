@@ -1,5 +1,6 @@
 #include "simulation_presenter.h"
 
+#include <QLocale>
 #include <QSettings>
 #include <QThread>
 #include <QTimer>
@@ -29,17 +30,20 @@ QString matricesText(const std::vector<std::pair<QString, Eigen::Matrix3d>>& ms)
   for (const auto& [name, m] : ms) {
     lines << name;
     for (int r = 0; r < 3; ++r) {
-      lines << QString("[%1 %2 %3]").arg(m(r, 0), 7, 'f', 4).arg(m(r, 1), 7, 'f', 4).arg(m(r, 2), 7, 'f', 4);
+      const QLocale shown;  // the window's locale
+      lines << QString("[%1 %2 %3]")
+                   .arg(shown.toString(m(r, 0), 'f', 4), 7)
+                   .arg(shown.toString(m(r, 1), 'f', 4), 7)
+                   .arg(shown.toString(m(r, 2), 'f', 4), 7);
     }
   }
   return lines.join("\n");
 }
 
 QString vecText(const Eigen::Vector3d& v) {
+  const QLocale shown;  // the window's locale
   return QString("[%1 mm, %2 mm, %3 %]")
-      .arg(v[0], 0, 'f', 3)
-      .arg(v[1], 0, 'f', 3)
-      .arg(100.0 * v[2], 0, 'f', 2);
+      .arg(shown.toString(v[0], 'f', 3), shown.toString(v[1], 'f', 3), shown.toString(100.0 * v[2], 'f', 2));
 }
 
 }  // namespace
@@ -156,11 +160,11 @@ void SimulationPresenter::showStudyRuns(const std::vector<RunResult>& runs) {
     charts.push_back(chartRunOf(r, runLabel(r.plan.target.id, r.task, r.settings), charts.empty()));
   }
   views_.charts->show(charts, runs.empty() ? QString()
-                                           : QString("study, target %1 · %2")
+                                           : tr("study, target %1 · %2")
                                                  .arg(runs.front().plan.target.id)
                                                  .arg(taskName(runs.front().task) == std::string("path")
-                                                          ? "path following"
-                                                          : "point stabilisation"));
+                                                          ? tr("path following")
+                                                          : tr("point stabilisation")));
   charts_frozen_ = true;  // until the next live step
 }
 
@@ -233,7 +237,7 @@ void SimulationPresenter::renderFrame() {
     if (!snapshot_.has_plan || it->target_id != snapshot_.plan.target.id) continue;
     ChartRun c = chartRunOf(*it);
     if (it->scene) {
-      c.label += QString::fromUtf8(" · other phantom");
+      c.label += tr(" · other phantom");
       QStringList how;
       for (const std::string& d : sceneDifferences(*it->scene, doc_.phantom().scene)) how << QString::fromStdString(d);
       other_phantom.prepend(QString::fromStdString(it->label) + ": " + how.join("; "));
@@ -242,10 +246,10 @@ void SimulationPresenter::renderFrame() {
   }
   const QString note = other_phantom.isEmpty() ? QString()
                        : other_phantom.size() == 1
-                           ? QString::fromUtf8("⚠ 1 kept run: other phantom")
-                           : QString::fromUtf8("⚠ %1 kept runs: other phantom").arg(other_phantom.size());
+                           ? tr("⚠ 1 kept run: other phantom")
+                           : tr("⚠ %1 kept runs: other phantom").arg(other_phantom.size());
   const QString details = other_phantom.isEmpty() ? QString()
-                          : "Made with another phantom than the one shown:\n" + other_phantom.join("\n");
+                          : tr("Made with another phantom than the one shown:") + "\n" + other_phantom.join("\n");
   if (note != kept_note_ || details != kept_details_) {
     kept_note_ = note;
     kept_details_ = details;
@@ -259,8 +263,8 @@ void SimulationPresenter::renderFrame() {
     const QString task = snapshot_.task == Task::kPathFollowing ? "path" : "point";
     bool one_task = true;
     for (const ChartRun& r : runs) one_task = one_task && r.label.section(" · ", 1, 1) == task;
-    context = QString("target %1").arg(snapshot_.plan.target.id);
-    if (one_task) context += task == "path" ? " · path following" : " · point stabilisation";
+    context = tr("target %1").arg(snapshot_.plan.target.id);
+    if (one_task) context += " · " + (task == "path" ? tr("path following") : tr("point stabilisation"));
   }
   if (!charts_frozen_ || !live_.steps.empty()) {
     charts_frozen_ = false;
@@ -285,10 +289,10 @@ QString SimulationPresenter::runLabel(int target_id, Task task, const Controller
 QString SimulationPresenter::jacobiansText() const {
   if (!snapshot_.has_plan) return {};
   std::vector<std::pair<QString, Eigen::Matrix3d>> ms;
-  if (!live_.steps.empty()) ms.push_back({"J used (this step)", live_.steps.back().jacobian});
-  if (snapshot_.broyden.cwiseAbs().maxCoeff() > 0.0) ms.push_back({"data-driven J (Broyden)", snapshot_.broyden});
-  ms.push_back({"mechanics J (nominal model)", snapshot_.model_j});
-  return "rows x, y, slope;\ncolumns x_base, y_base, y_template\n" + matricesText(ms);
+  if (!live_.steps.empty()) ms.push_back({tr("J used (this step)"), live_.steps.back().jacobian});
+  if (snapshot_.broyden.cwiseAbs().maxCoeff() > 0.0) ms.push_back({tr("data-driven J (Broyden)"), snapshot_.broyden});
+  ms.push_back({tr("mechanics J (nominal model)"), snapshot_.model_j});
+  return tr("rows x, y, slope;\ncolumns x_base, y_base, y_template") + "\n" + matricesText(ms);
 }
 
 SimulationPresenter::NearOrgans SimulationPresenter::nearOrgans() const {
@@ -324,51 +328,50 @@ void SimulationPresenter::setOrganMarginMm(double margin_mm) {
 }
 
 QString SimulationPresenter::liveValuesText() const {
-  if (!snapshot_.has_plan) return "Select or add a target to plan and steer.";
+  if (!snapshot_.has_plan) return tr("Select or add a target to plan and steer.");
+  const QLocale shown;  // numbers as the window's locale writes them
   QString t;
-  t += QString("target %1: goal %2\n").arg(snapshot_.plan.target.id).arg(vecText(snapshot_.plan.goal));
-  t += QString("entry offset %1 mm · step %2\n").arg(snapshot_.plan.y_entry_mm, 0, 'f', 3).arg(live_.steps.size());
+  t += tr("target %1: goal %2").arg(snapshot_.plan.target.id).arg(vecText(snapshot_.plan.goal)) + "\n";
+  t += tr("entry offset %1 mm · step %2").arg(shown.toString(snapshot_.plan.y_entry_mm, 'f', 3)).arg(live_.steps.size()) + "\n";
   if (!live_.steps.empty()) {
     const StepRecord& r = live_.steps.back();
     t += "y    " + vecText(r.y_after) + "\n";
     t += "y_d  " + vecText(r.y_desired) + "\n";
-    t += QString("error %1 mm · lateral %2 mm\ncond(J) %3%4\n")
-             .arg(r.err_mm, 0, 'f', 3)
-             .arg(r.y_after[1] - r.y_desired[1], 0, 'f', 3)
-             .arg(r.condition, 0, 'g', 4)
-             .arg(r.damped ? " (damped)" : "");
+    t += tr("error %1 mm · lateral %2 mm\ncond(J) %3%4")
+             .arg(shown.toString(r.err_mm, 'f', 3), shown.toString(r.y_after[1] - r.y_desired[1], 'f', 3),
+                  shown.toString(r.condition, 'g', 4), r.damped ? tr(" (damped)") : QString()) +
+         "\n";
     QStringList sat;
-    if (r.regulated) sat << "regulated";
-    if (r.insertion_clipped) sat << "insertion clipped";
-    if (r.lateral_limited) sat << "workspace limit";
-    if (r.base_budget_active) sat << "base budget";
-    if (r.template_budget_active) sat << "template budget";
-    if (r.stretch_active) sat << "stretch limit";
-    if (!sat.isEmpty()) t += "active: " + sat.join(", ") + "\n";
-    t += QString("stretch λ %1").arg(r.min_stretch, 0, 'f', 3);
-    if (r.predicted_stretch > 0.0) t += QString(" (model predicted %1)").arg(r.predicted_stretch, 0, 'f', 3);
+    if (r.regulated) sat << tr("regulated");
+    if (r.insertion_clipped) sat << tr("insertion clipped");
+    if (r.lateral_limited) sat << tr("workspace limit");
+    if (r.base_budget_active) sat << tr("base budget");
+    if (r.template_budget_active) sat << tr("template budget");
+    if (r.stretch_active) sat << tr("stretch limit");
+    if (!sat.isEmpty()) t += tr("active: %1").arg(sat.join(", ")) + "\n";
+    t += tr("stretch λ %1").arg(shown.toString(r.min_stretch, 'f', 3));
+    if (r.predicted_stretch > 0.0) t += tr(" (model predicted %1)").arg(shown.toString(r.predicted_stretch, 'f', 3));
     t += "\n";
     // The run's most compressed moment: over-compression mid-run is gone by the end.
     const auto worst = std::min_element(live_.steps.begin(), live_.steps.end(),
                                         [](const StepRecord& a, const StepRecord& b) { return a.min_stretch < b.min_stretch; });
     const double warn = doc_.phantom().scene.tissue.lambda_warn;
-    t += QString("run's min λ %1 at step %2\n")
-             .arg(worst->min_stretch, 0, 'f', 3)
-             .arg(worst - live_.steps.begin() + 1);
-    if (worst->min_stretch < warn) t += QString("  below the warning level %1\n").arg(warn);
-    if (r.ls_residual > 0.0) t += QString("least-squares residual %1\n").arg(r.ls_residual, 0, 'g', 3);
+    t += tr("run's min λ %1 at step %2")
+             .arg(shown.toString(worst->min_stretch, 'f', 3))
+             .arg(worst - live_.steps.begin() + 1) + "\n";
+    if (worst->min_stretch < warn) t += "  " + tr("below the warning level %1").arg(shown.toString(warn, 'g', QLocale::FloatingPointShortest)) + "\n";
+    if (r.ls_residual > 0.0) t += tr("least-squares residual %1").arg(shown.toString(r.ls_residual, 'g', 3)) + "\n";
     if (selectsBevel(snapshot_.settings.inputs)) {  // bevel steering: its side, fraction, turns
-      t += QString("bevel %1 · F %2 · %3 flips\n")
-               .arg(r.bevel_orientation > 0 ? "as the phantom" : "turned 180°")
-               .arg(r.bevel_fraction, 0, 'f', 2)
-               .arg(r.bevel_flips);
+      t += tr("bevel %1 · F %2 · %3 flips")
+               .arg(r.bevel_orientation > 0 ? tr("as the phantom") : tr("turned 180°"),
+                    shown.toString(r.bevel_fraction, 'f', 2), QString::number(r.bevel_flips)) + "\n";
     }
     // The needle near an organ at risk (one line per organ and stretch).
     std::vector<OrganProximity> seen;
     for (const auto& [p, line] : near_.needle) {
       if (seen.empty() || seen.back().first_segment != p.first_segment || seen.back().organ != p.organ) {
         seen.push_back(p);
-        t += "needle " + QString::fromStdString(proximityText(p)) + "\n";
+        t += tr("needle %1").arg(QString::fromStdString(proximityText(p))) + "\n";
       }
     }
     if (r.stop != StopReason::kRunning && !r.message.empty()) t += QString::fromStdString(r.message) + "\n";

@@ -1,6 +1,7 @@
 #include "slice_image_editor.h"
 
 #include <QFileInfo>
+#include <QLocale>
 #include <QSignalBlocker>
 #include <QSlider>
 #include <algorithm>
@@ -27,7 +28,7 @@ QSlider* SliceImageEditor::makeOpacitySlider() {
   opacity_->setObjectName("image_opacity");
   opacity_->setRange(0, 100);
   opacity_->setFixedWidth(90);
-  opacity_->setToolTip("Opacity of the slice image under the plan (File → Import slice image…)");
+  opacity_->setToolTip(tr("Opacity of the slice image under the plan (File → Import slice image…)"));
   auto set_opacity = [this] {
     if (!opacity_->isSliderDown()) setImageOpacity(opacity_->value() / 100.0);
   };
@@ -39,15 +40,15 @@ QSlider* SliceImageEditor::makeOpacitySlider() {
 }
 
 void SliceImageEditor::importInteractive() {
-  const QString f = dialogs_->openFile(window_, "Import slice image",
-                                       "Slice images (*.png *.jpg *.jpeg *.dcm *.dicom);;All files (*)");
+  const QString f = dialogs_->openFile(window_, tr("Import slice image"),
+                                       tr("Slice images (*.png *.jpg *.jpeg *.dcm *.dicom);;All files (*)"));
   if (f.isEmpty()) return;
   QString err;
-  if (!importSliceImage(f, &err) && !err.isEmpty()) dialogs_->warn(window_, "Import slice image", err);
+  if (!importSliceImage(f, &err) && !err.isEmpty()) dialogs_->warn(window_, tr("Import slice image"), err);
 }
 
 void SliceImageEditor::removeImage() {
-  if (doc_.phantom().background) editBackground(std::nullopt, "remove slice image");
+  if (doc_.phantom().background) editBackground(std::nullopt, tr("remove slice image"));
 }
 
 bool SliceImageEditor::editBackground(const std::optional<BackgroundImage>& background, const QString& what,
@@ -72,9 +73,9 @@ bool SliceImageEditor::importSliceImage(const QString& file, QString* error) {
   // A multi-frame file (an ultrasound cine loop): the frame to show, the first by default.
   if (loaded.frames > 1) {
     double chosen = 0.0;
-    if (!dialogs_->askNumber(window_, "Import slice image",
-                             QString("%1 has %2 frames. The frame to show (from 0):")
-                                 .arg(QFileInfo(file).fileName() + (loaded.frames > 1 ? QString(", frame %1").arg(b.frame) : QString()))
+    if (!dialogs_->askNumber(window_, tr("Import slice image"),
+                             tr("%1 has %2 frames. The frame to show (from 0):")
+                                 .arg(QFileInfo(file).fileName() + (loaded.frames > 1 ? tr(", frame %1").arg(b.frame) : QString()))
                                  .arg(loaded.frames),
                              0.0, 0.0, loaded.frames - 1.0, &chosen)) {
       if (error) error->clear();  // cancelled: nothing to warn of
@@ -98,13 +99,13 @@ bool SliceImageEditor::importSliceImage(const QString& file, QString* error) {
   }
   // The left edge at the skin, centred on the insertion axis.
   b.origin_mm = {0.5 * sp[0], 0.5 * (loaded.image.height() - 1) * sp[1]};
-  if (!editBackground(b, "import slice image", error)) return false;
-  emit message(QString("slice image %1 (%2 × %3 px, %4 mm per pixel%5)")
+  if (!editBackground(b, tr("import slice image"), error)) return false;
+  emit message(tr("slice image %1 (%2 × %3 px, %4 mm per pixel%5)")
                  .arg(QFileInfo(file).fileName())
                  .arg(loaded.image.width())
                  .arg(loaded.image.height())
-                 .arg(sp[0], 0, 'g', 4)
-                 .arg(loaded.dicom_has_spacing ? ", from the DICOM" : "; set its scale with Tools → Set slice image scale"));
+                 .arg(QLocale().toString(sp[0], 'g', 4))
+                 .arg(loaded.dicom_has_spacing ? tr(", from the DICOM") : tr("; set its scale with Tools → Set slice image scale")));
   return true;
 }
 
@@ -114,13 +115,13 @@ void SliceImageEditor::setImageScale(QPointF a_mm, QPointF b_mm) {
   const std::array<double, 2> sp = effectiveSpacing(b, view_.backgroundImage());
   const double measured = std::hypot(b_mm.x() - a_mm.x(), b_mm.y() - a_mm.y());
   if (!(measured > 0.0)) {
-    emit message("the two points are the same: no scale");
+    emit message(tr("the two points are the same: no scale"));
     return;
   }
   double typed = 0.0;
-  if (!dialogs_->askNumber(window_, "Set slice image scale",
-                           QString("The two points are %1 mm apart at the image's present scale. "
-                                   "Their true distance (mm):").arg(measured, 0, 'f', 2),
+  if (!dialogs_->askNumber(window_, tr("Set slice image scale"),
+                           tr("The two points are %1 mm apart at the image's present scale. "
+                              "Their true distance (mm):").arg(QLocale().toString(measured, 'f', 2)),
                            measured, 1e-3, 1e4, &typed)) {
     return;
   }
@@ -130,8 +131,8 @@ void SliceImageEditor::setImageScale(QPointF a_mm, QPointF b_mm) {
   b.has_spacing = true;
   b.pixel_spacing_mm = {sp[0] * f, sp[1] * f};
   b.origin_mm = {a_mm.x() - i * b.pixel_spacing_mm[0], a_mm.y() + j * b.pixel_spacing_mm[1]};
-  if (editBackground(b, "set slice image scale")) {
-    emit message(QString("slice image: %1 mm per pixel").arg(b.pixel_spacing_mm[0], 0, 'g', 4));
+  if (editBackground(b, tr("set slice image scale"))) {
+    emit message(tr("slice image: %1 mm per pixel").arg(QLocale().toString(b.pixel_spacing_mm[0], 'g', 4)));
   }
 }
 
@@ -139,14 +140,14 @@ void SliceImageEditor::moveImage(double dx_mm, double dy_mm) {
   if (!doc_.phantom().background) return;
   BackgroundImage b = *doc_.phantom().background;
   b.origin_mm = {b.origin_mm[0] + dx_mm, b.origin_mm[1] + dy_mm};
-  editBackground(b, "move slice image");
+  editBackground(b, tr("move slice image"));
 }
 
 void SliceImageEditor::setImageOpacity(double opacity) {
   if (!doc_.phantom().background) return;
   BackgroundImage b = *doc_.phantom().background;
   b.opacity = std::clamp(opacity, 0.0, 1.0);
-  editBackground(b, "slice image opacity");
+  editBackground(b, tr("slice image opacity"));
 }
 
 void SliceImageEditor::showImageState() {
@@ -156,7 +157,7 @@ void SliceImageEditor::showImageState() {
     const QSignalBlocker block(opacity_);
     opacity_->setValue(static_cast<int>(std::lround(b->opacity * 100.0)));
   }
-  if (b && !view_.backgroundError().isEmpty()) emit message("slice image not shown: " + view_.backgroundError());
+  if (b && !view_.backgroundError().isEmpty()) emit message(tr("slice image not shown: %1").arg(view_.backgroundError()));
 }
 
 }  // namespace needlelab::ui

@@ -8,6 +8,7 @@
 #include <QApplication>
 #include <QCursor>
 #include <QDateTime>
+#include <QLocale>
 #include <QGraphicsEllipseItem>
 #include <QGraphicsLineItem>
 #include <QGraphicsPathItem>
@@ -91,16 +92,16 @@ SliceView::SliceView(QWidget* parent) : QGraphicsView(parent) {
   warn_ = scene()->addPath({}, warn_pen);
   warn_->setZValue(4);
   // The legends' and the distance tool's toggles (the window's View menu shows them too).
-  legends_action_ = new QAction("Show slice &legends", this);
+  legends_action_ = new QAction(tr("Show slice &legends"), this);
   legends_action_->setObjectName("slice_legends");
   legends_action_->setCheckable(true);
   legends_action_->setChecked(true);
-  legends_action_->setToolTip("The layer and line legend and the compression bar (they move out of the targets' way)");
+  legends_action_->setToolTip(tr("The layer and line legend and the compression bar (they move out of the targets' way)"));
   connect(legends_action_, &QAction::toggled, this, [this] { viewport()->update(); });
-  measure_action_ = new QAction("&Measure distance (Shift+drag)", this);
+  measure_action_ = new QAction(tr("&Measure distance (Shift+drag)"), this);
   measure_action_->setObjectName("measure");
   measure_action_->setCheckable(true);
-  measure_action_->setToolTip("Drag on the slice to measure a distance in mm (also Shift+drag); Escape or a click clears it");
+  measure_action_->setToolTip(tr("Drag on the slice to measure a distance in mm (also Shift+drag); Escape or a click clears it"));
   connect(measure_action_, &QAction::toggled, this, [this](bool on) {
     setTool(on ? Tool::kMeasure : Tool::kTargets);
   });
@@ -237,7 +238,7 @@ void SliceView::rebuildStatic() {
     item->setPos(toScene(b.origin_mm[0] - 0.5 * sp[0], b.origin_mm[1] + 0.5 * sp[1]));
     item->setOpacity(b.opacity);
     item->setZValue(-10);
-    item->setToolTip(QString("%1\n%2 × %3 pixels, %4 × %5 mm per pixel")
+    item->setToolTip(tr("%1\n%2 × %3 pixels, %4 × %5 mm per pixel")
                          .arg(QString::fromStdString(b.file))
                          .arg(background_.image.width())
                          .arg(background_.image.height())
@@ -256,7 +257,7 @@ void SliceView::rebuildStatic() {
     if (has_image) fill.setAlpha(60);
     auto* r = s->addRect(QRectF(l.x_start_mm, -band, l.x_end_mm - l.x_start_mm, 2 * band),
                          QPen(QColor(200, 190, 180), 0), fill);
-    r->setToolTip(QString("%1: %2–%3 mm, μ %4 Pa, α %5")
+    r->setToolTip(tr("%1: %2–%3 mm, μ %4 Pa, α %5")
                       .arg(QString::fromStdString(l.name))
                       .arg(l.x_start_mm)
                       .arg(l.x_end_mm)
@@ -298,8 +299,8 @@ void SliceView::rebuildStatic() {
   if (tp.enabled) {
     auto* r = s->addRect(QRectF(tp.x_mm - 1.5, -kTemplateHalfHeightMm * e, 3.0, 2 * kTemplateHalfHeightMm * e),
                          QPen(QColor(90, 90, 90), 0), QColor(200, 200, 200));
-    r->setToolTip(QString("Template at x = %1 mm, holes every %2 mm, row 0 at y = %3 mm (at its start; it "
-                          "is drawn where its input moves it)")
+    r->setToolTip(tr("Template at x = %1 mm, holes every %2 mm, row 0 at y = %3 mm (at its start; it "
+                     "is drawn where its input moves it)")
                       .arg(tp.x_mm)
                       .arg(tp.hole_pitch_mm)
                       .arg(tp.reference_row_y_mm));
@@ -314,7 +315,7 @@ void SliceView::rebuildStatic() {
       static_items_.push_back(hole);
       template_items_.emplace_back(hole, hole->pos());
     }
-    auto* t = s->addSimpleText("template", label_font);
+    auto* t = s->addSimpleText(tr("template"), label_font);
     t->setFlag(QGraphicsItem::ItemIgnoresTransformations);
     // Anchored at the plate's top centre, the text 3 px above it, offset in pixels (not in
     // mm) so that it stays there at every zoom.
@@ -345,14 +346,13 @@ void SliceView::rebuildTargets() {
     dot->setPos(toScene(t.depth_mm, t.y_mm));
     dot->setData(0, t.id);
     dot->setZValue(10);
-    QString tip = QString("Target %1%2\ndepth %3 mm, y %4 mm")
-                      .arg(t.id)
-                      .arg(t.name.empty() ? "" : " (" + QString::fromStdString(t.name) + ")")
-                      .arg(t.depth_mm, 0, 'f', 2)
-                      .arg(t.y_mm, 0, 'f', 2);
+    const QLocale shown;  // the window's locale
+    QString tip = tr("Target %1%2\ndepth %3 mm, y %4 mm")
+                      .arg(QString::number(t.id), t.name.empty() ? QString() : " (" + QString::fromStdString(t.name) + ")",
+                           shown.toString(t.depth_mm, 'f', 2), shown.toString(t.y_mm, 'f', 2));
     if (info_.contains(t.id)) {
       const TargetInfo& i = info_[t.id];
-      tip += QString("\nentry offset %1 mm, template %2").arg(i.y_entry_mm, 0, 'f', 2).arg(i.hole);
+      tip += "\n" + tr("entry offset %1 mm, template %2").arg(shown.toString(i.y_entry_mm, 'f', 2), i.hole);
       for (const QString& w : i.warnings) tip += "\n\u26a0 " + w;
     }
     dot->setToolTip(tip);
@@ -539,10 +539,9 @@ SliceView::Measurement SliceView::measurement() const {
   m.dx_mm = m.to_mm.x() - m.from_mm.x();
   m.dy_mm = m.to_mm.y() - m.from_mm.y();
   m.length_mm = std::hypot(m.dx_mm, m.dy_mm);
-  m.text = QString("%1 mm (\u0394x %2, \u0394y %3)")
-               .arg(m.length_mm, 0, 'f', 1)
-               .arg(m.dx_mm, 0, 'f', 1)
-               .arg(m.dy_mm, 0, 'f', 1);
+  const QLocale shown;  // the window's locale
+  m.text = tr("%1 mm (\u0394x %2, \u0394y %3)")
+               .arg(shown.toString(m.length_mm, 'f', 1), shown.toString(m.dx_mm, 'f', 1), shown.toString(m.dy_mm, 'f', 1));
   return m;
 }
 
@@ -557,8 +556,8 @@ void SliceView::showContextMenu(const QPoint& viewport_pos) {
   menu->setAttribute(Qt::WA_DeleteOnClose);
   menu->addAction(legends_action_);
   menu->addAction(measure_action_);
-  menu->addAction("&Clear measurement", this, &SliceView::clearMeasurement)->setEnabled(measure_shown_);
-  menu->addAction("Legends back to their &corners", this, [this] {
+  menu->addAction(tr("&Clear measurement"), this, &SliceView::clearMeasurement)->setEnabled(measure_shown_);
+  menu->addAction(tr("Legends back to their &corners"), this, [this] {
     legend_drop_[0] = legend_drop_[1] = QPoint();
     viewport()->update();
   })->setEnabled(!legend_drop_[0].isNull() || !legend_drop_[1].isNull());

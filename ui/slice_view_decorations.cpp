@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <QAction>
+#include <QLocale>
 #include <QGraphicsEllipseItem>
 #include <QGraphicsPathItem>
 #include <QPainter>
@@ -32,7 +33,7 @@ double niceStep(double raw) {
 
 QString tickText(double v, double step) {
   const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step)));
-  return QString::number(std::abs(v) < 1e-9 ? 0.0 : v, 'f', decimals);
+  return QLocale().toString(std::abs(v) < 1e-9 ? 0.0 : v, 'f', decimals);  // the window's locale
 }
 
 }  // namespace
@@ -59,7 +60,7 @@ void SliceView::drawRulers(QPainter* p) const {
     p->drawText(px + 2, kRulerPx - 6, tickText(x, x_step));
   }
   // The axis' name in the rulers' corner, on the x ruler's row (never over the scene).
-  p->drawText(QRect(0, 0, left, kRulerPx), Qt::AlignCenter, "x [mm]");
+  p->drawText(QRect(0, 0, left, kRulerPx), Qt::AlignCenter, tr("x [mm]"));
   // y: true millimetres whatever the exaggeration.
   const double y_step = niceStep(45.0 * mm.height() / std::max(1, vp.height()));
   for (double y = std::ceil(mm.top() / y_step) * y_step; y <= mm.bottom(); y += y_step) {
@@ -71,9 +72,9 @@ void SliceView::drawRulers(QPainter* p) const {
   }
   // Along the left ruler, read bottom to top, clear of the tick labels' column.
   p->save();
-  p->translate(fm.height() - 2, kRulerPx + 6 + fm.horizontalAdvance("y [mm]"));
+  p->translate(fm.height() - 2, kRulerPx + 6 + fm.horizontalAdvance(tr("y [mm]")));
   p->rotate(-90.0);
-  p->drawText(0, 0, "y [mm]");
+  p->drawText(0, 0, tr("y [mm]"));
   p->restore();
   p->setPen(QColor(160, 160, 160));
   p->drawLine(0, kRulerPx, vp.width(), kRulerPx);
@@ -97,7 +98,7 @@ struct LegendLine {
 QStringList layerRows(const std::vector<Layer>& layers) {
   QStringList rows;
   for (const Layer& l : layers) {
-    rows << QString("%1  %2–%3 mm").arg(QString::fromStdString(l.name)).arg(l.x_start_mm).arg(l.x_end_mm);
+    rows << QString("%1  %2–%3 mm").arg(QString::fromStdString(l.name), QLocale().toString(l.x_start_mm, 'g', QLocale::FloatingPointShortest), QLocale().toString(l.x_end_mm, 'g', QLocale::FloatingPointShortest));
   }
   return rows;
 }
@@ -107,7 +108,7 @@ constexpr int kBarPx = 140, kBarHeightPx = 9;  // the compression colour bar
 /// The exaggeration banner, bottom right, and its text (a null rect at true scale).
 std::pair<QRect, QString> exaggerationBanner(const QRect& vp, const QFont& f, double factor) {
   if (factor == 1.0) return {};
-  const QString t = QString("NOT TO SCALE: lateral distances ×%1 (Ctrl+E)").arg(factor);
+  const QString t = SliceView::tr("NOT TO SCALE: lateral distances ×%1 (Ctrl+E)").arg(QLocale().toString(factor, 'g', QLocale::FloatingPointShortest));
   QFont b = f;
   b.setBold(true);
   const QFontMetrics bm(b);
@@ -128,7 +129,8 @@ QSize SliceView::layersLegendSize() const {
   const QStringList rows = layerRows(phantom_.scene.tissue.layers);
   int w = 0;
   for (const QString& r : rows) w = std::max(w, fm.horizontalAdvance(r));
-  for (const char* t : {"planned path", "tip trace", "cut rest path", "bevel turned", "near an organ at risk"}) {
+  for (const QString& t : {tr("planned path"), tr("tip trace"), tr("cut rest path"), tr("bevel turned"),
+                           tr("near an organ at risk")}) {
     w = std::max(w, fm.horizontalAdvance(t));
   }
   const int n = static_cast<int>(rows.size()) + 5;
@@ -219,11 +221,11 @@ void SliceView::drawLegends(QPainter* p) const {
   // Layers: swatch, name, extent; then the lines drawn over them, in their own pens.
   if (!box.isNull()) {
     const QStringList lines = layerRows(phantom_.scene.tissue.layers);
-    const LegendLine kLines[] = {{"planned path", desired_->pen()},
-                                 {"tip trace", trace_->pen()},
-                                 {"cut rest path", rest_->pen()},
-                                 {"bevel turned", bevel_flips_->pen()},
-                                 {"near an organ at risk", warn_->pen()}};
+    const LegendLine kLines[] = {{tr("planned path"), desired_->pen()},
+                                 {tr("tip trace"), trace_->pen()},
+                                 {tr("cut rest path"), rest_->pen()},
+                                 {tr("bevel turned"), bevel_flips_->pen()},
+                                 {tr("near an organ at risk"), warn_->pen()}};
     const int line_h = fm.height() + 1;
     p->setPen(QColor(190, 190, 190));
     p->setBrush(QColor(255, 255, 255, 225));
@@ -258,9 +260,9 @@ void SliceView::drawLegends(QPainter* p) const {
       p->drawLine(x + i, y, x + i, y + kBarHeightPx);
     }
     p->setPen(Qt::black);
-    p->drawText(x, y - 3, "needle: tissue stretch λ");
-    p->drawText(x, y + kBarHeightPx + fm.ascent() + 1, "1.0");
-    p->drawText(x + kBarPx - 30, y + kBarHeightPx + fm.ascent() + 1, QString("≤ %1").arg(overlay_.lambda_warn));
+    p->drawText(x, y - 3, tr("needle: tissue stretch λ"));
+    p->drawText(x, y + kBarHeightPx + fm.ascent() + 1, QLocale().toString(1.0, 'f', 1));
+    p->drawText(x + kBarPx - 30, y + kBarHeightPx + fm.ascent() + 1, QString("≤ %1").arg(QLocale().toString(overlay_.lambda_warn, 'g', QLocale::FloatingPointShortest)));
   }
   // Exaggeration: impossible to miss (shown with the legends hidden too).
   const auto [banner, text] = exaggerationBanner(vp, f, exaggeration_);

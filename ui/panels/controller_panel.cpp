@@ -106,7 +106,7 @@ constexpr const char* kRefusedStyle = "background-color: #ffcdcd;";
 
 QString tooltip(const SettingField& f) {
   if (f.choices) return QString(f.help) + choicesTooltip(f);
-  return QString("%1%2\nRange %3 to %4").arg(f.help, *f.unit ? QString(" [%1]").arg(f.unit) : QString())
+  return ControllerPanel::tr("%1%2\nRange %3 to %4").arg(f.help, *f.unit ? QString(" [%1]").arg(f.unit) : QString())
       .arg(f.min).arg(f.max);
 }
 
@@ -119,11 +119,11 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   auto* form = new QFormLayout;
   outer->addLayout(form);
   task_ = new QComboBox;
-  task_->addItem("point stabilisation", "point");
-  task_->addItem("path following", "path");
-  task_->setToolTip("Point stabilisation: only the target is given. Path following: the planned "
-                    "straight insertion's path, one waypoint per mm");
-  form->addRow("Task", task_);
+  task_->addItem(tr("point stabilisation"), "point");
+  task_->addItem(tr("path following"), "path");
+  task_->setToolTip(tr("Point stabilisation: only the target is given. Path following: the planned "
+                    "straight insertion's path, one waypoint per mm"));
+  form->addRow(tr("Task"), task_);
   kind_ = new QComboBox;
   for (const ControllerKind& k : controllerKinds()) {
     kind_->addItem(k.display_name, QString(k.id));
@@ -133,20 +133,20 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   for (const ControllerFamilyInfo& f : controllerFamilies()) {
     families << QString("%1: %2").arg(f.display_name, f.summary);
   }
-  kind_->setToolTip("Which controller steers.\n" + families.join("\n"));
-  form->addRow("Controller", kind_);
+  kind_->setToolTip(tr("Which controller steers.") + "\n" + families.join("\n"));
+  form->addRow(tr("Controller"), kind_);
   form->addRow(refusalNote("kind"));
 
   // The run buttons and what the run is doing, first: they are what a user steps with.
   auto* buttons = new QHBoxLayout;
-  step_ = new QPushButton("Step");
-  run_ = new QPushButton("Run");
-  pause_ = new QPushButton("Pause");
-  reset_ = new QPushButton("Reset");
-  step_->setToolTip("One control step (F10)");
-  run_->setToolTip("Step until the run ends (F5; F5 again pauses)");
-  pause_->setToolTip("Stop stepping; the run can go on (F5)");
-  reset_->setToolTip("Back to the start; the run is kept on the charts for comparison (Shift+F5)");
+  step_ = new QPushButton(tr("Step"));
+  run_ = new QPushButton(tr("Run"));
+  pause_ = new QPushButton(tr("Pause"));
+  reset_ = new QPushButton(tr("Reset"));
+  step_->setToolTip(tr("One control step (F10)"));
+  run_->setToolTip(tr("Step until the run ends (F5; F5 again pauses)"));
+  pause_->setToolTip(tr("Stop stepping; the run can go on (F5)"));
+  reset_->setToolTip(tr("Back to the start; the run is kept on the charts for comparison (Shift+F5)"));
   step_->setIcon(QIcon(":/icons/step.svg"));
   run_->setIcon(QIcon(":/icons/run.svg"));
   pause_->setIcon(QIcon(":/icons/pause.svg"));
@@ -156,8 +156,8 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
     buttons->addWidget(b);
   }
   outer->addLayout(buttons);
-  state_ = new QLabel("idle");
-  state_->setToolTip("idle (no step yet), running, paused, or finished with the reason");
+  state_ = new QLabel(tr("idle"));
+  state_->setToolTip(tr("idle (no step yet), running, paused, or finished with the reason"));
   QFont bold = state_->font();
   bold.setBold(true);
   state_->setFont(bold);
@@ -173,9 +173,9 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   outer->addWidget(live_);
   auto* jac_button = new QToolButton;
   jac_button->setObjectName("jacobians_toggle");
-  jac_button->setText("Jacobians");
-  jac_button->setToolTip("The J the controller used, its data-driven estimate and the nominal "
-                         "model's J, one under another");
+  jac_button->setText(tr("Jacobians"));
+  jac_button->setToolTip(tr("The J the controller used, its data-driven estimate and the nominal "
+                         "model's J, one under another"));
   jac_button->setCheckable(true);
   jac_button->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
   jac_button->setArrowType(Qt::RightArrow);
@@ -191,13 +191,13 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   });
 
   // The settings, from the field table; the advanced ones in sections that open.
-  auto* settings_title = new QLabel("Settings");
+  auto* settings_title = new QLabel(tr("Settings"));
   settings_title->setFont(bold);
   outer->addWidget(settings_title);
   auto* settings_form = new QFormLayout;
   outer->addLayout(settings_form);
   auto* more_button = new QToolButton;
-  more_button->setText("More settings");
+  more_button->setText(tr("More settings"));
   more_button->setToolTip(sectionLabels(SettingSection::kAdvanced));
   more_button->setCheckable(true);
   more_button->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
@@ -207,7 +207,7 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   more_form->setContentsMargins(0, 0, 0, 0);
   more->setVisible(false);
   auto* law_button = new QToolButton;
-  law_button->setText("Inputs, outputs and constraints");
+  law_button->setText(tr("Inputs, outputs and constraints"));
   law_button->setToolTip(sectionLabels(SettingSection::kLaw));
   law_button->setCheckable(true);
   law_button->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
@@ -236,8 +236,8 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   speed_->setRange(0, 2000);
   speed_->setValue(40);
   speed_->setSuffix(" ms/step");
-  speed_->setToolTip("Pause between steps while running (0: as fast as the simulation goes)");
-  settings_form->addRow("Run speed", speed_);
+  speed_->setToolTip(tr("Pause between steps while running (0: as fast as the simulation goes)"));
+  settings_form->addRow(tr("Run speed"), speed_);
   auto* sections = new QFormLayout;
   sections->addRow(more_button);
   outer->addLayout(sections);
@@ -255,8 +255,8 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
       button->setArrowType(open ? Qt::DownArrow : Qt::RightArrow);
     });
   }
-  clear_ = new QPushButton("Clear kept runs");
-  clear_->setToolTip("Remove the kept runs from the charts and the session (undo with Ctrl+Z)");
+  clear_ = new QPushButton(tr("Clear kept runs"));
+  clear_->setToolTip(tr("Remove the kept runs from the charts and the session (undo with Ctrl+Z)"));
   outer->addWidget(clear_);
   outer->addStretch(1);
 
@@ -265,8 +265,8 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   connect(pause_, &QPushButton::clicked, this, [this] { emit pauseRequested(); });
   connect(reset_, &QPushButton::clicked, this, [this] { emit resetRequested(); });
   connect(clear_, &QPushButton::clicked, this, [this] { doc_->clearKeptRuns(); });
-  connect(task_, &QComboBox::currentIndexChanged, this, [this] { commit("set task", "task"); });
-  connect(kind_, &QComboBox::currentIndexChanged, this, [this] { commit("set controller", "kind"); });
+  connect(task_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("set task"), "task"); });
+  connect(kind_, &QComboBox::currentIndexChanged, this, [this] { commit(tr("set controller"), "kind"); });
   connect(doc_, &Document::controllerChanged, this, &ControllerPanel::refresh);
   // Undo, redo, another document: what was refused before is history.
   connect(doc_, &Document::historyMoved, this, [this] {
@@ -299,13 +299,13 @@ void ControllerPanel::setRunState(bool running, bool finished, int steps, const 
   step_->setEnabled(!running && !finished);
   QString text;
   if (finished) {
-    text = QString("finished after %1 steps: %2").arg(steps).arg(reason);
+    text = tr("finished after %1 steps: %2").arg(steps).arg(reason);
   } else if (running) {
-    text = QString("running (step %1)").arg(steps);
+    text = tr("running (step %1)").arg(steps);
   } else if (steps > 0) {
-    text = QString("paused at step %1").arg(steps);
+    text = tr("paused at step %1").arg(steps);
   } else {
-    text = "idle: Step (F10) or Run (F5)";
+    text = tr("idle: Step (F10) or Run (F5)");
   }
   state_->setText(text);
   state_->setStyleSheet(finished ? (reason.startsWith("goal") ? "color: #1a7f37" : "color: #b00020")
@@ -318,7 +318,7 @@ QString ControllerPanel::jacobiansText() const { return jacobians_->text(); }
 
 void ControllerPanel::addField(const SettingField& f, QWidget*) {
   const std::string key = f.key;
-  const QString what = QString("set %1").arg(f.label);
+  const QString what = tr("set %1").arg(f.label);
   if (std::holds_alternative<Eigen::Vector3d S::*>(f.member)) {
     auto* row = new QWidget;
     auto* h = new QHBoxLayout(row);
@@ -331,7 +331,7 @@ void ControllerPanel::addField(const SettingField& f, QWidget*) {
       spin->setSingleStep(0.05);
       spin->setMinimumWidth(64);
       spin->setKeyboardTracking(false);
-      spin->setToolTip(QString("%1, the tip's %2\n%3").arg(f.label, names[i], f.help));
+      spin->setToolTip(tr("%1, the tip's %2\n%3").arg(f.label, names[i], f.help));
       h->addWidget(spin);
       editors_[key + "[" + std::to_string(i) + "]"] = spin;
       connect(spin, &QDoubleSpinBox::valueChanged, this, [this, what, key] { commit(what, key); });

@@ -28,14 +28,14 @@ struct PanelFactory {
     kAbove,  ///< Above it, splitting its column.
   };
   QString id{};   ///< The dock's object name (saved window state, View ▸ Panels).
-  QString title{};  ///< The dock's title.
+  const char* title = "";  ///< The dock's title, in English (translated when the dock is made).
   Qt::DockWidgetArea area = Qt::LeftDockWidgetArea;
   Scrolling scrolling = Scrolling::kNone;
   Beside placement = Beside::kNone;
   QString beside{};  ///< The id of an earlier panel (with kTabs or kAbove).
   int min_width = 0;      ///< Pixels (0: the panel's own).
   bool hidden = false;    ///< Shown when it has something to say (the notes).
-  QString tooltip{};
+  const char* tooltip = "";  ///< In English, as the title.
   std::function<QWidget*(Document&)> make{};
 };
 

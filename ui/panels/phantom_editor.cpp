@@ -168,7 +168,7 @@ PhantomEditor::PhantomEditor(Document* doc, QWidget* parent) : QWidget(parent), 
       std::max(layers_->verticalHeader()->minimumSectionSize(), layers_->fontMetrics().height() + 8));
   // The layers' names stay in view when the table scrolls sideways in a narrow dock.
   frozen_names_ = new FrozenFirstColumn(layers_);
-  layout->addWidget(new QLabel("Tissue layers"));
+  layout->addWidget(new QLabel(tr("Tissue layers")));
   layout->addWidget(layers_);
   // Under the table: its refused edits, then the accepted values that make no sense.
   layer_refusals_ = noteLabel("layer_refusals", "#b00020");
@@ -178,7 +178,7 @@ PhantomEditor::PhantomEditor(Document* doc, QWidget* parent) : QWidget(parent), 
 
   const std::vector<PhantomField>& fields = phantomFields();
   params_ = new QTableWidget(static_cast<int>(fields.size()), 1);
-  params_->setHorizontalHeaderLabels({"value"});
+  params_->setHorizontalHeaderLabels({tr("value")});
   params_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   // The values stay visible in a narrow dock: long names are cut, and in full in tooltips.
   params_->horizontalHeader()->setMinimumSectionSize(80);
@@ -189,7 +189,7 @@ PhantomEditor::PhantomEditor(Document* doc, QWidget* parent) : QWidget(parent), 
   for (int r = 0; r < static_cast<int>(fields.size()); ++r) {
     params_->verticalHeaderItem(r)->setToolTip(fields[r].help);
   }
-  layout->addWidget(new QLabel("Needle, template, bevel and tissue model"));
+  layout->addWidget(new QLabel(tr("Needle, template, bevel and tissue model")));
   layout->addWidget(params_);
   parameter_refusals_ = noteLabel("parameter_refusals", "#b00020");
   layout->addWidget(parameter_refusals_);
@@ -239,7 +239,7 @@ void PhantomEditor::refresh() {
         if (std::holds_alternative<double Layer::*>(columns[c].member) &&
             std::get<double Layer::*>(columns[c].member) == &Layer::mu_pa && layers[r].mu_pa == 0.0) {
           layers_->item(r, c)->setBackground(QColor(255, 228, 190));
-          layers_->item(r, c)->setToolTip("μ = 0 Pa: this layer carries no load");
+          layers_->item(r, c)->setToolTip(tr("μ = 0 Pa: this layer carries no load"));
         }
       }
     }
@@ -331,8 +331,8 @@ void PhantomEditor::cellEdited(Cell cell) {
   const QString text = (cell.layer ? layers_ : params_)->item(cell.row, cell.col)->text().trimmed();
   const Phantom& now = doc_->phantom();
   const QString what = cell.layer
-                           ? QString("edit layer %1").arg(QString::fromStdString(now.scene.tissue.layers[cell.row].name))
-                           : QString("edit %1").arg(phantomFields()[cell.row].label);
+                           ? tr("edit layer %1").arg(QString::fromStdString(now.scene.tissue.layers[cell.row].name))
+                           : tr("edit %1").arg(phantomFields()[cell.row].label);
   // The cell's earlier refusal goes with this edit; a taken edit refreshes without it.
   refusals_.erase(cell);
   QString why;

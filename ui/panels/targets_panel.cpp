@@ -9,6 +9,7 @@
 #include <QHeaderView>
 #include <QApplication>
 #include <QLabel>
+#include <QLocale>
 #include <QStyle>
 #include <QPushButton>
 #include <QSignalBlocker>
@@ -29,31 +30,28 @@ TargetsPanel::TargetsPanel(Document* doc, QWidget* parent) : QWidget(parent), do
   auto* layout = new QVBoxLayout(this);
   table_ = new QTableWidget(0, kColumns);
   table_->setHorizontalHeaderLabels(
-      {"#", "Name", "x [mm]", "y [mm]", "entry [mm]", "hole", "straight error [mm]", "warnings"});
-  table_->horizontalHeaderItem(kName)->setToolTip("The target's name (double-click to rename)");
-  table_->horizontalHeaderItem(kEntry)->setToolTip(
-      "Planned entry offset: where base and template start (free entry: so that a straight "
-      "insertion reaches the target; through a hole: the centre of the hole nearest to that)");
-  table_->horizontalHeaderItem(kHole)->setToolTip(
-      "The template hole the planned entry uses, as on the device: rows by their offset from the "
+      {"#", tr("Name"), tr("x [mm]"), tr("y [mm]"), tr("entry [mm]"), tr("hole"), tr("straight error [mm]"),
+       tr("warnings")});
+  table_->horizontalHeaderItem(kName)->setToolTip(tr("The target's name (double-click to rename)"));
+  table_->horizontalHeaderItem(kEntry)->setToolTip(tr("Planned entry offset: where base and template start (free entry: so that a straight "
+      "insertion reaches the target; through a hole: the centre of the hole nearest to that)"));
+  table_->horizontalHeaderItem(kHole)->setToolTip(tr("The template hole the planned entry uses, as on the device: rows by their offset from the "
       "reference row (template.hole_pitch_mm apart), and the offset from the hole's centre when "
-      "the entry falls between holes");
+      "the entry falls between holes"));
   table_->horizontalHeaderItem(kStraightError)
-      ->setToolTip(
-          "How far the straight insertion from the entry passes from the target at its depth (y of "
+      ->setToolTip(tr("How far the straight insertion from the entry passes from the target at its depth (y of "
           "the "
           "target minus y of that insertion's tip): 0 for a free entry; through a hole, what "
           "steering "
-          "must correct (at most half a pitch)");
-  table_->horizontalHeaderItem(kWarnings)->setToolTip(
-      "The planned path within the margin of an organ at risk, or the target outside the biopsy organ");
+          "must correct (at most half a pitch)"));
+  table_->horizontalHeaderItem(kWarnings)->setToolTip(tr("The planned path within the margin of an organ at risk, or the target outside the biopsy organ"));
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setStretchLastSection(true);
   table_->verticalHeader()->setVisible(false);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
   table_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
-  table_->setToolTip("Click the slice to add a target, drag it to move; double-click a name to rename");
+  table_->setToolTip(tr("Click the slice to add a target, drag it to move; double-click a name to rename"));
   layout->addWidget(table_);
   warnings_ = new QLabel;
   warnings_->setObjectName("target_warnings");
@@ -63,39 +61,38 @@ TargetsPanel::TargetsPanel(Document* doc, QWidget* parent) : QWidget(parent), do
   warnings_->setVisible(false);
   layout->addWidget(warnings_);
   auto* entry_row = new QHBoxLayout;
-  auto* entry_label = new QLabel("Entry");
+  auto* entry_label = new QLabel(tr("Entry"));
   entry_ = new QComboBox;
   entry_->setObjectName("entry");
-  entry_->addItem("free", static_cast<int>(EntryMode::kFree));
-  entry_->addItem("through the nearest hole", static_cast<int>(EntryMode::kHole));
-  entry_->setToolTip(
-      "Free: base and template start at the offset that makes a straight insertion hit the target. "
+  entry_->addItem(tr("free"), static_cast<int>(EntryMode::kFree));
+  entry_->addItem(tr("through the nearest hole"), static_cast<int>(EntryMode::kHole));
+  entry_->setToolTip(tr("Free: base and template start at the offset that makes a straight insertion hit the target. "
       "Through the nearest hole: at the centre of the template hole nearest to it (the phantom's "
-      "planning.entry); steering corrects the rest");
+      "planning.entry); steering corrects the rest"));
   entry_label->setBuddy(entry_);
   entry_row->addWidget(entry_label);
   entry_row->addWidget(entry_, 1);
   layout->addLayout(entry_row);
   auto* margin_row = new QHBoxLayout;
-  auto* margin_label = new QLabel("Organ-at-risk margin");
+  auto* margin_label = new QLabel(tr("Organ-at-risk margin"));
   margin_ = new QDoubleSpinBox;
   margin_->setObjectName("organ_margin");
   margin_->setRange(0.0, 20.0);
   margin_->setDecimals(1);
   margin_->setSingleStep(0.5);
   margin_->setSuffix(" mm");
-  margin_->setToolTip("Warn when a planned path or the needle passes this close to an organ marked at_risk");
+  margin_->setToolTip(tr("Warn when a planned path or the needle passes this close to an organ marked at_risk"));
   margin_label->setBuddy(margin_);
   margin_row->addWidget(margin_label);
   margin_row->addWidget(margin_, 1);
   layout->addLayout(margin_row);
-  auto* del = new QPushButton("Delete target");
-  del->setToolTip("Remove the selected target (undo with Ctrl+Z)");
+  auto* del = new QPushButton(tr("Delete target"));
+  del->setToolTip(tr("Remove the selected target (undo with Ctrl+Z)"));
   layout->addWidget(del);
 
   connect(del, &QPushButton::clicked, this, [this] { deleteTarget(doc_->selectedTarget()); });
   // Delete from the table too: its Delete key and its context menu (the Edit menu has one).
-  auto* delete_action = new QAction("Delete target", table_);
+  auto* delete_action = new QAction(tr("Delete target"), table_);
   delete_action->setObjectName("delete_target_in_table");
   delete_action->setShortcut(QKeySequence::Delete);
   delete_action->setShortcutContext(Qt::WidgetShortcut);  // not while a name is being edited
@@ -140,7 +137,7 @@ bool TargetsPanel::setEntry(EntryMode entry) {
   if (p.planning.entry == entry) return true;
   p.planning.entry = entry;
   QString error;
-  const QString what = entry == EntryMode::kHole ? "entry through the nearest hole" : "free entry";
+  const QString what = entry == EntryMode::kHole ? tr("entry through the nearest hole") : tr("free entry");
   const bool ok = doc_->editPhantom(p, what, Document::kKeepSelection, &error);
   if (!ok) {
     emit message(error);
@@ -169,6 +166,7 @@ void TargetsPanel::refresh() {
     if (!editable) item->setFlags(item->flags() & ~Qt::ItemIsEditable);
     return item;
   };
+  const QLocale shown;  // numbers as the window's locale writes them
   int selected_row = -1;
   QStringList selected_warnings;
   for (int r = 0; r < static_cast<int>(targets.size()); ++r) {
@@ -177,14 +175,14 @@ void TargetsPanel::refresh() {
     id->setData(Qt::UserRole, t.id);
     table_->setItem(r, kId, id);
     table_->setItem(r, kName, cell(QString::fromStdString(t.name), true));
-    table_->setItem(r, kDepth, cell(QString::number(t.depth_mm, 'f', 2)));
-    table_->setItem(r, kLateral, cell(QString::number(t.y_mm, 'f', 2)));
+    table_->setItem(r, kDepth, cell(shown.toString(t.depth_mm, 'f', 2)));
+    table_->setItem(r, kLateral, cell(shown.toString(t.y_mm, 'f', 2)));
     const auto check = checks_.find(t.id);
     if (check != checks_.end()) {
       const TargetCheck& c = check->second;
-      table_->setItem(r, kEntry, cell(QString::number(c.y_entry_mm, 'f', 2)));
+      table_->setItem(r, kEntry, cell(shown.toString(c.y_entry_mm, 'f', 2)));
       table_->setItem(r, kHole, cell(QString::fromStdString(templateHoleName(c.hole))));
-      table_->setItem(r, kStraightError, cell(QString::number(c.straight_error_mm, 'f', 2)));
+      table_->setItem(r, kStraightError, cell(shown.toString(c.straight_error_mm, 'f', 2)));
       QStringList warnings;
       for (const std::string& w : c.warnings) warnings << QString::fromStdString(w);
       QTableWidgetItem* w = cell(warnings.isEmpty() ? QString("–") : "\u26a0 " + warnings.join("; "));
@@ -208,7 +206,7 @@ void TargetsPanel::refresh() {
   if (selected_row >= 0) table_->selectRow(selected_row);
   warnings_->setText(selected_warnings.isEmpty()
                          ? QString()
-                         : QString("\u26a0 Target %1: %2").arg(doc_->selectedTarget()).arg(selected_warnings.join("; ")));
+                         : tr("\u26a0 Target %1: %2").arg(doc_->selectedTarget()).arg(selected_warnings.join("; ")));
   warnings_->setVisible(!selected_warnings.isEmpty());
 }
 
