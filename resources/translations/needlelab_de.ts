@@ -1,0 +1,1572 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!DOCTYPE TS>
+<TS version="2.1" language="de_DE">
+<context>
+    <name>CampaignPlots</name>
+    <message>
+        <source>pass distance [mm]</source>
+        <translation>Passierabstand [mm]</translation>
+    </message>
+    <message>
+        <source>base effort P [% of depth]</source>
+        <translation>Basisaufwand P [% der Tiefe]</translation>
+    </message>
+    <message>
+        <source>template effort P [% of depth]</source>
+        <translation>Template-Aufwand P [% der Tiefe]</translation>
+    </message>
+    <message>
+        <source>%1 per controller, %2 (all targets, %3 sample runs)</source>
+        <translation>%1 je Regler, %2 (alle Ziele, %3 Stichprobenläufe)</translation>
+    </message>
+    <message>
+        <source>controller (1, 2, … as in the legend)</source>
+        <translation>Regler (1, 2, … wie in der Legende)</translation>
+    </message>
+    <message>
+        <source>Pass distance, target %1, %2</source>
+        <translation>Passierabstand, Ziel %1, %2</translation>
+    </message>
+    <message>
+        <source>pass distance to the target [mm]</source>
+        <translation>Passierabstand zum Ziel [mm]</translation>
+    </message>
+    <message>
+        <source>sample runs</source>
+        <translation>Stichprobenläufe</translation>
+    </message>
+</context>
+<context>
+    <name>Dialogs</name>
+    <message>
+        <source>mm</source>
+        <translation>mm</translation>
+    </message>
+    <message>
+        <source>px</source>
+        <translation>px</translation>
+    </message>
+    <message>
+        <source>×</source>
+        <translation>×</translation>
+    </message>
+    <message>
+        <source>Size</source>
+        <translation>Größe</translation>
+    </message>
+    <message>
+        <source>Pixels per inch of a PNG (and of a size given in px); SVG and PDF carry the size itself</source>
+        <translation>Pixel pro Zoll eines PNG (und einer in px angegebenen Größe); SVG und PDF tragen die Größe selbst</translation>
+    </message>
+    <message>
+        <source>Resolution</source>
+        <translation>Auflösung</translation>
+    </message>
+    <message>
+        <source>Type size</source>
+        <translation>Schriftgröße</translation>
+    </message>
+    <message>
+        <source>Legend under the chart (every name whole)</source>
+        <translation>Legende unter dem Diagramm (jeder Name vollständig)</translation>
+    </message>
+    <message>
+        <source>White background (off: transparent PNG and SVG)</source>
+        <translation>Weißer Hintergrund (aus: transparentes PNG und SVG)</translation>
+    </message>
+    <message>
+        <source>Figure</source>
+        <translation>Abbildung</translation>
+    </message>
+    <message>
+        <source>PNG %1 × %2 pixels; SVG and PDF %3 × %4 mm</source>
+        <translation>PNG %1 × %2 Pixel; SVG und PDF %3 × %4 mm</translation>
+    </message>
+    <message>
+        <source>Width of the image (PNG is written at twice this many pixels for sharp print)</source>
+        <translation>Breite des Bildes (PNG wird für scharfen Druck mit doppelt so vielen Pixeln geschrieben)</translation>
+    </message>
+    <message>
+        <source>Width</source>
+        <translation>Breite</translation>
+    </message>
+    <message>
+        <source>Height</source>
+        <translation>Höhe</translation>
+    </message>
+    <message>
+        <source>%1 already exists. Replace it?</source>
+        <translation>%1 existiert bereits. Ersetzen?</translation>
+    </message>
+</context>
+<context>
+    <name>Help</name>
+    <message>
+        <source>&lt;p&gt;&lt;i&gt;%1 (%2 more characters are not shown here; the session keeps them)&lt;/i&gt;&lt;/p&gt;</source>
+        <translation>&lt;p&gt;&lt;i&gt;%1 (%2 weitere Zeichen werden hier nicht gezeigt; die Sitzung behält sie)&lt;/i&gt;&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>&lt;table cellpadding=&apos;3&apos;&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;F10&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Step: one control step&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;F5&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Run / Pause (toggles)&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Shift+F5&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Reset the run (it stays on the charts)&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+0&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Fit the whole scene in the slice view&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+E&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Exaggerate lateral distances on and off&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl++ / Ctrl+−&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Zoom the slice view in and out, at the cursor (as the wheel does)&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Shift+drag&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Measure a distance on the slice in mm (Escape or a click clears it); right-click the slice to hide its legends&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Delete&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Delete the selected target (slice view)&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+Z / Ctrl+Shift+Z&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Undo / redo an edit&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+O / Ctrl+S / Ctrl+Shift+S&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Open, save, save session as&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Ctrl+Q&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Quit (asks to save first)&lt;/td&gt;&lt;/tr&gt;&lt;/table&gt;&lt;p&gt;Charts: drag a rectangle to zoom, right-click to see all the data, click a legend entry to hide or show its series.&lt;/p&gt;</source>
+        <translation>&lt;table cellpadding=&apos;3&apos;&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;F10&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Schritt: ein Regelschritt&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;F5&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Start / Pause (umschalten)&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Umschalt+F5&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Lauf zurücksetzen (er bleibt in den Diagrammen)&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Strg+0&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Ganze Szene in die Schnittansicht einpassen&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Strg+E&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Überhöhung seitlicher Abstände ein und aus&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Strg++ / Strg+−&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Schnittansicht am Mauszeiger vergrößern und verkleinern (wie das Mausrad)&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Umschalt+Ziehen&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Einen Abstand auf dem Schnitt in mm messen (Escape oder ein Klick löscht ihn); Rechtsklick auf den Schnitt blendet seine Legenden aus&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Entf&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Das ausgewählte Ziel löschen (Schnittansicht)&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Strg+Z / Strg+Umschalt+Z&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Eine Änderung rückgängig machen / wiederherstellen&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Strg+O / Strg+S / Strg+Umschalt+S&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Öffnen, speichern, Sitzung speichern unter&lt;/td&gt;&lt;/tr&gt;&lt;tr&gt;&lt;td&gt;&lt;b&gt;Strg+Q&lt;/b&gt;&lt;/td&gt;&lt;td&gt;Beenden (fragt vorher nach dem Speichern)&lt;/td&gt;&lt;/tr&gt;&lt;/table&gt;&lt;p&gt;Diagramme: ein Rechteck aufziehen zum Vergrößern, Rechtsklick zeigt alle Daten, ein Klick auf einen Legendeneintrag blendet seine Reihe aus oder ein.&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>&lt;h3&gt;NeedleLab %1&lt;/h3&gt;&lt;p&gt;Simulation and steering of bevel-tip biopsy needles through a movable template into layered tissue.&lt;/p&gt;&lt;p&gt;The model and controllers follow Y. Wang, L. Al-Zogbi, J. Liu, L. Shepard, A. Ghazi, J. Tokuda, S. Leonard, A. Krieger and I. Iordachita, &lt;i&gt;Shape Manipulation of Bevel-Tip Needles for Prostate Biopsy Procedures: A Comparison of Two Resolved-Rate Controllers&lt;/i&gt;.&lt;/p&gt;&lt;p&gt;Built with Qt %2 (running %3) and Eigen %4.%5.%6.&lt;/p&gt;&lt;p&gt;Licence: none chosen yet by the project (there is no LICENSE file); ask the NeedleLab team before redistributing.&lt;/p&gt;</source>
+        <translation>&lt;h3&gt;NeedleLab %1&lt;/h3&gt;&lt;p&gt;Simulation und Steuerung von Biopsienadeln mit Fasenspitze durch ein bewegliches Template in geschichtetes Gewebe.&lt;/p&gt;&lt;p&gt;Modell und Regler folgen Y. Wang, L. Al-Zogbi, J. Liu, L. Shepard, A. Ghazi, J. Tokuda, S. Leonard, A. Krieger und I. Iordachita, &lt;i&gt;Shape Manipulation of Bevel-Tip Needles for Prostate Biopsy Procedures: A Comparison of Two Resolved-Rate Controllers&lt;/i&gt;.&lt;/p&gt;&lt;p&gt;Erstellt mit Qt %2 (läuft mit %3) und Eigen %4.%5.%6.&lt;/p&gt;&lt;p&gt;Lizenz: vom Projekt noch keine gewählt (es gibt keine LICENSE-Datei); vor einer Weitergabe das NeedleLab-Team fragen.&lt;/p&gt;</translation>
+    </message>
+</context>
+<context>
+    <name>PanelFactory</name>
+    <message>
+        <source>Targets</source>
+        <translation>Ziele</translation>
+    </message>
+    <message>
+        <source>Phantom</source>
+        <translation>Phantom</translation>
+    </message>
+    <message>
+        <source>Controller</source>
+        <translation>Regler</translation>
+    </message>
+    <message>
+        <source>Charts</source>
+        <translation>Diagramme</translation>
+    </message>
+    <message>
+        <source>Study</source>
+        <translation>Studie</translation>
+    </message>
+    <message>
+        <source>Paper study</source>
+        <translation>Studie aus dem Artikel</translation>
+    </message>
+    <message>
+        <source>Robustness (Monte Carlo)</source>
+        <translation>Robustheit (Monte Carlo)</translation>
+    </message>
+    <message>
+        <source>Notes</source>
+        <translation>Notizen</translation>
+    </message>
+    <message>
+        <source>What this session is about</source>
+        <translation>Worum es in dieser Sitzung geht</translation>
+    </message>
+</context>
+<context>
+    <name>RunCharts</name>
+    <message>
+        <source>lateral step regulated</source>
+        <translation>seitlicher Schritt begrenzt</translation>
+    </message>
+    <message>
+        <source>insertion clipped</source>
+        <translation>Vorschub gekappt</translation>
+    </message>
+    <message>
+        <source>workspace limit</source>
+        <translation>Arbeitsraumgrenze</translation>
+    </message>
+    <message>
+        <source>damped (cond bound)</source>
+        <translation>gedämpft (cond-Schranke)</translation>
+    </message>
+    <message>
+        <source>base budget</source>
+        <translation>Basisbudget</translation>
+    </message>
+    <message>
+        <source>template budget</source>
+        <translation>Template-Budget</translation>
+    </message>
+    <message>
+        <source>stretch limit</source>
+        <translation>Dehnungsgrenze</translation>
+    </message>
+    <message>
+        <source>depth x [mm]</source>
+        <translation>Tiefe x [mm]</translation>
+    </message>
+    <message>
+        <source>tip y [mm]</source>
+        <translation>Spitze y [mm]</translation>
+    </message>
+    <message>
+        <source>step</source>
+        <translation>Schritt</translation>
+    </message>
+    <message>
+        <source>lateral y [mm]</source>
+        <translation>seitlich y [mm]</translation>
+    </message>
+    <message>
+        <source>y − y_d [mm]</source>
+        <translation>y − y_d [mm]</translation>
+    </message>
+    <message>
+        <source>log₁₀ cond(J)</source>
+        <translation>log₁₀ cond(J)</translation>
+    </message>
+    <message>
+        <source>row: run · limit</source>
+        <translation>Zeile: Lauf · Grenze</translation>
+    </message>
+    <message>
+        <source>Tip deflection against depth</source>
+        <translation>Auslenkung der Spitze über der Tiefe</translation>
+    </message>
+    <message>
+        <source>Base and template lateral position</source>
+        <translation>Seitliche Position von Basis und Template</translation>
+    </message>
+    <message>
+        <source>Lateral error against depth</source>
+        <translation>Seitlicher Fehler über der Tiefe</translation>
+    </message>
+    <message>
+        <source>Conditioning of J</source>
+        <translation>Kondition von J</translation>
+    </message>
+    <message>
+        <source>Limits that acted (a mark per step)</source>
+        <translation>Wirksame Grenzen (eine Marke je Schritt)</translation>
+    </message>
+    <message>
+        <source>measured</source>
+        <translation>gemessen</translation>
+    </message>
+    <message>
+        <source>estimate</source>
+        <translation>Schätzung</translation>
+    </message>
+    <message>
+        <source>bevel turned</source>
+        <translation>Fase gedreht</translation>
+    </message>
+    <message>
+        <source>predicted</source>
+        <translation>vorhergesagt</translation>
+    </message>
+    <message>
+        <source>goal</source>
+        <translation>Ziel</translation>
+    </message>
+    <message>
+        <source>planned path</source>
+        <translation>geplanter Pfad</translation>
+    </message>
+    <message>
+        <source>aim, moved with the tissue</source>
+        <translation>Zielpunkt, mit dem Gewebe bewegt</translation>
+    </message>
+    <message>
+        <source>base</source>
+        <translation>Basis</translation>
+    </message>
+    <message>
+        <source>template</source>
+        <translation>Template</translation>
+    </message>
+    <message>
+        <source>cond(J)</source>
+        <translation>cond(J)</translation>
+    </message>
+</context>
+<context>
+    <name>ScenarioMenu</name>
+    <message>
+        <source>Open &amp;scenario</source>
+        <translation>S&amp;zenario öffnen</translation>
+    </message>
+    <message>
+        <source>(no scenarios found)</source>
+        <translation>(keine Szenarien gefunden)</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::CalibrateDialog</name>
+    <message>
+        <source>Calibrate phantom to measurements</source>
+        <translation>Phantom an Messungen kalibrieren</translation>
+    </message>
+    <message>
+        <source>Browse…</source>
+        <translation>Durchsuchen…</translation>
+    </message>
+    <message>
+        <source>Measurements (CSV)</source>
+        <translation>Messungen (CSV)</translation>
+    </message>
+    <message>
+        <source>bevel, mu-scale, mu:LAYER, alpha:LAYER</source>
+        <translation>bevel, mu-scale, mu:SCHICHT, alpha:SCHICHT</translation>
+    </message>
+    <message>
+        <source>Fit</source>
+        <translation>Anpassen</translation>
+    </message>
+    <message>
+        <source>squared (least squares), huber:S or cauchy:S with S in mm: measurements off by more than S count less, so that an outlier does not pull the fit</source>
+        <translation>squared (kleinste Quadrate), huber:S oder cauchy:S mit S in mm: Messungen, die um mehr als S abweichen, zählen weniger, damit ein Ausreißer die Anpassung nicht verzieht</translation>
+    </message>
+    <message>
+        <source>Loss</source>
+        <translation>Verlustfunktion</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>Abbrechen</translation>
+    </message>
+    <message>
+        <source>Apply to phantom</source>
+        <translation>Auf das Phantom anwenden</translation>
+    </message>
+    <message>
+        <source>Measurements</source>
+        <translation>Messungen</translation>
+    </message>
+    <message>
+        <source>calibrate: %1</source>
+        <translation>kalibrieren: %1</translation>
+    </message>
+    <message>
+        <source>cannot fit: %1</source>
+        <translation>Anpassung nicht möglich: %1</translation>
+    </message>
+    <message>
+        <source>fitting…</source>
+        <translation>passe an…</translation>
+    </message>
+    <message>
+        <source>iteration %1, residual RMS %2 mm</source>
+        <translation>Iteration %1, Residuum (RMS) %2 mm</translation>
+    </message>
+    <message>
+        <source>fit failed: %1</source>
+        <translation>Anpassung fehlgeschlagen: %1</translation>
+    </message>
+    <message>
+        <source>: residual RMS %1 → %2 mm</source>
+        <translation>: Residuum (RMS) %1 → %2 mm</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::ChartsPanel</name>
+    <message>
+        <source>Tip</source>
+        <translation>Spitze</translation>
+    </message>
+    <message>
+        <source>Inputs</source>
+        <translation>Stellgrößen</translation>
+    </message>
+    <message>
+        <source>Lateral error</source>
+        <translation>Seitlicher Fehler</translation>
+    </message>
+    <message>
+        <source>cond(J)</source>
+        <translation>cond(J)</translation>
+    </message>
+    <message>
+        <source>Limits</source>
+        <translation>Grenzen</translation>
+    </message>
+    <message>
+        <source>Tip deflection against depth: true tip, measurements, estimate, plan</source>
+        <translation>Auslenkung der Spitze über der Tiefe: wahre Spitze, Messungen, Schätzung, Plan</translation>
+    </message>
+    <message>
+        <source>Base (blue, solid) and template (orange, dashed) against step</source>
+        <translation>Basis (blau, durchgezogen) und Template (orange, gestrichelt) über dem Schritt</translation>
+    </message>
+    <message>
+        <source>Lateral error y − y_d against depth</source>
+        <translation>Seitlicher Fehler y − y_d über der Tiefe</translation>
+    </message>
+    <message>
+        <source>log₁₀ cond(J) per step</source>
+        <translation>log₁₀ cond(J) je Schritt</translation>
+    </message>
+    <message>
+        <source>The steps in which a limit acted: a row per run and limit</source>
+        <translation>Die Schritte, in denen eine Grenze wirkte: eine Zeile je Lauf und Grenze</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::ControllerPanel</name>
+    <message>
+        <source>%1%2
+Range %3 to %4</source>
+        <translation>%1%2
+Bereich %3 bis %4</translation>
+    </message>
+    <message>
+        <source>point stabilisation</source>
+        <translation>Punktstabilisierung</translation>
+    </message>
+    <message>
+        <source>path following</source>
+        <translation>Pfadverfolgung</translation>
+    </message>
+    <message>
+        <source>Point stabilisation: only the target is given. Path following: the planned straight insertion&apos;s path, one waypoint per mm</source>
+        <translation>Punktstabilisierung: nur das Ziel ist vorgegeben. Pfadverfolgung: der Pfad der geplanten geraden Einführung, ein Wegpunkt je mm</translation>
+    </message>
+    <message>
+        <source>Task</source>
+        <translation>Aufgabe</translation>
+    </message>
+    <message>
+        <source>Which controller steers.</source>
+        <translation>Welcher Regler steuert.</translation>
+    </message>
+    <message>
+        <source>Controller</source>
+        <translation>Regler</translation>
+    </message>
+    <message>
+        <source>Step</source>
+        <translation>Schritt</translation>
+    </message>
+    <message>
+        <source>Run</source>
+        <translation>Start</translation>
+    </message>
+    <message>
+        <source>Pause</source>
+        <translation>Pause</translation>
+    </message>
+    <message>
+        <source>Reset</source>
+        <translation>Zurücksetzen</translation>
+    </message>
+    <message>
+        <source>One control step (F10)</source>
+        <translation>Ein Regelschritt (F10)</translation>
+    </message>
+    <message>
+        <source>Step until the run ends (F5; F5 again pauses)</source>
+        <translation>Schritte, bis der Lauf endet (F5; erneut F5 pausiert)</translation>
+    </message>
+    <message>
+        <source>Stop stepping; the run can go on (F5)</source>
+        <translation>Schritte anhalten; der Lauf kann weitergehen (F5)</translation>
+    </message>
+    <message>
+        <source>Back to the start; the run is kept on the charts for comparison (Shift+F5)</source>
+        <translation>Zurück zum Anfang; der Lauf bleibt zum Vergleich in den Diagrammen (Umschalt+F5)</translation>
+    </message>
+    <message>
+        <source>idle</source>
+        <translation>bereit</translation>
+    </message>
+    <message>
+        <source>idle (no step yet), running, paused, or finished with the reason</source>
+        <translation>bereit (noch kein Schritt), läuft, pausiert oder beendet mit dem Grund</translation>
+    </message>
+    <message>
+        <source>Jacobians</source>
+        <translation>Jacobi-Matrizen</translation>
+    </message>
+    <message>
+        <source>The J the controller used, its data-driven estimate and the nominal model&apos;s J, one under another</source>
+        <translation>Das vom Regler verwendete J, seine datengetriebene Schätzung und das J des Nominalmodells, untereinander</translation>
+    </message>
+    <message>
+        <source>Settings</source>
+        <translation>Einstellungen</translation>
+    </message>
+    <message>
+        <source>More settings</source>
+        <translation>Weitere Einstellungen</translation>
+    </message>
+    <message>
+        <source>Inputs, outputs and constraints</source>
+        <translation>Stellgrößen, Ausgänge und Beschränkungen</translation>
+    </message>
+    <message>
+        <source>Pause between steps while running (0: as fast as the simulation goes)</source>
+        <translation>Pause zwischen den Schritten während des Laufs (0: so schnell die Simulation kann)</translation>
+    </message>
+    <message>
+        <source>Run speed</source>
+        <translation>Laufgeschwindigkeit</translation>
+    </message>
+    <message>
+        <source>Clear kept runs</source>
+        <translation>Behaltene Läufe entfernen</translation>
+    </message>
+    <message>
+        <source>Remove the kept runs from the charts and the session (undo with Ctrl+Z)</source>
+        <translation>Die behaltenen Läufe aus den Diagrammen und der Sitzung entfernen (rückgängig mit Strg+Z)</translation>
+    </message>
+    <message>
+        <source>set task</source>
+        <translation>Aufgabe setzen</translation>
+    </message>
+    <message>
+        <source>set controller</source>
+        <translation>Regler setzen</translation>
+    </message>
+    <message>
+        <source>finished after %1 steps: %2</source>
+        <translation>beendet nach %1 Schritten: %2</translation>
+    </message>
+    <message>
+        <source>running (step %1)</source>
+        <translation>läuft (Schritt %1)</translation>
+    </message>
+    <message>
+        <source>paused at step %1</source>
+        <translation>pausiert bei Schritt %1</translation>
+    </message>
+    <message>
+        <source>idle: Step (F10) or Run (F5)</source>
+        <translation>bereit: Schritt (F10) oder Start (F5)</translation>
+    </message>
+    <message>
+        <source>set %1</source>
+        <translation>%1 setzen</translation>
+    </message>
+    <message>
+        <source>%1, the tip&apos;s %2
+%3</source>
+        <translation>%1, %2 der Spitze
+%3</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::Document</name>
+    <message>
+        <source>clear kept runs</source>
+        <translation>behaltene Läufe entfernen</translation>
+    </message>
+    <message>
+        <source>%1 refused: %2</source>
+        <translation>%1 abgelehnt: %2</translation>
+    </message>
+    <message>
+        <source>no target added: x = %1 mm is outside the tissue (refused)</source>
+        <translation>kein Ziel hinzugefügt: x = %1 mm liegt außerhalb des Gewebes (abgelehnt)</translation>
+    </message>
+    <message>
+        <source> — outside the %1</source>
+        <translation> — außerhalb von %1</translation>
+    </message>
+    <message>
+        <source>add target %1</source>
+        <translation>Ziel %1 hinzufügen</translation>
+    </message>
+    <message>
+        <source>added target %1 at depth %2 mm, y %3 mm%4</source>
+        <translation>Ziel %1 in Tiefe %2 mm, y %3 mm hinzugefügt%4</translation>
+    </message>
+    <message>
+        <source>target %1 not moved: x = %2 mm is outside the tissue</source>
+        <translation>Ziel %1 nicht verschoben: x = %2 mm liegt außerhalb des Gewebes</translation>
+    </message>
+    <message>
+        <source>move target %1</source>
+        <translation>Ziel %1 verschieben</translation>
+    </message>
+    <message>
+        <source>rename target %1</source>
+        <translation>Ziel %1 umbenennen</translation>
+    </message>
+    <message>
+        <source>no target selected</source>
+        <translation>kein Ziel ausgewählt</translation>
+    </message>
+    <message>
+        <source>delete target %1</source>
+        <translation>Ziel %1 löschen</translation>
+    </message>
+    <message>
+        <source>deleted target %1</source>
+        <translation>Ziel %1 gelöscht</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::ExportService</name>
+    <message>
+        <source>Export charts (the name of the tip chart; the others follow)</source>
+        <translation>Diagramme exportieren (der Name des Spitzen-Diagramms; die anderen folgen)</translation>
+    </message>
+    <message>
+        <source>Export charts: the figure</source>
+        <translation>Diagramme exportieren: die Abbildung</translation>
+    </message>
+    <message>
+        <source>Export charts</source>
+        <translation>Diagramme exportieren</translation>
+    </message>
+    <message>
+        <source>%1. Replace them?</source>
+        <translation>%1. Ersetzen?</translation>
+    </message>
+    <message>
+        <source>charts written to %1 in %2</source>
+        <translation>Diagramme geschrieben: %1 in %2</translation>
+    </message>
+    <message>
+        <source>charts not exported: %1</source>
+        <translation>Diagramme nicht exportiert: %1</translation>
+    </message>
+    <message>
+        <source>a plan report is being made: wait for it or cancel it</source>
+        <translation>ein Planbericht wird erstellt: darauf warten oder ihn abbrechen</translation>
+    </message>
+    <message>
+        <source>Export plan report</source>
+        <translation>Planbericht exportieren</translation>
+    </message>
+    <message>
+        <source>%1 already exists beside the report. Replace it?</source>
+        <translation>%1 existiert bereits neben dem Bericht. Ersetzen?</translation>
+    </message>
+    <message>
+        <source>plan report not written: %1 kept</source>
+        <translation>Planbericht nicht geschrieben: %1 behalten</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>Abbrechen</translation>
+    </message>
+    <message>
+        <source>Simulating the plan report: %1 of %2 plans and runs</source>
+        <translation>Simuliere den Planbericht: %1 von %2 Plänen und Läufen</translation>
+    </message>
+    <message>
+        <source>Simulating the plan report…</source>
+        <translation>Simuliere den Planbericht…</translation>
+    </message>
+    <message>
+        <source>plan report cancelled: nothing written</source>
+        <translation>Planbericht abgebrochen: nichts geschrieben</translation>
+    </message>
+    <message>
+        <source>plan report: %1</source>
+        <translation>Planbericht: %1</translation>
+    </message>
+    <message>
+        <source>plan report written to %1 and %2</source>
+        <translation>Planbericht geschrieben nach %1 und %2</translation>
+    </message>
+    <message>
+        <source>no run to export: select a target first</source>
+        <translation>kein Lauf zu exportieren: zuerst ein Ziel auswählen</translation>
+    </message>
+    <message>
+        <source>no study to export: run it first (Run ▸ Run the biopsy-target study)</source>
+        <translation>keine Studie zu exportieren: zuerst ausführen (Lauf ▸ Biopsie-Ziel-Studie ausführen)</translation>
+    </message>
+    <message>
+        <source>no runs to export: select a target first</source>
+        <translation>keine Läufe zu exportieren: zuerst ein Ziel auswählen</translation>
+    </message>
+    <message>
+        <source>no runs to export: step or run a controller first</source>
+        <translation>keine Läufe zu exportieren: zuerst einen Regler schrittweise oder ganz laufen lassen</translation>
+    </message>
+    <message>
+        <source>Export slice</source>
+        <translation>Schnitt exportieren</translation>
+    </message>
+    <message>
+        <source>Slice image size</source>
+        <translation>Größe des Schnittbilds</translation>
+    </message>
+    <message>
+        <source>Export</source>
+        <translation>Exportieren</translation>
+    </message>
+    <message>
+        <source>slice written to %1</source>
+        <translation>Schnitt geschrieben nach %1</translation>
+    </message>
+    <message>
+        <source>%1 written to %2</source>
+        <translation>%1 geschrieben nach %2</translation>
+    </message>
+    <message>
+        <source>Export run</source>
+        <translation>Lauf exportieren</translation>
+    </message>
+    <message>
+        <source>run data</source>
+        <translation>Laufdaten</translation>
+    </message>
+    <message>
+        <source>Export study table</source>
+        <translation>Studientabelle exportieren</translation>
+    </message>
+    <message>
+        <source>study table</source>
+        <translation>Studientabelle</translation>
+    </message>
+    <message>
+        <source>Export overlaid runs</source>
+        <translation>Überlagerte Läufe exportieren</translation>
+    </message>
+    <message>
+        <source>overlaid runs</source>
+        <translation>überlagerte Läufe</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::IgtlServerDialog</name>
+    <message>
+        <source>OpenIGTLink server</source>
+        <translation>OpenIGTLink-Server</translation>
+    </message>
+    <message>
+        <source>TCP port on 127.0.0.1 (18944 is 3D Slicer&apos;s default; 0: any free port)</source>
+        <translation>TCP-Port auf 127.0.0.1 (18944 ist die Vorgabe von 3D Slicer; 0: ein beliebiger freier Port)</translation>
+    </message>
+    <message>
+        <source>Port</source>
+        <translation>Port</translation>
+    </message>
+    <message>
+        <source>stream what the window shows</source>
+        <translation>senden, was das Fenster zeigt</translation>
+    </message>
+    <message>
+        <source>hardware in the loop (needlelab serve --mode loop)</source>
+        <translation>Hardware in the Loop (needlelab serve --mode loop)</translation>
+    </message>
+    <message>
+        <source>Hardware in the loop runs from the command line: needlelab serve --mode loop</source>
+        <translation>Hardware in the Loop läuft über die Kommandozeile: needlelab serve --mode loop</translation>
+    </message>
+    <message>
+        <source>Mode</source>
+        <translation>Modus</translation>
+    </message>
+    <message>
+        <source>Status</source>
+        <translation>Status</translation>
+    </message>
+    <message>
+        <source>Start</source>
+        <translation>Starten</translation>
+    </message>
+    <message>
+        <source>3D Slicer: OpenIGTLinkIF → add a Client connector to localhost and this port, Active. Devices: NeedleTip, NeedleBase, Template, NeedleShape, Targets, Status (docs/OPENIGTLINK.md).</source>
+        <translation>3D Slicer: OpenIGTLinkIF → einen Client-Connector zu localhost und diesem Port hinzufügen, Active. Geräte: NeedleTip, NeedleBase, Template, NeedleShape, Targets, Status (docs/OPENIGTLINK.md).</translation>
+    </message>
+    <message>
+        <source>cannot listen: %1</source>
+        <translation>kann nicht lauschen: %1</translation>
+    </message>
+    <message>
+        <source>stopped</source>
+        <translation>gestoppt</translation>
+    </message>
+    <message>
+        <source>streaming to %1 (%2 frames)</source>
+        <translation>sende an %1 (%2 Frames)</translation>
+    </message>
+    <message>
+        <source>listening on 127.0.0.1:%1, no client</source>
+        <translation>lausche auf 127.0.0.1:%1, kein Client</translation>
+    </message>
+    <message>
+        <source> (last: %1)</source>
+        <translation> (zuletzt: %1)</translation>
+    </message>
+    <message>
+        <source>Stop</source>
+        <translation>Stoppen</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::MainWindow</name>
+    <message>
+        <source>&amp;File</source>
+        <translation>&amp;Datei</translation>
+    </message>
+    <message>
+        <source>&amp;New session</source>
+        <translation>&amp;Neue Sitzung</translation>
+    </message>
+    <message>
+        <source>Open &amp;phantom…</source>
+        <translation>&amp;Phantom öffnen…</translation>
+    </message>
+    <message>
+        <source>Open a scenario</source>
+        <translation>Ein Szenario öffnen</translation>
+    </message>
+    <message>
+        <source>Open scenario</source>
+        <translation>Szenario öffnen</translation>
+    </message>
+    <message>
+        <source>&amp;Open session…</source>
+        <translation>Sitzung ö&amp;ffnen…</translation>
+    </message>
+    <message>
+        <source>Open &amp;recent</source>
+        <translation>&amp;Zuletzt geöffnet</translation>
+    </message>
+    <message>
+        <source>&amp;Save session</source>
+        <translation>Sitzung &amp;speichern</translation>
+    </message>
+    <message>
+        <source>Save session &amp;as…</source>
+        <translation>Sitzung speichern &amp;unter…</translation>
+    </message>
+    <message>
+        <source>Export &amp;charts (PNG, SVG, PDF)…</source>
+        <translation>Dia&amp;gramme exportieren (PNG, SVG, PDF)…</translation>
+    </message>
+    <message>
+        <source>Export run &amp;data (CSV)…</source>
+        <translation>Lauf&amp;daten exportieren (CSV)…</translation>
+    </message>
+    <message>
+        <source>&amp;Import slice image (PNG, JPEG, DICOM)…</source>
+        <translation>Schnittbild &amp;importieren (PNG, JPEG, DICOM)…</translation>
+    </message>
+    <message>
+        <source>Export plan &amp;report (PDF, CSV)…</source>
+        <translation>Plan&amp;bericht exportieren (PDF, CSV)…</translation>
+    </message>
+    <message>
+        <source>Export s&amp;lice view (PNG, SVG, PDF)…</source>
+        <translation>Schnitt&amp;ansicht exportieren (PNG, SVG, PDF)…</translation>
+    </message>
+    <message>
+        <source>Export the s&amp;tudy table (CSV)…</source>
+        <translation>S&amp;tudientabelle exportieren (CSV)…</translation>
+    </message>
+    <message>
+        <source>Export the &amp;overlaid runs (CSV)…</source>
+        <translation>Überlagerte &amp;Läufe exportieren (CSV)…</translation>
+    </message>
+    <message>
+        <source>&amp;Quit</source>
+        <translation>&amp;Beenden</translation>
+    </message>
+    <message>
+        <source>&amp;Edit</source>
+        <translation>&amp;Bearbeiten</translation>
+    </message>
+    <message>
+        <source>&amp;Undo</source>
+        <translation>&amp;Rückgängig</translation>
+    </message>
+    <message>
+        <source>&amp;Redo</source>
+        <translation>&amp;Wiederherstellen</translation>
+    </message>
+    <message>
+        <source>&amp;Delete target</source>
+        <translation>Ziel &amp;löschen</translation>
+    </message>
+    <message>
+        <source>no target is selected: nothing to delete</source>
+        <translation>kein Ziel ausgewählt: nichts zu löschen</translation>
+    </message>
+    <message>
+        <source>undone: %1</source>
+        <translation>rückgängig gemacht: %1</translation>
+    </message>
+    <message>
+        <source>redone: %1</source>
+        <translation>wiederhergestellt: %1</translation>
+    </message>
+    <message>
+        <source>&amp;View</source>
+        <translation>&amp;Ansicht</translation>
+    </message>
+    <message>
+        <source>&amp;Fit the whole scene</source>
+        <translation>Ganze Szene &amp;einpassen</translation>
+    </message>
+    <message>
+        <source>Zoom &amp;in</source>
+        <translation>Ver&amp;größern</translation>
+    </message>
+    <message>
+        <source>Zoom &amp;out</source>
+        <translation>Ver&amp;kleinern</translation>
+    </message>
+    <message>
+        <source>&amp;Exaggerate lateral distances</source>
+        <translation>Seitliche Abstände &amp;überhöhen</translation>
+    </message>
+    <message>
+        <source>Draw lateral distances larger than depths (not to scale; the y ruler stays in true millimetres) (Ctrl+E)</source>
+        <translation>Seitliche Abstände größer als Tiefen zeichnen (nicht maßstäblich; das y-Lineal bleibt in echten Millimetern) (Strg+E)</translation>
+    </message>
+    <message>
+        <source>&amp;Panels</source>
+        <translation>&amp;Bereiche</translation>
+    </message>
+    <message>
+        <source>&amp;Run</source>
+        <translation>&amp;Lauf</translation>
+    </message>
+    <message>
+        <source>&amp;Step</source>
+        <translation>&amp;Schritt</translation>
+    </message>
+    <message>
+        <source>&amp;Run / Pause</source>
+        <translation>S&amp;tart / Pause</translation>
+    </message>
+    <message>
+        <source>R&amp;eset</source>
+        <translation>&amp;Zurücksetzen</translation>
+    </message>
+    <message>
+        <source>Run the biopsy-target &amp;study</source>
+        <translation>Biopsie-Ziel-St&amp;udie ausführen</translation>
+    </message>
+    <message>
+        <source>&amp;Tools</source>
+        <translation>&amp;Werkzeuge</translation>
+    </message>
+    <message>
+        <source>&amp;Calibrate phantom to measurements…</source>
+        <translation>Phantom an Messungen &amp;kalibrieren…</translation>
+    </message>
+    <message>
+        <source>&amp;OpenIGTLink server…</source>
+        <translation>&amp;OpenIGTLink-Server…</translation>
+    </message>
+    <message>
+        <source>Set slice image &amp;scale (two clicks)…</source>
+        <translation>&amp;Maßstab des Schnittbilds setzen (zwei Klicks)…</translation>
+    </message>
+    <message>
+        <source>no slice image: File → Import slice image…</source>
+        <translation>kein Schnittbild: Datei → Schnittbild importieren…</translation>
+    </message>
+    <message>
+        <source>click two points of known distance on the image</source>
+        <translation>zwei Punkte bekannten Abstands auf dem Bild anklicken</translation>
+    </message>
+    <message>
+        <source>&amp;Move slice image (drag)</source>
+        <translation>Schnittbild &amp;verschieben (ziehen)</translation>
+    </message>
+    <message>
+        <source>drag the image to align it; uncheck Tools → Move slice image to edit targets</source>
+        <translation>das Bild zum Ausrichten ziehen; Werkzeuge → Schnittbild verschieben abwählen, um Ziele zu bearbeiten</translation>
+    </message>
+    <message>
+        <source>&amp;Remove slice image</source>
+        <translation>Schnittbild &amp;entfernen</translation>
+    </message>
+    <message>
+        <source>&amp;Help</source>
+        <translation>&amp;Hilfe</translation>
+    </message>
+    <message>
+        <source>&amp;Examples</source>
+        <translation>&amp;Beispiele</translation>
+    </message>
+    <message>
+        <source>&amp;Keyboard shortcuts</source>
+        <translation>&amp;Tastenkürzel</translation>
+    </message>
+    <message>
+        <source>Keyboard shortcuts</source>
+        <translation>Tastenkürzel</translation>
+    </message>
+    <message>
+        <source>&amp;About NeedleLab</source>
+        <translation>&amp;Über NeedleLab</translation>
+    </message>
+    <message>
+        <source>About NeedleLab</source>
+        <translation>Über NeedleLab</translation>
+    </message>
+    <message>
+        <source>x — mm, y — mm</source>
+        <translation>x — mm, y — mm</translation>
+    </message>
+    <message>
+        <source>x %1 mm, y %2 mm</source>
+        <translation>x %1 mm, y %2 mm</translation>
+    </message>
+    <message>
+        <source>How many times larger lateral distances are drawn when exaggerating</source>
+        <translation>Wie viel größer seitliche Abstände beim Überhöhen gezeichnet werden</translation>
+    </message>
+    <message>
+        <source>image</source>
+        <translation>Bild</translation>
+    </message>
+    <message>
+        <source>Quit</source>
+        <translation>Beenden</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::PhantomEditor</name>
+    <message>
+        <source>Tissue layers</source>
+        <translation>Gewebeschichten</translation>
+    </message>
+    <message>
+        <source>value</source>
+        <translation>Wert</translation>
+    </message>
+    <message>
+        <source>Needle, template, bevel and tissue model</source>
+        <translation>Nadel, Template, Fase und Gewebemodell</translation>
+    </message>
+    <message>
+        <source>μ = 0 Pa: this layer carries no load</source>
+        <translation>μ = 0 Pa: diese Schicht trägt keine Last</translation>
+    </message>
+    <message>
+        <source>edit layer %1</source>
+        <translation>Schicht %1 bearbeiten</translation>
+    </message>
+    <message>
+        <source>edit %1</source>
+        <translation>%1 bearbeiten</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::SessionController</name>
+    <message>
+        <source>NeedleLab session (*.nlsession)</source>
+        <translation>NeedleLab-Sitzung (*.nlsession)</translation>
+    </message>
+    <message>
+        <source>NeedleLab session (*.nlsession *.json)</source>
+        <translation>NeedleLab-Sitzung (*.nlsession *.json)</translation>
+    </message>
+    <message>
+        <source>Phantom (*.json)</source>
+        <translation>Phantom (*.json)</translation>
+    </message>
+    <message>
+        <source>example: %1</source>
+        <translation>Beispiel: %1</translation>
+    </message>
+    <message>
+        <source>opened phantom %1</source>
+        <translation>Phantom %1 geöffnet</translation>
+    </message>
+    <message>
+        <source>could not open session: %1</source>
+        <translation>Sitzung konnte nicht geöffnet werden: %1</translation>
+    </message>
+    <message>
+        <source>opened session %1</source>
+        <translation>Sitzung %1 geöffnet</translation>
+    </message>
+    <message>
+        <source>%1: cannot be read</source>
+        <translation>%1: kann nicht gelesen werden</translation>
+    </message>
+    <message>
+        <source>new session on the bundled prostate phantom</source>
+        <translation>neue Sitzung mit dem mitgelieferten Prostata-Phantom</translation>
+    </message>
+    <message>
+        <source>opened example: %1</source>
+        <translation>Beispiel geöffnet: %1</translation>
+    </message>
+    <message>
+        <source>session saved to %1</source>
+        <translation>Sitzung gespeichert nach %1</translation>
+    </message>
+    <message>
+        <source>New session</source>
+        <translation>Neue Sitzung</translation>
+    </message>
+    <message>
+        <source>Open a phantom</source>
+        <translation>Ein Phantom öffnen</translation>
+    </message>
+    <message>
+        <source>Open phantom</source>
+        <translation>Phantom öffnen</translation>
+    </message>
+    <message>
+        <source>Open a session</source>
+        <translation>Eine Sitzung öffnen</translation>
+    </message>
+    <message>
+        <source>Open session</source>
+        <translation>Sitzung öffnen</translation>
+    </message>
+    <message>
+        <source>Open an example</source>
+        <translation>Ein Beispiel öffnen</translation>
+    </message>
+    <message>
+        <source>Open example</source>
+        <translation>Beispiel öffnen</translation>
+    </message>
+    <message>
+        <source>Save session</source>
+        <translation>Sitzung speichern</translation>
+    </message>
+    <message>
+        <source>%1: save the changes to the current session first?</source>
+        <translation>%1: zuerst die Änderungen an der aktuellen Sitzung speichern?</translation>
+    </message>
+    <message>
+        <source>Open %1</source>
+        <translation>%1 öffnen</translation>
+    </message>
+    <message>
+        <source>Open</source>
+        <translation>Öffnen</translation>
+    </message>
+    <message>
+        <source>autosave failed: %1</source>
+        <translation>automatisches Speichern fehlgeschlagen: %1</translation>
+    </message>
+    <message>
+        <source>an unsaved session</source>
+        <translation>einer ungespeicherten Sitzung</translation>
+    </message>
+    <message>
+        <source>Recover unsaved work</source>
+        <translation>Ungespeicherte Arbeit wiederherstellen</translation>
+    </message>
+    <message>
+        <source>NeedleLab did not close normally. Recover the work on %1 autosaved at %2?</source>
+        <translation>NeedleLab wurde nicht normal beendet. Die um %2 automatisch gespeicherte Arbeit an %1 wiederherstellen?</translation>
+    </message>
+    <message>
+        <source>recovered the work autosaved at %1: save it to keep it</source>
+        <translation>die um %1 automatisch gespeicherte Arbeit wiederhergestellt: speichern, um sie zu behalten</translation>
+    </message>
+    <message>
+        <source>could not recover: %1</source>
+        <translation>Wiederherstellung nicht möglich: %1</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::SimWorker</name>
+    <message>
+        <source>run finished after %1 steps: %2</source>
+        <translation>Lauf beendet nach %1 Schritten: %2</translation>
+    </message>
+    <message>
+        <source>goal reached</source>
+        <translation>Ziel erreicht</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::SimulationPresenter</name>
+    <message>
+        <source>study, target %1 · %2</source>
+        <translation>Studie, Ziel %1 · %2</translation>
+    </message>
+    <message>
+        <source>path following</source>
+        <translation>Pfadverfolgung</translation>
+    </message>
+    <message>
+        <source>point stabilisation</source>
+        <translation>Punktstabilisierung</translation>
+    </message>
+    <message>
+        <source> · other phantom</source>
+        <translation> · anderes Phantom</translation>
+    </message>
+    <message>
+        <source>⚠ 1 kept run: other phantom</source>
+        <translation>⚠ 1 behaltener Lauf: anderes Phantom</translation>
+    </message>
+    <message>
+        <source>⚠ %1 kept runs: other phantom</source>
+        <translation>⚠ %1 behaltene Läufe: anderes Phantom</translation>
+    </message>
+    <message>
+        <source>Made with another phantom than the one shown:</source>
+        <translation>Mit einem anderen als dem gezeigten Phantom erstellt:</translation>
+    </message>
+    <message>
+        <source>target %1</source>
+        <translation>Ziel %1</translation>
+    </message>
+    <message>
+        <source>J used (this step)</source>
+        <translation>verwendetes J (dieser Schritt)</translation>
+    </message>
+    <message>
+        <source>data-driven J (Broyden)</source>
+        <translation>datengetriebenes J (Broyden)</translation>
+    </message>
+    <message>
+        <source>mechanics J (nominal model)</source>
+        <translation>Mechanik-J (Nominalmodell)</translation>
+    </message>
+    <message>
+        <source>rows x, y, slope;
+columns x_base, y_base, y_template</source>
+        <translation>Zeilen x, y, Steigung;
+Spalten x_base, y_base, y_template</translation>
+    </message>
+    <message>
+        <source>Select or add a target to plan and steer.</source>
+        <translation>Ein Ziel auswählen oder hinzufügen, um zu planen und zu steuern.</translation>
+    </message>
+    <message>
+        <source>target %1: goal %2</source>
+        <translation>Ziel %1: Sollwert %2</translation>
+    </message>
+    <message>
+        <source>entry offset %1 mm · step %2</source>
+        <translation>Eintrittsversatz %1 mm · Schritt %2</translation>
+    </message>
+    <message>
+        <source>error %1 mm · lateral %2 mm
+cond(J) %3%4</source>
+        <translation>Fehler %1 mm · seitlich %2 mm
+cond(J) %3%4</translation>
+    </message>
+    <message>
+        <source> (damped)</source>
+        <translation> (gedämpft)</translation>
+    </message>
+    <message>
+        <source>regulated</source>
+        <translation>begrenzt</translation>
+    </message>
+    <message>
+        <source>insertion clipped</source>
+        <translation>Vorschub gekappt</translation>
+    </message>
+    <message>
+        <source>workspace limit</source>
+        <translation>Arbeitsraumgrenze</translation>
+    </message>
+    <message>
+        <source>base budget</source>
+        <translation>Basisbudget</translation>
+    </message>
+    <message>
+        <source>template budget</source>
+        <translation>Template-Budget</translation>
+    </message>
+    <message>
+        <source>stretch limit</source>
+        <translation>Dehnungsgrenze</translation>
+    </message>
+    <message>
+        <source>active: %1</source>
+        <translation>aktiv: %1</translation>
+    </message>
+    <message>
+        <source>stretch λ %1</source>
+        <translation>Dehnung λ %1</translation>
+    </message>
+    <message>
+        <source> (model predicted %1)</source>
+        <translation> (Modell sagte %1 voraus)</translation>
+    </message>
+    <message>
+        <source>run&apos;s min λ %1 at step %2</source>
+        <translation>kleinstes λ des Laufs %1 bei Schritt %2</translation>
+    </message>
+    <message>
+        <source>below the warning level %1</source>
+        <translation>unter der Warnschwelle %1</translation>
+    </message>
+    <message>
+        <source>least-squares residual %1</source>
+        <translation>Residuum der kleinsten Quadrate %1</translation>
+    </message>
+    <message>
+        <source>bevel %1 · F %2 · %3 flips</source>
+        <translation>Fase %1 · F %2 · %3 Drehungen</translation>
+    </message>
+    <message>
+        <source>as the phantom</source>
+        <translation>wie im Phantom</translation>
+    </message>
+    <message>
+        <source>turned 180°</source>
+        <translation>um 180° gedreht</translation>
+    </message>
+    <message>
+        <source>needle %1</source>
+        <translation>Nadel %1</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::SliceImageEditor</name>
+    <message>
+        <source>Opacity of the slice image under the plan (File → Import slice image…)</source>
+        <translation>Deckkraft des Schnittbilds unter dem Plan (Datei → Schnittbild importieren…)</translation>
+    </message>
+    <message>
+        <source>Import slice image</source>
+        <translation>Schnittbild importieren</translation>
+    </message>
+    <message>
+        <source>Slice images (*.png *.jpg *.jpeg *.dcm *.dicom);;All files (*)</source>
+        <translation>Schnittbilder (*.png *.jpg *.jpeg *.dcm *.dicom);;Alle Dateien (*)</translation>
+    </message>
+    <message>
+        <source>remove slice image</source>
+        <translation>Schnittbild entfernen</translation>
+    </message>
+    <message>
+        <source>%1 has %2 frames. The frame to show (from 0):</source>
+        <translation>%1 hat %2 Einzelbilder. Das zu zeigende Einzelbild (ab 0):</translation>
+    </message>
+    <message>
+        <source>, frame %1</source>
+        <translation>, Einzelbild %1</translation>
+    </message>
+    <message>
+        <source>import slice image</source>
+        <translation>Schnittbild importieren</translation>
+    </message>
+    <message>
+        <source>slice image %1 (%2 × %3 px, %4 mm per pixel%5)</source>
+        <translation>Schnittbild %1 (%2 × %3 px, %4 mm pro Pixel%5)</translation>
+    </message>
+    <message>
+        <source>, from the DICOM</source>
+        <translation>, aus dem DICOM</translation>
+    </message>
+    <message>
+        <source>; set its scale with Tools → Set slice image scale</source>
+        <translation>; Maßstab mit Werkzeuge → Maßstab des Schnittbilds setzen festlegen</translation>
+    </message>
+    <message>
+        <source>the two points are the same: no scale</source>
+        <translation>die beiden Punkte sind gleich: kein Maßstab</translation>
+    </message>
+    <message>
+        <source>Set slice image scale</source>
+        <translation>Maßstab des Schnittbilds setzen</translation>
+    </message>
+    <message>
+        <source>The two points are %1 mm apart at the image&apos;s present scale. Their true distance (mm):</source>
+        <translation>Die beiden Punkte liegen beim jetzigen Maßstab des Bildes %1 mm auseinander. Ihr wahrer Abstand (mm):</translation>
+    </message>
+    <message>
+        <source>set slice image scale</source>
+        <translation>Maßstab des Schnittbilds setzen</translation>
+    </message>
+    <message>
+        <source>slice image: %1 mm per pixel</source>
+        <translation>Schnittbild: %1 mm pro Pixel</translation>
+    </message>
+    <message>
+        <source>move slice image</source>
+        <translation>Schnittbild verschieben</translation>
+    </message>
+    <message>
+        <source>slice image opacity</source>
+        <translation>Deckkraft des Schnittbilds</translation>
+    </message>
+    <message>
+        <source>slice image not shown: %1</source>
+        <translation>Schnittbild nicht angezeigt: %1</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::SliceView</name>
+    <message>
+        <source>Show slice &amp;legends</source>
+        <translation>&amp;Legenden des Schnitts zeigen</translation>
+    </message>
+    <message>
+        <source>The layer and line legend and the compression bar (they move out of the targets&apos; way)</source>
+        <translation>Die Schicht- und Linienlegende und der Stauchungsbalken (sie weichen den Zielen aus)</translation>
+    </message>
+    <message>
+        <source>&amp;Measure distance (Shift+drag)</source>
+        <translation>Abstand &amp;messen (Umschalt+Ziehen)</translation>
+    </message>
+    <message>
+        <source>Drag on the slice to measure a distance in mm (also Shift+drag); Escape or a click clears it</source>
+        <translation>Auf dem Schnitt ziehen, um einen Abstand in mm zu messen (auch Umschalt+Ziehen); Escape oder ein Klick löscht ihn</translation>
+    </message>
+    <message>
+        <source>%1
+%2 × %3 pixels, %4 × %5 mm per pixel</source>
+        <translation>%1
+%2 × %3 Pixel, %4 × %5 mm pro Pixel</translation>
+    </message>
+    <message>
+        <source>%1: %2–%3 mm, μ %4 Pa, α %5</source>
+        <translation>%1: %2–%3 mm, μ %4 Pa, α %5</translation>
+    </message>
+    <message>
+        <source>Template at x = %1 mm, holes every %2 mm, row 0 at y = %3 mm (at its start; it is drawn where its input moves it)</source>
+        <translation>Template bei x = %1 mm, Löcher alle %2 mm, Reihe 0 bei y = %3 mm (zu Beginn; es wird dort gezeichnet, wohin seine Stellgröße es bewegt)</translation>
+    </message>
+    <message>
+        <source>template</source>
+        <translation>Template</translation>
+    </message>
+    <message>
+        <source>Target %1%2
+depth %3 mm, y %4 mm</source>
+        <translation>Ziel %1%2
+Tiefe %3 mm, y %4 mm</translation>
+    </message>
+    <message>
+        <source>entry offset %1 mm, template %2</source>
+        <translation>Eintrittsversatz %1 mm, Template %2</translation>
+    </message>
+    <message>
+        <source>%1 mm (Δx %2, Δy %3)</source>
+        <translation>%1 mm (Δx %2, Δy %3)</translation>
+    </message>
+    <message>
+        <source>&amp;Clear measurement</source>
+        <translation>Messung &amp;löschen</translation>
+    </message>
+    <message>
+        <source>Legends back to their &amp;corners</source>
+        <translation>Legenden zurück in ihre &amp;Ecken</translation>
+    </message>
+    <message>
+        <source>x [mm]</source>
+        <translation>x [mm]</translation>
+    </message>
+    <message>
+        <source>y [mm]</source>
+        <translation>y [mm]</translation>
+    </message>
+    <message>
+        <source>NOT TO SCALE: lateral distances ×%1 (Ctrl+E)</source>
+        <translation>NICHT MASSSTÄBLICH: seitliche Abstände ×%1 (Strg+E)</translation>
+    </message>
+    <message>
+        <source>planned path</source>
+        <translation>geplanter Pfad</translation>
+    </message>
+    <message>
+        <source>tip trace</source>
+        <translation>Spur der Spitze</translation>
+    </message>
+    <message>
+        <source>cut rest path</source>
+        <translation>Schnittkanal in Ruhelage</translation>
+    </message>
+    <message>
+        <source>bevel turned</source>
+        <translation>Fase gedreht</translation>
+    </message>
+    <message>
+        <source>near an organ at risk</source>
+        <translation>nahe einem Risikoorgan</translation>
+    </message>
+    <message>
+        <source>needle: tissue stretch λ</source>
+        <translation>Nadel: Gewebedehnung λ</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::TargetsPanel</name>
+    <message>
+        <source>Name</source>
+        <translation>Name</translation>
+    </message>
+    <message>
+        <source>x [mm]</source>
+        <translation>x [mm]</translation>
+    </message>
+    <message>
+        <source>y [mm]</source>
+        <translation>y [mm]</translation>
+    </message>
+    <message>
+        <source>entry [mm]</source>
+        <translation>Eintritt [mm]</translation>
+    </message>
+    <message>
+        <source>hole</source>
+        <translation>Loch</translation>
+    </message>
+    <message>
+        <source>straight error [mm]</source>
+        <translation>Fehler gerade [mm]</translation>
+    </message>
+    <message>
+        <source>warnings</source>
+        <translation>Warnungen</translation>
+    </message>
+    <message>
+        <source>The target&apos;s name (double-click to rename)</source>
+        <translation>Der Name des Ziels (Doppelklick zum Umbenennen)</translation>
+    </message>
+    <message>
+        <source>Planned entry offset: where base and template start (free entry: so that a straight insertion reaches the target; through a hole: the centre of the hole nearest to that)</source>
+        <translation>Geplanter Eintrittsversatz: wo Basis und Template beginnen (freier Eintritt: so, dass eine gerade Einführung das Ziel erreicht; durch ein Loch: die Mitte des nächstgelegenen Lochs)</translation>
+    </message>
+    <message>
+        <source>The template hole the planned entry uses, as on the device: rows by their offset from the reference row (template.hole_pitch_mm apart), and the offset from the hole&apos;s centre when the entry falls between holes</source>
+        <translation>Das Template-Loch des geplanten Eintritts, wie am Gerät: Reihen nach ihrem Versatz von der Referenzreihe (im Abstand template.hole_pitch_mm) und der Versatz von der Lochmitte, wenn der Eintritt zwischen Löcher fällt</translation>
+    </message>
+    <message>
+        <source>How far the straight insertion from the entry passes from the target at its depth (y of the target minus y of that insertion&apos;s tip): 0 for a free entry; through a hole, what steering must correct (at most half a pitch)</source>
+        <translation>Wie weit die gerade Einführung vom Eintritt aus in der Tiefe des Ziels an ihm vorbeigeht (y des Ziels minus y der Spitze dieser Einführung): 0 bei freiem Eintritt; durch ein Loch das, was die Steuerung korrigieren muss (höchstens ein halber Lochabstand)</translation>
+    </message>
+    <message>
+        <source>The planned path within the margin of an organ at risk, or the target outside the biopsy organ</source>
+        <translation>Der geplante Pfad innerhalb des Sicherheitsabstands eines Risikoorgans oder das Ziel außerhalb des Biopsieorgans</translation>
+    </message>
+    <message>
+        <source>Click the slice to add a target, drag it to move; double-click a name to rename</source>
+        <translation>Auf den Schnitt klicken, um ein Ziel hinzuzufügen, ziehen, um es zu verschieben; Doppelklick auf einen Namen zum Umbenennen</translation>
+    </message>
+    <message>
+        <source>Entry</source>
+        <translation>Eintritt</translation>
+    </message>
+    <message>
+        <source>free</source>
+        <translation>frei</translation>
+    </message>
+    <message>
+        <source>through the nearest hole</source>
+        <translation>durch das nächste Loch</translation>
+    </message>
+    <message>
+        <source>Free: base and template start at the offset that makes a straight insertion hit the target. Through the nearest hole: at the centre of the template hole nearest to it (the phantom&apos;s planning.entry); steering corrects the rest</source>
+        <translation>Frei: Basis und Template beginnen bei dem Versatz, mit dem eine gerade Einführung das Ziel trifft. Durch das nächste Loch: in der Mitte des ihm nächstgelegenen Template-Lochs (planning.entry des Phantoms); die Steuerung korrigiert den Rest</translation>
+    </message>
+    <message>
+        <source>Organ-at-risk margin</source>
+        <translation>Sicherheitsabstand zu Risikoorganen</translation>
+    </message>
+    <message>
+        <source>Warn when a planned path or the needle passes this close to an organ marked at_risk</source>
+        <translation>Warnen, wenn ein geplanter Pfad oder die Nadel so nah an einem als at_risk markierten Organ vorbeiführt</translation>
+    </message>
+    <message>
+        <source>Delete target</source>
+        <translation>Ziel löschen</translation>
+    </message>
+    <message>
+        <source>Remove the selected target (undo with Ctrl+Z)</source>
+        <translation>Das ausgewählte Ziel entfernen (rückgängig mit Strg+Z)</translation>
+    </message>
+    <message>
+        <source>entry through the nearest hole</source>
+        <translation>Eintritt durch das nächste Loch</translation>
+    </message>
+    <message>
+        <source>free entry</source>
+        <translation>freier Eintritt</translation>
+    </message>
+    <message>
+        <source>⚠ Target %1: %2</source>
+        <translation>⚠ Ziel %1: %2</translation>
+    </message>
+</context>
+</TS>
