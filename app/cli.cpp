@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdlib>
 #include <ostream>
 
 #include "command.h"
@@ -46,6 +47,10 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   auto* session_opt =
       app.add_option("--session", session, "session file to open in the window")->type_name("FILE");
   phantom_opt->excludes(session_opt);
+  std::string lang;
+  app.add_option("--lang", lang,
+                 "the window's language (de, en, …; default: $NEEDLELAB_LANG, else the system's locale)")
+      ->type_name("LANG");
   for (std::size_t i = 0; i < kCommandCount; ++i) kCommands[i].define(app, ctx);
   checkPathOptions(app);
   app.require_subcommand(0, 1);
@@ -53,6 +58,8 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     if (!app.get_subcommands().empty()) return;
     // The window.
     if (!hooks.window) throw UsageError("this build has no window; give a command");
+    // The window reads its language from the environment (ui/gui_main.h installTranslations).
+    if (!lang.empty()) ::setenv("NEEDLELAB_LANG", lang.c_str(), 1);
     ctx.status = hooks.window(session.empty() && phantom.empty() ? defaultPhantom() : phantom, session);
   });
 
