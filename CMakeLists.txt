@@ -21,7 +21,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 if(NEEDLELAB_BUILD_GUI)
-  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Charts Svg Concurrent Test)
+  # LinguistTools: lupdate and lrelease (qt6-tools-dev, qt6-l10n-tools), for ui/ and a test.
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Charts Svg Concurrent Test LinguistTools)
 endif()
 find_package(CLI11 REQUIRED)
 find_package(Ceres 2.1 REQUIRED)  # SubsetManifold

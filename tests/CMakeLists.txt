@@ -137,6 +137,12 @@ if(NEEDLELAB_BUILD_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_reference_test)
   set_tests_properties(resources.cli_reference_current PROPERTIES
     ENVIRONMENT "${NEEDLELAB_TEST_ENV_LIST}" TIMEOUT 60)
+  # resources/translations/*.ts hold every tr() string of ui/ today (lupdate finds none new).
+  add_test(NAME resources.translations_current
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resources/translations_test.sh
+                   $<TARGET_FILE:Qt6::lupdate> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/translations_test)
+  set_tests_properties(resources.translations_current PROPERTIES TIMEOUT 60)
   # The Python module against the command line (pytest).
   if(NEEDLELAB_BUILD_PYTHON)
     add_test(NAME python.pytest
