@@ -1,5 +1,6 @@
 #include "slice_image.h"
 
+#include <QCoreApplication>
 #include <QFileInfo>
 #include <QImageReader>
 
@@ -7,10 +8,17 @@
 
 namespace needlelab::ui {
 
+namespace {
+/// The image's problems in words, translated as the window speaks.
+struct SliceImageText {
+  Q_DECLARE_TR_FUNCTIONS(SliceImage)
+};
+}  // namespace
+
 bool loadSliceImage(const QString& file, LoadedSliceImage& out, QString* error, int frame) {
   out = {};
   if (!QFileInfo(file).isFile()) {
-    if (error) *error = file + ": no such file";
+    if (error) *error = SliceImageText::tr("%1: no such file").arg(file);
     return false;
   }
   if (looksLikeDicom(file.toStdString())) {
@@ -32,7 +40,7 @@ bool loadSliceImage(const QString& file, LoadedSliceImage& out, QString* error, 
     }
   }
   if (frame != 0) {
-    if (error) *error = file + QString(": frame %1 asked for, but a PNG or JPEG has only frame 0").arg(frame);
+    if (error) *error = SliceImageText::tr("%1: frame %2 asked for, but a PNG or JPEG has only frame 0").arg(file, QString::number(frame));
     return false;
   }
   QImageReader reader(file);
@@ -49,7 +57,7 @@ bool loadSliceImage(const QString& file, LoadedSliceImage& out, QString* error, 
   reader.setAllocationLimit(static_cast<int>(kMaxImagePixels * 4 / (1 << 20)) + 1);
   const QImage image = reader.read();
   if (image.isNull()) {
-    if (error) *error = file + ": cannot read the image (" + reader.errorString() + ")";
+    if (error) *error = SliceImageText::tr("%1: cannot read the image (%2)").arg(file, reader.errorString());
     return false;
   }
   out.image = image;

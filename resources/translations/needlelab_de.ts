@@ -100,6 +100,25 @@
     </message>
 </context>
 <context>
+    <name>FigureOptions</name>
+    <message>
+        <source>resolution %1 DPI: must be in %2–%3</source>
+        <translation>Auflösung %1 DPI: muss in %2–%3 liegen</translation>
+    </message>
+    <message>
+        <source>font size %1 pt: must be in %2–%3</source>
+        <translation>Schriftgröße %1 pt: muss in %2–%3 liegen</translation>
+    </message>
+    <message>
+        <source>size %1 × %2 mm: each side must be in 20–%3 mm</source>
+        <translation>Größe %1 × %2 mm: jede Seite muss in 20–%3 mm liegen</translation>
+    </message>
+    <message>
+        <source>%1 × %2 pixels: too large for one image (at most %3 a side and %4 million; lower the DPI)</source>
+        <translation>%1 × %2 Pixel: zu groß für ein Bild (höchstens %3 je Seite und %4 Millionen; die DPI verringern)</translation>
+    </message>
+</context>
+<context>
     <name>Help</name>
     <message>
         <source>&lt;p&gt;&lt;i&gt;%1 (%2 more characters are not shown here; the session keeps them)&lt;/i&gt;&lt;/p&gt;</source>
@@ -281,6 +300,21 @@
     <message>
         <source>(no scenarios found)</source>
         <translation>(keine Szenarien gefunden)</translation>
+    </message>
+</context>
+<context>
+    <name>SliceImage</name>
+    <message>
+        <source>%1: no such file</source>
+        <translation>%1: keine solche Datei</translation>
+    </message>
+    <message>
+        <source>%1: frame %2 asked for, but a PNG or JPEG has only frame 0</source>
+        <translation>%1: Einzelbild %2 verlangt, aber ein PNG oder JPEG hat nur Einzelbild 0</translation>
+    </message>
+    <message>
+        <source>%1: cannot read the image (%2)</source>
+        <translation>%1: das Bild kann nicht gelesen werden (%2)</translation>
     </message>
 </context>
 <context>
@@ -779,6 +813,17 @@ Bereich %3 bis %4</translation>
     <message>
         <source>Stop</source>
         <translation>Stoppen</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::LegendWidget</name>
+    <message>
+        <source> (hidden: click to show)</source>
+        <translation> (ausgeblendet: zum Zeigen klicken)</translation>
+    </message>
+    <message>
+        <source> (click to hide)</source>
+        <translation> (zum Ausblenden klicken)</translation>
     </message>
 </context>
 <context>

@@ -1,3 +1,4 @@
+#include <QCoreApplication>
 #include <QRegularExpression>
 #include <cmath>
 
@@ -6,6 +7,12 @@
 namespace needlelab::ui {
 
 namespace {
+
+/// The figure's problems in words, translated as the window speaks (the command line installs
+/// no translator: English there).
+struct FigureOptionsText {
+  Q_DECLARE_TR_FUNCTIONS(FigureOptions)
+};
 constexpr double kMmPerInch = 25.4;
 QString number(double v) { return QString::number(v, 'g', 6); }
 }  // namespace
@@ -32,22 +39,22 @@ QSize FigureOptions::pngPixels() const {
 
 QString FigureOptions::problem() const {
   if (!(dpi >= kMinDpi && dpi <= kMaxDpi)) {
-    return QString("resolution %1 DPI: must be in %2–%3").arg(number(dpi), number(kMinDpi), number(kMaxDpi));
+    return FigureOptionsText::tr("resolution %1 DPI: must be in %2–%3").arg(number(dpi), number(kMinDpi), number(kMaxDpi));
   }
   if (!(font_pt >= kMinFontPt && font_pt <= kMaxFontPt)) {
-    return QString("font size %1 pt: must be in %2–%3").arg(number(font_pt), number(kMinFontPt), number(kMaxFontPt));
+    return FigureOptionsText::tr("font size %1 pt: must be in %2–%3").arg(number(font_pt), number(kMinFontPt), number(kMaxFontPt));
   }
   const QSizeF in = inches();
   const double min_in = 20.0 / kMmPerInch, max_in = kMaxSideMm / kMmPerInch;
   if (!(in.width() >= min_in && in.height() >= min_in && in.width() <= max_in && in.height() <= max_in)) {
-    return QString("size %1 × %2 mm: each side must be in 20–%3 mm")
+    return FigureOptionsText::tr("size %1 × %2 mm: each side must be in 20–%3 mm")
         .arg(number(in.width() * kMmPerInch), number(in.height() * kMmPerInch), number(kMaxSideMm));
   }
   // Qt paints at most 32767 pixels a side; an ARGB image of 1.5e8 pixels is 600 MB already.
   const QSize px = pngPixels();
   if (px.width() > kMaxPngSidePx || px.height() > kMaxPngSidePx ||
       static_cast<double>(px.width()) * px.height() > kMaxPngPixels) {
-    return QString("%1 × %2 pixels: too large for one image (at most %3 a side and %4 million; lower the DPI)")
+    return FigureOptionsText::tr("%1 × %2 pixels: too large for one image (at most %3 a side and %4 million; lower the DPI)")
         .arg(px.width())
         .arg(px.height())
         .arg(kMaxPngSidePx)

@@ -170,7 +170,7 @@ bool LegendWidget::event(QEvent* event) {
     const int i = entryAt(help->pos());
     if (i >= 0) {
       QToolTip::showText(help->globalPos(),
-                         entries_[i].label + (entries_[i].hidden ? " (hidden: click to show)" : " (click to hide)"), this);
+                         entries_[i].label + (entries_[i].hidden ? tr(" (hidden: click to show)") : tr(" (click to hide)")), this);
     } else {
       QToolTip::hideText();
     }
