@@ -38,6 +38,10 @@ std::unique_ptr<QApplication> ensureApp(int& argc, char** argv) {
   if (QApplication::instance()) return nullptr;
   selectPlatformForHeadless();
   auto app = std::make_unique<QApplication>(argc, argv);
+  // What the command line renders (screenshots, charts, reports) writes numbers the same for
+  // everyone: C, whatever the system's locale; the window's own locale comes with
+  // installTranslations.
+  QLocale::setDefault(QLocale::c());
   QApplication::setApplicationName("NeedleLab");
   QApplication::setOrganizationName("NeedleLab");
   QApplication::setApplicationVersion(NEEDLELAB_VERSION);
