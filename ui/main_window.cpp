@@ -102,8 +102,17 @@ MainWindow::MainWindow(QWidget* parent)
   connect(controller_, &ControllerPanel::runRequested, sim_.get(), &SimulationPresenter::run);
   connect(controller_, &ControllerPanel::pauseRequested, sim_.get(), &SimulationPresenter::pause);
   connect(controller_, &ControllerPanel::resetRequested, sim_.get(), &SimulationPresenter::reset);
-  connect(study_, &StudyPanel::runsSelected, this, [this](const std::vector<RunResult>& runs, const QString& what) {
+  // A study row: its target selected, its task (and the clicked cell's controller) in the
+  // controller dock, its runs on the charts, raised.
+  connect(study_, &StudyPanel::runsSelected, this, [this](const std::vector<RunResult>& runs, const QString& what, int chosen) {
+    doc_->selectTarget(runs.front().plan.target.id);
+    const ControllerSettings settings = chosen >= 0 ? runs[chosen].settings : doc_->controller();
+    doc_->editController(runs.front().task, settings, tr("controller of the study row"));
     sim_->showStudyRuns(runs);
+    if (auto* charts = findChild<QDockWidget*>("charts")) {
+      charts->show();
+      charts->raise();
+    }
     setMessage(what);
   });
 

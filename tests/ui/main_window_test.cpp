@@ -46,6 +46,7 @@
 #include <QToolButton>
 #include <QScreen>
 #include <QTextBrowser>
+#include <QTabBar>
 #include <QTabWidget>
 #include <nlohmann/json.hpp>
 #include <QGraphicsPixmapItem>
@@ -982,6 +983,80 @@ TEST_F(MainWindowTest, TheStudyRunsInTheBackgroundAndFillsTheTable) {
   w_->studyTable()->cellClicked(11, 0);  // the deepest target's runs
   EXPECT_EQ(w_->charts().tip().seriesCount(), 4 + 1);  // four controllers + desired path
   EXPECT_TRUE(w_->lastMessage().contains("target 9")) << w_->lastMessage().toStdString();
+}
+
+// Issue 23: a click on a study row's controller cell raises the Charts dock over the Study
+// dock, charts that target's runs, selects the target (slice and targets table) and sets the
+// controller dock to the row's task and that cell's controller.
+TEST_F(MainWindowTest, AStudyRowClickShowsThatTargetsChartsTargetAndController) {
+  StudyPanel* study = w_->studyPanel();
+  study->setChoice("9", false, true, "data,mech-50");
+  study->start();
+  ASSERT_TRUE(waitFor([&] { return !study->running() && !study->results().empty(); }, 60000));
+  ASSERT_EQ(study->results().size(), 2u);
+  w_->document().selectTarget(8);
+  ASSERT_EQ(w_->selectedTarget(), 8);
+  ASSERT_EQ(w_->document().controller().kind, "data");
+  auto* study_dock = w_->findChild<QDockWidget*>("study");
+  auto* charts_dock = w_->findChild<QDockWidget*>("charts");
+  ASSERT_NE(study_dock, nullptr);
+  ASSERT_NE(charts_dock, nullptr);
+  study_dock->show();
+  study_dock->raise();
+  QApplication::processEvents();
+  // The tab bar of the docks tabified at the bottom: which one is in front.
+  auto frontDock = [&]() -> QString {
+    for (QTabBar* bar : w_->findChildren<QTabBar*>()) {
+      if (bar->parent() != w_.get()) continue;  // the main window's dock tabs, not a panel's
+      for (int i = 0; i < bar->count(); ++i) {
+        if (bar->tabText(i) == "Charts") return bar->tabText(bar->currentIndex());
+      }
+    }
+    return {};
+  };
+  ASSERT_EQ(frontDock(), "Study");
+  QTableWidget* table = w_->studyTable();
+  ASSERT_EQ(table->rowCount(), 1);
+  int column = -1;  // mech-50's
+  for (int c = 0; c < table->columnCount(); ++c) {
+    if (table->horizontalHeaderItem(c)->text().startsWith("mech-50")) column = c;
+  }
+  ASSERT_GE(column, 3);
+  const QRect cell = table->visualRect(table->model()->index(0, column));
+  QTest::mouseClick(table->viewport(), Qt::LeftButton, {}, cell.center());
+  QApplication::processEvents();
+  EXPECT_EQ(frontDock(), "Charts");
+  EXPECT_EQ(w_->selectedTarget(), 9);
+  EXPECT_EQ(w_->sliceView()->selectedTarget(), 9);
+  QTableWidget* targets = w_->targetsPanel()->findChild<QTableWidget*>();
+  ASSERT_NE(targets, nullptr);
+  ASSERT_EQ(targets->selectionModel()->selectedRows().size(), 1);
+  EXPECT_EQ(targets->item(targets->selectionModel()->selectedRows().front().row(), 0)->text(), "9");
+  EXPECT_EQ(w_->document().task(), Task::kPointStabilization);
+  EXPECT_EQ(w_->document().controller(), study->results()[1].settings);
+  EXPECT_EQ(w_->controllerCombo()->currentData().toString(), "mech");
+  // The charts: both runs of target 9 (and the plan once), whole, and they stay shown while
+  // the new live run waits for its first step.
+  for (int frame = 0; frame < 5; ++frame) {
+    QTest::qWait(40);
+    w_->simulation().renderFrame();
+  }
+  EXPECT_EQ(w_->charts().tip().seriesCount(), 2 + 1);
+  EXPECT_EQ(w_->charts().tip().pointCount("tip1"), static_cast<int>(study->results()[1].history.size()) + 1);
+  EXPECT_TRUE(w_->charts().tip().seriesLabel("tip1").contains(QString::fromUtf8("−50"))) << w_->charts().tip().seriesLabel("tip1").toStdString();
+  EXPECT_TRUE(w_->charts().tip().title().contains("target 9")) << w_->charts().tip().title().toStdString();
+  // Selecting the row from the keyboard (or selectRow) shows it too: the target's own column
+  // keeps the controller.
+  study_dock->raise();
+  QApplication::processEvents();
+  table->clearSelection();
+  table->setCurrentCell(-1, -1);
+  w_->document().selectTarget(8);
+  table->selectRow(0);
+  QApplication::processEvents();
+  EXPECT_EQ(frontDock(), "Charts");
+  EXPECT_EQ(w_->selectedTarget(), 9);
+  EXPECT_EQ(w_->document().controller(), study->results()[1].settings);
 }
 
 // Bug: a run kept when the controller or task changed was saved under the new ones.

@@ -1,5 +1,6 @@
 #include "panels/study_panel.h"
 
+#include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QLineEdit>
@@ -75,7 +76,11 @@ StudyPanel::StudyPanel(Document* doc, QWidget* parent)
 
   connect(start_, &QPushButton::clicked, this, &StudyPanel::start);
   connect(cancel_, &QPushButton::clicked, this, &StudyPanel::cancel);
-  connect(table_, &QTableWidget::cellClicked, this, [this](int row, int) { showRow(row); });
+  // A click on a row, or a row selected from the keyboard, shows its runs.
+  connect(table_, &QTableWidget::cellClicked, this, &StudyPanel::showRow);
+  connect(table_, &QTableWidget::currentCellChanged, this, [this](int row, int column) {
+    if (QApplication::mouseButtons() == Qt::NoButton) showRow(row, column);  // a click: on release
+  });
   connect(task_, &QComboBox::currentIndexChanged, this, &StudyPanel::fill);
   showJobOn(*job_, progress_, start_, cancel_);
 }
@@ -160,6 +165,7 @@ void StudyPanel::fill() {
     if (!controllers.contains(QString::fromStdString(r.controller))) controllers << QString::fromStdString(r.controller);
     if (!targets.contains(r.plan.target.id)) targets << r.plan.target.id;
   }
+  columns_ = controllers;
   table_->clear();
   table_->setColumnCount(3 + static_cast<int>(controllers.size()));
   // Each column named for what it holds: the target's depth x and its lateral position y.
@@ -196,15 +202,21 @@ void StudyPanel::fill() {
   table_->resizeColumnsToContents();
 }
 
-void StudyPanel::showRow(int row) {
+void StudyPanel::showRow(int row, int column) {
   if (row < 0 || !table_->item(row, 0)) return;
   const int id = table_->item(row, 0)->text().toInt();
   const Task task = shownTask();
+  // The clicked cell's controller, if it is in a controller's column.
+  const QString controller = column >= 3 && column - 3 < columns_.size() ? columns_[column - 3] : QString();
   std::vector<RunResult> runs;
+  int chosen = -1;
   for (const RunResult& r : results_) {
-    if (r.plan.target.id == id && r.task == task) runs.push_back(r);
+    if (r.plan.target.id != id || r.task != task) continue;
+    if (!controller.isEmpty() && QString::fromStdString(r.controller) == controller) chosen = static_cast<int>(runs.size());
+    runs.push_back(r);
   }
-  emit runsSelected(runs, QString("study runs of target %1 (%2)").arg(id).arg(taskName(task)));
+  if (runs.empty()) return;
+  emit runsSelected(runs, tr("study runs of target %1 (%2)").arg(id).arg(taskName(task)), chosen);
 }
 
 }  // namespace needlelab::ui

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <QStringList>
 #include <QWidget>
 #include <vector>
 
@@ -41,13 +42,15 @@ class StudyPanel : public QWidget {
   [[nodiscard]] BackgroundJob& job() const { return *job_; }
 
  signals:
-  /// The runs of one target and task, to chart.
-  void runsSelected(const std::vector<needlelab::RunResult>& runs, const QString& what);
+  /// The runs of one target and task, to chart: a row was clicked or selected. `chosen` is
+  /// the index in `runs` of the run whose cell was clicked (a controller's column), or -1
+  /// (the target's own columns).
+  void runsSelected(const std::vector<needlelab::RunResult>& runs, const QString& what, int chosen);
   void message(const QString& text);
 
  private:
   void fill();
-  void showRow(int row);
+  void showRow(int row, int column);
   [[nodiscard]] Task shownTask() const;
 
   Document* doc_;
@@ -59,6 +62,7 @@ class StudyPanel : public QWidget {
   QProgressBar* progress_ = nullptr;
   QTableWidget* table_ = nullptr;
   std::vector<RunResult> results_;
+  QStringList columns_;  ///< The table's controller columns' names, from the fourth column on.
 };
 
 }  // namespace needlelab::ui
