@@ -32,6 +32,8 @@ add_library(needlelab_ui
   panels/phantom_editor.cpp
   panels/controller_panel.h
   panels/controller_panel.cpp
+  panels/pick_list.h
+  panels/pick_list.cpp
   panels/study_panel.h
   panels/study_panel.cpp
   panels/robustness_panel.h

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QLineEdit>
 #include <filesystem>
@@ -18,6 +19,7 @@
 #include "io/phantom_file.h"
 #include "io/session_file.h"
 #include "panels/controller_panel.h"
+#include "panels/pick_list.h"
 #include "panels/robustness_panel.h"
 #include "panels/study_panel.h"
 #include "study/variation.h"
@@ -80,19 +82,22 @@ TEST_F(KindsSurfaces, EveryControllerKind) {
   }
   ASSERT_NE(kinds, nullptr);
   EXPECT_EQ(kinds->count(), static_cast<int>(controllerKinds().size()));
-  const QString study_tip = study_.findChildren<QLineEdit*>().isEmpty() ? QString() : [&] {
-    QString all;
-    for (QLineEdit* e : study_.findChildren<QLineEdit*>()) all += e->toolTip();
-    return all;
-  }();
   for (const ControllerKind& k : controllerKinds()) {
     EXPECT_GE(kinds->findData(QString(k.id)), 0) << k.id;
     EXPECT_EQ(familyInfo(k.family).family, k.family) << k.id;
     EXPECT_NE(study_help_.find(k.names), std::string::npos) << k.id << "\n" << study_help_;
     EXPECT_NE(study_help_.find(k.summary), std::string::npos) << k.id;
     EXPECT_NE(session_help_.find(k.names), std::string::npos) << k.id;
-    EXPECT_TRUE(study_tip.contains(QString(k.names))) << k.id;
-    EXPECT_TRUE(robustness_.controllersField()->toolTip().contains(QString(k.summary))) << k.id;
+    // Every study name is an entry of the Study and Robustness tabs' lists ("mech*S" with S).
+    for (QString name : QString(k.names).split(", ")) {
+      name = name.section(" (", 0, 0);
+      for (ui::PickList* list : {study_.controllersField(), robustness_.controllersField()}) {
+        QCheckBox* box = list->checkBox(name);
+        ASSERT_NE(box, nullptr) << name.toStdString();
+        EXPECT_TRUE(box->toolTip().contains(QString(k.summary))) << k.id;
+        EXPECT_EQ(list->parameterField(name) != nullptr, name.contains("*S")) << name.toStdString();
+      }
+    }
     for (const std::string& name : exampleNames(k)) {
       const ControllerSettings parsed = controllerByName(name);
       EXPECT_EQ(parsed.kind, k.id) << name;
@@ -110,14 +115,19 @@ TEST_F(KindsSurfaces, EverySensorFilterAndVariation) {
   ASSERT_TRUE(sensor && filter);
   for (const SensorKind& k : sensorKinds()) {
     EXPECT_NE(study_help_.find(std::string(k.syntax) + ": " + k.summary), std::string::npos) << k.id;
-    EXPECT_TRUE(robustness_.sensorField()->toolTip().contains(QString(k.syntax))) << k.id;
+    QCheckBox* box = robustness_.sensorField()->checkBox(QString(k.syntax));
+    ASSERT_NE(box, nullptr) << k.syntax;
+    EXPECT_TRUE(box->toolTip().contains(QString(k.summary))) << k.id;
     int offered = 0;
     for (const SettingChoice& c : sensorChoices().values) {
       if (c.value != k.id && !c.value.starts_with(std::string(k.id) + ":")) continue;
       ++offered;
       const QString spec = QString::fromStdString(c.value);
       EXPECT_TRUE(comboOffers(sensor, spec)) << c.value;
-      EXPECT_TRUE(comboOffers(robustness_.sensorField(), spec)) << c.value;
+      // The list takes it as an entry with its parameters (nothing left to the other field).
+      robustness_.sensorField()->setText(spec);
+      EXPECT_EQ(robustness_.sensorField()->text(), spec);
+      EXPECT_TRUE(robustness_.sensorField()->otherField()->text().isEmpty()) << c.value;
       EXPECT_EQ(validateSensorSpec(c.value), "") << c.value;
       EXPECT_NE(makeSensor(c.value), nullptr);
       EXPECT_EQ(sessionWith({"--set", "sensor=" + c.value}).controller.sensor, c.value);
@@ -135,7 +145,9 @@ TEST_F(KindsSurfaces, EverySensorFilterAndVariation) {
   ASSERT_FALSE(scene.tissue.layers.empty());
   for (const VariationKind& v : variationKinds()) {
     EXPECT_NE(study_help_.find(std::string(v.syntax) + ": " + v.summary), std::string::npos) << v.syntax;
-    EXPECT_TRUE(robustness_.variationField()->toolTip().contains(QString(v.syntax))) << v.syntax;
+    QCheckBox* box = robustness_.variationField()->checkBox(QString(v.syntax));
+    ASSERT_NE(box, nullptr) << v.syntax;
+    EXPECT_TRUE(box->toolTip().contains(QString(v.summary))) << v.syntax;
     const std::string item = std::string(v.id) + ":" +
                              (v.per_layer ? scene.tissue.layers.front().name + ":" : "") + "0.1";
     const VariationSpec spec = parseVariation(item, scene);

@@ -12,6 +12,7 @@
 #include <QFormLayout>
 #include <QScrollArea>
 #include <QLineSeries>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QCursor>
 #include <QGraphicsRectItem>
@@ -80,6 +81,7 @@
 #include "panels/charts_panel.h"
 #include "panels/controller_panel.h"
 #include "panels/phantom_editor.h"
+#include "panels/pick_list.h"
 #include "panels/robustness_panel.h"
 #include "panels/study_panel.h"
 #include "plot/legend.h"
@@ -1510,7 +1512,7 @@ TEST_F(MainWindowTest, TheRobustnessTabRunsACampaignInTheBackground) {
   lab->targetsField()->setText("9");
   lab->controllersField()->setText("none,mech-50");
   lab->variationField()->setText("mu:prostate:0.3");
-  lab->sensorField()->setCurrentText("ultrasound:1.2:0.1");
+  lab->sensorField()->setText("ultrasound:1.2:0.1");
   ASSERT_TRUE(lab->start());
   EXPECT_TRUE(lab->running());
   ASSERT_TRUE(waitFor([&] { return !lab->running() && !lab->result().rows.empty(); }, 120000));
@@ -2512,6 +2514,83 @@ TEST_F(MainWindowTest, TheStudyDockRunsTheChosenTargetsTasksAndControllers) {
   study->setChoice("", false, false, "data");
   w_->studyPanel()->start();
   EXPECT_TRUE(w_->lastMessage().contains("Tasks")) << w_->lastMessage().toStdString();
+}
+
+// Issue 23: the Study and Robustness tabs' controllers, sensor and tissue variation are
+// checkable lists of the registries' entries (a parameter where an entry has one, an "other"
+// field for the rest) that give the study and the campaign the names the free text gave.
+TEST_F(MainWindowTest, TheStudyAndRobustnessTabsPickFromTheRegistriesLists) {
+  StudyPanel* study = w_->studyPanel();
+  PickList* controllers = study->controllersField();
+  // Unchecking every entry refuses, said beside the list.
+  for (const QString& c : controllers->chosen()) {
+    ASSERT_NE(controllers->checkBox(c), nullptr) << c.toStdString();
+    controllers->checkBox(c)->click();
+  }
+  ASSERT_TRUE(controllers->chosen().isEmpty());
+  study->start();
+  EXPECT_FALSE(study->running());
+  EXPECT_TRUE(w_->lastMessage().contains("Controllers")) << w_->lastMessage().toStdString();
+  EXPECT_EQ(controllers->problem(), "choose at least one");
+  auto* beside = controllers->findChild<QLabel*>("pick_list_problem");
+  ASSERT_NE(beside, nullptr);
+  EXPECT_TRUE(beside->isVisibleTo(controllers));
+  // Two checked, in the order checked; a parameter typed; the request lists exactly them.
+  controllers->checkBox("mech-50-exact")->click();
+  EXPECT_TRUE(controllers->problem().isEmpty());  // cleared by the change
+  EXPECT_FALSE(beside->isVisibleTo(controllers));
+  controllers->parameterField("mech*S")->setText("0.25");
+  controllers->checkBox("mech*S")->click();
+  study->setChoice("9", false, true, controllers->text());
+  EXPECT_EQ(study->spec().controllers, (std::vector<std::string>{"mech-50-exact", "mech*0.25"}));
+  // A checked entry without its parameter is refused, naming it.
+  controllers->parameterField("mech*S")->clear();
+  study->start();
+  EXPECT_FALSE(study->running());
+  EXPECT_TRUE(controllers->problem().contains("mech*S")) << controllers->problem().toStdString();
+  // What the list does not name goes to the other field, and on to the study.
+  controllers->setText("data,mech*0.5,mech*2");
+  EXPECT_TRUE(controllers->checkBox("data")->isChecked());
+  EXPECT_EQ(controllers->parameterField("mech*S")->text(), "0.5");
+  EXPECT_EQ(controllers->otherField()->text(), "mech*2");
+  EXPECT_EQ(controllers->text(), "data,mech*0.5,mech*2");
+
+  // The Robustness tab: controllers, sensor (one) and variation terms, each from its list.
+  RobustnessPanel* lab = w_->robustnessPanel();
+  PickList* lab_controllers = lab->controllersField();
+  for (const QString& c : lab_controllers->chosen()) lab_controllers->checkBox(c)->click();
+  lab_controllers->checkBox("none")->click();
+  lab_controllers->checkBox("mech+50")->click();
+  lab->variationField()->checkBox("mu:CV")->click();  // the default mu:0.3 off
+  QTest::keyClicks(lab->variationField()->parameterField("mu:LAYER:CV"), "prostate:0.2");  // typing checks it
+  QTest::keyClicks(lab->variationField()->parameterField("bevel:SD"), "0.1");
+  lab->sensorField()->checkBox("ultrasound:S:D")->click();  // one sensor: gaussian unchecked
+  lab->sensorField()->parameterField("ultrasound:S:D")->setText("1.2:0.1");
+  MonteCarloSpec spec;
+  QString error;
+  ASSERT_TRUE(lab->campaign(spec, &error)) << error.toStdString();
+  EXPECT_EQ(spec.study.controllers, (std::vector<std::string>{"none", "mech+50"}));
+  EXPECT_EQ(spec.vary, "mu:prostate:0.2,bevel:0.1");
+  EXPECT_EQ(spec.sensor, "ultrasound:1.2:0.1");
+  EXPECT_EQ(lab->sensorField()->chosen(), QStringList{"ultrasound:1.2:0.1"});
+  // The same campaign as the free text gave.
+  lab->controllersField()->setText("none,mech+50");
+  lab->variationField()->setText("mu:prostate:0.2,bevel:0.1");
+  lab->sensorField()->setText("ultrasound:1.2:0.1");
+  MonteCarloSpec typed;
+  ASSERT_TRUE(lab->campaign(typed, &error)) << error.toStdString();
+  EXPECT_EQ(typed.study.controllers, spec.study.controllers);
+  EXPECT_EQ(typed.vary, spec.vary);
+  EXPECT_EQ(typed.sensor, spec.sensor);
+  EXPECT_TRUE(lab->variationField()->otherField()->text().isEmpty());
+  // Nothing varied is "none"; no controller is refused beside the list.
+  for (const QString& v : lab->variationField()->chosen()) lab->variationField()->checkBox(v.startsWith("mu:") ? "mu:LAYER:CV" : "bevel:SD")->click();
+  ASSERT_TRUE(lab->campaign(spec, &error)) << error.toStdString();
+  EXPECT_EQ(spec.vary, "none");
+  for (const QString& c : lab_controllers->chosen()) lab_controllers->checkBox(c)->click();
+  EXPECT_FALSE(lab->start());
+  EXPECT_EQ(lab_controllers->problem(), "choose at least one");
+  EXPECT_TRUE(w_->lastMessage().contains("controllers")) << w_->lastMessage().toStdString();
 }
 
 TEST_F(MainWindowTest, IconsHelpAndEveryDockFromTheViewMenu) {

@@ -26,6 +26,7 @@
 #include "dialogs.h"
 #include "document.h"
 #include "io/numbers.h"
+#include "panels/pick_list.h"
 #include "plot/plot.h"
 #include "study/variation.h"
 
@@ -74,8 +75,11 @@ RobustnessPanel::RobustnessPanel(Document* doc, QWidget* parent)
 
   // Run and cancel first, so that they show however short the dock is.
   auto* buttons = new QHBoxLayout;
-  start_ = new QPushButton("Run campaign");
-  cancel_ = new QPushButton("Cancel");
+  start_ = new QPushButton(tr("Run campaign"));
+  start_->setToolTip(tr("Every sample of every chosen target × task × controller, on all processor "
+                        "cores, in the background"));
+  cancel_ = new QPushButton(tr("Cancel"));
+  cancel_->setToolTip(tr("Stop the campaign (a cancelled campaign shows nothing)"));
   cancel_->setEnabled(false);
   progress_ = new QProgressBar;
   buttons->addWidget(start_);
@@ -92,61 +96,53 @@ RobustnessPanel::RobustnessPanel(Document* doc, QWidget* parent)
   samples_ = new QSpinBox;
   samples_->setRange(1, 1000000);
   samples_->setValue(50);
-  samples_->setToolTip("Samples of the tissue and the sensor noise per target × task × controller");
-  addField(grid, 0, 0, "Samples", samples_);
+  samples_->setToolTip(tr("Samples of the tissue and the sensor noise per target × task × controller"));
+  addField(grid, 0, 0, tr("Samples"), samples_);
   seed_ = new QLineEdit("1");
-  seed_->setToolTip("Campaign seed: the same seed gives the same samples");
-  addField(grid, 0, 1, "Seed", seed_);
+  seed_->setToolTip(tr("Campaign seed: the same seed gives the same samples"));
+  addField(grid, 0, 1, tr("Seed"), seed_);
   targets_ = new QLineEdit;
-  targets_->setPlaceholderText("all targets");
-  targets_->setToolTip("Comma-separated target ids, or empty for all");
-  addField(grid, 1, 0, "Targets", targets_);
+  targets_->setPlaceholderText(tr("all targets"));
+  targets_->setToolTip(tr("Comma-separated target ids, or empty for all"));
+  addField(grid, 1, 0, tr("Targets"), targets_);
   tasks_ = new QComboBox;
-  tasks_->addItem("both tasks", "path,point");
-  tasks_->addItem("point stabilisation", "point");
-  tasks_->addItem("path following", "path");
-  addField(grid, 1, 1, "Tasks", tasks_);
-  controllers_ = new QLineEdit("none,data,data-raw,mech+50,mech-50");
-  QString kinds;
-  for (const ControllerKind& k : controllerKinds()) kinds += QString("\n%1: %2").arg(k.names, k.summary);
-  controllers_->setToolTip("Controllers, comma-separated:" + kinds);
-  addField(grid, 2, 0, "Controllers", controllers_, 3);
-  vary_ = new QLineEdit("mu:0.3");
-  QString terms;
-  for (const VariationKind& k : variationKinds()) terms += QString("\n%1: %2").arg(k.syntax, k.summary);
-  vary_->setToolTip("Tissue variation, comma-separated, or none:" + terms);
-  addField(grid, 3, 0, "Tissue variation", vary_);
-  sensor_ = new QComboBox;
-  sensor_->setEditable(true);
-  QString sensors;
-  for (const SettingChoice& c : sensorChoices().values) {
-    sensor_->addItem(QString::fromStdString(c.value));
-    sensor_->setItemData(sensor_->count() - 1, QString::fromStdString(c.help), Qt::ToolTipRole);
-  }
-  for (const SensorKind& k : sensorKinds()) sensors += QString("\n%1: %2").arg(k.syntax, k.summary);
-  sensor_->setCurrentIndex(std::max(0, sensor_->findText("gaussian:0.5")));
-  sensor_->setToolTip("How the tip is measured (other parameters can be typed):" + sensors);
-  addField(grid, 3, 1, "Sensor", sensor_);
+  tasks_->addItem(tr("both tasks"), "path,point");
+  tasks_->addItem(tr("point stabilisation"), "point");
+  tasks_->addItem(tr("path following"), "path");
+  addField(grid, 1, 1, tr("Tasks"), tasks_);
+  // Controllers, tissue variation and sensor: the registries' entries, checked in a list.
+  controllers_ = new PickList(PickList::controllerEntries(), false);
+  controllers_->setText("none,data,data-raw,mech+50,mech-50");
+  controllers_->setToolTip(tr("The controllers the campaign runs, each on every target, task and sample"));
+  addField(grid, 2, 0, tr("Controllers"), controllers_, 3);
+  vary_ = new PickList(PickList::variationEntries(), false);
+  vary_->setText("mu:0.3");
+  vary_->setToolTip(tr("What varies between the samples' tissues (nothing checked: none)"));
+  addField(grid, 3, 0, tr("Tissue variation"), vary_);
+  sensor_ = new PickList(PickList::sensorEntries(), true);
+  sensor_->setText("gaussian:0.5");
+  sensor_->setToolTip(tr("How the tip is measured (one sensor)"));
+  addField(grid, 3, 1, tr("Sensor"), sensor_);
   filter_ = new QComboBox;
   QString filters;
   for (const SettingChoice& c : tipFilterChoices().values) {
     filter_->addItem(QString::fromStdString(c.value));
     filters += QString("\n%1: %2").arg(QString::fromStdString(c.value), QString::fromStdString(c.help));
   }
-  filter_->setToolTip("The tip estimate:" + filters);
-  addField(grid, 4, 0, "Filter", filter_);
+  filter_->setToolTip(tr("The tip estimate:") + filters);
+  addField(grid, 4, 0, tr("Filter"), filter_);
   radius_ = new QDoubleSpinBox;
   radius_->setRange(0.1, 50.0);
   radius_->setValue(5.0);
-  radius_->setSuffix(" mm");
-  radius_->setToolTip("A hit: the biopsy core passes within this of the target (5 mm: a 0.5 cm³ lesion)");
-  addField(grid, 4, 1, "Lesion radius", radius_);
+  radius_->setSuffix(tr(" mm"));
+  radius_->setToolTip(tr("A hit: the biopsy core passes within this of the target (5 mm: a 0.5 cm³ lesion)"));
+  addField(grid, 4, 1, tr("Lesion radius"), radius_);
   core_ = new QDoubleSpinBox;
   core_->setRange(0.0, 100.0);
   core_->setValue(20.0);
-  core_->setSuffix(" mm");
-  core_->setToolTip("Length of the biopsy core, centred on the final tip");
-  addField(grid, 5, 0, "Core length", core_);
+  core_->setSuffix(tr(" mm"));
+  core_->setToolTip(tr("Length of the biopsy core, centred on the final tip"));
+  addField(grid, 5, 0, tr("Core length"), core_);
   ll->addLayout(grid);
   ll->addStretch(1);
   layout->addWidget(left);
@@ -167,20 +163,20 @@ RobustnessPanel::RobustnessPanel(Document* doc, QWidget* parent)
     c->setToolTip(tip);
     return c;
   };
-  view_ = shrinking(new QComboBox, "Box plots over all targets, or the histogram of one target");
-  view_->addItem("box plots", static_cast<int>(View::kBoxes));
-  view_->addItem("histogram", static_cast<int>(View::kHistogram));
-  box_quantity_ = shrinking(new QComboBox, "What the box plots show");
-  box_quantity_->addItem("pass distance", static_cast<int>(CampaignQuantity::kPassDistance));
-  box_quantity_->addItem("base effort P", static_cast<int>(CampaignQuantity::kBaseEffort));
-  box_quantity_->addItem("template effort P", static_cast<int>(CampaignQuantity::kTemplateEffort));
-  hist_target_ = shrinking(new QComboBox, "The target whose pass distances the histogram counts");
+  view_ = shrinking(new QComboBox, tr("Box plots over all targets, or the histogram of one target"));
+  view_->addItem(tr("box plots"), static_cast<int>(View::kBoxes));
+  view_->addItem(tr("histogram"), static_cast<int>(View::kHistogram));
+  box_quantity_ = shrinking(new QComboBox, tr("What the box plots show"));
+  box_quantity_->addItem(tr("pass distance"), static_cast<int>(CampaignQuantity::kPassDistance));
+  box_quantity_->addItem(tr("base effort P"), static_cast<int>(CampaignQuantity::kBaseEffort));
+  box_quantity_->addItem(tr("template effort P"), static_cast<int>(CampaignQuantity::kTemplateEffort));
+  hist_target_ = shrinking(new QComboBox, tr("The target whose pass distances the histogram counts"));
   hist_target_->hide();
-  show_task_ = shrinking(new QComboBox, "The task shown");
-  show_task_->addItem("point stabilisation", "point");
-  show_task_->addItem("path following", "path");
-  export_ = new QPushButton("Export plot…");
-  export_->setToolTip("Writes the plot shown as a figure: PNG, SVG or PDF (by the file's suffix), at the size, DPI and type size asked");
+  show_task_ = shrinking(new QComboBox, tr("The task shown"));
+  show_task_->addItem(tr("point stabilisation"), "point");
+  show_task_->addItem(tr("path following"), "path");
+  export_ = new QPushButton(tr("Export plot…"));
+  export_->setToolTip(tr("Writes the plot shown as a figure: PNG, SVG or PDF (by the file's suffix), at the size, DPI and type size asked"));
   export_->setEnabled(false);
   choose->addWidget(view_);
   choose->addWidget(box_quantity_);
@@ -227,14 +223,14 @@ bool RobustnessPanel::campaign(MonteCarloSpec& spec, QString* error) const {
   spec.samples = samples_->value();
   const std::optional<unsigned long long> seed = parseUnsigned64(seed_->text().trimmed().toStdString());
   if (!seed) {
-    if (error) *error = "seed: '" + seed_->text() + "' is not a non-negative integer";
+    if (error) *error = tr("seed: '%1' is not a non-negative integer").arg(seed_->text());
     return false;
   }
   spec.seed = *seed;
   for (const QString& t : splitList(targets_->text())) {
     const std::optional<int> id = parseInteger(t.toStdString());
     if (!id) {
-      if (error) *error = "targets: '" + t + "' is not a target id";
+      if (error) *error = tr("targets: '%1' is not a target id").arg(t);
       return false;
     }
     spec.study.target_ids.push_back(*id);
@@ -243,10 +239,24 @@ bool RobustnessPanel::campaign(MonteCarloSpec& spec, QString* error) const {
   for (const QString& t : tasks_->currentData().toString().split(',')) {
     spec.study.tasks.push_back(*taskFromName(t.toStdString()));
   }
+  // The pick lists' choices, as the command line takes them; a problem is said beside its list.
+  auto picked = [error](PickList* list, const QString& field, bool required, const QString& none) {
+    QString problem = list->missingParameters();
+    if (problem.isEmpty() && required && list->chosen().isEmpty()) problem = none;
+    if (problem.isEmpty()) return true;
+    list->setProblem(problem);
+    if (error) *error = field + ": " + problem;
+    return false;
+  };
+  if (!picked(controllers_, tr("controllers"), true, tr("choose at least one")) ||
+      !picked(vary_, tr("tissue variation"), false, {}) ||
+      !picked(sensor_, tr("sensor"), true, tr("choose one"))) {
+    return false;
+  }
   spec.study.controllers.clear();
-  for (const QString& c : splitList(controllers_->text())) spec.study.controllers.push_back(c.toStdString());
-  spec.vary = vary_->text().trimmed().isEmpty() ? "none" : vary_->text().trimmed().toStdString();
-  spec.sensor = sensor_->currentText().trimmed().toStdString();
+  for (const QString& c : controllers_->chosen()) spec.study.controllers.push_back(c.toStdString());
+  spec.vary = vary_->chosen().isEmpty() ? "none" : vary_->text().toStdString();
+  spec.sensor = sensor_->text().toStdString();
   spec.filter = filter_->currentText().toStdString();
   spec.lesion_radius_mm = radius_->value();
   spec.core_length_mm = core_->value();
@@ -263,7 +273,7 @@ bool RobustnessPanel::start() {
   MonteCarloSpec spec;
   QString error;
   if (!campaign(spec, &error)) {
-    emit message("campaign not started: " + error);
+    emit message(tr("campaign not started: %1").arg(error));
     return false;
   }
   auto result = std::make_shared<MonteCarloResult>();
@@ -276,27 +286,27 @@ bool RobustnessPanel::start() {
       },
       [this, spec, result](const QString& failure) {
         if (!failure.isEmpty()) {
-          emit message("campaign failed: " + failure);
+          emit message(tr("campaign failed: %1").arg(failure));
           return;
         }
         if (job_->cancelled()) {
-          emit message(QString("campaign cancelled after %1 sample runs").arg(result->rows.size()));
+          emit message(tr("campaign cancelled after %1 sample runs").arg(result->rows.size()));
           return;
         }
         spec_ = spec;
         result_ = std::move(*result);
         showResult();
-        emit message(QString("campaign: %1 sample runs").arg(result_.rows.size()));
+        emit message(tr("campaign: %1 sample runs").arg(result_.rows.size()));
       });
-  if (started) emit message("campaign running…");
+  if (started) emit message(tr("campaign running…"));
   return started;
 }
 
 void RobustnessPanel::showResult() {
   const std::vector<SampleSummary> summary = summarizeSamples(result_);
-  const QStringList headers = {"Target", "Task", "Controller", "n", "Success [%]", "Hit [%]",
-                               "Pass p50 [mm]", "Pass p95 [mm]", "P base p95 [%]",
-                               "P template p95 [%]", "λ min p5"};
+  const QStringList headers = {tr("Target"), tr("Task"), tr("Controller"), tr("n"), tr("Success [%]"),
+                               tr("Hit [%]"), tr("Pass p50 [mm]"), tr("Pass p95 [mm]"),
+                               tr("P base p95 [%]"), tr("P template p95 [%]"), tr("λ min p5")};
   table_->clear();
   table_->setColumnCount(static_cast<int>(headers.size()));
   table_->setHorizontalHeaderLabels(headers);
@@ -320,11 +330,11 @@ void RobustnessPanel::showResult() {
   QList<std::pair<QString, QVariant>> tasks;
   for (Task t : {Task::kPointStabilization, Task::kPathFollowing}) {
     if (std::find(spec_.study.tasks.begin(), spec_.study.tasks.end(), t) == spec_.study.tasks.end()) continue;
-    tasks.append({QString(t == Task::kPathFollowing ? "path following" : "point stabilisation"), QVariant(taskName(t))});
+    tasks.append({t == Task::kPathFollowing ? tr("path following") : tr("point stabilisation"), QVariant(taskName(t))});
   }
   refill(show_task_, tasks);
   QList<std::pair<QString, QVariant>> targets;
-  for (const TargetPlan& p : result_.plans) targets.append({QString("target %1").arg(p.target.id), QVariant(p.target.id)});
+  for (const TargetPlan& p : result_.plans) targets.append({tr("target %1").arg(p.target.id), QVariant(p.target.id)});
   refill(hist_target_, targets);
   export_->setEnabled(!result_.rows.empty());
   showPlot();
@@ -349,18 +359,18 @@ bool RobustnessPanel::exportPlot() {
                           : QString("%1_%2.png").arg(boxStem(static_cast<CampaignQuantity>(box_quantity_->currentData().toInt())), task);
   if (!last_export_dir_.isEmpty()) suggested = QDir(last_export_dir_).filePath(suggested);
   Dialogs& dialogs = **dialogs_;
-  const QString f = dialogs.saveFile(this, "Export plot", suggested, "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)");
+  const QString f = dialogs.saveFile(this, tr("Export plot"), suggested, tr("PNG (*.png);;SVG (*.svg);;PDF (*.pdf)"));
   if (f.isEmpty()) return false;
   last_export_dir_ = QFileInfo(f).absolutePath();
   FigureOptions figure = figure_;
-  if (!dialogs.chooseFigure(this, "Export plot: the figure", &figure)) return false;
+  if (!dialogs.chooseFigure(this, tr("Export plot: the figure"), &figure)) return false;
   figure_ = figure;
   QString err;
   if (!plot_->exportFigure(f, figure, &err)) {
-    dialogs.warn(this, "Export plot", err);
+    dialogs.warn(this, tr("Export plot"), err);
     return false;
   }
-  emit message("plot written to " + f);
+  emit message(tr("plot written to %1").arg(f));
   return true;
 }
 

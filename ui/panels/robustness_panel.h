@@ -21,6 +21,7 @@ namespace needlelab::ui {
 class BackgroundJob;
 class Dialogs;
 class Document;
+class PickList;
 class Plot;
 
 /// The robustness lab: a Monte-Carlo study of the document's phantom (samples, seed, tissue
@@ -55,10 +56,10 @@ class RobustnessPanel : public QWidget {
   [[nodiscard]] BackgroundJob& job() const { return *job_; }
   // The fields, for tests.
   [[nodiscard]] QSpinBox* samplesField() const { return samples_; }
-  [[nodiscard]] QLineEdit* variationField() const { return vary_; }
-  [[nodiscard]] QComboBox* sensorField() const { return sensor_; }
+  [[nodiscard]] PickList* variationField() const { return vary_; }
+  [[nodiscard]] PickList* sensorField() const { return sensor_; }
   [[nodiscard]] QComboBox* filterField() const { return filter_; }
-  [[nodiscard]] QLineEdit* controllersField() const { return controllers_; }
+  [[nodiscard]] PickList* controllersField() const { return controllers_; }
   [[nodiscard]] QLineEdit* targetsField() const { return targets_; }
   [[nodiscard]] QComboBox* tasksField() const { return tasks_; }
   [[nodiscard]] QPushButton* startButton() const { return start_; }
@@ -81,8 +82,9 @@ class RobustnessPanel : public QWidget {
   Document* doc_;
   BackgroundJob* job_ = nullptr;
   QSpinBox* samples_ = nullptr;
-  QLineEdit *seed_ = nullptr, *vary_ = nullptr, *controllers_ = nullptr, *targets_ = nullptr;
-  QComboBox *sensor_ = nullptr, *filter_ = nullptr, *tasks_ = nullptr;
+  QLineEdit *seed_ = nullptr, *targets_ = nullptr;
+  PickList *controllers_ = nullptr, *vary_ = nullptr, *sensor_ = nullptr;
+  QComboBox *filter_ = nullptr, *tasks_ = nullptr;
   QDoubleSpinBox *radius_ = nullptr, *core_ = nullptr;
   QPushButton *start_ = nullptr, *cancel_ = nullptr, *export_ = nullptr;
   QProgressBar* progress_ = nullptr;

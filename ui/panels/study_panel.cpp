@@ -16,6 +16,7 @@
 #include "control/registry.h"
 #include "document.h"
 #include "io/numbers.h"
+#include "panels/pick_list.h"
 
 namespace needlelab::ui {
 
@@ -25,47 +26,49 @@ StudyPanel::StudyPanel(Document* doc, QWidget* parent)
   // What to run: targets × tasks × controllers.
   auto* choice = new QHBoxLayout;
   targets_ = new QLineEdit;
-  targets_->setPlaceholderText("all");
-  targets_->setToolTip("Biopsy target ids to run, comma-separated (e.g. 8,9); empty: every target "
-                       "of the phantom");
-  path_ = new QCheckBox("path");
+  targets_->setPlaceholderText(tr("all"));
+  targets_->setToolTip(tr("Biopsy target ids to run, comma-separated (e.g. 8,9); empty: every target "
+                          "of the phantom"));
+  path_ = new QCheckBox(tr("path"));
   path_->setChecked(true);
-  path_->setToolTip("Path following: the goal moves along the planned path ahead of the tip");
-  point_ = new QCheckBox("point");
+  path_->setToolTip(tr("Path following: the goal moves along the planned path ahead of the tip"));
+  point_ = new QCheckBox(tr("point"));
   point_->setChecked(true);
-  point_->setToolTip("Point stabilisation: the goal is the target at every step");
+  point_->setToolTip(tr("Point stabilisation: the goal is the target at every step"));
+  // The controllers: the registry's, checked in a list (the paper's four at first).
   const StudySpec defaults;
   QStringList names;
   for (const std::string& c : defaults.controllers) names << QString::fromStdString(c);
-  controllers_ = new QLineEdit(names.join(","));
-  QString kinds;
-  for (const ControllerKind& k : controllerKinds()) kinds += QString("\n%1: %2").arg(k.names, k.summary);
-  controllers_->setToolTip("Controllers, comma-separated:" + kinds);
-  choice->addWidget(new QLabel("Targets"));
+  controllers_ = new PickList(PickList::controllerEntries(), false);
+  controllers_->setText(names.join(","));
+  controllers_->setToolTip(tr("The controllers the study runs, each on every target and task"));
+  auto* controllers_label = new QLabel(tr("Controllers"));
+  controllers_label->setBuddy(controllers_);
+  choice->addWidget(new QLabel(tr("Targets")));
   choice->addWidget(targets_, 1);
-  choice->addWidget(new QLabel("Tasks"));
+  choice->addWidget(new QLabel(tr("Tasks")));
   choice->addWidget(path_);
   choice->addWidget(point_);
-  choice->addWidget(new QLabel("Controllers"));
+  choice->addWidget(controllers_label);
   choice->addWidget(controllers_, 3);
   layout->addLayout(choice);
 
   auto* bar = new QHBoxLayout;
-  start_ = new QPushButton("Run the study");
-  start_->setToolTip("Every chosen biopsy target × task × controller, on all processor cores, in "
-                     "the background (Run menu)");
-  cancel_ = new QPushButton("Cancel");
+  start_ = new QPushButton(tr("Run the study"));
+  start_->setToolTip(tr("Every chosen biopsy target × task × controller, on all processor cores, in "
+                        "the background (Run menu)"));
+  cancel_ = new QPushButton(tr("Cancel"));
   cancel_->setEnabled(false);
-  cancel_->setToolTip("Stop the study; the finished runs are kept");
+  cancel_->setToolTip(tr("Stop the study; the finished runs are kept"));
   task_ = new QComboBox;
-  task_->addItem("point stabilisation", "point");
-  task_->addItem("path following", "path");
-  task_->setToolTip("Which task the table shows");
+  task_->addItem(tr("point stabilisation"), "point");
+  task_->addItem(tr("path following"), "path");
+  task_->setToolTip(tr("Which task the table shows"));
   progress_ = new QProgressBar;
-  progress_->setToolTip("Runs finished of the study's runs");
+  progress_->setToolTip(tr("Runs finished of the study's runs"));
   bar->addWidget(start_);
   bar->addWidget(cancel_);
-  bar->addWidget(new QLabel("show"));
+  bar->addWidget(new QLabel(tr("show")));
   bar->addWidget(task_);
   bar->addWidget(progress_);
   layout->addLayout(bar);
@@ -95,22 +98,26 @@ StudySpec StudyPanel::spec() const {
   if (!targets.isEmpty()) {
     for (const QString& item : targets.split(',')) {
       const std::optional<int> id = parseInteger(item.trimmed().toStdString());
-      if (!id) throw std::invalid_argument("Targets: '" + item.trimmed().toStdString() + "' is not a target id");
+      if (!id) throw std::invalid_argument(tr("Targets: '%1' is not a target id").arg(item.trimmed()).toStdString());
       spec.target_ids.push_back(*id);
     }
   }
   spec.tasks.clear();
   if (path_->isChecked()) spec.tasks.push_back(Task::kPathFollowing);
   if (point_->isChecked()) spec.tasks.push_back(Task::kPointStabilization);
-  if (spec.tasks.empty()) throw std::invalid_argument("Tasks: choose path, point or both");
+  if (spec.tasks.empty()) throw std::invalid_argument(tr("Tasks: choose path, point or both").toStdString());
+  // The names as the command line takes them, in the order checked.
   spec.controllers.clear();
-  for (const QString& item : controllers_->text().split(',', Qt::SkipEmptyParts)) {
-    spec.controllers.push_back(item.trimmed().toStdString());
+  for (const QString& item : controllers_->chosen()) spec.controllers.push_back(item.toStdString());
+  if (spec.controllers.empty()) throw std::invalid_argument(controllersProblem().toStdString());
+  if (const QString missing = controllers_->missingParameters(); !missing.isEmpty()) {
+    throw std::invalid_argument(tr("Controllers: %1").arg(missing).toStdString());
   }
-  if (spec.controllers.empty()) throw std::invalid_argument("Controllers: none given");
   validateStudySpec(doc_->phantom(), spec);
   return spec;
 }
+
+QString StudyPanel::controllersProblem() { return tr("Controllers: choose at least one"); }
 
 void StudyPanel::setChoice(const QString& targets, bool path, bool point, const QString& controllers) {
   targets_->setText(targets);
@@ -124,7 +131,10 @@ void StudyPanel::start() {
   try {
     spec = this->spec();
   } catch (const std::invalid_argument& e) {
-    emit message(QString("study not started: ") + e.what());
+    // A problem with the controllers is said beside their list too.
+    const QString what = QString::fromStdString(e.what());
+    if (what.startsWith(tr("Controllers"))) controllers_->setProblem(what.section(": ", 1));
+    emit message(tr("study not started: %1").arg(what));
     return;
   }
   auto results = std::make_shared<std::vector<RunResult>>();
@@ -137,7 +147,7 @@ void StudyPanel::start() {
       },
       [this, results](const QString& error) {
         if (!error.isEmpty()) {
-          emit message("study failed: " + error);
+          emit message(tr("study failed: %1").arg(error));
           return;
         }
         results_ = std::move(*results);
@@ -145,10 +155,10 @@ void StudyPanel::start() {
         int ok = 0;
         for (const RunResult& r : results_) ok += r.success();
         emit message(job_->cancelled()
-                         ? QString("study cancelled: %1 runs finished").arg(results_.size())
-                         : QString("study: %1 of %2 runs reached the goal").arg(ok).arg(results_.size()));
+                         ? tr("study cancelled: %1 runs finished").arg(results_.size())
+                         : tr("study: %1 of %2 runs reached the goal").arg(ok).arg(results_.size()));
       });
-  if (started) emit message("study running…");
+  if (started) emit message(tr("study running…"));
 }
 
 void StudyPanel::cancel() { job_->cancel(); }
@@ -169,12 +179,12 @@ void StudyPanel::fill() {
   table_->clear();
   table_->setColumnCount(3 + static_cast<int>(controllers.size()));
   // Each column named for what it holds: the target's depth x and its lateral position y.
-  QStringList headers = {"Target", "Depth x [mm]", "Target y [mm]"};
-  for (const QString& c : controllers) headers << c + ": P base / template [% of depth]";
+  QStringList headers = {tr("Target"), tr("Depth x [mm]"), tr("Target y [mm]")};
+  for (const QString& c : controllers) headers << tr("%1: P base / template [% of depth]").arg(c);
   table_->setHorizontalHeaderLabels(headers);
-  table_->horizontalHeaderItem(1)->setToolTip("The target's depth along the insertion axis");
+  table_->horizontalHeaderItem(1)->setToolTip(tr("The target's depth along the insertion axis"));
   table_->horizontalHeaderItem(2)->setToolTip(
-      "The target's lateral position y on the slice (not the needle's deflection)");
+      tr("The target's lateral position y on the slice (not the needle's deflection)"));
   table_->setRowCount(static_cast<int>(targets.size()));
   for (int row = 0; row < targets.size(); ++row) {
     for (const RunResult& r : results_) {
@@ -187,17 +197,18 @@ void StudyPanel::fill() {
           QString("%1 / %2%3")
               .arg(r.effort.p_base, 0, 'f', 2)
               .arg(r.effort.template_held ? QString::number(r.effort.p_template, 'f', 2)
-                                          : QString("n/a"))
-              .arg(r.success() ? "" : QString(" ✗ ") + stopReasonName(r.stop)));
+                                          : tr("n/a"))
+              .arg(r.success() ? QString() : QString::fromUtf8(" ✗ ") + stopReasonName(r.stop)));
       if (!r.success()) item->setForeground(Qt::red);
       table_->setItem(row, col, item);
     }
   }
   for (int c = 3; c < table_->columnCount(); ++c) {
     table_->horizontalHeaderItem(c)->setToolTip(
-        "Effort P: the largest lateral excursion of the base / of the template from its start "
-        "during the run, in % of the target depth (the paper's Table II); ✗ and the reason when "
-        "the run failed; n/a: the template never held the needle (disabled), so it has no effort");
+        tr("Effort P: the largest lateral excursion of the base / of the template from its start "
+           "during the run, in % of the target depth (the paper's Table II); ✗ and the reason when "
+           "the run failed; n/a: the template never held the needle (disabled), so it has no effort; "
+           "a click on a cell shows the run on the charts and sets the controller dock to it"));
   }
   table_->resizeColumnsToContents();
 }

@@ -17,6 +17,7 @@ namespace needlelab::ui {
 
 class BackgroundJob;
 class Document;
+class PickList;
 
 /// The study of the document's biopsy targets: the targets, tasks and controllers chosen
 /// (every target and the paper's four controllers by default), run in the background with
@@ -39,6 +40,8 @@ class StudyPanel : public QWidget {
   [[nodiscard]] bool running() const;
   [[nodiscard]] const std::vector<RunResult>& results() const { return results_; }
   [[nodiscard]] QTableWidget* table() const { return table_; }
+  /// The controllers' pick list (the registry's names, checked).
+  [[nodiscard]] PickList* controllersField() const { return controllers_; }
   [[nodiscard]] BackgroundJob& job() const { return *job_; }
 
  signals:
@@ -52,12 +55,15 @@ class StudyPanel : public QWidget {
   void fill();
   void showRow(int row, int column);
   [[nodiscard]] Task shownTask() const;
+  /// What spec() says when no controller is chosen.
+  [[nodiscard]] static QString controllersProblem();
 
   Document* doc_;
   BackgroundJob* job_ = nullptr;
   QPushButton *start_ = nullptr, *cancel_ = nullptr;
   QComboBox* task_ = nullptr;
-  QLineEdit *targets_ = nullptr, *controllers_ = nullptr;
+  QLineEdit* targets_ = nullptr;
+  PickList* controllers_ = nullptr;
   QCheckBox *path_ = nullptr, *point_ = nullptr;
   QProgressBar* progress_ = nullptr;
   QTableWidget* table_ = nullptr;
