@@ -303,17 +303,108 @@ std::string sessionToJson(const Session& s, const std::filesystem::path& relativ
   }
   doc["runs"] = runs;
   if (!s.notes.empty()) doc["notes"] = s.notes;
+  // The results' tables, when there are any (a session without stays as it was).
+  const auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  if (!s.study.empty()) {
+    json rows = json::array();
+    for (const StudyResultRow& r : s.study) {
+      rows.push_back({{"target", r.target_id},
+                      {"depth_mm", r.depth_mm},
+                      {"y_mm", r.y_mm},
+                      {"task", taskName(r.task)},
+                      {"controller", r.controller},
+                      {"p_base", r.p_base},
+                      {"p_template", r.p_template ? json(*r.p_template) : json(nullptr)},
+                      {"stop", stopReasonName(r.stop)}});
+    }
+    doc["study"] = rows;
+  }
+  if (!s.campaign.empty()) {
+    json rows = json::array();
+    for (const CampaignResultRow& r : s.campaign) {
+      rows.push_back({{"target", r.target_id},
+                      {"task", taskName(r.task)},
+                      {"controller", r.controller},
+                      {"n", r.n},
+                      {"success_rate", number(r.success_rate)},
+                      {"hit_rate", number(r.hit_rate)},
+                      {"pass_distance_p50_mm", number(r.pass_distance_p50_mm)},
+                      {"pass_distance_p95_mm", number(r.pass_distance_p95_mm)},
+                      {"p_base_p95", number(r.p_base_p95)},
+                      {"p_template_p95", number(r.p_template_p95)},
+                      {"min_stretch_p05", number(r.min_stretch_p05)}});
+    }
+    doc["campaign"] = rows;
+  }
   return doc.dump(1) + "\n";
 }
 
-Session parseSession(const std::string& text, const std::string& source) {
+namespace {
+
+/// A number of a results row, or NaN for null (no sample gave one).
+double numberOrNan(const Fields& f, const json& j, const std::string& path, const char* key) {
+  if (j.contains(key) && j.at(key).is_null()) return std::numeric_limits<double>::quiet_NaN();
+  return f.number(j, path, key);
+}
+
+std::vector<StudyResultRow> readStudyRows(const Fields& f, const SessionReader& read, const json& doc) {
+  std::vector<StudyResultRow> out;
+  const json& rows = f.array(doc, "", "study");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string at = Fields::index("study", i);
+    const json& rj = f.object(rows[i], at);
+    f.onlyKeys(rj, at, {"target", "depth_mm", "y_mm", "task", "controller", "p_base", "p_template", "stop"});
+    StudyResultRow r;
+    r.target_id = f.integer(rj, at, "target");
+    r.depth_mm = f.number(rj, at, "depth_mm");
+    r.y_mm = f.number(rj, at, "y_mm");
+    r.task = read.task(rj, at);
+    r.controller = f.string(rj, at, "controller");
+    r.p_base = f.number(rj, at, "p_base");
+    if (!f.member(rj, at, "p_template").is_null()) r.p_template = f.number(rj, at, "p_template");
+    r.stop = read.stop(rj, at);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::vector<CampaignResultRow> readCampaignRows(const Fields& f, const SessionReader& read, const json& doc) {
+  std::vector<CampaignResultRow> out;
+  const json& rows = f.array(doc, "", "campaign");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string at = Fields::index("campaign", i);
+    const json& rj = f.object(rows[i], at);
+    f.onlyKeys(rj, at, {"target", "task", "controller", "n", "success_rate", "hit_rate",
+                        "pass_distance_p50_mm", "pass_distance_p95_mm", "p_base_p95",
+                        "p_template_p95", "min_stretch_p05"});
+    CampaignResultRow r;
+    r.target_id = f.integer(rj, at, "target");
+    r.task = read.task(rj, at);
+    r.controller = f.string(rj, at, "controller");
+    r.n = f.integer(rj, at, "n");
+    if (r.n < 0) f.fail(at + ".n", "must be >= 0");
+    r.success_rate = numberOrNan(f, rj, at, "success_rate");
+    r.hit_rate = numberOrNan(f, rj, at, "hit_rate");
+    r.pass_distance_p50_mm = numberOrNan(f, rj, at, "pass_distance_p50_mm");
+    r.pass_distance_p95_mm = numberOrNan(f, rj, at, "pass_distance_p95_mm");
+    r.p_base_p95 = numberOrNan(f, rj, at, "p_base_p95");
+    r.p_template_p95 = numberOrNan(f, rj, at, "p_template_p95");
+    r.min_stretch_p05 = numberOrNan(f, rj, at, "min_stretch_p05");
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace
+
+Session parseSession(const std::string& text, const std::string& source, std::vector<std::string>* problems) {
   const Fields f(source);
   const json doc = f.parse(text);
   f.object(doc, "");
   if (f.string(doc, "", "format") != kFormat) f.fail("format", "not a NeedleLab session file");
   const int version = f.formatVersion(doc, "version", kSessionFormatVersion, 1);
   f.onlyKeys(doc, "", {"format", "version", "phantom", "selected_target", "task", "controller",
-                       "runs", "notes"});
+                       "runs", "notes", "study", "campaign"});
   const SessionReader read(f, version);
   Session s;
   try {
@@ -369,6 +460,18 @@ Session parseSession(const std::string& text, const std::string& source) {
     }
     s.runs.push_back(std::move(r));
   }
+  // The results' tables: a damaged one is left out (and said) rather than lose the session.
+  const auto table = [&](const char* key, auto readRows, auto& into) {
+    if (!doc.contains(key)) return;
+    try {
+      into = readRows(f, read, doc);
+    } catch (const SessionError& e) {
+      if (!problems) throw;
+      problems->push_back(std::string(e.what()) + " (the " + key + " table was left out)");
+    }
+  };
+  table("study", readStudyRows, s.study);
+  table("campaign", readCampaignRows, s.campaign);
   return s;
 }
 
@@ -424,9 +527,9 @@ std::string loadNotes(const std::filesystem::path& file) {
   return text;
 }
 
-Session loadSession(const std::filesystem::path& file) {
+Session loadSession(const std::filesystem::path& file, std::vector<std::string>* problems) {
   const std::string text = readFileOr<SessionError>(file);
-  return parseSession(text, file.string());
+  return parseSession(text, file.string(), problems);
 }
 
 void saveSession(const Session& session, const std::filesystem::path& file) {

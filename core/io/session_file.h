@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "session/session.h"
 
@@ -32,9 +33,12 @@ inline constexpr std::size_t kMaxNotesBytes = std::size_t{1} << 20;
 /// The session as JSON text: every field of every struct, steps with named fields.
 /// A background image's file is written relative to `relative_to` (the file's directory).
 [[nodiscard]] std::string sessionToJson(const Session& session, const std::filesystem::path& relative_to = {});
-/// Throws SessionError (the phantom part's errors are reported as "phantom.<field>").
-[[nodiscard]] Session parseSession(const std::string& text, const std::string& source);
-[[nodiscard]] Session loadSession(const std::filesystem::path& file);
+/// Throws SessionError (the phantom part's errors are reported as "phantom.<field>"). A
+/// malformed results table ("study", "campaign") with `problems` given is left out, the
+/// rest read, and said there (naming the file and the field); without, it throws too.
+[[nodiscard]] Session parseSession(const std::string& text, const std::string& source,
+                                   std::vector<std::string>* problems = nullptr);
+[[nodiscard]] Session loadSession(const std::filesystem::path& file, std::vector<std::string>* problems = nullptr);
 /// Atomic: a failed save leaves the previous file as it was. A session that could not be
 /// opened again (text that is not UTF-8, a document beyond kMaxDocumentBytes) is refused with
 /// SessionError naming the file, and nothing is written.

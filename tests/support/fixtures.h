@@ -36,7 +36,10 @@ static_assert(fieldCount<TargetPlan>() == 8,
 static_assert(fieldCount<ControllerSettings>() == 35,
               "ControllerSettings changed: add the field to controllerSettingFields() and the fixture");
 static_assert(fieldCount<RunTrace>() == 9, "RunTrace changed: update the fixture and the session file");
-static_assert(fieldCount<Session>() == 6, "Session changed: update the fixture and the session file");
+static_assert(fieldCount<Session>() == 8, "Session changed: update the fixture and the session file");
+static_assert(fieldCount<StudyResultRow>() == 8, "StudyResultRow changed: update the fixture and the session file");
+static_assert(fieldCount<CampaignResultRow>() == 11,
+              "CampaignResultRow changed: update the fixture and the session file");
 static_assert(fieldCount<Measurement>() == 9, "Measurement changed: update the fixture and the CSV format");
 static_assert(fieldCount<MeasurementSet>() == 2, "MeasurementSet changed: update the fixture and the CSV format");
 
@@ -179,6 +182,8 @@ inline Session everyFieldSession() {
   t.scene->tissue.layers[1].mu_pa = 1234.5;
   s.runs = {t};
   s.notes = "Two paragraphs of notes, with \"quotes\" and a unicode λ.\n\nThe second one.";
+  s.study = {{1, 40.5, -2.25, Task::kPathFollowing, "mech*0.75-exact", 1.5, 0.625, StopReason::kStepLimit}};
+  s.campaign = {{1, Task::kPathFollowing, "data-raw", 7, 0.5, 0.25, 1.75, 3.5, 2.0, 1.25, 0.875}};
   return s;
 }
 

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include <nlohmann/json.hpp>
 
 #include "control/control_run.h"
@@ -53,6 +56,66 @@ TEST(SessionFile, ARealRunRoundTrips) {
   t.steps = run.history();
   s.runs.push_back(t);
   EXPECT_EQ(parseSession(sessionToJson(s), "roundtrip"), s);
+}
+
+// Issue 23: the study's and the campaign's tables are kept in the session; a session without
+// them is written as before (no key), and a damaged table is left out, said naming the field,
+// with everything else read.
+TEST(SessionFile, TheStudyAndCampaignTablesRoundTrip) {
+  Session s;
+  s.phantom = loadPhantom(NEEDLELAB_PHANTOM_DIR "/prostate.json");
+  s.selected_target = 9;
+  const std::string without = sessionToJson(s);
+  EXPECT_EQ(without.find("\"study\""), std::string::npos);
+  EXPECT_EQ(without.find("\"campaign\""), std::string::npos);
+  s.study = {{9, 61.25, -3.5, Task::kPointStabilization, "mech+50", 1.0 / 3.0, std::nullopt, StopReason::kGoalReached},
+             {9, 61.25, -3.5, Task::kPathFollowing, "mech*0.25-exact", 2.75, 0.125, StopReason::kSafetyAbort}};
+  CampaignResultRow c;
+  c.target_id = 8;
+  c.task = Task::kPathFollowing;
+  c.controller = "none";
+  c.n = 50;
+  c.success_rate = 0.98;
+  c.hit_rate = 0.5;
+  c.pass_distance_p50_mm = 1.0 / 7.0;
+  c.pass_distance_p95_mm = 4.25;
+  c.p_base_p95 = 0.0;
+  c.p_template_p95 = std::numeric_limits<double>::quiet_NaN();  // no sample gave one: null
+  c.min_stretch_p05 = 0.91;
+  s.campaign = {c};
+  const std::string text = sessionToJson(s);
+  Session back = parseSession(text, "roundtrip");
+  ASSERT_EQ(back.campaign.size(), 1u);
+  EXPECT_TRUE(std::isnan(back.campaign[0].p_template_p95));
+  back.campaign[0].p_template_p95 = s.campaign[0].p_template_p95 = 0.0;  // NaN ≠ NaN
+  EXPECT_EQ(back, s);
+  EXPECT_EQ(back.study, s.study);
+
+  // A damaged table: refused, naming the field, by the strict reader; left out and said by
+  // the window's, which keeps the rest (the phantom, the selection, the other table).
+  nlohmann::json doc = nlohmann::json::parse(text);
+  doc["study"][1]["p_base"] = "a lot";
+  std::vector<std::string> problems;
+  const Session kept = parseSession(doc.dump(), "s.json", &problems);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("s.json: study[1].p_base: expected a number, got string"), std::string::npos) << problems[0];
+  EXPECT_TRUE(kept.study.empty());
+  ASSERT_EQ(kept.campaign.size(), 1u);
+  EXPECT_EQ(kept.campaign[0].controller, "none");
+  EXPECT_EQ(kept.selected_target, 9);
+  EXPECT_EQ(kept.phantom, s.phantom);
+  EXPECT_NE(errorOf(doc.dump()).find("study[1].p_base"), std::string::npos) << errorOf(doc.dump());
+  doc = nlohmann::json::parse(text);
+  doc["campaign"][0].erase("n");
+  problems.clear();
+  EXPECT_EQ(parseSession(doc.dump(), "s.json", &problems).study, s.study);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("campaign[0].n: missing field"), std::string::npos) << problems[0];
+  doc["campaign"] = "rows";
+  problems.clear();
+  (void)parseSession(doc.dump(), "s.json", &problems);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("campaign: expected an array"), std::string::npos) << problems[0];
 }
 
 TEST(SessionFile, ReadsVersion1AndRefusesNewerVersions) {
