@@ -88,6 +88,7 @@ void Document::replace(Session session, const QString& file_path) {
   emit selectionChanged(session_.selected_target);
   emit controllerChanged();
   emit runsChanged();
+  emit resultsChanged();
   emit modifiedChanged(false);
   emit historyMoved();
 }
@@ -211,6 +212,18 @@ void Document::keepRun(RunTrace run) {
   session_.runs.push_back(std::move(run));
   if (session_.runs.size() > kMaxKeptRuns) session_.runs.erase(session_.runs.begin());
   emit runsChanged();
+  setRunsDirty(true);
+}
+
+void Document::setStudyResults(std::vector<StudyResultRow> rows) {
+  session_.study = std::move(rows);
+  emit resultsChanged();
+  setRunsDirty(true);
+}
+
+void Document::setCampaignResults(std::vector<CampaignResultRow> rows) {
+  session_.campaign = std::move(rows);
+  emit resultsChanged();
   setRunsDirty(true);
 }
 

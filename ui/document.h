@@ -75,6 +75,11 @@ class Document : public QObject {
   /// Removes every kept run (undoable).
   void clearKeptRuns();
 
+  /// The last study's and campaign's tables as the window shows them: saved with the session,
+  /// not undoable (as kept runs), and they mark the document modified.
+  void setStudyResults(std::vector<StudyResultRow> rows);
+  void setCampaignResults(std::vector<CampaignResultRow> rows);
+
   /// Selection is not an edit (not undoable, does not mark the document modified), but it is
   /// saved with it.
   void selectTarget(int id);
@@ -84,6 +89,8 @@ class Document : public QObject {
   void selectionChanged(int id);
   void controllerChanged();
   void runsChanged();
+  /// The study's or the campaign's table changed (a run finished, a session was opened).
+  void resultsChanged();
   void modifiedChanged(bool modified);
   void filePathChanged(const QString& path);
   /// The document is now in another state than the last edit left it: an undo, a redo or a

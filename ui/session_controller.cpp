@@ -96,8 +96,9 @@ bool SessionController::loadPhantomFile(const QString& file, QString* error) {
 
 bool SessionController::openSession(const QString& file, QString* error) {
   Session s;
+  std::vector<std::string> problems;  // a damaged results table: left out, the rest opened
   try {
-    s = loadSession(file.toStdString());
+    s = loadSession(file.toStdString(), &problems);
   } catch (const std::exception& e) {
     // The current work stays as it is.
     if (error) *error = e.what();
@@ -109,6 +110,11 @@ bool SessionController::openSession(const QString& file, QString* error) {
   emit opened();
   addRecentFile(file);
   emit message("opened session " + file);
+  if (!problems.empty()) {
+    QStringList said;
+    for (const std::string& p : problems) said << QString::fromStdString(p);
+    dialogs_->warn(window_, tr("Open session"), tr("The session was opened without a damaged table:\n%1").arg(said.join("\n")));
+  }
   return true;
 }
 
@@ -336,7 +342,8 @@ bool SessionController::offerRecovery() {
                                   "autosaved at %2?")
                               .arg(what, f.lastModified().toString("yyyy-MM-dd hh:mm:ss")))) {
       try {
-        Session s = loadSession(f.filePath().toStdString());
+        std::vector<std::string> problems;  // a damaged results table is left out
+        Session s = loadSession(f.filePath().toStdString(), &problems);
         replaceDocument(std::move(s), origin);
         doc_.markModified();
         emit opened();

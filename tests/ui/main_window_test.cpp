@@ -2593,6 +2593,66 @@ TEST_F(MainWindowTest, TheStudyAndRobustnessTabsPickFromTheRegistriesLists) {
   EXPECT_TRUE(w_->lastMessage().contains("controllers")) << w_->lastMessage().toStdString();
 }
 
+// Issue 23: the study's and the campaign's tables are kept in the session: saved, another
+// session opened, and this one opened again, both tabs show the same tables without running.
+TEST_F(MainWindowTest, TheStudyAndCampaignTablesAreKeptInTheSession) {
+  auto cells = [](QTableWidget* t) {
+    QStringList out;
+    for (int c = 0; c < t->columnCount(); ++c) out << t->horizontalHeaderItem(c)->text();
+    for (int r = 0; r < t->rowCount(); ++r) {
+      for (int c = 0; c < t->columnCount(); ++c) out << (t->item(r, c) ? t->item(r, c)->text() : "·");
+    }
+    return out;
+  };
+  StudyPanel* study = w_->studyPanel();
+  study->setChoice("8,9", false, true, "data,mech-50");
+  study->start();
+  ASSERT_TRUE(waitFor([&] { return !study->running() && !study->results().empty(); }, 60000));
+  RobustnessPanel* lab = w_->robustnessPanel();
+  lab->samplesField()->setValue(2);
+  lab->targetsField()->setText("9");
+  lab->controllersField()->setText("none,mech-50");
+  ASSERT_TRUE(lab->start());
+  ASSERT_TRUE(waitFor([&] { return !lab->running() && !lab->result().rows.empty(); }, 120000));
+  const QStringList study_cells = cells(w_->studyTable());
+  const QStringList campaign_cells = cells(lab->table());
+  ASSERT_EQ(w_->studyTable()->rowCount(), 2);
+  ASSERT_EQ(lab->table()->rowCount(), 4);
+  EXPECT_TRUE(w_->sessions().hasUnsavedChanges());
+  QTemporaryDir dir;
+  QString err;
+  const QString file = dir.filePath("kept.nlsession");
+  ASSERT_TRUE(w_->sessions().saveSessionTo(file, &err)) << err.toStdString();
+  ASSERT_TRUE(w_->sessions().newSession(&err)) << err.toStdString();
+  EXPECT_EQ(w_->studyTable()->rowCount(), 0);
+  EXPECT_EQ(lab->table()->rowCount(), 0);
+  ASSERT_TRUE(w_->sessions().openSession(file, &err)) << err.toStdString();
+  EXPECT_EQ(cells(w_->studyTable()), study_cells);
+  EXPECT_EQ(cells(lab->table()), campaign_cells);
+  EXPECT_FALSE(study->running());
+  EXPECT_FALSE(lab->running());
+  // The runs are not kept: a row click says so instead of charting nothing.
+  w_->studyTable()->cellClicked(0, 3);
+  EXPECT_TRUE(w_->lastMessage().contains("run the study again")) << w_->lastMessage().toStdString();
+  EXPECT_FALSE(lab->exportButton()->isEnabled());
+
+  // A damaged table: the session opens without it, and the warning names the field.
+  nlohmann::json doc = nlohmann::json::parse(readBytes(file).toStdString());
+  doc["campaign"][0]["n"] = "two";
+  const QString damaged = dir.filePath("damaged.nlsession");
+  QFile out(damaged);
+  ASSERT_TRUE(out.open(QIODevice::WriteOnly));
+  out.write(QByteArray::fromStdString(doc.dump()));
+  out.close();
+  const int warnings = dialogs_->warnings;
+  ASSERT_TRUE(w_->sessions().openSession(damaged, &err)) << err.toStdString();
+  EXPECT_EQ(dialogs_->warnings, warnings + 1);
+  EXPECT_TRUE(dialogs_->last_warning.contains("campaign[0].n")) << dialogs_->last_warning.toStdString();
+  EXPECT_EQ(lab->table()->rowCount(), 0);
+  EXPECT_EQ(cells(w_->studyTable()), study_cells);
+  EXPECT_EQ(w_->selectedTarget(), 9);
+}
+
 TEST_F(MainWindowTest, IconsHelpAndEveryDockFromTheViewMenu) {
   EXPECT_FALSE(w_->windowIcon().isNull());
   const QList<QSize> sizes = applicationIcon().availableSizes();

@@ -1,6 +1,7 @@
 #include "panels/robustness_panel.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <QComboBox>
 #include <QDir>
@@ -202,6 +203,7 @@ RobustnessPanel::RobustnessPanel(Document* doc, QWidget* parent)
   for (QComboBox* c : {box_quantity_, hist_target_, show_task_}) {
     connect(c, &QComboBox::currentIndexChanged, this, &RobustnessPanel::showPlot);
   }
+  connect(doc_, &Document::resultsChanged, this, &RobustnessPanel::resultsChanged);
   showJobOn(*job_, progress_, start_, cancel_);
 }
 
@@ -296,14 +298,57 @@ bool RobustnessPanel::start() {
         spec_ = spec;
         result_ = std::move(*result);
         showResult();
+        doc_->setCampaignResults(rowsOf(result_));  // the table, kept in the session
         emit message(tr("campaign: %1 sample runs").arg(result_.rows.size()));
       });
   if (started) emit message(tr("campaign running…"));
   return started;
 }
 
-void RobustnessPanel::showResult() {
-  const std::vector<SampleSummary> summary = summarizeSamples(result_);
+std::vector<CampaignResultRow> RobustnessPanel::rowsOf(const MonteCarloResult& result) {
+  std::vector<CampaignResultRow> rows;
+  for (const SampleSummary& s : summarizeSamples(result)) {
+    rows.push_back({s.target, s.task, s.controller, s.n, s.success_rate, s.hit_rate, s.pass_distance_p50_mm,
+                    s.pass_distance_p95_mm, s.p_base_p95, s.p_template_p95, s.min_stretch_p05});
+  }
+  return rows;
+}
+
+namespace {
+/// Rows equal, NaN equal to NaN (a quantile of no values).
+bool sameRows(const std::vector<CampaignResultRow>& a, const std::vector<CampaignResultRow>& b) {
+  const auto same = [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); };
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const CampaignResultRow &x = a[i], &y = b[i];
+    if (x.target_id != y.target_id || x.task != y.task || x.controller != y.controller || x.n != y.n ||
+        !same(x.success_rate, y.success_rate) || !same(x.hit_rate, y.hit_rate) ||
+        !same(x.pass_distance_p50_mm, y.pass_distance_p50_mm) ||
+        !same(x.pass_distance_p95_mm, y.pass_distance_p95_mm) || !same(x.p_base_p95, y.p_base_p95) ||
+        !same(x.p_template_p95, y.p_template_p95) || !same(x.min_stretch_p05, y.min_stretch_p05)) {
+      return false;
+    }
+  }
+  return true;
+}
+}  // namespace
+
+void RobustnessPanel::resultsChanged() {
+  // The samples behind the plot stay only while they are the document's campaign (a session
+  // keeps the summary table, not the samples).
+  if (!result_.rows.empty() && !sameRows(rowsOf(result_), doc_->session().campaign)) {
+    result_ = MonteCarloResult{};
+    plot_->finishFrame({});
+    plot_->setTitle(doc_->session().campaign.empty()
+                        ? QString()
+                        : tr("A session keeps the campaign's table, not its samples: run it again to plot them"));
+    export_->setEnabled(false);
+  }
+  showTable();
+}
+
+void RobustnessPanel::showTable() {
+  const std::vector<CampaignResultRow>& summary = doc_->session().campaign;
   const QStringList headers = {tr("Target"), tr("Task"), tr("Controller"), tr("n"), tr("Success [%]"),
                                tr("Hit [%]"), tr("Pass p50 [mm]"), tr("Pass p95 [mm]"),
                                tr("P base p95 [%]"), tr("P template p95 [%]"), tr("λ min p5")};
@@ -312,8 +357,8 @@ void RobustnessPanel::showResult() {
   table_->setHorizontalHeaderLabels(headers);
   table_->setRowCount(static_cast<int>(summary.size()));
   for (int r = 0; r < static_cast<int>(summary.size()); ++r) {
-    const SampleSummary& s = summary[r];
-    const QStringList cells = {QString::number(s.target), taskName(s.task),
+    const CampaignResultRow& s = summary[r];
+    const QStringList cells = {QString::number(s.target_id), taskName(s.task),
                                QString::fromStdString(s.controller), QString::number(s.n),
                                QString::number(100.0 * s.success_rate, 'f', 1),
                                QString::number(100.0 * s.hit_rate, 'f', 1),
@@ -325,7 +370,9 @@ void RobustnessPanel::showResult() {
     for (int c = 0; c < cells.size(); ++c) table_->setItem(r, c, new QTableWidgetItem(cells[c]));
   }
   table_->resizeColumnsToContents();
+}
 
+void RobustnessPanel::showResult() {
   // The plot's choices: the campaign's tasks (point stabilisation first) and targets.
   QList<std::pair<QString, QVariant>> tasks;
   for (Task t : {Task::kPointStabilization, Task::kPathFollowing}) {

@@ -74,6 +74,10 @@ class RobustnessPanel : public QWidget {
 
  private:
   void showResult();
+  void showTable();
+  void resultsChanged();
+  /// The summary table's rows of a campaign, as the session keeps them.
+  [[nodiscard]] static std::vector<CampaignResultRow> rowsOf(const MonteCarloResult& result);
   void showPlot();
   /// Adds a labelled field at (row, pair) of the grid of fields, two pairs to a row; the
   /// field spans `columns` grid columns.

@@ -85,6 +85,7 @@ StudyPanel::StudyPanel(Document* doc, QWidget* parent)
     if (QApplication::mouseButtons() == Qt::NoButton) showRow(row, column);  // a click: on release
   });
   connect(task_, &QComboBox::currentIndexChanged, this, &StudyPanel::fill);
+  connect(doc_, &Document::resultsChanged, this, &StudyPanel::resultsChanged);
   showJobOn(*job_, progress_, start_, cancel_);
 }
 
@@ -151,7 +152,7 @@ void StudyPanel::start() {
           return;
         }
         results_ = std::move(*results);
-        fill();
+        doc_->setStudyResults(rowsOf(results_));  // the table, kept in the session
         int ok = 0;
         for (const RunResult& r : results_) ok += r.success();
         emit message(job_->cancelled()
@@ -167,13 +168,31 @@ Task StudyPanel::shownTask() const {
   return task_->currentData().toString() == "path" ? Task::kPathFollowing : Task::kPointStabilization;
 }
 
+std::vector<StudyResultRow> StudyPanel::rowsOf(const std::vector<RunResult>& results) {
+  std::vector<StudyResultRow> rows;
+  for (const RunResult& r : results) {
+    rows.push_back({r.plan.target.id, r.plan.target.depth_mm, r.plan.target.y_mm, r.task, r.controller,
+                    r.effort.p_base,
+                    r.effort.template_held ? std::optional<double>(r.effort.p_template) : std::nullopt, r.stop});
+  }
+  return rows;
+}
+
+void StudyPanel::resultsChanged() {
+  // The runs behind the table stay only while they are the document's (not after another
+  // session was opened: a session keeps the table, not the runs).
+  if (rowsOf(results_) != doc_->session().study) results_.clear();
+  fill();
+}
+
 void StudyPanel::fill() {
   const Task task = shownTask();
+  const std::vector<StudyResultRow>& rows = doc_->session().study;
   QStringList controllers;
   QList<int> targets;
-  for (const RunResult& r : results_) {
+  for (const StudyResultRow& r : rows) {
     if (!controllers.contains(QString::fromStdString(r.controller))) controllers << QString::fromStdString(r.controller);
-    if (!targets.contains(r.plan.target.id)) targets << r.plan.target.id;
+    if (!targets.contains(r.target_id)) targets << r.target_id;
   }
   columns_ = controllers;
   table_->clear();
@@ -187,19 +206,19 @@ void StudyPanel::fill() {
       tr("The target's lateral position y on the slice (not the needle's deflection)"));
   table_->setRowCount(static_cast<int>(targets.size()));
   for (int row = 0; row < targets.size(); ++row) {
-    for (const RunResult& r : results_) {
-      if (r.plan.target.id != targets[row] || r.task != task) continue;
-      table_->setItem(row, 0, new QTableWidgetItem(QString::number(r.plan.target.id)));
-      table_->setItem(row, 1, new QTableWidgetItem(QString::number(r.plan.target.depth_mm, 'f', 2)));
-      table_->setItem(row, 2, new QTableWidgetItem(QString::number(r.plan.target.y_mm, 'f', 2)));
+    for (const StudyResultRow& r : rows) {
+      if (r.target_id != targets[row] || r.task != task) continue;
+      table_->setItem(row, 0, new QTableWidgetItem(QString::number(r.target_id)));
+      table_->setItem(row, 1, new QTableWidgetItem(QString::number(r.depth_mm, 'f', 2)));
+      table_->setItem(row, 2, new QTableWidgetItem(QString::number(r.y_mm, 'f', 2)));
       const int col = 3 + static_cast<int>(controllers.indexOf(QString::fromStdString(r.controller)));
+      const bool success = r.stop == StopReason::kGoalReached;
       auto* item = new QTableWidgetItem(
           QString("%1 / %2%3")
-              .arg(r.effort.p_base, 0, 'f', 2)
-              .arg(r.effort.template_held ? QString::number(r.effort.p_template, 'f', 2)
-                                          : tr("n/a"))
-              .arg(r.success() ? QString() : QString::fromUtf8(" ✗ ") + stopReasonName(r.stop)));
-      if (!r.success()) item->setForeground(Qt::red);
+              .arg(r.p_base, 0, 'f', 2)
+              .arg(r.p_template ? QString::number(*r.p_template, 'f', 2) : tr("n/a"))
+              .arg(success ? QString() : QString::fromUtf8(" ✗ ") + stopReasonName(r.stop)));
+      if (!success) item->setForeground(Qt::red);
       table_->setItem(row, col, item);
     }
   }
@@ -226,7 +245,11 @@ void StudyPanel::showRow(int row, int column) {
     if (!controller.isEmpty() && QString::fromStdString(r.controller) == controller) chosen = static_cast<int>(runs.size());
     runs.push_back(r);
   }
-  if (runs.empty()) return;
+  if (runs.empty()) {
+    emit message(tr("target %1: a session keeps the study's table, not its runs; run the study again "
+                    "to chart them").arg(id));
+    return;
+  }
   emit runsSelected(runs, tr("study runs of target %1 (%2)").arg(id).arg(taskName(task)), chosen);
 }
 

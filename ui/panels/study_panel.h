@@ -53,6 +53,9 @@ class StudyPanel : public QWidget {
 
  private:
   void fill();
+  void resultsChanged();
+  /// The table's rows of these runs, as the session keeps them.
+  [[nodiscard]] static std::vector<StudyResultRow> rowsOf(const std::vector<RunResult>& results);
   void showRow(int row, int column);
   [[nodiscard]] Task shownTask() const;
   /// What spec() says when no controller is chosen.
