@@ -189,10 +189,11 @@ bool PickList::eventFilter(QObject* watched, QEvent* event) {
 }
 
 void PickList::openList() {
-  // Below the line, as wide as it at least, within the screen.
+  // Below the line, as wide as its entries (their parameter fields beside them), within the
+  // screen.
   popup_->adjustSize();
   QSize size = popup_->sizeHint();
-  size.setWidth(std::max(size.width() + 20, width()));
+  size.setWidth(std::max(size.width() + 24, 240));
   const QRect screen = this->screen() ? this->screen()->availableGeometry() : QRect(0, 0, 1600, 1000);
   size.setHeight(std::min(size.height(), screen.height() / 2));
   QPoint at = mapToGlobal(QPoint(0, height()));
