@@ -1524,6 +1524,13 @@ TEST_F(MainWindowTest, TheRobustnessTabRunsACampaignInTheBackground) {
   lab->variationField()->setText("mu:liver:0.3");
   EXPECT_FALSE(lab->start());
   EXPECT_TRUE(w_->lastMessage().contains("no layer named 'liver'")) << w_->lastMessage().toStdString();
+  EXPECT_TRUE(lab->variationField()->problem().contains("no layer named 'liver'")) << lab->variationField()->problem().toStdString();
+  // So is an unknown controller typed in the other field, beside the list.
+  lab->variationField()->setText("mu:0.3");
+  lab->controllersField()->setText("none,mech-5O");
+  EXPECT_EQ(lab->controllersField()->otherField()->text(), "mech-5O");
+  EXPECT_FALSE(lab->start());
+  EXPECT_TRUE(lab->controllersField()->problem().contains("mech-5O")) << lab->controllersField()->problem().toStdString();
 }
 
 // Issue 23: the Robustness tab shows a target's pass-distance histogram as well as the box

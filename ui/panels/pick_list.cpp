@@ -23,6 +23,9 @@ namespace needlelab::ui {
 
 namespace {
 
+/// The widest a problem beside the list is drawn (px).
+constexpr int kProblemWidth = 300;
+
 /// The colons a parameter of this hint holds: at least (its optional parts, in brackets,
 /// left out) and at most.
 std::pair<int, int> colonRange(const QString& hint) {
@@ -313,12 +316,14 @@ QLineEdit* PickList::parameterField(const QString& label) const {
 }
 
 void PickList::setProblem(const QString& text) {
-  problem_->setText(text);
+  // Beside the list, cut to a short line (the whole of it in the tooltip).
+  problem_text_ = text;
+  problem_->setText(problem_->fontMetrics().elidedText(text, Qt::ElideRight, kProblemWidth));
   problem_->setToolTip(text);
   problem_->setVisible(!text.isEmpty());
 }
 
-QString PickList::problem() const { return problem_->text(); }
+QString PickList::problem() const { return problem_text_; }
 
 void PickList::update() {
   if (setting_) return;

@@ -91,6 +91,7 @@ class PickList : public QWidget {
   QLineEdit* summary_ = nullptr;
   QToolButton* open_ = nullptr;
   QLabel* problem_ = nullptr;
+  QString problem_text_;
   QFrame* popup_ = nullptr;
   QLineEdit* other_ = nullptr;
 };

@@ -256,7 +256,16 @@ bool RobustnessPanel::campaign(MonteCarloSpec& spec, QString* error) const {
     return false;
   }
   spec.study.controllers.clear();
-  for (const QString& c : controllers_->chosen()) spec.study.controllers.push_back(c.toStdString());
+  for (const QString& c : controllers_->chosen()) {
+    try {
+      (void)controllerByName(c.toStdString());
+    } catch (const std::invalid_argument& e) {
+      controllers_->setProblem(QString::fromStdString(e.what()));
+      if (error) *error = tr("controllers: %1").arg(QString::fromStdString(e.what()));
+      return false;
+    }
+    spec.study.controllers.push_back(c.toStdString());
+  }
   spec.vary = vary_->chosen().isEmpty() ? "none" : vary_->text().toStdString();
   spec.sensor = sensor_->text().toStdString();
   spec.filter = filter_->currentText().toStdString();
@@ -265,7 +274,11 @@ bool RobustnessPanel::campaign(MonteCarloSpec& spec, QString* error) const {
   try {
     validateMonteCarloSpec(doc_->phantom(), spec);
   } catch (const std::invalid_argument& e) {
-    if (error) *error = QString::fromStdString(e.what());
+    // A variation term or the sensor refused is said beside its list too.
+    const QString what = QString::fromStdString(e.what());
+    if (what.startsWith("--vary: ")) vary_->setProblem(what.mid(8));
+    if (what.startsWith("--sensor: ")) sensor_->setProblem(what.mid(10));
+    if (error) *error = what;
     return false;
   }
   return true;

@@ -114,6 +114,13 @@ StudySpec StudyPanel::spec() const {
   if (const QString missing = controllers_->missingParameters(); !missing.isEmpty()) {
     throw std::invalid_argument(tr("Controllers: %1").arg(missing).toStdString());
   }
+  for (const std::string& c : spec.controllers) {
+    try {
+      (void)controllerByName(c);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(tr("Controllers: %1").arg(QString::fromStdString(e.what())).toStdString());
+    }
+  }
   validateStudySpec(doc_->phantom(), spec);
   return spec;
 }
