@@ -12,6 +12,7 @@
 #include <QFormLayout>
 #include <QScrollArea>
 #include <QLineSeries>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QCursor>
 #include <QGraphicsRectItem>
@@ -46,6 +47,7 @@
 #include <QToolButton>
 #include <QScreen>
 #include <QTextBrowser>
+#include <QTabBar>
 #include <QTabWidget>
 #include <nlohmann/json.hpp>
 #include <QGraphicsPixmapItem>
@@ -79,6 +81,7 @@
 #include "panels/charts_panel.h"
 #include "panels/controller_panel.h"
 #include "panels/phantom_editor.h"
+#include "panels/pick_list.h"
 #include "panels/robustness_panel.h"
 #include "panels/study_panel.h"
 #include "plot/legend.h"
@@ -984,6 +987,80 @@ TEST_F(MainWindowTest, TheStudyRunsInTheBackgroundAndFillsTheTable) {
   EXPECT_TRUE(w_->lastMessage().contains("target 9")) << w_->lastMessage().toStdString();
 }
 
+// Issue 23: a click on a study row's controller cell raises the Charts dock over the Study
+// dock, charts that target's runs, selects the target (slice and targets table) and sets the
+// controller dock to the row's task and that cell's controller.
+TEST_F(MainWindowTest, AStudyRowClickShowsThatTargetsChartsTargetAndController) {
+  StudyPanel* study = w_->studyPanel();
+  study->setChoice("9", false, true, "data,mech-50");
+  study->start();
+  ASSERT_TRUE(waitFor([&] { return !study->running() && !study->results().empty(); }, 60000));
+  ASSERT_EQ(study->results().size(), 2u);
+  w_->document().selectTarget(8);
+  ASSERT_EQ(w_->selectedTarget(), 8);
+  ASSERT_EQ(w_->document().controller().kind, "data");
+  auto* study_dock = w_->findChild<QDockWidget*>("study");
+  auto* charts_dock = w_->findChild<QDockWidget*>("charts");
+  ASSERT_NE(study_dock, nullptr);
+  ASSERT_NE(charts_dock, nullptr);
+  study_dock->show();
+  study_dock->raise();
+  QApplication::processEvents();
+  // The tab bar of the docks tabified at the bottom: which one is in front.
+  auto frontDock = [&]() -> QString {
+    for (QTabBar* bar : w_->findChildren<QTabBar*>()) {
+      if (bar->parent() != w_.get()) continue;  // the main window's dock tabs, not a panel's
+      for (int i = 0; i < bar->count(); ++i) {
+        if (bar->tabText(i) == "Charts") return bar->tabText(bar->currentIndex());
+      }
+    }
+    return {};
+  };
+  ASSERT_EQ(frontDock(), "Study");
+  QTableWidget* table = w_->studyTable();
+  ASSERT_EQ(table->rowCount(), 1);
+  int column = -1;  // mech-50's
+  for (int c = 0; c < table->columnCount(); ++c) {
+    if (table->horizontalHeaderItem(c)->text().startsWith("mech-50")) column = c;
+  }
+  ASSERT_GE(column, 3);
+  const QRect cell = table->visualRect(table->model()->index(0, column));
+  QTest::mouseClick(table->viewport(), Qt::LeftButton, {}, cell.center());
+  QApplication::processEvents();
+  EXPECT_EQ(frontDock(), "Charts");
+  EXPECT_EQ(w_->selectedTarget(), 9);
+  EXPECT_EQ(w_->sliceView()->selectedTarget(), 9);
+  QTableWidget* targets = w_->targetsPanel()->findChild<QTableWidget*>();
+  ASSERT_NE(targets, nullptr);
+  ASSERT_EQ(targets->selectionModel()->selectedRows().size(), 1);
+  EXPECT_EQ(targets->item(targets->selectionModel()->selectedRows().front().row(), 0)->text(), "9");
+  EXPECT_EQ(w_->document().task(), Task::kPointStabilization);
+  EXPECT_EQ(w_->document().controller(), study->results()[1].settings);
+  EXPECT_EQ(w_->controllerCombo()->currentData().toString(), "mech");
+  // The charts: both runs of target 9 (and the plan once), whole, and they stay shown while
+  // the new live run waits for its first step.
+  for (int frame = 0; frame < 5; ++frame) {
+    QTest::qWait(40);
+    w_->simulation().renderFrame();
+  }
+  EXPECT_EQ(w_->charts().tip().seriesCount(), 2 + 1);
+  EXPECT_EQ(w_->charts().tip().pointCount("tip1"), static_cast<int>(study->results()[1].history.size()) + 1);
+  EXPECT_TRUE(w_->charts().tip().seriesLabel("tip1").contains(QString::fromUtf8("−50"))) << w_->charts().tip().seriesLabel("tip1").toStdString();
+  EXPECT_TRUE(w_->charts().tip().title().contains("target 9")) << w_->charts().tip().title().toStdString();
+  // Selecting the row from the keyboard (or selectRow) shows it too: the target's own column
+  // keeps the controller.
+  study_dock->raise();
+  QApplication::processEvents();
+  table->clearSelection();
+  table->setCurrentCell(-1, -1);
+  w_->document().selectTarget(8);
+  table->selectRow(0);
+  QApplication::processEvents();
+  EXPECT_EQ(frontDock(), "Charts");
+  EXPECT_EQ(w_->selectedTarget(), 9);
+  EXPECT_EQ(w_->document().controller(), study->results()[1].settings);
+}
+
 // Bug: a run kept when the controller or task changed was saved under the new ones.
 TEST_F(MainWindowTest, AKeptRunIsSavedUnderItsOwnControllerAndTask) {
   ASSERT_EQ(w_->document().controller().kind, "data");
@@ -1435,7 +1512,7 @@ TEST_F(MainWindowTest, TheRobustnessTabRunsACampaignInTheBackground) {
   lab->targetsField()->setText("9");
   lab->controllersField()->setText("none,mech-50");
   lab->variationField()->setText("mu:prostate:0.3");
-  lab->sensorField()->setCurrentText("ultrasound:1.2:0.1");
+  lab->sensorField()->setText("ultrasound:1.2:0.1");
   ASSERT_TRUE(lab->start());
   EXPECT_TRUE(lab->running());
   ASSERT_TRUE(waitFor([&] { return !lab->running() && !lab->result().rows.empty(); }, 120000));
@@ -1447,6 +1524,13 @@ TEST_F(MainWindowTest, TheRobustnessTabRunsACampaignInTheBackground) {
   lab->variationField()->setText("mu:liver:0.3");
   EXPECT_FALSE(lab->start());
   EXPECT_TRUE(w_->lastMessage().contains("no layer named 'liver'")) << w_->lastMessage().toStdString();
+  EXPECT_TRUE(lab->variationField()->problem().contains("no layer named 'liver'")) << lab->variationField()->problem().toStdString();
+  // So is an unknown controller typed in the other field, beside the list.
+  lab->variationField()->setText("mu:0.3");
+  lab->controllersField()->setText("none,mech-5O");
+  EXPECT_EQ(lab->controllersField()->otherField()->text(), "mech-5O");
+  EXPECT_FALSE(lab->start());
+  EXPECT_TRUE(lab->controllersField()->problem().contains("mech-5O")) << lab->controllersField()->problem().toStdString();
 }
 
 // Issue 23: the Robustness tab shows a target's pass-distance histogram as well as the box
@@ -2437,6 +2521,143 @@ TEST_F(MainWindowTest, TheStudyDockRunsTheChosenTargetsTasksAndControllers) {
   study->setChoice("", false, false, "data");
   w_->studyPanel()->start();
   EXPECT_TRUE(w_->lastMessage().contains("Tasks")) << w_->lastMessage().toStdString();
+}
+
+// Issue 23: the Study and Robustness tabs' controllers, sensor and tissue variation are
+// checkable lists of the registries' entries (a parameter where an entry has one, an "other"
+// field for the rest) that give the study and the campaign the names the free text gave.
+TEST_F(MainWindowTest, TheStudyAndRobustnessTabsPickFromTheRegistriesLists) {
+  StudyPanel* study = w_->studyPanel();
+  PickList* controllers = study->controllersField();
+  // Unchecking every entry refuses, said beside the list.
+  for (const QString& c : controllers->chosen()) {
+    ASSERT_NE(controllers->checkBox(c), nullptr) << c.toStdString();
+    controllers->checkBox(c)->click();
+  }
+  ASSERT_TRUE(controllers->chosen().isEmpty());
+  study->start();
+  EXPECT_FALSE(study->running());
+  EXPECT_TRUE(w_->lastMessage().contains("Controllers")) << w_->lastMessage().toStdString();
+  EXPECT_EQ(controllers->problem(), "choose at least one");
+  auto* beside = controllers->findChild<QLabel*>("pick_list_problem");
+  ASSERT_NE(beside, nullptr);
+  EXPECT_TRUE(beside->isVisibleTo(controllers));
+  // Two checked, in the order checked; a parameter typed; the request lists exactly them.
+  controllers->checkBox("mech-50-exact")->click();
+  EXPECT_TRUE(controllers->problem().isEmpty());  // cleared by the change
+  EXPECT_FALSE(beside->isVisibleTo(controllers));
+  controllers->parameterField("mech*S")->setText("0.25");
+  controllers->checkBox("mech*S")->click();
+  study->setChoice("9", false, true, controllers->text());
+  EXPECT_EQ(study->spec().controllers, (std::vector<std::string>{"mech-50-exact", "mech*0.25"}));
+  // A checked entry without its parameter is refused, naming it.
+  controllers->parameterField("mech*S")->clear();
+  study->start();
+  EXPECT_FALSE(study->running());
+  EXPECT_TRUE(controllers->problem().contains("mech*S")) << controllers->problem().toStdString();
+  // What the list does not name goes to the other field, and on to the study.
+  controllers->setText("data,mech*0.5,mech*2");
+  EXPECT_TRUE(controllers->checkBox("data")->isChecked());
+  EXPECT_EQ(controllers->parameterField("mech*S")->text(), "0.5");
+  EXPECT_EQ(controllers->otherField()->text(), "mech*2");
+  EXPECT_EQ(controllers->text(), "data,mech*0.5,mech*2");
+
+  // The Robustness tab: controllers, sensor (one) and variation terms, each from its list.
+  RobustnessPanel* lab = w_->robustnessPanel();
+  PickList* lab_controllers = lab->controllersField();
+  for (const QString& c : lab_controllers->chosen()) lab_controllers->checkBox(c)->click();
+  lab_controllers->checkBox("none")->click();
+  lab_controllers->checkBox("mech+50")->click();
+  lab->variationField()->checkBox("mu:CV")->click();  // the default mu:0.3 off
+  QTest::keyClicks(lab->variationField()->parameterField("mu:LAYER:CV"), "prostate:0.2");  // typing checks it
+  QTest::keyClicks(lab->variationField()->parameterField("bevel:SD"), "0.1");
+  lab->sensorField()->checkBox("ultrasound:S:D")->click();  // one sensor: gaussian unchecked
+  lab->sensorField()->parameterField("ultrasound:S:D")->setText("1.2:0.1");
+  MonteCarloSpec spec;
+  QString error;
+  ASSERT_TRUE(lab->campaign(spec, &error)) << error.toStdString();
+  EXPECT_EQ(spec.study.controllers, (std::vector<std::string>{"none", "mech+50"}));
+  EXPECT_EQ(spec.vary, "mu:prostate:0.2,bevel:0.1");
+  EXPECT_EQ(spec.sensor, "ultrasound:1.2:0.1");
+  EXPECT_EQ(lab->sensorField()->chosen(), QStringList{"ultrasound:1.2:0.1"});
+  // The same campaign as the free text gave.
+  lab->controllersField()->setText("none,mech+50");
+  lab->variationField()->setText("mu:prostate:0.2,bevel:0.1");
+  lab->sensorField()->setText("ultrasound:1.2:0.1");
+  MonteCarloSpec typed;
+  ASSERT_TRUE(lab->campaign(typed, &error)) << error.toStdString();
+  EXPECT_EQ(typed.study.controllers, spec.study.controllers);
+  EXPECT_EQ(typed.vary, spec.vary);
+  EXPECT_EQ(typed.sensor, spec.sensor);
+  EXPECT_TRUE(lab->variationField()->otherField()->text().isEmpty());
+  // Nothing varied is "none"; no controller is refused beside the list.
+  for (const QString& v : lab->variationField()->chosen()) lab->variationField()->checkBox(v.startsWith("mu:") ? "mu:LAYER:CV" : "bevel:SD")->click();
+  ASSERT_TRUE(lab->campaign(spec, &error)) << error.toStdString();
+  EXPECT_EQ(spec.vary, "none");
+  for (const QString& c : lab_controllers->chosen()) lab_controllers->checkBox(c)->click();
+  EXPECT_FALSE(lab->start());
+  EXPECT_EQ(lab_controllers->problem(), "choose at least one");
+  EXPECT_TRUE(w_->lastMessage().contains("controllers")) << w_->lastMessage().toStdString();
+}
+
+// Issue 23: the study's and the campaign's tables are kept in the session: saved, another
+// session opened, and this one opened again, both tabs show the same tables without running.
+TEST_F(MainWindowTest, TheStudyAndCampaignTablesAreKeptInTheSession) {
+  auto cells = [](QTableWidget* t) {
+    QStringList out;
+    for (int c = 0; c < t->columnCount(); ++c) out << t->horizontalHeaderItem(c)->text();
+    for (int r = 0; r < t->rowCount(); ++r) {
+      for (int c = 0; c < t->columnCount(); ++c) out << (t->item(r, c) ? t->item(r, c)->text() : "·");
+    }
+    return out;
+  };
+  StudyPanel* study = w_->studyPanel();
+  study->setChoice("8,9", false, true, "data,mech-50");
+  study->start();
+  ASSERT_TRUE(waitFor([&] { return !study->running() && !study->results().empty(); }, 60000));
+  RobustnessPanel* lab = w_->robustnessPanel();
+  lab->samplesField()->setValue(2);
+  lab->targetsField()->setText("9");
+  lab->controllersField()->setText("none,mech-50");
+  ASSERT_TRUE(lab->start());
+  ASSERT_TRUE(waitFor([&] { return !lab->running() && !lab->result().rows.empty(); }, 120000));
+  const QStringList study_cells = cells(w_->studyTable());
+  const QStringList campaign_cells = cells(lab->table());
+  ASSERT_EQ(w_->studyTable()->rowCount(), 2);
+  ASSERT_EQ(lab->table()->rowCount(), 4);
+  EXPECT_TRUE(w_->sessions().hasUnsavedChanges());
+  QTemporaryDir dir;
+  QString err;
+  const QString file = dir.filePath("kept.nlsession");
+  ASSERT_TRUE(w_->sessions().saveSessionTo(file, &err)) << err.toStdString();
+  ASSERT_TRUE(w_->sessions().newSession(&err)) << err.toStdString();
+  EXPECT_EQ(w_->studyTable()->rowCount(), 0);
+  EXPECT_EQ(lab->table()->rowCount(), 0);
+  ASSERT_TRUE(w_->sessions().openSession(file, &err)) << err.toStdString();
+  EXPECT_EQ(cells(w_->studyTable()), study_cells);
+  EXPECT_EQ(cells(lab->table()), campaign_cells);
+  EXPECT_FALSE(study->running());
+  EXPECT_FALSE(lab->running());
+  // The runs are not kept: a row click says so instead of charting nothing.
+  w_->studyTable()->cellClicked(0, 3);
+  EXPECT_TRUE(w_->lastMessage().contains("run the study again")) << w_->lastMessage().toStdString();
+  EXPECT_FALSE(lab->exportButton()->isEnabled());
+
+  // A damaged table: the session opens without it, and the warning names the field.
+  nlohmann::json doc = nlohmann::json::parse(readBytes(file).toStdString());
+  doc["campaign"][0]["n"] = "two";
+  const QString damaged = dir.filePath("damaged.nlsession");
+  QFile out(damaged);
+  ASSERT_TRUE(out.open(QIODevice::WriteOnly));
+  out.write(QByteArray::fromStdString(doc.dump()));
+  out.close();
+  const int warnings = dialogs_->warnings;
+  ASSERT_TRUE(w_->sessions().openSession(damaged, &err)) << err.toStdString();
+  EXPECT_EQ(dialogs_->warnings, warnings + 1);
+  EXPECT_TRUE(dialogs_->last_warning.contains("campaign[0].n")) << dialogs_->last_warning.toStdString();
+  EXPECT_EQ(lab->table()->rowCount(), 0);
+  EXPECT_EQ(cells(w_->studyTable()), study_cells);
+  EXPECT_EQ(w_->selectedTarget(), 9);
 }
 
 TEST_F(MainWindowTest, IconsHelpAndEveryDockFromTheViewMenu) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <QStringList>
 #include <QWidget>
 #include <vector>
 
@@ -16,6 +17,7 @@ namespace needlelab::ui {
 
 class BackgroundJob;
 class Document;
+class PickList;
 
 /// The study of the document's biopsy targets: the targets, tasks and controllers chosen
 /// (every target and the paper's four controllers by default), run in the background with
@@ -38,27 +40,38 @@ class StudyPanel : public QWidget {
   [[nodiscard]] bool running() const;
   [[nodiscard]] const std::vector<RunResult>& results() const { return results_; }
   [[nodiscard]] QTableWidget* table() const { return table_; }
+  /// The controllers' pick list (the registry's names, checked).
+  [[nodiscard]] PickList* controllersField() const { return controllers_; }
   [[nodiscard]] BackgroundJob& job() const { return *job_; }
 
  signals:
-  /// The runs of one target and task, to chart.
-  void runsSelected(const std::vector<needlelab::RunResult>& runs, const QString& what);
+  /// The runs of one target and task, to chart: a row was clicked or selected. `chosen` is
+  /// the index in `runs` of the run whose cell was clicked (a controller's column), or -1
+  /// (the target's own columns).
+  void runsSelected(const std::vector<needlelab::RunResult>& runs, const QString& what, int chosen);
   void message(const QString& text);
 
  private:
   void fill();
-  void showRow(int row);
+  void resultsChanged();
+  /// The table's rows of these runs, as the session keeps them.
+  [[nodiscard]] static std::vector<StudyResultRow> rowsOf(const std::vector<RunResult>& results);
+  void showRow(int row, int column);
   [[nodiscard]] Task shownTask() const;
+  /// What spec() says when no controller is chosen.
+  [[nodiscard]] static QString controllersProblem();
 
   Document* doc_;
   BackgroundJob* job_ = nullptr;
   QPushButton *start_ = nullptr, *cancel_ = nullptr;
   QComboBox* task_ = nullptr;
-  QLineEdit *targets_ = nullptr, *controllers_ = nullptr;
+  QLineEdit* targets_ = nullptr;
+  PickList* controllers_ = nullptr;
   QCheckBox *path_ = nullptr, *point_ = nullptr;
   QProgressBar* progress_ = nullptr;
   QTableWidget* table_ = nullptr;
   std::vector<RunResult> results_;
+  QStringList columns_;  ///< The table's controller columns' names, from the fourth column on.
 };
 
 }  // namespace needlelab::ui
