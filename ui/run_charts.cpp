@@ -1,10 +1,13 @@
 #include "run_charts.h"
 
+#include "control/settings.h"
+#include "phantom/phantom.h"
 #include "study/study.h"
 
 #include <QDir>
 #include <QStringList>
 #include <QWidget>
+#include <algorithm>
 #include <cmath>
 
 namespace needlelab::ui {
@@ -78,7 +81,37 @@ RunCharts::RunCharts(QWidget* parent)
   error_->setAxisTitles("depth x [mm]", "y − y_d [mm]");
   conditioning_->setAxisTitles("step", "log₁₀ cond(J)");
   limits_->setAxisTitles("step", "row: run · limit");
+  setExtent(ChartExtent{});
   show({});
+}
+
+ChartExtent chartExtentOf(const Phantom& phantom, const ControllerSettings& settings) {
+  ChartExtent e;
+  double depth = 0.0, lateral = 0.0, deepest_target = 0.0;
+  for (const Layer& l : phantom.scene.tissue.layers) depth = std::max(depth, l.x_end_mm);
+  for (const Target& t : phantom.targets) {
+    deepest_target = std::max(deepest_target, t.depth_mm);
+    lateral = std::max(lateral, std::abs(t.y_mm));
+  }
+  depth = std::max(depth, deepest_target);
+  if (depth > 0.0) e.depth_mm = depth;
+  e.lateral_mm = std::max(2.0, 1.25 * lateral);
+  const double to_reach = deepest_target > 0.0 ? deepest_target : e.depth_mm;
+  if (settings.max_insertion_step_mm > 0.0) {
+    e.steps = std::clamp(static_cast<int>(std::ceil(to_reach / settings.max_insertion_step_mm)), 5,
+                         std::max(5, settings.max_steps));
+  }
+  if (settings.condition_bound > 1.0) e.log10_cond = std::log10(settings.condition_bound);
+  return e;
+}
+
+void RunCharts::setExtent(const ChartExtent& e) {
+  const double steps = e.steps;
+  tip_->setEmptyRanges({0.0, e.depth_mm}, {-e.lateral_mm, e.lateral_mm});
+  inputs_->setEmptyRanges({0.0, steps}, {-e.lateral_mm, e.lateral_mm});
+  error_->setEmptyRanges({0.0, e.depth_mm}, {-e.error_mm, e.error_mm});
+  conditioning_->setEmptyRanges({0.0, steps}, {0.0, e.log10_cond});
+  limits_->setEmptyRanges({0.0, steps}, {0.0, 2.0});  // rows from 1 up
 }
 
 RunCharts::~RunCharts() = default;
@@ -125,9 +158,14 @@ void RunCharts::show(const std::vector<ChartRun>& runs, const QString& context) 
     const QString& label = labels[static_cast<int>(i)];
     const QColor c = color(static_cast<int>(i));
     const QString id = QString::number(i);
-    QVector<QPointF> tip{{r.start[0], r.start[1]}}, base{{0, r.initial_inputs[1]}},
-        templ{{0, r.initial_inputs[2]}}, err, cond, desired, measured, predicted, aim,
-        estimate{{r.start[0], r.start[1]}};
+    // A run without steps draws nothing (its start alone would be a lone point, at the
+    // origin for a run not yet configured).
+    QVector<QPointF> tip, base, templ, err, cond, desired, measured, predicted, aim, estimate;
+    if (!r.steps.empty()) {
+      tip = estimate = {{r.start[0], r.start[1]}};
+      base = {{0, r.initial_inputs[1]}};
+      templ = {{0, r.initial_inputs[2]}};
+    }
     bool sensed = false;  // a sensor that is not the truth: measurements and estimate shown
     QVector<QPointF> flags[std::size(kFlags)];
     for (const StepRecord& s : r.steps) {

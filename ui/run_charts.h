@@ -13,6 +13,8 @@
 class QWidget;
 
 namespace needlelab {
+struct ControllerSettings;
+struct Phantom;
 struct RunResult;
 struct RunTrace;
 }  // namespace needlelab
@@ -33,6 +35,21 @@ struct ChartRun {
 [[nodiscard]] ChartRun chartRunOf(const RunResult& run, QString label, bool with_plan);
 [[nodiscard]] ChartRun chartRunOf(const RunTrace& run);
 
+/// What the charts would plot for a phantom and controller: their axes' ranges while they
+/// have no data (before a run, every series hidden).
+struct ChartExtent {
+  double depth_mm = 100.0;   ///< Insertion depth 0 … this (the tissue's end).
+  double lateral_mm = 10.0;  ///< Lateral positions and the tip within ± this.
+  double error_mm = 1.0;     ///< The lateral error within ± this.
+  int steps = 100;           ///< Steps 0 … this (a run to the tissue's end).
+  double log10_cond = 6.0;   ///< log₁₀ cond(J) 0 … this (the damping bound).
+  bool operator==(const ChartExtent&) const = default;
+};
+/// The extent of `phantom` steered by `settings`: depth to the deepest layer's end (or
+/// target), lateral ± 1.25 × the farthest target (at least 2 mm), as many steps as the
+/// insertion bound needs to the deepest target, cond to the controller's damping bound.
+[[nodiscard]] ChartExtent chartExtentOf(const Phantom& phantom, const ControllerSettings& settings);
+
 /// The live charts of a controlled insertion, shared by the window and headless export:
 ///   tip:          tip deflection against depth (the true tip; with a sensor that is not
 ///                 ideal the measurements as dots and the controller's estimate; the plan);
@@ -52,6 +69,8 @@ class RunCharts {
   /// Replaces every series (one replace per series: call once per frame at most).
   /// `context` ("target 9 · point stabilisation") goes into the chart titles.
   void show(const std::vector<ChartRun>& runs, const QString& context = {});
+  /// The axes' ranges while a chart has nothing to show (a run without steps draws nothing).
+  void setExtent(const ChartExtent& extent);
 
   [[nodiscard]] Plot& tip() { return *tip_; }
   [[nodiscard]] Plot& inputs() { return *inputs_; }

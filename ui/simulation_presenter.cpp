@@ -106,6 +106,8 @@ void SimulationPresenter::reconfigure() {
   keepLiveRun();
   discardLiveRun();
   accepted_generation_ = snapshot_.generation + 1;
+  // Empty charts show what this phantom and controller would plot.
+  views_.charts->setExtent(chartExtentOf(doc_.phantom(), doc_.controller()));
   emit configureRequested(doc_.phantom(), doc_.selectedTarget(), doc_.task(), doc_.controller());
   emit liveRunChanged();
 }

@@ -62,6 +62,10 @@ class Plot {
   virtual void setTitle(const QString& title) = 0;
   /// Axis titles, with units, e.g. "depth x [mm]".
   virtual void setAxisTitles(const QString& x, const QString& y) = 0;
+  /// The axes' ranges, (min, max), while no visible series has a point (before a run, every
+  /// series hidden), and around data that span no width in an axis (a single point, a
+  /// straight plan): what the chart would plot, never a default 0…1.
+  virtual void setEmptyRanges(const QPointF& x, const QPointF& y) = 0;
   /// Creates or replaces the series `id` (axes follow at finishFrame()). A series with an
   /// empty label is drawn but left out of the legend.
   virtual void setSeries(const QString& id, const QString& label, const QVector<QPointF>& points,

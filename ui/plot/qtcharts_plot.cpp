@@ -1,4 +1,5 @@
 #include <QChart>
+#include <QCoreApplication>
 #include <QChartView>
 #include <QFontMetricsF>
 #include <QGraphicsScene>
@@ -38,8 +39,8 @@ class ChartView final : public QChartView {
  public:
   ChartView(QChart* chart, QWidget* parent) : QChartView(chart, parent) {
     setRubberBand(QChartView::RectangleRubberBand);
-    setToolTip("Drag a rectangle to zoom, right-click to see all the data again; click a "
-               "legend entry to hide or show its series");
+    setToolTip(QCoreApplication::translate("ChartView", "Drag a rectangle to zoom, right-click to see all the "
+                                                        "data again; click a legend entry to hide or show its series"));
   }
   std::function<void()> on_reset;
 
@@ -152,6 +153,12 @@ class QtChartsPlot final : public Plot {
   void setAxisTitles(const QString& x, const QString& y) override {
     x_->setTitleText(x);
     y_->setTitleText(y);
+  }
+  void setEmptyRanges(const QPointF& x, const QPointF& y) override {
+    if (x == empty_x_ && y == empty_y_) return;
+    empty_x_ = x;
+    empty_y_ = y;
+    rescale(true);
   }
 
   void setSeries(const QString& id, const QString& label, const QVector<QPointF>& points,
@@ -274,15 +281,35 @@ class QtChartsPlot final : public Plot {
         y1 = std::max(y1, p.y());
       }
     }
-    if (!(x1 >= x0)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+    // No point shown: the empty ranges. Data of no width in an axis: the empty range's
+    // width, moved to hold them.
+    const bool empty = !(x1 >= x0);
+    if (empty) x0 = empty_x_.x(), x1 = empty_x_.y(), y0 = empty_y_.x(), y1 = empty_y_.y();
+    widen(x0, x1, empty_x_);
+    widen(y0, y1, empty_y_);
     rescaling_ = true;
-    fit(x_, x0, x1, force, 6.0);
-    fit(y_, y0, y1, force, 4.0);  // docked charts are short: few y labels, none elided
+    fit(x_, x0, x1, force, 6.0, !empty);
+    fit(y_, y0, y1, force, 4.0, !empty);  // docked charts are short: few y labels, none elided
     rescaling_ = false;
   }
 
-  static void fit(QValueAxis* axis, double lo, double hi, bool force, double intervals) {
-    const double m = std::max(0.03 * (hi - lo), 1e-3 * std::max(1.0, std::abs(lo)));
+  /// [lo, hi] of (almost) no width becomes as wide as `empty` and holds the data: `empty`
+  /// itself when it holds them, else shifted.
+  static void widen(double& lo, double& hi, const QPointF& empty) {
+    if (hi - lo > 1e-9 * std::max(1.0, std::abs(lo))) return;
+    const double w = empty.y() - empty.x();
+    if (lo >= empty.x() && hi <= empty.y()) {
+      lo = empty.x(), hi = empty.y();
+    } else if (lo < empty.x()) {
+      hi = lo + w;
+    } else {
+      lo = hi - w;
+    }
+  }
+
+  /// Sets the axis to [lo, hi] (with a small margin around data, `margin`) on round ticks.
+  static void fit(QValueAxis* axis, double lo, double hi, bool force, double intervals, bool margin) {
+    const double m = margin ? std::max(0.03 * (hi - lo), 1e-3 * std::max(1.0, std::abs(lo))) : 0.0;
     const bool non_negative = lo >= 0.0;
     const double data_lo = lo, data_hi = hi;
     lo -= m;
@@ -346,6 +373,7 @@ class QtChartsPlot final : public Plot {
   QValueAxis* y_ = new QValueAxis;
   QMap<QString, QLineSeries*> series_;
   QSet<QString> hidden_;
+  QPointF empty_x_{0.0, 100.0}, empty_y_{-10.0, 10.0};  ///< setEmptyRanges()
   bool zoomed_ = false;
   bool rescaling_ = false;
 };
@@ -372,8 +400,9 @@ bool QtChartsPlot::exportFigure(const QString& file, const FigureOptions& option
   const int legend_height = legend.isEmpty() ? 0 : static_cast<int>(std::ceil(layout.height + 2.0 * margin));
   if (canvas.height() - legend_height < 2 * canvas.height() / 3) {
     if (error) {
-      *error = file + QString(": the legend's %1 entries need %2 of the figure's %3 mm height; make the figure "
-                              "taller, the type smaller, or leave the legend out")
+      *error = file + QCoreApplication::translate("QtChartsPlot",
+                                                  ": the legend's %1 entries need %2 of the figure's %3 mm height; "
+                                                  "make the figure taller, the type smaller, or leave the legend out")
                           .arg(legend.size())
                           .arg(QString::number(legend_height / FigureOptions::kFigureUnitsPerInch * 25.4, 'f', 0))
                           .arg(QString::number(canvas.height() / FigureOptions::kFigureUnitsPerInch * 25.4, 'f', 0));
