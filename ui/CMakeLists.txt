@@ -62,6 +62,8 @@ add_library(needlelab_ui
   render_file.cpp
   plan_report_pdf.h
   plan_report_pdf.cpp
+  theme.h
+  theme.cpp
   slice_image.h
   slice_image.cpp
   campaign_plots.h

@@ -21,6 +21,7 @@
 #include "render_file.h"
 #include "run_charts.h"
 #include "slice_view.h"
+#include "theme.h"
 
 namespace needlelab::ui {
 
@@ -60,6 +61,7 @@ void selectPlatformForHeadless() {
 
 int runGui(int argc, char** argv, const std::string& phantom_file, const std::string& session_file) {
   auto app = ensureApp(argc, argv);
+  applyThemeOverride();  // NEEDLELAB_THEME=dark|light
   MainWindow w;
   QString err;
   if (!openInto(w, phantom_file, session_file, &err)) {
@@ -79,6 +81,7 @@ int runScreenshot(int argc, char** argv, const ScreenshotRequest& r) {
   const int steps = r.steps;
   const int width = r.width, height = r.height;
   auto app = ensureApp(argc, argv);
+  applyThemeOverride();
   MainWindow w;
   QString err;
   if (!openInto(w, phantom, session, &err)) {

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QImage>
+#include <QPalette>
 #include <QPushButton>
+#include <QTemporaryDir>
 #include <QTest>
 
 #include "control/settings.h"
@@ -13,6 +16,7 @@
 #include "run_charts.h"
 #include "session_controller.h"
 #include "simulation_presenter.h"
+#include "theme.h"
 #include "wait_for.h"
 
 namespace needlelab::ui {
@@ -109,6 +113,61 @@ TEST(EmptyCharts, TheWindowsChartsBeforeARunAndWithEverySeriesHidden) {
   EXPECT_FALSE(charts.inputs().seriesVisible("base0"));
   EXPECT_TRUE(spans(charts.inputs().xRange(), 0.0, 70.0));
   EXPECT_TRUE(spans(charts.inputs().yRange(), -5.6, 5.6, 1.8));
+}
+
+
+// A dark palette: the charts dark with light labels, in the window; their files light
+// (paper figures) whatever the window's theme, and the window's chart dark again after.
+TEST(DarkTheme, ChartsFollowADarkPaletteAndTheirFiguresStayLight) {
+  const QPalette old = QApplication::palette();
+  {
+    RunCharts light;
+    EXPECT_GT(light.tip().backgroundColor().lightness(), 200);
+    EXPECT_LT(light.tip().axisLabelColor().lightness(), 100);
+  }
+  QApplication::setPalette(darkPalette());
+  ASSERT_TRUE(isDarkPalette(QApplication::palette()));
+  {
+    RunCharts charts;
+    ChartExtent e;
+    charts.setExtent(e);
+    charts.show({});
+    for (const QString& name : RunCharts::chartNames()) {
+      EXPECT_LT(charts.chart(name)->backgroundColor().lightness(), 90) << name.toStdString();
+      EXPECT_GT(charts.chart(name)->axisLabelColor().lightness(), 170) << name.toStdString();
+    }
+    QTemporaryDir dir;
+    const QString file = dir.filePath("tip.png");
+    QString err;
+    FigureOptions options;
+    options.size = QSizeF(600, 400);
+    ASSERT_TRUE(charts.tip().exportFigure(file, options, &err)) << err.toStdString();
+    const QImage image(file);
+    ASSERT_FALSE(image.isNull());
+    // The corners, and most of the figure, are white; the labels are dark.
+    for (const QPoint& p : {QPoint(1, 1), QPoint(image.width() - 2, 1), QPoint(1, image.height() - 2)}) {
+      EXPECT_GT(image.pixelColor(p).lightness(), 240) << p.x() << "," << p.y();
+    }
+    int light_pixels = 0, dark_pixels = 0;
+    for (int y = 0; y < image.height(); y += 2) {
+      for (int x = 0; x < image.width(); x += 2) {
+        const int l = image.pixelColor(x, y).lightness();
+        light_pixels += l > 230;
+        dark_pixels += l < 80;
+      }
+    }
+    EXPECT_GT(light_pixels, 0.8 * (image.width() / 2) * (image.height() / 2));
+    EXPECT_GT(dark_pixels, 50);  // the axes' numbers and titles
+    // The older export too, and the window's chart is dark again after both.
+    ASSERT_TRUE(charts.tip().exportTo(dir.filePath("tip2.png"), QSize(600, 400), &err)) << err.toStdString();
+    EXPECT_GT(QImage(dir.filePath("tip2.png")).pixelColor(1, 1).lightness(), 240);
+    EXPECT_LT(charts.tip().backgroundColor().lightness(), 90);
+    // Back to a light palette: the window's chart follows.
+    QApplication::setPalette(old);
+    QApplication::processEvents();
+    EXPECT_GT(charts.tip().backgroundColor().lightness(), 200);
+  }
+  QApplication::setPalette(old);
 }
 
 }  // namespace

@@ -101,6 +101,10 @@ class Plot {
   [[nodiscard]] virtual QString title() const = 0;
   /// The colour series `id` is drawn in (invalid when there is no such series).
   [[nodiscard]] virtual QColor seriesColor(const QString& id) const = 0;
+  /// The colour behind the chart, and of its axes' labels, as the window shows them: dark
+  /// and light on a dark palette (ui/theme.h), never in a file.
+  [[nodiscard]] virtual QColor backgroundColor() const = 0;
+  [[nodiscard]] virtual QColor axisLabelColor() const = 0;
   /// The legend name of series `id` ("" when it has none or does not exist).
   [[nodiscard]] virtual QString seriesLabel(const QString& id) const = 0;
 };

@@ -12,6 +12,7 @@
 #include <QSet>
 #include <QPainter>
 #include <QPdfWriter>
+#include <QPalette>
 #include <QPen>
 #include <QSvgGenerator>
 #include <QGraphicsLayout>
@@ -29,6 +30,7 @@
 #include "plot/legend.h"
 #include "plot/plot.h"
 #include "render_file.h"
+#include "theme.h"
 
 namespace needlelab::ui {
 
@@ -43,8 +45,13 @@ class ChartView final : public QChartView {
                                                         "data again; click a legend entry to hide or show its series"));
   }
   std::function<void()> on_reset;
+  std::function<void()> on_palette;  ///< The palette changed (a dark desktop, a new theme).
 
  protected:
+  void changeEvent(QEvent* e) override {
+    QChartView::changeEvent(e);
+    if (e->type() == QEvent::PaletteChange && on_palette) on_palette();
+  }
   void mouseReleaseEvent(QMouseEvent* e) override {
     if (e->button() == Qt::RightButton) {
       if (on_reset) on_reset();
@@ -112,6 +119,7 @@ class QtChartsPlot final : public Plot {
     box_ = new PlotBox(view_, legend_, parent);
     view_->setRenderHint(QPainter::Antialiasing);
     view_->on_reset = [this] { resetZoom(); };
+    view_->on_palette = [this] { applyColors(isDarkPalette(view_->palette())); };
     chart_->addAxis(x_, Qt::AlignBottom);
     chart_->addAxis(y_, Qt::AlignLeft);
     // Our legend (plot/legend.h) under the chart, not Qt's, which elides names to one row.
@@ -127,6 +135,10 @@ class QtChartsPlot final : public Plot {
     chart_->setTitleFont(title_font);
     QFont small = chart_->legend()->font();
     small.setPointSizeF(8.0);
+    // Qt Charts' light theme as it is: what a light window shows and every file gets.
+    light_ = {chart_->backgroundBrush(), chart_->plotAreaBackgroundBrush(), chart_->titleBrush(),
+              x_->labelsBrush(),         x_->titleBrush(),                  x_->gridLinePen(),
+              x_->linePen(),             chart_->isPlotAreaBackgroundVisible()};
     for (QValueAxis* axis : {x_, y_}) {
       axis->setLabelsFont(small);
       axis->setTitleFont(small);
@@ -135,9 +147,16 @@ class QtChartsPlot final : public Plot {
         if (!rescaling_) zoomed_ = true;  // the rubber band, not our fit
       });
     }
+    applyColors(isDarkPalette(view_->palette()));
   }
 
   QWidget* widget() override { return box_; }
+  QColor backgroundColor() const override {
+    const QBrush b = chart_->backgroundBrush();  // Qt's light theme: a gradient
+    if (b.gradient() && !b.gradient()->stops().isEmpty()) return b.gradient()->stops().front().second;
+    return b.color();
+  }
+  QColor axisLabelColor() const override { return x_->labelsBrush().color(); }
   void setTitle(const QString& title) override {
     if (chart_->title() != title) chart_->setTitle(title);
   }
@@ -216,7 +235,7 @@ class QtChartsPlot final : public Plot {
     RenderOptions options;
     options.title = QFileInfo(file).completeBaseName();
     const QRectF old_geometry = chart_->geometry();
-    const bool ok = paintFile(file, size, visibleEntries(), legend_->font(), true, options, error);
+    const bool ok = inLightColors([&] { return paintFile(file, size, visibleEntries(), legend_->font(), true, options, error); });
     layOut(old_geometry);
     return ok;
   }
@@ -364,8 +383,51 @@ class QtChartsPlot final : public Plot {
     box_->fitLegend();
   }
 
+  /// The chart's colours: Qt Charts' light theme, or dark ones on the window's dark palette
+  /// (its window colour behind, its text colour for titles and labels, grey grid lines).
+  void applyColors(bool dark) {
+    dark_ = dark;
+    Colors c = light_;
+    if (dark) {
+      const QPalette pal = view_->palette();
+      const QColor text = pal.color(QPalette::WindowText);
+      c.background = pal.color(QPalette::Window);
+      c.plot_area = pal.color(QPalette::Base);
+      c.plot_area_visible = true;
+      c.title = c.labels = c.axis_title = text;
+      c.grid = QPen(QColor(90, 90, 90), light_.grid.widthF());
+      c.axis_line = QPen(QColor(150, 150, 150), light_.axis_line.widthF());
+    }
+    chart_->setBackgroundBrush(c.background);
+    chart_->setPlotAreaBackgroundBrush(c.plot_area);
+    chart_->setPlotAreaBackgroundVisible(c.plot_area_visible);
+    chart_->setTitleBrush(c.title);
+    for (QValueAxis* axis : {x_, y_}) {
+      axis->setLabelsBrush(c.labels);
+      axis->setTitleBrush(c.axis_title);
+      axis->setGridLinePen(c.grid);
+      axis->setLinePen(c.axis_line);
+    }
+  }
+  /// Files are paper figures: light whatever the window's theme, for the time of `write`.
+  template <class F>
+  bool inLightColors(F write) {
+    const bool dark = dark_;
+    if (dark) applyColors(false);
+    const bool ok = write();
+    if (dark) applyColors(true);
+    return ok;
+  }
+  struct Colors {
+    QBrush background, plot_area, title, labels, axis_title;
+    QPen grid, axis_line;
+    bool plot_area_visible = false;
+  };
+
   QChart* chart_;
   ChartView* view_;
+  Colors light_;
+  bool dark_ = false;
   LegendWidget* legend_;
   QPointer<PlotBox> box_;  ///< Owned by the window's layout once placed there, else by us.
   QStringList order_;
@@ -428,7 +490,7 @@ bool QtChartsPlot::exportFigure(const QString& file, const FigureOptions& option
   render.pdf_resolution = FigureOptions::kFigureUnitsPerInch;
   render.title = QFileInfo(file).completeBaseName();
   const QRectF old_geometry = chart_->geometry();
-  const bool ok = paintFile(file, canvas, legend, text, options.background, render, error);
+  const bool ok = inLightColors([&] { return paintFile(file, canvas, legend, text, options.background, render, error); });
   chart_->setTitleFont(old_title);
   for (QValueAxis* axis : {x_, y_}) {
     axis->setLabelsFont(old_labels);
