@@ -24,6 +24,7 @@
 #include "render_file.h"
 #include "run_charts.h"
 #include "slice_view.h"
+#include "theme.h"
 
 namespace needlelab::ui {
 
@@ -104,6 +105,7 @@ int runGui(int argc, char** argv, const std::string& phantom_file, const std::st
   // The window in the user's language (the command line's renders stay in English: the
   // pictures and files they write do not depend on who made them).
   installTranslations();
+  applyThemeOverride();  // NEEDLELAB_THEME=dark|light
   MainWindow w;
   QString err;
   if (!openInto(w, phantom_file, session_file, &err)) {
@@ -123,6 +125,7 @@ int runScreenshot(int argc, char** argv, const ScreenshotRequest& r) {
   const int steps = r.steps;
   const int width = r.width, height = r.height;
   auto app = ensureApp(argc, argv);
+  applyThemeOverride();
   MainWindow w;
   QString err;
   if (!openInto(w, phantom, session, &err)) {

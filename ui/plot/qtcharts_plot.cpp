@@ -1,4 +1,5 @@
 #include <QChart>
+#include <QCoreApplication>
 #include <QChartView>
 #include <QFontMetricsF>
 #include <QGraphicsScene>
@@ -11,6 +12,7 @@
 #include <QSet>
 #include <QPainter>
 #include <QPdfWriter>
+#include <QPalette>
 #include <QPen>
 #include <QSvgGenerator>
 #include <QGraphicsLayout>
@@ -28,6 +30,7 @@
 #include "plot/legend.h"
 #include "plot/plot.h"
 #include "render_file.h"
+#include "theme.h"
 
 namespace needlelab::ui {
 
@@ -38,12 +41,17 @@ class ChartView final : public QChartView {
  public:
   ChartView(QChart* chart, QWidget* parent) : QChartView(chart, parent) {
     setRubberBand(QChartView::RectangleRubberBand);
-    setToolTip("Drag a rectangle to zoom, right-click to see all the data again; click a "
-               "legend entry to hide or show its series");
+    setToolTip(QCoreApplication::translate("ChartView", "Drag a rectangle to zoom, right-click to see all the "
+                                                        "data again; click a legend entry to hide or show its series"));
   }
   std::function<void()> on_reset;
+  std::function<void()> on_palette;  ///< The palette changed (a dark desktop, a new theme).
 
  protected:
+  void changeEvent(QEvent* e) override {
+    QChartView::changeEvent(e);
+    if (e->type() == QEvent::PaletteChange && on_palette) on_palette();
+  }
   void mouseReleaseEvent(QMouseEvent* e) override {
     if (e->button() == Qt::RightButton) {
       if (on_reset) on_reset();
@@ -111,6 +119,7 @@ class QtChartsPlot final : public Plot {
     box_ = new PlotBox(view_, legend_, parent);
     view_->setRenderHint(QPainter::Antialiasing);
     view_->on_reset = [this] { resetZoom(); };
+    view_->on_palette = [this] { applyColors(isDarkPalette(view_->palette())); };
     chart_->addAxis(x_, Qt::AlignBottom);
     chart_->addAxis(y_, Qt::AlignLeft);
     // Our legend (plot/legend.h) under the chart, not Qt's, which elides names to one row.
@@ -126,6 +135,10 @@ class QtChartsPlot final : public Plot {
     chart_->setTitleFont(title_font);
     QFont small = chart_->legend()->font();
     small.setPointSizeF(8.0);
+    // Qt Charts' light theme as it is: what a light window shows and every file gets.
+    light_ = {chart_->backgroundBrush(), chart_->plotAreaBackgroundBrush(), chart_->titleBrush(),
+              x_->labelsBrush(),         x_->titleBrush(),                  x_->gridLinePen(),
+              x_->linePen(),             chart_->isPlotAreaBackgroundVisible()};
     for (QValueAxis* axis : {x_, y_}) {
       axis->setLabelsFont(small);
       axis->setTitleFont(small);
@@ -134,9 +147,16 @@ class QtChartsPlot final : public Plot {
         if (!rescaling_) zoomed_ = true;  // the rubber band, not our fit
       });
     }
+    applyColors(isDarkPalette(view_->palette()));
   }
 
   QWidget* widget() override { return box_; }
+  QColor backgroundColor() const override {
+    const QBrush b = chart_->backgroundBrush();  // Qt's light theme: a gradient
+    if (b.gradient() && !b.gradient()->stops().isEmpty()) return b.gradient()->stops().front().second;
+    return b.color();
+  }
+  QColor axisLabelColor() const override { return x_->labelsBrush().color(); }
   void setTitle(const QString& title) override {
     if (chart_->title() != title) chart_->setTitle(title);
   }
@@ -152,6 +172,12 @@ class QtChartsPlot final : public Plot {
   void setAxisTitles(const QString& x, const QString& y) override {
     x_->setTitleText(x);
     y_->setTitleText(y);
+  }
+  void setEmptyRanges(const QPointF& x, const QPointF& y) override {
+    if (x == empty_x_ && y == empty_y_) return;
+    empty_x_ = x;
+    empty_y_ = y;
+    rescale(true);
   }
 
   void setSeries(const QString& id, const QString& label, const QVector<QPointF>& points,
@@ -209,7 +235,7 @@ class QtChartsPlot final : public Plot {
     RenderOptions options;
     options.title = QFileInfo(file).completeBaseName();
     const QRectF old_geometry = chart_->geometry();
-    const bool ok = paintFile(file, size, visibleEntries(), legend_->font(), true, options, error);
+    const bool ok = inLightColors([&] { return paintFile(file, size, visibleEntries(), legend_->font(), true, options, error); });
     layOut(old_geometry);
     return ok;
   }
@@ -274,15 +300,35 @@ class QtChartsPlot final : public Plot {
         y1 = std::max(y1, p.y());
       }
     }
-    if (!(x1 >= x0)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+    // No point shown: the empty ranges. Data of no width in an axis: the empty range's
+    // width, moved to hold them.
+    const bool empty = !(x1 >= x0);
+    if (empty) x0 = empty_x_.x(), x1 = empty_x_.y(), y0 = empty_y_.x(), y1 = empty_y_.y();
+    widen(x0, x1, empty_x_);
+    widen(y0, y1, empty_y_);
     rescaling_ = true;
-    fit(x_, x0, x1, force, 6.0);
-    fit(y_, y0, y1, force, 4.0);  // docked charts are short: few y labels, none elided
+    fit(x_, x0, x1, force, 6.0, !empty);
+    fit(y_, y0, y1, force, 4.0, !empty);  // docked charts are short: few y labels, none elided
     rescaling_ = false;
   }
 
-  static void fit(QValueAxis* axis, double lo, double hi, bool force, double intervals) {
-    const double m = std::max(0.03 * (hi - lo), 1e-3 * std::max(1.0, std::abs(lo)));
+  /// [lo, hi] of (almost) no width becomes as wide as `empty` and holds the data: `empty`
+  /// itself when it holds them, else shifted.
+  static void widen(double& lo, double& hi, const QPointF& empty) {
+    if (hi - lo > 1e-9 * std::max(1.0, std::abs(lo))) return;
+    const double w = empty.y() - empty.x();
+    if (lo >= empty.x() && hi <= empty.y()) {
+      lo = empty.x(), hi = empty.y();
+    } else if (lo < empty.x()) {
+      hi = lo + w;
+    } else {
+      lo = hi - w;
+    }
+  }
+
+  /// Sets the axis to [lo, hi] (with a small margin around data, `margin`) on round ticks.
+  static void fit(QValueAxis* axis, double lo, double hi, bool force, double intervals, bool margin) {
+    const double m = margin ? std::max(0.03 * (hi - lo), 1e-3 * std::max(1.0, std::abs(lo))) : 0.0;
     const bool non_negative = lo >= 0.0;
     const double data_lo = lo, data_hi = hi;
     lo -= m;
@@ -337,8 +383,51 @@ class QtChartsPlot final : public Plot {
     box_->fitLegend();
   }
 
+  /// The chart's colours: Qt Charts' light theme, or dark ones on the window's dark palette
+  /// (its window colour behind, its text colour for titles and labels, grey grid lines).
+  void applyColors(bool dark) {
+    dark_ = dark;
+    Colors c = light_;
+    if (dark) {
+      const QPalette pal = view_->palette();
+      const QColor text = pal.color(QPalette::WindowText);
+      c.background = pal.color(QPalette::Window);
+      c.plot_area = pal.color(QPalette::Base);
+      c.plot_area_visible = true;
+      c.title = c.labels = c.axis_title = text;
+      c.grid = QPen(QColor(90, 90, 90), light_.grid.widthF());
+      c.axis_line = QPen(QColor(150, 150, 150), light_.axis_line.widthF());
+    }
+    chart_->setBackgroundBrush(c.background);
+    chart_->setPlotAreaBackgroundBrush(c.plot_area);
+    chart_->setPlotAreaBackgroundVisible(c.plot_area_visible);
+    chart_->setTitleBrush(c.title);
+    for (QValueAxis* axis : {x_, y_}) {
+      axis->setLabelsBrush(c.labels);
+      axis->setTitleBrush(c.axis_title);
+      axis->setGridLinePen(c.grid);
+      axis->setLinePen(c.axis_line);
+    }
+  }
+  /// Files are paper figures: light whatever the window's theme, for the time of `write`.
+  template <class F>
+  bool inLightColors(F write) {
+    const bool dark = dark_;
+    if (dark) applyColors(false);
+    const bool ok = write();
+    if (dark) applyColors(true);
+    return ok;
+  }
+  struct Colors {
+    QBrush background, plot_area, title, labels, axis_title;
+    QPen grid, axis_line;
+    bool plot_area_visible = false;
+  };
+
   QChart* chart_;
   ChartView* view_;
+  Colors light_;
+  bool dark_ = false;
   LegendWidget* legend_;
   QPointer<PlotBox> box_;  ///< Owned by the window's layout once placed there, else by us.
   QStringList order_;
@@ -346,6 +435,7 @@ class QtChartsPlot final : public Plot {
   QValueAxis* y_ = new QValueAxis;
   QMap<QString, QLineSeries*> series_;
   QSet<QString> hidden_;
+  QPointF empty_x_{0.0, 100.0}, empty_y_{-10.0, 10.0};  ///< setEmptyRanges()
   bool zoomed_ = false;
   bool rescaling_ = false;
 };
@@ -372,8 +462,9 @@ bool QtChartsPlot::exportFigure(const QString& file, const FigureOptions& option
   const int legend_height = legend.isEmpty() ? 0 : static_cast<int>(std::ceil(layout.height + 2.0 * margin));
   if (canvas.height() - legend_height < 2 * canvas.height() / 3) {
     if (error) {
-      *error = file + QString(": the legend's %1 entries need %2 of the figure's %3 mm height; make the figure "
-                              "taller, the type smaller, or leave the legend out")
+      *error = file + QCoreApplication::translate("QtChartsPlot",
+                                                  ": the legend's %1 entries need %2 of the figure's %3 mm height; "
+                                                  "make the figure taller, the type smaller, or leave the legend out")
                           .arg(legend.size())
                           .arg(QString::number(legend_height / FigureOptions::kFigureUnitsPerInch * 25.4, 'f', 0))
                           .arg(QString::number(canvas.height() / FigureOptions::kFigureUnitsPerInch * 25.4, 'f', 0));
@@ -399,7 +490,7 @@ bool QtChartsPlot::exportFigure(const QString& file, const FigureOptions& option
   render.pdf_resolution = FigureOptions::kFigureUnitsPerInch;
   render.title = QFileInfo(file).completeBaseName();
   const QRectF old_geometry = chart_->geometry();
-  const bool ok = paintFile(file, canvas, legend, text, options.background, render, error);
+  const bool ok = inLightColors([&] { return paintFile(file, canvas, legend, text, options.background, render, error); });
   chart_->setTitleFont(old_title);
   for (QValueAxis* axis : {x_, y_}) {
     axis->setLabelsFont(old_labels);
