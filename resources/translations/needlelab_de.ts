@@ -37,6 +37,13 @@
     </message>
 </context>
 <context>
+    <name>ChartView</name>
+    <message>
+        <source>Drag a rectangle to zoom, right-click to see all the data again; click a legend entry to hide or show its series</source>
+        <translation>Ein Rechteck aufziehen zum Vergrößern, Rechtsklick zeigt wieder alle Daten; ein Klick auf einen Legendeneintrag blendet seine Reihe aus oder ein</translation>
+    </message>
+</context>
+<context>
     <name>Dialogs</name>
     <message>
         <source>mm</source>
@@ -170,6 +177,120 @@
     <message>
         <source>What this session is about</source>
         <translation>Worum es in dieser Sitzung geht</translation>
+    </message>
+</context>
+<context>
+    <name>PlanReport</name>
+    <message>
+        <source>the controller&apos;s defaults</source>
+        <translation>die Vorgaben des Reglers</translation>
+    </message>
+    <message>
+        <source>Biopsy plan: %1</source>
+        <translation>Biopsieplan: %1</translation>
+    </message>
+    <message>
+        <source>Phantom or session file: &lt;b&gt;%1&lt;/b&gt;&lt;br&gt;Date: %2 · NeedleLab %3 · controller: %4 (%5) · organ-at-risk margin %6 mm&lt;br&gt;Controller settings: %7 · sensor %8 · filter %9</source>
+        <translation>Phantom- oder Sitzungsdatei: &lt;b&gt;%1&lt;/b&gt;&lt;br&gt;Datum: %2 · NeedleLab %3 · Regler: %4 (%5) · Sicherheitsabstand zu Risikoorganen %6 mm&lt;br&gt;Reglereinstellungen: %7 · Sensor %8 · Filter %9</translation>
+    </message>
+    <message>
+        <source>&lt;b&gt;Every figure in this report comes from a simulation&lt;/b&gt; of the phantom&apos;s needle and tissue model (NeedleLab). None is a measurement, and none is a clinical prediction for a patient.</source>
+        <translation>&lt;b&gt;Jeder Wert in diesem Bericht stammt aus einer Simulation&lt;/b&gt; des Nadel- und Gewebemodells des Phantoms (NeedleLab). Keiner ist eine Messung, und keiner ist eine klinische Vorhersage für einen Patienten.</translation>
+    </message>
+    <message>
+        <source>The slice image is not shown:</source>
+        <translation>Das Schnittbild wird nicht gezeigt:</translation>
+    </message>
+    <message>
+        <source>target</source>
+        <translation>Ziel</translation>
+    </message>
+    <message>
+        <source>depth&lt;br&gt;[mm]</source>
+        <translation>Tiefe&lt;br&gt;[mm]</translation>
+    </message>
+    <message>
+        <source>lateral&lt;br&gt;y [mm]</source>
+        <translation>seitlich&lt;br&gt;y [mm]</translation>
+    </message>
+    <message>
+        <source>template&lt;br&gt;hole</source>
+        <translation>Template-&lt;br&gt;Loch</translation>
+    </message>
+    <message>
+        <source>entry&lt;br&gt;[mm]</source>
+        <translation>Eintritt&lt;br&gt;[mm]</translation>
+    </message>
+    <message>
+        <source>straight&lt;br&gt;error&lt;br&gt;[mm]</source>
+        <translation>Fehler&lt;br&gt;gerade&lt;br&gt;[mm]</translation>
+    </message>
+    <message>
+        <source>straight&lt;br&gt;deflection&lt;br&gt;[mm]</source>
+        <translation>Auslenkung&lt;br&gt;gerade&lt;br&gt;[mm]</translation>
+    </message>
+    <message>
+        <source>error&lt;br&gt;unsteered&lt;br&gt;[mm]</source>
+        <translation>Fehler&lt;br&gt;ungesteuert&lt;br&gt;[mm]</translation>
+    </message>
+    <message>
+        <source>path following</source>
+        <translation>Pfadverfolgung</translation>
+    </message>
+    <message>
+        <source>point stabilisation</source>
+        <translation>Punktstabilisierung</translation>
+    </message>
+    <message>
+        <source>warnings</source>
+        <translation>Warnungen</translation>
+    </message>
+    <message>
+        <source>P base / template [%]</source>
+        <translation>P Basis / Template [%]</translation>
+    </message>
+    <message>
+        <source>min λ</source>
+        <translation>min. λ</translation>
+    </message>
+    <message>
+        <source>steps</source>
+        <translation>Schritte</translation>
+    </message>
+    <message>
+        <source>P: the largest lateral travel of the needle base and of the template over the run, as a percentage of the target depth. min λ: the smallest tissue stretch along the needle (1: uncompressed; below the phantom&apos;s warning level the tissue is over-compressed). Template hole: rows by their offset from the template&apos;s reference row, with the entry&apos;s offset from the hole centre when the plan falls between holes. Straight error: how far the straight insertion from the entry passes from the target at its depth (0 for a free entry; through a hole, the part of the free entry&apos;s offset the hole cannot give, which steering must correct). Tip error without steering: the planned straight insertion in the model.</source>
+        <translation>P: der größte seitliche Weg der Nadelbasis und des Templates über den Lauf, in Prozent der Zieltiefe. min. λ: die kleinste Gewebedehnung entlang der Nadel (1: ungestaucht; unter der Warnschwelle des Phantoms ist das Gewebe zu stark gestaucht). Template-Loch: Reihen nach ihrem Versatz von der Referenzreihe des Templates, mit dem Versatz des Eintritts von der Lochmitte, wenn der Plan zwischen Löcher fällt. Fehler gerade: wie weit die gerade Einführung vom Eintritt aus in der Tiefe des Ziels an diesem vorbeiführt (0 bei freiem Eintritt; durch ein Loch der Teil des Versatzes des freien Eintritts, den das Loch nicht liefern kann und den die Steuerung korrigieren muss). Fehler der Spitze ohne Steuerung: die geplante gerade Einführung im Modell.</translation>
+    </message>
+    <message>
+        <source>Entry: &lt;b&gt;%1&lt;/b&gt;.</source>
+        <translation>Eintritt: &lt;b&gt;%1&lt;/b&gt;.</translation>
+    </message>
+    <message>
+        <source>through the template hole nearest to the free entry</source>
+        <translation>durch das Template-Loch, das dem freien Eintritt am nächsten liegt</translation>
+    </message>
+    <message>
+        <source>free (the offset that makes the straight insertion hit)</source>
+        <translation>frei (der Versatz, mit dem die gerade Einführung trifft)</translation>
+    </message>
+    <message>
+        <source>the PDF could not be made in memory</source>
+        <translation>das PDF konnte nicht im Speicher erstellt werden</translation>
+    </message>
+    <message>
+        <source>page %1 of %2</source>
+        <translation>Seite %1 von %2</translation>
+    </message>
+    <message>
+        <source>the PDF could not be made</source>
+        <translation>das PDF konnte nicht erstellt werden</translation>
+    </message>
+</context>
+<context>
+    <name>QtChartsPlot</name>
+    <message>
+        <source>: the legend&apos;s %1 entries need %2 of the figure&apos;s %3 mm height; make the figure taller, the type smaller, or leave the legend out</source>
+        <translation>: die %1 Einträge der Legende brauchen %2 der %3 mm Höhe der Abbildung; die Abbildung höher oder die Schrift kleiner machen oder die Legende weglassen</translation>
     </message>
 </context>
 <context>
@@ -1052,6 +1173,10 @@ Bereich %3 bis %4</translation>
         <source>Quit</source>
         <translation>Beenden</translation>
     </message>
+    <message>
+        <source>controller of the study row</source>
+        <translation>Regler der Studienzeile</translation>
+    </message>
 </context>
 <context>
     <name>needlelab::ui::PhantomEditor</name>
@@ -1078,6 +1203,328 @@ Bereich %3 bis %4</translation>
     <message>
         <source>edit %1</source>
         <translation>%1 bearbeiten</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::PickList</name>
+    <message>
+        <source>none chosen</source>
+        <translation>nichts gewählt</translation>
+    </message>
+    <message>
+        <source>Choose…</source>
+        <translation>Auswählen…</translation>
+    </message>
+    <message>
+        <source>Opens the list to check or uncheck entries</source>
+        <translation>Öffnet die Liste, um Einträge an- oder abzuhaken</translation>
+    </message>
+    <message>
+        <source>%1 of %2</source>
+        <translation>%1 von %2</translation>
+    </message>
+    <message>
+        <source>Other</source>
+        <translation>Weitere</translation>
+    </message>
+    <message>
+        <source>another, typed</source>
+        <translation>ein weiterer, eingetippt</translation>
+    </message>
+    <message>
+        <source>others, comma-separated</source>
+        <translation>weitere, durch Kommas getrennt</translation>
+    </message>
+    <message>
+        <source>What the list does not name, as the command line takes it</source>
+        <translation>Was die Liste nicht nennt, so wie die Kommandozeile es annimmt</translation>
+    </message>
+    <message>
+        <source>%1: give %2</source>
+        <translation>%1: %2 angeben</translation>
+    </message>
+    <message>
+        <source>Nothing chosen: open the list to choose</source>
+        <translation>Nichts gewählt: zum Auswählen die Liste öffnen</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::RobustnessPanel</name>
+    <message>
+        <source>Run campaign</source>
+        <translation>Kampagne ausführen</translation>
+    </message>
+    <message>
+        <source>Every sample of every chosen target × task × controller, on all processor cores, in the background</source>
+        <translation>Jede Stichprobe jeder gewählten Kombination Ziel × Aufgabe × Regler, auf allen Prozessorkernen, im Hintergrund</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>Abbrechen</translation>
+    </message>
+    <message>
+        <source>Stop the campaign (a cancelled campaign shows nothing)</source>
+        <translation>Die Kampagne anhalten (eine abgebrochene Kampagne zeigt nichts)</translation>
+    </message>
+    <message>
+        <source>Samples of the tissue and the sensor noise per target × task × controller</source>
+        <translation>Stichproben des Gewebes und des Sensorrauschens je Ziel × Aufgabe × Regler</translation>
+    </message>
+    <message>
+        <source>Samples</source>
+        <translation>Stichproben</translation>
+    </message>
+    <message>
+        <source>Campaign seed: the same seed gives the same samples</source>
+        <translation>Startwert der Kampagne: derselbe Startwert ergibt dieselben Stichproben</translation>
+    </message>
+    <message>
+        <source>Seed</source>
+        <translation>Startwert</translation>
+    </message>
+    <message>
+        <source>all targets</source>
+        <translation>alle Ziele</translation>
+    </message>
+    <message>
+        <source>Comma-separated target ids, or empty for all</source>
+        <translation>Durch Kommas getrennte Ziel-IDs, oder leer für alle</translation>
+    </message>
+    <message>
+        <source>Targets</source>
+        <translation>Ziele</translation>
+    </message>
+    <message>
+        <source>both tasks</source>
+        <translation>beide Aufgaben</translation>
+    </message>
+    <message>
+        <source>point stabilisation</source>
+        <translation>Punktstabilisierung</translation>
+    </message>
+    <message>
+        <source>path following</source>
+        <translation>Pfadverfolgung</translation>
+    </message>
+    <message>
+        <source>Tasks</source>
+        <translation>Aufgaben</translation>
+    </message>
+    <message>
+        <source>The controllers the campaign runs, each on every target, task and sample</source>
+        <translation>Die Regler, die die Kampagne ausführt, jeder auf jedem Ziel, jeder Aufgabe und jeder Stichprobe</translation>
+    </message>
+    <message>
+        <source>Controllers</source>
+        <translation>Regler</translation>
+    </message>
+    <message>
+        <source>What varies between the samples&apos; tissues (nothing checked: none)</source>
+        <translation>Was zwischen den Geweben der Stichproben variiert (nichts angehakt: nichts)</translation>
+    </message>
+    <message>
+        <source>Tissue variation</source>
+        <translation>Gewebevariation</translation>
+    </message>
+    <message>
+        <source>How the tip is measured (one sensor)</source>
+        <translation>Wie die Spitze gemessen wird (ein Sensor)</translation>
+    </message>
+    <message>
+        <source>Sensor</source>
+        <translation>Sensor</translation>
+    </message>
+    <message>
+        <source>The tip estimate:</source>
+        <translation>Die Schätzung der Spitze:</translation>
+    </message>
+    <message>
+        <source>Filter</source>
+        <translation>Filter</translation>
+    </message>
+    <message>
+        <source> mm</source>
+        <translation> mm</translation>
+    </message>
+    <message>
+        <source>A hit: the biopsy core passes within this of the target (5 mm: a 0.5 cm³ lesion)</source>
+        <translation>Ein Treffer: der Biopsiezylinder führt höchstens so weit am Ziel vorbei (5 mm: eine Läsion von 0,5 cm³)</translation>
+    </message>
+    <message>
+        <source>Lesion radius</source>
+        <translation>Läsionsradius</translation>
+    </message>
+    <message>
+        <source>Length of the biopsy core, centred on the final tip</source>
+        <translation>Länge des Biopsiezylinders, mittig um die Endlage der Spitze</translation>
+    </message>
+    <message>
+        <source>Core length</source>
+        <translation>Zylinderlänge</translation>
+    </message>
+    <message>
+        <source>Box plots over all targets, or the histogram of one target</source>
+        <translation>Boxplots über alle Ziele oder das Histogramm eines Ziels</translation>
+    </message>
+    <message>
+        <source>box plots</source>
+        <translation>Boxplots</translation>
+    </message>
+    <message>
+        <source>histogram</source>
+        <translation>Histogramm</translation>
+    </message>
+    <message>
+        <source>What the box plots show</source>
+        <translation>Was die Boxplots zeigen</translation>
+    </message>
+    <message>
+        <source>pass distance</source>
+        <translation>Passierabstand</translation>
+    </message>
+    <message>
+        <source>base effort P</source>
+        <translation>Basisaufwand P</translation>
+    </message>
+    <message>
+        <source>template effort P</source>
+        <translation>Template-Aufwand P</translation>
+    </message>
+    <message>
+        <source>The target whose pass distances the histogram counts</source>
+        <translation>Das Ziel, dessen Passierabstände das Histogramm zählt</translation>
+    </message>
+    <message>
+        <source>The task shown</source>
+        <translation>Die gezeigte Aufgabe</translation>
+    </message>
+    <message>
+        <source>Export plot…</source>
+        <translation>Diagramm exportieren…</translation>
+    </message>
+    <message>
+        <source>Writes the plot shown as a figure: PNG, SVG or PDF (by the file&apos;s suffix), at the size, DPI and type size asked</source>
+        <translation>Schreibt das gezeigte Diagramm als Abbildung: PNG, SVG oder PDF (nach der Dateiendung), in der gewünschten Größe, DPI und Schriftgröße</translation>
+    </message>
+    <message>
+        <source>seed: &apos;%1&apos; is not a non-negative integer</source>
+        <translation>Startwert: „%1“ ist keine nichtnegative ganze Zahl</translation>
+    </message>
+    <message>
+        <source>targets: &apos;%1&apos; is not a target id</source>
+        <translation>Ziele: „%1“ ist keine Ziel-ID</translation>
+    </message>
+    <message>
+        <source>controllers</source>
+        <translation>Regler</translation>
+    </message>
+    <message>
+        <source>choose at least one</source>
+        <translation>mindestens einen wählen</translation>
+    </message>
+    <message>
+        <source>tissue variation</source>
+        <translation>Gewebevariation</translation>
+    </message>
+    <message>
+        <source>sensor</source>
+        <translation>Sensor</translation>
+    </message>
+    <message>
+        <source>choose one</source>
+        <translation>einen wählen</translation>
+    </message>
+    <message>
+        <source>controllers: %1</source>
+        <translation>Regler: %1</translation>
+    </message>
+    <message>
+        <source>campaign not started: %1</source>
+        <translation>Kampagne nicht gestartet: %1</translation>
+    </message>
+    <message>
+        <source>campaign failed: %1</source>
+        <translation>Kampagne fehlgeschlagen: %1</translation>
+    </message>
+    <message>
+        <source>campaign cancelled after %1 sample runs</source>
+        <translation>Kampagne nach %1 Stichprobenläufen abgebrochen</translation>
+    </message>
+    <message>
+        <source>campaign: %1 sample runs</source>
+        <translation>Kampagne: %1 Stichprobenläufe</translation>
+    </message>
+    <message>
+        <source>campaign running…</source>
+        <translation>Kampagne läuft…</translation>
+    </message>
+    <message>
+        <source>A session keeps the campaign&apos;s table, not its samples: run it again to plot them</source>
+        <translation>Eine Sitzung behält die Tabelle der Kampagne, nicht ihre Stichproben: die Kampagne erneut ausführen, um sie darzustellen</translation>
+    </message>
+    <message>
+        <source>Target</source>
+        <translation>Ziel</translation>
+    </message>
+    <message>
+        <source>Task</source>
+        <translation>Aufgabe</translation>
+    </message>
+    <message>
+        <source>Controller</source>
+        <translation>Regler</translation>
+    </message>
+    <message>
+        <source>n</source>
+        <translation>n</translation>
+    </message>
+    <message>
+        <source>Success [%]</source>
+        <translation>Erfolg [%]</translation>
+    </message>
+    <message>
+        <source>Hit [%]</source>
+        <translation>Treffer [%]</translation>
+    </message>
+    <message>
+        <source>Pass p50 [mm]</source>
+        <translation>Passierabstand p50 [mm]</translation>
+    </message>
+    <message>
+        <source>Pass p95 [mm]</source>
+        <translation>Passierabstand p95 [mm]</translation>
+    </message>
+    <message>
+        <source>P base p95 [%]</source>
+        <translation>P Basis p95 [%]</translation>
+    </message>
+    <message>
+        <source>P template p95 [%]</source>
+        <translation>P Template p95 [%]</translation>
+    </message>
+    <message>
+        <source>λ min p5</source>
+        <translation>λ min p5</translation>
+    </message>
+    <message>
+        <source>target %1</source>
+        <translation>Ziel %1</translation>
+    </message>
+    <message>
+        <source>Export plot</source>
+        <translation>Diagramm exportieren</translation>
+    </message>
+    <message>
+        <source>PNG (*.png);;SVG (*.svg);;PDF (*.pdf)</source>
+        <translation>PNG (*.png);;SVG (*.svg);;PDF (*.pdf)</translation>
+    </message>
+    <message>
+        <source>Export plot: the figure</source>
+        <translation>Diagramm exportieren: die Abbildung</translation>
+    </message>
+    <message>
+        <source>plot written to %1</source>
+        <translation>Diagramm geschrieben nach %1</translation>
     </message>
 </context>
 <context>
@@ -1193,6 +1640,12 @@ Bereich %3 bis %4</translation>
     <message>
         <source>could not recover: %1</source>
         <translation>Wiederherstellung nicht möglich: %1</translation>
+    </message>
+    <message>
+        <source>The session was opened without a damaged table:
+%1</source>
+        <translation>Die Sitzung wurde ohne eine beschädigte Tabelle geöffnet:
+%1</translation>
     </message>
 </context>
 <context>
@@ -1513,6 +1966,161 @@ Tiefe %3 mm, y %4 mm</translation>
     <message>
         <source>needle: tissue stretch λ</source>
         <translation>Nadel: Gewebedehnung λ</translation>
+    </message>
+</context>
+<context>
+    <name>needlelab::ui::StudyPanel</name>
+    <message>
+        <source>all</source>
+        <translation>alle</translation>
+    </message>
+    <message>
+        <source>Biopsy target ids to run, comma-separated (e.g. 8,9); empty: every target of the phantom</source>
+        <translation>Auszuführende Biopsie-Ziel-IDs, durch Kommas getrennt (z. B. 8,9); leer: jedes Ziel des Phantoms</translation>
+    </message>
+    <message>
+        <source>path</source>
+        <translation>Pfad</translation>
+    </message>
+    <message>
+        <source>Path following: the goal moves along the planned path ahead of the tip</source>
+        <translation>Pfadverfolgung: der Sollwert bewegt sich entlang des geplanten Pfads vor der Spitze her</translation>
+    </message>
+    <message>
+        <source>point</source>
+        <translation>Punkt</translation>
+    </message>
+    <message>
+        <source>Point stabilisation: the goal is the target at every step</source>
+        <translation>Punktstabilisierung: der Sollwert ist in jedem Schritt das Ziel</translation>
+    </message>
+    <message>
+        <source>The controllers the study runs, each on every target and task</source>
+        <translation>Die Regler, die die Studie ausführt, jeder auf jedem Ziel und jeder Aufgabe</translation>
+    </message>
+    <message>
+        <source>Controllers</source>
+        <translation>Regler</translation>
+    </message>
+    <message>
+        <source>Targets</source>
+        <translation>Ziele</translation>
+    </message>
+    <message>
+        <source>Tasks</source>
+        <translation>Aufgaben</translation>
+    </message>
+    <message>
+        <source>Run the study</source>
+        <translation>Studie ausführen</translation>
+    </message>
+    <message>
+        <source>Every chosen biopsy target × task × controller, on all processor cores, in the background (Run menu)</source>
+        <translation>Jede gewählte Kombination Biopsieziel × Aufgabe × Regler, auf allen Prozessorkernen, im Hintergrund (Menü Lauf)</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>Abbrechen</translation>
+    </message>
+    <message>
+        <source>Stop the study; the finished runs are kept</source>
+        <translation>Die Studie anhalten; die beendeten Läufe bleiben erhalten</translation>
+    </message>
+    <message>
+        <source>point stabilisation</source>
+        <translation>Punktstabilisierung</translation>
+    </message>
+    <message>
+        <source>path following</source>
+        <translation>Pfadverfolgung</translation>
+    </message>
+    <message>
+        <source>Which task the table shows</source>
+        <translation>Welche Aufgabe die Tabelle zeigt</translation>
+    </message>
+    <message>
+        <source>Runs finished of the study&apos;s runs</source>
+        <translation>Beendete Läufe von allen Läufen der Studie</translation>
+    </message>
+    <message>
+        <source>show</source>
+        <translation>zeigen</translation>
+    </message>
+    <message>
+        <source>Targets: &apos;%1&apos; is not a target id</source>
+        <translation>Ziele: „%1“ ist keine Ziel-ID</translation>
+    </message>
+    <message>
+        <source>Tasks: choose path, point or both</source>
+        <translation>Aufgaben: Pfad, Punkt oder beide wählen</translation>
+    </message>
+    <message>
+        <source>Controllers: %1</source>
+        <translation>Regler: %1</translation>
+    </message>
+    <message>
+        <source>Controllers: choose at least one</source>
+        <translation>Regler: mindestens einen wählen</translation>
+    </message>
+    <message>
+        <source>study not started: %1</source>
+        <translation>Studie nicht gestartet: %1</translation>
+    </message>
+    <message>
+        <source>study failed: %1</source>
+        <translation>Studie fehlgeschlagen: %1</translation>
+    </message>
+    <message>
+        <source>study cancelled: %1 runs finished</source>
+        <translation>Studie abgebrochen: %1 Läufe beendet</translation>
+    </message>
+    <message>
+        <source>study: %1 of %2 runs reached the goal</source>
+        <translation>Studie: %1 von %2 Läufen erreichten das Ziel</translation>
+    </message>
+    <message>
+        <source>study running…</source>
+        <translation>Studie läuft…</translation>
+    </message>
+    <message>
+        <source>Target</source>
+        <translation>Ziel</translation>
+    </message>
+    <message>
+        <source>Depth x [mm]</source>
+        <translation>Tiefe x [mm]</translation>
+    </message>
+    <message>
+        <source>Target y [mm]</source>
+        <translation>Ziel y [mm]</translation>
+    </message>
+    <message>
+        <source>%1: P base / template [% of depth]</source>
+        <translation>%1: P Basis / Template [% der Tiefe]</translation>
+    </message>
+    <message>
+        <source>The target&apos;s depth along the insertion axis</source>
+        <translation>Die Tiefe des Ziels entlang der Einführachse</translation>
+    </message>
+    <message>
+        <source>The target&apos;s lateral position y on the slice (not the needle&apos;s deflection)</source>
+        <translation>Die seitliche Position y des Ziels im Schnitt (nicht die Auslenkung der Nadel)</translation>
+    </message>
+    <message>
+        <source>n/a</source>
+        <translation>k. A.</translation>
+    </message>
+    <message>
+        <source>Effort P: the largest lateral excursion of the base / of the template from its start during the run, in % of the target depth (the paper&apos;s Table II); ✗ and the reason when the run failed; n/a: the template never held the needle (disabled), so it has no effort; a click on a cell shows the run on the charts and sets the controller dock to it</source>
+        <translation>Aufwand P: die größte seitliche Auslenkung der Basis / des Templates aus der Startlage während des Laufs, in % der Zieltiefe (Tabelle II des Artikels); ✗ und der Grund, wenn der Lauf fehlschlug; k. A.: das Template hielt die Nadel nie (deaktiviert), hat also keinen Aufwand; ein Klick auf eine Zelle zeigt den Lauf in den Diagrammen und stellt das Regler-Dock darauf ein</translation>
+    </message>
+    <message>
+        <source>target %1: a session keeps the study&apos;s table, not its runs; run the study again to chart them</source>
+        <translation>Ziel %1: eine Sitzung behält die Tabelle der Studie, nicht ihre Läufe; die Studie erneut ausführen, um sie in den Diagrammen zu zeigen</translation>
+    </message>
+    <message>
+        <source>study runs of target %1 (%2)</source>
+        <translation>Studienläufe von Ziel %1 (%2)</translation>
     </message>
 </context>
 <context>
