@@ -192,7 +192,12 @@ bool ExportService::exportRunCsv(const QString& file, QString* error) {
 
 bool ExportService::exportStudyCsv(const QString& file, QString* error) {
   if (src_.study->results().empty()) {
-    if (error) *error = tr("no study to export: run it first (Run ▸ Run the biopsy-target study)");
+    if (error) {
+      *error = src_.doc->session().study.empty()
+                   ? tr("no study to export: run it first (Run ▸ Run the biopsy-target study)")
+                   : tr("the session keeps the study's table, not its runs: run the study again "
+                        "to export it (Run ▸ Run the biopsy-target study)");
+    }
     return false;
   }
   try {

@@ -21,7 +21,8 @@ void selectPlatformForHeadless();
 /// The language the window speaks: `lang` ("de", "de_DE", "en"; empty: $NEEDLELAB_LANG, else
 /// the system locale). Installs NeedleLab's translation (:/i18n/needlelab_<lang>.qm) and Qt's
 /// own (qtbase_<lang>.qm) where there are, replacing those installed before, and makes that
-/// locale the default for the numbers the window shows (never for files). English, C or a
+/// locale the default for the numbers the window shows and exports as pictures or reports
+/// (never for data files). English, C or a
 /// language without a translation: the source strings. Returns the locale's name.
 QString installTranslations(const QString& lang = {});
 

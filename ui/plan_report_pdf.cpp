@@ -1,5 +1,6 @@
 #include "plan_report_pdf.h"
 
+#include <QLocale>
 #include <QDateTime>
 #include <QImage>
 #include <QPageLayout>
@@ -29,7 +30,8 @@ namespace needlelab::ui {
 
 namespace {
 
-QString num(double v, int decimals) { return QString::number(v, 'f', decimals); }
+/// A number in the report's language (the window's; the command line renders in the C locale).
+QString num(double v, int decimals) { return QLocale().toString(v, 'f', decimals); }
 
 QString esc(const std::string& s) { return QString::fromStdString(s).toHtmlEscaped(); }
 
@@ -272,7 +274,10 @@ bool planReportPdf(const PlanReport& report, const Phantom& phantom, const QStri
     const PlanReportPages now = pagesOf(doc, page.height());
     while (row < now.rows.size() && now.rows[row].first == now.rows[row].second) ++row;
     if (row == now.rows.size()) break;
-    if (breaks.count(static_cast<int>(row))) break;  // taller than a page: left as it falls
+    if (breaks.count(static_cast<int>(row))) {  // taller than a page: left as it falls, the rest kept whole
+      ++row;
+      continue;
+    }
     breaks.insert(static_cast<int>(row));
     layOut(breaks);
   }

@@ -351,6 +351,12 @@ bool SessionController::offerRecovery() {
         autosaveNow();  // under this window's own name before the old file goes
         emit message(tr("recovered the work autosaved at %1: save it to keep it")
                          .arg(f.lastModified().toString("hh:mm:ss")));
+        if (!problems.empty()) {
+          QStringList said;
+          for (const std::string& p : problems) said << QString::fromStdString(p);
+          dialogs_->warn(window_, tr("Recover unsaved work"),
+                         tr("The work was recovered without a damaged table:\n%1").arg(said.join("\n")));
+        }
       } catch (const std::exception& e) {
         emit message(tr("could not recover: %1").arg(QString::fromUtf8(e.what())));
         continue;  // keep the file for another try

@@ -973,14 +973,22 @@ SolveReport NeedleModel::moveTo(const Inputs& target, SimState& state, Workspace
     }
     accumulate(solveAt(u, state, ws));
     if (!total.converged) {
-      // solveAt left the state at the previous sub-step's inputs, not yet solved with the
-      // point added there: solve it with the point, so that it is the last converged
-      // sub-step as promised, and report the failure that stopped the move.
-      if (path_changed && !scene_.solver.solve_each_new_point) {
+      // solveAt left the state at its last equilibrium's dofs: at the previous sub-step's
+      // inputs, or part of the way if it halved. Where the tissue changed since (a point added
+      // after the previous sub-step, the tissue moved on to this sub-step's depth), bring the
+      // tissue back to where the state is and solve it again, so that it is the last
+      // converged state with its points, and report the failure that stopped the move.
+      const bool moved = track && !scene_.motion.empty() && updateMotion(state);
+      if ((path_changed && !scene_.solver.solve_each_new_point) || moved) {
         const SolveReport failed = total;
         accumulate(solveAt(state.inputs, state, ws));
+        const bool solved_again = total.converged;
         total.converged = false;
         total.message = failed.message;
+        if (!solved_again) {
+          total.message += "; nor could the state it stopped in be solved again with its tissue, so that "
+                           "state is not an equilibrium";
+        }
       }
       return total;
     }

@@ -176,8 +176,8 @@ class NeedleModel {
   /// the tip advances at most Δc per solve; lateral inputs are interpolated alike; after
   /// each solve a due contact point is added, which the next sub-step's solve takes in; the
   /// move's end is solved again with its point (every sub-step is, with
-  /// solver.solve_each_new_point). On failure the state is left at the last converged
-  /// sub-step, solved with its points, and the report says why.
+  /// solver.solve_each_new_point). On failure the state is left at the last converged sub-step,
+  /// solved again with its points and tissue, and the report says why (and if that failed too).
   SolveReport moveTo(const Inputs& target, SimState& state, Workspace& ws,
                      ContactUpdate contacts = ContactUpdate::kTrack) const;
 

@@ -11,8 +11,8 @@
 // met to rounding takes one branch or the other. Measured: the same code with a 100× tighter
 // tolerance (a more accurate answer) moves y_base by up to 1.2e-3 mm, the summary's p_template
 // by 7e-4 relative and final_err_mm by 9e-6 mm from the golden copy (tests/golden/README.md has
-// the table). The bounds are about 5-10× that freedom and 30-1000× below what a 1 % change of
-// the bevel offset moves (TheContractCatchesAOnePercentModelChange).
+// the table). The bounds are 6-80× that freedom and 17-3500× below what a 1 % change of the
+// bevel offset moves (TheContractCatchesAOnePercentModelChange).
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -40,7 +40,9 @@ namespace fs = std::filesystem;
 constexpr double kRelativeTolerance = 1e-6;
 constexpr double kAbsoluteTolerance = 1e-9;
 
-/// Columns that need other bounds: a number passes within abs + rel·|golden|.
+/// Columns that need other bounds: a number passes within abs + rel·|golden|. `why` gives the
+/// larger of the two differences from the golden copy measured in tests/golden/README.md (the
+/// same code solved 100× tighter; one solve per sub-step).
 struct ColumnBound {
   const char* column;
   double abs;
@@ -51,17 +53,17 @@ const ColumnBound kColumnBounds[] = {
     {"y_entry_mm", 1e-5, 0.0, "1.0e-6 mm: the straight insertion's tip, solved to 1e-8 N"},
     {"y_d_mm", 1e-5, 0.0, "1.0e-6 mm: the path starts at y_entry_mm"},
     {"k_d", 1e-6, 0.0, "1.4e-8: the path's slope, from y_entry_mm"},
-    {"y_tip_mm", 1e-2, 0.0, "1.1e-3 mm: the closed loop's amplification of the solve's 1e-7 mm"},
-    {"y_base_mm", 2e-2, 0.0, "3.9e-3 mm: the inputs that steer that tip"},
-    {"y_template_mm", 2e-2, 0.0, "1.9e-3 mm: likewise"},
-    {"dy_base_mm", 2e-2, 0.0, "3.0e-3 mm: the steps, from Broyden secants over 0.1-mm moves"},
-    {"dy_template_mm", 2e-2, 0.0, "1.8e-3 mm: likewise"},
+    {"y_tip_mm", 1e-2, 0.0, "8.9e-4 mm: the closed loop's amplification of the solve's 1e-7 mm"},
+    {"y_base_mm", 2e-2, 0.0, "3.3e-3 mm: the inputs that steer that tip"},
+    {"y_template_mm", 2e-2, 0.0, "1.4e-3 mm: likewise"},
+    {"dy_base_mm", 2e-2, 0.0, "2.5e-3 mm: the steps, from Broyden secants over 0.1-mm moves"},
+    {"dy_template_mm", 2e-2, 0.0, "1.3e-3 mm: likewise"},
     {"err_mm", 1e-3, 0.0, "4.7e-5 mm"},
-    {"final_err_mm", 1e-4, 0.0, "1.4e-5 mm"},
-    {"k_tip", 1e-3, 0.0, "3.2e-5"},
-    {"min_stretch", 2e-4, 0.0, "2.8e-5"},
-    {"jacobian_condition", 0.0, 1e-2, "1.4e-3 relative: cond of the estimated J"},
-    {"p_base", 1e-2, 1e-3, "1.2e-3 (1.2e-4 relative): the inputs' path length"},
+    {"final_err_mm", 1e-4, 0.0, "1.1e-5 mm"},
+    {"k_tip", 1e-3, 0.0, "2.7e-5"},
+    {"min_stretch", 2e-4, 0.0, "1.5e-5"},
+    {"jacobian_condition", 0.0, 1e-2, "1.1e-3 relative: cond of the estimated J"},
+    {"p_base", 1e-2, 1e-3, "2.5e-4 (2.3e-5 relative): the inputs' path length"},
     {"p_template", 0.0, 5e-3, "8.5e-4 relative: likewise"},
 };
 /// Columns not compared, and why.

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QFocusEvent>
 #include <QChartView>
 #include <QFormLayout>
 #include <QScrollArea>
@@ -1054,6 +1055,14 @@ TEST_F(MainWindowTest, AStudyRowClickShowsThatTargetsChartsTargetAndController) 
   table->clearSelection();
   table->setCurrentCell(-1, -1);
   w_->document().selectTarget(8);
+  // The table taking the focus makes its first cell current, selecting nothing: no row shown.
+  const int edits = w_->document().undoStack()->count();
+  QFocusEvent focus_in(QEvent::FocusIn, Qt::TabFocusReason);
+  QApplication::sendEvent(table, &focus_in);
+  QApplication::processEvents();
+  EXPECT_EQ(frontDock(), "Study");
+  EXPECT_EQ(w_->selectedTarget(), 8);
+  EXPECT_EQ(w_->document().undoStack()->count(), edits);
   table->selectRow(0);
   QApplication::processEvents();
   EXPECT_EQ(frontDock(), "Charts");

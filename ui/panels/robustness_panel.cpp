@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <QLocale>
 #include <QComboBox>
 #include <QDir>
 #include <QDoubleSpinBox>
@@ -371,15 +372,16 @@ void RobustnessPanel::showTable() {
   table_->setRowCount(static_cast<int>(summary.size()));
   for (int r = 0; r < static_cast<int>(summary.size()); ++r) {
     const CampaignResultRow& s = summary[r];
+    const QLocale shown;  // the window's numbers
     const QStringList cells = {QString::number(s.target_id), taskName(s.task),
                                QString::fromStdString(s.controller), QString::number(s.n),
-                               QString::number(100.0 * s.success_rate, 'f', 1),
-                               QString::number(100.0 * s.hit_rate, 'f', 1),
-                               QString::number(s.pass_distance_p50_mm, 'f', 2),
-                               QString::number(s.pass_distance_p95_mm, 'f', 2),
-                               QString::number(s.p_base_p95, 'f', 2),
-                               QString::number(s.p_template_p95, 'f', 2),
-                               QString::number(s.min_stretch_p05, 'f', 3)};
+                               shown.toString(100.0 * s.success_rate, 'f', 1),
+                               shown.toString(100.0 * s.hit_rate, 'f', 1),
+                               shown.toString(s.pass_distance_p50_mm, 'f', 2),
+                               shown.toString(s.pass_distance_p95_mm, 'f', 2),
+                               shown.toString(s.p_base_p95, 'f', 2),
+                               shown.toString(s.p_template_p95, 'f', 2),
+                               shown.toString(s.min_stretch_p05, 'f', 3)};
     for (int c = 0; c < cells.size(); ++c) table_->setItem(r, c, new QTableWidgetItem(cells[c]));
   }
   table_->resizeColumnsToContents();

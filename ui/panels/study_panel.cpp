@@ -1,6 +1,9 @@
 #include "panels/study_panel.h"
 
+#include <algorithm>
+
 #include <QApplication>
+#include <QLocale>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QLineEdit>
@@ -81,8 +84,15 @@ StudyPanel::StudyPanel(Document* doc, QWidget* parent)
   connect(cancel_, &QPushButton::clicked, this, &StudyPanel::cancel);
   // A click on a row, or a row selected from the keyboard, shows its runs.
   connect(table_, &QTableWidget::cellClicked, this, &StudyPanel::showRow);
-  connect(table_, &QTableWidget::currentCellChanged, this, [this](int row, int column) {
-    if (QApplication::mouseButtons() == Qt::NoButton) showRow(row, column);  // a click: on release
+  connect(table_, &QTableWidget::itemSelectionChanged, this, [this] {
+    // A click shows its row on release (cellClicked). A row selected from the keyboard shows
+    // it here; a table that takes the focus only makes a cell current (nothing selected), and
+    // a refill is nobody's choice: neither shows a row.
+    if (QApplication::mouseButtons() != Qt::NoButton || filling_) return;
+    const QList<QTableWidgetSelectionRange> chosen = table_->selectedRanges();
+    if (chosen.isEmpty()) return;
+    const int row = table_->currentRow() >= 0 ? table_->currentRow() : chosen.front().topRow();
+    showRow(row, std::max(0, table_->currentColumn()));
   });
   connect(task_, &QComboBox::currentIndexChanged, this, &StudyPanel::fill);
   connect(doc_, &Document::resultsChanged, this, &StudyPanel::resultsChanged);
@@ -202,6 +212,7 @@ void StudyPanel::fill() {
     if (!targets.contains(r.target_id)) targets << r.target_id;
   }
   columns_ = controllers;
+  filling_ = true;
   table_->clear();
   table_->setColumnCount(3 + static_cast<int>(controllers.size()));
   // Each column named for what it holds: the target's depth x and its lateral position y.
@@ -216,14 +227,15 @@ void StudyPanel::fill() {
     for (const StudyResultRow& r : rows) {
       if (r.target_id != targets[row] || r.task != task) continue;
       table_->setItem(row, 0, new QTableWidgetItem(QString::number(r.target_id)));
-      table_->setItem(row, 1, new QTableWidgetItem(QString::number(r.depth_mm, 'f', 2)));
-      table_->setItem(row, 2, new QTableWidgetItem(QString::number(r.y_mm, 'f', 2)));
+      const QLocale shown;  // the window's numbers (the id in column 0 stays plain: showRow reads it)
+      table_->setItem(row, 1, new QTableWidgetItem(shown.toString(r.depth_mm, 'f', 2)));
+      table_->setItem(row, 2, new QTableWidgetItem(shown.toString(r.y_mm, 'f', 2)));
       const int col = 3 + static_cast<int>(controllers.indexOf(QString::fromStdString(r.controller)));
       const bool success = r.stop == StopReason::kGoalReached;
       auto* item = new QTableWidgetItem(
           QString("%1 / %2%3")
-              .arg(r.p_base, 0, 'f', 2)
-              .arg(r.p_template ? QString::number(*r.p_template, 'f', 2) : tr("n/a"))
+              .arg(shown.toString(r.p_base, 'f', 2))
+              .arg(r.p_template ? shown.toString(*r.p_template, 'f', 2) : tr("n/a"))
               .arg(success ? QString() : QString::fromUtf8(" ✗ ") + stopReasonName(r.stop)));
       if (!success) item->setForeground(Qt::red);
       table_->setItem(row, col, item);
@@ -237,6 +249,7 @@ void StudyPanel::fill() {
            "a click on a cell shows the run on the charts and sets the controller dock to it"));
   }
   table_->resizeColumnsToContents();
+  filling_ = false;
 }
 
 void StudyPanel::showRow(int row, int column) {

@@ -72,6 +72,7 @@ class StudyPanel : public QWidget {
   QTableWidget* table_ = nullptr;
   std::vector<RunResult> results_;
   QStringList columns_;  ///< The table's controller columns' names, from the fourth column on.
+  bool filling_ = false;  ///< fill() is refilling the table (its current cell moves, nobody chose it).
 };
 
 }  // namespace needlelab::ui
