@@ -100,7 +100,8 @@ if(NEEDLELAB_BUILD_TESTS)
   if(NEEDLELAB_BUILD_GUI)
   # GUI tests: real widgets, offscreen, settings kept out of the user's home.
   add_executable(ui_test ui/main_window_test.cpp ui/scenario_menu_test.cpp ui/kinds_test.cpp
-                 ui/translation_test.cpp ui/charts_test.cpp ui/plan_report_pdf_test.cpp)
+                 ui/translation_test.cpp ui/core_words_test.cpp ui/charts_test.cpp
+                 ui/plan_report_pdf_test.cpp)
   target_link_libraries(ui_test PRIVATE needlelab_ui needlelab_cli needlelab_igtl GTest::gtest Qt6::Test Qt6::Svg DCMTK::dcmdata)  # the test writes a DICOM
   target_include_directories(ui_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/
   target_compile_definitions(ui_test PRIVATE NEEDLELAB_PHANTOM_DIR="${NEEDLELAB_PHANTOM_DIR}"

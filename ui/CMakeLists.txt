@@ -21,6 +21,9 @@ add_library(needlelab_ui
   document.cpp
   field_words.h
   field_words.cpp
+  core_words.h
+  core_words.cpp
+  core_words_list.cpp
   background_job.h
   background_job.cpp
   dialogs.h

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "control/settings.h"
+#include "core_words.h"
 #include "phantom/phantom.h"
 #include "sim/scene_fields.h"
 
@@ -14,19 +15,21 @@ namespace needlelab::ui {
 
 namespace {
 
-/// A field as people read it: the label its editor shows and its unit ("" when none).
+/// A field as people read it: the label its editor shows and its unit ("" when none), in
+/// English; label() and unit() say them in the window's language.
 struct FieldLabel {
   std::string path;  ///< As validation names it, a layer's or target's index as "[]".
-  QString label;
-  QString unit;
+  const char* label_source;
+  const char* unit_source;
+  [[nodiscard]] QString label() const { return coreWord(label_source); }
+  [[nodiscard]] QString unit() const { return coreWord(unit_source); }
 };
 
 template <class R>
 void addRecord(std::vector<FieldLabel>& out, const char* record,
                std::span<const RecordField<R>> fields) {
   for (const RecordField<R>& f : fields) {
-    out.push_back(
-        {std::string(record) + f.key, QString::fromUtf8(f.label), QString::fromUtf8(f.unit)});
+    out.push_back({std::string(record) + f.key, f.label, f.unit});
   }
 }
 
@@ -43,18 +46,19 @@ const std::vector<FieldLabel>& fieldLabels() {
     addRecord(t, "tissue_model.", tissueModelFields());
     addRecord(t, "solver.", solverFields());
     for (const SettingField& f : controllerSettingFields()) {
-      t.push_back({std::string("controller.") + f.key, QString::fromUtf8(f.label),
-                   QString::fromUtf8(f.unit)});
+      t.push_back({std::string("controller.") + f.key, f.label, f.unit});
     }
     t.push_back({"targets[]", "", ""});
     t.push_back({"targets[].id", "id", ""});
     t.push_back({"targets[].depth_mm", "x", "mm"});
     t.push_back({"targets[].y_mm", "y", "mm"});
-    t.push_back({"background.file", "slice image file", ""});
-    t.push_back({"background.pixel_spacing_mm[0]", "slice image pixel spacing (x)", "mm"});
-    t.push_back({"background.pixel_spacing_mm[1]", "slice image pixel spacing (y)", "mm"});
-    t.push_back({"background.origin_mm[0]", "slice image origin (x)", "mm"});
-    t.push_back({"background.origin_mm[1]", "slice image origin (y)", "mm"});
+    t.push_back({"background.file", QT_TRANSLATE_NOOP("CoreWords", "slice image file"), ""});
+    t.push_back({"background.pixel_spacing_mm[0]",
+                 QT_TRANSLATE_NOOP("CoreWords", "slice image pixel spacing (x)"), "mm"});
+    t.push_back({"background.pixel_spacing_mm[1]",
+                 QT_TRANSLATE_NOOP("CoreWords", "slice image pixel spacing (y)"), "mm"});
+    t.push_back({"background.origin_mm[0]", QT_TRANSLATE_NOOP("CoreWords", "slice image origin (x)"), "mm"});
+    t.push_back({"background.origin_mm[1]", QT_TRANSLATE_NOOP("CoreWords", "slice image origin (y)"), "mm"});
     return t;
   }();
   return table;
@@ -115,8 +119,9 @@ QString headOf(const Path& p, const Phantom* phantom) {
   const FieldLabel* f = findLabel(p.generic);
   if (!f) return {};
   const QString subject = subjectOf(p, phantom);
-  if (subject.isEmpty()) return f->label;
-  return f->label.isEmpty() ? subject : subject + ": " + f->label;
+  const QString label = f->label();
+  if (subject.isEmpty()) return label;
+  return label.isEmpty() ? subject : subject + ": " + label;
 }
 
 /// The shortest text of a number that reads back as it, large and small ones with an
@@ -165,8 +170,8 @@ QString keysToLabels(const QString& text, const Path& path) {
     if (!word.contains('_') && !word.contains('.')) continue;
     const FieldLabel* f = findLabel(parsePath(word.toStdString()).generic);
     if (!f) f = findLabel(path.record + word.toStdString());
-    if (!f || f->label.isEmpty()) continue;
-    out += text.mid(from, m.capturedStart() - from) + f->label;
+    if (!f || !*f->label_source) continue;
+    out += text.mid(from, m.capturedStart() - from) + f->label();
     from = m.capturedEnd();
   }
   return out + text.mid(from);
@@ -217,7 +222,7 @@ QString refusalInWords(const std::string& refusal, const Phantom* phantom) {
     static const QRegularExpression named(R"(^target -?\d+ (?:at )?)");
     reason.remove(named);
   }
-  if (const QString r = rangeInWords(reason, findLabel(path.generic)->unit); !r.isEmpty()) {
+  if (const QString r = rangeInWords(reason, findLabel(path.generic)->unit()); !r.isEmpty()) {
     return head + " " + r;
   }
   reason = tidyNumbers(keysToLabels(reason, path));

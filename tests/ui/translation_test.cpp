@@ -3,6 +3,7 @@
 // and makes the numbers it shows use the decimal comma; in English they are the source strings.
 #include <gtest/gtest.h>
 
+#include <QComboBox>
 #include <QDockWidget>
 #include <QLabel>
 #include <QLocale>
@@ -12,6 +13,8 @@
 
 #include "gui_main.h"
 #include "main_window.h"
+#include "panels/controller_panel.h"
+#include "panels/phantom_editor.h"
 #include "panels/targets_panel.h"
 #include "session_controller.h"
 #include "slice_view.h"
@@ -33,6 +36,10 @@ class TranslationTest : public ::testing::Test {
 /// What the test reads off a window: titles and shown numbers.
 struct Shown {
   QString file_menu, run_menu, targets_dock, charts_dock, tip_tab, mouse, depth_cell;
+  /// Words of the core's registries: the controller dock's label of the lateral step bound
+  /// and its tooltip, a controller kind in its combo box, the phantom editor's row of the
+  /// needle length and its layer table's column of the layer's start.
+  QString bound_label, bound_tooltip, kind_item, needle_row, layer_start;
 };
 
 Shown showWindow() {
@@ -54,6 +61,24 @@ Shown showWindow() {
   const QTableWidget* targets = w.findChild<TargetsPanel*>()->table();
   EXPECT_GE(targets->rowCount(), 1);
   if (targets->rowCount() >= 1) s.depth_cell = targets->item(0, 2)->text();
+  const auto* controller = w.findChild<ControllerPanel*>();
+  const auto* bound = controller->findChild<QLabel*>("label_regulation_bound_mm");
+  EXPECT_NE(bound, nullptr);
+  if (bound) {
+    s.bound_label = bound->text();
+    s.bound_tooltip = bound->toolTip();
+  }
+  const QList<QComboBox*> kinds = controller->findChildren<QComboBox*>();
+  for (const QComboBox* combo : kinds) {
+    const int mech = combo->findData(QString("mech"));
+    if (mech >= 0) s.kind_item = combo->itemText(mech);
+  }
+  const auto* phantom = w.findChild<PhantomEditor*>();
+  const QTableWidget* params = phantom->parameterTable();
+  EXPECT_GE(params->rowCount(), 1);
+  if (params->rowCount() >= 1) s.needle_row = params->verticalHeaderItem(0)->text();
+  EXPECT_GE(phantom->layerTable()->columnCount(), 2);
+  if (phantom->layerTable()->columnCount() >= 2) s.layer_start = phantom->layerTable()->horizontalHeaderItem(1)->text();
   return s;
 }
 
@@ -67,6 +92,12 @@ TEST_F(TranslationTest, GermanTurnsMenusDocksAndTabsGermanAndNumbersGetTheDecima
   EXPECT_EQ(de.tip_tab, "Spitze");
   EXPECT_EQ(de.mouse, "x 12,50 mm, y -3,25 mm");
   EXPECT_EQ(de.depth_cell, "30,62");  // prostate.json's target 1 at depth 30.62 mm
+  // The core's registry words (ui/core_words.h), German too.
+  EXPECT_EQ(de.bound_label, "Seitliche Schrittgrenze [mm]");
+  EXPECT_TRUE(de.bound_tooltip.startsWith("Größtes |Δy_base| oder |Δy_template| je Schritt")) << de.bound_tooltip.toStdString();
+  EXPECT_EQ(de.kind_item, "mechanikbasiert (zentrale Differenzen)");
+  EXPECT_EQ(de.needle_row, "Nadellänge [mm]");
+  EXPECT_EQ(de.layer_start, "Beginn [mm]");
 }
 
 TEST_F(TranslationTest, EnglishAndCShowTheSourceStringsAndTheDecimalPoint) {
@@ -82,6 +113,11 @@ TEST_F(TranslationTest, EnglishAndCShowTheSourceStringsAndTheDecimalPoint) {
     EXPECT_EQ(en.tip_tab, "Tip");
     EXPECT_EQ(en.mouse, "x 12.50 mm, y -3.25 mm");
     EXPECT_EQ(en.depth_cell, "30.62");
+    EXPECT_EQ(en.bound_label, "Lateral step bound [mm]");
+    EXPECT_TRUE(en.bound_tooltip.startsWith("Largest |Δy_base| or |Δy_template| per step")) << en.bound_tooltip.toStdString();
+    EXPECT_EQ(en.kind_item, "mechanics-based (central differences)");
+    EXPECT_EQ(en.needle_row, "needle length [mm]");
+    EXPECT_EQ(en.layer_start, "start [mm]");
   }
 }
 

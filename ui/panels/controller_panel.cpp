@@ -17,6 +17,7 @@
 #include <cmath>
 
 #include "control/registry.h"
+#include "core_words.h"
 #include "document.h"
 #include "field_words.h"
 #include "io/numbers.h"
@@ -34,7 +35,7 @@ bool shownAsField(const SettingField& f) { return f.section != SettingSection::k
 QString sectionLabels(SettingSection section) {
   QStringList labels;
   for (const SettingField& f : controllerSettingFields()) {
-    if (f.section == section) labels << f.label;
+    if (f.section == section) labels << coreWord(f.label);
   }
   return labels.join(", ");
 }
@@ -44,7 +45,7 @@ QString choicesTooltip(const SettingField& f) {
   QString text;
   if (!f.choices) return text;
   for (const SettingChoice& c : f.choices().values) {
-    text += QString("\n%1: %2").arg(QString::fromStdString(c.value), QString::fromStdString(c.help));
+    text += QString("\n%1: %2").arg(QString::fromStdString(c.value), coreWord(c.help.c_str()));
   }
   return text;
 }
@@ -56,7 +57,7 @@ QWidget* numberEditor(const SettingField& f) {
     spin->setRange(f.min, f.max);
     spin->setDecimals(3);
     spin->setSingleStep(f.max <= 2.0 ? 0.05 : 0.1);
-    if (*f.unit) spin->setSuffix(QString(" ") + f.unit);
+    if (*f.unit) spin->setSuffix(" " + coreWord(f.unit));
     spin->setKeyboardTracking(false);
     return spin;
   }
@@ -105,8 +106,9 @@ class WrappedNote : public QLabel {
 constexpr const char* kRefusedStyle = "background-color: #ffcdcd;";
 
 QString tooltip(const SettingField& f) {
-  if (f.choices) return QString(f.help) + choicesTooltip(f);
-  return ControllerPanel::tr("%1%2\nRange %3 to %4").arg(f.help, *f.unit ? QString(" [%1]").arg(f.unit) : QString())
+  if (f.choices) return coreWord(f.help) + choicesTooltip(f);
+  return ControllerPanel::tr("%1%2\nRange %3 to %4")
+      .arg(coreWord(f.help), *f.unit ? QString(" [%1]").arg(coreWord(f.unit)) : QString())
       .arg(f.min).arg(f.max);
 }
 
@@ -126,12 +128,12 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
   form->addRow(tr("Task"), task_);
   kind_ = new QComboBox;
   for (const ControllerKind& k : controllerKinds()) {
-    kind_->addItem(k.display_name, QString(k.id));
-    kind_->setItemData(kind_->count() - 1, k.summary, Qt::ToolTipRole);
+    kind_->addItem(coreWord(k.display_name), QString(k.id));
+    kind_->setItemData(kind_->count() - 1, coreWord(k.summary), Qt::ToolTipRole);
   }
   QStringList families;
   for (const ControllerFamilyInfo& f : controllerFamilies()) {
-    families << QString("%1: %2").arg(f.display_name, f.summary);
+    families << QString("%1: %2").arg(coreWord(f.display_name), coreWord(f.summary));
   }
   kind_->setToolTip(tr("Which controller steers.") + "\n" + families.join("\n"));
   form->addRow(tr("Controller"), kind_);
@@ -222,7 +224,7 @@ ControllerPanel::ControllerPanel(Document* doc, QWidget* parent) : QWidget(paren
     QWidget* editor = editors_.count(f.key) ? editors_.at(f.key) : editors_.at(std::string(f.key) + "[0]")->parentWidget();
     // A text field has no suffix to show the unit: the label carries it ("Lateral step bound [mm]").
     const bool unit_in_label = *f.unit && qobject_cast<QLineEdit*>(editor) != nullptr;
-    auto* label = new QLabel(unit_in_label ? QString("%1 [%2]").arg(f.label, f.unit) : QString(f.label));
+    auto* label = new QLabel(unit_in_label ? QString("%1 [%2]").arg(coreWord(f.label), coreWord(f.unit)) : coreWord(f.label));
     label->setObjectName(QString("label_") + f.key);
     label->setToolTip(tooltip(f));
     editor->setMinimumWidth(60);
@@ -318,7 +320,7 @@ QString ControllerPanel::jacobiansText() const { return jacobians_->text(); }
 
 void ControllerPanel::addField(const SettingField& f, QWidget*) {
   const std::string key = f.key;
-  const QString what = tr("set %1").arg(f.label);
+  const QString what = tr("set %1").arg(coreWord(f.label));
   if (std::holds_alternative<Eigen::Vector3d S::*>(f.member)) {
     auto* row = new QWidget;
     auto* h = new QHBoxLayout(row);
@@ -331,7 +333,7 @@ void ControllerPanel::addField(const SettingField& f, QWidget*) {
       spin->setSingleStep(0.05);
       spin->setMinimumWidth(64);
       spin->setKeyboardTracking(false);
-      spin->setToolTip(tr("%1, the tip's %2\n%3").arg(f.label, names[i], f.help));
+      spin->setToolTip(tr("%1, the tip's %2\n%3").arg(coreWord(f.label), names[i], coreWord(f.help)));
       h->addWidget(spin);
       editors_[key + "[" + std::to_string(i) + "]"] = spin;
       connect(spin, &QDoubleSpinBox::valueChanged, this, [this, what, key] { commit(what, key); });
@@ -346,7 +348,7 @@ void ControllerPanel::addField(const SettingField& f, QWidget*) {
   } else if (std::holds_alternative<int S::*>(f.member)) {
     auto* spin = new QSpinBox;
     spin->setRange(static_cast<int>(f.min), static_cast<int>(f.max));
-    if (*f.unit) spin->setSuffix(QString(" ") + f.unit);
+    if (*f.unit) spin->setSuffix(" " + coreWord(f.unit));
     spin->setKeyboardTracking(false);
     connect(spin, &QSpinBox::valueChanged, this, [this, what, key] { commit(what, key); });
     editor = spin;
@@ -355,7 +357,7 @@ void ControllerPanel::addField(const SettingField& f, QWidget*) {
     const SettingChoices choices = f.choices ? f.choices() : SettingChoices{};
     for (const SettingChoice& c : choices.values) {
       combo->addItem(QString::fromStdString(c.value));
-      combo->setItemData(combo->count() - 1, QString::fromStdString(c.help), Qt::ToolTipRole);
+      combo->setItemData(combo->count() - 1, coreWord(c.help.c_str()), Qt::ToolTipRole);
     }
     combo->setEditable(choices.open);
     if (combo->isEditable()) {

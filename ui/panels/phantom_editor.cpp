@@ -12,6 +12,7 @@
 #include <type_traits>
 #include <variant>
 
+#include "core_words.h"
 #include "document.h"
 #include "field_words.h"
 #include "io/numbers.h"
@@ -60,8 +61,9 @@ QString cellText(const Layer& l, const RecordField<Layer>& f) {
       f.member);
 }
 
+/// "needle length [mm]", in the window's language.
 QString withUnit(const char* label, const char* unit) {
-  return *unit ? QString("%1 [%2]").arg(label, unit) : QString(label);
+  return *unit ? QString("%1 [%2]").arg(coreWord(label), coreWord(unit)) : coreWord(label);
 }
 
 /// A label that says what was refused or is amiss, under a table: word-wrapped, in `colour`.
@@ -159,7 +161,7 @@ PhantomEditor::PhantomEditor(Document* doc, QWidget* parent) : QWidget(parent), 
   for (const RecordField<Layer>& f : columns) headers << withUnit(f.label, f.unit);
   layers_->setHorizontalHeaderLabels(headers);
   for (int c = 0; c < static_cast<int>(columns.size()); ++c) {
-    layers_->horizontalHeaderItem(c)->setToolTip(columns[c].help);
+    layers_->horizontalHeaderItem(c)->setToolTip(coreWord(columns[c].help));
   }
   layers_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   layers_->verticalHeader()->setVisible(false);
@@ -187,7 +189,7 @@ PhantomEditor::PhantomEditor(Document* doc, QWidget* parent) : QWidget(parent), 
   for (const PhantomField& f : fields) rows << withUnit(f.label, f.unit);
   params_->setVerticalHeaderLabels(rows);
   for (int r = 0; r < static_cast<int>(fields.size()); ++r) {
-    params_->verticalHeaderItem(r)->setToolTip(fields[r].help);
+    params_->verticalHeaderItem(r)->setToolTip(coreWord(fields[r].help));
   }
   layout->addWidget(new QLabel(tr("Needle, template, bevel and tissue model")));
   layout->addWidget(params_);
@@ -332,7 +334,7 @@ void PhantomEditor::cellEdited(Cell cell) {
   const Phantom& now = doc_->phantom();
   const QString what = cell.layer
                            ? tr("edit layer %1").arg(QString::fromStdString(now.scene.tissue.layers[cell.row].name))
-                           : tr("edit %1").arg(phantomFields()[cell.row].label);
+                           : tr("edit %1").arg(coreWord(phantomFields()[cell.row].label));
   // The cell's earlier refusal goes with this edit; a taken edit refreshes without it.
   refusals_.erase(cell);
   QString why;

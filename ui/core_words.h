@@ -1,0 +1,19 @@
+#pragma once
+
+#include <QString>
+#include <span>
+
+namespace needlelab::ui {
+
+/// A word of the core's registries (a setting's or a phantom field's label, unit and help, a
+/// controller kind's name and summary, a choice's help) as the window speaks: its translation
+/// in the context "CoreWords", or `source` itself when there is none (English). The core keeps
+/// these strings in English and knows no Qt; lupdate finds them in ui/core_words_list.cpp.
+[[nodiscard]] QString coreWord(const char* source);
+
+/// Every registry string the translations know, once each, in the registries' order: the list
+/// ui/core_words_list.cpp holds (written by `bash .ci/core-words`; a test in ui_test fails when
+/// a registry has a string it lacks).
+[[nodiscard]] std::span<const char* const> coreWordSources();
+
+}  // namespace needlelab::ui
