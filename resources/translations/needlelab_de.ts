@@ -44,6 +44,777 @@
     </message>
 </context>
 <context>
+    <name>CoreWords</name>
+    <message>
+        <source>slice image file</source>
+        <translation>Schnittbilddatei</translation>
+    </message>
+    <message>
+        <source>slice image pixel spacing (x)</source>
+        <translation>Pixelabstand des Schnittbilds (x)</translation>
+    </message>
+    <message>
+        <source>slice image pixel spacing (y)</source>
+        <translation>Pixelabstand des Schnittbilds (y)</translation>
+    </message>
+    <message>
+        <source>slice image origin (x)</source>
+        <translation>Ursprung des Schnittbilds (x)</translation>
+    </message>
+    <message>
+        <source>slice image origin (y)</source>
+        <translation>Ursprung des Schnittbilds (y)</translation>
+    </message>
+    <message>
+        <source>Controller</source>
+        <translation>Regler</translation>
+    </message>
+    <message>
+        <source>Which controller (see needlelab study --help)</source>
+        <translation>Welcher Regler (siehe needlelab study --help)</translation>
+    </message>
+    <message>
+        <source>Label</source>
+        <translation>Bezeichnung</translation>
+    </message>
+    <message>
+        <source>How tables and plots name the run</source>
+        <translation>Wie Tabellen und Diagramme den Lauf nennen</translation>
+    </message>
+    <message>
+        <source>Gains Kp (x, y, slope)</source>
+        <translation>Verstärkungen Kp (x, y, Steigung)</translation>
+    </message>
+    <message>
+        <source>1/step</source>
+        <translation>1/Schritt</translation>
+    </message>
+    <message>
+        <source>Proportional gains on the tip error [x, y, slope]: the fraction of the error removed per step</source>
+        <translation>Proportionale Verstärkungen auf den Fehler der Spitze [x, y, Steigung]: der Anteil des Fehlers, der je Schritt abgebaut wird</translation>
+    </message>
+    <message>
+        <source>Regulate lateral steps</source>
+        <translation>Seitliche Schritte begrenzen</translation>
+    </message>
+    <message>
+        <source>Scale both lateral steps down so that the larger stays within the lateral step bound (the paper&apos;s thresholding of the data-driven controller)</source>
+        <translation>Beide seitlichen Schritte so verkleinern, dass der größere innerhalb der seitlichen Schrittgrenze bleibt (die Schwellwertbildung des datengetriebenen Reglers im Paper)</translation>
+    </message>
+    <message>
+        <source>Lateral step bound</source>
+        <translation>Seitliche Schrittgrenze</translation>
+    </message>
+    <message>
+        <source>mm</source>
+        <translation>mm</translation>
+    </message>
+    <message>
+        <source>Largest |Δy_base| or |Δy_template| per step when regulating</source>
+        <translation>Größtes |Δy_base| oder |Δy_template| je Schritt beim Begrenzen</translation>
+    </message>
+    <message>
+        <source>Exploratory move</source>
+        <translation>Erkundungsbewegung</translation>
+    </message>
+    <message>
+        <source>Size of the one move per input from which the data-driven controller estimates J⁽⁰⁾; 0: it follows the sensor&apos;s lateral noise σ, 4σ within [0.1, 2] mm (0.1 mm with the ideal sensor, 2 mm with a 0.5 mm tracker)</source>
+        <translation>Größe der einen Bewegung je Eingang, aus der der datengetriebene Regler J⁽⁰⁾ schätzt; 0: sie folgt dem seitlichen Rauschen σ des Sensors, 4σ, zwischen 0,1 und 2 mm (0,1 mm mit dem idealen Sensor, 2 mm mit einem 0,5-mm-Tracker)</translation>
+    </message>
+    <message>
+        <source>Broyden minimum step</source>
+        <translation>Broyden-Mindestschritt</translation>
+    </message>
+    <message>
+        <source>No Broyden update after a move shorter than this</source>
+        <translation>Keine Broyden-Aktualisierung nach einer Bewegung, die kürzer ist als dies</translation>
+    </message>
+    <message>
+        <source>Model modulus scale</source>
+        <translation>Modulfaktor des Modells</translation>
+    </message>
+    <message>
+        <source>×</source>
+        <translation>×</translation>
+    </message>
+    <message>
+        <source>The mechanics-based controller&apos;s model: every layer&apos;s μ = the plant&apos;s × this (1.5: +50 %, 0.5: −50 %)</source>
+        <translation>Das Modell des mechanikbasierten Reglers: das μ jeder Schicht = das der Strecke × dies (1,5: +50 %, 0,5: −50 %)</translation>
+    </message>
+    <message>
+        <source>Difference step ε</source>
+        <translation>Differenzenschritt ε</translation>
+    </message>
+    <message>
+        <source>Step of the model&apos;s central differences (and the scale of the exact Jacobian&apos;s insertion derivative)</source>
+        <translation>Schritt der zentralen Differenzen des Modells (und der Maßstab der Ableitung nach der Einführung in der exakten Jacobi-Matrix)</translation>
+    </message>
+    <message>
+        <source>Insertion step bound</source>
+        <translation>Grenze des Einführschritts</translation>
+    </message>
+    <message>
+        <source>Largest |Δx_base| per step; the insertion is clipped, the lateral steps are not</source>
+        <translation>Größtes |Δx_base| je Schritt; die Einführung wird gekappt, die seitlichen Schritte nicht</translation>
+    </message>
+    <message>
+        <source>Lateral workspace ±</source>
+        <translation>Seitlicher Arbeitsraum ±</translation>
+    </message>
+    <message>
+        <source>Base and template stay within ±this of the axis (at most the model&apos;s lateral range)</source>
+        <translation>Basis und Template bleiben innerhalb ±dies um die Achse (höchstens der seitliche Bereich des Modells)</translation>
+    </message>
+    <message>
+        <source>Condition bound</source>
+        <translation>Konditionsschranke</translation>
+    </message>
+    <message>
+        <source>Damped least squares when cond(J) exceeds this</source>
+        <translation>Gedämpfte kleinste Quadrate, wenn cond(J) dies übersteigt</translation>
+    </message>
+    <message>
+        <source>Goal tolerance</source>
+        <translation>Zieltoleranz</translation>
+    </message>
+    <message>
+        <source>Success when the tip is this close to the target in (x, y)</source>
+        <translation>Erfolg, wenn die Spitze so nahe am Ziel ist, in (x, y)</translation>
+    </message>
+    <message>
+        <source>Step limit</source>
+        <translation>Schrittlimit</translation>
+    </message>
+    <message>
+        <source>steps</source>
+        <translation>Schritte</translation>
+    </message>
+    <message>
+        <source>The run fails after this many steps</source>
+        <translation>Der Lauf scheitert nach so vielen Schritten</translation>
+    </message>
+    <message>
+        <source>Safety stretch</source>
+        <translation>Sicherheitsdehnung</translation>
+    </message>
+    <message>
+        <source>Abort when the tissue stretch λ falls below this (over-compression)</source>
+        <translation>Abbruch, wenn die Gewebedehnung λ unter dies fällt (Überkompression)</translation>
+    </message>
+    <message>
+        <source>Overshoot limit</source>
+        <translation>Überschussgrenze</translation>
+    </message>
+    <message>
+        <source>Abort when the tip passes the target depth by more than this</source>
+        <translation>Abbruch, wenn die Spitze die Zieltiefe um mehr als dies überschreitet</translation>
+    </message>
+    <message>
+        <source>Sensor</source>
+        <translation>Sensor</translation>
+    </message>
+    <message>
+        <source>How the tip is measured (ideal: the true tip)</source>
+        <translation>Wie die Spitze gemessen wird (ideal: die wahre Spitze)</translation>
+    </message>
+    <message>
+        <source>the true tip (the paper&apos;s experiment)</source>
+        <translation>die wahre Spitze (das Experiment des Papers)</translation>
+    </message>
+    <message>
+        <source>an electromagnetic tracker at the tip: normal noise S mm on x and y, K on the slope (default S/20 mm)</source>
+        <translation>ein elektromagnetischer Tracker an der Spitze: normalverteiltes Rauschen S mm auf x und y, K auf der Steigung (Vorgabe S/20 mm)</translation>
+    </message>
+    <message>
+        <source>2-D ultrasound localisation: noise S mm, no detection with probability D per step</source>
+        <translation>2-D-Ultraschall-Lokalisierung: Rauschen S mm, keine Erkennung mit Wahrscheinlichkeit D je Schritt</translation>
+    </message>
+    <message>
+        <source>fibre-Bragg shape sensing: curvature noise K per mm every 0.5 mm, integrated to the tip</source>
+        <translation>Faser-Bragg-Formmessung: Krümmungsrauschen K je mm alle 0,5 mm, bis zur Spitze integriert</translation>
+    </message>
+    <message>
+        <source>Random seed</source>
+        <translation>Startwert</translation>
+    </message>
+    <message>
+        <source>Seed of the run&apos;s random generator (sensor noise)</source>
+        <translation>Startwert des Zufallsgenerators des Laufs (Sensorrauschen)</translation>
+    </message>
+    <message>
+        <source>Tip filter</source>
+        <translation>Spitzenfilter</translation>
+    </message>
+    <message>
+        <source>How the controller estimates the tip from the measurements</source>
+        <translation>Wie der Regler die Spitze aus den Messungen schätzt</translation>
+    </message>
+    <message>
+        <source>the controller uses each measurement as it is</source>
+        <translation>der Regler nimmt jede Messung, wie sie ist</translation>
+    </message>
+    <message>
+        <source>a Kalman filter: the tip advances along its heading as the needle is inserted, the lateral inputs&apos; predicted effect with an uncertainty growing with the move, the prior widened when the innovations say it is too confident (process noise process_noise_mm, process_noise_slope)</source>
+        <translation>ein Kalman-Filter: die Spitze rückt beim Einführen der Nadel entlang ihrer Richtung vor, die vorhergesagte Wirkung der seitlichen Eingänge mit einer Unsicherheit, die mit der Bewegung wächst, die Vorhersage verbreitert, wenn die Innovationen sagen, dass sie zu sicher ist (Prozessrauschen process_noise_mm, process_noise_slope)</translation>
+    </message>
+    <message>
+        <source>Process noise (x, y)</source>
+        <translation>Prozessrauschen (x, y)</translation>
+    </message>
+    <message>
+        <source>Kalman filter: how far the tip may move per step beyond its prediction (the insertion kinematics and the lateral inputs&apos; predicted effect)</source>
+        <translation>Kalman-Filter: wie weit sich die Spitze je Schritt über ihre Vorhersage hinaus bewegen darf (die Kinematik der Einführung und die vorhergesagte Wirkung der seitlichen Eingänge)</translation>
+    </message>
+    <message>
+        <source>Process noise (slope)</source>
+        <translation>Prozessrauschen (Steigung)</translation>
+    </message>
+    <message>
+        <source>Kalman filter: the same for the tip slope</source>
+        <translation>Kalman-Filter: dasselbe für die Steigung der Spitze</translation>
+    </message>
+    <message>
+        <source>Target sensor</source>
+        <translation>Zielsensor</translation>
+    </message>
+    <message>
+        <source>How the target is seen: ideal (where it is, moved with its tissue) or ultrasound:S (a noisy observation of S mm each step; the controller aims at its running estimate)</source>
+        <translation>Wie das Ziel gesehen wird: ideal (wo es ist, mit seinem Gewebe bewegt) oder ultrasound:S (eine verrauschte Beobachtung mit S mm je Schritt; der Regler zielt auf seine laufende Schätzung)</translation>
+    </message>
+    <message>
+        <source>the target where it is (moved with its tissue)</source>
+        <translation>das Ziel, wo es ist (mit seinem Gewebe bewegt)</translation>
+    </message>
+    <message>
+        <source>the target seen with 0.5 mm noise each step; aimed at its estimate</source>
+        <translation>das Ziel mit 0,5 mm Rauschen je Schritt gesehen; auf seine Schätzung gezielt</translation>
+    </message>
+    <message>
+        <source>the target seen with 1 mm noise each step; aimed at its estimate</source>
+        <translation>das Ziel mit 1 mm Rauschen je Schritt gesehen; auf seine Schätzung gezielt</translation>
+    </message>
+    <message>
+        <source>Inputs</source>
+        <translation>Eingänge</translation>
+    </message>
+    <message>
+        <source>The inputs the controller moves, any of insert (x_base), base (y_base), template (y_template), bevel (the fraction of the next step&apos;s contact points placed with the bevel turned by 180°; needs insert); the others stay where they start</source>
+        <translation>Die Eingänge, die der Regler bewegt, beliebige aus insert (x_base), base (y_base), template (y_template), bevel (der Anteil der Kontaktpunkte des nächsten Schritts, die mit um 180° gedrehter Fase gesetzt werden; braucht insert); die anderen bleiben, wo sie beginnen</translation>
+    </message>
+    <message>
+        <source>all three inputs</source>
+        <translation>alle drei Eingänge</translation>
+    </message>
+    <message>
+        <source>the base held</source>
+        <translation>die Basis festgehalten</translation>
+    </message>
+    <message>
+        <source>the template held</source>
+        <translation>das Template festgehalten</translation>
+    </message>
+    <message>
+        <source>the insertion held</source>
+        <translation>die Einführung festgehalten</translation>
+    </message>
+    <message>
+        <source>bevel steering: the insertion and the bevel&apos;s turns</source>
+        <translation>Fasensteuerung: die Einführung und die Drehungen der Fase</translation>
+    </message>
+    <message>
+        <source>shape manipulation and bevel steering together</source>
+        <translation>Formsteuerung und Fasensteuerung zusammen</translation>
+    </message>
+    <message>
+        <source>Outputs</source>
+        <translation>Ausgänge</translation>
+    </message>
+    <message>
+        <source>The tip outputs it steers, any of x, y, slope</source>
+        <translation>Die Ausgänge der Spitze, die er steuert, beliebige aus x, y, slope</translation>
+    </message>
+    <message>
+        <source>all three outputs</source>
+        <translation>alle drei Ausgänge</translation>
+    </message>
+    <message>
+        <source>the tip&apos;s position, not its slope</source>
+        <translation>die Position der Spitze, nicht ihre Steigung</translation>
+    </message>
+    <message>
+        <source>the lateral position and the slope</source>
+        <translation>die seitliche Position und die Steigung</translation>
+    </message>
+    <message>
+        <source>the depth and the slope</source>
+        <translation>die Tiefe und die Steigung</translation>
+    </message>
+    <message>
+        <source>Output weights (x, y, slope)</source>
+        <translation>Ausgangsgewichte (x, y, Steigung)</translation>
+    </message>
+    <message>
+        <source>Weights of the least-squares step when there are fewer inputs than outputs, and of the constrained step&apos;s tracking; 0, 0, 0: the gains Kp</source>
+        <translation>Gewichte des Kleinste-Quadrate-Schritts bei weniger Eingängen als Ausgängen und der Zielverfolgung des beschränkten Schritts; 0, 0, 0: die Verstärkungen Kp</translation>
+    </message>
+    <message>
+        <source>Redundancy</source>
+        <translation>Redundanz</translation>
+    </message>
+    <message>
+        <source>More inputs than outputs: what the step does in the null space of J</source>
+        <translation>Mehr Eingänge als Ausgänge: was der Schritt im Nullraum von J tut</translation>
+    </message>
+    <message>
+        <source>the smallest step</source>
+        <translation>der kleinste Schritt</translation>
+    </message>
+    <message>
+        <source>pull base and template back to their start in the null space</source>
+        <translation>Basis und Template im Nullraum zu ihrem Start zurückziehen</translation>
+    </message>
+    <message>
+        <source>raise the model&apos;s minimum tissue stretch in the null space (model-based)</source>
+        <translation>die minimale Gewebedehnung des Modells im Nullraum erhöhen (modellbasiert)</translation>
+    </message>
+    <message>
+        <source>Null-space gain</source>
+        <translation>Nullraum-Verstärkung</translation>
+    </message>
+    <message>
+        <source>min-effort: the fraction of the base and template offsets pulled back per step</source>
+        <translation>min-effort: der Anteil der Versätze von Basis und Template, der je Schritt zurückgezogen wird</translation>
+    </message>
+    <message>
+        <source>Stretch ascent</source>
+        <translation>Dehnungsanstieg</translation>
+    </message>
+    <message>
+        <source>max-stretch: the null-space move per step along the stretch gradient</source>
+        <translation>max-stretch: die Nullraum-Bewegung je Schritt entlang des Dehnungsgradienten</translation>
+    </message>
+    <message>
+        <source>Base budget ±</source>
+        <translation>Basisbudget ±</translation>
+    </message>
+    <message>
+        <source>The base never moves further than this from where it started (0: no budget)</source>
+        <translation>Die Basis bewegt sich nie weiter als dies von ihrem Start weg (0: kein Budget)</translation>
+    </message>
+    <message>
+        <source>Template budget ±</source>
+        <translation>Template-Budget ±</translation>
+    </message>
+    <message>
+        <source>The template never moves further than this from where it started (0: no budget)</source>
+        <translation>Das Template bewegt sich nie weiter als dies von seinem Start weg (0: kein Budget)</translation>
+    </message>
+    <message>
+        <source>Minimum stretch</source>
+        <translation>Mindestdehnung</translation>
+    </message>
+    <message>
+        <source>Each step keeps the model&apos;s predicted minimum tissue stretch λ at or above this (mechanics-based controllers; 0: off)</source>
+        <translation>Jeder Schritt hält die vom Modell vorhergesagte minimale Gewebedehnung λ bei oder über diesem Wert (mechanikbasierte Regler; 0: aus)</translation>
+    </message>
+    <message>
+        <source>Stretch trust region</source>
+        <translation>Vertrauensbereich der Dehnung</translation>
+    </message>
+    <message>
+        <source>With a minimum stretch: the largest base and template move per step, within which the model&apos;s linearised stretch prediction holds</source>
+        <translation>Mit einer Mindestdehnung: die größte Bewegung von Basis und Template je Schritt, innerhalb der die linearisierte Dehnungsvorhersage des Modells gilt</translation>
+    </message>
+    <message>
+        <source>Prediction horizon</source>
+        <translation>Vorhersagehorizont</translation>
+    </message>
+    <message>
+        <source>Predictive controllers: how far ahead of the tip the plan looks, in insertion depth; it is planned in steps of the insertion step bound (at most 30 steps)</source>
+        <translation>Prädiktive Regler: wie weit der Plan der Spitze vorausschaut, in Einführtiefe; geplant wird in Schritten der Grenze des Einführschritts (höchstens 30 Schritte)</translation>
+    </message>
+    <message>
+        <source>Move weight</source>
+        <translation>Auslenkungsgewicht</translation>
+    </message>
+    <message>
+        <source>mm²/mm²</source>
+        <translation>mm²/mm²</translation>
+    </message>
+    <message>
+        <source>Predictive controllers: cost of base and template standing away from their start (the effort), per mm² and predicted step, against the tip error&apos;s weighted mm²</source>
+        <translation>Prädiktive Regler: Kosten dafür, dass Basis und Template von ihrem Start entfernt stehen (der Aufwand), je mm² und vorhergesagtem Schritt, gegenüber den gewichteten mm² des Fehlers der Spitze</translation>
+    </message>
+    <message>
+        <source>Rate weight</source>
+        <translation>Ratengewicht</translation>
+    </message>
+    <message>
+        <source>Predictive controllers: cost of each base and template move per step, per mm², against the tip error&apos;s weighted mm²</source>
+        <translation>Prädiktive Regler: Kosten jeder Bewegung von Basis und Template je Schritt, je mm², gegenüber den gewichteten mm² des Fehlers der Spitze</translation>
+    </message>
+    <message>
+        <source>data-driven (regulated)</source>
+        <translation>datengetrieben (begrenzt)</translation>
+    </message>
+    <message>
+        <source>Broyden-updated Jacobian from exploratory moves; lateral steps regulated to the bound</source>
+        <translation>Broyden-aktualisierte Jacobi-Matrix aus Erkundungsbewegungen; seitliche Schritte auf die Grenze begrenzt</translation>
+    </message>
+    <message>
+        <source>data-driven (unregulated)</source>
+        <translation>datengetrieben (unbegrenzt)</translation>
+    </message>
+    <message>
+        <source>Broyden-updated Jacobian from exploratory moves; lateral steps as computed</source>
+        <translation>Broyden-aktualisierte Jacobi-Matrix aus Erkundungsbewegungen; seitliche Schritte wie berechnet</translation>
+    </message>
+    <message>
+        <source>mechanics-based (central differences)</source>
+        <translation>mechanikbasiert (zentrale Differenzen)</translation>
+    </message>
+    <message>
+        <source>Jacobian by central differences of a model whose moduli are the plant&apos;s × scale (+50: ×1.5, -50: ×0.5, *S: ×S)</source>
+        <translation>Jacobi-Matrix aus zentralen Differenzen eines Modells, dessen Moduln die der Strecke × Faktor sind (+50: ×1,5, -50: ×0,5, *S: ×S)</translation>
+    </message>
+    <message>
+        <source>mechanics-based (exact Jacobian)</source>
+        <translation>mechanikbasiert (exakte Jacobi-Matrix)</translation>
+    </message>
+    <message>
+        <source>Jacobian by linearising the model&apos;s equilibrium (one factorisation for all inputs)</source>
+        <translation>Jacobi-Matrix durch Linearisieren des Gleichgewichts des Modells (eine Faktorisierung für alle Eingänge)</translation>
+    </message>
+    <message>
+        <source>predictive (model predictive control)</source>
+        <translation>prädiktiv (modellprädiktive Regelung)</translation>
+    </message>
+    <message>
+        <source>Plans the moves of the next horizon_mm of insertion with a model whose moduli are the plant&apos;s × scale (+50: ×1.5, -50: ×0.5, *S: ×S); applies the first</source>
+        <translation>Plant die Bewegungen der nächsten horizon_mm der Einführung mit einem Modell, dessen Moduln die der Strecke × Faktor sind (+50: ×1,5, -50: ×0,5, *S: ×S); wendet die erste an</translation>
+    </message>
+    <message>
+        <source>no steering (straight insertion)</source>
+        <translation>keine Steuerung (gerade Einführung)</translation>
+    </message>
+    <message>
+        <source>The planned straight insertion to the target&apos;s depth, base and template held: the baseline</source>
+        <translation>Die geplante gerade Einführung bis zur Tiefe des Ziels, Basis und Template festgehalten: die Vergleichsbasis</translation>
+    </message>
+    <message>
+        <source>data-driven (Broyden)</source>
+        <translation>datengetrieben (Broyden)</translation>
+    </message>
+    <message>
+        <source>learns the Jacobian from its own moves: exploratory moves, then Broyden updates</source>
+        <translation>lernt die Jacobi-Matrix aus seinen eigenen Bewegungen: Erkundungsbewegungen, dann Broyden-Aktualisierungen</translation>
+    </message>
+    <message>
+        <source>mechanics-based (a model of the needle)</source>
+        <translation>mechanikbasiert (ein Modell der Nadel)</translation>
+    </message>
+    <message>
+        <source>takes the Jacobian from a mechanics model of its own, whose moduli are the plant&apos;s × a scale</source>
+        <translation>nimmt die Jacobi-Matrix aus einem eigenen Mechanikmodell, dessen Moduln die der Strecke × ein Faktor sind</translation>
+    </message>
+    <message>
+        <source>predictive (a model, over a horizon)</source>
+        <translation>prädiktiv (ein Modell, über einen Horizont)</translation>
+    </message>
+    <message>
+        <source>plans the moves of the next horizon of insertion with a mechanics model of its own and applies the first (receding horizon)</source>
+        <translation>plant die Bewegungen über den nächsten Horizont der Einführung mit einem eigenen Mechanikmodell und wendet die erste an (gleitender Horizont)</translation>
+    </message>
+    <message>
+        <source>no steering</source>
+        <translation>keine Steuerung</translation>
+    </message>
+    <message>
+        <source>the planned straight insertion, base and template held: the baseline</source>
+        <translation>die geplante gerade Einführung, Basis und Template festgehalten: die Vergleichsbasis</translation>
+    </message>
+    <message>
+        <source>name</source>
+        <translation>Name</translation>
+    </message>
+    <message>
+        <source>The layer&apos;s label</source>
+        <translation>Die Bezeichnung der Schicht</translation>
+    </message>
+    <message>
+        <source>start</source>
+        <translation>Beginn</translation>
+    </message>
+    <message>
+        <source>Layer begins at this depth from the skin</source>
+        <translation>Die Schicht beginnt in dieser Tiefe ab der Haut</translation>
+    </message>
+    <message>
+        <source>end</source>
+        <translation>Ende</translation>
+    </message>
+    <message>
+        <source>Layer ends at this depth</source>
+        <translation>Die Schicht endet in dieser Tiefe</translation>
+    </message>
+    <message>
+        <source>μ</source>
+        <translation>μ</translation>
+    </message>
+    <message>
+        <source>Pa</source>
+        <translation>Pa</translation>
+    </message>
+    <message>
+        <source>Ogden shear modulus (stiffness)</source>
+        <translation>Ogden-Schubmodul (Steifigkeit)</translation>
+    </message>
+    <message>
+        <source>α</source>
+        <translation>α</translation>
+    </message>
+    <message>
+        <source>Ogden exponent (strain hardening)</source>
+        <translation>Ogden-Exponent (Verfestigung)</translation>
+    </message>
+    <message>
+        <source>t_ref</source>
+        <translation>t_ref</translation>
+    </message>
+    <message>
+        <source>Undeformed tissue extent in the compression direction</source>
+        <translation>Unverformte Ausdehnung des Gewebes in Kompressionsrichtung</translation>
+    </message>
+    <message>
+        <source>needle length</source>
+        <translation>Nadellänge</translation>
+    </message>
+    <message>
+        <source>Free length from the base clamp to the tip</source>
+        <translation>Freie Länge von der Basisklemme bis zur Spitze</translation>
+    </message>
+    <message>
+        <source>outer diameter</source>
+        <translation>Außendurchmesser</translation>
+    </message>
+    <message>
+        <source>18 G is 1.27 mm</source>
+        <translation>18 G sind 1,27 mm</translation>
+    </message>
+    <message>
+        <source>inner diameter</source>
+        <translation>Innendurchmesser</translation>
+    </message>
+    <message>
+        <source>0 for a solid needle</source>
+        <translation>0 für eine massive Nadel</translation>
+    </message>
+    <message>
+        <source>Young&apos;s modulus</source>
+        <translation>Elastizitätsmodul</translation>
+    </message>
+    <message>
+        <source>MPa</source>
+        <translation>MPa</translation>
+    </message>
+    <message>
+        <source>Steel: 200 000 MPa</source>
+        <translation>Stahl: 200 000 MPa</translation>
+    </message>
+    <message>
+        <source>element length</source>
+        <translation>Elementlänge</translation>
+    </message>
+    <message>
+        <source>Target length of one beam element (smaller: finer mesh, slower)</source>
+        <translation>Sollänge eines Balkenelements (kleiner: feineres Netz, langsamer)</translation>
+    </message>
+    <message>
+        <source>template x</source>
+        <translation>Template x</translation>
+    </message>
+    <message>
+        <source>Position of the template before the skin (≤ 0)</source>
+        <translation>Position des Templates vor der Haut (≤ 0)</translation>
+    </message>
+    <message>
+        <source>template enabled</source>
+        <translation>Template aktiv</translation>
+    </message>
+    <message>
+        <source>1: the template holds the needle; 0: no template</source>
+        <translation>1: das Template hält die Nadel; 0: kein Template</translation>
+    </message>
+    <message>
+        <source>template clearance</source>
+        <translation>Template-Abstand</translation>
+    </message>
+    <message>
+        <source>The template is inactive while it is closer than this to the base clamp</source>
+        <translation>Das Template ist inaktiv, solange es der Basisklemme näher ist als dies</translation>
+    </message>
+    <message>
+        <source>template hole pitch</source>
+        <translation>Template-Lochabstand</translation>
+    </message>
+    <message>
+        <source>Distance between the template&apos;s rows of holes (5 mm is usual)</source>
+        <translation>Abstand zwischen den Lochreihen des Templates (5 mm sind üblich)</translation>
+    </message>
+    <message>
+        <source>template row 0 y</source>
+        <translation>Template-Reihe 0 y</translation>
+    </message>
+    <message>
+        <source>Lateral position of the template&apos;s reference row (row 0)</source>
+        <translation>Seitliche Position der Bezugsreihe des Templates (Reihe 0)</translation>
+    </message>
+    <message>
+        <source>bevel offset b</source>
+        <translation>Fasenversatz b</translation>
+    </message>
+    <message>
+        <source>Offset of each new contact point; its sign is the bevel&apos;s direction</source>
+        <translation>Versatz jedes neuen Kontaktpunkts; sein Vorzeichen ist die Richtung der Fase</translation>
+    </message>
+    <message>
+        <source>contact interval Δc</source>
+        <translation>Kontaktabstand Δc</translation>
+    </message>
+    <message>
+        <source>Distance between contact points as the tip advances</source>
+        <translation>Abstand der Kontaktpunkte, während die Spitze vorrückt</translation>
+    </message>
+    <message>
+        <source>smoothing w</source>
+        <translation>Glättung w</translation>
+    </message>
+    <message>
+        <source>Weight of the tip&apos;s deflection in a new contact point (0–1)</source>
+        <translation>Gewicht der Auslenkung der Spitze in einem neuen Kontaktpunkt (0–1)</translation>
+    </message>
+    <message>
+        <source>bevel flip cost</source>
+        <translation>Kosten einer Fasendrehung</translation>
+    </message>
+    <message>
+        <source>%</source>
+        <translation>%</translation>
+    </message>
+    <message>
+        <source>Effort counted per 180° turn of the bevel, in % of the target depth (as P)</source>
+        <translation>Aufwand, der je 180°-Drehung der Fase gezählt wird, in % der Zieltiefe (wie P)</translation>
+    </message>
+    <message>
+        <source>stretch clamp λ_min</source>
+        <translation>Dehnungsuntergrenze λ_min</translation>
+    </message>
+    <message>
+        <source>Lower clamp of the tissue stretch in the force law</source>
+        <translation>Untere Begrenzung der Gewebedehnung im Kraftgesetz</translation>
+    </message>
+    <message>
+        <source>over-compression λ_warn</source>
+        <translation>Überkompression λ_warn</translation>
+    </message>
+    <message>
+        <source>Stretch below which the shaft is flagged over-compressed</source>
+        <translation>Dehnung, unter der der Schaft als überkomprimiert markiert wird</translation>
+    </message>
+    <message>
+        <source>residual tolerance</source>
+        <translation>Residuumstoleranz</translation>
+    </message>
+    <message>
+        <source>N</source>
+        <translation>N</translation>
+    </message>
+    <message>
+        <source>Converged when ‖R‖∞ is at most this</source>
+        <translation>Konvergiert, wenn ‖R‖∞ höchstens dies ist</translation>
+    </message>
+    <message>
+        <source>constraint tolerance</source>
+        <translation>Nebenbedingungstoleranz</translation>
+    </message>
+    <message>
+        <source>... and the template constraint holds to this</source>
+        <translation>... und die Template-Nebenbedingung bis auf dies gilt</translation>
+    </message>
+    <message>
+        <source>rounding floor factor</source>
+        <translation>Faktor der Rundungsschwelle</translation>
+    </message>
+    <message>
+        <source>On fine meshes the tolerance is raised to this × ε × max|K| × max(1, ‖d‖∞)</source>
+        <translation>Auf feinen Netzen wird die Toleranz auf dies × ε × max|K| × max(1, ‖d‖∞) angehoben</translation>
+    </message>
+    <message>
+        <source>rounding floor load fraction</source>
+        <translation>Lastanteil der Rundungsschwelle</translation>
+    </message>
+    <message>
+        <source>A residual below the floor counts only where the floor is at most this fraction of the load</source>
+        <translation>Ein Residuum unter der Schwelle zählt nur, wo die Schwelle höchstens dieser Anteil der Last ist</translation>
+    </message>
+    <message>
+        <source>rounding step tolerance</source>
+        <translation>Schritttoleranz der Rundung</translation>
+    </message>
+    <message>
+        <source>... or once a Newton correction was at most this</source>
+        <translation>... oder sobald eine Newton-Korrektur höchstens dies war</translation>
+    </message>
+    <message>
+        <source>Newton iterations</source>
+        <translation>Newton-Iterationen</translation>
+    </message>
+    <message>
+        <source>Newton iterations per attempt</source>
+        <translation>Newton-Iterationen je Versuch</translation>
+    </message>
+    <message>
+        <source>halvings</source>
+        <translation>Halbierungen</translation>
+    </message>
+    <message>
+        <source>Input-increment halvings before giving up</source>
+        <translation>Halbierungen des Eingangsinkrements vor dem Aufgeben</translation>
+    </message>
+    <message>
+        <source>Gauss points</source>
+        <translation>Gauß-Punkte</translation>
+    </message>
+    <message>
+        <source>Gauss–Legendre points per integration segment (1–5)</source>
+        <translation>Gauß-Legendre-Punkte je Integrationsabschnitt (1–5)</translation>
+    </message>
+    <message>
+        <source>split at contact points</source>
+        <translation>an Kontaktpunkten teilen</translation>
+    </message>
+    <message>
+        <source>Also split integration segments at contact points (about 3× the work)</source>
+        <translation>Integrationsabschnitte auch an Kontaktpunkten teilen (etwa 3× der Aufwand)</translation>
+    </message>
+    <message>
+        <source>contact tolerance</source>
+        <translation>Kontakttoleranz</translation>
+    </message>
+    <message>
+        <source>Slack when comparing x_tip with x_last + Δc</source>
+        <translation>Spielraum beim Vergleich von x_tip mit x_last + Δc</translation>
+    </message>
+    <message>
+        <source>solve each new point</source>
+        <translation>jeden neuen Punkt lösen</translation>
+    </message>
+    <message>
+        <source>Solve every sub-step again after its new contact point (MODEL.md §5; ~25 % slower, the same equilibria within the tolerance)</source>
+        <translation>Jeden Teilschritt nach seinem neuen Kontaktpunkt erneut lösen (MODEL.md §5; ~25 % langsamer, dieselben Gleichgewichte innerhalb der Toleranz)</translation>
+    </message>
+</context>
+<context>
     <name>Dialogs</name>
     <message>
         <source>mm</source>
