@@ -110,11 +110,11 @@ TEST(CoreWords, TheListHoldsEveryRegistryWordAndNoOther) {
   std::vector<std::string> listed;
   for (const char* s : coreWordSources()) listed.emplace_back(s);
   for (const std::string& s : expected) {
-    EXPECT_NE(std::find(listed.begin(), listed.end(), s), listed.end())
+    EXPECT_TRUE(std::find(listed.begin(), listed.end(), s) != listed.end())
         << "ui/core_words_list.cpp lacks \"" << s << "\": run bash .ci/core-words";
   }
   for (const std::string& s : listed) {
-    EXPECT_NE(std::find(expected.begin(), expected.end(), s), expected.end())
+    EXPECT_TRUE(std::find(expected.begin(), expected.end(), s) != expected.end())
         << "ui/core_words_list.cpp has \"" << s << "\", which no registry holds now: run bash .ci/core-words";
   }
   EXPECT_EQ(listed.size(), expected.size()) << "run bash .ci/core-words";

@@ -11,6 +11,7 @@
 #include <QTabWidget>
 #include <QTableWidget>
 
+#include "field_words.h"
 #include "gui_main.h"
 #include "main_window.h"
 #include "panels/controller_panel.h"
@@ -93,11 +94,11 @@ TEST_F(TranslationTest, GermanTurnsMenusDocksAndTabsGermanAndNumbersGetTheDecima
   EXPECT_EQ(de.mouse, "x 12,50 mm, y -3,25 mm");
   EXPECT_EQ(de.depth_cell, "30,62");  // prostate.json's target 1 at depth 30.62 mm
   // The core's registry words (ui/core_words.h), German too.
-  EXPECT_EQ(de.bound_label, "Seitliche Schrittgrenze [mm]");
+  EXPECT_EQ(de.bound_label.toStdString(), "Seitliche Schrittgrenze [mm]");
   EXPECT_TRUE(de.bound_tooltip.startsWith("Größtes |Δy_base| oder |Δy_template| je Schritt")) << de.bound_tooltip.toStdString();
-  EXPECT_EQ(de.kind_item, "mechanikbasiert (zentrale Differenzen)");
-  EXPECT_EQ(de.needle_row, "Nadellänge [mm]");
-  EXPECT_EQ(de.layer_start, "Beginn [mm]");
+  EXPECT_EQ(de.kind_item.toStdString(), "mechanikbasiert (zentrale Differenzen)");
+  EXPECT_EQ(de.needle_row.toStdString(), "Nadellänge [mm]");
+  EXPECT_EQ(de.layer_start.toStdString(), "Beginn [mm]");
 }
 
 TEST_F(TranslationTest, EnglishAndCShowTheSourceStringsAndTheDecimalPoint) {
@@ -113,12 +114,21 @@ TEST_F(TranslationTest, EnglishAndCShowTheSourceStringsAndTheDecimalPoint) {
     EXPECT_EQ(en.tip_tab, "Tip");
     EXPECT_EQ(en.mouse, "x 12.50 mm, y -3.25 mm");
     EXPECT_EQ(en.depth_cell, "30.62");
-    EXPECT_EQ(en.bound_label, "Lateral step bound [mm]");
+    EXPECT_EQ(en.bound_label.toStdString(), "Lateral step bound [mm]");
     EXPECT_TRUE(en.bound_tooltip.startsWith("Largest |Δy_base| or |Δy_template| per step")) << en.bound_tooltip.toStdString();
-    EXPECT_EQ(en.kind_item, "mechanics-based (central differences)");
-    EXPECT_EQ(en.needle_row, "needle length [mm]");
-    EXPECT_EQ(en.layer_start, "start [mm]");
+    EXPECT_EQ(en.kind_item.toStdString(), "mechanics-based (central differences)");
+    EXPECT_EQ(en.needle_row.toStdString(), "needle length [mm]");
+    EXPECT_EQ(en.layer_start.toStdString(), "start [mm]");
   }
+}
+
+TEST_F(TranslationTest, ARefusalNamesTheFieldByItsLabelInTheWindowsLanguage) {
+  const std::string refusal = "controller.horizon_mm: 300 is outside [0.001, 200] mm";
+  installTranslations("de");
+  EXPECT_EQ(refusalInWords(refusal).toStdString(), "Vorhersagehorizont must be ≤ 200 mm (got 300 mm)");
+  EXPECT_TRUE(notANumberInWords("needle.length_mm", "abc").startsWith("Nadellänge "));
+  installTranslations("C");
+  EXPECT_EQ(refusalInWords(refusal).toStdString(), "Prediction horizon must be ≤ 200 mm (got 300 mm)");
 }
 
 TEST_F(TranslationTest, TheEnvironmentPicksTheLanguageWhenNoneIsGiven) {
