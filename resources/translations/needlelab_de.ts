@@ -203,7 +203,7 @@
     </message>
     <message>
         <source>Overshoot limit</source>
-        <translation>Überschussgrenze</translation>
+        <translation>Überschreitungsgrenze</translation>
     </message>
     <message>
         <source>Abort when the tip passes the target depth by more than this</source>
@@ -627,7 +627,7 @@
     </message>
     <message>
         <source>Target length of one beam element (smaller: finer mesh, slower)</source>
-        <translation>Sollänge eines Balkenelements (kleiner: feineres Netz, langsamer)</translation>
+        <translation>Solllänge eines Balkenelements (kleiner: feineres Netz, langsamer)</translation>
     </message>
     <message>
         <source>template x</source>
