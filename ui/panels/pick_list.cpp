@@ -17,6 +17,7 @@
 
 #include "control/registry.h"
 #include "control/sensor.h"
+#include "core_words.h"
 #include "study/variation.h"
 
 namespace needlelab::ui {
@@ -44,7 +45,7 @@ std::vector<PickList::Entry> PickList::controllerEntries() {
     // "mech, mech+50, mech-50, mech*S (S > 0)": a name per entry, S its parameter.
     for (QString name : QString::fromUtf8(k.names).split(QStringLiteral(", "))) {
       Entry e;
-      e.help = QString::fromUtf8(k.display_name) + ": " + QString::fromUtf8(k.summary);
+      e.help = coreWord(k.display_name) + ": " + coreWord(k.summary);
       const qsizetype paren = name.indexOf(QStringLiteral(" ("));
       QString hint;
       if (paren >= 0) {
@@ -70,7 +71,7 @@ std::vector<PickList::Entry> PickList::sensorEntries() {
   std::vector<Entry> out;
   for (const SensorKind& k : sensorKinds()) {
     Entry e;
-    e.help = QString::fromUtf8(k.syntax) + ": " + QString::fromUtf8(k.summary);
+    e.help = QString::fromUtf8(k.syntax) + ": " + coreWord(k.summary);
     const QString syntax = QString::fromUtf8(k.syntax);
     const qsizetype colon = syntax.indexOf(':');
     if (colon < 0) {

@@ -24,6 +24,7 @@
 #include "campaign_plots.h"
 #include "control/registry.h"
 #include "control/tip_filter.h"
+#include "core_words.h"
 #include "dialogs.h"
 #include "document.h"
 #include "io/numbers.h"
@@ -128,7 +129,7 @@ RobustnessPanel::RobustnessPanel(Document* doc, QWidget* parent)
   QString filters;
   for (const SettingChoice& c : tipFilterChoices().values) {
     filter_->addItem(QString::fromStdString(c.value));
-    filters += QString("\n%1: %2").arg(QString::fromStdString(c.value), QString::fromStdString(c.help));
+    filters += QString("\n%1: %2").arg(QString::fromStdString(c.value), coreWord(c.help.c_str()));
   }
   filter_->setToolTip(tr("The tip estimate:") + filters);
   addField(grid, 4, 0, tr("Filter"), filter_);
