@@ -1639,6 +1639,10 @@ Bereich %3 bis %4</translation>
         <source>overlaid runs</source>
         <translation>überlagerte Läufe</translation>
     </message>
+    <message>
+        <source>the session keeps the study&apos;s table, not its runs: run the study again to export it (Run ▸ Run the biopsy-target study)</source>
+        <translation>die Sitzung bewahrt die Tabelle der Studie, nicht ihre Läufe: die Studie erneut ausführen, um sie zu exportieren (Lauf ▸ Biopsie-Ziel-Studie ausführen)</translation>
+    </message>
 </context>
 <context>
     <name>needlelab::ui::IgtlServerDialog</name>
@@ -2416,6 +2420,12 @@ Bereich %3 bis %4</translation>
         <source>The session was opened without a damaged table:
 %1</source>
         <translation>Die Sitzung wurde ohne eine beschädigte Tabelle geöffnet:
+%1</translation>
+    </message>
+    <message>
+        <source>The work was recovered without a damaged table:
+%1</source>
+        <translation>Die Arbeit wurde ohne eine beschädigte Tabelle wiederhergestellt:
 %1</translation>
     </message>
 </context>
