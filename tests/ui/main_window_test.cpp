@@ -107,6 +107,16 @@ void writeBytes(const QString& path, const QByteArray& bytes) {
 }
 
 /// The file's bytes; empty when it cannot be read.
+/// Some pixel on a 7-px grid differs from the top-left one: not a blank image.
+bool notBlank(const QImage& image) {
+  for (int y = 0; y < image.height(); y += 7) {
+    for (int x = 0; x < image.width(); x += 7) {
+      if (image.pixel(x, y) != image.pixel(0, 0)) return true;
+    }
+  }
+  return false;
+}
+
 QByteArray readBytes(const QString& path) {
   QFile f(path);
   return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
@@ -878,11 +888,7 @@ TEST_F(MainWindowTest, ExportsChartsAndSliceThatReadBack) {
   const QImage png(dir.filePath("c_tip.png"));
   ASSERT_FALSE(png.isNull());
   EXPECT_EQ(png.size(), QSize(900, 600));
-  bool varied = false;
-  for (int y = 0; y < png.height() && !varied; y += 7) {
-    for (int x = 0; x < png.width() && !varied; x += 7) varied = png.pixel(x, y) != png.pixel(0, 0);
-  }
-  EXPECT_TRUE(varied);  // not a blank image
+  EXPECT_TRUE(notBlank(png));
   QSvgRenderer svg(dir.filePath("c_inputs.svg"));
   EXPECT_TRUE(svg.isValid());
   EXPECT_GT(QFileInfo(dir.filePath("c_error.pdf")).size(), 1000);
@@ -1596,11 +1602,7 @@ TEST_F(MainWindowTest, TheRobustnessTabShowsHistogramsAndExportsThePlotShown) {
   const QImage png(dir.filePath("hist.png"));
   ASSERT_FALSE(png.isNull());
   EXPECT_EQ(png.size(), QSize(900, 600));
-  bool varied = false;
-  for (int y = 0; y < png.height() && !varied; y += 7) {
-    for (int x = 0; x < png.width() && !varied; x += 7) varied = png.pixel(x, y) != png.pixel(0, 0);
-  }
-  EXPECT_TRUE(varied);  // not a blank image
+  EXPECT_TRUE(notBlank(png));
   EXPECT_TRUE(w_->lastMessage().contains("hist.png")) << w_->lastMessage().toStdString();
   dialogs_->save_files.push_back({dir.filePath("hist.svg"), "SVG (*.svg)"});
   ASSERT_TRUE(lab->exportPlot());
