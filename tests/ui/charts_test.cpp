@@ -136,6 +136,10 @@ TEST(DarkTheme, ChartsFollowADarkPaletteAndTheirFiguresStayLight) {
       EXPECT_LT(charts.chart(name)->backgroundColor().lightness(), 90) << name.toStdString();
       EXPECT_GT(charts.chart(name)->axisLabelColor().lightness(), 170) << name.toStdString();
     }
+    // A black series (the Limits chart's "insertion clipped" marks) is drawn in the text
+    // colour on the dark chart, where black would vanish.
+    charts.tip().setSeries("black", "black marks", {{1.0, 1.0}}, QColor(0, 0, 0), SeriesStyle::kMarkers);
+    EXPECT_GT(charts.tip().seriesColor("black").lightness(), 170);
     QTemporaryDir dir;
     const QString file = dir.filePath("tip.png");
     QString err;
@@ -163,9 +167,11 @@ TEST(DarkTheme, ChartsFollowADarkPaletteAndTheirFiguresStayLight) {
     EXPECT_GT(QImage(dir.filePath("tip2.png")).pixelColor(1, 1).lightness(), 240);
     EXPECT_LT(charts.tip().backgroundColor().lightness(), 90);
     // Back to a light palette: the window's chart follows.
+    EXPECT_GT(charts.tip().seriesColor("black").lightness(), 170);  // after the exports too
     QApplication::setPalette(old);
     QApplication::processEvents();
     EXPECT_GT(charts.tip().backgroundColor().lightness(), 200);
+    EXPECT_EQ(charts.tip().seriesColor("black"), QColor(0, 0, 0));  // black again on white
   }
   QApplication::setPalette(old);
 }

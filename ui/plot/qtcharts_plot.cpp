@@ -195,6 +195,19 @@ class QtChartsPlot final : public Plot {
       order_ << id;
     }
     if (s->name() != label) s->setName(label);
+    given_[id] = color;
+    paint(s, shownColor(color), style);
+    s->replace(points);
+    const bool hidden = hidden_.contains(id);
+    if (s->isVisible() == hidden) s->setVisible(!hidden);
+  }
+
+  /// The series' colour as drawn: a near-black one (the "insertion clipped" marks) in the
+  /// text colour on a dark chart, where black would vanish; files keep the colour given.
+  QColor shownColor(const QColor& given) const {
+    return dark_ && given.lightnessF() < 0.25 ? view_->palette().color(QPalette::WindowText) : given;
+  }
+  static void paint(QLineSeries* s, const QColor& color, SeriesStyle style) {
     QPen pen(color);
     pen.setWidthF(2.0);
     if (style == SeriesStyle::kDashed) pen.setStyle(Qt::DashLine);
@@ -207,15 +220,13 @@ class QtChartsPlot final : public Plot {
       s->setColor(color);
     }
     if (s->pen() != pen) s->setPen(pen);
-    s->replace(points);
-    const bool hidden = hidden_.contains(id);
-    if (s->isVisible() == hidden) s->setVisible(!hidden);
   }
 
   void finishFrame(const QStringList& keep) override {
     for (const QString& id : series_.keys()) {
       if (!keep.contains(id)) {
         QLineSeries* s = series_.take(id);
+        given_.remove(id);
         chart_->removeSeries(s);
         delete s;
         order_.removeAll(id);
@@ -264,7 +275,7 @@ class QtChartsPlot final : public Plot {
     } else {
       hidden_.insert(id);
     }
-    setSeries(id, s->name(), s->points(), colorOf(s), styleOf(s));
+    setSeries(id, s->name(), s->points(), given_.value(id, colorOf(s)), styleOf(s));
     rescale(true);
     refreshLegend();
   }
@@ -370,10 +381,12 @@ class QtChartsPlot final : public Plot {
       l->activate();
     }
   }
-  /// The entries of the series drawn: a file's legend names no curve it does not show.
+  /// The entries of the series drawn, for a file: it names no curve it does not show, and
+  /// gives each its colour as set (files are light whatever the window's theme).
   QVector<LegendEntry> visibleEntries() const {
     QVector<LegendEntry> out;
-    for (const LegendEntry& e : entries()) {
+    for (LegendEntry e : entries()) {
+      e.color = given_.value(e.id, e.color);
       if (!e.hidden) out.append(e);
     }
     return out;
@@ -385,7 +398,7 @@ class QtChartsPlot final : public Plot {
 
   /// The chart's colours: Qt Charts' light theme, or dark ones on the window's dark palette
   /// (its window colour behind, its text colour for titles and labels, grey grid lines).
-  void applyColors(bool dark) {
+  void applyColors(bool dark, bool refresh_legend = true) {
     dark_ = dark;
     Colors c = light_;
     if (dark) {
@@ -408,14 +421,18 @@ class QtChartsPlot final : public Plot {
       axis->setGridLinePen(c.grid);
       axis->setLinePen(c.axis_line);
     }
+    for (auto it = series_.cbegin(); it != series_.cend(); ++it) {
+      paint(it.value(), shownColor(given_.value(it.key(), colorOf(it.value()))), styleOf(it.value()));
+    }
+    if (refresh_legend) refreshLegend();  // not for a file's time: its legend is drawn from the series
   }
   /// Files are paper figures: light whatever the window's theme, for the time of `write`.
   template <class F>
   bool inLightColors(F write) {
     const bool dark = dark_;
-    if (dark) applyColors(false);
+    if (dark) applyColors(false, false);
     const bool ok = write();
-    if (dark) applyColors(true);
+    if (dark) applyColors(true, false);
     return ok;
   }
   struct Colors {
@@ -434,6 +451,7 @@ class QtChartsPlot final : public Plot {
   QValueAxis* x_ = new QValueAxis;
   QValueAxis* y_ = new QValueAxis;
   QMap<QString, QLineSeries*> series_;
+  QHash<QString, QColor> given_;  ///< Each series' colour as set (shownColor draws it).
   QSet<QString> hidden_;
   QPointF empty_x_{0.0, 100.0}, empty_y_{-10.0, 10.0};  ///< setEmptyRanges()
   bool zoomed_ = false;
