@@ -1,6 +1,7 @@
 # needlelab_core: the Qt-free simulation and control library.
 add_library(needlelab_core
   version.cpp
+  words.cpp
   tissue/tissue.cpp
   tissue/rest_path.cpp
   tissue/tissue_motion.cpp

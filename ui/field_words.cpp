@@ -1,5 +1,7 @@
 #include "field_words.h"
 
+#include <QCoreApplication>
+#include <QLocale>
 #include <QRegularExpression>
 #include <QStringList>
 #include <cmath>
@@ -14,6 +16,10 @@
 namespace needlelab::ui {
 
 namespace {
+
+struct FieldWords {
+  Q_DECLARE_TR_FUNCTIONS(FieldWords)
+};
 
 /// A field as people read it: the label its editor shows and its unit ("" when none), in
 /// English; label() and unit() say them in the window's language.
@@ -103,13 +109,13 @@ QString subjectOf(const Path& p, const Phantom* phantom) {
         !phantom->scene.tissue.layers[p.index].name.empty()) {
       return QString::fromStdString(phantom->scene.tissue.layers[p.index].name);
     }
-    return QString("layer %1").arg(p.index + 1);
+    return FieldWords::tr("layer %1").arg(p.index + 1);
   }
   if (p.of == Path::Of::kTarget) {
     if (phantom && p.index < static_cast<int>(phantom->targets.size())) {
-      return QString("target %1").arg(phantom->targets[p.index].id);
+      return FieldWords::tr("target %1").arg(phantom->targets[p.index].id);
     }
-    return QString("target %1").arg(p.index + 1);
+    return FieldWords::tr("target %1").arg(p.index + 1);
   }
   return {};
 }
@@ -191,16 +197,20 @@ QString rangeInWords(const QString& reason, const QString& field_unit) {
   if (!lo_ok || !hi_ok) return {};
   const QString named = m.captured(4).isEmpty() ? field_unit : m.captured(4);
   const QString unit = named.isEmpty() ? QString() : " " + named;
+  // The window's decimal point ("0,25" in German); compact's exponents read the same.
+  const auto compact = [](double x) { return needlelab::ui::compact(x).replace('.', QLocale().decimalPoint()); };
   QString must;
   if (value_ok && v > hi) {
-    must = "must be ≤ " + compact(hi) + unit;
+    must = FieldWords::tr("must be ≤ %1").arg(compact(hi) + unit);
   } else if (value_ok && v < lo) {
-    must = "must be ≥ " + compact(lo) + unit;
+    must = FieldWords::tr("must be ≥ %1").arg(compact(lo) + unit);
   } else {
-    must = "must lie in " + compact(lo) + " … " + compact(hi) + unit;
+    must = FieldWords::tr("must lie in %1 … %2").arg(compact(lo), compact(hi) + unit);
   }
-  QString said = "got " + (value_ok ? compact(v) : m.captured(1)) + unit;
-  if (!m.captured(5).isEmpty()) said += "; " + m.captured(5);
+  const QString got = (value_ok ? compact(v) : m.captured(1)) + unit;
+  // The range's reason (a core sentence) stays as the core says it.
+  const QString said = m.captured(5).isEmpty() ? FieldWords::tr("got %1").arg(got)
+                                                : FieldWords::tr("got %1; %2").arg(got, m.captured(5));
   return must + " (" + said + ")";
 }
 
@@ -238,7 +248,7 @@ QString notANumberInWords(const std::string& path, const QString& typed, const P
   const Path p = parsePath(path);
   QString head = headOf(p, phantom);
   if (head.isEmpty()) head = QString::fromStdString(path);
-  return head + " must be a number (got '" + typed + "')";
+  return head + " " + FieldWords::tr("must be a number (got '%1')").arg(typed);
 }
 
 }  // namespace needlelab::ui

@@ -22,6 +22,7 @@
 #include <QTextDocument>
 #include <QUrl>
 
+#include "core_words.h"
 #include "control/registry.h"
 #include "slice_view.h"
 #include "version.h"
@@ -43,7 +44,7 @@ QImage sliceImage(const Phantom& phantom, const PlanReport& report, QString* ima
   QMap<int, TargetInfo> info;
   for (const PlanReportRow& r : report.rows) {
     QStringList warnings;
-    for (const std::string& w : r.check.warnings) warnings << QString::fromStdString(w);
+    for (const TargetWarning& w : r.check.warnings) warnings << QString::fromStdString(warningText(w, windowWords()));
     info[r.target.id] = {r.check.y_entry_mm, QString::fromStdString(templateHoleName(r.check.hole)), warnings};
   }
   view.setTargetInfo(info);
@@ -62,7 +63,7 @@ struct PlanReportText {
 
 QString runCells(const RunResult& r) {
   if (r.steps == 0 && r.stop == StopReason::kRunning) return "<td>–</td><td>–</td><td>–</td>";
-  const QString failed = r.success() ? QString() : QString("<br><i>%1</i>").arg(stopReasonName(r.stop));
+  const QString failed = r.success() ? QString() : QString("<br><i>%1</i>").arg(coreWord(stopReasonText(r.stop)));
   return QString("<td align=right>%1 / %2%3</td><td align=right>%4</td><td align=right>%5</td>")
       .arg(num(r.effort.p_base, 2), num(r.effort.p_template, 2), failed, num(r.min_stretch, 3))
       .arg(r.steps);
@@ -78,7 +79,7 @@ struct ReportHtml {
 ReportHtml reportHtml(const PlanReport& report, const Phantom& phantom, const QString& source_file,
                       const QString& image_error) {
   ReportHtml out;
-  const QString controller = QString::fromStdString(controllerDisplayName(report.controller));
+  const QString controller = QString::fromStdString(controllerDisplayName(report.controller, windowWords()));
   // Every setting that differs from the controller's defaults, so that a reader can run it again.
   QStringList changed;
   for (const auto& [key, text] : settingsDifferingFromKind(report.controller)) {
@@ -120,7 +121,7 @@ ReportHtml reportHtml(const PlanReport& report, const Phantom& phantom, const QS
   out.headings += "</tr>";
   for (const PlanReportRow& r : report.rows) {
     QString warnings;
-    for (const std::string& w : r.check.warnings) warnings += (warnings.isEmpty() ? "" : "<br>") + esc(w);
+    for (const TargetWarning& w : r.check.warnings) warnings += (warnings.isEmpty() ? "" : "<br>") + esc(warningText(w, windowWords()));
     const QString id = QString::number(r.target.id) + (r.target.name.empty() ? "" : " " + esc(r.target.name));
     out.rows << QString(
                     "<tr><td>%1</td><td align=right>%2</td><td align=right>%3</td><td>%4</td><td "

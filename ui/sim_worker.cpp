@@ -3,6 +3,7 @@
 #include <QTimer>
 #include <algorithm>
 
+#include "core_words.h"
 #include "sim/insertion.h"
 
 namespace needlelab::ui {
@@ -114,8 +115,7 @@ void SimWorker::publish(std::vector<StepRecord> new_steps) {
     if (run_->finished()) {
       s.message = tr("run finished after %1 steps: %2")
                       .arg(s.total_steps)
-                      .arg(s.stop == StopReason::kGoalReached ? tr("goal reached")
-                                                              : QString(stopReasonName(s.stop))) +
+                      .arg(coreWord(stopReasonText(s.stop))) +
                   (run_->message().empty() ? QString() : ": " + QString::fromStdString(run_->message()));
     }
     if (const Eigen::Matrix3d* b = run_->estimatedJacobian()) s.broyden = *b;

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "core_words.h"
 #include "control/registry.h"
 #include "control/settings.h"
 #include "document.h"
@@ -194,7 +195,7 @@ void SimulationPresenter::onSnapshot(const SimSnapshot& s) {
     QMap<int, TargetInfo> info;
     for (const auto& [id, c] : s.target_checks) {
       QStringList warnings;
-      for (const std::string& w : c.warnings) warnings << QString::fromStdString(w);
+      for (const TargetWarning& w : c.warnings) warnings << QString::fromStdString(warningText(w, windowWords()));
       info[id] = {c.y_entry_mm, QString::fromStdString(templateHoleName(c.hole)), warnings};
     }
     views_.slice->setTargetInfo(info);
@@ -275,8 +276,7 @@ void SimulationPresenter::renderFrame() {
   views_.controller->setLiveText(liveValuesText());
   views_.controller->setJacobiansText(jacobiansText());
   const bool finished = snapshot_.stop != StopReason::kRunning;
-  QString reason = stopReasonName(snapshot_.stop);
-  if (snapshot_.stop == StopReason::kGoalReached) reason = "goal reached";
+  QString reason = coreWord(stopReasonText(snapshot_.stop));
   if (finished && !live_.steps.empty() && !live_.steps.back().message.empty()) {
     reason += " (" + QString::fromStdString(live_.steps.back().message) + ")";
   }
@@ -285,7 +285,7 @@ void SimulationPresenter::renderFrame() {
 }
 
 QString SimulationPresenter::runLabel(int target_id, Task task, const ControllerSettings& settings) {
-  return QString::fromStdString(runDisplayName(target_id, task, settings));
+  return QString::fromStdString(runDisplayName(target_id, task, settings, windowWords()));
 }
 
 QString SimulationPresenter::jacobiansText() const {
@@ -373,7 +373,7 @@ QString SimulationPresenter::liveValuesText() const {
     for (const auto& [p, line] : near_.needle) {
       if (seen.empty() || seen.back().first_segment != p.first_segment || seen.back().organ != p.organ) {
         seen.push_back(p);
-        t += tr("needle %1").arg(QString::fromStdString(proximityText(p))) + "\n";
+        t += tr("needle %1").arg(QString::fromStdString(proximityText(p, windowWords()))) + "\n";
       }
     }
     if (r.stop != StopReason::kRunning && !r.message.empty()) t += QString::fromStdString(r.message) + "\n";

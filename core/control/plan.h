@@ -65,7 +65,7 @@ struct TargetCheck {
   double y_entry_mm = 0.0;
   TemplateHole hole;
   double straight_error_mm = 0.0;  ///< As TargetPlan's (the phantom's planning.entry).
-  std::vector<std::string> warnings;
+  std::vector<TargetWarning> warnings;  ///< In people's words: warningText.
 
   bool operator==(const TargetCheck&) const = default;
 };

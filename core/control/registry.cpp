@@ -125,22 +125,32 @@ std::unique_ptr<Law> makeStraight(const ControllerSettings& s) {
   return std::make_unique<StraightInsertionLaw>(s);
 }
 
-// For people: the kind and its model, without the constraints.
-std::string displayData(const ControllerSettings&) { return "data-driven, regulated"; }
-std::string displayDataRaw(const ControllerSettings&) { return "data-driven, unregulated"; }
-std::string displayNone(const ControllerSettings&) { return "no steering"; }
-std::string displayMech(const ControllerSettings& s, bool exact) {
+// For people: the kind and its model, without the constraints. Every text here is one of
+// kNameWords, which translators see.
+constexpr const char* kNameWords[] = {
+    "data-driven, regulated", "data-driven, unregulated", "no steering", "mechanics, true moduli",
+    "mechanics %1 %",  // %1: the scale's change, signed ("−50")
+    "mechanics ×%1",   // %1: the scale ("1.25")
+    "%1, linearised J", "predictive, %1", "%1, λ ≥ %2", "%1, base ≤ %2 mm", "%1, template ≤ %2 mm",
+    "target %1 · %2 · %3",  // target id · task · controller
+    "path", "point"};
+
+std::string displayData(const ControllerSettings&, const Words& w) { return w.say("data-driven, regulated"); }
+std::string displayDataRaw(const ControllerSettings&, const Words& w) { return w.say("data-driven, unregulated"); }
+std::string displayNone(const ControllerSettings&, const Words& w) { return w.say("no steering"); }
+std::string displayMech(const ControllerSettings& s, bool exact, const Words& w) {
   const double k = s.model_modulus_scale;
   const double percent = std::round((k - 1.0) * 1000.0) / 10.0;
-  std::string name = k == 1.0 ? "mechanics, true moduli"
+  std::string name = k == 1.0 ? w.say("mechanics, true moduli")
                      : std::abs(percent - (k - 1.0) * 100.0) < 1e-9
-                         ? "mechanics " + std::string(percent > 0 ? "+" : "−") +
-                               shortestDecimal(std::abs(percent)) + " %"
-                         : "mechanics ×" + shortestDecimal(k);
-  return exact ? name + ", linearised J" : name;
+                         ? w.say("mechanics %1 %", {std::string(percent > 0 ? "+" : "−") + w.num(std::abs(percent))})
+                         : w.say("mechanics ×%1", {w.num(k)});
+  return exact ? w.say("%1, linearised J", {name}) : name;
 }
 
-std::string displayMpc(const ControllerSettings& s) { return "predictive, " + displayMech(s, false); }
+std::string displayMpc(const ControllerSettings& s, const Words& w) {
+  return w.say("predictive, %1", {displayMech(s, false, w)});
+}
 
 // The families. A new family: its value in ControllerFamily and a row here.
 constexpr const char* kDataSettings[] = {"regulation_bound_mm", "probe_step_mm",
@@ -179,14 +189,15 @@ const ControllerKind kKinds[] = {
      "×1.5, -50: ×0.5, *S: ×S)",
      [](std::string_view n) { return parseMech(n, false); },
      [](const ControllerSettings& s) { return nameMech(s, false); },
-     [](const ControllerSettings& s) { return displayMech(s, false); }, makeCentralDifference,
+     [](const ControllerSettings& s, const Words& w) { return displayMech(s, false, w); },
+     makeCentralDifference,
      makeResolvedRate},
     {"mech-exact", ControllerFamily::kModelBased, "mechanics-based (exact Jacobian)",
      "mech-exact, mech+50-exact, mech-50-exact, mech*S-exact (S > 0)",
      "Jacobian by linearising the model's equilibrium (one factorisation for all inputs)",
      [](std::string_view n) { return parseMech(n, true); },
      [](const ControllerSettings& s) { return nameMech(s, true); },
-     [](const ControllerSettings& s) { return displayMech(s, true); }, makeExact,
+     [](const ControllerSettings& s, const Words& w) { return displayMech(s, true, w); }, makeExact,
      makeResolvedRate},
     {"mpc", ControllerFamily::kPredictive, "predictive (model predictive control)",
      "mpc, mpc+50, mpc-50, mpc*S (S > 0)",
@@ -258,23 +269,25 @@ ControllerSettings controllerByName(const std::string& name) {
                               acceptedControllerNames() + ")");
 }
 
-std::string controllerDisplayName(const ControllerSettings& s) {
+std::string controllerDisplayName(const ControllerSettings& s, const Words& w) {
   // The constraints that change what a run does, so that two runs differing only in them
   // are told apart on a legend.
   const ControllerKind* k = findControllerKind(s.kind);
-  std::string name = k ? k->display_of(s) : s.name;
-  if (s.min_stretch > 0.0) name += ", λ ≥ " + shortestDecimal(s.min_stretch);
-  if (s.base_budget_mm > 0.0) name += ", base ≤ " + shortestDecimal(s.base_budget_mm) + " mm";
+  std::string name = k ? k->display_of(s, w) : s.name;
+  if (s.min_stretch > 0.0) name = w.say("%1, λ ≥ %2", {name, w.num(s.min_stretch)});
+  if (s.base_budget_mm > 0.0) name = w.say("%1, base ≤ %2 mm", {name, w.num(s.base_budget_mm)});
   if (s.template_budget_mm > 0.0) {
-    name += ", template ≤ " + shortestDecimal(s.template_budget_mm) + " mm";
+    name = w.say("%1, template ≤ %2 mm", {name, w.num(s.template_budget_mm)});
   }
   return name;
 }
 
-std::string runDisplayName(int target_id, Task task, const ControllerSettings& settings) {
-  return "target " + std::to_string(target_id) + " · " + taskName(task) + " · " +
-         controllerDisplayName(settings);
+std::string runDisplayName(int target_id, Task task, const ControllerSettings& settings, const Words& w) {
+  return w.say("target %1 · %2 · %3",
+               {std::to_string(target_id), w.say(taskName(task)), controllerDisplayName(settings, w)});
 }
+
+std::span<const char* const> controllerNameWords() { return kNameWords; }
 
 std::string controllerName(const ControllerSettings& settings) {
   const ControllerKind* k = findControllerKind(settings.kind);

@@ -11,6 +11,7 @@
 #include "control/settings.h"
 #include "control/task.h"
 #include "sim/scene.h"
+#include "words.h"
 
 namespace needlelab {
 
@@ -54,7 +55,7 @@ struct ControllerKind {
   /// The study name of settings of this kind ("mech+50" for a ×1.5 model).
   std::string (*name_of)(const ControllerSettings& settings);
   /// The kind and its model for people, without the constraints: "mechanics −50 %".
-  std::string (*display_of)(const ControllerSettings& settings);
+  std::string (*display_of)(const ControllerSettings& settings, const Words& words);
   /// The Jacobian source of a run; the controller's model (if any) is `nominal` with the
   /// settings' modulus scale.
   std::unique_ptr<JacobianEstimator> (*make_estimator)(const ControllerSettings& settings,
@@ -91,10 +92,14 @@ struct ControllerKind {
 
 /// The controller as people name it, for legends and tables: "data-driven, regulated",
 /// "mechanics −50 %", "mechanics ×1.25, linearised J", "no steering".
-[[nodiscard]] std::string controllerDisplayName(const ControllerSettings& settings);
+/// In English unless `words` says otherwise (the window's language).
+[[nodiscard]] std::string controllerDisplayName(const ControllerSettings& settings, const Words& words = {});
 
 /// A run for people: "target 9 · path · mechanics −50 %" (chart legends, kept runs).
-[[nodiscard]] std::string runDisplayName(int target_id, Task task, const ControllerSettings& settings);
+[[nodiscard]] std::string runDisplayName(int target_id, Task task, const ControllerSettings& settings,
+                                         const Words& words = {});
+/// Every text the two names above pass through Words::say, for translators.
+[[nodiscard]] std::span<const char* const> controllerNameWords();
 
 /// The accepted names, for --help and error messages: every kind's `names`.
 [[nodiscard]] std::string acceptedControllerNames();

@@ -31,6 +31,26 @@ const char* stopReasonName(StopReason r) {
   return "?";
 }
 
+const char* stopReasonText(StopReason r) {
+  switch (r) {
+    case StopReason::kRunning: return "running";
+    case StopReason::kGoalReached: return "goal reached";
+    case StopReason::kStepLimit: return "step limit reached";
+    case StopReason::kSolverFailure: return "solver failed";
+    case StopReason::kSafetyAbort: return "safety abort";
+    case StopReason::kAtDepth: return "at the target's depth, off the goal";
+    case StopReason::kInfeasible: return "no feasible step";
+    case StopReason::kControllerError: return "controller error";
+  }
+  return "?";
+}
+
+std::vector<const char*> stopReasonWords() {
+  std::vector<const char*> out;
+  for (StopReason r : kStopReasons) out.push_back(stopReasonText(r));
+  return out;
+}
+
 std::optional<StopReason> stopReasonFromName(std::string_view name) {
   for (StopReason r : kStopReasons) {
     if (name == stopReasonName(r)) return r;

@@ -2,6 +2,7 @@
 
 #include <optional>
 #include <string_view>
+#include <vector>
 
 namespace needlelab {
 
@@ -26,6 +27,10 @@ enum class StopReason {
 [[nodiscard]] const char* taskName(Task t);              ///< "path" or "point"
 [[nodiscard]] std::optional<Task> taskFromName(std::string_view name);
 [[nodiscard]] const char* stopReasonName(StopReason r);  ///< "goal", "step-limit", ...
+/// The reason for people, in English ("goal reached", "step limit reached"): the window
+/// shows it through Words::say; stopReasonWords() lists every one for translators.
+[[nodiscard]] const char* stopReasonText(StopReason r);
+[[nodiscard]] std::vector<const char*> stopReasonWords();
 /// The reason named by stopReasonName, or nullopt for any other text.
 [[nodiscard]] std::optional<StopReason> stopReasonFromName(std::string_view name);
 

@@ -29,7 +29,7 @@ std::string planReportCsv(const PlanReport& report) {
   }
   for (const PlanReportRow& r : report.rows) {
     std::string warnings;
-    for (const std::string& w : r.check.warnings) warnings += (warnings.empty() ? "" : "; ") + w;
+    for (const TargetWarning& w : r.check.warnings) warnings += (warnings.empty() ? "" : "; ") + warningText(w);
     s << r.target.id << ',' << quoted(r.target.name) << ',' << r.target.depth_mm << ','
       << r.target.y_mm << ',' << quoted(templateHoleName(r.check.hole)) << ',' << r.check.hole.row
       << ',' << r.check.hole.offset_mm << ',' << r.check.y_entry_mm << ','

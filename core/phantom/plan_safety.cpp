@@ -69,11 +69,6 @@ double segmentOrganDistance(const Polyline& polygon, const Point& a, const Point
   return d;
 }
 
-std::string mm(double v) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(1) << v;
-  return s.str();
-}
 
 }  // namespace
 
@@ -143,20 +138,35 @@ const Organ* biopsyOrgan(const Phantom& phantom) {
   return nullptr;
 }
 
-std::string proximityText(const OrganProximity& p) {
-  const std::string where = " (x " + mm(p.x_from_mm) + "\u2013" + mm(p.x_to_mm) + " mm)";
-  if (p.distance_mm == 0.0) return "enters " + p.organ + where;
-  return "passes " + mm(p.distance_mm) + " mm from " + p.organ + where;
+namespace {
+constexpr const char* kEnters = "enters %1 (x %2\u2013%3 mm)";           // organ, from, to
+constexpr const char* kPasses = "passes %1 mm from %2 (x %3\u2013%4 mm)";  // distance, organ, from, to
+constexpr const char* kOutside = "outside the %1 (the biopsy organ), %2 mm from it";  // organ, distance
+}  // namespace
+
+std::string proximityText(const OrganProximity& p, const Words& w) {
+  if (p.distance_mm == 0.0) return w.say(kEnters, {p.organ, w.num(p.x_from_mm, 1), w.num(p.x_to_mm, 1)});
+  return w.say(kPasses, {w.num(p.distance_mm, 1), p.organ, w.num(p.x_from_mm, 1), w.num(p.x_to_mm, 1)});
 }
 
-std::vector<std::string> targetWarnings(const Phantom& phantom, const Target& target,
-                                        const Polyline& planned_path, double margin_mm) {
-  std::vector<std::string> out;
+std::string warningText(const TargetWarning& warning, const Words& w) {
+  if (warning.outside_biopsy_organ) return w.say(kOutside, {warning.near.organ, w.num(warning.near.distance_mm, 1)});
+  return proximityText(warning.near, w);
+}
+
+std::vector<const char*> planSafetyWords() { return {kEnters, kPasses, kOutside}; }
+
+std::vector<TargetWarning> targetWarnings(const Phantom& phantom, const Target& target,
+                                          const Polyline& planned_path, double margin_mm) {
+  std::vector<TargetWarning> out;
   if (const Organ* b = biopsyOrgan(phantom); b && !insidePolygon(b->outline_mm, target.depth_mm, target.y_mm)) {
-    out.push_back("outside the " + b->name + " (the biopsy organ), " +
-                  mm(distanceToPolygon(b->outline_mm, target.depth_mm, target.y_mm)) + " mm from it");
+    TargetWarning w;
+    w.outside_biopsy_organ = true;
+    w.near.organ = b->name;
+    w.near.distance_mm = distanceToPolygon(b->outline_mm, target.depth_mm, target.y_mm);
+    out.push_back(w);
   }
-  for (const OrganProximity& p : organsNear(phantom, planned_path, margin_mm)) out.push_back(proximityText(p));
+  for (const OrganProximity& p : organsNear(phantom, planned_path, margin_mm)) out.push_back({false, p});
   return out;
 }
 

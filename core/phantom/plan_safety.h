@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "phantom/phantom.h"
+#include "words.h"
 
 namespace needlelab {
 
@@ -41,6 +42,8 @@ struct OrganProximity {
   double x_from_mm = 0.0;      ///< The stretch of the path within the margin, along x.
   double x_to_mm = 0.0;
   std::size_t first_segment = 0, last_segment = 0;  ///< Segments [first, last] of the path.
+
+  bool operator==(const OrganProximity&) const = default;
 };
 
 /// Every stretch of `path` within `margin_mm` of an organ marked at_risk (one per organ
@@ -57,10 +60,23 @@ struct OrganProximity {
 [[nodiscard]] const Organ* biopsyOrgan(const Phantom& phantom);
 
 /// One warning for people: "passes 1.2 mm from urethra (x 35.0–52.0 mm)", "enters rectum
-/// (x …)", "outside the prostate (the biopsy organ)".
-[[nodiscard]] std::string proximityText(const OrganProximity& p);
+/// (x …)"; in English unless `words` says otherwise.
+[[nodiscard]] std::string proximityText(const OrganProximity& p, const Words& words = {});
+
+/// A warning about a target: its planned path near an organ at risk (`near`), or the target
+/// outside the biopsy organ (`near.organ` that organ, `near.distance_mm` how far outside).
+struct TargetWarning {
+  bool outside_biopsy_organ = false;
+  OrganProximity near;
+
+  bool operator==(const TargetWarning&) const = default;
+};
+/// "outside the prostate (the biopsy organ), 3.1 mm from it", or proximityText's sentence.
+[[nodiscard]] std::string warningText(const TargetWarning& w, const Words& words = {});
 /// The warnings of a target and its planned tip path (from the skin to the target).
-[[nodiscard]] std::vector<std::string> targetWarnings(const Phantom& phantom, const Target& target,
-                                                      const Polyline& planned_path, double margin_mm);
+[[nodiscard]] std::vector<TargetWarning> targetWarnings(const Phantom& phantom, const Target& target,
+                                                        const Polyline& planned_path, double margin_mm);
+/// Every text the sentences above pass through Words::say, for translators.
+[[nodiscard]] std::vector<const char*> planSafetyWords();
 
 }  // namespace needlelab

@@ -813,6 +813,102 @@
         <source>Solve every sub-step again after its new contact point (MODEL.md §5; ~25 % slower, the same equilibria within the tolerance)</source>
         <translation>Jeden Teilschritt nach seinem neuen Kontaktpunkt erneut lösen (MODEL.md §5; ~25 % langsamer, dieselben Gleichgewichte innerhalb der Toleranz)</translation>
     </message>
+    <message>
+        <source>data-driven, regulated</source>
+        <translation>datengetrieben, begrenzt</translation>
+    </message>
+    <message>
+        <source>data-driven, unregulated</source>
+        <translation>datengetrieben, unbegrenzt</translation>
+    </message>
+    <message>
+        <source>mechanics, true moduli</source>
+        <translation>Mechanik, wahre Moduln</translation>
+    </message>
+    <message>
+        <source>mechanics %1 %</source>
+        <translation>Mechanik %1 %</translation>
+    </message>
+    <message>
+        <source>mechanics ×%1</source>
+        <translation>Mechanik ×%1</translation>
+    </message>
+    <message>
+        <source>%1, linearised J</source>
+        <translation>%1, linearisiertes J</translation>
+    </message>
+    <message>
+        <source>predictive, %1</source>
+        <translation>prädiktiv, %1</translation>
+    </message>
+    <message>
+        <source>%1, λ ≥ %2</source>
+        <translation>%1, λ ≥ %2</translation>
+    </message>
+    <message>
+        <source>%1, base ≤ %2 mm</source>
+        <translation>%1, Basis ≤ %2 mm</translation>
+    </message>
+    <message>
+        <source>%1, template ≤ %2 mm</source>
+        <translation>%1, Template ≤ %2 mm</translation>
+    </message>
+    <message>
+        <source>target %1 · %2 · %3</source>
+        <translation>Ziel %1 · %2 · %3</translation>
+    </message>
+    <message>
+        <source>path</source>
+        <translation>Pfad</translation>
+    </message>
+    <message>
+        <source>point</source>
+        <translation>Punkt</translation>
+    </message>
+    <message>
+        <source>running</source>
+        <translation>läuft</translation>
+    </message>
+    <message>
+        <source>goal reached</source>
+        <translation>Ziel erreicht</translation>
+    </message>
+    <message>
+        <source>step limit reached</source>
+        <translation>Schrittgrenze erreicht</translation>
+    </message>
+    <message>
+        <source>solver failed</source>
+        <translation>Löser gescheitert</translation>
+    </message>
+    <message>
+        <source>safety abort</source>
+        <translation>Sicherheitsabbruch</translation>
+    </message>
+    <message>
+        <source>at the target&apos;s depth, off the goal</source>
+        <translation>in Zieltiefe, neben dem Ziel</translation>
+    </message>
+    <message>
+        <source>no feasible step</source>
+        <translation>kein zulässiger Schritt</translation>
+    </message>
+    <message>
+        <source>controller error</source>
+        <translation>Reglerfehler</translation>
+    </message>
+    <message>
+        <source>enters %1 (x %2–%3 mm)</source>
+        <translation>dringt in %1 ein (x %2–%3 mm)</translation>
+    </message>
+    <message>
+        <source>passes %1 mm from %2 (x %3–%4 mm)</source>
+        <translation>führt %1 mm an %2 vorbei (x %3–%4 mm)</translation>
+    </message>
+    <message>
+        <source>outside the %1 (the biopsy organ), %2 mm from it</source>
+        <translation>außerhalb von %1 (dem Biopsieorgan), %2 mm davon entfernt</translation>
+    </message>
 </context>
 <context>
     <name>Dialogs</name>
@@ -875,6 +971,41 @@
     <message>
         <source>%1 already exists. Replace it?</source>
         <translation>%1 existiert bereits. Ersetzen?</translation>
+    </message>
+</context>
+<context>
+    <name>FieldWords</name>
+    <message>
+        <source>layer %1</source>
+        <translation>Schicht %1</translation>
+    </message>
+    <message>
+        <source>target %1</source>
+        <translation>Ziel %1</translation>
+    </message>
+    <message>
+        <source>must be ≤ %1</source>
+        <translation>muss ≤ %1 sein</translation>
+    </message>
+    <message>
+        <source>must be ≥ %1</source>
+        <translation>muss ≥ %1 sein</translation>
+    </message>
+    <message>
+        <source>must lie in %1 … %2</source>
+        <translation>muss in %1 … %2 liegen</translation>
+    </message>
+    <message>
+        <source>got %1</source>
+        <translation>eingegeben: %1</translation>
+    </message>
+    <message>
+        <source>got %1; %2</source>
+        <translation>eingegeben: %1; %2</translation>
+    </message>
+    <message>
+        <source>must be a number (got &apos;%1&apos;)</source>
+        <translation>muss eine Zahl sein (eingegeben: „%1“)</translation>
     </message>
 </context>
 <context>
@@ -2434,10 +2565,6 @@ Bereich %3 bis %4</translation>
     <message>
         <source>run finished after %1 steps: %2</source>
         <translation>Lauf beendet nach %1 Schritten: %2</translation>
-    </message>
-    <message>
-        <source>goal reached</source>
-        <translation>Ziel erreicht</translation>
     </message>
 </context>
 <context>

@@ -15,6 +15,7 @@
 #include "control/registry.h"
 #include "control/settings.h"
 #include "core_words.h"
+#include "phantom/plan_safety.h"
 #include "sim/scene_fields.h"
 
 namespace needlelab::ui {
@@ -65,6 +66,9 @@ std::vector<std::string> registryWords() {
   w.addRecord(bevelFields());
   w.addRecord(tissueModelFields());
   w.addRecord(solverFields());
+  for (const char* s : controllerNameWords()) w.add(s);
+  for (const char* s : stopReasonWords()) w.add(s);
+  for (const char* s : planSafetyWords()) w.add(s);
   return w.list();
 }
 

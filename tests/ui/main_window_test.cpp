@@ -356,7 +356,7 @@ TEST_F(MainWindowTest, APlanNearAnOrganAtRiskIsWarnedInTheListOnTheSliceAndWhile
   ASSERT_TRUE(w_->simulation().targetChecks().contains(40));
   const TargetCheck c = w_->simulation().targetChecks().at(40);
   ASSERT_FALSE(c.warnings.empty());
-  EXPECT_NE(c.warnings.front().find("urethra"), std::string::npos) << c.warnings.front();
+  EXPECT_NE(warningText(c.warnings.front()).find("urethra"), std::string::npos) << warningText(c.warnings.front());
   QTableWidget* t = w_->targetsPanel()->table();
   bool listed = false;
   for (int r = 0; r < t->rowCount(); ++r) {
@@ -3260,7 +3260,7 @@ TEST_F(MainWindowTest, AtLaptopSizeTheSelectedTargetsWarningsAreShownInFullUnder
   w_->targetsPanel()->organMarginBox()->setValue(20.0);
   ASSERT_TRUE(waitFor([&] { return !w_->simulation().targetChecks().at(9).warnings.empty(); }, 20000));
   ASSERT_TRUE(waitFor([&] { return label->isVisible(); }, 5000));
-  const std::string warning = w_->simulation().targetChecks().at(9).warnings.front();
+  const std::string warning = warningText(w_->simulation().targetChecks().at(9).warnings.front());
   EXPECT_TRUE(label->text().contains(QString::fromStdString(warning))) << label->text().toStdString();
   // Wrapped within the dock's width, not cut like the table's last column.
   QApplication::processEvents();

@@ -11,7 +11,10 @@
 #include <QTabWidget>
 #include <QTableWidget>
 
+#include "control/registry.h"
+#include "core_words.h"
 #include "field_words.h"
+#include "phantom/plan_safety.h"
 #include "gui_main.h"
 #include "main_window.h"
 #include "panels/controller_panel.h"
@@ -125,10 +128,43 @@ TEST_F(TranslationTest, EnglishAndCShowTheSourceStringsAndTheDecimalPoint) {
 TEST_F(TranslationTest, ARefusalNamesTheFieldByItsLabelInTheWindowsLanguage) {
   const std::string refusal = "controller.horizon_mm: 300 is outside [0.001, 200] mm";
   installTranslations("de");
-  EXPECT_EQ(refusalInWords(refusal).toStdString(), "Vorhersagehorizont must be ≤ 200 mm (got 300 mm)");
-  EXPECT_TRUE(notANumberInWords("needle.length_mm", "abc").startsWith("Nadellänge "));
+  EXPECT_EQ(refusalInWords(refusal).toStdString(), "Vorhersagehorizont muss ≤ 200 mm sein (eingegeben: 300 mm)");
+  EXPECT_EQ(refusalInWords("controller.min_stretch: 1.5 is outside [0, 0.99]").toStdString(),
+            "Mindestdehnung muss ≤ 0,99 sein (eingegeben: 1,5)");
+  EXPECT_EQ(notANumberInWords("needle.length_mm", "abc").toStdString(), "Nadellänge muss eine Zahl sein (eingegeben: „abc“)");
   installTranslations("C");
   EXPECT_EQ(refusalInWords(refusal).toStdString(), "Prediction horizon must be ≤ 200 mm (got 300 mm)");
+  EXPECT_EQ(refusalInWords("controller.min_stretch: 1.5 is outside [0, 0.99]").toStdString(),
+            "Minimum stretch must be ≤ 0.99 (got 1.5)");
+}
+
+// The core's sentences (core/words.h) in the window's words and numbers: run and controller
+// names (legends, kept runs, the report's header), stop reasons, plan warnings; English and
+// C numbers for the command line and files.
+TEST_F(TranslationTest, RunNamesStopReasonsAndPlanWarningsSpeakTheWindowsLanguage) {
+  ControllerSettings exact = controllerByName("mech*1.2345-exact");
+  exact.min_stretch = 0.95;
+  const OrganProximity near{"urethra", 9.84, 35.0, 52.04, 0, 0};
+  TargetWarning outside;
+  outside.outside_biopsy_organ = true;
+  outside.near.organ = "prostate";
+  outside.near.distance_mm = 3.14;
+  installTranslations("de");
+  EXPECT_EQ(runDisplayName(9, Task::kPointStabilization, controllerByName("mech-50"), windowWords()),
+            "Ziel 9 · Punkt · Mechanik −50 %");
+  EXPECT_EQ(controllerDisplayName(exact, windowWords()), "Mechanik ×1,2345, linearisiertes J, λ ≥ 0,95");
+  EXPECT_EQ(coreWord(stopReasonText(StopReason::kStepLimit)).toStdString(), "Schrittgrenze erreicht");
+  EXPECT_EQ(proximityText(near, windowWords()), "führt 9,8 mm an urethra vorbei (x 35,0–52,0 mm)");
+  EXPECT_EQ(warningText(outside, windowWords()), "außerhalb von prostate (dem Biopsieorgan), 3,1 mm davon entfernt");
+  // The files' words stay English whatever the window speaks.
+  EXPECT_EQ(runDisplayName(9, Task::kPointStabilization, controllerByName("mech-50")), "target 9 · point · mechanics −50 %");
+  installTranslations("C");
+  EXPECT_EQ(runDisplayName(9, Task::kPathFollowing, controllerByName("mech-50"), windowWords()),
+            "target 9 · path · mechanics −50 %");
+  EXPECT_EQ(controllerDisplayName(exact, windowWords()), "mechanics ×1.2345, linearised J, λ ≥ 0.95");
+  EXPECT_EQ(coreWord(stopReasonText(StopReason::kStepLimit)).toStdString(), "step limit reached");
+  EXPECT_EQ(proximityText(near, windowWords()), "passes 9.8 mm from urethra (x 35.0–52.0 mm)");
+  EXPECT_EQ(warningText(outside), "outside the prostate (the biopsy organ), 3.1 mm from it");
 }
 
 TEST_F(TranslationTest, TheEnvironmentPicksTheLanguageWhenNoneIsGiven) {

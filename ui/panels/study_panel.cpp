@@ -15,6 +15,7 @@
 #include <QVBoxLayout>
 #include <memory>
 
+#include "core_words.h"
 #include "background_job.h"
 #include "control/registry.h"
 #include "document.h"
@@ -236,7 +237,7 @@ void StudyPanel::fill() {
           QString("%1 / %2%3")
               .arg(shown.toString(r.p_base, 'f', 2))
               .arg(r.p_template ? shown.toString(*r.p_template, 'f', 2) : tr("n/a"))
-              .arg(success ? QString() : QString::fromUtf8(" ✗ ") + stopReasonName(r.stop)));
+              .arg(success ? QString() : QString::fromUtf8(" ✗ ") + coreWord(stopReasonText(r.stop))));
       if (!success) item->setForeground(Qt::red);
       table_->setItem(row, col, item);
     }

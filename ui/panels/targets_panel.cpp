@@ -17,6 +17,7 @@
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "core_words.h"
 #include "document.h"
 #include "panels/table_refill.h"
 
@@ -184,7 +185,7 @@ void TargetsPanel::refresh() {
       table_->setItem(r, kHole, cell(QString::fromStdString(templateHoleName(c.hole))));
       table_->setItem(r, kStraightError, cell(shown.toString(c.straight_error_mm, 'f', 2)));
       QStringList warnings;
-      for (const std::string& w : c.warnings) warnings << QString::fromStdString(w);
+      for (const TargetWarning& w : c.warnings) warnings << QString::fromStdString(warningText(w, windowWords()));
       QTableWidgetItem* w = cell(warnings.isEmpty() ? QString("–") : "\u26a0 " + warnings.join("; "));
       if (!warnings.isEmpty()) {
         w->setForeground(QColor(180, 60, 0));

@@ -105,11 +105,11 @@ TEST(OrganProximity, TheProstatePhantomsTargetsLieInTheProstateAndTheirPathsMiss
   // A target at the urethra: its path is warned.
   Target high{40, "", 40.0, 9.0, 0.0, false};
   const TargetPlan plan = planTarget(model, high);
-  const std::vector<std::string> w = targetWarnings(p, high, plannedTipPath(plan), kDefaultOrganMarginMm);
+  const std::vector<TargetWarning> w = targetWarnings(p, high, plannedTipPath(plan), kDefaultOrganMarginMm);
   ASSERT_FALSE(w.empty());
   bool near_urethra = false;
-  for (const std::string& s : w) near_urethra |= s.find("urethra") != std::string::npos;
-  EXPECT_TRUE(near_urethra) << w.front();
+  for (const TargetWarning& s : w) near_urethra |= warningText(s).find("urethra") != std::string::npos;
+  EXPECT_TRUE(near_urethra) << warningText(w.front());
 }
 
 TEST(OrganProximity, CheckTargetsAgreesWithEachTargetsOwnPlan) {
