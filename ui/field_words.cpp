@@ -10,6 +10,7 @@
 
 #include "control/settings.h"
 #include "core_words.h"
+#include "io/numbers.h"
 #include "phantom/phantom.h"
 #include "sim/scene_fields.h"
 
@@ -242,6 +243,22 @@ QString refusalInWords(const std::string& refusal, const Phantom* phantom) {
   // ..."); anything else is said after a colon.
   static const QRegularExpression sentence(R"(^(?:must |needs |overlaps |-?\d))");
   return head + (sentence.match(reason).hasMatch() ? " " : ": ") + reason;
+}
+
+QString editableNumber(double v, int precision) {
+  QLocale shown;
+  shown.setNumberOptions(QLocale::OmitGroupSeparator);
+  return shown.toString(v, 'g', precision);
+}
+
+std::optional<double> typedNumber(const QString& text) {
+  const QString t = text.trimmed();
+  QLocale typed;
+  typed.setNumberOptions(QLocale::RejectGroupSeparator);
+  bool ok = false;
+  const double v = typed.toDouble(t, &ok);
+  if (ok) return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
+  return parseDecimal(t.toStdString());
 }
 
 QString notANumberInWords(const std::string& path, const QString& typed, const Phantom* phantom) {

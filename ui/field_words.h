@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QString>
+#include <optional>
 #include <string>
 
 namespace needlelab {
@@ -29,5 +30,13 @@ namespace needlelab::ui {
 /// number: "prostate: α must be a number (got 'abc')".
 [[nodiscard]] QString notANumberInWords(const std::string& path, const QString& typed,
                                         const Phantom* phantom = nullptr);
+
+/// A number in an editor's text: the window's decimal point ("0,5" in German), no group
+/// separators, `precision` significant digits (QString::number's 'g').
+[[nodiscard]] QString editableNumber(double v, int precision = 6);
+/// A number as typed into an editor: in the window's locale ("0,5" in German) or as files
+/// write it ("0.5"), never with group separators; nullopt for anything else, NaN and
+/// infinities included.
+[[nodiscard]] std::optional<double> typedNumber(const QString& text);
 
 }  // namespace needlelab::ui

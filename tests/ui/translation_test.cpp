@@ -6,6 +6,7 @@
 #include <QComboBox>
 #include <QDockWidget>
 #include <QLabel>
+#include <QLineEdit>
 #include <QLocale>
 #include <QMenuBar>
 #include <QTabWidget>
@@ -13,13 +14,14 @@
 
 #include "control/registry.h"
 #include "core_words.h"
+#include "document.h"
 #include "field_words.h"
-#include "phantom/plan_safety.h"
 #include "gui_main.h"
 #include "main_window.h"
 #include "panels/controller_panel.h"
 #include "panels/phantom_editor.h"
 #include "panels/targets_panel.h"
+#include "phantom/plan_safety.h"
 #include "session_controller.h"
 #include "slice_view.h"
 
@@ -165,6 +167,40 @@ TEST_F(TranslationTest, RunNamesStopReasonsAndPlanWarningsSpeakTheWindowsLanguag
   EXPECT_EQ(coreWord(stopReasonText(StopReason::kStepLimit)).toStdString(), "step limit reached");
   EXPECT_EQ(proximityText(near, windowWords()), "passes 9.8 mm from urethra (x 35.0–52.0 mm)");
   EXPECT_EQ(warningText(outside), "outside the prostate (the biopsy organ), 3.1 mm from it");
+}
+
+// The editors show and read numbers the window's way: "0,5" in German, and "0.5" (as files
+// write it) is still understood; C stays as it was.
+TEST_F(TranslationTest, EditorsShowAndTakeTheDecimalCommaInGerman) {
+  installTranslations("de");
+  MainWindow w;
+  QString err;
+  ASSERT_TRUE(w.sessions().loadPhantomFile(NEEDLELAB_PHANTOM_DIR "/prostate.json", &err)) << err.toStdString();
+  auto* bound = qobject_cast<QLineEdit*>(w.controllerPanel()->fieldEditor("regulation_bound_mm"));
+  ASSERT_NE(bound, nullptr);
+  EXPECT_EQ(bound->text(), "0,5");
+  bound->setText("0,75");
+  emit bound->editingFinished();
+  EXPECT_DOUBLE_EQ(w.document().controller().regulation_bound_mm, 0.75);
+  EXPECT_EQ(bound->text(), "0,75");
+  bound->setText("0.6");
+  emit bound->editingFinished();
+  EXPECT_DOUBLE_EQ(w.document().controller().regulation_bound_mm, 0.6);
+  bound->setText("1.000");  // a group separator is not taken as one: 1.0, not 1000 (refused)
+  emit bound->editingFinished();
+  EXPECT_DOUBLE_EQ(w.document().controller().regulation_bound_mm, 1.0);
+  // The layer table: prostate μ typed with a comma.
+  QTableWidget* layers = w.layerTable();
+  ASSERT_EQ(layers->item(4, 0)->text(), "prostate");
+  layers->item(4, 3)->setText("1600,5");
+  EXPECT_DOUBLE_EQ(w.phantom().scene.tissue.layers[4].mu_pa, 1600.5);
+  EXPECT_EQ(layers->item(4, 3)->text(), "1600,5");
+  EXPECT_EQ(typedNumber("nan"), std::nullopt);
+  EXPECT_EQ(typedNumber("1,5e3"), 1500.0);
+  installTranslations("C");
+  EXPECT_EQ(typedNumber("1,5"), std::nullopt);
+  EXPECT_EQ(typedNumber("1.5"), 1.5);
+  EXPECT_EQ(editableNumber(10000.5, 12), "10000.5");
 }
 
 TEST_F(TranslationTest, TheEnvironmentPicksTheLanguageWhenNoneIsGiven) {

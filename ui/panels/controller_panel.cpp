@@ -20,7 +20,6 @@
 #include "core_words.h"
 #include "document.h"
 #include "field_words.h"
-#include "io/numbers.h"
 
 namespace needlelab::ui {
 
@@ -420,7 +419,7 @@ void ControllerPanel::refresh() {
             if (auto* spin = qobject_cast<QDoubleSpinBox*>(e)) {
               spin->setValue(v);
             } else {
-              static_cast<QLineEdit*>(e)->setText(QString::number(v, 'g', 12));
+              static_cast<QLineEdit*>(e)->setText(editableNumber(v, 12));
             }
           } else if constexpr (std::is_same_v<T, std::string>) {
             auto* combo = static_cast<QComboBox*>(editors_.at(key));
@@ -469,7 +468,7 @@ void ControllerPanel::commit(const QString& what, const std::string& key) {
               QWidget* e = editors_.at(field);
               if (auto* spin = qobject_cast<QDoubleSpinBox*>(e)) {
                 v = spin->value();
-              } else if (const auto d = parseDecimal(static_cast<QLineEdit*>(e)->text().trimmed().toStdString())) {
+              } else if (const auto d = typedNumber(static_cast<QLineEdit*>(e)->text())) {
                 v = *d;
               } else {
                 bad = true;

@@ -15,7 +15,6 @@
 #include "core_words.h"
 #include "document.h"
 #include "field_words.h"
-#include "io/numbers.h"
 #include "panels/table_refill.h"
 #include "phantom/scene_diff.h"
 #include "sim/scene_fields.h"
@@ -55,7 +54,7 @@ QString cellText(const Layer& l, const RecordField<Layer>& f) {
         if constexpr (std::is_same_v<std::remove_cvref_t<decltype(l.*m)>, std::string>) {
           return QString::fromStdString(l.*m);
         } else {
-          return QString::number(static_cast<double>(l.*m));
+          return editableNumber(static_cast<double>(l.*m));
         }
       },
       f.member);
@@ -250,7 +249,7 @@ void PhantomEditor::refresh() {
     const QSignalBlocker block(params_);
     const std::vector<PhantomField>& fields = phantomFields();
     for (int r = 0; r < static_cast<int>(fields.size()); ++r) {
-      params_->setItem(r, 0, new QTableWidgetItem(QString::number(fields[r].get(doc_->phantom().scene))));
+      params_->setItem(r, 0, new QTableWidgetItem(editableNumber(fields[r].get(doc_->phantom().scene))));
     }
   }
   showRefusals();
@@ -261,7 +260,7 @@ std::optional<Phantom> PhantomEditor::withText(const Phantom& phantom, Cell cell
   Phantom p = phantom;
   if (!cell.layer) {
     const PhantomField& f = phantomFields()[cell.row];
-    const std::optional<double> v = parseDecimal(text.toStdString());
+    const std::optional<double> v = typedNumber(text);
     if (!v) {
       *why = notANumberInWords(f.path, text, &p);
       return std::nullopt;
@@ -277,7 +276,7 @@ std::optional<Phantom> PhantomEditor::withText(const Phantom& phantom, Cell cell
         if constexpr (std::is_same_v<V, std::string>) {
           l.*m = text.toStdString();
         } else {
-          const std::optional<double> v = parseDecimal(text.toStdString());
+          const std::optional<double> v = typedNumber(text);
           if (!v) return false;
           l.*m = static_cast<V>(*v);
         }
