@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 
 namespace needlelab {
 
@@ -11,6 +12,11 @@ void BandedSpdMatrix::resize(int n, int kd) {
   kd_ = kd;
   band_.setZero(kd + 1, n);
   factored_ = false;
+  // Sized here, so that factorize() allocates nothing.
+  prefix_input_.resize(kd + 1, n);
+  prefix_factor_.resize(kd + 1, n);
+  pivots_.resize(kd + 1, n);
+  reusable_ = false;
 }
 
 double BandedSpdMatrix::coeff(int i, int j) const {
@@ -98,13 +104,18 @@ void multiplyKernel<3>(const double* a, int n, int, const double* x, double* y) 
 // L(j+p, j) = A(j+p, j)/d_j, then A(j+p, j+q) −= L(j+p, j)·A(j+q, j) on the trailing block.
 // The column's diagonal slot then holds 1/d_j and the rest holds L, so solves need no
 // division and the factorisation no square root (both sit on the critical latency path).
+//
+// `pivots` receives each column as it is when its turn comes (all updates of the columns
+// before it in, not yet scaled): what a later factorisation needs to resume after a prefix
+// it shares (BandedSpdMatrix::factorize).
 template <int KD>
-bool factorizeKernel(double* a, int n, int kd_runtime) {
+bool factorizeKernel(double* a, int n, int kd_runtime, double* pivots) {
   const int kd = KD > 0 ? KD : kd_runtime;
   const int ld = kd + 1;
   for (int j = 0; j < n; ++j) {
     double* c = a + j * ld;
     const double d = c[0];
+    for (int k = 0; k < ld; ++k) pivots[j * ld + k] = c[k];
     if (!(d > 0.0) || !std::isfinite(d)) return false;
     const double inv = 1.0 / d;
     c[0] = inv;
@@ -125,8 +136,8 @@ bool factorizeKernel(double* a, int n, int kd_runtime) {
 // then column j + 1 is (t11, t21, t31, A(j + 4, j + 1)) and the new trailing block is
 // (t22, t32, t33; A(j+4, j+2), A(j+4, j+3), A(j+4, j+4)).
 template <>
-bool factorizeKernel<3>(double* a, int n, int) {
-  if (n < 5) return factorizeKernel<0>(a, n, 3);
+bool factorizeKernel<3>(double* a, int n, int, double* pivots) {
+  if (n < 5) return factorizeKernel<0>(a, n, 3, pivots);
   // t(p, q) of column 0's trailing block, read from the band.
   double t11 = a[4 * 1 + 0], t21 = a[4 * 1 + 1], t31 = a[4 * 1 + 2];
   double t22 = a[4 * 2 + 0], t32 = a[4 * 2 + 1], t33 = a[4 * 3 + 0];
@@ -135,6 +146,11 @@ bool factorizeKernel<3>(double* a, int n, int) {
   int j = 0;
   for (; j + 4 < n; ++j) {
     double* c = a + 4 * j;
+    double* pivot = pivots + 4 * j;
+    pivot[0] = d;
+    pivot[1] = c1;
+    pivot[2] = c2;
+    pivot[3] = c3;
     if (!(d > 0.0) || !std::isfinite(d)) return false;
     const double inv = 1.0 / d;
     c[0] = inv;
@@ -176,7 +192,24 @@ bool factorizeKernel<3>(double* a, int n, int) {
   a[4 * (j + 2) + 0] = t22;
   a[4 * (j + 2) + 1] = t32;
   a[4 * (j + 3) + 0] = t33;
-  return factorizeKernel<0>(a + 4 * j, n - j, 3);
+  return factorizeKernel<0>(a + 4 * j, n - j, 3, pivots + 4 * j);
+}
+
+// Column j's updates of the trailing columns from `first` on (first − kd ≤ j < first), from
+// its pivot column as factorizeKernel saw it: the same operations on the same values as the
+// kernel's own (c_p·inv·c_q, inv = 1/d), so that resuming at `first` is bit for bit.
+void replayUpdates(double* a, int n, int kd, const double* pivots, int first) {
+  const int ld = kd + 1;
+  for (int j = std::max(0, first - kd); j < first; ++j) {
+    const double* c = pivots + j * ld;
+    const double inv = 1.0 / c[0];
+    const int m = std::min(kd, n - 1 - j);
+    for (int q = first - j; q <= m; ++q) {
+      double* cq = a + (j + q) * ld;
+      const double aq = c[q];
+      for (int p = q; p <= m; ++p) cq[p - q] -= c[p] * inv * aq;
+    }
+  }
 }
 
 template <int KD>
@@ -352,8 +385,37 @@ void BandedSpdMatrix::multiply(const Eigen::Ref<const Eigen::VectorXd>& x,
 }
 
 bool BandedSpdMatrix::factorize() {
-  factored_ = kd_ == 3 ? factorizeKernel<3>(band_.data(), n_, kd_)
-                       : factorizeKernel<0>(band_.data(), n_, kd_);
+  if (n_ == 0) return factored_ = true;
+  const int ld = kd_ + 1;
+  double* a = band_.data();
+  if (!prefix_reuse_) {
+    factored_ = kd_ == 3 ? factorizeKernel<3>(a, n_, kd_, pivots_.data())
+                         : factorizeKernel<0>(a, n_, kd_, pivots_.data());
+    reusable_ = false;
+    return factored_;
+  }
+  const std::size_t column_bytes = sizeof(double) * static_cast<std::size_t>(ld);
+  // The leading columns equal to the last factorised matrix's keep their factor (the beam
+  // from the base to the skin, in most of a run's solves): the factorisation resumes after
+  // them, with the operations it would have done, so the factor is the same bits.
+  int first = 0;
+  if (reusable_) {
+    const double* old = prefix_input_.data();
+    while (first < n_ && std::memcmp(a + first * ld, old + first * ld, column_bytes) == 0) ++first;
+  }
+  reusable_ = false;
+  const std::size_t tail = column_bytes * static_cast<std::size_t>(n_ - first);
+  std::memcpy(prefix_input_.data() + first * ld, a + first * ld, tail);
+  std::memcpy(a, prefix_factor_.data(), column_bytes * static_cast<std::size_t>(first));
+  replayUpdates(a, n_, kd_, pivots_.data(), first);
+  double* rest = a + first * ld;
+  double* rest_pivots = pivots_.data() + first * ld;
+  factored_ = kd_ == 3 ? factorizeKernel<3>(rest, n_ - first, kd_, rest_pivots)
+                       : factorizeKernel<0>(rest, n_ - first, kd_, rest_pivots);
+  if (factored_) {
+    std::memcpy(prefix_factor_.data() + first * ld, rest, tail);
+    reusable_ = true;
+  }
   return factored_;
 }
 

@@ -38,8 +38,13 @@ class BandedSpdMatrix {
   void multiply(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y) const;
 
   /// Factorises in place (LDLᵀ, no pivoting). Returns false, leaving the matrix unusable, if
-  /// A is not numerically positive definite (a pivot d_j <= 0).
+  /// A is not numerically positive definite (a pivot d_j <= 0). Leading columns bit-equal to
+  /// those of the matrix this object last factorised keep their factor (the factorisation
+  /// resumes after them: the same bits as from scratch, in less time).
   [[nodiscard]] bool factorize();
+  /// Whether factorize() may reuse a shared prefix (default on; off: always from scratch,
+  /// for tests and benchmarks that compare the two).
+  void setPrefixReuse(bool on) { prefix_reuse_ = on; }
 
   /// Solves A·x = b in place (b becomes x). Requires a successful factorize().
   void solveInPlace(Eigen::Ref<Eigen::VectorXd> b) const;
@@ -54,6 +59,11 @@ class BandedSpdMatrix {
   int kd_ = 0;
   Eigen::MatrixXd band_;  // (kd + 1) × n
   bool factored_ = false;
+  // The last successful factorisation: its matrix, its factor, and each column as the
+  // kernel met it (what resuming after a shared prefix needs); `reusable_` while they agree.
+  Eigen::MatrixXd prefix_input_, prefix_factor_, pivots_;
+  bool reusable_ = false;
+  bool prefix_reuse_ = true;
 };
 
 }  // namespace needlelab

@@ -53,6 +53,63 @@ TEST(BandedSpd, IdentityRowColDecouplesAnUnknown) {
   EXPECT_DOUBLE_EQ(d.col(0).tail(9).cwiseAbs().sum(), 0.0);
 }
 
+/// `a`'s raw storage after factorize() (the factor), as a dense matrix: equal bits or not.
+Eigen::MatrixXd factorOf(BandedSpdMatrix a, bool reuse) {
+  a.setPrefixReuse(reuse);
+  EXPECT_TRUE(a.factorize());
+  return a.toDense();
+}
+
+// Resuming after the columns a matrix shares with the one factorised before gives the factor
+// from scratch bit for bit, wherever the first difference lies (before the band's end,
+// within the last kd columns, nowhere), for the beam's bandwidth and others; a failed
+// factorisation leaves nothing to resume from.
+TEST(BandedSpd, AFactorisationResumedAfterASharedPrefixIsTheSameBits) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  for (int kd : {1, 3, 5}) {
+    for (int n : {4, 5, 6, 9, 40, 342}) {
+      if (n <= kd) continue;
+      const BandedSpdMatrix base = randomSpd(n, kd, rng);
+      BandedSpdMatrix reused(n, kd);  // factorises base, then each changed copy in turn
+      reused.assign(base);
+      ASSERT_TRUE(reused.factorize());
+      for (int first : {0, 1, 2, 3, n / 2, n - 2, n - 1, n}) {
+        if (first < 0 || first > n) continue;
+        SCOPED_TRACE(::testing::Message() << "kd " << kd << ", n " << n << ", first change at column " << first);
+        BandedSpdMatrix changed = base;
+        for (int j = first; j < n; ++j) changed.addLower(j, j, std::abs(u(rng)));
+        if (first < n) changed.addLower(std::min(n - 1, first + kd), first, u(rng));
+        const Eigen::MatrixXd scratch = factorOf(changed, false);
+        reused.assign(changed);
+        ASSERT_TRUE(reused.factorize());
+        EXPECT_TRUE(reused.toDense() == scratch);
+        Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0), c = b;
+        reused.solveInPlace(b);
+        BandedSpdMatrix fresh = changed;
+        fresh.setPrefixReuse(false);
+        ASSERT_TRUE(fresh.factorize());
+        fresh.solveInPlace(c);
+        EXPECT_TRUE(b == c);
+        reused.assign(base);  // back, for the next change
+        ASSERT_TRUE(reused.factorize());
+        EXPECT_TRUE(reused.toDense() == factorOf(base, false));
+      }
+    }
+  }
+  // An indefinite matrix sharing the prefix fails; the next one is factorised afresh.
+  BandedSpdMatrix a = randomSpd(12, 3, rng);
+  const BandedSpdMatrix good = a;
+  ASSERT_TRUE(a.factorize());
+  BandedSpdMatrix bad = good;
+  bad.addLower(8, 8, -1e3);
+  a.assign(bad);
+  EXPECT_FALSE(a.factorize());
+  a.assign(good);
+  ASSERT_TRUE(a.factorize());
+  EXPECT_TRUE(a.toDense() == factorOf(good, false));
+}
+
 TEST(BandedSpd, RejectsIndefiniteMatrix) {
   BandedSpdMatrix a(3, 1);
   a.addLower(0, 0, 1.0);
