@@ -197,6 +197,8 @@ constexpr const char* kSources[] = {
     QT_TRANSLATE_NOOP("CoreWords", "Slack when comparing x_tip with x_last + Δc"),
     QT_TRANSLATE_NOOP("CoreWords", "solve each new point"),
     QT_TRANSLATE_NOOP("CoreWords", "Solve every sub-step again after its new contact point (MODEL.md §5; ~25 % slower, the same equilibria within the tolerance)"),
+    QT_TRANSLATE_NOOP("CoreWords", "probes from the plant's state"),
+    QT_TRANSLATE_NOOP("CoreWords", "Start the mechanics-based controllers' central-difference probes from the plant's state instead of the model's own equilibrium there (slower, the same equilibria within the tolerance)"),
     QT_TRANSLATE_NOOP("CoreWords", "data-driven, regulated"),
     QT_TRANSLATE_NOOP("CoreWords", "data-driven, unregulated"),
     QT_TRANSLATE_NOOP("CoreWords", "mechanics, true moduli"),

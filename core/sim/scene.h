@@ -64,6 +64,12 @@ struct SolverParams {
   /// in is the same equilibrium, with every point, within the solver's tolerance; the Newton
   /// path differs, and with it the answers' last digits (tests/golden/README.md).
   bool solve_each_new_point = false;
+  /// Where the mechanics-based controllers' central-difference probes start: from the plant's
+  /// state (true: MODEL.md §7 read literally, each probe first moving the needle to the
+  /// model's moduli) or, by default, from the model's own equilibrium at the plant's
+  /// configuration, solved once per Jacobian. The same equilibria within the tolerance; the
+  /// default takes about a third fewer Newton iterations per step.
+  bool probes_from_plant_state = false;
 
   bool operator==(const SolverParams&) const = default;
 };

@@ -114,6 +114,11 @@ const RecordField<S> kSolver[] = {
      "Solve every sub-step again after its new contact point (MODEL.md §5; ~25 % slower, the "
      "same equilibria within the tolerance)",
      &S::solve_each_new_point, F::kWhenSet, nullptr},
+    {"probes_from_plant_state", "probes from the plant's state", "",
+     "Start the mechanics-based controllers' central-difference probes from the plant's state "
+     "instead of the model's own equilibrium there (slower, the same equilibria within the "
+     "tolerance)",
+     &S::probes_from_plant_state, F::kWhenSet, nullptr},
 };
 
 }  // namespace

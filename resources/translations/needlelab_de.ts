@@ -909,6 +909,14 @@
         <source>outside the %1 (the biopsy organ), %2 mm from it</source>
         <translation>außerhalb von %1 (dem Biopsieorgan), %2 mm davon entfernt</translation>
     </message>
+    <message>
+        <source>probes from the plant&apos;s state</source>
+        <translation>Sonden vom Zustand der Strecke</translation>
+    </message>
+    <message>
+        <source>Start the mechanics-based controllers&apos; central-difference probes from the plant&apos;s state instead of the model&apos;s own equilibrium there (slower, the same equilibria within the tolerance)</source>
+        <translation>Die Sonden der zentralen Differenzen der mechanikbasierten Regler vom Zustand der Strecke statt vom eigenen Gleichgewicht des Modells dort starten (langsamer, dieselben Gleichgewichte innerhalb der Toleranz)</translation>
+    </message>
 </context>
 <context>
     <name>Dialogs</name>

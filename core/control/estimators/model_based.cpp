@@ -67,8 +67,18 @@ bool ModelBasedEstimator::bevelColumn(const Plant& plant, double insertion_mm,
 
 bool CentralDifferenceEstimator::jacobian(const Plant& plant, Eigen::Matrix3d& j,
                                           std::string& why) {
-  // Central differences of the model around the plant's state, rest path frozen.
+  // Central differences of the model around its own equilibrium at the plant's configuration,
+  // rest path frozen. From there each probe is one small move (one Newton iteration, mostly);
+  // from the plant's state each would first have to move the needle to the model's moduli.
+  // (solver.probes_from_plant_state: from the plant's state itself.)
   const Inputs& u = plant.inputs();
+  equilibrium_ = plant.state();
+  if (!model_.scene().solver.probes_from_plant_state) {
+    if (const SolveReport r = model_.solveAt(u, equilibrium_, ws_); !r.converged) {
+      why = "model equilibrium failed: " + r.message;
+      return false;
+    }
+  }
   double lambda[2] = {1.0, 1.0};
   for (int c = 0; c < 3; ++c) {
     if (!inputs_[c]) {
@@ -77,7 +87,7 @@ bool CentralDifferenceEstimator::jacobian(const Plant& plant, Eigen::Matrix3d& j
       continue;
     }
     Eigen::Vector3d column;
-    if (!centralTipColumn(model_, plant.state(), c, eps_mm_, ws_, probe_, column, why)) return false;
+    if (!centralTipColumn(model_, equilibrium_, c, eps_mm_, ws_, probe_, column, why)) return false;
     j.col(c) = column;
     if (want_stretch_) {
       for (int side = 0; side < 2; ++side) lambda[side] = model_.stretchSummary(probe_[side]).min_stretch;
@@ -90,7 +100,7 @@ bool CentralDifferenceEstimator::jacobian(const Plant& plant, Eigen::Matrix3d& j
     const double h = NeedleModel::kStretchSecantMm;
     for (int side = 0; side < 2; ++side) {
       SimState& s = probe_[side];
-      s = plant.state();
+      s = equilibrium_;
       Inputs up = u;
       up[0] += side == 0 ? h : -h;
       const SolveReport r = model_.moveTo(up, s, ws_, ContactUpdate::kFreeze);

@@ -35,7 +35,7 @@ class ModelBasedEstimator : public JacobianEstimator {
   bool reset(Plant& plant, const MeasureTip&, bool&, std::string&) override {
     // Scratch states that hold the plant's whole rest path without reallocating.
     const std::size_t capacity = plant.state().rest_path.capacity();
-    for (SimState* s : {&probe_[0], &probe_[1]}) {
+    for (SimState* s : {&probe_[0], &probe_[1], &equilibrium_}) {
       s->dofs.resize(model_.dofCount());
       s->rest_path.reserve(capacity);
       s->bevel.flip_x_mm.reserve(plant.state().bevel.flip_x_mm.capacity());
@@ -63,10 +63,13 @@ class ModelBasedEstimator : public JacobianEstimator {
   AxisMask inputs_{true, true, true};  ///< Columns of J the law uses; the others are left 0.
   StretchSensitivity stretch_;
   SimState probe_[2];  ///< Copies of the plant's state for the model to move.
+  SimState equilibrium_;  ///< The model's own equilibrium at the plant's configuration.
 };
 
-/// J by central differences of the model, J_ij = (f_i(u + ε e_j) − f_i(u − ε e_j)) / 2ε, each
-/// probe solved from the plant's configuration with the rest path frozen; the stretch
+/// J by central differences of the model, J_ij = (f_i(u + ε e_j) − f_i(u − ε e_j)) / 2ε, at
+/// the plant's configuration with the rest path frozen: each probe solved from the model's own
+/// equilibrium there (the same equilibria as from the plant's state, to the solver's
+/// tolerance, in about half the Newton iterations); the stretch
 /// gradient ∂λ_min/∂u_j by the same differences (the insertion column over ±kStretchSecantMm).
 class CentralDifferenceEstimator final : public ModelBasedEstimator {
  public:
