@@ -50,6 +50,14 @@ function(needlelab_target_options target)
                         # scalar tissue response (core/tissue/tissue_pair.h) round alike
   if(NEEDLELAB_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      # GCC 12 at -O3 sees overlapping copies and uninitialised members in libstdc++'s own
+      # string code (known false positives, e.g. GCC bug 105329): printed, not errors, in
+      # the optimised trees (the release tree builds the tests too, for the result scripts).
+      target_compile_options(${target} PRIVATE
+        $<$<CONFIG:Release,RelWithDebInfo>:-Wno-error=restrict>
+        $<$<CONFIG:Release,RelWithDebInfo>:-Wno-error=maybe-uninitialized>)
+    endif()
   endif()
   if(NEEDLELAB_SANITIZE)
     list(JOIN NEEDLELAB_SANITIZE "," _san)

@@ -80,6 +80,13 @@ if(NEEDLELAB_BUILD_TESTS)
     list(APPEND _core_sources io/numbers.cpp io/json_fields.cpp io/phantom_file.cpp io/motion_json.cpp io/atomic_file.cpp)
     list(TRANSFORM _core_sources PREPEND ${PROJECT_SOURCE_DIR}/core/)
     add_library(needlelab_core_nomalloc STATIC ${_core_sources})
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      # core/CMakeLists.txt's exception for GCC 12's false array-bounds warning, for this
+      # directory's copy of the same files (source properties are per directory).
+      set_source_files_properties(${PROJECT_SOURCE_DIR}/core/control/law.cpp
+                                  ${PROJECT_SOURCE_DIR}/core/control/small_qp.cpp
+                                  PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")
+    endif()
     target_include_directories(needlelab_core_nomalloc PUBLIC ${PROJECT_SOURCE_DIR}/core)
     target_link_libraries(needlelab_core_nomalloc PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                           Threads::Threads)
