@@ -53,10 +53,10 @@ function(needlelab_target_options target)
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
       # GCC 12 at -O3 sees overlapping copies and uninitialised members in libstdc++'s own
       # string code (known false positives, e.g. GCC bug 105329): printed, not errors, in
-      # the optimised trees (the release tree builds the tests too, for the result scripts).
+      # the release tree (-O3; it builds the tests too, for the result scripts).
       target_compile_options(${target} PRIVATE
-        $<$<CONFIG:Release,RelWithDebInfo>:-Wno-error=restrict>
-        $<$<CONFIG:Release,RelWithDebInfo>:-Wno-error=maybe-uninitialized>)
+        $<$<CONFIG:Release>:-Wno-error=restrict>
+        $<$<CONFIG:Release>:-Wno-error=maybe-uninitialized>)
     endif()
   endif()
   if(NEEDLELAB_SANITIZE)
