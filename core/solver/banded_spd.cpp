@@ -388,11 +388,16 @@ bool BandedSpdMatrix::factorize() {
   if (n_ == 0) return factored_ = true;
   const int ld = kd_ + 1;
   double* a = band_.data();
+  // The kernel for the beam's bandwidth, or the generic one, on columns [first, n).
+  const auto factorFrom = [&](int first) {
+    double* rest = a + first * ld;
+    double* rest_pivots = pivots_.data() + first * ld;
+    return kd_ == 3 ? factorizeKernel<3>(rest, n_ - first, kd_, rest_pivots)
+                    : factorizeKernel<0>(rest, n_ - first, kd_, rest_pivots);
+  };
   if (!prefix_reuse_) {
-    factored_ = kd_ == 3 ? factorizeKernel<3>(a, n_, kd_, pivots_.data())
-                         : factorizeKernel<0>(a, n_, kd_, pivots_.data());
     reusable_ = false;
-    return factored_;
+    return factored_ = factorFrom(0);
   }
   const std::size_t column_bytes = sizeof(double) * static_cast<std::size_t>(ld);
   // The leading columns equal to the last factorised matrix's keep their factor (the beam
@@ -408,12 +413,9 @@ bool BandedSpdMatrix::factorize() {
   std::memcpy(prefix_input_.data() + first * ld, a + first * ld, tail);
   std::memcpy(a, prefix_factor_.data(), column_bytes * static_cast<std::size_t>(first));
   replayUpdates(a, n_, kd_, pivots_.data(), first);
-  double* rest = a + first * ld;
-  double* rest_pivots = pivots_.data() + first * ld;
-  factored_ = kd_ == 3 ? factorizeKernel<3>(rest, n_ - first, kd_, rest_pivots)
-                       : factorizeKernel<0>(rest, n_ - first, kd_, rest_pivots);
+  factored_ = factorFrom(first);
   if (factored_) {
-    std::memcpy(prefix_factor_.data() + first * ld, rest, tail);
+    std::memcpy(prefix_factor_.data() + first * ld, a + first * ld, tail);
     reusable_ = true;
   }
   return factored_;

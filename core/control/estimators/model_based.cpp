@@ -19,15 +19,21 @@ bool centralTipColumn(const NeedleModel& model, const SimState& at, int c, doubl
   return true;
 }
 
+namespace {
+/// The model's equilibrium at `at`'s configuration (inputs, needle, rest path), into `out`.
+bool modelEquilibrium(const NeedleModel& model, const SimState& at, Workspace& ws, SimState& out,
+                      std::string& why) {
+  out = at;
+  const SolveReport r = model.solveAt(at.inputs, out, ws);
+  if (!r.converged) why = "model equilibrium failed: " + r.message;
+  return r.converged;
+}
+}  // namespace
+
 bool exactTipJacobian(const NeedleModel& model, const SimState& at, double eps_mm, Workspace& ws,
                       SimState& probe, Eigen::Matrix3d& j, StretchSensitivity* stretch,
                       std::string& why) {
-  probe = at;
-  const SolveReport r = model.solveAt(at.inputs, probe, ws);
-  if (!r.converged) {
-    why = "model equilibrium failed: " + r.message;
-    return false;
-  }
+  if (!modelEquilibrium(model, at, ws, probe, why)) return false;
   if (!model.tipJacobian(probe, ws, j, eps_mm, stretch)) {
     why = "model tangent not positive definite";
     return false;
@@ -72,12 +78,10 @@ bool CentralDifferenceEstimator::jacobian(const Plant& plant, Eigen::Matrix3d& j
   // from the plant's state each would first have to move the needle to the model's moduli.
   // (solver.probes_from_plant_state: from the plant's state itself.)
   const Inputs& u = plant.inputs();
-  equilibrium_ = plant.state();
-  if (!model_.scene().solver.probes_from_plant_state) {
-    if (const SolveReport r = model_.solveAt(u, equilibrium_, ws_); !r.converged) {
-      why = "model equilibrium failed: " + r.message;
-      return false;
-    }
+  if (model_.scene().solver.probes_from_plant_state) {
+    equilibrium_ = plant.state();
+  } else if (!modelEquilibrium(model_, plant.state(), ws_, equilibrium_, why)) {
+    return false;
   }
   double lambda[2] = {1.0, 1.0};
   for (int c = 0; c < 3; ++c) {
