@@ -132,7 +132,7 @@ QString headOf(const Path& p, const Phantom* phantom) {
 }
 
 /// The shortest text of a number that reads back as it, large and small ones with an
-/// exponent: "1e7", "0.25", "1e-6".
+/// exponent: "1e7", "0.25", "1e-6"; with the window's decimal point ("0,25" in German).
 QString compact(double v) {
   if (!std::isfinite(v)) return QString::number(v);
   QString s;
@@ -146,7 +146,7 @@ QString compact(double v) {
     }
   }
   static const QRegularExpression exponent(R"(e\+?(-?)0*(\d))");
-  return s.replace(exponent, "e\\1\\2");
+  return s.replace(exponent, "e\\1\\2").replace('.', QLocale().decimalPoint());
 }
 
 /// Every number in a text the way compact() writes it ("75.500000 mm" → "75.5 mm").
@@ -198,8 +198,6 @@ QString rangeInWords(const QString& reason, const QString& field_unit) {
   if (!lo_ok || !hi_ok) return {};
   const QString named = m.captured(4).isEmpty() ? field_unit : m.captured(4);
   const QString unit = named.isEmpty() ? QString() : " " + named;
-  // The window's decimal point ("0,25" in German); compact's exponents read the same.
-  const auto compact = [](double x) { return needlelab::ui::compact(x).replace('.', QLocale().decimalPoint()); };
   QString must;
   if (value_ok && v > hi) {
     must = FieldWords::tr("must be ≤ %1").arg(compact(hi) + unit);
