@@ -2,6 +2,7 @@
 add_library(needlelab_core
   version.cpp
   words.cpp
+  refusal_words.cpp
   tissue/tissue.cpp
   tissue/rest_path.cpp
   tissue/tissue_motion.cpp

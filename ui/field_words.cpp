@@ -4,6 +4,7 @@
 #include <QLocale>
 #include <QRegularExpression>
 #include <QStringList>
+#include <algorithm>
 #include <cmath>
 #include <span>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "core_words.h"
 #include "io/numbers.h"
 #include "phantom/phantom.h"
+#include "refusal_words.h"
 #include "sim/scene_fields.h"
 
 namespace needlelab::ui {
@@ -184,6 +186,72 @@ QString keysToLabels(const QString& text, const Path& path) {
   return out + text.mid(from);
 }
 
+/// A core refusal pattern (refusal_words.h) as a regular expression: its text, with each %N a
+/// value, matching a whole reason made from it.
+struct ReasonPattern {
+  const char* source;
+  QRegularExpression whole;
+  std::vector<int> value_of_group;  ///< The N of %N each capture group holds.
+  qsizetype literal_length = 0;     ///< The more text a pattern fixes, the earlier it is tried.
+};
+
+const std::vector<ReasonPattern>& reasonPatterns() {
+  static const std::vector<ReasonPattern> patterns = [] {
+    std::vector<ReasonPattern> out;
+    static const QRegularExpression value(R"(%([1-9]))");
+    for (const char* source : refusalWords()) {
+      const QString text = QString::fromUtf8(source);
+      ReasonPattern p{source, {}, {}, 0};
+      QString re = "^";
+      qsizetype from = 0;
+      for (QRegularExpressionMatchIterator it = value.globalMatch(text); it.hasNext();) {
+        const QRegularExpressionMatch m = it.next();
+        const QString literal = text.mid(from, m.capturedStart() - from);
+        re += QRegularExpression::escape(literal) + "(.+?)";
+        p.literal_length += literal.size();
+        p.value_of_group.push_back(m.captured(1).toInt());
+        from = m.capturedEnd();
+      }
+      re += QRegularExpression::escape(text.mid(from)) + "$";
+      p.literal_length += text.size() - from;
+      p.whole = QRegularExpression(re);
+      out.push_back(std::move(p));
+    }
+    std::stable_sort(out.begin(), out.end(), [](const ReasonPattern& a, const ReasonPattern& b) {
+      return a.literal_length > b.literal_length;
+    });
+    return out;
+  }();
+  return patterns;
+}
+
+/// A core reason in the window's language: the pattern it was made from, translated, with its
+/// values filled in (a value that is itself a reason said the same way); the reason as it is
+/// when no pattern made it.
+QString reasonInWords(const QString& reason) {
+  for (const ReasonPattern& p : reasonPatterns()) {
+    const QRegularExpressionMatch m = p.whole.match(reason);
+    if (!m.hasMatch()) continue;
+    std::vector<QString> values(10);
+    for (std::size_t g = 0; g < p.value_of_group.size(); ++g) {
+      values[static_cast<std::size_t>(p.value_of_group[g])] = reasonInWords(m.captured(static_cast<int>(g) + 1));
+    }
+    const QString said = coreWord(p.source);
+    QString out;
+    for (qsizetype i = 0; i < said.size(); ++i) {
+      // %1 … %9 (a translation may reorder them), in one pass: a value's own '%' stays.
+      if (said[i] == '%' && i + 1 < said.size() && said[i + 1] >= '1' && said[i + 1] <= '9') {
+        out += values[static_cast<std::size_t>(said[i + 1].unicode() - '0')];
+        ++i;
+      } else {
+        out += said[i];
+      }
+    }
+    return out;
+  }
+  return reason;
+}
+
 /// "2e+07 is outside [0, 10000000] Pa (why)" → "must be ≤ 1e7 Pa (got 2e7 Pa; why)";
 /// empty when the reason is not a range's. `field_unit`: the unit when the range has none.
 QString rangeInWords(const QString& reason, const QString& field_unit) {
@@ -207,9 +275,10 @@ QString rangeInWords(const QString& reason, const QString& field_unit) {
     must = FieldWords::tr("must lie in %1 … %2").arg(compact(lo), compact(hi) + unit);
   }
   const QString got = (value_ok ? compact(v) : m.captured(1)) + unit;
-  // The range's reason (a core sentence) stays as the core says it.
-  const QString said = m.captured(5).isEmpty() ? FieldWords::tr("got %1").arg(got)
-                                                : FieldWords::tr("got %1; %2").arg(got, m.captured(5));
+  // The range's why: the core's text of the range (its translation when it has one).
+  const QString said = m.captured(5).isEmpty()
+                           ? FieldWords::tr("got %1").arg(got)
+                           : FieldWords::tr("got %1; %2").arg(got, coreWord(m.captured(5).toUtf8().constData()));
   return must + " (" + said + ")";
 }
 
@@ -234,13 +303,16 @@ QString refusalInWords(const std::string& refusal, const Phantom* phantom) {
   if (const QString r = rangeInWords(reason, findLabel(path.generic)->unit()); !r.isEmpty()) {
     return head + " " + r;
   }
-  reason = tidyNumbers(keysToLabels(reason, path));
-  reason.replace(">=", "≥").replace("<=", "≤");
-  if (reason.startsWith("at most ")) reason = "must be " + reason;
   // A sentence about the field follows its name ("μ must be ...", "x 120 mm lies outside
-  // ..."); anything else is said after a colon.
-  static const QRegularExpression sentence(R"(^(?:must |needs |overlaps |-?\d))");
-  return head + (sentence.match(reason).hasMatch() ? " " : ": ") + reason;
+  // ..."); anything else is said after a colon. Judged on the core's English.
+  static const QRegularExpression sentence(R"(^(?:must |needs |overlaps |at most |-?\d))");
+  const bool about_the_field = sentence.match(reason).hasMatch();
+  const QString said = reasonInWords(reason);
+  const bool english = said == reason;
+  reason = tidyNumbers(keysToLabels(said, path));
+  reason.replace(">=", "≥").replace("<=", "≤");
+  if (english && reason.startsWith("at most ")) reason = "must be " + reason;
+  return head + (about_the_field ? " " : ": ") + reason;
 }
 
 QString editableNumber(double v, int precision) {

@@ -7,10 +7,29 @@
 #include <vector>
 
 #include "io/numbers.h"
+#include "refusal_words.h"
+#include "words.h"
 
 namespace needlelab {
 
 namespace {
+
+// The reasons validateSensorSpec gives (refusal_words.h).
+constexpr const char* kUnknownSensor =
+    "unknown sensor '%1' (accepted: %2; S in mm, K for the slope or per mm of curvature, D a "
+    "probability)";
+constexpr const char* kSensorSays = "sensor '%1': %2";
+constexpr const char* kNoParameters = "%1 takes no parameters";
+constexpr const char* kExpected = "expected %1";
+constexpr const char* kNotDecimal = "%1 '%2' is not a finite decimal number";
+constexpr const char* kNoiseNotPositive = "S must be > 0 mm";
+constexpr const char* kSlopeNoiseNegative = "K must be >= 0";
+constexpr const char* kDropoutRange = "D must lie in [0, 1)";
+constexpr const char* kCurvatureNoiseNegative = "K must be >= 0 per mm";
+
+std::string said(const char* pattern, std::initializer_list<std::string> args = {}) {
+  return Words{}.say(pattern, args);
+}
 
 /// The fields of "name:a:b", split at ':'.
 std::vector<std::string> specFields(const std::string& spec) {
@@ -26,16 +45,16 @@ std::vector<std::string> specFields(const std::string& spec) {
 
 std::string checkNone(const double*, int) { return {}; }
 std::string checkGaussian(const double* p, int n) {
-  if (!(p[0] > 0.0)) return "S must be > 0 mm";
-  if (n > 1 && p[1] < 0.0) return "K must be >= 0";
+  if (!(p[0] > 0.0)) return said(kNoiseNotPositive);
+  if (n > 1 && p[1] < 0.0) return said(kSlopeNoiseNegative);
   return {};
 }
 std::string checkUltrasound(const double* p, int) {
-  if (!(p[0] > 0.0)) return "S must be > 0 mm";
-  if (p[1] < 0.0 || p[1] >= 1.0) return "D must lie in [0, 1)";
+  if (!(p[0] > 0.0)) return said(kNoiseNotPositive);
+  if (p[1] < 0.0 || p[1] >= 1.0) return said(kDropoutRange);
   return {};
 }
-std::string checkFbg(const double* p, int) { return p[0] < 0.0 ? "K must be >= 0 per mm" : ""; }
+std::string checkFbg(const double* p, int) { return p[0] < 0.0 ? said(kCurvatureNoiseNegative) : ""; }
 
 // The sensors. A new sensor: its class in sensor.h and a row here.
 const SensorKind kSensors[] = {
@@ -71,24 +90,22 @@ std::string parseSpec(const std::string& spec, const SensorKind*& kind, double (
     if (f[0] == k.id) kind = &k;
   }
   if (!kind) {
-    return "unknown sensor '" + spec + "' (accepted: " + sensorSyntaxList() +
-           "; S in mm, K for the slope or per mm of curvature, D a probability)";
+    return said(kUnknownSensor, {spec, sensorSyntaxList()});
   }
   const int most = static_cast<int>(std::string_view(kind->params).size());
   n = static_cast<int>(f.size()) - 1;
-  if (most == 0 && n > 0) return "sensor '" + spec + "': " + kind->id + " takes no parameters";
+  if (most == 0 && n > 0) return said(kSensorSays, {spec, said(kNoParameters, {kind->id})});
   if (n < kind->required || n > std::min(most, kMaxSensorParams)) {
-    return "sensor '" + spec + "': expected " + kind->syntax;
+    return said(kSensorSays, {spec, said(kExpected, {kind->syntax})});
   }
   for (int i = 0; i < n; ++i) {
     const std::optional<double> d = parseDecimal(f[i + 1]);
     if (!d) {
-      return "sensor '" + spec + "': " + std::string(1, kind->params[i]) + " '" + f[i + 1] +
-             "' is not a finite decimal number";
+      return said(kSensorSays, {spec, said(kNotDecimal, {std::string(1, kind->params[i]), f[i + 1]})});
     }
     p[i] = *d;
   }
-  if (const std::string why = kind->check(p, n); !why.empty()) return "sensor '" + spec + "': " + why;
+  if (const std::string why = kind->check(p, n); !why.empty()) return said(kSensorSays, {spec, why});
   return {};
 }
 
@@ -234,6 +251,12 @@ std::unique_ptr<Sensor> makeSensor(const std::string& spec) {
   int n = 0;
   if (const std::string err = parseSpec(spec, kind, p, n); !err.empty()) throw std::invalid_argument(err);
   return kind->make(p, n);
+}
+
+std::vector<const char*> sensorRefusalWords() {
+  return {kUnknownSensor,    kSensorSays,        kNoParameters,        kExpected,
+          kNotDecimal,       kNoiseNotPositive,  kSlopeNoiseNegative,  kDropoutRange,
+          kCurvatureNoiseNegative};
 }
 
 }  // namespace needlelab

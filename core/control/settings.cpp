@@ -10,11 +10,29 @@
 #include "control/target_sensor.h"
 #include "control/tip_filter.h"
 #include "io/numbers.h"
+#include "refusal_words.h"
 #include "sim/scene.h"
+#include "words.h"
 
 namespace needlelab {
 
 namespace {
+
+// The reasons checkControllerSettings and the selections give (refusal_words.h).
+constexpr const char* kUnknownKind = "unknown controller kind '%1' (%2)";
+constexpr const char* kUnknownFilter = "unknown filter '%1' (accepted: %2)";
+constexpr const char* kUnknownRedundancy = "unknown redundancy resolution '%1' (accepted: %2)";
+constexpr const char* kNeedsModel =
+    "needs a mechanics-based controller (its model predicts the tissue stretch); '%1' has none";
+constexpr const char* kHorizonSteps = "at most %1 insertion steps of max_insertion_step_mm (%2 mm)";
+constexpr const char* kNotOneOf = "'%1' is not one of %2";
+constexpr const char* kGivenTwice = "'%1' is given twice";
+constexpr const char* kGiveOne = "give at least one of %1";
+constexpr const char* kBevelNeedsInsert = "bevel steers only as the needle advances: give insert with it";
+
+std::string said(const char* pattern, std::initializer_list<std::string> args = {}) {
+  return Words{}.say(pattern, args);
+}
 
 using S = ControllerSettings;
 using Section = SettingSection;
@@ -164,18 +182,18 @@ std::optional<AxisMask> parseSelection(const std::string& text, const char* cons
       if (item == names[k]) which = k;
     }
     if (which < 0) {
-      why = "'" + item + "' is not one of " + accepted;
+      why = said(kNotOneOf, {item, accepted});
       return std::nullopt;
     }
     if (mask[which]) {
-      why = "'" + item + "' is given twice";
+      why = said(kGivenTwice, {item});
       return std::nullopt;
     }
     mask[which] = any = true;
     pos = comma + 1;
   }
   if (!any) {
-    why = std::string("give at least one of ") + accepted;
+    why = said(kGiveOne, {accepted});
     return std::nullopt;
   }
   return mask;
@@ -200,17 +218,17 @@ std::optional<AxisMask> parseInputSelection(const std::string& text, std::string
     pos = comma + 1;
   }
   if (bevels > 1) {
-    why = "'bevel' is given twice";
+    why = said(kGivenTwice, {"bevel"});
     return std::nullopt;
   }
   if (bevels == 1 && rest.empty()) {
-    why = "bevel steers only as the needle advances: give insert with it";
+    why = said(kBevelNeedsInsert);
     return std::nullopt;
   }
   const char* accepted = "insert, base, template, bevel";
   const std::optional<AxisMask> mask = parseSelection(rest, names, accepted, why);
   if (mask && bevels == 1 && !(*mask)[0]) {
-    why = "bevel steers only as the needle advances: give insert with it";
+    why = said(kBevelNeedsInsert);
     return std::nullopt;
   }
   return mask;
@@ -347,8 +365,7 @@ const SettingField* controllerSettingField(const std::string& key) {
 
 std::optional<SettingsProblem> checkControllerSettings(const ControllerSettings& s) {
   if (!findControllerKind(s.kind)) {
-    return SettingsProblem{"kind", "unknown controller kind '" + s.kind + "' (" +
-                                       controllerKindList() + ")"};
+    return SettingsProblem{"kind", said(kUnknownKind, {s.kind, controllerKindList()})};
   }
   if (const std::string err = validateSensorSpec(s.sensor); !err.empty()) {
     return SettingsProblem{"sensor", err};
@@ -357,28 +374,23 @@ std::optional<SettingsProblem> checkControllerSettings(const ControllerSettings&
     return SettingsProblem{"target_sensor", err};
   }
   if (!tipFilterKind(s.filter)) {
-    return SettingsProblem{"filter", "unknown filter '" + s.filter + "' (accepted: " +
-                                         choiceList(tipFilterChoices()) + ")"};
+    return SettingsProblem{"filter", said(kUnknownFilter, {s.filter, choiceList(tipFilterChoices())})};
   }
   std::string why;
   if (!parseInputSelection(s.inputs, why)) return SettingsProblem{"inputs", why};
   if (!parseOutputSelection(s.outputs, why)) return SettingsProblem{"outputs", why};
   if (!isRedundancyName(s.redundancy)) {
-    return SettingsProblem{"redundancy", "unknown redundancy resolution '" + s.redundancy +
-                                             "' (accepted: " + choiceList(redundancyChoices()) +
-                                             ")"};
+    return SettingsProblem{"redundancy",
+                           said(kUnknownRedundancy, {s.redundancy, choiceList(redundancyChoices())})};
   }
   if (needsStretchSensitivity(s) && !familyInfo(findControllerKind(s.kind)->family).has_model) {
-    return SettingsProblem{s.min_stretch > 0.0 ? "min_stretch" : "redundancy",
-                           "needs a mechanics-based controller (its model predicts the tissue "
-                           "stretch); '" + s.kind + "' has none"};
+    return SettingsProblem{s.min_stretch > 0.0 ? "min_stretch" : "redundancy", said(kNeedsModel, {s.kind})};
   }
   if (s.kind == "mpc" && s.max_insertion_step_mm > 0.0 &&
       std::ceil(s.horizon_mm / s.max_insertion_step_mm - 1e-9) > kMaxHorizonSteps) {
     return SettingsProblem{"horizon_mm",
-                           "at most " + std::to_string(kMaxHorizonSteps) +
-                               " insertion steps of max_insertion_step_mm (" +
-                               shortestDecimal(kMaxHorizonSteps * s.max_insertion_step_mm) + " mm)"};
+                           said(kHorizonSteps, {std::to_string(kMaxHorizonSteps),
+                                                shortestDecimal(kMaxHorizonSteps * s.max_insertion_step_mm)})};
   }
   for (const SettingField& f : kFields) {
     bool bad = false;
@@ -444,6 +456,11 @@ std::vector<std::pair<std::string, std::string>> settingsDifferingFromKind(const
 std::string validateControllerSettings(const ControllerSettings& s) {
   const std::optional<SettingsProblem> p = checkControllerSettings(s);
   return p ? "controller." + p->key + ": " + p->what : std::string();
+}
+
+std::vector<const char*> settingsRefusalWords() {
+  return {kUnknownKind, kUnknownFilter, kUnknownRedundancy, kNeedsModel, kHorizonSteps,
+          kNotOneOf,    kGivenTwice,    kGiveOne,           kBevelNeedsInsert};
 }
 
 }  // namespace needlelab

@@ -4,8 +4,20 @@
 #include <stdexcept>
 
 #include "io/numbers.h"
+#include "refusal_words.h"
+#include "words.h"
 
 namespace needlelab {
+
+namespace {
+
+// The reasons validateTargetSensorSpec gives (refusal_words.h).
+constexpr const char* kUnknownTargetSensor = "unknown target sensor '%1' (accepted: %2; S in mm)";
+constexpr const char* kTargetSensorSays = "target sensor '%1': %2";
+constexpr const char* kNotDecimal = "%1 '%2' is not a finite decimal number";
+constexpr const char* kNoiseNotPositive = "S must be > 0 mm";
+
+}  // namespace
 
 std::string targetSensorSyntaxList() { return "ideal, ultrasound:S"; }
 
@@ -13,13 +25,12 @@ std::string validateTargetSensorSpec(const std::string& spec) {
   if (spec == "ideal") return {};
   const std::string prefix = "ultrasound:";
   if (spec.rfind(prefix, 0) != 0) {
-    return "unknown target sensor '" + spec + "' (accepted: " + targetSensorSyntaxList() +
-           "; S in mm)";
+    return Words{}.say(kUnknownTargetSensor, {spec, targetSensorSyntaxList()});
   }
   const std::string text = spec.substr(prefix.size());
   const std::optional<double> s = parseDecimal(text);
-  if (!s) return "target sensor '" + spec + "': S '" + text + "' is not a finite decimal number";
-  if (!(*s > 0.0)) return "target sensor '" + spec + "': S must be > 0 mm";
+  if (!s) return Words{}.say(kTargetSensorSays, {spec, Words{}.say(kNotDecimal, {"S", text})});
+  if (!(*s > 0.0)) return Words{}.say(kTargetSensorSays, {spec, kNoiseNotPositive});
   return {};
 }
 
@@ -38,5 +49,9 @@ SettingChoices targetSensorChoices() {
 }
 
 double TargetEstimate::stdMm() const { return std::sqrt(p_); }
+
+std::vector<const char*> targetSensorRefusalWords() {
+  return {kUnknownTargetSensor, kTargetSensorSays, kNotDecimal, kNoiseNotPositive};
+}
 
 }  // namespace needlelab

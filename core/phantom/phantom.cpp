@@ -5,8 +5,20 @@
 #include <sstream>
 
 #include "count_limits.h"
+#include "refusal_words.h"
+#include "words.h"
 
 namespace needlelab {
+
+namespace {
+
+// The reasons validateTargets and validateBackground give (refusal_words.h).
+constexpr const char* kDuplicateId = "duplicate target id %1";
+constexpr const char* kTargetNotFinite = "depth_mm and y_mm must be finite numbers";
+constexpr const char* kOutsideTissue = "%1 mm lies outside the tissue (tissue spans 0 to %2 mm)";
+constexpr const char* kNoFile = "empty";
+
+}  // namespace
 
 const char* entryModeName(EntryMode mode) { return mode == EntryMode::kHole ? "hole" : "free"; }
 
@@ -33,9 +45,9 @@ std::string validateTargets(const Scene& scene, const std::vector<Target>& targe
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const Target& t = targets[i];
     const std::string at = "targets[" + std::to_string(i) + "]";
-    if (!ids.insert(t.id).second) return at + ".id: duplicate target id " + std::to_string(t.id);
+    if (!ids.insert(t.id).second) return at + ".id: " + Words{}.say(kDuplicateId, {std::to_string(t.id)});
     if (!std::isfinite(t.depth_mm) || !std::isfinite(t.y_mm)) {
-      return at + ": depth_mm and y_mm must be finite numbers";
+      return at + ": " + Words{}.say(kTargetNotFinite);
     }
     if (t.y_mm < kRanges.lateral_mm.min || t.y_mm > kRanges.lateral_mm.max) {
       std::ostringstream m;
@@ -46,8 +58,7 @@ std::string validateTargets(const Scene& scene, const std::vector<Target>& targe
     }
     if (t.depth_mm <= 0.0 || t.depth_mm >= tissue_end || scene.tissue.layerAt(t.depth_mm) < 0) {
       return at + ".depth_mm: target " + std::to_string(t.id) + " at " +
-             std::to_string(t.depth_mm) + " mm lies outside the tissue (tissue spans 0 to " +
-             std::to_string(tissue_end) + " mm)";
+             Words{}.say(kOutsideTissue, {std::to_string(t.depth_mm), std::to_string(tissue_end)});
     }
   }
   return {};
@@ -58,7 +69,7 @@ std::array<double, 2> backgroundPixelToMm(const BackgroundImage& b, double i, do
 }
 
 std::string validateBackground(const BackgroundImage& b) {
-  if (b.file.empty()) return "background.file: empty";
+  if (b.file.empty()) return std::string("background.file: ") + kNoFile;
   auto range = [](const std::string& field, double v, double lo, double hi, const char* unit) {
     if (std::isfinite(v) && v >= lo && v <= hi) return std::string();
     std::ostringstream m;
@@ -79,6 +90,10 @@ std::string validateBackground(const BackgroundImage& b) {
     return "background.frame: " + std::to_string(b.frame) + " is outside [0, " + std::to_string(kMaxBackgroundFrame) + "]";
   }
   return {};
+}
+
+std::vector<const char*> phantomRefusalWords() {
+  return {kDuplicateId, kTargetNotFinite, kOutsideTissue, kNoFile, kRanges.lateral_mm.why};
 }
 
 }  // namespace needlelab

@@ -917,6 +917,230 @@
         <source>Start the mechanics-based controllers&apos; central-difference probes from the plant&apos;s state instead of the model&apos;s own equilibrium there (slower, the same equilibria within the tolerance)</source>
         <translation>Die Sonden der zentralen Differenzen der mechanikbasierten Regler vom Zustand der Strecke statt vom eigenen Gleichgewicht des Modells dort starten (langsamer, dieselben Gleichgewichte innerhalb der Toleranz)</translation>
     </message>
+    <message>
+        <source>layers end within 1 m of the skin</source>
+        <translation>Schichten enden innerhalb von 1 m ab der Haut</translation>
+    </message>
+    <message>
+        <source>soft tissue and gels: 0 to 10 MPa</source>
+        <translation>Weichgewebe und Gele: 0 bis 10 MPa</translation>
+    </message>
+    <message>
+        <source>Ogden exponents of soft tissue lie well inside ±30</source>
+        <translation>Ogden-Exponenten von Weichgewebe liegen deutlich innerhalb von ±30</translation>
+    </message>
+    <message>
+        <source>an undeformed tissue extent of at least 1 mm; very large values make the tissue linear (a Winkler foundation)</source>
+        <translation>eine unverformte Gewebeausdehnung von mindestens 1 mm; sehr große Werte machen das Gewebe linear (eine Winkler-Bettung)</translation>
+    </message>
+    <message>
+        <source>a free needle length from 1 cm to 1 m</source>
+        <translation>eine freie Nadellänge von 1 cm bis 1 m</translation>
+    </message>
+    <message>
+        <source>needles from 38 G to 4 mm</source>
+        <translation>Nadeln von 38 G bis 4 mm</translation>
+    </message>
+    <message>
+        <source>from polymers to tungsten</source>
+        <translation>von Polymeren bis Wolfram</translation>
+    </message>
+    <message>
+        <source>below 0.1 mm the beam&apos;s stiffness (1/h³) buries the tissue load under rounding; above 20 mm the bevel&apos;s contact points are not resolved</source>
+        <translation>unter 0,1 mm begräbt die Steifigkeit des Balkens (1/h³) die Gewebelast unter Rundungsfehlern; über 20 mm werden die Kontaktpunkte der Fase nicht aufgelöst</translation>
+    </message>
+    <message>
+        <source>the template stands before the skin</source>
+        <translation>das Template steht vor der Haut</translation>
+    </message>
+    <message>
+        <source>templates have holes 1 to 20 mm apart (5 mm is usual)</source>
+        <translation>Templates haben Löcher im Abstand von 1 bis 20 mm (5 mm sind üblich)</translation>
+    </message>
+    <message>
+        <source>on the template&apos;s face</source>
+        <translation>auf der Vorderseite des Templates</translation>
+    </message>
+    <message>
+        <source>a contact point at least every 0.05 mm: finer spacing only multiplies the work</source>
+        <translation>Kontaktpunkte mindestens 0,05 mm auseinander: ein feinerer Abstand vervielfacht nur die Arbeit</translation>
+    </message>
+    <message>
+        <source>% of the target depth per flip of the bevel</source>
+        <translation>% der Zieltiefe je Drehung der Fase</translation>
+    </message>
+    <message>
+        <source>bounded work per solve</source>
+        <translation>begrenzte Arbeit je Lösung</translation>
+    </message>
+    <message>
+        <source>must be a finite number</source>
+        <translation>muss eine endliche Zahl sein</translation>
+    </message>
+    <message>
+        <source>must be &gt; 0 (got %1)</source>
+        <translation>muss &gt; 0 sein (eingegeben: %1)</translation>
+    </message>
+    <message>
+        <source>must be &gt;= 0 and smaller than outer_diameter_mm (got %1)</source>
+        <translation>muss ≥ 0 und kleiner als outer_diameter_mm sein (eingegeben: %1)</translation>
+    </message>
+    <message>
+        <source>must not exceed needle.length_mm</source>
+        <translation>darf needle.length_mm nicht überschreiten</translation>
+    </message>
+    <message>
+        <source>the template must stand before the skin (x &lt;= 0)</source>
+        <translation>das Template muss vor der Haut stehen (x ≤ 0)</translation>
+    </message>
+    <message>
+        <source>%1 mm lies behind the needle&apos;s base (%2 mm at the start of an insertion, needle.length_mm %3 mm, plus template.min_arclength_from_base_mm %4 mm): the template would never hold the needle; place it in [%5, 0] mm or set template.enabled to false</source>
+        <translation>%1 mm liegt hinter der Basis der Nadel (%2 mm zu Beginn einer Einführung, needle.length_mm %3 mm, plus template.min_arclength_from_base_mm %4 mm): das Template würde die Nadel nie halten; es in [%5, 0] mm setzen oder template.enabled ausschalten</translation>
+    </message>
+    <message>
+        <source>between the base clamp and the tip</source>
+        <translation>zwischen der Basisklemme und der Spitze</translation>
+    </message>
+    <message>
+        <source>the bevel&apos;s lateral offset is at most the needle&apos;s outer diameter</source>
+        <translation>der seitliche Versatz der Fase ist höchstens der Außendurchmesser der Nadel</translation>
+    </message>
+    <message>
+        <source>must lie in [0, 1]</source>
+        <translation>muss in [0, 1] liegen</translation>
+    </message>
+    <message>
+        <source>must lie in (0, 1)</source>
+        <translation>muss in (0, 1) liegen</translation>
+    </message>
+    <message>
+        <source>must lie in [lambda_min, 1)</source>
+        <translation>muss in [lambda_min, 1) liegen</translation>
+    </message>
+    <message>
+        <source>tissue starts at the skin, x &gt;= 0</source>
+        <translation>das Gewebe beginnt an der Haut, x ≥ 0</translation>
+    </message>
+    <message>
+        <source>must be greater than x_start_mm (zero or negative thickness)</source>
+        <translation>muss größer als x_start_mm sein (Dicke null oder negativ)</translation>
+    </message>
+    <message>
+        <source>overlaps or precedes the previous layer (layers must be ordered by x and must not overlap)</source>
+        <translation>überlappt die vorige Schicht oder liegt vor ihr (Schichten müssen nach x geordnet sein und dürfen sich nicht überlappen)</translation>
+    </message>
+    <message>
+        <source>must be &gt;= 0</source>
+        <translation>muss ≥ 0 sein</translation>
+    </message>
+    <message>
+        <source>must be &gt; 0</source>
+        <translation>muss &gt; 0 sein</translation>
+    </message>
+    <message>
+        <source>must be 1 to 5</source>
+        <translation>muss 1 bis 5 sein</translation>
+    </message>
+    <message>
+        <source>duplicate target id %1</source>
+        <translation>doppelte Ziel-ID %1</translation>
+    </message>
+    <message>
+        <source>depth_mm and y_mm must be finite numbers</source>
+        <translation>depth_mm und y_mm müssen endliche Zahlen sein</translation>
+    </message>
+    <message>
+        <source>%1 mm lies outside the tissue (tissue spans 0 to %2 mm)</source>
+        <translation>%1 mm liegt außerhalb des Gewebes (das Gewebe reicht von 0 bis %2 mm)</translation>
+    </message>
+    <message>
+        <source>empty</source>
+        <translation>leer</translation>
+    </message>
+    <message>
+        <source>within 100 mm of the insertion axis: a biopsy template&apos;s grid is about 60 mm across; the small-deflection model adds millimetre deflections to these positions, which far off the axis rounding swallows</source>
+        <translation>innerhalb von 100 mm um die Einführachse: das Raster eines Biopsie-Templates misst etwa 60 mm; das Modell kleiner Auslenkungen addiert Auslenkungen im Millimeterbereich zu diesen Positionen, die weit abseits der Achse in Rundungsfehlern untergehen</translation>
+    </message>
+    <message>
+        <source>unknown controller kind &apos;%1&apos; (%2)</source>
+        <translation>unbekannte Reglerart „%1“ (%2)</translation>
+    </message>
+    <message>
+        <source>unknown filter &apos;%1&apos; (accepted: %2)</source>
+        <translation>unbekannter Filter „%1“ (zulässig: %2)</translation>
+    </message>
+    <message>
+        <source>unknown redundancy resolution &apos;%1&apos; (accepted: %2)</source>
+        <translation>unbekannte Redundanzauflösung „%1“ (zulässig: %2)</translation>
+    </message>
+    <message>
+        <source>needs a mechanics-based controller (its model predicts the tissue stretch); &apos;%1&apos; has none</source>
+        <translation>braucht einen mechanikbasierten Regler (sein Modell sagt die Gewebedehnung vorher); „%1“ hat keines</translation>
+    </message>
+    <message>
+        <source>at most %1 insertion steps of max_insertion_step_mm (%2 mm)</source>
+        <translation>darf höchstens %1 Einführschritte umfassen (mit max_insertion_step_mm: %2 mm)</translation>
+    </message>
+    <message>
+        <source>&apos;%1&apos; is not one of %2</source>
+        <translation>„%1“ ist keines von %2</translation>
+    </message>
+    <message>
+        <source>&apos;%1&apos; is given twice</source>
+        <translation>„%1“ ist doppelt angegeben</translation>
+    </message>
+    <message>
+        <source>give at least one of %1</source>
+        <translation>mindestens eines von %1 angeben</translation>
+    </message>
+    <message>
+        <source>bevel steers only as the needle advances: give insert with it</source>
+        <translation>bevel lenkt nur, während die Nadel vorrückt: insert mit angeben</translation>
+    </message>
+    <message>
+        <source>unknown sensor &apos;%1&apos; (accepted: %2; S in mm, K for the slope or per mm of curvature, D a probability)</source>
+        <translation>unbekannter Sensor „%1“ (zulässig: %2; S in mm, K für die Steigung oder je mm Krümmung, D eine Wahrscheinlichkeit)</translation>
+    </message>
+    <message>
+        <source>sensor &apos;%1&apos;: %2</source>
+        <translation>Sensor „%1“: %2</translation>
+    </message>
+    <message>
+        <source>%1 takes no parameters</source>
+        <translation>%1 nimmt keine Parameter</translation>
+    </message>
+    <message>
+        <source>expected %1</source>
+        <translation>erwartet: %1</translation>
+    </message>
+    <message>
+        <source>%1 &apos;%2&apos; is not a finite decimal number</source>
+        <translation>%1 „%2“ ist keine endliche Dezimalzahl</translation>
+    </message>
+    <message>
+        <source>S must be &gt; 0 mm</source>
+        <translation>S muss &gt; 0 mm sein</translation>
+    </message>
+    <message>
+        <source>K must be &gt;= 0</source>
+        <translation>K muss ≥ 0 sein</translation>
+    </message>
+    <message>
+        <source>D must lie in [0, 1)</source>
+        <translation>D muss in [0, 1) liegen</translation>
+    </message>
+    <message>
+        <source>K must be &gt;= 0 per mm</source>
+        <translation>K muss ≥ 0 je mm sein</translation>
+    </message>
+    <message>
+        <source>unknown target sensor &apos;%1&apos; (accepted: %2; S in mm)</source>
+        <translation>unbekannter Zielsensor „%1“ (zulässig: %2; S in mm)</translation>
+    </message>
+    <message>
+        <source>target sensor &apos;%1&apos;: %2</source>
+        <translation>Zielsensor „%1“: %2</translation>
+    </message>
 </context>
 <context>
     <name>Dialogs</name>

@@ -16,6 +16,7 @@
 #include "control/settings.h"
 #include "core_words.h"
 #include "phantom/plan_safety.h"
+#include "refusal_words.h"
 #include "sim/scene_fields.h"
 
 namespace needlelab::ui {
@@ -33,6 +34,7 @@ class Words {
       add(f.label);
       add(f.unit);
       add(f.help);
+      if (f.range) add(f.range->why);
     }
   }
   [[nodiscard]] const std::vector<std::string>& list() const { return list_; }
@@ -69,6 +71,7 @@ std::vector<std::string> registryWords() {
   for (const char* s : controllerNameWords()) w.add(s);
   for (const char* s : stopReasonWords()) w.add(s);
   for (const char* s : planSafetyWords()) w.add(s);
+  for (const char* s : refusalWords()) w.add(s);
   return w.list();
 }
 

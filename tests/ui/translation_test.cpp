@@ -13,17 +13,22 @@
 #include <QTableWidget>
 
 #include "control/registry.h"
+#include "control/settings.h"
 #include "core_words.h"
 #include "document.h"
 #include "field_words.h"
 #include "gui_main.h"
+#include "io/phantom_file.h"
 #include "main_window.h"
 #include "panels/controller_panel.h"
 #include "panels/phantom_editor.h"
 #include "panels/targets_panel.h"
 #include "phantom/plan_safety.h"
+#include "refusal_words.h"
 #include "session_controller.h"
+#include "sim/scene.h"
 #include "slice_view.h"
+#include "words.h"
 
 namespace needlelab::ui {
 namespace {
@@ -138,6 +143,89 @@ TEST_F(TranslationTest, ARefusalNamesTheFieldByItsLabelInTheWindowsLanguage) {
   EXPECT_EQ(refusalInWords(refusal).toStdString(), "Prediction horizon must be ≤ 200 mm (got 300 mm)");
   EXPECT_EQ(refusalInWords("controller.min_stretch: 1.5 is outside [0, 0.99]").toStdString(),
             "Minimum stretch must be ≤ 0.99 (got 1.5)");
+}
+
+// The validators' other reasons (core/refusal_words.h), as the real validators give them: in
+// German from their patterns, in English as before; files and the command line keep English.
+TEST_F(TranslationTest, TheValidatorsOtherReasonsSpeakTheWindowsLanguage) {
+  const Phantom prostate = loadPhantom(NEEDLELAB_PHANTOM_DIR "/prostate.json");
+  Phantom thin = prostate;
+  thin.scene.tissue.layers[4].x_end_mm = thin.scene.tissue.layers[4].x_start_mm;
+  const std::string no_thickness = validateScene(thin.scene);
+  Phantom deep = prostate;
+  deep.targets[0].depth_mm = 500.0;
+  const std::string outside = validateTargets(deep.scene, deep.targets);
+  Scene wide = prostate.scene;
+  wide.needle.inner_diameter_mm = 2.0;
+  const std::string hollow = validateScene(wide);
+  ControllerSettings data = controllerByName("data");
+  data.min_stretch = 0.9;
+  const std::string needs_model = validateControllerSettings(data);
+  ControllerSettings noisy = controllerByName("data");
+  noisy.sensor = "gaussian:-1";
+  const std::string bad_sensor = validateControllerSettings(noisy);
+  Phantom soft = prostate;
+  soft.scene.tissue.layers[4].mu_pa = 2e7;
+  const std::string too_stiff = validateScene(soft.scene);
+  // The core's words stay English (files, command line).
+  EXPECT_EQ(no_thickness, "layers[4].x_end_mm: must be greater than x_start_mm (zero or negative thickness) (layer 'prostate')");
+  EXPECT_EQ(bad_sensor, "controller.sensor: sensor 'gaussian:-1': S must be > 0 mm");
+
+  installTranslations("de");
+  EXPECT_EQ(refusalInWords(no_thickness, &thin).toStdString(),
+            "prostate: Ende muss größer als Beginn sein (Dicke null oder negativ)");
+  EXPECT_EQ(refusalInWords(outside, &deep).toStdString(),
+            "Ziel " + std::to_string(deep.targets[0].id) +
+                ": x 500 mm liegt außerhalb des Gewebes (das Gewebe reicht von 0 bis 75,5 mm)");
+  EXPECT_EQ(refusalInWords(hollow).toStdString(),
+            "Innendurchmesser muss ≥ 0 und kleiner als Außendurchmesser sein (eingegeben: 2)");
+  EXPECT_EQ(refusalInWords(needs_model).toStdString(),
+            "Mindestdehnung braucht einen mechanikbasierten Regler (sein Modell sagt die "
+            "Gewebedehnung vorher); „data“ hat keines");
+  EXPECT_EQ(refusalInWords(bad_sensor).toStdString(), "Sensor: Sensor „gaussian:-1“: S muss > 0 mm sein");
+  EXPECT_EQ(refusalInWords(too_stiff, &soft).toStdString(),
+            "prostate: μ muss ≤ 1e7 Pa sein (eingegeben: 2e7 Pa; Weichgewebe und Gele: 0 bis 10 MPa)");
+  {
+    // The phantom editor says it beside the table: the prostate's end typed onto its start.
+    MainWindow w;
+    QString err;
+    ASSERT_TRUE(w.sessions().loadPhantomFile(NEEDLELAB_PHANTOM_DIR "/prostate.json", &err)) << err.toStdString();
+    QTableWidget* layers = w.layerTable();
+    ASSERT_EQ(layers->item(4, 0)->text(), "prostate");
+    layers->item(4, 2)->setText(layers->item(4, 1)->text());
+    EXPECT_EQ(w.findChild<PhantomEditor*>()->layerRefusalText().toStdString(),
+              "✖ prostate: Ende muss größer als Beginn sein (Dicke null oder negativ)");
+    EXPECT_EQ(w.phantom().scene.tissue.layers[4].x_end_mm, prostate.scene.tissue.layers[4].x_end_mm);
+  }
+  installTranslations("C");
+  EXPECT_EQ(refusalInWords(no_thickness, &thin).toStdString(),
+            "prostate: end must be greater than start (zero or negative thickness)");
+  EXPECT_EQ(refusalInWords(outside, &deep).toStdString(),
+            "target " + std::to_string(deep.targets[0].id) +
+                ": x 500 mm lies outside the tissue (tissue spans 0 to 75.5 mm)");
+  EXPECT_EQ(refusalInWords(bad_sensor).toStdString(), "Sensor: sensor 'gaussian:-1': S must be > 0 mm");
+}
+
+// Every refusal pattern has its German, and the window finds it in a reason made from it:
+// with values that are neither numbers nor keys, the German reason holds each value and none of
+// the English. A pattern the core changed without its list, or a list entry no reason is made
+// from, fails here or in CoreWords.
+TEST_F(TranslationTest, EveryRefusalPatternIsFoundAndSaidInGerman) {
+  installTranslations("de");
+  const std::vector<const char*> patterns = refusalWords();
+  ASSERT_GE(patterns.size(), 40u);
+  for (const char* p : patterns) {
+    SCOPED_TRACE(p);
+    EXPECT_NE(coreWord(p).toStdString(), p) << "no German for this pattern";
+    const std::string english = Words{}.say(p, {"«a»", "«b»", "«c»", "«d»", "«e»"});
+    const std::string german = refusalInWords("controller.sensor: " + english).toStdString();
+    EXPECT_EQ(german.find(english), std::string::npos) << german;
+    for (const char* value : {"«a»", "«b»", "«c»", "«d»", "«e»"}) {
+      if (english.find(value) != std::string::npos) {
+        EXPECT_NE(german.find(value), std::string::npos) << german;
+      }
+    }
+  }
 }
 
 // The core's sentences (core/words.h) in the window's words and numbers: run and controller

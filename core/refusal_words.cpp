@@ -1,0 +1,21 @@
+#include "refusal_words.h"
+
+#include <algorithm>
+#include <string_view>
+
+namespace needlelab {
+
+std::vector<const char*> refusalWords() {
+  std::vector<const char*> out;
+  for (const auto& list : {sceneRefusalWords(), phantomRefusalWords(), settingsRefusalWords(),
+                           sensorRefusalWords(), targetSensorRefusalWords()}) {
+    for (const char* s : list) {
+      if (*s && std::none_of(out.begin(), out.end(), [&](const char* o) { return std::string_view(o) == s; })) {
+        out.push_back(s);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace needlelab

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <vector>
+
+namespace needlelab {
+
+// The sentences the validators the window's editors meet refuse a value with, as patterns:
+// %1, %2, … stand for the values ("%1 mm lies outside the tissue (tissue spans 0 to %2 mm)").
+// A refusal stays one English sentence after the field's path, as files and the command line
+// show it ("targets[2].depth_mm: target 9 at 120 mm lies outside the tissue (…)"); each
+// validator builds its reasons from these very patterns (Words{}.say), so the window can find
+// the pattern a reason was made from and say it in its language (ui's refusalInWords). A
+// value may itself be a reason ("sensor '%1': %2"). Ranges ("… is outside [a, b] mm (why)")
+// are said by the window from their numbers; their whys are the ranges' own texts.
+
+/// validateScene (sim/scene.cpp), and the whys of the ranges it writes out itself.
+[[nodiscard]] std::vector<const char*> sceneRefusalWords();
+/// validateTargets and validateBackground (phantom/phantom.cpp), and the targets' range why.
+[[nodiscard]] std::vector<const char*> phantomRefusalWords();
+/// checkControllerSettings and the input and output selections (control/settings.cpp).
+[[nodiscard]] std::vector<const char*> settingsRefusalWords();
+/// validateSensorSpec (control/sensor.cpp).
+[[nodiscard]] std::vector<const char*> sensorRefusalWords();
+/// validateTargetSensorSpec (control/target_sensor.cpp).
+[[nodiscard]] std::vector<const char*> targetSensorRefusalWords();
+
+/// All of the above, in that order, each once.
+[[nodiscard]] std::vector<const char*> refusalWords();
+
+}  // namespace needlelab
