@@ -4,7 +4,7 @@
 
 namespace needlelab {
 
-// The sentences the validators the window's editors meet refuse a value with, as patterns:
+// The sentences the validators the window's editors and pick lists meet refuse a value with, as patterns:
 // %1, %2, … stand for the values ("%1 mm lies outside the tissue (tissue spans 0 to %2 mm)").
 // A refusal stays one English sentence after the field's path, as files and the command line
 // show it ("targets[2].depth_mm: target 9 at 120 mm lies outside the tissue (…)"); each
@@ -23,6 +23,9 @@ namespace needlelab {
 [[nodiscard]] std::vector<const char*> sensorRefusalWords();
 /// validateTargetSensorSpec (control/target_sensor.cpp).
 [[nodiscard]] std::vector<const char*> targetSensorRefusalWords();
+
+/// parseVariation (study/variation.cpp), a campaign's variation.
+[[nodiscard]] std::vector<const char*> variationRefusalWords();
 
 /// All of the above, in that order, each once.
 [[nodiscard]] std::vector<const char*> refusalWords();

@@ -279,6 +279,13 @@ constexpr const char* kSources[] = {
     QT_TRANSLATE_NOOP("CoreWords", "K must be >= 0 per mm"),
     QT_TRANSLATE_NOOP("CoreWords", "unknown target sensor '%1' (accepted: %2; S in mm)"),
     QT_TRANSLATE_NOOP("CoreWords", "target sensor '%1': %2"),
+    QT_TRANSLATE_NOOP("CoreWords", "empty variation (give none for no variation)"),
+    QT_TRANSLATE_NOOP("CoreWords", "empty item in '%1'"),
+    QT_TRANSLATE_NOOP("CoreWords", "'%1' is listed twice"),
+    QT_TRANSLATE_NOOP("CoreWords", "unknown variation '%1' (accepted: %2)"),
+    QT_TRANSLATE_NOOP("CoreWords", "'%1': no layer named '%2' (layers: %3)"),
+    QT_TRANSLATE_NOOP("CoreWords", "'%1': the coefficient of variation '%2' must be a finite decimal number >= 0"),
+    QT_TRANSLATE_NOOP("CoreWords", "'%1': the standard deviation '%2' must be a finite decimal number >= 0"),
 };
 
 }  // namespace

@@ -228,13 +228,13 @@ const std::vector<ReasonPattern>& reasonPatterns() {
 /// A core reason in the window's language: the pattern it was made from, translated, with its
 /// values filled in (a value that is itself a reason said the same way); the reason as it is
 /// when no pattern made it.
-QString reasonInWords(const QString& reason) {
+QString saidFromPattern(const QString& reason) {
   for (const ReasonPattern& p : reasonPatterns()) {
     const QRegularExpressionMatch m = p.whole.match(reason);
     if (!m.hasMatch()) continue;
     std::vector<QString> values(10);
     for (std::size_t g = 0; g < p.value_of_group.size(); ++g) {
-      values[static_cast<std::size_t>(p.value_of_group[g])] = reasonInWords(m.captured(static_cast<int>(g) + 1));
+      values[static_cast<std::size_t>(p.value_of_group[g])] = saidFromPattern(m.captured(static_cast<int>(g) + 1));
     }
     const QString said = coreWord(p.source);
     QString out;
@@ -307,12 +307,19 @@ QString refusalInWords(const std::string& refusal, const Phantom* phantom) {
   // ..."); anything else is said after a colon. Judged on the core's English.
   static const QRegularExpression sentence(R"(^(?:must |needs |overlaps |at most |-?\d))");
   const bool about_the_field = sentence.match(reason).hasMatch();
-  const QString said = reasonInWords(reason);
+  const QString said = saidFromPattern(reason);
   const bool english = said == reason;
   reason = tidyNumbers(keysToLabels(said, path));
   reason.replace(">=", "≥").replace("<=", "≤");
   if (english && reason.startsWith("at most ")) reason = "must be " + reason;
   return head + (about_the_field ? " " : ": ") + reason;
+}
+
+QString reasonInWords(const std::string& reason) {
+  const QString english = QString::fromStdString(reason);
+  QString said = saidFromPattern(english);
+  if (said == english) return english;
+  return tidyNumbers(said).replace(">=", "≥").replace("<=", "≤");
 }
 
 QString editableNumber(double v, int precision) {

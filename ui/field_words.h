@@ -26,6 +26,13 @@ namespace needlelab::ui {
 /// as it is.
 [[nodiscard]] QString refusalInWords(const std::string& refusal, const Phantom* phantom = nullptr);
 
+/// A reason of the core without a field's path (a campaign's variation, a sensor's spec, as
+/// core/refusal_words.h lists them) in the window's language: "'mu:-1': the coefficient of
+/// variation '-1' must be a finite decimal number >= 0" → "„mu:-1“: der Variationskoeffizient
+/// „-1“ muss eine endliche Dezimalzahl ≥ 0 sein". Unchanged in English and when no pattern
+/// made it.
+[[nodiscard]] QString reasonInWords(const std::string& reason);
+
 /// What was typed into the field at `path` ("layers[4].alpha", "controller.seed") is not a
 /// number: "prostate: α must be a number (got 'abc')".
 [[nodiscard]] QString notANumberInWords(const std::string& path, const QString& typed,

@@ -6,10 +6,25 @@
 #include <stdexcept>
 
 #include "io/numbers.h"
+#include "refusal_words.h"
+#include "words.h"
 
 namespace needlelab {
 
 namespace {
+
+// The reasons parseVariation refuses a campaign's variation with (refusal_words.h).
+constexpr const char* kNoVariation = "empty variation (give none for no variation)";
+constexpr const char* kEmptyItem = "empty item in '%1'";
+constexpr const char* kListedTwice = "'%1' is listed twice";
+constexpr const char* kUnknownVariation = "unknown variation '%1' (accepted: %2)";
+constexpr const char* kNoSuchLayer = "'%1': no layer named '%2' (layers: %3)";
+constexpr const char* kBadCv = "'%1': the coefficient of variation '%2' must be a finite decimal number >= 0";
+constexpr const char* kBadSd = "'%1': the standard deviation '%2' must be a finite decimal number >= 0";
+
+[[noreturn]] void refuse(const char* pattern, std::initializer_list<std::string> values = {}) {
+  throw std::invalid_argument(Words{}.say(pattern, values));
+}
 
 using Kind = VariationTerm::Kind;
 
@@ -75,23 +90,18 @@ std::string variationHelp() {
 VariationSpec parseVariation(const std::string& spec, const Scene& scene) {
   VariationSpec out;
   if (spec == "none") return out;
-  if (spec.empty()) throw std::invalid_argument("empty variation (give none for no variation)");
+  if (spec.empty()) refuse(kNoVariation);
   std::vector<std::string> seen;
   for (const std::string& item : split(spec, ',')) {
-    if (item.empty()) throw std::invalid_argument("empty item in '" + spec + "'");
-    if (std::find(seen.begin(), seen.end(), item) != seen.end()) {
-      throw std::invalid_argument("'" + item + "' is listed twice");
-    }
+    if (item.empty()) refuse(kEmptyItem, {spec});
+    if (std::find(seen.begin(), seen.end(), item) != seen.end()) refuse(kListedTwice, {item});
     seen.push_back(item);
     const std::vector<std::string> f = split(item, ':');
     const VariationKind* kind = nullptr;
     for (const VariationKind& k : kVariations) {
       if (f[0] == k.id && f.size() == (k.per_layer ? 3u : 2u)) kind = &k;
     }
-    if (!kind) {
-      throw std::invalid_argument("unknown variation '" + item + "' (accepted: " +
-                                  variationSyntaxList() + ")");
-    }
+    if (!kind) refuse(kUnknownVariation, {item, variationSyntaxList()});
     VariationTerm t;
     t.kind = kind->kind;
     if (kind->per_layer) {
@@ -100,17 +110,13 @@ VariationSpec parseVariation(const std::string& spec, const Scene& scene) {
       if (it == layers.end()) {
         std::string names;
         for (const Layer& l : layers) names += (names.empty() ? "" : ", ") + l.name;
-        throw std::invalid_argument("'" + item + "': no layer named '" + f[1] + "' (layers: " + names + ")");
+        refuse(kNoSuchLayer, {item, f[1], names});
       }
       t.layer = static_cast<int>(it - layers.begin());
     }
     const std::string& text = f.back();
     const std::optional<double> v = parseDecimal(text);
-    if (!v || *v < 0.0) {
-      throw std::invalid_argument("'" + item + "': " +
-                                  (kind->amount_is_cv ? "the coefficient of variation" : "the standard deviation") +
-                                  " '" + text + "' must be a finite decimal number >= 0");
-    }
+    if (!v || *v < 0.0) refuse(kind->amount_is_cv ? kBadCv : kBadSd, {item, text});
     t.amount = *v;
     out.terms.push_back(t);
   }
@@ -215,6 +221,10 @@ Scene sampleScene(const Scene& nominal, const VariationSpec& spec, Rng& rng, std
     if (has_tref) values->insert(values->end(), tref.begin(), tref.end());
   }
   return s;
+}
+
+std::vector<const char*> variationRefusalWords() {
+  return {kNoVariation, kEmptyItem, kListedTwice, kUnknownVariation, kNoSuchLayer, kBadCv, kBadSd};
 }
 
 }  // namespace needlelab

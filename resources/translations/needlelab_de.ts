@@ -1141,6 +1141,34 @@
         <source>target sensor &apos;%1&apos;: %2</source>
         <translation>Zielsensor „%1“: %2</translation>
     </message>
+    <message>
+        <source>empty variation (give none for no variation)</source>
+        <translation>leere Variation (none für keine Variation angeben)</translation>
+    </message>
+    <message>
+        <source>empty item in &apos;%1&apos;</source>
+        <translation>leerer Eintrag in „%1“</translation>
+    </message>
+    <message>
+        <source>&apos;%1&apos; is listed twice</source>
+        <translation>„%1“ ist doppelt aufgeführt</translation>
+    </message>
+    <message>
+        <source>unknown variation &apos;%1&apos; (accepted: %2)</source>
+        <translation>unbekannte Variation „%1“ (zulässig: %2)</translation>
+    </message>
+    <message>
+        <source>&apos;%1&apos;: no layer named &apos;%2&apos; (layers: %3)</source>
+        <translation>„%1“: keine Schicht namens „%2“ (Schichten: %3)</translation>
+    </message>
+    <message>
+        <source>&apos;%1&apos;: the coefficient of variation &apos;%2&apos; must be a finite decimal number &gt;= 0</source>
+        <translation>„%1“: der Variationskoeffizient „%2“ muss eine endliche Dezimalzahl ≥ 0 sein</translation>
+    </message>
+    <message>
+        <source>&apos;%1&apos;: the standard deviation &apos;%2&apos; must be a finite decimal number &gt;= 0</source>
+        <translation>„%1“: die Standardabweichung „%2“ muss eine endliche Dezimalzahl ≥ 0 sein</translation>
+    </message>
 </context>
 <context>
     <name>Dialogs</name>

@@ -22,6 +22,8 @@
 #include "main_window.h"
 #include "panels/controller_panel.h"
 #include "panels/phantom_editor.h"
+#include "panels/pick_list.h"
+#include "panels/robustness_panel.h"
 #include "panels/targets_panel.h"
 #include "phantom/plan_safety.h"
 #include "refusal_words.h"
@@ -204,6 +206,26 @@ TEST_F(TranslationTest, TheValidatorsOtherReasonsSpeakTheWindowsLanguage) {
             "target " + std::to_string(deep.targets[0].id) +
                 ": x 500 mm lies outside the tissue (tissue spans 0 to 75.5 mm)");
   EXPECT_EQ(refusalInWords(bad_sensor).toStdString(), "Sensor: sensor 'gaussian:-1': S must be > 0 mm");
+}
+
+// A campaign's refused variation and sensor, beside their pick lists, in German.
+TEST_F(TranslationTest, TheRobustnessTabSaysARefusedVariationAndSensorInGerman) {
+  installTranslations("de");
+  MainWindow w;
+  QString err;
+  ASSERT_TRUE(w.sessions().loadPhantomFile(NEEDLELAB_PHANTOM_DIR "/prostate.json", &err)) << err.toStdString();
+  RobustnessPanel* lab = w.robustnessPanel();
+  lab->targetsField()->setText("9");
+  lab->controllersField()->setText("mech-50");
+  lab->variationField()->setText("mu:prostate:-1");
+  EXPECT_FALSE(lab->start());
+  EXPECT_EQ(lab->variationField()->problem().toStdString(),
+            "„mu:prostate:-1“: der Variationskoeffizient „-1“ muss eine endliche Dezimalzahl ≥ 0 sein");
+  EXPECT_TRUE(w.lastMessage().contains("der Variationskoeffizient")) << w.lastMessage().toStdString();
+  lab->variationField()->setText("mu:0.3");
+  lab->sensorField()->setText("gaussian:-1");
+  EXPECT_FALSE(lab->start());
+  EXPECT_EQ(lab->sensorField()->problem().toStdString(), "Sensor „gaussian:-1“: S muss > 0 mm sein");
 }
 
 // Every refusal pattern has its German, and the window finds it in a reason made from it:

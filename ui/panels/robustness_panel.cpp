@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include <QLocale>
 #include <QComboBox>
@@ -28,6 +29,7 @@
 #include "core_words.h"
 #include "dialogs.h"
 #include "document.h"
+#include "field_words.h"
 #include "io/numbers.h"
 #include "panels/pick_list.h"
 #include "plot/plot.h"
@@ -277,10 +279,16 @@ bool RobustnessPanel::campaign(MonteCarloSpec& spec, QString* error) const {
     validateMonteCarloSpec(doc_->phantom(), spec);
   } catch (const std::invalid_argument& e) {
     // A variation term or the sensor refused is said beside its list too.
-    const QString what = QString::fromStdString(e.what());
-    if (what.startsWith("--vary: ")) vary_->setProblem(what.mid(8));
-    if (what.startsWith("--sensor: ")) sensor_->setProblem(what.mid(10));
-    if (error) *error = what;
+    const std::string what = e.what();
+    QString said = QString::fromStdString(what);
+    for (const auto& [option, list, field] : {std::tuple{std::string("--vary: "), vary_, tr("tissue variation")},
+                                              std::tuple{std::string("--sensor: "), sensor_, tr("sensor")}}) {
+      if (what.rfind(option, 0) != 0) continue;
+      const QString reason = reasonInWords(what.substr(option.size()));
+      list->setProblem(reason);
+      said = field + ": " + reason;
+    }
+    if (error) *error = said;
     return false;
   }
   return true;
