@@ -19,6 +19,8 @@ namespace needlelab {
 [[nodiscard]] std::vector<const char*> phantomRefusalWords();
 /// checkControllerSettings and the input and output selections (control/settings.cpp).
 [[nodiscard]] std::vector<const char*> settingsRefusalWords();
+/// controllerByName (control/registry.cpp).
+[[nodiscard]] std::vector<const char*> controllerNameRefusalWords();
 /// validateSensorSpec (control/sensor.cpp).
 [[nodiscard]] std::vector<const char*> sensorRefusalWords();
 /// validateTargetSensorSpec (control/target_sensor.cpp).

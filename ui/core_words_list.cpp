@@ -268,6 +268,7 @@ constexpr const char* kSources[] = {
     QT_TRANSLATE_NOOP("CoreWords", "'%1' is given twice"),
     QT_TRANSLATE_NOOP("CoreWords", "give at least one of %1"),
     QT_TRANSLATE_NOOP("CoreWords", "bevel steers only as the needle advances: give insert with it"),
+    QT_TRANSLATE_NOOP("CoreWords", "unknown controller '%1' (accepted: %2)"),
     QT_TRANSLATE_NOOP("CoreWords", "unknown sensor '%1' (accepted: %2; S in mm, K for the slope or per mm of curvature, D a probability)"),
     QT_TRANSLATE_NOOP("CoreWords", "sensor '%1': %2"),
     QT_TRANSLATE_NOOP("CoreWords", "%1 takes no parameters"),

@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
+#include "control/registry.h"
 #include "control/settings.h"
 #include "core_words.h"
 #include "io/numbers.h"
@@ -320,6 +322,19 @@ QString reasonInWords(const std::string& reason) {
   QString said = saidFromPattern(english);
   if (said == english) return english;
   return tidyNumbers(said).replace(">=", "≥").replace("<=", "≤");
+}
+
+QString controllerNameProblem(const std::string& name) {
+  ControllerSettings settings;
+  try {
+    settings = controllerByName(name);
+  } catch (const std::invalid_argument& e) {
+    return reasonInWords(e.what());
+  }
+  if (const std::optional<SettingsProblem> p = checkControllerSettings(settings)) {
+    return QString::fromStdString(name) + ": " + refusalInWords("controller." + p->key + ": " + p->what);
+  }
+  return {};
 }
 
 QString editableNumber(double v, int precision) {

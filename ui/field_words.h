@@ -33,6 +33,11 @@ namespace needlelab::ui {
 /// made it.
 [[nodiscard]] QString reasonInWords(const std::string& reason);
 
+/// What is wrong with a controller named as the command line takes it ("mech*5000"), in the
+/// window's language: the name refused, or the setting it makes out of range, by its label
+/// ("mech*5000: Modulfaktor des Modells muss ≤ 1000 × sein (eingegeben: 5000 ×)"); empty when nothing.
+[[nodiscard]] QString controllerNameProblem(const std::string& name);
+
 /// What was typed into the field at `path` ("layers[4].alpha", "controller.seed") is not a
 /// number: "prostate: α must be a number (got 'abc')".
 [[nodiscard]] QString notANumberInWords(const std::string& path, const QString& typed,

@@ -10,10 +10,14 @@
 #include "control/estimators/predictive.h"
 #include "control/predictive_law.h"
 #include "io/numbers.h"
+#include "refusal_words.h"
 
 namespace needlelab {
 
 namespace {
+
+/// The reason controllerByName refuses a name with (refusal_words.h).
+constexpr const char* kUnknownController = "unknown controller '%1' (accepted: %2)";
 
 constexpr std::string_view kExactSuffix = "-exact";
 
@@ -265,8 +269,7 @@ ControllerSettings controllerByName(const std::string& name) {
   for (const ControllerKind& k : kKinds) {
     if (std::optional<ControllerSettings> s = k.parse(name)) return *s;
   }
-  throw std::invalid_argument("unknown controller '" + name + "' (accepted: " +
-                              acceptedControllerNames() + ")");
+  throw std::invalid_argument(Words{}.say(kUnknownController, {name, acceptedControllerNames()}));
 }
 
 std::string controllerDisplayName(const ControllerSettings& s, const Words& w) {
@@ -312,5 +315,7 @@ std::unique_ptr<Law> makeLaw(const ControllerSettings& settings) {
   }
   return k->make_law(settings);
 }
+
+std::vector<const char*> controllerNameRefusalWords() { return {kUnknownController}; }
 
 }  // namespace needlelab

@@ -1169,6 +1169,10 @@
         <source>&apos;%1&apos;: the standard deviation &apos;%2&apos; must be a finite decimal number &gt;= 0</source>
         <translation>„%1“: die Standardabweichung „%2“ muss eine endliche Dezimalzahl ≥ 0 sein</translation>
     </message>
+    <message>
+        <source>unknown controller &apos;%1&apos; (accepted: %2)</source>
+        <translation>unbekannter Regler „%1“ (zulässig: %2)</translation>
+    </message>
 </context>
 <context>
     <name>Dialogs</name>

@@ -24,6 +24,7 @@
 #include "panels/phantom_editor.h"
 #include "panels/pick_list.h"
 #include "panels/robustness_panel.h"
+#include "panels/study_panel.h"
 #include "panels/targets_panel.h"
 #include "phantom/plan_safety.h"
 #include "refusal_words.h"
@@ -226,6 +227,23 @@ TEST_F(TranslationTest, TheRobustnessTabSaysARefusedVariationAndSensorInGerman) 
   lab->sensorField()->setText("gaussian:-1");
   EXPECT_FALSE(lab->start());
   EXPECT_EQ(lab->sensorField()->problem().toStdString(), "Sensor „gaussian:-1“: S muss > 0 mm sein");
+}
+
+// A controller the Study tab's list names with a parameter out of range, and one no kind
+// takes, in German beside the list.
+TEST_F(TranslationTest, TheStudyTabSaysARefusedControllerInGerman) {
+  installTranslations("de");
+  MainWindow w;
+  QString err;
+  ASSERT_TRUE(w.sessions().loadPhantomFile(NEEDLELAB_PHANTOM_DIR "/prostate.json", &err)) << err.toStdString();
+  StudyPanel* study = w.studyPanel();
+  study->setChoice("9", false, true, "mech*5000");
+  study->start();
+  EXPECT_FALSE(study->running());
+  EXPECT_EQ(study->controllersField()->problem().toStdString(),
+            "mech*5000: Modulfaktor des Modells muss ≤ 1000 × sein (eingegeben: 5000 ×)");
+  EXPECT_EQ(controllerNameProblem("mech-5O").left(28).toStdString(), "unbekannter Regler „mech-5O“");
+  EXPECT_TRUE(controllerNameProblem("mech*0.5").isEmpty());
 }
 
 // Every refusal pattern has its German, and the window finds it in a reason made from it:

@@ -261,11 +261,9 @@ bool RobustnessPanel::campaign(MonteCarloSpec& spec, QString* error) const {
   }
   spec.study.controllers.clear();
   for (const QString& c : controllers_->chosen()) {
-    try {
-      (void)controllerByName(c.toStdString());
-    } catch (const std::invalid_argument& e) {
-      controllers_->setProblem(QString::fromStdString(e.what()));
-      if (error) *error = tr("controllers: %1").arg(QString::fromStdString(e.what()));
+    if (const QString problem = controllerNameProblem(c.toStdString()); !problem.isEmpty()) {
+      controllers_->setProblem(problem);
+      if (error) *error = tr("controllers: %1").arg(problem);
       return false;
     }
     spec.study.controllers.push_back(c.toStdString());

@@ -19,6 +19,7 @@
 #include "background_job.h"
 #include "control/registry.h"
 #include "document.h"
+#include "field_words.h"
 #include "io/numbers.h"
 #include "panels/pick_list.h"
 
@@ -126,10 +127,8 @@ StudySpec StudyPanel::spec() const {
     throw std::invalid_argument(tr("Controllers: %1").arg(missing).toStdString());
   }
   for (const std::string& c : spec.controllers) {
-    try {
-      (void)controllerByName(c);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(tr("Controllers: %1").arg(QString::fromStdString(e.what())).toStdString());
+    if (const QString problem = controllerNameProblem(c); !problem.isEmpty()) {
+      throw std::invalid_argument(tr("Controllers: %1").arg(problem).toStdString());
     }
   }
   validateStudySpec(doc_->phantom(), spec);
