@@ -27,6 +27,7 @@ InsertionTrace traceStraightInsertion(const NeedleModel& model, const std::vecto
     u[0] = depth - model.lengthMm();
     const SolveReport r = model.moveTo(u, out.final_state, ws);
     out.report.newton_iterations += r.newton_iterations;
+    out.report.factorisations += r.factorisations;
     out.report.solves += r.solves;
     out.report.halvings += r.halvings;
     out.report.residual = r.residual;
@@ -117,6 +118,7 @@ Insertion insertThenMove(const NeedleModel& model, double depth_mm, double y_ent
   const SolveReport move = moveLaterally(model, base_y_mm, template_y_mm, ins.state, ws);
   ins.report.solves += move.solves;
   ins.report.newton_iterations += move.newton_iterations;
+  ins.report.factorisations += move.factorisations;
   ins.report.halvings += move.halvings;
   ins.report.converged = move.converged;
   ins.report.message = move.message;

@@ -19,8 +19,8 @@ namespace needlelab {
 
 namespace {
 
-constexpr int kBandwidth = 3;
-constexpr double kEpsilon = std::numeric_limits<double>::epsilon();  // Hermite beam: a node's 2 dofs couple to its neighbours' 2.
+constexpr int kBandwidth = 3;  // Hermite beam: a node's 2 dofs couple to its neighbours' 2.
+constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 
 /// Gauss–Legendre nodes and weights on [0, 1].
 void gaussLegendre01(int n, std::vector<double>& xi, std::vector<double>& w) {
@@ -750,6 +750,11 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
   // against the load, otherwise it takes a step.
   double last_step = std::numeric_limits<double>::infinity();
   double previous_step = std::numeric_limits<double>::infinity();
+  // Modified Newton (SolverParams::tangent_every_iteration): ws.tangent holds a factorised
+  // tangent of this solve (and ws.constraint_solve its K⁻¹g) once `factorised`.
+  bool factorised = false;
+  bool reused = false;  // the last step's tangent was an earlier one
+  double previous_norm = std::numeric_limits<double>::infinity();
   for (int iter = 0;; ++iter) {
     // Residual of equilibrium on the free dofs, R(d) − g·F_T.
     residualCached(state, ws);
@@ -801,16 +806,31 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
     // Newton step: K·Δd − g·F_T' = −(R + g·F_T)… written with the total force F_T':
     //   Δd = a + F_T'·b,  a = K⁻¹(−R_d),  b = K⁻¹g,  F_T' = (e_c − gᵀa)/(gᵀb),
     // where R_d excludes the template force.
-    tangentCached(ws);
-    ws.tangent.setIdentityRowCol(0);
-    ws.tangent.setIdentityRowCol(1);
-    if (!ws.tangent.factorize()) {
-      report.message = "tangent stiffness is not positive definite";
-      return false;
+    // Modified Newton (SolverParams::tangent_every_iteration): after a step with a fresh
+    // tangent that left ‖R‖∞ near the tolerance, the next step reuses its factorisation (the
+    // step before says little: the template constraint's error is not in ‖R‖); a reused one
+    // is kept while its step shrank ‖R‖∞ enough. Not with supported layers (their bordered
+    // Schur complement is refreshed with the tangent).
+    const bool refresh =
+        sp.tangent_every_iteration || supported || !factorised ||
+        (reused ? norm > sp.tangent_reuse_contraction * previous_norm
+                : norm > sp.tangent_reuse_residual_factor * sp.residual_tol);
+    reused = !refresh;
+    previous_norm = norm;
+    if (refresh) {
+      tangentCached(ws);
+      ws.tangent.setIdentityRowCol(0);
+      ws.tangent.setIdentityRowCol(1);
+      if (!ws.tangent.factorize()) {
+        report.message = "tangent stiffness is not positive definite";
+        return false;
+      }
+      factorised = true;
+      ++report.factorisations;
     }
     ws.rhs = -ws.residual;
     if (constrained) ws.rhs.segment<4>(2 * et) -= state.template_force_n * g_free;
-    if (constrained) {
+    if (constrained && refresh) {
       ws.constraint_solve.setZero();
       ws.constraint_solve.segment<4>(2 * et) = g_free;
     }
@@ -828,7 +848,7 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
         ws.support_constraint.setZero();
         solveBordered(ws, ws.constraint_solve, ws.support_constraint);
       }
-    } else if (constrained) {
+    } else if (constrained && refresh) {
       ws.tangent.solveInPlace(ws.rhs, ws.constraint_solve);
     } else {
       ws.tangent.solveInPlace(ws.rhs);
@@ -932,6 +952,7 @@ SolveReport NeedleModel::moveTo(const Inputs& target, SimState& state, Workspace
   }
   auto accumulate = [&total](const SolveReport& r) {
     total.newton_iterations += r.newton_iterations;
+    total.factorisations += r.factorisations;
     total.solves += r.solves;
     total.halvings += r.halvings;
     total.residual = r.residual;

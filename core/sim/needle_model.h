@@ -89,6 +89,9 @@ struct Workspace {
 struct SolveReport {
   bool converged = false;
   int newton_iterations = 0;  ///< Summed over every attempt and sub-step.
+  /// Tangents assembled and factorised, summed alike: one per iteration with
+  /// solver.tangent_every_iteration, fewer under modified Newton.
+  int factorisations = 0;
   int solves = 0;             ///< Equilibrium solves performed (attempts included).
   int halvings = 0;           ///< Input-increment halvings needed.
   double residual = 0.0;      ///< Final ‖R‖∞.

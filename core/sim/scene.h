@@ -70,6 +70,15 @@ struct SolverParams {
   /// configuration, solved once per Jacobian. The same equilibria within the tolerance; the
   /// default takes about a third fewer Newton iterations per step.
   bool probes_from_plant_state = false;
+  /// Newton's tangent: refreshed at every iteration (true: MODEL.md §6 read literally) or, by
+  /// default, modified Newton within a solve: after a step with a fresh tangent that left
+  /// ‖R‖∞ at most tangent_reuse_residual_factor × residual_tol, the next step reuses its
+  /// factorisation, and so on while each such step shrinks ‖R‖∞ by tangent_reuse_contraction
+  /// or more. The same tolerance, so the same equilibria within it; about a quarter fewer
+  /// factorisations for as many iterations (BENCHMARKS.md, issue 26).
+  bool tangent_every_iteration = false;
+  double tangent_reuse_residual_factor = 1000.0;
+  double tangent_reuse_contraction = 0.1;
 
   bool operator==(const SolverParams&) const = default;
 };
@@ -133,6 +142,8 @@ struct SceneRanges {
   ScalarRange rounding_step_tol_mm{1.0e-12, 1.0e-3, " mm", ""};
   ScalarRange contact_tolerance_mm{0.0, 0.01, " mm", ""};
   ScalarRange max_newton_iterations{1.0, 1000.0, "", "bounded work per solve"};
+  ScalarRange tangent_reuse_residual_factor{1.0, 1.0e6, "", ""};
+  ScalarRange tangent_reuse_contraction{1.0e-6, 0.9, "", "a reused tangent must still shrink the residual"};
   ScalarRange max_halvings{0.0, 60.0, "", "bounded work per solve"};
 };
 inline constexpr SceneRanges kRanges{};

@@ -119,6 +119,18 @@ const RecordField<S> kSolver[] = {
      "instead of the model's own equilibrium there (slower, the same equilibria within the "
      "tolerance)",
      &S::probes_from_plant_state, F::kWhenSet, nullptr},
+    {"tangent_every_iteration", "tangent every iteration", "",
+     "Refresh Newton's tangent at every iteration (MODEL.md §6) instead of reusing a fresh one "
+     "for the next step near convergence (more factorisations, the same equilibria within the "
+     "tolerance)",
+     &S::tangent_every_iteration, F::kWhenSet, nullptr},
+    {"tangent_reuse_residual_factor", "tangent reuse below", "× tolerance",
+     "A fresh tangent is reused for the next step when its step left ‖R‖∞ at most this × the "
+     "residual tolerance",
+     &S::tangent_reuse_residual_factor, F::kWhenSet, &kRanges.tangent_reuse_residual_factor},
+    {"tangent_reuse_contraction", "tangent reuse contraction", "",
+     "... and kept while each step with it shrinks ‖R‖∞ by this factor or more",
+     &S::tangent_reuse_contraction, F::kWhenSet, &kRanges.tangent_reuse_contraction},
 };
 
 }  // namespace

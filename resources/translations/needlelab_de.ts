@@ -1173,6 +1173,38 @@
         <source>unknown controller &apos;%1&apos; (accepted: %2)</source>
         <translation>unbekannter Regler „%1“ (zulässig: %2)</translation>
     </message>
+    <message>
+        <source>tangent every iteration</source>
+        <translation>Tangente in jeder Iteration</translation>
+    </message>
+    <message>
+        <source>Refresh Newton&apos;s tangent at every iteration (MODEL.md §6) instead of reusing a fresh one for the next step near convergence (more factorisations, the same equilibria within the tolerance)</source>
+        <translation>Die Tangente des Newton-Verfahrens in jeder Iteration erneuern (MODEL.md §6), statt eine frische nahe der Konvergenz für den nächsten Schritt wiederzuverwenden (mehr Faktorisierungen, dieselben Gleichgewichte innerhalb der Toleranz)</translation>
+    </message>
+    <message>
+        <source>tangent reuse below</source>
+        <translation>Tangente wiederverwenden unter</translation>
+    </message>
+    <message>
+        <source>× tolerance</source>
+        <translation>× Toleranz</translation>
+    </message>
+    <message>
+        <source>A fresh tangent is reused for the next step when its step left ‖R‖∞ at most this × the residual tolerance</source>
+        <translation>Eine frische Tangente wird für den nächsten Schritt wiederverwendet, wenn ihr Schritt ‖R‖∞ höchstens bei dies × der Residuumstoleranz ließ</translation>
+    </message>
+    <message>
+        <source>tangent reuse contraction</source>
+        <translation>Kontraktion bei wiederverwendeter Tangente</translation>
+    </message>
+    <message>
+        <source>... and kept while each step with it shrinks ‖R‖∞ by this factor or more</source>
+        <translation>... und behalten, solange jeder Schritt mit ihr ‖R‖∞ um diesen Faktor oder mehr verkleinert</translation>
+    </message>
+    <message>
+        <source>a reused tangent must still shrink the residual</source>
+        <translation>eine wiederverwendete Tangente muss das Residuum noch verkleinern</translation>
+    </message>
 </context>
 <context>
     <name>Dialogs</name>

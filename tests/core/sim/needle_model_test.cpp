@@ -405,5 +405,40 @@ TEST(NeedleModel, OverCompressionIsFlagged) {
   EXPECT_LT(st.x_mm, 20.0);  // near the skin, where the template pushes
 }
 
+// Modified Newton (solver.tangent_every_iteration false, the default) reuses a fresh tangent
+// near convergence: the same equilibria within the tolerance, fewer factorisations, about as
+// many iterations; with the switch every iteration factorises, as MODEL.md §6 reads.
+TEST(NeedleModel, ModifiedNewtonReachesTheSameEquilibriaWithFewerFactorisations) {
+  Scene literal = prostateScene();
+  literal.solver.tangent_every_iteration = true;
+  const NeedleModel modified(prostateScene());
+  const NeedleModel newton(literal);
+  Workspace ws_m = modified.makeWorkspace();
+  Workspace ws_n = newton.makeWorkspace();
+  Insertion in_m = insertStraight(modified, 69.02, 0.0, ws_m);
+  Insertion in_n = insertStraight(newton, 69.02, 0.0, ws_n);
+  ASSERT_TRUE(in_m.report.converged && in_n.report.converged);
+  EXPECT_EQ(in_n.report.factorisations, in_n.report.newton_iterations);
+  EXPECT_LT(in_m.report.factorisations, 0.85 * in_n.report.factorisations)
+      << in_m.report.factorisations << " of " << in_m.report.newton_iterations << " iterations";
+  EXPECT_LE(in_m.report.newton_iterations, 1.03 * in_n.report.newton_iterations);
+  const TipState tip_m = modified.tip(in_m.state);
+  const TipState tip_n = newton.tip(in_n.state);
+  EXPECT_NEAR(tip_m[1], tip_n[1], 1e-8);
+  EXPECT_NEAR(tip_m[2], tip_n[2], 1e-9);
+  // A warm solve after a 0.05 mm template move: two iterations, one factorisation, and each
+  // equilibrium within the tolerance of the other.
+  Inputs u = in_m.state.inputs;
+  u[2] += 0.05;
+  const SolveReport r_m = modified.solveAt(u, in_m.state, ws_m);
+  const SolveReport r_n = newton.solveAt(u, in_n.state, ws_n);
+  ASSERT_TRUE(r_m.converged && r_n.converged);
+  EXPECT_EQ(r_m.newton_iterations, 2);
+  EXPECT_EQ(r_m.factorisations, 1);
+  EXPECT_EQ(r_n.factorisations, 2);
+  EXPECT_LE(r_m.residual, prostateScene().solver.residual_tol);
+  EXPECT_NEAR(modified.tip(in_m.state)[1], newton.tip(in_n.state)[1], 1e-8);
+}
+
 }  // namespace
 }  // namespace needlelab
