@@ -10,7 +10,8 @@ namespace needlelab {
 // show it ("targets[2].depth_mm: target 9 at 120 mm lies outside the tissue (…)"); each
 // validator builds its reasons from these very patterns (Words{}.say), so the window can find
 // the pattern a reason was made from and say it in its language (ui's refusalInWords). A
-// value may itself be a reason ("sensor '%1': %2"). Ranges ("… is outside [a, b] mm (why)")
+// value in quotes is text as the user typed it ("'%1' is given twice"); a pattern's last value
+// after ": " is itself a reason ("sensor '%1': %2"); others are numbers or lists. Ranges ("… is outside [a, b] mm (why)")
 // are said by the window from their numbers; their whys are the ranges' own texts.
 
 /// validateScene (sim/scene.cpp), and the whys of the ranges it writes out itself.

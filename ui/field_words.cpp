@@ -191,10 +191,15 @@ QString keysToLabels(const QString& text, const Path& path) {
 /// A core refusal pattern (refusal_words.h) as a regular expression: its text, with each %N a
 /// value, matching a whole reason made from it.
 struct ReasonPattern {
+  /// What a value is: a nested reason (a pattern's last value after ": ", said the same
+  /// way), text the user typed (quoted: kept as typed), or a number or list (numbers tidied).
+  enum class Value { kReason, kTyped, kOther };
   const char* source;
   QRegularExpression whole;
   std::vector<int> value_of_group;  ///< The N of %N each capture group holds.
-  qsizetype literal_length = 0;     ///< The more text a pattern fixes, the earlier it is tried.
+  std::vector<Value> kind_of_group;
+  qsizetype prefix_length = 0;   ///< Fixed text before the first value ...
+  qsizetype literal_length = 0;  ///< ... and in all: the more, the earlier it is tried.
 };
 
 const std::vector<ReasonPattern>& reasonPatterns() {
@@ -203,23 +208,32 @@ const std::vector<ReasonPattern>& reasonPatterns() {
     static const QRegularExpression value(R"(%([1-9]))");
     for (const char* source : refusalWords()) {
       const QString text = QString::fromUtf8(source);
-      ReasonPattern p{source, {}, {}, 0};
+      ReasonPattern p{source, {}, {}, {}, -1, 0};
       QString re = "^";
       qsizetype from = 0;
       for (QRegularExpressionMatchIterator it = value.globalMatch(text); it.hasNext();) {
         const QRegularExpressionMatch m = it.next();
         const QString literal = text.mid(from, m.capturedStart() - from);
-        re += QRegularExpression::escape(literal) + "(.+?)";
+        re += QRegularExpression::escape(literal) + "(.*?)";  // a value may be empty ("gaussian:")
+        if (p.prefix_length < 0) p.prefix_length = literal.size();
         p.literal_length += literal.size();
         p.value_of_group.push_back(m.captured(1).toInt());
+        const bool last = m.capturedEnd() == text.size();
+        p.kind_of_group.push_back(literal.endsWith('\'')                 ? ReasonPattern::Value::kTyped
+                                  : last && literal.endsWith(QString(": ")) ? ReasonPattern::Value::kReason
+                                                                            : ReasonPattern::Value::kOther);
         from = m.capturedEnd();
       }
       re += QRegularExpression::escape(text.mid(from)) + "$";
+      if (p.prefix_length < 0) p.prefix_length = text.size();
       p.literal_length += text.size() - from;
       p.whole = QRegularExpression(re);
       out.push_back(std::move(p));
     }
+    // "sensor '%1': %2" before "%1 '%2' is not a finite decimal number", which would take
+    // "sensor 'gaussian:abc': S 'abc' is not …" as its own with the wrong values.
     std::stable_sort(out.begin(), out.end(), [](const ReasonPattern& a, const ReasonPattern& b) {
+      if (a.prefix_length != b.prefix_length) return a.prefix_length > b.prefix_length;
       return a.literal_length > b.literal_length;
     });
     return out;
@@ -228,15 +242,23 @@ const std::vector<ReasonPattern>& reasonPatterns() {
 }
 
 /// A core reason in the window's language: the pattern it was made from, translated, with its
-/// values filled in (a value that is itself a reason said the same way); the reason as it is
-/// when no pattern made it.
-QString saidFromPattern(const QString& reason) {
+/// values filled in (ReasonPattern::Value: a nested reason said the same way, typed text as
+/// typed, numbers tidied); the reason as it is, and `*matched` false, when no pattern made it.
+QString saidFromPattern(const QString& reason, bool* matched = nullptr) {
+  if (matched) *matched = false;
   for (const ReasonPattern& p : reasonPatterns()) {
     const QRegularExpressionMatch m = p.whole.match(reason);
     if (!m.hasMatch()) continue;
+    if (matched) *matched = true;
     std::vector<QString> values(10);
     for (std::size_t g = 0; g < p.value_of_group.size(); ++g) {
-      values[static_cast<std::size_t>(p.value_of_group[g])] = saidFromPattern(m.captured(static_cast<int>(g) + 1));
+      const QString v = m.captured(static_cast<int>(g) + 1);
+      QString& said = values[static_cast<std::size_t>(p.value_of_group[g])];
+      switch (p.kind_of_group[g]) {
+        case ReasonPattern::Value::kReason: said = saidFromPattern(v); break;
+        case ReasonPattern::Value::kTyped: said = v; break;
+        case ReasonPattern::Value::kOther: said = tidyNumbers(v); break;
+      }
     }
     const QString said = coreWord(p.source);
     QString out;
@@ -309,9 +331,11 @@ QString refusalInWords(const std::string& refusal, const Phantom* phantom) {
   // ..."); anything else is said after a colon. Judged on the core's English.
   static const QRegularExpression sentence(R"(^(?:must |needs |overlaps |at most |-?\d))");
   const bool about_the_field = sentence.match(reason).hasMatch();
-  const QString said = saidFromPattern(reason);
+  bool matched = false;
+  const QString said = saidFromPattern(reason, &matched);
   const bool english = said == reason;
-  reason = tidyNumbers(keysToLabels(said, path));
+  // A pattern's values are tidied as they are filled in (typed text is kept as typed).
+  reason = matched ? keysToLabels(said, path) : tidyNumbers(keysToLabels(said, path));
   reason.replace(">=", "≥").replace("<=", "≤");
   if (english && reason.startsWith("at most ")) reason = "must be " + reason;
   return head + (about_the_field ? " " : ": ") + reason;
@@ -319,9 +343,10 @@ QString refusalInWords(const std::string& refusal, const Phantom* phantom) {
 
 QString reasonInWords(const std::string& reason) {
   const QString english = QString::fromStdString(reason);
-  QString said = saidFromPattern(english);
-  if (said == english) return english;
-  return tidyNumbers(said).replace(">=", "≥").replace("<=", "≤");
+  bool matched = false;
+  QString said = saidFromPattern(english, &matched);
+  if (!matched || said == english) return english;
+  return said.replace(">=", "≥").replace("<=", "≤");
 }
 
 QString controllerNameProblem(const std::string& name) {

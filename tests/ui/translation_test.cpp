@@ -13,7 +13,9 @@
 #include <QTableWidget>
 
 #include "control/registry.h"
+#include "control/sensor.h"
 #include "control/settings.h"
+#include "control/target_sensor.h"
 #include "core_words.h"
 #include "document.h"
 #include "field_words.h"
@@ -30,6 +32,7 @@
 #include "refusal_words.h"
 #include "session_controller.h"
 #include "sim/scene.h"
+#include "study/variation.h"
 #include "slice_view.h"
 #include "words.h"
 
@@ -200,6 +203,23 @@ TEST_F(TranslationTest, TheValidatorsOtherReasonsSpeakTheWindowsLanguage) {
               "✖ prostate: Ende muss größer als Beginn sein (Dicke null oder negativ)");
     EXPECT_EQ(w.phantom().scene.tissue.layers[4].x_end_mm, prostate.scene.tissue.layers[4].x_end_mm);
   }
+  // Nested reasons, empty values and typed text that looks like a pattern or a number.
+  EXPECT_EQ(reasonInWords(validateSensorSpec("gaussian:abc")).toStdString(),
+            "Sensor „gaussian:abc“: S „abc“ ist keine endliche Dezimalzahl");
+  EXPECT_EQ(reasonInWords(validateSensorSpec("gaussian:")).toStdString(),
+            "Sensor „gaussian:“: S „“ ist keine endliche Dezimalzahl");
+  EXPECT_EQ(reasonInWords(validateSensorSpec("gaussian:0.50:-1")).toStdString(),
+            "Sensor „gaussian:0.50:-1“: K muss ≥ 0 sein");
+  EXPECT_EQ(reasonInWords(validateTargetSensorSpec("ultrasound:x")).toStdString(),
+            "Zielsensor „ultrasound:x“: S „x“ ist keine endliche Dezimalzahl");
+  EXPECT_EQ(controllerNameProblem("empty").left(26).toStdString(), "unbekannter Regler „empty“");
+  try {
+    (void)parseVariation("mu:prostate:", prostate.scene);
+    ADD_FAILURE() << "an empty coefficient of variation was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(reasonInWords(e.what()).toStdString(),
+              "„mu:prostate:“: der Variationskoeffizient „“ muss eine endliche Dezimalzahl ≥ 0 sein");
+  }
   installTranslations("C");
   EXPECT_EQ(refusalInWords(no_thickness, &thin).toStdString(),
             "prostate: end must be greater than start (zero or negative thickness)");
@@ -246,10 +266,9 @@ TEST_F(TranslationTest, TheStudyTabSaysARefusedControllerInGerman) {
   EXPECT_TRUE(controllerNameProblem("mech*0.5").isEmpty());
 }
 
-// Every refusal pattern has its German, and the window finds it in a reason made from it:
-// with values that are neither numbers nor keys, the German reason holds each value and none of
-// the English. A pattern the core changed without its list, or a list entry no reason is made
-// from, fails here or in CoreWords.
+// Every refusal pattern has its German, and the window finds it, and no other, in a reason
+// made from it: with values that are neither numbers nor keys, the reason comes out as the
+// pattern's German with those values in their places.
 TEST_F(TranslationTest, EveryRefusalPatternIsFoundAndSaidInGerman) {
   installTranslations("de");
   const std::vector<const char*> patterns = refusalWords();
@@ -258,13 +277,12 @@ TEST_F(TranslationTest, EveryRefusalPatternIsFoundAndSaidInGerman) {
     SCOPED_TRACE(p);
     EXPECT_NE(coreWord(p).toStdString(), p) << "no German for this pattern";
     const std::string english = Words{}.say(p, {"«a»", "«b»", "«c»", "«d»", "«e»"});
+    // Found as this very pattern: its German with the same values in their places.
+    QString expected = QString::fromStdString(windowWords().say(p, {"«a»", "«b»", "«c»", "«d»", "«e»"}));
+    expected.replace(">=", "≥").replace("<=", "≤");
+    EXPECT_EQ(reasonInWords(english).toStdString(), expected.toStdString());
     const std::string german = refusalInWords("controller.sensor: " + english).toStdString();
     EXPECT_EQ(german.find(english), std::string::npos) << german;
-    for (const char* value : {"«a»", "«b»", "«c»", "«d»", "«e»"}) {
-      if (english.find(value) != std::string::npos) {
-        EXPECT_NE(german.find(value), std::string::npos) << german;
-      }
-    }
   }
 }
 
