@@ -1492,6 +1492,33 @@ TEST_F(MainWindowTest, TheTestsKeepToTheirOwnSettings) {
   EXPECT_TRUE(in_own.value("recentFiles").toStringList().contains(QFileInfo(dir.filePath("recent.nlsession")).absoluteFilePath()));
 }
 
+// Bug: Return in an editable list (the sensor) fires activated and then editingFinished; the
+// first commit was refused and put the value in force back, the second committed that and
+// erased the refusal, so the window said nothing.
+TEST_F(MainWindowTest, AListsRefusalStaysWhenReturnCommitsItTwice) {
+  auto* sensor = qobject_cast<QComboBox*>(w_->controllerPanel()->fieldEditor("sensor"));
+  ASSERT_NE(sensor, nullptr);
+  ASSERT_EQ(w_->document().controller().sensor, "ideal");
+  sensor->setCurrentText("gaussian:abc");
+  emit sensor->activated(sensor->currentIndex());
+  EXPECT_EQ(sensor->currentText(), "ideal");  // the value in force, back in the editor
+  emit sensor->lineEdit()->editingFinished();
+  EXPECT_EQ(w_->document().controller().sensor, "ideal");
+  QStringList notes;
+  for (const QLabel* l : w_->controllerPanel()->findChildren<QLabel*>()) {
+    if (l->isVisibleTo(w_->controllerPanel()) && l->text().startsWith("✖")) notes << l->text();
+  }
+  ASSERT_EQ(notes.size(), 1) << notes.join(" | ").toStdString();
+  EXPECT_TRUE(notes[0].contains("'gaussian:abc'")) << notes[0].toStdString();
+  // A real change still takes the refusal with it.
+  sensor->setCurrentText("gaussian:0.5");
+  emit sensor->activated(sensor->currentIndex());
+  EXPECT_EQ(w_->document().controller().sensor, "gaussian:0.5");
+  for (const QLabel* l : w_->controllerPanel()->findChildren<QLabel*>()) {
+    EXPECT_FALSE(l->isVisibleTo(w_->controllerPanel()) && l->text().startsWith("✖")) << l->text().toStdString();
+  }
+}
+
 TEST_F(MainWindowTest, ANoisySensorShowsMeasurementsAndTheEstimate) {
   auto* sensor = qobject_cast<QComboBox*>(w_->controllerPanel()->fieldEditor("sensor"));
   auto* filter = qobject_cast<QComboBox*>(w_->controllerPanel()->fieldEditor("filter"));

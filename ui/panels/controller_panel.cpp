@@ -498,6 +498,10 @@ void ControllerPanel::commit(const QString& what, const std::string& key) {
     }
   }
   s.name = controllerName(s);
+  // An edit that changes nothing keeps the setting's refusal: an editable list fires twice on
+  // Return, the second time with the value in force the refused first commit put back.
+  const Task current = doc_->task();
+  if (s == doc_->controller() && task == current && refusals_.count(key)) return;
   // The setting's earlier refusal goes with this edit; a taken edit refreshes without it.
   refusals_.erase(key);
   QString error;
