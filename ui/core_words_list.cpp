@@ -221,6 +221,8 @@ constexpr const char* kSources[] = {
     QT_TRANSLATE_NOOP("CoreWords", "tangent reuse contraction"),
     QT_TRANSLATE_NOOP("CoreWords", "... and kept while each step with it shrinks ‖R‖∞ by this factor or more"),
     QT_TRANSLATE_NOOP("CoreWords", "a reused tangent must still shrink the residual"),
+    QT_TRANSLATE_NOOP("CoreWords", "every node an unknown"),
+    QT_TRANSLATE_NOOP("CoreWords", "Solve for every node of the needle (MODEL.md §6) instead of condensing out the bare needle's interior nodes, whose cubic is exact (more unknowns, the same discrete system)"),
     QT_TRANSLATE_NOOP("CoreWords", "data-driven, regulated"),
     QT_TRANSLATE_NOOP("CoreWords", "data-driven, unregulated"),
     QT_TRANSLATE_NOOP("CoreWords", "mechanics, true moduli"),

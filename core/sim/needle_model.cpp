@@ -48,6 +48,25 @@ void gaussLegendre01(int n, std::vector<double>& xi, std::vector<double>& w) {
   }
 }
 
+/// An Euler–Bernoulli element of length h:
+/// EI/h³·[12 6h −12 6h; 6h 4h² −6h 2h²; −12 −6h 12 −6h; 6h 2h² −6h 4h²].
+Eigen::Matrix4d beamElementStiffness(double ei, double h) {
+  const double c = ei / (h * h * h);
+  Eigen::Matrix4d ke;
+  ke << 12, 6 * h, -12, 6 * h,  //
+      6 * h, 4 * h * h, -6 * h, 2 * h * h,  //
+      -12, -6 * h, 12, -6 * h,  //
+      6 * h, 2 * h * h, -6 * h, 4 * h * h;
+  return ke * c;
+}
+
+/// Adds the element stiffness ke between nodes e and e + 1.
+void addElement(BandedSpdMatrix& k, int e, const Eigen::Matrix4d& ke) {
+  for (int a = 0; a < 4; ++a) {
+    for (int b = 0; b <= a; ++b) k.addLower(2 * e + a, 2 * e + b, ke(a, b));
+  }
+}
+
 }  // namespace
 
 Eigen::Vector4d hermiteShape(double xi, double h) {
@@ -80,22 +99,11 @@ NeedleModel::NeedleModel(Scene scene) : scene_(std::move(scene)) {
   h_ = scene_.needle.length_mm / elements_;
   ei_ = scene_.needle.bendingStiffnessNmm2();
 
-  // Beam stiffness, EI/h³·[12 6h −12 6h; 6h 4h² −6h 2h²; −12 −6h 12 −6h; 6h 2h² −6h 4h²].
-  const double c = ei_ / (h_ * h_ * h_);
-  Eigen::Matrix4d ke;
-  ke << 12, 6 * h_, -12, 6 * h_,  //
-      6 * h_, 4 * h_ * h_, -6 * h_, 2 * h_ * h_,  //
-      -12, -6 * h_, 12, -6 * h_,  //
-      6 * h_, 2 * h_ * h_, -6 * h_, 4 * h_ * h_;
-  ke *= c;
+  element_stiffness_ = beamElementStiffness(ei_, h_);
   beam_stiffness_.resize(dofCount(), kBandwidth);
-  for (int e = 0; e < elements_; ++e) {
-    for (int a = 0; a < 4; ++a) {
-      for (int b = 0; b <= a; ++b) beam_stiffness_.addLower(2 * e + a, 2 * e + b, ke(a, b));
-    }
-  }
+  for (int e = 0; e < elements_; ++e) addElement(beam_stiffness_, e, element_stiffness_);
 
-  beam_max_entry_ = 24.0 * c;  // diagonal v entry shared by two elements
+  beam_max_entry_ = 24.0 * ei_ / (h_ * h_ * h_);  // diagonal v entry shared by two elements
   layer_mu_.clear();
   for (const Layer& l : scene_.tissue.layers) layer_mu_.push_back(l.mu_pa * kPascalToNPerMm2);
   gaussLegendre01(scene_.solver.gauss_points, gauss_xi_, gauss_w_);
@@ -118,6 +126,9 @@ Workspace NeedleModel::makeWorkspace() const {
   ws.rhs.setZero(dofCount());
   ws.constraint_solve.setZero(dofCount());
   ws.backup.setZero(dofCount());
+  ws.condensed_beam.resize(dofCount(), kBandwidth);
+  ws.condensed_tangent.resize(dofCount(), kBandwidth);
+  ws.condensed_dofs.setZero(dofCount());
   // Every element in tissue gives one segment, plus one more per boundary inside it (skin,
   // layer ends, the cut end, and contact points if those split too).
   std::size_t segments = static_cast<std::size_t>(elements_) + 2 * scene_.tissue.layers.size() + 4;
@@ -373,12 +384,35 @@ struct ElementTangent {
 #endif
 }  // namespace
 
+/// The system a Newton iteration works on (see newton()): the iterate, the beam's stiffness
+/// and the tangent, on the rows from `first` on; the template's element there (−1: none) and
+/// its shape functions g at the template.
+struct NeedleModel::System {
+  const Eigen::VectorXd* dofs = nullptr;
+  const BandedSpdMatrix* beam = nullptr;
+  BandedSpdMatrix* tangent = nullptr;
+  int first = 0;
+  int template_element = -1;
+  Eigen::Vector4d g = Eigen::Vector4d::Zero();
+};
+
 void NeedleModel::residualCached(const SimState& state, Workspace& ws) const {
+  double s_t = 0.0;
+  System sys{&state.dofs, &beam_stiffness_, &ws.tangent};
+  if (templateActive(state.inputs, &s_t)) {
+    sys.template_element = std::min(elements_ - 1, static_cast<int>(std::floor(s_t / h_)));
+    sys.g = hermiteShape(s_t / h_ - sys.template_element, h_);
+  }
+  residualCached(state, sys, ws);
+}
+
+void NeedleModel::residualCached(const SimState& state, const System& sys, Workspace& ws) const {
   // As residualAndTangent without the tangent, with the tissue's quadrature points from the
   // cache, in two passes: every point's response (neighbours in one layer two at a time, see
   // tissue_pair.h), then the element-by-element accumulation of accumulateTissue (the same
   // additions in the same order: bit for bit).
-  beam_stiffness_.multiply(state.dofs, ws.residual);
+  const Eigen::VectorXd& dofs = *sys.dofs;
+  sys.beam->multiply(dofs, ws.residual, sys.first);
   const std::vector<TissuePoint>& points = ws.points;
   const std::size_t n = points.size();
   ws.point_load.resize(n);  // within the reserved capacity
@@ -387,7 +421,7 @@ void NeedleModel::residualCached(const SimState& state, Workspace& ws) const {
   double* tangent = ws.point_tangent.data();
   for (std::size_t i = 0; i < n; ++i) {
     const TissuePoint& p = points[i];
-    load[i] = p.n.dot(state.dofs.segment<4>(2 * p.element)) - p.r;  // the compression c
+    load[i] = p.n.dot(dofs.segment<4>(2 * p.element)) - p.r;  // the compression c
   }
   // Supported tissue: the rest path moves with the iterate's u (from the u0 it was found at).
   const bool supported = !supports_.empty();
@@ -433,7 +467,10 @@ void NeedleModel::residualCached(const SimState& state, Workspace& ws) const {
     r_e -= load[i] * p.n;
   }
   if (element >= 0) ws.residual.segment<4>(2 * element) = r_e;
-  subtractTemplateForce(state, ws.residual);
+  // The template's support g·F_T (as subtractTemplateForce, on the system's element).
+  if (sys.template_element >= 0) {
+    ws.residual.segment<4>(2 * sys.template_element) -= state.template_force_n * sys.g;
+  }
   if (supported) {
     // The needle's force on each supported layer, F_j = Σ w·g·∂r/∂u_j (load = w·q = −w·g),
     // and the springs' residual R_u = K·u − F.
@@ -656,19 +693,79 @@ void NeedleModel::borderedResidualAndTangent(const SimState& state,
 }
 
 void NeedleModel::tangentCached(Workspace& ws) const {
-  ws.tangent.assign(beam_stiffness_);
+  tangentCached(System{nullptr, &beam_stiffness_, &ws.tangent}, ws);
+}
+
+void NeedleModel::tangentCached(const System& sys, Workspace& ws) const {
+  BandedSpdMatrix& tangent = *sys.tangent;
+  tangent.assign(*sys.beam, sys.first);
   int element = -1;
   ElementTangent k_e;
   for (std::size_t i = 0; i < ws.points.size(); ++i) {
     const TissuePoint& p = ws.points[i];
     if (p.element != element) {
-      if (element >= 0) k_e.store(ws.tangent, element);
+      if (element >= 0) k_e.store(tangent, element);
       element = p.element;
-      k_e.load(ws.tangent, element);
+      k_e.load(tangent, element);
     }
     k_e.add(ws.point_tangent[i], p.n);
   }
-  if (element >= 0) k_e.store(ws.tangent, element);
+  if (element >= 0) k_e.store(tangent, element);
+}
+
+bool NeedleModel::condense(int template_element, Workspace& ws) const {
+  // The bare needle: elements before the first with a tissue point (ws.points go in
+  // increasing x), all of them outside tissue. Kept: the base (clamped), the template's
+  // element's two nodes (the template's force acts inside it) and the first loaded element's
+  // first node; between two kept nodes the unloaded beam is one cubic.
+  const int loaded = ws.points.empty() ? elements_ : ws.points.front().element;
+  std::array<int, 4> kept{};
+  int count = 0;
+  kept[count++] = 0;
+  const int et = template_element;
+  if (et >= 0 && et < loaded) {
+    if (et > 0) kept[count++] = et;
+    kept[count++] = et + 1;
+  }
+  if (kept[count - 1] != loaded) kept[count++] = loaded;
+  if (loaded + 1 - count <= 0) return false;  // nothing to eliminate
+  if (ws.condensed_model == id_ && count == ws.condensed_kept_count &&
+      std::equal(kept.begin(), kept.begin() + count, ws.condensed_kept.begin())) {
+    return true;  // built for these nodes
+  }
+  ws.condensed_model = id_;
+  ws.condensed_kept = kept;
+  ws.condensed_kept_count = count;
+  ws.condensed_first = loaded - (count - 1);
+  // K_beam of the chain: the spans between kept nodes as single elements of their length,
+  // then the loaded elements, added in the order the full K_beam adds them.
+  BandedSpdMatrix& k = ws.condensed_beam;
+  k.setZero();
+  for (int i = 0; i + 1 < count; ++i) {
+    const Eigen::Matrix4d span = beamElementStiffness(ei_, (kept[i + 1] - kept[i]) * h_);
+    addElement(k, ws.condensed_first + i, span);
+  }
+  for (int e = loaded; e < elements_; ++e) addElement(k, e, element_stiffness_);
+  return true;
+}
+
+void NeedleModel::expandCondensed(const Workspace& ws, SimState& state) const {
+  const int count = ws.condensed_kept_count;
+  const int loaded = ws.condensed_kept[count - 1];
+  const int rows = dofCount() - 2 * loaded;
+  state.dofs.tail(rows) = ws.condensed_dofs.tail(rows);
+  for (int i = 0; i + 1 < count; ++i) {
+    const int a = ws.condensed_kept[i];
+    const int b = ws.condensed_kept[i + 1];
+    const Eigen::Vector4d de = ws.condensed_dofs.segment<4>(2 * (ws.condensed_first + i));
+    state.dofs.segment<2>(2 * a) = de.head<2>();
+    const double length = (b - a) * h_;
+    for (int k = a + 1; k < b; ++k) {
+      const double xi = static_cast<double>(k - a) / (b - a);
+      state.dofs[2 * k] = hermiteShape(xi, length).dot(de);
+      state.dofs[2 * k + 1] = hermiteShapeSlope(xi, length).dot(de);
+    }
+  }
 }
 
 template <class Points>
@@ -717,9 +814,6 @@ std::string threeDigits(double v) {
 bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) const {
   const SolverParams& sp = scene_.solver;
   const Inputs& u = state.inputs;
-  // Essential conditions of the clamped base.
-  state.dofs[0] = u[1];
-  state.dofs[1] = 0.0;
   // Template constraint gᵀd = y_template on the element that holds x_T.
   double s_t = 0.0;
   const bool constrained = templateActive(u, &s_t);
@@ -741,9 +835,42 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
     for (std::size_t j = 0; j < supports_.size(); ++j) ws.support_u0[j] = state.motion.lateral_mm[supports_[j].layer];
     ws.support_u = ws.support_u0;
   }
+  // The unknowns (SolverParams::every_node_unknown): every node's dofs, or the bare needle's
+  // interior nodes condensed out. Unloaded, the beam between two kept nodes is one cubic, the
+  // Hermite elements' own: their Schur complement is the single element of the span's length
+  // and the eliminated nodes lie on its cubic (expandCondensed), so the discrete system is
+  // the same. The condensed system lives in the trailing rows of ws's condensed vectors and
+  // matrices, from `first`, the loaded elements at their own indices.
+  const bool condensed = !sp.every_node_unknown && !supported && condense(constrained ? et : -1, ws);
+  System sys{&state.dofs, &beam_stiffness_, &ws.tangent};
+  if (condensed) {
+    const int loaded = ws.condensed_kept[ws.condensed_kept_count - 1];
+    const int rows = dofCount() - 2 * loaded;
+    ws.condensed_dofs.tail(rows) = state.dofs.tail(rows);
+    for (int i = 0; i + 1 < ws.condensed_kept_count; ++i) {
+      ws.condensed_dofs.segment<2>(2 * (ws.condensed_first + i)) = state.dofs.segment<2>(2 * ws.condensed_kept[i]);
+      if (constrained && ws.condensed_kept[i] == et) sys.template_element = ws.condensed_first + i;
+    }
+    sys = System{&ws.condensed_dofs, &ws.condensed_beam, &ws.condensed_tangent, 2 * ws.condensed_first,
+                 sys.template_element};
+  }
+  if (constrained && sys.template_element < 0) sys.template_element = et;
+  sys.g = g;
+  Eigen::VectorXd& d = condensed ? ws.condensed_dofs : state.dofs;
+  BandedSpdMatrix& tangent = *sys.tangent;
+  const int first = sys.first;
+  const int te = sys.template_element;  // et in the system's numbering
+  const int rows = dofCount() - first;
+  // Essential conditions of the clamped base.
+  d[first] = u[1];
+  d[first + 1] = 0.0;
+  auto done = [&](bool ok) {
+    if (condensed) expandCondensed(ws, state);
+    return ok;
+  };
   auto converged = [&] {
     if (supported) commitSupports(state, ws);
-    return true;
+    return done(true);
   };
   // The last two Newton corrections, ‖Δd‖∞ (mm and slope): what a residual at its rounding
   // floor still hides. None yet: a start below the floor passes only if the floor is small
@@ -757,21 +884,21 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
   double previous_norm = std::numeric_limits<double>::infinity();
   for (int iter = 0;; ++iter) {
     // Residual of equilibrium on the free dofs, R(d) − g·F_T.
-    residualCached(state, ws);
-    ws.residual[0] = 0.0;
-    ws.residual[1] = 0.0;
-    double norm = ws.residual.lpNorm<Eigen::Infinity>();
+    residualCached(state, sys, ws);
+    ws.residual[first] = 0.0;
+    ws.residual[first + 1] = 0.0;
+    double norm = ws.residual.tail(rows).lpNorm<Eigen::Infinity>();
     if (supported) norm = std::max(norm, ws.support_residual.lpNorm<Eigen::Infinity>());
     const double constraint_err =
-        constrained ? u[2] - g.dot(state.dofs.segment<4>(2 * et)) : 0.0;
+        constrained ? u[2] - g.dot(d.segment<4>(2 * te)) : 0.0;
     report.residual = norm;
     // The rounding floor of K·d: on fine meshes or stiff needles rounding alone keeps ‖R‖
     // above residual_tol.
     const double floor = sp.rounding_floor_factor * kEpsilon * beam_max_entry_ *
-                         std::max(1.0, state.dofs.lpNorm<Eigen::Infinity>());
+                         std::max(1.0, d.tail(rows).lpNorm<Eigen::Infinity>());
     if (!std::isfinite(norm)) {
       report.message = "equilibrium residual is not finite";
-      return false;
+      return done(false);
     }
     if (std::abs(constraint_err) <= sp.constraint_tol_mm) {
       if (norm <= sp.residual_tol) return converged();
@@ -785,10 +912,12 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
             (iter > 0 && ws.points.empty())) {
           return converged();
         }
-        beam_stiffness_.multiply(state.dofs, ws.rhs);
-        ws.rhs[0] = 0.0;
-        ws.rhs[1] = 0.0;
-        if (floor <= sp.rounding_floor_load_fraction * ws.rhs.lpNorm<Eigen::Infinity>()) return converged();
+        sys.beam->multiply(d, ws.rhs, first);
+        ws.rhs[first] = 0.0;
+        ws.rhs[first + 1] = 0.0;
+        if (floor <= sp.rounding_floor_load_fraction * ws.rhs.tail(rows).lpNorm<Eigen::Infinity>()) {
+          return converged();
+        }
       }
     }
     if (iter >= sp.max_newton_iterations) {
@@ -801,7 +930,7 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
       }
       report.message = "Newton did not converge in " + std::to_string(sp.max_newton_iterations) +
                        " iterations (residual " + threeDigits(norm) + " N" + why + ")";
-      return false;
+      return done(false);
     }
     // Newton step: K·Δd − g·F_T' = −(R + g·F_T)… written with the total force F_T':
     //   Δd = a + F_T'·b,  a = K⁻¹(−R_d),  b = K⁻¹g,  F_T' = (e_c − gᵀa)/(gᵀb),
@@ -818,21 +947,21 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
     reused = !refresh;
     previous_norm = norm;
     if (refresh) {
-      tangentCached(ws);
-      ws.tangent.setIdentityRowCol(0);
-      ws.tangent.setIdentityRowCol(1);
-      if (!ws.tangent.factorize()) {
+      tangentCached(sys, ws);
+      tangent.setIdentityRowCol(first);
+      tangent.setIdentityRowCol(first + 1);
+      if (!tangent.factorize(first)) {
         report.message = "tangent stiffness is not positive definite";
-        return false;
+        return done(false);
       }
       factorised = true;
       ++report.factorisations;
     }
-    ws.rhs = -ws.residual;
-    if (constrained) ws.rhs.segment<4>(2 * et) -= state.template_force_n * g_free;
+    ws.rhs.tail(rows) = -ws.residual.tail(rows);
+    if (constrained) ws.rhs.segment<4>(2 * te) -= state.template_force_n * g_free;
     if (constrained && refresh) {
-      ws.constraint_solve.setZero();
-      ws.constraint_solve.segment<4>(2 * et) = g_free;
+      ws.constraint_solve.tail(rows).setZero();
+      ws.constraint_solve.segment<4>(2 * te) = g_free;
     }
     if (supported) {
       // The bordered system with the supports' unknowns (newton's equations, needle_model.h): factorised K, a Schur complement for u.
@@ -840,7 +969,7 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
       ws.support_coupling.topRows<2>().setZero();  // the base dofs are prescribed
       if (!factorizeSupports(ws)) {
         report.message = "tangent stiffness with the tissue supports is not positive definite";
-        return false;
+        return done(false);
       }
       ws.support_rhs = -ws.support_residual;
       solveBordered(ws, ws.rhs, ws.support_rhs);
@@ -849,28 +978,28 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
         solveBordered(ws, ws.constraint_solve, ws.support_constraint);
       }
     } else if (constrained && refresh) {
-      ws.tangent.solveInPlace(ws.rhs, ws.constraint_solve);
+      tangent.solveInPlace(ws.rhs, ws.constraint_solve, first);
     } else {
-      ws.tangent.solveInPlace(ws.rhs);
+      tangent.solveInPlace(ws.rhs, first);
     }
     if (constrained) {
-      const double gb = g_free.dot(ws.constraint_solve.segment<4>(2 * et));
-      const double force = (constraint_err - g_free.dot(ws.rhs.segment<4>(2 * et))) / gb;
-      ws.rhs += force * ws.constraint_solve;
+      const double gb = g_free.dot(ws.constraint_solve.segment<4>(2 * te));
+      const double force = (constraint_err - g_free.dot(ws.rhs.segment<4>(2 * te))) / gb;
+      ws.rhs.tail(rows) += force * ws.constraint_solve.tail(rows);
       if (supported) ws.support_rhs += force * ws.support_constraint;
       state.template_force_n = force;
     }
-    state.dofs += ws.rhs;
+    d.tail(rows) += ws.rhs.tail(rows);
     previous_step = last_step;
-    last_step = ws.rhs.lpNorm<Eigen::Infinity>();
+    last_step = ws.rhs.tail(rows).lpNorm<Eigen::Infinity>();
     if (supported) {
       ws.support_u += ws.support_rhs;
       last_step = std::max(last_step, ws.support_rhs.lpNorm<Eigen::Infinity>());
     }
     ++report.newton_iterations;
-    if (!state.dofs.allFinite()) {
+    if (!d.tail(rows).allFinite()) {
       report.message = "Newton produced a non-finite configuration";
-      return false;
+      return done(false);
     }
   }
 }

@@ -83,6 +83,19 @@ struct Workspace {
   Eigen::MatrixXd support_coupling;  ///< n × m: B, B_j = Σ w·g'·∂r/∂u_j·N (−∂R_d/∂u_j).
   Eigen::MatrixXd support_solved;    ///< n × m: K⁻¹B.
   Eigen::MatrixXd support_schur;     ///< m × m: C − BᵀK⁻¹B, then its Cholesky factor.
+
+  /// Newton's condensed system (SolverParams::every_node_unknown false; NeedleModel::newton):
+  /// the bare needle's kept nodes (the base, the template element's two, the first loaded
+  /// element's first: ascending, at most four, the last `condensed_loaded`) renumbered to
+  /// the nodes just before the loaded one, so that the system is the trailing block of the
+  /// full one from node `condensed_first` on and every loaded element keeps its index.
+  std::array<int, 4> condensed_kept{};
+  int condensed_kept_count = 0;  ///< 0: no condensed system built yet.
+  std::uint64_t condensed_model = 0;  ///< The model it was built for.
+  int condensed_first = 0;       ///< The node the base is in the condensed system.
+  BandedSpdMatrix condensed_beam;     ///< K_beam of the condensed chain (its trailing block).
+  BandedSpdMatrix condensed_tangent;  ///< Newton's tangent of it, then its factor.
+  Eigen::VectorXd condensed_dofs;     ///< The iterate in the condensed numbering.
 };
 
 /// Result of one equilibrium solve or one sub-stepped move.
@@ -279,6 +292,16 @@ class NeedleModel {
  private:
   /// Newton iterations at fixed inputs from the state's dofs as the initial guess.
   bool newton(SimState& state, Workspace& ws, SolveReport& report) const;
+  /// The system a Newton iteration works on: the full one, or the condensed one in the
+  /// workspace's trailing rows (see newton()).
+  struct System;
+  /// Sets up ws's condensed system for this solve: the bare needle from the base to the
+  /// first loaded element, its interior nodes eliminated. False (nothing to eliminate): the
+  /// full system. `template_element` is the template's element, or −1.
+  bool condense(int template_element, Workspace& ws) const;
+  /// Writes the condensed iterate back into state.dofs, the eliminated nodes from their
+  /// span's cubic (the exact solution of the unloaded beam between its kept nodes).
+  void expandCondensed(const Workspace& ws, SimState& state) const;
   /// Finds the tissue quadrature points of `state` into ws.points (and their supports), unless
   /// those kept are for the same model, base x, motion and cut path.
   void findPoints(const SimState& state, Workspace& ws) const;
@@ -342,9 +365,14 @@ class NeedleModel {
   /// Residual of `state` with the quadrature points in ws.points (ws.point_load and
   /// ws.point_tangent filled).
   void residualCached(const SimState& state, Workspace& ws) const;
+  /// The same for the system `sys` (its dofs, beam and rows; the template force on its
+  /// template element), into ws.residual's rows of it.
+  void residualCached(const SimState& state, const System& sys, Workspace& ws) const;
   /// The tangent at the iterate of the last residualCached, into ws.tangent: the same
   /// additions in the same order as residualAndTangent's (bit for bit).
   void tangentCached(Workspace& ws) const;
+  /// The same for the system `sys`, into its tangent.
+  void tangentCached(const System& sys, Workspace& ws) const;
 
   Scene scene_;
   std::uint64_t id_ = 0;  // unique per constructed model (copies share it with the scene)
@@ -352,6 +380,7 @@ class NeedleModel {
   double h_ = 0.0;
   double ei_ = 0.0;
   double beam_max_entry_ = 0.0;        // largest entry of K_beam, N/mm
+  Eigen::Matrix4d element_stiffness_;  // one element's K_beam
   BandedSpdMatrix beam_stiffness_;     // K_beam, full dof set, unconstrained
   std::vector<double> layer_mu_;       // per layer, N/mm²
   std::vector<double> gauss_xi_, gauss_w_;  // on [0, 1]

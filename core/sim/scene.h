@@ -79,6 +79,13 @@ struct SolverParams {
   bool tangent_every_iteration = false;
   double tangent_reuse_residual_factor = 1000.0;
   double tangent_reuse_contraction = 0.1;
+  /// Newton's unknowns: every node's dofs (true: MODEL.md §6 read literally) or, by default,
+  /// the bare needle's interior nodes (no tissue, between the base, the template's element
+  /// and the first element in tissue) condensed out. Unloaded, the beam between two kept
+  /// nodes is one cubic, which the Hermite elements hold exactly: the same discrete system,
+  /// solved on about half the unknowns at mid depth; only rounding differs. Not with
+  /// supported layers.
+  bool every_node_unknown = false;
 
   bool operator==(const SolverParams&) const = default;
 };

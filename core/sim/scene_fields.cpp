@@ -131,6 +131,10 @@ const RecordField<S> kSolver[] = {
     {"tangent_reuse_contraction", "tangent reuse contraction", "",
      "... and kept while each step with it shrinks ‖R‖∞ by this factor or more",
      &S::tangent_reuse_contraction, F::kWhenSet, &kRanges.tangent_reuse_contraction},
+    {"every_node_unknown", "every node an unknown", "",
+     "Solve for every node of the needle (MODEL.md §6) instead of condensing out the bare "
+     "needle's interior nodes, whose cubic is exact (more unknowns, the same discrete system)",
+     &S::every_node_unknown, F::kWhenSet, nullptr},
 };
 
 }  // namespace

@@ -364,28 +364,41 @@ void solveKernel3Twice(const double* a, int n, double* b, double* c) {
 
 }  // namespace
 
-void BandedSpdMatrix::solveInPlace(Eigen::Ref<Eigen::VectorXd> b, Eigen::Ref<Eigen::VectorXd> c) const {
-  assert(factored_);
+void BandedSpdMatrix::assign(const BandedSpdMatrix& other, int first) {
+  assert(other.n_ == n_ && other.kd_ == kd_ && first >= 0 && first <= n_);
+  band_.rightCols(n_ - first) = other.band_.rightCols(n_ - first);
+  factored_ = false;
+}
+
+void BandedSpdMatrix::solveInPlace(Eigen::Ref<Eigen::VectorXd> b, Eigen::Ref<Eigen::VectorXd> c,
+                                   int first) const {
+  assert(factored_ && first == factored_first_);
+  const double* a = band_.data() + first * (kd_ + 1);
+  const int n = n_ - first;
   if (kd_ == 3) {
-    solveKernel3Twice(band_.data(), n_, b.data(), c.data());
+    solveKernel3Twice(a, n, b.data() + first, c.data() + first);
   } else {
-    solveKernel<0>(band_.data(), n_, kd_, b.data());
-    solveKernel<0>(band_.data(), n_, kd_, c.data());
+    solveKernel<0>(a, n, kd_, b.data() + first);
+    solveKernel<0>(a, n, kd_, c.data() + first);
   }
 }
 
 void BandedSpdMatrix::multiply(const Eigen::Ref<const Eigen::VectorXd>& x,
-                               Eigen::Ref<Eigen::VectorXd> y) const {
-  assert(!factored_);
+                               Eigen::Ref<Eigen::VectorXd> y, int first) const {
+  assert(!factored_ && first >= 0 && first <= n_);
+  const double* a = band_.data() + first * (kd_ + 1);
+  const int n = n_ - first;
   if (kd_ == 3) {
-    multiplyKernel<3>(band_.data(), n_, kd_, x.data(), y.data());
+    multiplyKernel<3>(a, n, kd_, x.data() + first, y.data() + first);
   } else {
-    multiplyKernel<0>(band_.data(), n_, kd_, x.data(), y.data());
+    multiplyKernel<0>(a, n, kd_, x.data() + first, y.data() + first);
   }
 }
 
-bool BandedSpdMatrix::factorize() {
-  if (n_ == 0) return factored_ = true;
+bool BandedSpdMatrix::factorize(int base) {
+  assert(base >= 0 && base <= n_);
+  factored_first_ = base;
+  if (n_ - base == 0) return factored_ = true;
   const int ld = kd_ + 1;
   double* a = band_.data();
   // The kernel for the beam's bandwidth, or the generic one, on columns [first, n).
@@ -397,36 +410,40 @@ bool BandedSpdMatrix::factorize() {
   };
   if (!prefix_reuse_) {
     reusable_ = false;
-    return factored_ = factorFrom(0);
+    return factored_ = factorFrom(base);
   }
   const std::size_t column_bytes = sizeof(double) * static_cast<std::size_t>(ld);
   // The leading columns equal to the last factorised matrix's keep their factor (the beam
   // from the base to the skin, in most of a run's solves): the factorisation resumes after
   // them, with the operations it would have done, so the factor is the same bits.
-  int first = 0;
-  if (reusable_) {
+  int first = base;
+  if (reusable_ && reusable_first_ == base) {
     const double* old = prefix_input_.data();
     while (first < n_ && std::memcmp(a + first * ld, old + first * ld, column_bytes) == 0) ++first;
   }
   reusable_ = false;
   const std::size_t tail = column_bytes * static_cast<std::size_t>(n_ - first);
   std::memcpy(prefix_input_.data() + first * ld, a + first * ld, tail);
-  std::memcpy(a, prefix_factor_.data(), column_bytes * static_cast<std::size_t>(first));
-  replayUpdates(a, n_, kd_, pivots_.data(), first);
+  std::memcpy(a + base * ld, prefix_factor_.data() + base * ld,
+              column_bytes * static_cast<std::size_t>(first - base));
+  replayUpdates(a + base * ld, n_ - base, kd_, pivots_.data() + base * ld, first - base);
   factored_ = factorFrom(first);
   if (factored_) {
     std::memcpy(prefix_factor_.data() + first * ld, a + first * ld, tail);
     reusable_ = true;
+    reusable_first_ = base;
   }
   return factored_;
 }
 
-void BandedSpdMatrix::solveInPlace(Eigen::Ref<Eigen::VectorXd> b) const {
-  assert(factored_);
+void BandedSpdMatrix::solveInPlace(Eigen::Ref<Eigen::VectorXd> b, int first) const {
+  assert(factored_ && first == factored_first_);
+  const double* a = band_.data() + first * (kd_ + 1);
+  const int n = n_ - first;
   if (kd_ == 3) {
-    solveKernel<3>(band_.data(), n_, kd_, b.data());
+    solveKernel<3>(a, n, kd_, b.data() + first);
   } else {
-    solveKernel<0>(band_.data(), n_, kd_, b.data());
+    solveKernel<0>(a, n, kd_, b.data() + first);
   }
 }
 

@@ -1205,6 +1205,14 @@
         <source>a reused tangent must still shrink the residual</source>
         <translation>eine wiederverwendete Tangente muss das Residuum noch verkleinern</translation>
     </message>
+    <message>
+        <source>every node an unknown</source>
+        <translation>jeder Knoten unbekannt</translation>
+    </message>
+    <message>
+        <source>Solve for every node of the needle (MODEL.md §6) instead of condensing out the bare needle&apos;s interior nodes, whose cubic is exact (more unknowns, the same discrete system)</source>
+        <translation>Für jeden Knoten der Nadel lösen (MODEL.md §6), statt die inneren Knoten der freien Nadel herauszukondensieren, deren kubische Biegelinie exakt ist (mehr Unbekannte, dasselbe diskrete System)</translation>
+    </message>
 </context>
 <context>
     <name>Dialogs</name>

@@ -254,13 +254,14 @@ TEST(Golden, TheDefaultStudyAgreesWithItsGoldenCopy) {
 // solver.solve_each_new_point restores MODEL.md §5's sub-stepping (each sub-step solved again
 // after its new contact point), solver.probes_from_plant_state §7's probes (each from the
 // plant's state), solver.tangent_every_iteration §6's Newton (a fresh tangent each
-// iteration): the golden copy's path, so its very bytes. (The banded factorisation's kept
+// iteration), solver.every_node_unknown §6's unknowns (every node's dofs): the golden copy's
+// path, so its very bytes. (The banded factorisation's kept
 // prefix is the same bits, so it needs no switch.)
 TEST(Golden, TheSpecsOwnPathGivesTheGoldenCopyByteForByte) {
   const std::string phantom =
       editedPhantom("needlelab_golden_each_", "{",
                     "{\"solver\": {\"solve_each_new_point\": true, \"probes_from_plant_state\": true, "
-                    "\"tangent_every_iteration\": true},");
+                    "\"tangent_every_iteration\": true, \"every_node_unknown\": true},");
   ASSERT_FALSE(phantom.empty());
   const fs::path golden = NEEDLELAB_GOLDEN_DIR "/default_study";
   const fs::path out = fs::temp_directory_path() / ("needlelab_golden_each_" + std::to_string(::getpid()));

@@ -59,8 +59,9 @@ TEST(Effort, MatchesAHandMadeTrajectory) {
 }
 
 TEST(Effort, AnInputThatDoesNothingHasNone) {
-  // The template disabled: the data-driven controller still moves it (its probe sees no
-  // effect), but a template off the needle has no effort (it reported tens of %).
+  // The template disabled: a template moved off the needle has no effort (it reported tens of
+  // %). The data-driven controller no longer moves it here (its probe sees exactly no effect,
+  // a zero column), so the run's history gets a template that moves by hand.
   Scene scene = prostateScene();
   scene.needle_template.enabled = false;
   const NeedleModel model(scene);
@@ -68,15 +69,17 @@ TEST(Effort, AnInputThatDoesNothingHasNone) {
   ControlRun run(model, plan, Task::kPointStabilization, controllerByName("data"));
   run.runToEnd();
   ASSERT_FALSE(run.history().empty());
-  double moved = 0.0;
-  for (const StepRecord& r : run.history())
-    moved = std::max(moved, std::abs(r.inputs[2] - run.initialInputs()[2]));
-  EXPECT_GT(moved, 1.0);  // it did move it
-  const Effort e = run.effort();
+  std::vector<StepRecord> history = run.history();
+  const double moved = 1.5;
+  for (std::size_t i = 0; i < history.size(); ++i) {
+    history[i].inputs[2] = run.initialInputs()[2] + (i % 2 == 0 ? moved : -0.5);
+  }
+  const Effort e = effort(run.initialInputs(), history, plan.goal[0], &model);
   EXPECT_FALSE(e.template_held);
   EXPECT_EQ(e.p_template, 0.0) << "the template moved " << moved << " mm off the needle";
+  EXPECT_EQ(run.effort().p_template, 0.0);
   // Without the model (a bare history) every step counts, as before.
-  const Effort bare = effort(run.initialInputs(), run.history(), plan.goal[0]);
+  const Effort bare = effort(run.initialInputs(), history, plan.goal[0]);
   EXPECT_TRUE(bare.template_held);
   EXPECT_DOUBLE_EQ(bare.p_template, moved / plan.goal[0] * 100.0);
   // With the template on the needle nothing changes.

@@ -44,8 +44,14 @@ using testing::prostateScene;
 /// A scene whose equilibria are solved to the rounding floor of K·d rather than to the
 /// default 1e-8 N, so that central differences of step 1e-3 mm are not limited by the
 /// Newton tolerance (1e-8 N moves the tip slope by ~1e-8, J by ~1e-5 at ε = 1e-3).
+///
+/// And on every node (solver.every_node_unknown): the condensed system's kept nodes change
+/// where a node crosses the skin or the template inside a stencil, and the two systems'
+/// equilibria differ by their rounding freedom (~1e-11 mm here), which central differences of
+/// 5e-4 mm would turn into 1e-8 of J. The exact Jacobian does not depend on the choice.
 Scene tightlySolved(Scene s) {
   s.solver.residual_tol = 1e-14;
+  s.solver.every_node_unknown = true;
   return s;
 }
 

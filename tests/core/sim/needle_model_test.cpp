@@ -440,5 +440,64 @@ TEST(NeedleModel, ModifiedNewtonReachesTheSameEquilibriaWithFewerFactorisations)
   EXPECT_NEAR(modified.tip(in_m.state)[1], newton.tip(in_n.state)[1], 1e-8);
 }
 
+// The bare needle's interior nodes condensed out (solver.every_node_unknown false, the
+// default) solve the same discrete system: along insertions with base and template moving,
+// with the template on the base's own element, with the template off and with the tip
+// starting outside the tissue, every node's deflection and slope (the eliminated ones filled
+// in from their span's cubic) agree with the full system's within the solver's tolerance,
+// and the full system's own residual of the condensed solution, every free row, is within it.
+TEST(NeedleModel, CondensingTheBareNeedleSolvesTheSameSystem) {
+  struct Case {
+    const char* name;
+    Scene scene;
+    double x_tip_start_mm;
+  };
+  std::vector<Case> cases = {{"prostate", prostateScene(), 0.0}};
+  cases.push_back({"template off", prostateScene(), 0.0});
+  cases.back().scene.needle_template.enabled = false;
+  cases.push_back({"tip outside the tissue", prostateScene(), -12.0});
+  // 2 mm elements and the template 1.5 mm from the base: it lies on element 0 until the tip
+  // is 1.3 mm in, then leaves the needle.
+  cases.push_back({"template on the base's element", prostateScene(), 0.0});
+  cases.back().scene.needle.element_length_mm = 2.0;
+  cases.back().scene.needle_template.x_mm = -168.5;
+  cases.back().scene.needle_template.min_arclength_from_base_mm = 0.2;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    Scene literal = c.scene;
+    literal.solver.every_node_unknown = true;
+    const NeedleModel condensed(c.scene);
+    const NeedleModel full(literal);
+    Workspace ws_c = condensed.makeWorkspace();
+    Workspace ws_f = full.makeWorkspace();
+    SimState s_c = condensed.initialState(-0.374, c.x_tip_start_mm);
+    SimState s_f = full.initialState(-0.374, c.x_tip_start_mm);
+    const double tol = c.scene.solver.residual_tol;
+    int iterations_c = 0, iterations_f = 0;
+    bool template_on_base_element = false;
+    for (int k = 0; k < 40; ++k) {
+      const Inputs u(s_f.inputs[0] + (k % 3 == 2 ? 0.65 : 1.0), s_f.inputs[1] + 0.15 * std::sin(0.3 * k),
+                     s_f.inputs[2] - 0.1 * std::cos(0.2 * k));
+      const SolveReport r_c = condensed.moveTo(u, s_c, ws_c);
+      const SolveReport r_f = full.moveTo(u, s_f, ws_f);
+      ASSERT_TRUE(r_c.converged && r_f.converged) << "step " << k << ": " << r_c.message << r_f.message;
+      iterations_c += r_c.newton_iterations;
+      iterations_f += r_f.newton_iterations;
+      double s_t = 0.0;
+      if (condensed.templateActive(s_c.inputs, &s_t) && s_t < condensed.elementLengthMm()) template_on_base_element = true;
+      ASSERT_EQ(s_c.rest_path.size(), s_f.rest_path.size()) << "step " << k;
+      EXPECT_LE((s_c.dofs - s_f.dofs).lpNorm<Eigen::Infinity>(), 1e-7) << "step " << k;
+      EXPECT_NEAR(s_c.template_force_n, s_f.template_force_n, 1e-7) << "step " << k;
+      Eigen::VectorXd residual(condensed.dofCount());
+      condensed.residualAndTangent(s_c, residual, nullptr);
+      EXPECT_LE(residual.tail(residual.size() - 2).lpNorm<Eigen::Infinity>(), 2.0 * tol) << "step " << k;
+    }
+    if (std::string(c.name) == "template on the base's element") {
+      EXPECT_TRUE(template_on_base_element);
+    }
+    EXPECT_LE(iterations_c, iterations_f) << "the condensed system takes no more Newton iterations";
+  }
+}
+
 }  // namespace
 }  // namespace needlelab

@@ -110,6 +110,62 @@ TEST(BandedSpd, AFactorisationResumedAfterASharedPrefixIsTheSameBits) {
   EXPECT_TRUE(a.toDense() == factorOf(good, false));
 }
 
+// The `first` argument works on the trailing block [first, n) alone, as a matrix of its own
+// would (its couplings to the leading rows ignored, the vectors' leading entries untouched),
+// bit for bit; a factorisation resumed after a shared prefix of that block is too, and one
+// with another `first` does not resume from it.
+TEST(BandedSpd, TheTrailingBlockIsSolvedAsAMatrixOfItsOwn) {
+  std::mt19937 rng(5);
+  for (int kd : {1, 3}) {
+    const int n = 40;
+    const BandedSpdMatrix full = randomSpd(n, kd, rng);
+    for (int first : {0, 1, 7, 20, n - 3, n}) {
+      SCOPED_TRACE(::testing::Message() << "kd " << kd << ", first " << first);
+      const int m = n - first;
+      BandedSpdMatrix own(m, kd);  // the block as a matrix of its own
+      for (int j = 0; j < m; ++j) {
+        for (int k = 0; k <= kd && j + k < m; ++k) own.addLower(j + k, j, full.coeff(first + j + k, first + j));
+      }
+      const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(n, 0.5, -3.0);
+      Eigen::VectorXd y = Eigen::VectorXd::Constant(n, 7.0), y_own(m);
+      full.multiply(x, y, first);
+      own.multiply(x.tail(m), y_own);
+      EXPECT_TRUE(y.tail(m) == y_own);
+      EXPECT_TRUE(y.head(first) == Eigen::VectorXd::Constant(first, 7.0));
+      BandedSpdMatrix a(n, kd);
+      a.assign(full);
+      BandedSpdMatrix b(n, kd);
+      b.assign(a, first);  // only the block is copied
+      for (int j = 0; j < first; ++j) EXPECT_EQ(b.coeff(j, j), 0.0);
+      ASSERT_TRUE(a.factorize(first));
+      ASSERT_TRUE(own.factorize());
+      Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0), s = 3.0 * r;
+      Eigen::VectorXd r_own = r.tail(m), s_own = s.tail(m);
+      a.solveInPlace(r, s, first);
+      own.solveInPlace(r_own, s_own);
+      EXPECT_TRUE(r.tail(m) == r_own && s.tail(m) == s_own);
+      EXPECT_TRUE(r.head(first) == Eigen::VectorXd::LinSpaced(n, -1.0, 2.0).head(first));
+      // Resumed: the block changed from its middle on gives the factor from scratch.
+      if (m < 2) continue;
+      BandedSpdMatrix changed = full;
+      changed.addLower(first + m / 2, first + m / 2, 0.25);
+      a.assign(changed);
+      ASSERT_TRUE(a.factorize(first));
+      BandedSpdMatrix scratch = changed;
+      scratch.setPrefixReuse(false);
+      ASSERT_TRUE(scratch.factorize(first));
+      EXPECT_TRUE(a.toDense() == scratch.toDense());
+      // Another block of the same matrix: factorised from scratch, not from the last one.
+      if (first == 0) continue;
+      a.assign(changed);
+      ASSERT_TRUE(a.factorize(first - 1));
+      scratch.assign(changed);
+      ASSERT_TRUE(scratch.factorize(first - 1));
+      EXPECT_TRUE(a.toDense() == scratch.toDense());
+    }
+  }
+}
+
 TEST(BandedSpd, RejectsIndefiniteMatrix) {
   BandedSpdMatrix a(3, 1);
   a.addLower(0, 0, 1.0);
