@@ -129,6 +129,7 @@ Workspace NeedleModel::makeWorkspace() const {
   ws.condensed_beam.resize(dofCount(), kBandwidth);
   ws.condensed_tangent.resize(dofCount(), kBandwidth);
   ws.condensed_dofs.setZero(dofCount());
+  ws.converged_dofs.setZero(dofCount());
   // Every element in tissue gives one segment, plus one more per boundary inside it (skin,
   // layer ends, the cut end, and contact points if those split too).
   std::size_t segments = static_cast<std::size_t>(elements_) + 2 * scene_.tissue.layers.size() + 4;
@@ -397,6 +398,7 @@ struct NeedleModel::System {
 };
 
 void NeedleModel::residualCached(const SimState& state, Workspace& ws) const {
+  ws.converged_valid = false;
   double s_t = 0.0;
   System sys{&state.dofs, &beam_stiffness_, &ws.tangent};
   if (templateActive(state.inputs, &s_t)) {
@@ -412,6 +414,7 @@ void NeedleModel::residualCached(const SimState& state, const System& sys, Works
   // tissue_pair.h), then the element-by-element accumulation of accumulateTissue (the same
   // additions in the same order: bit for bit).
   const Eigen::VectorXd& dofs = *sys.dofs;
+  ws.converged_valid = false;
   sys.beam->multiply(dofs, ws.residual, sys.first);
   const std::vector<TissuePoint>& points = ws.points;
   const std::size_t n = points.size();
@@ -647,6 +650,7 @@ void NeedleModel::findPoints(const SimState& state, Workspace& ws) const {
       ws.points_path.size() == path.size() &&
       (path.empty() || std::memcmp(ws.points_path.data(), path.data(), path.size() * sizeof(ContactPoint)) == 0);
   if (same_points) return;
+  ws.converged_valid = false;
   ws.points.clear();
   const bool supported = !supports_.empty();
   if (supported) {
@@ -759,11 +763,17 @@ void NeedleModel::expandCondensed(const Workspace& ws, SimState& state) const {
     const int b = ws.condensed_kept[i + 1];
     const Eigen::Vector4d de = ws.condensed_dofs.segment<4>(2 * (ws.condensed_first + i));
     state.dofs.segment<2>(2 * a) = de.head<2>();
+    if (b - a < 2) continue;
+    // The span's cubic in s = x − x_a: v = v_a + θ_a·s + c2·s² + c3·s³ (the Hermite shape
+    // functions of the span's length, summed), by Horner at each eliminated node.
     const double length = (b - a) * h_;
+    const double dv = de[2] - de[0];
+    const double c2 = (3.0 * dv / length - 2.0 * de[1] - de[3]) / length;
+    const double c3 = (de[1] + de[3] - 2.0 * dv / length) / (length * length);
     for (int k = a + 1; k < b; ++k) {
-      const double xi = static_cast<double>(k - a) / (b - a);
-      state.dofs[2 * k] = hermiteShape(xi, length).dot(de);
-      state.dofs[2 * k + 1] = hermiteShapeSlope(xi, length).dot(de);
+      const double x = (k - a) * h_;
+      state.dofs[2 * k] = de[0] + x * (de[1] + x * (c2 + x * c3));
+      state.dofs[2 * k + 1] = de[1] + x * (2.0 * c2 + x * (3.0 * c3));
     }
   }
 }
@@ -869,7 +879,15 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
     return ok;
   };
   auto converged = [&] {
-    if (supported) commitSupports(state, ws);
+    if (supported) {
+      commitSupports(state, ws);
+    } else {
+      // Kept for a solve that starts here (Workspace::converged_valid).
+      ws.converged_valid = true;
+      ws.converged_first = first;
+      ws.converged_force = state.template_force_n;
+      ws.converged_dofs.tail(rows) = d.tail(rows);
+    }
     return done(true);
   };
   // The last two Newton corrections, ‖Δd‖∞ (mm and slope): what a residual at its rounding
@@ -883,8 +901,17 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
   bool reused = false;  // the last step's tangent was an earlier one
   double previous_norm = std::numeric_limits<double>::infinity();
   for (int iter = 0;; ++iter) {
-    // Residual of equilibrium on the free dofs, R(d) − g·F_T.
-    residualCached(state, sys, ws);
+    // Residual of equilibrium on the free dofs, R(d) − g·F_T: the last converged solve's if
+    // this one starts at its iterate (Workspace::converged_valid).
+    const bool kept = iter == 0 && ws.converged_valid && !supported && ws.converged_first == first &&
+                      std::bit_cast<std::uint64_t>(ws.converged_force) ==
+                          std::bit_cast<std::uint64_t>(state.template_force_n) &&
+                      std::memcmp(ws.converged_dofs.data() + first, d.data() + first,
+                                  sizeof(double) * static_cast<std::size_t>(rows)) == 0;
+    if (!kept) {
+      residualCached(state, sys, ws);
+      ++report.residuals;
+    }
     ws.residual[first] = 0.0;
     ws.residual[first + 1] = 0.0;
     double norm = ws.residual.tail(rows).lpNorm<Eigen::Infinity>();
@@ -1082,6 +1109,7 @@ SolveReport NeedleModel::moveTo(const Inputs& target, SimState& state, Workspace
   auto accumulate = [&total](const SolveReport& r) {
     total.newton_iterations += r.newton_iterations;
     total.factorisations += r.factorisations;
+    total.residuals += r.residuals;
     total.solves += r.solves;
     total.halvings += r.halvings;
     total.residual = r.residual;
@@ -1250,6 +1278,7 @@ void NeedleModel::addTissueInsertionDerivative(const SimState& state,
 bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matrix3d& jacobian,
                               double insertion_scale_mm, StretchSensitivity* stretch) const {
   const int n = dofCount();
+  ws.converged_valid = false;  // ws.residual is written below
   // The most compressed point, for the stretch sensitivity: dλ/dv there (0 if clamped).
   int stretch_element = 0;
   double stretch_xi = 0.0, dlambda_dv = 0.0;
@@ -1491,6 +1520,7 @@ StretchSummary NeedleModel::stretchSummary(const SimState& state) const {
 
 Reactions NeedleModel::reactions(const SimState& state, Workspace& ws) const {
   Reactions out;
+  ws.converged_valid = false;  // ws.residual is written below
   residualAndTangent(state, ws.residual, nullptr);
   out.base_force_n = ws.residual[0];
   out.base_moment_nmm = ws.residual[1];

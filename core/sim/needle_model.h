@@ -96,6 +96,17 @@ struct Workspace {
   BandedSpdMatrix condensed_beam;     ///< K_beam of the condensed chain (its trailing block).
   BandedSpdMatrix condensed_tangent;  ///< Newton's tangent of it, then its factor.
   Eigen::VectorXd condensed_dofs;     ///< The iterate in the condensed numbering.
+
+  /// The residual a converged Newton solve ended with (residual, point_load, point_tangent)
+  /// and what it was computed for: the system's first row, the template force and the
+  /// iterate (its rows from `converged_first`). A solve that starts at that very iterate with
+  /// the same quadrature points (a template-only move) takes it instead of computing it
+  /// again: the same bits. Cleared by every other writer of those arrays and by findPoints
+  /// when it finds new points.
+  bool converged_valid = false;
+  int converged_first = 0;
+  double converged_force = 0.0;
+  Eigen::VectorXd converged_dofs;
 };
 
 /// Result of one equilibrium solve or one sub-stepped move.
@@ -105,6 +116,9 @@ struct SolveReport {
   /// Tangents assembled and factorised, summed alike: one per iteration with
   /// solver.tangent_every_iteration, fewer under modified Newton.
   int factorisations = 0;
+  /// Residuals evaluated, summed alike: a solve that starts where the last converged one
+  /// ended, with the same quadrature points, takes that one's (Workspace::converged_valid).
+  int residuals = 0;
   int solves = 0;             ///< Equilibrium solves performed (attempts included).
   int halvings = 0;           ///< Input-increment halvings needed.
   double residual = 0.0;      ///< Final ‖R‖∞.

@@ -64,17 +64,25 @@ TEST(Plan, ThroughAHoleTheNeedleStartsOnTheNearestHolesCentre) {
 }
 
 TEST(Plan, AHoleTieGoesToTheLowerRow) {
-  const NeedleModel model(prostateScene());  // 5 mm pitch, reference row at 0
-  const double d = planTarget(model, target(9, 69.02, -4.55)).deflection_mm;
-  // A target whose free entry y − δ is exactly −2.5 mm: half-way between rows 0 and −1.
-  double y = d - 2.5;
-  for (int i = 0; i < 64 && y - d != -2.5; ++i) y = std::nextafter(y, y - d < -2.5 ? 10.0 : -10.0);
-  ASSERT_EQ(y - d, -2.5);
-  const TargetPlan plan = planTarget(model, target(9, 69.02, y), 1.0, EntryMode::kHole);
+  // A target whose free entry y − δ is exactly −2.5 mm: half-way between rows 0 and −1. With
+  // the bevel turned up the deflection δ is positive (≈ +3.5 mm), so that y = δ − 2.5 lies
+  // on a finer grid of doubles than δ and y − δ = −2.5 is reached whatever δ's last bits (with
+  // δ ≈ −3.5 mm, y ≈ −6 mm would be on a coarser grid: reachable only if δ's last bit allows).
+  Scene up_bevel = prostateScene();  // 5 mm pitch, reference row at 0
+  up_bevel.bevel.offset_mm = -up_bevel.bevel.offset_mm;
+  const NeedleModel flipped(up_bevel);
+  const double d_up = planTarget(flipped, target(9, 69.02, 4.55)).deflection_mm;
+  ASSERT_GT(d_up, 2.5);
+  double y = d_up - 2.5;
+  for (int i = 0; i < 64 && y - d_up != -2.5; ++i) y = std::nextafter(y, y - d_up < -2.5 ? 10.0 : -10.0);
+  ASSERT_EQ(y - d_up, -2.5);
+  const TargetPlan plan = planTarget(flipped, target(9, 69.02, y), 1.0, EntryMode::kHole);
   EXPECT_EQ(plan.hole.row, -1);
   EXPECT_EQ(plan.y_entry_mm, -5.0);
   EXPECT_EQ(plan.straight_error_mm, 2.5);
-  // Its mirror image, +2.5 mm: rows 0 and 1, the lower is 0.
+  // +2.5 mm with the bevel down (δ ≈ −3.5 mm, y ≈ −1 mm): rows 0 and 1, the lower is 0.
+  const NeedleModel model(prostateScene());
+  const double d = planTarget(model, target(9, 69.02, -4.55)).deflection_mm;
   y = d + 2.5;
   for (int i = 0; i < 64 && y - d != 2.5; ++i) y = std::nextafter(y, y - d < 2.5 ? 10.0 : -10.0);
   ASSERT_EQ(y - d, 2.5);

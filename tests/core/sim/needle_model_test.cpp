@@ -499,5 +499,52 @@ TEST(NeedleModel, CondensingTheBareNeedleSolvesTheSameSystem) {
   }
 }
 
+// A solve that starts where the last converged one ended, with the same quadrature points (a
+// template-only move), takes that solve's residual instead of computing it again: one
+// residual fewer, and the very bits a fresh workspace gives. Anything else between (new
+// dofs, the reactions, a Jacobian, a base move) computes it afresh.
+TEST(NeedleModel, ATemplateOnlyMoveStartsFromTheLastConvergedResidual) {
+  const NeedleModel model(prostateScene());
+  Workspace ws = model.makeWorkspace();
+  Insertion ins = insertStraight(model, 69.02, 0.0, ws);
+  ASSERT_TRUE(ins.report.converged);
+  SimState& s = ins.state;
+  auto freshly = [&](const Inputs& u, const SimState& from) {
+    SimState f = from;
+    Workspace fresh = model.makeWorkspace();
+    const SolveReport r = model.solveAt(u, f, fresh);
+    EXPECT_TRUE(r.converged);
+    return std::pair{f, r};
+  };
+  for (int k = 0; k < 4; ++k) {
+    SCOPED_TRACE(k);
+    Inputs u = s.inputs;
+    u[2] += k % 2 == 0 ? 0.05 : -0.05;
+    const SimState before = s;
+    if (k == 2) {
+      (void)model.reactions(s, ws);  // writes the workspace's residual
+    }
+    if (k == 3) {
+      Eigen::Matrix3d j;
+      ASSERT_TRUE(model.tipJacobian(s, ws, j));
+    }
+    const auto [f, r_fresh] = freshly(u, before);
+    const SolveReport r = model.solveAt(u, s, ws);
+    ASSERT_TRUE(r.converged);
+    EXPECT_EQ(r.newton_iterations, r_fresh.newton_iterations);
+    EXPECT_EQ(r.residuals, k < 2 ? r_fresh.residuals - 1 : r_fresh.residuals);
+    EXPECT_EQ(r_fresh.residuals, r_fresh.newton_iterations + 1);
+    EXPECT_TRUE(s.dofs == f.dofs);
+    EXPECT_EQ(s.template_force_n, f.template_force_n);
+  }
+  // A base move changes the residual: computed afresh, the same bits.
+  Inputs u = s.inputs;
+  u[1] += 0.05;
+  const auto [f, r_fresh] = freshly(u, s);
+  const SolveReport r = model.solveAt(u, s, ws);
+  EXPECT_EQ(r.residuals, r_fresh.residuals);
+  EXPECT_TRUE(s.dofs == f.dofs);
+}
+
 }  // namespace
 }  // namespace needlelab

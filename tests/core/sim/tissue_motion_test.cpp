@@ -80,9 +80,10 @@ TEST(TissueMotion, AUniformLateralDisplacementEqualsShiftingTheNeedleTheOtherWay
   const Insertion a = insertThenMove(still, 60.0, -d, 1.0 - d, -0.4 - d, ws);
   const Insertion b = insertThenMove(moved, 60.0, 0.0, 1.0, -0.4, ws);
   ASSERT_TRUE(a.report.converged && b.report.converged);
-  // Equal to the solver's tolerance (Newton stops at a residual of 1e-8 N, not at the same iterate).
+  // Equal to the solver's tolerance (Newton stops at a residual of 1e-8 N, not at the same
+  // iterate; 1e-8 N at the tip turns its slope by ~1e-9, and the runs differ by ~3e-11).
   EXPECT_NEAR(moved.tip(b.state)[1], still.tip(a.state)[1] + d, 1e-8);
-  EXPECT_NEAR(moved.tip(b.state)[2], still.tip(a.state)[2], 1e-11);
+  EXPECT_NEAR(moved.tip(b.state)[2], still.tip(a.state)[2], 1e-10);
   EXPECT_NEAR(b.state.template_force_n, a.state.template_force_n, 1e-9);
   ASSERT_EQ(a.state.rest_path.size(), b.state.rest_path.size());
   for (std::size_t i = 0; i < a.state.rest_path.size(); ++i) {
