@@ -1303,17 +1303,17 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matri
   // of v_0 to the free dofs) is kept for the y_base column.
   // With supports, the bordered tangent (the supported layers' u follow): the same K from
   // the kept quadrature points, and B, C beside it.
+  // From the kept quadrature points (those of the solve that found this equilibrium, mostly):
+  // residualCached and tangentCached add what residualAndTangent does, bit for bit.
   const bool supported = !supports_.empty();
+  findPoints(state, ws);
   if (supported) {
-    findPoints(state, ws);
     for (std::size_t j = 0; j < supports_.size(); ++j) ws.support_u0[j] = state.motion.lateral_mm[supports_[j].layer];
     ws.support_u = ws.support_u0;
-    residualCached(state, ws);
-    tangentCached(ws);
-    supportTangentCached(ws);
-  } else {
-    residualAndTangent(state, ws.residual, &ws.tangent);
   }
+  residualCached(state, ws);
+  tangentCached(ws);
+  if (supported) supportTangentCached(ws);
   double k_base_col[4] = {0.0, 0.0, 0.0, 0.0};
   for (int i = 1; i <= 3 && i < n; ++i) k_base_col[i] = ws.tangent.coeff(i, 0);
   ws.tangent.setIdentityRowCol(0);
