@@ -753,6 +753,34 @@ bool NeedleModel::condense(int template_element, Workspace& ws) const {
   return true;
 }
 
+void NeedleModel::condenseLoads(const Workspace& ws, Eigen::Ref<Eigen::VectorXd> loads) const {
+  // A force f and moment m at a node inside a span act on its kept end nodes as f·N + m·N'
+  // (the span's Hermite functions and their slopes there): the fixed-end forces of the
+  // unloaded beam, so the condensed system's response is the full one's exactly.
+  const int count = ws.condensed_kept_count;
+  const int loaded = ws.condensed_kept[count - 1];
+  std::array<Eigen::Vector2d, 4> slot;
+  for (Eigen::Vector2d& v : slot) v.setZero();
+  for (int i = 0; i + 1 < count; ++i) {
+    const int a = ws.condensed_kept[i];
+    const int b = ws.condensed_kept[i + 1];
+    slot[i] += loads.segment<2>(2 * a);
+    const double length = (b - a) * h_;
+    for (int k = a + 1; k < b; ++k) {
+      const double f = loads[2 * k], m = loads[2 * k + 1];
+      if (f == 0.0 && m == 0.0) continue;
+      const double xi = static_cast<double>(k - a) / (b - a);
+      const Eigen::Vector4d end = f * hermiteShape(xi, length) + m * hermiteShapeSlope(xi, length);
+      slot[i] += end.head<2>();
+      slot[i + 1] += end.tail<2>();
+    }
+  }
+  const int first = 2 * ws.condensed_first;
+  loads.segment(first, 2 * loaded - first).setZero();
+  for (int i = 0; i + 1 < count; ++i) loads.segment<2>(first + 2 * i) = slot[i];
+  loads.segment<2>(2 * loaded) += slot[count - 1];
+}
+
 void NeedleModel::expandCondensed(const Workspace& ws, SimState& state) const {
   const int count = ws.condensed_kept_count;
   const int loaded = ws.condensed_kept[count - 1];
@@ -1304,21 +1332,52 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matri
   // With supports, the bordered tangent (the supported layers' u follow): the same K from
   // the kept quadrature points, and B, C beside it.
   // From the kept quadrature points (those of the solve that found this equilibrium, mostly):
-  // residualCached and tangentCached add what residualAndTangent does, bit for bit.
+  // residualCached and tangentCached add what residualAndTangent does, bit for bit. On
+  // Newton's condensed system when it has one (SolverParams::every_node_unknown): the
+  // linearised equilibrium is the same discrete system, and every load below lies on kept
+  // rows but the insertion column's, which condenseLoads moves there.
   const bool supported = !supports_.empty();
   findPoints(state, ws);
   if (supported) {
     for (std::size_t j = 0; j < supports_.size(); ++j) ws.support_u0[j] = state.motion.lateral_mm[supports_[j].layer];
     ws.support_u = ws.support_u0;
   }
-  residualCached(state, ws);
-  tangentCached(ws);
+  double s_t = 0.0;
+  const bool constrained = templateActive(state.inputs, &s_t);
+  int et = 0;
+  Eigen::Vector4d g = Eigen::Vector4d::Zero(), g_slope = Eigen::Vector4d::Zero();
+  if (constrained) {
+    et = std::min(elements_ - 1, static_cast<int>(std::floor(s_t / h_)));
+    g = hermiteShape(s_t / h_ - et, h_);
+    g_slope = hermiteShapeSlope(s_t / h_ - et, h_);
+  }
+  const bool condensed = !supported && !scene_.solver.every_node_unknown && condense(constrained ? et : -1, ws);
+  System sys{&state.dofs, &beam_stiffness_, &ws.tangent};
+  if (condensed) {
+    const int loaded = ws.condensed_kept[ws.condensed_kept_count - 1];
+    const int tail = n - 2 * loaded;
+    ws.condensed_dofs.tail(tail) = state.dofs.tail(tail);
+    for (int i = 0; i + 1 < ws.condensed_kept_count; ++i) {
+      ws.condensed_dofs.segment<2>(2 * (ws.condensed_first + i)) = state.dofs.segment<2>(2 * ws.condensed_kept[i]);
+      if (constrained && ws.condensed_kept[i] == et) sys.template_element = ws.condensed_first + i;
+    }
+    sys = System{&ws.condensed_dofs, &ws.condensed_beam, &ws.condensed_tangent, 2 * ws.condensed_first,
+                 sys.template_element};
+  }
+  if (constrained && sys.template_element < 0) sys.template_element = et;
+  sys.g = g;
+  BandedSpdMatrix& tangent = *sys.tangent;
+  const int first = sys.first;
+  const int te = sys.template_element;  // et in the system's numbering
+  const int rows = n - first;
+  residualCached(state, sys, ws);
+  tangentCached(sys, ws);
   if (supported) supportTangentCached(ws);
   double k_base_col[4] = {0.0, 0.0, 0.0, 0.0};
-  for (int i = 1; i <= 3 && i < n; ++i) k_base_col[i] = ws.tangent.coeff(i, 0);
-  ws.tangent.setIdentityRowCol(0);
-  ws.tangent.setIdentityRowCol(1);
-  if (!ws.tangent.factorize()) return false;
+  for (int i = 1; i <= 3 && i < rows; ++i) k_base_col[i] = tangent.coeff(first + i, first);
+  tangent.setIdentityRowCol(first);
+  tangent.setIdentityRowCol(first + 1);
+  if (!tangent.factorize(first)) return false;
   if (supported) {
     // −∂R_u/∂v_0 = B's row 0, kept for the y_base column before the base rows are dropped.
     ws.support_constraint = ws.support_coupling.row(0).transpose();
@@ -1331,19 +1390,10 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matri
     if (supported) {
       solveBordered(ws, rd, ru);
     } else {
-      ws.tangent.solveInPlace(rd);
+      tangent.solveInPlace(rd, first);
     }
   };
 
-  double s_t = 0.0;
-  const bool constrained = templateActive(state.inputs, &s_t);
-  int et = 0;
-  Eigen::Vector4d g = Eigen::Vector4d::Zero(), g_slope = Eigen::Vector4d::Zero();
-  if (constrained) {
-    et = std::min(elements_ - 1, static_cast<int>(std::floor(s_t / h_)));
-    g = hermiteShape(s_t / h_ - et, h_);
-    g_slope = hermiteShapeSlope(s_t / h_ - et, h_);
-  }
   Eigen::Vector4d g_free = g;
   if (et == 0) g_free.head<2>().setZero();
   Eigen::VectorXd& b = ws.constraint_solve;  // K⁻¹g
@@ -1351,12 +1401,12 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matri
     ws.support_residual = ws.support_rhs;  // the y_base column's u part, kept
   }
   if (constrained) {
-    b.setZero();
-    b.segment<4>(2 * et) = g_free;
+    b.tail(rows).setZero();
+    b.segment<4>(2 * te) = g_free;
     if (supported) ws.support_constraint.setZero();
     solve(b, ws.support_constraint);
   }
-  const double gb = constrained ? g_free.dot(b.segment<4>(2 * et)) : 1.0;
+  const double gb = constrained ? g_free.dot(b.segment<4>(2 * te)) : 1.0;
 
   // Solves K·δd − g·δF = rhs, gᵀδd = e_c (rhs in ws.rhs, with its base rows zero) and
   // writes the tip rows of δd into column `col`, after adding the prescribed base motion.
@@ -1364,14 +1414,14 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matri
   // Solves for δd and, with col ≥ 0, writes its tip rows into J's column col; returns the
   // stretch's implicit derivative dλ/dv·N·δd at the most compressed point.
   auto column = [&](double e_c, double base_dv, int col) {
-    ws.rhs[0] = 0.0;
-    ws.rhs[1] = 0.0;
+    ws.rhs[first] = 0.0;
+    ws.rhs[first + 1] = 0.0;
     solve(ws.rhs, ws.support_rhs);
     if (constrained) {
-      const double df = (e_c - g_free.dot(ws.rhs.segment<4>(2 * et))) / gb;
-      ws.rhs += df * b;
+      const double df = (e_c - g_free.dot(ws.rhs.segment<4>(2 * te))) / gb;
+      ws.rhs.tail(rows) += df * b.tail(rows);
     }
-    ws.rhs[0] = base_dv;
+    ws.rhs[first] = base_dv;
     if (col >= 0) {
       jacobian(1, col) = ws.rhs[tip_v];
       jacobian(2, col) = ws.rhs[tip_v + 1];
@@ -1382,7 +1432,7 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matri
 
   // y_base: the base dof v_0 moves by 1; its coupling goes to the right-hand side.
   ws.rhs.setZero();
-  for (int i = 1; i <= 3 && i < n; ++i) ws.rhs[i] = -k_base_col[i];
+  for (int i = 1; i <= 3 && i < rows; ++i) ws.rhs[first + i] = -k_base_col[i];
   if (supported) ws.support_rhs = ws.support_residual;  // −∂R_u/∂v_0
   const double dlambda_base = column(constrained ? -g[0] * (et == 0) : 0.0, 1.0, 1);
   // y_template: only the constraint's right-hand side changes.
@@ -1406,6 +1456,7 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matri
       addTissueInsertionDerivative(state, ws.rhs);
       ws.rhs = -ws.rhs;
     }
+    if (condensed) condenseLoads(ws, ws.rhs);
     if (supported) {
       // −∂R_u/∂x_base = ∂F/∂x_base, as the secant over ±scale (kSupportSecantMm for 0).
       const double h = scale > 0.0 ? scale : kSupportSecantMm;
@@ -1419,7 +1470,7 @@ bool NeedleModel::tipJacobian(const SimState& state, Workspace& ws, Eigen::Matri
       // ∂g/∂x_base = −g' (s_T = x_T − x_base): the force term and the constraint both move.
       const Eigen::Vector4d g_slope_free = et == 0 ? Eigen::Vector4d(0, 0, g_slope[2], g_slope[3])
                                                    : g_slope;
-      ws.rhs.segment<4>(2 * et) -= state.template_force_n * g_slope_free;
+      ws.rhs.segment<4>(2 * te) -= state.template_force_n * g_slope_free;
       e_c = g_slope.dot(state.dofs.segment<4>(2 * et));
     }
     return e_c;

@@ -316,6 +316,9 @@ class NeedleModel {
   /// Writes the condensed iterate back into state.dofs, the eliminated nodes from their
   /// span's cubic (the exact solution of the unloaded beam between its kept nodes).
   void expandCondensed(const Workspace& ws, SimState& state) const;
+  /// Moves nodal loads given on every node (rows below the first loaded element's) onto ws's
+  /// condensed system's rows, in place: what they do to the kept nodes, exactly.
+  void condenseLoads(const Workspace& ws, Eigen::Ref<Eigen::VectorXd> loads) const;
   /// Finds the tissue quadrature points of `state` into ws.points (and their supports), unless
   /// those kept are for the same model, base x, motion and cut path.
   void findPoints(const SimState& state, Workspace& ws) const;

@@ -55,6 +55,13 @@ Scene tightlySolved(Scene s) {
   return s;
 }
 
+/// The same scene on Newton's condensed system (the default): its exact Jacobian is taken on
+/// the condensed linearisation, checked beside the full one's.
+Scene condensed(Scene s) {
+  s.solver.every_node_unknown = false;
+  return s;
+}
+
 using testing::centralDifferences;
 
 /// An insertion of the plant: the inputs after every step, and a label.
@@ -135,16 +142,19 @@ TEST(InsertionDerivative, IsTheSymmetricDerivativeOfTheResidual) {
 TEST(ExactJacobian, PointDerivativeIsTheLimitOfCentralDifferences) {
   for (const double scale : {1.0, 1.5, 0.5}) {
     const NeedleModel model(withScaledModuli(tightlySolved(prostateScene()), scale));
+    const NeedleModel condensed_model(condensed(model.scene()));
     Workspace ws = model.makeWorkspace();
     int checked = 0;
     alongInsertions([&](const std::string& where, const SimState& plant_state) {
       SimState s = plant_state;
       ASSERT_TRUE(model.solveAt(s.inputs, s, ws).converged);
-      Eigen::Matrix3d exact;
+      Eigen::Matrix3d exact, exact_condensed;
       ASSERT_TRUE(model.tipJacobian(s, ws, exact));
+      ASSERT_TRUE(condensed_model.tipJacobian(s, ws, exact_condensed));
       const Eigen::Matrix3d cd = 2.0 * centralDifferences(model, s, ws, 5e-4) -
                                  centralDifferences(model, s, ws, 1e-3);
       EXPECT_TRUE(agree(exact, cd)) << "moduli ×" << scale << ", " << where;
+      EXPECT_TRUE(agree(exact_condensed, cd)) << "condensed, moduli ×" << scale << ", " << where;
       ++checked;
     });
     EXPECT_EQ(checked, 74 + 106 + 92);
@@ -161,14 +171,20 @@ TEST(ExactJacobian, ControllerJacobianAgreesWithCentralDifferencesAtEveryStep) {
   const double eps = 1e-3;
   for (const double scale : {1.0, 1.5, 0.5}) {
     const NeedleModel model(withScaledModuli(tightlySolved(prostateScene()), scale));
+    const NeedleModel condensed_model(condensed(model.scene()));
     Workspace ws = model.makeWorkspace();
     auto check = [&](const std::string& where, const SimState& plant_state) {
       SimState s = plant_state;
       ASSERT_TRUE(model.solveAt(s.inputs, s, ws).converged);
-      Eigen::Matrix3d exact;
+      Eigen::Matrix3d exact, exact_condensed;
       ASSERT_TRUE(model.tipJacobian(s, ws, exact, eps));
-      EXPECT_TRUE(agree(exact, centralDifferences(model, s, ws, eps), 1e-3))
-          << "moduli ×" << scale << ", " << where;
+      ASSERT_TRUE(condensed_model.tipJacobian(s, ws, exact_condensed, eps));
+      const Eigen::Matrix3d cd = centralDifferences(model, s, ws, eps);
+      EXPECT_TRUE(agree(exact, cd, 1e-3)) << "moduli ×" << scale << ", " << where;
+      EXPECT_TRUE(agree(exact_condensed, cd, 1e-3)) << "condensed, moduli ×" << scale << ", " << where;
+      // The two linearisations of one discrete system: equal to the full one's rounding (its
+      // K has condition number ~1e8: ~1e-8 of a unit input's O(1) response; seen up to 2e-11).
+      EXPECT_TRUE(agree(exact_condensed, exact, 1e-7, 1e-10)) << "moduli ×" << scale << ", " << where;
     };
     alongInsertions(check);
     // Tips 1e-5 mm past the newest contact point: a kink inside the stencil.
@@ -212,6 +228,7 @@ namespace {
 TEST(StretchSensitivity, AgreesWithCentralDifferencesOfTheMinimumStretch) {
   const double eps = 1e-3;
   const NeedleModel model(tightlySolved(prostateScene()));
+  const NeedleModel condensed_model(condensed(model.scene()));
   Workspace ws = model.makeWorkspace();
   SimState s = model.initialState(0.0);
   int checked = 0, compressed = 0, kinks = 0;
@@ -219,8 +236,11 @@ TEST(StretchSensitivity, AgreesWithCentralDifferencesOfTheMinimumStretch) {
     const Inputs u(s.inputs[0] + 0.9, 0.08 * k * std::sin(0.11 * k), -0.05 * k);
     ASSERT_TRUE(model.moveTo(u, s, ws).converged) << k;
     Eigen::Matrix3d j;
-    StretchSensitivity st;
-    ASSERT_TRUE(model.tipJacobian(s, ws, j, eps, &st));
+    StretchSensitivity st, st_full;
+    ASSERT_TRUE(condensed_model.tipJacobian(s, ws, j, eps, &st));
+    ASSERT_TRUE(model.tipJacobian(s, ws, j, eps, &st_full));
+    EXPECT_LE((st.gradient - st_full.gradient).lpNorm<Eigen::Infinity>(),
+              1e-7 * st_full.gradient.lpNorm<Eigen::Infinity>() + 1e-10);  // as above
     EXPECT_DOUBLE_EQ(st.min_stretch, model.stretchSummary(s).min_stretch);
     Eigen::Vector3d cd;
     for (int c = 0; c < 3; ++c) {
