@@ -1,6 +1,10 @@
 #pragma once
 
+#include <initializer_list>
+#include <string>
 #include <vector>
+
+#include "words.h"
 
 namespace needlelab {
 
@@ -8,7 +12,7 @@ namespace needlelab {
 // %1, %2, … stand for the values ("%1 mm lies outside the tissue (tissue spans 0 to %2 mm)").
 // A refusal stays one English sentence after the field's path, as files and the command line
 // show it ("targets[2].depth_mm: target 9 at 120 mm lies outside the tissue (…)"); each
-// validator builds its reasons from these very patterns (Words{}.say), so the window can find
+// validator builds its reasons from these very patterns (refusal, below), so the window can find
 // the pattern a reason was made from and say it in its language (ui's refusalInWords). A
 // value in quotes is text as the user typed it ("'%1' is given twice"); a pattern's last value
 // after ": " is itself a reason ("sensor '%1': %2"); others are numbers or lists. Ranges ("… is outside [a, b] mm (why)")
@@ -32,5 +36,12 @@ namespace needlelab {
 
 /// All of the above, in that order, each once.
 [[nodiscard]] std::vector<const char*> refusalWords();
+
+/// A refusal's reason in English: `pattern` (an entry of one of the lists above) with its
+/// values filled in. Every validator builds its reasons with it (inline: the lists' file holds
+/// every validator's list, which a build of the model alone does not link).
+[[nodiscard]] inline std::string refusal(const char* pattern, std::initializer_list<std::string> values = {}) {
+  return Words{}.say(pattern, values);
+}
 
 }  // namespace needlelab

@@ -269,7 +269,7 @@ ControllerSettings controllerByName(const std::string& name) {
   for (const ControllerKind& k : kKinds) {
     if (std::optional<ControllerSettings> s = k.parse(name)) return *s;
   }
-  throw std::invalid_argument(Words{}.say(kUnknownController, {name, acceptedControllerNames()}));
+  throw std::invalid_argument(refusal(kUnknownController, {name, acceptedControllerNames()}));
 }
 
 std::string controllerDisplayName(const ControllerSettings& s, const Words& w) {

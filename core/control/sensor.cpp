@@ -27,10 +27,6 @@ constexpr const char* kSlopeNoiseNegative = "K must be >= 0";
 constexpr const char* kDropoutRange = "D must lie in [0, 1)";
 constexpr const char* kCurvatureNoiseNegative = "K must be >= 0 per mm";
 
-std::string said(const char* pattern, std::initializer_list<std::string> args = {}) {
-  return Words{}.say(pattern, args);
-}
-
 /// The fields of "name:a:b", split at ':'.
 std::vector<std::string> specFields(const std::string& spec) {
   std::vector<std::string> out;
@@ -45,16 +41,16 @@ std::vector<std::string> specFields(const std::string& spec) {
 
 std::string checkNone(const double*, int) { return {}; }
 std::string checkGaussian(const double* p, int n) {
-  if (!(p[0] > 0.0)) return said(kNoiseNotPositive);
-  if (n > 1 && p[1] < 0.0) return said(kSlopeNoiseNegative);
+  if (!(p[0] > 0.0)) return refusal(kNoiseNotPositive);
+  if (n > 1 && p[1] < 0.0) return refusal(kSlopeNoiseNegative);
   return {};
 }
 std::string checkUltrasound(const double* p, int) {
-  if (!(p[0] > 0.0)) return said(kNoiseNotPositive);
-  if (p[1] < 0.0 || p[1] >= 1.0) return said(kDropoutRange);
+  if (!(p[0] > 0.0)) return refusal(kNoiseNotPositive);
+  if (p[1] < 0.0 || p[1] >= 1.0) return refusal(kDropoutRange);
   return {};
 }
-std::string checkFbg(const double* p, int) { return p[0] < 0.0 ? said(kCurvatureNoiseNegative) : ""; }
+std::string checkFbg(const double* p, int) { return p[0] < 0.0 ? refusal(kCurvatureNoiseNegative) : ""; }
 
 // The sensors. A new sensor: its class in sensor.h and a row here.
 const SensorKind kSensors[] = {
@@ -90,22 +86,22 @@ std::string parseSpec(const std::string& spec, const SensorKind*& kind, double (
     if (f[0] == k.id) kind = &k;
   }
   if (!kind) {
-    return said(kUnknownSensor, {spec, sensorSyntaxList()});
+    return refusal(kUnknownSensor, {spec, sensorSyntaxList()});
   }
   const int most = static_cast<int>(std::string_view(kind->params).size());
   n = static_cast<int>(f.size()) - 1;
-  if (most == 0 && n > 0) return said(kSensorSays, {spec, said(kNoParameters, {kind->id})});
+  if (most == 0 && n > 0) return refusal(kSensorSays, {spec, refusal(kNoParameters, {kind->id})});
   if (n < kind->required || n > std::min(most, kMaxSensorParams)) {
-    return said(kSensorSays, {spec, said(kExpected, {kind->syntax})});
+    return refusal(kSensorSays, {spec, refusal(kExpected, {kind->syntax})});
   }
   for (int i = 0; i < n; ++i) {
     const std::optional<double> d = parseDecimal(f[i + 1]);
     if (!d) {
-      return said(kSensorSays, {spec, said(kNotDecimal, {std::string(1, kind->params[i]), f[i + 1]})});
+      return refusal(kSensorSays, {spec, refusal(kNotDecimal, {std::string(1, kind->params[i]), f[i + 1]})});
     }
     p[i] = *d;
   }
-  if (const std::string why = kind->check(p, n); !why.empty()) return said(kSensorSays, {spec, why});
+  if (const std::string why = kind->check(p, n); !why.empty()) return refusal(kSensorSays, {spec, why});
   return {};
 }
 

@@ -30,10 +30,6 @@ constexpr const char* kGivenTwice = "'%1' is given twice";
 constexpr const char* kGiveOne = "give at least one of %1";
 constexpr const char* kBevelNeedsInsert = "bevel steers only as the needle advances: give insert with it";
 
-std::string said(const char* pattern, std::initializer_list<std::string> args = {}) {
-  return Words{}.say(pattern, args);
-}
-
 using S = ControllerSettings;
 using Section = SettingSection;
 
@@ -182,18 +178,18 @@ std::optional<AxisMask> parseSelection(const std::string& text, const char* cons
       if (item == names[k]) which = k;
     }
     if (which < 0) {
-      why = said(kNotOneOf, {item, accepted});
+      why = refusal(kNotOneOf, {item, accepted});
       return std::nullopt;
     }
     if (mask[which]) {
-      why = said(kGivenTwice, {item});
+      why = refusal(kGivenTwice, {item});
       return std::nullopt;
     }
     mask[which] = any = true;
     pos = comma + 1;
   }
   if (!any) {
-    why = said(kGiveOne, {accepted});
+    why = refusal(kGiveOne, {accepted});
     return std::nullopt;
   }
   return mask;
@@ -218,17 +214,17 @@ std::optional<AxisMask> parseInputSelection(const std::string& text, std::string
     pos = comma + 1;
   }
   if (bevels > 1) {
-    why = said(kGivenTwice, {"bevel"});
+    why = refusal(kGivenTwice, {"bevel"});
     return std::nullopt;
   }
   if (bevels == 1 && rest.empty()) {
-    why = said(kBevelNeedsInsert);
+    why = refusal(kBevelNeedsInsert);
     return std::nullopt;
   }
   const char* accepted = "insert, base, template, bevel";
   const std::optional<AxisMask> mask = parseSelection(rest, names, accepted, why);
   if (mask && bevels == 1 && !(*mask)[0]) {
-    why = said(kBevelNeedsInsert);
+    why = refusal(kBevelNeedsInsert);
     return std::nullopt;
   }
   return mask;
@@ -365,7 +361,7 @@ const SettingField* controllerSettingField(const std::string& key) {
 
 std::optional<SettingsProblem> checkControllerSettings(const ControllerSettings& s) {
   if (!findControllerKind(s.kind)) {
-    return SettingsProblem{"kind", said(kUnknownKind, {s.kind, controllerKindList()})};
+    return SettingsProblem{"kind", refusal(kUnknownKind, {s.kind, controllerKindList()})};
   }
   if (const std::string err = validateSensorSpec(s.sensor); !err.empty()) {
     return SettingsProblem{"sensor", err};
@@ -374,22 +370,22 @@ std::optional<SettingsProblem> checkControllerSettings(const ControllerSettings&
     return SettingsProblem{"target_sensor", err};
   }
   if (!tipFilterKind(s.filter)) {
-    return SettingsProblem{"filter", said(kUnknownFilter, {s.filter, choiceList(tipFilterChoices())})};
+    return SettingsProblem{"filter", refusal(kUnknownFilter, {s.filter, choiceList(tipFilterChoices())})};
   }
   std::string why;
   if (!parseInputSelection(s.inputs, why)) return SettingsProblem{"inputs", why};
   if (!parseOutputSelection(s.outputs, why)) return SettingsProblem{"outputs", why};
   if (!isRedundancyName(s.redundancy)) {
     return SettingsProblem{"redundancy",
-                           said(kUnknownRedundancy, {s.redundancy, choiceList(redundancyChoices())})};
+                           refusal(kUnknownRedundancy, {s.redundancy, choiceList(redundancyChoices())})};
   }
   if (needsStretchSensitivity(s) && !familyInfo(findControllerKind(s.kind)->family).has_model) {
-    return SettingsProblem{s.min_stretch > 0.0 ? "min_stretch" : "redundancy", said(kNeedsModel, {s.kind})};
+    return SettingsProblem{s.min_stretch > 0.0 ? "min_stretch" : "redundancy", refusal(kNeedsModel, {s.kind})};
   }
   if (s.kind == "mpc" && s.max_insertion_step_mm > 0.0 &&
       std::ceil(s.horizon_mm / s.max_insertion_step_mm - 1e-9) > kMaxHorizonSteps) {
     return SettingsProblem{"horizon_mm",
-                           said(kHorizonSteps, {std::to_string(kMaxHorizonSteps),
+                           refusal(kHorizonSteps, {std::to_string(kMaxHorizonSteps),
                                                 shortestDecimal(kMaxHorizonSteps * s.max_insertion_step_mm)})};
   }
   for (const SettingField& f : kFields) {

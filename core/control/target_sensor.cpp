@@ -25,12 +25,12 @@ std::string validateTargetSensorSpec(const std::string& spec) {
   if (spec == "ideal") return {};
   const std::string prefix = "ultrasound:";
   if (spec.rfind(prefix, 0) != 0) {
-    return Words{}.say(kUnknownTargetSensor, {spec, targetSensorSyntaxList()});
+    return refusal(kUnknownTargetSensor, {spec, targetSensorSyntaxList()});
   }
   const std::string text = spec.substr(prefix.size());
   const std::optional<double> s = parseDecimal(text);
-  if (!s) return Words{}.say(kTargetSensorSays, {spec, Words{}.say(kNotDecimal, {"S", text})});
-  if (!(*s > 0.0)) return Words{}.say(kTargetSensorSays, {spec, kNoiseNotPositive});
+  if (!s) return refusal(kTargetSensorSays, {spec, refusal(kNotDecimal, {"S", text})});
+  if (!(*s > 0.0)) return refusal(kTargetSensorSays, {spec, kNoiseNotPositive});
   return {};
 }
 

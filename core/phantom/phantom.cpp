@@ -45,9 +45,9 @@ std::string validateTargets(const Scene& scene, const std::vector<Target>& targe
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const Target& t = targets[i];
     const std::string at = "targets[" + std::to_string(i) + "]";
-    if (!ids.insert(t.id).second) return at + ".id: " + Words{}.say(kDuplicateId, {std::to_string(t.id)});
+    if (!ids.insert(t.id).second) return at + ".id: " + refusal(kDuplicateId, {std::to_string(t.id)});
     if (!std::isfinite(t.depth_mm) || !std::isfinite(t.y_mm)) {
-      return at + ": " + Words{}.say(kTargetNotFinite);
+      return at + ": " + refusal(kTargetNotFinite);
     }
     if (t.y_mm < kRanges.lateral_mm.min || t.y_mm > kRanges.lateral_mm.max) {
       std::ostringstream m;
@@ -58,7 +58,7 @@ std::string validateTargets(const Scene& scene, const std::vector<Target>& targe
     }
     if (t.depth_mm <= 0.0 || t.depth_mm >= tissue_end || scene.tissue.layerAt(t.depth_mm) < 0) {
       return at + ".depth_mm: target " + std::to_string(t.id) + " at " +
-             Words{}.say(kOutsideTissue, {std::to_string(t.depth_mm), std::to_string(tissue_end)});
+             refusal(kOutsideTissue, {std::to_string(t.depth_mm), std::to_string(tissue_end)});
     }
   }
   return {};

@@ -37,10 +37,6 @@ constexpr const char* kNegative = "must be >= 0";
 constexpr const char* kZeroOrNegative = "must be > 0";
 constexpr const char* kGaussPoints = "must be 1 to 5";
 
-std::string said(const char* pattern, std::initializer_list<std::string> args = {}) {
-  return Words{}.say(pattern, args);
-}
-
 /// `v` as the refusals write it (12 significant digits, as a stream).
 std::string written(double v) {
   std::ostringstream out;
@@ -76,11 +72,11 @@ std::string validateScene(const Scene& s) {
   err.precision(12);
   auto inRange = [&](double v, const std::string& field, const ScalarRange& r) {
     if (!finite(v)) {
-      err << field << ": " << said(kNotFinite);
+      err << field << ": " << refusal(kNotFinite);
       return false;
     }
     if (r.positive && v <= 0.0) {
-      err << field << ": " << said(kNotPositive, {written(v)});
+      err << field << ": " << refusal(kNotPositive, {written(v)});
       return false;
     }
     if (v < r.min || v > r.max) {
@@ -101,15 +97,15 @@ std::string validateScene(const Scene& s) {
   if (!ranges(n, needleFields(), "needle.")) return err.str();
   if (!finite(n.inner_diameter_mm) || n.inner_diameter_mm < 0.0 ||
       n.inner_diameter_mm >= n.outer_diameter_mm) {
-    err << "needle.inner_diameter_mm: " << said(kInnerDiameter, {written(n.inner_diameter_mm)});
+    err << "needle.inner_diameter_mm: " << refusal(kInnerDiameter, {written(n.inner_diameter_mm)});
     return err.str();
   }
   if (n.element_length_mm > n.length_mm) {
-    return "needle.element_length_mm: " + said(kElementTooLong);
+    return "needle.element_length_mm: " + refusal(kElementTooLong);
   }
   if (!ranges(s.needle_template, templateFields(), "template.")) return err.str();
   if (s.needle_template.x_mm > 0.0) {
-    return "template.x_mm: " + said(kTemplateBehindSkin);
+    return "template.x_mm: " + refusal(kTemplateBehindSkin);
   }
   if (!inRange(s.needle_template.min_arclength_from_base_mm, "template.min_arclength_from_base_mm",
                {0.0, n.length_mm, " mm", kWhyClearance})) {
@@ -121,7 +117,7 @@ std::string validateScene(const Scene& s) {
   if (const double first = -n.length_mm + s.needle_template.min_arclength_from_base_mm;
       s.needle_template.enabled && s.needle_template.x_mm < first) {
     err << "template.x_mm: "
-        << said(kTemplateBehindBase,
+        << refusal(kTemplateBehindBase,
                 {written(s.needle_template.x_mm), written(-n.length_mm), written(n.length_mm),
                  written(s.needle_template.min_arclength_from_base_mm), written(first)});
     return err.str();
@@ -133,14 +129,14 @@ std::string validateScene(const Scene& s) {
   }
   if (!ranges(b, bevelFields(), "bevel.")) return err.str();
   if (!finite(b.smoothing) || b.smoothing < 0.0 || b.smoothing > 1.0) {
-    return "bevel.smoothing: " + said(kInClosedUnit);
+    return "bevel.smoothing: " + refusal(kInClosedUnit);
   }
   const TissueParams& t = s.tissue;
   if (!finite(t.lambda_min) || t.lambda_min <= 0.0 || t.lambda_min >= 1.0) {
-    return "tissue.lambda_min: " + said(kInOpenUnit);
+    return "tissue.lambda_min: " + refusal(kInOpenUnit);
   }
   if (!finite(t.lambda_warn) || t.lambda_warn < t.lambda_min || t.lambda_warn >= 1.0) {
-    return "tissue.lambda_warn: " + said(kLambdaWarn);
+    return "tissue.lambda_warn: " + refusal(kLambdaWarn);
   }
   if (!ranges(t, tissueModelFields(), "tissue_model.")) return err.str();
   if (t.layers.size() > kMaxLayers) {
@@ -152,7 +148,7 @@ std::string validateScene(const Scene& s) {
     const std::string at = "layers[" + std::to_string(i) + "]";
     const std::string named = l.name.empty() ? "" : " (layer '" + l.name + "')";
     auto bad = [&](const std::string& field, const char* why) {
-      return at + "." + field + ": " + said(why) + named;
+      return at + "." + field + ": " + refusal(why) + named;
     };
     if (!finite(l.x_start_mm)) return bad("x_start_mm", kNotFinite);
     if (!finite(l.x_end_mm)) return bad("x_end_mm", kNotFinite);
@@ -167,8 +163,8 @@ std::string validateScene(const Scene& s) {
   }
   if (std::string e = validateMotion(t.layers, s.motion); !e.empty()) return e;
   const SolverParams& sp = s.solver;
-  if (sp.gauss_points < 1 || sp.gauss_points > 5) return "solver.gauss_points: " + said(kGaussPoints);
-  if (!(sp.residual_tol > 0.0)) return "solver.residual_tol: " + said(kZeroOrNegative);
+  if (sp.gauss_points < 1 || sp.gauss_points > 5) return "solver.gauss_points: " + refusal(kGaussPoints);
+  if (!(sp.residual_tol > 0.0)) return "solver.residual_tol: " + refusal(kZeroOrNegative);
   if (!ranges(sp, solverFields(), "solver.")) return err.str();
   return {};
 }

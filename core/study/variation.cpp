@@ -23,7 +23,7 @@ constexpr const char* kBadCv = "'%1': the coefficient of variation '%2' must be 
 constexpr const char* kBadSd = "'%1': the standard deviation '%2' must be a finite decimal number >= 0";
 
 [[noreturn]] void refuse(const char* pattern, std::initializer_list<std::string> values = {}) {
-  throw std::invalid_argument(Words{}.say(pattern, values));
+  throw std::invalid_argument(refusal(pattern, values));
 }
 
 using Kind = VariationTerm::Kind;
