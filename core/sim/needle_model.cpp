@@ -776,7 +776,7 @@ void NeedleModel::condenseLoads(const Workspace& ws, Eigen::Ref<Eigen::VectorXd>
     }
   }
   const int first = 2 * ws.condensed_first;
-  loads.segment(first, 2 * loaded - first).setZero();
+  loads.head(2 * loaded).setZero();  // the rows below `first` too: nothing stale to read
   for (int i = 0; i + 1 < count; ++i) loads.segment<2>(first + 2 * i) = slot[i];
   loads.segment<2>(2 * loaded) += slot[count - 1];
 }
@@ -923,7 +923,7 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
   // against the load, otherwise it takes a step.
   double last_step = std::numeric_limits<double>::infinity();
   double previous_step = std::numeric_limits<double>::infinity();
-  // Modified Newton (SolverParams::tangent_every_iteration): ws.tangent holds a factorised
+  // Modified Newton (SolverParams::tangent_every_iteration): sys.tangent holds a factorised
   // tangent of this solve (and ws.constraint_solve its K⁻¹g) once `factorised`.
   bool factorised = false;
   bool reused = false;  // the last step's tangent was an earlier one
@@ -948,7 +948,8 @@ bool NeedleModel::newton(SimState& state, Workspace& ws, SolveReport& report) co
         constrained ? u[2] - g.dot(d.segment<4>(2 * te)) : 0.0;
     report.residual = norm;
     // The rounding floor of K·d: on fine meshes or stiff needles rounding alone keeps ‖R‖
-    // above residual_tol.
+    // above residual_tol. (Condensed: ‖d‖∞ over the kept nodes; a span's cubic may bulge a
+    // little past its ends, which only lowers the floor, the stricter side.)
     const double floor = sp.rounding_floor_factor * kEpsilon * beam_max_entry_ *
                          std::max(1.0, d.tail(rows).lpNorm<Eigen::Infinity>());
     if (!std::isfinite(norm)) {

@@ -86,7 +86,7 @@ struct Workspace {
 
   /// Newton's condensed system (SolverParams::every_node_unknown false; NeedleModel::newton):
   /// the bare needle's kept nodes (the base, the template element's two, the first loaded
-  /// element's first: ascending, at most four, the last `condensed_loaded`) renumbered to
+  /// element's first: ascending, at most four, the last the first loaded one) renumbered to
   /// the nodes just before the loaded one, so that the system is the trailing block of the
   /// full one from node `condensed_first` on and every loaded element keeps its index.
   std::array<int, 4> condensed_kept{};
@@ -103,6 +103,8 @@ struct Workspace {
   /// the same quadrature points (a template-only move) takes it instead of computing it
   /// again: the same bits. Cleared by every other writer of those arrays and by findPoints
   /// when it finds new points.
+  /// (Its key is the points' own: the model, base x, motion and cut path fix the template's
+  /// element, its g and the condensed layout too. Code writing `residual` directly clears it.)
   bool converged_valid = false;
   int converged_first = 0;
   double converged_force = 0.0;

@@ -60,8 +60,9 @@ TEST(Effort, MatchesAHandMadeTrajectory) {
 
 TEST(Effort, AnInputThatDoesNothingHasNone) {
   // The template disabled: a template moved off the needle has no effort (it reported tens of
-  // %). The data-driven controller no longer moves it here (its probe sees exactly no effect,
-  // a zero column), so the run's history gets a template that moves by hand.
+  // %). Whether the data-driven controller moves it here depends on the solver's last bits
+  // (its probe of the template sees nothing but rounding noise), so the run's history gets a
+  // template that moves by hand.
   Scene scene = prostateScene();
   scene.needle_template.enabled = false;
   const NeedleModel model(scene);
@@ -77,7 +78,7 @@ TEST(Effort, AnInputThatDoesNothingHasNone) {
   const Effort e = effort(run.initialInputs(), history, plan.goal[0], &model);
   EXPECT_FALSE(e.template_held);
   EXPECT_EQ(e.p_template, 0.0) << "the template moved " << moved << " mm off the needle";
-  EXPECT_EQ(run.effort().p_template, 0.0);
+  EXPECT_EQ(run.effort().p_template, 0.0);  // whatever the run did with it
   // Without the model (a bare history) every step counts, as before.
   const Effort bare = effort(run.initialInputs(), history, plan.goal[0]);
   EXPECT_TRUE(bare.template_held);

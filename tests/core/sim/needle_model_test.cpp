@@ -462,6 +462,10 @@ TEST(NeedleModel, CondensingTheBareNeedleSolvesTheSameSystem) {
   cases.back().scene.needle.element_length_mm = 2.0;
   cases.back().scene.needle_template.x_mm = -168.5;
   cases.back().scene.needle_template.min_arclength_from_base_mm = 0.2;
+  // The template 0.4 mm before the skin: its element is the last bare one, then the first
+  // loaded one, as elements pass it.
+  cases.push_back({"template at the skin", prostateScene(), 0.0});
+  cases.back().scene.needle_template.x_mm = -0.4;
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     Scene literal = c.scene;
@@ -536,6 +540,16 @@ TEST(NeedleModel, ATemplateOnlyMoveStartsFromTheLastConvergedResidual) {
     EXPECT_EQ(r_fresh.residuals, r_fresh.newton_iterations + 1);
     EXPECT_TRUE(s.dofs == f.dofs);
     EXPECT_EQ(s.template_force_n, f.template_force_n);
+  }
+  // Dofs that are not the last solve's: computed afresh.
+  {
+    s.dofs[2 * 150] += 1e-6;
+    Inputs u = s.inputs;
+    u[2] += 0.05;
+    const auto [f, r_fresh] = freshly(u, s);
+    const SolveReport r = model.solveAt(u, s, ws);
+    EXPECT_EQ(r.residuals, r_fresh.residuals);
+    EXPECT_TRUE(s.dofs == f.dofs);
   }
   // A base move changes the residual: computed afresh, the same bits.
   Inputs u = s.inputs;
